@@ -14,6 +14,8 @@ packages=(
   gnuplot-nox                        # figures
   zlib1g-dev                         # PNG decoding in the figure tests (tests/png_check.c)
   valgrind                           # make check-valgrind
+  libarpack2-dev                     # Arnoldi (ARPACK) for the periodic steady state
+  libopenmpi-dev openmpi-bin         # MPI sweeps (optional at configure time)
 )
 if [ "${1:-}" = "--bench" ]; then
   packages+=(python3-numpy)          # bench/numpy_euler.py (make bench)
