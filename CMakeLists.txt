@@ -30,21 +30,40 @@ pkg_check_modules(INIH REQUIRED IMPORTED_TARGET inih)
 pkg_check_modules(HDF5 REQUIRED IMPORTED_TARGET hdf5)
 find_package(OpenMP REQUIRED COMPONENTS C)
 find_path(RANDOM123_INCLUDE_DIR Random123/philox.h REQUIRED)
+# ARPACK (arpack-ng): the Arnoldi solver of the periodic steady state (src/pi/steady.c)
+find_library(ARPACK_LIBRARY NAMES arpack REQUIRED)
+# MPI (OpenMPI) for `gearpi sweep` across processes: optional (GP_MPI=AUTO finds it if present)
+set(GP_MPI AUTO CACHE STRING "Build the MPI sweep driver: AUTO, ON or OFF")
+if(NOT GP_MPI STREQUAL "OFF")
+  if(GP_MPI STREQUAL "ON")
+    find_package(MPI REQUIRED COMPONENTS C)
+  else()
+    find_package(MPI QUIET COMPONENTS C)
+  endif()
+endif()
 
 # The library: numerics (core, model, ode, pi, mc, det) and the I/O layer (io, plot)
 # that sits on top of them. The numerics never include an io header.
 file(GLOB GP_LIB_SOURCES CONFIGURE_DEPENDS
   src/core/*.c src/model/*.c src/ode/*.c src/pi/*.c src/mc/*.c src/det/*.c
-  src/io/*.c src/plot/*.c)
+  src/io/*.c src/plot/*.c src/sweep/*.c)
 add_library(gearpi_lib STATIC ${GP_LIB_SOURCES})
 set_target_properties(gearpi_lib PROPERTIES OUTPUT_NAME gearpi)
 target_include_directories(gearpi_lib PUBLIC include PRIVATE src ${RANDOM123_INCLUDE_DIR})
-target_link_libraries(gearpi_lib PUBLIC PkgConfig::INIH PkgConfig::HDF5 OpenMP::OpenMP_C m)
+target_link_libraries(gearpi_lib PUBLIC PkgConfig::INIH PkgConfig::HDF5 OpenMP::OpenMP_C
+  ${ARPACK_LIBRARY} m)
 
 file(GLOB GP_CLI_SOURCES CONFIGURE_DEPENDS src/cli/*.c)
 add_executable(gearpi ${GP_CLI_SOURCES})
 target_include_directories(gearpi PRIVATE src)
 target_link_libraries(gearpi PRIVATE gearpi_lib)
+if(MPI_C_FOUND)
+  target_compile_definitions(gearpi PRIVATE GP_HAVE_MPI=1)
+  target_link_libraries(gearpi PRIVATE MPI::MPI_C)
+  message(STATUS "gearpi: MPI sweeps enabled (${MPI_C_LIBRARY_VERSION_STRING})")
+else()
+  message(STATUS "gearpi: MPI not found or GP_MPI=OFF: sweeps run in one process")
+endif()
 
 # Tests: every tests/test_*.c is one executable and one ctest test;
 # every tests/cli_*.sh is a shell test that gets the program as $GEARPI.

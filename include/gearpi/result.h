@@ -15,6 +15,29 @@ enum { GP_REGION_BACK = 0 /* x < -1 */, GP_REGION_SEPARATED = 1 /* |x| < 1 */,
 /* "back_contact", "separated", "drive_contact" */
 const char *gp_region_name(int region);
 
+/* Bins of the impact-speed density at the back flank (rattle: at each wall): speeds
+ * |v| in [0, v_max) with v_max the box's largest |v|, GP_IMPACT_BINS equal bins. */
+#define GP_IMPACT_BINS 64
+
+typedef struct gp_reliability {
+    double region[GP_N_REGIONS]; /* back contact x < -1, separated |x| <= 1, drive x > 1 */
+    double rate_separation;      /* down-crossings of x = +1 per unit time (teeth separate) */
+    double rate_recontact;       /* up-crossings of x = +1 (drive flanks meet again) */
+    double rate_back_impact;     /* down-crossings of x = -1 (back flanks hit) */
+    double mean_back_speed;      /* mean |v| of back-side impacts (0 if the rate is 0) */
+    /* rattle model: impacts at the walls x = -1 (index 0) and x = +1 (index 1) */
+    double rate_wall[2];         /* impacts per unit time */
+    double mean_wall_speed[2];   /* mean incoming speed |v| of those impacts */
+} gp_reliability;
+
+/* An absorbing half-plane in x for first passage: the region x < level (below = 1) or
+ * x > level (below = 0). active = 0: none. */
+typedef struct gp_absorb {
+    int active;
+    int below;
+    double level;
+} gp_absorb;
+
 /* Uniform display grid of nx x nv bins over the box; bin centres lo + (i + 1/2) h. */
 typedef struct gp_display {
     int nx, nv;
@@ -39,6 +62,13 @@ typedef struct gp_frame {
     double *native;              /* PI: density on the native points (n_native); else NULL */
     double mass_se, mean_se[2], cov_se[3], region_se[GP_N_REGIONS];
     double *joint_se, *marginal_x_se, *marginal_v_se; /* MC only; else NULL */
+    /* Reliability quantities at this time (gp_result.has_reliability): PI by Rice's formula
+     * on the density; MC by counting the crossings and impacts of the samples in the window
+     * (t - gp_result.rate_window, t], with standard errors in reliability_se. */
+    gp_reliability reliability, reliability_se;
+    double *impact_speed, *impact_speed_hi; /* GP_IMPACT_BINS each (has_reliability), or NULL:
+                                               impact-speed density at the back flank (rattle:
+                                               wall x = -1) and at the wall x = +1 (rattle) */
 } gp_frame;
 
 typedef struct gp_result {
@@ -65,6 +95,22 @@ typedef struct gp_result {
     char *case_text;          /* the whole case, canonical text; owned */
     char version[32];         /* program version */
     char *warnings;           /* warnings of the run, one per line, or NULL; owned */
+    /* Reliability (reliability.h). */
+    int has_reliability;          /* frames carry reliability quantities */
+    double rate_window;           /* MC: the counting window of the rates (0 for PI) */
+    int has_period_reliability;   /* period_reliability is set: the quantities averaged over
+                                     the last whole period of the run (PI: over its steps;
+                                     MC: counts over the period) */
+    double period_t0, period_t1;  /* that period */
+    gp_reliability period_reliability, period_reliability_se;
+    /* First passage: with absorb.active the region is absorbing; survival[k] is the
+     * probability not yet absorbed (and still in the box) at survival_t[k], and
+     * first_passage[k] the first-passage-time density there (per unit time: -dS/dt;
+     * MC: absorbed in (t_{k-1}, t_k] / (N (t_k - t_{k-1}))). Arrays owned, n_survival each;
+     * survival_se and first_passage_se MC only (else NULL). */
+    gp_absorb absorb;
+    int n_survival;
+    double *survival_t, *survival, *first_passage, *survival_se, *first_passage_se;
 } gp_result;
 
 /* Allocate the arrays of a result: n_frames frames on display d, each with joint and

@@ -1,0 +1,48 @@
+/* Reliability quantities of the random response: what a gear engineer reads off the
+ * density (issue "Periodic steady state and reliability quantities"). For the backlash
+ * models (smooth, piecewise) with half gap 1: probability of drive-side contact (x > 1),
+ * separation (|x| <= 1) and back-side contact (x < -1); mean rates of crossing the
+ * contact boundaries by Rice's formula, the probability flux through x = c,
+ *     nu_down(c) = int_{v<0} |v| p(c, v) dv,   nu_up(c) = int_{v>0} v p(c, v) dv,
+ * (Rice, "Mathematical analysis of random noise", Bell Syst. Tech. J. 23 (1944));
+ * tooth separation is a down-crossing of x = 1, a back-side impact a down-crossing of
+ * x = -1. For the rattle model the walls x = -1 and x = +1 take the impacts: the rate at a
+ * wall is the flux of incoming velocity (v < 0 at x = -1, v > 0 at x = +1), its mean
+ * impact speed int |v|^2 p dv / rate. Units: dimensionless time (SPEC 2): rates are per
+ * unit time, speeds in units of the dimensionless velocity. */
+#ifndef GEARPI_RELIABILITY_H
+#define GEARPI_RELIABILITY_H
+
+#include "gearpi/error.h"
+#include "gearpi/model.h"
+#include "gearpi/result.h"
+
+/* gp_reliability, gp_absorb and GP_IMPACT_BINS are defined in result.h (a result carries
+ * them). */
+
+/* The density of a run as a function, for the quantities below: p(x, v) per unit area,
+ * 0 outside the box. */
+typedef double (*gp_density_fn)(const void *ctx, double x, double v);
+
+/* Rice-formula quantities of the density p on the box [v_lo, v_hi] in v, for model m
+ * (its type decides contact boundaries or walls). region[] is not computed here (the
+ * caller has it from its own quadrature) and is left as given in *r. The v integrals use
+ * nv_quad >= 16 points of a composite Gauss–Legendre rule. impact_speed (GP_IMPACT_BINS
+ * values, or NULL) receives the density of the impact speed |v| at the back flank
+ * (rattle: wall x = -1), normalised to integrate to 1 over [0, max(|v_lo|, |v_hi|)) (all
+ * zero if the rate is 0); impact_speed_hi (or NULL) the same at the wall x = +1. */
+gp_status gp_reliability_rice(gp_density_fn p, const void *ctx, const gp_model *m, double v_lo,
+                              double v_hi, int nv_quad, gp_reliability *r, double *impact_speed,
+                              double *impact_speed_hi, gp_error *err);
+
+/* Parse "x<-1", "u < -1", "x>1.5" (u is the displacement's name in the piecewise model):
+ * GP_ERR_PARSE with the reason on anything else. "" or "none" gives active = 0. */
+gp_status gp_absorb_parse(const char *text, gp_absorb *a, gp_error *err);
+
+/* Whether x lies in the absorbing region (0 when not active). */
+int gp_absorb_contains(const gp_absorb *a, double x);
+
+/* Canonical text of a ("x<-1", or "none"), into buf of size n. */
+void gp_absorb_format(const gp_absorb *a, char *buf, int n);
+
+#endif
