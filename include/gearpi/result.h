@@ -119,6 +119,16 @@ typedef struct gp_result {
 gp_status gp_result_alloc(gp_result *r, const gp_display *d, int n_frames, int n_native,
                           int with_se, gp_error *err);
 
+/* Give every frame its impact-speed arrays (impact_speed and impact_speed_hi, GP_IMPACT_BINS
+ * zeros each, owned by r) and set has_reliability = 1; for a result made by gp_result_alloc.
+ * Callers that do not call it are unchanged (the pointers stay NULL). */
+gp_status gp_result_alloc_reliability(gp_result *r, gp_error *err);
+
+/* Allocate the first-passage arrays: n entries each of survival_t, survival and
+ * first_passage (zeros), and survival_se, first_passage_se if with_se; sets n_survival = n.
+ * Arrays already there are released first. The absorbing region (r->absorb) is the caller's. */
+gp_status gp_result_alloc_survival(gp_result *r, int n, int with_se, gp_error *err);
+
 /* Append (t, mass) to the mass history (grows as needed). */
 gp_status gp_result_push_history(gp_result *r, double t, double mass, gp_error *err);
 

@@ -1,4 +1,5 @@
-/* Allocation and lookup for gp_result (see gearpi/result.h). */
+/* Allocation and lookup for gp_result (see gearpi/result.h), including the optional
+ * reliability arrays (impact-speed densities per frame, survival and first passage). */
 #include "gearpi/result.h"
 
 #include <math.h>
@@ -65,6 +66,54 @@ gp_status gp_result_alloc(gp_result *r, const gp_display *d, int n_frames, int n
     return GP_OK;
 }
 
+gp_status gp_result_alloc_reliability(gp_result *r, gp_error *err) {
+    int ok = 1;
+    for (int i = 0; ok && i < r->n_frames; i++) {
+        gp_frame *f = &r->frames[i];
+        if (!f->impact_speed)
+            f->impact_speed = zeros(GP_IMPACT_BINS, &ok);
+        if (ok && !f->impact_speed_hi)
+            f->impact_speed_hi = zeros(GP_IMPACT_BINS, &ok);
+    }
+    if (!ok)
+        return gp_error_set(err, GP_ERR_NOMEM,
+                            "result: out of memory for the impact-speed densities of %d frames",
+                            r->n_frames);
+    r->has_reliability = 1;
+    return GP_OK;
+}
+
+static void free_survival(gp_result *r) {
+    free(r->survival_t);
+    free(r->survival);
+    free(r->first_passage);
+    free(r->survival_se);
+    free(r->first_passage_se);
+    r->survival_t = r->survival = r->first_passage = r->survival_se = r->first_passage_se = NULL;
+    r->n_survival = 0;
+}
+
+gp_status gp_result_alloc_survival(gp_result *r, int n, int with_se, gp_error *err) {
+    free_survival(r);
+    if (n < 0)
+        return gp_error_set(err, GP_ERR_INVALID, "result: %d survival entries", n);
+    int ok = 1;
+    r->survival_t = zeros((size_t)n, &ok);
+    r->survival = zeros((size_t)n, &ok);
+    r->first_passage = zeros((size_t)n, &ok);
+    if (with_se) {
+        r->survival_se = zeros((size_t)n, &ok);
+        r->first_passage_se = zeros((size_t)n, &ok);
+    }
+    if (!ok) {
+        free_survival(r);
+        return gp_error_set(err, GP_ERR_NOMEM, "result: out of memory for %d survival entries",
+                            n);
+    }
+    r->n_survival = n;
+    return GP_OK;
+}
+
 gp_status gp_result_push_history(gp_result *r, double t, double mass, gp_error *err) {
     int n = r->n_history;
     if ((n & (n - 1)) == 0) { /* grow at powers of two */
@@ -108,6 +157,8 @@ void gp_result_free(gp_result *r) {
         free(f->joint_se);
         free(f->marginal_x_se);
         free(f->marginal_v_se);
+        free(f->impact_speed);
+        free(f->impact_speed_hi);
     }
     free(r->frames);
     free(r->native_x);
@@ -117,6 +168,7 @@ void gp_result_free(gp_result *r) {
     free(r->history_mass);
     free(r->case_text);
     free(r->warnings);
+    free_survival(r);
     memset(r, 0, sizeof *r);
 }
 
