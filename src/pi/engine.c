@@ -220,6 +220,28 @@ static gp_status density_fault(const gp_pi *pi, const double *p, double mass, gp
                         step, ta, tb, mass, p[ext], ext, q->x[ext], q->v[ext]);
 }
 
+/* Plan slot k for the step from t_start (if not yet planned) and record it in the stats. */
+static gp_status plan_slot(gp_pi *pi, int k, double t_start, gp_error *err) {
+    if (pi->phase[k])
+        return GP_OK;
+    double w0 = omp_get_wtime();
+    gp_pi_phase_info info = {0, NULL, 0.0, 0};
+    gp_status st = pi->method->plan(pi->state, t_start, pi->dt, &pi->phase[k], &info, err);
+    if (st != GP_OK) {
+        pi->phase[k] = NULL;
+        return st;
+    }
+    pi->info[k] = info;
+    /* normalised: requested, and every planned operator normalised some column */
+    pi->stats.normalized = pi->stats.normalized && info.normalized > 0;
+    pi->stats.planned++;
+    pi->stats.nnz += info.nnz;
+    if (info.source_loss_max > pi->stats.source_loss_max)
+        pi->stats.source_loss_max = info.source_loss_max;
+    pi->stats.plan_seconds += omp_get_wtime() - w0;
+    return GP_OK;
+}
+
 gp_status gp_pi_step(gp_pi *pi, gp_error *err) {
     int k = pi->phases > 0 ? (int)(pi->n % pi->phases) : 0;
     double t_start = pi->t0 + (double)(pi->phases > 0 ? k : pi->n) * pi->dt;
@@ -230,24 +252,13 @@ gp_status gp_pi_step(gp_pi *pi, gp_error *err) {
         memset(&pi->info[0], 0, sizeof pi->info[0]);
     }
     if (!pi->phase[k]) {
-        double w0 = omp_get_wtime();
-        gp_pi_phase_info info = {0, NULL, 0.0, 0};
-        gp_status st = pi->method->plan(pi->state, t_start, pi->dt, &pi->phase[k], &info, err);
+        gp_status st = plan_slot(pi, k, t_start, err);
         if (st != GP_OK) {
-            pi->phase[k] = NULL;
             gp_error_prefix(err, "path integration: step %ld (t = %.10g -> %.10g): planning the "
                             "step from t = %.10g", pi->n + 1, gp_pi_time(pi),
                             gp_pi_time(pi) + pi->dt, t_start);
             return st;
         }
-        pi->info[k] = info;
-        /* normalised: requested, and every planned operator normalised some column */
-        pi->stats.normalized = pi->stats.normalized && info.normalized > 0;
-        pi->stats.planned++;
-        pi->stats.nnz += info.nnz;
-        if (info.source_loss_max > pi->stats.source_loss_max)
-            pi->stats.source_loss_max = info.source_loss_max;
-        pi->stats.plan_seconds += omp_get_wtime() - w0;
     }
     double w0 = omp_get_wtime();
     gp_status st = pi->method->apply(pi->state, pi->phase[k], pi->p, pi->work, err);
@@ -283,6 +294,28 @@ gp_status gp_pi_step(gp_pi *pi, gp_error *err) {
     pi->n++;
     pi->stats.steps = pi->n;
     pi->stats.step_seconds += omp_get_wtime() - w0;
+    return GP_OK;
+}
+
+int gp_pi_phase_count(const gp_pi *pi) { return pi->phases; }
+
+gp_status gp_pi_apply_phase(gp_pi *pi, int k, const double *p_in, double *p_out, int linear,
+                            gp_error *err) {
+    if (pi->phases < 1 || k < 0 || k >= pi->phases)
+        return gp_error_set(err, GP_ERR_INVALID,
+                            "path integration: no planned phase %d (%d phases%s)", k, pi->phases,
+                            pi->phases == 0 ? ": per-step operators" : "");
+    double t_start = pi->t0 + (double)k * pi->dt;
+    gp_status st = plan_slot(pi, k, t_start, err);
+    if (st != GP_OK)
+        return gp_error_prefix(err, "path integration: planning the step from t = %.10g",
+                               t_start);
+    if (linear && pi->method->apply_linear)
+        st = pi->method->apply_linear(pi->state, pi->phase[k], p_in, p_out, err);
+    else
+        st = pi->method->apply(pi->state, pi->phase[k], p_in, p_out, err);
+    if (st != GP_OK)
+        return gp_error_prefix(err, "path integration: the step from t = %.10g", t_start);
     return GP_OK;
 }
 

@@ -42,6 +42,11 @@ typedef struct gp_pi_method {
     /* p_out = W p_in over the native points. */
     gp_status (*apply)(const void *state, const void *phase, const double *p_in, double *p_out,
                        gp_error *err);
+    /* Optional (NULL: apply is linear): p_out = W p_in without the method's nonlinear
+     * corrections (the spline scheme's clipping of negative values), for the eigenvector
+     * of the one-period operator (steady.h). */
+    gp_status (*apply_linear)(const void *state, const void *phase, const double *p_in,
+                              double *p_out, gp_error *err);
     /* The method's interpolant of p at (x, v); 0 outside the box. */
     double (*interpolate)(const void *state, const double *p, double x, double v);
     /* Optional (NULL: the engine averages interpolate over 4 x 4 midpoints of each bin):
@@ -60,6 +65,14 @@ typedef struct gp_pi_method {
  * source method serves every scheme of the source-scheme table (source_scheme.h). */
 extern const gp_pi_method gp_pi_method_source; /* method_source.c */
 extern const gp_pi_method gp_pi_method_spline; /* spline_method.c (SPEC 3.4) */
+
+/* Engine internals for the periodic steady state (steady.c, engine.c): the phases M of
+ * the period (0: per-step operators), and p_out = W_k p_in for phase k in [0, M) (planned
+ * on first use), linear (apply_linear where the method has one) or as a step applies it;
+ * the density and step count of pi are left alone. */
+int gp_pi_phase_count(const gp_pi *pi);
+gp_status gp_pi_apply_phase(gp_pi *pi, int k, const double *p_in, double *p_out, int linear,
+                            gp_error *err);
 
 /* Method by scheme name (a source scheme's name gives the source method); NULL if unknown. */
 const gp_pi_method *gp_pi_method_find(const char *name);

@@ -122,6 +122,26 @@ static gp_status m_apply(const void *state, const void *phase, const double *p_i
     return GP_OK;
 }
 
+/* The linear part of a step (steady.h): prefilter + sparse product, no clipping (a view of
+ * the scheme with clipping off). The continued tail (GP_SPLINE_OUTSIDE_TAIL) is not linear
+ * and is refused; the engine's scheme never builds one. */
+static gp_status m_apply_linear(const void *state, const void *phase, const double *p_in,
+                                double *p_out, gp_error *err) {
+    const method_state *ms = state;
+    const gp_spline_op *op = phase;
+    if (op->tail_ptr)
+        return gp_error_set(err, GP_ERR_INVALID,
+                            "spline scheme: the continued outside tail is not linear");
+    double *work = malloc((size_t)gp_spline_work_size(ms->s) * sizeof *work);
+    if (!work)
+        return gp_error_set(err, GP_ERR_NOMEM, "spline scheme: out of memory");
+    gp_spline view = *ms->s; /* read-only copy sharing the arrays */
+    view.opts.clip = GP_SPLINE_CLIP_OFF;
+    gp_spline_apply(&view, op, p_in, p_out, work, NULL);
+    free(work);
+    return GP_OK;
+}
+
 static double m_interpolate(const void *state, const double *p, double x, double v) {
     const method_state *ms = state;
     interp_cache *c = ms->cache;
@@ -172,6 +192,7 @@ const gp_pi_method gp_pi_method_spline = {
     .plan = m_plan,
     .free_phase = m_free_phase,
     .apply = m_apply,
+    .apply_linear = m_apply_linear,
     .interpolate = m_interpolate,
     .display = m_display,
     .moments = m_moments,
