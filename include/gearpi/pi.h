@@ -194,6 +194,19 @@ gp_status gp_pi_run_checkpointed(const gp_pi_problem *pb, const gp_pi_opts *o,
                                  const gp_pi_outputs *out, const gp_pi_checkpointing *ck,
                                  gp_result *r, gp_pi_stats *stats, gp_error *err);
 
+/* Called by gp_pi_run_prepared once on the run's engine, after it is created at out->t0
+ * with the initial Gaussian and before the first frame and step (not when resuming): it
+ * may replace the density, e.g. by the periodic steady state (steady.h, gp_pi_steady), and
+ * must leave the step count at 0. A status other than GP_OK stops the run with it. */
+typedef gp_status (*gp_pi_prepare_fn)(void *ctx, gp_pi *pi, gp_error *err);
+
+/* gp_pi_run_checkpointed starting from the density that prepare (NULL: none) leaves on the
+ * engine, on the same planned operators (nothing is planned twice). */
+gp_status gp_pi_run_prepared(const gp_pi_problem *pb, const gp_pi_opts *o,
+                             const gp_pi_outputs *out, const gp_pi_checkpointing *ck,
+                             gp_pi_prepare_fn prepare, void *prepare_ctx, gp_result *r,
+                             gp_pi_stats *stats, gp_error *err);
+
 /* Resources of a run, estimated from the problem alone before anything is allocated. */
 typedef struct gp_pi_resources {
     long points;           /* native points */

@@ -247,6 +247,13 @@ gp_status gp_pi_run(const gp_pi_problem *pb, const gp_pi_opts *o, const gp_pi_ou
 gp_status gp_pi_run_checkpointed(const gp_pi_problem *pb, const gp_pi_opts *o,
                                  const gp_pi_outputs *out, const gp_pi_checkpointing *ck,
                                  gp_result *r, gp_pi_stats *stats, gp_error *err) {
+    return gp_pi_run_prepared(pb, o, out, ck, NULL, NULL, r, stats, err);
+}
+
+gp_status gp_pi_run_prepared(const gp_pi_problem *pb, const gp_pi_opts *o,
+                             const gp_pi_outputs *out, const gp_pi_checkpointing *ck,
+                             gp_pi_prepare_fn prepare, void *prepare_ctx, gp_result *r,
+                             gp_pi_stats *stats, gp_error *err) {
     memset(r, 0, sizeof *r);
     const gp_pi_checkpointing none = {NULL, NULL, 0, NULL};
     if (!ck)
@@ -293,8 +300,11 @@ gp_status gp_pi_run_checkpointed(const gp_pi_problem *pb, const gp_pi_opts *o,
                                         err);
         first = rs->steps + 1;
     } else {
+        if (prepare)
+            st = prepare(prepare_ctx, pi, err);
         gp_pi_moments(pi, &mass, mean, cov, region);
-        st = gp_result_push_history(r, out->t0, mass, err);
+        if (st == GP_OK)
+            st = gp_result_push_history(r, out->t0, mass, err);
         while (st == GP_OK && next < out->n_times &&
                step_index(out->times[next], out->t0, o->dt) == 0)
             st = fill_frame(pi, &d, n, &r->frames[next++], err);
