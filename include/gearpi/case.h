@@ -7,6 +7,7 @@
 
 #include "gearpi/error.h"
 #include "gearpi/model.h"
+#include "gearpi/result.h" /* gp_absorb */
 
 #define GP_CASE_MAX_OUTPUTS 256
 
@@ -66,6 +67,10 @@ typedef struct gp_case {
     struct {
         int nx, nv; /* uniform display grid (bins) over the box */
     } display;
+    struct {
+        gp_absorb absorb; /* [reliability] absorb: absorbing half-plane for first passage
+                             ("x<-1"; default none: inactive) */
+    } reliability;
     struct {
         int given;                 /* [fit] section present: a0 a1 a3 were computed */
         double lo, hi, contact;

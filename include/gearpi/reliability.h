@@ -26,20 +26,32 @@ typedef double (*gp_density_fn)(const void *ctx, double x, double v);
 
 /* Rice-formula quantities of the density p on the box [v_lo, v_hi] in v, for model m
  * (its type decides contact boundaries or walls). region[] is not computed here (the
- * caller has it from its own quadrature) and is left as given in *r. The v integrals use
- * nv_quad >= 16 points of a composite Gauss–Legendre rule. impact_speed (GP_IMPACT_BINS
- * values, or NULL) receives the density of the impact speed |v| at the back flank
- * (rattle: wall x = -1), normalised to integrate to 1 over [0, max(|v_lo|, |v_hi|)) (all
- * zero if the rate is 0); impact_speed_hi (or NULL) the same at the wall x = +1. */
+ * caller has it from its own quadrature) and is left as given in *r; every other field is
+ * set (those of the other model family to 0: rate_wall and mean_wall_speed for the
+ * backlash models, the separation, re-contact and back-impact fields for rattle). The v
+ * integrals use about nv_quad >= 16 points of a composite 4-point Gauss–Legendre rule,
+ * split at v = 0. impact_speed (GP_IMPACT_BINS bin averages, or NULL) receives the density
+ * of the impact speed |v| at the back flank x = -1 (incoming v < 0; rattle: the wall
+ * x = -1), normalised to integrate to 1 over [0, max(|v_lo|, |v_hi|)) (all zero if the
+ * rate is 0); impact_speed_hi (or NULL) the same at x = +1 for incoming v > 0 (rattle: the
+ * wall x = +1; backlash models: the drive flanks meeting again, the re-contact speed).
+ * Rattle: the density is not continuous at a wall (the impact law maps incoming v- to
+ * outgoing -s v-, and flux conservation gives p(-1, v+) = p(-1, -v+/s) / s^2), so p(wall, v)
+ * means the density next to the wall, the one-sided limit from inside the gap, and only its
+ * incoming half enters the rates. p is evaluated at x = -1 and x = +1 exactly and must give
+ * that limit there (the PI interpolants do: for rattle the box in x is the gap, the walls are
+ * its edges). Probability stuck at a wall (v = 0) carries no flux and makes no impacts.
+ * GP_ERR_INVALID for a bad range or nv_quad < 16. */
 gp_status gp_reliability_rice(gp_density_fn p, const void *ctx, const gp_model *m, double v_lo,
                               double v_hi, int nv_quad, gp_reliability *r, double *impact_speed,
                               double *impact_speed_hi, gp_error *err);
 
 /* Parse "x<-1", "u < -1", "x>1.5" (u is the displacement's name in the piecewise model):
- * GP_ERR_PARSE with the reason on anything else. "" or "none" gives active = 0. */
+ * GP_ERR_INVALID with the reason on anything else (also "x<=-1": the region is open, its
+ * boundary x = level does not belong to it). "", NULL or "none" gives active = 0. */
 gp_status gp_absorb_parse(const char *text, gp_absorb *a, gp_error *err);
 
-/* Whether x lies in the absorbing region (0 when not active). */
+/* Whether x lies in the open absorbing region, x < level or x > level (0 when not active). */
 int gp_absorb_contains(const gp_absorb *a, double x);
 
 /* Canonical text of a ("x<-1", or "none"), into buf of size n. */

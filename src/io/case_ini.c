@@ -14,6 +14,7 @@
 
 #include "gearpi/fit.h"
 #include "gearpi/physical.h"
+#include "gearpi/reliability.h"
 #include "io/case_impl.h"
 #include "model/validate.h"
 
@@ -108,6 +109,7 @@ static const known_key known[] = {
     {"basin", "tol", ALL, 0},
     {"display", "nx", ALL, 0},
     {"display", "nv", ALL, 0},
+    {"reliability", "absorb", ALL, 0},
 };
 #define N_KNOWN ((int)(sizeof known / sizeof known[0]))
 
@@ -331,7 +333,7 @@ static gp_status check_known(reader *r, int typed) {
             gp_case_where(&r->es, e, where, sizeof where);
             return gp_error_set(r->err, GP_ERR_CASE,
                                 "%s: unknown section [%s] (of key %s; known: model fit physical "
-                                "noise initial grid time pi mc basin display)",
+                                "noise initial grid time pi mc basin display reliability)",
                                 where, e->section, e->spelled);
         }
         if (k == N_KNOWN)
@@ -721,6 +723,19 @@ static gp_status read_display(reader *r, gp_case *c) {
     return GP_OK;
 }
 
+/* [reliability] absorb: an absorbing half-plane (gp_absorb_parse). */
+static gp_status read_reliability(reader *r, gp_case *c) {
+    gp_case_entry *e = find(r, "reliability", "absorb");
+    memset(&c->reliability, 0, sizeof c->reliability);
+    if (!e)
+        return GP_OK;
+    gp_error pe;
+    gp_error_clear(&pe);
+    if (gp_absorb_parse(e->value, &c->reliability.absorb, &pe) != GP_OK)
+        return bad(r, e, "%s", pe.message);
+    return GP_OK;
+}
+
 /* Comment lines recording what [fit] and [physical] gave (the canonical text itself is
  * dimensionless). */
 static char *provenance(const reader *r, const gp_case *c, const gp_physical_scales *sc) {
@@ -782,7 +797,8 @@ static gp_status interpret(const char *text, const char *name, int n_set,
     if ((st = read_noise(&r, c)) != GP_OK || (st = read_initial(&r, c)) != GP_OK ||
         (st = read_grid(&r, c)) != GP_OK || (st = read_time(&r, c, period)) != GP_OK ||
         (st = read_pi(&r, c)) != GP_OK || (st = read_mc(&r, c, period)) != GP_OK ||
-        (st = read_basin(&r, c)) != GP_OK || (st = read_display(&r, c)) != GP_OK)
+        (st = read_basin(&r, c)) != GP_OK || (st = read_display(&r, c)) != GP_OK ||
+        (st = read_reliability(&r, c)) != GP_OK)
         goto done;
     for (int i = 0; i < r.es.n; i++) /* keys of the table not read for this case */
         if (!r.es.e[i].used) {

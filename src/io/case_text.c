@@ -7,6 +7,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "gearpi/reliability.h"
 #include "io/case_impl.h"
 
 typedef struct {
@@ -160,6 +161,12 @@ gp_status gp_case_format(const gp_case *c, const char *comments, char **out, gp_
         on_off(c->pi.renormalize), gp_scheme_name(c->pi.scheme));
     key_num(&b, "mass_warning", c->pi.mass_warning);
     key_num(&b, "truncation", c->pi.truncation);
+
+    if (c->reliability.absorb.active) { /* only when set: other cases keep their text */
+        char region[64];
+        gp_absorb_format(&c->reliability.absorb, region, sizeof region);
+        put(&b, "\n[reliability]\nabsorb = %s\n", region);
+    }
 
     put(&b, "\n[time]\n");
     key_num(&b, "dt", c->time.dt);
