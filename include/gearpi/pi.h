@@ -46,6 +46,9 @@ typedef struct gp_pi_opts {
     gp_flow_opts flow;   /* tolerances of the deterministic flow (the means of q) */
     double mass_warning; /* gp_pi_run: warn (gp_result.warnings) when the mass in box has fallen
                             by more than this since the start; >= 1: never */
+    gp_absorb absorb;    /* gp_pi_run: first passage into this region (inactive by default):
+                            the density there is set to 0 at the start and after every step
+                            (gp_pi_absorb), the result gets survival and first passage */
 } gp_pi_opts;
 
 #define GP_PI_MASS_WARNING_DEFAULT 1e-3
@@ -117,6 +120,13 @@ gp_status gp_pi_set_density(gp_pi *pi, const double *p, gp_error *err);
  * have them; the next gp_pi_step then gives the same bits as in that engine. */
 gp_status gp_pi_restore(gp_pi *pi, long steps, const double *p, const gp_pi_stats *carried,
                         gp_error *err);
+
+/* First passage: set the current density to 0 at the native points inside the open
+ * region a (x < level or x > level; points on x = level, to 1e-9 of the box width, keep
+ * their value: see engine.c); *removed (may be NULL) gets the native-quadrature mass taken,
+ * sum w_i p_i over those points (for the spline scheme the integral of the interpolant it
+ * removes). Does nothing when a is NULL or inactive. Always GP_OK. */
+gp_status gp_pi_absorb(gp_pi *pi, const gp_absorb *a, double *removed, gp_error *err);
 
 /* Value at (x, v) of the scheme's interpolant of the current density (0 outside the box). */
 double gp_pi_interpolate(const gp_pi *pi, double x, double v);

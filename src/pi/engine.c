@@ -360,6 +360,36 @@ gp_status gp_pi_restore(gp_pi *pi, long steps, const double *p, const gp_pi_stat
     return GP_OK;
 }
 
+/* First passage (gp_pi_absorb): the open region x < level (or x > level) is emptied.
+ * Points within 1e-9 of the box width of the level count as on the boundary and keep their
+ * value: the boundary does not belong to the region. For the spline scheme these are the
+ * node columns on x = level, whose values the next step computes itself (a node there with
+ * v > 0 comes from inside the emptied region, one with v < 0 from outside it), so the
+ * interpolant approaches the one-sided density of the survivors at the boundary. */
+gp_status gp_pi_absorb(gp_pi *pi, const gp_absorb *a, double *removed, gp_error *err) {
+    (void)err;
+    double gone = 0.0;
+    if (a && a->active) {
+        const gp_pi_points *q = &pi->pts;
+        double x_lo = q->x[0], x_hi = q->x[0];
+        for (int i = 1; i < q->n; i++) {
+            x_lo = fmin(x_lo, q->x[i]);
+            x_hi = fmax(x_hi, q->x[i]);
+        }
+        double tol = 1e-9 * (x_hi - x_lo > 0.0 ? x_hi - x_lo : 1.0);
+        for (int i = 0; i < q->n; i++) {
+            double d = a->below ? a->level - q->x[i] : q->x[i] - a->level;
+            if (d > tol && pi->p[i] != 0.0) {
+                gone += q->w[i] * pi->p[i];
+                pi->p[i] = 0.0;
+            }
+        }
+    }
+    if (removed)
+        *removed = gone;
+    return GP_OK;
+}
+
 double gp_pi_interpolate(const gp_pi *pi, double x, double v) {
     return pi->method->interpolate(pi->state, pi->p, x, v);
 }
