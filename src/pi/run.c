@@ -10,6 +10,14 @@
  * when the progress function asks to stop; a run resumed from such a snapshot takes the
  * same steps on the same operators and gives the same bits as one that was never stopped.
  *
+ * Reliability (reliability_pi.h): every frame gets the Rice-formula rates, mean impact speeds
+ * and impact-speed densities of its density and its region masses; the quantities are also
+ * averaged over the steps of the last whole period of the run. With o->absorb the region is
+ * emptied at the start and after every step (gp_pi_absorb); survival[k] is the mass in box
+ * after step k and first_passage[k] the mass absorbed in step k over dt: the mean of the
+ * first-passage-time density over (t_{k-1}, t_k] (as point value at mid-step O(dt^2), at
+ * t_k O(dt)); mass leaving through the box edges is not counted as absorbed.
+ *
  * Warnings (gp_result.warnings), found from the finished history so that a resumed run
  * finds the same ones:
  * - mass lost: the mass in box fell by more than o->mass_warning below its initial value
@@ -28,12 +36,14 @@
 #include <math.h>
 #include <stdarg.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "gearpi/pi.h"
+#include "pi/reliability_pi.h"
 
-static gp_status fill_frame(const gp_pi *pi, const gp_display *d, int n_native, gp_frame *f,
-                            gp_error *err) {
+static gp_status fill_frame(const gp_pi_problem *pb, const gp_pi *pi, const gp_display *d,
+                            int n_native, gp_frame *f, gp_error *err) {
     f->t = gp_pi_time(pi);
     gp_pi_moments(pi, &f->mass, f->mean, f->cov, f->region);
     memcpy(f->native, gp_pi_density(pi), (size_t)n_native * sizeof *f->native);
@@ -53,7 +63,8 @@ static gp_status fill_frame(const gp_pi *pi, const gp_display *d, int n_native, 
             s += f->joint[iv * d->nx + ix];
         f->marginal_v[iv] = s * hx;
     }
-    return GP_OK;
+    return gp_pi_reliability(pi, pb, f->region, &f->reliability, f->impact_speed,
+                             f->impact_speed_hi, err);
 }
 
 /* Index of time t on the step grid t0 + m dt, or -1 if it is not on it (to 1e-6 dt). */
@@ -122,6 +133,11 @@ static gp_status check_resume(const gp_pi_snapshot *s, const gp_pi_outputs *out,
 static void copy_frame(gp_frame *to, const gp_frame *from, const gp_display *d, int n_native) {
     size_t nj = (size_t)d->nx * (size_t)d->nv;
     double *joint = to->joint, *mx = to->marginal_x, *mv = to->marginal_v, *nat = to->native;
+    double *speed = to->impact_speed, *speed_hi = to->impact_speed_hi;
+    if (speed && from->impact_speed)
+        memcpy(speed, from->impact_speed, GP_IMPACT_BINS * sizeof *speed);
+    if (speed_hi && from->impact_speed_hi)
+        memcpy(speed_hi, from->impact_speed_hi, GP_IMPACT_BINS * sizeof *speed_hi);
     memcpy(joint, from->joint, nj * sizeof *joint);
     memcpy(mx, from->marginal_x, (size_t)d->nx * sizeof *mx);
     memcpy(mv, from->marginal_v, (size_t)d->nv * sizeof *mv);
@@ -129,6 +145,7 @@ static void copy_frame(gp_frame *to, const gp_frame *from, const gp_display *d, 
     *to = *from;
     to->joint = joint, to->marginal_x = mx, to->marginal_v = mv, to->native = nat;
     to->joint_se = to->marginal_x_se = to->marginal_v_se = NULL;
+    to->impact_speed = speed, to->impact_speed_hi = speed_hi;
 }
 
 /* ---- warnings ---------------------------------------------------------------------- */
@@ -201,6 +218,19 @@ static gp_status mass_warnings(const gp_pi_opts *o, const gp_pi_stats *ps, gp_re
     if (r->n_history < 1)
         return GP_OK;
     const double *m = r->history_mass, *t = r->history_t;
+    /* first passage: the absorbed probability is not lost, count it back */
+    double *kept = NULL;
+    if (r->n_survival == r->n_history && r->first_passage) {
+        kept = malloc((size_t)r->n_history * sizeof *kept);
+        if (!kept)
+            return gp_error_set(err, GP_ERR_NOMEM, "path integration: out of memory");
+        double absorbed = 0.0;
+        for (int i = 0; i < r->n_history; i++) {
+            absorbed += r->first_passage[i] * r->dt;
+            kept[i] = m[i] + absorbed;
+        }
+        m = kept;
+    }
     double thr = o->mass_warning, top = m[0];
     int first = -1, worst = 0, high = 0;
     for (int i = 0; i < r->n_history; i++) {
@@ -234,6 +264,60 @@ static gp_status mass_warnings(const gp_pi_opts *o, const gp_pi_stats *ps, gp_re
                   "cannot exceed 1: q is narrower than the grid resolves; refine the grid, "
                   "normalise q or use the spline scheme",
                   top, t[high], t[high] / T);
+    free(kept);
+    return st;
+}
+
+/* ---- reliability and first passage (reliability_pi.h) ------------------------------ */
+
+/* Survival entry k: the mass in box after absorption and the first-passage density of the
+ * step that ended there (absorbed mass / dt). Nothing without an absorbing region. */
+static void record_survival(gp_result *r, long k, double t, double mass, double density) {
+    if (k < 0 || k >= r->n_survival)
+        return;
+    r->survival_t[k] = t;
+    r->survival[k] = mass;
+    r->first_passage[k] = density;
+}
+
+/* A resumed run: the reliability of the frames done (from their native densities), the
+ * survival before the resume (from the snapshot, or from the mass history, with a warning,
+ * when the snapshot does not carry it), and a warning when the resume falls inside the
+ * averaged period. The engine's density is put back as the snapshot has it. */
+static gp_status resume_reliability(const gp_pi_problem *pb, gp_pi *pi,
+                                    const gp_pi_snapshot *rs, const gp_pi_period_acc *period,
+                                    gp_result *r, gp_error *err) {
+    gp_status st = GP_OK;
+    for (int i = 0; st == GP_OK && i < rs->result.n_frames; i++) {
+        gp_frame *f = &r->frames[i];
+        st = gp_pi_set_density(pi, f->native, err);
+        if (st == GP_OK)
+            st = gp_pi_reliability(pi, pb, f->region, &f->reliability, f->impact_speed,
+                                   f->impact_speed_hi, err);
+    }
+    if (st == GP_OK)
+        st = gp_pi_set_density(pi, rs->density, err);
+    const gp_result *a = &rs->result;
+    long done = rs->steps + 1;
+    if (st == GP_OK && r->n_survival > 0) {
+        if (a->survival && a->first_passage && a->n_survival >= done) {
+            for (long k = 0; k < done; k++)
+                record_survival(r, k, a->survival_t[k], a->survival[k], a->first_passage[k]);
+        } else {
+            for (long k = 0; k < done && k < a->n_history; k++)
+                record_survival(r, k, a->history_t[k], a->history_mass[k],
+                                k > 0 ? (a->history_mass[k - 1] - a->history_mass[k]) / r->dt
+                                      : 0.0);
+            st = gp_result_add_warning(r, "first passage: resumed from a state without the "
+                                          "absorbed mass per step; before the resume the "
+                                          "first-passage density is the fall of the mass in box "
+                                          "(probability leaving the box counted as absorbed)",
+                                       err);
+        }
+    }
+    if (st == GP_OK && period->first >= 0 && rs->steps >= period->first)
+        st = gp_result_add_warning(r, "reliability: resumed inside the last period of the run; "
+                                      "its average (period_reliability) is not formed", err);
     return st;
 }
 
@@ -284,6 +368,21 @@ gp_status gp_pi_run_prepared(const gp_pi_problem *pb, const gp_pi_opts *o,
     memcpy(r->native_v, gp_pi_points_v(pi), (size_t)n * sizeof *r->native_v);
     memcpy(r->native_w, gp_pi_points_w(pi), (size_t)n * sizeof *r->native_w);
     r->renormalized = o->renormalize != 0;
+    st = gp_result_alloc_reliability(r, err);
+    if (st == GP_OK && o->absorb.active) {
+        r->absorb = o->absorb;
+        st = n_steps < 2147483647L ? gp_result_alloc_survival(r, (int)(n_steps + 1), 0, err)
+                                   : gp_error_set(err, GP_ERR_INVALID, "path integration: "
+                                                  "%ld steps: too many for first passage", n_steps);
+    }
+    if (st != GP_OK) {
+        gp_pi_free(pi);
+        gp_result_free(r);
+        return st;
+    }
+    gp_pi_period_acc period;
+    gp_pi_period_begin(&period, pb, o->dt, n_steps);
+    double gone = 0.0; /* mass the absorbing region took in the last step */
 
     int next = 0;
     long first = 1;
@@ -299,27 +398,37 @@ gp_status gp_pi_run_prepared(const gp_pi_problem *pb, const gp_pi_opts *o,
             st = gp_result_push_history(r, rs->result.history_t[i], rs->result.history_mass[i],
                                         err);
         first = rs->steps + 1;
+        if (st == GP_OK)
+            st = resume_reliability(pb, pi, rs, &period, r, err);
     } else {
         if (prepare)
             st = prepare(prepare_ctx, pi, err);
+        if (st == GP_OK)
+            st = gp_pi_absorb(pi, &o->absorb, &gone, err);
         gp_pi_moments(pi, &mass, mean, cov, region);
+        record_survival(r, 0, out->t0, mass, 0.0);
         if (st == GP_OK)
             st = gp_result_push_history(r, out->t0, mass, err);
         while (st == GP_OK && next < out->n_times &&
                step_index(out->times[next], out->t0, o->dt) == 0)
-            st = fill_frame(pi, &d, n, &r->frames[next++], err);
+            st = fill_frame(pb, pi, &d, n, &r->frames[next++], err);
     }
     for (long s = first; st == GP_OK && s <= n_steps; s++) {
         st = gp_pi_step(pi, err);
+        if (st == GP_OK)
+            st = gp_pi_absorb(pi, &o->absorb, &gone, err);
         if (st != GP_OK)
             break;
         gp_pi_moments(pi, &mass, mean, cov, region);
-        st = gp_result_push_history(r, gp_pi_time(pi), mass, err);
+        record_survival(r, s, gp_pi_time(pi), mass, gone / o->dt);
+        st = gp_pi_period_add(&period, pi, pb, s, region, err);
+        if (st == GP_OK)
+            st = gp_result_push_history(r, gp_pi_time(pi), mass, err);
         if (st != GP_OK)
             break;
         while (st == GP_OK && next < out->n_times &&
                step_index(out->times[next], out->t0, o->dt) == s)
-            st = fill_frame(pi, &d, n, &r->frames[next++], err);
+            st = fill_frame(pb, pi, &d, n, &r->frames[next++], err);
         if (st != GP_OK)
             break;
         int stop = gp_progress_report(&out->progress, s, n_steps, gp_pi_time(pi), mass);
@@ -338,6 +447,8 @@ gp_status gp_pi_run_prepared(const gp_pi_problem *pb, const gp_pi_opts *o,
     if (stats)
         *stats = ps;
     gp_pi_free(pi);
+    if (st == GP_OK)
+        gp_pi_period_finish(&period, out->t0, o->dt, r);
     if (st == GP_OK)
         st = step_warnings(pb, o->dt, r, err);
     if (st == GP_OK)
