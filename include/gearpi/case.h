@@ -58,6 +58,8 @@ typedef struct gp_case {
         long samples;
         double dt;
         unsigned long long seed;
+        double rate_window; /* [mc] rate_window: window of the MC crossing and impact rates
+                               (0, the default: the [time] dt step) */
     } mc;
     struct {
         int nx, nv;        /* start states per axis over the box */

@@ -103,6 +103,7 @@ static const known_key known[] = {
     {"mc", "samples", ALL, 0},
     {"mc", "dt", ALL, 0},
     {"mc", "seed", ALL, 0},
+    {"mc", "rate_window", ALL, 0},
     {"basin", "nx", ALL, 0},
     {"basin", "nv", ALL, 0},
     {"basin", "max_periods", ALL, 0},
@@ -677,6 +678,12 @@ static gp_status read_mc(reader *r, gp_case *c, double period) {
         return st;
     if (!(c->mc.dt > 0))
         return bad(r, find(r, "mc", "dt"), "the time step must be positive (got %.17g)", c->mc.dt);
+    if ((st = get_time(r, "mc", "rate_window", NULL, 0.0, period, &c->mc.rate_window)) != GP_OK)
+        return st;
+    if (!(c->mc.rate_window >= 0) || !isfinite(c->mc.rate_window))
+        return bad(r, find(r, "mc", "rate_window"),
+                   "the counting window must be >= 0 (0: the [time] dt step; got %.17g)",
+                   c->mc.rate_window);
     c->mc.seed = DEFAULT_MC_SEED;
     gp_case_entry *e = find(r, "mc", "seed");
     if (e) {

@@ -112,6 +112,8 @@ gp_status gp_case_format(const gp_case *c, const char *comments, char **out, gp_
 
     put(&b, "\n[mc]\n");
     key_num(&b, "dt", c->mc.dt);
+    if (c->mc.rate_window > 0) /* only when set: other cases keep their text */
+        key_num(&b, "rate_window", c->mc.rate_window);
     key_int(&b, "samples", c->mc.samples);
     put(&b, "seed = %llu\n", c->mc.seed);
 
