@@ -110,6 +110,7 @@ static void from_case(const gp_case *c, gp_pi_problem *pb, gp_pi_opts *o, gp_pi_
     o->normalize = c->pi.normalize;
     o->renormalize = c->pi.renormalize;
     o->mass_warning = c->pi.mass_warning;
+    o->absorb = c->reliability.absorb;
     memset(out, 0, sizeof *out);
     out->t0 = c->time.start;
     out->t_end = c->time.end;
