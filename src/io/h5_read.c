@@ -14,6 +14,7 @@
 #include <unistd.h>
 
 #include "io/h5_impl.h"
+#include "io/h5_reliability.h"
 
 /* Largest number of elements accepted along one axis or in one density array. */
 #define MAX_ELEMENTS ((hsize_t)1 << 30)
@@ -507,6 +508,9 @@ static void read_file(reader *rd, hid_t file, gp_result *r) {
     read_history(rd, file, r);
     for (int i = 0; !rd->failed && i < (int)n_frames; i++)
         read_frame(rd, frames, i, times, r, with_se);
+    char rel[512];
+    if (!rd->failed && gp_h5_read_reliability(file, r, rel, sizeof rel) < 0)
+        rfail(rd, GP_ERR_IO, "%s", rel);
     free(times);
     if (frames >= 0)
         H5Gclose(frames);

@@ -15,6 +15,7 @@
 #include <unistd.h>
 
 #include "io/h5_impl.h"
+#include "io/h5_reliability.h"
 
 /* Datasets with at least this many elements are stored chunked and compressed. */
 #define COMPRESS_MIN_ELEMENTS 4096
@@ -432,6 +433,9 @@ static void build_image(writer *w, const gp_result *r, const char *name, unsigne
     for (int i = 0; !w->failed && i < r->n_frames; i++)
         write_frame(w, frames, i, r, with_se);
     close_group(w, frames, "/frames");
+    char rel[512];
+    if (!w->failed && gp_h5_write_reliability(file, r, rel, sizeof rel) < 0)
+        fail(w, "%s%s", rel, "");
     if (!w->failed && H5Fflush(file, H5F_SCOPE_GLOBAL) < 0)
         fail(w, "cannot flush the file in memory%s%s", "", "");
     ssize_t n = w->failed ? -1 : H5Fget_file_image(file, NULL, 0);
