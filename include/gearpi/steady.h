@@ -7,7 +7,12 @@
  * stepping would converge (|lambda_2|^k after k periods). lambda_2 near -1 is a response
  * close to period 2T (a period doubling of the random response); |lambda_2| near 1 with
  * lambda_2 near +1 is a nearly coexisting solution, for which the eigenvector is
- * ill-determined: then the steady state falls back to stepping.
+ * ill-determined: then the steady state falls back to stepping. Method and measurements:
+ * docs/STEADY.md.
+ *
+ * P is applied linearly: the spline scheme's clipping of negative node values after each
+ * step is left out (the method's apply_linear); the eigenvector is clipped once at the end.
+ * Norms are the quadrature L1 norm of the native points, ||p||_1 = sum_i w_i |p_i|.
  * Units: dimensionless time (SPEC 2). */
 #ifndef GEARPI_STEADY_H
 #define GEARPI_STEADY_H
@@ -15,45 +20,60 @@
 #include "gearpi/error.h"
 #include "gearpi/pi.h"
 
+#define GP_STEADY_MAX_EV 8
+
 typedef struct gp_steady_opts {
     double tol;          /* target residual ||P p - lambda_1 p||_1 / ||p||_1 (default 1e-10) */
-    int nev;             /* eigenvalues wanted, largest modulus first (default 4, >= 2) */
-    int ncv;             /* Arnoldi basis size (0: automatic, max(2 nev + 1, 20)) */
+    int nev;             /* eigenvalues wanted, largest modulus first (default 4, 2..8) */
+    int ncv;             /* Arnoldi basis size (0: automatic, max(2 nev + 1, 20), at most n) */
     int max_restarts;    /* ARPACK restarts (default 300) */
     double gap_min;      /* fall back to stepping when 1 - |lambda_2| / |lambda_1| is below
-                            this (default 1e-3) */
-    int period2_detect;  /* report a near-period-2T response when lambda_2 is real, negative and
-                            |lambda_2| >= 1 - period2_gap (default on) */
+                            this (default 1e-3), unless lambda_2 is the near-period-2T kind
+                            (then lambda_2 is far from lambda_1 and the eigenvector is well
+                            determined, while stepping would hardly converge) */
+    int period2_detect;  /* report a near-period-2T response when lambda_2 lies within
+                            period2_gap |lambda_1| of -|lambda_1| (default on) */
     double period2_gap;  /* default 0.05 */
     long fallback_periods; /* stepping fallback: at most this many periods (default 2000) */
+    int start_periods;   /* periods stepped (linearly) from pi's density to make the Arnoldi
+                            start vector (default 1; 0: pi's density itself) */
     gp_progress progress;  /* called after every application of P (done, total estimate) */
 } gp_steady_opts;
 
+/* The defaults above. */
 void gp_steady_opts_default(gp_steady_opts *o);
 
 typedef struct gp_steady_info {
-    double lambda_re[8], lambda_im[8]; /* the nev (<= 8) eigenvalues found, largest first */
+    double lambda_re[GP_STEADY_MAX_EV], lambda_im[GP_STEADY_MAX_EV]; /* the eigenvalues
+                                                      found, largest modulus first */
     int n_lambda;
-    double gap;          /* 1 - |lambda_2| / |lambda_1| */
+    double gap;          /* 1 - |lambda_2| / |lambda_1| (NaN if lambda_2 is unknown) */
     double residual;     /* ||P p - lambda_1 p||_1 / ||p||_1 of the density returned (computed
-                            after the solve, by one more application of P) */
+                            after the solve, by one more application of P); after a fall-back:
+                            of the last stepped period, with lambda_1 its mass ratio */
+    double start_residual; /* the same of pi's density before the solve (where stepping
+                              would start) */
     double stepping_periods; /* periods of plain stepping the same residual would need, from
-                                |lambda_2| (residual_0 |lambda_2|^k = tol); informative */
-    long applications;   /* applications of P (one period of steps each) */
+                                |lambda_2| (start_residual |lambda_2|^k = tol); informative */
+    long applications;   /* applications of P (one period of steps each), all included */
     int period2;         /* 1: near-period-2T response detected (lambda_2 ~ -|lambda_1|) */
     int fell_back;       /* 1: the gap was too small (or ARPACK failed): stepped instead */
+    double mass_loss;    /* 1 - lambda_1: probability leaving the box per period */
+    double clipped;      /* mass of the negative values clipped from the eigenvector (before
+                            scaling to mass 1, relative to its L1 norm) */
     char message[256];   /* what happened, one line (the fall-back reason, the period-2T
-                            report), "" if nothing to say */
+                            report, the mass loss), "" if nothing to say */
     double seconds;      /* wall time (including planning the phases) */
 } gp_steady_info;
 
 /* Replace the density of pi by the periodic steady density at pi's current phase
- * (gp_pi_time(pi) mod T): the eigenvector of P, nonnegative, scaled to the mass lambda_1
- * would keep (mass 1 when nothing leaves the box: see the message otherwise), with the
- * scheme's clipping of negative values applied once at the end. The step count of pi is
+ * (gp_pi_time(pi) mod T): the eigenvector of P, nonnegative, scaled to mass 1 (when
+ * lambda_1 < 1 the box loses 1 - lambda_1 per period: the quasi-stationary density, said
+ * in info.message), with negative values clipped once at the end. The step count of pi is
  * left where it was (the density of the next gp_pi_step is the steady one at the next
  * phase). An autonomous system (one phase) uses P = W. GP_ERR_INVALID for a non-periodic
- * setting (per_step). info may be NULL. */
+ * setting (per_step); GP_ERR_INTERRUPTED if the progress function asks to stop. A fall-back
+ * to stepping is not an error (info.fell_back). info may be NULL. */
 gp_status gp_pi_steady(gp_pi *pi, const gp_steady_opts *o, gp_steady_info *info,
                        gp_error *err);
 
@@ -62,5 +82,12 @@ gp_status gp_pi_steady(gp_pi *pi, const gp_steady_opts *o, gp_steady_info *info,
  * and without changing pi's density or step count. work: 2 * gp_pi_n_points doubles. */
 gp_status gp_pi_apply_period(gp_pi *pi, const double *p_in, double *p_out, double *work,
                              gp_error *err);
+
+/* The decision made on an eigenvalue list re, im (n >= 2, largest modulus first): the gap
+ * 1 - |l_2| / |l_1|, whether l_2 is the near-period-2T kind (|l_2 + |l_1|| <=
+ * o->period2_gap |l_1|: close to -|l_1|; only with o->period2_detect), and whether to fall
+ * back to stepping (gap < o->gap_min and not period-2T). */
+void gp_steady_classify(const double *re, const double *im, int n, const gp_steady_opts *o,
+                        double *gap, int *period2, int *fall_back);
 
 #endif

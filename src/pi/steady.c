@@ -1,0 +1,441 @@
+/* The periodic steady state of path integration (steady.h): the eigenvector for the largest
+ * eigenvalue of the one-period operator P = W_M ... W_1, found by the implicitly restarted
+ * Arnoldi method of ARPACK in its regular mode (mode 1, "LM": largest magnitude; dnaupd by
+ * reverse communication, then dneupd for the Ritz vectors: ARPACK Users' Guide, Lehoucq,
+ * Sorensen & Yang, SIAM 1998, §3.3, §4.4). P is applied linearly, phase by phase on the
+ * engine's planned operators (gp_pi_apply_phase). The Perron eigenvector of a Markov
+ * operator is of one sign: it is sign-fixed by its mass, its negative interpolation
+ * overshoot clipped once, and scaled to mass 1; its residual is then measured by one more
+ * application. When lambda_2 comes too close to lambda_1 (a nearly coexisting solution, the
+ * eigenvector ill-determined) or ARPACK fails, the density is found by stepping instead,
+ * period by period with the scheme's own (clipping) steps, until its residual is below the
+ * target. Method notes and measurements: docs/STEADY.md. */
+#include <math.h>
+#include <omp.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "gearpi/steady.h"
+#include "pi/arpack.h"
+#include "pi/method.h"
+
+void gp_steady_opts_default(gp_steady_opts *o) {
+    memset(o, 0, sizeof *o);
+    o->tol = 1e-10;
+    o->nev = 4;
+    o->ncv = 0;
+    o->max_restarts = 300;
+    o->gap_min = 1e-3;
+    o->period2_detect = 1;
+    o->period2_gap = 0.05;
+    o->fallback_periods = 2000;
+    o->start_periods = 1;
+}
+
+/* One period from the current phase of pi: in -> out (distinct), work 2n. */
+static gp_status apply_period(gp_pi *pi, int M, const double *in, double *out, double *work,
+                              int linear, gp_error *err) {
+    int n = gp_pi_n_points(pi);
+    int k0 = (int)(gp_pi_steps(pi) % M);
+    const double *src = in;
+    for (int s = 0; s < M; s++) {
+        double *dst = s == M - 1 ? out : work + (size_t)(s % 2) * (size_t)n;
+        gp_status st = gp_pi_apply_phase(pi, (k0 + s) % M, src, dst, linear, err);
+        if (st != GP_OK)
+            return st;
+        src = dst;
+    }
+    return GP_OK;
+}
+
+gp_status gp_pi_apply_period(gp_pi *pi, const double *p_in, double *p_out, double *work,
+                             gp_error *err) {
+    int M = gp_pi_phase_count(pi);
+    if (M < 1)
+        return gp_error_set(err, GP_ERR_INVALID,
+                            "steady state: the one-period operator needs planned phases, not "
+                            "per-step operators (T/dt a whole number)");
+    return apply_period(pi, M, p_in, p_out, work, 1, err);
+}
+
+void gp_steady_classify(const double *re, const double *im, int n, const gp_steady_opts *o,
+                        double *gap, int *period2, int *fall_back) {
+    *gap = NAN;
+    *period2 = 0;
+    *fall_back = 0;
+    if (n < 2)
+        return;
+    double a1 = hypot(re[0], im[0]), a2 = hypot(re[1], im[1]);
+    *gap = a1 > 0.0 ? 1.0 - a2 / a1 : NAN;
+    *period2 = o->period2_detect && a1 > 0.0 && hypot(re[1] + a1, im[1]) <= o->period2_gap * a1;
+    *fall_back = !(*gap >= o->gap_min) && !*period2;
+}
+
+/* ---- small helpers ------------------------------------------------------------------ */
+
+static double l1_norm(const double *w, const double *p, int n) {
+    double s = 0.0;
+    for (int i = 0; i < n; i++)
+        s += w[i] * fabs(p[i]);
+    return s;
+}
+
+static double mass_of(const double *w, const double *p, int n) {
+    double s = 0.0;
+    for (int i = 0; i < n; i++)
+        s += w[i] * p[i];
+    return s;
+}
+
+/* ||y - lambda p||_1 / ||p||_1 */
+static double residual_of(const double *w, const double *y, const double *p, double lambda,
+                          int n) {
+    double s = 0.0;
+    for (int i = 0; i < n; i++)
+        s += w[i] * fabs(y[i] - lambda * p[i]);
+    double d = l1_norm(w, p, n);
+    return d > 0.0 ? s / d : INFINITY;
+}
+
+static void say(gp_steady_info *info, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
+
+/* Append one clause to info->message ("; " between clauses). */
+static void say(gp_steady_info *info, const char *fmt, ...) {
+    size_t len = strlen(info->message);
+    if (len > 0 && len + 2 < sizeof info->message) {
+        strcpy(info->message + len, "; ");
+        len += 2;
+    }
+    if (len + 1 >= sizeof info->message)
+        return;
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(info->message + len, sizeof info->message - len, fmt, ap);
+    va_end(ap);
+}
+
+/* The state of one solve. */
+typedef struct solve {
+    gp_pi *pi;
+    const gp_steady_opts *o;
+    gp_steady_info *info;
+    int n, M;
+    const double *w;
+    double *work;   /* 2n: the period's intermediate steps */
+    long expected;  /* applications expected, for the progress function */
+} solve;
+
+/* y = P x (linear or the scheme's steps), counted and reported. */
+static gp_status period(solve *s, const double *x, double *y, int linear, gp_error *err) {
+    gp_status st = apply_period(s->pi, s->M, x, y, s->work, linear, err);
+    if (st != GP_OK)
+        return st;
+    s->info->applications++;
+    if (s->info->applications >= s->expected)
+        s->expected = s->info->applications + 1;
+    if (gp_progress_report(&s->o->progress, s->info->applications, s->expected,
+                           gp_pi_time(s->pi), NAN))
+        return gp_error_set(err, GP_ERR_INTERRUPTED,
+                            "steady state: stopped after %ld applications of the period operator",
+                            s->info->applications);
+    return GP_OK;
+}
+
+/* ---- the fall-back: stepping -------------------------------------------------------- */
+
+/* Step p (n values, mass > 0) period by period with the scheme's steps until its residual
+ * ||P p - lambda p||_1 / ||p||_1 (lambda the period's mass ratio) is below tol or
+ * fallback_periods have passed; p is rescaled to mass 1 every period (the steps are
+ * positively homogeneous: this changes nothing but the scale). */
+static gp_status step_to_steady(solve *s, double *p, double *y, gp_error *err) {
+    gp_steady_info *info = s->info;
+    double res = INFINITY;
+    long k = 0;
+    s->expected = info->applications + s->o->fallback_periods;
+    for (k = 0; k < s->o->fallback_periods; k++) {
+        gp_status st = period(s, p, y, 0, err);
+        if (st != GP_OK)
+            return st;
+        double m0 = mass_of(s->w, p, s->n), m1 = mass_of(s->w, y, s->n);
+        if (!(m1 > 0.0) || !isfinite(m1))
+            return gp_error_set(err, GP_ERR_NUMERIC,
+                                "steady state: stepping: the mass after period %ld is %g", k + 1,
+                                m1);
+        res = residual_of(s->w, y, p, m1 / m0, s->n);
+        for (int i = 0; i < s->n; i++)
+            p[i] = y[i] / m1;
+        if (res <= s->o->tol) {
+            k++;
+            break;
+        }
+    }
+    info->residual = res;
+    say(info, "stepped %ld periods to residual %.3g%s", k, res,
+        res <= s->o->tol ? "" : " (not converged: more than fallback_periods needed)");
+    return GP_OK;
+}
+
+/* ---- Arnoldi ------------------------------------------------------------------------ */
+
+/* ARPACK: the nev eigenvalues of largest modulus of P and the eigenvector of the largest,
+ * from the start vector start (n). On success *ok = 1, info's eigenvalue list is filled
+ * (largest modulus first), lambda1 and vec (n) are set; on an ARPACK failure *ok = 0 and
+ * the reason is in info's message. */
+static gp_status arnoldi(solve *s, const double *start, double *vec, double *lambda1, int *ok,
+                         gp_error *err) {
+    const gp_steady_opts *o = s->o;
+    gp_steady_info *info = s->info;
+    int n = s->n;
+    gp_fint N = n, nev = o->nev, ncv = o->ncv > 0 ? o->ncv : (2 * nev + 1 > 20 ? 2 * nev + 1 : 20);
+    if (ncv > n)
+        ncv = n;
+    if (ncv < nev + 2)
+        ncv = nev + 2;
+    gp_fint ldv = N, lworkl = 3 * ncv * ncv + 6 * ncv, ido = 0, ainfo = 1;
+    gp_fint iparam[11] = {0}, ipntr[14] = {0};
+    /* ARPACK's test is ||r||_2 <= tol |theta| for unit Ritz vectors; our target is the
+     * L1 residual after clipping: a tenth of it leaves room for the difference. */
+    double tol = 0.1 * o->tol;
+    iparam[0] = 1;               /* exact shifts */
+    iparam[2] = o->max_restarts; /* restarts */
+    iparam[6] = 1;               /* mode 1: A x = lambda x */
+    double *resid = malloc((size_t)n * sizeof *resid);
+    double *v = malloc((size_t)n * (size_t)ncv * sizeof *v);
+    double *workd = malloc(3 * (size_t)n * sizeof *workd);
+    double *workl = malloc((size_t)lworkl * sizeof *workl);
+    double *z = malloc((size_t)n * (size_t)(nev + 1) * sizeof *z);
+    double *workev = malloc(3 * (size_t)ncv * sizeof *workev);
+    gp_fint *select = calloc((size_t)ncv, sizeof *select);
+    double dr[GP_STEADY_MAX_EV + 1], di[GP_STEADY_MAX_EV + 1];
+    gp_status st = GP_OK;
+    *ok = 0;
+    if (!resid || !v || !workd || !workl || !z || !workev || !select) {
+        st = gp_error_set(err, GP_ERR_NOMEM, "steady state: out of memory (%d points, basis %d)",
+                          n, (int)ncv);
+        goto done;
+    }
+    memcpy(resid, start, (size_t)n * sizeof *resid);
+    s->expected = info->applications + 3 * ncv;
+    for (;;) {
+        dnaupd_(&ido, "I", &N, "LM", &nev, &tol, resid, &ncv, v, &ldv, iparam, ipntr, workd,
+                workl, &lworkl, &ainfo, 1, 2);
+        if (ido != -1 && ido != 1)
+            break;
+        st = period(s, workd + ipntr[0] - 1, workd + ipntr[1] - 1, 1, err);
+        if (st != GP_OK)
+            goto done;
+    }
+    if (ainfo != 0) {
+        say(info, "ARPACK dnaupd failed (info %d%s, %d of %d eigenvalues converged)", (int)ainfo,
+            ainfo == 1 ? ": restarts exhausted" : ainfo == 3 ? ": no shifts could be applied" : "",
+            (int)iparam[4], (int)nev);
+        goto done;
+    }
+    gp_fint rvec = 1, einfo = 0;
+    double sigmar = 0.0, sigmai = 0.0;
+    dneupd_(&rvec, "A", select, dr, di, z, &ldv, &sigmar, &sigmai, workev, "I", &N, "LM", &nev,
+            &tol, resid, &ncv, v, &ldv, iparam, ipntr, workd, workl, &lworkl, &einfo, 1, 1, 2);
+    int nconv = (int)iparam[4];
+    if (einfo != 0 || nconv < 1) {
+        say(info, "ARPACK dneupd failed (info %d, %d eigenvalues converged)", (int)einfo, nconv);
+        goto done;
+    }
+    if (nconv > nev + 1)
+        nconv = nev + 1;
+    /* order by modulus, largest first (a conjugate pair: positive imaginary part first) */
+    int idx[GP_STEADY_MAX_EV + 1];
+    for (int i = 0; i < nconv; i++)
+        idx[i] = i;
+    for (int i = 1; i < nconv; i++)
+        for (int j = i; j > 0; j--) {
+            int a = idx[j - 1], b = idx[j];
+            double ma = hypot(dr[a], di[a]), mb = hypot(dr[b], di[b]);
+            if (mb > ma || (mb == ma && di[b] > di[a])) {
+                idx[j - 1] = b;
+                idx[j] = a;
+            } else
+                break;
+        }
+    info->n_lambda = nconv < GP_STEADY_MAX_EV ? nconv : GP_STEADY_MAX_EV;
+    for (int i = 0; i < info->n_lambda; i++) {
+        info->lambda_re[i] = dr[idx[i]];
+        info->lambda_im[i] = di[idx[i]];
+    }
+    int top = idx[0];
+    if (di[top] != 0.0 || !(dr[top] > 0.0)) {
+        say(info, "the eigenvalue of largest modulus is %.6g%+.6gi, not real and positive",
+            dr[top], di[top]);
+        goto done;
+    }
+    memcpy(vec, z + (size_t)top * (size_t)n, (size_t)n * sizeof *vec);
+    *lambda1 = dr[top];
+    *ok = 1;
+done:
+    free(resid);
+    free(v);
+    free(workd);
+    free(workl);
+    free(z);
+    free(workev);
+    free(select);
+    return st;
+}
+
+/* ---- the solve ---------------------------------------------------------------------- */
+
+static gp_status check_opts(const gp_steady_opts *o, int n, gp_error *err) {
+    if (!(o->tol > 0.0) || !(o->tol < 1.0))
+        return gp_error_set(err, GP_ERR_INVALID, "steady state: tolerance %g (need 0 < tol < 1)",
+                            o->tol);
+    if (o->nev < 2 || o->nev > GP_STEADY_MAX_EV - 1)
+        return gp_error_set(err, GP_ERR_INVALID, "steady state: nev = %d (need 2..%d)", o->nev,
+                            GP_STEADY_MAX_EV - 1);
+    if (n < o->nev + 3)
+        return gp_error_set(err, GP_ERR_INVALID,
+                            "steady state: %d points are too few for %d eigenvalues", n, o->nev);
+    if (o->ncv < 0 || o->max_restarts < 1 || o->fallback_periods < 1 || o->start_periods < 0 ||
+        !(o->gap_min >= 0.0) || !(o->period2_gap >= 0.0))
+        return gp_error_set(err, GP_ERR_INVALID,
+                            "steady state: bad options (ncv %d, max_restarts %d, fallback_periods "
+                            "%ld, start_periods %d, gap_min %g, period2_gap %g)",
+                            o->ncv, o->max_restarts, o->fallback_periods, o->start_periods,
+                            o->gap_min, o->period2_gap);
+    return GP_OK;
+}
+
+/* Sign-fix, clip and scale the eigenvector vec to mass 1; the clipped mass relative to its
+ * L1 norm goes to info. Returns 0 if vec has no mass of either sign. */
+static int to_density(const double *w, double *vec, int n, gp_steady_info *info) {
+    double m = mass_of(w, vec, n), norm = l1_norm(w, vec, n);
+    if (!(norm > 0.0) || m == 0.0)
+        return 0;
+    double sign = m > 0.0 ? 1.0 : -1.0, neg = 0.0;
+    for (int i = 0; i < n; i++) {
+        vec[i] *= sign;
+        if (vec[i] < 0.0) {
+            neg -= w[i] * vec[i];
+            vec[i] = 0.0;
+        }
+    }
+    info->clipped = neg / norm;
+    double kept = mass_of(w, vec, n);
+    if (!(kept > 0.0))
+        return 0;
+    for (int i = 0; i < n; i++)
+        vec[i] /= kept;
+    return 1;
+}
+
+gp_status gp_pi_steady(gp_pi *pi, const gp_steady_opts *o, gp_steady_info *info,
+                       gp_error *err) {
+    double w0 = omp_get_wtime();
+    gp_steady_info local;
+    if (!info)
+        info = &local;
+    memset(info, 0, sizeof *info);
+    info->gap = info->residual = info->start_residual = info->stepping_periods = NAN;
+    int M = gp_pi_phase_count(pi), n = gp_pi_n_points(pi);
+    if (M < 1)
+        return gp_error_set(err, GP_ERR_INVALID,
+                            "steady state: needs one operator per phase of the period (T/dt a "
+                            "whole number), not per-step operators");
+    gp_status st = check_opts(o, n, err);
+    if (st != GP_OK)
+        return st;
+    solve s = {pi, o, info, n, M, gp_pi_points_w(pi), NULL, 0};
+    double *work = malloc(2 * (size_t)n * sizeof *work);
+    double *p = malloc((size_t)n * sizeof *p), *y = malloc((size_t)n * sizeof *y);
+    double *vec = malloc((size_t)n * sizeof *vec);
+    if (!work || !p || !y || !vec) {
+        st = gp_error_set(err, GP_ERR_NOMEM, "steady state: out of memory (%d points)", n);
+        goto done;
+    }
+    s.work = work;
+    memcpy(p, gp_pi_density(pi), (size_t)n * sizeof *p);
+    double m0 = mass_of(s.w, p, n);
+    if (!(m0 > 0.0)) {
+        st = gp_error_set(err, GP_ERR_INVALID, "steady state: the density has mass %g", m0);
+        goto done;
+    }
+    for (int i = 0; i < n; i++)
+        p[i] /= m0;
+
+    /* where stepping would start: the residual of pi's density, and the start vector */
+    s.expected = 1 + o->start_periods;
+    st = period(&s, p, y, 1, err);
+    if (st != GP_OK)
+        goto done;
+    double m1 = mass_of(s.w, y, n);
+    info->start_residual = residual_of(s.w, y, p, m1, n);
+    memcpy(vec, o->start_periods > 0 ? y : p, (size_t)n * sizeof *vec);
+    for (int k = 1; k < o->start_periods; k++) {
+        st = period(&s, vec, y, 1, err);
+        if (st != GP_OK)
+            goto done;
+        memcpy(vec, y, (size_t)n * sizeof *vec);
+    }
+
+    double lambda1 = NAN;
+    int ok = 0;
+    st = arnoldi(&s, vec, vec, &lambda1, &ok, err);
+    if (st != GP_OK)
+        goto done;
+    int period2 = 0, fall_back = !ok;
+    if (ok) {
+        if (info->n_lambda >= 2) {
+            gp_steady_classify(info->lambda_re, info->lambda_im, info->n_lambda, o, &info->gap,
+                               &period2, &fall_back);
+            double a2 = hypot(info->lambda_re[1], info->lambda_im[1]);
+            if (a2 > 0.0 && a2 < 1.0 && info->start_residual > o->tol)
+                info->stepping_periods = log(o->tol / info->start_residual) / log(a2);
+            else if (info->start_residual <= o->tol)
+                info->stepping_periods = 0.0;
+            else
+                info->stepping_periods = INFINITY;
+        }
+        info->period2 = period2;
+        info->mass_loss = 1.0 - lambda1;
+        if (fall_back)
+            say(info, "gap 1 - |lambda_2|/|lambda_1| = %.3g below gap_min = %.3g (lambda_2 = "
+                      "%.6g%+.6gi: a nearly coexisting solution, the eigenvector is "
+                      "ill-determined)",
+                info->gap, o->gap_min, info->lambda_re[1], info->lambda_im[1]);
+        if (!fall_back && !to_density(s.w, vec, n, info)) {
+            say(info, "the eigenvector has no mass");
+            fall_back = 1;
+        }
+    }
+    if (fall_back) {
+        info->fell_back = 1;
+        say(info, "fell back to stepping");
+        st = step_to_steady(&s, p, y, err);
+        if (st != GP_OK)
+            goto done;
+        memcpy(vec, p, (size_t)n * sizeof *vec);
+    } else {
+        st = period(&s, vec, y, 1, err);
+        if (st != GP_OK)
+            goto done;
+        info->residual = residual_of(s.w, y, vec, lambda1, n);
+        if (!(info->residual <= o->tol))
+            say(info, "residual %.3g above the target %.3g", info->residual, o->tol);
+    }
+    if (period2)
+        say(info, "lambda_2 = %.6g: near period 2T (the response nearly repeats only every 2T; "
+                  "a transient alternates between two densities and decays like |lambda_2|^k)",
+            info->lambda_re[1]);
+    if (!info->fell_back && info->mass_loss > o->tol)
+        say(info, "lambda_1 = %.12g: the box loses %.3g of the probability per period; the "
+                  "density returned is the quasi-stationary one, scaled to mass 1",
+            lambda1, info->mass_loss);
+    st = gp_pi_set_density(pi, vec, err);
+done:
+    free(work);
+    free(p);
+    free(y);
+    free(vec);
+    info->seconds = omp_get_wtime() - w0;
+    return st;
+}

@@ -1,0 +1,392 @@
+/* The periodic steady state (steady.h): the eigenvector of the one-period operator by
+ * ARPACK, against independent answers.
+ *
+ * (a) Autonomous linear oscillator x'' + 2 zeta x' + x = xi (smooth model, eps = a3 = f1 =
+ *     a0 = f0 = 0), E[xi xi'] = D delta. Its stationary density is the Gaussian with
+ *     var_v = D / (4 zeta), var_x = var_v, cov_xv = 0 (the stationary Lyapunov equation
+ *     A P + P A^T + B B^T = 0: the (2,2) entry gives -4 zeta P22 - 2 P12 + D = 0, the (1,1)
+ *     entry P12 = 0, the (1,2) entry P22 - P11 - 2 zeta P12 = 0). The spline scheme's Strang
+ *     splitting has the discrete stationary covariance C = M (M C M^T + Q) M^T, with
+ *     M = exp(A dt/2) and Q = diag(0, D dt) (the fixed point of one step of the split scheme
+ *     on Gaussians, exact for a linear system): it differs from the SDE's at O(dt^2). The
+ *     steady density must match the Gaussian of the discrete covariance to interpolation
+ *     accuracy, and the exact one within the discrete-vs-exact distance plus that.
+ * (b) C3a (piecewise model of SPEC 2.2, Omega = 0.85, S0 = 0.0009) with the closed-form
+ *     scheme (linear: no clipping) on a coarse grid: the steady density against long
+ *     stepping from the case's initial density, stopped when its period residual r_K is
+ *     below 1e-11. The distance of the stepped density to the fixed point is then at most
+ *     about r_K / (1 - |lambda_2|) (the slowest mode decays by |lambda_2| per period); the
+ *     test allows 10 times that plus 1e-9. Residual of the steady density <= 1e-10, checked
+ *     again here by gp_pi_apply_period.
+ * (c) the fall-back (gap_min = 1): the stepping answer, with the message.
+ * (d) a near-period-2 operator: the linear oscillator with one step dt = pi / omega_d, half a
+ *     damped natural period, so that the mean rotates by pi each step and the first modes
+ *     have eigenvalue -exp(-zeta dt) (period2 reported); the decision logic also on lists
+ *     of eigenvalues. */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "gearpi/steady.h"
+#include "testutil.h"
+
+#define TWO_PI 6.28318530717958647692
+
+/* ---- linear oscillator oracles ---------------------------------------------------- */
+
+/* exp(A tau) for A = [[0, 1], [-1, -2 z]] (underdamped, z < 1), in closed form:
+ * e^{-z t} [cos wd t + z/wd sin wd t, sin/wd; -sin/wd, cos - z/wd sin]. */
+static void expm(double z, double tau, double M[2][2]) {
+    double wd = sqrt(1.0 - z * z), e = exp(-z * tau), c = cos(wd * tau), s = sin(wd * tau);
+    M[0][0] = e * (c + z / wd * s);
+    M[0][1] = e * s / wd;
+    M[1][0] = -e * s / wd;
+    M[1][1] = e * (c - z / wd * s);
+}
+
+/* C <- M C M^T */
+static void congruence(double M[2][2], double C[3]) {
+    double a = C[0], b = C[1], d = C[2];
+    double t00 = M[0][0] * a + M[0][1] * b, t01 = M[0][0] * b + M[0][1] * d;
+    double t10 = M[1][0] * a + M[1][1] * b, t11 = M[1][0] * b + M[1][1] * d;
+    C[0] = t00 * M[0][0] + t01 * M[0][1];
+    C[1] = t00 * M[1][0] + t01 * M[1][1];
+    C[2] = t10 * M[1][0] + t11 * M[1][1];
+}
+
+/* Fixed point of C <- M (M C M^T + Q) M^T by iteration (a contraction: |M|^4 < 1). */
+static void split_stationary(double z, double D, double dt, double C[3]) {
+    double M[2][2];
+    expm(z, 0.5 * dt, M);
+    C[0] = C[2] = D / (4 * z), C[1] = 0.0;
+    for (int it = 0; it < 200000; it++) {
+        double old[3] = {C[0], C[1], C[2]};
+        congruence(M, C);
+        C[2] += D * dt;
+        congruence(M, C);
+        if (fabs(C[0] - old[0]) + fabs(C[1] - old[1]) + fabs(C[2] - old[2]) < 1e-17)
+            break;
+    }
+}
+
+static double gauss2(double x, double v, const double C[3]) {
+    double det = C[0] * C[2] - C[1] * C[1];
+    double q = (C[2] * x * x - 2 * C[1] * x * v + C[0] * v * v) / det;
+    return exp(-0.5 * q) / (TWO_PI * sqrt(det));
+}
+
+static double l1_to(const gp_pi *pi, const double *p, const double C[3]) {
+    int n = gp_pi_n_points(pi);
+    const double *x = gp_pi_points_x(pi), *v = gp_pi_points_v(pi), *w = gp_pi_points_w(pi);
+    double s = 0.0;
+    for (int i = 0; i < n; i++)
+        s += w[i] * fabs(p[i] - gauss2(x[i], v[i], C));
+    return s;
+}
+
+static double l1_between(const gp_pi *pi, const double *a, const double *b) {
+    int n = gp_pi_n_points(pi);
+    const double *w = gp_pi_points_w(pi);
+    double s = 0.0;
+    for (int i = 0; i < n; i++)
+        s += w[i] * fabs(a[i] - b[i]);
+    return s;
+}
+
+static gp_pi_problem oscillator(double zeta, double D, double half_width, int cells) {
+    gp_pi_problem pb;
+    memset(&pb, 0, sizeof pb);
+    pb.model.type = GP_MODEL_SMOOTH;
+    pb.model.omega = 1.0;
+    pb.model.zeta = zeta;
+    pb.model.a1 = 1.0;
+    pb.D = D;
+    pb.x_lo = pb.v_lo = -half_width;
+    pb.x_hi = pb.v_hi = half_width;
+    pb.cells_x = pb.cells_v = cells;
+    pb.points = 2;
+    pb.mean_x = 0.3, pb.mean_v = 0.0; /* off the stationary mean: a real transient */
+    pb.var_x = pb.var_v = 0.02;
+    return pb;
+}
+
+static void test_linear_oscillator(void) {
+    const double zeta = 0.25, D = 0.04, dt = 0.25; /* var = D / (4 zeta) = 0.04 */
+    gp_pi_problem pb = oscillator(zeta, D, 1.4, 56); /* +-7 sd, 4 nodes per sd */
+    gp_pi_opts o;
+    gp_pi_opts_default(&o);
+    snprintf(o.scheme, sizeof o.scheme, "spline");
+    o.dt = dt;
+    o.threads = 1;
+    gp_error err;
+    gp_error_clear(&err);
+    gp_pi *pi = NULL;
+    CHECK(gp_pi_create(&pi, &pb, &o, 0.0, &err) == GP_OK);
+    if (!pi) {
+        fprintf(stderr, "%s\n", err.message);
+        return;
+    }
+    gp_steady_opts so;
+    gp_steady_opts_default(&so);
+    gp_steady_info info;
+    gp_status st = gp_pi_steady(pi, &so, &info, &err);
+    CHECK(st == GP_OK);
+    if (st != GP_OK)
+        fprintf(stderr, "%s\n", err.message);
+    double exact[3] = {D / (4 * zeta), 0.0, D / (4 * zeta)}, split[3];
+    split_stationary(zeta, D, dt, split);
+    const double *p = gp_pi_density(pi);
+    double l1_split = l1_to(pi, p, split), l1_exact = l1_to(pi, p, exact);
+    /* the two oracles' own distance, by the same quadrature */
+    int n = gp_pi_n_points(pi);
+    double *g = malloc((size_t)n * sizeof *g);
+    for (int i = 0; i < n; i++)
+        g[i] = gauss2(gp_pi_points_x(pi)[i], gp_pi_points_v(pi)[i], split);
+    double l1_oracles = l1_to(pi, g, exact);
+    free(g);
+    double mass, mean[2], cov[3], region[3];
+    gp_pi_moments(pi, &mass, mean, cov, region);
+    printf("(a) oscillator: lambda_1 %.15f lambda_2 %.6f%+.6fi gap %.4g residual %.3g, %ld "
+           "applications, %.2f s; L1 to split-scheme Gaussian %.3g, to exact %.3g (oracles "
+           "apart %.3g); var_x %.8f var_v %.8f (split %.8f %.8f, exact %.8f); clipped %.3g\n",
+           info.lambda_re[0], info.lambda_re[1], info.lambda_im[1], info.gap, info.residual,
+           info.applications, info.seconds, l1_split, l1_exact, l1_oracles, cov[0], cov[2],
+           split[0], split[2], exact[0], info.clipped);
+    CHECK(!info.fell_back);
+    CHECK(info.residual <= 1e-10);
+    CHECK_CLOSE(info.lambda_re[0], 1.0, 1e-9);
+    CHECK_CLOSE(mass, 1.0, 1e-12);
+    /* interpolation level on 4 nodes per sd (quintic): a few 1e-6 (docs/SPLINE.md: 1.4e-6
+     * at 96 x 96 cells over a wider box); the test allows 1e-4 */
+    CHECK(l1_split <= 1e-4);
+    CHECK(l1_exact <= l1_oracles + 1e-4);
+    CHECK(l1_oracles > 1e-4); /* dt is coarse enough that the two oracles differ visibly */
+    CHECK_CLOSE(cov[2], split[2], 1e-6);
+    CHECK_CLOSE(cov[0], split[0], 1e-6);
+    CHECK_CLOSE(mean[0], 0.0, 1e-8);
+    CHECK(!info.period2);
+    gp_pi_free(pi);
+}
+
+/* ---- C3a on a coarse grid ----------------------------------------------------------- */
+
+static gp_pi_problem c3a(int cx, int cv) {
+    gp_pi_problem pb;
+    memset(&pb, 0, sizeof pb);
+    pb.model.type = GP_MODEL_PIECEWISE;
+    pb.model.alpha = 0.1, pb.model.f0 = 0.4, pb.model.f1 = 0.1, pb.model.omega = 0.85;
+    pb.model.kappa1 = 1.2, pb.model.kappa2 = 0.8, pb.model.duty = 0.5;
+    pb.D = TWO_PI * 0.0009;
+    pb.x_lo = -1.8, pb.x_hi = 3.2, pb.v_lo = -1.8, pb.v_hi = 1.8;
+    pb.cells_x = cx, pb.cells_v = cv;
+    pb.points = 2;
+    pb.mean_x = 1.1, pb.mean_v = 0.0, pb.var_x = 0.04, pb.var_v = 0.04;
+    return pb;
+}
+
+/* Step pi period by period until ||P p - lambda p||_1 / ||p||_1 <= tol (lambda the mass
+ * ratio); returns the last residual, *periods the periods stepped. */
+static double mass_ratio = NAN; /* of the last period stepped by step_until */
+
+static double step_until(gp_pi *pi, double tol, int max_periods, int M, int *periods) {
+    int n = gp_pi_n_points(pi);
+    const double *w = gp_pi_points_w(pi);
+    double *prev = malloc((size_t)n * sizeof *prev), res = INFINITY;
+    gp_error err;
+    int k;
+    for (k = 0; k < max_periods && res > tol; k++) {
+        memcpy(prev, gp_pi_density(pi), (size_t)n * sizeof *prev);
+        for (int s = 0; s < M; s++)
+            if (gp_pi_step(pi, &err) != GP_OK) {
+                fprintf(stderr, "%s\n", err.message);
+                free(prev);
+                return NAN;
+            }
+        const double *p = gp_pi_density(pi);
+        double m0 = 0.0, m1 = 0.0, d = 0.0, l = 0.0;
+        for (int i = 0; i < n; i++)
+            m0 += w[i] * prev[i], m1 += w[i] * p[i];
+        for (int i = 0; i < n; i++)
+            d += w[i] * fabs(p[i] - m1 / m0 * prev[i]), l += w[i] * fabs(prev[i]);
+        res = d / l;
+        mass_ratio = m1 / m0;
+    }
+    free(prev);
+    *periods = k;
+    return res;
+}
+
+static void test_c3a(int force_fallback) {
+    gp_pi_problem pb = c3a(25, 18);
+    gp_pi_opts o;
+    gp_pi_opts_default(&o);
+    snprintf(o.scheme, sizeof o.scheme, "closed-form");
+    double T = gp_model_period(&pb.model);
+    int M = 12;
+    o.dt = T / M;
+    gp_error err;
+    gp_error_clear(&err);
+    gp_pi *a = NULL, *b = NULL;
+    CHECK(gp_pi_create(&a, &pb, &o, 0.0, &err) == GP_OK);
+    CHECK(gp_pi_create(&b, &pb, &o, 0.0, &err) == GP_OK);
+    if (!a || !b) {
+        fprintf(stderr, "%s\n", err.message);
+        gp_pi_free(a);
+        gp_pi_free(b);
+        return;
+    }
+    gp_steady_opts so;
+    gp_steady_opts_default(&so);
+    if (force_fallback)
+        so.gap_min = 1.0;
+    gp_steady_info info;
+    gp_status st = gp_pi_steady(a, &so, &info, &err);
+    CHECK(st == GP_OK);
+    if (st != GP_OK)
+        fprintf(stderr, "%s\n", err.message);
+    CHECK(gp_pi_steps(a) == 0);
+    int periods = 0;
+    double r_k = step_until(b, 1e-11, 2000, M, &periods);
+    int n = gp_pi_n_points(a);
+    /* the stepped density to mass 1, as the steady one */
+    double *q = malloc((size_t)n * sizeof *q), mq = 0.0;
+    for (int i = 0; i < n; i++)
+        mq += gp_pi_points_w(b)[i] * gp_pi_density(b)[i];
+    for (int i = 0; i < n; i++)
+        q[i] = gp_pi_density(b)[i] / mq;
+    double dist = l1_between(a, gp_pi_density(a), q);
+    double a2 = info.n_lambda >= 2 ? hypot(info.lambda_re[1], info.lambda_im[1]) : NAN;
+    double bound = 10.0 * r_k / (1.0 - a2) + 1e-9;
+    /* the residual again, independently of gp_pi_steady's own measurement */
+    double *y = malloc((size_t)n * sizeof *y), *work = malloc(2 * (size_t)n * sizeof *work);
+    CHECK(gp_pi_apply_period(a, gp_pi_density(a), y, work, &err) == GP_OK);
+    double lam = force_fallback ? 1.0 : info.lambda_re[0], d = 0.0, l = 0.0, my = 0.0;
+    for (int i = 0; i < n; i++)
+        my += gp_pi_points_w(a)[i] * y[i];
+    if (force_fallback)
+        lam = my; /* the density has mass 1: the period's mass ratio */
+    for (int i = 0; i < n; i++) {
+        d += gp_pi_points_w(a)[i] * fabs(y[i] - lam * gp_pi_density(a)[i]);
+        l += gp_pi_points_w(a)[i] * fabs(gp_pi_density(a)[i]);
+    }
+    printf("(%c) C3a 25 x 18 closed-form%s: lambda_1 %.15f lambda_2 %.6f%+.6fi |l2| %.6f gap "
+           "%.4g residual %.3g (again: %.3g), start residual %.3g, %ld applications, %.2f s, "
+           "stepping would need %.1f periods; long stepping: %d periods to %.3g; L1 apart %.3g "
+           "(bound %.3g); message: %s\n",
+           force_fallback ? 'c' : 'b', force_fallback ? " (gap_min = 1)" : "", info.lambda_re[0],
+           info.lambda_re[1], info.lambda_im[1], a2, info.gap, info.residual, d / l,
+           info.start_residual, info.applications, info.seconds, info.stepping_periods, periods,
+           r_k, dist, bound, info.message);
+    CHECK(r_k <= 1e-11);
+    CHECK(dist <= bound);
+    CHECK(d / l <= 1e-10);
+    CHECK(info.residual <= 1e-10);
+    CHECK(info.fell_back == force_fallback);
+    if (force_fallback) {
+        CHECK(strstr(info.message, "fell back to stepping") != NULL);
+        CHECK(strstr(info.message, "gap_min") != NULL);
+    } else {
+        /* lambda_1 is the mass the stepped density keeps per period at convergence */
+        CHECK_CLOSE(info.lambda_re[0], mass_ratio, 1e-9);
+        CHECK(a2 < 1.0 && info.gap > 1e-3);
+        CHECK(info.applications < periods); /* the point of the method */
+    }
+    free(q);
+    free(y);
+    free(work);
+    gp_pi_free(a);
+    gp_pi_free(b);
+}
+
+/* ---- near period 2 ------------------------------------------------------------------ */
+
+static void test_period2_operator(void) {
+    /* the piecewise model in drive-side contact throughout (u >= 1 over the box: u'' +
+     * alpha u' + u - 1 = f0 + xi, a linear oscillator about u = 1 + f0), autonomous
+     * (kappa1 = kappa2 = 1, f1 = 0), by the closed-form scheme, whose Gaussian q is exact
+     * here and whose operator is nonnegative; var_v = D / (2 alpha) = 0.04 */
+    const double alpha = 0.02, D = 0.0016, f0 = 3.0;
+    double wd = sqrt(1.0 - 0.25 * alpha * alpha), dt = 3.14159265358979323846 / wd;
+    gp_pi_problem pb;
+    memset(&pb, 0, sizeof pb);
+    pb.model.type = GP_MODEL_PIECEWISE;
+    pb.model.alpha = alpha, pb.model.f0 = f0, pb.model.omega = 1.0;
+    pb.model.kappa1 = pb.model.kappa2 = 1.0, pb.model.duty = 0.5;
+    pb.D = D;
+    pb.x_lo = 1.0 + f0 - 1.4, pb.x_hi = 1.0 + f0 + 1.4, pb.v_lo = -1.4, pb.v_hi = 1.4;
+    pb.cells_x = pb.cells_v = 30;
+    pb.points = 2;
+    pb.mean_x = 1.0 + f0 + 0.3, pb.mean_v = 0.0, pb.var_x = pb.var_v = 0.02;
+    gp_pi_opts o;
+    gp_pi_opts_default(&o);
+    snprintf(o.scheme, sizeof o.scheme, "closed-form");
+    o.dt = dt;
+    o.threads = 1;
+    gp_error err;
+    gp_error_clear(&err);
+    gp_pi *pi = NULL;
+    CHECK(gp_pi_create(&pi, &pb, &o, 0.0, &err) == GP_OK);
+    if (!pi) {
+        fprintf(stderr, "%s\n", err.message);
+        return;
+    }
+    gp_steady_opts so;
+    gp_steady_opts_default(&so);
+    gp_steady_info info;
+    gp_status st = gp_pi_steady(pi, &so, &info, &err);
+    CHECK(st == GP_OK);
+    if (st != GP_OK)
+        fprintf(stderr, "%s\n", err.message);
+    double expect = -exp(-0.5 * alpha * dt);
+    printf("(d) half-period step: lambda:");
+    for (int i = 0; i < info.n_lambda; i++)
+        printf(" %.6f%+.6fi", info.lambda_re[i], info.lambda_im[i]);
+    printf(" (expected lambda_2 = %.6f); gap %.3g, period2 %d, residual %.3g, %ld applications, "
+           "%.2f s; message: %s\n",
+           expect, info.gap, info.period2, info.residual, info.applications, info.seconds,
+           info.message);
+    CHECK(info.period2 == 1);
+    CHECK(!info.fell_back);
+    CHECK(info.n_lambda >= 2);
+    CHECK_CLOSE(info.lambda_re[1], expect, 1e-3); /* measured 1.5e-4 on 30 x 30 cells */
+    CHECK(strstr(info.message, "period 2T") != NULL);
+    gp_pi_free(pi);
+}
+
+static void test_classify(void) {
+    gp_steady_opts o;
+    gp_steady_opts_default(&o);
+    double gap;
+    int p2, fb;
+    double re1[] = {1.0, -0.97, 0.5}, im1[] = {0.0, 0.0, 0.0};
+    gp_steady_classify(re1, im1, 3, &o, &gap, &p2, &fb);
+    CHECK_CLOSE(gap, 0.03, 1e-12);
+    CHECK(p2 == 1 && fb == 0);
+    double re2[] = {1.0, 0.9995}, im2[] = {0.0, 0.0}; /* nearly coexisting: fall back */
+    gp_steady_classify(re2, im2, 2, &o, &gap, &p2, &fb);
+    CHECK(p2 == 0 && fb == 1);
+    double re3[] = {1.0, 0.0, 0.0}, im3[] = {0.0, 0.9, -0.9}; /* rotation by 90 degrees */
+    gp_steady_classify(re3, im3, 3, &o, &gap, &p2, &fb);
+    CHECK(p2 == 0 && fb == 0);
+    CHECK_CLOSE(gap, 0.1, 1e-12);
+    double re4[] = {1.0, -0.9999}, im4[] = {0.0, 0.0}; /* period 2 beats a small gap */
+    gp_steady_classify(re4, im4, 2, &o, &gap, &p2, &fb);
+    CHECK(p2 == 1 && fb == 0);
+    o.period2_detect = 0;
+    gp_steady_classify(re4, im4, 2, &o, &gap, &p2, &fb);
+    CHECK(p2 == 0 && fb == 1);
+    o.period2_detect = 1;
+    double re5[] = {1.0, -0.90}, im5[] = {0.0, 0.0}; /* negative but not near -1 */
+    gp_steady_classify(re5, im5, 2, &o, &gap, &p2, &fb);
+    CHECK(p2 == 0 && fb == 0);
+}
+
+int main(void) {
+    test_classify();
+    test_linear_oscillator();
+    test_c3a(0);
+    test_c3a(1);
+    test_period2_operator();
+    return gp_test_finish("test_steady");
+}
