@@ -67,15 +67,24 @@ typedef struct gp_state {
     int stuck;   /* GP_FREE, GP_STUCK_HIGH or GP_STUCK_LOW */
 } gp_state;
 
+/* How gp_model_flow computes the motion (gp_flow_opts.method). */
+typedef enum {
+    GP_FLOW_AUTO = 0,  /* closed form on the linear pieces of the piecewise model (crossings
+                          located on it to 1e-14), the RK 4(5) integrator otherwise */
+    GP_FLOW_DOPRI5 = 1 /* the event-located RK 4(5) integrator for every model */
+} gp_flow_method;
+
 typedef struct gp_flow_opts {
     double rtol, atol;    /* local error tolerances of the RK 4(5) steps */
     double h_max;         /* largest step (0: no limit) */
     long max_steps;       /* per call, accepted + rejected (0: default) */
     double chatter_time;  /* rattle: an impact sequence that would accumulate within this time
                              is treated as chatter and the state sticks to the wall */
+    gp_flow_method method; /* GP_FLOW_AUTO (0) or GP_FLOW_DOPRI5 */
 } gp_flow_opts;
 
-/* Defaults: rtol 1e-10, atol 1e-12, no step limit, 1e6 steps, chatter_time 1e-9. */
+/* Defaults: rtol 1e-10, atol 1e-12, no step limit, 1e6 steps, chatter_time 1e-9,
+ * method GP_FLOW_AUTO. */
 void gp_flow_opts_default(gp_flow_opts *o);
 
 /* What happened during one call of gp_model_flow (all zero-initialised by the call). */
@@ -85,7 +94,7 @@ typedef struct gp_flow_record {
     int switches;           /* stiffness switches passed */
     int impacts;            /* rattle: impacts with a wall */
     int stick_events;       /* rattle: chatter sequences ended by sticking */
-    long steps;             /* accepted integrator steps */
+    long steps;             /* accepted integrator steps (closed form: evaluations of it) */
 } gp_flow_record;
 
 /* Advance the hybrid state s from time t0 to t1 (t1 < t0 integrates backwards; a stuck

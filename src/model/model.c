@@ -160,4 +160,5 @@ void gp_flow_opts_default(gp_flow_opts *o) {
     o->h_max = 0.0;
     o->max_steps = 1000000;
     o->chatter_time = 1e-9;
+    o->method = GP_FLOW_AUTO;
 }

@@ -1,14 +1,17 @@
 /* Flow of the piecewise-linear backlash model with square-wave mesh stiffness (SPEC 2.2):
  * u'' + alpha u' + kappa(t) g(u) = f0 + f1 cos(Omega t).
  * The flow is a hybrid system (as in SUNDIALS-style event handling, cf. Hairer, Nørsett &
- * Wanner I, II.6): the time axis is cut at the stiffness switches k T and k T + duty T,
- * which are step ends (the stiffness of a segment is the one of its interior); inside a
- * segment the integrator works on the linear law of the current contact region (drive
- * side u >= 1, separated |u| < 1, back side u <= -1) and the crossings of u = +-1 out of
- * that region are events, so no step ever straddles a kink of g. Works in either
- * direction of time. */
+ * Wanner I, II.6): the time axis is cut at the stiffness switches k T and k T + duty T
+ * (the stiffness of a segment is the one of its interior); inside a segment the motion
+ * follows the linear law of the current contact region (drive side u >= 1, separated
+ * |u| < 1, back side u <= -1) and the crossings of u = +-1 out of that region are events,
+ * so no piece ever straddles a kink of g. On each piece the law is linear with constant
+ * coefficients: by default (GP_FLOW_AUTO) the motion is its closed form (linear_piece.c)
+ * and the crossings are located on it; with GP_FLOW_DOPRI5 the event-located Dormand–Prince
+ * integrator of ode.h. Works in either direction of time. */
 #include "gearpi/model.h"
 #include "model/flow_impl.h"
+#include "model/linear_piece.h"
 
 #include <math.h>
 
@@ -60,7 +63,7 @@ static int start_region(const gp_model *m, double t, double x, double v, int dir
     return side > 0.0 ? (int)w : 0;
 }
 
-gp_status gp_flow_piecewise(const gp_model *m, const gp_flow_opts *o, double t0, double t1,
+static gp_status flow_dopri(const gp_model *m, const gp_flow_opts *o, double t0, double t1,
                             gp_state *s, gp_flow_record *rec, gp_error *err) {
     const int dir = (t1 >= t0) ? 1 : -1;
     double y[2] = {s->x, s->v};
@@ -120,4 +123,85 @@ gp_status gp_flow_piecewise(const gp_model *m, const gp_flow_opts *o, double t0,
     s->v = y[1];
     s->stuck = GP_FREE;
     return GP_OK;
+}
+
+/* The closed-form flow: pieces[0], [1] the contact laws with kappa1, kappa2, [2] separation. */
+static gp_status flow_closed(const gp_model *m, const gp_flow_opts *o, const gp_lin_piece *pieces,
+                             double t0, double t1, gp_state *s, gp_flow_record *rec,
+                             gp_error *err) {
+    const int dir = (t1 >= t0) ? 1 : -1;
+    double x = s->x, v = s->v;
+    double t = t0;
+    long used = 0;
+    int region = start_region(m, t0, x, v, dir);
+    while (t != t1) {
+        const double ts = gp_next_switch(m, t, dir);
+        const int at_switch = (dir > 0) ? (ts <= t1) : (ts >= t1);
+        const double te = at_switch ? ts : t1;
+        const double kappa = gp_model_stiffness(m, 0.5 * (t + te));
+        const gp_lin_piece *contact = (kappa == m->kappa1) ? &pieces[0] : &pieces[1];
+        while (t != te) {
+            if (used >= o->max_steps)
+                return gp_flow_budget_error("piecewise model flow", o->max_steps, t, x, v, err);
+            const double ph = m->omega * t;
+            const double cc = m->f1 * cos(ph), cs = -m->f1 * sin(ph);
+            gp_lin_motion mo;
+            gp_lin_wall walls[2];
+            int n_walls;
+            if (region == 0) {
+                gp_lin_motion_init(&mo, &pieces[2], m->f0, cc, cs, x, v);
+                walls[0] = (gp_lin_wall){.level = 1.0, .side = -1};
+                walls[1] = (gp_lin_wall){.level = -1.0, .side = +1};
+                n_walls = 2;
+            } else {
+                gp_lin_motion_init(&mo, contact, m->f0 + region * kappa, cc, cs, x, v);
+                walls[0] = (gp_lin_wall){.level = region, .side = region};
+                n_walls = 1;
+            }
+            double s_end, y[2];
+            long evals = 0;
+            const int hit = gp_lin_motion_exit(&mo, dir, fabs(te - t), n_walls, walls, &s_end, y,
+                                               &evals);
+            used += evals;
+            rec->steps += evals;
+            if (!isfinite(y[0]) || !isfinite(y[1]))
+                return gp_error_set(err, GP_ERR_NUMERIC,
+                                    "piecewise model flow from t = %.17g, (x, v) = (%.17g, "
+                                    "%.17g): the state is not finite near t = %.17g (region %d, "
+                                    "kappa %g)",
+                                    t0, s->x, s->v, t + s_end, region, kappa);
+            double t_reached = te;
+            if (hit >= 0) {
+                t_reached = t + s_end;
+                if ((dir > 0) ? (t_reached > te) : (t_reached < te))
+                    t_reached = te;
+            }
+            if (region != 0)
+                rec->time_in_contact += fabs(t_reached - t);
+            t = t_reached;
+            x = y[0];
+            v = y[1];
+            if (hit >= 0) {
+                rec->contact_crossings++;
+                region = (region == 0) ? ((hit == 0) ? 1 : -1) : 0;
+            }
+        }
+        if (at_switch)
+            rec->switches++;
+    }
+    s->x = x;
+    s->v = v;
+    s->stuck = GP_FREE;
+    return GP_OK;
+}
+
+gp_status gp_flow_piecewise(const gp_model *m, const gp_flow_opts *o, double t0, double t1,
+                            gp_state *s, gp_flow_record *rec, gp_error *err) {
+    gp_lin_piece pieces[3];
+    if (o->method != GP_FLOW_DOPRI5 && isfinite(m->f0) && isfinite(m->f1) &&
+        isfinite(m->omega) && gp_lin_piece_init(&pieces[0], m->kappa1, m->alpha, m->omega) == 0 &&
+        gp_lin_piece_init(&pieces[1], m->kappa2, m->alpha, m->omega) == 0 &&
+        gp_lin_piece_init(&pieces[2], 0.0, m->alpha, m->omega) == 0)
+        return flow_closed(m, o, pieces, t0, t1, s, rec, err);
+    return flow_dopri(m, o, t0, t1, s, rec, err);
 }
