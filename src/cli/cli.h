@@ -7,6 +7,7 @@
 
 #include "gearpi/case.h"
 #include "gearpi/error.h"
+#include "gearpi/result.h"
 
 #define GP_CLI_MAX_SET 128
 
@@ -42,6 +43,12 @@ int gp_cli_out_open(const char *who, gp_cli_out_file *o, const char *dir, const 
 
 /* Close and rename into place; on a write error print it, remove the temporary, return -1. */
 int gp_cli_out_commit(const char *who, gp_cli_out_file *o);
+
+/* The reliability table of a result (reliability_table.c): per output time and for the
+ * last-period average, the region probabilities, rates and mean impact speeds (rattle: at
+ * each wall), with standard errors for Monte Carlo, and the final survival of an absorbing
+ * run; prints nothing for a result without them. */
+void gp_cli_print_reliability(FILE *out, const gp_result *r, gp_model_type type);
 
 /* Nonzero if stderr is a terminal (progress lines are shown only then). */
 int gp_cli_stderr_is_tty(void);

@@ -391,6 +391,7 @@ int gp_cmd_pi(int argc, char **argv) {
                     "var_v %.6g)\n",
                     f->t / period, f->mass, f->mean[0], f->mean[1], f->cov[0], f->cov[1], f->cov[2]);
         }
+        gp_cli_print_reliability(stderr, &r, cs.model.type);
         fprintf(stderr, "  wrote %s\n", outpath);
     }
     gp_result_free(&r);

@@ -1,0 +1,90 @@
+/* The reliability table printed after `gearpi pi` and `gearpi mc` (cli.h): for every output
+ * time and for the average over the last whole period, the region probabilities and the
+ * crossing and impact rates of reliability.h (backlash models: drive contact, separation,
+ * back contact, separation rate, back-impact rate, mean back-impact speed; rattle: the
+ * impact rate and mean impact speed at each wall), Monte Carlo values with their standard
+ * errors; and the survival at the end of a run with an absorbing region. */
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "cli/cli.h"
+#include "gearpi/reliability.h"
+
+/* "value" or "value±se" in a field of width w. */
+static void cell(FILE *out, double x, double se, int with_se, int w) {
+    char buf[64];
+    if (with_se)
+        snprintf(buf, sizeof buf, "%.4g±%.2g", x, se);
+    else
+        snprintf(buf, sizeof buf, "%.4g", x);
+    fprintf(out, " %*s", w, buf);
+}
+
+static void row(FILE *out, const char *label, const gp_reliability *a, const gp_reliability *e,
+                int with_se, int rattle) {
+    int w = with_se ? 21 : 12;
+    fprintf(out, "  %-16s", label);
+    if (rattle) {
+        cell(out, a->rate_wall[0], e->rate_wall[0], with_se, w);
+        cell(out, a->mean_wall_speed[0], e->mean_wall_speed[0], with_se, w);
+        cell(out, a->rate_wall[1], e->rate_wall[1], with_se, w);
+        cell(out, a->mean_wall_speed[1], e->mean_wall_speed[1], with_se, w);
+    } else {
+        cell(out, a->region[GP_REGION_DRIVE], e->region[GP_REGION_DRIVE], with_se, w);
+        cell(out, a->region[GP_REGION_SEPARATED], e->region[GP_REGION_SEPARATED], with_se, w);
+        cell(out, a->region[GP_REGION_BACK], e->region[GP_REGION_BACK], with_se, w);
+        cell(out, a->rate_separation, e->rate_separation, with_se, w);
+        cell(out, a->rate_back_impact, e->rate_back_impact, with_se, w);
+        cell(out, a->mean_back_speed, e->mean_back_speed, with_se, w);
+    }
+    fprintf(out, "\n");
+}
+
+void gp_cli_print_reliability(FILE *out, const gp_result *r, gp_model_type type) {
+    if (!r->has_reliability && !r->absorb.active)
+        return;
+    int with_se = !strcmp(r->method, "mc"), rattle = type == GP_MODEL_RATTLE;
+    int w = with_se ? 21 : 12;
+    double T = r->period;
+    if (r->has_reliability) {
+        if (with_se)
+            fprintf(out, "  reliability (Monte Carlo: rates counted over (t - %.4g, t], "
+                         "value±standard error; rates per unit time):\n", r->rate_window);
+        else
+            fprintf(out, "  reliability (Rice's formula on the density; rates per unit "
+                         "time):\n");
+        fprintf(out, "  %-16s", "t");
+        if (rattle)
+            fprintf(out, " %*s %*s %*s %*s\n", w, "rate x=-1", w, "speed x=-1", w, "rate x=+1",
+                    w, "speed x=+1");
+        else
+            fprintf(out, " %*s %*s %*s %*s %*s %*s\n", w, "P(drive)", w, "P(separated)", w,
+                    "P(back)", w, "separation", w, "back impact", w, "back speed");
+        gp_reliability zero;
+        memset(&zero, 0, sizeof zero);
+        for (int i = 0; i < r->n_frames; i++) {
+            const gp_frame *f = &r->frames[i];
+            char label[40];
+            snprintf(label, sizeof label, "%.6gT", f->t / T);
+            row(out, label, &f->reliability, with_se ? &f->reliability_se : &zero, with_se,
+                rattle);
+        }
+        if (r->has_period_reliability) {
+            char label[40];
+            snprintf(label, sizeof label, "[%.5gT,%.5gT]", r->period_t0 / T, r->period_t1 / T);
+            row(out, label, &r->period_reliability,
+                with_se ? &r->period_reliability_se : &zero, with_se, rattle);
+        }
+    }
+    if (r->absorb.active && r->n_survival > 0) {
+        char region[64];
+        gp_absorb_format(&r->absorb, region, sizeof region);
+        int k = r->n_survival - 1;
+        fprintf(out, "  first passage into %s: survival %.6g", region, r->survival[k]);
+        if (with_se && r->survival_se)
+            fprintf(out, "±%.2g", r->survival_se[k]);
+        fprintf(out, " at t = %.6gT (%.6g at t = %.6gT)\n", r->survival_t[k] / T,
+                r->survival[0], r->survival_t[0] / T);
+    }
+}
