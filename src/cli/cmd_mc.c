@@ -149,6 +149,7 @@ static void summary(const gp_case *cs, const gp_mc_opts *o, const gp_result *r,
                 f->region[GP_REGION_BACK], f->region[GP_REGION_SEPARATED],
                 f->region[GP_REGION_DRIVE]);
     }
+    gp_cli_print_reliability(stderr, r, cs->model.type);
     fprintf(stderr, "  wrote %s\n", outpath);
 }
 
