@@ -11,5 +11,6 @@ int gp_cmd_mc(int argc, char **argv);
 int gp_cmd_export(int argc, char **argv);
 int gp_cmd_compare(int argc, char **argv);
 int gp_cmd_plot(int argc, char **argv);
+int gp_cmd_sweep(int argc, char **argv);
 
 #endif

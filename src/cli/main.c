@@ -18,6 +18,7 @@ static const struct {
     {"export", gp_cmd_export, "print a result (HDF5) as CSV"},
     {"compare", gp_cmd_compare, "distances between two results (PI or MC)"},
     {"plot", gp_cmd_plot, "figures of results, deterministic responses and basins (gnuplot)"},
+    {"sweep", gp_cmd_sweep, "random frequency response: a case over parameter values (MPI)"},
 };
 
 static void usage(FILE *out) {

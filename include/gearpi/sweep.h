@@ -1,0 +1,274 @@
+/* Parameter sweeps: the random frequency response of a gear pair (issue 10). A sweep runs
+ * one case at many values of one or two numeric case keys (model.omega, noise.s0, ...):
+ * at each value the periodic steady density by path integration (steady.h, with stepping
+ * as the fall-back) gives a fixed-size record of period-averaged statistics, and the
+ * deterministic attractors are followed in both sweep directions by continuation from
+ * the previous value's attractors, so that jump hysteresis shows (Kahraman & Singh,
+ * "Non-linear dynamics of a spur gear pair", J. Sound Vib. 142 (1990): frequency-response
+ * curves by sweeping Omega up and down). The numerics know nothing of files or MPI: a point
+ * is computed from an in-memory case text, and its record depends only on that case and
+ * the attractors given (not on the rank or the threads that computed it). The HDF5 file
+ * of a whole sweep (gp_sweep_data) is written by src/io/h5_sweep.c (docs/SWEEP.md).
+ * Units: dimensionless (SPEC 2); rates per unit dimensionless time. */
+#ifndef GEARPI_SWEEP_H
+#define GEARPI_SWEEP_H
+
+#include "gearpi/case.h"
+#include "gearpi/det.h"
+#include "gearpi/error.h"
+#include "gearpi/progress.h"
+
+#define GP_SWEEP_MAX_PARAMS 2
+#define GP_SWEEP_MAX_VALUES 100000    /* per parameter */
+#define GP_SWEEP_MAX_POINTS 10000000L /* in all */
+#define GP_SWEEP_KEY_MAX 64
+#define GP_SWEEP_MAX_ATTRACTORS 8 /* distinct deterministic attractors per point */
+#define GP_SWEEP_MAX_BRANCHES 8   /* deterministic branches followed per direction */
+
+/* ---- the sweep specification ----------------------------------------------------- */
+
+typedef struct gp_sweep_spec {
+    int n_params;                                 /* 1 or 2 (0: not yet given) */
+    char param[GP_SWEEP_MAX_PARAMS][GP_SWEEP_KEY_MAX]; /* "model.omega": section.key */
+    int n_values[GP_SWEEP_MAX_PARAMS];
+    double *values[GP_SWEEP_MAX_PARAMS];          /* owned (gp_sweep_spec_free) */
+    /* path integration at each point */
+    int steady;            /* 1: periodic steady state by gp_pi_steady, stepping the case's
+                              [time] start..end if it fails; 0: stepping only (default 1) */
+    double steady_tol;     /* residual asked of gp_pi_steady (default 1e-9) */
+    double peak_threshold; /* a density peak counts if above this fraction of the highest
+                              display value (default 0.05) */
+    double radius;         /* mass near an attractor: within this distance in (x, v) of
+                              one of its stroboscopic states (default 0.25) */
+    int rice_points;       /* Gauss-Legendre points of the Rice integrals (default 64) */
+    /* deterministic attractors */
+    int search_nx, search_nv; /* start states of the attractor search (a basin map over
+                                 the box) at the first value of each direction (16 x 12) */
+    int search_all;        /* 1: search at every value, new attractors start new branches */
+    int transient;         /* periods integrated from the previous state before a return
+                              is looked for (default 100) */
+    int max_periods;       /* give up (unsettled) after this many more (default 400) */
+    double det_tol;        /* return tolerance of stroboscopic states (default 1e-7) */
+} gp_sweep_spec;
+
+/* Defaults as documented above, no parameters. */
+void gp_sweep_spec_default(gp_sweep_spec *s);
+
+/* Release the value arrays of s (s may be NULL); s keeps its options. */
+void gp_sweep_spec_free(gp_sweep_spec *s);
+
+/* Parse values: "a:b:step" (a, a + step, ... up to b within 1e-9 step; step may be
+ * negative when b < a) or a comma-separated list "0.5, 0.6, 0.8". *values is malloc'ed
+ * (caller frees), *n >= 1. GP_ERR_PARSE-like GP_ERR_CASE with the reason otherwise. */
+gp_status gp_sweep_parse_values(const char *text, double **values, int *n, gp_error *err);
+
+/* Apply one sweep key (without "sweep."): param, values, param2, values2, method
+ * (steady | stepping), steady_tol, peak_threshold, radius, rice_points, search (NX,NV),
+ * search_all, transient, max_periods, det_tol. GP_ERR_CASE naming key and value. */
+gp_status gp_sweep_spec_set(gp_sweep_spec *s, const char *key, const char *value,
+                            gp_error *err);
+
+/* Check a complete spec: one or two parameters with values, distinct, not sweep.* keys. */
+gp_status gp_sweep_spec_check(const gp_sweep_spec *s, gp_error *err);
+
+/* The options (everything but the values) as canonical "key = value\n" lines; malloc'ed. */
+char *gp_sweep_spec_format(const gp_sweep_spec *s);
+
+/* Points: n_values[0] x n_values[1] (x 1 for one parameter), index = i2 * n1 + i1. */
+long gp_sweep_n_points(const gp_sweep_spec *s);
+
+/* ---- the case of one point ---------------------------------------------------------- */
+
+/* Split a case file's text: the [sweep] section's "key = value" entries go to the spec (as
+ * gp_sweep_spec_set), the rest is returned in *rest (malloc'ed, same line count: the
+ * [sweep] lines are blanked, so the case reader's line numbers stay right). */
+gp_status gp_sweep_split_text(const char *text, const char *name, gp_sweep_spec *s,
+                              char **rest, gp_error *err);
+
+/* What a sweep evaluates: the case text without [sweep], its name for messages, and the
+ * --set overrides that are not sweep.* (all only read). */
+typedef struct gp_sweep_problem {
+    const char *case_text;
+    const char *case_name;
+    int n_set;
+    const char *const *set;
+    const gp_sweep_spec *spec;
+} gp_sweep_problem;
+
+/* The case at point index (the parameter values applied as the last overrides, printed
+ * with %.17g), validated by gp_case_parse: free with gp_case_free. */
+gp_status gp_sweep_point_case(const gp_sweep_problem *pb, long index, gp_case *c,
+                              gp_error *err);
+
+/* The parameter values of point index into v[0], v[1] (v[1] = 0 for one parameter). */
+void gp_sweep_point_values(const gp_sweep_spec *s, long index, double v[2]);
+
+/* ---- deterministic attractors and branches ----------------------------------------- */
+
+/* A periodic attractor by its stroboscopic states at t = kT (phase 0). */
+typedef struct gp_sweep_attractor {
+    int period;                       /* p (1..GP_DET_MAX_ORDER) */
+    gp_state cycle[GP_DET_MAX_ORDER]; /* the p states, from the one of least x */
+} gp_sweep_attractor;
+
+typedef struct gp_sweep_attractors {
+    int n;
+    gp_sweep_attractor a[GP_SWEEP_MAX_ATTRACTORS];
+} gp_sweep_attractors;
+
+/* Columns of a branch record (one branch at one value). status: 1 periodic (settled),
+ * -1 unsettled (no return within max_periods: the statistics are over the last
+ * GP_DET_MAX_ORDER periods), -2 escaped or the integration failed, 0 absent (not yet
+ * started or ended by merging). merged: the branch's state at this value coincided with
+ * branch k's (then it ends: a jump onto k), else -1. x_min .. load_rms: over one cycle of
+ * p periods, 64 samples per period; load = the mesh force (gp_sweep_mesh_force). The
+ * cycle's stroboscopic states follow as x0..x7, v0..v7 (unused: 0). */
+enum {
+    GP_SWEEP_DET_STATUS = 0,
+    GP_SWEEP_DET_PERIOD,
+    GP_SWEEP_DET_X,     /* stroboscopic state of least x */
+    GP_SWEEP_DET_V,
+    GP_SWEEP_DET_X_MIN,
+    GP_SWEEP_DET_X_MAX,
+    GP_SWEEP_DET_X_MEAN,
+    GP_SWEEP_DET_X_RMS, /* about x_mean */
+    GP_SWEEP_DET_LOAD_RMS,
+    GP_SWEEP_DET_MERGED,
+    GP_SWEEP_DET_CYCLE_X, /* GP_DET_MAX_ORDER values */
+    GP_SWEEP_DET_CYCLE_V = GP_SWEEP_DET_CYCLE_X + GP_DET_MAX_ORDER,
+    GP_SWEEP_DET_COUNT = GP_SWEEP_DET_CYCLE_V + GP_DET_MAX_ORDER
+};
+/* Column names (GP_SWEEP_DET_COUNT entries). */
+extern const char *const gp_sweep_det_names[GP_SWEEP_DET_COUNT];
+
+/* Follow the deterministic branches along one row of the sweep (index2 fixed: the points
+ * index2 * n1 + i1) in one direction (+1: i1 = 0, 1, ...; -1: from the last value down):
+ * at the first value an attractor search (a basin map of search_nx x search_nv start
+ * states over the case's box), then at each next value every live branch is integrated
+ * from its previous stroboscopic state. out: n1 x GP_SWEEP_MAX_BRANCHES x
+ * GP_SWEEP_DET_COUNT doubles, indexed by i1 (not by the order of the walk). threads: of
+ * the searches (results do not depend on it). progress: one unit per value. */
+gp_status gp_sweep_det_row(const gp_sweep_problem *pb, int index2, int direction, int threads,
+                           const gp_progress *progress, double *out, gp_error *err);
+
+/* The distinct periodic attractors of the branch records of one value in both directions
+ * (up, down: GP_SWEEP_MAX_BRANCHES x GP_SWEEP_DET_COUNT each; either may be NULL): states
+ * closer than match_tol (same period) are the same attractor. At most
+ * GP_SWEEP_MAX_ATTRACTORS, in order of appearance (up first). */
+void gp_sweep_attractors_of(const double *up, const double *down, double match_tol,
+                            gp_sweep_attractors *out);
+
+/* Dimensionless mesh force of model m at time t and displacement x: smooth
+ * kappa(t) (a0 + a1 x + a3 x^3), piecewise kappa(t) g(x) with the dead zone g of SPEC 2.2;
+ * rattle: NaN (no mesh stiffness). At a stiffness switch the mean of the two sides (so that
+ * period averages of samples on the step grid are trapezoid rules). */
+double gp_sweep_mesh_force(const gp_model *m, double t, double x);
+
+/* ---- the random response at one point ----------------------------------------------- */
+
+/* Columns of a point record: period averages over the M steps of one period of the
+ * periodic steady density (E taken over the probability inside the box), and the
+ * density at phase 0 (t = kT) for the peaks and the attractor masses.
+ *   mass         mean probability in the box
+ *   mean_x       <E x>;  rms_x = sqrt(<E (x - mean_x)^2>) (periodic and random part);
+ *   sd_x         sqrt(<Var x>) (random part alone); likewise mean_v, rms_v
+ *   mean_load, rms_load   the mesh force (gp_sweep_mesh_force); NaN for rattle
+ *   p_back, p_separated, p_drive   region probabilities x < -1, |x| <= 1, x > 1
+ *   rate_*       Rice rates (reliability.h): separation, recontact, back impact, rattle
+ *                walls; NaN when gp_reliability_rice is not available
+ *   peaks        local maxima of the display density above peak_threshold x its maximum
+ *   n_attractors deterministic attractors given; near_0..7: probability within radius of
+ *                attractor k (NaN for k >= n_attractors)
+ *   residual, lambda2  steady state: residual and |lambda_2| (NaN when stepped)
+ *   stepped      1 if the density came from stepping (method stepping or fall-back)
+ *   periods      periods of P applied or stepped to reach the density */
+enum {
+    GP_SWEEP_MASS = 0,
+    GP_SWEEP_MEAN_X,
+    GP_SWEEP_RMS_X,
+    GP_SWEEP_SD_X,
+    GP_SWEEP_MEAN_V,
+    GP_SWEEP_RMS_V,
+    GP_SWEEP_MEAN_LOAD,
+    GP_SWEEP_RMS_LOAD,
+    GP_SWEEP_P_BACK,
+    GP_SWEEP_P_SEPARATED,
+    GP_SWEEP_P_DRIVE,
+    GP_SWEEP_RATE_SEPARATION,
+    GP_SWEEP_RATE_RECONTACT,
+    GP_SWEEP_RATE_BACK_IMPACT,
+    GP_SWEEP_RATE_WALL_LO,
+    GP_SWEEP_RATE_WALL_HI,
+    GP_SWEEP_PEAKS,
+    GP_SWEEP_N_ATTRACTORS,
+    GP_SWEEP_NEAR,
+    GP_SWEEP_RESIDUAL = GP_SWEEP_NEAR + GP_SWEEP_MAX_ATTRACTORS,
+    GP_SWEEP_LAMBDA2,
+    GP_SWEEP_STEPPED,
+    GP_SWEEP_PERIODS,
+    GP_SWEEP_REC_COUNT
+};
+/* Column names (GP_SWEEP_REC_COUNT entries). */
+extern const char *const gp_sweep_record_names[GP_SWEEP_REC_COUNT];
+
+/* Compute the record of the point whose case is c (from gp_sweep_point_case), with the
+ * deterministic attractors att at that value (may be NULL: none). threads: OpenMP threads
+ * of the path integration (0: default; the record does not depend on it). progress is
+ * called after every period applied or stepped (a nonzero answer stops with
+ * GP_ERR_INTERRUPTED). note (may be NULL, size n_note) receives a one-line remark (the
+ * steady state's fall-back reason), "" if none. */
+gp_status gp_sweep_eval(const gp_case *c, const gp_sweep_spec *s, const gp_sweep_attractors *att,
+                        int threads, const gp_progress *progress, double *record, char *note,
+                        int n_note, gp_error *err);
+
+/* Local maxima of a density p[iv * nx + ix] on a grid of nx x nv bins that exceed
+ * threshold x max(p): a bin counts if no neighbour (8-neighbourhood) is higher and no
+ * earlier neighbour in storage order is equal (a plateau counts once). */
+int gp_sweep_count_peaks(const double *p, int nx, int nv, double threshold);
+
+/* Sum of w[j] p[j] over the n points (x[j], v[j]) within distance radius of any of the
+ * n_centres states (each point counted once): the probability near those states. */
+double gp_sweep_mass_near(int n, const double *x, const double *v, const double *w,
+                          const double *p, const gp_state *centres, int n_centres,
+                          double radius);
+
+/* ---- a whole sweep in memory (the HDF5 file's content) ------------------------------ */
+
+typedef struct gp_sweep_data {
+    char version[32];        /* program version that started the sweep */
+    char *case_name;         /* owned */
+    char *case_text;         /* the case without [sweep]; owned */
+    char *sets;              /* the non-sweep --set overrides, one per line; owned ("" none) */
+    char *spec_text;         /* gp_sweep_spec_format of spec; owned */
+    gp_sweep_spec spec;      /* with its values (owned) */
+    long n_points;
+    double *record;          /* n_points x GP_SWEEP_REC_COUNT */
+    int *done;               /* 1: the point's record is final */
+    int *evaluations;        /* how many times the point was computed (1 normally) */
+    int *rank;               /* MPI rank that computed it (0 without MPI) */
+    double *cost;            /* wall seconds of the point (not part of the result proper) */
+    int n_rows;              /* n_values[1] (1 for one parameter) */
+    int *det_done;           /* per row: the branches are computed */
+    double *det_up, *det_down; /* n_rows x n1 x GP_SWEEP_MAX_BRANCHES x GP_SWEEP_DET_COUNT */
+} gp_sweep_data;
+
+/* Allocate the arrays of d for spec (copied, values too), records NaN, flags 0; the texts
+ * are copied (sets may be NULL). Free with gp_sweep_data_free. */
+gp_status gp_sweep_data_init(gp_sweep_data *d, const gp_sweep_spec *spec, const char *version,
+                             const char *case_name, const char *case_text, const char *sets,
+                             gp_error *err);
+void gp_sweep_data_free(gp_sweep_data *d);
+
+/* Same sweep (case text, sets, spec text and values bit for bit)? 1 yes; else 0 and why
+ * (why may be NULL). */
+int gp_sweep_data_same(const gp_sweep_data *a, const gp_sweep_data *b, char *why, int n_why);
+
+/* The HDF5 file of a sweep (src/io/h5_sweep.c; layout in docs/SWEEP.md), written
+ * atomically (a temporary beside the target, renamed when complete). */
+gp_status gp_sweep_write_h5(const gp_sweep_data *d, const char *path, gp_error *err);
+/* Read it back into d (allocated here: gp_sweep_data_free). */
+gp_status gp_sweep_read_h5(const char *path, gp_sweep_data *d, gp_error *err);
+/* 1 if path is an HDF5 file with the root attribute format = "gearpi-sweep". */
+int gp_sweep_is_h5(const char *path);
+
+#endif

@@ -1,0 +1,570 @@
+/* gearpi sweep: the random frequency response of a case over one or two parameters
+ * (sweep.h; docs/SWEEP.md). Reads the case and its [sweep] section (or sweep.* --set
+ * keys), follows the deterministic branches in both directions on rank 0, computes every
+ * point's record (on one process or shared among MPI ranks: sweep_mpi.c), and keeps one
+ * HDF5 file for the whole sweep, rewritten atomically after every point: a sweep that is
+ * stopped (Ctrl-C, SIGTERM, --max-points, a crash) continues where it was when the same
+ * command is run again, without recomputing finished points. --table prints a sweep file
+ * as CSV. */
+#include <errno.h>
+#include <getopt.h>
+#include <math.h>
+#include <signal.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <strings.h>
+#include <unistd.h>
+
+#include "cli/cli.h"
+#include "cli/commands.h"
+#include "cli/progress.h"
+#include "cli/signals.h"
+#include "cli/sweep_mpi.h"
+#include "gearpi/sweep.h"
+
+#define CMD "sweep"
+
+static void usage(FILE *out) {
+    fprintf(out,
+            "usage: gearpi sweep CASE -o SWEEP.h5 [--set SECTION.KEY=VALUE]... [--threads N]\n"
+            "                    [--restart] [--max-points K] [-q]\n"
+            "       mpirun -n K gearpi sweep CASE -o SWEEP.h5 ...    (K processes)\n"
+            "       gearpi sweep --table SWEEP.h5 [--no-cost]      (the records as CSV)\n"
+            "       gearpi sweep --branches SWEEP.h5               (the deterministic branches)\n"
+            "\n"
+            "The random frequency response: the case is run at every value of one parameter\n"
+            "(or every pair of values of two), each a numeric case key such as model.omega,\n"
+            "noise.s0, model.f0. At each value:\n"
+            "  - the deterministic attractors, followed in both sweep directions: at the first\n"
+            "    value an attractor search (a basin map of sweep.search start states over the\n"
+            "    box), then each branch is integrated on from its state at the previous value,\n"
+            "    so a branch stays on its solution until that disappears and then jumps (the\n"
+            "    hysteresis of the frequency response shows as different up and down curves);\n"
+            "  - the periodic steady density p(x, v) by path integration at phase t = kT\n"
+            "    (gp_pi_steady: the eigenvector of the one-period operator; if that fails, the\n"
+            "    case's [time] is stepped from its [initial] density), and one more period of\n"
+            "    steps with the period averages of: mean and RMS of x and v, of the dynamic\n"
+            "    load (the mesh force kappa(t) g(x); smooth: kappa(t)(a0 + a1 x + a3 x^3)), the\n"
+            "    region probabilities (back contact x < -1, separated, drive contact x > 1),\n"
+            "    the Rice rates of tooth separation, recontact and back-side impact (rattle:\n"
+            "    wall impacts); the number of density peaks; the probability within\n"
+            "    sweep.radius of each deterministic attractor.\n"
+            "\n"
+            "The sweep is given in the case file's [sweep] section or by --set sweep.KEY=V:\n"
+            "  param = model.omega        the parameter (any numeric case key)\n"
+            "  values = 0.5:1.5:0.01      FIRST:LAST:STEP, or a list 0.5, 0.75, 1\n"
+            "  param2, values2            a second parameter (points = all pairs; the\n"
+            "                             branches are followed along param for each value2)\n"
+            "  method = steady            steady (default) or stepping (the case's [time])\n"
+            "  steady_tol = 1e-9          residual asked of the steady state\n"
+            "  peak_threshold = 0.05      peaks count above this fraction of the maximum\n"
+            "  radius = 0.25              mass near an attractor: within this (x, v) distance\n"
+            "  search = 16, 12            start states of the attractor search\n"
+            "  search_all = 0             1: search at every value (new branches may start)\n"
+            "  transient = 100            periods before returns are looked for\n"
+            "  max_periods = 400          then give up (unsettled: chaotic or long transient)\n"
+            "  det_tol = 1e-7             return tolerance of the stroboscopic states\n"
+            "  rice_points = 64           velocity quadrature points of the Rice rates\n"
+            "\n"
+            "SWEEP.h5 holds the whole sweep (docs/SWEEP.md) and is rewritten after every point\n"
+            "(atomically). Run the same command again after an interruption and it goes on\n"
+            "with the points not yet done; a file of another sweep is refused (--restart\n"
+            "starts it over). Under mpirun, rank 0 hands out the points one at a time to the\n"
+            "ranks that ask (points differ in cost), computes points itself and writes the\n"
+            "file; the records are the same bits whatever the number of processes or threads.\n"
+            "\n"
+            "options:\n"
+            "  -o, --out FILE     the sweep file (HDF5)\n"
+            "      --set S.K=V    override a case key or a sweep key (repeatable)\n"
+            "      --threads N    OpenMP threads per process (default: all)\n"
+            "      --restart      discard the points of an existing FILE and start over\n"
+            "      --max-points K compute at most K points in this run, then stop (resumable)\n"
+            "      --table FILE   print the records of a sweep file as CSV (one row per point,\n"
+            "                     undone points too, with done = 0); --no-cost leaves out the\n"
+            "                     rank and wall-time columns (which differ from run to run)\n"
+            "      --branches FILE  print the deterministic branches as CSV\n"
+            "  -q, --quiet        no line per point\n"
+            "  -h, --help         this text\n"
+            "\n"
+            "Exit status: 0 (also when --max-points stopped the sweep early: the summary says\n"
+            "how many points are left), 1 on an error, 2 on bad usage, 128 + the signal when\n"
+            "stopped by SIGINT or SIGTERM. Figure: gearpi plot SWEEP.h5.\n"
+            "Example: gearpi sweep examples/c3_sweep.ini -o c3-sweep.h5\n"
+            "         gearpi sweep examples/c3b.ini -o s.h5 --set sweep.param=model.omega \\\n"
+            "                --set sweep.values=0.6:0.9:0.05 --set time.dt=T/12\n");
+}
+
+/* The whole text of a file (malloc'ed), or NULL with a message. */
+static char *read_text(const char *path) {
+    FILE *f = fopen(path, "rb");
+    if (!f) {
+        fprintf(stderr, "gearpi " CMD ": %s: cannot open: %s\n", path, strerror(errno));
+        return NULL;
+    }
+    size_t cap = 8192, n = 0;
+    char *t = malloc(cap);
+    while (t) {
+        n += fread(t + n, 1, cap - n - 1, f);
+        if (n < cap - 1)
+            break;
+        if (cap >= ((size_t)16 << 20)) {
+            fprintf(stderr, "gearpi " CMD ": %s: larger than 16 MiB, not a case file\n", path);
+            free(t);
+            t = NULL;
+            break;
+        }
+        char *m = realloc(t, 2 * cap);
+        if (!m) {
+            free(t);
+            t = NULL;
+            break;
+        }
+        t = m;
+        cap *= 2;
+    }
+    int bad = ferror(f);
+    fclose(f);
+    if (t && bad) {
+        fprintf(stderr, "gearpi " CMD ": %s: cannot read\n", path);
+        free(t);
+        return NULL;
+    }
+    if (t)
+        t[n] = '\0';
+    return t;
+}
+
+/* ---- --table and --branches ---------------------------------------------------------- */
+
+static void put_value(double v) {
+    if (isnan(v))
+        printf(",nan");
+    else
+        printf(",%.17g", v);
+}
+
+static int print_table(const char *path, int no_cost) {
+    gp_sweep_data d;
+    gp_error err;
+    gp_error_clear(&err);
+    if (gp_sweep_read_h5(path, &d, &err) != GP_OK)
+        return gp_cli_fail(CMD, &err);
+    const gp_sweep_spec *s = &d.spec;
+    printf("index,%s", s->param[0]);
+    if (s->n_params > 1)
+        printf(",%s", s->param[1]);
+    printf(",done,evaluations");
+    if (!no_cost)
+        printf(",rank,cost_seconds");
+    for (int k = 0; k < GP_SWEEP_REC_COUNT; k++)
+        printf(",%s", gp_sweep_record_names[k]);
+    printf("\n");
+    for (long i = 0; i < d.n_points; i++) {
+        double v[2];
+        gp_sweep_point_values(s, i, v);
+        printf("%ld", i);
+        put_value(v[0]);
+        if (s->n_params > 1)
+            put_value(v[1]);
+        printf(",%d,%d", d.done[i], d.evaluations[i]);
+        if (!no_cost)
+            printf(",%d,%.6g", d.rank[i], d.cost[i]);
+        for (int k = 0; k < GP_SWEEP_REC_COUNT; k++)
+            put_value(d.record[i * GP_SWEEP_REC_COUNT + k]);
+        printf("\n");
+    }
+    gp_sweep_data_free(&d);
+    return fflush(stdout) ? 1 : 0;
+}
+
+static int print_branches(const char *path) {
+    gp_sweep_data d;
+    gp_error err;
+    gp_error_clear(&err);
+    if (gp_sweep_read_h5(path, &d, &err) != GP_OK)
+        return gp_cli_fail(CMD, &err);
+    const gp_sweep_spec *s = &d.spec;
+    const int n1 = s->n_values[0], B = GP_SWEEP_MAX_BRANCHES, C = GP_SWEEP_DET_COUNT;
+    printf("direction,row,%s", s->param[0]);
+    if (s->n_params > 1)
+        printf(",%s", s->param[1]);
+    printf(",branch");
+    for (int k = 0; k < C; k++)
+        printf(",%s", gp_sweep_det_names[k]);
+    printf("\n");
+    for (int dir = 0; dir < 2; dir++)
+        for (int row = 0; row < d.n_rows; row++) {
+            if (!d.det_done[row])
+                continue;
+            const double *base = (dir ? d.det_down : d.det_up) + (size_t)row * n1 * B * C;
+            for (int i1 = 0; i1 < n1; i1++)
+                for (int b = 0; b < B; b++) {
+                    const double *r = base + ((size_t)i1 * B + b) * C;
+                    if (r[GP_SWEEP_DET_STATUS] == 0)
+                        continue;
+                    printf("%s,%d", dir ? "down" : "up", row);
+                    put_value(s->values[0][i1]);
+                    if (s->n_params > 1)
+                        put_value(s->values[1][row]);
+                    printf(",%d", b);
+                    for (int k = 0; k < C; k++)
+                        put_value(r[k]);
+                    printf("\n");
+                }
+        }
+    gp_sweep_data_free(&d);
+    return fflush(stdout) ? 1 : 0;
+}
+
+/* ---- the run -------------------------------------------------------------------------- */
+
+typedef struct run {
+    gp_sweep_problem pb;
+    gp_sweep_data *d; /* rank 0 */
+    const char *out;
+    int threads, quiet, rank;
+    long total, done_before, stored;
+    double start;
+} run;
+
+static int run_stop(void *ctx) {
+    (void)ctx;
+    return gp_cli_signal_caught() != 0;
+}
+
+static gp_status run_compute(void *ctx, long index, const gp_sweep_attractors *att,
+                             const gp_progress *poll, double *record, double *cost,
+                             gp_error *err) {
+    run *r = ctx;
+    double t0 = gp_cli_wall_time();
+    gp_case c;
+    gp_status st = gp_sweep_point_case(&r->pb, index, &c, err);
+    if (st != GP_OK)
+        return st;
+    char note[512];
+    st = gp_sweep_eval(&c, r->pb.spec, att, r->threads, poll, record, note, sizeof note, err);
+    gp_case_free(&c);
+    if (st != GP_OK && st != GP_ERR_INTERRUPTED) {
+        double v[2];
+        gp_sweep_point_values(r->pb.spec, index, v);
+        gp_error_prefix(err, "point %ld (%s = %.10g): ", index, r->pb.spec->param[0], v[0]);
+    }
+    if (st == GP_OK && note[0] && !r->quiet)
+        fprintf(stderr, "gearpi " CMD ": point %ld: %s\n", index, note);
+    *cost = gp_cli_wall_time() - t0;
+    return st;
+}
+
+static void run_attractors(void *ctx, long index, gp_sweep_attractors *att) {
+    run *r = ctx;
+    const gp_sweep_spec *s = r->pb.spec;
+    long n1 = s->n_values[0], row = index / n1, i1 = index % n1;
+    size_t off = ((size_t)row * (size_t)n1 + (size_t)i1) * GP_SWEEP_MAX_BRANCHES * GP_SWEEP_DET_COUNT;
+    double tol = fmax(1e-3, 100.0 * s->det_tol);
+    gp_sweep_attractors_of(r->d->det_up + off, r->d->det_down + off, tol, att);
+}
+
+static gp_status run_store(void *ctx, long index, const double *record, double cost, int rank,
+                           gp_error *err) {
+    run *r = ctx;
+    gp_sweep_data *d = r->d;
+    memcpy(d->record + index * GP_SWEEP_REC_COUNT, record, GP_SWEEP_REC_COUNT * sizeof *record);
+    d->done[index] = 1;
+    d->evaluations[index]++;
+    d->rank[index] = rank;
+    d->cost[index] = cost;
+    gp_status st = gp_sweep_write_h5(d, r->out, err);
+    if (st != GP_OK)
+        return st;
+    r->stored++;
+    if (!r->quiet) {
+        double v[2];
+        gp_sweep_point_values(&d->spec, index, v);
+        double el = gp_cli_wall_time() - r->start;
+        long done = r->done_before + r->stored, left = r->total - done;
+        fprintf(stderr,
+                "gearpi " CMD ": [%ld/%ld] point %ld %s = %.6g", done, r->total, index,
+                d->spec.param[0], v[0]);
+        if (d->spec.n_params > 1)
+            fprintf(stderr, ", %s = %.6g", d->spec.param[1], v[1]);
+        fprintf(stderr,
+                ": mean x %.4g, rms x %.4g, p(sep) %.3g, p(back) %.3g, peaks %.0f (rank %d, "
+                "%.2f s; %.0f s so far, about %.0f s left)\n",
+                record[GP_SWEEP_MEAN_X], record[GP_SWEEP_RMS_X], record[GP_SWEEP_P_SEPARATED],
+                record[GP_SWEEP_P_BACK], record[GP_SWEEP_PEAKS], rank, cost, el,
+                r->stored > 0 ? el / (double)r->stored * (double)left : NAN);
+    }
+    return GP_OK;
+}
+
+/* Deterministic branches of the rows not yet done (rank 0), the file written after each. */
+static gp_status run_branches(run *r, gp_error *err) {
+    gp_sweep_data *d = r->d;
+    const int n1 = d->spec.n_values[0];
+    size_t row_size = (size_t)n1 * GP_SWEEP_MAX_BRANCHES * GP_SWEEP_DET_COUNT;
+    gp_progress none = {NULL, NULL};
+    gp_progress stop = gp_cli_progress_stoppable(&none);
+    for (int row = 0; row < d->n_rows; row++) {
+        if (d->det_done[row])
+            continue;
+        double t0 = gp_cli_wall_time();
+        gp_status st = gp_sweep_det_row(&r->pb, row, +1, r->threads, &stop,
+                                        d->det_up + row * row_size, err);
+        if (st == GP_OK)
+            st = gp_sweep_det_row(&r->pb, row, -1, r->threads, &stop,
+                                  d->det_down + row * row_size, err);
+        if (st != GP_OK)
+            return st;
+        d->det_done[row] = 1;
+        if ((st = gp_sweep_write_h5(d, r->out, err)) != GP_OK)
+            return st;
+        if (!r->quiet)
+            fprintf(stderr, "gearpi " CMD ": deterministic branches (row %d of %d): up and down "
+                    "over %d values, %.2f s\n", row + 1, d->n_rows, n1, gp_cli_wall_time() - t0);
+    }
+    return GP_OK;
+}
+
+int gp_cmd_sweep(int argc, char **argv) {
+    enum { OPT_SET = 256, OPT_THREADS, OPT_RESTART, OPT_MAX, OPT_TABLE, OPT_NOCOST, OPT_BRANCHES };
+    static const struct option longopts[] = {
+        {"out", required_argument, NULL, 'o'},
+        {"set", required_argument, NULL, OPT_SET},
+        {"threads", required_argument, NULL, OPT_THREADS},
+        {"restart", no_argument, NULL, OPT_RESTART},
+        {"max-points", required_argument, NULL, OPT_MAX},
+        {"table", required_argument, NULL, OPT_TABLE},
+        {"no-cost", no_argument, NULL, OPT_NOCOST},
+        {"branches", required_argument, NULL, OPT_BRANCHES},
+        {"quiet", no_argument, NULL, 'q'},
+        {"help", no_argument, NULL, 'h'},
+        {NULL, 0, NULL, 0}};
+    const char *out = NULL, *table = NULL, *branches = NULL;
+    const char *sweep_sets[GP_CLI_MAX_SET];
+    int n_sweep_sets = 0, restart = 0, quiet = 0, no_cost = 0, c;
+    long threads = 0, max_points = 0;
+    gp_cli_sets sets = {0};
+    optind = 1;
+    while ((c = getopt_long(argc, argv, "o:qh", longopts, NULL)) != -1) {
+        switch (c) {
+        case 'o': out = optarg; break;
+        case 'q': quiet = 1; break;
+        case OPT_SET:
+            if (!strncasecmp(optarg, "sweep.", 6)) {
+                if (n_sweep_sets >= GP_CLI_MAX_SET) {
+                    fprintf(stderr, "gearpi " CMD ": too many --set sweep.*\n");
+                    return 2;
+                }
+                sweep_sets[n_sweep_sets++] = optarg + 6;
+            } else if (gp_cli_add_set(&sets, optarg)) {
+                return 2;
+            }
+            break;
+        case OPT_THREADS:
+        case OPT_MAX: {
+            char *e;
+            errno = 0;
+            long v = strtol(optarg, &e, 10);
+            long hi = c == OPT_THREADS ? 1024 : GP_SWEEP_MAX_POINTS;
+            if (e == optarg || *e || errno || v < 1 || v > hi) {
+                fprintf(stderr, "gearpi " CMD ": --%s %s: need a whole number 1..%ld\n",
+                        c == OPT_THREADS ? "threads" : "max-points", optarg, hi);
+                return 2;
+            }
+            *(c == OPT_THREADS ? &threads : &max_points) = v;
+            break;
+        }
+        case OPT_RESTART: restart = 1; break;
+        case OPT_TABLE: table = optarg; break;
+        case OPT_NOCOST: no_cost = 1; break;
+        case OPT_BRANCHES: branches = optarg; break;
+        case 'h': usage(stdout); return 0;
+        default: usage(stderr); return 2;
+        }
+    }
+    if (table || branches) {
+        if (optind != argc || (table && branches)) {
+            fprintf(stderr, "gearpi " CMD ": --table or --branches takes one sweep file and no CASE\n");
+            return 2;
+        }
+        return table ? print_table(table, no_cost) : print_branches(branches);
+    }
+    if (optind != argc - 1 || !out) {
+        fprintf(stderr, "gearpi " CMD ": %s\n\n",
+                optind > argc - 1 ? "missing CASE"
+                                  : (optind < argc - 1 ? "one CASE only" : "missing -o SWEEP.h5"));
+        usage(stderr);
+        return 2;
+    }
+    const char *case_path = argv[optind];
+
+    /* the sweep: [sweep] of the file, then the sweep.* overrides */
+    gp_error err;
+    gp_error_clear(&err);
+    char *text = read_text(case_path);
+    if (!text)
+        return 1;
+    gp_sweep_spec spec;
+    gp_sweep_spec_default(&spec);
+    char *rest = NULL;
+    gp_status st = gp_sweep_split_text(text, case_path, &spec, &rest, &err);
+    free(text);
+    for (int i = 0; st == GP_OK && i < n_sweep_sets; i++) {
+        char key[GP_SWEEP_KEY_MAX];
+        const char *eq = strchr(sweep_sets[i], '=');
+        if (!eq || eq == sweep_sets[i] || (size_t)(eq - sweep_sets[i]) >= sizeof key) {
+            st = gp_error_set(&err, GP_ERR_CASE, "--set 'sweep.%s': expected sweep.key=value",
+                              sweep_sets[i]);
+            break;
+        }
+        memcpy(key, sweep_sets[i], (size_t)(eq - sweep_sets[i]));
+        key[eq - sweep_sets[i]] = '\0';
+        st = gp_sweep_spec_set(&spec, key, eq + 1, &err);
+        if (st != GP_OK)
+            gp_error_prefix(&err, "--set: ");
+    }
+    if (st == GP_OK)
+        st = gp_sweep_spec_check(&spec, &err);
+    if (st != GP_OK) {
+        free(rest);
+        gp_sweep_spec_free(&spec);
+        return gp_cli_fail(CMD, &err);
+    }
+    run r;
+    memset(&r, 0, sizeof r);
+    r.pb.case_text = rest;
+    r.pb.case_name = case_path;
+    r.pb.n_set = sets.n;
+    r.pb.set = sets.items;
+    r.pb.spec = &spec;
+    r.out = out;
+    r.threads = (int)threads;
+    r.quiet = quiet;
+    r.total = gp_sweep_n_points(&spec);
+    /* every point's case must load: try the first and the last */
+    gp_case probe;
+    for (int k = 0; k < 2 && st == GP_OK; k++) {
+        st = gp_sweep_point_case(&r.pb, k ? r.total - 1 : 0, &probe, &err);
+        if (st == GP_OK)
+            gp_case_free(&probe);
+    }
+    if (st != GP_OK) {
+        free(rest);
+        gp_sweep_spec_free(&spec);
+        return gp_cli_fail(CMD, &err);
+    }
+
+    int rank = 0, size = 1;
+    if (gp_sweep_mpi_begin(&argc, &argv, &rank, &size)) {
+        free(rest);
+        gp_sweep_spec_free(&spec);
+        return 1;
+    }
+    r.rank = rank;
+    if (rank != 0)
+        r.quiet = 1;
+    gp_sweep_runner runner = {&r, run_compute, run_attractors, run_store, run_stop};
+    gp_cli_signals_install();
+    int rc = 0;
+    gp_sweep_data d;
+    memset(&d, 0, sizeof d);
+    long *todo = NULL, n_todo = 0;
+    if (rank == 0) {
+        /* the identity of this sweep, and the file: new, resumed or refused */
+        size_t len = 1;
+        for (int i = 0; i < sets.n; i++)
+            len += strlen(sets.items[i]) + 1;
+        char *joined = malloc(len);
+        if (joined) {
+            joined[0] = '\0';
+            for (int i = 0; i < sets.n; i++) {
+                strcat(joined, sets.items[i]);
+                strcat(joined, "\n");
+            }
+        }
+        const char *base = strrchr(case_path, '/');
+        st = joined ? gp_sweep_data_init(&d, &spec, GP_VERSION, base ? base + 1 : case_path,
+                                         rest, joined, &err)
+                    : gp_error_set(&err, GP_ERR_NOMEM, "out of memory");
+        free(joined);
+        if (st == GP_OK && !restart && access(out, F_OK) == 0) {
+            gp_sweep_data old;
+            char why[256];
+            if (gp_sweep_read_h5(out, &old, &err) != GP_OK) {
+                gp_error_prefix(&err, "cannot resume (--restart starts over): ");
+                st = err.status;
+            } else if (!gp_sweep_data_same(&old, &d, why, sizeof why)) {
+                st = gp_error_set(&err, GP_ERR_INVALID,
+                                  "%s holds another sweep (%s): give another -o, or --restart to "
+                                  "replace it",
+                                  out, why);
+                gp_sweep_data_free(&old);
+            } else {
+                gp_sweep_data_free(&d);
+                d = old;
+                long done = 0;
+                for (long i = 0; i < d.n_points; i++)
+                    done += d.done[i];
+                if (!quiet)
+                    fprintf(stderr, "gearpi " CMD ": resuming %s: %ld of %ld points done\n", out,
+                            done, d.n_points);
+            }
+        }
+        r.d = &d;
+        r.start = gp_cli_wall_time();
+        if (st == GP_OK && (st = gp_sweep_write_h5(&d, out, &err)) == GP_OK)
+            st = run_branches(&r, &err);
+        if (st == GP_OK) {
+            todo = malloc((size_t)(d.n_points > 0 ? d.n_points : 1) * sizeof *todo);
+            if (!todo)
+                st = gp_error_set(&err, GP_ERR_NOMEM, "out of memory");
+            for (long i = 0; todo && i < d.n_points; i++) {
+                if (d.done[i])
+                    r.done_before++;
+                else
+                    todo[n_todo++] = i;
+            }
+        }
+        if (st != GP_OK)
+            n_todo = 0; /* the other ranks are told to stop */
+        if (st == GP_OK && !quiet)
+            fprintf(stderr, "gearpi " CMD ": %ld points to compute (%ld done) on %d process%s\n",
+                    n_todo, r.done_before, size, size > 1 ? "es" : "");
+    }
+    gp_status setup = st;
+    long computed = 0;
+    gp_error run_err;
+    gp_error_clear(&run_err);
+    st = gp_sweep_mpi_run(&runner, todo, n_todo, max_points, rank, size, &computed, &run_err);
+    int sig = gp_cli_signal_caught();
+    gp_cli_signals_restore();
+    if (rank == 0) {
+        if (setup != GP_OK) {
+            rc = gp_cli_fail(CMD, &err);
+        } else if (st == GP_ERR_INTERRUPTED && sig) {
+            fprintf(stderr, "gearpi " CMD ": stopped by %s after %ld points; %s keeps %ld of %ld: "
+                    "run the same command to continue\n",
+                    sig == SIGINT ? "SIGINT" : "SIGTERM", computed, out,
+                    r.done_before + computed, r.total);
+            rc = 128 + sig;
+        } else if (st != GP_OK) {
+            rc = gp_cli_fail(CMD, &run_err);
+        } else if (!quiet) {
+            long left = n_todo - computed;
+            fprintf(stderr, "gearpi " CMD ": %ld points computed in %.2f s on %d process%s; %s: "
+                    "%ld of %ld done%s\n",
+                    computed, gp_cli_wall_time() - r.start, size, size > 1 ? "es" : "", out,
+                    r.done_before + computed, r.total,
+                    left > 0 ? " (--max-points: run the same command to continue)" : "");
+        }
+    } else if (st == GP_ERR_INTERRUPTED && sig) {
+        rc = 128 + sig;
+    }
+    gp_sweep_mpi_end();
+    free(todo);
+    gp_sweep_data_free(&d);
+    free(rest);
+    gp_sweep_spec_free(&spec);
+    return rc;
+}
