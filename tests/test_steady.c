@@ -217,11 +217,11 @@ static double step_until(gp_pi *pi, double tol, int max_periods, int M, int *per
     return res;
 }
 
-static void test_c3a(int force_fallback) {
+static void test_c3a(const char *scheme, int force_fallback) {
     gp_pi_problem pb = c3a(25, 18);
     gp_pi_opts o;
     gp_pi_opts_default(&o);
-    snprintf(o.scheme, sizeof o.scheme, "closed-form");
+    snprintf(o.scheme, sizeof o.scheme, "%s", scheme);
     double T = gp_model_period(&pb.model);
     int M = 12;
     o.dt = T / M;
@@ -258,29 +258,43 @@ static void test_c3a(int force_fallback) {
     double dist = l1_between(a, gp_pi_density(a), q);
     double a2 = info.n_lambda >= 2 ? hypot(info.lambda_re[1], info.lambda_im[1]) : NAN;
     double bound = 10.0 * r_k / (1.0 - a2) + 1e-9;
-    /* the residual again, independently of gp_pi_steady's own measurement */
+    /* the residual again, independently of gp_pi_steady's own measurement: by the linear
+     * period operator (the closed-form scheme is linear), and by one period of the engine's
+     * own steps (clipping included: the spline scheme's fixed point), lambda the mass ratio */
+    int linear = strcmp(scheme, "closed-form") == 0;
+    const double *w = gp_pi_points_w(a);
     double *y = malloc((size_t)n * sizeof *y), *work = malloc(2 * (size_t)n * sizeof *work);
-    CHECK(gp_pi_apply_period(a, gp_pi_density(a), y, work, &err) == GP_OK);
-    double lam = force_fallback ? 1.0 : info.lambda_re[0], d = 0.0, l = 0.0, my = 0.0;
+    double *p = malloc((size_t)n * sizeof *p);
+    memcpy(p, gp_pi_density(a), (size_t)n * sizeof *p);
+    CHECK(gp_pi_apply_period(a, p, y, work, &err) == GP_OK);
+    double d = 0.0, l = 0.0, my = 0.0, mp = 0.0;
     for (int i = 0; i < n; i++)
-        my += gp_pi_points_w(a)[i] * y[i];
-    if (force_fallback)
-        lam = my; /* the density has mass 1: the period's mass ratio */
-    for (int i = 0; i < n; i++) {
-        d += gp_pi_points_w(a)[i] * fabs(y[i] - lam * gp_pi_density(a)[i]);
-        l += gp_pi_points_w(a)[i] * fabs(gp_pi_density(a)[i]);
-    }
-    printf("(%c) C3a 25 x 18 closed-form%s: lambda_1 %.15f lambda_2 %.6f%+.6fi |l2| %.6f gap "
-           "%.4g residual %.3g (again: %.3g), start residual %.3g, %ld applications, %.2f s, "
+        my += w[i] * y[i], mp += w[i] * p[i];
+    for (int i = 0; i < n; i++)
+        d += w[i] * fabs(y[i] - my / mp * p[i]), l += w[i] * fabs(p[i]);
+    double res_linear = d / l;
+    for (int k = 0; k < M; k++)
+        CHECK(gp_pi_step(a, &err) == GP_OK);
+    d = 0.0, my = 0.0;
+    for (int i = 0; i < n; i++)
+        my += w[i] * gp_pi_density(a)[i];
+    for (int i = 0; i < n; i++)
+        d += w[i] * fabs(gp_pi_density(a)[i] - my / mp * p[i]);
+    double res_step = d / l;
+    printf("(%c) C3a 25 x 18 %s%s: lambda_1 %.15f lambda_2 %.6f%+.6fi |l2| %.6f gap "
+           "%.4g residual %.3g (again: linear %.3g, stepped %.3g), start residual %.3g, %ld applications, %.2f s, "
            "stepping would need %.1f periods; long stepping: %d periods to %.3g; L1 apart %.3g "
            "(bound %.3g); message: %s\n",
-           force_fallback ? 'c' : 'b', force_fallback ? " (gap_min = 1)" : "", info.lambda_re[0],
-           info.lambda_re[1], info.lambda_im[1], a2, info.gap, info.residual, d / l,
+           force_fallback ? 'c' : 'b', scheme, force_fallback ? " (gap_min = 1)" : "",
+           info.lambda_re[0],
+           info.lambda_re[1], info.lambda_im[1], a2, info.gap, info.residual, res_linear, res_step,
            info.start_residual, info.applications, info.seconds, info.stepping_periods, periods,
            r_k, dist, bound, info.message);
     CHECK(r_k <= 1e-11);
     CHECK(dist <= bound);
-    CHECK(d / l <= 1e-10);
+    CHECK(res_step <= 1e-10);
+    if (linear)
+        CHECK(res_linear <= 1e-10);
     CHECK(info.residual <= 1e-10);
     CHECK(info.fell_back == force_fallback);
     if (force_fallback) {
@@ -288,11 +302,16 @@ static void test_c3a(int force_fallback) {
         CHECK(strstr(info.message, "gap_min") != NULL);
     } else {
         /* lambda_1 is the mass the stepped density keeps per period at convergence */
-        CHECK_CLOSE(info.lambda_re[0], mass_ratio, 1e-9);
+        if (linear)
+            CHECK_CLOSE(info.lambda_re[0], mass_ratio, 1e-9);
+        else
+            CHECK(info.polished);
         CHECK(a2 < 1.0 && info.gap > 1e-3);
-        CHECK(info.applications < periods); /* the point of the method */
+        if (linear)
+            CHECK(info.applications < periods); /* the point of the method */
     }
     free(q);
+    free(p);
     free(y);
     free(work);
     gp_pi_free(a);
@@ -385,8 +404,9 @@ static void test_classify(void) {
 int main(void) {
     test_classify();
     test_linear_oscillator();
-    test_c3a(0);
-    test_c3a(1);
+    test_c3a("closed-form", 0);
+    test_c3a("closed-form", 1);
+    test_c3a("spline", 0);
     test_period2_operator();
     return gp_test_finish("test_steady");
 }

@@ -24,7 +24,8 @@
 
 typedef struct gp_steady_opts {
     double tol;          /* target residual ||P p - lambda_1 p||_1 / ||p||_1 (default 1e-10) */
-    int nev;             /* eigenvalues wanted, largest modulus first (default 4, 2..8) */
+    int nev;             /* eigenvalues wanted, largest modulus first (default 2, 2..7; a
+                            complex pair at the end may add one) */
     int ncv;             /* Arnoldi basis size (0: automatic, max(2 nev + 1, 20), at most n) */
     int max_restarts;    /* ARPACK restarts (default 300) */
     double gap_min;      /* fall back to stepping when 1 - |lambda_2| / |lambda_1| is below
@@ -37,6 +38,10 @@ typedef struct gp_steady_opts {
     long fallback_periods; /* stepping fallback: at most this many periods (default 2000) */
     int start_periods;   /* periods stepped (linearly) from pi's density to make the Arnoldi
                             start vector (default 1; 0: pi's density itself) */
+    long polish_periods; /* when the clipped eigenvector's residual is above tol (the spline
+                            scheme's clipping makes its steps nonlinear), step at most this
+                            many periods with the scheme's own steps from it (default 300;
+                            0: never) */
     gp_progress progress;  /* called after every application of P (done, total estimate) */
 } gp_steady_opts;
 
@@ -49,8 +54,8 @@ typedef struct gp_steady_info {
     int n_lambda;
     double gap;          /* 1 - |lambda_2| / |lambda_1| (NaN if lambda_2 is unknown) */
     double residual;     /* ||P p - lambda_1 p||_1 / ||p||_1 of the density returned (computed
-                            after the solve, by one more application of P); after a fall-back:
-                            of the last stepped period, with lambda_1 its mass ratio */
+                            after the solve, by one more application of P); after a fall-back
+                            or a polish: of the last stepped period, lambda_1 its mass ratio */
     double start_residual; /* the same of pi's density before the solve (where stepping
                               would start) */
     double stepping_periods; /* periods of plain stepping the same residual would need, from
@@ -58,6 +63,7 @@ typedef struct gp_steady_info {
     long applications;   /* applications of P (one period of steps each), all included */
     int period2;         /* 1: near-period-2T response detected (lambda_2 ~ -|lambda_1|) */
     int fell_back;       /* 1: the gap was too small (or ARPACK failed): stepped instead */
+    int polished;        /* 1: the clipped eigenvector was stepped on (polish_periods) */
     double mass_loss;    /* 1 - lambda_1: probability leaving the box per period */
     double clipped;      /* mass of the negative values clipped from the eigenvector (before
                             scaling to mass 1, relative to its L1 norm) */

@@ -24,7 +24,7 @@
 void gp_steady_opts_default(gp_steady_opts *o) {
     memset(o, 0, sizeof *o);
     o->tol = 1e-10;
-    o->nev = 4;
+    o->nev = 2;
     o->ncv = 0;
     o->max_restarts = 300;
     o->gap_min = 1e-3;
@@ -32,6 +32,7 @@ void gp_steady_opts_default(gp_steady_opts *o) {
     o->period2_gap = 0.05;
     o->fallback_periods = 2000;
     o->start_periods = 1;
+    o->polish_periods = 300;
 }
 
 /* One period from the current phase of pi: in -> out (distinct), work 2n. */
@@ -149,12 +150,13 @@ static gp_status period(solve *s, const double *x, double *y, int linear, gp_err
  * ||P p - lambda p||_1 / ||p||_1 (lambda the period's mass ratio) is below tol or
  * fallback_periods have passed; p is rescaled to mass 1 every period (the steps are
  * positively homogeneous: this changes nothing but the scale). */
-static gp_status step_to_steady(solve *s, double *p, double *y, gp_error *err) {
+static gp_status step_to_steady(solve *s, double *p, double *y, long max_periods, long *periods,
+                                gp_error *err) {
     gp_steady_info *info = s->info;
     double res = INFINITY;
     long k = 0;
-    s->expected = info->applications + s->o->fallback_periods;
-    for (k = 0; k < s->o->fallback_periods; k++) {
+    s->expected = info->applications + max_periods;
+    for (k = 0; k < max_periods; k++) {
         gp_status st = period(s, p, y, 0, err);
         if (st != GP_OK)
             return st;
@@ -172,8 +174,7 @@ static gp_status step_to_steady(solve *s, double *p, double *y, gp_error *err) {
         }
     }
     info->residual = res;
-    say(info, "stepped %ld periods to residual %.3g%s", k, res,
-        res <= s->o->tol ? "" : " (not converged: more than fallback_periods needed)");
+    *periods = k;
     return GP_OK;
 }
 
@@ -296,6 +297,7 @@ static gp_status check_opts(const gp_steady_opts *o, int n, gp_error *err) {
         return gp_error_set(err, GP_ERR_INVALID,
                             "steady state: %d points are too few for %d eigenvalues", n, o->nev);
     if (o->ncv < 0 || o->max_restarts < 1 || o->fallback_periods < 1 || o->start_periods < 0 ||
+        o->polish_periods < 0 ||
         !(o->gap_min >= 0.0) || !(o->period2_gap >= 0.0))
         return gp_error_set(err, GP_ERR_INVALID,
                             "steady state: bad options (ncv %d, max_restarts %d, fallback_periods "
@@ -409,16 +411,31 @@ gp_status gp_pi_steady(gp_pi *pi, const gp_steady_opts *o, gp_steady_info *info,
     }
     if (fall_back) {
         info->fell_back = 1;
-        say(info, "fell back to stepping");
-        st = step_to_steady(&s, p, y, err);
+        long k = 0;
+        st = step_to_steady(&s, p, y, o->fallback_periods, &k, err);
         if (st != GP_OK)
             goto done;
+        say(info, "fell back to stepping: %ld periods to residual %.3g%s", k, info->residual,
+            info->residual <= o->tol ? "" : " (not converged within fallback_periods)");
         memcpy(vec, p, (size_t)n * sizeof *vec);
     } else {
         st = period(&s, vec, y, 1, err);
         if (st != GP_OK)
             goto done;
         info->residual = residual_of(s.w, y, vec, lambda1, n);
+        if (!(info->residual <= o->tol) && o->polish_periods > 0) {
+            /* the scheme's steps are not linear (clipping): their fixed point differs from
+             * the linear eigenvector by about the clipped mass; step to it from there */
+            double linear_res = info->residual;
+            long k = 0;
+            info->polished = 1;
+            st = step_to_steady(&s, vec, y, o->polish_periods, &k, err);
+            if (st != GP_OK)
+                goto done;
+            say(info, "residual %.3g after clipping %.3g of negative values: polished by %ld "
+                      "stepped periods to %.3g",
+                linear_res, info->clipped, k, info->residual);
+        }
         if (!(info->residual <= o->tol))
             say(info, "residual %.3g above the target %.3g", info->residual, o->tol);
     }

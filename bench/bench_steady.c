@@ -1,0 +1,176 @@
+/* Benchmark of the periodic steady state (issue 9, point 1; steady.h): C3a (SPEC 2.2) at
+ * its case grid and step (examples/c3a.ini: closed-form scheme, 50 x 36 cells of 2 x 2
+ * Gauss points, dt = T/12), the steady density by ARPACK against plain stepping from the
+ * case's initial density until the same residual ||P p - lambda p||_1 / ||p||_1 <= 1e-10
+ * (lambda: the period's mass ratio for stepping, lambda_1 for Arnoldi; the box loses a
+ * little probability every period, so lambda = 1 could never be reached), the stepping
+ * residual checked after every period from the density one period before (no extra
+ * application). Applications of P (one period each), wall time of the solve alone
+ * (operators planned beforehand: both methods use the same ones) and with the planning,
+ * the ratio stepping / Arnoldi. Arnoldi variants: the defaults (nev 4, ncv 20, one stepped
+ * period as the start vector), fewer eigenvalues and a smaller basis, a start after a few
+ * stepped periods. Also the spline scheme on the same cells and C3b (Omega = 0.75, two
+ * coexisting periodic solutions). Prints markdown. */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "gearpi/steady.h"
+#include "timing.h"
+
+typedef struct bcase {
+    const char *name;
+    const char *scheme;
+    double omega, S0;
+} bcase;
+
+typedef struct variant {
+    const char *name;
+    int nev, ncv, start;
+} variant;
+
+static gp_pi *make(const bcase *bc, double *T, gp_error *err) {
+    gp_pi_problem pb;
+    memset(&pb, 0, sizeof pb);
+    pb.model = bench_c3a_model();
+    pb.model.omega = bc->omega;
+    pb.D = bench_two_pi * bc->S0;
+    pb.x_lo = -1.8, pb.x_hi = 3.2, pb.cells_x = 50;
+    pb.v_lo = -1.8, pb.v_hi = 1.8, pb.cells_v = 36;
+    pb.points = 2;
+    pb.mean_x = 1.1, pb.var_x = 0.04, pb.var_v = 0.04;
+    gp_pi_opts o;
+    gp_pi_opts_default(&o);
+    snprintf(o.scheme, sizeof o.scheme, "%s", bc->scheme);
+    *T = gp_model_period(&pb.model);
+    o.dt = *T / 12.0;
+    gp_pi *pi = NULL;
+    if (gp_pi_create(&pi, &pb, &o, 0.0, err) != GP_OK)
+        return NULL;
+    return pi;
+}
+
+/* Plain stepping until the period residual is <= tol: periods, residual, wall (solve) */
+static int stepping(gp_pi *pi, double tol, long *periods, double *res, double *wall,
+                    gp_error *err) {
+    int n = gp_pi_n_points(pi);
+    const double *w = gp_pi_points_w(pi);
+    double *prev = malloc((size_t)n * sizeof *prev);
+    if (!prev)
+        return 1;
+    double w0 = bench_wall();
+    *res = INFINITY;
+    long k = 0;
+    for (; k < 5000 && *res > tol; k++) {
+        memcpy(prev, gp_pi_density(pi), (size_t)n * sizeof *prev);
+        for (int s = 0; s < 12; s++)
+            if (gp_pi_step(pi, err) != GP_OK) {
+                free(prev);
+                return 1;
+            }
+        const double *p = gp_pi_density(pi);
+        double m0 = 0.0, m1 = 0.0, d = 0.0, l = 0.0;
+        for (int i = 0; i < n; i++)
+            m0 += w[i] * prev[i], m1 += w[i] * p[i];
+        for (int i = 0; i < n; i++)
+            d += w[i] * fabs(p[i] - m1 / m0 * prev[i]), l += w[i] * fabs(prev[i]);
+        *res = d / l;
+    }
+    *wall = bench_wall() - w0;
+    *periods = k;
+    free(prev);
+    return 0;
+}
+
+static int run_case(const bcase *bc) {
+    static const variant variants[] = {
+        {"Arnoldi, defaults (nev 4, ncv 20, start: 1 period)", 4, 0, 1},
+        {"Arnoldi, nev 2, ncv 20", 2, 20, 1},
+        {"Arnoldi, nev 2, ncv 10", 2, 10, 1},
+        {"Arnoldi, nev 2, ncv 6", 2, 6, 1},
+        {"Arnoldi, nev 2, ncv 10, start: 5 periods", 2, 10, 5},
+        {"Arnoldi, nev 4, ncv 40", 4, 40, 1},
+    };
+    const double tol = 1e-10;
+    gp_error err;
+    gp_error_clear(&err);
+    double T;
+    /* stepping on its own engine: planning happens during the first period */
+    gp_pi *ps = make(bc, &T, &err);
+    long periods = 0;
+    double res = NAN, wall_step = NAN;
+    if (!ps || stepping(ps, tol, &periods, &res, &wall_step, &err)) {
+        fprintf(stderr, "bench_steady: %s stepping: %s\n", bc->name, err.message);
+        gp_pi_free(ps);
+        return 1;
+    }
+    gp_pi_stats st;
+    gp_pi_get_stats(ps, &st);
+    double plan = st.plan_seconds, solve_step = wall_step - plan;
+    int n = gp_pi_n_points(ps);
+    printf("| %s, %s, %d points | plain stepping | %ld | %.2g | %.3f | %.3f | 1 | |\n",
+           bc->name, bc->scheme, n, periods, res, solve_step, wall_step);
+    gp_pi_free(ps);
+
+    gp_pi *pa = make(bc, &T, &err);
+    if (!pa) {
+        fprintf(stderr, "bench_steady: %s: %s\n", bc->name, err.message);
+        return 1;
+    }
+    double *p0 = malloc((size_t)n * sizeof *p0), *y = malloc((size_t)n * sizeof *y);
+    double *work = malloc(2 * (size_t)n * sizeof *work);
+    memcpy(p0, gp_pi_density(pa), (size_t)n * sizeof *p0);
+    /* plan every phase first (one period on a scratch copy): the variants share them */
+    double w0 = bench_wall();
+    if (gp_pi_apply_period(pa, p0, y, work, &err) != GP_OK) {
+        fprintf(stderr, "bench_steady: %s: %s\n", bc->name, err.message);
+        return 1;
+    }
+    double plan_a = bench_wall() - w0;
+    for (size_t v = 0; v < sizeof variants / sizeof variants[0]; v++) {
+        gp_steady_opts so;
+        gp_steady_opts_default(&so);
+        so.tol = tol;
+        so.nev = variants[v].nev;
+        so.ncv = variants[v].ncv;
+        so.start_periods = variants[v].start;
+        gp_steady_info info;
+        if (gp_pi_set_density(pa, p0, &err) != GP_OK || gp_pi_steady(pa, &so, &info, &err) != GP_OK) {
+            fprintf(stderr, "bench_steady: %s %s: %s\n", bc->name, variants[v].name, err.message);
+            continue;
+        }
+        double a2 = info.n_lambda >= 2 ? hypot(info.lambda_re[1], info.lambda_im[1]) : NAN;
+        printf("| | %s | %ld | %.2g | %.3f | %.3f | %.2f (%.2f in applications) | lambda_1 = "
+               "%.9f, |lambda_2| = %.4f, gap %.3g%s%s |\n",
+               variants[v].name, info.applications, info.residual, info.seconds,
+               info.seconds + plan_a, solve_step / info.seconds,
+               (double)periods / (double)info.applications, info.lambda_re[0], a2, info.gap,
+               info.fell_back ? ", fell back" : "", info.period2 ? ", period 2T" : "");
+    }
+    free(p0);
+    free(y);
+    free(work);
+    gp_pi_free(pa);
+    return 0;
+}
+
+int main(void) {
+    static const bcase cases[] = {
+        {"C3a", "closed-form", 0.85, 0.0009},
+        {"C3a", "spline", 0.85, 0.0009},
+        {"C3b", "closed-form", 0.75, 0.0004},
+    };
+    printf("### Periodic steady state: Arnoldi (ARPACK) vs plain stepping to residual 1e-10\n\n");
+    printf("50 x 36 cells, dt = T/12; threads: OpenMP default. Applications: of the one-period "
+           "operator P (12 steps each); solve: wall seconds with the operators already planned; "
+           "+ planning: with the planning of the 12 phase operators (the same for both); ratio: "
+           "stepping's solve time / this solve time (and stepping's periods / applications).\n\n");
+    printf("| case | method | applications | residual | solve s | + planning s | ratio | notes |\n");
+    printf("|---|---|---|---|---|---|---|---|\n");
+    int rc = 0;
+    for (size_t c = 0; c < sizeof cases / sizeof cases[0]; c++)
+        rc |= run_case(&cases[c]);
+    printf("\n");
+    return rc;
+}
