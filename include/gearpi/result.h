@@ -38,6 +38,19 @@ typedef struct gp_absorb {
     double level;
 } gp_absorb;
 
+/* What the periodic steady state (steady.h) found, for a run started from it. */
+typedef struct gp_result_steady {
+    int on;                 /* 1: the density at the start is the periodic steady state */
+    double lambda1;         /* largest eigenvalue of the one-period operator P (1 - the mass
+                               lost per period) */
+    double lambda2_re, lambda2_im; /* the next eigenvalue (NaN if unknown) */
+    double gap;             /* 1 - |lambda_2| / |lambda_1| */
+    double residual;        /* ||P p - lambda_1 p||_1 / ||p||_1 of the starting density */
+    long applications;      /* applications of P (one period each) */
+    int period2;            /* 1: near-period-2T response (lambda_2 near -lambda_1) */
+    int fell_back;          /* 1: found by stepping (gap below gap_min, or ARPACK failed) */
+} gp_result_steady;
+
 /* Uniform display grid of nx x nv bins over the box; bin centres lo + (i + 1/2) h. */
 typedef struct gp_display {
     int nx, nv;
@@ -111,6 +124,9 @@ typedef struct gp_result {
     gp_absorb absorb;
     int n_survival;
     double *survival_t, *survival, *first_passage, *survival_se, *first_passage_se;
+    /* Periodic steady state (steady.h): steady.on when the run started from it (gearpi pi
+     * --steady), with what the eigenvalue solve found. */
+    gp_result_steady steady;
 } gp_result;
 
 /* Allocate the arrays of a result: n_frames frames on display d, each with joint and

@@ -357,6 +357,18 @@ static void read_root(reader *rd, hid_t file, gp_result *r) {
     r->case_text = case_text(rd, file);
     if (!rd->failed && H5Aexists(file, "warnings") > 0) /* optional: absent when none */
         r->warnings = attr_string(rd, file, "/", "warnings");
+    if (!rd->failed && H5Aexists(file, "steady") > 0) { /* optional: periodic steady state */
+        gp_result_steady *s = &r->steady;
+        s->on = (int)attr_integer(rd, file, "/", "steady", 0, 1);
+        s->lambda1 = attr_double(rd, file, "/", "steady_lambda1");
+        s->lambda2_re = attr_double(rd, file, "/", "steady_lambda2_re");
+        s->lambda2_im = attr_double(rd, file, "/", "steady_lambda2_im");
+        s->gap = attr_double(rd, file, "/", "steady_gap");
+        s->residual = attr_double(rd, file, "/", "steady_residual");
+        s->applications = (long)attr_integer(rd, file, "/", "steady_applications", 0, LONG_MAX);
+        s->period2 = (int)attr_integer(rd, file, "/", "steady_period2", 0, 1);
+        s->fell_back = (int)attr_integer(rd, file, "/", "steady_fell_back", 0, 1);
+    }
     if (!rd->failed && !(isfinite(r->period) && r->period > 0))
         rfail(rd, GP_ERR_IO, "attribute 'period' of / is %g, not a positive number", r->period);
 }

@@ -264,6 +264,18 @@ static void write_root(writer *w, hid_t file, const gp_result *r) {
     attr_string(w, file, "/", "version", r->version);
     if (r->warnings && r->warnings[0]) /* warnings of the run, one per line (absent: none) */
         attr_string(w, file, "/", "warnings", r->warnings);
+    if (r->steady.on) { /* periodic steady state (steady.h; absent: the run did not use it) */
+        const gp_result_steady *s = &r->steady;
+        attr_int(w, file, "/", "steady", 1);
+        attr_double(w, file, "/", "steady_lambda1", s->lambda1);
+        attr_double(w, file, "/", "steady_lambda2_re", s->lambda2_re);
+        attr_double(w, file, "/", "steady_lambda2_im", s->lambda2_im);
+        attr_double(w, file, "/", "steady_gap", s->gap);
+        attr_double(w, file, "/", "steady_residual", s->residual);
+        attr_long(w, file, "/", "steady_applications", s->applications);
+        attr_int(w, file, "/", "steady_period2", s->period2);
+        attr_int(w, file, "/", "steady_fell_back", s->fell_back);
+    }
     if (r->case_text && strlen(r->case_text) < GP_H5_CASE_ATTR_MAX)
         attr_string(w, file, "/", "case", r->case_text);
     else if (r->case_text)
