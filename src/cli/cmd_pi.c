@@ -15,6 +15,7 @@
 
 #include "cli/cli.h"
 #include "cli/commands.h"
+#include "cli/pi_steady.h"
 #include "cli/progress.h"
 #include "cli/resources.h"
 #include "cli/signals.h"
@@ -29,7 +30,7 @@ static void usage(FILE *out) {
     fprintf(out,
             "usage: gearpi pi CASE -o RESULT.h5 [--set SECTION.KEY=VALUE]... [--threads N]\n"
             "                 [--checkpoint FILE [--checkpoint-every K]] [--resume FILE]\n"
-            "                 [--max-memory SIZE] [--dry-run]\n"
+            "                 [--max-memory SIZE] [--dry-run] [--steady]\n"
             "\n"
             "Evolves the joint density p(x, v, t) of the case's model from the [initial]\n"
             "Gaussian by path integration, p_n(X) = sum_j q(X | X_j) w_j p_{n-1}(X_j), over the\n"
@@ -82,6 +83,20 @@ static void usage(FILE *out) {
             "                   or the available memory (MemAvailable), whichever is less\n"
             "      --dry-run    print the estimated memory and work (points, steps, operator\n"
             "                   entries, multiply-adds) and exit without computing or writing\n"
+            "      --steady     start from the periodic steady state instead of the [initial]\n"
+            "                   Gaussian: the density that repeats every period T, at the phase\n"
+            "                   of [time] start, as the eigenvector for the largest eigenvalue\n"
+            "                   lambda_1 (1 less what leaves the box) of the one-period operator\n"
+            "                   P, by ARPACK's Arnoldi method (docs/STEADY.md); the frames are\n"
+            "                   then steady densities at their phases. Without --set time.end or\n"
+            "                   time.output the run covers one period from the start, with\n"
+            "                   outputs at 0, T/4, T/2, 3T/4 and T after it. Prints lambda_1,\n"
+            "                   |lambda_2|, the gap 1 - |lambda_2|/|lambda_1| (stepping converges\n"
+            "                   like |lambda_2|^k), the residual ||P p - lambda_1 p||_1 and what\n"
+            "                   stepping would need; falls back to stepping when the gap is below\n"
+            "                   1e-3 (a nearly coexisting solution); lambda_2 near -1 means a\n"
+            "                   response that nearly repeats only every 2T. The result records\n"
+            "                   it (attributes steady_*)\n"
             "  -q, --quiet      no summary (warnings are still printed)\n"
             "  -h, --help       this text\n"
             "\n"
@@ -197,7 +212,8 @@ static int refuse_memory(const gp_pi_problem *pb, const gp_pi_resources *e, doub
 }
 
 int gp_cmd_pi(int argc, char **argv) {
-    enum { OPT_SET = 256, OPT_THREADS, OPT_CKPT, OPT_EVERY, OPT_RESUME, OPT_MAXMEM, OPT_DRY };
+    enum { OPT_SET = 256, OPT_THREADS, OPT_CKPT, OPT_EVERY, OPT_RESUME, OPT_MAXMEM, OPT_DRY,
+           OPT_STEADY };
     static const struct option longopts[] = {
         {"out", required_argument, NULL, 'o'},      {"set", required_argument, NULL, OPT_SET},
         {"threads", required_argument, NULL, OPT_THREADS},
@@ -206,12 +222,13 @@ int gp_cmd_pi(int argc, char **argv) {
         {"resume", required_argument, NULL, OPT_RESUME},
         {"max-memory", required_argument, NULL, OPT_MAXMEM},
         {"dry-run", no_argument, NULL, OPT_DRY},    {"quiet", no_argument, NULL, 'q'},
+        {"steady", no_argument, NULL, OPT_STEADY},
         {"help", no_argument, NULL, 'h'},           {NULL, 0, NULL, 0}};
     const char *outpath = NULL, *ckpath = NULL, *resume = NULL;
     gp_cli_sets sets = {0};
     long threads = 0, every = 0;
     double max_memory = 0;
-    int quiet = 0, dry = 0, c;
+    int quiet = 0, dry = 0, steady = 0, c;
     optind = 1;
     while ((c = getopt_long(argc, argv, "o:qh", longopts, NULL)) != -1) {
         switch (c) {
@@ -245,6 +262,7 @@ int gp_cmd_pi(int argc, char **argv) {
             }
             break;
         case OPT_DRY: dry = 1; break;
+        case OPT_STEADY: steady = 1; break;
         case 'h': usage(stdout); return 0;
         default: usage(stderr); return 2;
         }
@@ -269,6 +287,11 @@ int gp_cmd_pi(int argc, char **argv) {
     gp_pi_opts o;
     gp_pi_outputs out;
     from_case(&cs, &pb, &o, &out);
+    gp_cli_steady sd; /* --steady (pi_steady.c) */
+    if (steady && gp_cli_steady_setup(&sd, &cs, &sets, &out)) {
+        gp_case_free(&cs);
+        return 1;
+    }
     o.threads = (int)threads;
     double period = gp_model_period(&cs.model);
     gp_error err;
@@ -317,7 +340,8 @@ int gp_cmd_pi(int argc, char **argv) {
     gp_cli_signals_install();
     gp_result r;
     gp_pi_stats stats;
-    gp_status st = gp_pi_run_checkpointed(&pb, &o, &out, &chk, &r, &stats, &err);
+    gp_status st = gp_pi_run_prepared(&pb, &o, &out, &chk, steady ? gp_cli_steady_prepare : NULL,
+                                      &sd, &r, &stats, &err);
     double wall = gp_cli_progress_finish(&prog);
     int sig = gp_cli_signal_caught();
     gp_cli_signals_restore();
@@ -340,6 +364,11 @@ int gp_cmd_pi(int argc, char **argv) {
         return gp_cli_fail(CMD, &err);
     }
     r.wall_seconds = wall;
+    if (steady && gp_cli_steady_record(&sd, &r, &err) != GP_OK) {
+        gp_result_free(&r);
+        gp_case_free(&cs);
+        return gp_cli_fail(CMD, &err);
+    }
     snprintf(r.noise_given, sizeof r.noise_given, "%s",
              cs.noise.given == GP_NOISE_GIVEN_S0 ? "S0" : "D");
     r.noise_given_value = cs.noise.given_value;
@@ -391,6 +420,8 @@ int gp_cmd_pi(int argc, char **argv) {
                     "var_v %.6g)\n",
                     f->t / period, f->mass, f->mean[0], f->mean[1], f->cov[0], f->cov[1], f->cov[2]);
         }
+        if (steady)
+            gp_cli_steady_print(&sd, stderr);
         gp_cli_print_reliability(stderr, &r, cs.model.type);
         fprintf(stderr, "  wrote %s\n", outpath);
     }

@@ -1,0 +1,137 @@
+/* gearpi pi --steady: start the run from the periodic steady state (pi_steady.h). The
+ * density at the start is the eigenvector for the largest eigenvalue of the one-period
+ * operator at the start's phase (gp_pi_steady, steady.h: ARPACK's Arnoldi method); the run
+ * then steps it as usual, so every frame is the steady density at its phase. With no
+ * --set time.end / time.output the run covers one period after the start with outputs at
+ * 0, T/4, T/2, 3T/4 and T after it. Method: docs/STEADY.md. */
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "cli/pi_steady.h"
+#include "cli/signals.h"
+
+/* does --set give section.key? */
+static int set_given(const gp_cli_sets *sets, const char *key) {
+    size_t len = strlen(key);
+    for (int i = 0; sets && i < sets->n; i++)
+        if (strncmp(sets->items[i], key, len) == 0 &&
+            (sets->items[i][len] == '=' || sets->items[i][len] == ' '))
+            return 1;
+    return 0;
+}
+
+int gp_cli_steady_setup(gp_cli_steady *s, const gp_case *c, const gp_cli_sets *sets,
+                        gp_pi_outputs *out) {
+    memset(s, 0, sizeof *s);
+    gp_steady_opts_default(&s->opts);
+    s->period = gp_model_period(&c->model);
+    s->dt = c->time.dt;
+    s->t0 = c->time.start;
+    double ratio = s->period / s->dt;
+    s->steps_per_period = (int)nearbyint(ratio);
+    if (s->steps_per_period < 1 || fabs(ratio - s->steps_per_period) > 1e-9 * ratio) {
+        fprintf(stderr,
+                "gearpi pi: --steady needs a whole number of steps per period: T/dt = %.12g "
+                "(set time.dt = T/m)\n",
+                ratio);
+        return 1;
+    }
+    if (set_given(sets, "time.end") || set_given(sets, "time.output"))
+        return 0;
+    s->default_times = 1;
+    int m = s->steps_per_period, k = 0, last = -1;
+    for (int i = 0; i < GP_CLI_STEADY_PHASES; i++) {
+        int step = (int)lround((double)i * m / (GP_CLI_STEADY_PHASES - 1));
+        if (step == last)
+            continue;
+        s->times[k++] = s->t0 + step * s->dt;
+        last = step;
+    }
+    out->t_end = s->t0 + m * s->dt;
+    out->n_times = k;
+    out->times = s->times;
+    return 0;
+}
+
+static int stop_on_signal(void *ctx, long done, long total, double t, double mass) {
+    (void)ctx, (void)done, (void)total, (void)t, (void)mass;
+    return gp_cli_signal_caught() != 0;
+}
+
+gp_status gp_cli_steady_prepare(void *ctx, gp_pi *pi, gp_error *err) {
+    gp_cli_steady *s = ctx;
+    s->opts.progress.fn = stop_on_signal;
+    s->opts.progress.ctx = NULL;
+    gp_status st = gp_pi_steady(pi, &s->opts, &s->info, err);
+    if (st != GP_OK)
+        return st;
+    s->ran = 1;
+    return GP_OK;
+}
+
+gp_status gp_cli_steady_record(const gp_cli_steady *s, gp_result *r, gp_error *err) {
+    if (!s->ran)
+        return GP_OK;
+    const gp_steady_info *in = &s->info;
+    gp_result_steady *o = &r->steady;
+    o->on = 1;
+    o->lambda1 = in->n_lambda >= 1 ? in->lambda_re[0] : NAN;
+    o->lambda2_re = in->n_lambda >= 2 ? in->lambda_re[1] : NAN;
+    o->lambda2_im = in->n_lambda >= 2 ? in->lambda_im[1] : NAN;
+    o->gap = in->gap;
+    o->residual = in->residual;
+    o->applications = in->applications;
+    o->period2 = in->period2;
+    o->fell_back = in->fell_back;
+    if (in->fell_back || in->period2 || !(in->residual <= s->opts.tol)) {
+        char text[400];
+        snprintf(text, sizeof text, "steady state: %s", in->message);
+        return gp_result_add_warning(r, text, err);
+    }
+    return GP_OK;
+}
+
+void gp_cli_steady_print(const gp_cli_steady *s, FILE *out) {
+    if (!s->ran) {
+        fprintf(out, "  steady state: resumed run (the starting density was computed before)\n");
+        return;
+    }
+    const gp_steady_info *in = &s->info;
+    double phase = fmod(s->t0, s->period);
+    fprintf(out, "  periodic steady state at the phase t0 mod T = %.6g (%.4gT), %s:\n", phase,
+            phase / s->period,
+            in->fell_back ? "found by stepping (fall-back)" : "eigenvector of the one-period "
+                                                              "operator P (ARPACK)");
+    if (in->n_lambda >= 1)
+        fprintf(out, "    lambda_1       %.12f  (1 - lambda_1 = %.3g lost per period)\n",
+                in->lambda_re[0], 1.0 - in->lambda_re[0]);
+    if (in->n_lambda >= 2) {
+        double a2 = hypot(in->lambda_re[1], in->lambda_im[1]);
+        fprintf(out, "    |lambda_2|     %.6f  (lambda_2 = %.6g%+.6gi)\n", a2, in->lambda_re[1],
+                in->lambda_im[1]);
+        fprintf(out, "    gap            %.4g  (1 - |lambda_2|/|lambda_1|; below %.3g: fall back "
+                     "to stepping)\n",
+                in->gap, s->opts.gap_min);
+    }
+    fprintf(out, "    residual       %.3g  (||P p - lambda_1 p||_1 / ||p||_1; target %.3g)\n",
+            in->residual, s->opts.tol);
+    fprintf(out, "    applications   %ld of P (%d steps each)%s\n", in->applications,
+            s->steps_per_period, in->polished ? ", polish by stepping included" : "");
+    fprintf(out, "    seconds        %.3f  (planning the %d phase operators included)\n",
+            in->seconds, s->steps_per_period);
+    if (isfinite(in->stepping_periods))
+        fprintf(out, "    stepping       would need about %.0f periods from the initial density "
+                     "(start residual %.3g, |lambda_2|^k)\n",
+                ceil(in->stepping_periods), in->start_residual);
+    else if (in->n_lambda >= 2)
+        fprintf(out, "    stepping       would not converge (|lambda_2| >= 1)\n");
+    if (in->message[0])
+        fprintf(out, "    note           %s\n", in->message);
+    if (in->period2)
+        fprintf(out, "    period 2T      lambda_2 is close to -1: the random response nearly "
+                     "repeats only every 2T (a near period doubling): from most starts the "
+                     "density alternates between two shapes from one period to the next, and "
+                     "that alternation fades only like |lambda_2|^k; the density shown is the "
+                     "T-periodic one\n");
+}
