@@ -82,6 +82,22 @@ typedef struct gp_mc_opts {
     /* Resume (optional): continue from this state of a run with the same options (not
      * owned; read during gp_mc_run). */
     const gp_mc_snapshot *resume;
+    /* Reliability (reliability.h; counting in src/mc/tally.c). reliability = 1: count per
+     * sample the crossings of x = +-1 (backlash models) or the wall impacts (rattle) in the
+     * window (t - rate_window, t] of every output time t and over the last whole period of
+     * the run (T rounded to whole steps), and fill gp_frame.reliability, impact_speed(_hi)
+     * and gp_result.period_reliability, with per-sample standard errors. Counting does not
+     * change the paths. Not with snapshot or resume (the checkpoint does not hold it). */
+    int reliability;
+    double rate_window; /* > 0, rounded to whole steps (at least one); 0: T/12 */
+    /* First passage: a sample entering absorb's region is absorbed (no statistic counts it
+     * from then on); gp_result gets the survival and the first-passage-time density at the
+     * records: every record_dt (rounded to whole steps; 0: every step) and at the end. */
+    gp_absorb absorb;
+    double record_dt;
+    int absorb_discrete; /* 1: the region is checked at the records only (as a PI run at its
+                            steps); 0: after every step and inside it (the crossing located
+                            by the event path, or the Hermite interpolant of x) */
 } gp_mc_opts;
 
 #define GP_MC_MAX_COARSEN 10
@@ -90,7 +106,8 @@ typedef struct gp_mc_opts {
 
 /* Defaults: D 0, mean 0, var 0, 1e5 samples, dt 0 (must be set), t_start 0, no outputs,
  * seed 1, threads 0, chatter_time 1e-9, stick_speed 1e-12, escape 1e3, display 64 x 64 on
- * [-2, 2]^2, no progress, coarsen 0. The model is zeroed (must be set). */
+ * [-2, 2]^2, no progress, coarsen 0, no reliability counting, rate_window 0 (T/12), no
+ * absorption, record_dt 0, absorb_discrete 0. The model is zeroed (must be set). */
 void gp_mc_opts_default(gp_mc_opts *o);
 
 /* Counts of what happened in a run (or a gp_mc_paths call), summed over all samples. */

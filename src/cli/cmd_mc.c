@@ -110,6 +110,13 @@ static void from_case(const gp_case *c, gp_mc_opts *o) {
                               fmax(fabs(c->grid.v.lo), fabs(c->grid.v.hi)));
     if (o->escape <= 10.0 * reach)
         o->escape = 10.0 * reach;
+    /* reliability counts in the window of [mc] rate_window (default: the PI step [time] dt,
+     * the resolution in time of the path-integration quantities they are compared with);
+     * first passage with [reliability] absorb, recorded every PI step */
+    o->reliability = 1;
+    o->rate_window = c->mc.rate_window > 0 ? c->mc.rate_window : c->time.dt;
+    o->absorb = c->reliability.absorb;
+    o->record_dt = c->time.dt;
 }
 
 static void summary(const gp_case *cs, const gp_mc_opts *o, const gp_result *r,
@@ -298,6 +305,10 @@ int gp_cmd_mc(int argc, char **argv) {
     gp_error_clear(&err);
     checkpointer cp = {ckpath, cs.text, -1, 0, 0};
     if (ckpath) {
+        if (!quiet && !dry)
+            fprintf(stderr, "gearpi " CMD ": note: a checkpointed run has no reliability "
+                            "counts (the checkpoint does not hold them)\n");
+        o.reliability = 0; /* a checkpointed run cannot count (mc.h) */
         o.snapshot = write_checkpoint;
         o.snapshot_ctx = &cp;
         o.snapshot_every = every ? every : 16;

@@ -43,14 +43,15 @@ static inline int in_box(const gp_display *b, double x, double v) {
     return x >= b->x_lo && x <= b->x_hi && v >= b->v_lo && v <= b->v_hi;
 }
 
-void gp_mc_acc_block(gp_mc_acc *a, int out, int chunk, const double *x, const double *v, int n) {
+void gp_mc_acc_block(gp_mc_acc *a, int out, int chunk, const double *x, const double *v,
+                     const int8_t *skip, int n) {
     const gp_display *b = &a->box;
     gp_mc_chunk_acc *ch = &a->chunks[(size_t)out * (size_t)a->n_chunks + (size_t)chunk];
     if (!ch->have_shift) {
         double sx = 0.0, sv = 0.0;
         long m = 0;
         for (int j = 0; j < n; j++)
-            if (in_box(b, x[j], v[j])) {
+            if ((!skip || !skip[j]) && in_box(b, x[j], v[j])) {
                 sx += x[j];
                 sv += v[j];
                 m++;
@@ -66,7 +67,7 @@ void gp_mc_acc_block(gp_mc_acc *a, int out, int chunk, const double *x, const do
     long m = 0, reg[GP_N_REGIONS] = {0, 0, 0};
     for (int j = 0; j < n; j++) {
         const double X = x[j], V = v[j];
-        if (!in_box(b, X, V))
+        if ((skip && skip[j]) || !in_box(b, X, V))
             continue;
         m++;
         reg[(X < -1.0) ? GP_REGION_BACK : (X > 1.0) ? GP_REGION_DRIVE : GP_REGION_SEPARATED]++;

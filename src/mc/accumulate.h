@@ -31,9 +31,11 @@ gp_status gp_mc_acc_create(gp_mc_acc *a, const gp_display *box, int n_out, int n
                            gp_error *err);
 void gp_mc_acc_free(gp_mc_acc *a);
 
-/* Add the n samples (x, v) of one block to output out of chunk `chunk`. The blocks of a
- * chunk must be added in their order by one thread; different chunks may run in parallel. */
-void gp_mc_acc_block(gp_mc_acc *a, int out, int chunk, const double *x, const double *v, int n);
+/* Add the n samples (x, v) of one block to output out of chunk `chunk`, leaving out those
+ * with skip[j] != 0 (skip may be NULL). The blocks of a chunk must be added in their order
+ * by one thread; different chunks may run in parallel. */
+void gp_mc_acc_block(gp_mc_acc *a, int out, int chunk, const double *x, const double *v,
+                     const int8_t *skip, int n);
 
 /* Merge the chunks in order and fill frame f (arrays allocated, with standard errors) for
  * a run of `samples` samples. */

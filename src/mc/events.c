@@ -15,7 +15,8 @@
  * v = 0). A stuck sample stays while the force at rest presses into the wall; it is released at the
  * instant that force turns into the gap (located by bisection), the noise of the stuck part being
  * absorbed by the wall. At most GP_MC_EVENT_CAP events per step: beyond, the sample sticks if it is
- * on a wall, and otherwise keeps the state. */
+ * on a wall, and otherwise keeps the state. The crossings of x = +-1 and the impacts are logged
+ * with their speed |v| at the located instant, for the reliability counts (tally.c). */
 #include "mc/mc_impl.h"
 
 #include <math.h>
@@ -26,6 +27,7 @@ typedef struct {
     uint64_t sample;
     int draws;
     gp_mc_counts *cnt;
+    gp_mc_log *log; /* the events met, for the reliability counts (or NULL) */
 } event_ctx;
 
 /* A fresh standard normal for the next split of this step. */
@@ -273,6 +275,10 @@ static void piecewise_advance(event_ctx *e, double kappa, double a, double b, do
         w -= w1;
         forced = to;
         e->cnt->crossings++;
+        if (r == 1)
+            gp_mc_log_add(e->log, GP_MC_EV_SEPARATION, fabs(vt));
+        else if (r == 0)
+            gp_mc_log_add(e->log, to == 1 ? GP_MC_EV_RECONTACT : GP_MC_EV_BACK, fabs(vt));
     }
 }
 
@@ -309,6 +315,7 @@ static void wall_contact(event_ctx *e, double t, int w, gp_state *s) {
     const gp_mc_ctx *c = e->c;
     s->x = (double)w;
     if (w * s->v > 0.0) {
+        gp_mc_log_add(e->log, w < 0 ? GP_MC_EV_WALL_LO : GP_MC_EV_WALL_HI, fabs(s->v));
         s->v = -c->m.restitution * s->v;
         e->cnt->impacts++;
     }
@@ -407,8 +414,8 @@ static void rattle_advance(event_ctx *e, double a, double b, double w, gp_state 
 }
 
 void gp_mc_event_step(const gp_mc_ctx *c, const gp_mc_step *st, uint64_t sample, double z,
-                      gp_state *s, gp_mc_counts *cnt) {
-    event_ctx e = {.c = c, .st = st, .sample = sample, .draws = 0, .cnt = cnt};
+                      gp_state *s, gp_mc_counts *cnt, gp_mc_log *log) {
+    event_ctx e = {.c = c, .st = st, .sample = sample, .draws = 0, .cnt = cnt, .log = log};
     const double h = c->h;
     const double w = sqrt(h) * z;
     cnt->event_steps++;

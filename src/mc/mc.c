@@ -29,7 +29,18 @@
  * Conventions of the result: densities are counts / (N * bin area) on the display grid,
  * whose bounds are also the box of the mass; mean and covariance are those of the samples
  * inside the box (as the path-integration moments, normalised by the mass in box), the
- * covariance with the n - 1 denominator; region masses count samples inside the box. */
+ * covariance with the n - 1 denominator; region masses count samples inside the box.
+ *
+ * Reliability (o->reliability, tally.c): the events met by each sample -- the crossings of
+ * x = +-1 located inside the step by the event path (piecewise), the wall impacts (rattle),
+ * the sign changes of x -+ 1 between step ends (smooth: it has no event path) -- are counted
+ * per sample in the window (t - W, t] of each output and over the last whole period; the
+ * fast kernels are unchanged (a step they take meets no crossing, by their margin test), so
+ * the paths and every other statistic are bit for bit those of a run without counting.
+ * First passage (o->absorb): a sample entering the region is absorbed: it is still advanced
+ * (its path is its own) but no statistic counts it after that step; entering is seen at the
+ * step end, as a crossing into the region located by the event path, or as the Hermite
+ * interpolant of x over the step reaching the region (discrete mode: at the records only). */
 #include "gearpi/mc.h"
 
 #include <math.h>
@@ -117,6 +128,17 @@ static gp_status setup(const gp_mc_opts *o, gp_mc_ctx *c, gp_error *err) {
                             "mc: step dt = %g must be shorter than each stiffness phase "
                             "(%g and %g)",
                             o->dt, m->duty * T, (1.0 - m->duty) * T);
+    if (!(o->rate_window >= 0.0) || !isfinite(o->rate_window) || !(o->record_dt >= 0.0) ||
+        !isfinite(o->record_dt))
+        return gp_error_set(err, GP_ERR_INVALID,
+                            "mc: rate_window %g and record_dt %g must be finite and >= 0",
+                            o->rate_window, o->record_dt);
+    if (o->absorb.active && !isfinite(o->absorb.level))
+        return gp_error_set(err, GP_ERR_INVALID, "mc: the absorbing level is not finite");
+    if ((o->reliability || o->absorb.active) && (o->snapshot || o->resume))
+        return gp_error_set(err, GP_ERR_INVALID,
+                            "mc: reliability counts and first passage cannot be checkpointed "
+                            "(the checkpoint does not hold them): run without checkpoints");
     if (m->type == GP_MODEL_RATTLE && !(fabs(o->mean[0]) <= 1.0))
         return gp_error_set(err, GP_ERR_INVALID,
                             "mc: rattle model: initial mean x = %g lies outside the gap [-1, 1]",
@@ -184,9 +206,20 @@ typedef struct work {
     int8_t *stuck;
     int *list;
     long group; /* counter group (4 steps) held in z, -1: none */
+    /* reliability and first passage (reliability_alloc) */
+    double *xp, *vp;     /* states before the step */
+    int8_t *absorbed;    /* sample absorbed */
+    int8_t *entered;     /* the event path met a crossing into the absorbing region */
+    gp_mc_tally_block tb;
+    gp_mc_log log;
 } work;
 
 static void work_free(work *w) {
+    free(w->xp);
+    free(w->vp);
+    free(w->absorbed);
+    free(w->entered);
+    gp_mc_tally_block_free(&w->tb);
     free(w->x);
     free(w->v);
     for (int i = 0; i < 4; i++)
@@ -214,7 +247,145 @@ static int work_alloc(work *w) {
     return ok;
 }
 
+/* The reliability part of a work (with counting: the block state of tally t). */
+static int reliability_alloc(work *w, const gp_mc_tally *t) {
+    const size_t bytes = GP_MC_BLOCK * sizeof(double);
+    w->xp = aligned_alloc(64, bytes);
+    w->vp = aligned_alloc(64, bytes);
+    w->absorbed = calloc(GP_MC_BLOCK, 1);
+    w->entered = calloc(GP_MC_BLOCK, 1);
+    return w->xp && w->vp && w->absorbed && w->entered && gp_mc_tally_block_alloc(&w->tb, t);
+}
+
 typedef void (*sink_fn)(void *ctx, int out, const work *w, int n);
+
+/* Reliability counting and first passage of a run (NULL in simulate_block: neither). */
+typedef struct reliability_run {
+    gp_mc_tally *t;
+    int counting; /* count crossings and impacts in the windows */
+    gp_absorb absorb;
+    int discrete; /* absorption checked at the records only */
+    int chunk;    /* the chunk of the block being simulated */
+} reliability_run;
+
+static inline int absorbing(const gp_absorb *a, double x) {
+    return a->below ? x < a->level : x > a->level;
+}
+
+/* Whether the cubic Hermite interpolant of x over a step of length h through (x0, v0) and
+ * (x1, v1) enters the absorbing half-plane (its extreme values: ends and critical points). */
+static int hermite_enters(const gp_absorb *a, double x0, double v0, double x1, double v1,
+                          double h) {
+    if (absorbing(a, x0) || absorbing(a, x1))
+        return 1;
+    const double d0 = h * v0, d1 = h * v1;
+    const double c2 = 3.0 * (x1 - x0) - 2.0 * d0 - d1, c3 = 2.0 * (x0 - x1) + d0 + d1;
+    const double qa = 3.0 * c3, qb = 2.0 * c2, qc = d0; /* H'(s) = qa s^2 + qb s + qc */
+    double r[2];
+    int nr = 0;
+    if (qa != 0.0) {
+        const double disc = qb * qb - 4.0 * qa * qc;
+        if (disc >= 0.0) {
+            const double q = -0.5 * (qb + copysign(sqrt(disc), qb));
+            if (q != 0.0) {
+                r[nr++] = q / qa;
+                r[nr++] = qc / q;
+            }
+        }
+    } else if (qb != 0.0) {
+        r[nr++] = -qc / qb;
+    }
+    for (int i = 0; i < nr; i++)
+        if (r[i] > 0.0 && r[i] < 1.0 && absorbing(a, x0 + r[i] * (d0 + r[i] * (c2 + r[i] * c3))))
+            return 1;
+    return 0;
+}
+
+/* Smooth model: the crossings of x = +-1 between the step ends (linear interpolation of v
+ * at the crossing), as events of the samples j0 .. j1 - 1 not absorbed. */
+static void smooth_crossings_of(reliability_run *R, work *w, int j0, int j1) {
+    for (int j = j0; j < j1; j++) {
+        if (w->absorbed[j])
+            continue;
+        const double x0 = w->xp[j], x1 = w->x[j];
+        if ((x0 >= 1.0) != (x1 >= 1.0)) {
+            const double f = (1.0 - x0) / (x1 - x0);
+            const double sp = fabs(w->vp[j] + f * (w->v[j] - w->vp[j]));
+            gp_mc_tally_event(&w->tb, R->t, j, x1 < 1.0 ? GP_MC_EV_SEPARATION : GP_MC_EV_RECONTACT,
+                              sp);
+        }
+        if (x0 > -1.0 && x1 <= -1.0) {
+            const double f = (-1.0 - x0) / (x1 - x0);
+            gp_mc_tally_event(&w->tb, R->t, j, GP_MC_EV_BACK,
+                              fabs(w->vp[j] + f * (w->v[j] - w->vp[j])));
+        }
+    }
+}
+
+static void smooth_crossings(reliability_run *R, work *w, int n) {
+    for (int j0 = 0; j0 < n; j0 += 64) { /* a branch-free test of 64 samples, then those */
+        const int j1 = (j0 + 64 < n) ? j0 + 64 : n;
+        const double *restrict x0 = w->xp, *restrict x1 = w->x;
+        int any = 0;
+#pragma omp simd reduction(| : any)
+        for (int j = j0; j < j1; j++)
+            any |= ((x0[j] >= 1.0) ^ (x1[j] >= 1.0)) | ((x0[j] > -1.0) & (x1[j] <= -1.0));
+        if (any)
+            smooth_crossings_of(R, w, j0, j1);
+    }
+}
+
+/* Absorption after step k (states at step k + 1; rec is the index of the record interval
+ * that holds step k + 1), then the survival count if step k + 1 is a record. */
+static void absorb_step(reliability_run *R, const gp_mc_ctx *c, work *w, int n, long k,
+                        int rec) {
+    gp_mc_tally *t = R->t;
+    const int is_record = rec < t->n_rec && t->rec_step[rec] == k + 1;
+    uint64_t newly = 0, alive = 0;
+    if (!R->discrete || is_record)
+        for (int j = 0; j < n; j++) {
+            if (w->absorbed[j])
+                continue;
+            const int in = R->discrete ? absorbing(&R->absorb, w->x[j])
+                                       : (w->entered[j] ||
+                                          hermite_enters(&R->absorb, w->xp[j], w->vp[j], w->x[j],
+                                                         w->v[j], c->h));
+            if (in) {
+                w->absorbed[j] = 1;
+                newly++;
+            }
+        }
+    if (newly) {
+#pragma omp atomic update
+        t->absorbed[rec] += newly;
+    }
+    if (!is_record)
+        return;
+    const gp_display *b = &c->box;
+    for (int j = 0; j < n; j++)
+        if (!w->absorbed[j] && w->x[j] >= b->x_lo && w->x[j] <= b->x_hi && w->v[j] >= b->v_lo &&
+            w->v[j] <= b->v_hi)
+            alive++;
+#pragma omp atomic update
+    t->alive[rec] += alive;
+}
+
+/* The events of sample j in this step (w->log): counted, and a crossing into the
+ * absorbing region (x = -1 downwards for x < -1, x = +1 upwards for x > 1) noted. */
+static void dispatch_log(reliability_run *R, work *w, int j) {
+    const gp_mc_log *log = &w->log;
+    if (w->absorbed[j])
+        return;
+    for (int i = 0; i < log->n; i++) {
+        const int kind = log->kind[i];
+        if (R->counting)
+            gp_mc_tally_event(&w->tb, R->t, j, kind, log->speed[i]);
+        if (R->absorb.active &&
+            ((kind == GP_MC_EV_BACK && R->absorb.below && R->absorb.level == -1.0) ||
+             (kind == GP_MC_EV_RECONTACT && !R->absorb.below && R->absorb.level == 1.0)))
+            w->entered[j] = 1;
+    }
+}
 
 static void init_states(const gp_mc_ctx *c, uint64_t first, int n, work *w) {
     gp_mc_normal4_block(&c->rng, 0, GP_MC_STREAM_INITIAL, first, n, w->z[0], w->z[1], w->z[2],
@@ -293,9 +464,24 @@ static int check_finite(const work *w, uint64_t first, int n, long step, fault *
  * Returns 1 with *bad filled if a state is not finite at an output or at the end (with
  * each_step: after any step; then the state before that step is recorded too), else 0. */
 static int simulate_block(const gp_mc_ctx *c, uint64_t first, int n, work *w, sink_fn sink,
-                          void *sink_ctx, gp_mc_counts *cnt, int each_step, fault *bad) {
+                          void *sink_ctx, gp_mc_counts *cnt, int each_step, fault *bad,
+                          reliability_run *R) {
     init_states(c, first, n, w);
     w->group = -1;
+    int rec = 0; /* first-passage record interval of the next step end */
+    if (R) {
+        memset(w->absorbed, 0, (size_t)n);
+        if (R->counting)
+            gp_mc_tally_block_start(&w->tb, n);
+        if (R->absorb.active) { /* the start: absorbed if inside, then record 0 */
+            for (int j = 0; j < n; j++)
+                w->xp[j] = w->x[j], w->vp[j] = w->v[j], w->entered[j] = 0;
+            reliability_run at_start = *R;
+            at_start.discrete = 1;
+            absorb_step(&at_start, c, w, n, -1, 0);
+            rec = 1;
+        }
+    }
     int o = 0;
     while (o < c->n_out && c->out_step[o] == 0)
         sink(sink_ctx, o++, w, n);
@@ -304,6 +490,17 @@ static int simulate_block(const gp_mc_ctx *c, uint64_t first, int n, work *w, si
     for (long k = 0; k < c->n_steps; k++) {
         if (each_step)
             x0 = w->x[0], v0 = w->v[0];
+        if (R) {
+            if (R->counting)
+                gp_mc_tally_step_begin(&w->tb, k);
+            if ((R->counting && c->m.type == GP_MODEL_SMOOTH) ||
+                (R->absorb.active && !R->discrete)) { /* the states before the step */
+                memcpy(w->xp, w->x, (size_t)n * sizeof *w->x);
+                memcpy(w->vp, w->v, (size_t)n * sizeof *w->v);
+            }
+            if (R->absorb.active)
+                memset(w->entered, 0, (size_t)n);
+        }
         const double *z = step_normals(c, k, first, n, w);
         gp_mc_step_prepare(c, k, &st);
         int nl = 0;
@@ -321,10 +518,25 @@ static int simulate_block(const gp_mc_ctx *c, uint64_t first, int n, work *w, si
         for (int i = 0; i < nl; i++) {
             const int j = w->list[i];
             gp_state s = {w->x[j], w->v[j], w->stuck[j]};
-            gp_mc_event_step(c, &st, first + (uint64_t)j, z[j], &s, cnt);
+            w->log.n = 0;
+            gp_mc_event_step(c, &st, first + (uint64_t)j, z[j], &s, cnt, R ? &w->log : NULL);
             w->x[j] = s.x;
             w->v[j] = s.v;
             w->stuck[j] = (int8_t)s.stuck;
+            if (R)
+                dispatch_log(R, w, j);
+        }
+        if (R) {
+            if (R->counting && c->m.type == GP_MODEL_SMOOTH)
+                smooth_crossings(R, w, n);
+            if (R->absorb.active) {
+                absorb_step(R, c, w, n, k, rec);
+                if (rec < R->t->n_rec && R->t->rec_step[rec] == k + 1)
+                    rec++;
+            }
+            if (R->counting)
+                gp_mc_tally_step_end(&w->tb, R->t, k, R->chunk, &c->box, w->x, w->v,
+                                     w->absorbed);
         }
         if ((each_step || (o < c->n_out && c->out_step[o] == k + 1)) &&
             check_finite(w, first, n, k + 1, bad)) {
@@ -356,7 +568,7 @@ static void locate_fault(const gp_mc_ctx *c, fault *f) {
     gp_mc_counts cnt;
     memset(&cnt, 0, sizeof cnt);
     fault g;
-    if (simulate_block(c, f->sample, 1, &w, null_sink, NULL, &cnt, 1, &g))
+    if (simulate_block(c, f->sample, 1, &w, null_sink, NULL, &cnt, 1, &g, NULL))
         *f = g;
     work_free(&w);
 }
@@ -407,11 +619,12 @@ static void fill_stats(gp_mc_stats *s, const gp_mc_counts *a, double samples, lo
 typedef struct {
     gp_mc_acc *acc;
     int chunk;
+    int absorbing; /* leave the absorbed samples out */
 } acc_sink_ctx;
 
 static void acc_sink(void *ctx, int out, const work *w, int n) {
     acc_sink_ctx *s = ctx;
-    gp_mc_acc_block(s->acc, out, s->chunk, w->x, w->v, n);
+    gp_mc_acc_block(s->acc, out, s->chunk, w->x, w->v, s->absorbing ? w->absorbed : NULL, n);
 }
 
 /* ---- snapshots ---------------------------------------------------------------------
@@ -575,6 +788,79 @@ gp_status gp_mc_estimate(const gp_mc_opts *o, gp_mc_resources *res, gp_error *er
     return GP_OK;
 }
 
+/* Steps of a duration: rounded, at least one. */
+static long whole_steps(double duration, double h) {
+    const double k = nearbyint(duration / h);
+    return k < 1.0 ? 1 : (long)k;
+}
+
+/* The counting windows and survival records of a run (tally.c). */
+static gp_status tally_for(const gp_mc_opts *o, const gp_mc_ctx *c, int nchunks, gp_mc_tally *t,
+                           gp_error *err) {
+    const double T = gp_model_period(&o->model);
+    const long len = o->reliability ? whole_steps(o->rate_window > 0.0 ? o->rate_window : T / 12.0,
+                                                  c->h)
+                                    : 1;
+    const long period = o->reliability ? whole_steps(T, c->h) : 0;
+    const long every = o->record_dt > 0.0 ? whole_steps(o->record_dt, c->h) : 1;
+    const double v_max = fmax(fabs(o->display.v_lo), fabs(o->display.v_hi));
+    return gp_mc_tally_create(t, o->reliability ? c->n_out : 0, c->out_step, len, period,
+                              c->n_steps, nchunks, v_max, o->absorb.active, every, err);
+}
+
+/* The reliability quantities and the first-passage records of a finished run into r. */
+static gp_status fill_reliability(const gp_mc_opts *o, const gp_mc_ctx *c, const gp_mc_tally *t,
+                                  gp_result *r, gp_error *err) {
+    const int rattle = o->model.type == GP_MODEL_RATTLE;
+    gp_status st = GP_OK;
+    if (o->reliability) {
+        st = gp_result_alloc_reliability(r, err);
+        if (st != GP_OK)
+            return st;
+        r->rate_window = (double)t->len_steps * c->h;
+        for (int i = 0; i < r->n_frames; i++) {
+            gp_frame *f = &r->frames[i];
+            gp_mc_tally_fill(t, i, o->samples, c->h, rattle, &f->reliability, &f->reliability_se,
+                             f->impact_speed, f->impact_speed_hi);
+            for (int g = 0; g < GP_N_REGIONS; g++) {
+                f->reliability.region[g] = f->region[g];
+                f->reliability_se.region[g] = f->region_se[g];
+            }
+        }
+        if (t->n_win > t->n_out) {
+            const gp_mc_window *w = &t->win[t->n_out];
+            r->has_period_reliability = 1;
+            r->period_t0 = c->t0 + (double)w->begin * c->h;
+            r->period_t1 = c->t0 + (double)w->end * c->h;
+            gp_mc_tally_fill(t, t->n_out, o->samples, c->h, rattle, &r->period_reliability,
+                             &r->period_reliability_se, NULL, NULL);
+        }
+    }
+    if (o->absorb.active) {
+        r->absorb = o->absorb;
+        st = gp_result_alloc_survival(r, t->n_rec, 1, err);
+        if (st != GP_OK)
+            return st;
+        const double N = (double)o->samples;
+        for (int k = 0; k < t->n_rec; k++) {
+            const double tk = c->t0 + (double)t->rec_step[k] * c->h;
+            const double S = (double)t->alive[k] / N;
+            r->survival_t[k] = tk;
+            r->survival[k] = S;
+            r->survival_se[k] = sqrt(S * (1.0 - S) / N);
+            if (k == 0) {
+                r->first_passage[k] = r->first_passage_se[k] = 0.0;
+                continue;
+            }
+            const double dt = (double)(t->rec_step[k] - t->rec_step[k - 1]) * c->h;
+            const double p = (double)t->absorbed[k] / N;
+            r->first_passage[k] = p / dt;
+            r->first_passage_se[k] = sqrt(p * (1.0 - p) / N) / dt;
+        }
+    }
+    return st;
+}
+
 gp_status gp_mc_run(const gp_mc_opts *o, gp_result *r, gp_mc_stats *stats, gp_error *err) {
     memset(r, 0, sizeof *r);
     const double t_begin = omp_get_wtime();
@@ -588,12 +874,17 @@ gp_status gp_mc_run(const gp_mc_opts *o, gp_result *r, gp_mc_stats *stats, gp_er
 
     gp_mc_acc acc;
     st = gp_mc_acc_create(&acc, &o->display, o->n_output, nchunks, err);
+    gp_mc_tally tally;
+    memset(&tally, 0, sizeof tally);
+    const int with_rel = o->reliability || o->absorb.active;
+    if (st == GP_OK && with_rel)
+        st = tally_for(o, &c, nchunks, &tally, err);
     work *works = calloc((size_t)threads, sizeof *works);
     gp_mc_counts *counts = calloc((size_t)threads, sizeof *counts);
     long *next = calloc((size_t)nchunks, sizeof *next);
     int ok = (st == GP_OK) && works && counts && next;
     for (int i = 0; ok && i < threads; i++)
-        ok = work_alloc(&works[i]);
+        ok = work_alloc(&works[i]) && (!with_rel || reliability_alloc(&works[i], &tally));
     gp_mc_counts total;
     memset(&total, 0, sizeof total);
     long done = 0;
@@ -610,6 +901,7 @@ gp_status gp_mc_run(const gp_mc_opts *o, gp_result *r, gp_mc_stats *stats, gp_er
         free(counts);
         free(next);
         gp_mc_acc_free(&acc);
+        gp_mc_tally_free(&tally);
         free(c.out_step);
         return (st != GP_OK) ? st : gp_error_set(err, GP_ERR_NOMEM, "mc: out of memory");
     }
@@ -645,9 +937,12 @@ gp_status gp_mc_run(const gp_mc_opts *o, gp_result *r, gp_mc_stats *stats, gp_er
                     const uint64_t first = (uint64_t)b * GP_MC_BLOCK;
                     const long left = o->samples - (long)first;
                     const int n = (left < GP_MC_BLOCK) ? (int)left : GP_MC_BLOCK;
-                    acc_sink_ctx sc = {&acc, ch};
+                    acc_sink_ctx sc = {&acc, ch, o->absorb.active};
+                    reliability_run rr = {&tally, o->reliability, o->absorb, o->absorb_discrete,
+                                          ch};
                     fault f;
-                    if (simulate_block(&c, first, n, w, acc_sink, &sc, &counts[tid], 0, &f)) {
+                    if (simulate_block(&c, first, n, w, acc_sink, &sc, &counts[tid], 0, &f,
+                                       with_rel ? &rr : NULL)) {
 #pragma omp critical(gp_mc_fault)
                         if (!failed || f.sample < bad.sample) {
                             bad = f;
@@ -690,6 +985,7 @@ gp_status gp_mc_run(const gp_mc_opts *o, gp_result *r, gp_mc_stats *stats, gp_er
             st = gp_error_set(err, GP_ERR_INTERRUPTED, "mc: interrupted after %ld of %ld blocks",
                               done, nblocks);
         }
+        gp_mc_tally_free(&tally);
         gp_mc_acc_free(&acc);
         free(c.out_step);
         return st;
@@ -705,6 +1001,9 @@ gp_status gp_mc_run(const gp_mc_opts *o, gp_result *r, gp_mc_stats *stats, gp_er
         gp_mc_acc_frame(&acc, i, o->samples, f);
         st = gp_result_push_history(r, f->t, f->mass, err);
     }
+    if (st == GP_OK && with_rel)
+        st = fill_reliability(o, &c, &tally, r, err);
+    gp_mc_tally_free(&tally);
     gp_mc_acc_free(&acc);
     free(c.out_step);
     if (st != GP_OK) {
@@ -761,7 +1060,8 @@ gp_status gp_mc_paths(const gp_mc_opts *o, long first, long count, gp_state *sta
         const int n = (count - i < GP_MC_BLOCK) ? (int)(count - i) : GP_MC_BLOCK;
         path_sink_ctx p = {states + (size_t)i * (size_t)o->n_output, o->n_output};
         fault bad;
-        if (simulate_block(&c, (uint64_t)(first + i), n, &w, path_sink, &p, &cnt, 0, &bad)) {
+        if (simulate_block(&c, (uint64_t)(first + i), n, &w, path_sink, &p, &cnt, 0, &bad,
+                           NULL)) {
             work_free(&w);
             locate_fault(&c, &bad);
             st = fault_error(&c, &bad, err);

@@ -10,6 +10,7 @@
 
 #include "gearpi/mc.h"
 #include "mc/normal.h"
+#include "mc/tally.h"
 
 /* Exact propagator over a step h of the linear system x' = v, v' = -kappa x - c v + f(t)
  * (f = c0 + cc cos(Omega t) + cs sin(Omega t)): X(t + h) = P X(t) + offset(t). */
@@ -88,9 +89,10 @@ void gp_mc_fast_smooth(const gp_mc_ctx *c, const gp_mc_step *st, int n, double *
                        const double *z);
 
 /* The step of one sample with its events located inside the step (see events.c):
- * z is the sample's normal of the step, s its state, updated in place. */
+ * z is the sample's normal of the step, s its state, updated in place; the crossings and
+ * impacts met are appended to log (NULL: not logged). */
 void gp_mc_event_step(const gp_mc_ctx *c, const gp_mc_step *st, uint64_t sample, double z,
-                      gp_state *s, gp_mc_counts *cnt);
+                      gp_state *s, gp_mc_counts *cnt, gp_mc_log *log);
 
 /* Brownian bridge: W(theta) given W(tau) = w for a path from 0, with a standard normal xi
  * (0 < theta < tau). */
