@@ -155,6 +155,7 @@ typedef struct {
     int dir;
     double level;
     int side;
+    double eps; /* rounding level of e: only e < -eps counts as outside */
     long *evals;
 } wall_search;
 
@@ -173,7 +174,7 @@ static void wall_eval(const wall_search *w, double sigma, double *e, double *de,
 
 /* de <= 0 at lo and > 0 at hi: e has a minimum inside. Newton's method on de (bisection when
  * it leaves the bracket) until the step is below 1e-11; returns 1 with *s_neg and its state as
- * soon as a point with e < 0 is seen (the minimum is then below the wall), else 0. */
+ * soon as a point with e < -eps is seen (the minimum is then below the wall), else 0. */
 static int dips_below(const wall_search *w, double lo, double dlo, double hi, double dhi,
                       double *s_neg, double *e_neg, double state[2]) {
     double s = lo - dlo * (hi - lo) / (dhi - dlo);
@@ -184,7 +185,7 @@ static int dips_below(const wall_search *w, double lo, double dlo, double hi, do
             return 0;
         double e, de, dde, st[2];
         wall_eval(w, s, &e, &de, &dde, st);
-        if (e < 0.0) {
+        if (e < -w->eps) {
             *s_neg = s;
             *e_neg = e;
             state[0] = st[0];
@@ -207,8 +208,8 @@ static int dips_below(const wall_search *w, double lo, double dlo, double hi, do
     return 0;
 }
 
-/* e >= 0 at lo, e < 0 at hi: the crossing, to a bracket of max(1e-14, 4 ulp); returns the far
- * end (e < 0) and its state (state holds the state at hi on entry). */
+/* e >= -eps at lo, e < -eps at hi: the crossing, to a bracket of max(1e-14, 4 ulp); returns
+ * the far end (e < -eps) and its state (state holds the state at hi on entry). */
 static double solve_exit(const wall_search *w, double lo, double elo, double hi, double ehi,
                          double state[2]) {
     const double tol = fmax(1e-14, 4.0 * (nextafter(hi, INFINITY) - hi));
@@ -228,6 +229,7 @@ static double solve_exit(const wall_search *w, double lo, double elo, double hi,
             break;
         double e, de, dde, st[2];
         wall_eval(w, s, &e, &de, &dde, st);
+        e += w->eps; /* the root of e + eps: the far side of the rounding band */
         if (e < 0.0) {
             hi = s;
             state[0] = st[0];
@@ -251,12 +253,20 @@ int gp_lin_motion_exit(const gp_lin_motion *M, int dir, double span, int n,
                        const gp_lin_wall *walls, double *s_exit, double state[2], long *evals) {
     if (n > 2)
         n = 2;
-    const double step = M->L->step;
+    const gp_lin_piece *L = M->L;
+    const double step = L->step;
+    /* Rounding of x: a few ulp of the terms that make it up, the free part grown by up to
+     * e^{a span} (backwards in time). Near a crossing that starts the piece, e is of that
+     * size and its sign is noise: only e < -eps counts as outside. */
+    const double grow = exp(fmin(L->a * span, 700.0));
+    const double terms = 1.0 + fabs(M->p0) + fabs(M->p1) * span + fabs(M->A) + fabs(M->B) +
+                         (fabs(M->dx) + fabs(M->dv) * fmin(span, 1.0 / L->a)) * grow;
+    const double eps = 8.0 * DBL_EPSILON * terms;
     wall_search ws[2];
     double ea[2], da[2];
     for (int j = 0; j < n; j++) {
         ws[j] = (wall_search){.M = M, .dir = dir, .level = walls[j].level,
-                              .side = walls[j].side, .evals = evals};
+                              .side = walls[j].side, .eps = eps, .evals = evals};
         ea[j] = walls[j].side * (M->x0 - walls[j].level);
         da[j] = dir * walls[j].side * M->v0;
     }
@@ -278,7 +288,7 @@ int gp_lin_motion_exit(const gp_lin_motion *M, int dir, double span, int n,
             eb[j] = walls[j].side * (x - walls[j].level);
             db[j] = dir * walls[j].side * v;
             double hi = -1.0, ehi = 0.0, st[2] = {x, v};
-            if (eb[j] < 0.0) {
+            if (eb[j] < -eps) {
                 hi = sb;
                 ehi = eb[j];
             } else if (da[j] <= 0.0 && db[j] > 0.0) {
@@ -290,7 +300,7 @@ int gp_lin_motion_exit(const gp_lin_motion *M, int dir, double span, int n,
             }
             if (hi < 0.0)
                 continue;
-            const double r = solve_exit(&ws[j], sa, ea[j], hi, ehi, st);
+            const double r = solve_exit(&ws[j], sa, ea[j] + eps, hi, ehi + eps, st);
             if (r < best_s) {
                 best_s = r;
                 best = j;

@@ -56,8 +56,10 @@ typedef struct gp_lin_wall {
  * the walls' functions e = side (x - level) are sampled every L->step; a sign change is
  * bracketed, and so is a minimum of e between samples (a grazing excursion: the zero of e'
  * found by Newton's method, then e there); the crossing is solved by safeguarded Newton
- * steps to a bracket of 1e-14 (or 4 ulp). Returns the index of the wall crossed first, its
- * local time *s_exit (signed) and the state there (strictly outside, e < 0); or -1, with
+ * steps to a bracket of 1e-14 (or 4 ulp). Only e < -eps counts as outside, eps = 8 ulp of the
+ * terms that make up x (near the crossing that starts a piece the sign of e is rounding
+ * noise). Returns the index of the wall crossed first, its local time *s_exit (signed) and
+ * the state there (outside, e < -eps); or -1, with
  * *s_exit = dir span and the state there (or the first non-finite state met). *evals counts
  * the evaluations of the motion (the cost). Missed: a dip below a wall between two samples
  * at which e' has the same sign (two extrema of e within one sampling step). */
