@@ -61,6 +61,7 @@ typedef struct gp_steady_info {
     double stepping_periods; /* periods of plain stepping the same residual would need, from
                                 |lambda_2| (start_residual |lambda_2|^k = tol); informative */
     long applications;   /* applications of P (one period of steps each), all included */
+    int phases;          /* steps in one application of P (1 for an autonomous system) */
     int period2;         /* 1: near-period-2T response detected (lambda_2 ~ -|lambda_1|) */
     int fell_back;       /* 1: the gap was too small (or ARPACK failed): stepped instead */
     int polished;        /* 1: the clipped eigenvector was stepped on (polish_periods) */

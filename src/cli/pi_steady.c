@@ -28,12 +28,12 @@ int gp_cli_steady_setup(gp_cli_steady *s, const gp_case *c, const gp_cli_sets *s
     s->period = gp_model_period(&c->model);
     s->dt = c->time.dt;
     s->t0 = c->time.start;
+    /* a periodic model needs T/dt whole (the engine says so); an autonomous one has a single
+     * operator, and "one period" is then the whole number of steps nearest to T */
     double ratio = s->period / s->dt;
-    s->steps_per_period = (int)nearbyint(ratio);
-    if (s->steps_per_period < 1 || fabs(ratio - s->steps_per_period) > 1e-9 * ratio) {
-        fprintf(stderr,
-                "gearpi pi: --steady needs a whole number of steps per period: T/dt = %.12g "
-                "(set time.dt = T/m)\n",
+    s->steps_per_period = ratio >= 1.5 ? (int)lround(ratio) : 1;
+    if (!(ratio < 1e6)) {
+        fprintf(stderr, "gearpi pi: --steady: T/dt = %.6g steps per period is too many\n",
                 ratio);
         return 1;
     }
@@ -116,10 +116,11 @@ void gp_cli_steady_print(const gp_cli_steady *s, FILE *out) {
     }
     fprintf(out, "    residual       %.3g  (||P p - lambda_1 p||_1 / ||p||_1; target %.3g)\n",
             in->residual, s->opts.tol);
-    fprintf(out, "    applications   %ld of P (%d steps each)%s\n", in->applications,
-            s->steps_per_period, in->polished ? ", polish by stepping included" : "");
-    fprintf(out, "    seconds        %.3f  (planning the %d phase operators included)\n",
-            in->seconds, s->steps_per_period);
+    fprintf(out, "    applications   %ld of P (%d step%s each)%s\n", in->applications,
+            in->phases, in->phases == 1 ? "" : "s",
+            in->polished ? ", polish by stepping included" : "");
+    fprintf(out, "    seconds        %.3f  (planning the %d phase operator%s included)\n",
+            in->seconds, in->phases, in->phases == 1 ? "" : "s");
     if (isfinite(in->stepping_periods))
         fprintf(out, "    stepping       would need about %.0f periods from the initial density "
                      "(start residual %.3g, |lambda_2|^k)\n",

@@ -343,6 +343,7 @@ gp_status gp_pi_steady(gp_pi *pi, const gp_steady_opts *o, gp_steady_info *info,
         return gp_error_set(err, GP_ERR_INVALID,
                             "steady state: needs one operator per phase of the period (T/dt a "
                             "whole number), not per-step operators");
+    info->phases = M;
     gp_status st = check_opts(o, n, err);
     if (st != GP_OK)
         return st;

@@ -1,0 +1,98 @@
+#!/usr/bin/env bash
+# gearpi pi --steady: --help explains it; C3a on a coarse grid (25 x 18 cells, closed-form)
+# from its periodic steady state: the table (lambda_1, |lambda_2|, gap, residual,
+# applications, stepping estimate), the default outputs 0, T/4, T/2, 3T/4, T, the density at
+# T equal to the one at 0 (periodic: that is what it is), the steady density against a long
+# stepped run from the initial Gaussian (60 periods: its residual |lambda_2|^60 ~ 1e-11 for
+# |lambda_2| ~ 0.62, below the tolerance 1e-7 used, each density divided by its mass as the
+# box leaks 1.2e-6 a period), explicit --set time.end/time.output kept, the steady_*
+# attributes in the file; a near-period-2 case (the piecewise model in permanent contact,
+# one step of half a damped natural period): reported with what it means, and as a warning.
+set -u
+: "${GEARPI:?}" "${GP_SOURCE_DIR:?}" "${GP_BUILD_DIR:?}"
+tmp=$(mktemp -d "$GP_BUILD_DIR/cli_steady.XXXXXX")
+trap 'rm -rf "$tmp"' EXIT
+fails=0
+checks=0
+ok() { checks=$((checks + 1)); }
+bad() { checks=$((checks + 1)); fails=$((fails + 1)); echo "FAIL: $*" >&2; }
+CASE="$GP_SOURCE_DIR/examples/c3a.ini"
+SMALL=(--set grid.x=-1.8,3.2,25 --set grid.v=-1.8,1.8,18 --threads 2)
+
+out=$("$GEARPI" pi --help) && ok || bad "--help exit status"
+echo "$out" | grep -q -- "--steady" && echo "$out" | grep -q "eigenvector" && echo "$out" | grep -q "2T" &&
+  ok || bad "--help explains --steady"
+
+"$GEARPI" pi "$CASE" -o "$tmp/s.h5" "${SMALL[@]}" --steady 2>"$tmp/s.err" && ok || bad "steady run: $(cat "$tmp/s.err")"
+for word in "lambda_1" "|lambda_2|" "gap" "residual" "applications" "stepping"; do
+  grep -qF -- "$word" "$tmp/s.err" && ok || bad "table lacks $word: $(cat "$tmp/s.err")"
+done
+res=$(awk '$1 == "residual" { print $2 }' "$tmp/s.err")
+awk -v r="$res" 'BEGIN { exit !(r != "" && r + 0 <= 1e-10) }' && ok || bad "residual $res above 1e-10"
+mom=$("$GEARPI" export "$tmp/s.h5" --what moments) && ok || bad "export moments"
+[ "$(echo "$mom" | wc -l)" = 6 ] && ok || bad "5 output times expected: $mom"
+T=$(awk -F, 'NR == 6 { print $1 }' <<<"$mom")
+echo "$mom" | awk -F, -v T="$T" 'NR > 1 { want = (NR - 2) * T / 4; if ((($1 - want) / T)^2 > 1e-20) bad = 1 } END { exit bad }' &&
+  ok || bad "outputs not at 0, T/4, T/2, 3T/4, T: $mom"
+
+# L1 distance of two native tables (x,v,w,p), each divided by its mass
+l1() {
+  paste -d, "$1" "$2" | awk -F, 'NR > 1 { m1 += $3 * $4; m2 += $7 * $8; w[NR] = $3; a[NR] = $4; b[NR] = $8 }
+    END { d = 0; for (i in w) { t = a[i] / m1 - b[i] / m2; d += w[i] * (t < 0 ? -t : t) } print d }'
+}
+"$GEARPI" export "$tmp/s.h5" --what native --time 0 >"$tmp/p0.csv" && ok || bad "export native at 0"
+"$GEARPI" export "$tmp/s.h5" --what native --time T >"$tmp/pT.csv" && ok || bad "export native at T"
+d=$(l1 "$tmp/p0.csv" "$tmp/pT.csv")
+awk -v d="$d" 'BEGIN { exit !(d <= 1e-9) }' && ok || bad "steady density at T differs from that at 0 by $d"
+
+"$GEARPI" pi "$CASE" -o "$tmp/l.h5" "${SMALL[@]}" --set time.end=60T --set time.output=60T -q 2>"$tmp/l.err" &&
+  ok || bad "long stepping run: $(cat "$tmp/l.err")"
+"$GEARPI" export "$tmp/l.h5" --what native >"$tmp/l.csv" && ok || bad "export long run"
+d=$(l1 "$tmp/p0.csv" "$tmp/l.csv")
+awk -v d="$d" 'BEGIN { exit !(d <= 1e-7) }' && ok || bad "steady vs 60 stepped periods: L1 $d"
+echo "steady vs 60 stepped periods: L1 = $d"
+
+"$GEARPI" pi "$CASE" -o "$tmp/e.h5" "${SMALL[@]}" --steady --set time.end=2T --set "time.output=1.5T,2T" -q 2>/dev/null &&
+  ok || bad "steady with explicit times"
+[ "$("$GEARPI" export "$tmp/e.h5" --what moments | wc -l)" = 3 ] && ok || bad "explicit output times not kept"
+"$GEARPI" export "$tmp/e.h5" --what native --time 2T >"$tmp/e2.csv" && ok || bad "export at 2T"
+d=$(l1 "$tmp/p0.csv" "$tmp/e2.csv")
+awk -v d="$d" 'BEGIN { exit !(d <= 1e-9) }' && ok || bad "steady density at 2T differs from that at 0 by $d"
+
+for a in steady_lambda1 steady_lambda2_re steady_gap steady_residual steady_applications steady_period2; do
+  grep -qa "$a" "$tmp/s.h5" && ok || bad "attribute $a not in the result"
+done
+grep -qa "steady_lambda1" "$tmp/l.h5" && bad "steady attributes in a run without --steady" || ok
+
+# near period 2: u'' + 0.02 u' + (u - 1) = 3 + xi about u = 4, one step dt = pi / omega_d
+cat >"$tmp/p2.ini" <<'EOF'
+[model]
+type = piecewise
+alpha = 0.02
+f0 = 3
+f1 = 0
+omega = 1
+kappa1 = 1
+kappa2 = 1
+[noise]
+D = 0.0016
+[initial]
+mean = 4.3, 0
+var = 0.02, 0.02
+[grid]
+x = 2.6, 5.4, 30
+v = -1.4, 1.4, 30
+points = 2
+[time]
+dt = 3.14175
+end = 3.14175
+[pi]
+scheme = closed-form
+EOF
+"$GEARPI" pi "$tmp/p2.ini" -o "$tmp/p2.h5" --steady --threads 2 2>"$tmp/p2.err" && ok || bad "period-2 run: $(cat "$tmp/p2.err")"
+grep -q "period 2T" "$tmp/p2.err" && grep -q "nearly repeats only every 2T" "$tmp/p2.err" &&
+  ok || bad "period 2T not reported: $(cat "$tmp/p2.err")"
+grep -q "warning: steady state" "$tmp/p2.err" && ok || bad "period 2T not a warning of the result"
+
+echo "cli_steady: $checks checks, $fails failed"
+[ "$fails" -eq 0 ]
