@@ -82,7 +82,7 @@ file(GLOB GP_CLI_TESTS CONFIGURE_DEPENDS tests/cli_*.sh)
 foreach(script ${GP_CLI_TESTS})
   get_filename_component(name ${script} NAME_WE)
   add_test(NAME ${name} COMMAND bash ${script})
-  set_tests_properties(${name} PROPERTIES TIMEOUT 600
+  set_tests_properties(${name} PROPERTIES TIMEOUT 600 SKIP_RETURN_CODE 77
     ENVIRONMENT "GEARPI=$<TARGET_FILE:gearpi>;GP_SOURCE_DIR=${CMAKE_SOURCE_DIR};GP_BUILD_DIR=${CMAKE_BINARY_DIR}")
 endforeach()
 
