@@ -93,6 +93,9 @@ static void usage(FILE *out) {
             "Example: gearpi sweep examples/c3_sweep.ini -o c3-sweep.h5\n"
             "         gearpi sweep examples/c3b.ini -o s.h5 --set sweep.param=model.omega \\\n"
             "                --set sweep.values=0.6:0.9:0.05 --set time.dt=T/12\n");
+    fprintf(out, "\nthis build: MPI %s\n",
+            gp_sweep_mpi_available() ? "enabled (run under mpirun to share the points)"
+                                     : "disabled (every point runs in this process)");
 }
 
 /* The whole text of a file (malloc'ed), or NULL with a message. */
