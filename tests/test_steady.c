@@ -28,6 +28,9 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include <unistd.h>
+
+#include "gearpi/h5.h"
 #include "gearpi/steady.h"
 #include "testutil.h"
 
@@ -401,6 +404,76 @@ static void test_classify(void) {
     CHECK(p2 == 0 && fb == 0);
 }
 
+/* ---- the driver from the steady state, and the result's record ------------------------ */
+
+static gp_status prepare_steady(void *ctx, gp_pi *pi, gp_error *err) {
+    return gp_pi_steady(pi, ctx, NULL, err);
+}
+
+static void test_run_prepared(void) {
+    gp_pi_problem pb = c3a(25, 18);
+    gp_pi_opts o;
+    gp_pi_opts_default(&o);
+    snprintf(o.scheme, sizeof o.scheme, "closed-form");
+    double T = gp_model_period(&pb.model);
+    o.dt = T / 12;
+    double times[3] = {0.0, 0.5 * T, T};
+    gp_pi_outputs out;
+    memset(&out, 0, sizeof out);
+    out.t_end = T, out.n_times = 3, out.times = times, out.display_nx = 20, out.display_nv = 20;
+    gp_steady_opts so;
+    gp_steady_opts_default(&so);
+    gp_result r;
+    gp_pi_stats stats;
+    gp_error err;
+    gp_error_clear(&err);
+    gp_status st = gp_pi_run_prepared(&pb, &o, &out, NULL, prepare_steady, &so, &r, &stats, &err);
+    CHECK(st == GP_OK);
+    if (st != GP_OK) {
+        fprintf(stderr, "%s\n", err.message);
+        return;
+    }
+    /* periodic: the frame at T is the one at 0; mass 1 at the start (scaled), and the
+     * start's frame is not the initial Gaussian's (whose mean is 1.1) */
+    double d = 0.0;
+    for (int i = 0; i < r.n_native; i++)
+        d += r.native_w[i] * fabs(r.frames[2].native[i] / r.frames[2].mass -
+                                  r.frames[0].native[i] / r.frames[0].mass);
+    printf("(e) run from the steady state: L1(frame T, frame 0) %.3g, mass %.12f -> %.12f, mean "
+           "x %.6f; %ld steps\n",
+           d, r.frames[0].mass, r.frames[2].mass, r.frames[0].mean[0], stats.steps);
+    CHECK(d <= 1e-10);
+    CHECK_CLOSE(r.frames[0].mass, 1.0, 1e-12);
+    CHECK(fabs(r.frames[0].mean[0] - 1.1) > 0.05);
+    CHECK(stats.steps == 12);
+    /* written and read back */
+    r.steady.on = 1;
+    r.steady.lambda1 = 0.75, r.steady.lambda2_re = -0.5, r.steady.lambda2_im = 0.25;
+    r.steady.gap = 0.125, r.steady.residual = 3e-12, r.steady.applications = 41;
+    r.steady.period2 = 1, r.steady.fell_back = 0;
+    snprintf(r.version, sizeof r.version, "test");
+    char path[] = "/tmp/test_steady_XXXXXX";
+    int fd = mkstemp(path);
+    CHECK(fd >= 0);
+    if (fd >= 0)
+        close(fd);
+    CHECK(gp_result_write_h5(&r, path, &err) == GP_OK);
+    gp_result b;
+    memset(&b, 0, sizeof b);
+    CHECK(gp_result_read_h5(path, &b, &err) == GP_OK);
+    CHECK(b.steady.on == 1 && b.steady.lambda1 == 0.75 && b.steady.lambda2_re == -0.5 &&
+          b.steady.lambda2_im == 0.25 && b.steady.gap == 0.125 && b.steady.residual == 3e-12 &&
+          b.steady.applications == 41 && b.steady.period2 == 1 && b.steady.fell_back == 0);
+    gp_result_free(&b);
+    r.steady.on = 0; /* a run without it: nothing written, nothing read */
+    CHECK(gp_result_write_h5(&r, path, &err) == GP_OK);
+    CHECK(gp_result_read_h5(path, &b, &err) == GP_OK);
+    CHECK(b.steady.on == 0 && b.steady.applications == 0);
+    gp_result_free(&b);
+    remove(path);
+    gp_result_free(&r);
+}
+
 int main(void) {
     test_classify();
     test_linear_oscillator();
@@ -408,5 +481,6 @@ int main(void) {
     test_c3a("closed-form", 1);
     test_c3a("spline", 0);
     test_period2_operator();
+    test_run_prepared();
     return gp_test_finish("test_steady");
 }
