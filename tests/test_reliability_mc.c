@@ -1,0 +1,262 @@
+/* Monte Carlo reliability quantities (issue 9, point 4): counting crossings and impacts.
+ *
+ * (a) The stationary linear oscillator x'' + 2 zeta x' + x = xi (smooth model, eps = a0 =
+ * a3 = f0 = f1 = 0), started from its exact stationary Gaussian (var x = var v =
+ * D / (4 zeta), x and v independent). Rice's formula gives the rate of up-crossings (and of
+ * down-crossings) of x = c, nu = (1 / 2 pi) (sigma_v / sigma_x) exp(-c^2 / 2 sigma_x^2),
+ * the same at c = -1 by symmetry, the mean speed at a crossing sigma_v sqrt(pi / 2) and the
+ * Rayleigh density of that speed. The MC counts of the smooth model are sign changes of
+ * x -+ 1 between step ends of its linear Gaussian chain X_{n+1} = M X_n + g z (M the RK4
+ * matrix, g = sqrt(D h) (h/2, 1 - zeta h): mc.c), so their expectation is known exactly:
+ * sum over the steps of P(x_n >= 1 > x_{n+1}), a bivariate normal probability of the
+ * chain's covariance (iterated from the start) computed here by Simpson's rule. The MC rate
+ * must lie within 4 standard errors of that exact expectation; against Rice's rate the
+ * tolerance is 4 standard errors plus the step bias |exact chain - Rice| (printed: it is
+ * the O(h) effect of crossings missed inside a step and of the chain's variance).
+ * (b) Counting does not change the paths: with and without it the densities, moments and
+ * regions are bit for bit the same, and the counts are the same for 1 and 3 threads
+ * (C3-like piecewise case and the rattle model C4). */
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "gearpi/mc.h"
+#include "gearpi/pi.h"
+#include "testutil.h"
+
+static const double two_pi = 6.28318530717958647692;
+
+static double Phi(double z) { return 0.5 * erfc(-z / sqrt(2.0)); }
+
+/* ---- (a) linear oscillator ---------------------------------------------------------- */
+
+static const double zeta = 0.1, D_lin = 0.144; /* sigma_x^2 = sigma_v^2 = D / (4 zeta) = 0.36 */
+
+/* P(X >= 1, X + d < 1) (down) or P(X < 1, X + d >= 1) (up) for (X, d) jointly Gaussian with
+ * var X = vx, var d = vd, cov = cxd, by Simpson's rule over d (the integrand is smooth on
+ * the scale sqrt(vd); 4000 intervals over 10 standard deviations). */
+static double cross_prob(double vx, double vd, double cxd, int up) {
+    const double sd = sqrt(vd), beta = cxd / vd, s = sqrt(vx - cxd * cxd / vd);
+    const int n = 4000;
+    const double L = 10.0 * sd, hs = L / n;
+    double sum = 0.0;
+    for (int i = 0; i <= n; i++) {
+        const double d = (up ? 1.0 : -1.0) * hs * i;
+        const double w = (i == 0 || i == n) ? 1.0 : (i % 2 ? 4.0 : 2.0);
+        const double phi = exp(-0.5 * d * d / vd) / (sd * sqrt(two_pi));
+        const double a = Phi((1.0 - d - beta * d) / s), b = Phi((1.0 - beta * d) / s);
+        sum += w * phi * (up ? b - a : a - b);
+    }
+    return sum * hs / 3.0;
+}
+
+static void test_linear_oscillator(void) {
+    const double sx2 = D_lin / (4.0 * zeta), sx = sqrt(sx2), sv = sx;
+    const double T = two_pi, h = T / 200.0;
+    const long steps = 600; /* 3T: the window of the rates is the whole run */
+    gp_mc_opts o;
+    gp_mc_opts_default(&o);
+    o.model = (gp_model){.type = GP_MODEL_SMOOTH, .zeta = zeta, .omega = 1.0, .a1 = 1.0};
+    o.D = D_lin;
+    o.var[0] = o.var[1] = sx2;
+    o.samples = 1L << 17;
+    o.dt = h;
+    const double out[1] = {steps * h};
+    o.output = out;
+    o.n_output = 1;
+    o.display = (gp_display){60, 60, -3.0, 3.0, -3.0, 3.0};
+    o.reliability = 1;
+    o.rate_window = steps * h;
+    gp_result r;
+    gp_error err;
+    gp_status st = gp_mc_run(&o, &r, NULL, &err);
+    CHECK(st == GP_OK);
+    if (st != GP_OK) {
+        fprintf(stderr, "%s\n", err.message);
+        return;
+    }
+    CHECK(r.has_reliability && r.frames[0].impact_speed && r.frames[0].impact_speed_hi);
+    CHECK_CLOSE(r.rate_window, steps * h, 1e-12);
+
+    /* exact expectation of the chain's counts: covariance P_n from the stationary start */
+    const double c = 2.0 * zeta;
+    const double A[2][2] = {{0.0, 1.0}, {-1.0, -c}};
+    double M[2][2] = {{1, 0}, {0, 1}}, term[2][2] = {{1, 0}, {0, 1}};
+    for (int k = 1; k <= 4; k++) { /* RK4 of a linear system: sum (hA)^k / k!, k <= 4 */
+        double t2[2][2];
+        for (int i = 0; i < 2; i++)
+            for (int j = 0; j < 2; j++)
+                t2[i][j] = (term[i][0] * A[0][j] + term[i][1] * A[1][j]) * h / k;
+        memcpy(term, t2, sizeof term);
+        for (int i = 0; i < 2; i++)
+            for (int j = 0; j < 2; j++)
+                M[i][j] += term[i][j];
+    }
+    const double g[2] = {sqrt(D_lin * h) * 0.5 * h, sqrt(D_lin * h) * (1.0 - 0.5 * c * h)};
+    double P[2][2] = {{sx2, 0.0}, {0.0, sx2}};
+    double e_down = 0.0, e_up = 0.0, occ_dev = 0.0;
+    for (long n = 0; n < steps; n++) {
+        double MP[2][2], Q[2][2];
+        for (int i = 0; i < 2; i++)
+            for (int j = 0; j < 2; j++)
+                MP[i][j] = M[i][0] * P[0][j] + M[i][1] * P[1][j];
+        for (int i = 0; i < 2; i++)
+            for (int j = 0; j < 2; j++)
+                Q[i][j] = MP[i][0] * M[j][0] + MP[i][1] * M[j][1] + g[i] * g[j];
+        const double vx = P[0][0], cxy = MP[0][0], vy = Q[0][0];
+        const double vd = vy - 2.0 * cxy + vx, cxd = cxy - vx;
+        e_down += cross_prob(vx, vd, cxd, 0);
+        e_up += cross_prob(vx, vd, cxd, 1);
+        memcpy(P, Q, sizeof P);
+        if (n >= steps - 200)
+            occ_dev = fmax(occ_dev, fabs(Phi(-1.0 / sqrt(P[0][0])) - Phi(-1.0 / sx)));
+    }
+    const double len = steps * h;
+    const double chain_down = e_down / len, chain_up = e_up / len;
+    const double rice = exp(-1.0 / (2.0 * sx2)) * (sv / sx) / two_pi;
+    const gp_reliability *q = &r.frames[0].reliability, *e = &r.frames[0].reliability_se;
+    printf("linear oscillator, %ld samples, h = T/200, window 3T: Rice rate %.6g; exact chain "
+           "down %.6g up %.6g (step bias %.2g, %.2g%%)\n",
+           o.samples, rice, chain_down, chain_up, chain_down - rice,
+           100.0 * (chain_down - rice) / rice);
+    printf("  MC separation %.6g +- %.2g, recontact %.6g +- %.2g, back %.6g +- %.2g\n",
+           q->rate_separation, e->rate_separation, q->rate_recontact, e->rate_recontact,
+           q->rate_back_impact, e->rate_back_impact);
+    /* down-crossings of +1; up-crossings of +1; down-crossings of -1 = up-crossings of +1 of
+     * the symmetric chain */
+    CHECK_CLOSE(q->rate_separation, chain_down, 4.0 * e->rate_separation);
+    CHECK_CLOSE(q->rate_recontact, chain_up, 4.0 * e->rate_recontact);
+    CHECK_CLOSE(q->rate_back_impact, chain_up, 4.0 * e->rate_back_impact);
+    CHECK_CLOSE(q->rate_separation, rice, 4.0 * e->rate_separation + fabs(chain_down - rice));
+    CHECK_CLOSE(q->rate_recontact, rice, 4.0 * e->rate_recontact + fabs(chain_up - rice));
+    CHECK_CLOSE(q->rate_back_impact, rice, 4.0 * e->rate_back_impact + fabs(chain_up - rice));
+    CHECK(e->rate_separation > 0.0 && e->rate_separation < 0.01 * rice);
+
+    /* mean speed at a crossing: sigma_v sqrt(pi / 2); the linear interpolation of v at the
+     * crossing errs by the Brownian bridge (zero mean, variance <= D h / 4 = 1.1e-3: a bias
+     * of |v| below 0.2%) and the drift (h^2/8 |v''| ~ 1e-4): 1% covers both */
+    const double mean_speed = sv * sqrt(two_pi / 4.0);
+    printf("  MC mean back speed %.6g +- %.2g (Rice %.6g)\n", q->mean_back_speed,
+           e->mean_back_speed, mean_speed);
+    CHECK_CLOSE(q->mean_back_speed, mean_speed, 4.0 * e->mean_back_speed + 0.01 * mean_speed);
+
+    /* the speed density: Rayleigh, chi-square over the bins with >= 20 expected events */
+    const double *hist = r.frames[0].impact_speed;
+    const double vmax = 3.0, width = vmax / GP_IMPACT_BINS;
+    const double events = q->rate_back_impact * o.samples * len;
+    const double Fmax = 1.0 - exp(-vmax * vmax / (2.0 * sv * sv));
+    double chi2 = 0.0, total = 0.0;
+    int dof = 0;
+    for (int b = 0; b < GP_IMPACT_BINS; b++) {
+        const double u0 = b * width, u1 = u0 + width;
+        const double pb = (exp(-u0 * u0 / (2.0 * sv * sv)) - exp(-u1 * u1 / (2.0 * sv * sv))) / Fmax;
+        total += hist[b] * width;
+        const double ex = events * pb, ob = hist[b] * width * events;
+        if (ex >= 20.0) {
+            chi2 += (ob - ex) * (ob - ex) / ex;
+            dof++;
+        }
+    }
+    printf("  speed density: integral %.12g, chi-square %.1f on %d bins\n", total, chi2, dof);
+    CHECK_CLOSE(total, 1.0, 1e-9);
+    CHECK(dof >= 20 && chi2 < dof + 6.0 * sqrt(2.0 * dof));
+
+    /* the last period: the same rates, and the time average of P(x < -1) */
+    CHECK(r.has_period_reliability);
+    CHECK_CLOSE(r.period_t1 - r.period_t0, 200 * h, 1e-9);
+    const gp_reliability *p = &r.period_reliability, *pe = &r.period_reliability_se;
+    printf("  last period: separation %.6g +- %.2g, P(x < -1) %.6g +- %.2g (exact %.6g)\n",
+           p->rate_separation, pe->rate_separation, p->region[0], pe->region[0],
+           Phi(-1.0 / sx));
+    CHECK_CLOSE(p->rate_separation, rice, 4.0 * pe->rate_separation + fabs(chain_down - rice));
+    CHECK_CLOSE(p->region[0], Phi(-1.0 / sx), 4.0 * pe->region[0] + occ_dev);
+    CHECK_CLOSE(p->region[0] + p->region[1] + p->region[2], r.frames[0].mass, 0.01);
+    gp_result_free(&r);
+}
+
+/* ---- (b) counting leaves the paths alone ----------------------------------------------- */
+
+static void c3_like(gp_mc_opts *o) {
+    gp_mc_opts_default(o);
+    o->model = (gp_model){.type = GP_MODEL_PIECEWISE, .omega = 0.85, .f0 = 0.4, .f1 = 0.1,
+                          .alpha = 0.1, .kappa1 = 1.2, .kappa2 = 0.8, .duty = 0.5};
+    o->D = two_pi * 0.0009 * 20.0; /* noisier than C3a: back-side impacts within 3T */
+    o->mean[0] = 1.1;
+    o->var[0] = o->var[1] = 0.04;
+    o->display = (gp_display){50, 36, -1.8, 3.2, -1.8, 1.8};
+    o->dt = two_pi / 0.85 / 240.0;
+}
+
+static void c4_like(gp_mc_opts *o) {
+    gp_mc_opts_default(o);
+    o->model = (gp_model){.type = GP_MODEL_RATTLE, .omega = 1.0, .f0 = 0.1, .f1 = 0.3,
+                          .alpha = 0.05, .restitution = 0.9};
+    o->D = 0.005;
+    o->mean[1] = 0.5;
+    o->var[0] = o->var[1] = 0.01;
+    o->display = (gp_display){40, 60, -1.0, 1.0, -1.5, 1.5};
+    o->dt = two_pi / 400.0;
+}
+
+static int same_frames(const gp_result *a, const gp_result *b) {
+    if (a->n_frames != b->n_frames)
+        return 0;
+    const size_t nj = (size_t)a->display.nx * (size_t)a->display.nv;
+    for (int k = 0; k < a->n_frames; k++) {
+        const gp_frame *f = &a->frames[k], *g = &b->frames[k];
+        if (memcmp(f->joint, g->joint, nj * sizeof *f->joint) ||
+            memcmp(f->marginal_x, g->marginal_x, (size_t)a->display.nx * sizeof(double)) ||
+            memcmp(f->mean, g->mean, sizeof f->mean) || memcmp(f->cov, g->cov, sizeof f->cov) ||
+            memcmp(f->region, g->region, sizeof f->region) || f->mass != g->mass)
+            return 0;
+    }
+    return 1;
+}
+
+static void test_paths_unchanged(const char *name, void (*make)(gp_mc_opts *)) {
+    gp_mc_opts o;
+    make(&o);
+    const double T = gp_model_period(&o.model);
+    const double out[2] = {2.0 * T, 3.0 * T};
+    o.output = out;
+    o.n_output = 2;
+    o.samples = 3000; /* three blocks, the last one partial */
+    o.threads = 1;
+    gp_result plain, counted, threads3;
+    gp_error err;
+    CHECK(gp_mc_run(&o, &plain, NULL, &err) == GP_OK);
+    o.reliability = 1;
+    CHECK(gp_mc_run(&o, &counted, NULL, &err) == GP_OK);
+    o.threads = 3;
+    CHECK(gp_mc_run(&o, &threads3, NULL, &err) == GP_OK);
+    CHECK(!plain.has_reliability && counted.has_reliability);
+    CHECK(same_frames(&plain, &counted));
+    int same = 1;
+    double events = 0.0;
+    for (int k = 0; k < 2; k++) {
+        const gp_frame *f = &counted.frames[k], *g = &threads3.frames[k];
+        same &= !memcmp(&f->reliability, &g->reliability, sizeof f->reliability) &&
+                !memcmp(&f->reliability_se, &g->reliability_se, sizeof f->reliability_se) &&
+                !memcmp(f->impact_speed, g->impact_speed, GP_IMPACT_BINS * sizeof(double));
+        events += f->reliability.rate_separation + f->reliability.rate_back_impact +
+                  f->reliability.rate_wall[0] + f->reliability.rate_wall[1];
+    }
+    same &= !memcmp(&counted.period_reliability, &threads3.period_reliability,
+                    sizeof counted.period_reliability);
+    printf("%s: densities with and without counting %s, counts on 1 and 3 threads %s "
+           "(rates at 2T + 3T sum to %.4g)\n",
+           name, same_frames(&plain, &counted) ? "bit-identical" : "DIFFERENT",
+           same ? "bit-identical" : "DIFFERENT", events);
+    CHECK(same);
+    CHECK(events > 0.0); /* something was counted */
+    gp_result_free(&plain);
+    gp_result_free(&counted);
+    gp_result_free(&threads3);
+}
+
+int main(void) {
+    test_linear_oscillator();
+    test_paths_unchanged("C3-like piecewise", c3_like);
+    test_paths_unchanged("C4 rattle", c4_like);
+    return gp_test_finish("test_reliability_mc");
+}
