@@ -130,6 +130,14 @@ gp_status gp_plot_read_basin(const char *dir, gp_basin *b, gp_error *err);
 gp_status gp_plot_basin(const gp_basin *b, const gp_plot_opts *o, const char *base,
                         gp_error *err);
 
+/* The random frequency response of a parameter sweep (sweep.h, a gearpi sweep file read
+ * with gp_sweep_read_h5): three panels over the swept parameter (displacement mean +- RMS
+ * over the deterministic branches' ranges swept up and down, RMS, region probabilities and
+ * density peaks). Writes BASE.dat and BASE.gp (src/plot/sweep_plot.c). */
+struct gp_sweep_data;
+gp_status gp_plot_sweep(const struct gp_sweep_data *d, const gp_plot_opts *o, const char *base,
+                        gp_error *err);
+
 /* Run `program script` (program NULL: "gnuplot", looked up on PATH) in the script's
  * directory and wait for it. What gnuplot writes on stderr (warnings) is copied into
  * log (log_size bytes, NUL-terminated; log may be NULL). GP_ERR_IO if the program is

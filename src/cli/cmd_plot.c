@@ -17,6 +17,7 @@
 #include "gearpi/h5.h"
 #include "gearpi/model.h"
 #include "gearpi/plot.h"
+#include "gearpi/sweep.h"
 
 #define CMD "plot"
 #define TIME_TOL_PERIODS 1e-6
@@ -50,6 +51,8 @@ static void usage(FILE *out) {
             "             default: all three\n"
             "  DIR        written by gearpi basin -o DIR (map.csv, ...). Kind: basin (start\n"
             "             states coloured by attractor, attractors marked)\n"
+            "  SWEEP.h5   written by gearpi sweep: the random frequency response over the\n"
+            "             deterministic branches swept up and down (one figure)\n"
             "\n"
             "options:\n"
             "  -o, --out BASE     figure name without extension (an extension .png/.svg/.pdf is\n"
@@ -534,6 +537,9 @@ int gp_cmd_plot(int argc, char **argv) {
     }
     int n = argc - optind;
     char **inputs = argv + optind;
+    if (n == 1 && gp_sweep_is_h5(inputs[0])) /* a gearpi sweep file (sweep.h) */
+        return gp_cli_plot_sweep(inputs[0], a.out, a.format, a.format_given, a.width,
+                                 a.height, a.title, a.name, a.no_run);
     if (n < 1 || n > GP_PLOT_MAX_INPUTS) {
         fprintf(stderr, "gearpi " CMD ": expected 1 to %d inputs (got %d)\n\n", GP_PLOT_MAX_INPUTS,
                 n);

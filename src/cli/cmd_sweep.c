@@ -21,6 +21,7 @@
 #include "cli/progress.h"
 #include "cli/signals.h"
 #include "cli/sweep_mpi.h"
+#include "gearpi/plot.h"
 #include "gearpi/sweep.h"
 
 #define CMD "sweep"
@@ -217,6 +218,73 @@ static int print_branches(const char *path) {
                 }
         }
     gp_sweep_data_free(&d);
+    return fflush(stdout) ? 1 : 0;
+}
+
+/* ---- gearpi plot SWEEP.h5 ------------------------------------------------------------ */
+
+int gp_cli_plot_sweep(const char *path, const char *out, int format, int format_given,
+                      int width, int height, const char *title, const char *name, int no_run) {
+    char base[4096];
+    gp_plot_format fmt = (gp_plot_format)format;
+    snprintf(base, sizeof base, "%s", out ? out : path);
+    char *dot = strrchr(base, '.');
+    if (dot && !strchr(dot, '/')) {
+        gp_plot_format f;
+        if (!out && !strcmp(dot, ".h5")) {
+            *dot = '\0';
+        } else if (out && !gp_plot_format_parse(dot + 1, &f)) {
+            if (format_given && f != fmt) {
+                fprintf(stderr, "gearpi plot: -o %s does not match --format %s\n", out,
+                        gp_plot_format_name(fmt));
+                return 2;
+            }
+            fmt = f;
+            *dot = '\0';
+        }
+    }
+    char dir[4096];
+    snprintf(dir, sizeof dir, "%s", base);
+    char *slash = strrchr(dir, '/');
+    if (slash && slash != dir) {
+        *slash = '\0';
+        if (gp_cli_make_dirs(dir)) {
+            fprintf(stderr, "gearpi plot: cannot create %s: %s\n", dir, strerror(errno));
+            return 1;
+        }
+    }
+    gp_error err;
+    gp_error_clear(&err);
+    gp_sweep_data d;
+    if (gp_sweep_read_h5(path, &d, &err) != GP_OK)
+        return gp_cli_fail("plot", &err);
+    gp_plot_opts o;
+    gp_plot_opts_default(&o);
+    o.format = fmt;
+    o.width = width;
+    o.height = height;
+    o.title = title;
+    o.name = name ? name : d.case_name;
+    gp_status st = gp_plot_sweep(&d, &o, base, &err);
+    gp_sweep_data_free(&d);
+    if (st != GP_OK)
+        return gp_cli_fail("plot", &err);
+    char figure[4200], script[4200], log[8192];
+    snprintf(script, sizeof script, "%s.gp", base);
+    if (no_run) {
+        printf("%s\n", script);
+        return fflush(stdout) ? 1 : 0;
+    }
+    if (gp_plot_figure_path(base, fmt, figure, sizeof figure, &err) != GP_OK)
+        return gp_cli_fail("plot", &err);
+    const char *program = getenv("GEARPI_GNUPLOT");
+    st = gp_plot_run(program && *program ? program : NULL, script, figure, log, sizeof log, &err);
+    if (st != GP_OK)
+        return gp_cli_fail("plot", &err);
+    for (char *save = NULL, *line = strtok_r(log, "\n", &save); line;
+         line = strtok_r(NULL, "\n", &save))
+        fprintf(stderr, "gearpi plot: gnuplot: %s\n", line);
+    printf("%s\n", figure);
     return fflush(stdout) ? 1 : 0;
 }
 
