@@ -7,9 +7,9 @@
  * residual checked after every period from the density one period before (no extra
  * application). Applications of P (one period each), wall time of the solve alone
  * (operators planned beforehand: both methods use the same ones) and with the planning,
- * the ratio stepping / Arnoldi. Arnoldi variants: the defaults (nev 4, ncv 20, one stepped
- * period as the start vector), fewer eigenvalues and a smaller basis, a start after a few
- * stepped periods. Also the spline scheme on the same cells and C3b (Omega = 0.75, two
+ * the ratio stepping / Arnoldi. Arnoldi variants: the defaults (nev 2, ncv 28, one stepped
+ * period as the start vector), other basis sizes, more eigenvalues, a start after ten
+ * stepped periods. `bench_steady K` runs the K-th case alone. Also the spline scheme on the same cells and C3b (Omega = 0.75, two
  * coexisting periodic solutions). Prints markdown. */
 #include <math.h>
 #include <stdio.h>
@@ -85,12 +85,13 @@ static int stepping(gp_pi *pi, double tol, long *periods, double *res, double *w
 
 static int run_case(const bcase *bc) {
     static const variant variants[] = {
-        {"Arnoldi, defaults (nev 4, ncv 20, start: 1 period)", 4, 0, 1},
+        {"Arnoldi, defaults (nev 2, ncv 28, start: 1 period)", 2, 0, 1},
+        {"Arnoldi, nev 2, ncv 12", 2, 12, 1},
         {"Arnoldi, nev 2, ncv 20", 2, 20, 1},
-        {"Arnoldi, nev 2, ncv 10", 2, 10, 1},
-        {"Arnoldi, nev 2, ncv 6", 2, 6, 1},
-        {"Arnoldi, nev 2, ncv 10, start: 5 periods", 2, 10, 5},
-        {"Arnoldi, nev 4, ncv 40", 4, 40, 1},
+        {"Arnoldi, nev 2, ncv 24", 2, 24, 1},
+        {"Arnoldi, nev 2, ncv 36", 2, 36, 1},
+        {"Arnoldi, nev 4, ncv 28", 4, 28, 1},
+        {"Arnoldi, nev 2, ncv 20, start: 10 periods", 2, 20, 10},
     };
     const double tol = 1e-10;
     gp_error err;
@@ -155,7 +156,8 @@ static int run_case(const bcase *bc) {
     return 0;
 }
 
-int main(void) {
+int main(int argc, char **argv) {
+    int only = argc > 1 ? atoi(argv[1]) : 0; /* bench_steady K: the K-th case alone (1..3) */
     static const bcase cases[] = {
         {"C3a", "closed-form", 0.85, 0.0009},
         {"C3a", "spline", 0.85, 0.0009},
@@ -170,7 +172,8 @@ int main(void) {
     printf("|---|---|---|---|---|---|---|---|\n");
     int rc = 0;
     for (size_t c = 0; c < sizeof cases / sizeof cases[0]; c++)
-        rc |= run_case(&cases[c]);
+        if (only <= 0 || (size_t)only == c + 1)
+            rc |= run_case(&cases[c]);
     printf("\n");
     return rc;
 }

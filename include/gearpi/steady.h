@@ -26,7 +26,9 @@ typedef struct gp_steady_opts {
     double tol;          /* target residual ||P p - lambda_1 p||_1 / ||p||_1 (default 1e-10) */
     int nev;             /* eigenvalues wanted, largest modulus first (default 2, 2..7; a
                             complex pair at the end may add one) */
-    int ncv;             /* Arnoldi basis size (0: automatic, max(2 nev + 1, 20), at most n) */
+    int ncv;             /* Arnoldi basis size (0: automatic, max(2 nev + 1, 28), at most n;
+                            ARPACK tests convergence once per restart cycle, so the basis
+                            size sets the granularity: docs/STEADY.md) */
     int max_restarts;    /* ARPACK restarts (default 300) */
     double gap_min;      /* fall back to stepping when 1 - |lambda_2| / |lambda_1| is below
                             this (default 1e-3), unless lambda_2 is the near-period-2T kind

@@ -189,7 +189,7 @@ static gp_status arnoldi(solve *s, const double *start, double *vec, double *lam
     const gp_steady_opts *o = s->o;
     gp_steady_info *info = s->info;
     int n = s->n;
-    gp_fint N = n, nev = o->nev, ncv = o->ncv > 0 ? o->ncv : (2 * nev + 1 > 20 ? 2 * nev + 1 : 20);
+    gp_fint N = n, nev = o->nev, ncv = o->ncv > 0 ? o->ncv : (2 * nev + 1 > 28 ? 2 * nev + 1 : 28);
     if (ncv > n)
         ncv = n;
     if (ncv < nev + 2)
