@@ -258,7 +258,7 @@ int gp_lin_motion_exit(const gp_lin_motion *M, int dir, double span, int n,
     /* Rounding of x: a few ulp of the terms that make it up, the free part grown by up to
      * e^{a span} (backwards in time). Near a crossing that starts the piece, e is of that
      * size and its sign is noise: only e < -eps counts as outside. */
-    const double grow = exp(fmin(L->a * span, 700.0));
+    const double grow = (dir < 0) ? exp(fmin(L->a * span, 700.0)) : 1.0;
     const double terms = 1.0 + fabs(M->p0) + fabs(M->p1) * span + fabs(M->A) + fabs(M->B) +
                          (fabs(M->dx) + fabs(M->dv) * fmin(span, 1.0 / L->a)) * grow;
     const double eps = 8.0 * DBL_EPSILON * terms;

@@ -1,21 +1,82 @@
 /* Flow of the smoothed-backlash model (SPEC 2.1):
  * x'' + 2 zeta x' + (1 + eps cos wt)(a0 + a1 x + a3 x^3) = f0 + f1 cos wt,
- * a smooth ODE integrated by the adaptive Dormand–Prince 5(4) pair without events. */
+ * a smooth ODE integrated by the adaptive Dormand–Prince 5(4) pair without events; the
+ * forcing's cos(w t) of the stages by the addition theorem from one base instant. */
 #include "gearpi/model.h"
 #include "model/flow_impl.h"
 
+#include <math.h>
 #include <stddef.h>
 
+/* cos(w t) near a base instant tb of the same flow: cos(w tb) cos(d) - sin(w tb) sin(d),
+ * d = w (t - tb), |d| <= 1/2, with cos d and sin d by their Taylor series to d^16 and d^17
+ * (remainder below 1e-21): the stages of a step then need one libm cos and sin between
+ * them instead of one cos each. */
+typedef struct {
+    const gp_model *m;
+    int forced;        /* f1 or eps nonzero: the right-hand side needs cos(w t) */
+    int have_base;
+    double tb, cb, sb; /* base instant, cos(w tb), sin(w tb) */
+} smooth_params;
+
+static const double cos_taylor[9] = {1.0,
+                                     -1.0 / 2.0,
+                                     1.0 / 24.0,
+                                     -1.0 / 720.0,
+                                     1.0 / 40320.0,
+                                     -1.0 / 3628800.0,
+                                     1.0 / 479001600.0,
+                                     -1.0 / 87178291200.0,
+                                     1.0 / 20922789888000.0};
+static const double sin_taylor[9] = {1.0,
+                                     -1.0 / 6.0,
+                                     1.0 / 120.0,
+                                     -1.0 / 5040.0,
+                                     1.0 / 362880.0,
+                                     -1.0 / 39916800.0,
+                                     1.0 / 6227020800.0,
+                                     -1.0 / 1307674368000.0,
+                                     1.0 / 355687428096000.0};
+
+static double cos_wt(smooth_params *p, double t) {
+    const double w = p->m->omega;
+    const double d = w * (t - p->tb);
+    if (!p->have_base || !(fabs(d) <= 0.5)) {
+        p->tb = t;
+        p->cb = cos(w * t);
+        p->sb = sin(w * t);
+        p->have_base = 1;
+        return p->cb;
+    }
+    const double d2 = d * d;
+    double pc = cos_taylor[8], ps = sin_taylor[8];
+    for (int k = 7; k >= 0; k--) {
+        pc = pc * d2 + cos_taylor[k];
+        ps = ps * d2 + sin_taylor[k];
+    }
+    return p->cb * pc - p->sb * (d * ps);
+}
+
+/* The acceleration of gp_model_accel (SPEC 2.1). */
 static int smooth_rhs(double t, const double *y, double *dydt, void *params) {
-    const gp_model *m = params;
-    dydt[0] = y[1];
-    dydt[1] = gp_model_accel(m, t, y[0], y[1]);
+    smooth_params *p = params;
+    const gp_model *m = p->m;
+    const double x = y[0], v = y[1];
+    const double g = m->a0 + x * (m->a1 + m->a3 * x * x);
+    double a = m->f0 - 2.0 * m->zeta * v - g;
+    if (p->forced) {
+        const double c = cos_wt(p, t);
+        a += m->f1 * c - m->eps * c * g;
+    }
+    dydt[0] = v;
+    dydt[1] = a;
     return 0;
 }
 
 gp_status gp_flow_smooth(const gp_model *m, const gp_flow_opts *o, double t0, double t1,
                          gp_state *s, gp_flow_record *rec, gp_error *err) {
-    gp_ode_system sys = {.dim = 2, .rhs = smooth_rhs, .params = (void *)m};
+    smooth_params p = {.m = m, .forced = (m->f1 != 0.0 || m->eps != 0.0), .have_base = 0};
+    gp_ode_system sys = {.dim = 2, .rhs = smooth_rhs, .params = &p};
     gp_ode_opts oo;
     gp_flow_ode_opts(o, o->max_steps, 0.0, &oo);
     double y[2] = {s->x, s->v};

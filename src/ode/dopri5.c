@@ -30,35 +30,53 @@ static const gp_dopri5_tableau tableau = {
 
 const gp_dopri5_tableau *gp_dopri5_coefficients(void) { return &tableau; }
 
+/* The stages written out with constant indices into the static tableau, so that the
+ * compiler folds the coefficients and skips the zero ones (a[6][1], b[1]). */
+#define A_(s, j) (tableau.a[s][j])
 gp_status gp_dopri5_step_take(const gp_ode_system *sys, gp_dopri5_step *st) {
-    const gp_dopri5_tableau *tb = &tableau;
     const int n = sys->dim;
-    const double h = st->h;
-    double ys[GP_ODE_MAX_DIM];
+    const double h = st->h, t = st->t;
+    double ys[GP_ODE_MAX_DIM] = {0.0};
+    double(*k)[GP_ODE_MAX_DIM] = st->k;
+    const double *y0 = st->y0;
     st->dim = n;
-    for (int s = 1; s < GP_DOPRI5_STAGES; s++) {
-        for (int i = 0; i < n; i++) {
-            double acc = 0.0;
-            for (int j = 0; j < s; j++)
-                acc += tb->a[s][j] * st->k[j][i];
-            ys[i] = st->y0[i] + h * acc;
-        }
-        /* The last stage is evaluated at y1 itself (FSAL): keep it bit-identical. */
-        const double ts = (s == GP_DOPRI5_STAGES - 1) ? st->t + h : st->t + tb->c[s] * h;
-        if (sys->rhs(ts, ys, st->k[s], sys->params) != 0)
-            return GP_ERR_NUMERIC;
-        if (s == GP_DOPRI5_STAGES - 1)
-            for (int i = 0; i < n; i++)
-                st->y1[i] = ys[i];
-    }
-    for (int i = 0; i < n; i++) {
-        double e = 0.0;
-        for (int j = 0; j < GP_DOPRI5_STAGES; j++)
-            e += (tb->b[j] - tb->bhat[j]) * st->k[j][i];
-        st->err[i] = h * e;
-    }
+    for (int i = 0; i < n; i++)
+        ys[i] = y0[i] + h * (A_(1, 0) * k[0][i]);
+    if (sys->rhs(t + tableau.c[1] * h, ys, k[1], sys->params) != 0)
+        return GP_ERR_NUMERIC;
+    for (int i = 0; i < n; i++)
+        ys[i] = y0[i] + h * (A_(2, 0) * k[0][i] + A_(2, 1) * k[1][i]);
+    if (sys->rhs(t + tableau.c[2] * h, ys, k[2], sys->params) != 0)
+        return GP_ERR_NUMERIC;
+    for (int i = 0; i < n; i++)
+        ys[i] = y0[i] + h * (A_(3, 0) * k[0][i] + A_(3, 1) * k[1][i] + A_(3, 2) * k[2][i]);
+    if (sys->rhs(t + tableau.c[3] * h, ys, k[3], sys->params) != 0)
+        return GP_ERR_NUMERIC;
+    for (int i = 0; i < n; i++)
+        ys[i] = y0[i] + h * (A_(4, 0) * k[0][i] + A_(4, 1) * k[1][i] + A_(4, 2) * k[2][i] +
+                             A_(4, 3) * k[3][i]);
+    if (sys->rhs(t + tableau.c[4] * h, ys, k[4], sys->params) != 0)
+        return GP_ERR_NUMERIC;
+    for (int i = 0; i < n; i++)
+        ys[i] = y0[i] + h * (A_(5, 0) * k[0][i] + A_(5, 1) * k[1][i] + A_(5, 2) * k[2][i] +
+                             A_(5, 3) * k[3][i] + A_(5, 4) * k[4][i]);
+    if (sys->rhs(t + tableau.c[5] * h, ys, k[5], sys->params) != 0)
+        return GP_ERR_NUMERIC;
+    /* The last stage is evaluated at y1 itself (FSAL), at t + h exactly as the next step's
+     * start: keep both bit-identical. */
+    for (int i = 0; i < n; i++)
+        st->y1[i] = y0[i] + h * (A_(6, 0) * k[0][i] + A_(6, 2) * k[2][i] + A_(6, 3) * k[3][i] +
+                                 A_(6, 4) * k[4][i] + A_(6, 5) * k[5][i]);
+    if (sys->rhs(t + h, st->y1, k[6], sys->params) != 0)
+        return GP_ERR_NUMERIC;
+#define E_(j) (tableau.b[j] - tableau.bhat[j])
+    for (int i = 0; i < n; i++)
+        st->err[i] = h * (E_(0) * k[0][i] + E_(2) * k[2][i] + E_(3) * k[3][i] +
+                          E_(4) * k[4][i] + E_(5) * k[5][i] + E_(6) * k[6][i]);
+#undef E_
     return GP_OK;
 }
+#undef A_
 
 void gp_dopri5_dense(const gp_dopri5_step *st, double t, double *y) {
     const gp_dopri5_tableau *tb = &tableau;

@@ -1,9 +1,10 @@
 /* The adaptive driver of the Dormand–Prince 5(4) pair: automatic first step (Hairer,
  * Nørsett & Wanner, Solving ODEs I, II.4, "starting step size"), the PI step-size
  * controller with the DOPRI5 constants (ibid. IV.2: exponents 0.2 - 0.75 beta and beta,
- * beta = 0.04, safety 0.9, factors in [0.2, 10]), FSAL reuse of the last stage, steps cut
- * to land exactly on t1, and event location on the dense output of every accepted step
- * (events.c). Either direction of time. */
+ * beta = 0.04, safety 0.9, factors in [0.2, 10]; the powers as one exp of logarithms, the
+ * previous error's kept from the last step), FSAL reuse of the last stage, steps cut to land
+ * exactly on t1, and event location on the dense output of every accepted step (events.c).
+ * Either direction of time. */
 #include "gearpi/ode.h"
 #include "ode/events.h"
 
@@ -172,7 +173,8 @@ gp_status gp_ode_integrate(const gp_ode_system *sys, const gp_ode_opts *opts, do
     gp_event_init(&es, sys, t0, st.y0);
 
     double t = t0;
-    double err_prev = 1e-4;
+    const double log_floor = log(1e-4);
+    double log_err_prev = log_floor; /* log of max(previous error, 1e-4) */
     int rejected_last = 0;
     sts->h_last = h;
     for (;;) {
@@ -209,7 +211,7 @@ gp_status gp_ode_integrate(const gp_ode_system *sys, const gp_ode_opts *opts, do
         if (!(e <= 1.0)) {
             /* Reject (also when the trial produced NaN or Inf): shrink and retry. */
             sts->rejected++;
-            const double fac = isfinite(e) ? fmax(FAC_REJECT_MIN, SAFETY * pow(e, -0.2))
+            const double fac = isfinite(e) ? fmax(FAC_REJECT_MIN, SAFETY * exp(-0.2 * log(e)))
                                            : FAC_REJECT_MIN;
             h *= fac;
             rejected_last = 1;
@@ -232,13 +234,14 @@ gp_status gp_ode_integrate(const gp_ode_system *sys, const gp_ode_opts *opts, do
             return GP_OK;
         }
 
-        /* PI controller (Gustafsson; the constants of Hairer's DOPRI5). */
-        const double ec = fmax(e, 1e-10);
-        double fac = SAFETY * pow(ec, -EXPO) * pow(err_prev, BETA);
+        /* PI controller (Gustafsson; the constants of Hairer's DOPRI5):
+         * fac = SAFETY ec^-EXPO err_prev^BETA, as one exp of the logarithms. */
+        const double log_ec = log(fmax(e, 1e-10));
+        double fac = SAFETY * exp(BETA * log_err_prev - EXPO * log_ec);
         fac = fmin(FAC_MAX, fmax(FAC_MIN, fac));
         if (rejected_last)
             fac = fmin(fac, 1.0);
-        err_prev = fmax(e, 1e-4);
+        log_err_prev = (e > 1e-4) ? log_ec : log_floor;
         rejected_last = 0;
         double h_next = h * fac;
         if (last)
