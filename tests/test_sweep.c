@@ -15,7 +15,8 @@
  *    a0 = a3 = eps = 0): E x = f0 + A cos(w t - phi), Var x = D / (4 zeta),
  *    Var v = D / (4 zeta), cov = 0 (Lyapunov equation), hence the period averages, the
  *    region probabilities (normal tails) and Rice's up-crossing rate of x = 1,
- *    nu+ = phi_x(1) E[v+] with v ~ N(m', Var v);
+ *    nu+ = phi_x(1) E[v+] with v ~ N(m', Var v); both by stepping and by the steady state
+ *    (whose |lambda_2| is exp(-zeta T));
  *  - the deterministic branches of C3 around Omega = 0.75 (SPEC 2.2: two coexisting
  *    periodic solutions): every periodic branch state returns onto itself after p T under
  *    the flow (an independent integration), and both directions see both solutions;
@@ -328,6 +329,26 @@ static void test_linear_point(void) {
     CHECK(st == GP_OK);
     printf("  near the orbit: %.6g (exact %.6g)\n", rec[GP_SWEEP_NEAR], 1 - exp(-4.5));
     CHECK_CLOSE(rec[GP_SWEEP_NEAR], 1 - exp(-4.5), 0.01);
+    /* the default method: the steady state by Arnoldi (steady.h) gives the same record
+     * within the same tolerances, without stepping the transient */
+    s.steady = 1;
+    st = gp_sweep_eval(&c, &s, &att, 0, NULL, rec, NULL, 0, &err);
+    CHECK(st == GP_OK);
+    printf("  steady state: rms_x %.9g, sd_x %.9g, p_drive %.6g, residual %.3g, |lambda_2| "
+           "%.6g (exp(-zeta T) = %.6g), stepped %g\n", rec[GP_SWEEP_RMS_X], rec[GP_SWEEP_SD_X],
+           rec[GP_SWEEP_P_DRIVE], rec[GP_SWEEP_RESIDUAL], rec[GP_SWEEP_LAMBDA2],
+           exp(-zeta * T), rec[GP_SWEEP_STEPPED]);
+    CHECK(rec[GP_SWEEP_STEPPED] == 0);
+    CHECK(rec[GP_SWEEP_RESIDUAL] <= 1e-6);
+    /* the second eigenvalue of the one-period operator of a linear oscillator: the drift's
+     * eigenvalues -zeta +- i w_d over one period, |lambda_2| = exp(-zeta T) (measured to
+     * 1e-6 on this grid) */
+    CHECK_CLOSE(rec[GP_SWEEP_LAMBDA2], exp(-zeta * T), 1e-3);
+    CHECK_CLOSE(rec[GP_SWEEP_MEAN_X], f0, 3e-3);
+    CHECK_CLOSE(rec[GP_SWEEP_SD_X], sd, 1e-2 * sd);
+    CHECK_CLOSE(rec[GP_SWEEP_RMS_X], rms_x, 1e-2 * rms_x);
+    CHECK_CLOSE(rec[GP_SWEEP_P_DRIVE], p_drive, 0.05 * p_drive);
+    CHECK_CLOSE(rec[GP_SWEEP_RATE_RECONTACT], up, 0.06 * up);
     gp_case_free(&c);
     gp_sweep_spec_free(&s);
 }

@@ -17,10 +17,6 @@
 #include "gearpi/steady.h"
 #include "gearpi/sweep.h"
 
-/* The steady-state solver is being landed by another engineer: called only if linked. */
-#pragma weak gp_pi_steady
-#pragma weak gp_steady_opts_default
-
 const char *const gp_sweep_record_names[GP_SWEEP_REC_COUNT] = {
     "mass", "mean_x", "rms_x", "sd_x", "mean_v", "rms_v", "mean_load", "rms_load", "p_back",
     "p_separated", "p_drive", "rate_separation", "rate_recontact", "rate_back_impact",
@@ -194,7 +190,7 @@ gp_status gp_sweep_eval(const gp_case *c, const gp_sweep_spec *s, const gp_sweep
     int stepped = 1;
     rec[GP_SWEEP_RESIDUAL] = NAN;
     rec[GP_SWEEP_LAMBDA2] = NAN;
-    if (s->steady && gp_pi_steady && gp_steady_opts_default) {
+    if (s->steady) {
         st = gp_pi_create(&pi, &pb, &o, 0.0, err);
         if (st != GP_OK)
             return st;
@@ -225,8 +221,6 @@ gp_status gp_sweep_eval(const gp_case *c, const gp_sweep_spec *s, const gp_sweep
             gp_pi_free(pi);
             pi = NULL;
         }
-    } else if (s->steady && note && n_note > 0) {
-        snprintf(note, (size_t)n_note, "no steady-state solver in this build: stepped instead");
     }
     if (!pi) {
         st = gp_pi_create(&pi, &pb, &o, c->time.start, err);
