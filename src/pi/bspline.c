@@ -19,7 +19,47 @@
 /* Element (r, c) of the band, |c - r| within the stored width. */
 #define BAND(b, r, c) ((b)->lu[(size_t)(r) * (size_t)(b)->width + (size_t)((c) - (r) + (b)->kl)])
 
+/* Cubic and quintic weights in closed form: the polynomial pieces of the cardinal
+ * B-spline, N_k(u) = (1/k!) sum_j (-1)^j C(k+1, j) (u - j)_+^k on the interval of u = t + k - s
+ * (de Boor 2001, ch. IX), in Horner form; the weights of coefficients s and k - s are
+ * mirror images (t -> 1 - t). They agree with the recurrence to rounding (test_bspline)
+ * and cost a fifth of it (the recurrence divides in its inner loop); the spline scheme
+ * evaluates them twice for every (node, Hermite node) pair of its operators. */
+static void weights3(double t, double *w) {
+    double s = 1.0 - t, c = 1.0 / 6.0;
+    w[0] = c * s * s * s;
+    w[1] = c * (4.0 + t * t * (3.0 * t - 6.0));
+    w[2] = c * (4.0 + s * s * (3.0 * s - 6.0));
+    w[3] = c * t * t * t;
+}
+
+static double quintic1(double t) { /* 120 N_5 on the second interval from the end */
+    return 26.0 + t * (-50.0 + t * (20.0 + t * (20.0 + t * (-20.0 + t * 5.0))));
+}
+
+static double quintic2(double t) { /* 120 N_5 on the third interval from the end */
+    return 66.0 + t * t * (-60.0 + t * t * (30.0 - t * 10.0));
+}
+
+static void weights5(double t, double *w) {
+    double s = 1.0 - t, c = 1.0 / 120.0, s2 = s * s, t2 = t * t;
+    w[0] = c * s2 * s2 * s;
+    w[1] = c * quintic1(t);
+    w[2] = c * quintic2(t);
+    w[3] = c * quintic2(s);
+    w[4] = c * quintic1(s);
+    w[5] = c * t2 * t2 * t;
+}
+
 void gp_bspline_weights(int degree, double t, double *w) {
+    if (degree == 3) {
+        weights3(t, w);
+        return;
+    }
+    if (degree == 5) {
+        weights5(t, w);
+        return;
+    }
     /* w[r] holds N_d(t + r) during the recurrence; the coefficient s of the interval
      * belongs to the cardinal spline started at knot (first + s - k), i.e. argument
      * t + k - s. */
@@ -149,7 +189,7 @@ void gp_bspline_free(gp_bspline *b) {
 }
 
 /* Solve in place for `count` interleaved right-hand sides: entry r of line l at y[r*ys + l]. */
-static void solve_lines(const gp_bspline *b, int count, double *y, ptrdiff_t ys) {
+void gp_bspline_solve_lines(const gp_bspline *b, int count, double *y, ptrdiff_t ys) {
     int m = b->m, kl = b->kl, ku = b->ku;
     for (int j = 0; j < m; j++) {
         double *yj = y + (ptrdiff_t)j * ys;
@@ -200,7 +240,7 @@ void gp_bspline_coefficients_lines(const gp_bspline *b, int count, const double 
         else
             memset(cr, 0, (size_t)count * sizeof *cr);
     }
-    solve_lines(b, count, c, cs);
+    gp_bspline_solve_lines(b, count, c, cs);
 }
 
 void gp_bspline_coefficients(const gp_bspline *b, const double *f, ptrdiff_t fs, double *c,
@@ -210,7 +250,7 @@ void gp_bspline_coefficients(const gp_bspline *b, const double *f, ptrdiff_t fs,
         int i = r - half;
         c[(ptrdiff_t)r * cs] = (i >= 0 && i < b->n) ? f[(ptrdiff_t)i * fs] : 0.0;
     }
-    solve_lines(b, 1, c, cs);
+    gp_bspline_solve_lines(b, 1, c, cs);
 }
 
 int gp_bspline_basis(const gp_bspline *b, double x, double *w) {

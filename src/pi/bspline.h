@@ -49,6 +49,11 @@ void gp_bspline_coefficients(const gp_bspline *b, const double *f, ptrdiff_t fs,
 void gp_bspline_coefficients_lines(const gp_bspline *b, int count, const double *f,
                                    ptrdiff_t fs, double *c, ptrdiff_t cs);
 
+/* The solve behind both: count interleaved right-hand sides already laid out as
+ * coefficients, entry r < m of line l at y[r * ys + l], with f_i in row (k-1)/2 + i and the
+ * end rows zero; overwritten by the coefficients (in place, no other memory). */
+void gp_bspline_solve_lines(const gp_bspline *b, int count, double *y, ptrdiff_t ys);
+
 /* Weights w[0..k] of the k+1 cardinal B-splines of degree k that are nonzero on a knot
  * interval, at local coordinate t in [0, 1]; w[s] belongs to the s-th coefficient from
  * the interval's first one. They sum to 1. */

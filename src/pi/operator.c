@@ -7,6 +7,9 @@
  * sparse rows: Saad, Iterative Methods for Sparse Linear Systems, 2nd ed., 2003, 3.4). */
 #include "pi/operator.h"
 
+#if defined(__AVX512F__)
+#include <immintrin.h>
+#endif
 #include <math.h>
 #include <omp.h>
 #include <stdlib.h>
@@ -352,18 +355,60 @@ void gp_op_scale_columns(gp_op *op, const double *s, int threads) {
  * the number of threads. In cache this is about 1.5x faster than one scalar sum, whose
  * floating-point adds form a chain; from memory both move the same bytes
  * (docs/PERFORMANCE.md). */
+static inline double row_gather(const double *val, const int *col, long begin, long end,
+                                const double *x) {
+    double s = 0.0;
+#pragma omp simd reduction(+ : s)
+    for (long e = begin; e < end; e++)
+        s += val[e] * x[col[e]];
+    return s;
+}
+
+double gp_op_row_gather(const double *val, const int *col, long begin, long end,
+                        const double *x) {
+    return row_gather(val, col, begin, end, x);
+}
+
 void gp_op_apply(const gp_op *op, const double *p_in, double *p_out, int threads) {
     int nt = n_threads(threads);
     const long *row_ptr = op->row_ptr;
     const int *col = op->col;
     const double *val = op->val;
 #pragma omp parallel for schedule(static) num_threads(nt) if (threads > 0 || op->nnz >= PARALLEL_MIN_NNZ)
-    for (int i = 0; i < op->n; i++) {
-        double s = 0.0;
-        const long end = row_ptr[i + 1];
-#pragma omp simd reduction(+ : s)
-        for (long e = row_ptr[i]; e < end; e++)
-            s += val[e] * p_in[col[e]];
-        p_out[i] = s;
+    for (int i = 0; i < op->n; i++)
+        p_out[i] = row_gather(val, col, row_ptr[i], row_ptr[i + 1], p_in);
+}
+
+/* Runs of consecutive columns (the spline scheme's rows: unions of B-spline tensor
+ * patches, runs of about k + 1 columns). Each run is taken in chunks of 8: lane q of a
+ * chunk accumulates val * x at position q, and the 8 lanes are added at the end in a
+ * fixed tree. Masked loads read nothing beyond a run (no fault, no dependence on what
+ * lies there). */
+double gp_op_row_runs(const double *val, const int *run_col, const unsigned char *run_len,
+                      long begin, long end, const double *x) {
+#if defined(__AVX512F__)
+    __m512d acc = _mm512_setzero_pd();
+    for (long r = begin; r < end; r++) {
+        const double *xr = x + run_col[r];
+        int len = run_len[r];
+        for (; len >= 8; len -= 8, val += 8, xr += 8)
+            acc = _mm512_fmadd_pd(_mm512_loadu_pd(val), _mm512_loadu_pd(xr), acc);
+        if (len > 0) {
+            __mmask8 m = (__mmask8)((1u << len) - 1u);
+            acc = _mm512_fmadd_pd(_mm512_maskz_loadu_pd(m, val), _mm512_maskz_loadu_pd(m, xr), acc);
+            val += len;
+        }
     }
+    return _mm512_reduce_add_pd(acc);
+#else
+    double acc[8] = {0.0};
+    for (long r = begin; r < end; r++) {
+        const double *xr = x + run_col[r];
+        int len = run_len[r];
+        for (int q = 0; q < len; q++)
+            acc[q & 7] += val[q] * xr[q];
+        val += len;
+    }
+    return ((acc[0] + acc[4]) + (acc[2] + acc[6])) + ((acc[1] + acc[5]) + (acc[3] + acc[7]));
+#endif
 }

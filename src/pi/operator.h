@@ -71,6 +71,22 @@ void gp_op_scale_columns(gp_op *op, const double *s, int threads);
  * (threads > 0: that many; <= 0: the OpenMP default, one thread for small operators). */
 void gp_op_apply(const gp_op *op, const double *p_in, double *p_out, int threads);
 
+/* The row kernels of the sparse products, shared by gp_op_apply and the spline scheme's
+ * product (spline_apply.c). Each sums in an order fixed at compile time, so a row's value
+ * does not depend on the thread that computes it. */
+
+/* sum over e in [begin, end) of val[e] * x[col[e]] (an OpenMP SIMD reduction: gathers of x). */
+double gp_op_row_gather(const double *val, const int *col, long begin, long end,
+                        const double *x);
+
+/* One row stored as runs of consecutive columns: run r in [begin, end) covers the columns
+ * run_col[r] .. run_col[r] + run_len[r] - 1, with its values next in val (the first run's
+ * at val[0]). Returns the row's sum of val * x: unit-stride loads of x instead of gathers
+ * and no column index per entry (AVX-512 masked loads and fused multiply-adds in 8 lanes
+ * when compiled for it, else the same 8 lanes in C). */
+double gp_op_row_runs(const double *val, const int *run_col, const unsigned char *run_len,
+                      long begin, long end, const double *x);
+
 /* Release what op owns and zero it (op may be NULL). */
 void gp_op_free(gp_op *op);
 

@@ -167,10 +167,32 @@ long gp_spline_work_size(const gp_spline *s) {
 
 void gp_spline_prefilter(const gp_spline *s, const double *p, double *work) {
     double *coef = work, *rows = work + (long)s->mv * s->mx;
-    /* along x: one line per node row iv -> rows[iv * mx + ax] */
+    /* along x: node rows iv -> rows[iv * mx + ax], XB rows at a time interleaved (so that the
+     * banded solve runs in vector lanes across rows rather than as one chain of dependent
+     * operations per row; the same operations per line as a single-line solve), in scratch
+     * taken from the coefficient array, which is written only by the pass along v */
+    enum { XB = 8 };
+    int nx = s->nx, mx = s->mx, half = (s->kx - 1) / 2;
+    int xblocks = (s->nv + XB - 1) / XB;
 #pragma omp for schedule(static)
-    for (int iv = 0; iv < s->nv; iv++)
-        gp_bspline_coefficients(&s->bx, p + (long)iv * s->nx, 1, rows + (long)iv * s->mx, 1);
+    for (int blk = 0; blk < xblocks; blk++) {
+        int r0 = blk * XB, cnt = s->nv - r0 < XB ? s->nv - r0 : XB;
+        double *y = coef + (long)r0 * mx; /* cnt * mx doubles, disjoint across blocks */
+        const double *f = p + (long)r0 * nx;
+        for (int a = 0; a < half * cnt; a++)
+            y[a] = 0.0;
+        for (int ix = 0; ix < nx; ix++)
+            for (int l = 0; l < cnt; l++)
+                y[(long)(half + ix) * cnt + l] = f[(long)l * nx + ix];
+        for (long a = (long)(half + nx) * cnt; a < (long)mx * cnt; a++)
+            y[a] = 0.0;
+        gp_bspline_solve_lines(&s->bx, cnt, y, cnt);
+        for (int l = 0; l < cnt; l++) {
+            double *out = rows + (long)(r0 + l) * mx;
+            for (int ax = 0; ax < mx; ax++)
+                out[ax] = y[(long)ax * cnt + l];
+        }
+    }
     /* along v: blocks of columns ax at once -> coef[av * mx + ax] */
     enum { BLOCK = 32 };
     int nblocks = (s->mx + BLOCK - 1) / BLOCK;

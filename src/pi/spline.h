@@ -120,6 +120,13 @@ typedef struct gp_spline_op {
     long *row_ptr;  /* n + 1 offsets */
     int *col;       /* coefficient index av * mx + ax, ascending within a row */
     double *val;
+    /* the same rows as runs of consecutive columns, the layout of the product
+     * (spline_runs.c): run r covers columns run_col[r] .. + run_len[r] - 1, its values next
+     * in val; row i has the runs run_ptr[i] .. run_ptr[i + 1] - 1 */
+    long runs;
+    long *run_ptr;
+    int *run_col;
+    unsigned char *run_len;
     long pairs;     /* (node, Hermite node) pairs */
     long outside;   /* pairs whose start point S_j lies outside the box: they contribute 0,
                        or with GP_SPLINE_OUTSIDE_TAIL the continued tail (tail[] below) */

@@ -8,6 +8,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "pi/operator.h"
 #include "pi/spline_impl.h"
 
 /* The continued tail at a pair starting outside. Along each axis it crosses, log s is
@@ -61,13 +62,12 @@ void gp_spline_apply(const gp_spline *s, const gp_spline_op *op, const double *p
 #pragma omp parallel num_threads(gp_spline_threads(s))
     {
         gp_spline_prefilter(s, p_in, work);
+        /* rows as runs of consecutive columns (spline_runs.c): the kernel of operator.c */
 #pragma omp for schedule(static)
-        for (int i = 0; i < op->n; i++) {
-            double sum = 0.0;
-            for (long e = rp[i]; e < rp[i + 1]; e++)
-                sum += val[e] * coef[col[e]];
-            p_out[i] = sum;
-        }
+        for (int i = 0; i < op->n; i++)
+            p_out[i] = op->run_ptr ? gp_op_row_runs(val + rp[i], op->run_col, op->run_len,
+                                                    op->run_ptr[i], op->run_ptr[i + 1], coef)
+                                   : gp_op_row_gather(val, col, rp[i], rp[i + 1], coef);
         if (op->tail_ptr) {
 #pragma omp for schedule(static)
             for (int i = 0; i < op->n; i++) {

@@ -25,6 +25,11 @@ struct gp_spline {
  * a parallel region (gp_spline_coefficients makes one). */
 void gp_spline_prefilter(const gp_spline *s, const double *p, double *work);
 
+/* Index the entries of op (rows in ascending columns) as runs of consecutive columns, the
+ * layout of the product (spline_runs.c): sets op->run_ptr, run_col, run_len, runs (owned
+ * by op; replaced if present). Fails only for lack of memory (op's entries unchanged). */
+gp_status gp_spline_op_index_runs(gp_spline_op *op, int threads, gp_error *err);
+
 /* Threads of the parallel regions: opts.threads, or the OpenMP default. */
 int gp_spline_threads(const gp_spline *s);
 

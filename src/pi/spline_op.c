@@ -353,6 +353,9 @@ void gp_spline_op_free(gp_spline_op *op) {
     free(op->val);
     free(op->tail_ptr);
     free(op->tail);
+    free(op->run_ptr);
+    free(op->run_col);
+    free(op->run_len);
     memset(op, 0, sizeof *op);
 }
 
@@ -485,6 +488,11 @@ gp_status gp_spline_op_build(const gp_spline *s, double t0, double dt, gp_spline
         op->dt = dt;
         op->hermite = c->nh;
         op->pairs = (long)n * c->nh;
+    }
+    if (st == GP_OK) { /* the product's layout (spline_runs.c), from the final entries */
+        st = gp_spline_op_index_runs(op, nt, err);
+        if (st != GP_OK)
+            gp_spline_op_free(op);
     }
     for (int bi = 0; bi < nb; bi++) {
         free(blocks[bi].col);

@@ -1,0 +1,66 @@
+/* The product layout of the spline scheme's step operators (spline_impl.h): a row of the
+ * operator is the union of the (kx + 1) x (kv + 1) B-spline coefficient patches of its
+ * Gauss–Hermite start points, so its ascending columns av * mx + ax fall into runs of
+ * consecutive indices (about kx + 1 long: one per coefficient row of a patch). Storing a
+ * row as its runs (first column and length) besides the values lets the product load the
+ * coefficients with unit stride, and it streams 5 bytes of index per run instead of 4 per
+ * entry (gp_op_row_runs in operator.c; docs/PERFORMANCE.md). */
+#include <stdlib.h>
+
+#include "pi/spline_impl.h"
+
+#define RUN_MAX 255 /* run_len is one byte: longer runs are split */
+
+/* The runs of row i: counted, and written from index r when run_col is not NULL. */
+static long row_runs(const gp_spline_op *op, int i, int *run_col, unsigned char *run_len,
+                     long r) {
+    long count = 0;
+    int len = 0;
+    for (long e = op->row_ptr[i]; e < op->row_ptr[i + 1]; e++) {
+        if (len == 0 || len == RUN_MAX || op->col[e] != op->col[e - 1] + 1) {
+            if (run_col && count > 0)
+                run_len[r + count - 1] = (unsigned char)len;
+            if (run_col)
+                run_col[r + count] = op->col[e];
+            count++;
+            len = 0;
+        }
+        len++;
+    }
+    if (run_col && count > 0)
+        run_len[r + count - 1] = (unsigned char)len;
+    return count;
+}
+
+gp_status gp_spline_op_index_runs(gp_spline_op *op, int threads, gp_error *err) {
+    int n = op->n;
+    long *ptr = malloc(((size_t)n + 1) * sizeof *ptr);
+    if (!ptr)
+        return gp_error_set(err, GP_ERR_NOMEM, "spline scheme: out of memory (runs)");
+    ptr[0] = 0;
+#pragma omp parallel for schedule(static) num_threads(threads)
+    for (int i = 0; i < n; i++)
+        ptr[i + 1] = row_runs(op, i, NULL, NULL, 0);
+    for (int i = 0; i < n; i++)
+        ptr[i + 1] += ptr[i];
+    long runs = ptr[n];
+    int *run_col = malloc((size_t)(runs ? runs : 1) * sizeof *run_col);
+    unsigned char *run_len = malloc((size_t)(runs ? runs : 1));
+    if (!run_col || !run_len) {
+        free(ptr);
+        free(run_col);
+        free(run_len);
+        return gp_error_set(err, GP_ERR_NOMEM, "spline scheme: out of memory (%ld runs)", runs);
+    }
+#pragma omp parallel for schedule(static) num_threads(threads)
+    for (int i = 0; i < n; i++)
+        row_runs(op, i, run_col, run_len, ptr[i]);
+    free(op->run_ptr);
+    free(op->run_col);
+    free(op->run_len);
+    op->run_ptr = ptr;
+    op->run_col = run_col;
+    op->run_len = run_len;
+    op->runs = runs;
+    return GP_OK;
+}
