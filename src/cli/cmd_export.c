@@ -30,6 +30,12 @@ static void usage(FILE *out) {
             "  moments      t,mass,mean_x,mean_v,var_x,cov_xv,var_v\n"
             "  regions      t,back_contact,separated,drive_contact   (x < -1, |x| < 1, x > 1)\n"
             "  native       x,v,w,p     density on the native points with their weights (PI)\n"
+            "  reliability  t,back_contact,separated,drive_contact,rate_separation,\n"
+            "               rate_recontact,rate_back_impact,mean_back_speed,rate_wall_lo,\n"
+            "               rate_wall_hi,mean_wall_speed_lo,mean_wall_speed_hi   (per output time)\n"
+            "  reliability-period  t0,t1 and the same, averaged over the last period of the run\n"
+            "  impact-speed speed,p_back,p_high   impact-speed densities at x = -1 and x = +1\n"
+            "  survival     t,survival,first_passage   (a run with reliability.absorb)\n"
             "\n"
             "options:\n"
             "  -w, --what TABLE   the table to print (required)\n"
@@ -90,7 +96,7 @@ int gp_cmd_export(int argc, char **argv) {
     if (!what_text || gp_csv_table_parse(what_text, &what)) {
         fprintf(stderr,
                 "gearpi %s: %s%s%s: choose --what joint, marginal-x, marginal-v, moments, "
-                "regions or native\n",
+                "regions, native, reliability, reliability-period, impact-speed or survival\n",
                 CMD, what_text ? "unknown table '" : "no table given", what_text ? what_text : "",
                 what_text ? "'" : "");
         return 2;

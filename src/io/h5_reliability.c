@@ -318,7 +318,7 @@ static void r_attr_string(io *s, hid_t loc, const char *where, const char *name,
     hid_t mt = ok ? H5Tcopy(H5T_C_S1) : -1;
     memset(buf, 0, n);
     if (!ok || mt < 0 || H5Tset_size(mt, n) < 0 || H5Tset_strpad(mt, H5T_STR_NULLTERM) < 0 ||
-        H5Aread(a, mt, buf) < 0)
+        H5Tset_cset(mt, H5Tget_cset(ft)) < 0 || H5Aread(a, mt, buf) < 0)
         failf(s, "attribute '%s' of %s is missing or not a short string", name, where);
     buf[n - 1] = '\0';
     if (mt >= 0)
