@@ -308,7 +308,7 @@ static void test_c3a(const char *scheme, int force_fallback) {
         if (linear)
             CHECK_CLOSE(info.lambda_re[0], mass_ratio, 1e-9);
         else
-            CHECK(info.polished);
+            CHECK(info.clip_rounds >= 1); /* the clipping pattern was frozen */
         CHECK(a2 < 1.0 && info.gap > 1e-3);
         if (linear)
             CHECK(info.applications < periods); /* the point of the method */

@@ -40,10 +40,12 @@ typedef struct gp_steady_opts {
     long fallback_periods; /* stepping fallback: at most this many periods (default 2000) */
     int start_periods;   /* periods stepped (linearly) from pi's density to make the Arnoldi
                             start vector (default 1; 0: pi's density itself) */
-    long polish_periods; /* when the clipped eigenvector's residual is above tol (the spline
-                            scheme's clipping makes its steps nonlinear), step at most this
-                            many periods with the scheme's own steps from it (default 300;
-                            0: never) */
+    int clip_rounds;     /* when the clipped eigenvector's residual is above tol (the spline
+                            scheme's clipping makes its steps nonlinear): at most this many
+                            rounds of Arnoldi on the steps with their clipping pattern frozen
+                            (default 4; 0: none; docs/STEADY.md) */
+    long polish_periods; /* if the residual is still above tol: step at most this many
+                            periods with the scheme's own steps (default 300; 0: never) */
     gp_progress progress;  /* called after every application of P (done, total estimate) */
 } gp_steady_opts;
 
@@ -66,7 +68,8 @@ typedef struct gp_steady_info {
     int phases;          /* steps in one application of P (1 for an autonomous system) */
     int period2;         /* 1: near-period-2T response detected (lambda_2 ~ -|lambda_1|) */
     int fell_back;       /* 1: the gap was too small (or ARPACK failed): stepped instead */
-    int polished;        /* 1: the clipped eigenvector was stepped on (polish_periods) */
+    int clip_rounds;     /* rounds with the clipping pattern frozen (clip_rounds) made */
+    int polished;        /* 1: the density was stepped on at the end (polish_periods) */
     double mass_loss;    /* 1 - lambda_1: probability leaving the box per period */
     double clipped;      /* mass of the negative values clipped from the eigenvector (before
                             scaling to mass 1, relative to its L1 norm) */

@@ -104,8 +104,8 @@ void gp_cli_steady_print(const gp_cli_steady *s, FILE *out) {
             in->fell_back ? "found by stepping (fall-back)" : "eigenvector of the one-period "
                                                               "operator P (ARPACK)");
     if (in->n_lambda >= 1)
-        fprintf(out, "    lambda_1       %.12f  (1 - lambda_1 = %.3g lost per period)\n",
-                in->lambda_re[0], 1.0 - in->lambda_re[0]);
+        fprintf(out, "    lambda_1       %.12f  (the scheme's period keeps %.12f of the mass)\n",
+                in->lambda_re[0], 1.0 - in->mass_loss);
     if (in->n_lambda >= 2) {
         double a2 = hypot(in->lambda_re[1], in->lambda_im[1]);
         fprintf(out, "    |lambda_2|     %.6f  (lambda_2 = %.6g%+.6gi)\n", a2, in->lambda_re[1],
@@ -116,9 +116,10 @@ void gp_cli_steady_print(const gp_cli_steady *s, FILE *out) {
     }
     fprintf(out, "    residual       %.3g  (||P p - lambda_1 p||_1 / ||p||_1; target %.3g)\n",
             in->residual, s->opts.tol);
-    fprintf(out, "    applications   %ld of P (%d step%s each)%s\n", in->applications,
+    fprintf(out, "    applications   %ld of P (%d step%s each)%s%s\n", in->applications,
             in->phases, in->phases == 1 ? "" : "s",
-            in->polished ? ", polish by stepping included" : "");
+            in->clip_rounds > 0 ? ", including the rounds with the clipping pattern frozen" : "",
+            in->polished ? ", including the polish by stepping" : "");
     fprintf(out, "    seconds        %.3f  (planning the %d phase operator%s included)\n",
             in->seconds, in->phases, in->phases == 1 ? "" : "s");
     if (isfinite(in->stepping_periods))

@@ -33,6 +33,7 @@ void gp_steady_opts_default(gp_steady_opts *o) {
     o->fallback_periods = 2000;
     o->start_periods = 1;
     o->polish_periods = 300;
+    o->clip_rounds = 4;
 }
 
 /* One period from the current phase of pi: in -> out (distinct), work 2n. */
@@ -126,11 +127,43 @@ typedef struct solve {
     const double *w;
     double *work;   /* 2n: the period's intermediate steps */
     long expected;  /* applications expected, for the progress function */
+    unsigned char *mask; /* M x n: the nodes each step clips (frozen clipping), or NULL */
+    int mode;       /* what period() applies with linear = 1: LINEAR, MASKED or WALK */
 } solve;
+
+enum { LINEAR = 0, MASKED, WALK };
+
+/* One period from pi's phase with the clipping pattern of the scheme's steps (the spline
+ * scheme's step is clip(W_k x), up to a rescaling that changes only the scale): MASKED
+ * applies Z_k W_k with Z_k zeroing the nodes in mask k (linear), WALK applies the linear
+ * step, records its negative nodes as mask k and zeroes them (the scheme's step, to scale). */
+static gp_status masked_period(solve *s, const double *in, double *out, gp_error *err) {
+    int n = s->n, M = s->M;
+    int k0 = (int)(gp_pi_steps(s->pi) % M);
+    const double *src = in;
+    for (int q = 0; q < M; q++) {
+        double *dst = q == M - 1 ? out : s->work + (size_t)(q % 2) * (size_t)n;
+        int k = (k0 + q) % M;
+        gp_status st = gp_pi_apply_phase(s->pi, k, src, dst, 1, err);
+        if (st != GP_OK)
+            return st;
+        unsigned char *mk = s->mask + (size_t)k * (size_t)n;
+        for (int i = 0; i < n; i++) {
+            if (s->mode == WALK)
+                mk[i] = dst[i] < 0.0;
+            if (mk[i])
+                dst[i] = 0.0;
+        }
+        src = dst;
+    }
+    return GP_OK;
+}
 
 /* y = P x (linear or the scheme's steps), counted and reported. */
 static gp_status period(solve *s, const double *x, double *y, int linear, gp_error *err) {
-    gp_status st = apply_period(s->pi, s->M, x, y, s->work, linear, err);
+    gp_status st = linear && s->mode != LINEAR ? masked_period(s, x, y, err)
+                                                : apply_period(s->pi, s->M, x, y, s->work,
+                                                               linear, err);
     if (st != GP_OK)
         return st;
     s->info->applications++;
@@ -297,7 +330,7 @@ static gp_status check_opts(const gp_steady_opts *o, int n, gp_error *err) {
         return gp_error_set(err, GP_ERR_INVALID,
                             "steady state: %d points are too few for %d eigenvalues", n, o->nev);
     if (o->ncv < 0 || o->max_restarts < 1 || o->fallback_periods < 1 || o->start_periods < 0 ||
-        o->polish_periods < 0 ||
+        o->polish_periods < 0 || o->clip_rounds < 0 ||
         !(o->gap_min >= 0.0) || !(o->period2_gap >= 0.0))
         return gp_error_set(err, GP_ERR_INVALID,
                             "steady state: bad options (ncv %d, max_restarts %d, fallback_periods "
@@ -330,6 +363,65 @@ static int to_density(const double *w, double *vec, int n, gp_steady_info *info)
     return 1;
 }
 
+/* The scheme's steps clip (spline): the clipped linear eigenvector vec (mass 1) is not their
+ * fixed point. Near it they are linear with a frozen clipping pattern, Z_k W_k, and the
+ * fixed point is the eigenvector of that masked operator when the pattern is the one its
+ * own period produces. Rounds: walk one period from vec with the scheme's steps (recording
+ * the pattern; its residual, lambda the mass ratio, ends the rounds when <= tol), then
+ * Arnoldi on the masked operator from vec. info->residual is finally measured by one
+ * period of the scheme's own steps. The eigenvalue list of info stays that of the linear
+ * operator. */
+static gp_status frozen_clipping(solve *s, double *vec, double *y, double *lambda1,
+                                 gp_error *err) {
+    gp_steady_info *info = s->info, keep = *info;
+    const gp_steady_opts *o = s->o;
+    int n = s->n;
+    double first = info->residual, clipped = info->clipped, walk_res = INFINITY;
+    s->mask = calloc((size_t)s->M * (size_t)n, 1);
+    if (!s->mask)
+        return gp_error_set(err, GP_ERR_NOMEM, "steady state: out of memory (clipping pattern)");
+    int round = 0, ok = 1, solves = 0;
+    for (; round < o->clip_rounds; round++) {
+        s->mode = WALK;
+        gp_status st = period(s, vec, y, 1, err);
+        s->mode = LINEAR;
+        if (st != GP_OK)
+            return st;
+        double m0 = mass_of(s->w, vec, n), m1 = mass_of(s->w, y, n);
+        walk_res = m1 > 0.0 ? residual_of(s->w, y, vec, m1 / m0, n) : INFINITY;
+        if (walk_res <= o->tol)
+            break;
+        double lam = NAN;
+        s->mode = MASKED;
+        st = arnoldi(s, vec, y, &lam, &ok, err);
+        s->mode = LINEAR;
+        solves++;
+        if (st != GP_OK)
+            return st;
+        if (!ok || !to_density(s->w, y, n, info))
+            break;
+        memcpy(vec, y, (size_t)n * sizeof *vec);
+    }
+    /* the residual by the scheme's own steps */
+    gp_status st = period(s, vec, y, 0, err);
+    if (st != GP_OK)
+        return st;
+    double m0 = mass_of(s->w, vec, n), m1 = mass_of(s->w, y, n);
+    double res = m1 > 0.0 ? residual_of(s->w, y, vec, m1 / m0, n) : INFINITY;
+    *lambda1 = m1 / m0; /* the mass the scheme's period keeps */
+    memcpy(info->lambda_re, keep.lambda_re, sizeof info->lambda_re);
+    memcpy(info->lambda_im, keep.lambda_im, sizeof info->lambda_im);
+    info->n_lambda = keep.n_lambda;
+    info->clipped = clipped;
+    info->residual = res;
+    info->clip_rounds = solves;
+    say(info, "residual %.3g after clipping %.3g of negative values: %d round%s with the "
+              "steps' clipping pattern frozen%s, residual %.3g",
+        first, clipped, solves, solves == 1 ? "" : "s",
+        ok ? "" : " (the masked eigenproblem failed)", res);
+    return GP_OK;
+}
+
 gp_status gp_pi_steady(gp_pi *pi, const gp_steady_opts *o, gp_steady_info *info,
                        gp_error *err) {
     double w0 = omp_get_wtime();
@@ -347,7 +439,7 @@ gp_status gp_pi_steady(gp_pi *pi, const gp_steady_opts *o, gp_steady_info *info,
     gp_status st = check_opts(o, n, err);
     if (st != GP_OK)
         return st;
-    solve s = {pi, o, info, n, M, gp_pi_points_w(pi), NULL, 0};
+    solve s = {pi, o, info, n, M, gp_pi_points_w(pi), NULL, 0, NULL, LINEAR};
     double *work = malloc(2 * (size_t)n * sizeof *work);
     double *p = malloc((size_t)n * sizeof *p), *y = malloc((size_t)n * sizeof *y);
     double *vec = malloc((size_t)n * sizeof *vec);
@@ -424,18 +516,23 @@ gp_status gp_pi_steady(gp_pi *pi, const gp_steady_opts *o, gp_steady_info *info,
         if (st != GP_OK)
             goto done;
         info->residual = residual_of(s.w, y, vec, lambda1, n);
+        if (!(info->residual <= o->tol) && o->clip_rounds > 0) {
+            st = frozen_clipping(&s, vec, y, &lambda1, err);
+            if (st != GP_OK)
+                goto done;
+            info->mass_loss = 1.0 - lambda1;
+        }
         if (!(info->residual <= o->tol) && o->polish_periods > 0) {
             /* the scheme's steps are not linear (clipping): their fixed point differs from
              * the linear eigenvector by about the clipped mass; step to it from there */
-            double linear_res = info->residual;
+            double before = info->residual;
             long k = 0;
             info->polished = 1;
             st = step_to_steady(&s, vec, y, o->polish_periods, &k, err);
             if (st != GP_OK)
                 goto done;
-            say(info, "residual %.3g after clipping %.3g of negative values: polished by %ld "
-                      "stepped periods to %.3g",
-                linear_res, info->clipped, k, info->residual);
+            say(info, "polished by %ld stepped periods from residual %.3g to %.3g", k, before,
+                info->residual);
         }
         if (!(info->residual <= o->tol))
             say(info, "residual %.3g above the target %.3g", info->residual, o->tol);
@@ -450,6 +547,7 @@ gp_status gp_pi_steady(gp_pi *pi, const gp_steady_opts *o, gp_steady_info *info,
             lambda1, info->mass_loss);
     st = gp_pi_set_density(pi, vec, err);
 done:
+    free(s.mask);
     free(work);
     free(p);
     free(y);
