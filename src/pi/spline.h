@@ -111,6 +111,13 @@ double gp_spline_mass(const gp_spline *s, const double *p);
 /* Gauss–Hermite nodes chosen when opts.hermite is 0, for a step dt (docs/SPLINE.md). */
 int gp_spline_hermite_auto(const gp_spline *s, double dt);
 
+/* The automatic rule itself, for model m, noise intensity D, step dt and node spacing h_v
+ * along v (same units), with r = sqrt(D dt) / h_v: 6 + ceil(r) nodes, but 8 + ceil(2 r) for
+ * the rattle model (its impacts make the integrand discontinuous); at most 48
+ * (docs/SPLINE.md, "Noise quadrature"; spline_hermite.c). gp_spline_hermite_auto(s, dt) is
+ * this for s. */
+int gp_spline_hermite_nodes(const gp_model *m, double D, double dt, double h_v);
+
 /* The step operator t0 -> t0 + dt: node values from spline coefficients, CSR by node. */
 typedef struct gp_spline_op {
     double t0, dt;

@@ -4,6 +4,7 @@
  * simple, so a fine scan finds one sign change per root and Newton's method (guarded by
  * the bracket) converges to machine precision. */
 #include "pi/spline_hermite.h"
+#include "pi/spline.h"
 
 #include <math.h>
 #include <stddef.h>
@@ -97,4 +98,24 @@ gp_status gp_hermite_rule(int n, double *z, double *g, gp_error *err) {
     for (int j = 0; j < n; j++)
         g[j] /= total;
     return GP_OK;
+}
+
+/* The automatic rule of the spline scheme (spline.h; docs/SPLINE.md, "Noise quadrature").
+ * The integrand of a row is, in z, the spline of p_{n-1} (a piecewise polynomial of degree
+ * k on pieces of width h_v / sigma in z) along a nearly affine backward map, times the
+ * Gaussian. Six nodes integrate a polynomial of degree up to 11 against the Gaussian
+ * exactly, so a Gaussian within one or two pieces of a quintic is integrated to rounding;
+ * the knots between pieces are kinks whose size is that of the interpolation error (the
+ * k-th derivative of the spline jumps by O(h) times p's (k+1)-th), so they need no node
+ * each: one more node per h_v in sigma keeps the nodes' spacing at the centre below the
+ * pieces' there. An impact of the rattle model is a jump of the backward map, hence of
+ * the integrand, where Gauss rules lose their order: there the rule of session 1,
+ * 8 + ceil(2 r), is kept (C4 at 40T moved by an L1 distance of 1e-2 with 7 nodes instead
+ * of 9). The convergence study of docs/SPLINE.md fixed the constants. */
+int gp_spline_hermite_nodes(const gp_model *m, double D, double dt, double h_v) {
+    double r = sqrt(D * dt) / h_v;
+    if (!(r <= 100.0)) /* both rules give more than 48; also NaN */
+        return 48;
+    int n = m->type == GP_MODEL_RATTLE ? 8 + (int)ceil(2.0 * r) : 6 + (int)ceil(r);
+    return n > 48 ? 48 : n;
 }

@@ -37,12 +37,7 @@
 #define PATCH_MAX 65536 /* largest dense patch (coefficients) of one row */
 
 int gp_spline_hermite_auto(const gp_spline *s, double dt) {
-    /* Enough nodes that the rule integrates the spline pieces crossed by the Gaussian
-     * (about 2 sigma / hv of them) and the smooth density exactly at the accuracy of the
-     * interpolation; the convergence study of docs/SPLINE.md fixed the constants. */
-    double r = sqrt(s->D * dt) / s->bv.h;
-    int n = 8 + (int)ceil(2.0 * r);
-    return n > 48 ? 48 : n;
+    return gp_spline_hermite_nodes(&s->model, s->D, dt, s->bv.h); /* spline_hermite.c */
 }
 
 /* What the row builder needs, read-only. */
