@@ -14,6 +14,8 @@
 #   C4   rattling (SPEC 2.3): deterministic time histories, phase plot and Poincare
 #        section; PI against MC at 30T; densities at 39.25T ... 40T for s = 0.9 and
 #        s = 0.8; D = 0.0025 and 0.0075 at 40T
+#   C3 sweep  the random frequency response over Omega = 0.5 ... 1.5 (gearpi sweep of
+#        examples/c3_sweep.ini, docs/SWEEP.md)
 # Path integration uses the source's scheme of each chapter (closure, closed-form,
 # degenerate) and, where the program has it, the default scheme (spline) beside it.
 # A scheme the program does not have is reported and its figures left out.
@@ -299,6 +301,26 @@ if [ ${#results[@]} -gt 0 ]; then
     "${results[@]}" -k marginals --time 30T --name "C4 (s = 0.9)"
   figure c4-30T-marginals-log "C4: marginal densities at 30T, $what, log scale (tails)" \
     "${results[@]}" -k marginals --time 30T --log --name "C4 (s = 0.9)"
+fi
+
+# ==== C3 swept over Omega: the random frequency response (issue 10) =========================
+# gearpi sweep of examples/c3_sweep.ini: 21 values of Omega on 50 x 36 cells, steady state
+# at each, branches swept up and down (about 4 s of processor time). The quick variant runs
+# 3 values on 20 x 15 cells and draws the figure without listing it on the page.
+section "C3: the random frequency response, Omega swept over 0.5 ... 1.5 (gearpi sweep)"
+if [ "$quick" = 1 ]; then
+  sweep_opts=("${c3_grid[@]}" --set sweep.values=0.6:1.0:0.2 --set sweep.search=6,4)
+else
+  sweep_opts=()
+fi
+rm -f "$data/c3-sweep.h5"
+if run "C3 sweep" "$gearpi" sweep "$ex/c3_sweep.ini" "${sweep_opts[@]}" -q -o "$data/c3-sweep.h5"; then
+  if [ "$quick" = 1 ]; then
+    run "figure c3-sweep" "$gearpi" plot "$data/c3-sweep.h5" -o "$data/c3-sweep.png"
+  else
+    figure c3-sweep "C3: random frequency response over Omega at the C3b noise level (S0 = 0.0004): mean +- RMS over the periodic solutions swept up and down, RMS, region probabilities and density peaks" \
+      "$data/c3-sweep.h5"
+  fi
 fi
 
 # ==== the page ============================================================================
