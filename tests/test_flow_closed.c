@@ -12,6 +12,7 @@
 
 #include <math.h>
 #include <stdint.h>
+#include <stdlib.h>
 #include <string.h>
 
 #ifndef M_PI
@@ -309,7 +310,7 @@ static void test_against_dopri(void) {
     CHECK(with_crossings > n / 2);
     printf("closed form vs DOPRI5 (rtol 1e-12): %d flows (%d with crossings; %ld crossings, %ld "
            "switches), records equal in %d, worst |d state| %.3g, |d contact time| %.3g; "
-           "evaluations %.1f per flow against %.1f steps\n",
+           "sampling steps %.1f per flow against %.1f DOPRI5 steps\n",
            n, with_crossings, crossings, switches, equal_records, worst, worst_contact,
            (double)steps_closed / n, (double)steps_dopri / n);
     (void)mismatches;
@@ -385,6 +386,99 @@ static void test_grazing(void) {
            seen_closed, excursions, seen_dopri);
 }
 
+/* The rattling model's free flights in closed form against the integrator at rtol 1e-12:
+ * C4 (s = 0.9) and a chattering variant (s = 0.5, a force pressing into the upper wall),
+ * random starts in the gap, forward and backward over up to 2 periods. Impacts turn an error
+ * of the impact time into one of the velocity (times the acceleration) and backwards the
+ * inverted law divides by s: the states agree to 1e-7 and the records exactly. */
+static void test_rattle_vs_dopri(void) {
+    gp_model models[2];
+    memset(models, 0, sizeof models);
+    models[0] = (gp_model){.type = GP_MODEL_RATTLE, .omega = 1.0, .alpha = 0.05, .f0 = 0.1,
+                           .f1 = 0.3, .restitution = 0.9};
+    models[1] = (gp_model){.type = GP_MODEL_RATTLE, .omega = 1.0, .alpha = 0.1, .f0 = 0.4,
+                           .f1 = 0.2, .restitution = 0.5};
+    gp_flow_opts closed, dopri;
+    gp_flow_opts_default(&closed);
+    dopri = closed;
+    dopri.method = GP_FLOW_DOPRI5;
+    dopri.rtol = 1e-12;
+    dopri.atol = 1e-14;
+    closed.atol = 1e-14; /* the same sticking thresholds */
+    int n = 0, refused = 0, same_status = 0, impacts = 0, sticks = 0, chatter_diff = 0;
+    double worst = 0.0;
+    for (int mi = 0; mi < 2; mi++)
+        for (int r = 0; r < 300; r++) {
+            const gp_model *m = &models[mi];
+            const double T = gp_model_period(m);
+            const double t0 = uniform(0.0, T), len = uniform(0.05, 2.0) * T;
+            const int back = (r % 3 == 0);
+            const double t1 = back ? t0 - len : t0 + len;
+            const gp_state s0 = {.x = uniform(-0.99, 0.99), .v = uniform(-1.0, 1.0)};
+            gp_state a = s0, b = s0;
+            gp_flow_record ra, rb;
+            gp_error err;
+            const gp_status sa = gp_model_flow(m, &closed, t0, t1, &a, &ra, &err);
+            const gp_status sb = gp_model_flow(m, &dopri, t0, t1, &b, &rb, &err);
+            same_status += (sa == sb);
+            CHECK(sa == sb);
+            if (sa != GP_OK || sb != GP_OK) {
+                refused += (sa == GP_ERR_UNSUPPORTED);
+                continue;
+            }
+            n++;
+            /* A chatter sequence ends in sticking once a flight would leave the wall by less
+             * than atol (1e-14); the integrator resolves x only to rtol |x| = 1e-12, so the
+             * flights of depth between the two (speeds within a factor 10, at most
+             * ceil(log 10 / log(1/s)) impacts) are not resolved by it: there the counts may
+             * differ. Everywhere else they must agree. */
+            const int tail = (int)ceil(log(10.0) / log(1.0 / m->restitution));
+            if (a.stuck != GP_FREE && b.stuck != GP_FREE && ra.stick_events == rb.stick_events) {
+                CHECK(abs(ra.impacts - rb.impacts) <= tail);
+                chatter_diff += ra.impacts != rb.impacts;
+            } else {
+                CHECK(ra.impacts == rb.impacts);
+            }
+            CHECK(ra.stick_events == rb.stick_events);
+            CHECK(a.stuck == b.stuck);
+            const double tol = 1e-7 * (1.0 + fabs(b.v));
+            CHECK_CLOSE(a.x, b.x, tol);
+            CHECK_CLOSE(a.v, b.v, tol);
+            if (fabs(a.v - b.v) > tol)
+                fprintf(stderr, "rattle %d: t %.17g -> %.17g from (%.17g, %.17g): impacts %d vs %d\n",
+                        mi, t0, t1, s0.x, s0.v, ra.impacts, rb.impacts);
+            worst = fmax(worst, fmax(fabs(a.x - b.x), fabs(a.v - b.v)));
+            impacts += ra.impacts;
+            sticks += ra.stick_events;
+        }
+    CHECK(n > 400 && impacts > n && sticks > 10);
+
+    /* A slow impact then a flight of 6e-3 inside one sampling interval of 0.75, in a call
+     * that continues for a long time (the flow once sampled past the flight's return). */
+    {
+        const gp_model m = {.type = GP_MODEL_RATTLE, .omega = 1.0, .alpha = 0.05, .f0 = 0.25,
+                            .f1 = 0.3, .restitution = 0.5};
+        gp_flow_opts o, d;
+        gp_flow_opts_default(&o);
+        d = o;
+        d.method = GP_FLOW_DOPRI5;
+        const double t0 = 9.4247779607693793, t1 = 10.995574287564276;
+        gp_state a = {.x = 0.99499186316925003, .v = 0.0004783960071252866}, b = a;
+        gp_flow_record ra, rb;
+        gp_error err;
+        CHECK(gp_model_flow(&m, &o, t0, t1, &a, &ra, &err) == GP_OK);
+        CHECK(gp_model_flow(&m, &d, t0, t1, &b, &rb, &err) == GP_OK);
+        CHECK(ra.stick_events == 1 && rb.stick_events == 1);
+        CHECK(abs(ra.impacts - rb.impacts) <= 4 && ra.impacts > 10);
+        CHECK_CLOSE(a.x, b.x, 1e-7);
+        CHECK_CLOSE(a.v, b.v, 1e-7);
+    }
+    printf("rattle closed-form flights vs DOPRI5 (rtol 1e-12): %d flows (%d refused backwards by "
+           "both), %d impacts, %d stick events, worst |d state| %.3g; impact counts differ in "
+           "%d chatter tails\n",
+           n, refused, impacts, sticks, worst, chatter_diff);
+}
+
 /* A start on the wall at rest, on both sides of the switch, and a budget error. */
 static void test_edges(void) {
     const gp_model m = piecewise(0.1, 0.4, 0.1, 0.85, 1.2, 0.8, 0.5);
@@ -427,6 +521,7 @@ int main(void) {
     test_exit();
     test_against_dopri();
     test_grazing();
+    test_rattle_vs_dopri();
     test_edges();
     return gp_test_finish("test_flow_closed");
 }

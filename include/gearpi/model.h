@@ -94,7 +94,7 @@ typedef struct gp_flow_record {
     int switches;           /* stiffness switches passed */
     int impacts;            /* rattle: impacts with a wall */
     int stick_events;       /* rattle: chatter sequences ended by sticking */
-    long steps;             /* accepted integrator steps (closed form: evaluations of it) */
+    long steps;             /* accepted integrator steps (closed form: its sampling steps) */
 } gp_flow_record;
 
 /* Advance the hybrid state s from time t0 to t1 (t1 < t0 integrates backwards; a stuck

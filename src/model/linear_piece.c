@@ -155,16 +155,17 @@ typedef struct {
     int dir;
     double level;
     int side;
-    double eps; /* rounding level of e: only e < -eps counts as outside */
-    long *evals;
+    double eps0, eps1; /* rounding level of e at sigma, eps0 + eps1 sigma: only e < -eps
+                          counts as outside */
 } wall_search;
+
+static inline double band(const wall_search *w, double sigma) { return w->eps0 + w->eps1 * sigma; }
 
 /* e = side (x - level), its derivative along sigma and the second derivative; the state. */
 static void wall_eval(const wall_search *w, double sigma, double *e, double *de, double *dde,
                       double state[2]) {
     double x, v, acc;
     gp_lin_motion_eval(w->M, w->dir * sigma, &x, &v, &acc);
-    (*w->evals)++;
     *e = w->side * (x - w->level);
     *de = w->dir * w->side * v;
     *dde = w->side * acc;
@@ -176,7 +177,7 @@ static void wall_eval(const wall_search *w, double sigma, double *e, double *de,
  * it leaves the bracket) until the step is below 1e-11; returns 1 with *s_neg and its state as
  * soon as a point with e < -eps is seen (the minimum is then below the wall), else 0. */
 static int dips_below(const wall_search *w, double lo, double dlo, double hi, double dhi,
-                      double *s_neg, double *e_neg, double state[2]) {
+                      double *s_neg, double *e_neg, double *d_neg, double state[2]) {
     double s = lo - dlo * (hi - lo) / (dhi - dlo);
     for (int it = 0; it < 60; it++) {
         if (!(s > lo && s < hi))
@@ -185,9 +186,10 @@ static int dips_below(const wall_search *w, double lo, double dlo, double hi, do
             return 0;
         double e, de, dde, st[2];
         wall_eval(w, s, &e, &de, &dde, st);
-        if (e < -w->eps) {
+        if (e < -band(w, s)) {
             *s_neg = s;
             *e_neg = e;
+            *d_neg = de;
             state[0] = st[0];
             state[1] = st[1];
             return 1;
@@ -208,12 +210,16 @@ static int dips_below(const wall_search *w, double lo, double dlo, double hi, do
     return 0;
 }
 
-/* e >= -eps at lo, e < -eps at hi: the crossing, to a bracket of max(1e-14, 4 ulp); returns
- * the far end (e < -eps) and its state (state holds the state at hi on entry). */
+/* e >= -eps at lo, e < -eps at hi (with e' = dhi there): the crossing, to a bracket of
+ * max(1e-14, 4 ulp); returns the far end (e < -eps) and its state (state holds the state at
+ * hi on entry). The first try is Newton's step from hi (it stays on the far side for a
+ * concave e, as after a start on the wall), else the secant. Arguments e are shifted by eps. */
 static double solve_exit(const wall_search *w, double lo, double elo, double hi, double ehi,
-                         double state[2]) {
+                         double dhi, double state[2]) {
     const double tol = fmax(1e-14, 4.0 * (nextafter(hi, INFINITY) - hi));
-    double s = (elo != ehi) ? lo + elo * (hi - lo) / (elo - ehi) : 0.5 * (lo + hi);
+    double s = (dhi < 0.0) ? hi - ehi / dhi : lo - 1.0;
+    if (!(s > lo && s < hi))
+        s = (elo != ehi) ? lo + elo * (hi - lo) / (elo - ehi) : 0.5 * (lo + hi);
     double width_ref = hi - lo;
     for (int it = 0; it < 200; it++) {
         if (hi - lo <= tol)
@@ -229,7 +235,7 @@ static double solve_exit(const wall_search *w, double lo, double elo, double hi,
             break;
         double e, de, dde, st[2];
         wall_eval(w, s, &e, &de, &dde, st);
-        e += w->eps; /* the root of e + eps: the far side of the rounding band */
+        e += band(w, s); /* the root of e + eps: the far side of the rounding band */
         if (e < 0.0) {
             hi = s;
             state[0] = st[0];
@@ -250,23 +256,24 @@ static double solve_exit(const wall_search *w, double lo, double elo, double hi,
 }
 
 int gp_lin_motion_exit(const gp_lin_motion *M, int dir, double span, int n,
-                       const gp_lin_wall *walls, double *s_exit, double state[2], long *evals) {
+                       const gp_lin_wall *walls, double *s_exit, double state[2], long *steps) {
     if (n > 2)
         n = 2;
     const gp_lin_piece *L = M->L;
     const double step = L->step;
-    /* Rounding of x: a few ulp of the terms that make it up, the free part grown by up to
-     * e^{a span} (backwards in time). Near a crossing that starts the piece, e is of that
-     * size and its sign is noise: only e < -eps counts as outside. */
+    /* Rounding of x: a few ulp of the terms that make it up at sigma (the constant ones, and
+     * the drift c0 s / c and the free part's S dv, which grow at most like sigma), the free
+     * part grown by up to e^{a span} backwards in time. Near a crossing that starts the
+     * piece, e is of that size and its sign is noise: only e < -eps counts as outside. */
     const double grow = (dir < 0) ? exp(fmin(L->a * span, 700.0)) : 1.0;
-    const double terms = 1.0 + fabs(M->p0) + fabs(M->p1) * span + fabs(M->A) + fabs(M->B) +
-                         (fabs(M->dx) + fabs(M->dv) * fmin(span, 1.0 / L->a)) * grow;
-    const double eps = 8.0 * DBL_EPSILON * terms;
+    const double eps0 = 8.0 * DBL_EPSILON *
+                        (1.0 + fabs(M->p0) + fabs(M->A) + fabs(M->B) + fabs(M->dx) * grow);
+    const double eps1 = 8.0 * DBL_EPSILON * (fabs(M->p1) + fabs(M->dv) * grow);
     wall_search ws[2];
     double ea[2], da[2];
     for (int j = 0; j < n; j++) {
         ws[j] = (wall_search){.M = M, .dir = dir, .level = walls[j].level,
-                              .side = walls[j].side, .eps = eps, .evals = evals};
+                              .side = walls[j].side, .eps0 = eps0, .eps1 = eps1};
         ea[j] = walls[j].side * (M->x0 - walls[j].level);
         da[j] = dir * walls[j].side * M->v0;
     }
@@ -274,33 +281,44 @@ int gp_lin_motion_exit(const gp_lin_motion *M, int dir, double span, int n,
     *s_exit = 0.0;
     state[0] = M->x0;
     state[1] = M->v0;
+    /* x' x'' along the integration: < 0 while x heads for an extremum, about |x' / x''| away */
+    double va = M->v0, acc_a = M->c0 + M->cc - L->c * M->v0 - L->k * M->x0;
     while (sa < span) {
-        double sb = sa + step;
+        /* A sampling interval must not hold two extrema of x (a rise and fall back and a dip
+         * through a wall, as in the short flight after a slow impact): heading for one, the
+         * next sample is taken 1.5 times its predicted distance away, just beyond it. */
+        double h = step;
+        if (dir * va * acc_a < 0.0)
+            h = fmin(step, fmax(1.5 * fabs(va / acc_a), 1e-6 * step));
+        double sb = sa + h;
         if (sb >= span * (1.0 - 1e-12))
             sb = span;
-        double x, v;
-        gp_lin_motion_eval(M, dir * sb, &x, &v, NULL);
-        (*evals)++;
+        double x, v, acc;
+        gp_lin_motion_eval(M, dir * sb, &x, &v, &acc);
+        (*steps)++;
         int best = -1;
         double best_s = INFINITY, best_state[2] = {x, v};
         double eb[2], db[2];
         for (int j = 0; j < n; j++) {
             eb[j] = walls[j].side * (x - walls[j].level);
             db[j] = dir * walls[j].side * v;
-            double hi = -1.0, ehi = 0.0, st[2] = {x, v};
-            if (eb[j] < -eps) {
+            double hi = -1.0, ehi = 0.0, dhi = 0.0, st[2] = {x, v};
+            if (eb[j] < -(eps0 + eps1 * sb)) {
                 hi = sb;
                 ehi = eb[j];
+                dhi = db[j];
             } else if (da[j] <= 0.0 && db[j] > 0.0) {
-                double sn, en;
-                if (dips_below(&ws[j], sa, da[j], sb, db[j], &sn, &en, st)) {
+                double sn, en, dn;
+                if (dips_below(&ws[j], sa, da[j], sb, db[j], &sn, &en, &dn, st)) {
                     hi = sn;
                     ehi = en;
+                    dhi = dn;
                 }
             }
             if (hi < 0.0)
                 continue;
-            const double r = solve_exit(&ws[j], sa, ea[j] + eps, hi, ehi + eps, st);
+            const double r = solve_exit(&ws[j], sa, ea[j] + band(&ws[j], sa), hi,
+                                        ehi + band(&ws[j], hi), dhi, st);
             if (r < best_s) {
                 best_s = r;
                 best = j;
@@ -320,6 +338,8 @@ int gp_lin_motion_exit(const gp_lin_motion *M, int dir, double span, int n,
         if (!isfinite(x) || !isfinite(v))
             return -1; /* the caller sees the state is not finite */
         sa = sb;
+        va = v;
+        acc_a = acc;
         for (int j = 0; j < n; j++) {
             ea[j] = eb[j];
             da[j] = db[j];

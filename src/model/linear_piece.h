@@ -53,17 +53,20 @@ typedef struct gp_lin_wall {
 } gp_lin_wall;
 
 /* First exit through one of the n walls (n <= 2) along s = dir sigma, 0 < sigma <= span:
- * the walls' functions e = side (x - level) are sampled every L->step; a sign change is
+ * the walls' functions e = side (x - level) are sampled every L->step, and just beyond a
+ * predicted extremum of x when it is nearer (1.5 |x' / x''|); a sign change is
  * bracketed, and so is a minimum of e between samples (a grazing excursion: the zero of e'
  * found by Newton's method, then e there); the crossing is solved by safeguarded Newton
  * steps to a bracket of 1e-14 (or 4 ulp). Only e < -eps counts as outside, eps = 8 ulp of the
- * terms that make up x (near the crossing that starts a piece the sign of e is rounding
- * noise). Returns the index of the wall crossed first, its local time *s_exit (signed) and
+ * terms that make up x at that time (near the crossing that starts a piece the sign of e is
+ * rounding noise). Returns the index of the wall crossed first, its local time *s_exit (signed) and
  * the state there (outside, e < -eps); or -1, with
- * *s_exit = dir span and the state there (or the first non-finite state met). *evals counts
- * the evaluations of the motion (the cost). Missed: a dip below a wall between two samples
- * at which e' has the same sign (two extrema of e within one sampling step). */
+ * *s_exit = dir span and the state there (or the first non-finite state met). *steps counts
+ * the sampling steps (as an integrator's accepted steps: the root finding's few evaluations
+ * per crossing are not counted). Missed: a dip below a wall between two samples at which e'
+ * has the same sign (two extrema of e within one sampling interval, which the steps beyond
+ * predicted extrema make unlikely but do not exclude). */
 int gp_lin_motion_exit(const gp_lin_motion *M, int dir, double span, int n,
-                       const gp_lin_wall *walls, double *s_exit, double state[2], long *evals);
+                       const gp_lin_wall *walls, double *s_exit, double state[2], long *steps);
 
 #endif

@@ -158,23 +158,28 @@ static gp_status flow_closed(const gp_model *m, const gp_flow_opts *o, const gp_
                 walls[0] = (gp_lin_wall){.level = region, .side = region};
                 n_walls = 1;
             }
+            /* pieces of at most 16 sampling steps, so that the terms of the closed form (the
+             * drift c0 s / c of a separated piece, the growth of its free part backwards)
+             * stay of the size of the state */
+            const double chunk = 16.0 * mo.L->step;
+            const double tt = (fabs(te - t) > chunk) ? t + dir * chunk : te;
             double s_end, y[2];
-            long evals = 0;
-            const int hit = gp_lin_motion_exit(&mo, dir, fabs(te - t), n_walls, walls, &s_end, y,
-                                               &evals);
-            used += evals;
-            rec->steps += evals;
+            long nsteps = 0;
+            const int hit = gp_lin_motion_exit(&mo, dir, fabs(tt - t), n_walls, walls, &s_end, y,
+                                               &nsteps);
+            used += nsteps;
+            rec->steps += nsteps;
             if (!isfinite(y[0]) || !isfinite(y[1]))
                 return gp_error_set(err, GP_ERR_NUMERIC,
                                     "piecewise model flow from t = %.17g, (x, v) = (%.17g, "
                                     "%.17g): the state is not finite near t = %.17g (region %d, "
                                     "kappa %g)",
                                     t0, s->x, s->v, t + s_end, region, kappa);
-            double t_reached = te;
+            double t_reached = tt;
             if (hit >= 0) {
                 t_reached = t + s_end;
-                if ((dir > 0) ? (t_reached > te) : (t_reached < te))
-                    t_reached = te;
+                if ((dir > 0) ? (t_reached > tt) : (t_reached < tt))
+                    t_reached = tt;
             }
             if (region != 0)
                 rec->time_in_contact += fabs(t_reached - t);

@@ -16,8 +16,10 @@
  * wall shorter than a quarter step goes unseen (its depth is then below a h^2 / 128). */
 #include "gearpi/model.h"
 #include "model/flow_impl.h"
+#include "model/linear_piece.h"
 
 #include <math.h>
+#include <stddef.h>
 
 /* Free-flight right-hand side. */
 static int free_rhs(double t, const double *y, double *dydt, void *params) {
@@ -140,9 +142,33 @@ ambiguous:
                         w, t, s->v);
 }
 
-/* The flow on a working copy of the state (see gp_flow_rattle). */
-static gp_status rattle_flow(const gp_model *m, const gp_flow_opts *o, double t0, double t1,
-                             gp_state *s, gp_flow_record *rec, gp_error *err) {
+/* Free flight in closed form (flight: the piece k = 0, c = alpha, W = 1) from (t, y) to t_to
+ * or to the first wall: returns 0 (x = 1), 1 (x = -1) or -1, with *t_reached and y there. */
+static int flight_closed(const gp_model *m, const gp_lin_piece *flight, double t, double t_to,
+                         double y[2], double *t_reached, long *nsteps) {
+    const int dir = (t_to >= t) ? 1 : -1;
+    /* f1 (sin(t + s) - alpha cos(t + s)) = cc cos s + cs sin s */
+    const double ct = cos(t), st = sin(t);
+    const double cc = m->f1 * (st - m->alpha * ct), cs = m->f1 * (ct + m->alpha * st);
+    gp_lin_motion mo;
+    gp_lin_motion_init(&mo, flight, m->f0, cc, cs, y[0], y[1]);
+    static const gp_lin_wall walls[2] = {{.level = 1.0, .side = -1}, {.level = -1.0, .side = 1}};
+    double s_end;
+    const int hit = gp_lin_motion_exit(&mo, dir, fabs(t_to - t), 2, walls, &s_end, y, nsteps);
+    *t_reached = t_to;
+    if (hit >= 0) {
+        const double te = t + s_end;
+        if ((dir > 0) ? (te < t_to) : (te > t_to))
+            *t_reached = te;
+    }
+    return hit;
+}
+
+/* The flow on a working copy of the state (see gp_flow_rattle); flight NULL: the free
+ * flights by the integrator. */
+static gp_status rattle_flow(const gp_model *m, const gp_flow_opts *o, const gp_lin_piece *flight,
+                             double t0, double t1, gp_state *s, gp_flow_record *rec,
+                             gp_error *err) {
     const int dir = (t1 >= t0) ? 1 : -1;
     const double T = gp_model_period(m);
     rattle_ctx c = {.m = m, .o = o, .rec = rec, .h_hint = 0.0};
@@ -220,18 +246,46 @@ static gp_status rattle_flow(const gp_model *m, const gp_flow_opts *o, double t0
             y[0] = s->x;
             y[1] = s->v;
         }
-        gp_ode_system sys = {.dim = 2, .rhs = free_rhs, .n_guards = 2, .guards = free_guards,
-                             .direction = {+1, -1}, .params = (void *)m};
-        gp_flow_ode_opts(o, o->max_steps - used, c.h_hint, &oo);
-        gp_status st = gp_ode_integrate(&sys, &oo, t, t1, y, &ev, &stats, err);
-        used += stats.steps + stats.rejected;
-        rec->steps += stats.steps;
-        if (st != GP_OK)
-            return gp_error_prefix(err,
-                                   "rattle model flow, free flight from t = %.17g, (x, v) = "
-                                   "(%.17g, %.17g)",
-                                   t, s->x, s->v);
-        c.h_hint = stats.h_last;
+        int guard;        /* wall reached: 0 (x = 1), 1 (x = -1), or -1 */
+        double t_reached; /* its time, or the end of the flight computed */
+        if (flight) {
+            const double t_to = (fabs(t1 - t) > 16.0 * flight->step)
+                                    ? t + dir * 16.0 * flight->step
+                                    : t1; /* short pieces keep the closed form's terms small */
+            long nsteps = 0;
+            guard = flight_closed(m, flight, t, t_to, y, &t_reached, &nsteps);
+            used += nsteps;
+            rec->steps += nsteps;
+            if (!isfinite(y[0]) || !isfinite(y[1]))
+                return gp_error_set(err, GP_ERR_NUMERIC,
+                                    "rattle model flow, free flight from t = %.17g, (x, v) = "
+                                    "(%.17g, %.17g): the state is not finite near t = %.17g",
+                                    t, s->x, s->v, t_reached);
+            if (guard < 0 && t_reached != t1) {
+                s->x = y[0];
+                s->v = y[1];
+                if (fabs(s->x) > 1.0) /* within rounding of the wall: on it */
+                    s->x = (s->x > 0.0) ? 1.0 : -1.0;
+                t = t_reached;
+                continue;
+            }
+        } else {
+            gp_ode_system sys = {.dim = 2, .rhs = free_rhs, .n_guards = 2,
+                                 .guards = free_guards, .direction = {+1, -1},
+                                 .params = (void *)m};
+            gp_flow_ode_opts(o, o->max_steps - used, c.h_hint, &oo);
+            gp_status st = gp_ode_integrate(&sys, &oo, t, t1, y, &ev, &stats, err);
+            used += stats.steps + stats.rejected;
+            rec->steps += stats.steps;
+            if (st != GP_OK)
+                return gp_error_prefix(err,
+                                       "rattle model flow, free flight from t = %.17g, (x, v) = "
+                                       "(%.17g, %.17g)",
+                                       t, s->x, s->v);
+            c.h_hint = stats.h_last;
+            guard = ev.guard;
+            t_reached = ev.t;
+        }
         s->x = y[0];
         s->v = y[1];
         if (fabs(s->x) > 1.0 + GP_RATTLE_MISSED)
@@ -239,14 +293,14 @@ static gp_status rattle_flow(const gp_model *m, const gp_flow_opts *o, double t0
                                 "rattle model flow: an impact was missed, the free flight from "
                                 "t = %.17g ended outside the gap at (x, v) = (%.17g, %.17g)",
                                 t, s->x, s->v);
-        if (ev.guard < 0) {
+        if (guard < 0) {
             if (fabs(s->x) > 1.0)
                 s->x = (s->x > 0.0) ? 1.0 : -1.0; /* the returned state lies in the gap */
             t = t1;
             break;
         }
-        t = ev.t;
-        s->x = (ev.guard == 0) ? 1.0 : -1.0; /* on the wall; the wall step applies the law */
+        t = t_reached;
+        s->x = (guard == 0) ? 1.0 : -1.0; /* on the wall; the wall step applies the law */
         if (t == t1 && dir > 0)
             wall_forward(&c, t, s, (int)s->x);
         else if (t == t1) {
@@ -261,7 +315,10 @@ static gp_status rattle_flow(const gp_model *m, const gp_flow_opts *o, double t0
 gp_status gp_flow_rattle(const gp_model *m, const gp_flow_opts *o, double t0, double t1,
                          gp_state *s, gp_flow_record *rec, gp_error *err) {
     gp_state work = *s; /* s changes only on success */
-    gp_status st = rattle_flow(m, o, t0, t1, &work, rec, err);
+    gp_lin_piece piece;
+    const int closed = o->method != GP_FLOW_DOPRI5 && isfinite(m->f0) && isfinite(m->f1) &&
+                       gp_lin_piece_init(&piece, 0.0, m->alpha, 1.0) == 0;
+    gp_status st = rattle_flow(m, o, closed ? &piece : NULL, t0, t1, &work, rec, err);
     if (st == GP_OK)
         *s = work;
     return st;
