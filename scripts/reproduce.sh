@@ -306,10 +306,12 @@ fi
 # ==== C3 swept over Omega: the random frequency response (issue 10) =========================
 # gearpi sweep of examples/c3_sweep.ini: 21 values of Omega on 50 x 36 cells, steady state
 # at each, branches swept up and down (about 4 s of processor time). The quick variant runs
-# 3 values on 20 x 15 cells and draws the figure without listing it on the page.
+# 3 of the values (on the same grid: on coarser ones the spline operator is no longer close
+# to a Markov operator, its steady state falls back to thousands of stepped periods) and
+# draws the figure without listing it on the page.
 section "C3: the random frequency response, Omega swept over 0.5 ... 1.5 (gearpi sweep)"
 if [ "$quick" = 1 ]; then
-  sweep_opts=("${c3_grid[@]}" --set sweep.values=0.6:1.0:0.2 --set sweep.search=6,4)
+  sweep_opts=(--set sweep.values=0.6:1.0:0.2 --set sweep.search=6,4)
 else
   sweep_opts=()
 fi
