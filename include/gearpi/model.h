@@ -1,7 +1,8 @@
 /* The three gear models of SPEC §2 as data, and their deterministic flow.
  * A gp_model is a plain struct of dimensionless parameters; the hybrid flow
  * (contact crossings, stiffness switches, impacts with restitution, sticking)
- * is computed by gp_model_flow with the event-located integrator of ode.h. */
+ * is computed by gp_model_flow: in closed form on the linear pieces (piecewise model,
+ * rattle flights), with the event-located integrator of ode.h otherwise. */
 #ifndef GEARPI_MODEL_H
 #define GEARPI_MODEL_H
 
@@ -69,8 +70,9 @@ typedef struct gp_state {
 
 /* How gp_model_flow computes the motion (gp_flow_opts.method). */
 typedef enum {
-    GP_FLOW_AUTO = 0,  /* closed form on the linear pieces of the piecewise model (crossings
-                          located on it to 1e-14), the RK 4(5) integrator otherwise */
+    GP_FLOW_AUTO = 0,  /* closed form on the linear pieces (piecewise model, rattle free
+                          flights; crossings and impacts located on it to 1e-14), the RK 4(5)
+                          integrator otherwise (smooth model, rattle stuck phases) */
     GP_FLOW_DOPRI5 = 1 /* the event-located RK 4(5) integrator for every model */
 } gp_flow_method;
 

@@ -12,8 +12,11 @@
  * into the gap: an event on the force, then release. Backwards in time the free flight
  * runs with impacts inverted (v- = -v+ / s); a stuck state, or a wall reached with a
  * negligible velocity (the past may be a sticking phase), cannot be traced back.
- * Limitation: the guards are checked at 4 points per step, so a grazing excursion past a
- * wall shorter than a quarter step goes unseen (its depth is then below a h^2 / 128). */
+ * The free flight is linear: by default (GP_FLOW_AUTO) it is its closed form
+ * (linear_piece.c) with the impacts located on it; with GP_FLOW_DOPRI5 the event-located
+ * integrator, whose guards are checked at 4 points per step, so that a grazing excursion
+ * past a wall shorter than a quarter step goes unseen (its depth is then below a h^2 / 128).
+ * The stuck phase (a constant state until the force turns) always uses the integrator. */
 #include "gearpi/model.h"
 #include "model/flow_impl.h"
 #include "model/linear_piece.h"
