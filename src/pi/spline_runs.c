@@ -11,24 +11,30 @@
 
 #define RUN_MAX 255 /* run_len is one byte: longer runs are split */
 
-/* The runs of row i: counted, and written from index r when run_col is not NULL. */
+/* The runs of row i: counted, and written from index r when run_col is not NULL. A run
+ * starts where a column does not follow the previous one or the run is full; written
+ * without branches (the starts come every k + 1 entries or so, a branch per entry would be
+ * mispredicted at each). */
 static long row_runs(const gp_spline_op *op, int i, int *run_col, unsigned char *run_len,
                      long r) {
+    long begin = op->row_ptr[i], end = op->row_ptr[i + 1];
+    if (end == begin)
+        return 0;
+    const int *col = op->col;
     long count = 0;
-    int len = 0;
-    for (long e = op->row_ptr[i]; e < op->row_ptr[i + 1]; e++) {
-        if (len == 0 || len == RUN_MAX || op->col[e] != op->col[e - 1] + 1) {
-            if (run_col && count > 0)
-                run_len[r + count - 1] = (unsigned char)len;
-            if (run_col)
-                run_col[r + count] = op->col[e];
-            count++;
-            len = 0;
+    int len = 0, prev = col[begin] - 2; /* the first entry starts a run */
+    for (long e = begin; e < end; e++) {
+        int c = col[e], start = (c != prev + 1) | (len == RUN_MAX);
+        count += start;
+        len = start ? 1 : len + 1;
+        prev = c;
+        if (run_col) {
+            long at = r + count - 1;
+            if (start)
+                run_col[at] = c;
+            run_len[at] = (unsigned char)len;
         }
-        len++;
     }
-    if (run_col && count > 0)
-        run_len[r + count - 1] = (unsigned char)len;
     return count;
 }
 
