@@ -15,7 +15,26 @@
  * the O(h) effect of crossings missed inside a step and of the chain's variance).
  * (b) Counting does not change the paths: with and without it the densities, moments and
  * regions are bit for bit the same, and the counts are the same for 1 and 3 threads
- * (C3-like piecewise case and the rattle model C4). */
+ * (C3-like piecewise case and the rattle model C4).
+ * (c) Path integration against Monte Carlo on a C3-like case at a short time: C3a's model
+ * and noise started in the gap moving towards the back flank (mean (0, -0.6)), so that
+ * back-side impacts, separations and re-contacts all happen in 3T. The regions at 3T and the
+ * rates counted over the last period (2T, 3T] against the spline PI's (Rice's formula at
+ * every PI step, trapezoidal rule over the period); tolerance 4 MC standard errors plus the
+ * PI error, estimated by the change from the PI step T/12 to T/24 (time quadrature and
+ * scheme together, the T/24 value being the one compared).
+ * (d) First passage of the zero-stiffness model: the piecewise model in its gap is
+ * u'' + alpha u' = f0 + f1 cos(Omega t) + xi, the zero-stiffness system (a Gaussian process,
+ * SPEC 3.2's separated formulas are exact for it). With the back flank absorbing
+ * (x < -1) and the mean load pushing away from the drive flank (f0 < 0), a sample meets no
+ * stiffness before it is absorbed (the samples that reach x = +1 are counted: a bound on
+ * the difference it makes). kappa1 = kappa2 = 0 is refused by the model's validation, and
+ * the rattle model's walls bound its box, so this is the zero-stiffness model here. The PI
+ * absorbs at its steps (the region emptied after each), so the MC is run with absorption
+ * checked at the same times (absorb_discrete); survival against the spline PI on two grids,
+ * tolerance 4 MC standard errors plus the change of the PI survival under refinement. The
+ * MC with absorption checked after every step and inside it must survive no more at any
+ * record (each sample is absorbed no later), and survival plus absorbed probability is 1. */
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
@@ -254,9 +273,258 @@ static void test_paths_unchanged(const char *name, void (*make)(gp_mc_opts *)) {
     gp_result_free(&threads3);
 }
 
+/* ---- (c) PI against MC: regions and rates -------------------------------------------- */
+
+static const gp_model c3_model = {.type = GP_MODEL_PIECEWISE, .omega = 0.85, .f0 = 0.4,
+                                  .f1 = 0.1, .alpha = 0.1, .kappa1 = 1.2, .kappa2 = 0.8,
+                                  .duty = 0.5};
+
+/* Spline PI of the C3-like case with step T/M, outputs at every step of (2T, 3T]: the
+ * trapezoidal period means of the rates (separation, re-contact, back impact, and the
+ * rate-weighted mean back speed) into rate[4], the regions at 3T into region[3]. */
+static int pi_c3(int M, double rate[4], double region[3]) {
+    const double T = two_pi / c3_model.omega;
+    gp_pi_problem pb = {.model = c3_model, .D = two_pi * 0.0009, .x_lo = -1.8, .x_hi = 3.2,
+                        .v_lo = -1.8, .v_hi = 1.8, .cells_x = 60, .cells_v = 43, .points = 2,
+                        .mean_x = 0.0, .mean_v = -0.6, .var_x = 0.04, .var_v = 0.04};
+    gp_pi_opts po;
+    gp_pi_opts_default(&po);
+    snprintf(po.scheme, sizeof po.scheme, "spline");
+    po.dt = T / M;
+    double times[64];
+    for (int i = 0; i <= M; i++)
+        times[i] = 2.0 * T + i * T / M;
+    gp_pi_outputs out = {.t0 = 0.0, .t_end = 3.0 * T, .n_times = M + 1, .times = times,
+                         .display_nx = 50, .display_nv = 36};
+    gp_result r;
+    gp_error err;
+    if (gp_pi_run(&pb, &po, &out, &r, NULL, &err) != GP_OK) {
+        fprintf(stderr, "pi: %s\n", err.message);
+        return 0;
+    }
+    double sb = 0.0;
+    for (int k = 0; k < 4; k++)
+        rate[k] = 0.0;
+    for (int i = 0; i <= M; i++) {
+        const gp_reliability *q = &r.frames[i].reliability;
+        const double w = ((i == 0 || i == M) ? 0.5 : 1.0) / M;
+        rate[0] += w * q->rate_separation;
+        rate[1] += w * q->rate_recontact;
+        rate[2] += w * q->rate_back_impact;
+        sb += w * q->rate_back_impact * q->mean_back_speed;
+    }
+    rate[3] = rate[2] > 0.0 ? sb / rate[2] : 0.0;
+    for (int g = 0; g < GP_N_REGIONS; g++)
+        region[g] = r.frames[M].region[g];
+    gp_result_free(&r);
+    return 1;
+}
+
+static void test_pi_c3(void) {
+    const double T = two_pi / c3_model.omega;
+    double r24[4], g24[3], r12[4], g12[3];
+    if (!pi_c3(24, r24, g24) || !pi_c3(12, r12, g12)) {
+        CHECK(0);
+        return;
+    }
+    gp_mc_opts o;
+    gp_mc_opts_default(&o);
+    o.model = c3_model;
+    o.D = two_pi * 0.0009;
+    o.mean[1] = -0.6;
+    o.var[0] = o.var[1] = 0.04;
+    o.display = (gp_display){50, 36, -1.8, 3.2, -1.8, 1.8};
+    o.dt = T / 480.0;
+    o.samples = 200000; /* rates to 0.1% (separation) .. 2% (back impact), regions to 3e-4 */
+    const double out[1] = {3.0 * T};
+    o.output = out;
+    o.n_output = 1;
+    o.reliability = 1;
+    o.rate_window = T;
+    gp_result r;
+    gp_error err;
+    if (gp_mc_run(&o, &r, NULL, &err) != GP_OK) {
+        fprintf(stderr, "mc: %s\n", err.message);
+        CHECK(0);
+        return;
+    }
+    const gp_reliability *q = &r.frames[0].reliability, *e = &r.frames[0].reliability_se;
+    const double mc[4] = {q->rate_separation, q->rate_recontact, q->rate_back_impact,
+                          q->mean_back_speed};
+    const double se[4] = {e->rate_separation, e->rate_recontact, e->rate_back_impact,
+                          e->mean_back_speed};
+    static const char *const names[4] = {"separation rate", "re-contact rate", "back impact rate",
+                                         "mean back speed"};
+    printf("C3-like from (0, -0.6), %ld MC samples at T/480, spline PI 60 x 43 cells:\n",
+           o.samples);
+    for (int k = 0; k < 4; k++) {
+        const double tol = 4.0 * se[k] + fabs(r24[k] - r12[k]);
+        printf("  %s over (2T, 3T]: MC %.6g +- %.2g, PI %.6g (T/24) %.6g (T/12): diff %.2g, "
+               "tolerance %.2g\n",
+               names[k], mc[k], se[k], r24[k], r12[k], mc[k] - r24[k], tol);
+        CHECK_CLOSE(mc[k], r24[k], tol);
+        CHECK(se[k] > 0.0);
+    }
+    for (int g = 0; g < GP_N_REGIONS; g++) {
+        const double tol = 4.0 * r.frames[0].region_se[g] + fabs(g24[g] - g12[g]);
+        printf("  %s at 3T: MC %.6g +- %.2g, PI %.6g (T/24) %.6g (T/12): tolerance %.2g\n",
+               gp_region_name(g), r.frames[0].region[g], r.frames[0].region_se[g], g24[g], g12[g],
+               tol);
+        CHECK_CLOSE(r.frames[0].region[g], g24[g], tol);
+    }
+    gp_result_free(&r);
+}
+
+/* ---- (d) first passage of the zero-stiffness model ------------------------------------- */
+
+static const gp_model free_model = {.type = GP_MODEL_PIECEWISE, .omega = 0.85, .f0 = -0.15,
+                                    .f1 = 0.1, .alpha = 0.1, .kappa1 = 1.2, .kappa2 = 0.8,
+                                    .duty = 0.5};
+#define FREE_M 12 /* PI steps per period */
+
+/* Spline PI with the back flank absorbing on a grid of spacing 0.06 / refine; survival at
+ * every PI step up to 2T into S (2 FREE_M + 1 values). */
+static int pi_free(int refine, double *S) {
+    const double T = two_pi / free_model.omega;
+    gp_pi_problem pb = {.model = free_model, .D = two_pi * 0.0009, .x_lo = -1.3, .x_hi = 1.2,
+                        .v_lo = -1.4, .v_hi = 0.8, .cells_x = 42 * refine,
+                        .cells_v = 37 * refine, .points = 2, .mean_x = 0.0, .mean_v = 0.0,
+                        .var_x = 0.01, .var_v = 0.01};
+    gp_pi_opts po;
+    gp_pi_opts_default(&po);
+    snprintf(po.scheme, sizeof po.scheme, "spline");
+    po.dt = T / FREE_M;
+    po.absorb = (gp_absorb){1, 1, -1.0};
+    const double times[1] = {2.0 * T};
+    gp_pi_outputs out = {.t0 = 0.0, .t_end = 2.0 * T, .n_times = 1, .times = times,
+                         .display_nx = 25, .display_nv = 22};
+    gp_result r;
+    gp_error err;
+    if (gp_pi_run(&pb, &po, &out, &r, NULL, &err) != GP_OK || r.n_survival != 2 * FREE_M + 1) {
+        fprintf(stderr, "pi: %s\n", err.message);
+        return 0;
+    }
+    memcpy(S, r.survival, (2 * FREE_M + 1) * sizeof *S);
+    gp_result_free(&r);
+    return 1;
+}
+
+static void test_first_passage(void) {
+    const double T = two_pi / free_model.omega;
+    double S1[2 * FREE_M + 1], S2[2 * FREE_M + 1];
+    if (!pi_free(1, S1) || !pi_free(2, S2)) {
+        CHECK(0);
+        return;
+    }
+    gp_mc_opts o;
+    gp_mc_opts_default(&o);
+    o.model = free_model;
+    o.D = two_pi * 0.0009;
+    o.var[0] = o.var[1] = 0.01;
+    o.display = (gp_display){25, 22, -1.3, 1.2, -1.4, 0.8};
+    o.dt = T / 480.0;
+    o.samples = 100000; /* survival to sqrt(S (1 - S) / N) <= 1.6e-3 */
+    const double out[1] = {2.0 * T};
+    o.output = out;
+    o.n_output = 1;
+    o.reliability = 1;
+    o.rate_window = 2.0 * T;
+    o.absorb = (gp_absorb){1, 1, -1.0};
+    o.record_dt = T / FREE_M;
+    o.absorb_discrete = 1;
+    gp_result d, c;
+    gp_error err;
+    if (gp_mc_run(&o, &d, NULL, &err) != GP_OK) {
+        fprintf(stderr, "mc: %s\n", err.message);
+        CHECK(0);
+        return;
+    }
+    o.absorb_discrete = 0;
+    CHECK(gp_mc_run(&o, &c, NULL, &err) == GP_OK);
+    CHECK(d.n_survival == 2 * FREE_M + 1 && c.n_survival == d.n_survival);
+    /* samples that met the drive flank's stiffness: at most this many re-contacts */
+    const double drive = d.frames[0].reliability.rate_recontact * o.rate_window;
+    printf("first passage into x < -1 of the zero-stiffness model (f0 = %g), %ld samples; "
+           "fraction of samples that reached x = +1 <= %.2g\n",
+           free_model.f0, o.samples, drive);
+    CHECK(drive < 1e-3);
+    double worst = 0.0, absorbed = 0.0;
+    int below = 1, mass_ok = 1, checked = 0;
+    for (int k = 0; k < d.n_survival; k++) {
+        const double tol = 4.0 * d.survival_se[k] + fabs(S2[k] - S1[k]) + drive;
+        if (k % 3 == 0)
+            printf("  t = %.3fT: MC %.5f +- %.2g, PI %.5f (fine) %.5f (coarse), continuous MC "
+                   "%.5f\n",
+                   d.survival_t[k] / T, d.survival[k], d.survival_se[k], S2[k], S1[k],
+                   c.survival[k]);
+        CHECK_CLOSE(d.survival[k], S2[k], tol);
+        worst = fmax(worst, fabs(d.survival[k] - S2[k]) / tol);
+        if (d.survival[k] > 0.01 && d.survival[k] < 0.99)
+            checked++;
+        below &= c.survival[k] <= d.survival[k];
+        if (k > 0)
+            absorbed += d.first_passage[k] * (d.survival_t[k] - d.survival_t[k - 1]);
+        mass_ok &= fabs(d.survival[k] + absorbed - 1.0) < 1e-3;
+    }
+    printf("  largest |MC - PI| / tolerance %.2f over %d records with 0.01 < S < 0.99; "
+           "continuous <= discrete: %s\n",
+           worst, checked, below ? "yes" : "NO");
+    CHECK(checked >= 6);
+    CHECK(below);
+    CHECK(mass_ok);
+    gp_result_free(&d);
+    gp_result_free(&c);
+}
+
+/* Absorption seen inside the steps: the stationary linear oscillator of (a) with x > 1
+ * absorbing. At the start the samples already in the region are absorbed, survival[0] =
+ * 1 - Phi(-1 / sigma_x) exactly in expectation; its excursions above 1 are short, so the
+ * absorption checked after every step (continuous) takes strictly more samples by the end
+ * than the one checked every T/12 only, and never fewer. */
+static void test_continuous_absorption(void) {
+    const double sx2 = D_lin / (4.0 * zeta), T = two_pi;
+    gp_mc_opts o;
+    gp_mc_opts_default(&o);
+    o.model = (gp_model){.type = GP_MODEL_SMOOTH, .zeta = zeta, .omega = 1.0, .a1 = 1.0};
+    o.D = D_lin;
+    o.var[0] = o.var[1] = sx2;
+    o.samples = 1L << 15;
+    o.dt = T / 240.0;
+    const double out[1] = {T};
+    o.output = out;
+    o.n_output = 1;
+    o.display = (gp_display){30, 30, -3.0, 3.0, -3.0, 3.0};
+    o.absorb = (gp_absorb){1, 0, 1.0};
+    o.record_dt = T / 12.0;
+    o.absorb_discrete = 1;
+    gp_result d, c;
+    gp_error err;
+    CHECK(gp_mc_run(&o, &d, NULL, &err) == GP_OK);
+    o.absorb_discrete = 0;
+    CHECK(gp_mc_run(&o, &c, NULL, &err) == GP_OK);
+    CHECK(d.n_survival == 13 && c.n_survival == 13);
+    const double S0 = 1.0 - Phi(-1.0 / sqrt(sx2));
+    CHECK_CLOSE(c.survival[0], S0, 4.0 * c.survival_se[0]);
+    CHECK(c.survival[0] == d.survival[0]);
+    int never_more = 1;
+    for (int k = 0; k < c.n_survival; k++)
+        never_more &= c.survival[k] <= d.survival[k];
+    CHECK(never_more);
+    const int last = c.n_survival - 1;
+    printf("absorbing x > 1 from the stationary oscillator: S(0) %.5f +- %.2g (exact %.5f), "
+           "S(T) checked every step %.5f, every T/12 %.5f\n",
+           c.survival[0], c.survival_se[0], S0, c.survival[last], d.survival[last]);
+    CHECK(c.survival[last] < d.survival[last] - 4.0 * c.survival_se[last]);
+    gp_result_free(&d);
+    gp_result_free(&c);
+}
+
 int main(void) {
     test_linear_oscillator();
     test_paths_unchanged("C3-like piecewise", c3_like);
     test_paths_unchanged("C4 rattle", c4_like);
+    test_continuous_absorption();
+    test_pi_c3();
+    test_first_passage();
     return gp_test_finish("test_reliability_mc");
 }
