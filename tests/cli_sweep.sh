@@ -81,6 +81,13 @@ for dir in up down; do
   check "$dir: two periodic branches at Omega = 0.75 (got $n)" [ "$n" -eq 2 ]
 done
 
+# --write-every: the file is written at the end even when no rewrite was due
+"$GEARPI" sweep "$CASE" -o "$tmp/w.h5" "${SMALL[@]}" "${THREE[@]}" --max-points 2 \
+  --write-every 1000 -q 2>"$tmp/w.err"
+"$GEARPI" sweep --table "$tmp/w.h5" > "$tmp/w.csv"
+check "--write-every 1000: the two points are in the file" \
+  [ "$(column "$tmp/w.csv" done | tr '\n' ' ')" = "1 1 0 " ]
+
 # ---- a complete sweep again: nothing computed ---------------------------------------------
 "$GEARPI" sweep "$CASE" -o "$tmp/b.h5" "${SMALL[@]}" "${THREE[@]}" 2>"$tmp/c.err" >/dev/null
 check "complete sweep again exits 0" [ $? -eq 0 ]

@@ -3,7 +3,9 @@
 # sweep (C3b on 25 x 18 cells, five values of Omega, 10 periods stepped) gives exactly the
 # single-process result: the records (printed with %.17g, so bit for bit) and the
 # deterministic branches are identical; both ranks computed points (the work queue hands
-# them out dynamically); every point was computed once. Skipped (77) when mpirun is
+# them out dynamically); every point was computed once. With five processes rank 0 only
+# serves (and, with --write-every 1000, writes the file once at the end): the same records,
+# none computed by rank 0. Skipped (77) when mpirun is
 # missing or gearpi was built without MPI.
 set -u
 : "${GEARPI:?}" "${GP_SOURCE_DIR:?}" "${GP_BUILD_DIR:?}"
@@ -55,6 +57,19 @@ ranks=$(tail -n +2 "$tmp/two-full.csv" | cut -d, -f"$rank_col" | sort -u | tr '\
 check "both ranks computed points (ranks: $ranks)" [ "$ranks" = "0 1 " ]
 check "every point computed once" \
   [ -z "$(tail -n +2 "$tmp/two-full.csv" | cut -d, -f"$eval_col" | grep -vx 1)" ]
+
+# five processes: rank 0 only hands out and writes (more than 4), four workers compute
+mpirun -n 5 --oversubscribe "$GEARPI" sweep "$CASE" -o "$tmp/five.h5" "${ARGS[@]}" \
+  --write-every 1000 >"$tmp/five.out" 2>"$tmp/five.err"
+st=$?
+check "mpirun -n 5 exits 0 (got $st: $(tail -3 "$tmp/five.err"))" [ $st -eq 0 ]
+"$GEARPI" sweep --table "$tmp/five.h5" --no-cost > "$tmp/five.csv"
+check "records of 5 processes (rank 0 serving only, one write at the end) equal those of 1" \
+  cmp -s "$tmp/one.csv" "$tmp/five.csv"
+"$GEARPI" sweep --table "$tmp/five.h5" > "$tmp/five-full.csv"
+ranks=$(tail -n +2 "$tmp/five-full.csv" | cut -d, -f"$rank_col" | sort -u | tr '\n' ' ')
+check "rank 0 computed nothing with 5 processes (ranks: $ranks)" \
+  [ -z "$(tail -n +2 "$tmp/five-full.csv" | cut -d, -f"$rank_col" | grep -x 0)" ]
 
 echo "cli_sweep_mpi: $checks checks, $fails failed"
 [ $fails -eq 0 ]

@@ -25,6 +25,8 @@
 #include "gearpi/sweep.h"
 
 #define CMD "sweep"
+/* Up to this many processes rank 0 computes points too; beyond, it only serves. */
+#define MASTER_COMPUTES_MAX 4
 
 static void usage(FILE *out) {
     fprintf(out,
@@ -73,7 +75,8 @@ static void usage(FILE *out) {
             "with the points not yet done; a file of another sweep is refused (--restart\n"
             "starts it over). Under mpirun, rank 0 hands out the points one at a time to the\n"
             "ranks that ask (points differ in cost), computes points itself and writes the\n"
-            "file; the records are the same bits whatever the number of processes or threads.\n"
+            "file (with more than 4 processes rank 0 only hands out and writes); the records are\n"
+            "the same bits whatever the number of processes or threads.\n"
             "\n"
             "options:\n"
             "  -o, --out FILE     the sweep file (HDF5)\n"
@@ -81,6 +84,10 @@ static void usage(FILE *out) {
             "      --threads N    OpenMP threads per process (default: all)\n"
             "      --restart      discard the points of an existing FILE and start over\n"
             "      --max-points K compute at most K points in this run, then stop (resumable)\n"
+            "      --write-every S  rewrite the file at most every S seconds (default 0: after\n"
+            "                     every point; large sweeps on many processes: e.g. 30, so\n"
+            "                     that rank 0 is not busy writing; the file is always\n"
+            "                     written at the end and when stopped by a signal)\n"
             "      --table FILE   print the records of a sweep file as CSV (one row per point,\n"
             "                     undone points too, with done = 0); --no-cost leaves out the\n"
             "                     rank and wall-time columns (which differ from run to run)\n"
@@ -297,7 +304,20 @@ typedef struct run {
     int threads, quiet, rank;
     long total, done_before, stored;
     double start;
+    double write_every; /* seconds between rewrites of the file (0: after every point) */
+    double last_write;  /* wall time of the last rewrite */
+    int dirty;          /* points stored since the last rewrite */
 } run;
+
+/* Rewrite the sweep file (rank 0). */
+static gp_status flush_file(run *r, gp_error *err) {
+    gp_status st = gp_sweep_write_h5(r->d, r->out, err);
+    if (st == GP_OK) {
+        r->dirty = 0;
+        r->last_write = gp_cli_wall_time();
+    }
+    return st;
+}
 
 static int run_stop(void *ctx) {
     (void)ctx;
@@ -345,9 +365,12 @@ static gp_status run_store(void *ctx, long index, const double *record, double c
     d->evaluations[index]++;
     d->rank[index] = rank;
     d->cost[index] = cost;
-    gp_status st = gp_sweep_write_h5(d, r->out, err);
-    if (st != GP_OK)
-        return st;
+    r->dirty = 1;
+    if (gp_cli_wall_time() - r->last_write >= r->write_every) {
+        gp_status st = flush_file(r, err);
+        if (st != GP_OK)
+            return st;
+    }
     r->stored++;
     if (!r->quiet) {
         double v[2];
@@ -388,7 +411,7 @@ static gp_status run_branches(run *r, gp_error *err) {
         if (st != GP_OK)
             return st;
         d->det_done[row] = 1;
-        if ((st = gp_sweep_write_h5(d, r->out, err)) != GP_OK)
+        if ((st = flush_file(r, err)) != GP_OK)
             return st;
         if (!r->quiet)
             fprintf(stderr, "gearpi " CMD ": deterministic branches (row %d of %d): up and down "
@@ -398,7 +421,8 @@ static gp_status run_branches(run *r, gp_error *err) {
 }
 
 int gp_cmd_sweep(int argc, char **argv) {
-    enum { OPT_SET = 256, OPT_THREADS, OPT_RESTART, OPT_MAX, OPT_TABLE, OPT_NOCOST, OPT_BRANCHES };
+    enum { OPT_SET = 256, OPT_THREADS, OPT_RESTART, OPT_MAX, OPT_TABLE, OPT_NOCOST, OPT_BRANCHES,
+           OPT_WRITE_EVERY };
     static const struct option longopts[] = {
         {"out", required_argument, NULL, 'o'},
         {"set", required_argument, NULL, OPT_SET},
@@ -408,6 +432,7 @@ int gp_cmd_sweep(int argc, char **argv) {
         {"table", required_argument, NULL, OPT_TABLE},
         {"no-cost", no_argument, NULL, OPT_NOCOST},
         {"branches", required_argument, NULL, OPT_BRANCHES},
+        {"write-every", required_argument, NULL, OPT_WRITE_EVERY},
         {"quiet", no_argument, NULL, 'q'},
         {"help", no_argument, NULL, 'h'},
         {NULL, 0, NULL, 0}};
@@ -415,6 +440,7 @@ int gp_cmd_sweep(int argc, char **argv) {
     const char *sweep_sets[GP_CLI_MAX_SET];
     int n_sweep_sets = 0, restart = 0, quiet = 0, no_cost = 0, c;
     long threads = 0, max_points = 0;
+    double write_every = 0;
     gp_cli_sets sets = {0};
     optind = 1;
     while ((c = getopt_long(argc, argv, "o:qh", longopts, NULL)) != -1) {
@@ -450,6 +476,16 @@ int gp_cmd_sweep(int argc, char **argv) {
         case OPT_TABLE: table = optarg; break;
         case OPT_NOCOST: no_cost = 1; break;
         case OPT_BRANCHES: branches = optarg; break;
+        case OPT_WRITE_EVERY: {
+            char *e;
+            errno = 0;
+            write_every = strtod(optarg, &e);
+            if (e == optarg || *e || errno || !(write_every >= 0 && write_every <= 86400)) {
+                fprintf(stderr, "gearpi " CMD ": --write-every %s: seconds, 0 .. 86400\n", optarg);
+                return 2;
+            }
+            break;
+        }
         case 'h': usage(stdout); return 0;
         default: usage(stderr); return 2;
         }
@@ -513,6 +549,7 @@ int gp_cmd_sweep(int argc, char **argv) {
     r.threads = (int)threads;
     r.quiet = quiet;
     r.total = gp_sweep_n_points(&spec);
+    r.write_every = write_every;
     /* every point's case must load: try the first and the last */
     gp_case probe;
     for (int k = 0; k < 2 && st == GP_OK; k++) {
@@ -584,7 +621,7 @@ int gp_cmd_sweep(int argc, char **argv) {
         }
         r.d = &d;
         r.start = gp_cli_wall_time();
-        if (st == GP_OK && (st = gp_sweep_write_h5(&d, out, &err)) == GP_OK)
+        if (st == GP_OK && (st = flush_file(&r, &err)) == GP_OK)
             st = run_branches(&r, &err);
         if (st == GP_OK) {
             todo = malloc((size_t)(d.n_points > 0 ? d.n_points : 1) * sizeof *todo);
@@ -607,7 +644,16 @@ int gp_cmd_sweep(int argc, char **argv) {
     long computed = 0;
     gp_error run_err;
     gp_error_clear(&run_err);
-    st = gp_sweep_mpi_run(&runner, todo, n_todo, max_points, rank, size, &computed, &run_err);
+    st = gp_sweep_mpi_run(&runner, todo, n_todo, max_points, size <= MASTER_COMPUTES_MAX,
+                          rank, size, &computed, &run_err);
+    if (rank == 0 && setup == GP_OK && r.dirty) { /* the points stored since the last write */
+        gp_error werr;
+        gp_error_clear(&werr);
+        if (flush_file(&r, &werr) != GP_OK && st == GP_OK) {
+            st = werr.status;
+            run_err = werr;
+        }
+    }
     int sig = gp_cli_signal_caught();
     gp_cli_signals_restore();
     if (rank == 0) {

@@ -248,7 +248,8 @@ static void worker(const gp_sweep_runner *r) {
 #endif
 
 gp_status gp_sweep_mpi_run(const gp_sweep_runner *r, const long *todo, long n_todo,
-                           long max_points, int rank, int size, long *computed, gp_error *err) {
+                           long max_points, int master_computes, int rank, int size,
+                           long *computed, gp_error *err) {
     if (computed)
         *computed = 0;
 #ifdef GP_HAVE_MPI
@@ -262,7 +263,7 @@ gp_status gp_sweep_mpi_run(const gp_sweep_runner *r, const long *todo, long n_to
     master m = {r, todo, n_todo, 0, max_points, size, size - 1, 0, 0, GP_OK, err};
     gp_progress poll = {poll_master, &m};
     long index;
-    while (take(&m, &index)) {
+    while ((master_computes || size < 2) && take(&m, &index)) {
         if (r->stop(r->ctx)) {
             m.stopping = 1;
             m.first = m.first == GP_OK ? GP_ERR_INTERRUPTED : m.first;
@@ -285,7 +286,7 @@ gp_status gp_sweep_mpi_run(const gp_sweep_runner *r, const long *todo, long n_to
     if (r->stop(r->ctx) && m.first == GP_OK && m.next < n_todo)
         m.first = GP_ERR_INTERRUPTED;
 #ifdef GP_HAVE_MPI
-    while (m.active > 0) {
+    while (m.active > 0) { /* also the whole queue when rank 0 does not compute */
         serve(&m);
         if (m.active > 0)
             nap();

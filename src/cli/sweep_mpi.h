@@ -32,12 +32,15 @@ typedef struct gp_sweep_runner {
 int gp_sweep_mpi_begin(int *argc, char ***argv, int *rank, int *size);
 
 /* Run the points todo[0..n_todo-1] (rank 0's list; ignored on the others), at most
- * max_points of them (<= 0: all): every rank must call it. Returns GP_OK when every handed
+ * max_points of them (<= 0: all): every rank must call it. master_computes: rank 0 also
+ * computes points (serving the others between the periods of its own point); 0: it only
+ * hands out and stores (for many ranks, where its own points would delay its answers). Returns GP_OK when every handed
  * out point was stored, GP_ERR_INTERRUPTED after a stop, or the first error (its point is
  * not stored; the other ranks finish their point and stop). *computed (rank 0) counts the
  * points stored. */
 gp_status gp_sweep_mpi_run(const gp_sweep_runner *r, const long *todo, long n_todo,
-                           long max_points, int rank, int size, long *computed, gp_error *err);
+                           long max_points, int master_computes, int rank, int size,
+                           long *computed, gp_error *err);
 
 /* Finish MPI if it was started. */
 void gp_sweep_mpi_end(void);
