@@ -95,3 +95,10 @@ reproduce: build
 .PHONY: accuracy
 accuracy: build
 	@bash scripts/accuracy.sh $(GEARPI)
+
+# Tail probabilities down to 1e-5 (issue 9, docs/RELIABILITY.md): spline PI of C3a and C3b
+# against long stroboscopic Monte Carlo runs (cached in out/tails: minutes once, then the
+# analysis only; TAILS_SAMPLES, TAILS_PERIODS, TAILS_BURN) (scripts/tails.sh). Not in check.
+.PHONY: tails
+tails: build
+	@bash scripts/tails.sh $(GEARPI)
