@@ -69,43 +69,39 @@ void gp_spline_apply(const gp_spline *s, const gp_spline_op *op, const double *p
     const long *rp = op->row_ptr;
     const int *col = op->col;
     const double *val = op->val;
-    double *tail_sum = work + gp_spline_work_size(s) - op->n; /* kept for the inflow sum */
-    enum { SUM_BLOCK = 1024 };
+    enum { SUM_BLOCK = 256 };
     int nblocks = (op->n + SUM_BLOCK - 1) / SUM_BLOCK;
     double *part = work + (long)s->mv * s->mx; /* 4 per block: nv * mx >= n doubles there */
     double clipped = 0.0, min_value = 0.0, positive = 0.0, inflow = 0.0, scale = 1.0;
-    /* one parallel region: prefilter, product and tail share its threads */
+    /* one parallel region: prefilter, product, tail and clipping share its threads */
 #pragma omp parallel num_threads(gp_spline_threads(s))
     {
         gp_spline_prefilter(s, p_in, work);
-        /* rows as runs of consecutive columns (spline_runs.c): the kernel of operator.c */
-#pragma omp for schedule(static)
-        for (int i = 0; i < op->n; i++)
-            p_out[i] = op->run_ptr ? gp_op_row_runs(val + rp[i], op->run_col, op->run_len,
-                                                    op->run_ptr[i], op->run_ptr[i + 1], coef)
-                                   : gp_op_row_gather(val, col, rp[i], rp[i + 1], coef);
-        if (op->tail_ptr) {
-#pragma omp for schedule(static)
-            for (int i = 0; i < op->n; i++) {
-                double sum = 0.0;
-                for (long e = op->tail_ptr[i]; e < op->tail_ptr[i + 1]; e++)
-                    sum += op->tail[e].f * tail_value(s, coef, &op->tail[e]);
-                p_out[i] += sum;
-                tail_sum[i] = sum;
-            }
-        }
-        /* Negative overshoot: clip to zero; with GP_SPLINE_CLIP_CONSERVE take that
-         * (negative) mass back from the positive values in proportion, so that clipping
-         * neither creates nor destroys probability. The mass sums run over fixed blocks of
-         * nodes in parallel and are combined in block order: the same for any thread
-         * count. Their scratch is the prefilter's row buffer, free after the prefilter. */
-#pragma omp for schedule(static)
+        /* Fixed blocks of SUM_BLOCK nodes, each by one thread: the product of their rows (as
+         * runs of consecutive columns, spline_runs.c: the kernel of operator.c), the tail,
+         * then the clipping of negative overshoot and the block's mass sums, which are
+         * combined in block order below (the same for any thread count; their scratch is
+         * the prefilter's row buffer, free after the prefilter). Clipping sets negative
+         * values to zero; with GP_SPLINE_CLIP_CONSERVE that (negative) mass is taken back
+         * from the positive values in proportion, so that clipping neither creates nor
+         * destroys probability. */
+#pragma omp for schedule(static, 1)
         for (int b = 0; b < nblocks; b++) {
             int i0 = b * SUM_BLOCK, i1 = i0 + SUM_BLOCK < op->n ? i0 + SUM_BLOCK : op->n;
             double c = 0.0, low = 0.0, pos = 0.0, in = 0.0;
+            for (int i = i0; i < i1; i++)
+                p_out[i] = op->run_ptr ? gp_op_row_runs(val + rp[i], op->run_col, op->run_len,
+                                                        op->run_ptr[i], op->run_ptr[i + 1], coef)
+                                       : gp_op_row_gather(val, col, rp[i], rp[i + 1], coef);
+            if (op->tail_ptr)
+                for (int i = i0; i < i1; i++) {
+                    double sum = 0.0;
+                    for (long e = op->tail_ptr[i]; e < op->tail_ptr[i + 1]; e++)
+                        sum += op->tail[e].f * tail_value(s, coef, &op->tail[e]);
+                    p_out[i] += sum;
+                    in += s->w[i] * sum;
+                }
             for (int i = i0; i < i1; i++) {
-                if (op->tail_ptr)
-                    in += s->w[i] * tail_sum[i];
                 if (p_out[i] < 0.0) {
                     if (p_out[i] < low)
                         low = p_out[i];
