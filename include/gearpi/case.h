@@ -53,6 +53,10 @@ typedef struct gp_case {
         int renormalize;      /* rescale the density to mass 1 after each step (off) */
         double truncation;    /* q truncated beyond this many standard deviations */
         double mass_warning;  /* warn when the mass in box falls by more than this (1e-3) */
+        /* spline scheme (pi.spline.*; 0: the scheme's defaults, docs/SPLINE.md) */
+        int spline_outside;   /* beyond the box: 0 zero (absorbing), 1 tail continuation */
+        int spline_degree_x, spline_degree_v; /* B-spline degrees, 3 or 5 (0: automatic) */
+        int spline_hermite;   /* Gauss–Hermite nodes, 1..64 (0: automatic) */
     } pi;
     struct {
         long samples;

@@ -46,6 +46,10 @@ typedef struct gp_pi_opts {
     gp_flow_opts flow;   /* tolerances of the deterministic flow (the means of q) */
     double mass_warning; /* gp_pi_run: warn (gp_result.warnings) when the mass in box has fallen
                             by more than this since the start; >= 1: never */
+    /* spline scheme options (0: its defaults; docs/SPLINE.md): spline_outside 0 zero beyond
+     * the box (absorbing), 1 the tail continuation; B-spline degrees 3 or 5 per axis;
+     * Gauss–Hermite nodes 1..64 */
+    int spline_outside, spline_degree_x, spline_degree_v, spline_hermite;
     gp_absorb absorb;    /* gp_pi_run: first passage into this region (inactive by default):
                             the density there is set to 0 at the start and after every step
                             (gp_pi_absorb), the result gets survival and first passage */

@@ -125,6 +125,10 @@ static void from_case(const gp_case *c, gp_pi_problem *pb, gp_pi_opts *o, gp_pi_
     o->normalize = c->pi.normalize;
     o->renormalize = c->pi.renormalize;
     o->mass_warning = c->pi.mass_warning;
+    o->spline_outside = c->pi.spline_outside; /* pi.spline.* */
+    o->spline_degree_x = c->pi.spline_degree_x;
+    o->spline_degree_v = c->pi.spline_degree_v;
+    o->spline_hermite = c->pi.spline_hermite;
     o->absorb = c->reliability.absorb;
     memset(out, 0, sizeof *out);
     out->t0 = c->time.start;

@@ -100,6 +100,10 @@ static const known_key known[] = {
     {"pi", "renormalize", ALL, 0},
     {"pi", "truncation", ALL, 0},
     {"pi", "mass_warning", ALL, 0},
+    {"pi", "spline.outside", ALL, 0},
+    {"pi", "spline.degree_x", ALL, 0},
+    {"pi", "spline.degree_v", ALL, 0},
+    {"pi", "spline.hermite", ALL, 0},
     {"mc", "samples", ALL, 0},
     {"mc", "dt", ALL, 0},
     {"mc", "seed", ALL, 0},
@@ -666,6 +670,27 @@ static gp_status read_pi(reader *r, gp_case *c) {
     if (!(c->pi.mass_warning >= 0))
         return bad(r, find(r, "pi", "mass_warning"),
                    "must be >= 0 (probability lost from the box before a warning; 1: never)");
+    /* spline scheme options (docs/SPLINE.md) */
+    gp_case_entry *so = find(r, "pi", "spline.outside");
+    c->pi.spline_outside = 0;
+    if (so) {
+        if (!strcasecmp(so->value, "tail"))
+            c->pi.spline_outside = 1;
+        else if (strcasecmp(so->value, "zero") != 0)
+            return bad(r, so, "'%s' is not zero or tail", so->value);
+    }
+    long dx, dv, nh;
+    if ((st = get_int(r, "pi", "spline.degree_x", 0, 0, 5, &dx)) != GP_OK ||
+        (st = get_int(r, "pi", "spline.degree_v", 0, 0, 5, &dv)) != GP_OK ||
+        (st = get_int(r, "pi", "spline.hermite", 0, 0, 64, &nh)) != GP_OK)
+        return st;
+    if (dx != 0 && dx != 3 && dx != 5)
+        return bad(r, find(r, "pi", "spline.degree_x"), "must be 3 or 5 (0: automatic)");
+    if (dv != 0 && dv != 3 && dv != 5)
+        return bad(r, find(r, "pi", "spline.degree_v"), "must be 3 or 5 (0: automatic)");
+    c->pi.spline_degree_x = (int)dx;
+    c->pi.spline_degree_v = (int)dv;
+    c->pi.spline_hermite = (int)nh;
     return GP_OK;
 }
 

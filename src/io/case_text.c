@@ -163,6 +163,14 @@ gp_status gp_case_format(const gp_case *c, const char *comments, char **out, gp_
         on_off(c->pi.renormalize), gp_scheme_name(c->pi.scheme));
     key_num(&b, "mass_warning", c->pi.mass_warning);
     key_num(&b, "truncation", c->pi.truncation);
+    if (c->pi.spline_outside) /* spline options only when set: other cases keep their text */
+        put(&b, "spline.outside = tail\n");
+    if (c->pi.spline_degree_x)
+        put(&b, "spline.degree_x = %d\n", c->pi.spline_degree_x);
+    if (c->pi.spline_degree_v)
+        put(&b, "spline.degree_v = %d\n", c->pi.spline_degree_v);
+    if (c->pi.spline_hermite)
+        put(&b, "spline.hermite = %d\n", c->pi.spline_hermite);
 
     if (c->reliability.absorb.active) { /* only when set: other cases keep their text */
         char region[64];

@@ -48,6 +48,10 @@ static gp_status m_create(const gp_pi_problem *pb, const gp_pi_opts *o, int norm
     gp_spline_opts_default(&so);
     so.threads = o->threads;
     so.flow = o->flow;
+    so.outside = o->spline_outside ? GP_SPLINE_OUTSIDE_TAIL : GP_SPLINE_OUTSIDE_ZERO;
+    so.degree_x = o->spline_degree_x;
+    so.degree_v = o->spline_degree_v;
+    so.hermite = o->spline_hermite;
     gp_spline_box box = {pb->x_lo, pb->x_hi, pb->v_lo, pb->v_hi, pb->cells_x, pb->cells_v};
     method_state *ms = calloc(1, sizeof *ms);
     if (!ms)
