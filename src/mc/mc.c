@@ -762,6 +762,9 @@ static int threads_for(const gp_mc_opts *o, int nchunks) {
     return threads < 1 ? 1 : threads;
 }
 
+static gp_status tally_for(const gp_mc_opts *o, const gp_mc_ctx *c, int nchunks, gp_mc_tally *t,
+                           gp_error *err);
+
 gp_status gp_mc_estimate(const gp_mc_opts *o, gp_mc_resources *res, gp_error *err) {
     memset(res, 0, sizeof *res);
     gp_mc_ctx c;
@@ -784,6 +787,22 @@ gp_status gp_mc_estimate(const gp_mc_opts *o, gp_mc_resources *res, gp_error *er
     res->thread_bytes = res->threads * (double)GP_MC_BLOCK * (7.0 * 8.0 + 1.0 + sizeof(int));
     /* frames: joint and its errors, marginals and theirs */
     res->result_bytes = o->n_output * 8.0 * (2.0 * bins + 2.0 * line) + 32.0 * o->n_output;
+    if (o->reliability || o->absorb.active) { /* counts (tally.c): the windows open at once */
+        gp_mc_tally t;
+        st = setup(o, &c, err);
+        if (st == GP_OK)
+            st = tally_for(o, &c, res->chunks, &t, err);
+        free(c.out_step);
+        if (st != GP_OK)
+            return st;
+        res->thread_bytes += res->threads * ((double)t.max_open * GP_MC_TQ * GP_MC_BLOCK * 8.0 +
+                                             4.0 * GP_MC_BLOCK * 8.0);
+        res->histogram_bytes += (double)t.n_win * (double)res->chunks * sizeof(gp_mc_tally_chunk) +
+                                (double)t.n_win * GP_MC_N_SPEED * GP_IMPACT_BINS * 8.0 +
+                                (double)t.n_rec * 24.0;
+        res->result_bytes += o->n_output * 2.0 * GP_IMPACT_BINS * 8.0 + 5.0 * 8.0 * t.n_rec;
+        gp_mc_tally_free(&t);
+    }
     res->bytes = res->histogram_bytes + res->thread_bytes + res->result_bytes;
     return GP_OK;
 }
