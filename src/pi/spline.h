@@ -127,9 +127,10 @@ typedef struct gp_spline_op {
     long *row_ptr;  /* n + 1 offsets */
     int *col;       /* coefficient index av * mx + ax, ascending within a row */
     double *val;
-    /* the same rows as runs of consecutive columns, the layout of the product
-     * (spline_runs.c): run r covers columns run_col[r] .. + run_len[r] - 1, its values next
-     * in val; row i has the runs run_ptr[i] .. run_ptr[i + 1] - 1 */
+    /* the same rows as runs of consecutive columns, the layout of the product: run r
+     * covers columns run_col[r] .. + run_len[r] - 1, its values next in val; row i has the
+     * runs run_ptr[i] .. run_ptr[i + 1] - 1. Set by gp_spline_op_build as it emits the rows;
+     * code that changes the pattern of col rebuilds them (gp_spline_op_index_runs). */
     long runs;
     long *run_ptr;
     int *run_col;

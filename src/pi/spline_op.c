@@ -129,6 +129,12 @@ typedef struct block {
     int *col;
     double *val;
     int rows[ROWS_PER_BLOCK]; /* entries per row */
+    /* the same entries as runs of consecutive columns (the product's layout, spline.h) */
+    long n_runs, cap_runs;
+    int *run_col;
+    unsigned char *run_len;
+    int last_col, run_open;        /* the row's last column; 0 at the start of a row */
+    int row_runs[ROWS_PER_BLOCK];  /* runs per row */
     int tails[ROWS_PER_BLOCK]; /* tail pairs per row */
     long n_tail, cap_tail;
     struct gp_spline_tail *tail;
@@ -153,6 +159,27 @@ static int push(block *b, int col, double val) {
     b->col[b->count] = col;
     b->val[b->count] = val;
     b->count++;
+    if (b->run_open && col == b->last_col + 1 && b->run_len[b->n_runs - 1] < 255) {
+        b->run_len[b->n_runs - 1]++;
+    } else {
+        if (b->n_runs == b->cap_runs) {
+            long cap = b->cap_runs ? 2 * b->cap_runs : 256;
+            int *rc = realloc(b->run_col, (size_t)cap * sizeof *rc);
+            if (!rc)
+                return 0;
+            b->run_col = rc;
+            unsigned char *rl = realloc(b->run_len, (size_t)cap);
+            if (!rl)
+                return 0;
+            b->run_len = rl;
+            b->cap_runs = cap;
+        }
+        b->run_col[b->n_runs] = col;
+        b->run_len[b->n_runs] = 1;
+        b->n_runs++;
+        b->run_open = 1;
+    }
+    b->last_col = col;
     return 1;
 }
 
@@ -179,6 +206,7 @@ static int cmp_ent(const void *pa, const void *pb) {
 /* Merge the contributions of one row and append its entries to b; returns the count or
  * -1 when out of memory. */
 static long emit_row(const gp_spline *s, scratch *w, int nc, block *b) {
+    b->run_open = 0; /* a row's first entry starts a run */
     if (nc == 0)
         return 0;
     int kx = s->kx, kv = s->kv, mx = s->mx;
@@ -241,6 +269,34 @@ static int chatters(const gp_spline *s, int impacts) {
     return s->model.type == GP_MODEL_RATTLE && s->model.restitution < 1.0 && impacts > 1;
 }
 
+/* GP_SPLINE_OUTSIDE_TAIL: a start point inside the box but within TAIL_ZONE node spacings
+ * of an edge, where the not-a-knot spline of a steeply decaying density is least accurate,
+ * takes the tail continuation of that edge (spline_apply.c) instead of the spline: t gets
+ * the point's projection on the nearest edge and its signed offset from it. */
+#define TAIL_ZONE 2.0
+static int end_zone(const gp_spline *s, const double sj[2], struct gp_spline_tail *t) {
+    const gp_spline_box *B = &s->box;
+    double d[4] = {(sj[0] - B->x_lo) / s->bx.h, (B->x_hi - sj[0]) / s->bx.h,
+                   (sj[1] - B->v_lo) / s->bv.h, (B->v_hi - sj[1]) / s->bv.h};
+    int e = 0;
+    for (int k = 1; k < 4; k++)
+        if (d[k] < d[e])
+            e = k;
+    if (!(d[e] < TAIL_ZONE) || s->model.type == GP_MODEL_RATTLE)
+        return 0;
+    t->x = sj[0];
+    t->v = sj[1];
+    t->dx = t->dv = 0.0;
+    if (e < 2) {
+        t->x = e == 0 ? B->x_lo : B->x_hi;
+        t->dx = sj[0] - t->x;
+    } else {
+        t->v = e == 2 ? B->v_lo : B->v_hi;
+        t->dv = sj[1] - t->v;
+    }
+    return t->dx != 0.0 || t->dv != 0.0;
+}
+
 /* Append the contributions of the point (x, v), scaled by `weight`, to w->c / w->t.
  * *singular is set (and nothing appended) when the point's first backward map has no
  * unique past or runs through the chatter region. */
@@ -285,6 +341,10 @@ static gp_status point_contribs(const step_ctx *c, double x, double v, double we
                 t->dv = sj[1] - t->v;
                 t->f = weight * ja * c->g[j] * jb;
             }
+            continue;
+        }
+        if (s->opts.outside == GP_SPLINE_OUTSIDE_TAIL && end_zone(s, sj, &w->t[w->nt])) {
+            w->t[w->nt++].f = weight * ja * c->g[j] * jb; /* continued from the edge */
             continue;
         }
         ct->f = weight * ja * c->g[j] * jb;
@@ -404,12 +464,13 @@ gp_status gp_spline_op_build(const gp_spline *s, double t0, double dt, gp_spline
                 b->st = row_contribs(c, i, &w, &nc, &b->outside, &b->dropped, &b->err);
                 if (b->st != GP_OK)
                     break;
-                long cnt = emit_row(s, &w, nc, b);
+                long runs0 = b->n_runs, cnt = emit_row(s, &w, nc, b);
                 if (cnt < 0) {
                     b->st = gp_error_set(&b->err, GP_ERR_NOMEM, "spline scheme: out of memory");
                     break;
                 }
                 b->rows[r] = (int)cnt;
+                b->row_runs[r] = (int)(b->n_runs - runs0);
                 for (int q = 0; q < w.nt; q++)
                     if (!push_tail(b, &w.t[q])) {
                         b->st = gp_error_set(&b->err, GP_ERR_NOMEM, "spline scheme: out of memory");
@@ -424,7 +485,7 @@ gp_status gp_spline_op_build(const gp_spline *s, double t0, double dt, gp_spline
         free(w.list);
     }
     st = GP_OK;
-    long nnz = 0, n_tail = 0;
+    long nnz = 0, n_tail = 0, n_runs = 0;
     for (int bi = 0; bi < nb; bi++) {
         if (blocks[bi].st != GP_OK && st == GP_OK) {
             st = blocks[bi].st;
@@ -435,64 +496,88 @@ gp_status gp_spline_op_build(const gp_spline *s, double t0, double dt, gp_spline
         }
         nnz += blocks[bi].count;
         n_tail += blocks[bi].n_tail;
+        n_runs += blocks[bi].n_runs;
     }
     int tail = s->opts.outside == GP_SPLINE_OUTSIDE_TAIL;
     if (st == GP_OK) {
         op->row_ptr = malloc(((size_t)n + 1) * sizeof *op->row_ptr);
         op->col = malloc((size_t)(nnz ? nnz : 1) * sizeof *op->col);
         op->val = malloc((size_t)(nnz ? nnz : 1) * sizeof *op->val);
+        op->run_ptr = malloc(((size_t)n + 1) * sizeof *op->run_ptr);
+        op->run_col = malloc((size_t)(n_runs ? n_runs : 1) * sizeof *op->run_col);
+        op->run_len = malloc((size_t)(n_runs ? n_runs : 1));
         if (tail) {
             op->tail_ptr = malloc(((size_t)n + 1) * sizeof *op->tail_ptr);
             op->tail = malloc((size_t)(n_tail ? n_tail : 1) * sizeof *op->tail);
         }
-        if (!op->row_ptr || !op->col || !op->val || (tail && (!op->tail_ptr || !op->tail))) {
+        if (!op->row_ptr || !op->col || !op->val || !op->run_ptr || !op->run_col ||
+            !op->run_len || (tail && (!op->tail_ptr || !op->tail))) {
             gp_spline_op_free(op);
             st = gp_error_set(err, GP_ERR_NOMEM, "spline scheme: out of memory (%ld entries)",
                               nnz);
         }
     }
     if (st == GP_OK) {
-        long e = 0, et = 0;
-        op->row_ptr[0] = 0;
-        if (tail)
-            op->tail_ptr[0] = 0;
-        for (int bi = 0; bi < nb; bi++) {
-            block *b = &blocks[bi];
-            if (b->count > 0) {
-                memcpy(op->col + e, b->col, (size_t)b->count * sizeof *op->col);
-                memcpy(op->val + e, b->val, (size_t)b->count * sizeof *op->val);
+        /* blocks' offsets in order, then their copies in parallel (fresh pages fault on
+         * both threads) */
+        long *off = malloc((size_t)nb * 3 * sizeof *off); /* entries, tail pairs, runs */
+        if (!off) {
+            gp_spline_op_free(op);
+            st = gp_error_set(err, GP_ERR_NOMEM, "spline scheme: out of memory");
+        } else {
+            long e = 0, et = 0, er = 0;
+            for (int bi = 0; bi < nb; bi++) {
+                off[3 * bi] = e, off[3 * bi + 1] = et, off[3 * bi + 2] = er;
+                e += blocks[bi].count, et += blocks[bi].n_tail, er += blocks[bi].n_runs;
+                op->outside += blocks[bi].outside;
+                op->dropped += blocks[bi].dropped;
             }
-            for (int r = 0; r < ROWS_PER_BLOCK; r++) {
-                int i = bi * ROWS_PER_BLOCK + r;
-                if (i >= n)
-                    break;
-                op->row_ptr[i + 1] = op->row_ptr[i] + b->rows[r];
-                if (tail)
-                    op->tail_ptr[i + 1] = op->tail_ptr[i] + b->tails[r];
+            op->row_ptr[0] = op->run_ptr[0] = 0;
+            if (tail)
+                op->tail_ptr[0] = 0;
+#pragma omp parallel for schedule(static) num_threads(nt)
+            for (int bi = 0; bi < nb; bi++) {
+                const block *b = &blocks[bi];
+                long e0 = off[3 * bi], t0_ = off[3 * bi + 1], r0 = off[3 * bi + 2];
+                if (b->count > 0) {
+                    memcpy(op->col + e0, b->col, (size_t)b->count * sizeof *op->col);
+                    memcpy(op->val + e0, b->val, (size_t)b->count * sizeof *op->val);
+                }
+                if (b->n_runs > 0) {
+                    memcpy(op->run_col + r0, b->run_col, (size_t)b->n_runs * sizeof *op->run_col);
+                    memcpy(op->run_len + r0, b->run_len, (size_t)b->n_runs);
+                }
+                if (tail && b->n_tail)
+                    memcpy(op->tail + t0_, b->tail, (size_t)b->n_tail * sizeof *op->tail);
+                for (int r = 0; r < ROWS_PER_BLOCK; r++) {
+                    int i = bi * ROWS_PER_BLOCK + r;
+                    if (i >= n)
+                        break;
+                    e0 += b->rows[r], r0 += b->row_runs[r];
+                    op->row_ptr[i + 1] = e0;
+                    op->run_ptr[i + 1] = r0;
+                    if (tail)
+                        op->tail_ptr[i + 1] = (t0_ += b->tails[r]);
+                }
             }
-            if (tail && b->n_tail)
-                memcpy(op->tail + et, b->tail, (size_t)b->n_tail * sizeof *op->tail);
-            et += b->n_tail;
-            e += b->count;
-            op->outside += b->outside;
-            op->dropped += b->dropped;
+            free(off);
         }
+    }
+    if (st == GP_OK) {
         op->n = n;
         op->nnz = nnz;
         op->t0 = t0;
         op->dt = dt;
         op->hermite = c->nh;
         op->pairs = (long)n * c->nh;
-    }
-    if (st == GP_OK) { /* the product's layout (spline_runs.c), from the final entries */
-        st = gp_spline_op_index_runs(op, nt, err);
-        if (st != GP_OK)
-            gp_spline_op_free(op);
+        op->runs = n_runs;
     }
     for (int bi = 0; bi < nb; bi++) {
         free(blocks[bi].col);
         free(blocks[bi].val);
         free(blocks[bi].tail);
+        free(blocks[bi].run_col);
+        free(blocks[bi].run_len);
     }
     free(blocks);
     free(c);

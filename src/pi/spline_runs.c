@@ -4,7 +4,9 @@
  * consecutive indices (about kx + 1 long: one per coefficient row of a patch). Storing a
  * row as its runs (first column and length) besides the values lets the product load the
  * coefficients with unit stride, and it streams 5 bytes of index per run instead of 4 per
- * entry (gp_op_row_runs in operator.c; docs/PERFORMANCE.md). */
+ * entry (gp_op_row_runs in operator.c; docs/PERFORMANCE.md). gp_spline_op_build records
+ * the runs as it emits the rows; this rebuilds them from the column indices, for code that
+ * changes an operator's pattern (and checks the builder in test_spline_kernels). */
 #include <stdlib.h>
 
 #include "pi/spline_impl.h"
