@@ -171,8 +171,15 @@ int main(void) {
     (void)b;
     return gp_test_finish("test_spline_duffing");
 #endif
+    /* 81 x 81 with the tail continuation, from the absorbing box's stationary density */
+    measured t;
+    density d2;
+    CHECK(stationary(80, 0.025, GP_SPLINE_OUTSIDE_TAIL, &d, &t, &d2));
+    CHECK(t.l1 <= 1e-4);
+    CHECK(t.rel_all <= 0.05);
+    CHECK(a.rel_all > 0.05); /* the absorbing box does not reach it (the reason for the tail) */
     /* 121 x 121 from the 81 x 81 stationary density (near its own fixed point: fewer steps) */
-    CHECK(stationary(120, 0.0125, GP_SPLINE_OUTSIDE_TAIL, &d, &b, NULL));
+    CHECK(stationary(120, 0.0125, GP_SPLINE_OUTSIDE_TAIL, &d2, &b, NULL));
     CHECK(b.l1 <= 2e-5);
     CHECK(b.rel_all <= 0.05);
     return gp_test_finish("test_spline_duffing");

@@ -11,56 +11,76 @@
 #include "pi/operator.h"
 #include "pi/spline_impl.h"
 
-/* The continued tail at a pair starting outside. Along each axis it crosses, log s is
- * sampled at the box edge and at TAIL_FIT - 1 node spacings inside (on the line through
- * the nearest box point B), and continued by the parabola through the edge value that
- * fits the inner samples best (least squares), its curvature capped at zero (never a
- * slower than exponential decay): exact for Gaussian and exponential tails, and, unlike
- * the parabola through three samples, not thrown off by the interpolation error of any one
- * of them (docs/SPLINE.md, "The box edges"). Zero where the density does not decay
- * outward, or where fewer than two inner samples are positive. A corner multiplies the two
- * continuations. */
+/* The continued tail at a pair starting outside the box, or (end zone) inside it within
+ * TAIL_ZONE node spacings of an edge. Along the axis of the edge, log s is sampled at the
+ * edge and TAIL_FIT - 1 node spacings inside (on the line through the pair's tangential
+ * coordinate) and fitted by a parabola in least squares, its curvature capped at zero
+ * (never a slower than exponential decay): exact for Gaussian and exponential tails, and
+ * not thrown off by the interpolation error of any one sample (docs/SPLINE.md, "The box
+ * edges"). Where the density does not decay outward the pair gets 0 outside and the
+ * spline's value inside. A corner adds the two continuations' exponents. */
 #define TAIL_FIT 6
 static double tail_value(const gp_spline *s, const double *c, const struct gp_spline_tail *t) {
     const gp_spline_box *B = &s->box;
-    double f0 = gp_spline_value(s, c, t->x, t->v);
-    if (!(f0 > 0.0))
-        return 0.0;
-    double l0 = log(f0), expo = 0.0;
+    double expo = 0.0, base = 0.0;
+    int fitted = 0;
     for (int axis = 0; axis < 2; axis++) {
         double d = axis == 0 ? t->dx : t->dv;
         if (d == 0.0)
             continue;
-        double h = axis == 0 ? s->bx.h : s->bv.h, dir = d > 0 ? 1.0 : -1.0;
-        double edge = axis == 0 ? (dir > 0 ? B->x_hi : B->x_lo) : (dir > 0 ? B->v_hi : B->v_lo);
-        /* l(r) - l0 = S r + C r^2 in the outward coordinate r (node spacings): samples at
-         * r = -1 .. -(TAIL_FIT - 1) */
-        double m2 = 0.0, m3 = 0.0, m4 = 0.0, y1 = 0.0, y2 = 0.0;
+        double h = axis == 0 ? s->bx.h : s->bv.h;
+        double at = axis == 0 ? t->x : t->v, hi = axis == 0 ? B->x_hi : B->v_hi;
+        double dir = at == hi ? 1.0 : -1.0, edge = at, u = dir * d / h; /* u < 0: inside */
+        double m[5] = {0}, y[3] = {0};
         int used = 0;
-        for (int k = 1; k < TAIL_FIT; k++) {
+        for (int k = 0; k < TAIL_FIT; k++) {
             double q = edge - dir * k * h;
             double f = axis == 0 ? gp_spline_value(s, c, q, t->v) : gp_spline_value(s, c, t->x, q);
             if (!(f > 0.0))
                 continue;
-            double r = -k, y = log(f) - l0;
-            m2 += r * r, m3 += r * r * r, m4 += r * r * r * r;
-            y1 += r * y, y2 += r * r * y;
+            double r = -k, ly = log(f), rp = 1.0;
+            for (int e = 0; e < 5; e++, rp *= r)
+                m[e] += rp;
+            y[0] += ly, y[1] += r * ly, y[2] += r * r * ly;
             used++;
         }
-        if (used < 2)
-            return 0.0;
-        double det = m2 * m4 - m3 * m3;
-        double slope = (y1 * m4 - y2 * m3) / det, curv = (m2 * y2 - m3 * y1) / det;
-        if (curv > 0.0) { /* capped: the best exponential through the edge value */
-            curv = 0.0;
-            slope = y1 / m2;
+        double a0 = 0.0, a1 = 0.0, a2 = 0.0;
+        if (used >= 3) { /* normal equations of a0 + a1 r + a2 r^2 (Cramer) */
+            double A[3][3] = {{m[0], m[1], m[2]}, {m[1], m[2], m[3]}, {m[2], m[3], m[4]}};
+            double det = A[0][0] * (A[1][1] * A[2][2] - A[1][2] * A[2][1]) -
+                         A[0][1] * (A[1][0] * A[2][2] - A[1][2] * A[2][0]) +
+                         A[0][2] * (A[1][0] * A[2][1] - A[1][1] * A[2][0]);
+            double sol[3];
+            for (int col = 0; col < 3; col++) {
+                double M[3][3];
+                for (int i = 0; i < 3; i++)
+                    for (int j = 0; j < 3; j++)
+                        M[i][j] = j == col ? y[i] : A[i][j];
+                sol[col] = (M[0][0] * (M[1][1] * M[2][2] - M[1][2] * M[2][1]) -
+                            M[0][1] * (M[1][0] * M[2][2] - M[1][2] * M[2][0]) +
+                            M[0][2] * (M[1][0] * M[2][1] - M[1][1] * M[2][0])) /
+                           det;
+            }
+            a0 = sol[0], a1 = sol[1], a2 = sol[2];
         }
-        if (!(slope < 0.0))
-            return 0.0;
-        double u = fabs(d) / h;
-        expo += slope * u + curv * u * u;
+        if (used >= 2 && !(used >= 3 && a2 <= 0.0)) { /* capped: the best exponential */
+            double dn = m[0] * m[2] - m[1] * m[1];
+            a2 = 0.0;
+            a0 = (y[0] * m[2] - y[1] * m[1]) / dn;
+            a1 = (m[0] * y[1] - m[1] * y[0]) / dn;
+        }
+        if (used < 2 || !(a1 < 0.0)) { /* no outward decay */
+            if (u > 0.0)
+                return 0.0;
+            return gp_spline_value(s, c, axis == 0 ? t->x + t->dx : t->x,
+                                   axis == 0 ? t->v : t->v + t->dv);
+        }
+        if (!fitted)
+            base = a0;
+        fitted = 1;
+        expo += a1 * u + a2 * u * u;
     }
-    return f0 * exp(expo);
+    return fitted ? exp(base + expo) : 0.0;
 }
 
 void gp_spline_apply(const gp_spline *s, const gp_spline_op *op, const double *p_in,
