@@ -30,6 +30,7 @@
 #include <string.h>
 #include <unistd.h>
 
+#include "gearpi/checkpoint.h"
 #include "gearpi/h5.h"
 #include "gearpi/pi.h"
 #include "gearpi/reliability.h"
@@ -682,6 +683,79 @@ static void test_h5_round_trip(void) {
     gp_result_free(&r);
 }
 
+/* ---- resume ------------------------------------------------------------------------ */
+
+static int stop_after(void *ctx, long done, long total, double t, double mass) {
+    (void)total, (void)t, (void)mass;
+    return done >= *(const long *)ctx;
+}
+
+static gp_status save_file(void *ctx, const gp_pi_snapshot *s, gp_error *err) {
+    gp_checkpoint ck;
+    memset(&ck, 0, sizeof ck);
+    strcpy(ck.kind, "pi");
+    strcpy(ck.version, GP_VERSION);
+    ck.case_text = (char *)"[model]\ntype = test\n";
+    ck.pi = *s;
+    return gp_checkpoint_write((const char *)ctx, &ck, err);
+}
+
+/* An absorbing run stopped inside its last period, written to a checkpoint file, read back
+ * and resumed, gives the reliability quantities, the period average, the survival and the
+ * first passage of the run never stopped, bit for bit. */
+static void test_resume(void) {
+    const double T = TWO_PI, dt = T / 16;
+    gp_pi_problem pb;
+    gp_pi_opts o;
+    oscillator(&pb, &o, 28, dt);
+    gp_error err;
+    CHECK(gp_absorb_parse("x<-1", &o.absorb, &err) == GP_OK);
+    double times[2] = {T, 2 * T};
+    gp_pi_outputs out;
+    memset(&out, 0, sizeof out);
+    out.t_end = 2 * T;
+    out.n_times = 2;
+    out.times = times;
+    out.display_nx = out.display_nv = 14;
+    gp_result full, part, done;
+    CHECK(gp_pi_run(&pb, &o, &out, &full, NULL, &err) == GP_OK);
+    char path[] = "/tmp/test_reliability_ck_XXXXXX";
+    int fd = mkstemp(path);
+    if (fd >= 0)
+        close(fd);
+    long at = 21; /* inside the last period, steps 17 .. 32 */
+    gp_pi_outputs stopped = out;
+    stopped.progress.fn = stop_after;
+    stopped.progress.ctx = &at;
+    gp_pi_checkpointing ck = {save_file, path, 0, NULL};
+    CHECK(gp_pi_run_checkpointed(&pb, &o, &stopped, &ck, &part, NULL, &err) ==
+          GP_ERR_INTERRUPTED);
+    gp_checkpoint f;
+    CHECK(gp_checkpoint_read(path, &f, &err) == GP_OK);
+    CHECK(f.pi.steps == at && f.pi.result.n_survival == at + 1 &&
+          f.pi.result.has_period_reliability == 2);
+    gp_pi_checkpointing ck2 = {NULL, NULL, 0, &f.pi};
+    CHECK(gp_pi_run_checkpointed(&pb, &o, &out, &ck2, &done, NULL, &err) == GP_OK);
+    int same = done.has_period_reliability == 1 && full.has_period_reliability == 1 &&
+               !memcmp(&done.period_reliability, &full.period_reliability,
+                       sizeof full.period_reliability) &&
+               done.n_survival == full.n_survival && done.warnings == NULL;
+    for (int k = 0; same && k < full.n_survival; k++)
+        same = !memcmp(&done.survival[k], &full.survival[k], sizeof(double)) &&
+               !memcmp(&done.first_passage[k], &full.first_passage[k], sizeof(double)) &&
+               done.survival_t[k] == full.survival_t[k];
+    for (int i = 0; same && i < full.n_frames; i++)
+        same = !memcmp(&done.frames[i].reliability, &full.frames[i].reliability,
+                       sizeof full.frames[i].reliability) &&
+               !memcmp(done.frames[i].impact_speed, full.frames[i].impact_speed,
+                       GP_IMPACT_BINS * sizeof(double));
+    CHECK(same);
+    gp_checkpoint_free(&f);
+    gp_result_free(&done);
+    gp_result_free(&full);
+    unlink(path);
+}
+
 int main(void) {
     test_rice_gaussian();
     test_absorb_parse();
@@ -690,5 +764,6 @@ int main(void) {
     test_absorbing_engine();
     test_absorbing_run();
     test_h5_round_trip();
+    test_resume();
     return gp_test_finish("test_reliability");
 }

@@ -113,7 +113,9 @@ typedef struct gp_result {
     double rate_window;           /* MC: the counting window of the rates (0 for PI) */
     int has_period_reliability;   /* period_reliability is set: the quantities averaged over
                                      the last whole period of the run (PI: over its steps;
-                                     MC: counts over the period) */
+                                     MC: counts over the period). 2 only in the snapshot of a
+                                     running PI (pi.h): period_reliability is then the running
+                                     sum over the period's steps so far */
     double period_t0, period_t1;  /* that period */
     gp_reliability period_reliability, period_reliability_se;
     /* First passage: with absorb.active the region is absorbing; survival[k] is the

@@ -13,6 +13,7 @@
 #include <unistd.h>
 
 #include "io/checkpoint_impl.h"
+#include "io/h5_reliability.h"
 #include "io/h5_impl.h"
 
 #define MAX_ELEMENTS ((hsize_t)1 << 31) /* largest array accepted */
@@ -312,6 +313,9 @@ static void read_pi(reader *rd, hid_t file, gp_pi_snapshot *s) {
     free(mx);
     free(mv);
     free(nat);
+    char rel[512]; /* survival and the running period sum, when present (h5_reliability.h) */
+    if (!rd->failed && g >= 0 && gp_h5_read_pi_reliability_state(g, r, s->steps, rel, sizeof rel))
+        rfail(rd, GP_ERR_IO, "%s", rel);
     if (g >= 0)
         H5Gclose(g);
 }

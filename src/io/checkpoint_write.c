@@ -14,6 +14,7 @@
 
 #include "io/checkpoint_impl.h"
 #include "io/h5_impl.h"
+#include "io/h5_reliability.h"
 
 typedef struct writer {
     const char *path;
@@ -217,6 +218,9 @@ static void write_pi(writer *w, hid_t file, const gp_pi_snapshot *s) {
     free(mx);
     free(mv);
     free(nat);
+    char rel[512]; /* survival and the running period sum (h5_reliability.h) */
+    if (!w->failed && g >= 0 && gp_h5_write_pi_reliability_state(g, r, s->steps, rel, sizeof rel))
+        fail(w, GP_ERR_IO, "reliability state:", rel);
     if (g >= 0 && H5Gclose(g) < 0)
         fail(w, GP_ERR_IO, "group", "pi (closing)");
 }

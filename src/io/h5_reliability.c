@@ -439,3 +439,52 @@ int gp_h5_read_reliability(hid_t file, gp_result *r, char *msg, size_t n) {
         read_first_passage(&s, file, r);
     return s.failed ? -1 : 0;
 }
+
+/* ---- checkpoints ------------------------------------------------------------------- */
+
+int gp_h5_write_pi_reliability_state(hid_t g, const gp_result *r, long steps, char *msg,
+                                     size_t n) {
+    io s = {msg, n, 0};
+    if (n > 0)
+        msg[0] = '\0';
+    if (r->n_survival > 0) {
+        if (steps + 1 > r->n_survival || !r->survival_t || !r->survival || !r->first_passage) {
+            failf(&s, "survival of %d entries at step %ld", r->n_survival, steps);
+            return -1;
+        }
+        hsize_t len[1] = {(hsize_t)steps + 1};
+        w_dset(&s, g, "survival_t", 1, len, r->survival_t);
+        w_dset(&s, g, "survival", 1, len, r->survival);
+        w_dset(&s, g, "first_passage", 1, len, r->first_passage);
+    }
+    if (r->has_period_reliability == 2) {
+        double row[GP_H5_RELIABILITY_COLUMNS];
+        to_row(0.0, &r->period_reliability, row);
+        hsize_t len[1] = {GP_H5_RELIABILITY_COLUMNS};
+        w_dset(&s, g, "period_sum", 1, len, row);
+    }
+    return s.failed ? -1 : 0;
+}
+
+int gp_h5_read_pi_reliability_state(hid_t g, gp_result *r, long steps, char *msg, size_t n) {
+    io s = {msg, n, 0};
+    if (n > 0)
+        msg[0] = '\0';
+    if (has(g, "survival")) {
+        gp_error e;
+        if (steps + 1 > (1L << 30) || gp_result_alloc_survival(r, (int)(steps + 1), 0, &e) != GP_OK)
+            failf(&s, "no room for %ld survival entries", steps + 1);
+        hsize_t len[1] = {(hsize_t)steps + 1};
+        r_dset(&s, g, "checkpoint", "survival_t", 1, len, r->survival_t);
+        r_dset(&s, g, "checkpoint", "survival", 1, len, r->survival);
+        r_dset(&s, g, "checkpoint", "first_passage", 1, len, r->first_passage);
+    }
+    if (!s.failed && has(g, "period_sum")) {
+        double row[GP_H5_RELIABILITY_COLUMNS];
+        hsize_t len[1] = {GP_H5_RELIABILITY_COLUMNS};
+        r_dset(&s, g, "checkpoint", "period_sum", 1, len, row);
+        from_row(row, &r->period_reliability);
+        r->has_period_reliability = s.failed ? 0 : 2;
+    }
+    return s.failed ? -1 : 0;
+}

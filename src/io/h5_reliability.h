@@ -21,4 +21,16 @@ int gp_h5_write_reliability(hid_t file, const gp_result *r, char *msg, size_t n)
  * leaves r's reliability fields zero. Returns 0, or -1 with the reason in msg. */
 int gp_h5_read_reliability(hid_t file, gp_result *r, char *msg, size_t n);
 
+/* Checkpoints (checkpoint_write.c, checkpoint_read.c): the part of a running path
+ * integration's reliability state that its snapshot carries, in the checkpoint's group g:
+ * "survival_t", "survival", "first_passage" (the first steps + 1 entries, when r has an
+ * absorbing region) and "period_sum" (the running sum of the last-period average, when
+ * r->has_period_reliability == 2: partial). Returns 0, or -1 with the reason in msg. */
+int gp_h5_write_pi_reliability_state(hid_t g, const gp_result *r, long steps, char *msg,
+                                     size_t n);
+
+/* Read them back when present (older checkpoints have none): survival arrays of steps + 1
+ * entries, period_sum into r->period_reliability with has_period_reliability = 2. */
+int gp_h5_read_pi_reliability_state(hid_t g, gp_result *r, long steps, char *msg, size_t n);
+
 #endif

@@ -50,7 +50,7 @@ static void add_to(gp_reliability *s, const gp_reliability *a, double w) {
 }
 
 gp_status gp_pi_period_add(gp_pi_period_acc *acc, const gp_pi *pi, const gp_pi_problem *pb,
-                           long step, const double region[3], gp_error *err) {
+                           long step, const double region[3], gp_result *r, gp_error *err) {
     if (acc->first < 0 || step < acc->first || step > acc->last)
         return GP_OK;
     gp_reliability rel;
@@ -64,13 +64,31 @@ gp_status gp_pi_period_add(gp_pi_period_acc *acc, const gp_pi *pi, const gp_pi_p
     rel.mean_wall_speed[1] = wall[1] * rel.rate_wall[1];
     add_to(&acc->sum, &rel, 1.0);
     acc->count++;
+    r->period_reliability = acc->sum;
+    r->has_period_reliability = 2;
     return GP_OK;
+}
+
+int gp_pi_period_resume(gp_pi_period_acc *acc, const gp_result *snap, long steps,
+                        gp_result *r) {
+    if (acc->first < 0 || steps < acc->first)
+        return 1;
+    if (snap->has_period_reliability != 2)
+        return 0;
+    acc->sum = snap->period_reliability;
+    acc->count = steps - acc->first + 1;
+    r->period_reliability = acc->sum;
+    r->has_period_reliability = 2;
+    return 1;
 }
 
 void gp_pi_period_finish(const gp_pi_period_acc *acc, double t0, double dt, gp_result *r) {
     long M = acc->last - acc->first + 1;
-    if (acc->first < 0 || acc->count != M)
+    if (acc->first < 0 || acc->count != M) {
+        r->has_period_reliability = 0;
+        memset(&r->period_reliability, 0, sizeof r->period_reliability);
         return;
+    }
     gp_reliability a;
     memset(&a, 0, sizeof a);
     add_to(&a, &acc->sum, 1.0 / (double)M);

@@ -30,12 +30,19 @@ void gp_pi_period_begin(gp_pi_period_acc *acc, const gp_pi_problem *pb, double d
                         long n_steps);
 
 /* Add step `step` (the engine's current density, its region masses region[]) if it is one of
- * the period's steps. */
+ * the period's steps, and keep the running sum in r (period_reliability, with
+ * has_period_reliability = 2: partial), where a snapshot of the run finds it. */
 gp_status gp_pi_period_add(gp_pi_period_acc *acc, const gp_pi *pi, const gp_pi_problem *pb,
-                           long step, const double region[3], gp_error *err);
+                           long step, const double region[3], gp_result *r, gp_error *err);
+
+/* A run resumed after step `steps` from a snapshot whose result is snap: take over the running
+ * sum. Returns 0 if the resume lies inside the period and snap has no running sum (the
+ * average cannot be formed), else 1. */
+int gp_pi_period_resume(gp_pi_period_acc *acc, const gp_result *snap, long steps,
+                        gp_result *r);
 
 /* Set r's period fields (has_period_reliability, period_t0/t1, period_reliability) if every
- * step of the period was added; t0 and dt are the run's start and step. */
+ * step of the period was added, else clear them; t0 and dt are the run's start and step. */
 void gp_pi_period_finish(const gp_pi_period_acc *acc, double t0, double dt, gp_result *r);
 
 #endif

@@ -285,7 +285,7 @@ static void record_survival(gp_result *r, long k, double t, double mass, double 
  * when the snapshot does not carry it), and a warning when the resume falls inside the
  * averaged period. The engine's density is put back as the snapshot has it. */
 static gp_status resume_reliability(const gp_pi_problem *pb, gp_pi *pi,
-                                    const gp_pi_snapshot *rs, const gp_pi_period_acc *period,
+                                    const gp_pi_snapshot *rs, gp_pi_period_acc *period,
                                     gp_result *r, gp_error *err) {
     gp_status st = GP_OK;
     for (int i = 0; st == GP_OK && i < rs->result.n_frames; i++) {
@@ -315,9 +315,10 @@ static gp_status resume_reliability(const gp_pi_problem *pb, gp_pi *pi,
                                        err);
         }
     }
-    if (st == GP_OK && period->first >= 0 && rs->steps >= period->first)
-        st = gp_result_add_warning(r, "reliability: resumed inside the last period of the run; "
-                                      "its average (period_reliability) is not formed", err);
+    if (st == GP_OK && !gp_pi_period_resume(period, a, rs->steps, r))
+        st = gp_result_add_warning(r, "reliability: resumed inside the last period of the run "
+                                      "from a state without its running sum; the average "
+                                      "(period_reliability) is not formed", err);
     return st;
 }
 
@@ -421,7 +422,7 @@ gp_status gp_pi_run_prepared(const gp_pi_problem *pb, const gp_pi_opts *o,
             break;
         gp_pi_moments(pi, &mass, mean, cov, region);
         record_survival(r, s, gp_pi_time(pi), mass, gone / o->dt);
-        st = gp_pi_period_add(&period, pi, pb, s, region, err);
+        st = gp_pi_period_add(&period, pi, pb, s, region, r, err);
         if (st == GP_OK)
             st = gp_result_push_history(r, gp_pi_time(pi), mass, err);
         if (st != GP_OK)
