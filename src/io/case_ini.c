@@ -324,6 +324,10 @@ static gp_status get_time(reader *r, const char *section, const char *key, const
 /* Every entry must be a known key of a known section that applies to the model type. */
 static gp_status check_known(reader *r, int typed) {
     for (int i = 0; i < r->es.n; i++) {
+        if (!strcmp(r->es.e[i].section, "sweep")) { /* read by gearpi sweep (sweep.h) only */
+            r->es.e[i].used = 1;
+            continue;
+        }
         const gp_case_entry *e = &r->es.e[i];
         int section_known = 0, k;
         for (k = 0; k < N_KNOWN; k++) {
