@@ -59,7 +59,7 @@ void gp_sweep_spec_free(gp_sweep_spec *s);
 
 /* Parse values: "a:b:step" (a, a + step, ... up to b within 1e-9 step; step may be
  * negative when b < a) or a comma-separated list "0.5, 0.6, 0.8". *values is malloc'ed
- * (caller frees), *n >= 1. GP_ERR_PARSE-like GP_ERR_CASE with the reason otherwise. */
+ * (caller frees), *n >= 1. GP_ERR_CASE with the reason otherwise. */
 gp_status gp_sweep_parse_values(const char *text, double **values, int *n, gp_error *err);
 
 /* Apply one sweep key (without "sweep."): param, values, param2, values2, method
@@ -174,8 +174,8 @@ double gp_sweep_mesh_force(const gp_model *m, double t, double x);
  *   sd_x         sqrt(<Var x>) (random part alone); likewise mean_v, rms_v
  *   mean_load, rms_load   the mesh force (gp_sweep_mesh_force); NaN for rattle
  *   p_back, p_separated, p_drive   region probabilities x < -1, |x| <= 1, x > 1
- *   rate_*       Rice rates (reliability.h): separation, recontact, back impact, rattle
- *                walls; NaN when gp_reliability_rice is not available
+ *   rate_*       Rice rates (reliability.h): separation, recontact, back impact (NaN for
+ *                rattle), rattle walls (NaN for the others)
  *   peaks        local maxima of the display density above peak_threshold x its maximum
  *   n_attractors deterministic attractors given; near_0..7: probability within radius of
  *                attractor k (NaN for k >= n_attractors)
