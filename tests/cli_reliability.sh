@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Reliability quantities through the program: the table after `gearpi pi`, the /reliability
 # and /first_passage datasets through `gearpi export` (reliability, reliability-period,
-# impact-speed, survival), the case key reliability.absorb and its errors.
+# impact-speed, survival), the survival figure of `gearpi plot`, the case key
+# reliability.absorb and its errors.
 # The case is the linear oscillator x'' + 2 zeta x' + x = xi (smooth model, eps = a3 = f1 = 0)
 # started at its stationary density (var x = var v = D / (4 zeta) = 0.25): its up- and
 # down-crossing rates of x = +-1 are (1/2 pi) exp(-1 / (2 * 0.25)) = 0.021539 (Rice); the
@@ -129,6 +130,23 @@ echo "$line" | grep -q "survival $(awk -v s="$S" 'BEGIN { printf "%.6g", s }')" 
 # the canonical case in the result keeps the region
 "$GEARPI" convert "$tmp/osc.ini" --set reliability.absorb=u\<-1 | grep -q '^absorb = x<-1$' && ok ||
   bad "canonical text of reliability.absorb"
+
+# --- the survival figure -------------------------------------------------------------
+"$GEARPI" plot "$tmp/a.h5" --kind survival -o "$tmp/fig/surv" --no-run >/dev/null 2>"$tmp/p.err" &&
+  ok || bad "plot --kind survival --no-run: $(cat "$tmp/p.err")"
+# the data: one row per entry of /first_passage, the survival of the export
+expect "$(grep -vc '^#' "$tmp/fig/surv.dat")" "$((4 * 32 + 1))" "survival figure data rows"
+awk_true "($(grep -v '^#' "$tmp/fig/surv.dat" | tail -1 | awk '{ print $2 }') - $S)^2 < 1e-18" && ok ||
+  bad "survival figure data against the export"
+"$GEARPI" plot "$tmp/r.h5" --kind survival -o "$tmp/fig/none" --no-run >/dev/null 2>"$tmp/p.err" &&
+  bad "survival figure of a run without absorb" || grep -q "no survival" "$tmp/p.err" && ok ||
+  bad "survival figure refusal: $(cat "$tmp/p.err")"
+# by default an absorbing result gets the figure beside the densities
+if command -v gnuplot >/dev/null 2>&1; then
+  figs=$("$GEARPI" plot "$tmp/a.h5" -o "$tmp/fig/all" 2>"$tmp/p.err") && ok || bad "plot: $(cat "$tmp/p.err")"
+  echo "$figs" | grep -q "all-survival.png$" && [ -s "$tmp/fig/all-survival.png" ] && ok ||
+    bad "default figures of an absorbing result: $figs"
+fi
 
 # --- errors -------------------------------------------------------------------------
 "$GEARPI" pi "$tmp/osc.ini" -o "$tmp/x.h5" --set 'reliability.absorb=x<=1' 2>"$tmp/b.err"

@@ -30,7 +30,9 @@ int gp_plot_format_parse(const char *name, gp_plot_format *f);
  *   history    x(t) and v(t) of one or more deterministic responses
  *   phase      v against x of the same, with the Poincare points
  *   poincare   the stroboscopic section x(kT), v(kT)
- *   basin      basins of attraction coloured by attractor, attractors marked */
+ *   basin      basins of attraction coloured by attractor, attractors marked
+ *   survival   survival probability and first-passage-time density of results with an
+ *              absorbing region (reliability.absorb), overlaid */
 typedef enum {
     GP_PLOT_MAP = 0,
     GP_PLOT_SURFACE,
@@ -41,6 +43,7 @@ typedef enum {
     GP_PLOT_PHASE,
     GP_PLOT_POINCARE,
     GP_PLOT_BASIN,
+    GP_PLOT_SURVIVAL, /* results with an absorbing region: survival above first passage */
     GP_PLOT_KIND_COUNT
 } gp_plot_kind;
 
@@ -137,6 +140,11 @@ gp_status gp_plot_basin(const gp_basin *b, const gp_plot_opts *o, const char *ba
 struct gp_sweep_data;
 gp_status gp_plot_sweep(const struct gp_sweep_data *d, const gp_plot_opts *o, const char *base,
                         gp_error *err);
+
+/* Survival and first-passage figure (GP_PLOT_SURVIVAL, src/plot/survival.c) of n results
+ * that all have an absorbing region: writes BASE.dat and BASE.gp. */
+gp_status gp_plot_survival(const gp_result *const *results, int n, const gp_plot_opts *o,
+                           const char *base, gp_error *err);
 
 /* Run `program script` (program NULL: "gnuplot", looked up on PATH) in the script's
  * directory and wait for it. What gnuplot writes on stderr (warnings) is copied into

@@ -44,7 +44,10 @@ static void usage(FILE *out) {
             "               surface     joint density as a surface (one or two results)\n"
             "               marginals   p(x) and p(v), all results overlaid (PI as lines, MC\n"
             "                           as histogram steps); marginal-x, marginal-v: one of them\n"
-            "             default: map, surface and marginals\n"
+            "               survival    survival probability above the first-passage-time\n"
+            "                           density, results with reliability.absorb overlaid\n"
+            "             default: map, surface and marginals, and survival when INPUT has an\n"
+            "             absorbing region\n"
             "  DIR        written by gearpi det -o DIR (history.csv, poincare.csv); OTHER\n"
             "             directories are overlaid. Kinds: history (x(t) above v(t)), phase\n"
             "             (v against x, states at t = kT as dots), poincare (x(kT), v(kT));\n"
@@ -129,7 +132,7 @@ static int classify(const char *path, input_type *t) {
 static int kind_fits(gp_plot_kind k, input_type t) {
     switch (t) {
     case IN_RESULT:
-        return k <= GP_PLOT_MARGINAL_V;
+        return k <= GP_PLOT_MARGINAL_V || k == GP_PLOT_SURVIVAL;
     case IN_DET:
         return k == GP_PLOT_HISTORY || k == GP_PLOT_PHASE || k == GP_PLOT_POINCARE;
     default:
@@ -304,6 +307,12 @@ static int plot_results(plot_args *a, int n, char **paths, const gp_plot_kind *k
         fprintf(stderr, "gearpi " CMD ": %s has no output times\n", paths[0]);
         goto done;
     }
+    gp_plot_kind with_survival[MAX_KINDS]; /* default kinds: + survival for absorbing runs */
+    if (!a->kinds && res[0].absorb.active && n_kinds < MAX_KINDS) {
+        memcpy(with_survival, kinds, (size_t)n_kinds * sizeof *kinds);
+        with_survival[n_kinds++] = GP_PLOT_SURVIVAL;
+        kinds = with_survival;
+    }
     double t = res[0].frames[res[0].n_frames - 1].t;
     if (a->time) {
         if (gp_parse_time(a->time, res[0].period, &t, &err)) {
@@ -358,6 +367,8 @@ static int plot_results(plot_args *a, int n, char **paths, const gp_plot_kind *k
                 goto done;
             }
             st = gp_plot_density(kinds[k], rp, frames, n, a->marks, a->n_marks, o, kb, &err);
+        } else if (kinds[k] == GP_PLOT_SURVIVAL) {
+            st = gp_plot_survival(rp, n, o, kb, &err);
         } else {
             st = gp_plot_marginals(kinds[k], rp, frames, n, o, kb, &err);
         }

@@ -26,7 +26,7 @@ int gp_plot_format_parse(const char *name, gp_plot_format *f) {
 
 static const char *const kind_names[GP_PLOT_KIND_COUNT] = {
     "map", "surface", "marginals", "marginal-x", "marginal-v",
-    "history", "phase", "poincare", "basin"};
+    "history", "phase", "poincare", "basin", "survival"};
 
 const char *gp_plot_kind_name(gp_plot_kind k) {
     return (unsigned)k < GP_PLOT_KIND_COUNT ? kind_names[k] : NULL;
