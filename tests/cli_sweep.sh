@@ -13,6 +13,7 @@
 #    (and left alone), --restart replaces it;
 #  - the deterministic branches are there in both directions, two coexisting solutions
 #    at Omega = 0.75 (SPEC 2.2);
+#  - gearpi plot SWEEP.h5 draws a PNG that is not blank, its data holding every point;
 #  - bad specs are refused with a reason: no parameter, a malformed range, an unknown
 #    sweep key, a key the case does not have, a [sweep] line of the case file.
 set -u
@@ -87,6 +88,23 @@ done
 "$GEARPI" sweep --table "$tmp/w.h5" > "$tmp/w.csv"
 check "--write-every 1000: the two points are in the file" \
   [ "$(column "$tmp/w.csv" done | tr '\n' ' ')" = "1 1 0 " ]
+
+# ---- the figure ------------------------------------------------------------------------
+"${CC:-cc}" -std=c11 -O2 -Wall -Wextra -Werror -o "$tmp/png_check" "$GP_SOURCE_DIR/tests/png_check.c" -lz \
+  || bad "cannot build png_check"
+fig=$("$GEARPI" plot "$tmp/b.h5" -o "$tmp/fig/sweep.png" 2>"$tmp/p.err")
+check "gearpi plot SWEEP.h5 exits 0 and names the figure ($(cat "$tmp/p.err"))" \
+  [ "$fig" = "$tmp/fig/sweep.png" ]
+png_ok() { "$tmp/png_check" "$1" --min-colours 8 --min-ink 0.02 > /dev/null; }
+check "the figure is a PNG that is not blank" png_ok "$tmp/fig/sweep.png"
+# the data file holds the three random points and the branch points of both directions
+n_random=$(awk '/^#/ { next } /^$/ { blank++; next } { if (blank >= 2) set++; blank = 0 }
+  set == 0 && $1 != "NaN" { n++ } END { print n + 0 }' "$tmp/fig/sweep.dat")
+check "figure data: 3 random points (got $n_random)" [ "$n_random" -eq 3 ]
+n_branch=$(awk '/^#/ { next } /^$/ { blank++; next } { if (blank >= 2) set++; blank = 0 }
+  set >= 1 && $1 != "NaN" { n++ } END { print n + 0 }' "$tmp/fig/sweep.dat")
+n_rows=$(( $(wc -l < "$tmp/b-br.csv") - 1 ))
+check "figure data: every branch point ($n_branch of $n_rows)" [ "$n_branch" -eq "$n_rows" ]
 
 # ---- a complete sweep again: nothing computed ---------------------------------------------
 "$GEARPI" sweep "$CASE" -o "$tmp/b.h5" "${SMALL[@]}" "${THREE[@]}" 2>"$tmp/c.err" >/dev/null
