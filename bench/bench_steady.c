@@ -10,7 +10,8 @@
  * the ratio stepping / Arnoldi. Arnoldi variants: the defaults (nev 2, ncv 28, one stepped
  * period as the start vector), other basis sizes, more eigenvalues, a start after ten
  * stepped periods. `bench_steady K` runs the K-th case alone. Also the spline scheme on the same cells and C3b (Omega = 0.75, two
- * coexisting periodic solutions). Prints markdown. */
+ * coexisting periodic solutions), C3b with the spline scheme by Arnoldi alone (stepping would
+ * take thousands of periods: estimated from |lambda_2|). Prints markdown. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -23,6 +24,8 @@ typedef struct bcase {
     const char *name;
     const char *scheme;
     double omega, S0;
+    int step; /* 1: measure plain stepping; 0: too long (thousands of periods): the Arnoldi
+                 defaults only, with stepping's periods estimated from |lambda_2| */
 } bcase;
 
 typedef struct variant {
@@ -83,6 +86,38 @@ static int stepping(gp_pi *pi, double tol, long *periods, double *res, double *w
     return 0;
 }
 
+/* The Arnoldi defaults alone; stepping's periods from the start residual and |lambda_2|. */
+static int run_estimated(const bcase *bc, double tol) {
+    gp_error err;
+    gp_error_clear(&err);
+    double T;
+    gp_pi *pa = make(bc, &T, &err);
+    gp_steady_opts so;
+    gp_steady_opts_default(&so);
+    so.tol = tol;
+    gp_steady_info info;
+    if (!pa || gp_pi_steady(pa, &so, &info, &err) != GP_OK) {
+        fprintf(stderr, "bench_steady: %s %s: %s\n", bc->name, bc->scheme, err.message);
+        gp_pi_free(pa);
+        return 1;
+    }
+    gp_pi_stats st;
+    gp_pi_get_stats(pa, &st);
+    double a2 = info.n_lambda >= 2 ? hypot(info.lambda_re[1], info.lambda_im[1]) : NAN;
+    printf("| %s, %s, %d points | plain stepping (estimated, not run) | about %.0f | | | | | "
+           "start residual %.3g, |lambda_2|^k |\n",
+           bc->name, bc->scheme, gp_pi_n_points(pa), ceil(info.stepping_periods),
+           info.start_residual);
+    printf("| | Arnoldi, defaults | %ld | %.2g | %.3f | %.3f | (%.1f in applications) | "
+           "lambda_1 = %.9f, |lambda_2| = %.4f, gap %.3g, %d rounds with the clipping pattern "
+           "frozen%s |\n",
+           info.applications, info.residual, info.seconds - st.plan_seconds, info.seconds,
+           ceil(info.stepping_periods) / (double)info.applications, info.lambda_re[0], a2,
+           info.gap, info.clip_rounds, info.polished ? ", polished" : "");
+    gp_pi_free(pa);
+    return 0;
+}
+
 static int run_case(const bcase *bc) {
     static const variant variants[] = {
         {"Arnoldi, defaults (nev 2, ncv 28, start: 1 period)", 2, 0, 1},
@@ -97,6 +132,8 @@ static int run_case(const bcase *bc) {
     gp_error err;
     gp_error_clear(&err);
     double T;
+    if (!bc->step)
+        return run_estimated(bc, tol);
     /* stepping on its own engine: planning happens during the first period */
     gp_pi *ps = make(bc, &T, &err);
     long periods = 0;
@@ -157,11 +194,12 @@ static int run_case(const bcase *bc) {
 }
 
 int main(int argc, char **argv) {
-    int only = argc > 1 ? atoi(argv[1]) : 0; /* bench_steady K: the K-th case alone (1..3) */
+    int only = argc > 1 ? atoi(argv[1]) : 0; /* bench_steady K: the K-th case alone (1..4) */
     static const bcase cases[] = {
-        {"C3a", "closed-form", 0.85, 0.0009},
-        {"C3a", "spline", 0.85, 0.0009},
-        {"C3b", "closed-form", 0.75, 0.0004},
+        {"C3a", "closed-form", 0.85, 0.0009, 1},
+        {"C3a", "spline", 0.85, 0.0009, 1},
+        {"C3b", "closed-form", 0.75, 0.0004, 1},
+        {"C3b", "spline", 0.75, 0.0004, 0},
     };
     printf("### Periodic steady state: Arnoldi (ARPACK) vs plain stepping to residual 1e-10\n\n");
     printf("50 x 36 cells, dt = T/12; threads: OpenMP default. Applications: of the one-period "
