@@ -339,7 +339,9 @@ static gp_status run_compute(void *ctx, long index, const gp_sweep_attractors *a
     if (st != GP_OK && st != GP_ERR_INTERRUPTED) {
         double v[2];
         gp_sweep_point_values(r->pb.spec, index, v);
-        gp_error_prefix(err, "point %ld (%s = %.10g): ", index, r->pb.spec->param[0], v[0]);
+        if (err)
+            gp_error_prefix(err, "point %ld (%s = %.10g)", index, r->pb.spec->param[0],
+                            v[0]);
     }
     if (st == GP_OK && note[0] && !r->quiet)
         fprintf(stderr, "gearpi " CMD ": point %ld: %s\n", index, note);
@@ -529,7 +531,7 @@ int gp_cmd_sweep(int argc, char **argv) {
         key[eq - sweep_sets[i]] = '\0';
         st = gp_sweep_spec_set(&spec, key, eq + 1, &err);
         if (st != GP_OK)
-            gp_error_prefix(&err, "--set: ");
+            gp_error_prefix(&err, "--set");
     }
     if (st == GP_OK)
         st = gp_sweep_spec_check(&spec, &err);
@@ -600,7 +602,7 @@ int gp_cmd_sweep(int argc, char **argv) {
             gp_sweep_data old;
             char why[256];
             if (gp_sweep_read_h5(out, &old, &err) != GP_OK) {
-                gp_error_prefix(&err, "cannot resume (--restart starts over): ");
+                gp_error_prefix(&err, "cannot resume (--restart starts over)");
                 st = err.status;
             } else if (!gp_sweep_data_same(&old, &d, why, sizeof why)) {
                 st = gp_error_set(&err, GP_ERR_INVALID,

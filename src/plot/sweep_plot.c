@@ -206,7 +206,7 @@ gp_status gp_plot_sweep(const struct gp_sweep_data *d, const gp_plot_opts *o, co
     /* (c) probabilities and peaks */
     fprintf(g, "set xlabel '%s'\nset format x '%% g'\nset ylabel 'probability'\nset logscale y\n"
                "set format y '10^{%%L}'\nset yrange [1e-6:1.5]\nset y2label 'density peaks'\n"
-               "set y2tics 1 nomirror\nset y2range [0:*]\nset ytics nomirror\n"
+               "set y2tics nomirror\nset format y2 '%%g'\nset y2range [0:*]\nset ytics nomirror\n"
                "set title '(c) region probabilities (period averages) and peaks of the "
                "density at t = kT' font ',11'\nplot",
             xl);

@@ -177,8 +177,11 @@ static gp_status search(const gp_case *c, const gp_sweep_spec *sp, int threads, 
     bo.threads = threads;
     gp_basin b;
     gp_status st = gp_basin_compute(&c->model, &bo, NULL, &b, err);
-    if (st != GP_OK)
-        return gp_error_prefix(err, "attractor search: ");
+    if (st != GP_OK) {
+        if (err)
+            gp_error_prefix(err, "attractor search");
+        return st;
+    }
     gp_flow_opts o;
     flow_opts(&o);
     *n_found = 0;

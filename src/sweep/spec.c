@@ -184,8 +184,11 @@ gp_status gp_sweep_spec_set(gp_sweep_spec *s, const char *key, const char *value
         double *v;
         int m;
         gp_status st = gp_sweep_parse_values(value, &v, &m, err);
-        if (st != GP_OK)
-            return gp_error_prefix(err, "sweep.%s: ", k);
+        if (st != GP_OK) {
+            if (err)
+                gp_error_prefix(err, "sweep.%s", k);
+            return st;
+        }
         free(s->values[idx]);
         s->values[idx] = v;
         s->n_values[idx] = m;
@@ -379,7 +382,9 @@ gp_status gp_sweep_split_text(const char *text, const char *name, gp_sweep_spec 
                 gp_status st = gp_sweep_spec_set(s, key, val, err);
                 if (st != GP_OK) {
                     free(out);
-                    return gp_error_prefix(err, "%s:%d: ", name, line);
+                    if (err)
+                        gp_error_prefix(err, "%s:%d", name, line);
+                    return st;
                 }
             }
         }
@@ -422,7 +427,8 @@ gp_status gp_sweep_point_case(const gp_sweep_problem *pb, long index, gp_case *c
                      v[1]);
         else
             snprintf(vals, sizeof vals, "%s = %.10g", s->param[0], v[0]);
-        gp_error_prefix(err, "sweep point %ld (%s): ", index, vals);
+        if (err)
+            gp_error_prefix(err, "sweep point %ld (%s)", index, vals);
     }
     return st;
 }
