@@ -13,15 +13,17 @@
  * The steps come from the convergence study of docs/SPLINE.md: the error is the O(dt^2)
  * of Strang splitting (L1 on 121 x 121: 2.6e-4, 6.5e-5, 1.6e-5 for dt = 0.05, 0.025,
  * 0.0125), so 81 x 81 uses dt = 0.025 and 121 x 121 dt = 0.0125.
- * 81 x 81 runs from the Gaussian, 121 x 121 from the spline of the 81 x 81 result (the
- * fixed point does not depend on the start; this one is close to it).
- * The 1e-6 contour reaches to 0.3 of the box edge, and its densities there are fed by
- * trajectories that come from beyond the box. An absorbing box (zero outside, the
- * default) depletes them: by up to 6% at 121 x 121, the exact density of the killed
- * process rather than an error of the scheme. The tail continuation beyond the box
- * (GP_SPLINE_OUTSIDE_TAIL) removes that, and the 5% target is checked with it on
- * 121 x 121. On 81 x 81 neither meets 5% (about 15% zero, 13% tail: the continuation from
- * nodes 0.1 apart is too rough), which is printed, not asserted (docs/SPLINE.md). */
+ * 81 x 81 runs from the Gaussian with zero beyond the box (the default), then with the
+ * tail continuation (GP_SPLINE_OUTSIDE_TAIL) from that density, and 121 x 121 (tail) from
+ * the spline of the second (the fixed point does not depend on the start; this one is
+ * close to it). The 1e-6 contour reaches to 0.1 .. 0.3 of the box edges. With zero beyond
+ * the box the tails miss 5%: 15.9% on 81 x 81 (overestimates 0.7 from the edge x = 4: the
+ * not-a-knot spline's end intervals reproduce the steep tail badly and the error is
+ * carried inwards; a box two cells wider gives 0.9%) and 6.4% on 121 x 121 (the absorbing
+ * box depletes what comes from beyond). The tail continuation, which replaces the spline
+ * by a least-squares log-parabola beyond the box and in its last two cells, gives 3.2%
+ * and 0.07% (docs/SPLINE.md, "The box edges"); the 5% target is asserted with it on both
+ * grids, and that the absorbing box misses it on 81 x 81. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
