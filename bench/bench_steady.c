@@ -54,15 +54,16 @@ static gp_pi *make(const bcase *bc, double *T, gp_error *err) {
     return pi;
 }
 
-/* Plain stepping until the period residual is <= tol: periods, residual, wall (solve) */
-static int stepping(gp_pi *pi, double tol, long *periods, double *res, double *wall,
+/* Plain stepping until the period residual is <= tol: periods, residual, wall and CPU
+ * seconds of the solve */
+static int stepping(gp_pi *pi, double tol, long *periods, double *res, double *wall, double *cpu,
                     gp_error *err) {
     int n = gp_pi_n_points(pi);
     const double *w = gp_pi_points_w(pi);
     double *prev = malloc((size_t)n * sizeof *prev);
     if (!prev)
         return 1;
-    double w0 = bench_wall();
+    double w0 = bench_wall(), c0 = bench_cpu();
     *res = INFINITY;
     long k = 0;
     for (; k < 5000 && *res > tol; k++) {
@@ -81,6 +82,7 @@ static int stepping(gp_pi *pi, double tol, long *periods, double *res, double *w
         *res = d / l;
     }
     *wall = bench_wall() - w0;
+    *cpu = bench_cpu() - c0;
     *periods = k;
     free(prev);
     return 0;
@@ -104,11 +106,11 @@ static int run_estimated(const bcase *bc, double tol) {
     gp_pi_stats st;
     gp_pi_get_stats(pa, &st);
     double a2 = info.n_lambda >= 2 ? hypot(info.lambda_re[1], info.lambda_im[1]) : NAN;
-    printf("| %s, %s, %d points | plain stepping (estimated, not run) | about %.0f | | | | | "
+    printf("| %s, %s, %d points | plain stepping (estimated, not run) | about %.0f | | | | | | "
            "start residual %.3g, |lambda_2|^k |\n",
            bc->name, bc->scheme, gp_pi_n_points(pa), ceil(info.stepping_periods),
            info.start_residual);
-    printf("| | Arnoldi, defaults | %ld | %.2g | %.3f | %.3f | (%.1f in applications) | "
+    printf("| | Arnoldi, defaults | %ld | %.2g | %.3f | | %.3f | (%.1f in applications) | "
            "lambda_1 = %.9f, |lambda_2| = %.4f, gap %.3g, %d rounds with the clipping pattern "
            "frozen%s |\n",
            info.applications, info.residual, info.seconds - st.plan_seconds, info.seconds,
@@ -134,21 +136,30 @@ static int run_case(const bcase *bc) {
     double T;
     if (!bc->step)
         return run_estimated(bc, tol);
-    /* stepping on its own engine: planning happens during the first period */
+    /* stepping on its own engine, its phases planned first (one period on a scratch copy) */
     gp_pi *ps = make(bc, &T, &err);
+    if (!ps) {
+        fprintf(stderr, "bench_steady: %s: %s\n", bc->name, err.message);
+        return 1;
+    }
+    int n = gp_pi_n_points(ps);
+    double *p0 = malloc((size_t)n * sizeof *p0), *y = malloc((size_t)n * sizeof *y);
+    double *work = malloc(2 * (size_t)n * sizeof *work);
+    double w0 = bench_wall();
+    if (gp_pi_apply_period(ps, gp_pi_density(ps), y, work, &err) != GP_OK) {
+        fprintf(stderr, "bench_steady: %s: %s\n", bc->name, err.message);
+        return 1;
+    }
+    double plan_s = bench_wall() - w0;
     long periods = 0;
-    double res = NAN, wall_step = NAN;
-    if (!ps || stepping(ps, tol, &periods, &res, &wall_step, &err)) {
+    double res = NAN, solve_step = NAN, cpu_step = NAN;
+    if (stepping(ps, tol, &periods, &res, &solve_step, &cpu_step, &err)) {
         fprintf(stderr, "bench_steady: %s stepping: %s\n", bc->name, err.message);
         gp_pi_free(ps);
         return 1;
     }
-    gp_pi_stats st;
-    gp_pi_get_stats(ps, &st);
-    double plan = st.plan_seconds, solve_step = wall_step - plan;
-    int n = gp_pi_n_points(ps);
-    printf("| %s, %s, %d points | plain stepping | %ld | %.2g | %.3f | %.3f | 1 | |\n",
-           bc->name, bc->scheme, n, periods, res, solve_step, wall_step);
+    printf("| %s, %s, %d points | plain stepping | %ld | %.2g | %.3f | %.3f | %.3f | 1 | |\n",
+           bc->name, bc->scheme, n, periods, res, solve_step, cpu_step, solve_step + plan_s);
     gp_pi_free(ps);
 
     gp_pi *pa = make(bc, &T, &err);
@@ -156,11 +167,9 @@ static int run_case(const bcase *bc) {
         fprintf(stderr, "bench_steady: %s: %s\n", bc->name, err.message);
         return 1;
     }
-    double *p0 = malloc((size_t)n * sizeof *p0), *y = malloc((size_t)n * sizeof *y);
-    double *work = malloc(2 * (size_t)n * sizeof *work);
     memcpy(p0, gp_pi_density(pa), (size_t)n * sizeof *p0);
     /* plan every phase first (one period on a scratch copy): the variants share them */
-    double w0 = bench_wall();
+    w0 = bench_wall();
     if (gp_pi_apply_period(pa, p0, y, work, &err) != GP_OK) {
         fprintf(stderr, "bench_steady: %s: %s\n", bc->name, err.message);
         return 1;
@@ -174,15 +183,17 @@ static int run_case(const bcase *bc) {
         so.ncv = variants[v].ncv;
         so.start_periods = variants[v].start;
         gp_steady_info info;
+        double c0 = bench_cpu();
         if (gp_pi_set_density(pa, p0, &err) != GP_OK || gp_pi_steady(pa, &so, &info, &err) != GP_OK) {
             fprintf(stderr, "bench_steady: %s %s: %s\n", bc->name, variants[v].name, err.message);
             continue;
         }
+        double cpu = bench_cpu() - c0;
         double a2 = info.n_lambda >= 2 ? hypot(info.lambda_re[1], info.lambda_im[1]) : NAN;
-        printf("| | %s | %ld | %.2g | %.3f | %.3f | %.2f (%.2f in applications) | lambda_1 = "
-               "%.9f, |lambda_2| = %.4f, gap %.3g%s%s |\n",
-               variants[v].name, info.applications, info.residual, info.seconds,
-               info.seconds + plan_a, solve_step / info.seconds,
+        printf("| | %s | %ld | %.2g | %.3f | %.3f | %.3f | %.2f (%.2f in applications) | "
+               "lambda_1 = %.9f, |lambda_2| = %.4f, gap %.3g%s%s |\n",
+               variants[v].name, info.applications, info.residual, info.seconds, cpu,
+               info.seconds + plan_a, cpu_step / cpu,
                (double)periods / (double)info.applications, info.lambda_re[0], a2, info.gap,
                info.fell_back ? ", fell back" : "", info.period2 ? ", period 2T" : "");
     }
@@ -204,10 +215,12 @@ int main(int argc, char **argv) {
     printf("### Periodic steady state: Arnoldi (ARPACK) vs plain stepping to residual 1e-10\n\n");
     printf("50 x 36 cells, dt = T/12; threads: OpenMP default. Applications: of the one-period "
            "operator P (12 steps each); solve: wall seconds with the operators already planned; "
-           "+ planning: with the planning of the 12 phase operators (the same for both); ratio: "
-           "stepping's solve time / this solve time (and stepping's periods / applications).\n\n");
-    printf("| case | method | applications | residual | solve s | + planning s | ratio | notes |\n");
-    printf("|---|---|---|---|---|---|---|---|\n");
+           "solve CPU: the same in processor time over all threads; + planning: wall seconds with "
+           "the planning of the 12 phase operators (the same for both); ratio: stepping's solve "
+           "CPU time / this one (and stepping's periods / applications).\n\n");
+    printf("| case | method | applications | residual | solve s | solve CPU s | + planning s | "
+           "ratio | notes |\n");
+    printf("|---|---|---|---|---|---|---|---|---|\n");
     int rc = 0;
     for (size_t c = 0; c < sizeof cases / sizeof cases[0]; c++)
         if (only <= 0 || (size_t)only == c + 1)
