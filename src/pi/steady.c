@@ -542,9 +542,10 @@ gp_status gp_pi_steady(gp_pi *pi, const gp_steady_opts *o, gp_steady_info *info,
                   "a transient alternates between two densities and decays like |lambda_2|^k)",
             info->lambda_re[1]);
     if (!info->fell_back && info->mass_loss > o->tol)
-        say(info, "lambda_1 = %.12g: the box loses %.3g of the probability per period; the "
-                  "density returned is the quasi-stationary one, scaled to mass 1",
-            lambda1, info->mass_loss);
+        say(info, "a period keeps %.12g of the mass: the box loses %.3g of the probability "
+                  "per period; the density returned is the quasi-stationary one, scaled to "
+                  "mass 1",
+            1.0 - info->mass_loss, info->mass_loss);
     st = gp_pi_set_density(pi, vec, err);
 done:
     free(s.mask);
