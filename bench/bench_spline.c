@@ -28,6 +28,7 @@ static double cpu_seconds(void) {
 typedef struct row {
     double l1, rel, t, plan_s, wall_per_step, cpu_per_step;
     long nnz;
+    int hermite;
 } row;
 
 static int run(int cells, double dt, gp_spline_outside outside, int threads, row *out) {
@@ -110,6 +111,7 @@ static int run(int cells, double dt, gp_spline_outside outside, int threads, row
     out->l1 = l1;
     out->rel = rel;
     out->nnz = st.nnz;
+    out->hermite = st.hermite;
     free(work);
     free(p);
     free(prev);
@@ -128,9 +130,9 @@ int main(int argc, char **argv) {
            "the box (both normalised); rel: largest relative error at the nodes where p_exact > "
            "1e-6 of its peak. Targets (issue 5): L1 <= 1e-4 (81^2), <= 2e-5 (121^2), rel <= 5%%. "
            "Per step: wall and CPU time of one step (prefilter + sparse product).\n\n");
-    printf("| nodes | dt | beyond box | threads | L1 | rel | t stationary | plan s | entries | "
-           "ms/step wall | ms/step CPU |\n");
-    printf("|---|---|---|---|---|---|---|---|---|---|---|\n");
+    printf("| nodes | dt | beyond box | threads | L1 | rel | t stationary | plan s | Hermite nodes "
+           "| entries | ms/step wall | ms/step CPU |\n");
+    printf("|---|---|---|---|---|---|---|---|---|---|---|---|\n");
     int cells[2] = {80, 120};
     double dts[2] = {0.025, 0.0125};
     for (int g = 0; g < 2; g++)
@@ -143,10 +145,10 @@ int main(int argc, char **argv) {
                 if (!run(cells[g], dts[g], rule ? GP_SPLINE_OUTSIDE_TAIL : GP_SPLINE_OUTSIDE_ZERO,
                          threads, &r))
                     return 1;
-                printf("| %d x %d | %g | %s | %d | %.3g | %.2f%% | %.1f | %.2f | %ld | %.3f | %.3f "
-                       "|\n",
+                printf("| %d x %d | %g | %s | %d | %.3g | %.2f%% | %.1f | %.2f | %d | %ld | %.3f | "
+                       "%.3f |\n",
                        cells[g] + 1, cells[g] + 1, dts[g], rule ? "tail" : "zero", threads, r.l1,
-                       100 * r.rel, r.t, r.plan_s, r.nnz, 1e3 * r.wall_per_step,
+                       100 * r.rel, r.t, r.plan_s, r.hermite, r.nnz, 1e3 * r.wall_per_step,
                        1e3 * r.cpu_per_step);
                 fflush(stdout);
             }
