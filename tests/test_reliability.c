@@ -25,6 +25,7 @@
  *    region at the same time (never entered => not inside now). */
 #include <hdf5.h>
 #include <math.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -683,6 +684,78 @@ static void test_h5_round_trip(void) {
     gp_result_free(&r);
 }
 
+/* First passage against sample paths: the linear oscillator from its stationary density,
+ * absorbing x > 1, to 2T. The paths use the exact Gaussian transition over one PI step
+ * (mean exp(A dt) X, covariance P - F P F^T with the stationary P = sigma^2 I: the
+ * Lyapunov identity) and are checked at the steps, as the PI empties the region: an
+ * independent estimate of the same quantity. The PI approaches it from below as the grid
+ * is refined (measured: 0.191 and 0.221 on 28 and 56 cells against 0.262, about order 0.6
+ * in the node spacing, docs/RELIABILITY.md); if the error falls at least like h^0.5, what
+ * remains after the refinement is at most 1 / (2^0.5 - 1) = 2.41 times the change. */
+static uint64_t rng_state[2] = {0x2545F4914F6CDD1DULL, 0x9E3779B97F4A7C15ULL};
+static double uniform01(void) { /* xorshift128+ */
+    uint64_t a = rng_state[0];
+    const uint64_t b = rng_state[1];
+    rng_state[0] = b;
+    a ^= a << 23;
+    rng_state[1] = a ^ b ^ (a >> 17) ^ (b >> 26);
+    return (double)(((rng_state[1] + b) >> 11) + 0.5) / 9007199254740992.0;
+}
+static double normal01(void) { return sqrt(-2.0 * log(uniform01())) * cos(TWO_PI * uniform01()); }
+
+static double pi_absorbed(int cells, double dt, double end) {
+    gp_pi_problem pb;
+    gp_pi_opts o;
+    oscillator(&pb, &o, cells, dt);
+    gp_error err;
+    gp_absorb_parse("x>1", &o.absorb, &err);
+    double times[1] = {end};
+    gp_pi_outputs out;
+    memset(&out, 0, sizeof out);
+    out.t_end = end;
+    out.n_times = 1;
+    out.times = times;
+    out.display_nx = out.display_nv = 8;
+    gp_result r;
+    if (gp_pi_run(&pb, &o, &out, &r, NULL, &err) != GP_OK)
+        return NAN;
+    double absorbed = 1.0 - r.survival[r.n_survival - 1];
+    gp_result_free(&r);
+    return absorbed;
+}
+
+static void test_first_passage_paths(void) {
+    const double T = TWO_PI, dt = T / 32;
+    const long N = 40000;
+    double F[2][2], P = sigma * sigma;
+    expm(dt, F);
+    double q00 = P - P * (F[0][0] * F[0][0] + F[0][1] * F[0][1]);
+    double q01 = -P * (F[0][0] * F[1][0] + F[0][1] * F[1][1]);
+    double q11 = P - P * (F[1][0] * F[1][0] + F[1][1] * F[1][1]);
+    double l00 = sqrt(q00), l10 = q01 / l00, l11 = sqrt(q11 - l10 * l10);
+    long hit = 0;
+    for (long n = 0; n < N; n++) {
+        double x = sigma * normal01(), v = sigma * normal01();
+        int in = x > 1.0;
+        for (int k = 0; k < 64 && !in; k++) {
+            double g1 = normal01(), g2 = normal01();
+            double xn = F[0][0] * x + F[0][1] * v + l00 * g1;
+            v = F[1][0] * x + F[1][1] * v + l10 * g1 + l11 * g2;
+            x = xn;
+            in = x > 1.0;
+        }
+        hit += in;
+    }
+    double mc = (double)hit / N, se = sqrt(mc * (1.0 - mc) / N);
+    double coarse = pi_absorbed(28, dt, 2 * T), fine = pi_absorbed(56, dt, 2 * T);
+    printf("first passage into x > 1 by 2T, checked every T/32: paths %.4f +- %.4f, PI %.4f "
+           "(28 cells), %.4f (56 cells)\n",
+           mc, se, coarse, fine);
+    CHECK(coarse < fine);                       /* refinement absorbs more ... */
+    CHECK(fine < mc + 3.0 * se);                /* ... approaching from below ... */
+    CHECK(mc - fine < 2.41 * (fine - coarse) + 3.0 * se); /* ... at order >= 0.5 */
+}
+
 /* ---- resume ------------------------------------------------------------------------ */
 
 static int stop_after(void *ctx, long done, long total, double t, double mass) {
@@ -765,5 +838,6 @@ int main(void) {
     test_absorbing_run();
     test_h5_round_trip();
     test_resume();
+    test_first_passage_paths();
     return gp_test_finish("test_reliability");
 }
