@@ -544,6 +544,14 @@ static void test_absorbing_run(void) {
     /* as above (measured 1.2e-6 with dt = T/16) */
     CHECK_CLOSE(r.survival[64] + absorbed, r.survival[0], 1e-5);
     CHECK(r.warnings == NULL); /* absorbed mass is not "lost" */
+    {
+        /* renormalisation would put the absorbed mass back: refused */
+        gp_pi_opts bad = o;
+        bad.renormalize = 1;
+        gp_result x;
+        CHECK(gp_pi_run(&pb, &bad, &out, &x, NULL, &err) == GP_ERR_INVALID);
+        CHECK(strstr(err.message, "renormal") != NULL);
+    }
     /* HDF5: the datasets back, bit for bit */
     char path[] = "/tmp/test_reliability_XXXXXX";
     int fd = mkstemp(path);

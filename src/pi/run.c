@@ -349,6 +349,11 @@ gp_status gp_pi_run_prepared(const gp_pi_problem *pb, const gp_pi_opts *o,
         return st;
     long n_steps = res.steps;
     gp_display d = {out->display_nx, out->display_nv, pb->x_lo, pb->x_hi, pb->v_lo, pb->v_hi};
+    if (o->absorb.active && o->renormalize)
+        return gp_error_set(err, GP_ERR_INVALID,
+                            "path integration: an absorbing region with renormalisation: the "
+                            "rescaling to mass 1 after every step would put the absorbed "
+                            "probability back (set pi.renormalize = 0 for first passage)");
 
     gp_pi *pi = NULL;
     st = gp_pi_create(&pi, pb, o, out->t0, err);
