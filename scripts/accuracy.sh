@@ -307,6 +307,7 @@ done
 for c in "${have[@]}"; do
   [ "$(get "$c" quick)" = 1 ] && { printf '\n**Quick variant (ACCURACY_QUICK=1): short runs on tiny grids; the numbers mean nothing.**\n'; break; }
 done
+if [ "$N" -ge 10000000 ]; then samples_note=" (these have $N); rerun"; else samples_note="; rerun at 1e7"; fi
 cat <<EOF
 
 ## Summary (computed from the tables below)
@@ -337,10 +338,20 @@ END {
 }' $(files ref.tsv) "$verdicts" $(files rows.tsv)
 cat <<EOF
 
+Where a spline run is not the closer one: on the coarsest grids it has about a quarter
+of the source scheme's points (cell corners against 2 x 2 Gauss points per cell; the
+equal-points table compares like with like); "mixed" verdicts (spline closer in L1,
+farther in KS) come from the spline run's change of mass, which shows in the KS of the
+marginals (a deficit or gain d gives KS >= d; column "mass end"); and C4's spline runs
+gain mass at the walls, the more the finer h_v is against h_x (docs/SPLINE.md, "Where
+the mass gain at s < 1 comes from"; h_x <= h_v / 2 avoids most of it).
+EOF
+cat <<EOF
+
 **Monte Carlo reference.** Per case, \`gearpi mc\` with the sample count above (seed 1)
 and \`mc.dt = T/$(get "${have[0]}" mc_div)\`; a second reference (by default a quarter
-of the samples; seed 2) measures the noise. Issue 5 asks for at least 1e7 samples; rerun at
-1e7 (about an hour on this shared machine: 8e7 sample-steps per second on two threads;
+of the samples; seed 2) measures the noise. Issue 5 asks for at least 1e7 samples$samples_note
+(about an hour on this shared machine: 8e7 sample-steps per second on two threads;
 the references are then cached in \`out/accuracy/mcref/\`) with
 
     make accuracy                   # ACCURACY_SAMPLES defaults to 1e7
