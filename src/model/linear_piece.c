@@ -55,13 +55,51 @@ int gp_lin_piece_init(gp_lin_piece *L, double k, double c, double W) {
     return 0;
 }
 
+/* cos and sin of a phase: for |p| <= 0.8 (the sampling steps' phases) by their Taylor series
+ * to p^16 and p^17 (remainders below 3e-18), else by the C library. */
+static const double cos_taylor[9] = {1.0,
+                                     -1.0 / 2.0,
+                                     1.0 / 24.0,
+                                     -1.0 / 720.0,
+                                     1.0 / 40320.0,
+                                     -1.0 / 3628800.0,
+                                     1.0 / 479001600.0,
+                                     -1.0 / 87178291200.0,
+                                     1.0 / 20922789888000.0};
+static const double sin_taylor[9] = {1.0,
+                                     -1.0 / 6.0,
+                                     1.0 / 120.0,
+                                     -1.0 / 5040.0,
+                                     1.0 / 362880.0,
+                                     -1.0 / 39916800.0,
+                                     1.0 / 6227020800.0,
+                                     -1.0 / 1307674368000.0,
+                                     1.0 / 355687428096000.0};
+
+static inline void cos_sin(double p, double *c, double *s) {
+    if (!(fabs(p) <= 0.8)) {
+        *c = cos(p);
+        *s = sin(p);
+        return;
+    }
+    const double p2 = p * p;
+    double pc = cos_taylor[8], ps = sin_taylor[8];
+    for (int k = 7; k >= 0; k--) {
+        pc = pc * p2 + cos_taylor[k];
+        ps = ps * p2 + sin_taylor[k];
+    }
+    *c = pc;
+    *s = p * ps;
+}
+
 /* e^{-a s} C and e^{-a s} S of the file's comment. */
 static inline void free_parts(const gp_lin_piece *L, double s, double *ec, double *es) {
     if (L->kind > 0) {
         const double e = exp(-L->a * s);
-        const double ws = L->w * s;
-        *ec = e * cos(ws);
-        *es = e * sin(ws) / L->w;
+        double c, sn;
+        cos_sin(L->w * s, &c, &sn);
+        *ec = e * c;
+        *es = e * sn / L->w;
     } else if (L->kind < 0) {
         /* roots l1 = w - a and l2 = l1 - 2 w: e^{l2 s} = e^{l1 s} (1 + q) */
         const double q = expm1(-2.0 * L->w * s);
@@ -115,9 +153,7 @@ void gp_lin_motion_eval(const gp_lin_motion *M, double s, double *x, double *v, 
     free_parts(L, s, &ec, &es);
     double cw = 1.0, sw = 0.0;
     if (L->W != 0.0) {
-        const double ph = L->W * s;
-        cw = cos(ph);
-        sw = sin(ph);
+        cos_sin(L->W * s, &cw, &sw);
     }
     const double xp = M->p0 + M->p1 * s + M->A * cw + M->B * sw;
     const double vp = M->p1 + L->W * (M->B * cw - M->A * sw);
