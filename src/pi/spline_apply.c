@@ -92,7 +92,7 @@ void gp_spline_apply(const gp_spline *s, const gp_spline_op *op, const double *p
     enum { SUM_BLOCK = 256 };
     int nblocks = (op->n + SUM_BLOCK - 1) / SUM_BLOCK;
     double *part = work + (long)s->mv * s->mx; /* 4 per block: nv * mx >= n doubles there */
-    double clipped = 0.0, min_value = 0.0, positive = 0.0, inflow = 0.0, scale = 1.0;
+    double clipped = 0.0, min_value = 0.0, inflow = 0.0;
     /* one parallel region: prefilter, product, tail and clipping share its threads */
 #pragma omp parallel num_threads(gp_spline_threads(s))
     {
@@ -134,21 +134,25 @@ void gp_spline_apply(const gp_spline *s, const gp_spline_op *op, const double *p
             }
             part[4 * b] = c, part[4 * b + 1] = low, part[4 * b + 2] = pos, part[4 * b + 3] = in;
         }
-#pragma omp single
-        {
-            for (int b = 0; b < nblocks; b++) {
-                clipped += part[4 * b];
-                min_value = part[4 * b + 1] < min_value ? part[4 * b + 1] : min_value;
-                positive += part[4 * b + 2];
-                inflow += part[4 * b + 3];
-            }
-            if (s->opts.clip == GP_SPLINE_CLIP_CONSERVE && clipped > 0.0 && positive > clipped)
-                scale = (positive - clipped) / positive;
+        /* every thread combines the blocks' sums, in block order (the same numbers on each:
+         * no further barrier), and scales its share */
+        double c_all = 0.0, low_all = 0.0, pos_all = 0.0, in_all = 0.0, f = 1.0;
+        for (int b = 0; b < nblocks; b++) {
+            c_all += part[4 * b];
+            low_all = part[4 * b + 1] < low_all ? part[4 * b + 1] : low_all;
+            pos_all += part[4 * b + 2];
+            in_all += part[4 * b + 3];
         }
-        if (scale != 1.0) {
-#pragma omp for schedule(static)
+        if (s->opts.clip == GP_SPLINE_CLIP_CONSERVE && c_all > 0.0 && pos_all > c_all)
+            f = (pos_all - c_all) / pos_all;
+        if (f != 1.0) {
+#pragma omp for schedule(static) nowait
             for (int i = 0; i < op->n; i++)
-                p_out[i] *= scale;
+                p_out[i] *= f;
+        }
+#pragma omp master
+        {
+            clipped = c_all, min_value = low_all, inflow = in_all;
         }
     }
     if (info) {
