@@ -14,13 +14,18 @@
 #include <math.h>
 #include <stddef.h>
 
-int gp_lin_piece_init(gp_lin_piece *L, double k, double c, double W) {
+int gp_lin_piece_applies(double k, double c, double W) {
     if (!isfinite(k) || !isfinite(c) || !isfinite(W) || !(c > 0.0) || k < 0.0)
+        return 0;
+    const double a = 0.5 * c;
+    return !(k > 0.0 && k < 1e-6 * (a * a + W * W));
+}
+
+int gp_lin_piece_init(gp_lin_piece *L, double k, double c, double W) {
+    if (!gp_lin_piece_applies(k, c, W))
         return -1;
     W = fabs(W);
     const double a = 0.5 * c;
-    if (k > 0.0 && k < 1e-6 * (a * a + W * W))
-        return -1;
     L->k = k;
     L->c = c;
     L->W = W;
@@ -301,7 +306,8 @@ int gp_lin_motion_exit(const gp_lin_motion *M, int dir, double span, int n,
      * the drift c0 s / c and the free part's S dv, which grow at most like sigma), the free
      * part grown by up to e^{a span} backwards in time. Near a crossing that starts the
      * piece, e is of that size and its sign is noise: only e < -eps counts as outside. */
-    const double grow = (dir < 0) ? exp(fmin(L->a * span, 700.0)) : 1.0;
+    const double as = L->a * span; /* e^as <= 1 + as + as^2 for as <= 1 */
+    const double grow = (dir > 0) ? 1.0 : (as <= 1.0) ? 1.0 + as * (1.0 + as) : exp(fmin(as, 700.0));
     const double eps0 = 8.0 * DBL_EPSILON *
                         (1.0 + fabs(M->p0) + fabs(M->A) + fabs(M->B) + fabs(M->dx) * grow);
     const double eps1 = 8.0 * DBL_EPSILON * (fabs(M->p1) + fabs(M->dv) * grow);

@@ -16,8 +16,11 @@ typedef struct gp_lin_piece {
     double step;    /* sampling step of the crossing search: 0.75 rad of the fastest phase */
 } gp_lin_piece;
 
-/* Set up the piece. Returns 0, or -1 if the closed form does not apply (c <= 0, 0 < k below
- * 1e-6 (a^2 + W^2) where c0 / k loses precision, a value not finite). */
+/* 1 if the closed form applies: c > 0, k = 0 or k >= 1e-6 (a^2 + W^2) (below, c0 / k loses
+ * precision), all finite; else 0. */
+int gp_lin_piece_applies(double k, double c, double W);
+
+/* Set up the piece. Returns 0, or -1 if the closed form does not apply. */
 int gp_lin_piece_init(gp_lin_piece *L, double k, double c, double W);
 
 /* State transition of the homogeneous equation over local time s: (x, v)(s) = P (x, v)(0). */

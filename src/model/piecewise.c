@@ -125,10 +125,13 @@ static gp_status flow_dopri(const gp_model *m, const gp_flow_opts *o, double t0,
     return GP_OK;
 }
 
-/* The closed-form flow: pieces[0], [1] the contact laws with kappa1, kappa2, [2] separation. */
-static gp_status flow_closed(const gp_model *m, const gp_flow_opts *o, const gp_lin_piece *pieces,
-                             double t0, double t1, gp_state *s, gp_flow_record *rec,
-                             gp_error *err) {
+/* The closed-form flow: pieces[0], [1] the contact laws with kappa1, kappa2, [2] separation,
+ * each set up when first needed (ready[i]). */
+static gp_status flow_closed(const gp_model *m, const gp_flow_opts *o, double t0, double t1,
+                             gp_state *s, gp_flow_record *rec, gp_error *err) {
+    gp_lin_piece pieces[3];
+    int ready[3] = {0, 0, 0};
+    const double stiffness[3] = {m->kappa1, m->kappa2, 0.0};
     const int dir = (t1 >= t0) ? 1 : -1;
     double x = s->x, v = s->v;
     double t = t0;
@@ -139,7 +142,7 @@ static gp_status flow_closed(const gp_model *m, const gp_flow_opts *o, const gp_
         const int at_switch = (dir > 0) ? (ts <= t1) : (ts >= t1);
         const double te = at_switch ? ts : t1;
         const double kappa = gp_model_stiffness(m, 0.5 * (t + te));
-        const gp_lin_piece *contact = (kappa == m->kappa1) ? &pieces[0] : &pieces[1];
+        const int ic = (kappa == m->kappa1) ? 0 : 1;
         while (t != te) {
             if (used >= o->max_steps)
                 return gp_flow_budget_error("piecewise model flow", o->max_steps, t, x, v, err);
@@ -148,13 +151,18 @@ static gp_status flow_closed(const gp_model *m, const gp_flow_opts *o, const gp_
             gp_lin_motion mo;
             gp_lin_wall walls[2];
             int n_walls;
+            const int ip = (region == 0) ? 2 : ic;
+            if (!ready[ip]) {
+                gp_lin_piece_init(&pieces[ip], stiffness[ip], m->alpha, m->omega);
+                ready[ip] = 1; /* applies: checked by gp_flow_piecewise */
+            }
             if (region == 0) {
                 gp_lin_motion_init(&mo, &pieces[2], m->f0, cc, cs, x, v);
                 walls[0] = (gp_lin_wall){.level = 1.0, .side = -1};
                 walls[1] = (gp_lin_wall){.level = -1.0, .side = +1};
                 n_walls = 2;
             } else {
-                gp_lin_motion_init(&mo, contact, m->f0 + region * kappa, cc, cs, x, v);
+                gp_lin_motion_init(&mo, &pieces[ic], m->f0 + region * kappa, cc, cs, x, v);
                 walls[0] = (gp_lin_wall){.level = region, .side = region};
                 n_walls = 1;
             }
@@ -202,11 +210,10 @@ static gp_status flow_closed(const gp_model *m, const gp_flow_opts *o, const gp_
 
 gp_status gp_flow_piecewise(const gp_model *m, const gp_flow_opts *o, double t0, double t1,
                             gp_state *s, gp_flow_record *rec, gp_error *err) {
-    gp_lin_piece pieces[3];
     if (o->method != GP_FLOW_DOPRI5 && isfinite(m->f0) && isfinite(m->f1) &&
-        isfinite(m->omega) && gp_lin_piece_init(&pieces[0], m->kappa1, m->alpha, m->omega) == 0 &&
-        gp_lin_piece_init(&pieces[1], m->kappa2, m->alpha, m->omega) == 0 &&
-        gp_lin_piece_init(&pieces[2], 0.0, m->alpha, m->omega) == 0)
-        return flow_closed(m, o, pieces, t0, t1, s, rec, err);
+        gp_lin_piece_applies(m->kappa1, m->alpha, m->omega) &&
+        gp_lin_piece_applies(m->kappa2, m->alpha, m->omega) &&
+        gp_lin_piece_applies(0.0, m->alpha, m->omega))
+        return flow_closed(m, o, t0, t1, s, rec, err);
     return flow_dopri(m, o, t0, t1, s, rec, err);
 }
