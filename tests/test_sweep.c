@@ -321,18 +321,14 @@ static void test_linear_point(void) {
     CHECK(rec[GP_SWEEP_PEAKS] == 1);
     CHECK(rec[GP_SWEEP_STEPPED] == 1 && rec[GP_SWEEP_PERIODS] == 12);
     CHECK(rec[GP_SWEEP_N_ATTRACTORS] == 0 && isnan(rec[GP_SWEEP_NEAR]));
-    /* the same point with the noise-free periodic orbit as attractor: the probability
-     * within 3 sd of its phase-0 state is that of a 2-D Gaussian disc, 1 - exp(-9/2) */
-    gp_sweep_attractors one = {1, {{1, {{f0 + A * cos(-ph), -A * w * sin(-ph), 0}}}}};
-    s.radius = 3 * sd;
-    st = gp_sweep_eval(&c, &s, &one, 0, NULL, rec, NULL, 0, &err);
-    CHECK(st == GP_OK);
-    printf("  near the orbit: %.6g (exact %.6g)\n", rec[GP_SWEEP_NEAR], 1 - exp(-4.5));
-    CHECK_CLOSE(rec[GP_SWEEP_NEAR], 1 - exp(-4.5), 0.01);
     /* the default method: the steady state by Arnoldi (steady.h) gives the same record
      * within the same tolerances, without stepping the transient */
     s.steady = 1;
-    st = gp_sweep_eval(&c, &s, &att, 0, NULL, rec, NULL, 0, &err);
+    /* with the noise-free periodic orbit as the attractor: the probability within 3 sd of
+     * its phase-0 state is that of a 2-D Gaussian disc, 1 - exp(-9/2) */
+    gp_sweep_attractors one = {1, {{1, {{f0 + A * cos(-ph), -A * w * sin(-ph), 0}}}}};
+    s.radius = 3 * sd;
+    st = gp_sweep_eval(&c, &s, &one, 0, NULL, rec, NULL, 0, &err);
     CHECK(st == GP_OK);
     printf("  steady state: rms_x %.9g, sd_x %.9g, p_drive %.6g, residual %.3g, |lambda_2| "
            "%.6g (exp(-zeta T) = %.6g), stepped %g\n", rec[GP_SWEEP_RMS_X], rec[GP_SWEEP_SD_X],
@@ -349,6 +345,9 @@ static void test_linear_point(void) {
     CHECK_CLOSE(rec[GP_SWEEP_RMS_X], rms_x, 1e-2 * rms_x);
     CHECK_CLOSE(rec[GP_SWEEP_P_DRIVE], p_drive, 0.05 * p_drive);
     CHECK_CLOSE(rec[GP_SWEEP_RATE_RECONTACT], up, 0.06 * up);
+    printf("  near the orbit: %.6g (exact %.6g)\n", rec[GP_SWEEP_NEAR], 1 - exp(-4.5));
+    CHECK(rec[GP_SWEEP_N_ATTRACTORS] == 1);
+    CHECK_CLOSE(rec[GP_SWEEP_NEAR], 1 - exp(-4.5), 0.01);
     gp_case_free(&c);
     gp_sweep_spec_free(&s);
 }

@@ -659,7 +659,12 @@ int gp_cmd_sweep(int argc, char **argv) {
     int sig = gp_cli_signal_caught();
     gp_cli_signals_restore();
     if (rank == 0) {
-        if (setup != GP_OK) {
+        if (setup == GP_ERR_INTERRUPTED && sig) {
+            fprintf(stderr, "gearpi " CMD ": stopped by %s during the deterministic branches; "
+                    "%s keeps the rows done: run the same command to continue\n",
+                    sig == SIGINT ? "SIGINT" : "SIGTERM", out);
+            rc = 128 + sig;
+        } else if (setup != GP_OK) {
             rc = gp_cli_fail(CMD, &err);
         } else if (st == GP_ERR_INTERRUPTED && sig) {
             fprintf(stderr, "gearpi " CMD ": stopped by %s after %ld points; %s keeps %ld of %ld: "
