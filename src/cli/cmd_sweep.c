@@ -324,18 +324,46 @@ static int run_stop(void *ctx) {
     return gp_cli_signal_caught() != 0;
 }
 
+/* The progress of one point: the runner's poll, and on a terminal (rank 0) a line with
+ * the periods applied so far. */
+typedef struct point_progress {
+    const gp_progress *poll;
+    long index, total;
+    int tty;
+    double last;
+} point_progress;
+
+static int point_progress_fn(void *ctx, long done, long total, double t, double mass) {
+    point_progress *p = ctx;
+    int stop = gp_progress_report(p->poll, done, total, t, mass);
+    double now = gp_cli_wall_time();
+    if (p->tty && now - p->last >= 0.2) {
+        p->last = now;
+        fprintf(stderr, "\r\033[Kgearpi " CMD ": point %ld of %ld: %ld periods", p->index + 1,
+                p->total, done);
+        fflush(stderr);
+    }
+    return stop;
+}
+
 static gp_status run_compute(void *ctx, long index, const gp_sweep_attractors *att,
                              const gp_progress *poll, double *record, double *cost,
                              gp_error *err) {
     run *r = ctx;
     double t0 = gp_cli_wall_time();
+    point_progress pp = {poll, index, r->total, r->rank == 0 && !r->quiet && gp_cli_stderr_is_tty(),
+                         t0};
+    gp_progress progress = {point_progress_fn, &pp};
     gp_case c;
     gp_status st = gp_sweep_point_case(&r->pb, index, &c, err);
     if (st != GP_OK)
         return st;
     char note[512];
-    st = gp_sweep_eval(&c, r->pb.spec, att, r->threads, poll, record, note, sizeof note, err);
+    st = gp_sweep_eval(&c, r->pb.spec, att, r->threads, &progress, record, note, sizeof note,
+                       err);
     gp_case_free(&c);
+    if (pp.tty)
+        fprintf(stderr, "\r\033[K");
     if (st != GP_OK && st != GP_ERR_INTERRUPTED) {
         double v[2];
         gp_sweep_point_values(r->pb.spec, index, v);
