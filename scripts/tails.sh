@@ -8,10 +8,12 @@
 # periods (200): N K = 5.2e7 stroboscopic samples. They are correlated along a path, so the
 # standard error of a tail probability comes from batch means: the series of the per-output
 # estimates P_k (each a mean over the N independent paths) is cut into 20 batches of K/20
-# consecutive outputs, and se = sd(batch means) / sqrt(20). The integrated autocorrelation
-# time tau of that series (Sokal's window: the smallest W >= 5 tau(W)) is printed beside it
-# as a check: a batch should be several tau long, and N K / (2 tau) is the effective number
-# of independent samples (1e7 gives 10% at 1e-5).
+# consecutive outputs, se_b = sd(batch means) / sqrt(20). The integrated autocorrelation
+# time tau of that series (Sokal's window: the smallest W >= 5 tau(W)) gives a second one,
+# se_tau = sqrt(2 tau var / K); the larger is quoted (batch means are too small when a batch
+# is not several tau long: C3b's two attractors exchange probability over tens of
+# periods). N K / (2 tau) is the effective number of independent samples (1e7 gives 10% at
+# 1e-5).
 # Path integration: the spline scheme on 100 x 72 cells, step T/12, outputs at the same
 # times kT; its tail is averaged over the same outputs, so the comparison holds whether or
 # not the density has settled (C3b has two attractors whose weights settle slowly).
@@ -23,6 +25,7 @@
 # docs/RELIABILITY.md (between its "tails" markers). Usage: scripts/tails.sh [GEARPI]
 # (make tails). Not part of make check.
 set -euo pipefail
+TIMEFORMAT='%R s wall, %U + %S s CPU' # of the long runs, kept beside them (*.seconds)
 
 SRC=$(cd "$(dirname "$0")/.." && pwd)
 GEARPI=${1:-$SRC/build/gearpi}
@@ -61,22 +64,20 @@ for c in $CASES; do
     pi=$OUT/$c-pi-K$K-B$BURN.h5
     if [ ! -s "$mc" ]; then
         echo "tails: $c: Monte Carlo, $N paths x $((BURN + K)) periods at T/200 (cached in $mc)" >&2
-        t0=$(date +%s)
-        "$GEARPI" mc "$case_file" -o "$mc.tmp" -q --set mc.samples="$N" --set mc.dt=T/200 \
+        { time "$GEARPI" mc "$case_file" -o "$mc.tmp" -q --set mc.samples="$N" --set mc.dt=T/200 \
             --set time.end=$((BURN + K))T --set time.output="$outputs" "${DISPLAY_SET[@]}" \
-            --set display.nv=8
+            --set display.nv=8; } 2>"$mc.seconds.tmp"
         mv "$mc.tmp" "$mc"
-        echo "$(( $(date +%s) - t0 ))" >"$mc.seconds"
+        mv "$mc.seconds.tmp" "$mc.seconds"
     fi
     if [ ! -s "$pi" ]; then
         echo "tails: $c: spline path integration to $((BURN + K))T (cached in $pi)" >&2
-        t0=$(date +%s)
-        "$GEARPI" pi "$case_file" -o "$pi.tmp" -q --set pi.scheme=spline \
+        { time "$GEARPI" pi "$case_file" -o "$pi.tmp" -q --set pi.scheme=spline \
             --set grid.x=-1.8,3.2,100 --set grid.v=-1.8,1.8,72 --set time.dt=T/12 \
             --set time.end=$((BURN + K))T --set time.output="$outputs" "${DISPLAY_SET[@]}" \
-            --set display.nv=72
+            --set display.nv=72; } 2>"$pi.seconds.tmp"
         mv "$pi.tmp" "$pi"
-        echo "$(( $(date +%s) - t0 ))" >"$pi.seconds"
+        mv "$pi.seconds.tmp" "$pi.seconds"
     fi
     echo "tails: $c: analysis" >&2
     series "$mc" >"$OUT/$c-mc.series"
@@ -94,13 +95,13 @@ for c in $CASES; do
         else { for (i = 1; i <= e; i++) s += (a == 1 ? pi[t, i] : mc[t, i]) }
         return s
     }
-    function analyse(e, upper, what,   t, y, m, b, bl, bm, v, sb, var, l, rho, tau, W, pm, se, z, neff, q) {
+    function analyse(e, upper, what,   t, y, m, b, bl, bm, v, sb, var, l, rho, tau, W, pm, se, seb, set, z, neff, q) {
         m = 0; pm = 0
         for (t = 1; t <= nt; t++) { y[t] = tail(2, t, e, upper); m += y[t]; pm += tail(1, t, e, upper) }
         m /= nt; pm /= npi
         bl = int(nt / nbatch); sb = 0                  # batch means (the last output left out)
         for (b = 0; b < nbatch; b++) { bm = 0; for (t = b * bl + 1; t <= (b + 1) * bl; t++) bm += y[t]; bm /= bl; sb += (bm - m) ^ 2 }
-        se = sqrt(sb / (nbatch - 1) / nbatch)
+        seb = sqrt(sb / (nbatch - 1) / nbatch)
         var = 0; for (t = 1; t <= nt; t++) var += (y[t] - m) ^ 2; var /= nt
         tau = 0.5                                       # Sokal: smallest W >= 5 tau(W)
         for (W = 1; W < nt / 4; W++) {
@@ -110,12 +111,14 @@ for c in $CASES; do
         }
         if (tau < 0.5) tau = 0.5
         neff = N * nt / (2 * tau)
+        set = sqrt(2 * tau * var / nt)                  # the same from tau
+        se = (seb > set) ? seb : set                    # the larger of the two is quoted
         q = x0 + e * dx
         z = (se > 0) ? (pm - m) / se : 0
-        printf "| %s | %s %.2f | %.3g | %.3g ± %.2g (%.0f%%) | %.2f | %.2g | %+.1f |\n", name, what, q, pm, m, se, (m > 0 ? 100 * se / m : 0), tau, neff, z
+        printf "| %s | %s %.2f | %.3g | %.3g ± %.2g (%.0f%%) | %.2g / %.2g | %.2f | %.2g | %+.1f |\n", name, what, q, pm, m, se, (m > 0 ? 100 * se / m : 0), seb, set, tau, neff, z
     }
     END {
-        printf "%s: %d MC paths x %d outputs (MC %s s, PI %s s)\n", name, N, nt, mc_s, pi_s > "/dev/stderr"
+        printf "%s: %d MC paths x %d outputs (MC %s; PI %s)\n", name, N, nt, mc_s, pi_s > "/dev/stderr"
         # the regions, then the edges whose time-mean MC tail is nearest each decade
         analyse(16, 0, "x <"); analyse(56, 1, "x >")
         for (side = 0; side <= 1; side++)
@@ -137,15 +140,19 @@ done
     echo
     echo "$N Monte Carlo paths per case (step T/200), burn-in ${BURN}T, states at every kT for"
     echo "k = $BURN .. $((BURN + K)); spline path integration on 100 x 72 cells at T/12 with outputs at"
-    echo "the same times; both tails averaged over those outputs. MC standard error by batch means"
-    echo "($NBATCH batches of $((K / NBATCH)) consecutive outputs); tau: integrated autocorrelation time of"
-    echo "the per-output MC estimate, in periods; N_eff = N K / (2 tau); z = (PI - MC) / se."
-    echo "Run times (wall, this machine, cached runs not repeated): $(for c in $CASES; do
-        printf '%s MC %s s, PI %s s; ' "$c" "$(cat "$OUT/$c-mc-N$N-K$K-B$BURN.h5.seconds" 2>/dev/null || echo '?')" \
-            "$(cat "$OUT/$c-pi-K$K-B$BURN.h5.seconds" 2>/dev/null || echo '?')"; done)"
+    echo "the same times; both tails averaged over those outputs. MC standard error: the larger of"
+    echo "batch means ($NBATCH batches of $((K / NBATCH)) consecutive outputs) and sqrt(2 tau var / K), with tau"
+    echo "the integrated autocorrelation time of the per-output MC estimate, in periods (batch"
+    echo "means alone are too small when a batch is not several tau long); N_eff = N K / (2 tau);"
+    echo "z = (PI - MC) / se."
+    echo "Run times of the cached runs (2 cores shared with other work; CPU = user + system):"
+    for c in $CASES; do
+        echo "$c MC $(cat "$OUT/$c-mc-N$N-K$K-B$BURN.h5.seconds" 2>/dev/null || echo '?'); PI" \
+            "$(cat "$OUT/$c-pi-K$K-B$BURN.h5.seconds" 2>/dev/null || echo '?')."
+    done
     echo
-    echo "| case | tail | PI | MC ± se | tau | N_eff | z |"
-    echo "|---|---|---|---|---|---|---|"
+    echo "| case | tail | PI | MC ± se | se batch / tau | tau | N_eff | z |"
+    echo "|---|---|---|---|---|---|---|---|"
     cat "$report.new"
     echo
     echo "<!-- tails:end -->"
