@@ -16,6 +16,7 @@
 #include "gearpi/grid.h"
 #include "gearpi/pi.h"
 #include "pi/method.h"
+#include "pi/spline.h"
 #include "pi/spline_hermite.h"
 
 struct gp_pi {
@@ -480,11 +481,16 @@ static long grid_step(double t, double t0, double dt) {
 
 static double spline_row_entries(const gp_pi_problem *pb, const gp_pi_opts *o) {
     int kx = pb->model.type == GP_MODEL_RATTLE ? 3 : 5, kv = 5; /* gp_spline_degrees */
+    if (o->spline_degree_x > 0)
+        kx = o->spline_degree_x;
+    if (o->spline_degree_v > 0)
+        kv = o->spline_degree_v;
     double hx = (pb->x_hi - pb->x_lo) / pb->cells_x, hv = (pb->v_hi - pb->v_lo) / pb->cells_v;
     double sv = sqrt(pb->D * o->dt);
-    int nh = 8 + (int)ceil(2.0 * sv / hv); /* gp_spline_hermite_auto */
-    if (nh > 48)
-        nh = 48;
+    int nh = o->spline_hermite > 0 ? o->spline_hermite
+                                   : gp_spline_hermite_nodes(&pb->model, pb->D, o->dt, hv);
+    if (nh > GP_HERMITE_MAX)
+        nh = GP_HERMITE_MAX;
     double z[GP_HERMITE_MAX], g[GP_HERMITE_MAX];
     double zmax = gp_hermite_rule(nh, z, g, NULL) == GP_OK ? z[nh - 1] : sqrt(4.0 * nh + 2.0);
     double span_v = 2.0 * zmax * sv / hv, span_x = 0.5 * o->dt * span_v * hv / hx; /* cells */
