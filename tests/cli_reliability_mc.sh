@@ -2,8 +2,7 @@
 # gearpi mc, reliability counts and first passage through the command line (the numbers
 # themselves are checked in test_reliability_mc.c): a small C3-like run from the gap
 # (20000 samples, 3T at T/240) exports per-output rates with standard errors; the default
-# counting window is the PI step [time] dt (the same rates as mc.rate_window = T/12,
-# others with T/6); with [reliability] absorb = x<-1 the survival has one row per PI step,
+# counting window is T/100 (the same rates as mc.rate_window = T/100, others with T/6); with [reliability] absorb = x<-1 the survival has one row per PI step,
 # starts at 1, never rises, adds up with the first-passage density to 1, no sample is left
 # in x < -1 at the outputs, and the survival is the same for 1 and 2 threads; a
 # checkpointed run says it does not count, and refuses to absorb.
@@ -32,12 +31,12 @@ echo "$rel" | awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) c[$i] = i }
   END { exit bad }' && ok || bad "rates not positive with errors: $rel"
 per=$("$GEARPI" export "$tmp/a.h5" --what reliability-period 2>&1) && ok || bad "period: $per"
 
-"$GEARPI" mc "$CASE" -o "$tmp/w12.h5" "${SMALL[@]}" --set mc.rate_window=T/12 2>/dev/null && ok ||
+"$GEARPI" mc "$CASE" -o "$tmp/w12.h5" "${SMALL[@]}" --set mc.rate_window=T/100 2>/dev/null && ok ||
   bad "run with rate_window"
 "$GEARPI" mc "$CASE" -o "$tmp/w6.h5" "${SMALL[@]}" --set mc.rate_window=T/6 2>/dev/null && ok ||
   bad "run with rate_window T/6"
 [ "$rel" = "$("$GEARPI" export "$tmp/w12.h5" --what reliability --se)" ] && ok ||
-  bad "the default window is not the PI step T/12"
+  bad "the default window is not T/100"
 [ "$rel" != "$("$GEARPI" export "$tmp/w6.h5" --what reliability --se)" ] && ok ||
   bad "a window of T/6 gives the same rates"
 "$GEARPI" mc "$CASE" -o "$tmp/x.h5" "${SMALL[@]}" --set mc.rate_window=-1 2>"$tmp/w.err"

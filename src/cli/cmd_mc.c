@@ -50,8 +50,8 @@ static void usage(FILE *out) {
             "\n"
             "Reliability: the crossings of x = +1 (separations, re-contacts), of x = -1\n"
             "(back-side impacts) and the wall impacts (rattle) are counted per sample in the\n"
-            "window (t - W, t] of every output t, W = [mc] rate_window (default: the PI step\n"
-            "[time] dt), and over the last whole period: rates, mean impact speeds and speed\n"
+            "window (t - W, t] of every output t, W = [mc] rate_window (default T/100, short\n"
+            "enough to give the instantaneous rate), and over the last whole period: rates, mean impact speeds and speed\n"
             "densities with per-sample standard errors (docs/RELIABILITY.md). With\n"
             "[reliability] absorb (e.g. x<-1) a sample entering the region is absorbed: the\n"
             "survival and the first-passage density every [time] dt. Not with --checkpoint.\n"
@@ -118,11 +118,12 @@ static void from_case(const gp_case *c, gp_mc_opts *o) {
                               fmax(fabs(c->grid.v.lo), fabs(c->grid.v.hi)));
     if (o->escape <= 10.0 * reach)
         o->escape = 10.0 * reach;
-    /* reliability counts in the window of [mc] rate_window (default: the PI step [time] dt,
-     * the resolution in time of the path-integration quantities they are compared with);
+    /* reliability counts in the window of [mc] rate_window (default T/100: short against the
+     * period over which the rates change with the phase, so that the count estimates the
+     * instantaneous rate that path integration gives at t, shifted by W/2 at most);
      * first passage with [reliability] absorb, recorded every PI step */
     o->reliability = 1;
-    o->rate_window = c->mc.rate_window > 0 ? c->mc.rate_window : c->time.dt;
+    o->rate_window = c->mc.rate_window > 0 ? c->mc.rate_window : gp_model_period(&c->model) / 100.0;
     o->absorb = c->reliability.absorb;
     o->record_dt = c->time.dt;
 }
