@@ -306,23 +306,19 @@ fi
 # ==== C3 swept over Omega: the random frequency response (issue 10) =========================
 # gearpi sweep of examples/c3_sweep.ini: 21 values of Omega on 50 x 36 cells, steady state
 # at each, branches swept up and down (about 4 s of processor time). The quick variant runs
-# 3 of the values (on the same grid: on coarser ones the spline operator is no longer close
+# 5 of the values (on the same grid: on coarser ones the spline operator is no longer close
 # to a Markov operator, its steady state falls back to thousands of stepped periods) and
-# draws the figure without listing it on the page.
+# lists its figure like the others.
 section "C3: the random frequency response, Omega swept over 0.5 ... 1.5 (gearpi sweep)"
 if [ "$quick" = 1 ]; then
-  sweep_opts=(--set sweep.values=0.6:1.0:0.2 --set sweep.search=6,4)
+  sweep_opts=(--set sweep.values=0.6:1.0:0.1 --set sweep.search=6,4)
 else
   sweep_opts=()
 fi
 rm -f "$data/c3-sweep.h5"
 if run "C3 sweep" "$gearpi" sweep "$ex/c3_sweep.ini" "${sweep_opts[@]}" -q -o "$data/c3-sweep.h5"; then
-  if [ "$quick" = 1 ]; then
-    run "figure c3-sweep" "$gearpi" plot "$data/c3-sweep.h5" -o "$data/c3-sweep.png"
-  else
-    figure c3-sweep "C3: random frequency response over Omega at the C3b noise level (S0 = 0.0004): mean +- RMS over the periodic solutions swept up and down, RMS, region probabilities and density peaks" \
-      "$data/c3-sweep.h5"
-  fi
+  figure c3-sweep "C3: random frequency response over Omega at the C3b noise level (S0 = 0.0004): mean +- RMS over the periodic solutions swept up and down, RMS, region probabilities and density peaks" \
+    "$data/c3-sweep.h5"
 fi
 
 # ==== the page ============================================================================

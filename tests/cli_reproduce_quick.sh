@@ -65,6 +65,7 @@ lines+=(c3a-40T-marginals c3a-40T-marginals-log)
 for s in $S3b; do maps+=("c3b-$s-30T-map" "c3b-$s-30T-surface"); done
 lines+=(c3b-30T-marginals c3b-30T-marginals-log)
 lines+=(c4-det-history c4-det-phase c4-det-poincare c4-30T-marginals c4-30T-marginals-log)
+lines+=(c3-sweep)
 for s in $S4; do
   maps+=("c4-$s-30T-map" "c4-$s-D0.0025" "c4-$s-D0.0075")
   for t in 39.25T 39.5T 39.75T 40T; do maps+=("c4-$s-$t" "c4-s08-$s-$t"); done
@@ -76,7 +77,7 @@ check_figure() { # NAME MIN_COLOURS MIN_INK
   "$tmp/png_check" "$f" --min-colours "$2" --min-ink "$3" > /dev/null && ok || bad "$1.png invalid or blank"
   [ -s "$out/$1.dat" ] && [ -s "$out/$1.gp" ] && ok || bad "$1: data or script missing"
   # the data hold numbers, not only placeholders
-  [ "$(grep -cE '^-?[0-9]' "$out/$1.dat")" -ge 10 ] && ok || bad "$1.dat: fewer than 10 data rows"
+  [ "$(grep -cE '^ *-?[0-9]' "$out/$1.dat")" -ge 10 ] && ok || bad "$1.dat: fewer than 10 data rows"
   grep -qF "<img src=\"$1.png\"" "$out/index.html" && ok || bad "$1.png not on index.html"
 }
 for f in "${maps[@]}"; do check_figure "$f" 50 0.03; done
