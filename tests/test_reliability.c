@@ -541,8 +541,12 @@ static void test_absorbing_run(void) {
     /* the region took about what the stationary up- and down-crossing rate predicts:
      * first passages <= crossings, nu = 0.0215 per unit time over 4T: at most 0.55 */
     CHECK(absorbed > 0.05 && absorbed < 0.55);
-    /* as above (measured 1.2e-6 with dt = T/16) */
-    CHECK_CLOSE(r.survival[64] + absorbed, r.survival[0], 1e-5);
+    /* survival + absorbed + what left through the box edges is the start mass; the scheme
+     * absorbs inside its steps and counts as absorbed the step's loss less its edge-loss
+     * form (spline_op.c), whose Gauss-Hermite quadrature of the basis functions does not
+     * cancel on a density cut at the boundary: measured 2.3e-5 over the 64 steps (1.2e-6
+     * with the region only emptied after each step); one step's absorption is ~4e-3 */
+    CHECK_CLOSE(r.survival[64] + absorbed, r.survival[0], 1e-4);
     CHECK(r.warnings == NULL); /* absorbed mass is not "lost" */
     {
         /* renormalisation would put the absorbed mass back: refused */
@@ -693,13 +697,18 @@ static void test_h5_round_trip(void) {
 }
 
 /* First passage against sample paths: the linear oscillator from its stationary density,
- * absorbing x > 1, to 2T. The paths use the exact Gaussian transition over one PI step
- * (mean exp(A dt) X, covariance P - F P F^T with the stationary P = sigma^2 I: the
- * Lyapunov identity) and are checked at the steps, as the PI empties the region: an
- * independent estimate of the same quantity. The PI approaches it from below as the grid
- * is refined (measured: 0.191 and 0.221 on 28 and 56 cells against 0.262, about order 0.6
- * in the node spacing, docs/RELIABILITY.md); if the error falls at least like h^0.5, what
- * remains after the refinement is at most 1 / (2^0.5 - 1) = 2.41 times the change. */
+ * absorbing x > 1, to 2T at dt = T/32. The spline scheme absorbs every path that is in the
+ * region at any time of its step (spline_op.c): the path of the Strang-split chain, the
+ * deterministic flow over dt/2, the Gaussian kick N(0, D dt) in v, the flow over dt/2. The
+ * oracle is that chain sampled directly: the exact flow matrices exp(A dt / 2 / SUB), x
+ * checked at SUB points of each half step (SUB = 8: with 1 point the estimate changes by
+ * 3e-4, within its standard error, so the turning excursions between checks are rare).
+ * Measured (docs/RELIABILITY.md): PI 0.2714 / 0.2682 / 0.2653 on 56 / 112 / 224 cells
+ * against 0.2644 +- 0.0004 (1e6 chain paths): from above, the error falling at order 0.9
+ * from 56 to 112 cells and 2 from 112 to 224; if it falls at least like h^0.8, what remains
+ * on 112 cells is at most 1 / (2^0.8 - 1) = 1.35 times the change from 56. The scheme that
+ * only emptied the region after each step gave 0.221 / 0.235 on 56 / 112 cells: it fails
+ * both checks below. */
 static uint64_t rng_state[2] = {0x2545F4914F6CDD1DULL, 0x9E3779B97F4A7C15ULL};
 static double uniform01(void) { /* xorshift128+ */
     uint64_t a = rng_state[0];
@@ -711,7 +720,8 @@ static double uniform01(void) { /* xorshift128+ */
 }
 static double normal01(void) { return sqrt(-2.0 * log(uniform01())) * cos(TWO_PI * uniform01()); }
 
-static double pi_absorbed(int cells, double dt, double end) {
+/* 1 - survival at `end`, and the absorbed probability the result counts (first_passage). */
+static double pi_absorbed(int cells, double dt, double end, double *counted) {
     gp_pi_problem pb;
     gp_pi_opts o;
     oscillator(&pb, &o, cells, dt);
@@ -728,40 +738,50 @@ static double pi_absorbed(int cells, double dt, double end) {
     if (gp_pi_run(&pb, &o, &out, &r, NULL, &err) != GP_OK)
         return NAN;
     double absorbed = 1.0 - r.survival[r.n_survival - 1];
+    *counted = 1.0 - r.survival[0];
+    for (int k = 1; k < r.n_survival; k++)
+        *counted += r.first_passage[k] * (r.survival_t[k] - r.survival_t[k - 1]);
     gp_result_free(&r);
     return absorbed;
 }
 
 static void test_first_passage_paths(void) {
     const double T = TWO_PI, dt = T / 32;
-    const long N = 40000;
-    double F[2][2], P = sigma * sigma;
-    expm(dt, F);
-    double q00 = P - P * (F[0][0] * F[0][0] + F[0][1] * F[0][1]);
-    double q01 = -P * (F[0][0] * F[1][0] + F[0][1] * F[1][1]);
-    double q11 = P - P * (F[1][0] * F[1][0] + F[1][1] * F[1][1]);
-    double l00 = sqrt(q00), l10 = q01 / l00, l11 = sqrt(q11 - l10 * l10);
+    const long N = 200000;
+    const int SUB = 8;
+    double F[2][2];
+    expm(0.5 * dt / SUB, F);
+    const double kick = sqrt(D_NOISE * dt);
     long hit = 0;
     for (long n = 0; n < N; n++) {
         double x = sigma * normal01(), v = sigma * normal01();
         int in = x > 1.0;
-        for (int k = 0; k < 64 && !in; k++) {
-            double g1 = normal01(), g2 = normal01();
-            double xn = F[0][0] * x + F[0][1] * v + l00 * g1;
-            v = F[1][0] * x + F[1][1] * v + l10 * g1 + l11 * g2;
-            x = xn;
-            in = x > 1.0;
-        }
+        for (int k = 0; k < 64 && !in; k++)
+            for (int h = 0; h < 2 && !in; h++) {
+                if (h == 1)
+                    v += kick * normal01();
+                for (int q = 0; q < SUB && !in; q++) {
+                    double xn = F[0][0] * x + F[0][1] * v;
+                    v = F[1][0] * x + F[1][1] * v;
+                    x = xn;
+                    in = x > 1.0;
+                }
+            }
         hit += in;
     }
     double mc = (double)hit / N, se = sqrt(mc * (1.0 - mc) / N);
-    double coarse = pi_absorbed(28, dt, 2 * T), fine = pi_absorbed(56, dt, 2 * T);
-    printf("first passage into x > 1 by 2T, checked every T/32: paths %.4f +- %.4f, PI %.4f "
-           "(28 cells), %.4f (56 cells)\n",
-           mc, se, coarse, fine);
-    CHECK(coarse < fine);                       /* refinement absorbs more ... */
-    CHECK(fine < mc + 3.0 * se);                /* ... approaching from below ... */
-    CHECK(mc - fine < 2.41 * (fine - coarse) + 3.0 * se); /* ... at order >= 0.5 */
+    double cc, cf;
+    double coarse = pi_absorbed(56, dt, 2 * T, &cc), fine = pi_absorbed(112, dt, 2 * T, &cf);
+    printf("first passage into x > 1 by 2T at dt = T/32: split-chain paths %.4f +- %.4f, PI "
+           "%.4f (56 cells), %.4f (112 cells); counted as absorbed %.5f, %.5f\n",
+           mc, se, coarse, fine, cc, cf);
+    CHECK(fabs(fine - mc) < 1.35 * fabs(fine - coarse) + 3.0 * se);
+    /* the coarse grid's error (measured 0.007) well below the old scheme's (0.043) */
+    CHECK(fabs(coarse - mc) < 0.015 + 3.0 * se);
+    /* the first-passage record accounts for the loss (nothing leaves the 7-sd box): as in
+     * test_absorbing_run, measured 1e-5 */
+    CHECK_CLOSE(cc, coarse, 1e-4);
+    CHECK_CLOSE(cf, fine, 1e-4);
 }
 
 /* ---- resume ------------------------------------------------------------------------ */

@@ -18,6 +18,7 @@ void gp_spline_opts_default(gp_spline_opts *o) {
     o->threads = 0;
     o->fd_step = 1e-3;
     gp_flow_opts_default(&o->flow);
+    o->absorb.active = 0; /* no absorbing region: the operator of the free process */
 }
 
 void gp_spline_degrees(const gp_spline_opts *o, const gp_model *m, int *kx, int *kv) {

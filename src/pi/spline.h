@@ -60,6 +60,9 @@ typedef struct gp_spline_opts {
     int threads;                 /* OpenMP threads (<= 0: OpenMP default) */
     double fd_step;              /* differences: step as a fraction of the node spacing (1e-3) */
     gp_flow_opts flow;           /* tolerances of the backward flow (gp_flow_opts_default) */
+    gp_absorb absorb;            /* first passage (default inactive): a pair (node, z_j) whose
+                                    path of the step meets this open half-plane in x contributes
+                                    0, a node inside it gets an empty row (docs/RELIABILITY.md) */
 } gp_spline_opts;
 
 void gp_spline_opts_default(gp_spline_opts *o);
@@ -139,6 +142,12 @@ typedef struct gp_spline_op {
     long outside;   /* pairs whose start point S_j lies outside the box: they contribute 0,
                        or with GP_SPLINE_OUTSIDE_TAIL the continued tail (tail[] below) */
     long dropped;   /* pairs with no unique past (rattle: a sticking phase); contribute 0 */
+    long absorbed;  /* pairs whose path meets opts.absorb's region, nodes inside it counted
+                       with all their pairs; contribute 0 */
+    double *absorb_edge; /* with opts.absorb: the probability that the step without the
+                            region would lose through the box edges is sum_k absorb_edge[k] c[k]
+                            for coefficients c (mx * mv, owned; the rest of the step's loss is
+                            the absorbed probability: spline_method.c); else NULL */
     double seconds; /* wall time of the build */
     /* GP_SPLINE_OUTSIDE_TAIL: the pairs starting outside, rows in tail_ptr (n + 1) */
     long *tail_ptr;

@@ -6,6 +6,7 @@
  * coefficients of the last p seen are cached (with a copy of p to detect any change,
  * under a lock), so a batch of calls on one density costs one prefilter plus a
  * comparison per call. */
+#include <math.h>
 #include <omp.h>
 #include <stdlib.h>
 #include <string.h>
@@ -52,6 +53,7 @@ static gp_status m_create(const gp_pi_problem *pb, const gp_pi_opts *o, int norm
     so.degree_x = o->spline_degree_x;
     so.degree_v = o->spline_degree_v;
     so.hermite = o->spline_hermite;
+    so.absorb = o->absorb; /* first passage inside the steps (spline_op.c) */
     gp_spline_box box = {pb->x_lo, pb->x_hi, pb->v_lo, pb->v_hi, pb->cells_x, pb->cells_v};
     method_state *ms = calloc(1, sizeof *ms);
     if (!ms)
@@ -107,6 +109,67 @@ static void m_free_phase(void *phase) {
     free(phase);
 }
 
+/* First passage: the density of the survivors, continued into the absorbing region for
+ * the spline through it. With the region's node values 0 the density jumps at the
+ * boundary (for velocities leaving the safe side), and the spline's ringing there puts
+ * mass into the region that the next step loses (every path through the region is
+ * absorbed, spline_op.c). Along each line of constant v, the first k + 1 region nodes
+ * (k the degree along x: the support of a basis function) take the quadratic through the 3
+ * safe nodes next to the boundary, extrapolated (Lagrange on the uniform grid), tapered by
+ * cos^2 from the third node on so that the continuation ends smoothly and stays small; the
+ * rest stay 0. Only the interpolant's values on the safe side use them. Measured on the
+ * oscillator of tests/test_reliability.c (absorbing x > 1 by 2T): without it the absorbed
+ * probability grows as dt falls on a fixed grid (0.273 / 0.288 / 0.297 for T/16 / T/32 /
+ * T/64 on 56 cells), with it 0.270 / 0.271 / 0.266; an untapered continuation over twice
+ * the support makes the edge-loss bookkeeping fail on coarse grids (docs/RELIABILITY.md). */
+#define GHOST_FIT 3 /* a quadratic */
+static void continue_survivors(const gp_spline *s, const double *p_in, double *q) {
+    const gp_absorb *a = &s->opts.absorb;
+    int nx = s->nx, nv = s->nv, fit = GHOST_FIT, depth = s->kx + 1;
+    memcpy(q, p_in, (size_t)s->n * sizeof *q);
+    double sign = a->below ? -1.0 : 1.0, width = s->box.x_hi - s->box.x_lo;
+    double tol = 1e-9 * (width > 0.0 ? width : 1.0);
+    /* the last safe node along x, walking into the region: ib, direction dir */
+    int dir = a->below ? -1 : 1, ib = -1;
+    for (int ix = 0; ix < nx; ix++) {
+        int jx = a->below ? nx - 1 - ix : ix;
+        if (sign * (s->x[jx] - a->level) <= tol)
+            ib = jx;
+        else
+            break;
+    }
+    if (ib < 0 || fit > nx)
+        return;
+    for (int m = 1; m <= depth; m++) {
+        int jx = ib + dir * m;
+        if (jx < 0 || jx >= nx)
+            break;
+        /* Lagrange weights at offset m of the nodes at offsets 0, -1, .., -(fit - 1) */
+        double wl[16];
+        for (int k = 0; k < fit && k < 16; k++) {
+            double l = 1.0;
+            for (int r = 0; r < fit; r++)
+                if (r != k)
+                    l *= (double)(m + r) / (double)(r - k);
+            wl[k] = l;
+        }
+        double taper = 1.0;
+        if (m > 2) {
+            double c = cos(1.5707963267948966 * (m - 2) / (double)(depth - 1));
+            taper = c * c;
+        }
+        for (int iv = 0; iv < nv; iv++) {
+            double val = 0.0;
+            for (int k = 0; k < fit; k++) {
+                int kx = ib - dir * k;
+                if (kx >= 0 && kx < nx)
+                    val += wl[k] * p_in[iv * nx + kx];
+            }
+            q[iv * nx + jx] = val * taper;
+        }
+    }
+}
+
 static gp_status m_apply(const void *state, const void *phase, const double *p_in, double *p_out,
                          gp_error *err) {
     const method_state *ms = state;
@@ -114,7 +177,42 @@ static gp_status m_apply(const void *state, const void *phase, const double *p_i
     if (!work)
         return gp_error_set(err, GP_ERR_NOMEM, "spline scheme: out of memory");
     gp_spline_apply_info info;
-    gp_spline_apply(ms->s, phase, p_in, p_out, work, &info);
+    if (ms->s->opts.absorb.active) {
+        long nq = gp_spline_work_size(ms->s) > ms->s->n ? gp_spline_work_size(ms->s) : ms->s->n;
+        double *q = malloc((size_t)nq * sizeof *q); /* the continued values, then scratch */
+        if (!q) {
+            free(work);
+            return gp_error_set(err, GP_ERR_NOMEM, "spline scheme: out of memory");
+        }
+        continue_survivors(ms->s, p_in, q);
+        gp_spline_apply(ms->s, phase, q, p_out, work, &info);
+        /* the probability absorbed inside the step, handed to the engine's bookkeeping:
+         * spread over the region's nodes, which gp_pi_absorb empties and counts right after
+         * the step (gp_pi_run). It is the step's loss of mass less what it loses through
+         * the box edges (spline_op.c), taken on the density as given (the continued values
+         * carry no probability): survival + absorbed + edge losses is the start mass. */
+        const gp_spline_op *op = phase;
+        const gp_spline *s = ms->s;
+        const double *c0 = gp_spline_coefficients(s, p_in, q); /* q is free now */
+        double edge = 0.0, before = 0.0, after = 0.0, wsum = 0.0;
+        double sign = s->opts.absorb.below ? -1.0 : 1.0;
+        double width = s->box.x_hi - s->box.x_lo, tol = 1e-9 * (width > 0.0 ? width : 1.0);
+        for (long k = 0; op->absorb_edge && k < (long)s->mx * s->mv; k++)
+            edge += op->absorb_edge[k] * c0[k];
+        for (int i = 0; i < s->n; i++) {
+            before += s->w[i] * p_in[i];
+            after += s->w[i] * p_out[i];
+            if (sign * (s->x[i] - s->opts.absorb.level) > tol)
+                wsum += s->w[i];
+        }
+        double gone = before - after - edge;
+        free(q);
+        if (wsum > 0.0)
+            for (int i = 0; i < s->n; i++)
+                if (sign * (s->x[i] - s->opts.absorb.level) > tol)
+                    p_out[i] = gone / wsum;
+    } else
+        gp_spline_apply(ms->s, phase, p_in, p_out, work, &info);
     free(work);
     gp_spline_stats *st = ms->stats;
     st->steps++;

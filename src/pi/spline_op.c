@@ -23,7 +23,17 @@
  * come from the represented density. Such a pair (node, z_j) contributes nothing and is
  * counted as dropped: the mass that sticks leaves the density. Such a node (on a wall at
  * v ~ 0) gets the limit from the gap (s = 1) or the mean of its neighbours along the wall
- * (s < 1, where the density jumps at v = 0); see row_contribs. */
+ * (s < 1, where the density jumps at v = 0); see row_contribs.
+ *
+ * First passage (opts.absorb, an open half-plane in x): the path of a pair, S_j at t0
+ * flowing to Z_j at tm, the kick to Y, Y flowing to X at tb, is absorbed if it is in the
+ * region at any time of the step, and then contributes 0 (the density of the survivors is
+ * carried only along paths that never entered). x is C^1 along each of the two flows
+ * (dx/dt = v), so the check is the end points of each sub-path and the extremum of its
+ * cubic Hermite interpolant in time through the end points' x and v (error O(dt^4) in x;
+ * it catches an excursion that turns within the sub-path). A node inside the region gets
+ * an empty row. Without impacts only: a rattle sub-path with an impact has a velocity jump
+ * and is checked at its end points alone. */
 #include <math.h>
 #include <omp.h>
 #include <stdlib.h>
@@ -47,7 +57,50 @@ typedef struct step_ctx {
     double sigma;      /* sqrt(D dt) */
     int nh;
     double z[GP_HERMITE_MAX], g[GP_HERMITE_MAX];
+    int absorb;        /* opts.absorb active */
+    double sign, level; /* the region is sign * (x - level) > 0 */
+    double node_tol;   /* a node is inside when sign * (x - level) > node_tol (as gp_pi_absorb) */
 } step_ctx;
+
+/* Whether the sub-path x(0) = x0, x'(0) = v0, x(tau) = x1, x'(tau) = v1 (forward time) is in
+ * the region at an end point or, by its cubic Hermite interpolant (with `turns`), inside. */
+static int meets_region(const step_ctx *c, double x0, double v0, double x1, double v1,
+                        double tau, int turns) {
+    double y0 = c->sign * (x0 - c->level), y1 = c->sign * (x1 - c->level);
+    if (y0 > 0.0 || y1 > 0.0)
+        return 1;
+    if (!turns)
+        return 0;
+    /* y(s) = y0 + a s + (3 d - 2 a - b) s^2 + (a + b - 2 d) s^3 on s in [0, 1] */
+    double a = c->sign * v0 * tau, b = c->sign * v1 * tau, d = y1 - y0;
+    if (!(a > 0.0) && !(b < 0.0))
+        return 0; /* y' <= 0 at the start and >= 0 at the end: the quadratic y' changes sign
+                     once at most, an interior minimum only */
+    double q2 = 3.0 * (a + b - 2.0 * d), q1 = 2.0 * (3.0 * d - 2.0 * a - b), q0 = a;
+    double roots[2];
+    int nr = 0;
+    if (fabs(q2) < 1e-14 * (fabs(q1) + fabs(q0))) {
+        if (q1 != 0.0)
+            roots[nr++] = -q0 / q1;
+    } else {
+        double disc = q1 * q1 - 4.0 * q2 * q0;
+        if (disc >= 0.0) {
+            double r = -0.5 * (q1 + (q1 >= 0.0 ? 1.0 : -1.0) * sqrt(disc));
+            if (r != 0.0) {
+                roots[nr++] = r / q2;
+                roots[nr++] = q0 / r;
+            } else
+                roots[nr++] = 0.0;
+        }
+    }
+    for (int k = 0; k < nr; k++) {
+        double t = roots[k];
+        if (t > 0.0 && t < 1.0 &&
+            y0 + t * (a + t * ((3.0 * d - 2.0 * a - b) + t * (a + b - 2.0 * d))) > 0.0)
+            return 1;
+    }
+    return 0;
+}
 
 /* Backward flow of a free state from ta to tb < ta: final state and number of impacts. */
 static gp_status flow_back(const gp_spline *s, double ta, double tb, double x, double v,
@@ -116,6 +169,8 @@ typedef struct scratch {
     contrib c[2 * GP_HERMITE_MAX];                /* two points for a singular node */
     struct gp_spline_tail t[2 * GP_HERMITE_MAX]; /* the row's pairs starting outside (tail) */
     int nt;
+    contrib a[2 * GP_HERMITE_MAX]; /* the row's absorbed pairs starting in the box */
+    int na;
     double *patch; /* PATCH_MAX */
     struct ent {
         int col, seq;
@@ -138,7 +193,9 @@ typedef struct block {
     int tails[ROWS_PER_BLOCK]; /* tail pairs per row */
     long n_tail, cap_tail;
     struct gp_spline_tail *tail;
-    long outside, dropped;
+    long outside, dropped, absorbed;
+    long n_abs, cap_abs; /* absorbed pairs of the block's rows, weighted by the node weight */
+    contrib *abs;
     gp_status st;
     gp_error err;
 } block;
@@ -302,7 +359,7 @@ static int end_zone(const gp_spline *s, const double sj[2], struct gp_spline_tai
  * unique past or runs through the chatter region. */
 static gp_status point_contribs(const step_ctx *c, double x, double v, double weight,
                                 scratch *w, int *nc, long *outside, long *dropped,
-                                int *singular, gp_error *err) {
+                                long *absorbed, int *singular, gp_error *err) {
     const gp_spline *s = c->s;
     const gp_spline_box *B = &s->box;
     double y[2], ja;
@@ -316,6 +373,9 @@ static gp_status point_contribs(const step_ctx *c, double x, double v, double we
     if (st != GP_OK)
         return gp_error_prefix(err, "spline scheme: node (%.10g, %.10g), t = %.10g -> %.10g", x,
                                v, c->tb, c->tm);
+    /* every path through Y was in the region after the kick (or the node is inside it) */
+    int dead = c->absorb && (c->sign * (x - c->level) > c->node_tol ||
+                             meets_region(c, y[0], y[1], x, v, c->tb - c->tm, impacts == 0));
     for (int j = 0; j < c->nh; j++) {
         double z[2] = {y[0], y[1] + c->sigma * c->z[j]}, sj[2], jb;
         st = map_jac(s, c->tm, c->t0, z[0], z[1], sj, &jb, &impacts, err);
@@ -328,6 +388,21 @@ static gp_status point_contribs(const step_ctx *c, double x, double v, double we
                                    "spline scheme: node (%.10g, %.10g), Hermite node %d, "
                                    "t = %.10g -> %.10g",
                                    x, v, j, c->tm, c->t0);
+        if (dead ||
+            (c->absorb && meets_region(c, sj[0], sj[1], z[0], z[1], c->tm - c->t0, impacts == 0))) {
+            /* absorbed in the step: its mass is recorded if it started in the box (a start
+             * inside the region carries the continued density there, whose mass the caller
+             * takes off: spline_method.c) */
+            (*absorbed)++;
+            contrib *ca = &w->a[w->na];
+            ca->ax = gp_bspline_basis(&s->bx, sj[0], ca->wx);
+            ca->av = gp_bspline_basis(&s->bv, sj[1], ca->wv);
+            if (ca->ax >= 0 && ca->av >= 0) {
+                ca->f = weight * ja * c->g[j] * jb;
+                w->na++;
+            }
+            continue;
+        }
         contrib *ct = &w->c[*nc];
         ct->ax = gp_bspline_basis(&s->bx, sj[0], ct->wx);
         ct->av = gp_bspline_basis(&s->bv, sj[1], ct->wv);
@@ -362,30 +437,33 @@ static gp_status point_contribs(const step_ctx *c, double x, double v, double we
  *    v on the wall (the two one-sided limits), each evaluated as a regular node.
  * If that fails too, the row is empty and its pairs are counted as dropped. */
 static gp_status row_contribs(const step_ctx *c, int i, scratch *w, int *nc, long *outside,
-                              long *dropped, gp_error *err) {
+                              long *dropped, long *absorbed, gp_error *err) {
     const gp_spline *s = c->s;
     double x = s->x[i], v = s->v[i];
     int singular;
     *nc = 0;
     w->nt = 0;
-    gp_status st = point_contribs(c, x, v, 1.0, w, nc, outside, dropped, &singular, err);
+    w->na = 0;
+    gp_status st = point_contribs(c, x, v, 1.0, w, nc, outside, dropped, absorbed, &singular,
+                                  err);
     if (st != GP_OK || !singular)
         return st;
     int ok = 0;
     if (s->model.type == GP_MODEL_RATTLE && fabs(x) == 1.0) {
         if (s->model.restitution == 1.0) {
             double xin = x - (x > 0 ? 1.0 : -1.0) * 1e-3 * s->bx.h;
-            st = point_contribs(c, xin, v, 1.0, w, nc, outside, dropped, &singular, err);
+            st = point_contribs(c, xin, v, 1.0, w, nc, outside, dropped, absorbed, &singular,
+                                err);
             ok = (st == GP_OK && !singular);
         } else {
             int iv = i / s->nx, ix = i % s->nx;
             if (iv > 0 && iv < s->nv - 1) {
                 int a, b;
                 st = point_contribs(c, x, s->v[(iv - 1) * s->nx + ix], 0.5, w, nc, outside,
-                                    dropped, &a, err);
+                                    dropped, absorbed, &a, err);
                 if (st == GP_OK)
                     st = point_contribs(c, x, s->v[(iv + 1) * s->nx + ix], 0.5, w, nc, outside,
-                                        dropped, &b, err);
+                                        dropped, absorbed, &b, err);
                 ok = (st == GP_OK && !a && !b);
             }
         }
@@ -395,6 +473,7 @@ static gp_status row_contribs(const step_ctx *c, int i, scratch *w, int *nc, lon
     if (!ok) {
         *nc = 0;
         w->nt = 0;
+        w->na = 0;
         *dropped += c->nh;
     }
     return GP_OK;
@@ -411,6 +490,7 @@ void gp_spline_op_free(gp_spline_op *op) {
     free(op->run_ptr);
     free(op->run_col);
     free(op->run_len);
+    free(op->absorb_edge);
     memset(op, 0, sizeof *op);
 }
 
@@ -430,6 +510,13 @@ gp_status gp_spline_op_build(const gp_spline *s, double t0, double dt, gp_spline
     c->tm = t0 + 0.5 * dt;
     c->sigma = sqrt(s->D * dt);
     c->nh = s->opts.hermite > 0 ? s->opts.hermite : gp_spline_hermite_auto(s, dt);
+    if (s->opts.absorb.active) {
+        c->absorb = 1;
+        c->sign = s->opts.absorb.below ? -1.0 : 1.0;
+        c->level = s->opts.absorb.level;
+        double width = s->box.x_hi - s->box.x_lo;
+        c->node_tol = 1e-9 * (width > 0.0 ? width : 1.0);
+    }
     gp_status st = gp_hermite_rule(c->nh, c->z, c->g, err);
     if (st != GP_OK) {
         free(c);
@@ -461,7 +548,8 @@ gp_status gp_spline_op_build(const gp_spline *s, double t0, double dt, gp_spline
                 if (i >= n)
                     break;
                 int nc = 0;
-                b->st = row_contribs(c, i, &w, &nc, &b->outside, &b->dropped, &b->err);
+                b->st = row_contribs(c, i, &w, &nc, &b->outside, &b->dropped, &b->absorbed,
+                                     &b->err);
                 if (b->st != GP_OK)
                     break;
                 long runs0 = b->n_runs, cnt = emit_row(s, &w, nc, b);
@@ -479,6 +567,20 @@ gp_status gp_spline_op_build(const gp_spline *s, double t0, double dt, gp_spline
                 if (b->st != GP_OK)
                     break;
                 b->tails[r] = w.nt;
+                if (w.na > 0 && b->n_abs + w.na > b->cap_abs) {
+                    long cap = 2 * (b->cap_abs + w.na);
+                    contrib *na = realloc(b->abs, (size_t)cap * sizeof *na);
+                    if (!na) {
+                        b->st = gp_error_set(&b->err, GP_ERR_NOMEM, "spline scheme: out of memory");
+                        break;
+                    }
+                    b->abs = na;
+                    b->cap_abs = cap;
+                }
+                for (int q = 0; q < w.na; q++) {
+                    b->abs[b->n_abs] = w.a[q];
+                    b->abs[b->n_abs++].f *= s->w[i];
+                }
             }
         }
         free(w.patch);
@@ -531,6 +633,7 @@ gp_status gp_spline_op_build(const gp_spline *s, double t0, double dt, gp_spline
                 e += blocks[bi].count, et += blocks[bi].n_tail, er += blocks[bi].n_runs;
                 op->outside += blocks[bi].outside;
                 op->dropped += blocks[bi].dropped;
+                op->absorbed += blocks[bi].absorbed;
             }
             op->row_ptr[0] = op->run_ptr[0] = 0;
             if (tail)
@@ -563,6 +666,39 @@ gp_status gp_spline_op_build(const gp_spline *s, double t0, double dt, gp_spline
             free(off);
         }
     }
+    if (st == GP_OK && s->opts.absorb.active) {
+        /* the mass the step without absorption loses through the box edges, as a linear
+         * form of the coefficients: per basis function its integral less what all pairs
+         * starting in the box carry (the rows' and the absorbed pairs' weighted column
+         * sums), summed in a fixed order */
+        long nc = (long)s->mx * s->mv;
+        double *e = calloc((size_t)nc, sizeof *e);
+        double *ix = calloc((size_t)s->mx, sizeof *ix), *iv = calloc((size_t)s->mv, sizeof *iv);
+        if (!e || !ix || !iv) {
+            free(e);
+            gp_spline_op_free(op);
+            st = gp_error_set(err, GP_ERR_NOMEM, "spline scheme: out of memory");
+        } else {
+            gp_bspline_integrals(&s->bx, s->box.x_lo, s->box.x_hi, 0, ix);
+            gp_bspline_integrals(&s->bv, s->box.v_lo, s->box.v_hi, 0, iv);
+            for (int bi = 0; bi < nb; bi++)
+                for (long q = 0; q < blocks[bi].n_abs; q++) {
+                    const contrib *ca = &blocks[bi].abs[q];
+                    for (int r = 0; r <= s->kv; r++)
+                        for (int k = 0; k <= s->kx; k++)
+                            e[(long)(ca->av + r) * s->mx + ca->ax + k] -=
+                                ca->f * ca->wv[r] * ca->wx[k];
+                }
+            for (int i = 0; i < n; i++)
+                for (long k = op->row_ptr[i]; k < op->row_ptr[i + 1]; k++)
+                    e[op->col[k]] -= s->w[i] * op->val[k];
+            for (long k = 0; k < nc; k++)
+                e[k] += ix[k % s->mx] * iv[k / s->mx];
+            op->absorb_edge = e;
+        }
+        free(ix);
+        free(iv);
+    }
     if (st == GP_OK) {
         op->n = n;
         op->nnz = nnz;
@@ -578,6 +714,7 @@ gp_status gp_spline_op_build(const gp_spline *s, double t0, double dt, gp_spline
         free(blocks[bi].tail);
         free(blocks[bi].run_col);
         free(blocks[bi].run_len);
+        free(blocks[bi].abs);
     }
     free(blocks);
     free(c);
