@@ -28,6 +28,11 @@ if [ "$(id -u)" -eq 0 ]; then
   export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
 fi
 export OMPI_MCA_rmaps_base_oversubscribe=1
+# Under AddressSanitizer (make check-asan) LeakSanitizer reports what OpenMPI itself keeps
+# after MPI_Finalize (libmpi and its dlopen'ed components, about 20 kB per process): not ours,
+# and not suppressible by library name for the unloaded components. Leak checking of the
+# sweep's own code is done by cli_sweep (one process, the same code but the transport).
+export ASAN_OPTIONS="${ASAN_OPTIONS:+$ASAN_OPTIONS:}detect_leaks=0"
 CASE="$GP_SOURCE_DIR/examples/c3b.ini"
 ARGS=(--set grid.x=-1.8,3.2,25 --set grid.v=-1.8,1.8,18 --set time.end=10T
       --set time.output=10T --set sweep.param=model.omega --set sweep.values=0.65:0.85:0.05
