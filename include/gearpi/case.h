@@ -102,6 +102,14 @@ void gp_case_free(gp_case *c);
  * "3T/4"). period is T. Returns GP_ERR_INVALID with a message on malformed input. */
 gp_status gp_parse_time(const char *text, double period, double *out, gp_error *err);
 
+struct gp_pi_problem;
+struct gp_pi_opts;
+/* The path-integration problem and options of a case (pi.h): model, D, box, cells,
+ * points, initial Gaussian; scheme, dt, truncation, normalisation, mass warning, the
+ * pi.spline.* options and the absorbing region. Everything else at its default
+ * (gp_pi_opts_default); threads 0. Writes only the caller's structs. */
+void gp_case_pi_setup(const gp_case *c, struct gp_pi_problem *pb, struct gp_pi_opts *o);
+
 /* "spline" | "closed-form" | "closure" | "degenerate". */
 const char *gp_scheme_name(gp_scheme s);
 int gp_scheme_parse(const char *name, gp_scheme *s);

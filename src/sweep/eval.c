@@ -24,21 +24,11 @@ const char *const gp_sweep_record_names[GP_SWEEP_REC_COUNT] = {
     "near_3", "near_4", "near_5", "near_6", "near_7", "residual", "lambda2", "stepped",
     "periods"};
 
+/* The case's engine inputs (gp_case_pi_setup), without an absorbing region: a sweep point
+ * is the steady response, which an absorbing region would drain. */
 static void problem_of(const gp_case *c, int threads, gp_pi_problem *pb, gp_pi_opts *o) {
-    memset(pb, 0, sizeof *pb);
-    pb->model = c->model;
-    pb->D = c->noise.D;
-    pb->x_lo = c->grid.x.lo, pb->x_hi = c->grid.x.hi, pb->cells_x = c->grid.x.cells;
-    pb->v_lo = c->grid.v.lo, pb->v_hi = c->grid.v.hi, pb->cells_v = c->grid.v.cells;
-    pb->points = c->grid.points;
-    pb->mean_x = c->initial.mean_x, pb->mean_v = c->initial.mean_v;
-    pb->var_x = c->initial.var_x, pb->var_v = c->initial.var_v;
-    gp_pi_opts_default(o);
-    snprintf(o->scheme, sizeof o->scheme, "%s", gp_scheme_name(c->pi.scheme));
-    o->dt = c->time.dt;
-    o->truncation = c->pi.truncation;
-    o->normalize = c->pi.normalize;
-    o->renormalize = c->pi.renormalize;
+    gp_case_pi_setup(c, pb, o);
+    o->absorb.active = 0;
     o->threads = threads;
 }
 
