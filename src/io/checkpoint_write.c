@@ -292,28 +292,6 @@ static void build_image(writer *w, const gp_checkpoint *ck, const char *name,
     }
 }
 
-/* Write n bytes to the new file path, flushed to disk; 0 or an errno (path removed). */
-static int write_new_file(const char *path, const unsigned char *data, size_t n) {
-    int fd = open(path, O_WRONLY | O_CREAT | O_EXCL, 0666);
-    if (fd < 0)
-        return errno;
-    int e = 0;
-    while (n > 0 && !e) {
-        ssize_t k = write(fd, data, n);
-        if (k < 0 && errno != EINTR)
-            e = errno;
-        else if (k > 0)
-            data += k, n -= (size_t)k;
-    }
-    if (!e && fsync(fd) < 0)
-        e = errno;
-    if (close(fd) < 0 && !e)
-        e = errno;
-    if (e)
-        unlink(path);
-    return e;
-}
-
 gp_status gp_checkpoint_write(const char *path, const gp_checkpoint *ck, gp_error *err) {
     if (!path || !path[0] || !ck)
         return gp_error_set(err, GP_ERR_INVALID, "write checkpoint: no checkpoint or no path");
@@ -339,7 +317,7 @@ gp_status gp_checkpoint_write(const char *path, const gp_checkpoint *ck, gp_erro
     gp_h5_quiet_begin(&quiet);
     build_image(&w, ck, tmp, &image, &size);
     gp_h5_quiet_end(&quiet);
-    int e = w.failed ? 0 : write_new_file(tmp, image, size);
+    int e = w.failed ? 0 : gp_h5_write_file(tmp, image, size, 0);
     if (e) {
         w.status = gp_error_set(err, GP_ERR_IO, "cannot write checkpoint '%s': writing '%s': %s",
                                 path, tmp, strerror(e));

@@ -2,6 +2,10 @@
  * H5Eget_auto2 / H5Eset_auto2, H5Ewalk2, H5Pset_fclose_degree. */
 #include "io/h5_impl.h"
 
+#include <errno.h>
+#include <fcntl.h>
+#include <unistd.h>
+
 #include <stdio.h>
 #include <string.h>
 
@@ -49,4 +53,27 @@ hid_t gp_h5_file_access(void) {
         return -1;
     }
     return fapl;
+}
+
+int gp_h5_write_file(const char *path, const unsigned char *data, size_t n, int replace) {
+    int fd = open(path, O_WRONLY | O_CREAT | (replace ? O_TRUNC : O_EXCL), 0666);
+    if (fd < 0)
+        return errno;
+    int e = 0;
+    while (n > 0 && !e) {
+        ssize_t k = write(fd, data, n);
+        if (k < 0 && errno != EINTR)
+            e = errno;
+        else if (k > 0) {
+            data += k;
+            n -= (size_t)k;
+        }
+    }
+    if (!e && fsync(fd) < 0)
+        e = errno;
+    if (close(fd) < 0 && !e)
+        e = errno;
+    if (e)
+        unlink(path);
+    return e;
 }

@@ -34,6 +34,12 @@ void gp_h5_take_message(char *buf, size_t n);
  * wrong superblock checksum). Close with H5Pclose; < 0 on error. */
 hid_t gp_h5_file_access(void);
 
+/* Write n bytes to the file path, flushed to disk (fsync): a new file (replace 0: it must
+ * not exist) or one truncated first (replace 1). Returns 0, or an errno value after
+ * removing what was created. The file images of results, checkpoints and sweeps go to
+ * disk through it (then renamed into place by the caller). */
+int gp_h5_write_file(const char *path, const unsigned char *data, size_t n, int replace);
+
 /* Longest case text stored as the root attribute "case" (the earliest format keeps
  * attributes in the object header, below 64 KiB); a longer one is the dataset /case. */
 #define GP_H5_CASE_ATTR_MAX 32768

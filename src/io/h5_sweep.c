@@ -174,27 +174,6 @@ static void build(sw *w, hid_t f, const gp_sweep_data *d) {
         H5Gclose(g);
 }
 
-static int write_all(const char *path, const unsigned char *p, size_t n) {
-    int fd = open(path, O_WRONLY | O_CREAT | O_TRUNC, 0666);
-    if (fd < 0)
-        return errno;
-    int e = 0;
-    while (n > 0 && !e) {
-        ssize_t k = write(fd, p, n);
-        if (k < 0 && errno != EINTR)
-            e = errno;
-        else if (k > 0)
-            p += k, n -= (size_t)k;
-    }
-    if (!e && fsync(fd) < 0)
-        e = errno;
-    if (close(fd) < 0 && !e)
-        e = errno;
-    if (e)
-        unlink(path);
-    return e;
-}
-
 gp_status gp_sweep_write_h5(const gp_sweep_data *d, const char *path, gp_error *err) {
     if (!d || !path || !path[0])
         return gp_error_set(err, GP_ERR_INVALID, "write sweep: no data or no path");
@@ -229,7 +208,7 @@ gp_status gp_sweep_write_h5(const gp_sweep_data *d, const char *path, gp_error *
         H5Pclose(fapl);
     gp_h5_quiet_end(&q);
     if (!w.failed) {
-        int e = write_all(tmp, image, (size_t)size);
+        int e = gp_h5_write_file(tmp, image, (size_t)size, 1);
         if (e)
             w.failed = 1, gp_error_set(err, GP_ERR_IO, "cannot write '%s': %s", tmp, strerror(e));
         else if (rename(tmp, path) < 0) {

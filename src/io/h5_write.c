@@ -398,34 +398,9 @@ static void write_frame(writer *w, hid_t frames, int i, const gp_result *r, int 
     close_group(w, g, where);
 }
 
-/* Write n bytes to a new file path (which must not exist), flushed to disk.
- * Returns 0, or an errno value after removing what was created. */
-static int write_new_file(const char *path, const unsigned char *data, size_t n) {
-    int fd = open(path, O_WRONLY | O_CREAT | O_EXCL, 0666);
-    if (fd < 0)
-        return errno;
-    int e = 0;
-    while (n > 0 && !e) {
-        ssize_t k = write(fd, data, n);
-        if (k < 0 && errno != EINTR)
-            e = errno;
-        else if (k > 0) {
-            data += k;
-            n -= (size_t)k;
-        }
-    }
-    if (!e && fsync(fd) < 0)
-        e = errno;
-    if (close(fd) < 0 && !e)
-        e = errno;
-    if (e)
-        unlink(path);
-    return e;
-}
-
 /* Build the whole file in memory (HDF5 core driver, no backing store) and return its
  * image (malloc'ed) in *image, *size. HDF5 never touches the disk, so an I/O error
- * (disk full, size limit) happens in write_new_file, where it is handled cleanly. */
+ * (disk full, size limit) happens in gp_h5_write_file, where it is handled cleanly. */
 static void build_image(writer *w, const gp_result *r, const char *name, unsigned char **image,
                         size_t *size) {
     int with_se = r->n_frames > 0 && r->frames[0].joint_se;
@@ -490,7 +465,7 @@ gp_status gp_result_write_h5(const gp_result *r, const char *path, gp_error *err
     build_image(&w, r, tmp, &image, &size);
     gp_h5_quiet_end(&quiet);
 
-    int e = w.failed ? 0 : write_new_file(tmp, image, size);
+    int e = w.failed ? 0 : gp_h5_write_file(tmp, image, size, 0);
     if (e) {
         w.status = gp_error_set(err, GP_ERR_IO, "cannot write '%s': writing '%s': %s", path, tmp,
                                 strerror(e));
