@@ -9,6 +9,7 @@
  * solved by Newton's method kept inside the bracket (safeguarded as in Press et al.,
  * Numerical Recipes, 9.4, "Newton-Raphson using derivative" with bisection). */
 #include "model/linear_piece.h"
+#include "model/trig_small.h"
 
 #include <float.h>
 #include <math.h>
@@ -60,41 +61,15 @@ int gp_lin_piece_init(gp_lin_piece *L, double k, double c, double W) {
     return 0;
 }
 
-/* cos and sin of a phase: for |p| <= 0.8 (the sampling steps' phases) by their Taylor series
- * to p^16 and p^17 (remainders below 3e-18), else by the C library. */
-static const double cos_taylor[9] = {1.0,
-                                     -1.0 / 2.0,
-                                     1.0 / 24.0,
-                                     -1.0 / 720.0,
-                                     1.0 / 40320.0,
-                                     -1.0 / 3628800.0,
-                                     1.0 / 479001600.0,
-                                     -1.0 / 87178291200.0,
-                                     1.0 / 20922789888000.0};
-static const double sin_taylor[9] = {1.0,
-                                     -1.0 / 6.0,
-                                     1.0 / 120.0,
-                                     -1.0 / 5040.0,
-                                     1.0 / 362880.0,
-                                     -1.0 / 39916800.0,
-                                     1.0 / 6227020800.0,
-                                     -1.0 / 1307674368000.0,
-                                     1.0 / 355687428096000.0};
-
+/* cos and sin of a phase: for |p| <= 0.8 (the sampling steps' phases) by their Taylor
+ * series (trig_small.h), else by the C library. */
 static inline void cos_sin(double p, double *c, double *s) {
     if (!(fabs(p) <= 0.8)) {
         *c = cos(p);
         *s = sin(p);
         return;
     }
-    const double p2 = p * p;
-    double pc = cos_taylor[8], ps = sin_taylor[8];
-    for (int k = 7; k >= 0; k--) {
-        pc = pc * p2 + cos_taylor[k];
-        ps = ps * p2 + sin_taylor[k];
-    }
-    *c = pc;
-    *s = p * ps;
+    gp_taylor_cos_sin(p, c, s);
 }
 
 /* e^{-a s} C and e^{-a s} S of the file's comment. */

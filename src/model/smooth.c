@@ -4,6 +4,7 @@
  * forcing's cos(w t) of the stages by the addition theorem from one base instant. */
 #include "gearpi/model.h"
 #include "model/flow_impl.h"
+#include "model/trig_small.h"
 
 #include <math.h>
 #include <stddef.h>
@@ -19,25 +20,6 @@ typedef struct {
     double tb, cb, sb; /* base instant, cos(w tb), sin(w tb) */
 } smooth_params;
 
-static const double cos_taylor[9] = {1.0,
-                                     -1.0 / 2.0,
-                                     1.0 / 24.0,
-                                     -1.0 / 720.0,
-                                     1.0 / 40320.0,
-                                     -1.0 / 3628800.0,
-                                     1.0 / 479001600.0,
-                                     -1.0 / 87178291200.0,
-                                     1.0 / 20922789888000.0};
-static const double sin_taylor[9] = {1.0,
-                                     -1.0 / 6.0,
-                                     1.0 / 120.0,
-                                     -1.0 / 5040.0,
-                                     1.0 / 362880.0,
-                                     -1.0 / 39916800.0,
-                                     1.0 / 6227020800.0,
-                                     -1.0 / 1307674368000.0,
-                                     1.0 / 355687428096000.0};
-
 static double cos_wt(smooth_params *p, double t) {
     const double w = p->m->omega;
     const double d = w * (t - p->tb);
@@ -48,13 +30,9 @@ static double cos_wt(smooth_params *p, double t) {
         p->have_base = 1;
         return p->cb;
     }
-    const double d2 = d * d;
-    double pc = cos_taylor[8], ps = sin_taylor[8];
-    for (int k = 7; k >= 0; k--) {
-        pc = pc * d2 + cos_taylor[k];
-        ps = ps * d2 + sin_taylor[k];
-    }
-    return p->cb * pc - p->sb * (d * ps);
+    double cd, sd;
+    gp_taylor_cos_sin(d, &cd, &sd);
+    return p->cb * cd - p->sb * sd;
 }
 
 /* The acceleration of gp_model_accel (SPEC 2.1). */
