@@ -546,6 +546,11 @@ gp_status gp_pi_steady(gp_pi *pi, const gp_steady_opts *o, gp_steady_info *info,
                   "per period; the density returned is the quasi-stationary one, scaled to "
                   "mass 1",
             1.0 - info->mass_loss, info->mass_loss);
+    if (!info->fell_back && info->mass_loss < -o->tol)
+        say(info, "a period multiplies the mass by %.12g: the scheme creates %.3g of probability "
+                  "per period (a discretisation error: refine the grid); the density returned "
+                  "is scaled to mass 1",
+            1.0 - info->mass_loss, -info->mass_loss);
     st = gp_pi_set_density(pi, vec, err);
 done:
     free(s.mask);
