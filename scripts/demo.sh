@@ -13,8 +13,13 @@ start=$(date +%s)
 echo "== gearpi demo: C3b (SPEC 2.2), Omega = 0.75, two coexisting periodic solutions"
 echo "-- deterministic attractors and their basins (50 x 36 start states)"
 "$gearpi" basin "$case" --set basin.nx=50 --set basin.nv=36 -o "$out/basin"
-echo "-- path integration, default scheme (spline), to 30T"
-"$gearpi" pi "$case" --set pi.scheme=spline -o "$out/c3b-pi.h5"
+# The path integration on 100 x 72 cells (101 x 73 nodes, the Monte Carlo histogram's bins):
+# on the case file's 50 x 36 cells the spline scheme loses 0.8% of the mass by 30T and is
+# visibly off (docs/ACCURACY.md); on 100 x 72 every moment and region is within 1.3 standard
+# errors of the Monte Carlo, in about half a second.
+echo "-- path integration, default scheme (spline), 100 x 72 cells, to 30T"
+"$gearpi" pi "$case" --set pi.scheme=spline --set grid.x=-1.8,3.2,100 --set grid.v=-1.8,1.8,72 \
+  --set display.nx=100 --set display.nv=72 -o "$out/c3b-pi.h5"
 echo "-- Monte Carlo, 1e6 samples, to 30T"
 "$gearpi" mc "$case" --set mc.samples=1000000 -o "$out/c3b-mc.h5"
 echo "-- path integration against Monte Carlo at 30T"
