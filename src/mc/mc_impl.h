@@ -21,8 +21,8 @@ typedef struct gp_mc_lin {
     double gs[2]; /* ... to f = sin(Omega s) */
 } gp_mc_lin;
 
-/* Fill L for stiffness kappa >= 0, damping c, forcing frequency omega, step h > 0 (matrix
- * exponential of the system augmented by the forcing, by scaling and squaring). */
+/* Fill L for stiffness kappa >= 0, damping c, forcing frequency omega, step h > 0 (the
+ * closed-form propagator of the linear piece, src/model/linear_piece.c). */
 void gp_mc_lin_init(gp_mc_lin *L, double kappa, double c, double omega, double h);
 
 /* Offset b of the step that starts at time t, for f = c0 + cc cos(omega t) + cs sin(omega t),
