@@ -31,8 +31,9 @@
  * the difference it makes). kappa1 = kappa2 = 0 is refused by the model's validation, and
  * the rattle model's walls bound its box, so this is the zero-stiffness model here. The
  * MC is run with absorption checked at the PI's steps (absorb_discrete; the spline PI now
- * also absorbs paths that visit the region inside a step, and this case measured the same
- * survival either way); survival against the spline PI on two grids,
+ * also absorbs paths that visit the region inside a step; in this case the MC survival is
+ * the same whether absorption is checked at the steps or continuously); survival against
+ * the spline PI on two grids,
  * tolerance 4 MC standard errors plus the change of the PI survival under refinement. The
  * MC with absorption checked after every step and inside it must survive no more at any
  * record (each sample is absorbed no later), and survival plus absorbed probability is 1. */
