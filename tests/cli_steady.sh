@@ -94,5 +94,17 @@ grep -q "period 2T" "$tmp/p2.err" && grep -q "nearly repeats only every 2T" "$tm
   ok || bad "period 2T not reported: $(cat "$tmp/p2.err")"
 grep -q "warning: steady state" "$tmp/p2.err" && ok || bad "period 2T not a warning of the result"
 
+# the case keys [pi] steady_tol and steady_gap_min: the target and the fall-back threshold
+# the run reports, and a forced fall-back (gap_min above C3a's gap 0.33) that steps instead
+"$GEARPI" pi "$CASE" -o "$tmp/k1.h5" --steady "${SMALL[@]}" --set pi.steady_tol=1e-6 \
+  2>"$tmp/k1.err" && grep -q "target 1e-06" "$tmp/k1.err" && ok ||
+  bad "steady_tol not used: $(cat "$tmp/k1.err")"
+"$GEARPI" pi "$CASE" -o "$tmp/k2.h5" --steady "${SMALL[@]}" --set pi.steady_gap_min=0.9 \
+  2>"$tmp/k2.err" && grep -q "fell back to stepping" "$tmp/k2.err" && ok ||
+  bad "steady_gap_min not used: $(cat "$tmp/k2.err")"
+"$GEARPI" pi "$CASE" -o "$tmp/k3.h5" --steady "${SMALL[@]}" --set pi.steady_tol=2 2>"$tmp/k3.err"
+[ $? -eq 1 ] && grep -q "steady_tol" "$tmp/k3.err" && [ ! -e "$tmp/k3.h5" ] && ok ||
+  bad "steady_tol = 2 accepted: $(cat "$tmp/k3.err")"
+
 echo "cli_steady: $checks checks, $fails failed"
 [ "$fails" -eq 0 ]

@@ -57,13 +57,16 @@ typedef struct gp_case {
         int spline_outside;   /* beyond the box: 0 zero (absorbing), 1 tail continuation */
         int spline_degree_x, spline_degree_v; /* B-spline degrees, 3 or 5 (0: automatic) */
         int spline_hermite;   /* Gauss–Hermite nodes, 1..64 (0: automatic) */
+        /* gearpi pi --steady (steady.h; 0: its defaults) */
+        double steady_tol;     /* target residual (default 1e-10) */
+        double steady_gap_min; /* fall back to stepping below this eigenvalue gap (1e-3) */
     } pi;
     struct {
         long samples;
         double dt;
         unsigned long long seed;
         double rate_window; /* [mc] rate_window: window of the MC crossing and impact rates
-                               (0, the default: the [time] dt step) */
+                               (0, the default: T/100) */
     } mc;
     struct {
         int nx, nv;        /* start states per axis over the box */

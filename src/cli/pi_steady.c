@@ -25,6 +25,10 @@ int gp_cli_steady_setup(gp_cli_steady *s, const gp_case *c, const gp_cli_sets *s
                         gp_pi_outputs *out) {
     memset(s, 0, sizeof *s);
     gp_steady_opts_default(&s->opts);
+    if (c->pi.steady_tol > 0) /* [pi] steady_tol, steady_gap_min */
+        s->opts.tol = c->pi.steady_tol;
+    if (c->pi.steady_gap_min > 0)
+        s->opts.gap_min = c->pi.steady_gap_min;
     s->period = gp_model_period(&c->model);
     s->dt = c->time.dt;
     s->t0 = c->time.start;

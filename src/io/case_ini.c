@@ -104,6 +104,8 @@ static const known_key known[] = {
     {"pi", "spline.degree_x", ALL, 0},
     {"pi", "spline.degree_v", ALL, 0},
     {"pi", "spline.hermite", ALL, 0},
+    {"pi", "steady_tol", ALL, 0},
+    {"pi", "steady_gap_min", ALL, 0},
     {"mc", "samples", ALL, 0},
     {"mc", "dt", ALL, 0},
     {"mc", "seed", ALL, 0},
@@ -674,6 +676,18 @@ static gp_status read_pi(reader *r, gp_case *c) {
     if (!(c->pi.mass_warning >= 0))
         return bad(r, find(r, "pi", "mass_warning"),
                    "must be >= 0 (probability lost from the box before a warning; 1: never)");
+    /* the periodic steady state of gearpi pi --steady (0: its defaults, steady.h) */
+    if ((st = get_number(r, "pi", "steady_tol", NULL, 0.0, &c->pi.steady_tol)) != GP_OK ||
+        (st = get_number(r, "pi", "steady_gap_min", NULL, 0.0, &c->pi.steady_gap_min)) != GP_OK)
+        return st;
+    if (find(r, "pi", "steady_tol") && !(c->pi.steady_tol > 0 && c->pi.steady_tol < 1))
+        return bad(r, find(r, "pi", "steady_tol"),
+                   "must lie in (0, 1): the residual asked of the steady density (default 1e-10)");
+    if (find(r, "pi", "steady_gap_min") &&
+        !(c->pi.steady_gap_min > 0 && c->pi.steady_gap_min <= 1))
+        return bad(r, find(r, "pi", "steady_gap_min"),
+                   "must lie in (0, 1]: below this gap 1 - |lambda_2|/|lambda_1| the steady "
+                   "state is found by stepping (default 1e-3)");
     /* spline scheme options (docs/SPLINE.md) */
     gp_case_entry *so = find(r, "pi", "spline.outside");
     c->pi.spline_outside = 0;
@@ -711,7 +725,7 @@ static gp_status read_mc(reader *r, gp_case *c, double period) {
         return st;
     if (!(c->mc.rate_window >= 0) || !isfinite(c->mc.rate_window))
         return bad(r, find(r, "mc", "rate_window"),
-                   "the counting window must be >= 0 (0: the [time] dt step; got %.17g)",
+                   "the counting window must be >= 0 (0: T/100; got %.17g)",
                    c->mc.rate_window);
     c->mc.seed = DEFAULT_MC_SEED;
     gp_case_entry *e = find(r, "mc", "seed");

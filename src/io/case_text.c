@@ -171,6 +171,10 @@ gp_status gp_case_format(const gp_case *c, const char *comments, char **out, gp_
         put(&b, "spline.degree_v = %d\n", c->pi.spline_degree_v);
     if (c->pi.spline_hermite)
         put(&b, "spline.hermite = %d\n", c->pi.spline_hermite);
+    if (c->pi.steady_gap_min > 0) /* steady options only when set, as the spline's */
+        key_num(&b, "steady_gap_min", c->pi.steady_gap_min);
+    if (c->pi.steady_tol > 0)
+        key_num(&b, "steady_tol", c->pi.steady_tol);
 
     if (c->reliability.absorb.active) { /* only when set: other cases keep their text */
         char region[64];
