@@ -13,6 +13,7 @@
 #include <string.h>
 #include <unistd.h>
 
+#include "cli/checkpointer.h"
 #include "cli/cli.h"
 #include "cli/commands.h"
 #include "cli/progress.h"
@@ -169,37 +170,14 @@ static void summary(const gp_case *cs, const gp_mc_opts *o, const gp_result *r,
     fprintf(stderr, "  wrote %s\n", outpath);
 }
 
-/* The checkpoint writer handed to the engine. */
-typedef struct checkpointer {
-    const char *path;
-    const char *case_text;
-    long written_blocks; /* blocks done at the last checkpoint written, -1: none */
-    int failures;        /* writes that failed */
-    int last_failed;     /* the last write failed */
-} checkpointer;
-
+/* The checkpoint writer handed to the engine (ctx: a gp_cli_checkpointer). */
 static gp_status write_checkpoint(void *ctx, const gp_mc_snapshot *s, gp_error *err) {
     (void)err;
-    checkpointer *c = ctx;
     gp_checkpoint ck;
     memset(&ck, 0, sizeof ck);
     snprintf(ck.kind, sizeof ck.kind, "mc");
-    snprintf(ck.version, sizeof ck.version, "%s", GP_VERSION);
-    ck.case_text = (char *)c->case_text; /* read only */
     ck.mc = *s;
-    gp_error e;
-    gp_error_clear(&e);
-    if (gp_checkpoint_write(c->path, &ck, &e) != GP_OK) {
-        /* the run itself is not harmed: say so and go on */
-        if (c->failures++ == 0)
-            fprintf(stderr, "gearpi " CMD ": warning: %s; the run goes on without it\n",
-                    e.message);
-        c->last_failed = 1;
-        return GP_OK;
-    }
-    c->last_failed = 0;
-    c->written_blocks = s->blocks_done;
-    return GP_OK;
+    return gp_cli_checkpointer_write(ctx, &ck, s->blocks_done);
 }
 
 static void print_estimate(const gp_case *cs, const gp_mc_opts *o, const gp_mc_resources *e,
@@ -312,7 +290,8 @@ int gp_cmd_mc(int argc, char **argv) {
     const double period = gp_model_period(&cs.model);
     gp_error err;
     gp_error_clear(&err);
-    checkpointer cp = {ckpath, cs.text, -1, 0, 0};
+    gp_cli_checkpointer cp;
+    gp_cli_checkpointer_init(&cp, CMD, ckpath, cs.text);
     if (ckpath) {
         if (!quiet && !dry)
             fprintf(stderr, "gearpi " CMD ": note: a checkpointed run has no reliability "
@@ -373,9 +352,9 @@ int gp_cmd_mc(int argc, char **argv) {
     if (st == GP_ERR_INTERRUPTED && sig) {
         fprintf(stderr, "gearpi " CMD ": %s, by %s; ", err.message,
                 sig == SIGINT ? "SIGINT" : sig == SIGTERM ? "SIGTERM" : "a signal");
-        if (ckpath && cp.written_blocks >= 0 && !cp.last_failed)
+        if (ckpath && cp.written >= 0 && !cp.last_failed)
             fprintf(stderr, "checkpoint of %ld blocks written to %s: continue with --resume %s\n",
-                    cp.written_blocks, ckpath, ckpath);
+                    cp.written, ckpath, ckpath);
         else if (ckpath)
             fprintf(stderr, "the checkpoint could not be written: nothing saved\n");
         else
