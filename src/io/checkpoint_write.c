@@ -37,14 +37,7 @@ static void attr(writer *w, hid_t loc, const char *name, hid_t ftype, hid_t mtyp
                  const void *value) {
     if (w->failed)
         return;
-    hid_t sp = H5Screate(H5S_SCALAR);
-    hid_t a = sp < 0 ? -1 : H5Acreate2(loc, name, ftype, sp, H5P_DEFAULT, H5P_DEFAULT);
-    herr_t st = a < 0 ? -1 : H5Awrite(a, mtype, value);
-    if (a >= 0 && H5Aclose(a) < 0)
-        st = -1;
-    if (sp >= 0)
-        H5Sclose(sp);
-    if (st < 0)
+    if (gp_h5_put_attr(loc, name, ftype, mtype, 0, NULL, value) < 0)
         fail(w, GP_ERR_IO, "attribute", name);
 }
 

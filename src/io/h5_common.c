@@ -77,3 +77,15 @@ int gp_h5_write_file(const char *path, const unsigned char *data, size_t n, int 
         unlink(path);
     return e;
 }
+
+herr_t gp_h5_put_attr(hid_t loc, const char *name, hid_t ftype, hid_t mtype, int rank,
+                      const hsize_t *dims, const void *value) {
+    hid_t sp = rank == 0 ? H5Screate(H5S_SCALAR) : H5Screate_simple(rank, dims, NULL);
+    hid_t a = sp < 0 ? -1 : H5Acreate2(loc, name, ftype, sp, H5P_DEFAULT, H5P_DEFAULT);
+    herr_t st = a < 0 ? -1 : H5Awrite(a, mtype, value);
+    if (a >= 0 && H5Aclose(a) < 0)
+        st = -1;
+    if (sp >= 0)
+        H5Sclose(sp);
+    return st;
+}

@@ -40,6 +40,12 @@ hid_t gp_h5_file_access(void);
  * disk through it (then renamed into place by the caller). */
 int gp_h5_write_file(const char *path, const unsigned char *data, size_t n, int replace);
 
+/* Create attribute name on loc with file type ftype and write value (memory type mtype):
+ * a scalar (rank 0) or an array of dims. Returns a negative value on any failure (nothing
+ * is left open); the writers record the failure in their own state. */
+herr_t gp_h5_put_attr(hid_t loc, const char *name, hid_t ftype, hid_t mtype, int rank,
+                      const hsize_t *dims, const void *value);
+
 /* Longest case text stored as the root attribute "case" (the earliest format keeps
  * attributes in the object header, below 64 KiB); a longer one is the dataset /case. */
 #define GP_H5_CASE_ATTR_MAX 32768

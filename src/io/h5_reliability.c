@@ -12,6 +12,7 @@
 #include <string.h>
 
 #include "gearpi/reliability.h"
+#include "io/h5_impl.h"
 
 static const char *const columns[GP_H5_RELIABILITY_COLUMNS] = {
     "t",                "back_contact",       "separated",       "drive_contact",
@@ -79,14 +80,7 @@ static void w_attr(io *s, hid_t loc, const char *name, hid_t ftype, hid_t mtype,
                    const void *value) {
     if (s->failed)
         return;
-    hid_t sp = H5Screate(H5S_SCALAR);
-    hid_t a = sp < 0 ? -1 : H5Acreate2(loc, name, ftype, sp, H5P_DEFAULT, H5P_DEFAULT);
-    herr_t st = a < 0 ? -1 : H5Awrite(a, mtype, value);
-    if (a >= 0 && H5Aclose(a) < 0)
-        st = -1;
-    if (sp >= 0)
-        H5Sclose(sp);
-    if (st < 0)
+    if (gp_h5_put_attr(loc, name, ftype, mtype, 0, NULL, value) < 0)
         failf(s, "attribute %s", name);
 }
 

@@ -47,14 +47,8 @@ static hid_t str_type(size_t size) {
 static void put_attr(sw *w, hid_t loc, const char *name, hid_t ft, hid_t mt, const void *v) {
     if (w->failed)
         return;
-    hid_t sp = H5Screate(H5S_SCALAR);
-    hid_t a = sp < 0 ? -1 : H5Acreate2(loc, name, ft, sp, H5P_DEFAULT, H5P_DEFAULT);
-    if (a < 0 || H5Awrite(a, mt, v) < 0)
+    if (gp_h5_put_attr(loc, name, ft, mt, 0, NULL, v) < 0)
         fail(w, "cannot write attribute", name);
-    if (a >= 0)
-        H5Aclose(a);
-    if (sp >= 0)
-        H5Sclose(sp);
 }
 
 static void put_attr_str(sw *w, hid_t loc, const char *name, const char *s) {

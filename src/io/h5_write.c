@@ -52,14 +52,7 @@ static void attr_raw(writer *w, hid_t loc, const char *where, const char *name, 
                      hid_t mtype, int rank, const hsize_t *dims, const void *value) {
     if (w->failed)
         return;
-    hid_t sp = rank == 0 ? H5Screate(H5S_SCALAR) : H5Screate_simple(rank, dims, NULL);
-    hid_t a = sp < 0 ? -1 : H5Acreate2(loc, name, ftype, sp, H5P_DEFAULT, H5P_DEFAULT);
-    herr_t st = a < 0 ? -1 : H5Awrite(a, mtype, value);
-    if (a >= 0 && H5Aclose(a) < 0)
-        st = -1;
-    if (sp >= 0)
-        H5Sclose(sp);
-    if (st < 0)
+    if (gp_h5_put_attr(loc, name, ftype, mtype, rank, dims, value) < 0)
         fail(w, "attribute '%s' of %s", name, where);
 }
 
