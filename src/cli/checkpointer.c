@@ -1,6 +1,7 @@
 /* The checkpoint writer of the long-running commands (checkpointer.h). */
 #include "cli/checkpointer.h"
 
+#include <signal.h>
 #include <stdio.h>
 
 void gp_cli_checkpointer_init(gp_cli_checkpointer *c, const char *cmd, const char *path,
@@ -29,4 +30,18 @@ gp_status gp_cli_checkpointer_write(gp_cli_checkpointer *c, gp_checkpoint *ck, l
     c->last_failed = 0;
     c->written = progress;
     return GP_OK;
+}
+
+void gp_cli_checkpointer_report_stop(const gp_cli_checkpointer *c, int sig, const char *message,
+                                     const char *what) {
+    fprintf(stderr, "gearpi %s: %s by %s; ", c->cmd, message,
+            sig == SIGINT ? "SIGINT" : sig == SIGTERM ? "SIGTERM" : "a signal");
+    if (c->path && c->written >= 0 && !c->last_failed) {
+        fprintf(stderr, what, c->written);
+        fprintf(stderr, " written to %s: continue with --resume %s\n", c->path, c->path);
+    } else if (c->path) {
+        fprintf(stderr, "the checkpoint could not be written: nothing saved\n");
+    } else {
+        fprintf(stderr, "nothing saved (--checkpoint FILE would have kept the state)\n");
+    }
 }

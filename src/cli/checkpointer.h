@@ -24,4 +24,10 @@ void gp_cli_checkpointer_init(gp_cli_checkpointer *c, const char *cmd, const cha
  * on stderr the first time and in c->last_failed. */
 gp_status gp_cli_checkpointer_write(gp_cli_checkpointer *c, gp_checkpoint *ck, long progress);
 
+/* After a run stopped by signal sig: print "gearpi CMD: MESSAGE by SIGNAME; " and what was
+ * saved (the last checkpoint, described as printf(what, c->written), e.g. "checkpoint of
+ * step %ld", with the --resume hint; or why nothing was). */
+void gp_cli_checkpointer_report_stop(const gp_cli_checkpointer *c, int sig, const char *message,
+                                     const char *what);
+
 #endif

@@ -319,15 +319,7 @@ int gp_cmd_pi(int argc, char **argv) {
     gp_cli_signals_restore();
     gp_checkpoint_free(&ck);
     if (st == GP_ERR_INTERRUPTED && sig) {
-        fprintf(stderr, "gearpi " CMD ": %s by %s; ", err.message,
-                sig == SIGINT ? "SIGINT" : sig == SIGTERM ? "SIGTERM" : "a signal");
-        if (ckpath && cp.written >= 0 && !cp.last_failed)
-            fprintf(stderr, "checkpoint of step %ld written to %s: continue with --resume %s\n",
-                    cp.written, ckpath, ckpath);
-        else if (ckpath)
-            fprintf(stderr, "the checkpoint could not be written: nothing saved\n");
-        else
-            fprintf(stderr, "nothing saved (--checkpoint FILE would have kept the state)\n");
+        gp_cli_checkpointer_report_stop(&cp, sig, err.message, "checkpoint of step %ld");
         gp_case_free(&cs);
         return 128 + sig;
     }
