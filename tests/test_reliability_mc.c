@@ -32,9 +32,15 @@
  * the rattle model's walls bound its box, so this is the zero-stiffness model here. The
  * MC is run with absorption checked at the PI's steps (absorb_discrete; the spline PI now
  * also absorbs paths that visit the region inside a step; in this case the MC survival is
- * the same whether absorption is checked at the steps or continuously); survival against
- * the spline PI on two grids,
- * tolerance 4 MC standard errors plus the change of the PI survival under refinement. The
+ * the same whether absorption is checked at the steps or continuously). The spline PI's
+ * survival converges at first order in the grid spacing here (the density is cut at the
+ * absorbing line: measured at 0.5T, 0.7557, 0.7683, 0.7736, 0.7762 for spacings 0.06, 0.03,
+ * 0.015, 0.0075, successive changes falling by 2.4, 2.0), so it is run on three grids
+ * (spacing 0.06, 0.03, 0.015), the order p is estimated from them and the survival
+ * extrapolated (Richardson: S_4 + (S_4 - S_2) / (2^p - 1)); the MC must match the
+ * extrapolated value within 4 standard errors plus the last refinement change |S_4 - S_2|
+ * (a bound on the remaining error of the extrapolation for any order >= 1), and the
+ * observed order must lie in [0.5, 2.5] wherever the survival is between 0.05 and 0.95. The
  * MC with absorption checked after every step and inside it must survive no more at any
  * record (each sample is absorbed no later), and survival plus absorbed probability is 1. */
 #include <math.h>
@@ -413,8 +419,8 @@ static int pi_free(int refine, double *S) {
 
 static void test_first_passage(void) {
     const double T = two_pi / free_model.omega;
-    double S1[2 * FREE_M + 1], S2[2 * FREE_M + 1];
-    if (!pi_free(1, S1) || !pi_free(2, S2)) {
+    double S1[2 * FREE_M + 1], S2[2 * FREE_M + 1], S4[2 * FREE_M + 1];
+    if (!pi_free(1, S1) || !pi_free(2, S2) || !pi_free(4, S4)) {
         CHECK(0);
         return;
     }
@@ -425,7 +431,7 @@ static void test_first_passage(void) {
     o.var[0] = o.var[1] = 0.01;
     o.display = (gp_display){25, 22, -1.3, 1.2, -1.4, 0.8};
     o.dt = T / 480.0;
-    o.samples = 100000; /* survival to sqrt(S (1 - S) / N) <= 1.6e-3 */
+    o.samples = 400000; /* survival to sqrt(S (1 - S) / N) <= 7.9e-4 */
     const double out[1] = {2.0 * T};
     o.output = out;
     o.n_output = 1;
@@ -450,17 +456,28 @@ static void test_first_passage(void) {
            "fraction of samples that reached x = +1 <= %.2g\n",
            free_model.f0, o.samples, drive);
     CHECK(drive < 1e-3);
-    double worst = 0.0, absorbed = 0.0;
-    int below = 1, mass_ok = 1, checked = 0;
+    double worst = 0.0, worst_fine = 0.0, absorbed = 0.0;
+    int below = 1, mass_ok = 1, checked = 0, order_ok = 1, orders = 0;
     for (int k = 0; k < d.n_survival; k++) {
-        const double tol = 4.0 * d.survival_se[k] + fabs(S2[k] - S1[k]) + drive;
+        const double c1 = S2[k] - S1[k], c2 = S4[k] - S2[k];
+        /* observed order where both changes are resolved; first order otherwise */
+        double p = 1.0;
+        if (fabs(c2) > 1e-6 && c1 / c2 > 1.0)
+            p = log2(c1 / c2);
+        const double extrapolated = S4[k] + c2 / (pow(2.0, p) - 1.0);
+        const double tol = 4.0 * d.survival_se[k] + fabs(c2) + drive;
+        if (d.survival[k] > 0.05 && d.survival[k] < 0.95) {
+            orders++;
+            order_ok &= fabs(c2) > 1e-6 && c1 / c2 > pow(2.0, 0.5) && c1 / c2 < pow(2.0, 2.5);
+        }
         if (k % 3 == 0)
-            printf("  t = %.3fT: MC %.5f +- %.2g, PI %.5f (fine) %.5f (coarse), continuous MC "
-                   "%.5f\n",
-                   d.survival_t[k] / T, d.survival[k], d.survival_se[k], S2[k], S1[k],
-                   c.survival[k]);
-        CHECK_CLOSE(d.survival[k], S2[k], tol);
-        worst = fmax(worst, fabs(d.survival[k] - S2[k]) / tol);
+            printf("  t = %.3fT: MC %.5f +- %.2g, PI %.5f %.5f %.5f (spacing 0.06, 0.03, 0.015), "
+                   "order %.2f, extrapolated %.5f; continuous MC %.5f\n",
+                   d.survival_t[k] / T, d.survival[k], d.survival_se[k], S1[k], S2[k], S4[k],
+                   p, extrapolated, c.survival[k]);
+        CHECK_CLOSE(d.survival[k], extrapolated, tol);
+        worst = fmax(worst, fabs(d.survival[k] - extrapolated) / tol);
+        worst_fine = fmax(worst_fine, fabs(d.survival[k] - S4[k]) / tol);
         if (d.survival[k] > 0.01 && d.survival[k] < 0.99)
             checked++;
         below &= c.survival[k] <= d.survival[k];
@@ -468,10 +485,12 @@ static void test_first_passage(void) {
             absorbed += d.first_passage[k] * (d.survival_t[k] - d.survival_t[k - 1]);
         mass_ok &= fabs(d.survival[k] + absorbed - 1.0) < 1e-3;
     }
-    printf("  largest |MC - PI| / tolerance %.2f over %d records with 0.01 < S < 0.99; "
-           "continuous <= discrete: %s\n",
-           worst, checked, below ? "yes" : "NO");
+    printf("  largest |MC - PI extrapolated| / tolerance %.2f (finest grid alone %.2f) over %d "
+           "records with 0.01 < S < 0.99; order in [0.5, 2.5] at %d records: %s; continuous <= "
+           "discrete: %s\n",
+           worst, worst_fine, checked, orders, order_ok ? "yes" : "NO", below ? "yes" : "NO");
     CHECK(checked >= 6);
+    CHECK(orders >= 2 && order_ok);
     CHECK(below);
     CHECK(mass_ok);
     gp_result_free(&d);
