@@ -132,6 +132,12 @@ gp_status gp_pi_restore(gp_pi *pi, long steps, const double *p, const gp_pi_stat
  * removes). Does nothing when a is NULL or inactive. Always GP_OK. */
 gp_status gp_pi_absorb(gp_pi *pi, const gp_absorb *a, double *removed, gp_error *err);
 
+/* The absorbing region of the engine's options (o->absorb, active or not; owned by pi), and
+ * the step length dt: what the one-period operator of steady.h needs to know of a first-
+ * passage run. */
+const gp_absorb *gp_pi_absorbing(const gp_pi *pi);
+double gp_pi_step_length(const gp_pi *pi);
+
 /* Value at (x, v) of the scheme's interpolant of the current density (0 outside the box). */
 double gp_pi_interpolate(const gp_pi *pi, double x, double v);
 

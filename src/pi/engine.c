@@ -391,6 +391,9 @@ gp_status gp_pi_absorb(gp_pi *pi, const gp_absorb *a, double *removed, gp_error 
     return GP_OK;
 }
 
+const gp_absorb *gp_pi_absorbing(const gp_pi *pi) { return &pi->opts.absorb; }
+double gp_pi_step_length(const gp_pi *pi) { return pi->dt; }
+
 double gp_pi_interpolate(const gp_pi *pi, double x, double v) {
     return pi->method->interpolate(pi->state, pi->p, x, v);
 }
