@@ -49,6 +49,14 @@ typedef struct gp_result_steady {
     long applications;      /* applications of P (one period each) */
     int period2;            /* 1: near-period-2T response (lambda_2 near -lambda_1) */
     int fell_back;          /* 1: found by stepping (gap below gap_min, or ARPACK failed) */
+    /* Quasi-stationary first passage (steady.h, gp_steady_info): absorbing = 1 when the
+     * operator emptied the absorbing region r->absorb after every step; then the starting
+     * density is the survivors' settled density (mass 1) and: */
+    int absorbing;
+    double survival_ratio;     /* S((n+1)T) / S(nT) once settled (the scheme's steps) */
+    double escape_rate;        /* -ln(survival_ratio) / T, per unit time */
+    double mean_first_passage; /* 1 / escape_rate (time) */
+    double mean_periods;       /* 1 / (1 - survival_ratio) (whole periods) */
 } gp_result_steady;
 
 /* Uniform display grid of nx x nv bins over the box; bin centres lo + (i + 1/2) h. */

@@ -76,6 +76,21 @@ typedef struct gp_steady_info {
     char message[256];   /* what happened, one line (the fall-back reason, the period-2T
                             report, the mass loss), "" if nothing to say */
     double seconds;      /* wall time (including planning the phases) */
+    /* First passage (the engine has an absorbing region, gp_pi_absorbing): every step of P
+     * is followed by emptying the region (as gp_pi_run does), lambda_1 < 1 and the density
+     * returned is the quasi-stationary one, the settled density of the survivors. */
+    int absorbing;       /* 1: P empties the absorbing region after every step */
+    double survival_ratio; /* mass kept by one period of the scheme's own steps from the density
+                              returned (mass 1): the probability of surviving one more period
+                              once settled, the ratio S((n+1)T) / S(nT) that stepping tends to
+                              (box-edge losses included); NaN when not absorbing */
+    double escape_rate;  /* -ln(survival_ratio) / T per unit time (T: the time of one
+                            application of P, the period) */
+    double mean_first_passage; /* 1 / escape_rate = -T / ln(survival_ratio): the mean time to
+                                  first passage from the quasi-stationary state, to within the
+                                  phase dependence inside a period (docs/RELIABILITY.md) */
+    double mean_periods; /* 1 / (1 - survival_ratio): the mean number of the period in which the
+                            first passage happens (geometric law of whole periods) */
 } gp_steady_info;
 
 /* Replace the density of pi by the periodic steady density at pi's current phase
@@ -91,7 +106,8 @@ gp_status gp_pi_steady(gp_pi *pi, const gp_steady_opts *o, gp_steady_info *info,
 
 /* Apply the one-period operator to p_in (gp_pi_n_points values) into p_out, linearly:
  * the phase operators from pi's current phase on, without clipping or renormalisation,
- * and without changing pi's density or step count. work: 2 * gp_pi_n_points doubles. */
+ * each followed by emptying pi's absorbing region when it has one (gp_pi_absorbing), and
+ * without changing pi's density or step count. work: 2 * gp_pi_n_points doubles. */
 gp_status gp_pi_apply_period(gp_pi *pi, const double *p_in, double *p_out, double *work,
                              gp_error *err);
 
