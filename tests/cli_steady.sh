@@ -106,5 +106,26 @@ grep -q "warning: steady state" "$tmp/p2.err" && ok || bad "period 2T not a warn
 [ $? -eq 1 ] && grep -q "steady_tol" "$tmp/k3.err" && [ ! -e "$tmp/k3.h5" ] && ok ||
   bad "steady_tol = 2 accepted: $(cat "$tmp/k3.err")"
 
+# with an absorbing region: the quasi-stationary density, its survival per period, escape
+# rate and mean first passage in the table and the file; the run's own survival after one
+# period from it is that survival ratio (S(T)/S(0), 1e-9: the residual target is 1e-10)
+FI="$GP_SOURCE_DIR/examples/c3a-first-impact.ini"
+"$GEARPI" pi "$FI" -o "$tmp/q.h5" --steady "${SMALL[@]}" --set noise.S0=0.004 2>"$tmp/q.err" &&
+  ok || bad "quasi-stationary run: $(cat "$tmp/q.err")"
+for word in "quasi-stationary" "escape rate" "first passage  mean time" "periods counting"; do
+  grep -qF -- "$word" "$tmp/q.err" && ok || bad "quasi-stationary table lacks $word: $(cat "$tmp/q.err")"
+done
+ratio=$(awk '$1 == "survival" && $3 == "per" { print $2 }' "$tmp/q.err")
+"$GEARPI" export "$tmp/q.h5" --what survival >"$tmp/q.csv" && ok || bad "export survival"
+d=$(awk -F, -v r="$ratio" 'NR == 2 { s0 = $2 } NR > 1 { s = $2 } END { d = s / s0 - r; print (d < 0 ? -d : d) }' "$tmp/q.csv")
+awk -v d="$d" -v r="$ratio" 'BEGIN { exit !(r > 0.9 && r < 1 && d <= 1e-9) }' && ok ||
+  bad "survival over the period from the quasi-stationary density vs ratio $ratio: $d"
+for a in quasi_stationary qs_survival_ratio qs_escape_rate qs_mean_first_passage qs_mean_periods; do
+  grep -qa "$a" "$tmp/q.h5" && ok || bad "attribute $a missing"
+done
+"$GEARPI" pi "$FI" -o "$tmp/q0.h5" "${SMALL[@]}" --set time.end=1T --set time.output=1T -q 2>/dev/null &&
+  ok || bad "first-passage run without --steady"
+grep -qa "qs_escape_rate" "$tmp/q0.h5" && bad "qs attributes without --steady" || ok
+
 echo "cli_steady: $checks checks, $fails failed"
 [ "$fails" -eq 0 ]

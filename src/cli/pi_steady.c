@@ -88,6 +88,11 @@ gp_status gp_cli_steady_record(const gp_cli_steady *s, gp_result *r, gp_error *e
     o->applications = in->applications;
     o->period2 = in->period2;
     o->fell_back = in->fell_back;
+    o->absorbing = in->absorbing;
+    o->survival_ratio = in->survival_ratio;
+    o->escape_rate = in->escape_rate;
+    o->mean_first_passage = in->mean_first_passage;
+    o->mean_periods = in->mean_periods;
     if (in->fell_back || in->period2 || !(in->residual <= s->opts.tol)) {
         char text[400];
         snprintf(text, sizeof text, "steady state: %s", in->message);
@@ -110,6 +115,23 @@ void gp_cli_steady_print(const gp_cli_steady *s, FILE *out) {
     if (in->n_lambda >= 1)
         fprintf(out, "    lambda_1       %.12f  (the scheme's period keeps %.12f of the mass)\n",
                 in->lambda_re[0], 1.0 - in->mass_loss);
+    if (in->absorbing) {
+        fprintf(out, "    quasi-stationary: the survivors' settled density (absorbing region; "
+                     "shown scaled to mass 1)\n");
+        fprintf(out, "    survival       %.12f  per period once settled (S((n+1)T)/S(nT), the "
+                     "scheme's own steps)\n",
+                in->survival_ratio);
+        if (in->survival_ratio > 0.0 && in->survival_ratio < 1.0) {
+            fprintf(out, "    escape rate    %.6g per unit time  (-ln(survival)/T)\n",
+                    in->escape_rate);
+            fprintf(out, "    first passage  mean time %.6g = %.6gT from the settled state "
+                         "(-T/ln(survival));\n"
+                         "                   %.6g periods counting the one it falls in "
+                         "(1/(1 - survival))\n",
+                    in->mean_first_passage, in->mean_first_passage / s->period,
+                    in->mean_periods);
+        }
+    }
     if (in->n_lambda >= 2) {
         double a2 = hypot(in->lambda_re[1], in->lambda_im[1]);
         fprintf(out, "    |lambda_2|     %.6f  (lambda_2 = %.6g%+.6gi)\n", a2, in->lambda_re[1],

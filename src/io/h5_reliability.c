@@ -229,6 +229,16 @@ static void write_first_passage(io *s, hid_t file, const gp_result *r) {
         w_dset(s, g, "survival_se", 1, n, r->survival_se);
         w_dset(s, g, "density_se", 1, n, r->first_passage_se);
     }
+    if (r->steady.on && r->steady.absorbing) { /* started from the quasi-stationary density */
+        const gp_result_steady *q = &r->steady;
+        int one = 1;
+        w_attr(s, g, "quasi_stationary", H5T_STD_I32LE, H5T_NATIVE_INT, &one);
+        w_attr(s, g, "qs_survival_ratio", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, &q->survival_ratio);
+        w_attr(s, g, "qs_escape_rate", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, &q->escape_rate);
+        w_attr(s, g, "qs_mean_first_passage", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE,
+               &q->mean_first_passage);
+        w_attr(s, g, "qs_mean_periods", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, &q->mean_periods);
+    }
     if (H5Gclose(g) < 0)
         failf(s, "group /first_passage (closing)");
 }
@@ -419,6 +429,14 @@ static void read_first_passage(io *s, hid_t file, gp_result *r) {
     if (with_se) {
         r_dset(s, g, "/first_passage", "survival_se", 1, dims, r->survival_se);
         r_dset(s, g, "/first_passage", "density_se", 1, dims, r->first_passage_se);
+    }
+    if (!s->failed && H5Aexists(g, "quasi_stationary") > 0) { /* optional */
+        gp_result_steady *q = &r->steady;
+        q->absorbing = 1;
+        q->survival_ratio = r_attr_double(s, g, "/first_passage", "qs_survival_ratio");
+        q->escape_rate = r_attr_double(s, g, "/first_passage", "qs_escape_rate");
+        q->mean_first_passage = r_attr_double(s, g, "/first_passage", "qs_mean_first_passage");
+        q->mean_periods = r_attr_double(s, g, "/first_passage", "qs_mean_periods");
     }
     H5Gclose(g);
 }

@@ -9,7 +9,18 @@
  * application. When lambda_2 comes too close to lambda_1 (a nearly coexisting solution, the
  * eigenvector ill-determined) or ARPACK fails, the density is found by stepping instead,
  * period by period with the scheme's own (clipping) steps, until its residual is below the
- * target. Method notes and measurements: docs/STEADY.md. */
+ * target. Method notes and measurements: docs/STEADY.md.
+ *
+ * First passage (the engine has an absorbing region): every step of P is followed by
+ * emptying the region, as gp_pi_run does after its steps (gp_pi_absorb; the spline scheme's
+ * steps also absorb the paths that visit the region inside a step, spline_op.c). P is then
+ * sub-Markov, lambda_1 < 1, and its Perron vector is the quasi-stationary density (the
+ * settled density of the survivors; Darroch & Seneta, "On quasi-stationary distributions
+ * in absorbing discrete-time finite Markov chains", J. Appl. Prob. 2 (1965)). The survival
+ * ratio of a period is measured on the density returned by one period of the scheme's own
+ * steps (those of the run that follows), and the residual too; the spline's linear steps
+ * lack the continuation of the survivors into the region that its own steps make
+ * (spline_method.c), so there the polish by stepping does the last part. */
 #include <math.h>
 #include <omp.h>
 #include <stdarg.h>
@@ -17,6 +28,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "gearpi/reliability.h"
 #include "gearpi/steady.h"
 #include "pi/arpack.h"
 #include "pi/method.h"
@@ -36,9 +48,39 @@ void gp_steady_opts_default(gp_steady_opts *o) {
     o->clip_rounds = 4;
 }
 
-/* One period from the current phase of pi: in -> out (distinct), work 2n. */
+/* The points of pi inside its absorbing region, as gp_pi_absorb finds them (x beyond the
+ * level by more than 1e-9 of the points' x range), into inside (n); 0 if none or the region
+ * is inactive. */
+static int region_points(const gp_pi *pi, unsigned char *inside) {
+    const gp_absorb *a = gp_pi_absorbing(pi);
+    int n = gp_pi_n_points(pi), any = 0;
+    const double *x = gp_pi_points_x(pi);
+    memset(inside, 0, (size_t)n);
+    if (!a || !a->active || n < 1)
+        return 0;
+    double lo = x[0], hi = x[0];
+    for (int i = 1; i < n; i++)
+        lo = fmin(lo, x[i]), hi = fmax(hi, x[i]);
+    double tol = 1e-9 * (hi - lo > 0.0 ? hi - lo : 1.0);
+    for (int i = 0; i < n; i++) {
+        double d = a->below ? a->level - x[i] : x[i] - a->level;
+        inside[i] = d > tol;
+        any |= inside[i];
+    }
+    return any;
+}
+
+static void empty_region(const unsigned char *inside, double *p, int n) {
+    if (inside)
+        for (int i = 0; i < n; i++)
+            if (inside[i])
+                p[i] = 0.0;
+}
+
+/* One period from the current phase of pi: in -> out (distinct), work 2n; after every step
+ * the points flagged in inside (or NULL) are emptied. */
 static gp_status apply_period(gp_pi *pi, int M, const double *in, double *out, double *work,
-                              int linear, gp_error *err) {
+                              int linear, const unsigned char *inside, gp_error *err) {
     int n = gp_pi_n_points(pi);
     int k0 = (int)(gp_pi_steps(pi) % M);
     const double *src = in;
@@ -47,6 +89,7 @@ static gp_status apply_period(gp_pi *pi, int M, const double *in, double *out, d
         gp_status st = gp_pi_apply_phase(pi, (k0 + s) % M, src, dst, linear, err);
         if (st != GP_OK)
             return st;
+        empty_region(inside, dst, n);
         src = dst;
     }
     return GP_OK;
@@ -59,7 +102,14 @@ gp_status gp_pi_apply_period(gp_pi *pi, const double *p_in, double *p_out, doubl
         return gp_error_set(err, GP_ERR_INVALID,
                             "steady state: the one-period operator needs planned phases, not "
                             "per-step operators (T/dt a whole number)");
-    return apply_period(pi, M, p_in, p_out, work, 1, err);
+    int n = gp_pi_n_points(pi);
+    unsigned char *inside = malloc((size_t)(n > 0 ? n : 1));
+    if (!inside)
+        return gp_error_set(err, GP_ERR_NOMEM, "steady state: out of memory (%d points)", n);
+    int any = region_points(pi, inside);
+    gp_status st = apply_period(pi, M, p_in, p_out, work, 1, any ? inside : NULL, err);
+    free(inside);
+    return st;
 }
 
 void gp_steady_classify(const double *re, const double *im, int n, const gp_steady_opts *o,
@@ -129,6 +179,8 @@ typedef struct solve {
     long expected;  /* applications expected, for the progress function */
     unsigned char *mask; /* M x n: the nodes each step clips (frozen clipping), or NULL */
     int mode;       /* what period() applies with linear = 1: LINEAR, MASKED or WALK */
+    const unsigned char *inside; /* n: the points of the absorbing region, emptied after
+                                    every step; NULL: no absorbing region */
 } solve;
 
 enum { LINEAR = 0, MASKED, WALK };
@@ -154,6 +206,7 @@ static gp_status masked_period(solve *s, const double *in, double *out, gp_error
             if (mk[i])
                 dst[i] = 0.0;
         }
+        empty_region(s->inside, dst, n);
         src = dst;
     }
     return GP_OK;
@@ -163,7 +216,7 @@ static gp_status masked_period(solve *s, const double *in, double *out, gp_error
 static gp_status period(solve *s, const double *x, double *y, int linear, gp_error *err) {
     gp_status st = linear && s->mode != LINEAR ? masked_period(s, x, y, err)
                                                 : apply_period(s->pi, s->M, x, y, s->work,
-                                                               linear, err);
+                                                               linear, s->inside, err);
     if (st != GP_OK)
         return st;
     s->info->applications++;
@@ -184,9 +237,10 @@ static gp_status period(solve *s, const double *x, double *y, int linear, gp_err
  * fallback_periods have passed; p is rescaled to mass 1 every period (the steps are
  * positively homogeneous: this changes nothing but the scale). */
 static gp_status step_to_steady(solve *s, double *p, double *y, long max_periods, long *periods,
-                                gp_error *err) {
+                                double *ratio, gp_error *err) {
     gp_steady_info *info = s->info;
     double res = INFINITY;
+    *ratio = NAN;
     long k = 0;
     s->expected = info->applications + max_periods;
     for (k = 0; k < max_periods; k++) {
@@ -199,6 +253,7 @@ static gp_status step_to_steady(solve *s, double *p, double *y, long max_periods
                                 "steady state: stepping: the mass after period %ld is %g", k + 1,
                                 m1);
         res = residual_of(s->w, y, p, m1 / m0, s->n);
+        *ratio = m1 / m0;
         for (int i = 0; i < s->n; i++)
             p[i] = y[i] / m1;
         if (res <= s->o->tol) {
@@ -439,16 +494,28 @@ gp_status gp_pi_steady(gp_pi *pi, const gp_steady_opts *o, gp_steady_info *info,
     gp_status st = check_opts(o, n, err);
     if (st != GP_OK)
         return st;
-    solve s = {pi, o, info, n, M, gp_pi_points_w(pi), NULL, 0, NULL, LINEAR};
+    solve s = {pi, o, info, n, M, gp_pi_points_w(pi), NULL, 0, NULL, LINEAR, NULL};
     double *work = malloc(2 * (size_t)n * sizeof *work);
     double *p = malloc((size_t)n * sizeof *p), *y = malloc((size_t)n * sizeof *y);
     double *vec = malloc((size_t)n * sizeof *vec);
-    if (!work || !p || !y || !vec) {
+    unsigned char *inside = malloc((size_t)n);
+    if (!work || !p || !y || !vec || !inside) {
         st = gp_error_set(err, GP_ERR_NOMEM, "steady state: out of memory (%d points)", n);
         goto done;
     }
     s.work = work;
+    const gp_absorb *region = gp_pi_absorbing(pi);
+    info->absorbing = region && region->active;
+    info->survival_ratio = info->escape_rate = info->mean_first_passage = info->mean_periods =
+        NAN;
+    if (region_points(pi, inside))
+        s.inside = inside;
+    /* with an absorbing region: the scheme's own steps measure the final residual and the
+     * survival ratio (the run that follows steps with them) */
+    const int final_linear = !info->absorbing;
+    double ratio = NAN; /* absorbing: the survival ratio of the density kept */
     memcpy(p, gp_pi_density(pi), (size_t)n * sizeof *p);
+    empty_region(s.inside, p, n);
     double m0 = mass_of(s.w, p, n);
     if (!(m0 > 0.0)) {
         st = gp_error_set(err, GP_ERR_INVALID, "steady state: the density has mass %g", m0);
@@ -505,22 +572,25 @@ gp_status gp_pi_steady(gp_pi *pi, const gp_steady_opts *o, gp_steady_info *info,
     if (fall_back) {
         info->fell_back = 1;
         long k = 0;
-        st = step_to_steady(&s, p, y, o->fallback_periods, &k, err);
+        st = step_to_steady(&s, p, y, o->fallback_periods, &k, &ratio, err);
         if (st != GP_OK)
             goto done;
         say(info, "fell back to stepping: %ld periods to residual %.3g%s", k, info->residual,
             info->residual <= o->tol ? "" : " (not converged within fallback_periods)");
         memcpy(vec, p, (size_t)n * sizeof *vec);
     } else {
-        st = period(&s, vec, y, 1, err);
+        st = period(&s, vec, y, final_linear, err);
         if (st != GP_OK)
             goto done;
-        info->residual = residual_of(s.w, y, vec, lambda1, n);
+        if (!final_linear)
+            ratio = mass_of(s.w, y, n); /* vec has mass 1 */
+        info->residual = residual_of(s.w, y, vec, final_linear ? lambda1 : ratio, n);
         if (!(info->residual <= o->tol) && o->clip_rounds > 0) {
             st = frozen_clipping(&s, vec, y, &lambda1, err);
             if (st != GP_OK)
                 goto done;
             info->mass_loss = 1.0 - lambda1;
+            ratio = lambda1; /* measured by the scheme's own period */
         }
         if (!(info->residual <= o->tol) && o->polish_periods > 0) {
             /* the scheme's steps are not linear (clipping): their fixed point differs from
@@ -528,9 +598,12 @@ gp_status gp_pi_steady(gp_pi *pi, const gp_steady_opts *o, gp_steady_info *info,
             double before = info->residual;
             long k = 0;
             info->polished = 1;
-            st = step_to_steady(&s, vec, y, o->polish_periods, &k, err);
+            double last = NAN;
+            st = step_to_steady(&s, vec, y, o->polish_periods, &k, &last, err);
             if (st != GP_OK)
                 goto done;
+            if (k > 0)
+                ratio = last;
             say(info, "polished by %ld stepped periods from residual %.3g to %.3g", k, before,
                 info->residual);
         }
@@ -541,12 +614,29 @@ gp_status gp_pi_steady(gp_pi *pi, const gp_steady_opts *o, gp_steady_info *info,
         say(info, "lambda_2 = %.6g: near period 2T (the response nearly repeats only every 2T; "
                   "a transient alternates between two densities and decays like |lambda_2|^k)",
             info->lambda_re[1]);
-    if (!info->fell_back && info->mass_loss > o->tol)
+    if (info->absorbing) {
+        double T = M * gp_pi_step_length(pi);
+        info->survival_ratio = ratio;
+        info->mass_loss = 1.0 - ratio;
+        info->escape_rate = -log(ratio) / T;
+        info->mean_first_passage = 1.0 / info->escape_rate;
+        info->mean_periods = 1.0 / (1.0 - ratio);
+        char where[64];
+        gp_absorb_format(region, where, sizeof where);
+        if (ratio > 0.0 && ratio < 1.0)
+            say(info, "absorbing %s: quasi-stationary density (mass 1), a period keeps %.9g, "
+                      "escape rate %.4g, mean first passage %.4g",
+                where, ratio, info->escape_rate, info->mean_first_passage);
+        else
+            say(info, "absorbing region %s: a period of the scheme's steps keeps %.12g of the "
+                      "quasi-stationary density (not in (0, 1): no escape rate)",
+                where, ratio);
+    } else if (!info->fell_back && info->mass_loss > o->tol)
         say(info, "a period keeps %.12g of the mass: the box loses %.3g of the probability "
                   "per period; the density returned is the quasi-stationary one, scaled to "
                   "mass 1",
             1.0 - info->mass_loss, info->mass_loss);
-    if (!info->fell_back && info->mass_loss < -o->tol)
+    if (!info->absorbing && !info->fell_back && info->mass_loss < -o->tol)
         say(info, "a period multiplies the mass by %.12g: the scheme creates %.3g of probability "
                   "per period (a discretisation error: refine the grid); the density returned "
                   "is scaled to mass 1",
@@ -554,6 +644,7 @@ gp_status gp_pi_steady(gp_pi *pi, const gp_steady_opts *o, gp_steady_info *info,
     st = gp_pi_set_density(pi, vec, err);
 done:
     free(s.mask);
+    free(inside);
     free(work);
     free(p);
     free(y);
