@@ -1,6 +1,9 @@
 /* gearpi: command-line front end. main only dispatches to a subcommand. */
+#define _POSIX_C_SOURCE 200809L
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 #include "cli/commands.h"
 
@@ -32,7 +35,23 @@ static void usage(FILE *out) {
                  "any key can be overridden with --set section.key=value. See examples/.\n");
 }
 
+/* OpenMP threads that wait by spinning take the processor from a thread that another
+ * process has preempted: on a shared machine a two-thread run then takes 2-7 times as long
+ * (docs/PERFORMANCE.md, "OpenMP waiting"). libgomp reads its wait policy once, when it is
+ * loaded, so unless the user chose one (OMP_WAIT_POLICY or GOMP_SPINCOUNT), the program
+ * starts itself again with OMP_WAIT_POLICY=passive. If that cannot be done it runs on as
+ * it is. */
+static void prefer_passive_waiting(char **argv) {
+    if (getenv("OMP_WAIT_POLICY") || getenv("GOMP_SPINCOUNT"))
+        return;
+    if (setenv("OMP_WAIT_POLICY", "passive", 0) != 0)
+        return;
+    execv("/proc/self/exe", argv);
+    /* still here: no re-start; the variable set now no longer matters to libgomp */
+}
+
 int main(int argc, char **argv) {
+    prefer_passive_waiting(argv);
     if (argc < 2 || !strcmp(argv[1], "--help") || !strcmp(argv[1], "-h") ||
         !strcmp(argv[1], "help")) {
         usage(argc < 2 ? stderr : stdout);
