@@ -1,5 +1,6 @@
 /* Set-up of the spline scheme (spline.h): options, the node grid with the tensor-product
- * B-splines of bspline.h and their node quadrature weights, spline coefficients of node
+ * B-splines of bspline.h and their node quadrature weights (and, for the rattle model, the
+ * end-cell weights of the pressed wall rows, spline_op.c), spline coefficients of node
  * values (prefilter: one banded solve per line along x, then along v), point values, the
  * initial Gaussian and the mass. */
 #include <math.h>
@@ -7,6 +8,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "gearpi/grid.h"
 #include "pi/spline_impl.h"
 
 void gp_spline_opts_default(gp_spline_opts *o) {
@@ -35,6 +37,36 @@ double gp_spline_damping(const gp_model *m) {
         return m->alpha;
     }
     return NAN;
+}
+
+/* The rattle model's end-cell weights of the pressed wall rows (spline_impl.h): the spline
+ * along x through the unit value at node k, integrated over the first cell. */
+static gp_status wall_weights(gp_spline *s, gp_error *err) {
+    int k = s->nx / 2 < GP_SPLINE_WALL_NODES ? s->nx / 2 : GP_SPLINE_WALL_NODES;
+    double *e = calloc((size_t)s->nx, sizeof *e), *c = calloc((size_t)s->mx, sizeof *c);
+    double *in = calloc((size_t)s->mx, sizeof *in);
+    gp_status st = GP_OK;
+    if (!e || !c || !in)
+        st = gp_error_set(err, GP_ERR_NOMEM, "out of memory (wall weights)");
+    else
+        st = gp_gauss_legendre(GP_SPLINE_WALL_GL, s->wall_glx, s->wall_glw, err);
+    if (st == GP_OK) {
+        gp_bspline_integrals(&s->bx, s->box.x_lo, s->box.x_lo + s->bx.h, 0, in);
+        for (int j = 0; j < k; j++) {
+            e[j] = 1.0;
+            gp_bspline_coefficients(&s->bx, e, 1, c, 1);
+            e[j] = 0.0;
+            double sum = 0.0;
+            for (int a = 0; a < s->mx; a++)
+                sum += in[a] * c[a];
+            s->wall_om[j] = sum;
+        }
+        s->wall_k = k;
+    }
+    free(e);
+    free(c);
+    free(in);
+    return st;
 }
 
 void gp_spline_free(gp_spline *s) {
@@ -137,6 +169,10 @@ gp_status gp_spline_create(gp_spline **out, const gp_model *m, double D, const g
     if (st == GP_OK)
         st = gp_bspline_node_weights(&s->bv, s->wv, err);
     if (st != GP_OK) {
+        gp_spline_free(s);
+        return gp_error_prefix(err, "spline scheme");
+    }
+    if (m->type == GP_MODEL_RATTLE && (st = wall_weights(s, err)) != GP_OK) {
         gp_spline_free(s);
         return gp_error_prefix(err, "spline scheme");
     }

@@ -8,6 +8,16 @@
 #include "pi/bspline.h"
 #include "pi/spline.h"
 
+/* The end-cell integral of a pressed wall node's row (spline_op.c, wall_row): Gauss–Legendre
+ * of GP_SPLINE_WALL_GL points on each of GP_SPLINE_WALL_PIECES pieces of the end cell of
+ * width h, [0, h g^(1-P)], [h g^(1-P), h g^(2-P)], .., [h / g, h] from the wall (g: the
+ * grading), and the end cell's integral weights of the first GP_SPLINE_WALL_NODES nodes. */
+#define GP_SPLINE_WALL_GL 4
+#define GP_SPLINE_WALL_PIECES 4
+#define GP_SPLINE_WALL_GRADING 4.0
+#define GP_SPLINE_WALL_POINTS (GP_SPLINE_WALL_GL * GP_SPLINE_WALL_PIECES)
+#define GP_SPLINE_WALL_NODES 12
+
 struct gp_spline {
     gp_model model;
     double D;
@@ -20,6 +30,12 @@ struct gp_spline {
     double damping;    /* -div of the drift (constant for all three models) */
     double *x, *v, *w; /* n node coordinates and weights (flat) */
     double *wx, *wv;   /* 1-D node weights */
+    /* rattle model: wall_om[k] = integral over the end cell [x_lo, x_lo + h] of the spline
+     * through the unit value at node k, k < wall_k (mirrored at x_hi), and the Gauss–Legendre
+     * rule on [-1, 1] of the end cell's pieces; wall_k = 0 for the other models */
+    int wall_k;
+    double wall_om[GP_SPLINE_WALL_NODES];
+    double wall_glx[GP_SPLINE_WALL_GL], wall_glw[GP_SPLINE_WALL_GL];
 };
 
 /* The prefilter's loops as orphaned `omp for`s (coefficients first in work): call inside

@@ -23,7 +23,8 @@
  * come from the represented density. Such a pair (node, z_j) contributes nothing and is
  * counted as dropped: the mass that sticks leaves the density. Such a node (on a wall at
  * v ~ 0) gets the limit from the gap (s = 1) or the mean of its neighbours along the wall
- * (s < 1, where the density jumps at v = 0); see row_contribs.
+ * (s < 1, where the density jumps at v = 0); see row_contribs. For s < 1 the slow wall nodes
+ * of a pressed wall read the end cell's integral instead of the point value (wall_row).
  *
  * First passage (opts.absorb, an open half-plane in x): the path of a pair, S_j at t0
  * flowing to Z_j at tm, the kick to Y, Y flowing to X at tb, is absorbed if it is in the
@@ -164,12 +165,17 @@ typedef struct contrib {
     double f;
 } contrib;
 
+/* Points whose pairs one row may combine: a node, two for a singular node, or a pressed
+ * wall node's end-cell quadrature and the other nodes of its end-cell integral (wall_row). */
+#define ROW_POINTS (2 + GP_SPLINE_WALL_POINTS + GP_SPLINE_WALL_NODES)
+#define ROW_PAIRS (ROW_POINTS * GP_HERMITE_MAX)
+
 /* Per-thread scratch. */
 typedef struct scratch {
-    contrib c[2 * GP_HERMITE_MAX];                /* two points for a singular node */
-    struct gp_spline_tail t[2 * GP_HERMITE_MAX]; /* the row's pairs starting outside (tail) */
+    contrib *c;               /* ROW_PAIRS: the row's contributions */
+    struct gp_spline_tail *t; /* ROW_PAIRS: the row's pairs starting outside (tail) */
     int nt;
-    contrib a[2 * GP_HERMITE_MAX]; /* the row's absorbed pairs starting in the box */
+    contrib *a; /* ROW_PAIRS: the row's absorbed pairs starting in the box */
     int na;
     double *patch; /* PATCH_MAX */
     struct ent {
@@ -428,6 +434,61 @@ static gp_status point_contribs(const step_ctx *c, double x, double v, double we
     return GP_OK;
 }
 
+/* Pressed walls (rattle, s < 1; docs/SPLINE.md, "Pressed walls"). A wall node (on wall w, at
+ * speed v) where the force a presses on w and the bounce of the node's energy stays inside
+ * the end cell, v^2 < 2 |a| h_x: the density of the slow particles bouncing on the wall peaks
+ * there like 1/E (E = v^2/2 + |a| d at a distance d from the wall), on a scale far below the
+ * cell, and the node's point value, spread by the spline over the cell, makes probability.
+ * Its row is set instead so that the spline's integral over the end cell along x at v,
+ * sum_k om_k p_k (om_k = gp_spline.wall_om), equals that of the transported density f:
+ *     p_0 = (int_cell f(x, v) dx - sum_{k >= 1} om_k f(x_k, v)) / om_0,
+ * the integral by Gauss–Legendre on pieces graded geometrically towards the wall. A
+ * quadrature point without a unique past (sticking) contributes nothing and is counted as
+ * dropped, as a node would be. */
+static int pressed_wall_node(const step_ctx *c, int i) {
+    const gp_spline *s = c->s;
+    int ix = i % s->nx;
+    if (s->wall_k == 0 || !(s->model.restitution < 1.0) || (ix != 0 && ix != s->nx - 1))
+        return 0;
+    double x = s->x[i], v = s->v[i];
+    if (!(fabs(fabs(x) - 1.0) < 1e-12))
+        return 0; /* a box edge inside the gap, not a wall */
+    double a = gp_model_accel(&s->model, c->tb, x, 0.0);
+    int pressed = x < 0.0 ? a < 0.0 : a > 0.0;
+    return pressed && v * v < 2.0 * fabs(a) * s->bx.h;
+}
+
+static gp_status wall_row(const step_ctx *c, int i, scratch *w, int *nc, long *outside,
+                          long *dropped, long *absorbed, gp_error *err) {
+    const gp_spline *s = c->s;
+    int ix = i % s->nx, iv = i / s->nx, singular;
+    double dir = ix == 0 ? 1.0 : -1.0, x = s->x[i], v = s->v[i], h = s->bx.h;
+    double inv = 1.0 / s->wall_om[0];
+    for (int q = 0; q < GP_SPLINE_WALL_POINTS; q++) {
+        int piece = q / GP_SPLINE_WALL_GL, g = q % GP_SPLINE_WALL_GL;
+        double hi = h * pow(GP_SPLINE_WALL_GRADING, piece + 1 - GP_SPLINE_WALL_PIECES);
+        double lo = piece == 0 ? 0.0 : hi / GP_SPLINE_WALL_GRADING;
+        double d = 0.5 * (lo + hi) + 0.5 * (hi - lo) * s->wall_glx[g];
+        double wgt = 0.5 * (hi - lo) * s->wall_glw[g] * inv;
+        gp_status st = point_contribs(c, x + dir * d, v, wgt, w, nc, outside, dropped, absorbed,
+                                      &singular, err);
+        if (st != GP_OK)
+            return st;
+        if (singular)
+            *dropped += c->nh;
+    }
+    for (int k = 1; k < s->wall_k; k++) {
+        int j = iv * s->nx + (ix == 0 ? k : s->nx - 1 - k);
+        gp_status st = point_contribs(c, s->x[j], v, -s->wall_om[k] * inv, w, nc, outside,
+                                      dropped, absorbed, &singular, err);
+        if (st != GP_OK)
+            return st;
+        if (singular)
+            *dropped += c->nh;
+    }
+    return GP_OK;
+}
+
 /* The contributions of node i; *nc of them, outside/dropped pair counts updated.
  * A singular node (see point_contribs) occurs on a wall of the rattle model at v ~ 0:
  *  - s = 1: the node is evaluated 1e-3 of a cell inside the gap (the elastic flow has a
@@ -444,6 +505,8 @@ static gp_status row_contribs(const step_ctx *c, int i, scratch *w, int *nc, lon
     *nc = 0;
     w->nt = 0;
     w->na = 0;
+    if (pressed_wall_node(c, i))
+        return wall_row(c, i, w, nc, outside, dropped, absorbed, err);
     gp_status st = point_contribs(c, x, v, 1.0, w, nc, outside, dropped, absorbed, &singular,
                                   err);
     if (st != GP_OK || !singular)
@@ -534,12 +597,15 @@ gp_status gp_spline_op_build(const gp_spline *s, double t0, double dt, gp_spline
     {
         scratch w;
         w.patch = malloc(PATCH_MAX * sizeof *w.patch);
-        w.list = malloc((size_t)2 * GP_HERMITE_MAX * k1 * k1 * sizeof *w.list);
+        w.list = malloc((size_t)ROW_PAIRS * k1 * k1 * sizeof *w.list);
+        w.c = malloc((size_t)ROW_PAIRS * sizeof *w.c);
+        w.a = malloc((size_t)ROW_PAIRS * sizeof *w.a);
+        w.t = malloc((size_t)ROW_PAIRS * sizeof *w.t);
 #pragma omp for schedule(dynamic, 1)
         for (int bi = 0; bi < nb; bi++) {
             block *b = &blocks[bi];
             b->st = GP_OK;
-            if (!w.patch || !w.list) {
+            if (!w.patch || !w.list || !w.c || !w.a || !w.t) {
                 b->st = gp_error_set(&b->err, GP_ERR_NOMEM, "spline scheme: out of memory");
                 continue;
             }
@@ -585,6 +651,9 @@ gp_status gp_spline_op_build(const gp_spline *s, double t0, double dt, gp_spline
         }
         free(w.patch);
         free(w.list);
+        free(w.c);
+        free(w.a);
+        free(w.t);
     }
     st = GP_OK;
     long nnz = 0, n_tail = 0, n_runs = 0;
