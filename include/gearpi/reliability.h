@@ -54,6 +54,18 @@ gp_status gp_absorb_parse(const char *text, gp_absorb *a, gp_error *err);
 /* Whether x lies in the open absorbing region, x < level or x > level (0 when not active). */
 int gp_absorb_contains(const gp_absorb *a, double x);
 
+/* Rattle model (m->type GP_MODEL_RATTLE): the region beyond a wall, x < -1 or x > 1 (level
+ * exactly -1 below, or +1 above), means the first impact on that wall (a path is absorbed at
+ * its first impact there: the first back-side impact); returns that wall, -1 or +1. 0 for
+ * any other region or model (a level strictly inside the gap keeps its meaning, a region
+ * inside the gap). */
+int gp_absorb_wall(const gp_absorb *a, const gp_model *m);
+
+/* Whether a suits model m: GP_ERR_INVALID, with the reason, for a rattle region that
+ * begins beyond a wall (x < level < -1 or x > level > 1: no path ever gets there). GP_OK
+ * for an inactive region. */
+gp_status gp_absorb_check(const gp_absorb *a, const gp_model *m, gp_error *err);
+
 /* Canonical text of a ("x<-1", or "none"), into buf of size n. */
 void gp_absorb_format(const gp_absorb *a, char *buf, int n);
 

@@ -202,3 +202,28 @@ void gp_absorb_format(const gp_absorb *a, char *buf, int n) {
     }
     snprintf(buf, (size_t)n, "x%c%s", a->below ? '<' : '>', num);
 }
+
+int gp_absorb_wall(const gp_absorb *a, const gp_model *m) {
+    if (!a || !a->active || !m || m->type != GP_MODEL_RATTLE)
+        return 0;
+    if (a->below && a->level == -1.0)
+        return -1;
+    if (!a->below && a->level == 1.0)
+        return 1;
+    return 0;
+}
+
+gp_status gp_absorb_check(const gp_absorb *a, const gp_model *m, gp_error *err) {
+    if (!a || !a->active || !m || m->type != GP_MODEL_RATTLE)
+        return GP_OK;
+    if ((a->below && a->level < -1.0) || (!a->below && a->level > 1.0)) {
+        char text[64];
+        gp_absorb_format(a, text, sizeof text);
+        return gp_error_set(err, GP_ERR_INVALID,
+                            "absorbing region %s: the rattle model's paths stay in the gap "
+                            "-1 <= x <= 1, so none would ever be absorbed; write %s for the "
+                            "first impact on that wall, or a level inside the gap",
+                            text, a->below ? "x<-1" : "x>1");
+    }
+    return GP_OK;
+}

@@ -40,7 +40,9 @@
  * First passage (o->absorb): a sample entering the region is absorbed: it is still advanced
  * (its path is its own) but no statistic counts it after that step; entering is seen at the
  * step end, as a crossing into the region located by the event path, or as the Hermite
- * interpolant of x over the step reaching the region (discrete mode: at the records only). */
+ * interpolant of x over the step reaching the region (discrete mode: at the records only).
+ * Rattle model with the region beyond a wall (x < -1 or x > 1, gp_absorb_wall): a sample is
+ * absorbed at its first impact on that wall, located by the event path (in both modes). */
 #include "gearpi/mc.h"
 
 #include <math.h>
@@ -49,6 +51,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "gearpi/reliability.h"
 #include "mc/accumulate.h"
 #include "mc/mc_impl.h"
 
@@ -135,6 +138,8 @@ static gp_status setup(const gp_mc_opts *o, gp_mc_ctx *c, gp_error *err) {
                             o->rate_window, o->record_dt);
     if (o->absorb.active && !isfinite(o->absorb.level))
         return gp_error_set(err, GP_ERR_INVALID, "mc: the absorbing level is not finite");
+    if (gp_absorb_check(&o->absorb, m, err) != GP_OK)
+        return gp_error_prefix(err, "mc");
     if ((o->reliability || o->absorb.active) && (o->snapshot || o->resume))
         return gp_error_set(err, GP_ERR_INVALID,
                             "mc: reliability counts and first passage cannot be checkpointed "
@@ -266,6 +271,7 @@ typedef struct reliability_run {
     gp_absorb absorb;
     int discrete; /* absorption checked at the records only */
     int chunk;    /* the chunk of the block being simulated */
+    int wall;     /* rattle: absorbed at the first impact on this wall (-1, +1; 0: none) */
 } reliability_run;
 
 static inline int absorbing(const gp_absorb *a, double x) {
@@ -342,11 +348,13 @@ static void absorb_step(reliability_run *R, const gp_mc_ctx *c, work *w, int n, 
     gp_mc_tally *t = R->t;
     const int is_record = rec < t->n_rec && t->rec_step[rec] == k + 1;
     uint64_t newly = 0, alive = 0;
-    if (!R->discrete || is_record)
+    if (!R->discrete || is_record || R->wall)
         for (int j = 0; j < n; j++) {
             if (w->absorbed[j])
                 continue;
-            const int in = R->discrete ? absorbing(&R->absorb, w->x[j])
+            /* rattle wall: the impact located by the event path, in either mode */
+            const int in = R->wall ? w->entered[j]
+                         : R->discrete ? absorbing(&R->absorb, w->x[j])
                                        : (w->entered[j] ||
                                           hermite_enters(&R->absorb, w->xp[j], w->vp[j], w->x[j],
                                                          w->v[j], c->h));
@@ -382,8 +390,10 @@ static void dispatch_log(reliability_run *R, work *w, int j) {
             gp_mc_tally_event(&w->tb, R->t, j, kind, log->speed[i]);
         if (R->absorb.active &&
             ((kind == GP_MC_EV_BACK && R->absorb.below && R->absorb.level == -1.0) ||
-             (kind == GP_MC_EV_RECONTACT && !R->absorb.below && R->absorb.level == 1.0)))
-            w->entered[j] = 1;
+             (kind == GP_MC_EV_RECONTACT && !R->absorb.below && R->absorb.level == 1.0) ||
+             (kind == GP_MC_EV_WALL_LO && R->wall == -1) ||
+             (kind == GP_MC_EV_WALL_HI && R->wall == 1)))
+            w->entered[j] = 1; /* rattle: the first impact on the absorbing wall */
     }
 }
 
@@ -958,7 +968,7 @@ gp_status gp_mc_run(const gp_mc_opts *o, gp_result *r, gp_mc_stats *stats, gp_er
                     const int n = (left < GP_MC_BLOCK) ? (int)left : GP_MC_BLOCK;
                     acc_sink_ctx sc = {&acc, ch, o->absorb.active};
                     reliability_run rr = {&tally, o->reliability, o->absorb, o->absorb_discrete,
-                                          ch};
+                                          ch, gp_absorb_wall(&o->absorb, &o->model)};
                     fault f;
                     if (simulate_block(&c, first, n, w, acc_sink, &sc, &counts[tid], 0, &f,
                                        with_rel ? &rr : NULL)) {

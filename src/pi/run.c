@@ -16,7 +16,12 @@
  * emptied at the start and after every step (gp_pi_absorb); survival[k] is the mass in box
  * after step k and first_passage[k] the mass absorbed in step k over dt: the mean of the
  * first-passage-time density over (t_{k-1}, t_k] (as point value at mid-step O(dt^2), at
- * t_k O(dt)); mass leaving through the box edges is not counted as absorbed.
+ * t_k O(dt)); mass leaving through the box edges is not counted as absorbed. Rattle model
+ * with the region beyond a wall (gp_absorb_wall): a path is absorbed at its first impact on
+ * that wall, inside the spline scheme's steps (spline_op.c; the other schemes refuse it);
+ * no point lies beyond the wall, so the absorbed mass of a step is its whole loss of mass
+ * (the survivors' density has no other exit than the velocity edges of the box and, for
+ * s < 1, the mass the scheme drops where the flow sticks: docs/RELIABILITY.md).
  *
  * Warnings (gp_result.warnings), found from the finished history so that a resumed run
  * finds the same ones:
@@ -40,6 +45,7 @@
 #include <string.h>
 
 #include "gearpi/pi.h"
+#include "gearpi/reliability.h"
 #include "pi/reliability_pi.h"
 
 static gp_status fill_frame(const gp_pi_problem *pb, const gp_pi *pi, const gp_display *d,
@@ -349,6 +355,16 @@ gp_status gp_pi_run_prepared(const gp_pi_problem *pb, const gp_pi_opts *o,
         return st;
     long n_steps = res.steps;
     gp_display d = {out->display_nx, out->display_nv, pb->x_lo, pb->x_hi, pb->v_lo, pb->v_hi};
+    st = gp_absorb_check(&o->absorb, &pb->model, err);
+    if (st != GP_OK)
+        return gp_error_prefix(err, "path integration");
+    /* rattle: absorbed at the first impact on a wall, inside the spline scheme's steps */
+    const int wall = gp_absorb_wall(&o->absorb, &pb->model);
+    if (wall && strcmp(o->scheme, "spline") != 0)
+        return gp_error_set(err, GP_ERR_INVALID,
+                            "path integration: the first impact on a wall (absorbing x %s) "
+                            "is computed by the spline scheme only, not by '%s'",
+                            wall < 0 ? "< -1" : "> 1", o->scheme);
     if (o->absorb.active && o->renormalize)
         return gp_error_set(err, GP_ERR_INVALID,
                             "path integration: an absorbing region with renormalisation: the "
@@ -420,12 +436,17 @@ gp_status gp_pi_run_prepared(const gp_pi_problem *pb, const gp_pi_opts *o,
             st = fill_frame(pb, pi, &d, n, &r->frames[next++], err);
     }
     for (long s = first; st == GP_OK && s <= n_steps; s++) {
+        double before = 0.0;
+        if (wall)
+            gp_pi_moments(pi, &before, mean, cov, region);
         st = gp_pi_step(pi, err);
         if (st == GP_OK)
             st = gp_pi_absorb(pi, &o->absorb, &gone, err);
         if (st != GP_OK)
             break;
         gp_pi_moments(pi, &mass, mean, cov, region);
+        if (wall) /* no point lies beyond the wall: the step's loss is the absorbed mass */
+            gone = before - mass;
         record_survival(r, s, gp_pi_time(pi), mass, gone / o->dt);
         st = gp_pi_period_add(&period, pi, pb, s, region, r, err);
         if (st == GP_OK)

@@ -34,12 +34,15 @@
  * cubic Hermite interpolant in time through the end points' x and v (error O(dt^4) in x;
  * it catches an excursion that turns within the sub-path). A node inside the region gets
  * an empty row. Without impacts only: a rattle sub-path with an impact has a velocity jump
- * and is checked at its end points alone. */
+ * and is checked at its end points alone. Rattle model with the region beyond a wall
+ * (x < -1 or x > 1: the first impact on that wall, gp_absorb_wall): a pair is absorbed when
+ * one of its two backward sub-paths crosses an impact on that wall. */
 #include <math.h>
 #include <omp.h>
 #include <stdlib.h>
 #include <string.h>
 
+#include "gearpi/reliability.h"
 #include "pi/spline_hermite.h"
 #include "pi/spline_impl.h"
 
@@ -61,12 +64,16 @@ typedef struct step_ctx {
     int absorb;        /* opts.absorb active */
     double sign, level; /* the region is sign * (x - level) > 0 */
     double node_tol;   /* a node is inside when sign * (x - level) > node_tol (as gp_pi_absorb) */
+    int wall;          /* rattle, the region beyond a wall (gp_absorb_wall): -1 or +1, a path
+                          is absorbed at its first impact on that wall; 0 otherwise */
 } step_ctx;
 
 /* Whether the sub-path x(0) = x0, x'(0) = v0, x(tau) = x1, x'(tau) = v1 (forward time) is in
  * the region at an end point or, by its cubic Hermite interpolant (with `turns`), inside. */
 static int meets_region(const step_ctx *c, double x0, double v0, double x1, double v1,
                         double tau, int turns) {
+    if (c->wall)
+        return 0; /* no path is beyond a wall: the impacts decide (hits_wall) */
     double y0 = c->sign * (x0 - c->level), y1 = c->sign * (x1 - c->level);
     if (y0 > 0.0 || y1 > 0.0)
         return 1;
@@ -101,6 +108,14 @@ static int meets_region(const step_ctx *c, double x0, double v0, double x1, doub
             return 1;
     }
     return 0;
+}
+
+/* Rattle, first impact on a wall (c->wall): whether a sub-path with `impacts` impacts from
+ * x0 to x1 hit the absorbing wall. A sub-path lasts half a step, over which |v| dt / 2 is far
+ * below the gap 2 (C4: 0.05 at T/100), so its impacts are on the wall next to its ends, the
+ * one on the side of x0 + x1. */
+static int hits_wall(const step_ctx *c, double x0, double x1, int impacts) {
+    return c->wall && impacts > 0 && (c->wall > 0 ? x0 + x1 > 0.0 : x0 + x1 < 0.0);
 }
 
 /* Backward flow of a free state from ta to tb < ta: final state and number of impacts. */
@@ -381,7 +396,8 @@ static gp_status point_contribs(const step_ctx *c, double x, double v, double we
                                v, c->tb, c->tm);
     /* every path through Y was in the region after the kick (or the node is inside it) */
     int dead = c->absorb && (c->sign * (x - c->level) > c->node_tol ||
-                             meets_region(c, y[0], y[1], x, v, c->tb - c->tm, impacts == 0));
+                             meets_region(c, y[0], y[1], x, v, c->tb - c->tm, impacts == 0) ||
+                             hits_wall(c, y[0], x, impacts));
     for (int j = 0; j < c->nh; j++) {
         double z[2] = {y[0], y[1] + c->sigma * c->z[j]}, sj[2], jb;
         st = map_jac(s, c->tm, c->t0, z[0], z[1], sj, &jb, &impacts, err);
@@ -395,7 +411,8 @@ static gp_status point_contribs(const step_ctx *c, double x, double v, double we
                                    "t = %.10g -> %.10g",
                                    x, v, j, c->tm, c->t0);
         if (dead ||
-            (c->absorb && meets_region(c, sj[0], sj[1], z[0], z[1], c->tm - c->t0, impacts == 0))) {
+            (c->absorb && (meets_region(c, sj[0], sj[1], z[0], z[1], c->tm - c->t0, impacts == 0) ||
+                           hits_wall(c, sj[0], z[0], impacts)))) {
             /* absorbed in the step: its mass is recorded if it started in the box (a start
              * inside the region carries the continued density there, whose mass the caller
              * takes off: spline_method.c) */
@@ -579,6 +596,7 @@ gp_status gp_spline_op_build(const gp_spline *s, double t0, double dt, gp_spline
         c->level = s->opts.absorb.level;
         double width = s->box.x_hi - s->box.x_lo;
         c->node_tol = 1e-9 * (width > 0.0 ? width : 1.0);
+        c->wall = gp_absorb_wall(&s->opts.absorb, &s->model);
     }
     gp_status st = gp_hermite_rule(c->nh, c->z, c->g, err);
     if (st != GP_OK) {

@@ -1,0 +1,191 @@
+/* First impact of the rattle model (SPEC 2.3) on a wall: reliability.absorb = x>1 (x<-1) on
+ * the rattle model absorbs a path at its first impact on the wall x = +1 (x = -1).
+ *
+ * Case C4 (alpha 0.05, f0 0.1, f1 0.3, D 0.005, s 0.9, initial (0, 0.5) with variances
+ * 0.01): the samples move towards x = +1, where the mean force also pushes, and hit it
+ * within about 0.4T; the first impact on x = -1 comes after the rebound, from 0.7T on, in
+ * bursts once per period (survival 0.49 at 1T, 0.15 at 3T).
+ * (a) Survival of the spline PI (T/100, the first impact located inside its steps by the
+ *     backward flows: spline_op.c) on 40 x 60 and 80 x 120 cells against Monte Carlo
+ *     (gp_mc_run, 1e5 samples, T/400, the impact located by the event path) at the records
+ *     every T/20: |MC - PI(80 x 120)| <= 4 se (at least 3/N) + |PI(80 x 120) - PI(40 x 60)| +
+ *     |PI(T/200) - PI(T/100)| (40 x 60) + the scheme's own mass error |mass - 1| of the run
+ *     without absorption (40 x 60: C4's spline PI gains up to 3e-3 of mass at the walls by
+ *     3T), for the wall +1 up to 1T and the wall -1 up to 3T. Measured: largest |MC - PI| /
+ *     tolerance 0.46 (+1) and 0.60 (-1); at 3T (wall -1) MC 0.1442 +- 0.0011, PI 0.1494. The
+ *     MC's own step bias is not in the tolerance: S(2.5T) is 0.1692 at T/200 and 0.1670 at
+ *     T/1000 (2e5 samples), moving away from the PI's 0.1723 as the MC step falls: after the
+ *     second burst of impacts on -1 the PI survives 3-4% more than the MC, inside the
+ *     tolerance only through its mass-error term (docs/RELIABILITY.md).
+ * (b) The first-passage density integrates to the absorbed probability: survival +
+ *     absorbed = the start mass to 1e-12 (the absorbed mass of a step is its loss of mass).
+ * (c) A level beyond a wall is refused by both (GP_ERR_INVALID), and so is a first impact
+ *     with a scheme other than spline; a level inside the gap is a plain region. */
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "gearpi/mc.h"
+#include "gearpi/pi.h"
+#include "testutil.h"
+
+#define TWO_PI 6.28318530717958647692
+#define STEPS 100 /* PI steps per period */
+#define RECORDS 20 /* MC records per period */
+
+static gp_model c4(void) {
+    gp_model m;
+    memset(&m, 0, sizeof m);
+    m.type = GP_MODEL_RATTLE;
+    m.alpha = 0.05, m.f0 = 0.1, m.f1 = 0.3, m.restitution = 0.9;
+    return m;
+}
+
+static gp_pi_problem problem(int cx, int cv) {
+    gp_pi_problem pb;
+    memset(&pb, 0, sizeof pb);
+    pb.model = c4();
+    pb.D = 0.005;
+    pb.x_lo = -1.0, pb.x_hi = 1.0, pb.v_lo = -1.5, pb.v_hi = 1.5;
+    pb.cells_x = cx, pb.cells_v = cv;
+    pb.points = 2;
+    pb.mean_x = 0.0, pb.mean_v = 0.5, pb.var_x = 0.01, pb.var_v = 0.01;
+    return pb;
+}
+
+/* Spline PI survival with `steps` steps per period at the records: S[k], k = 0 ..
+ * periods * RECORDS; with the region inactive the mass in box instead (the scheme's own
+ * mass error: C4's spline PI gains mass at the walls). */
+static int pi_survival(const gp_absorb *a, int cx, int cv, int periods, int steps, double *S) {
+    gp_pi_problem pb = problem(cx, cv);
+    gp_pi_opts o;
+    gp_pi_opts_default(&o);
+    snprintf(o.scheme, sizeof o.scheme, "spline");
+    o.dt = TWO_PI / steps;
+    o.absorb = *a;
+    double t_end = periods * TWO_PI;
+    gp_pi_outputs out = {0.0, t_end, 1, &t_end, 20, 20, {NULL, NULL}};
+    gp_result r;
+    gp_error err;
+    gp_status st = gp_pi_run(&pb, &o, &out, &r, NULL, &err);
+    CHECK(st == GP_OK);
+    if (st != GP_OK) {
+        fprintf(stderr, "pi: %s\n", err.message);
+        return 0;
+    }
+    int n = periods * steps + 1, ok = a->active ? r.n_survival == n : r.n_history == n;
+    CHECK(ok);
+    double absorbed = 0.0, worst = 0.0;
+    for (int k = 0; ok && k < n; k++) {
+        if (!a->active) {
+            if (k % (steps / RECORDS) == 0)
+                S[k / (steps / RECORDS)] = r.history_mass[k];
+            continue;
+        }
+        if (k > 0)
+            absorbed += r.first_passage[k] * o.dt;
+        worst = fmax(worst, fabs(r.survival[k] + absorbed - r.survival[0]));
+        if (k % (steps / RECORDS) == 0)
+            S[k / (steps / RECORDS)] = r.survival[k];
+    }
+    CHECK(worst <= 1e-12);
+    gp_result_free(&r);
+    return ok;
+}
+
+static void compare(const gp_absorb *a, int periods) {
+    double coarse[3 * RECORDS + 1], fine[3 * RECORDS + 1], half[3 * RECORDS + 1];
+    double mass[3 * RECORDS + 1];
+    const gp_absorb none = {0, 0, 0.0};
+    if (!pi_survival(a, 40, 60, periods, STEPS, coarse) ||
+        !pi_survival(a, 80, 120, periods, STEPS, fine) ||
+        !pi_survival(a, 40, 60, periods, 2 * STEPS, half) ||
+        !pi_survival(&none, 40, 60, periods, STEPS, mass))
+        return;
+    gp_mc_opts o;
+    gp_mc_opts_default(&o);
+    o.model = c4();
+    o.D = 0.005;
+    o.mean[0] = 0.0, o.mean[1] = 0.5, o.var[0] = o.var[1] = 0.01;
+    o.samples = 100000;
+    o.dt = TWO_PI / 400.0;
+    double t_end = periods * TWO_PI;
+    o.n_output = 1;
+    o.output = &t_end;
+    o.display = (gp_display){20, 30, -1.0, 1.0, -1.5, 1.5};
+    o.seed = 3;
+    o.absorb = *a;
+    o.record_dt = TWO_PI / RECORDS;
+    gp_result r;
+    gp_error err;
+    gp_status st = gp_mc_run(&o, &r, NULL, &err);
+    CHECK(st == GP_OK);
+    if (st != GP_OK) {
+        fprintf(stderr, "mc: %s\n", err.message);
+        return;
+    }
+    CHECK(r.n_survival == periods * RECORDS + 1);
+    double worst = 0.0;
+    printf("first impact on x = %+g (C4, s = 0.9): t/T, MC survival +- se, PI 80 x 120, "
+           "40 x 60, 40 x 60 at T/%d, |mass - 1| without absorption (40 x 60)\n",
+           a->level, 2 * STEPS);
+    for (int k = 1; k < r.n_survival && k <= periods * RECORDS; k++) {
+        /* 4 se (at least 3/N: none absorbed yet, or all), the grid and the step change, and
+         * the scheme's mass error */
+        double tol = 4.0 * fmax(r.survival_se[k], 0.75 / (double)o.samples) +
+                     fabs(fine[k] - coarse[k]) + fabs(half[k] - coarse[k]) + fabs(mass[k] - 1.0);
+        if (k % 2 == 0)
+            printf("  %.2f  %.5f +- %.5f  %.5f  %.5f  %.5f  %.2g\n", (double)k / RECORDS,
+                   r.survival[k], r.survival_se[k], fine[k], coarse[k], half[k],
+                   fabs(mass[k] - 1.0));
+        CHECK_CLOSE(r.survival[k], fine[k], tol);
+        if (tol > 0.0)
+            worst = fmax(worst, fabs(r.survival[k] - fine[k]) / tol);
+    }
+    printf("  largest |MC - PI| / tolerance: %.2f\n", worst);
+    gp_result_free(&r);
+}
+
+static void test_refusals(void) {
+    gp_pi_problem pb = problem(20, 30);
+    gp_pi_opts o;
+    gp_pi_opts_default(&o);
+    snprintf(o.scheme, sizeof o.scheme, "spline");
+    o.dt = TWO_PI / STEPS;
+    double t_end = 2 * o.dt;
+    gp_pi_outputs out = {0.0, t_end, 1, &t_end, 10, 10, {NULL, NULL}};
+    gp_result r;
+    gp_error err;
+    o.absorb = (gp_absorb){1, 0, 1.5}; /* beyond the wall */
+    CHECK(gp_pi_run(&pb, &o, &out, &r, NULL, &err) == GP_ERR_INVALID);
+    CHECK(strstr(err.message, "x>1") != NULL);
+    o.absorb = (gp_absorb){1, 1, -1.0};
+    snprintf(o.scheme, sizeof o.scheme, "degenerate");
+    CHECK(gp_pi_run(&pb, &o, &out, &r, NULL, &err) == GP_ERR_INVALID);
+    CHECK(strstr(err.message, "spline") != NULL);
+    snprintf(o.scheme, sizeof o.scheme, "spline");
+    o.absorb = (gp_absorb){1, 0, 0.5}; /* inside the gap: a plain region */
+    CHECK(gp_pi_run(&pb, &o, &out, &r, NULL, &err) == GP_OK && r.n_survival == 3);
+    gp_result_free(&r);
+
+    gp_mc_opts m;
+    gp_mc_opts_default(&m);
+    m.model = c4();
+    m.D = 0.005;
+    m.samples = 10;
+    m.dt = TWO_PI / 400.0;
+    m.n_output = 1;
+    m.output = &t_end;
+    m.display = (gp_display){20, 30, -1.0, 1.0, -1.5, 1.5};
+    m.absorb = (gp_absorb){1, 1, -1.25};
+    CHECK(gp_mc_run(&m, &r, NULL, &err) == GP_ERR_INVALID);
+    CHECK(strstr(err.message, "x<-1") != NULL);
+}
+
+int main(void) {
+    const gp_absorb hi = {1, 0, 1.0}, lo = {1, 1, -1.0};
+    compare(&hi, 1);
+    compare(&lo, 3);
+    test_refusals();
+    return gp_test_finish("test_rattle_first_impact");
+}
