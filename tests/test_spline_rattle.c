@@ -16,10 +16,11 @@
  * 2e-7 per step here (a quadrature error where the force presses trajectories against
  * the wall: zero for f0 = 0), checked at 1e-6 per step.
  * Then s = 0.8 (inelastic: chatter and sticking where the force presses on the wall) from
- * the same start, as a smoke test: the density must stay finite and non-negative. Its
- * mass is printed, not checked: the chatter layer on the pressed wall is far thinner
- * than a cell and the scheme gains about 2% of the mass per unit time here (a known
- * limitation, docs/SPLINE.md). */
+ * the same start: the density must stay finite and non-negative, and its mass within 10%
+ * of the start's over t = 20 (measured: -4.6%; -3.1% on 80 x 100 cells; +0.8 .. -4.6% as the
+ * speed band of the pressed wall rows changes by a factor 4 either way, docs/SPLINE.md,
+ * "Pressed walls"). With the wall node's point value in every wall row the scheme gained
+ * about 2% of the mass per unit time here. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -133,6 +134,7 @@ static void inelastic(void) {
            "clipped %.2e, dropped pairs %ld\n",
            m0, m1, st.min_value / peak, st.clipped_sum, st.dropped);
     CHECK(peak > 0.0 && isfinite(m1));
+    CHECK(fabs(m1 / m0 - 1.0) <= 0.1);
     free(p);
     gp_spline_plan_free(pl);
     gp_spline_free(s);

@@ -1,23 +1,31 @@
-/* Where the spline scheme's mass gain on the rattle model with s < 1 comes from
- * (docs/SPLINE.md, "Where the mass gain at s < 1 comes from"). Case C4 (SPEC 2.3: alpha
- * 0.05, f0 0.1, f1 0.3, D 0.005, s 0.9, box [-1, 1] x [-1.5, 1.5], start (0, 0.5)) on
- * 40 x 60 cells with dt = T/100, three periods, then one step taken apart:
- *  - the noise quadrature is not the cause: every row's Gauss–Hermite sum is recomputed
- *    with a 200-point midpoint rule in the normal CDF variable u = Phi(z) (which
- *    integrates the jump at an impact onset in z to O(1/200)), and the mass of the step
- *    with the accurate rule must equal the scheme's to within 5% of the step's gain;
- *  - the end cells are: the exactly transported density (the accurate rule at 16 x 240
- *    points per end cell and wall) is integrated over the two end cells x in [-1, -1 + h]
- *    and [1 - h, 1] and set against the integral of the spline through its node values
- *    there; the excess must be 80% .. 120% of the step's gain (measured on 40 x 60 at 3T:
- *    gain 1.50e-5, end cells 1.68e-5, the next cells -1e-6 between them).
- * Both are measurements of the present scheme, not targets: the gain is a known
- * limitation (docs/SPLINE.md). The test fails if the gain disappears (< 1e-6), which is
- * the moment to replace it by a conservation test. */
+/* The spline scheme at the pressed walls of the rattle model with s < 1 (docs/SPLINE.md,
+ * "Walls of the rattle model", "Pressed walls"). Case C4 (SPEC 2.3: alpha 0.05, f0 0.1,
+ * f1 0.3, D 0.005, s 0.9, box [-1, 1] x [-1.5, 1.5], start (0, 0.5)), dt = T/100.
+ *
+ * 1. One step taken apart (40 x 60 and 40 x 240 cells, from 3T, when the force presses on
+ *    the wall x = +1): for every wall node of that wall whose row is the end-cell integral
+ *    (v^2 < 2 |a| h_x), the integral over the end cell [1 - h_x, 1] at its v of the spline
+ *    through the step's node values is set against an independent computation of the
+ *    transported density's integral there: 64 Gauss–Legendre points graded towards the wall
+ *    (8 pieces, each a quarter of the next) and a 200-point midpoint rule in the normal CDF
+ *    variable u = Phi(z) for the noise (which integrates the jump at an impact onset in z to
+ *    O(1/200)), against the scheme's 16 points and Gauss–Hermite rule. They must agree within
+ *    0.5% (measured: at most 0.03%). The wall node's point value, which the scheme took before,
+ *    gives end-cell integrals up to 1.02 (40 x 60) and 1.07 (40 x 240) times the transported
+ *    one in this step (measured); checked to exceed the new rows' error tenfold. A few
+ *    percent per step is enough: the slow particles in the end cell bounce back onto the
+ *    wall within a few steps, so the excess feeds itself and grew exponentially (40 x 240:
+ *    mass 2.27 at 10T, 25.7 at 30T).
+ * 2. Conservation where the point-value rows made the scheme unstable: on 40 x 240 cells
+ *    (h_v = h_x / 4) the mass must stay within 0.5% of 1 up to 10T (measured: 1.0027) and
+ *    change by less than 4e-4 over the tenth period (measured 1.5e-4; the 40 x 60 grid of C4
+ *    gains 1.65e-4 per period in its periodic regime, 80 x 120 loses 1.1e-4, 160 x 240 loses
+ *    5.7e-5: docs/SPLINE.md). */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 
+#include "gearpi/grid.h"
 #include "pi/spline_impl.h"
 #include "testutil.h"
 
@@ -49,27 +57,28 @@ static int back(const gp_spline *s, double ta, double tb, double x, double v, do
     return r == GP_OK;
 }
 
-/* The step's value at (x, v) with the noise integral by an nu-point rule in u = Phi(z);
- * *ok = 0 where the first backward map has no unique past (a wall node at rest). */
-static double accurate_value(const gp_spline *s, const double *c, const double *zq, int nu,
-                             double t0, double dt, double x, double v, int *ok) {
+/* The step's transported density at (x, v) (Strang: half flow back, noise, half flow back,
+ * Liouville Jacobians with 1/s^2 per impact) with the noise integral by an nu-point rule in
+ * u = Phi(z); paths without a unique past or with more than one impact in a half step
+ * contribute 0, as in the scheme. */
+static double transported(const gp_spline *s, const double *c, const double *zq, int nu,
+                          double t0, double dt, double x, double v) {
     double tb = t0 + dt, tm = t0 + 0.5 * dt, sigma = sqrt(s->D * dt), y[2], S[2];
     int imp;
-    *ok = back(s, tb, tm, x, v, y, &imp) && imp <= 1;
-    if (!*ok)
+    if (!back(s, tb, tm, x, v, y, &imp) || imp > 1)
         return 0.0;
     double ja = exp(s->damping * 0.5 * dt) * pow(s->model.restitution, -2.0 * imp), sum = 0.0;
     for (int k = 0; k < nu; k++) {
         int imp2;
         if (!back(s, tm, t0, y[0], y[1] + sigma * zq[k], S, &imp2) || imp2 > 1)
-            continue; /* no unique past: dropped, as the scheme does */
+            continue;
         sum += exp(s->damping * 0.5 * dt) * pow(s->model.restitution, -2.0 * imp2) *
                gp_spline_value(s, c, S[0], S[1]);
     }
     return ja * sum / nu;
 }
 
-int main(void) {
+static gp_spline *c4(int cells_x, int cells_v) {
     gp_model m = {0};
     m.type = GP_MODEL_RATTLE;
     m.omega = 1.0;
@@ -81,25 +90,33 @@ int main(void) {
     gp_spline_opts_default(&o);
     o.flow.rtol = 1e-8; /* the engine's flow tolerances */
     o.flow.atol = 1e-10;
-    gp_spline_box box = {-1.0, 1.0, -1.5, 1.5, 40, 60};
+    gp_spline_box box = {-1.0, 1.0, -1.5, 1.5, cells_x, cells_v};
     gp_spline *s = NULL;
+    gp_error err;
+    if (gp_spline_create(&s, &m, 0.005, &box, &o, &err) != GP_OK)
+        fprintf(stderr, "%s\n", err.message);
+    return s;
+}
+
+static void end_cell_rows(int cells_v) {
+    gp_spline *s = c4(40, cells_v);
     gp_spline_plan *pl = NULL;
     gp_error err;
     const double T = 2.0 * pi, dt = T / 100;
-    CHECK(gp_spline_create(&s, &m, 0.005, &box, &o, &err) == GP_OK);
     CHECK(s && gp_spline_plan_create(&pl, s, 0.0, dt, &err) == GP_OK);
     if (!s || !pl)
-        return gp_test_finish("test_spline_wall_layer");
+        return;
     int n = s->n, ok = 1;
     double *p = malloc((size_t)n * sizeof *p), *pg = malloc((size_t)n * sizeof *pg);
-    double *pa = malloc((size_t)n * sizeof *pa);
     double *work = malloc((size_t)gp_spline_work_size(s) * sizeof *work);
     double *work2 = malloc((size_t)gp_spline_work_size(s) * sizeof *work2);
     gp_spline_gaussian(s, 0.0, 0.5, 0.01, 0.01, p);
     for (int k = 0; k < 300 && ok; k++)
         ok = gp_spline_plan_step(pl, p, &err) == GP_OK;
     CHECK(ok);
-    double t0 = 3.0 * T, m0 = gp_spline_mass(s, p);
+    double t0 = 3.0 * T, h = s->bx.h;
+    double a = gp_model_accel(&s->model, t0 + dt, 1.0, 0.0);
+    CHECK(a > 0.0); /* the force presses on x = +1 */
     gp_spline_op op;
     CHECK(gp_spline_op_build(s, t0, dt, &op, &err) == GP_OK);
     const double *c = gp_spline_coefficients(s, p, work);
@@ -109,55 +126,94 @@ int main(void) {
             sum += op.val[e] * c[op.col[e]];
         pg[i] = sum;
     }
-    double gain = gp_spline_mass(s, pg) - m0;
-    enum { NU = 200 };
-    double zq[NU];
+    const double *cg = gp_spline_coefficients(s, pg, work2);
+    enum { NU = 200, PIECES = 8, NG = 8 };
+    double zq[NU], gx[NG], gw[NG], g4x[4], g4w[4];
     for (int k = 0; k < NU; k++)
         zq[k] = normal_quantile((k + 0.5) / NU);
-    for (int i = 0; i < n; i++) {
-        int good;
-        pa[i] = accurate_value(s, c, zq, NU, t0, dt, s->x[i], s->v[i], &good);
-        if (!good) { /* a wall node at rest: the mean of its neighbours, as the scheme */
-            int a, b;
-            pa[i] = 0.5 * (accurate_value(s, c, zq, NU, t0, dt, s->x[i], s->v[i - s->nx], &a) +
-                           accurate_value(s, c, zq, NU, t0, dt, s->x[i], s->v[i + s->nx], &b));
-        }
-    }
-    double gain_accurate = gp_spline_mass(s, pa) - m0;
-    /* the end cells: exact transported density against the spline through pa */
-    const double *ca = gp_spline_coefficients(s, pa, work2);
-    double h = s->bx.h, hv = s->bv.h, excess = 0.0;
-    enum { NX = 16, NV = 4, NU2 = 64 };
-    double zq2[NU2];
-    for (int k = 0; k < NU2; k++)
-        zq2[k] = normal_quantile((k + 0.5) / NU2);
-    for (int wall = 0; wall < 2; wall++) {
-        double xa = wall ? 1.0 - h : -1.0, exact = 0.0, interp = 0.0;
-        for (int kv = 0; kv < (s->nv - 1) * NV; kv++) {
-            double v = box.v_lo + (kv + 0.5) * hv / NV;
-            for (int kx = 0; kx < NX; kx++) {
-                double x = xa + (kx + 0.5) * h / NX, wgt = (h / NX) * (hv / NV);
-                int good;
-                exact += wgt * accurate_value(s, c, zq2, NU2, t0, dt, x, v, &good);
-                interp += wgt * gp_spline_value(s, ca, x, v);
+    CHECK(gp_gauss_legendre(NG, gx, gw, &err) == GP_OK);
+    CHECK(gp_gauss_legendre(4, g4x, g4w, &err) == GP_OK); /* exact on the cubic end piece */
+    int rows = 0;
+    double worst = 0.0, point_min = INFINITY, point_max = 0.0;
+    for (int iv = 0; iv < s->nv; iv++) {
+        double v = s->v[iv * s->nx];
+        if (!(v * v < 2.0 * a * h))
+            continue;
+        double exact = 0.0, spline = 0.0;
+        for (int q = 0; q < PIECES; q++) { /* d from the wall in [h 4^(q-8), h 4^(q-7)] */
+            double hi = h * pow(4.0, q + 1 - PIECES), lo = q == 0 ? 0.0 : hi / 4.0;
+            for (int g = 0; g < NG; g++) {
+                double d = 0.5 * (lo + hi) + 0.5 * (hi - lo) * gx[g];
+                exact += 0.5 * (hi - lo) * gw[g] * transported(s, c, zq, NU, t0, dt, 1.0 - d, v);
             }
         }
-        excess += interp - exact;
+        for (int g = 0; g < 4; g++)
+            spline += 0.5 * h * g4w[g] * gp_spline_value(s, cg, 1.0 - 0.5 * h * (1.0 + g4x[g]), v);
+        int iw = iv * s->nx + s->nx - 1;
+        /* the wall node's point value instead (nodes at rest: the mean of the neighbours') */
+        double pv = v == 0.0 ? 0.5 * (transported(s, c, zq, NU, t0, dt, 1.0, -s->bv.h) +
+                                      transported(s, c, zq, NU, t0, dt, 1.0, s->bv.h))
+                             : transported(s, c, zq, NU, t0, dt, 1.0, v);
+        double point = spline + s->wall_om[0] * (pv - pg[iw]);
+        printf("  v = %+.3f: end cell, transported %.6e, spline %.6e (%+.2f%%); with the "
+               "point value %.6e (x %.2f)\n",
+               v, exact, spline, 100.0 * (spline / exact - 1.0), point, point / exact);
+        worst = fmax(worst, fabs(spline / exact - 1.0));
+        point_min = fmin(point_min, point / exact);
+        point_max = fmax(point_max, point / exact);
+        rows++;
     }
-    printf("C4, 40 x 60 cells, T/100, step from 3T: mass %.9f, gain of the step %.3e (with a "
-           "%d-point rule in Phi(z): %.3e); spline minus exact over the two end cells %.3e "
-           "(%.0f%% of the gain)\n",
-           m0, gain, NU, gain_accurate, excess, 100.0 * excess / gain);
-    CHECK(gain > 1e-6); /* the known gain (docs/SPLINE.md): still there */
-    CHECK(fabs(gain_accurate - gain) <= 0.05 * fabs(gain)); /* not the noise quadrature */
-    CHECK(excess >= 0.8 * gain && excess <= 1.2 * gain);  /* the end cells */
+    printf("C4, 40 x %d cells, step from 3T (a = %.4f at x = 1): %d pressed wall rows, largest "
+           "end-cell error %.2f%%, point values %.2f .. %.2f times the transported integral\n",
+           cells_v, a, rows, 100.0 * worst, point_min, point_max);
+    CHECK(rows >= 3);
+    CHECK(worst <= 5e-3);
+    CHECK(point_max - 1.0 > 10.0 * worst);
     gp_spline_op_free(&op);
     free(p);
     free(pg);
-    free(pa);
     free(work);
     free(work2);
     gp_spline_plan_free(pl);
     gp_spline_free(s);
+}
+
+static void conservation(void) {
+    gp_spline *s = c4(40, 240);
+    gp_spline_plan *pl = NULL;
+    gp_error err;
+    const double T = 2.0 * pi, dt = T / 100;
+    CHECK(s && gp_spline_plan_create(&pl, s, 0.0, dt, &err) == GP_OK);
+    if (!s || !pl)
+        return;
+    double *p = malloc((size_t)s->n * sizeof *p), m9 = 0.0;
+    gp_spline_gaussian(s, 0.0, 0.5, 0.01, 0.01, p);
+    double m0 = gp_spline_mass(s, p), worst = 0.0;
+    int ok = 1;
+    for (int k = 1; k <= 1000 && ok; k++) {
+        ok = gp_spline_plan_step(pl, p, &err) == GP_OK;
+        double m = gp_spline_mass(s, p) / m0;
+        worst = fmax(worst, fabs(m - 1.0));
+        if (k == 900)
+            m9 = m;
+    }
+    CHECK(ok);
+    double m10 = gp_spline_mass(s, p) / m0;
+    gp_spline_stats st;
+    gp_spline_plan_stats(pl, &st);
+    printf("C4, 40 x 240 cells, T/100: mass %.6f at 9T, %.6f at 10T (largest |m - 1| %.2e), "
+           "clipped %.2e, dropped pairs %ld\n",
+           m9, m10, worst, st.clipped_sum, st.dropped);
+    CHECK(worst <= 5e-3);
+    CHECK(fabs(m10 - m9) <= 4e-4);
+    free(p);
+    gp_spline_plan_free(pl);
+    gp_spline_free(s);
+}
+
+int main(void) {
+    end_cell_rows(60);
+    end_cell_rows(240);
+    conservation();
     return gp_test_finish("test_spline_wall_layer");
 }
