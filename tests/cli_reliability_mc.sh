@@ -5,7 +5,8 @@
 # counting window is T/100 (the same rates as mc.rate_window = T/100, others with T/6); with [reliability] absorb = x<-1 the survival has one row per PI step,
 # starts at 1, never rises, adds up with the first-passage density to 1, no sample is left
 # in x < -1 at the outputs, and the survival is the same for 1 and 2 threads; a
-# checkpointed run says it does not count, and refuses to absorb.
+# checkpointed run counts and absorbs as one without checkpoints (the stop and resume
+# itself: cli_checkpoint_reliability.sh).
 set -u
 : "${GEARPI:?}" "${GP_SOURCE_DIR:?}" "${GP_BUILD_DIR:?}"
 tmp=$(mktemp -d "$GP_BUILD_DIR/cli_reliability_mc.XXXXXX")
@@ -61,10 +62,12 @@ echo "$surv" | awk -F, 'NR == 2 { s0 = $2; prev = $2; t = $1; if ($2 < 0.999999)
 
 "$GEARPI" mc "$CASE" -o "$tmp/c.h5" "${SMALL[@]}" --checkpoint "$tmp/c.ckpt" 2>"$tmp/c.err" && ok ||
   bad "checkpointed run: $(cat "$tmp/c.err")"
-grep -q "no reliability counts" "$tmp/c.err" && ok || bad "no note: $(cat "$tmp/c.err")"
-"$GEARPI" mc "$CASE" -o "$tmp/d.h5" "${SMALL[@]}" "${ABS[@]}" --checkpoint "$tmp/d.ckpt" 2>"$tmp/d.err"
-[ $? -eq 1 ] && grep -q "checkpoint" "$tmp/d.err" && [ ! -e "$tmp/d.h5" ] && ok ||
-  bad "absorbing with a checkpoint: $(cat "$tmp/d.err")"
+grep -q "no reliability counts" "$tmp/c.err" && bad "checkpointed run without counts" || ok
+"$GEARPI" mc "$CASE" -o "$tmp/d.h5" "${SMALL[@]}" "${ABS[@]}" --checkpoint "$tmp/d.ckpt" 2>"$tmp/d.err" &&
+  ok || bad "absorbing with a checkpoint: $(cat "$tmp/d.err")"
+cmp -s <("$GEARPI" export "$tmp/s1.h5" --what survival --se) \
+  <("$GEARPI" export "$tmp/d.h5" --what survival --se) && ok ||
+  bad "survival of the checkpointed run differs"
 
 echo "cli_reliability_mc: $checks checks, $fails failed"
 [ "$fails" -eq 0 ]

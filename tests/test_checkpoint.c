@@ -351,6 +351,88 @@ static void test_mc_resume(void) {
     unlink(path);
 }
 
+/* Reliability counts and first passage carried by the checkpoint: a run stopped and resumed
+ * gives the same counts, rates, speed densities, period averages, survival and first-passage
+ * density, bit for bit (memcmp), as one never stopped; a checkpoint without the counts is
+ * refused by a run that counts. The absorbing region x < 0.5 lies in the gap, so that many
+ * samples are absorbed (after a separation) within the 2T of the run. */
+static int same_reliability(const gp_result *a, const gp_result *b) {
+    int same = a->n_frames == b->n_frames && a->has_reliability && b->has_reliability &&
+               a->has_period_reliability == b->has_period_reliability &&
+               a->n_survival == b->n_survival && a->n_survival > 0;
+    for (int i = 0; same && i < a->n_frames; i++) {
+        const gp_frame *f = &a->frames[i], *g = &b->frames[i];
+        same = !memcmp(&f->reliability, &g->reliability, sizeof f->reliability) &&
+               !memcmp(&f->reliability_se, &g->reliability_se, sizeof f->reliability_se) &&
+               f->impact_speed && g->impact_speed &&
+               !memcmp(f->impact_speed, g->impact_speed, GP_IMPACT_BINS * sizeof(double)) &&
+               !memcmp(f->impact_speed_hi, g->impact_speed_hi, GP_IMPACT_BINS * sizeof(double));
+    }
+    size_t ns = (size_t)a->n_survival * sizeof(double);
+    return same &&
+           !memcmp(&a->period_reliability, &b->period_reliability,
+                   sizeof a->period_reliability) &&
+           !memcmp(&a->period_reliability_se, &b->period_reliability_se,
+                   sizeof a->period_reliability_se) &&
+           !memcmp(a->survival, b->survival, ns) && !memcmp(a->survival_se, b->survival_se, ns) &&
+           !memcmp(a->first_passage, b->first_passage, ns) &&
+           !memcmp(a->first_passage_se, b->first_passage_se, ns);
+}
+
+static void test_mc_resume_reliability(void) {
+    char path[128];
+    path_in_dir(path, sizeof path, "mcrel.ckpt");
+    double out[2];
+    gp_mc_opts o;
+    mc_c3a(&o, out);
+    o.reliability = 1;
+    o.absorb = (gp_absorb){1, 1, 0.5};
+    o.record_dt = out[0] / 10;
+    gp_error err;
+    gp_result full, part, done;
+    CHECK(gp_mc_run(&o, &full, NULL, &err) == GP_OK);
+    double absorbed = full.n_survival > 0 ? 1.0 - full.survival[full.n_survival - 1] : 0.0;
+    CHECK(absorbed > 0.05 && full.period_reliability.rate_separation > 0.0);
+    gp_mc_opts s = o;
+    stopper st = {7};
+    s.progress.fn = stop_at;
+    s.progress.ctx = &st;
+    saver sv = {path, "mc case", 0, -1};
+    s.snapshot = save_mc;
+    s.snapshot_ctx = &sv;
+    s.snapshot_every = 3;
+    CHECK(gp_mc_run(&s, &part, NULL, &err) == GP_ERR_INTERRUPTED);
+    gp_checkpoint f;
+    CHECK(gp_checkpoint_read(path, &f, &err) == GP_OK);
+    CHECK(f.mc.n_tally_sums > 0 && f.mc.n_tally_counts > 0);
+    gp_mc_opts r = o;
+    r.threads = 1;
+    r.resume = &f.mc;
+    CHECK(gp_mc_run(&r, &done, NULL, &err) == GP_OK);
+    int same = same_reliability(&full, &done);
+    CHECK(same);
+    printf("  mc reliability and survival: stopped after %ld of 21 blocks, resumed: %s "
+           "(absorbed %.4f by 2T, separations %.4g per unit time over the last period)\n",
+           f.mc.blocks_done, same ? "bit-identical" : "DIFFERENT", absorbed,
+           full.period_reliability.rate_separation);
+    gp_result_free(&done);
+    /* a checkpoint without the counts does not resume a run that counts */
+    long keep = f.mc.n_tally_sums;
+    f.mc.n_tally_sums = 0;
+    CHECK(gp_mc_run(&r, &done, NULL, &err) == GP_ERR_INVALID);
+    CHECK(strstr(err.message, "reliability counts") != NULL);
+    f.mc.n_tally_sums = keep;
+    /* nor one with counts a run without them */
+    gp_mc_opts plain = o;
+    plain.reliability = 0;
+    plain.absorb.active = 0;
+    plain.resume = &f.mc;
+    CHECK(gp_mc_run(&plain, &done, NULL, &err) == GP_ERR_INVALID);
+    gp_checkpoint_free(&f);
+    gp_result_free(&full);
+    unlink(path);
+}
+
 /* ---- the file ------------------------------------------------------------------------ */
 
 static void test_file_round_trip(void) {
@@ -370,7 +452,7 @@ static void test_file_round_trip(void) {
     strcpy(ck.version, "9.9.9-test");
     ck.case_text = "[model]\nline two\n";
     ck.mc = (gp_mc_snapshot){123456, 2, 3, 3, 2, 8, next, hist, sums,
-                             {1, 2, 3, 4, 5, 6, 7, 9000000000L}};
+                             {1, 2, 3, 4, 5, 6, 7, 9000000000L}, 0, NULL, 0, NULL};
     gp_error err;
     CHECK(gp_checkpoint_write(path, &ck, &err) == GP_OK);
     gp_checkpoint b;
@@ -467,6 +549,7 @@ int main(void) {
     test_pi_resume();
     test_pi_resume_mismatch();
     test_mc_resume();
+    test_mc_resume_reliability();
     test_file_round_trip();
     rmdir(dir);
     return gp_test_finish("test_checkpoint");

@@ -42,6 +42,13 @@ typedef struct gp_mc_snapshot {
                                  the chunk's counts, shift and power sums (accumulate.h);
                                  written and read back as they are */
     long counts[GP_MC_SNAPSHOT_COUNTS]; /* event counters so far */
+    /* Reliability counts and survival (gp_mc_opts.reliability or absorb; src/mc/tally.c) of
+     * the finished blocks: the per-chunk sums and the integer counters (impact-speed
+     * histograms, survival records), as they are; 0 and NULL in a run without them. */
+    long n_tally_sums;
+    double *tally_sums;
+    long n_tally_counts;
+    unsigned long long *tally_counts;
 } gp_mc_snapshot;
 
 /* Called by gp_mc_run with its state; the snapshot belongs to the run and is valid during
@@ -87,7 +94,8 @@ typedef struct gp_mc_opts {
      * window (t - rate_window, t] of every output time t and over the last whole period of
      * the run (T rounded to whole steps), and fill gp_frame.reliability, impact_speed(_hi)
      * and gp_result.period_reliability, with per-sample standard errors. Counting does not
-     * change the paths. Not with snapshot or resume (the checkpoint does not hold it). */
+     * change the paths. Snapshots hold the counts (and the survival): a resumed run counts
+     * the same bits as one never stopped. */
     int reliability;
     double rate_window; /* > 0, rounded to whole steps (at least one); 0: T/12 */
     /* First passage: a sample entering absorb's region is absorbed (no statistic counts it

@@ -55,7 +55,8 @@ static void usage(FILE *out) {
             "enough to give the instantaneous rate), and over the last whole period: rates, mean impact speeds and speed\n"
             "densities with per-sample standard errors (docs/RELIABILITY.md). With\n"
             "[reliability] absorb (e.g. x<-1) a sample entering the region is absorbed: the\n"
-            "survival and the first-passage density every [time] dt. Not with --checkpoint.\n"
+            "survival and the first-passage density every [time] dt. A checkpoint holds the\n"
+            "counts: a resumed run gives the same numbers as one never stopped.\n"
             "\n"
             "Random numbers: Philox4x32-10 keyed by [mc] seed with counter (step, sample):\n"
             "the same seed gives the same result, bit for bit, with any number of threads.\n"
@@ -292,11 +293,7 @@ int gp_cmd_mc(int argc, char **argv) {
     gp_error_clear(&err);
     gp_cli_checkpointer cp;
     gp_cli_checkpointer_init(&cp, CMD, ckpath, cs.text);
-    if (ckpath) {
-        if (!quiet && !dry)
-            fprintf(stderr, "gearpi " CMD ": note: a checkpointed run has no reliability "
-                            "counts (the checkpoint does not hold them)\n");
-        o.reliability = 0; /* a checkpointed run cannot count (mc.h) */
+    if (ckpath) { /* the checkpoint holds the reliability counts and survival too (mc.h) */
         o.snapshot = write_checkpoint;
         o.snapshot_ctx = &cp;
         o.snapshot_every = every ? every : 16;

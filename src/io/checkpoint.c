@@ -39,6 +39,8 @@ void gp_checkpoint_free(gp_checkpoint *ck) {
     free(ck->mc.next_block);
     free(ck->mc.hist);
     free(ck->mc.sums);
+    free(ck->mc.tally_sums);
+    free(ck->mc.tally_counts);
     memset(ck, 0, sizeof *ck);
 }
 

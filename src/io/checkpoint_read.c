@@ -340,6 +340,15 @@ static void read_mc(reader *rd, hid_t file, gp_mc_snapshot *s) {
     for (int k = 0; !rd->failed && k < GP_MC_SNAPSHOT_COUNTS; k++)
         if (s->counts[k] < 0)
             rfail(rd, GP_ERR_IO, "event count %d is negative", k);
+    if (!rd->failed && g >= 0 && H5Aexists(g, "n_tally_sums") > 0) { /* optional */
+        s->n_tally_sums = attr_i64(rd, g, "n_tally_sums", 0, 1L << 40);
+        s->n_tally_counts = attr_i64(rd, g, "n_tally_counts", 0, 1L << 40);
+        if (!rd->failed && s->n_tally_sums > 0)
+            s->tally_sums = dset_f64(rd, g, "tally_sums", (hsize_t)s->n_tally_sums);
+        if (!rd->failed && s->n_tally_counts > 0)
+            s->tally_counts = dset(rd, g, "tally_counts", H5T_INTEGER, H5T_NATIVE_ULLONG,
+                                   sizeof *s->tally_counts, (hsize_t)s->n_tally_counts);
+    }
     for (hsize_t i = 0; !rd->failed && i < n_hist; i++)
         if (s->hist[i] > (unsigned long long)s->samples)
             rfail(rd, GP_ERR_IO, "bin count %llu (entry %llu of 'hist') exceeds the %ld samples",

@@ -149,7 +149,9 @@ static gp_status check_pi(const gp_pi_snapshot *s, const char *path, gp_error *e
 
 static gp_status check_mc(const gp_mc_snapshot *s, const char *path, gp_error *err) {
     if (s->samples < 1 || s->n_output < 1 || s->n_chunks < 1 || s->nx < 1 || s->nv < 1 ||
-        s->blocks_done < 0 || !s->next_block || !s->hist || !s->sums)
+        s->blocks_done < 0 || !s->next_block || !s->hist || !s->sums || s->n_tally_sums < 0 ||
+        s->n_tally_counts < 0 || (s->n_tally_sums > 0 && !s->tally_sums) ||
+        (s->n_tally_counts > 0 && !s->tally_counts))
         return gp_error_set(err, GP_ERR_INVALID,
                             "cannot write checkpoint '%s': inconsistent Monte Carlo state "
                             "(%ld samples, %d outputs, %d chunks)",
@@ -233,6 +235,13 @@ static void write_mc(writer *w, hid_t file, const gp_mc_snapshot *s) {
     dset(w, g, "hist", H5T_STD_U64LE, H5T_NATIVE_ULLONG, n_hist, s->hist);
     dset_f64(w, g, "sums", n_sums, s->sums);
     dset_i64(w, g, "counts", GP_MC_SNAPSHOT_COUNTS, s->counts);
+    if (s->n_tally_sums > 0 || s->n_tally_counts > 0) { /* reliability counts (optional) */
+        attr_i64(w, g, "n_tally_sums", s->n_tally_sums);
+        attr_i64(w, g, "n_tally_counts", s->n_tally_counts);
+        dset_f64(w, g, "tally_sums", (size_t)s->n_tally_sums, s->tally_sums);
+        dset(w, g, "tally_counts", H5T_STD_U64LE, H5T_NATIVE_ULLONG, (size_t)s->n_tally_counts,
+             s->tally_counts);
+    }
     if (g >= 0 && H5Gclose(g) < 0)
         fail(w, GP_ERR_IO, "group", "mc (closing)");
 }

@@ -140,10 +140,6 @@ static gp_status setup(const gp_mc_opts *o, gp_mc_ctx *c, gp_error *err) {
         return gp_error_set(err, GP_ERR_INVALID, "mc: the absorbing level is not finite");
     if (gp_absorb_check(&o->absorb, m, err) != GP_OK)
         return gp_error_prefix(err, "mc");
-    if ((o->reliability || o->absorb.active) && (o->snapshot || o->resume))
-        return gp_error_set(err, GP_ERR_INVALID,
-                            "mc: reliability counts and first passage cannot be checkpointed "
-                            "(the checkpoint does not hold them): run without checkpoints");
     if (m->type == GP_MODEL_RATTLE && !(fabs(o->mean[0]) <= 1.0))
         return gp_error_set(err, GP_ERR_INVALID,
                             "mc: rattle model: initial mean x = %g lies outside the gap [-1, 1]",
@@ -689,8 +685,8 @@ static long chunk_begin(long ch, long nblocks, int nchunks) { return ch * nblock
 
 /* Load a snapshot into the accumulators, next[] and *done (checking that it is this run's). */
 static gp_status resume_from(const gp_mc_snapshot *s, const gp_mc_opts *o, long nblocks,
-                             int nchunks, gp_mc_acc *acc, long *next, long *done,
-                             gp_mc_counts *counts, gp_error *err) {
+                             int nchunks, gp_mc_acc *acc, gp_mc_tally *tally, long *next,
+                             long *done, gp_mc_counts *counts, gp_error *err) {
     if (s->samples != o->samples || s->n_output != o->n_output || s->n_chunks != nchunks ||
         s->nx != o->display.nx || s->nv != o->display.nv || !s->next_block || !s->hist ||
         !s->sums)
@@ -729,13 +725,20 @@ static gp_status resume_from(const gp_mc_snapshot *s, const gp_mc_opts *o, long 
             return gp_error_set(err, GP_ERR_INVALID, "mc: cannot resume: event count %d is %ld",
                                 k, s->counts[k]);
     counts_get(s->counts, counts);
+    if (tally) /* reliability counts and survival (tally.c) */
+        return gp_mc_tally_load(tally, o->samples, s->n_tally_sums, s->tally_sums,
+                                s->n_tally_counts, s->tally_counts, err);
+    if (s->n_tally_sums || s->n_tally_counts)
+        return gp_error_set(err, GP_ERR_INVALID,
+                            "mc: cannot resume: the state has reliability counts, this run "
+                            "counts none");
     return GP_OK;
 }
 
 /* Hand the state of the finished blocks to the caller's snapshot function. */
-static gp_status take_snapshot(const gp_mc_opts *o, const gp_mc_acc *acc, int nchunks,
-                               long *next, long done, const gp_mc_counts *total,
-                               gp_error *err) {
+static gp_status take_snapshot(const gp_mc_opts *o, const gp_mc_acc *acc,
+                               const gp_mc_tally *tally, int nchunks, long *next, long done,
+                               const gp_mc_counts *total, gp_error *err) {
     size_t n_hist = (size_t)o->n_output * acc->n_bins;
     size_t n_rec = (size_t)o->n_output * (size_t)nchunks;
     gp_mc_snapshot s;
@@ -749,11 +752,21 @@ static gp_status take_snapshot(const gp_mc_opts *o, const gp_mc_acc *acc, int nc
     s.next_block = next;
     s.hist = malloc((n_hist ? n_hist : 1) * sizeof *s.hist);
     s.sums = malloc(n_rec * GP_MC_SNAPSHOT_RECORD * sizeof *s.sums);
-    if (!s.hist || !s.sums) {
+    if (tally) {
+        gp_mc_tally_sizes(tally, &s.n_tally_sums, &s.n_tally_counts);
+        s.tally_sums = malloc((size_t)(s.n_tally_sums ? s.n_tally_sums : 1) * sizeof *s.tally_sums);
+        s.tally_counts =
+            malloc((size_t)(s.n_tally_counts ? s.n_tally_counts : 1) * sizeof *s.tally_counts);
+    }
+    if (!s.hist || !s.sums || (tally && (!s.tally_sums || !s.tally_counts))) {
         free(s.hist);
         free(s.sums);
+        free(s.tally_sums);
+        free(s.tally_counts);
         return gp_error_set(err, GP_ERR_NOMEM, "mc: out of memory for a snapshot");
     }
+    if (tally)
+        gp_mc_tally_save(tally, s.tally_sums, s.tally_counts);
     for (size_t i = 0; i < n_hist; i++)
         s.hist[i] = (unsigned long long)acc->hist[i];
     for (size_t i = 0; i < n_rec; i++)
@@ -762,6 +775,8 @@ static gp_status take_snapshot(const gp_mc_opts *o, const gp_mc_acc *acc, int nc
     gp_status st = o->snapshot(o->snapshot_ctx, &s, err);
     free(s.hist);
     free(s.sums);
+    free(s.tally_sums);
+    free(s.tally_counts);
     return st;
 }
 
@@ -921,7 +936,8 @@ gp_status gp_mc_run(const gp_mc_opts *o, gp_result *r, gp_mc_stats *stats, gp_er
         for (int ch = 0; ch < nchunks; ch++)
             next[ch] = chunk_begin(ch, nblocks, nchunks);
         if (o->resume)
-            st = resume_from(o->resume, o, nblocks, nchunks, &acc, next, &done, &total, err);
+            st = resume_from(o->resume, o, nblocks, nchunks, &acc, with_rel ? &tally : NULL, next,
+                             &done, &total, err);
     }
     if (!ok || st != GP_OK) {
         for (int i = 0; works && i < threads; i++)
@@ -997,7 +1013,8 @@ gp_status gp_mc_run(const gp_mc_opts *o, gp_result *r, gp_mc_stats *stats, gp_er
         for (int i = 0; i < threads; i++)
             add_counts(&sofar, &counts[i]);
         if (o->snapshot && (stop || (o->snapshot_every > 0 && done < nblocks)))
-            st = take_snapshot(o, &acc, nchunks, next, done, &sofar, err);
+            st = take_snapshot(o, &acc, with_rel ? &tally : NULL, nchunks, next, done, &sofar,
+                               err);
     }
     for (int i = 0; i < threads; i++) {
         add_counts(&total, &counts[i]);

@@ -366,3 +366,69 @@ void gp_mc_tally_fill(const gp_mc_tally *t, int w, long samples, double h, int r
             out[b] = (double)hist[b] / ((double)total * width);
     }
 }
+
+/* ---- checkpoints --------------------------------------------------------------------- */
+
+#define CHUNK_DOUBLES (2 * GP_MC_TQ + GP_MC_N_SPEED)
+
+void gp_mc_tally_sizes(const gp_mc_tally *t, long *n_sums, long *n_counts) {
+    *n_sums = (long)t->n_win * t->n_chunks * CHUNK_DOUBLES;
+    *n_counts = (long)t->n_win * GP_MC_N_SPEED * GP_IMPACT_BINS + 2L * t->n_rec;
+}
+
+void gp_mc_tally_save(const gp_mc_tally *t, double *sums, unsigned long long *counts) {
+    long n = (long)t->n_win * t->n_chunks;
+    for (long i = 0; i < n; i++) {
+        const gp_mc_tally_chunk *c = &t->chunks[i];
+        double *d = sums + i * CHUNK_DOUBLES;
+        memcpy(d, c->sum, sizeof c->sum);
+        memcpy(d + GP_MC_TQ, c->sq, sizeof c->sq);
+        memcpy(d + 2 * GP_MC_TQ, c->cross, sizeof c->cross);
+    }
+    long nh = (long)t->n_win * GP_MC_N_SPEED * GP_IMPACT_BINS;
+    for (long i = 0; i < nh; i++)
+        counts[i] = t->speed_hist[i];
+    for (int r = 0; r < t->n_rec; r++) {
+        counts[nh + r] = t->alive[r];
+        counts[nh + t->n_rec + r] = t->absorbed[r];
+    }
+}
+
+gp_status gp_mc_tally_load(gp_mc_tally *t, long samples, long n_sums, const double *sums,
+                           long n_counts, const unsigned long long *counts, gp_error *err) {
+    long want_sums, want_counts;
+    gp_mc_tally_sizes(t, &want_sums, &want_counts);
+    if (n_sums != want_sums || n_counts != want_counts || (want_sums && !sums) ||
+        (want_counts && !counts))
+        return gp_error_set(err, GP_ERR_INVALID,
+                            "mc: cannot resume: the reliability counts hold %ld sums and %ld "
+                            "counters; this run has %ld and %ld (a checkpoint of a run with other "
+                            "outputs, records or absorbing region)",
+                            n_sums, n_counts, want_sums, want_counts);
+    for (long i = 0; i < n_sums; i++)
+        if (!isfinite(sums[i]))
+            return gp_error_set(err, GP_ERR_INVALID,
+                                "mc: cannot resume: reliability sum %ld is not finite", i);
+    long nh = (long)t->n_win * GP_MC_N_SPEED * GP_IMPACT_BINS;
+    for (long i = nh; i < n_counts; i++)
+        if (counts[i] > (unsigned long long)samples)
+            return gp_error_set(err, GP_ERR_INVALID,
+                                "mc: cannot resume: survival count %ld is %llu, above the %ld "
+                                "samples",
+                                i - nh, counts[i], samples);
+    long n = (long)t->n_win * t->n_chunks;
+    for (long i = 0; i < n; i++) {
+        gp_mc_tally_chunk *c = &t->chunks[i];
+        const double *d = sums + i * CHUNK_DOUBLES;
+        memcpy(c->sum, d, sizeof c->sum);
+        memcpy(c->sq, d + GP_MC_TQ, sizeof c->sq);
+        memcpy(c->cross, d + 2 * GP_MC_TQ, sizeof c->cross);
+    }
+    for (long i = 0; i < nh; i++)
+        t->speed_hist[i] = counts[i];
+    for (int r = 0; r < t->n_rec; r++) {
+        t->alive[r] = counts[nh + r];
+        t->absorbed[r] = counts[nh + t->n_rec + r];
+    }
+    return GP_OK;
+}

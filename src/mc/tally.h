@@ -120,4 +120,14 @@ void gp_mc_tally_step_end(gp_mc_tally_block *b, gp_mc_tally *t, long k, int chun
 void gp_mc_tally_fill(const gp_mc_tally *t, int w, long samples, double h, int rattle,
                       gp_reliability *r, gp_reliability *se, double *lo, double *hi);
 
+/* Checkpoints: the state of the finished blocks, as doubles (the chunk sums, window by
+ * window) and integers (the speed histograms, then alive and absorbed of the survival
+ * records): gp_mc_tally_sizes gives their counts, save copies them out (arrays of those
+ * sizes), load puts them back into a tally made alike (GP_ERR_INVALID, with the reason, for
+ * other sizes, a sum that is not finite or a survival count above samples). */
+void gp_mc_tally_sizes(const gp_mc_tally *t, long *n_sums, long *n_counts);
+void gp_mc_tally_save(const gp_mc_tally *t, double *sums, unsigned long long *counts);
+gp_status gp_mc_tally_load(gp_mc_tally *t, long samples, long n_sums, const double *sums,
+                           long n_counts, const unsigned long long *counts, gp_error *err);
+
 #endif
