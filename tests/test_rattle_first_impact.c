@@ -10,13 +10,12 @@
  *     (gp_mc_run, 1e5 samples, T/400, the impact located by the event path) at the records
  *     every T/20: |MC - PI(80 x 120)| <= 4 se (at least 3/N) + |PI(80 x 120) - PI(40 x 60)| +
  *     |PI(T/200) - PI(T/100)| (40 x 60) + the scheme's own mass error |mass - 1| of the run
- *     without absorption (40 x 60: C4's spline PI gains up to 3e-3 of mass at the walls by
- *     3T), for the wall +1 up to 1T and the wall -1 up to 3T. Measured: largest |MC - PI| /
- *     tolerance 0.46 (+1) and 0.60 (-1); at 3T (wall -1) MC 0.1442 +- 0.0011, PI 0.1494. The
- *     MC's own step bias is not in the tolerance: S(2.5T) is 0.1692 at T/200 and 0.1670 at
- *     T/1000 (2e5 samples), moving away from the PI's 0.1723 as the MC step falls: after the
- *     second burst of impacts on -1 the PI survives 3-4% more than the MC, inside the
- *     tolerance only through its mass-error term (docs/RELIABILITY.md).
+ *     without absorption (40 x 60: C4's spline PI changes its mass by up to 2e-3 by 3T), for
+ *     the wall +1 up to 1T and the wall -1 up to 3T. Measured: largest |MC - PI| / tolerance
+ *     0.46 (+1) and 0.59 (-1); on -1 at 2.5T and 3T, PI 0.16875 and 0.14613 against MC
+ *     0.16616 +- 0.00118 and 0.14420 +- 0.00111 (2.2 and 1.7 se; with the seed 1, 0.16822 and
+ *     0.14603). The MC's own step bias is not in the tolerance: S(2.5T) is 0.1692 at T/200
+ *     and 0.1670 at T/1000 (2e5 samples, 1 se 0.0008).
  * (b) The first-passage density integrates to the absorbed probability: survival +
  *     absorbed = the start mass to 1e-12 (the absorbed mass of a step is its loss of mass).
  * (c) A level beyond a wall is refused by both (GP_ERR_INVALID), and so is a first impact
