@@ -59,8 +59,7 @@ mkdir -p "$out/mcref" || exit 2
 # put 2 x 2 Gauss-Legendre points in each cell, the spline scheme one node on each cell
 # corner: a spline run on twice the cells per axis has about as many points as a source
 # run (the equal-points pairs of the report). The finest spline run of a case is the
-# noise-free yardstick of grid convergence; for C4 it is the finest that keeps
-# h_x <= h_v / 2 (docs/SPLINE.md: the rattle walls with s < 1 need it).
+# noise-free yardstick of grid convergence.
 declare -A ini time_end box_x box_v disp_x disp_v runs finest
 ini[c3a]=$ex/c3a.ini; ini[c3b]=$ex/c3b.ini; ini[c4]=$ex/c4.ini
 box_x[c3a]=-1.8,3.2; box_v[c3a]=-1.8,1.8; box_x[c3b]=-1.8,3.2; box_v[c3b]=-1.8,1.8
@@ -81,7 +80,7 @@ else
   runs[c4]="degenerate 20 30 100;degenerate 40 60 100;degenerate 80 120 100"
   runs[c4]+=";spline 20 30 100;spline 40 60 100;spline 80 60 100;spline 80 120 100;spline 160 120 100"
   runs[c4]+=";spline 160 240 100;spline 80 60 200"
-  finest[c3a]="spline 200 144 12"; finest[c3b]=${finest[c3a]}; finest[c4]="spline 160 120 100"
+  finest[c3a]="spline 200 144 12"; finest[c3b]=${finest[c3a]}; finest[c4]="spline 160 240 100"
 fi
 
 # ---- helpers -------------------------------------------------------------------------------
@@ -342,9 +341,10 @@ Where a spline run is not the closer one: on the coarsest grids it has about a q
 of the source scheme's points (cell corners against 2 x 2 Gauss points per cell; the
 equal-points table compares like with like); "mixed" verdicts (spline closer in L1,
 farther in KS) come from the spline run's change of mass, which shows in the KS of the
-marginals (a deficit or gain d gives KS >= d; column "mass end"); and C4's spline runs
-gain mass at the walls, the more the finer h_v is against h_x (docs/SPLINE.md, "Where
-the mass gain at s < 1 comes from"; h_x <= h_v / 2 avoids most of it).
+marginals (a deficit or gain d gives KS >= d; column "mass end"). C4's spline runs
+keep their mass at the pressed walls through end-cell rows (docs/SPLINE.md, "Walls of the
+rattle model", pressed walls); without them they gained 2-14% by 30T, the more the finer
+h_v was against h_x.
 EOF
 cat <<EOF
 
@@ -391,8 +391,7 @@ averages (the MC histogram; the PI density's display frame). Columns:
 - **wall, CPU**: seconds of the whole \`gearpi pi\` run on one thread, planning of the
   operators included (**plan**: its wall seconds). The machine was shared: CPU seconds
   are the better guide to cost.
-- **L1 fine**: L1 distance to the finest spline run of the case (C4: the finest with
-  h_x <= h_v / 2). No MC noise: grid convergence at the same step, not accuracy.
+- **L1 fine**: L1 distance to the finest spline run of the case. No MC noise: grid convergence at the same step, not accuracy.
 - **points**: the density's points: 4 Gauss points per cell (source schemes) or the
   (cells_x + 1)(cells_v + 1) cell corners (spline).
 EOF
