@@ -26,7 +26,17 @@
  *     to the quasi-stationary ratio, the transient decaying like (|lambda_2|/lambda_1)^k,
  *     tolerance 10 start_residual (|lambda_2|/lambda_1)^39 + 1e-8. A run started from the
  *     quasi-stationary density (gp_pi_run_prepared) has S(kT) = ratio^k to k times its
- *     residual, and one application of gp_pi_apply_period leaves the region empty. */
+ *     residual, and one application of gp_pi_apply_period leaves the region empty.
+ * (d) The rattle model's first impact (C4, s = 0.9, x < -1: the first impact on the wall
+ *     x = -1, absorbed inside the spline's steps, no point beyond the wall): the survival
+ *     per period decays fast (lambda_1 = 0.596) and the transient slowly in comparison
+ *     (|lambda_2| / lambda_1 = 0.44), so the survivors are not settled before the MC has
+ *     few left: the same maximum-likelihood estimate over the periods 3..8 is made of the
+ *     MC survival (5e4 samples, T/200) and of the spline PI's survival stepped from the
+ *     initial density (40 x 60 and 60 x 90 cells, T/100), tolerance 4 se + the grid change +
+ *     the scheme's mass change per period without absorption (C4's spline PI does not
+ *     conserve mass exactly at the walls); and the PI's stepped S(8T)/S(7T) must approach
+ *     the quasi-stationary survival per period within 10 r_0 (|lambda_2|/lambda_1)^7. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -297,11 +307,135 @@ static void test_stepping(const qs *coarse) {
     gp_pi_free(pi);
 }
 
+/* ---- (d) the rattle model ----------------------------------------------------------- */
+
+static gp_model c4(void) {
+    gp_model m;
+    memset(&m, 0, sizeof m);
+    m.type = GP_MODEL_RATTLE;
+    m.alpha = 0.05, m.f0 = 0.1, m.f1 = 0.3, m.restitution = 0.9;
+    return m;
+}
+
+static gp_pi_problem c4_problem(int cx, int cv) {
+    gp_pi_problem pb;
+    memset(&pb, 0, sizeof pb);
+    pb.model = c4();
+    pb.D = 0.005;
+    pb.x_lo = -1.0, pb.x_hi = 1.0, pb.v_lo = -1.5, pb.v_hi = 1.5;
+    pb.cells_x = cx, pb.cells_v = cv;
+    pb.points = 2;
+    pb.mean_x = 0.0, pb.mean_v = 0.5, pb.var_x = 0.01, pb.var_v = 0.01;
+    return pb;
+}
+
+static gp_pi_opts c4_opts(int absorbing) {
+    gp_pi_opts o;
+    gp_pi_opts_default(&o);
+    snprintf(o.scheme, sizeof o.scheme, "spline");
+    o.dt = TWO_PI / 100;
+    o.absorb = absorbing ? back : (gp_absorb){0, 0, 0.0};
+    return o;
+}
+
+#define C4_PERIODS 8
+#define C4_FROM 3
+
+/* The survival (absorbing) or the mass in box at the whole periods 0 .. C4_PERIODS of a
+ * run from the initial density. */
+static int c4_run(int cx, int cv, int absorbing, double *S) {
+    gp_pi_problem pb = c4_problem(cx, cv);
+    gp_pi_opts o = c4_opts(absorbing);
+    double t_end = C4_PERIODS * TWO_PI;
+    gp_pi_outputs out = {0.0, t_end, 1, &t_end, 20, 20, {NULL, NULL}};
+    gp_result r;
+    gp_error err;
+    if (gp_pi_run(&pb, &o, &out, &r, NULL, &err) != GP_OK)
+        return 0;
+    for (int k = 0; k <= C4_PERIODS; k++)
+        S[k] = absorbing ? r.survival[100 * k] : r.history_mass[100 * k];
+    gp_result_free(&r);
+    return 1;
+}
+
+/* The maximum-likelihood survival per period over the periods C4_FROM .. C4_PERIODS. */
+static double mle(const double *S, double *at_risk) {
+    double num = 0.0, den = 0.0;
+    for (int k = C4_FROM; k < C4_PERIODS; k++)
+        num += S[k + 1], den += S[k];
+    *at_risk = den;
+    return num / den;
+}
+
+static void test_rattle(void) {
+    gp_pi_problem pb = c4_problem(40, 60);
+    gp_pi_opts po = c4_opts(1);
+    gp_pi *pi = NULL;
+    gp_error err;
+    gp_steady_info info;
+    gp_steady_opts so;
+    gp_steady_opts_default(&so);
+    CHECK(gp_pi_create(&pi, &pb, &po, 0.0, &err) == GP_OK &&
+          gp_pi_steady(pi, &so, &info, &err) == GP_OK);
+    gp_pi_free(pi);
+    CHECK(info.absorbing && info.residual <= so.tol);
+    double Sc[C4_PERIODS + 1], Sf[C4_PERIODS + 1], M[C4_PERIODS + 1];
+    if (!c4_run(40, 60, 1, Sc) || !c4_run(60, 90, 1, Sf) || !c4_run(40, 60, 0, M)) {
+        CHECK(0);
+        return;
+    }
+    gp_mc_opts o;
+    gp_mc_opts_default(&o);
+    o.model = c4();
+    o.D = 0.005;
+    o.mean[0] = 0.0, o.mean[1] = 0.5, o.var[0] = o.var[1] = 0.01;
+    o.samples = 50000;
+    o.dt = TWO_PI / 200.0;
+    double t_out = C4_PERIODS * TWO_PI;
+    o.n_output = 1;
+    o.output = &t_out;
+    o.display = (gp_display){20, 30, -1.0, 1.0, -1.5, 1.5};
+    o.seed = 11;
+    o.absorb = back;
+    o.record_dt = TWO_PI;
+    gp_result r;
+    gp_status st = gp_mc_run(&o, &r, NULL, &err);
+    CHECK(st == GP_OK && r.n_survival == C4_PERIODS + 1);
+    if (st != GP_OK || r.n_survival != C4_PERIODS + 1) {
+        if (st == GP_OK)
+            gp_result_free(&r);
+        return;
+    }
+    double risk, rc, rf, lam = mle(r.survival, &risk);
+    double se = sqrt(lam * (1.0 - lam) / ((double)o.samples * risk));
+    double pc = mle(Sc, &rc), pf = mle(Sf, &rf);
+    double mass = fabs(M[C4_PERIODS] / M[C4_FROM] - 1.0) / (C4_PERIODS - C4_FROM);
+    double tol = 4.0 * se + fabs(pf - pc) + mass;
+    printf("C4, first impact on x = -1: survival per period over %dT..%dT, MC %.5f +- %.5f, PI "
+           "%.5f (60 x 90) %.5f (40 x 60); tolerance %.3g (mass change per period without "
+           "absorption %.2g); |MC - PI| = %.2f se\n",
+           C4_FROM, C4_PERIODS, lam, se, pf, pc, tol, mass, fabs(lam - pf) / se);
+    CHECK_CLOSE(lam, pf, tol);
+    /* stepping tends to the quasi-stationary ratio: S(8T)/S(7T) against it, the transient
+     * decaying like (|lambda_2|/lambda_1)^k from the start residual */
+    double q = hypot(info.lambda_re[1], info.lambda_im[1]) / info.lambda_re[0];
+    double ratio = Sc[C4_PERIODS] / Sc[C4_PERIODS - 1];
+    double t2 = 10.0 * info.start_residual * pow(q, C4_PERIODS - 1) + 1e-8;
+    printf("  quasi-stationary survival per period %.6f (40 x 60, |lambda_2|/lambda_1 %.3f), "
+           "stepped S(8T)/S(7T) %.6f (tolerance %.2g); escape rate %.5g, mean first passage "
+           "%.4gT\n",
+           info.survival_ratio, q, ratio, t2, info.escape_rate,
+           info.mean_first_passage / TWO_PI);
+    CHECK_CLOSE(ratio, info.survival_ratio, t2);
+    gp_result_free(&r);
+}
+
 int main(void) {
     qs coarse, fine;
     solve_qs(50, 36, &coarse);
     solve_qs(100, 72, &fine);
     test_against_mc(&coarse, &fine);
     test_stepping(&coarse);
+    test_rattle();
     return gp_test_finish("test_quasi_stationary");
 }
