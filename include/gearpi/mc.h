@@ -105,7 +105,9 @@ typedef struct gp_mc_opts {
     double record_dt;
     int absorb_discrete; /* 1: the region is checked at the records only (as a PI run at its
                             steps); 0: after every step and inside it (the crossing located
-                            by the event path, or the Hermite interpolant of x) */
+                            by the event path, or the Hermite interpolant of x). Rattle model,
+                            absorb x < -1 or x > 1: the first impact on that wall
+                            (gp_absorb_wall), located by the event path in both modes */
 } gp_mc_opts;
 
 #define GP_MC_MAX_COARSEN 10

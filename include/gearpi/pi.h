@@ -52,7 +52,9 @@ typedef struct gp_pi_opts {
     int spline_outside, spline_degree_x, spline_degree_v, spline_hermite;
     gp_absorb absorb;    /* gp_pi_run: first passage into this region (inactive by default):
                             the density there is set to 0 at the start and after every step
-                            (gp_pi_absorb), the result gets survival and first passage */
+                            (gp_pi_absorb), the result gets survival and first passage.
+                            Rattle model, x < -1 or x > 1: the first impact on that wall
+                            (gp_absorb_wall; spline scheme only, inside its steps) */
 } gp_pi_opts;
 
 #define GP_PI_MASS_WARNING_DEFAULT 1e-3
