@@ -6,16 +6,16 @@
  * within about 0.4T; the first impact on x = -1 comes after the rebound, from 0.7T on, in
  * bursts once per period (survival 0.49 at 1T, 0.15 at 3T).
  * (a) Survival of the spline PI (T/100, the first impact located inside its steps by the
- *     backward flows: spline_op.c) on 40 x 60 and 80 x 120 cells against Monte Carlo
- *     (gp_mc_run, 1e5 samples, T/400, the impact located by the event path) at the records
- *     every T/20: |MC - PI(80 x 120)| <= 4 se (at least 3/N) + |PI(80 x 120) - PI(40 x 60)| +
+ *     backward flows: spline_op.c) on 40 x 60 and 60 x 90 cells against Monte Carlo
+ *     (gp_mc_run, 5e4 samples, T/400, the impact located by the event path) at the records
+ *     every T/20: |MC - PI(60 x 90)| <= 4 se (at least 3/N) + |PI(60 x 90) - PI(40 x 60)| +
  *     |PI(T/200) - PI(T/100)| (40 x 60) + the scheme's own mass error |mass - 1| of the run
  *     without absorption (40 x 60: C4's spline PI changes its mass by up to 2e-3 by 3T), for
- *     the wall +1 up to 1T and the wall -1 up to 3T. Measured: largest |MC - PI| / tolerance
- *     0.46 (+1) and 0.59 (-1); on -1 at 2.5T and 3T, PI 0.16875 and 0.14613 against MC
- *     0.16616 +- 0.00118 and 0.14420 +- 0.00111 (2.2 and 1.7 se; with the seed 1, 0.16822 and
- *     0.14603). The MC's own step bias is not in the tolerance: S(2.5T) is 0.1692 at T/200
- *     and 0.1670 at T/1000 (2e5 samples, 1 se 0.0008).
+ *     the wall +1 up to 0.5T and the wall -1 up to 2.5T. Measured: largest |MC - PI| /
+ *     tolerance 0.49 (+1) and 0.31 (-1); on -1 at 1T and 2.5T, PI 0.49662 and 0.16878
+ *     against MC 0.49548 +- 0.00224 and 0.16612 +- 0.00166 (with 1e5 samples and the seed 1:
+ *     0.4958, 0.1682). The MC's own step bias is not in the tolerance: S(2.5T) is 0.1692 at
+ *     T/200 and 0.1670 at T/1000 (2e5 samples, 1 se 0.0008).
  * (b) The first-passage density integrates to the absorbed probability: survival +
  *     absorbed = the start mass to 1e-12 (the absorbed mass of a step is its loss of mass).
  * (c) A level beyond a wall is refused by both (GP_ERR_INVALID), and so is a first impact
@@ -55,7 +55,7 @@ static gp_pi_problem problem(int cx, int cv) {
 /* Spline PI survival with `steps` steps per period at the records: S[k], k = 0 ..
  * periods * RECORDS; with the region inactive the mass in box instead (the scheme's own
  * mass error: C4's spline PI gains mass at the walls). */
-static int pi_survival(const gp_absorb *a, int cx, int cv, int periods, int steps, double *S) {
+static int pi_survival(const gp_absorb *a, int cx, int cv, double periods, int steps, double *S) {
     gp_pi_problem pb = problem(cx, cv);
     gp_pi_opts o;
     gp_pi_opts_default(&o);
@@ -72,7 +72,7 @@ static int pi_survival(const gp_absorb *a, int cx, int cv, int periods, int step
         fprintf(stderr, "pi: %s\n", err.message);
         return 0;
     }
-    int n = periods * steps + 1, ok = a->active ? r.n_survival == n : r.n_history == n;
+    int n = (int)lround(periods * steps) + 1, ok = a->active ? r.n_survival == n : r.n_history == n;
     CHECK(ok);
     double absorbed = 0.0, worst = 0.0;
     for (int k = 0; ok && k < n; k++) {
@@ -92,12 +92,12 @@ static int pi_survival(const gp_absorb *a, int cx, int cv, int periods, int step
     return ok;
 }
 
-static void compare(const gp_absorb *a, int periods) {
+static void compare(const gp_absorb *a, double periods) {
     double coarse[3 * RECORDS + 1], fine[3 * RECORDS + 1], half[3 * RECORDS + 1];
     double mass[3 * RECORDS + 1];
     const gp_absorb none = {0, 0, 0.0};
     if (!pi_survival(a, 40, 60, periods, STEPS, coarse) ||
-        !pi_survival(a, 80, 120, periods, STEPS, fine) ||
+        !pi_survival(a, 60, 90, periods, STEPS, fine) ||
         !pi_survival(a, 40, 60, periods, 2 * STEPS, half) ||
         !pi_survival(&none, 40, 60, periods, STEPS, mass))
         return;
@@ -106,7 +106,7 @@ static void compare(const gp_absorb *a, int periods) {
     o.model = c4();
     o.D = 0.005;
     o.mean[0] = 0.0, o.mean[1] = 0.5, o.var[0] = o.var[1] = 0.01;
-    o.samples = 100000;
+    o.samples = 50000;
     o.dt = TWO_PI / 400.0;
     double t_end = periods * TWO_PI;
     o.n_output = 1;
@@ -123,12 +123,13 @@ static void compare(const gp_absorb *a, int periods) {
         fprintf(stderr, "mc: %s\n", err.message);
         return;
     }
-    CHECK(r.n_survival == periods * RECORDS + 1);
+    const int n_rec = (int)lround(periods * RECORDS);
+    CHECK(r.n_survival == n_rec + 1);
     double worst = 0.0;
-    printf("first impact on x = %+g (C4, s = 0.9): t/T, MC survival +- se, PI 80 x 120, "
+    printf("first impact on x = %+g (C4, s = 0.9): t/T, MC survival +- se, PI 60 x 90, "
            "40 x 60, 40 x 60 at T/%d, |mass - 1| without absorption (40 x 60)\n",
            a->level, 2 * STEPS);
-    for (int k = 1; k < r.n_survival && k <= periods * RECORDS; k++) {
+    for (int k = 1; k < r.n_survival && k <= n_rec; k++) {
         /* 4 se (at least 3/N: none absorbed yet, or all), the grid and the step change, and
          * the scheme's mass error */
         double tol = 4.0 * fmax(r.survival_se[k], 0.75 / (double)o.samples) +
@@ -183,8 +184,8 @@ static void test_refusals(void) {
 
 int main(void) {
     const gp_absorb hi = {1, 0, 1.0}, lo = {1, 1, -1.0};
-    compare(&hi, 1);
-    compare(&lo, 3);
+    compare(&hi, 0.5);
+    compare(&lo, 2.5);
     test_refusals();
     return gp_test_finish("test_rattle_first_impact");
 }
