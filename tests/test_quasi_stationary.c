@@ -156,7 +156,9 @@ static void solve_qs(int cx, int cv, qs *q) {
     CHECK(q->info.survival_ratio > 0.0 && q->info.survival_ratio < 1.0);
     const double T = TWO_PI / 0.85;
     CHECK_CLOSE(q->info.escape_rate, -log(q->info.survival_ratio) / T, 1e-15);
-    CHECK_CLOSE(q->info.mean_first_passage * q->info.escape_rate, 1.0, 1e-12);
+    /* E tau lies between T lambda / (1 - lambda) and T / (1 - lambda) */
+    CHECK(q->info.mean_first_passage >= T * q->info.survival_ratio * q->info.mean_periods &&
+          q->info.mean_first_passage <= T * q->info.mean_periods);
     CHECK_CLOSE(q->info.mean_periods * (1.0 - q->info.survival_ratio), 1.0, 1e-12);
     gp_pi_free(pi);
 }
@@ -260,6 +262,16 @@ static void test_stepping(const qs *coarse) {
         printf("stepping from the quasi-stationary density: |S(kT) - ratio^k| <= %.2g over 5 "
                "periods (residual %.2g)\n",
                worst, info.residual);
+        /* the mean first-passage time against the run's survival integrated over 5 periods,
+         * the rest from 5T on being ratio^5 times the same */
+        double integral = 0.0;
+        for (int k = 1; k <= 5 * STEPS; k++)
+            integral += 0.5 * (r.survival[k - 1] + r.survival[k]) * o.dt;
+        double mean = integral / (1.0 - pow(info.survival_ratio, 5));
+        printf("  mean first passage %.6f (gp_pi_steady) against %.6f from the run's survival; "
+               "1/escape rate %.6f\n",
+               info.mean_first_passage, mean, 1.0 / info.escape_rate);
+        CHECK_CLOSE(info.mean_first_passage, mean, 1e-8 * mean);
         /* the result file keeps the quasi-stationary numbers (as gearpi pi --steady records
          * them) */
         r.steady.on = 1;

@@ -55,7 +55,7 @@ typedef struct gp_result_steady {
     int absorbing;
     double survival_ratio;     /* S((n+1)T) / S(nT) once settled (the scheme's steps) */
     double escape_rate;        /* -ln(survival_ratio) / T, per unit time */
-    double mean_first_passage; /* 1 / escape_rate (time) */
+    double mean_first_passage; /* E tau from the settled state (time; steady.h) */
     double mean_periods;       /* 1 / (1 - survival_ratio) (whole periods) */
 } gp_result_steady;
 

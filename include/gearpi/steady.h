@@ -86,9 +86,12 @@ typedef struct gp_steady_info {
                               (box-edge losses included); NaN when not absorbing */
     double escape_rate;  /* -ln(survival_ratio) / T per unit time (T: the time of one
                             application of P, the period) */
-    double mean_first_passage; /* 1 / escape_rate = -T / ln(survival_ratio): the mean time to
-                                  first passage from the quasi-stationary state, to within the
-                                  phase dependence inside a period (docs/RELIABILITY.md) */
+    double mean_first_passage; /* the mean time to first passage from the quasi-stationary
+                                  state at pi's phase, E tau = (int_0^T s(u) du) / (1 -
+                                  survival_ratio), s the survival within one period of the
+                                  scheme's steps (trapezoidal rule over them); between
+                                  T survival_ratio / (1 - survival_ratio) and T / (1 -
+                                  survival_ratio) (docs/STEADY.md) */
     double mean_periods; /* 1 / (1 - survival_ratio): the mean number of the period in which the
                             first passage happens (geometric law of whole periods) */
 } gp_steady_info;

@@ -125,11 +125,11 @@ void gp_cli_steady_print(const gp_cli_steady *s, FILE *out) {
             fprintf(out, "    escape rate    %.6g per unit time  (-ln(survival)/T)\n",
                     in->escape_rate);
             fprintf(out, "    first passage  mean time %.6g = %.6gT from the settled state "
-                         "(-T/ln(survival));\n"
-                         "                   %.6g periods counting the one it falls in "
-                         "(1/(1 - survival))\n",
+                         "(the survival within a period, integrated);\n"
+                         "                   1/escape rate %.6g; %.6g periods counting the one "
+                         "it falls in (1/(1 - survival))\n",
                     in->mean_first_passage, in->mean_first_passage / s->period,
-                    in->mean_periods);
+                    1.0 / in->escape_rate, in->mean_periods);
         }
     }
     if (in->n_lambda >= 2) {

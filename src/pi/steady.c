@@ -230,6 +230,32 @@ static gp_status period(solve *s, const double *x, double *y, int linear, gp_err
     return GP_OK;
 }
 
+/* The survival within one period of the scheme's own steps from p (mass 1), the region
+ * emptied after every step: its integral over the period by the trapezoidal rule over the
+ * steps (*integral, in time units) and its value at the end (*end). One application. */
+static gp_status within_period(solve *s, const double *p, double *y, double *integral,
+                               double *end, gp_error *err) {
+    int n = s->n, M = s->M;
+    int k0 = (int)(gp_pi_steps(s->pi) % M);
+    double dt = gp_pi_step_length(s->pi), prev = mass_of(s->w, p, n), sum = 0.0;
+    const double *src = p;
+    for (int q = 0; q < M; q++) {
+        double *dst = q % 2 ? y : s->work;
+        gp_status st = gp_pi_apply_phase(s->pi, (k0 + q) % M, src, dst, 0, err);
+        if (st != GP_OK)
+            return st;
+        empty_region(s->inside, dst, n);
+        double m = mass_of(s->w, dst, n);
+        sum += 0.5 * (prev + m) * dt;
+        prev = m;
+        src = dst;
+    }
+    *integral = sum;
+    *end = prev;
+    s->info->applications++;
+    return GP_OK;
+}
+
 /* ---- the fall-back: stepping -------------------------------------------------------- */
 
 /* Step p (n values, mass > 0) period by period with the scheme's steps until its residual
@@ -615,11 +641,16 @@ gp_status gp_pi_steady(gp_pi *pi, const gp_steady_opts *o, gp_steady_info *info,
                   "a transient alternates between two densities and decays like |lambda_2|^k)",
             info->lambda_re[1]);
     if (info->absorbing) {
-        double T = M * gp_pi_step_length(pi);
+        double T = M * gp_pi_step_length(pi), inside = NAN, end = NAN;
+        /* E tau = int_0^inf S dt = (int_0^T s(u) du) / (1 - lambda): from the quasi-stationary
+         * state the survival repeats scaled by lambda every period */
+        st = within_period(&s, vec, y, &inside, &end, err);
+        if (st != GP_OK)
+            goto done;
         info->survival_ratio = ratio;
         info->mass_loss = 1.0 - ratio;
         info->escape_rate = -log(ratio) / T;
-        info->mean_first_passage = 1.0 / info->escape_rate;
+        info->mean_first_passage = inside / (1.0 - ratio);
         info->mean_periods = 1.0 / (1.0 - ratio);
         char where[64];
         gp_absorb_format(region, where, sizeof where);
