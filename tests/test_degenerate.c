@@ -111,7 +111,8 @@ static double *apply_step(const gp_model *m, double D, double t0, double dt, con
                           const double *p0, int normalize) {
     gp_flow_opts fo;
     gp_flow_opts_default(&fo);
-    gp_source_step step = {m, D, g, t0, dt, 8.0, &fo, normalize};
+    gp_source_step step = {.model = m, .D = D, .grid = g, .t0 = t0, .dt = dt, .truncation = 8.0,
+                           .flow = &fo, .normalize = normalize};
     gp_op op;
     gp_error err;
     gp_status st = gp_source_step_build(&gp_source_scheme_degenerate, &step, 0, &op, &err);

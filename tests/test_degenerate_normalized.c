@@ -73,7 +73,8 @@ static double *step_threads(const gp_model *m, double D, double t0, double dt, d
                             const gp_grid *g, const double *p0, int normalize, int threads) {
     gp_flow_opts fo;
     gp_flow_opts_default(&fo);
-    gp_source_step s = {m, D, g, t0, dt, truncation, &fo, normalize};
+    gp_source_step s = {.model = m, .D = D, .grid = g, .t0 = t0, .dt = dt,
+                        .truncation = truncation, .flow = &fo, .normalize = normalize};
     gp_op op;
     gp_error err;
     gp_status st = gp_source_step_build(&gp_source_scheme_degenerate, &s, threads, &op, &err);
