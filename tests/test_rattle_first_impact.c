@@ -19,7 +19,20 @@
  * (b) The first-passage density integrates to the absorbed probability: survival +
  *     absorbed = the start mass to 1e-12 (the absorbed mass of a step is its loss of mass).
  * (c) A level beyond a wall is refused by both (GP_ERR_INVALID), and so is a first impact
- *     with a scheme other than spline; a level inside the gap is a plain region. */
+ *     with a scheme that does not serve the rattle model (closure), and with the degenerate
+ *     scheme a step that could travel half the gap (T/4); a level inside the gap is a plain
+ *     region.
+ * (d) The degenerate scheme (the start points whose deterministic step impacts the wall
+ *     absorbed: degenerate.c) against the same MC run, at T/40 (its operator build is
+ *     slower than the spline's: 2.2 s of CPU to 1.3T on 40 x 60) on 30 x 45 and
+ *     40 x 60 cells: |MC - PI(40 x 60)| <= 4 se + |PI(40 x 60) - PI(30 x 45)| +
+ *     |PI(T/20) - PI(T/40)| (30 x 45) + |mass - 1| without absorption (30 x 45), for the
+ *     wall +1 up to 0.4T and the wall -1 up to 1.3T (the first burst). Measured: largest
+ *     |MC - PI| / tolerance 0.54 (+1) and 0.40 (-1); at 0.3T on +1 PI 0.07549 against MC
+ *     0.07956 +- 0.00121, on -1 at 1T and 1.3T 0.49641 and 0.24606 against 0.49548 +-
+ *     0.00224 and 0.24224 +- 0.00192. The step error is first order and the largest term
+ *     on +1: at 0.3T on grids fine enough for each step (docs/RELIABILITY.md) 0.0731 /
+ *     0.0755 / 0.0760 / 0.0770 / 0.0783 at T/20 / T/40 / T/50 / T/100 / T/200. */
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
@@ -31,6 +44,7 @@
 #define TWO_PI 6.28318530717958647692
 #define STEPS 100 /* PI steps per period */
 #define RECORDS 20 /* MC records per period */
+#define DEG_STEPS 40 /* degenerate PI steps per period */
 
 static gp_model c4(void) {
     gp_model m;
@@ -52,14 +66,15 @@ static gp_pi_problem problem(int cx, int cv) {
     return pb;
 }
 
-/* Spline PI survival with `steps` steps per period at the records: S[k], k = 0 ..
- * periods * RECORDS; with the region inactive the mass in box instead (the scheme's own
- * mass error: C4's spline PI gains mass at the walls). */
-static int pi_survival(const gp_absorb *a, int cx, int cv, double periods, int steps, double *S) {
+/* PI survival of `scheme` with `steps` steps per period (a multiple of RECORDS) at the
+ * records: S[k], k = 0 .. periods * RECORDS; with the region inactive the mass in box
+ * instead (the scheme's own mass error: C4's spline PI gains mass at the walls). */
+static int pi_survival(const char *scheme, const gp_absorb *a, int cx, int cv, double periods,
+                       int steps, double *S) {
     gp_pi_problem pb = problem(cx, cv);
     gp_pi_opts o;
     gp_pi_opts_default(&o);
-    snprintf(o.scheme, sizeof o.scheme, "spline");
+    snprintf(o.scheme, sizeof o.scheme, "%s", scheme);
     o.dt = TWO_PI / steps;
     o.absorb = *a;
     double t_end = periods * TWO_PI;
@@ -92,14 +107,44 @@ static int pi_survival(const gp_absorb *a, int cx, int cv, double periods, int s
     return ok;
 }
 
-static void compare(const gp_absorb *a, double periods) {
+/* The degenerate scheme's survival against the MC run r (records every T/RECORDS) up to
+ * `periods` (see (d) above); deg_mass: its mass in box without absorption on 30 x 45. */
+static void compare_degenerate(const gp_absorb *a, double periods, const gp_result *r,
+                               long samples, const double *deg_mass) {
+    double coarse[3 * RECORDS + 1], fine[3 * RECORDS + 1], twice[3 * RECORDS + 1];
+    if (!pi_survival("degenerate", a, 30, 45, periods, DEG_STEPS, coarse) ||
+        !pi_survival("degenerate", a, 40, 60, periods, DEG_STEPS, fine) ||
+        !pi_survival("degenerate", a, 30, 45, periods, DEG_STEPS / 2, twice))
+        return;
+    const int n_rec = (int)lround(periods * RECORDS);
+    double worst = 0.0;
+    printf("  degenerate PI at T/%d: t/T, MC survival +- se, PI 40 x 60, 30 x 45, 30 x 45 at "
+           "T/%d, |mass - 1| without absorption (30 x 45)\n",
+           DEG_STEPS, DEG_STEPS / 2);
+    for (int k = 1; k < r->n_survival && k <= n_rec; k++) {
+        double tol = 4.0 * fmax(r->survival_se[k], 0.75 / (double)samples) +
+                     fabs(fine[k] - coarse[k]) + fabs(twice[k] - coarse[k]) +
+                     fabs(deg_mass[k] - 1.0);
+        if (k % 2 == 0)
+            printf("  %.2f  %.5f +- %.5f  %.5f  %.5f  %.5f  %.2g\n", (double)k / RECORDS,
+                   r->survival[k], r->survival_se[k], fine[k], coarse[k], twice[k],
+                   fabs(deg_mass[k] - 1.0));
+        CHECK_CLOSE(r->survival[k], fine[k], tol);
+        if (tol > 0.0)
+            worst = fmax(worst, fabs(r->survival[k] - fine[k]) / tol);
+    }
+    printf("  largest |MC - degenerate PI| / tolerance: %.2f\n", worst);
+}
+
+static void compare(const gp_absorb *a, double periods, double deg_periods,
+                    const double *deg_mass) {
     double coarse[3 * RECORDS + 1], fine[3 * RECORDS + 1], half[3 * RECORDS + 1];
     double mass[3 * RECORDS + 1];
     const gp_absorb none = {0, 0, 0.0};
-    if (!pi_survival(a, 40, 60, periods, STEPS, coarse) ||
-        !pi_survival(a, 60, 90, periods, STEPS, fine) ||
-        !pi_survival(a, 40, 60, periods, 2 * STEPS, half) ||
-        !pi_survival(&none, 40, 60, periods, STEPS, mass))
+    if (!pi_survival("spline", a, 40, 60, periods, STEPS, coarse) ||
+        !pi_survival("spline", a, 60, 90, periods, STEPS, fine) ||
+        !pi_survival("spline", a, 40, 60, periods, 2 * STEPS, half) ||
+        !pi_survival("spline", &none, 40, 60, periods, STEPS, mass))
         return;
     gp_mc_opts o;
     gp_mc_opts_default(&o);
@@ -143,6 +188,7 @@ static void compare(const gp_absorb *a, double periods) {
             worst = fmax(worst, fabs(r.survival[k] - fine[k]) / tol);
     }
     printf("  largest |MC - PI| / tolerance: %.2f\n", worst);
+    compare_degenerate(a, deg_periods, &r, o.samples, deg_mass);
     gp_result_free(&r);
 }
 
@@ -160,9 +206,23 @@ static void test_refusals(void) {
     CHECK(gp_pi_run(&pb, &o, &out, &r, NULL, &err) == GP_ERR_INVALID);
     CHECK(strstr(err.message, "x>1") != NULL);
     o.absorb = (gp_absorb){1, 1, -1.0};
-    snprintf(o.scheme, sizeof o.scheme, "degenerate");
+    snprintf(o.scheme, sizeof o.scheme, "closure"); /* a Gaussian scheme: not for rattle */
     CHECK(gp_pi_run(&pb, &o, &out, &r, NULL, &err) == GP_ERR_INVALID);
-    CHECK(strstr(err.message, "spline") != NULL);
+    CHECK(strstr(err.message, "spline and degenerate") != NULL);
+    /* the degenerate scheme reads the wall of an impact from the step's start: refused for
+     * a step that could travel half the gap (T/4 at |v| <= 1.5: up to 2.4) */
+    snprintf(o.scheme, sizeof o.scheme, "degenerate");
+    o.dt = TWO_PI / 4;
+    t_end = out.t_end = 2 * o.dt;
+    CHECK(gp_pi_run(&pb, &o, &out, &r, NULL, &err) == GP_ERR_INVALID);
+    CHECK(strstr(err.message, "half the gap") != NULL);
+    o.dt = TWO_PI / STEPS;
+    t_end = out.t_end = 2 * o.dt;
+    /* two steps: the start density is 10 sd away from x = -1, nothing reaches it */
+    CHECK(gp_pi_run(&pb, &o, &out, &r, NULL, &err) == GP_OK && r.n_survival == 3);
+    if (r.n_survival == 3)
+        CHECK_CLOSE(r.survival[2], r.survival[0], 1e-9);
+    gp_result_free(&r);
     snprintf(o.scheme, sizeof o.scheme, "spline");
     o.absorb = (gp_absorb){1, 0, 0.5}; /* inside the gap: a plain region */
     CHECK(gp_pi_run(&pb, &o, &out, &r, NULL, &err) == GP_OK && r.n_survival == 3);
@@ -183,9 +243,12 @@ static void test_refusals(void) {
 }
 
 int main(void) {
-    const gp_absorb hi = {1, 0, 1.0}, lo = {1, 1, -1.0};
-    compare(&hi, 0.5);
-    compare(&lo, 2.5);
+    const gp_absorb hi = {1, 0, 1.0}, lo = {1, 1, -1.0}, none = {0, 0, 0.0};
+    double deg_mass[3 * RECORDS + 1];
+    if (!pi_survival("degenerate", &none, 30, 45, 1.3, DEG_STEPS, deg_mass))
+        return gp_test_finish("test_rattle_first_impact");
+    compare(&hi, 0.5, 0.4, deg_mass);
+    compare(&lo, 2.5, 1.3, deg_mass);
     test_refusals();
     return gp_test_finish("test_rattle_first_impact");
 }

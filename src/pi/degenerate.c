@@ -27,7 +27,17 @@
  * That is the literal source scheme, built when s->normalize is 0. Its column masses are not
  * 1 (they range over 0..2.4 on C4's grid, and the mass grows without bound on coarse grids),
  * so with normalisation requested (the default) the items are instead those of the
- * normalised form, degenerate_normalized.c, on the same line samples. */
+ * normalised form, degenerate_normalized.c, on the same line samples.
+ *
+ * First impact on a wall (s->absorb_wall, reliability.absorb = x<-1 or x>1): a start point
+ * whose deterministic step impacts that wall (or sticks on it) is absorbed, and both forms
+ * leave it out: its probability leaves the density in that step (gp_pi_run counts the step's
+ * loss of mass as absorbed). Which wall a step impacted is read from its start: the step is
+ * checked to travel less than half the gap, |x(t) - y1| < 1 (a bound from |v'| <= alpha |v|
+ * + |f0| + |f1| sqrt(1 + alpha^2), impacts only slowing the motion), so it cannot reach the
+ * wall on the far side of x = 0. Within a step the path is the deterministic one (the noise
+ * enters at the step's end), so the survival carries the scheme's O(dt) step error
+ * (measured on C4 in docs/RELIABILITY.md). */
 #include "pi/degenerate.h"
 
 #include <math.h>
@@ -45,6 +55,29 @@ static const double sqrt_two_pi = 2.50662827463100050242;
 
 int gp_deg_same_behaviour(gp_deg_behaviour a, gp_deg_behaviour b) {
     return a.impacts == b.impacts && a.stick_events == b.stick_events && a.stuck == b.stuck;
+}
+
+int gp_deg_absorbed(const gp_source_step *s, double y1, gp_deg_behaviour b) {
+    if (s->absorb_wall == 0)
+        return 0;
+    if (b.stuck != GP_FREE)
+        return b.stuck == (s->absorb_wall > 0 ? GP_STUCK_HIGH : GP_STUCK_LOW);
+    return (b.impacts > 0 || b.stick_events > 0) && (s->absorb_wall > 0 ? y1 > 0.0 : y1 < 0.0);
+}
+
+/* Bound on the distance a step of the rattle model travels from a start point in the box:
+ * |v'| <= alpha |v| + F in flight, F = |f0| + |f1| sqrt(1 + alpha^2), and an impact does not
+ * raise |v| (s <= 1), so |v(t)| <= (V + F / alpha) e^{alpha t} - F / alpha. */
+static double step_travel_bound(const gp_source_step *s) {
+    const gp_model *m = s->model;
+    const gp_grid *g = s->grid;
+    double V = fmax(fabs(g->v_lo), fabs(g->v_hi));
+    double F = fabs(m->f0) + fabs(m->f1) * sqrt(1.0 + m->alpha * m->alpha);
+    double a = m->alpha, t = s->dt;
+    if (a * t < 1e-8) /* no damping to speak of: the linear bound */
+        return t * (V + F * t);
+    /* int_0^dt |v| <= (V + F/a)(e^{a dt} - 1)/a - F dt / a */
+    return (V + F / a) * expm1(a * t) / a - F * t / a;
 }
 
 gp_status gp_deg_step_map(const gp_source_step *s, double y1, double y2, double *mu1, double *mu2,
@@ -167,6 +200,12 @@ static gp_status deg_prepare(const gp_source_step *s, void **state, gp_error *er
         return gp_error_set(err, GP_ERR_INVALID,
                             "degenerate transition: need D > 0 and dt > 0 (D = %g, dt = %g)",
                             s->D, s->dt);
+    if (s->absorb_wall != 0 && !(step_travel_bound(s) < 1.0))
+        return gp_error_set(err, GP_ERR_INVALID,
+                            "degenerate transition: the first impact on a wall needs steps that "
+                            "travel less than half the gap (at most %g with dt = %g and |v| <= "
+                            "%g): take a shorter step",
+                            step_travel_bound(s), s->dt, fmax(fabs(g->v_lo), fabs(g->v_hi)));
     gp_deg_state *d = calloc(1, sizeof *d);
     gp_error *errs = calloc((size_t)g->nv, sizeof *errs);
     gp_status *status = calloc((size_t)g->nv, sizeof *status);
@@ -312,6 +351,8 @@ static gp_status deg_item(const gp_source_step *s, const void *state, long item,
         if (st != GP_OK)
             return st;
         if (!(fabs(slope) > 0.0) || !isfinite(slope) || !isfinite(mu2))
+            continue;
+        if (gp_deg_absorbed(s, y1, A->b)) /* impacted the absorbing wall: absorbed */
             continue;
         /* Lagrange weights of the cell's k points on this line at y1 */
         int c = (int)floor((y1 - g->x_lo) / g->hx);

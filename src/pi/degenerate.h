@@ -44,6 +44,12 @@ int gp_deg_same_behaviour(gp_deg_behaviour a, gp_deg_behaviour b);
 gp_status gp_deg_step_map(const gp_source_step *s, double y1, double y2, double *mu1,
                           double *mu2, gp_deg_behaviour *b, gp_error *err);
 
+/* Rattle, first impact (s->absorb_wall): whether the deterministic step from (y1, .), which
+ * did b, impacted the absorbing wall, so that the start point's probability is absorbed.
+ * The step travels less than half the gap (deg_prepare checks it), so its impacts are on the
+ * wall on the side of y1. 0 when s->absorb_wall is 0. */
+int gp_deg_absorbed(const gp_source_step *s, double y1, gp_deg_behaviour b);
+
 /* Item of the normalised form: source line iv = item / cells_x, source cell
  * c = item % cells_x (degenerate_normalized.c). */
 long gp_deg_normalized_items(const gp_source_step *s);

@@ -42,7 +42,11 @@
  * 1.37 and -0.37 at the wall), so that mass piling up against a wall (impacts with small
  * restitution, chatter) would turn the inner points negative. The price: that mass moves
  * inwards by at most the distance from the edge to the last node (0.21 hx for k = 2), and
- * the first moment in x is reproduced only away from those two strips. */
+ * the first moment in x is reproduced only away from those two strips.
+ *
+ * First impact on a wall (s->absorb_wall): the rule points whose step impacts that wall
+ * (gp_deg_absorbed) give nothing; the column total stays 1, so the engine does not scale the
+ * column back up and the absorbed part stays out, as the part leaving the box does. */
 #include "pi/degenerate.h"
 
 #include <math.h>
@@ -184,7 +188,7 @@ static gp_status piece(const cell_work *w, double a, double b, int depth, gp_err
     const gp_grid *g = w->s->grid;
     int k = g->k;
     double y[GP_GL_MAX], mu1[GP_GL_MAX], mu2[GP_GL_MAX];
-    int stuck[GP_GL_MAX];
+    int stuck[GP_GL_MAX], absorbed[GP_GL_MAX];
     double lo2 = INFINITY, hi2 = -INFINITY;
     for (int q = 0; q < d->m; q++) {
         gp_deg_behaviour bh;
@@ -193,6 +197,9 @@ static gp_status piece(const cell_work *w, double a, double b, int depth, gp_err
         if (st != GP_OK)
             return st;
         stuck[q] = bh.stuck;
+        absorbed[q] = gp_deg_absorbed(w->s, y[q], bh);
+        if (absorbed[q])
+            continue; /* its end state does not matter: absorbed */
         lo2 = fmin(lo2, mu2[q]);
         hi2 = fmax(hi2, mu2[q]);
     }
@@ -205,6 +212,8 @@ static gp_status piece(const cell_work *w, double a, double b, int depth, gp_err
     int tx[GP_GL_MAX], ntx = 0, tq[GP_GL_MAX];
     double psi[GP_GL_MAX], src[GP_GL_MAX], group_mu2 = 0.0;
     for (int q = 0; q < d->m; q++) {
+        if (absorbed[q])
+            continue;
         int nq = x_shares(g, mu1[q], stuck[q], tq, psi);
         if (nq == 0)
             continue; /* beyond the box in x */

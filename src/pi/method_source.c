@@ -9,6 +9,7 @@
 #include <string.h>
 
 #include "gearpi/grid.h"
+#include "gearpi/reliability.h"
 #include "pi/method.h"
 #include "pi/source_scheme.h"
 
@@ -19,6 +20,7 @@ typedef struct source_state {
     double D, truncation;
     gp_flow_opts flow;
     int threads, normalize;
+    int absorb_wall; /* gp_source_step.absorb_wall */
     double *px, *pv; /* coordinates of each point (flat index) */
 } source_state;
 
@@ -77,6 +79,7 @@ static gp_status src_create(const gp_pi_problem *pb, const gp_pi_opts *o, int no
     s->flow = o->flow;
     s->threads = o->threads;
     s->normalize = normalize;
+    s->absorb_wall = gp_absorb_wall(&o->absorb, &pb->model);
     /* per-point coordinates for the engine */
     double *px = malloc((size_t)s->grid.n * sizeof *px), *pv = malloc((size_t)s->grid.n * sizeof *pv);
     if (!px || !pv) {
@@ -115,7 +118,9 @@ static gp_status src_plan(void *state, double t0, double dt, void **phase, gp_pi
                           gp_error *err) {
     source_state *s = state;
     const gp_grid *g = &s->grid;
-    gp_source_step step = {&s->model, s->D, g, t0, dt, s->truncation, &s->flow, s->normalize};
+    gp_source_step step = {.model = &s->model, .D = s->D, .grid = g, .t0 = t0, .dt = dt,
+                           .truncation = s->truncation, .flow = &s->flow,
+                           .normalize = s->normalize, .absorb_wall = s->absorb_wall};
     gp_op *op = calloc(1, sizeof *op);
     double *loss = malloc((size_t)g->n * sizeof *loss);
     double *scale = malloc((size_t)g->n * sizeof *scale);

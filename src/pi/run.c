@@ -18,7 +18,9 @@
  * first-passage-time density over (t_{k-1}, t_k] (as point value at mid-step O(dt^2), at
  * t_k O(dt)); mass leaving through the box edges is not counted as absorbed. Rattle model
  * with the region beyond a wall (gp_absorb_wall): a path is absorbed at its first impact on
- * that wall, inside the spline scheme's steps (spline_op.c; the other schemes refuse it);
+ * that wall, inside the steps of the rattle model's schemes (spline_op.c: the backward
+ * sub-paths; degenerate.c: the start points whose deterministic step impacts it; the
+ * Gaussian schemes, which do not serve the rattle model, refuse it);
  * no point lies beyond the wall, so the absorbed mass of a step is its whole loss of mass
  * (the survivors' density has no other exit than the velocity edges of the box and, for
  * s < 1, the mass the scheme drops where the flow sticks: docs/RELIABILITY.md).
@@ -358,12 +360,13 @@ gp_status gp_pi_run_prepared(const gp_pi_problem *pb, const gp_pi_opts *o,
     st = gp_absorb_check(&o->absorb, &pb->model, err);
     if (st != GP_OK)
         return gp_error_prefix(err, "path integration");
-    /* rattle: absorbed at the first impact on a wall, inside the spline scheme's steps */
+    /* rattle: absorbed at the first impact on a wall, inside the steps of its schemes */
     const int wall = gp_absorb_wall(&o->absorb, &pb->model);
-    if (wall && strcmp(o->scheme, "spline") != 0)
+    if (wall && strcmp(o->scheme, "spline") != 0 && strcmp(o->scheme, "degenerate") != 0)
         return gp_error_set(err, GP_ERR_INVALID,
                             "path integration: the first impact on a wall (absorbing x %s) "
-                            "is computed by the spline scheme only, not by '%s'",
+                            "is computed inside the steps of the rattle model's schemes, "
+                            "spline and degenerate, not by '%s'",
                             wall < 0 ? "< -1" : "> 1", o->scheme);
     if (o->absorb.active && o->renormalize)
         return gp_error_set(err, GP_ERR_INVALID,

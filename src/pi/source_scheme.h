@@ -24,6 +24,10 @@ typedef struct gp_source_step {
                                   Gaussian schemes ignore it (the engine divides their columns by
                                   their totals); the degenerate scheme builds its normalised form
                                   (degenerate_normalized.c) instead of the literal one */
+    int absorb_wall;           /* rattle, first impact (gp_absorb_wall of gp_pi_opts.absorb): -1
+                                  or +1, a start point whose deterministic step impacts that wall
+                                  is absorbed (the degenerate scheme leaves it out, so its column
+                                  keeps less than 1); 0: none. Other schemes ignore it */
 } gp_source_step;
 
 typedef struct gp_source_scheme {
