@@ -30,9 +30,9 @@
  *     wall +1 up to 0.4T and the wall -1 up to 1.3T (the first burst). Measured: largest
  *     |MC - PI| / tolerance 0.54 (+1) and 0.40 (-1); at 0.3T on +1 PI 0.07549 against MC
  *     0.07956 +- 0.00121, on -1 at 1T and 1.3T 0.49641 and 0.24606 against 0.49548 +-
- *     0.00224 and 0.24224 +- 0.00192. The step error is first order and the largest term
- *     on +1: at 0.3T on grids fine enough for each step (docs/RELIABILITY.md) 0.0731 /
- *     0.0755 / 0.0760 / 0.0770 / 0.0783 at T/20 / T/40 / T/50 / T/100 / T/200. */
+ *     0.00224 and 0.24224 +- 0.00192. The step error is the largest term on +1 and falls
+ *     slowly: at 0.3T on grids fine enough for each step (docs/RELIABILITY.md) 0.0731 /
+ *     0.0755 / 0.0760 / 0.0770 at T/20 / T/40 / T/50 / T/100. */
 #include <math.h>
 #include <stdio.h>
 #include <string.h>

@@ -54,7 +54,7 @@ typedef struct gp_pi_opts {
                             the density there is set to 0 at the start and after every step
                             (gp_pi_absorb), the result gets survival and first passage.
                             Rattle model, x < -1 or x > 1: the first impact on that wall
-                            (gp_absorb_wall; spline scheme only, inside its steps) */
+                            (gp_absorb_wall; spline and degenerate schemes, inside their steps) */
 } gp_pi_opts;
 
 #define GP_PI_MASS_WARNING_DEFAULT 1e-3
