@@ -28,7 +28,18 @@
  *    take mass out, and the columns' masses are 1 apart from that exit. The upper bound
  *    holds up to the signed Lagrange weights within a source cell (column masses above 1
  *    only on the two outermost v lines, where the density is ~1e-12); the lower bound is
- *    loose (the measured loss is ~1e-5). The literal scheme leaves the bound after one step. */
+ *    loose (the measured loss is ~1e-5). The literal scheme leaves the bound after one step.
+ * 5. First impact on a wall (gp_source_step.absorb_wall; wall +1 with f0 = 0.1, and its
+ *    mirror image on -1, k = 2 and 3, a long step dt = 0.5): in free flight v' = e^{-alpha t}
+ *    (f0 - alpha v) > 0 for v < f0 / alpha = 2, x is convex and its largest value over the
+ *    step is at an end, so the start points that impact the wall are those whose free end
+ *    state lies beyond it, y1 > 1 - phi v - b1 on each source line. The mass the wall takes from one
+ *    normalised step equals the integral of the grid interpolant over that set (4-point
+ *    Gauss–Legendre on each cell's part: exact for the interpolant), to 1e-10 (the boundary
+ *    is bisected to 1e-12 of the box; measured 5e-14); the step without the wall keeps the
+ *    mass to 1e-11 (as in 1). The literal form with the wall equals the sum over the
+ *    free-flight roots alone, x1 - phi v - b1, to 1e-7 of its largest value (measured 2e-12),
+ *    while the wall changed it by more than 10 % of that value. */
 #include "pi/source_scheme.h"
 #include "testutil.h"
 
@@ -69,12 +80,14 @@ static double *gaussian_on_grid(const gp_grid *g, double mx, double mv, double s
 }
 
 /* One step of the degenerate operator (normalised or literal); p1 malloc'ed, NULL on error. */
-static double *step_threads(const gp_model *m, double D, double t0, double dt, double truncation,
-                            const gp_grid *g, const double *p0, int normalize, int threads) {
+static double *step_wall(const gp_model *m, double D, double t0, double dt, double truncation,
+                         const gp_grid *g, const double *p0, int normalize, int threads,
+                         int absorb_wall) {
     gp_flow_opts fo;
     gp_flow_opts_default(&fo);
     gp_source_step s = {.model = m, .D = D, .grid = g, .t0 = t0, .dt = dt,
-                        .truncation = truncation, .flow = &fo, .normalize = normalize};
+                        .truncation = truncation, .flow = &fo, .normalize = normalize,
+                        .absorb_wall = absorb_wall};
     gp_op op;
     gp_error err;
     gp_status st = gp_source_step_build(&gp_source_scheme_degenerate, &s, threads, &op, &err);
@@ -87,6 +100,11 @@ static double *step_threads(const gp_model *m, double D, double t0, double dt, d
     gp_op_apply(&op, p0, p1, 1);
     gp_op_free(&op);
     return p1;
+}
+
+static double *step_threads(const gp_model *m, double D, double t0, double dt, double truncation,
+                            const gp_grid *g, const double *p0, int normalize, int threads) {
+    return step_wall(m, D, t0, dt, truncation, g, p0, normalize, threads, 0);
 }
 
 static double *step(const gp_model *m, double D, double t0, double dt, double truncation,
@@ -308,11 +326,91 @@ static void c4_coarse(void) {
     }
 }
 
+/* ---- 5. first impact on a wall ---- */
+
+/* wall = +1 (f0 = 0.1, the density near x = 1 moving up) or -1 (the mirror image). */
+static void first_impact(int wall, int k) {
+    const double alpha = 0.05, f0 = 0.1 * wall, dt = 0.5, t0 = 0.3, sigma = 0.05;
+    const double D = sigma * sigma / dt;
+    gp_model m = rattle(alpha, f0, 0.0, 0.9);
+    gp_grid g;
+    gp_error err;
+    CHECK(gp_grid_create(&g, -1.0, 1.0, 16, -1.5, 1.5, 30, k, &err) == GP_OK);
+    double *p0 = gaussian_on_grid(&g, 0.6 * wall, 0.3 * wall, 0.2, 0.15, 0.0);
+    double *kept = step_wall(&m, D, t0, dt, 8.0, &g, p0, 1, 0, 0);
+    double *survivors = step_wall(&m, D, t0, dt, 8.0, &g, p0, 1, 0, wall);
+    /* the start points that impact the wall: in free flight wall * x is convex (the force
+     * points towards the wall, |v| < |f0| / alpha), so they are those whose free end state
+     * lies beyond it, wall * (y1 + phi v + b1) > 1 */
+    double e = exp(-alpha * dt), phi = (1 - e) / alpha, b1 = f0 * (dt - phi) / alpha;
+    double gl_x[4], gl_w[4], expected = 0.0;
+    CHECK(gp_gauss_legendre(4, gl_x, gl_w, &err) == GP_OK);
+    for (int iv = 0; iv < g.nv; iv++) {
+        double v = g.v[iv], cut = wall * (1.0 - wall * (phi * v + b1)); /* y1 = cut */
+        double lo = wall > 0 ? fmax(cut, g.x_lo) : g.x_lo, hi = wall > 0 ? g.x_hi : fmin(cut, g.x_hi);
+        for (int c = 0; c < g.cells_x; c++) { /* the interpolant on each cell's part */
+            double a = fmax(lo, g.x_lo + c * g.hx), b = fmin(hi, g.x_lo + (c + 1) * g.hx);
+            for (int q = 0; q < 4 && b > a; q++)
+                expected += g.wv[iv] * 0.5 * (b - a) * gl_w[q] *
+                            gp_grid_interpolate(&g, p0, 0.5 * (a + b) + 0.5 * (b - a) * gl_x[q], v);
+        }
+    }
+    if (kept && survivors) {
+        double m0, m1, m2, mean[2], cov[3];
+        gp_grid_moments(&g, p0, &m0, mean, cov);
+        gp_grid_moments(&g, kept, &m1, mean, cov);
+        gp_grid_moments(&g, survivors, &m2, mean, cov);
+        printf("  first impact on %+d, k = %d: mass %.12f, after a step %.12f, survivors %.12f: "
+               "absorbed %.12f, the impacting start points hold %.12f (difference %.2g)\n",
+               wall, k, m0, m1, m2, m1 - m2, expected, m1 - m2 - expected);
+        CHECK(expected > 0.05); /* a real test: a good part impacts */
+        CHECK_CLOSE(m1, m0, 1e-11);
+        CHECK_CLOSE(m1 - m2, expected, 1e-10);
+    }
+    /* The literal form: with the wall only the free-flight root y1 = x1 - phi v - b1 of each
+     * source line is left (every other root is a start point that impacts), so
+     * p1(x1, x2) = sum_iv wv N(x2; e v + b2, sigma^2) p(y1, v), in the box */
+    double *lit = step_wall(&m, D, t0, dt, 8.0, &g, p0, 0, 0, 0);
+    double *lit_wall = step_wall(&m, D, t0, dt, 8.0, &g, p0, 0, 0, wall);
+    if (lit && lit_wall) {
+        double b2 = f0 * (1 - e) / alpha, worst = 0.0, changed = 0.0, top = 0.0;
+        for (int jv = 0; jv < g.nv; jv++)
+            for (int ix = 0; ix < g.nx; ix++) {
+                double sum = 0.0;
+                for (int iv = 0; iv < g.nv; iv++) {
+                    double y1 = g.x[ix] - phi * g.v[iv] - b1, u = (g.v[jv] - e * g.v[iv] - b2) / sigma;
+                    if (y1 >= g.x_lo && y1 <= g.x_hi && fabs(u) <= 8.0)
+                        sum += g.wv[iv] * exp(-0.5 * u * u) / (sqrt(2 * PI) * sigma) *
+                               gp_grid_interpolate(&g, p0, y1, g.v[iv]);
+                }
+                int i = gp_grid_index(&g, ix, jv);
+                worst = fmax(worst, fabs(lit_wall[i] - sum));
+                changed = fmax(changed, fabs(lit[i] - lit_wall[i]));
+                top = fmax(top, fabs(sum));
+            }
+        printf("  literal form: largest |p1 - free-flight sum| %.2g (largest value %.3g), the "
+               "wall changed p1 by up to %.3g\n",
+               worst, top, changed);
+        CHECK(changed > 0.1 * top); /* the impacting roots carried a real part */
+        /* the roots to 1e-9 of the box width (Newton), times |dp/dx| <= 3 top (sd 0.2 in x):
+         * below 1e-8 top */
+        CHECK(worst <= 1e-7 * top);
+    }
+    free(lit);
+    free(lit_wall);
+    free(p0);
+    free(kept);
+    free(survivors);
+    gp_grid_free(&g);
+}
+
 int main(void) {
     free_flight(2);
     free_flight(3);
     v_exit();
     sticking();
     c4_coarse();
+    first_impact(1, 2);
+    first_impact(-1, 3);
     return gp_test_finish("test_degenerate_normalized");
 }
