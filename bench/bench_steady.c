@@ -1,17 +1,19 @@
 /* Benchmark of the periodic steady state (issue 9, point 1; steady.h): C3a (SPEC 2.2) at
  * its case grid and step (examples/c3a.ini: closed-form scheme, 50 x 36 cells of 2 x 2
- * Gauss points, dt = T/12), the steady density by ARPACK against plain stepping from the
- * case's initial density until the same residual ||P p - lambda p||_1 / ||p||_1 <= 1e-10
- * (lambda: the period's mass ratio for stepping, lambda_1 for Arnoldi; the box loses a
+ * Gauss points, dt = T/12), the steady density by gp_pi_steady against plain stepping from
+ * the case's initial density until the same residual ||P p - lambda p||_1 / ||p||_1 <= 1e-10
+ * (lambda: the period's mass ratio for stepping, lambda_1 for the solver; the box loses a
  * little probability every period, so lambda = 1 could never be reached), the stepping
  * residual checked after every period from the density one period before (no extra
- * application). Applications of P (one period each), wall time of the solve alone
+ * application). Applications of P (one period each), wall and CPU time of the solve alone
  * (operators planned beforehand: both methods use the same ones) and with the planning,
- * the ratio stepping / Arnoldi. Arnoldi variants: the defaults (nev 2, ncv 28, one stepped
- * period as the start vector), other basis sizes, more eigenvalues, a start after ten
- * stepped periods. `bench_steady K` runs the K-th case alone. Also the spline scheme on the same cells and C3b (Omega = 0.75, two
- * coexisting periodic solutions), C3b with the spline scheme by Arnoldi alone (stepping would
- * take thousands of periods: estimated from |lambda_2|). Prints markdown. */
+ * the ratio stepping / solver. Variants: the defaults (Anderson acceleration of the
+ * scheme's own period, depth 30, one stepped period as the start vector), other depths, a
+ * start after ten stepped periods, and Arnoldi alone (anderson_depth 0: ARPACK, nev 2,
+ * ncv 28 or 24, nev 4; for the spline with the rounds of frozen clipping after it).
+ * `bench_steady K` runs the K-th case alone. Cases: C3a with the closed-form and the spline
+ * scheme on the same cells, C3b (Omega = 0.75, two coexisting periodic solutions) with
+ * both. Prints markdown. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -30,7 +32,7 @@ typedef struct bcase {
 
 typedef struct variant {
     const char *name;
-    int nev, ncv, start;
+    int nev, ncv, start, anderson; /* anderson: gp_steady_opts.anderson_depth (0: Arnoldi) */
 } variant;
 
 static gp_pi *make(const bcase *bc, double *T, gp_error *err) {
@@ -97,9 +99,18 @@ static int run_estimated(const bcase *bc, double tol) {
     gp_steady_opts so;
     gp_steady_opts_default(&so);
     so.tol = tol;
-    gp_steady_info info;
-    if (!pa || gp_pi_steady(pa, &so, &info, &err) != GP_OK) {
+    gp_steady_info info, alone;
+    int n = pa ? gp_pi_n_points(pa) : 0;
+    double *p0 = malloc((size_t)(n > 0 ? n : 1) * sizeof *p0);
+    if (pa && p0)
+        memcpy(p0, gp_pi_density(pa), (size_t)n * sizeof *p0);
+    /* Arnoldi alone first (it plans the phases: both rows then exclude the planning) */
+    gp_steady_opts sa = so;
+    sa.anderson_depth = 0;
+    if (!pa || !p0 || gp_pi_steady(pa, &sa, &alone, &err) != GP_OK ||
+        gp_pi_set_density(pa, p0, &err) != GP_OK || gp_pi_steady(pa, &so, &info, &err) != GP_OK) {
         fprintf(stderr, "bench_steady: %s %s: %s\n", bc->name, bc->scheme, err.message);
+        free(p0);
         gp_pi_free(pa);
         return 1;
     }
@@ -110,25 +121,32 @@ static int run_estimated(const bcase *bc, double tol) {
            "start residual %.3g, |lambda_2|^k |\n",
            bc->name, bc->scheme, gp_pi_n_points(pa), ceil(info.stepping_periods),
            info.start_residual);
-    printf("| | Arnoldi, defaults | %ld | %.2g | %.3f | | %.3f | (%.1f in applications) | "
-           "lambda_1 = %.9f, |lambda_2| = %.4f, gap %.3g, %d rounds with the clipping pattern "
-           "frozen%s |\n",
-           info.applications, info.residual, info.seconds - st.plan_seconds, info.seconds,
+    printf("| | defaults: Anderson, depth 30 | %ld | %.2g | %.3f | | | (%.1f in applications) | "
+           "lambda_1 = %.9f, |lambda_2| = %.4f, gap %.3g |\n",
+           info.applications, info.residual, info.seconds,
            ceil(info.stepping_periods) / (double)info.applications, info.lambda_re[0], a2,
-           info.gap, info.clip_rounds, info.polished ? ", polished" : "");
+           info.gap);
+    double b2 = alone.n_lambda >= 2 ? hypot(alone.lambda_re[1], alone.lambda_im[1]) : NAN;
+    printf("| | Arnoldi alone (anderson_depth 0) | %ld | %.2g | %.3f | | %.3f | (%.1f in "
+           "applications) | lambda_1 = %.9f, |lambda_2| = %.4f, gap %.3g, %d rounds with the "
+           "clipping pattern frozen%s |\n",
+           alone.applications, alone.residual, alone.seconds - st.plan_seconds, alone.seconds,
+           ceil(info.stepping_periods) / (double)alone.applications, alone.lambda_re[0], b2,
+           alone.gap, alone.clip_rounds, alone.polished ? ", polished" : "");
+    free(p0);
     gp_pi_free(pa);
     return 0;
 }
 
 static int run_case(const bcase *bc) {
     static const variant variants[] = {
-        {"Arnoldi, defaults (nev 2, ncv 28, start: 1 period)", 2, 0, 1},
-        {"Arnoldi, nev 2, ncv 12", 2, 12, 1},
-        {"Arnoldi, nev 2, ncv 20", 2, 20, 1},
-        {"Arnoldi, nev 2, ncv 24", 2, 24, 1},
-        {"Arnoldi, nev 2, ncv 36", 2, 36, 1},
-        {"Arnoldi, nev 4, ncv 28", 4, 28, 1},
-        {"Arnoldi, nev 2, ncv 20, start: 10 periods", 2, 20, 10},
+        {"defaults: Anderson, depth 30 (start: 1 period)", 2, 0, 1, 30},
+        {"Anderson, depth 10", 2, 0, 1, 10},
+        {"Anderson, depth 20", 2, 0, 1, 20},
+        {"Anderson, depth 30, start: 10 periods", 2, 0, 10, 30},
+        {"Arnoldi alone (anderson_depth 0), nev 2, ncv 28", 2, 0, 1, 0},
+        {"Arnoldi alone, nev 2, ncv 24", 2, 24, 1, 0},
+        {"Arnoldi alone, nev 4, ncv 28", 4, 28, 1, 0},
     };
     const double tol = 1e-10;
     gp_error err;
@@ -182,6 +200,7 @@ static int run_case(const bcase *bc) {
         so.nev = variants[v].nev;
         so.ncv = variants[v].ncv;
         so.start_periods = variants[v].start;
+        so.anderson_depth = variants[v].anderson;
         gp_steady_info info;
         double c0 = bench_cpu();
         if (gp_pi_set_density(pa, p0, &err) != GP_OK || gp_pi_steady(pa, &so, &info, &err) != GP_OK) {
@@ -191,11 +210,12 @@ static int run_case(const bcase *bc) {
         double cpu = bench_cpu() - c0;
         double a2 = info.n_lambda >= 2 ? hypot(info.lambda_re[1], info.lambda_im[1]) : NAN;
         printf("| | %s | %ld | %.2g | %.3f | %.3f | %.3f | %.2f (%.2f in applications) | "
-               "lambda_1 = %.9f, |lambda_2| = %.4f, gap %.3g%s%s |\n",
+               "lambda_1 = %.9f, |lambda_2| = %.4f, gap %.3g%s%s%s |\n",
                variants[v].name, info.applications, info.residual, info.seconds, cpu,
                info.seconds + plan_a, cpu_step / cpu,
                (double)periods / (double)info.applications, info.lambda_re[0], a2, info.gap,
-               info.fell_back ? ", fell back" : "", info.period2 ? ", period 2T" : "");
+               info.fell_back ? ", fell back" : "", info.period2 ? ", period 2T" : "",
+               info.accelerated ? "" : info.clip_rounds ? ", rounds with the clipping pattern frozen" : "");
     }
     free(p0);
     free(y);
@@ -210,9 +230,9 @@ int main(int argc, char **argv) {
         {"C3a", "closed-form", 0.85, 0.0009, 1},
         {"C3a", "spline", 0.85, 0.0009, 1},
         {"C3b", "closed-form", 0.75, 0.0004, 1},
-        {"C3b", "spline", 0.75, 0.0004, 0},
+        {"C3b", "spline", 0.75, 0.0004, 1},
     };
-    printf("### Periodic steady state: Arnoldi (ARPACK) vs plain stepping to residual 1e-10\n\n");
+    printf("### Periodic steady state: Anderson acceleration and Arnoldi (ARPACK) vs plain stepping to residual 1e-10\n\n");
     printf("50 x 36 cells, dt = T/12; threads: OpenMP default. Applications: of the one-period "
            "operator P (12 steps each); solve: wall seconds with the operators already planned; "
            "solve CPU: the same in processor time over all threads; + planning: wall seconds with "

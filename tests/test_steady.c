@@ -304,14 +304,12 @@ static void test_c3a(const char *scheme, int force_fallback) {
         CHECK(strstr(info.message, "fell back to stepping") != NULL);
         CHECK(strstr(info.message, "gap_min") != NULL);
     } else {
-        /* lambda_1 is the mass the stepped density keeps per period at convergence */
-        if (linear)
-            CHECK_CLOSE(info.lambda_re[0], mass_ratio, 1e-9);
-        else
-            CHECK(info.clip_rounds >= 1); /* the clipping pattern was frozen */
+        /* lambda_1 is the mass the stepped density keeps per period at convergence (for
+         * the spline: of the scheme's own clipping steps, which the acceleration iterates) */
+        CHECK_CLOSE(info.lambda_re[0], mass_ratio, 1e-9);
+        CHECK(info.accelerated);
         CHECK(a2 < 1.0 && info.gap > 1e-3);
-        if (linear)
-            CHECK(info.applications < periods); /* the point of the method */
+        CHECK(info.applications < periods); /* the point of the method */
     }
     free(q);
     free(p);

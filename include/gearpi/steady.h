@@ -47,6 +47,12 @@ typedef struct gp_steady_opts {
     long polish_periods; /* if the residual is still above tol: step at most this many
                             periods with the scheme's own steps (default 300; 0: never) */
     gp_progress progress;  /* called after every application of P (done, total estimate) */
+    int anderson_depth;  /* the steady density first by Anderson acceleration of one period
+                            of the scheme's own steps, with this many differences kept
+                            (default 30; 0: Arnoldi at once); if it does not converge within
+                            anderson_max applications: Arnoldi, and after Arnoldi the same
+                            acceleration before the rounds of clip_rounds (docs/STEADY.md) */
+    long anderson_max;   /* applications of the acceleration at most (default 200) */
 } gp_steady_opts;
 
 /* The defaults above. */
@@ -70,6 +76,9 @@ typedef struct gp_steady_info {
     int fell_back;       /* 1: the gap was too small (or ARPACK failed): stepped instead */
     int clip_rounds;     /* rounds with the clipping pattern frozen (clip_rounds) made */
     int polished;        /* 1: the density was stepped on at the end (polish_periods) */
+    int accelerated;     /* 1: found by Anderson acceleration (anderson_depth); the eigenvalue
+                            list is then lambda_1 (the mass ratio of the scheme's period) and
+                            Ritz values of the period map from the iteration's differences */
     double mass_loss;    /* 1 - lambda_1: probability leaving the box per period */
     double clipped;      /* mass of the negative values clipped from the eigenvector (before
                             scaling to mass 1, relative to its L1 norm) */

@@ -46,6 +46,8 @@ void gp_steady_opts_default(gp_steady_opts *o) {
     o->start_periods = 1;
     o->polish_periods = 300;
     o->clip_rounds = 4;
+    o->anderson_depth = 30;
+    o->anderson_max = 200;
 }
 
 /* The points of pi inside its absorbing region, as gp_pi_absorb finds them (x beyond the
@@ -292,6 +294,336 @@ static gp_status step_to_steady(solve *s, double *p, double *y, long max_periods
     return GP_OK;
 }
 
+enum { RITZ_MAX = 30 }; /* differences kept for the Ritz values of the period map */
+
+/* ---- eigenvalues of a small dense matrix ------------------------------------------- */
+
+/* The eigenvalues of largest modulus of the dense m x m matrix B (column-major), by ARPACK
+ * with the basis the whole space (ncv = m: the Arnoldi factorisation is then a similarity
+ * transformation and its Ritz values are B's eigenvalues). At most want (<= m - 2) of them
+ * into re, im, largest modulus first; returns how many (0 if ARPACK failed). */
+static int dense_eigenvalues(const double *B, int m, int want, double *re, double *im) {
+    gp_fint N = m, nev = want, ncv = m, ldv = m, lworkl = 3 * m * m + 6 * m, ido = 0, ainfo = 0;
+    gp_fint iparam[11] = {0}, ipntr[14] = {0};
+    if (want < 1 || want > m - 2)
+        return 0;
+    double tol = 0.0;
+    iparam[0] = 1, iparam[2] = 300, iparam[6] = 1;
+    double *resid = malloc((size_t)m * sizeof *resid), *v = malloc((size_t)m * m * sizeof *v);
+    double *workd = malloc(3 * (size_t)m * sizeof *workd);
+    double *workl = malloc((size_t)lworkl * sizeof *workl);
+    double *workev = malloc(3 * (size_t)m * sizeof *workev), z[1];
+    gp_fint *select = calloc((size_t)m, sizeof *select);
+    double dr[GP_STEADY_MAX_EV + 2], di[GP_STEADY_MAX_EV + 2];
+    int got = 0;
+    if (!resid || !v || !workd || !workl || !workev || !select || want > GP_STEADY_MAX_EV)
+        goto done;
+    for (;;) {
+        dnaupd_(&ido, "I", &N, "LM", &nev, &tol, resid, &ncv, v, &ldv, iparam, ipntr, workd,
+                workl, &lworkl, &ainfo, 1, 2);
+        if (ido != -1 && ido != 1)
+            break;
+        const double *x = workd + ipntr[0] - 1;
+        double *y = workd + ipntr[1] - 1;
+        for (int i = 0; i < m; i++) {
+            double a = 0.0;
+            for (int j = 0; j < m; j++)
+                a += B[(size_t)j * m + i] * x[j];
+            y[i] = a;
+        }
+    }
+    if (ainfo != 0)
+        goto done;
+    gp_fint rvec = 0, einfo = 0, ldz = 1;
+    double sigmar = 0.0, sigmai = 0.0;
+    dneupd_(&rvec, "A", select, dr, di, z, &ldz, &sigmar, &sigmai, workev, "I", &N, "LM", &nev,
+            &tol, resid, &ncv, v, &ldv, iparam, ipntr, workd, workl, &lworkl, &einfo, 1, 1, 2);
+    if (einfo != 0)
+        goto done;
+    got = (int)iparam[4];
+    if (got > want + 1)
+        got = want + 1;
+    /* largest modulus first (a conjugate pair: positive imaginary part first) */
+    for (int i = 1; i < got; i++)
+        for (int j = i; j > 0; j--) {
+            double ma = hypot(dr[j - 1], di[j - 1]), mb = hypot(dr[j], di[j]);
+            if (mb > ma || (mb == ma && di[j] > di[j - 1])) {
+                double t = dr[j - 1];
+                dr[j - 1] = dr[j], dr[j] = t;
+                t = di[j - 1];
+                di[j - 1] = di[j], di[j] = t;
+            } else
+                break;
+        }
+    for (int i = 0; i < got; i++)
+        re[i] = dr[i], im[i] = di[i];
+done:
+    free(resid);
+    free(v);
+    free(workd);
+    free(workl);
+    free(workev);
+    free(select);
+    return got;
+}
+
+/* Ritz values of the period map's Jacobian J from the iteration's differences: the columns
+ * dX_j of the iterates and dG_j = J dX_j (to first order) of their images;
+ * B = argmin || sqrt(w) (dG - dX B) ||, i.e. B = R^-1 Q^T sqrt(w) dG with sqrt(w) dX = Q R,
+ * represents J on span dX (Rayleigh-Ritz). cols: the m stored columns' indices; Q, R
+ * scratch (n x m, m x m, leading dimension ld). Up to want eigenvalues of B into re, im. */
+static int ritz_from_differences(const double *w, int n, const double *dX, const double *dG,
+                                 const int *cols, int m, double *Q, double *R, int ld,
+                                 int want, double *re, double *im) {
+    int kept = 0, idx[64];
+    if (m > 64)
+        m = 64;
+    for (int j = 0; j < m; j++) {
+        const double *dx = dX + (size_t)cols[j] * n;
+        double *q = Q + (size_t)kept * n, norm0 = 0.0;
+        for (int i = 0; i < n; i++) {
+            q[i] = sqrt(w[i]) * dx[i];
+            norm0 += q[i] * q[i];
+        }
+        for (int l = 0; l < kept; l++) {
+            const double *ql = Q + (size_t)l * n;
+            double d = 0.0;
+            for (int i = 0; i < n; i++)
+                d += ql[i] * q[i];
+            R[(size_t)l * ld + kept] = d;
+            for (int i = 0; i < n; i++)
+                q[i] -= d * ql[i];
+        }
+        double nq = 0.0;
+        for (int i = 0; i < n; i++)
+            nq += q[i] * q[i];
+        if (!(nq > 1e-16 * norm0) || !(nq > 0.0))
+            continue;
+        nq = sqrt(nq);
+        for (int i = 0; i < n; i++)
+            q[i] /= nq;
+        R[(size_t)kept * ld + kept] = nq;
+        idx[kept++] = cols[j];
+    }
+    if (kept < 3)
+        return 0;
+    double *B = malloc((size_t)kept * kept * sizeof *B), *c = malloc((size_t)kept * sizeof *c);
+    int got = 0;
+    if (B && c) {
+        for (int j = 0; j < kept; j++) { /* column j of B: R^-1 Q^T sqrt(w) dG_j */
+            const double *dg = dG + (size_t)idx[j] * n;
+            for (int l = 0; l < kept; l++) {
+                const double *ql = Q + (size_t)l * n;
+                double d = 0.0;
+                for (int i = 0; i < n; i++)
+                    d += ql[i] * sqrt(w[i]) * dg[i];
+                c[l] = d;
+            }
+            for (int l = kept - 1; l >= 0; l--) {
+                double v = c[l];
+                for (int k = l + 1; k < kept; k++)
+                    v -= R[(size_t)l * ld + k] * B[(size_t)j * kept + k];
+                B[(size_t)j * kept + l] = v / R[(size_t)l * ld + l];
+            }
+        }
+        got = dense_eigenvalues(B, kept, want < kept - 2 ? want : kept - 2, re, im);
+    }
+    free(B);
+    free(c);
+    return got;
+}
+
+/* ---- Anderson acceleration of the scheme's own period ------------------------------- */
+
+/* The fixed point of G(x) = S x / mass(S x), S one period of the scheme's own steps (the
+ * spline's clipping included, the region emptied), by Anderson acceleration (Anderson, J.
+ * ACM 12 (1965); the form of Walker & Ni, SIAM J. Numer. Anal. 49 (2011), mixing 1):
+ * f_k = G(x_k) - x_k, and x_{k+1} = G(x_k) - sum_j gamma_j dG_j with gamma the least-squares
+ * fit of f_k by the last `depth` differences dF_j = f_j - f_{j-1} (dG_j likewise), in the
+ * quadrature-weighted 2-norm. For a linear G it is GMRES on the residual equation in all
+ * but name (Walker & Ni, Theorem 2.2), so it can stop after any application, unlike a
+ * restarted Arnoldi cycle. The least squares is solved by modified Gram-Schmidt on the
+ * differences, newest first, leaving out a difference nearly in the span of the newer
+ * ones (orthogonalised norm below 1e-8 of its own): the conditioning safeguard of Walker &
+ * Ni §3. x (n, mass 1) is the start and the last iterate on return; y receives S x of it;
+ * *res its residual ||S x - lambda x||_1 / ||x||_1 (lambda = mass ratio, *ratio); stops at
+ * tol or after max_apps applications. */
+static gp_status anderson(solve *s, double *x, double *y, int depth, long max_apps,
+                          double *ratio, double *res, long *apps, int want, double *ritz_re,
+                          double *ritz_im, int *n_ritz, gp_error *err) {
+    int n = s->n;
+    const double *w = s->w;
+    size_t nd = (size_t)n * (size_t)depth;
+    double *dF = malloc(nd * sizeof *dF), *dG = malloc(nd * sizeof *dG);
+    double *Q = malloc(nd * sizeof *Q);
+    double *fp = malloc((size_t)n * sizeof *fp), *gp = malloc((size_t)n * sizeof *gp);
+    double *f = malloc((size_t)n * sizeof *f);
+    double *R = malloc((size_t)depth * (size_t)depth * sizeof *R);
+    double *c = malloc((size_t)depth * sizeof *c), *gam = malloc((size_t)depth * sizeof *gam);
+    int *col = malloc((size_t)depth * sizeof *col);
+    double *recX = NULL, *recG = NULL, *recQ = NULL, *recR = NULL;
+    gp_status st = GP_OK;
+    *res = INFINITY;
+    *ratio = NAN;
+    *apps = 0;
+    if (!dF || !dG || !Q || !fp || !gp || !f || !R || !c || !gam || !col) {
+        st = gp_error_set(err, GP_ERR_NOMEM, "steady state: out of memory (Anderson, %d x %d)",
+                          n, depth);
+        goto done;
+    }
+    int stored = 0, newest = -1; /* ring of differences: the newest at index newest */
+    int nrec = 0;
+    double first_dx = 0.0;
+    if (n_ritz) {
+        *n_ritz = 0;
+        size_t nr = (size_t)n * RITZ_MAX;
+        recX = malloc(nr * sizeof *recX), recG = malloc(nr * sizeof *recG);
+        recQ = malloc(nr * sizeof *recQ);
+        recR = malloc((size_t)RITZ_MAX * RITZ_MAX * sizeof *recR);
+        if (!recX || !recG || !recQ || !recR) {
+            st = gp_error_set(err, GP_ERR_NOMEM, "steady state: out of memory (Ritz record)");
+            goto done;
+        }
+    }
+    s->expected = s->info->applications + max_apps;
+    for (long k = 0; k < max_apps; k++) {
+        st = period(s, x, y, 0, err);
+        if (st != GP_OK)
+            goto done;
+        (*apps)++;
+        double m0 = mass_of(w, x, n), m1 = mass_of(w, y, n);
+        if (!(m1 > 0.0) || !isfinite(m1) || !(m0 > 0.0)) {
+            st = gp_error_set(err, GP_ERR_NUMERIC,
+                              "steady state: Anderson: the mass after application %ld is %g",
+                              k + 1, m1);
+            goto done;
+        }
+        *ratio = m1 / m0;
+        *res = residual_of(w, y, x, *ratio, n);
+        if (*res <= s->o->tol || k + 1 == max_apps)
+            break;
+        /* g = y / m1 (kept in y's place for the next step), f = g - x */
+        for (int i = 0; i < n; i++)
+            f[i] = y[i] / m1 - x[i];
+        if (k > 0) {
+            newest = (newest + 1) % depth;
+            double *df = dF + (size_t)newest * (size_t)n, *dg = dG + (size_t)newest * (size_t)n;
+            for (int i = 0; i < n; i++) {
+                df[i] = f[i] - fp[i];
+                dg[i] = y[i] / m1 - gp[i];
+            }
+            if (stored < depth)
+                stored++;
+            /* the record for the Ritz values: the first RITZ_MAX differences of the iterates
+             * down to 1e-6 of the first (below that, rounding and the last changes of the
+             * clipping pattern would enter) */
+            double nx = 0.0;
+            for (int i = 0; i < n; i++) {
+                double d = df[i] - dg[i];
+                nx += w[i] * d * d;
+            }
+            nx = sqrt(nx);
+            if (n_ritz && nrec == 0)
+                first_dx = nx;
+            if (n_ritz && nrec < RITZ_MAX && nx >= 1e-6 * first_dx) {
+                double *rx = recX + (size_t)nrec * n, *rg = recG + (size_t)nrec * n;
+                for (int i = 0; i < n; i++) {
+                    rx[i] = dg[i] - df[i];
+                    rg[i] = dg[i];
+                }
+                nrec++;
+            }
+        }
+        for (int i = 0; i < n; i++) {
+            fp[i] = f[i];
+            gp[i] = y[i] / m1;
+        }
+        /* modified Gram-Schmidt on sqrt(w) dF, newest first */
+        int kept = 0;
+        for (int j = 0; j < stored; j++) {
+            int id = (newest - j + depth) % depth;
+            const double *df = dF + (size_t)id * (size_t)n;
+            double *q = Q + (size_t)kept * (size_t)n, norm0 = 0.0;
+            for (int i = 0; i < n; i++) {
+                q[i] = sqrt(w[i]) * df[i];
+                norm0 += q[i] * q[i];
+            }
+            for (int l = 0; l < kept; l++) {
+                const double *ql = Q + (size_t)l * (size_t)n;
+                double d = 0.0;
+                for (int i = 0; i < n; i++)
+                    d += ql[i] * q[i];
+                R[(size_t)l * depth + kept] = d;
+                for (int i = 0; i < n; i++)
+                    q[i] -= d * ql[i];
+            }
+            double nq = 0.0;
+            for (int i = 0; i < n; i++)
+                nq += q[i] * q[i];
+            if (!(nq > 1e-16 * norm0) || !(nq > 0.0))
+                continue; /* nearly dependent on the newer ones: left out */
+            nq = sqrt(nq);
+            for (int i = 0; i < n; i++)
+                q[i] /= nq;
+            R[(size_t)kept * depth + kept] = nq;
+            col[kept++] = id;
+        }
+        /* gamma = R^-1 Q^T sqrt(w) f */
+        for (int l = 0; l < kept; l++) {
+            const double *ql = Q + (size_t)l * (size_t)n;
+            double d = 0.0;
+            for (int i = 0; i < n; i++)
+                d += ql[i] * sqrt(w[i]) * f[i];
+            c[l] = d;
+        }
+        for (int l = kept - 1; l >= 0; l--) {
+            double v = c[l];
+            for (int j = l + 1; j < kept; j++)
+                v -= R[(size_t)l * depth + j] * gam[j];
+            gam[l] = v / R[(size_t)l * depth + l];
+        }
+        /* x = g - sum gamma_l dG_l, at mass 1 */
+        for (int i = 0; i < n; i++)
+            x[i] = y[i] / m1;
+        for (int l = 0; l < kept; l++) {
+            const double *dg = dG + (size_t)col[l] * (size_t)n;
+            for (int i = 0; i < n; i++)
+                x[i] -= gam[l] * dg[i];
+        }
+        double mx = mass_of(w, x, n);
+        if (!(mx > 0.0)) {
+            st = gp_error_set(err, GP_ERR_NUMERIC, "steady state: Anderson: iterate of mass %g",
+                              mx);
+            goto done;
+        }
+        for (int i = 0; i < n; i++)
+            x[i] /= mx;
+    }
+    if (n_ritz && nrec >= 3) {
+        int cols[RITZ_MAX];
+        for (int j = 0; j < nrec; j++)
+            cols[j] = j;
+        *n_ritz = ritz_from_differences(w, n, recX, recG, cols, nrec, recQ, recR, RITZ_MAX,
+                                        want, ritz_re, ritz_im);
+    }
+done:
+    free(dF);
+    free(dG);
+    free(Q);
+    free(fp);
+    free(gp);
+    free(f);
+    free(R);
+    free(c);
+    free(gam);
+    free(col);
+    free(recX);
+    free(recG);
+    free(recQ);
+    free(recR);
+    return st;
+}
+
 /* ---- Arnoldi ------------------------------------------------------------------------ */
 
 /* ARPACK: the nev eigenvalues of largest modulus of P and the eigenvector of the largest,
@@ -411,7 +743,8 @@ static gp_status check_opts(const gp_steady_opts *o, int n, gp_error *err) {
         return gp_error_set(err, GP_ERR_INVALID,
                             "steady state: %d points are too few for %d eigenvalues", n, o->nev);
     if (o->ncv < 0 || o->max_restarts < 1 || o->fallback_periods < 1 || o->start_periods < 0 ||
-        o->polish_periods < 0 || o->clip_rounds < 0 ||
+        o->polish_periods < 0 || o->clip_rounds < 0 || o->anderson_depth < 0 ||
+        (o->anderson_depth > 0 && o->anderson_max < 1) ||
         !(o->gap_min >= 0.0) || !(o->period2_gap >= 0.0))
         return gp_error_set(err, GP_ERR_INVALID,
                             "steady state: bad options (ncv %d, max_restarts %d, fallback_periods "
@@ -503,6 +836,83 @@ static gp_status frozen_clipping(solve *s, double *vec, double *y, double *lambd
     return GP_OK;
 }
 
+/* The steady density by Anderson acceleration of the scheme's own period from the start
+ * vec (the clipping of the spline's steps, the absorbing region and the renormalisation are
+ * all in the map: its fixed point is what the run's steps keep). On success (*done = 1):
+ * vec is the density (negative rounding clipped, mass 1), *lambda1 the mass the period keeps,
+ * info's residual measured by the scheme's period on vec and its eigenvalue list lambda_1,
+ * lambda_1 mu_k from the Ritz values mu_k of the period map's Jacobian (whose eigenvalues
+ * are lambda_k / lambda_1, k >= 2, and 0). Ritz values of modulus above 1 cannot belong to a
+ * mass-preserving nonnegative map (its spectral radius is 1): they come from a change of
+ * the clipping pattern between two differences and are left out. Not converged within
+ * anderson_max applications, or no Ritz value: *done = 0, vec restored, said in info. */
+static gp_status accelerate(solve *s, double *vec, double *y, double *lambda1, int *done,
+                            gp_error *err) {
+    const gp_steady_opts *o = s->o;
+    gp_steady_info *info = s->info;
+    int n = s->n;
+    *done = 0;
+    double *start = malloc((size_t)n * sizeof *start);
+    if (!start)
+        return gp_error_set(err, GP_ERR_NOMEM, "steady state: out of memory (%d points)", n);
+    memcpy(start, vec, (size_t)n * sizeof *start);
+    double m = mass_of(s->w, vec, n);
+    if (!(m > 0.0)) {
+        free(start);
+        return GP_OK;
+    }
+    for (int i = 0; i < n; i++)
+        vec[i] /= m;
+    double ratio = NAN, res = NAN, mre[GP_STEADY_MAX_EV + 2], mim[GP_STEADY_MAX_EV + 2];
+    long k = 0;
+    int nr = 0, want = o->nev + 2 < GP_STEADY_MAX_EV ? o->nev + 2 : GP_STEADY_MAX_EV;
+    gp_status st = anderson(s, vec, y, o->anderson_depth, o->anderson_max, &ratio, &res, &k,
+                            want, mre, mim, &nr, err);
+    if (st != GP_OK) {
+        free(start);
+        return st;
+    }
+    int kept = 0, spurious = 0;
+    for (int i = 0; i < nr; i++) {
+        if (hypot(mre[i], mim[i]) > 1.0) {
+            spurious++;
+            continue;
+        }
+        mre[kept] = mre[i], mim[kept] = mim[i];
+        kept++;
+    }
+    if (!(res <= o->tol) || kept < 1) {
+        say(info, "Anderson: %s after %ld applications (residual %.3g): Arnoldi instead",
+            res <= o->tol ? "no Ritz value of the period map" : "not converged", k, res);
+        memcpy(vec, start, (size_t)n * sizeof *vec);
+        free(start);
+        return GP_OK;
+    }
+    free(start);
+    info->n_lambda = 1 + (kept < GP_STEADY_MAX_EV - 1 ? kept : GP_STEADY_MAX_EV - 1);
+    info->lambda_re[0] = ratio, info->lambda_im[0] = 0.0;
+    for (int i = 1; i < info->n_lambda; i++)
+        info->lambda_re[i] = ratio * mre[i - 1], info->lambda_im[i] = ratio * mim[i - 1];
+    info->residual = res;
+    if (!to_density(s->w, vec, n, info)) {
+        say(info, "Anderson acceleration: the iterate has no mass");
+        return GP_OK;
+    }
+    if (info->clipped > 0.0) { /* rounding left negative values: measure again */
+        st = period(s, vec, y, 0, err);
+        if (st != GP_OK)
+            return st;
+        ratio = mass_of(s->w, y, n);
+        info->residual = residual_of(s->w, y, vec, ratio, n);
+    }
+    *lambda1 = ratio;
+    info->accelerated = 1;
+    say(info, "Anderson: %ld applications%s", k,
+        spurious ? " (Ritz values above 1 left out)" : "");
+    *done = 1;
+    return GP_OK;
+}
+
 gp_status gp_pi_steady(gp_pi *pi, const gp_steady_opts *o, gp_steady_info *info,
                        gp_error *err) {
     double w0 = omp_get_wtime();
@@ -567,9 +977,19 @@ gp_status gp_pi_steady(gp_pi *pi, const gp_steady_opts *o, gp_steady_info *info,
 
     double lambda1 = NAN;
     int ok = 0;
-    st = arnoldi(&s, vec, vec, &lambda1, &ok, err);
-    if (st != GP_OK)
-        goto done;
+    int accelerated = 0;
+    if (o->anderson_depth > 0) {
+        st = accelerate(&s, vec, y, &lambda1, &accelerated, err);
+        if (st != GP_OK)
+            goto done;
+    }
+    if (accelerated)
+        ok = 1;
+    else {
+        st = arnoldi(&s, vec, vec, &lambda1, &ok, err);
+        if (st != GP_OK)
+            goto done;
+    }
     int period2 = 0, fall_back = !ok;
     if (ok) {
         if (info->n_lambda >= 2) {
@@ -590,7 +1010,7 @@ gp_status gp_pi_steady(gp_pi *pi, const gp_steady_opts *o, gp_steady_info *info,
                       "%.6g%+.6gi: a nearly coexisting solution, the eigenvector is "
                       "ill-determined)",
                 info->gap, o->gap_min, info->lambda_re[1], info->lambda_im[1]);
-        if (!fall_back && !to_density(s.w, vec, n, info)) {
+        if (!fall_back && !accelerated && !to_density(s.w, vec, n, info)) {
             say(info, "the eigenvector has no mass");
             fall_back = 1;
         }
@@ -604,6 +1024,10 @@ gp_status gp_pi_steady(gp_pi *pi, const gp_steady_opts *o, gp_steady_info *info,
         say(info, "fell back to stepping: %ld periods to residual %.3g%s", k, info->residual,
             info->residual <= o->tol ? "" : " (not converged within fallback_periods)");
         memcpy(vec, p, (size_t)n * sizeof *vec);
+    } else if (accelerated) {
+        ratio = lambda1; /* the residual was measured by the scheme's own period */
+        if (!(info->residual <= o->tol))
+            say(info, "residual %.3g above the target %.3g", info->residual, o->tol);
     } else {
         st = period(&s, vec, y, final_linear, err);
         if (st != GP_OK)
@@ -611,6 +1035,19 @@ gp_status gp_pi_steady(gp_pi *pi, const gp_steady_opts *o, gp_steady_info *info,
         if (!final_linear)
             ratio = mass_of(s.w, y, n); /* vec has mass 1 */
         info->residual = residual_of(s.w, y, vec, final_linear ? lambda1 : ratio, n);
+        if (!(info->residual <= o->tol) && o->anderson_depth > 0) {
+            double before = info->residual, res = NAN, last = NAN;
+            long k = 0;
+            st = anderson(&s, vec, y, o->anderson_depth,
+                          o->anderson_max, &last, &res, &k, 0, NULL, NULL, NULL, err);
+            if (st != GP_OK)
+                goto done;
+            info->residual = res;
+            lambda1 = last;
+            info->mass_loss = 1.0 - lambda1;
+            ratio = lambda1;
+            say(info, "Anderson: %ld applications from residual %.3g to %.3g", k, before, res);
+        }
         if (!(info->residual <= o->tol) && o->clip_rounds > 0) {
             st = frozen_clipping(&s, vec, y, &lambda1, err);
             if (st != GP_OK)
