@@ -435,6 +435,67 @@ static int ritz_from_differences(const double *w, int n, const double *dX, const
 
 /* ---- Anderson acceleration of the scheme's own period ------------------------------- */
 
+/* sqrt(w) dF = Q R with the columns oldest first (m of them; Q n x m, R m x m row-major
+ * with leading dimension ld) and their images dG (n x m). Delete the oldest: R without its
+ * first column is upper Hessenberg; Givens rotations of rows j, j+1 make it triangular
+ * again and the same rotations combine columns j, j+1 of Q (Q R is unchanged); the last row
+ * of R and column of Q are then zero and dropped, and dG shifts down by one. O(m n). */
+static void qr_drop_oldest(double *Q, double *R, double *dG, int n, int m, int ld) {
+    for (int i = 0; i < m; i++)
+        for (int j = 0; j + 1 < m; j++)
+            R[(size_t)i * ld + j] = R[(size_t)i * ld + j + 1];
+    for (int j = 0; j + 1 < m; j++) {
+        double a = R[(size_t)j * ld + j], b = R[(size_t)(j + 1) * ld + j], r = hypot(a, b);
+        double c = r > 0.0 ? a / r : 1.0, sn = r > 0.0 ? b / r : 0.0;
+        for (int l = j; l + 1 < m; l++) {
+            double u = R[(size_t)j * ld + l], v = R[(size_t)(j + 1) * ld + l];
+            R[(size_t)j * ld + l] = c * u + sn * v;
+            R[(size_t)(j + 1) * ld + l] = -sn * u + c * v;
+        }
+        double *qa = Q + (size_t)j * n, *qb = Q + (size_t)(j + 1) * n;
+        for (int i = 0; i < n; i++) {
+            double u = qa[i], v = qb[i];
+            qa[i] = c * u + sn * v;
+            qb[i] = -sn * u + c * v;
+        }
+    }
+    memmove(dG, dG + n, (size_t)(m - 1) * (size_t)n * sizeof *dG);
+}
+
+/* Append sqrt(w) df as the newest column m of Q R (Gram-Schmidt, twice: Giraud et al.,
+ * Numer. Math. 101 (2005)); 0 (nothing appended) if it is nearly in the span of the others
+ * (its orthogonal part below 1e-8 of its norm). O(m n). */
+static int qr_append(double *Q, double *R, int n, int m, int ld, const double *w,
+                     const double *df) {
+    double *q = Q + (size_t)m * n, norm0 = 0.0;
+    for (int i = 0; i < n; i++) {
+        q[i] = sqrt(w[i]) * df[i];
+        norm0 += q[i] * q[i];
+    }
+    for (int j = 0; j < m; j++)
+        R[(size_t)j * ld + m] = 0.0;
+    for (int pass = 0; pass < 2; pass++)
+        for (int j = 0; j < m; j++) {
+            const double *qj = Q + (size_t)j * n;
+            double d = 0.0;
+            for (int i = 0; i < n; i++)
+                d += qj[i] * q[i];
+            R[(size_t)j * ld + m] += d;
+            for (int i = 0; i < n; i++)
+                q[i] -= d * qj[i];
+        }
+    double nq = 0.0;
+    for (int i = 0; i < n; i++)
+        nq += q[i] * q[i];
+    if (!(nq > 1e-16 * norm0) || !(nq > 0.0))
+        return 0;
+    nq = sqrt(nq);
+    for (int i = 0; i < n; i++)
+        q[i] /= nq;
+    R[(size_t)m * ld + m] = nq;
+    return 1;
+}
+
 /* The fixed point of G(x) = S x / mass(S x), S one period of the scheme's own steps (the
  * spline's clipping included, the region emptied), by Anderson acceleration (Anderson, J.
  * ACM 12 (1965); the form of Walker & Ni, SIAM J. Numer. Anal. 49 (2011), mixing 1):
@@ -442,36 +503,36 @@ static int ritz_from_differences(const double *w, int n, const double *dX, const
  * fit of f_k by the last `depth` differences dF_j = f_j - f_{j-1} (dG_j likewise), in the
  * quadrature-weighted 2-norm. For a linear G it is GMRES on the residual equation in all
  * but name (Walker & Ni, Theorem 2.2), so it can stop after any application, unlike a
- * restarted Arnoldi cycle. The least squares is solved by modified Gram-Schmidt on the
- * differences, newest first, leaving out a difference nearly in the span of the newer
- * ones (orthogonalised norm below 1e-8 of its own): the conditioning safeguard of Walker &
- * Ni §3. x (n, mass 1) is the start and the last iterate on return; y receives S x of it;
- * *res its residual ||S x - lambda x||_1 / ||x||_1 (lambda = mass ratio, *ratio); stops at
- * tol or after max_apps applications. */
+ * restarted Arnoldi cycle. The least squares is solved by a QR factorisation of the
+ * differences updated as they come and go (Walker & Ni §3): a difference nearly in the
+ * span of the older ones is left out, and the oldest are dropped while the factor's
+ * diagonal spans more than 1e8 (their conditioning safeguard). x (n, mass 1) is the start
+ * and the last iterate on return; y receives S x of it; *res its residual ||S x - lambda
+ * x||_1 / ||x||_1 (lambda = mass ratio, *ratio); stops at tol or after max_apps
+ * applications. With n_ritz: up to want Ritz values of G's Jacobian (ritz_from_differences)
+ * from the first RITZ_MAX differences of the iterates. */
 static gp_status anderson(solve *s, double *x, double *y, int depth, long max_apps,
                           double *ratio, double *res, long *apps, int want, double *ritz_re,
                           double *ritz_im, int *n_ritz, gp_error *err) {
     int n = s->n;
     const double *w = s->w;
     size_t nd = (size_t)n * (size_t)depth;
-    double *dF = malloc(nd * sizeof *dF), *dG = malloc(nd * sizeof *dG);
-    double *Q = malloc(nd * sizeof *Q);
+    double *dG = malloc(nd * sizeof *dG), *Q = malloc(nd * sizeof *Q);
     double *fp = malloc((size_t)n * sizeof *fp), *gp = malloc((size_t)n * sizeof *gp);
-    double *f = malloc((size_t)n * sizeof *f);
+    double *f = malloc((size_t)n * sizeof *f), *df = malloc((size_t)n * sizeof *df);
     double *R = malloc((size_t)depth * (size_t)depth * sizeof *R);
-    double *c = malloc((size_t)depth * sizeof *c), *gam = malloc((size_t)depth * sizeof *gam);
-    int *col = malloc((size_t)depth * sizeof *col);
+    double *gam = malloc((size_t)depth * sizeof *gam);
     double *recX = NULL, *recG = NULL, *recQ = NULL, *recR = NULL;
     gp_status st = GP_OK;
     *res = INFINITY;
     *ratio = NAN;
     *apps = 0;
-    if (!dF || !dG || !Q || !fp || !gp || !f || !R || !c || !gam || !col) {
+    if (!dG || !Q || !fp || !gp || !f || !df || !R || !gam) {
         st = gp_error_set(err, GP_ERR_NOMEM, "steady state: out of memory (Anderson, %d x %d)",
                           n, depth);
         goto done;
     }
-    int stored = 0, newest = -1; /* ring of differences: the newest at index newest */
+    int m = 0; /* differences in the factorisation, oldest first */
     int nrec = 0;
     double first_dx = 0.0;
     if (n_ritz) {
@@ -502,24 +563,18 @@ static gp_status anderson(solve *s, double *x, double *y, int depth, long max_ap
         *res = residual_of(w, y, x, *ratio, n);
         if (*res <= s->o->tol || k + 1 == max_apps)
             break;
-        /* g = y / m1 (kept in y's place for the next step), f = g - x */
-        for (int i = 0; i < n; i++)
-            f[i] = y[i] / m1 - x[i];
+        for (int i = 0; i < n; i++) { /* g = y / m1 (in y), f = g - x */
+            y[i] /= m1;
+            f[i] = y[i] - x[i];
+        }
         if (k > 0) {
-            newest = (newest + 1) % depth;
-            double *df = dF + (size_t)newest * (size_t)n, *dg = dG + (size_t)newest * (size_t)n;
-            for (int i = 0; i < n; i++) {
-                df[i] = f[i] - fp[i];
-                dg[i] = y[i] / m1 - gp[i];
-            }
-            if (stored < depth)
-                stored++;
             /* the record for the Ritz values: the first RITZ_MAX differences of the iterates
              * down to 1e-6 of the first (below that, rounding and the last changes of the
              * clipping pattern would enter) */
             double nx = 0.0;
             for (int i = 0; i < n; i++) {
-                double d = df[i] - dg[i];
+                df[i] = f[i] - fp[i];
+                double d = (y[i] - gp[i]) - df[i];
                 nx += w[i] * d * d;
             }
             nx = sqrt(nx);
@@ -528,65 +583,53 @@ static gp_status anderson(solve *s, double *x, double *y, int depth, long max_ap
             if (n_ritz && nrec < RITZ_MAX && nx >= 1e-6 * first_dx) {
                 double *rx = recX + (size_t)nrec * n, *rg = recG + (size_t)nrec * n;
                 for (int i = 0; i < n; i++) {
-                    rx[i] = dg[i] - df[i];
-                    rg[i] = dg[i];
+                    rg[i] = y[i] - gp[i];
+                    rx[i] = rg[i] - df[i];
                 }
                 nrec++;
             }
-        }
-        for (int i = 0; i < n; i++) {
-            fp[i] = f[i];
-            gp[i] = y[i] / m1;
-        }
-        /* modified Gram-Schmidt on sqrt(w) dF, newest first */
-        int kept = 0;
-        for (int j = 0; j < stored; j++) {
-            int id = (newest - j + depth) % depth;
-            const double *df = dF + (size_t)id * (size_t)n;
-            double *q = Q + (size_t)kept * (size_t)n, norm0 = 0.0;
-            for (int i = 0; i < n; i++) {
-                q[i] = sqrt(w[i]) * df[i];
-                norm0 += q[i] * q[i];
+            if (m == depth) {
+                qr_drop_oldest(Q, R, dG, n, m, depth);
+                m--;
             }
-            for (int l = 0; l < kept; l++) {
-                const double *ql = Q + (size_t)l * (size_t)n;
-                double d = 0.0;
+            if (qr_append(Q, R, n, m, depth, w, df)) {
+                double *dg = dG + (size_t)m * n;
                 for (int i = 0; i < n; i++)
-                    d += ql[i] * q[i];
-                R[(size_t)l * depth + kept] = d;
-                for (int i = 0; i < n; i++)
-                    q[i] -= d * ql[i];
+                    dg[i] = y[i] - gp[i];
+                m++;
             }
-            double nq = 0.0;
-            for (int i = 0; i < n; i++)
-                nq += q[i] * q[i];
-            if (!(nq > 1e-16 * norm0) || !(nq > 0.0))
-                continue; /* nearly dependent on the newer ones: left out */
-            nq = sqrt(nq);
-            for (int i = 0; i < n; i++)
-                q[i] /= nq;
-            R[(size_t)kept * depth + kept] = nq;
-            col[kept++] = id;
+            for (;;) { /* conditioning: the diagonal of R within 1e8 */
+                double lo = INFINITY, hi = 0.0;
+                for (int j = 0; j < m; j++) {
+                    double d = fabs(R[(size_t)j * depth + j]);
+                    lo = fmin(lo, d), hi = fmax(hi, d);
+                }
+                if (m <= 1 || hi <= 1e8 * lo)
+                    break;
+                qr_drop_oldest(Q, R, dG, n, m, depth);
+                m--;
+            }
         }
+        memcpy(fp, f, (size_t)n * sizeof *fp);
+        memcpy(gp, y, (size_t)n * sizeof *gp);
         /* gamma = R^-1 Q^T sqrt(w) f */
-        for (int l = 0; l < kept; l++) {
-            const double *ql = Q + (size_t)l * (size_t)n;
+        for (int l = 0; l < m; l++) {
+            const double *ql = Q + (size_t)l * n;
             double d = 0.0;
             for (int i = 0; i < n; i++)
                 d += ql[i] * sqrt(w[i]) * f[i];
-            c[l] = d;
+            gam[l] = d;
         }
-        for (int l = kept - 1; l >= 0; l--) {
-            double v = c[l];
-            for (int j = l + 1; j < kept; j++)
+        for (int l = m - 1; l >= 0; l--) {
+            double v = gam[l];
+            for (int j = l + 1; j < m; j++)
                 v -= R[(size_t)l * depth + j] * gam[j];
             gam[l] = v / R[(size_t)l * depth + l];
         }
         /* x = g - sum gamma_l dG_l, at mass 1 */
-        for (int i = 0; i < n; i++)
-            x[i] = y[i] / m1;
-        for (int l = 0; l < kept; l++) {
-            const double *dg = dG + (size_t)col[l] * (size_t)n;
+        memcpy(x, y, (size_t)n * sizeof *x);
+        for (int l = 0; l < m; l++) {
+            const double *dg = dG + (size_t)l * n;
             for (int i = 0; i < n; i++)
                 x[i] -= gam[l] * dg[i];
         }
@@ -607,16 +650,14 @@ static gp_status anderson(solve *s, double *x, double *y, int depth, long max_ap
                                         want, ritz_re, ritz_im);
     }
 done:
-    free(dF);
     free(dG);
     free(Q);
     free(fp);
     free(gp);
     free(f);
+    free(df);
     free(R);
-    free(c);
     free(gam);
-    free(col);
     free(recX);
     free(recG);
     free(recQ);
