@@ -1,7 +1,8 @@
 /* gearpi pi --steady: start the run from the periodic steady state (pi_steady.h). The
  * density at the start is the eigenvector for the largest eigenvalue of the one-period
- * operator at the start's phase (gp_pi_steady, steady.h: ARPACK's Arnoldi method); the run
- * then steps it as usual, so every frame is the steady density at its phase. With no
+ * operator at the start's phase (gp_pi_steady, steady.h: Anderson acceleration of the
+ * scheme's period, or ARPACK's Arnoldi method); the run then steps it as usual, so every
+ * frame is the steady density at its phase. With no
  * --set time.end / time.output the run covers one period after the start with outputs at
  * 0, T/4, T/2, 3T/4 and T after it. Method: docs/STEADY.md. */
 #include <math.h>
@@ -110,8 +111,9 @@ void gp_cli_steady_print(const gp_cli_steady *s, FILE *out) {
     double phase = fmod(s->t0, s->period);
     fprintf(out, "  periodic steady state at the phase t0 mod T = %.6g (%.4gT), %s:\n", phase,
             phase / s->period,
-            in->fell_back ? "found by stepping (fall-back)" : "eigenvector of the one-period "
-                                                              "operator P (ARPACK)");
+            in->fell_back     ? "found by stepping (fall-back)"
+            : in->accelerated ? "fixed point of the scheme's period P (Anderson acceleration)"
+                              : "eigenvector of the one-period operator P (ARPACK)");
     if (in->n_lambda >= 1)
         fprintf(out, "    lambda_1       %.12f  (the scheme's period keeps %.12f of the mass)\n",
                 in->lambda_re[0], 1.0 - in->mass_loss);
