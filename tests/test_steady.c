@@ -1,5 +1,6 @@
-/* The periodic steady state (steady.h): the eigenvector of the one-period operator by
- * ARPACK, against independent answers.
+/* The periodic steady state (steady.h): the fixed point of the one-period operator (by
+ * Anderson acceleration of the scheme's period, the default, or by ARPACK), against
+ * independent answers.
  *
  * (a) Autonomous linear oscillator x'' + 2 zeta x' + x = xi (smooth model, eps = a3 = f1 =
  *     a0 = f0 = 0), E[xi xi'] = D delta. Its stationary density is the Gaussian with
@@ -17,7 +18,10 @@
  *     below 1e-11. The distance of the stepped density to the fixed point is then at most
  *     about r_K / (1 - |lambda_2|) (the slowest mode decays by |lambda_2| per period); the
  *     test allows 10 times that plus 1e-9. Residual of the steady density <= 1e-10, checked
- *     again here by gp_pi_apply_period.
+ *     again here by gp_pi_apply_period. The accelerated solve's lambda_2 (a Ritz value from
+ *     the iteration's differences) against ARPACK's on the same operator (Arnoldi alone,
+ *     anderson_depth 0), within 1e-3, and the two densities within the bound above. The
+ *     spline scheme likewise against long stepping by its own (clipping) steps.
  * (c) the fall-back (gap_min = 1): the stepping answer, with the message.
  * (d) a near-period-2 operator: the linear oscillator with one step dt = pi / omega_d, half a
  *     damped natural period, so that the mean rotates by pi each step and the first modes
@@ -310,6 +314,29 @@ static void test_c3a(const char *scheme, int force_fallback) {
         CHECK(info.accelerated);
         CHECK(a2 < 1.0 && info.gap > 1e-3);
         CHECK(info.applications < periods); /* the point of the method */
+    }
+    if (linear && !force_fallback) {
+        /* Arnoldi alone (ARPACK on the same operator): its lambda_2 against the Ritz value
+         * of the accelerated solve, and its density against the accelerated one */
+        gp_pi *c = NULL;
+        CHECK(gp_pi_create(&c, &pb, &o, 0.0, &err) == GP_OK);
+        gp_steady_opts sa = so;
+        sa.anderson_depth = 0;
+        gp_steady_info ia;
+        CHECK(c && gp_pi_steady(c, &sa, &ia, &err) == GP_OK);
+        if (c) {
+            double dl = hypot(ia.lambda_re[1] - info.lambda_re[1],
+                              ia.lambda_im[1] - info.lambda_im[1]);
+            double dd = l1_between(a, gp_pi_density(c), p);
+            printf("    Arnoldi alone: lambda_2 %.6f%+.6fi (Ritz value of the acceleration "
+                   "%.2g apart), %ld applications, density L1 %.3g from the accelerated one "
+                   "(bound %.3g)\n",
+                   ia.lambda_re[1], ia.lambda_im[1], dl, ia.applications, dd, bound);
+            CHECK(!ia.accelerated && ia.n_lambda >= 2);
+            CHECK(dl <= 1e-3); /* measured 1.5e-6 */
+            CHECK(dd <= bound);
+        }
+        gp_pi_free(c);
     }
     free(q);
     free(p);
