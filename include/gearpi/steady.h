@@ -10,8 +10,12 @@
  * ill-determined: then the steady state falls back to stepping. Method and measurements:
  * docs/STEADY.md.
  *
- * P is applied linearly: the spline scheme's clipping of negative node values after each
- * step is left out (the method's apply_linear); the eigenvector is clipped once at the end.
+ * First, by default, the fixed point of one period of the scheme's own steps (clipping
+ * included) by Anderson acceleration (Walker & Ni, SIAM J. Numer. Anal. 49, 2011), with the
+ * eigenvalues as Ritz values from its differences; ARPACK when that does not converge.
+ * For ARPACK P is applied linearly: the spline scheme's clipping of negative node values
+ * after each step is left out (the method's apply_linear); the eigenvector is clipped once
+ * at the end.
  * Norms are the quadrature L1 norm of the native points, ||p||_1 = sum_i w_i |p_i|.
  * Units: dimensionless time (SPEC 2). */
 #ifndef GEARPI_STEADY_H

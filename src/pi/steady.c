@@ -1,6 +1,11 @@
 /* The periodic steady state of path integration (steady.h): the eigenvector for the largest
- * eigenvalue of the one-period operator P = W_M ... W_1, found by the implicitly restarted
- * Arnoldi method of ARPACK in its regular mode (mode 1, "LM": largest magnitude; dnaupd by
+ * eigenvalue of the one-period operator P = W_M ... W_1. First (anderson_depth > 0) as the
+ * fixed point of one period of the scheme's own steps, renormalised, by Anderson
+ * acceleration (Walker & Ni, "Anderson acceleration for fixed-point iterations", SIAM J.
+ * Numer. Anal. 49 (2011)), which can stop after any application; the eigenvalues then are
+ * Ritz values of the period map's Jacobian from the iteration's differences. If that does
+ * not converge: the implicitly restarted Arnoldi method of ARPACK in its regular mode
+ * (mode 1, "LM": largest magnitude; dnaupd by
  * reverse communication, then dneupd for the Ritz vectors: ARPACK Users' Guide, Lehoucq,
  * Sorensen & Yang, SIAM 1998, §3.3, §4.4). P is applied linearly, phase by phase on the
  * engine's planned operators (gp_pi_apply_phase). The Perron eigenvector of a Markov
