@@ -76,7 +76,9 @@ foreach(src ${GP_TEST_SOURCES})
   target_link_libraries(${name} PRIVATE gearpi_lib)
   target_compile_definitions(${name} PRIVATE GP_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   add_test(NAME ${name} COMMAND ${name})
-  set_tests_properties(${name} PROPERTIES TIMEOUT 600)
+  # passive OpenMP waiting, as gearpi itself chooses (src/cli/main.c): spinning threads
+  # slow a loaded machine's test run several-fold
+  set_tests_properties(${name} PROPERTIES TIMEOUT 600 ENVIRONMENT "OMP_WAIT_POLICY=passive")
 endforeach()
 file(GLOB GP_CLI_TESTS CONFIGURE_DEPENDS tests/cli_*.sh)
 foreach(script ${GP_CLI_TESTS})
