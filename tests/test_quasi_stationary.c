@@ -47,6 +47,7 @@
 #include "gearpi/h5.h"
 #include "gearpi/mc.h"
 #include "gearpi/steady.h"
+#include "reference_cases.h"
 #include "testutil.h"
 
 #define TWO_PI 6.28318530717958647692
@@ -321,25 +322,6 @@ static void test_stepping(const qs *coarse) {
 
 /* ---- (d) the rattle model ----------------------------------------------------------- */
 
-static gp_model c4(void) {
-    gp_model m;
-    memset(&m, 0, sizeof m);
-    m.type = GP_MODEL_RATTLE;
-    m.alpha = 0.05, m.f0 = 0.1, m.f1 = 0.3, m.restitution = 0.9;
-    return m;
-}
-
-static gp_pi_problem c4_problem(int cx, int cv) {
-    gp_pi_problem pb;
-    memset(&pb, 0, sizeof pb);
-    pb.model = c4();
-    pb.D = 0.005;
-    pb.x_lo = -1.0, pb.x_hi = 1.0, pb.v_lo = -1.5, pb.v_hi = 1.5;
-    pb.cells_x = cx, pb.cells_v = cv;
-    pb.points = 2;
-    pb.mean_x = 0.0, pb.mean_v = 0.5, pb.var_x = 0.01, pb.var_v = 0.01;
-    return pb;
-}
 
 static gp_pi_opts c4_opts(int absorbing) {
     gp_pi_opts o;
@@ -356,7 +338,7 @@ static gp_pi_opts c4_opts(int absorbing) {
 /* The survival (absorbing) or the mass in box at the whole periods 0 .. C4_PERIODS of a
  * run from the initial density. */
 static int c4_run(int cx, int cv, int absorbing, double *S) {
-    gp_pi_problem pb = c4_problem(cx, cv);
+    gp_pi_problem pb = gp_test_c4_problem(cx, cv);
     gp_pi_opts o = c4_opts(absorbing);
     double t_end = C4_PERIODS * TWO_PI;
     gp_pi_outputs out = {0.0, t_end, 1, &t_end, 20, 20, {NULL, NULL}};
@@ -380,7 +362,7 @@ static double mle(const double *S, double *at_risk) {
 }
 
 static void test_rattle(void) {
-    gp_pi_problem pb = c4_problem(40, 60);
+    gp_pi_problem pb = gp_test_c4_problem(40, 60);
     gp_pi_opts po = c4_opts(1);
     gp_pi *pi = NULL;
     gp_error err;
@@ -398,7 +380,7 @@ static void test_rattle(void) {
     }
     gp_mc_opts o;
     gp_mc_opts_default(&o);
-    o.model = c4();
+    o.model = gp_test_c4_model();
     o.D = 0.005;
     o.mean[0] = 0.0, o.mean[1] = 0.5, o.var[0] = o.var[1] = 0.01;
     o.samples = 50000;

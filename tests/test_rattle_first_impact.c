@@ -39,6 +39,7 @@
 
 #include "gearpi/mc.h"
 #include "gearpi/pi.h"
+#include "reference_cases.h"
 #include "testutil.h"
 
 #define TWO_PI 6.28318530717958647692
@@ -46,32 +47,13 @@
 #define RECORDS 20 /* MC records per period */
 #define DEG_STEPS 40 /* degenerate PI steps per period */
 
-static gp_model c4(void) {
-    gp_model m;
-    memset(&m, 0, sizeof m);
-    m.type = GP_MODEL_RATTLE;
-    m.alpha = 0.05, m.f0 = 0.1, m.f1 = 0.3, m.restitution = 0.9;
-    return m;
-}
-
-static gp_pi_problem problem(int cx, int cv) {
-    gp_pi_problem pb;
-    memset(&pb, 0, sizeof pb);
-    pb.model = c4();
-    pb.D = 0.005;
-    pb.x_lo = -1.0, pb.x_hi = 1.0, pb.v_lo = -1.5, pb.v_hi = 1.5;
-    pb.cells_x = cx, pb.cells_v = cv;
-    pb.points = 2;
-    pb.mean_x = 0.0, pb.mean_v = 0.5, pb.var_x = 0.01, pb.var_v = 0.01;
-    return pb;
-}
 
 /* PI survival of `scheme` with `steps` steps per period (a multiple of RECORDS) at the
  * records: S[k], k = 0 .. periods * RECORDS; with the region inactive the mass in box
  * instead (the scheme's own mass error: C4's spline PI gains mass at the walls). */
 static int pi_survival(const char *scheme, const gp_absorb *a, int cx, int cv, double periods,
                        int steps, double *S) {
-    gp_pi_problem pb = problem(cx, cv);
+    gp_pi_problem pb = gp_test_c4_problem(cx, cv);
     gp_pi_opts o;
     gp_pi_opts_default(&o);
     snprintf(o.scheme, sizeof o.scheme, "%s", scheme);
@@ -148,7 +130,7 @@ static void compare(const gp_absorb *a, double periods, double deg_periods,
         return;
     gp_mc_opts o;
     gp_mc_opts_default(&o);
-    o.model = c4();
+    o.model = gp_test_c4_model();
     o.D = 0.005;
     o.mean[0] = 0.0, o.mean[1] = 0.5, o.var[0] = o.var[1] = 0.01;
     o.samples = 50000;
@@ -193,7 +175,7 @@ static void compare(const gp_absorb *a, double periods, double deg_periods,
 }
 
 static void test_refusals(void) {
-    gp_pi_problem pb = problem(20, 30);
+    gp_pi_problem pb = gp_test_c4_problem(20, 30);
     gp_pi_opts o;
     gp_pi_opts_default(&o);
     snprintf(o.scheme, sizeof o.scheme, "spline");
@@ -230,7 +212,7 @@ static void test_refusals(void) {
 
     gp_mc_opts m;
     gp_mc_opts_default(&m);
-    m.model = c4();
+    m.model = gp_test_c4_model();
     m.D = 0.005;
     m.samples = 10;
     m.dt = TWO_PI / 400.0;

@@ -1,0 +1,33 @@
+/* The reference cases of SPEC §2 as the C tests set them up (header only). */
+#ifndef GEARPI_TEST_REFERENCE_CASES_H
+#define GEARPI_TEST_REFERENCE_CASES_H
+
+#include <string.h>
+
+#include "gearpi/pi.h"
+
+/* C4's rattle model (SPEC §2.3): alpha 0.05, f0 0.1, f1 0.3, restitution 0.9. */
+static inline gp_model gp_test_c4_model(void) {
+    gp_model m;
+    memset(&m, 0, sizeof m);
+    m.type = GP_MODEL_RATTLE;
+    m.alpha = 0.05, m.f0 = 0.1, m.f1 = 0.3, m.restitution = 0.9;
+    return m;
+}
+
+/* C4's path-integration problem: D = 0.005, the gap [-1, 1] x [-1.5, 1.5] on cx x cv cells
+ * (2 x 2 points per cell for the source schemes), the initial Gaussian at (0, 0.5) with
+ * variances 0.01. */
+static inline gp_pi_problem gp_test_c4_problem(int cx, int cv) {
+    gp_pi_problem pb;
+    memset(&pb, 0, sizeof pb);
+    pb.model = gp_test_c4_model();
+    pb.D = 0.005;
+    pb.x_lo = -1.0, pb.x_hi = 1.0, pb.v_lo = -1.5, pb.v_hi = 1.5;
+    pb.cells_x = cx, pb.cells_v = cv;
+    pb.points = 2;
+    pb.mean_x = 0.0, pb.mean_v = 0.5, pb.var_x = 0.01, pb.var_v = 0.01;
+    return pb;
+}
+
+#endif
