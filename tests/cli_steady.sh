@@ -105,6 +105,21 @@ grep -q "warning: steady state" "$tmp/p2.err" && ok || bad "period 2T not a warn
 "$GEARPI" pi "$CASE" -o "$tmp/k3.h5" --steady "${SMALL[@]}" --set pi.steady_tol=2 2>"$tmp/k3.err"
 [ $? -eq 1 ] && grep -q "steady_tol" "$tmp/k3.err" && [ ! -e "$tmp/k3.h5" ] && ok ||
   bad "steady_tol = 2 accepted: $(cat "$tmp/k3.err")"
+# [pi] steady_method: Anderson acceleration by default, ARPACK alone on request, both to the
+# same density: each is within residual / gap = 1e-10 / 0.33 of the fixed point, so their
+# L1 distance at every output must be below 2e-9 (measured 1e-10)
+grep -q "(Anderson acceleration)" "$tmp/k1.err" && ok || bad "default method not Anderson: $(cat "$tmp/k1.err")"
+"$GEARPI" pi "$CASE" -o "$tmp/k4.h5" --steady "${SMALL[@]}" --set pi.steady_method=arnoldi \
+  2>"$tmp/k4.err" && grep -q "one-period operator P (ARPACK)" "$tmp/k4.err" && ok ||
+  bad "steady_method = arnoldi not used: $(cat "$tmp/k4.err")"
+"$GEARPI" pi "$CASE" -o "$tmp/k5.h5" --steady "${SMALL[@]}" 2>/dev/null &&
+  "$GEARPI" compare "$tmp/k4.h5" "$tmp/k5.h5" --csv > "$tmp/k45.csv" 2>&1 &&
+  awk -F, 'NR > 1 { n++; if (!($4 < 2e-9)) bad = 1 } END { exit !(n >= 5 && !bad) }' \
+    "$tmp/k45.csv" && ok || bad "the two methods differ: $(cat "$tmp/k45.csv")"
+"$GEARPI" pi "$CASE" -o "$tmp/k6.h5" --steady "${SMALL[@]}" --set pi.steady_method=power \
+  2>"$tmp/k6.err"
+[ $? -eq 1 ] && grep -q "steady_method" "$tmp/k6.err" && [ ! -e "$tmp/k6.h5" ] && ok ||
+  bad "steady_method = power accepted: $(cat "$tmp/k6.err")"
 
 # with an absorbing region: the quasi-stationary density, its survival per period, escape
 # rate and mean first passage in the table and the file; the run's own survival after one

@@ -60,6 +60,7 @@ typedef struct gp_case {
         /* gearpi pi --steady (steady.h; 0: its defaults) */
         double steady_tol;     /* target residual (default 1e-10) */
         double steady_gap_min; /* fall back to stepping below this eigenvalue gap (1e-3) */
+        int steady_arnoldi;    /* 1: ARPACK's Arnoldi method alone (steady_method = arnoldi) */
     } pi;
     struct {
         long samples;

@@ -30,6 +30,8 @@ int gp_cli_steady_setup(gp_cli_steady *s, const gp_case *c, const gp_cli_sets *s
         s->opts.tol = c->pi.steady_tol;
     if (c->pi.steady_gap_min > 0)
         s->opts.gap_min = c->pi.steady_gap_min;
+    if (c->pi.steady_arnoldi) /* [pi] steady_method = arnoldi: ARPACK straight away */
+        s->opts.anderson_depth = 0;
     s->period = gp_model_period(&c->model);
     s->dt = c->time.dt;
     s->t0 = c->time.start;

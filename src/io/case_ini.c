@@ -106,6 +106,7 @@ static const known_key known[] = {
     {"pi", "spline.hermite", ALL, 0},
     {"pi", "steady_tol", ALL, 0},
     {"pi", "steady_gap_min", ALL, 0},
+    {"pi", "steady_method", ALL, 0},
     {"mc", "samples", ALL, 0},
     {"mc", "dt", ALL, 0},
     {"mc", "seed", ALL, 0},
@@ -688,6 +689,15 @@ static gp_status read_pi(reader *r, gp_case *c) {
         return bad(r, find(r, "pi", "steady_gap_min"),
                    "must lie in (0, 1]: below this gap 1 - |lambda_2|/|lambda_1| the steady "
                    "state is found by stepping (default 1e-3)");
+    gp_case_entry *sm = find(r, "pi", "steady_method");
+    c->pi.steady_arnoldi = 0;
+    if (sm) {
+        if (!strcasecmp(sm->value, "arnoldi"))
+            c->pi.steady_arnoldi = 1;
+        else if (strcasecmp(sm->value, "anderson") != 0)
+            return bad(r, sm, "'%s' is not anderson (the default: Anderson acceleration of the "
+                              "scheme's period) or arnoldi (ARPACK alone)", sm->value);
+    }
     /* spline scheme options (docs/SPLINE.md) */
     gp_case_entry *so = find(r, "pi", "spline.outside");
     c->pi.spline_outside = 0;

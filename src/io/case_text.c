@@ -175,6 +175,8 @@ gp_status gp_case_format(const gp_case *c, const char *comments, char **out, gp_
         key_num(&b, "steady_gap_min", c->pi.steady_gap_min);
     if (c->pi.steady_tol > 0)
         key_num(&b, "steady_tol", c->pi.steady_tol);
+    if (c->pi.steady_arnoldi)
+        put(&b, "steady_method = arnoldi\n");
 
     if (c->reliability.absorb.active) { /* only when set: other cases keep their text */
         char region[64];
