@@ -1,0 +1,47 @@
+/* Private to the periodic steady-state solver (steady.c, steady_anderson.c): the state of
+ * one solve and what both files use. Not part of the library's interface. */
+#ifndef GEARPI_PI_STEADY_IMPL_H
+#define GEARPI_PI_STEADY_IMPL_H
+
+#include "gearpi/pi.h"
+#include "gearpi/steady.h"
+
+/* The state of one solve. */
+typedef struct gp_steady_solve {
+    gp_pi *pi;
+    const gp_steady_opts *o;
+    gp_steady_info *info;
+    int n, M;
+    const double *w;
+    double *work;   /* 2n: the period's intermediate steps */
+    long expected;  /* applications expected, for the progress function */
+    unsigned char *mask; /* M x n: the nodes each step clips (frozen clipping), or NULL */
+    int mode;       /* what period() applies with linear = 1: LINEAR, MASKED or WALK */
+    const unsigned char *inside; /* n: the points of the absorbing region, emptied after
+                                    every step; NULL: no absorbing region */
+} gp_steady_solve;
+
+/* what gp_steady_period applies with linear = 1 (solve.mode) */
+enum { GP_STEADY_LINEAR = 0, GP_STEADY_MASKED, GP_STEADY_WALK };
+enum { GP_STEADY_RITZ_MAX = 30 }; /* differences kept for the Ritz values of the period map */
+
+/* int w p over the n points of weights w (probability). */
+double gp_steady_mass_of(const double *w, const double *p, int n);
+/* ||y - lambda p||_1 / ||p||_1 with the point weights w (INFINITY if p is 0). */
+double gp_steady_residual_of(const double *w, const double *y, const double *p, double lambda,
+                             int n);
+/* y = P x over one period from the engine's phase: linearly (linear = 1, as s->mode says)
+ * or by the scheme's own steps; counted in s->info->applications and reported to the
+ * progress function (GP_ERR_INTERRUPTED when it asks to stop). x, y: n values, distinct. */
+gp_status gp_steady_period(gp_steady_solve *s, const double *x, double *y, int linear,
+                           gp_error *err);
+/* Anderson acceleration of the scheme's own period, renormalised to mass 1, from x (n, mass
+ * 1; the last iterate on return, y its image): stops at s->o->tol or after max_apps
+ * applications; *ratio the mass ratio of the last period, *res its residual, *apps the
+ * applications; with want > 0 up to want Ritz values of the period map's Jacobian into
+ * ritz_re, ritz_im (*n_ritz of them). steady_anderson.c. */
+gp_status gp_steady_anderson(gp_steady_solve *s, double *x, double *y, int depth, long max_apps,
+                             double *ratio, double *res, long *apps, int want, double *ritz_re,
+                             double *ritz_im, int *n_ritz, gp_error *err);
+
+#endif
