@@ -69,6 +69,64 @@ static gp_status wall_weights(gp_spline *s, gp_error *err) {
     return st;
 }
 
+/* The piecewise model's contact row weights (spline_impl.h): for each contact line inside the
+ * box, the nearest node, the window of GP_SPLINE_CONTACT_HALF cells on each side (cut at the
+ * box) and the window's integral of the spline along x through the unit value at each node
+ * (kept where it exceeds 1e-12 h: the cardinal splines decay geometrically). */
+static gp_status contact_weights(gp_spline *s, gp_error *err) {
+    s->contact_ix[0] = s->contact_ix[1] = -1;
+    if (s->model.type != GP_MODEL_PIECEWISE)
+        return GP_OK;
+    double *e = calloc((size_t)s->nx, sizeof *e), *c = calloc((size_t)s->mx, sizeof *c);
+    double *in = calloc((size_t)s->mx, sizeof *in), *om = calloc((size_t)s->nx, sizeof *om);
+    gp_status st = GP_OK;
+    if (!e || !c || !in || !om)
+        st = gp_error_set(err, GP_ERR_NOMEM, "out of memory (contact weights)");
+    else
+        st = gp_gauss_legendre(GP_SPLINE_CONTACT_GL, s->contact_glx, s->contact_glw, err);
+    double h = s->bx.h;
+    for (int l = 0; l < 2 && st == GP_OK; l++) {
+        double line = l == 0 ? -1.0 : 1.0;
+        long ic = lround((line - s->box.x_lo) / h);
+        if (!(line > s->box.x_lo && line < s->box.x_hi) || ic < 1 || ic > s->nx - 2)
+            continue;
+        int lo = ic - GP_SPLINE_CONTACT_HALF < 0 ? 0 : (int)ic - GP_SPLINE_CONTACT_HALF;
+        int hi = ic + GP_SPLINE_CONTACT_HALF > s->nx - 1 ? s->nx - 1
+                                                         : (int)ic + GP_SPLINE_CONTACT_HALF;
+        s->contact_lo[l] = s->box.x_lo + lo * h;
+        s->contact_hi[l] = hi == s->nx - 1 ? s->box.x_hi : s->box.x_lo + hi * h;
+        memset(in, 0, (size_t)s->mx * sizeof *in);
+        gp_bspline_integrals(&s->bx, s->contact_lo[l], s->contact_hi[l], 0, in);
+        for (int j = 0; j < s->nx; j++) {
+            e[j] = 1.0;
+            gp_bspline_coefficients(&s->bx, e, 1, c, 1);
+            e[j] = 0.0;
+            double sum = 0.0;
+            for (int a = 0; a < s->mx; a++)
+                sum += in[a] * c[a];
+            om[j] = sum;
+        }
+        int k0 = (int)ic - GP_SPLINE_CONTACT_NODES / 2 < 0 ? 0
+                                                           : (int)ic - GP_SPLINE_CONTACT_NODES / 2;
+        int k1 = k0 + GP_SPLINE_CONTACT_NODES - 1 > s->nx - 1 ? s->nx - 1
+                                                               : k0 + GP_SPLINE_CONTACT_NODES - 1;
+        while (k0 < ic && !(fabs(om[k0]) > 1e-12 * h))
+            k0++;
+        while (k1 > ic && !(fabs(om[k1]) > 1e-12 * h))
+            k1--;
+        s->contact_ix[l] = (int)ic;
+        s->contact_k0[l] = k0;
+        s->contact_nk[l] = k1 - k0 + 1;
+        for (int k = k0; k <= k1; k++)
+            s->contact_om[l][k - k0] = om[k];
+    }
+    free(e);
+    free(c);
+    free(in);
+    free(om);
+    return st;
+}
+
 void gp_spline_free(gp_spline *s) {
     if (!s)
         return;
@@ -172,7 +230,8 @@ gp_status gp_spline_create(gp_spline **out, const gp_model *m, double D, const g
         gp_spline_free(s);
         return gp_error_prefix(err, "spline scheme");
     }
-    if (m->type == GP_MODEL_RATTLE && (st = wall_weights(s, err)) != GP_OK) {
+    if ((m->type == GP_MODEL_RATTLE && (st = wall_weights(s, err)) != GP_OK) ||
+        (st = contact_weights(s, err)) != GP_OK) {
         gp_spline_free(s);
         return gp_error_prefix(err, "spline scheme");
     }

@@ -18,6 +18,16 @@
 #define GP_SPLINE_WALL_POINTS (GP_SPLINE_WALL_GL * GP_SPLINE_WALL_PIECES)
 #define GP_SPLINE_WALL_NODES 12
 
+/* The contact rows of the piecewise model (spline_op.c, contact_row): at the node nearest to
+ * a contact line x = -1 or +1 and the slow speeds, the row sets the integral along x of the
+ * spline over a window of GP_SPLINE_CONTACT_HALF cells on each side of the node to that of
+ * the transported density (Gauss–Legendre of GP_SPLINE_CONTACT_GL points per cell), with the
+ * window's integral weights of at most GP_SPLINE_CONTACT_NODES nodes around it. */
+#define GP_SPLINE_CONTACT_HALF 16
+#define GP_SPLINE_CONTACT_GL 6
+#define GP_SPLINE_CONTACT_POINTS (2 * GP_SPLINE_CONTACT_HALF * GP_SPLINE_CONTACT_GL)
+#define GP_SPLINE_CONTACT_NODES 64
+
 struct gp_spline {
     gp_model model;
     double D;
@@ -36,6 +46,15 @@ struct gp_spline {
     int wall_k;
     double wall_om[GP_SPLINE_WALL_NODES];
     double wall_glx[GP_SPLINE_WALL_GL], wall_glw[GP_SPLINE_WALL_GL];
+    /* piecewise model, contact line l (0: x = -1, 1: x = +1): contact_ix[l] = the node nearest
+     * to it (-1: the line is not inside the box), the window [contact_lo[l], contact_hi[l]]
+     * (nodes), and contact_om[l][k] = integral over the window of the spline along x through
+     * the unit value at node contact_k0[l] + k, k < contact_nk[l] (the others' are below
+     * 1e-12 h); the Gauss–Legendre rule on [-1, 1] of the window's cells */
+    int contact_ix[2], contact_k0[2], contact_nk[2];
+    double contact_lo[2], contact_hi[2];
+    double contact_om[2][GP_SPLINE_CONTACT_NODES];
+    double contact_glx[GP_SPLINE_CONTACT_GL], contact_glw[GP_SPLINE_CONTACT_GL];
 };
 
 /* The prefilter's loops as orphaned `omp for`s (coefficients first in work): call inside

@@ -66,6 +66,8 @@ typedef struct step_ctx {
     double node_tol;   /* a node is inside when sign * (x - level) > node_tol (as gp_pi_absorb) */
     int wall;          /* rattle, the region beyond a wall (gp_absorb_wall): -1 or +1, a path
                           is absorbed at its first impact on that wall; 0 otherwise */
+    double contact_v;  /* piecewise: the contact rows are the contact nodes with |v| <= this
+                          (contact_row); 0: none */
 } step_ctx;
 
 /* Whether the sub-path x(0) = x0, x'(0) = v0, x(tau) = x1, x'(tau) = v1 (forward time) is in
@@ -182,7 +184,9 @@ typedef struct contrib {
 
 /* Points whose pairs one row may combine: a node, two for a singular node, or a pressed
  * wall node's end-cell quadrature and the other nodes of its end-cell integral (wall_row). */
-#define ROW_POINTS (2 + GP_SPLINE_WALL_POINTS + GP_SPLINE_WALL_NODES)
+#define ROW_POINTS_WALL (2 + GP_SPLINE_WALL_POINTS + GP_SPLINE_WALL_NODES)
+#define ROW_POINTS_CONTACT (GP_SPLINE_CONTACT_POINTS + GP_SPLINE_CONTACT_NODES)
+#define ROW_POINTS (ROW_POINTS_WALL > ROW_POINTS_CONTACT ? ROW_POINTS_WALL : ROW_POINTS_CONTACT)
 #define ROW_PAIRS (ROW_POINTS * GP_HERMITE_MAX)
 
 /* Per-thread scratch. */
@@ -506,6 +510,53 @@ static gp_status wall_row(const step_ctx *c, int i, scratch *w, int *nc, long *o
     return GP_OK;
 }
 
+/* Contact lines of the piecewise model (docs/SPLINE.md, "Contact lines"). Where the backward
+ * paths of a step turn at a contact line |x| = 1 (slow speeds), the flow grazes the line:
+ * the restoring force has a kink there, and the transported density a sub-cell singularity
+ * at the grazing points whose point values, interpolated, do not carry its mass (the spline
+ * rings over several cells). The node nearest the line at such a speed, |v| <= c->contact_v,
+ * gets the row that makes the integral along x at its v of the spline over the window
+ * (gp_spline.contact_lo .. contact_hi) equal that of the transported density f:
+ *     p_c = (int_window f(x, v) dx - sum_{k != c} om_k f(x_k, v)) / om_c,
+ * the integral by Gauss–Legendre per cell of the window. Returns the line (0, 1) or -1. */
+static int contact_node(const step_ctx *c, int i) {
+    const gp_spline *s = c->s;
+    if (!(c->contact_v > 0.0) || fabs(s->v[i]) > c->contact_v)
+        return -1;
+    int ix = i % s->nx;
+    for (int l = 0; l < 2; l++)
+        if (s->contact_ix[l] == ix)
+            return l;
+    return -1;
+}
+
+static gp_status contact_row(const step_ctx *c, int i, int l, scratch *w, int *nc,
+                             long *outside, long *dropped, long *absorbed, gp_error *err) {
+    const gp_spline *s = c->s;
+    int ix = i % s->nx, iv = i / s->nx, singular;
+    double v = s->v[i], h = s->bx.h, lo = s->contact_lo[l];
+    double inv = 1.0 / s->contact_om[l][ix - s->contact_k0[l]];
+    int cells = (int)lround((s->contact_hi[l] - lo) / h);
+    for (int q = 0; q < cells * GP_SPLINE_CONTACT_GL; q++) {
+        int cell = q / GP_SPLINE_CONTACT_GL, g = q % GP_SPLINE_CONTACT_GL;
+        double x = lo + (cell + 0.5 + 0.5 * s->contact_glx[g]) * h;
+        gp_status st = point_contribs(c, x, v, 0.5 * h * s->contact_glw[g] * inv, w, nc, outside,
+                                      dropped, absorbed, &singular, err);
+        if (st != GP_OK)
+            return st;
+    }
+    for (int k = 0; k < s->contact_nk[l]; k++) {
+        int j = s->contact_k0[l] + k;
+        if (j == ix)
+            continue;
+        gp_status st = point_contribs(c, s->x[iv * s->nx + j], v, -s->contact_om[l][k] * inv, w,
+                                      nc, outside, dropped, absorbed, &singular, err);
+        if (st != GP_OK)
+            return st;
+    }
+    return GP_OK;
+}
+
 /* The contributions of node i; *nc of them, outside/dropped pair counts updated.
  * A singular node (see point_contribs) occurs on a wall of the rattle model at v ~ 0:
  *  - s = 1: the node is evaluated 1e-3 of a cell inside the gap (the elastic flow has a
@@ -524,6 +575,9 @@ static gp_status row_contribs(const step_ctx *c, int i, scratch *w, int *nc, lon
     w->na = 0;
     if (pressed_wall_node(c, i))
         return wall_row(c, i, w, nc, outside, dropped, absorbed, err);
+    int line = contact_node(c, i);
+    if (line >= 0)
+        return contact_row(c, i, line, w, nc, outside, dropped, absorbed, err);
     gp_status st = point_contribs(c, x, v, 1.0, w, nc, outside, dropped, absorbed, &singular,
                                   err);
     if (st != GP_OK || !singular)
@@ -597,6 +651,18 @@ gp_status gp_spline_op_build(const gp_spline *s, double t0, double dt, gp_spline
         double width = s->box.x_hi - s->box.x_lo;
         c->node_tol = 1e-9 * (width > 0.0 ? width : 1.0);
         c->wall = gp_absorb_wall(&s->opts.absorb, &s->model);
+    }
+    if (s->model.type == GP_MODEL_PIECEWISE && !c->absorb) {
+        /* the speeds of the paths that can turn at a contact line within the step: the
+         * largest force there at the step's ends and middle over dt, the noise of the step
+         * to 4 sigma, and two node spacings */
+        double a = 0.0;
+        for (int k = 0; k < 3; k++)
+            for (int l = -1; l <= 1; l += 2) {
+                double ak = fabs(gp_model_accel(&s->model, t0 + 0.5 * k * dt, l, 0.0));
+                a = ak > a ? ak : a;
+            }
+        c->contact_v = a * dt + 4.0 * c->sigma + 2.0 * s->bv.h;
     }
     gp_status st = gp_hermite_rule(c->nh, c->z, c->g, err);
     if (st != GP_OK) {

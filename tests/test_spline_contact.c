@@ -1,0 +1,201 @@
+/* The spline scheme at the contact lines of the piecewise model (docs/SPLINE.md, "Contact
+ * lines"). Case C3b (SPEC 2.2: alpha 0.1, f0 0.4, f1 0.1, Omega 0.75, kappa 1.2 / 0.8, Th = T/2,
+ * D = 2 pi 0.0004), 100 x 72 cells on [-1.8, 3.2] x [-1.8, 1.8], dt = T/12, from the case's
+ * Gaussian start.
+ *
+ * 1. One step taken apart: the step from 29T + 3 dt, where the density's peak passes the line
+ *    x = +1 at small speeds (with point-value rows this step gained 6.2e-5 of mass, the next
+ *    lost 8.9e-5). Over the contact row window at the slow speeds, R = [1 - 16 h_x, 1 + 16 h_x]
+ *    x [-0.7, 0.7], the integral of the spline through the step's node values is set against
+ *    an independent computation of the transported density's integral there: 4 x 4
+ *    Gauss–Legendre points per cell and, for the noise, a composite Gauss–Legendre rule in z
+ *    (64 pieces of 4 points on [-8, 8]) instead of the scheme's Gauss–Hermite rule (which a
+ *    kink of the integrand in z slows down). Exact transport and diffusion conserve mass, so
+ *    the difference is the step's mass error in R. It must be below 2e-6 (measured -7.5e-7).
+ *    The spline through the transported density's point values at the nodes (the rows before
+ *    the contact rows) is checked to miss it by more than tenfold that bound (measured 6.2e-5).
+ * 2. Conservation over a run without renormalisation: the mass at 30T within 1e-4 of 1
+ *    (measured 0.99998; with point rows 0.99913: the loss that made the spline's KS distance
+ *    to Monte Carlo on C3b larger than the closed-form scheme's), and the change over the
+ *    thirtieth period below 1e-5 (measured -1.0e-6; point rows -3.0e-5). */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+
+#include "gearpi/grid.h"
+#include "pi/spline_impl.h"
+#include "testutil.h"
+
+static const double pi = 3.14159265358979323846;
+
+enum { NZ_PIECES = 64, NZ_GL = 4, NZ = NZ_PIECES * NZ_GL };
+
+typedef struct exact_rule {
+    const gp_spline *s;
+    const double *c; /* coefficients of the step's start density */
+    double t0, dt;
+    double z[NZ], g[NZ];
+} exact_rule;
+
+static void back(const gp_spline *s, double ta, double tb, double x, double v, double out[2]) {
+    gp_state st = {x, v, GP_FREE};
+    gp_error err;
+    if (gp_model_flow(&s->model, &s->opts.flow, ta, tb, &st, NULL, &err) != GP_OK)
+        fprintf(stderr, "flow: %s\n", err.message);
+    out[0] = st.x;
+    out[1] = st.v;
+}
+
+/* The step's transported density at (x, v): half flow back, the Gaussian convolution in v by
+ * the composite rule, half flow back, the Liouville factor exp(alpha dt). */
+static double transported(const exact_rule *r, double x, double v) {
+    const gp_spline *s = r->s;
+    double tb = r->t0 + r->dt, tm = r->t0 + 0.5 * r->dt, sigma = sqrt(s->D * r->dt), y[2], S[2];
+    back(s, tb, tm, x, v, y);
+    double sum = 0.0;
+    for (int k = 0; k < NZ; k++) {
+        back(s, tm, r->t0, y[0], y[1] + sigma * r->z[k], S);
+        sum += r->g[k] * gp_spline_value(s, r->c, S[0], S[1]);
+    }
+    return exp(s->damping * r->dt) * sum;
+}
+
+static gp_spline *c3b(void) {
+    gp_model m = {0};
+    m.type = GP_MODEL_PIECEWISE;
+    m.alpha = 0.1;
+    m.f0 = 0.4;
+    m.f1 = 0.1;
+    m.omega = 0.75;
+    m.kappa1 = 1.2;
+    m.kappa2 = 0.8;
+    m.duty = 0.5;
+    gp_spline_opts o;
+    gp_spline_opts_default(&o);
+    o.flow.rtol = 1e-8; /* the engine's flow tolerances */
+    o.flow.atol = 1e-10;
+    gp_spline_box box = {-1.8, 3.2, -1.8, 1.8, 100, 72};
+    gp_spline *s = NULL;
+    gp_error err;
+    if (gp_spline_create(&s, &m, 2.0 * pi * 0.0004, &box, &o, &err) != GP_OK)
+        fprintf(stderr, "%s\n", err.message);
+    return s;
+}
+
+int main(void) {
+    gp_spline *s = c3b();
+    CHECK(s != NULL);
+    if (!s)
+        return gp_test_finish("test_spline_contact");
+    const int M = 12;
+    const double T = 2.0 * pi / 0.75, dt = T / M;
+    gp_spline_plan *pl = NULL;
+    gp_error err;
+    CHECK(gp_spline_plan_create(&pl, s, 0.0, dt, &err) == GP_OK);
+    int n = s->n, ok = 1;
+    double *p = malloc((size_t)n * sizeof *p), *pn = malloc((size_t)n * sizeof *pn);
+    double *pp = malloc((size_t)n * sizeof *pp);
+    double *work = malloc((size_t)gp_spline_work_size(s) * sizeof *work);
+    double *work2 = malloc((size_t)gp_spline_work_size(s) * sizeof *work2);
+    exact_rule *r = malloc(sizeof *r);
+    gp_spline_gaussian(s, 1.1, 0.0, 0.04, 0.04, p);
+    const int n0 = 29 * M + 3;
+    for (int k = 0; k < n0 && ok; k++)
+        ok = pl && gp_spline_plan_step(pl, p, &err) == GP_OK;
+    CHECK(ok);
+
+    /* 1. the step from n0 dt, without clipping: pn = op(spline of p) */
+    gp_spline_op op;
+    CHECK(gp_spline_op_build(s, n0 * dt, dt, &op, &err) == GP_OK);
+    const double *c = gp_spline_coefficients(s, p, work);
+    for (int i = 0; i < n; i++) {
+        double sum = 0.0;
+        for (long e = op.row_ptr[i]; e < op.row_ptr[i + 1]; e++)
+            sum += op.val[e] * c[op.col[e]];
+        pn[i] = sum;
+    }
+    r->s = s;
+    r->c = c;
+    r->t0 = n0 * dt;
+    r->dt = dt;
+    double gx[NZ_GL], gw[NZ_GL];
+    CHECK(gp_gauss_legendre(NZ_GL, gx, gw, &err) == GP_OK);
+    for (int q = 0; q < NZ_PIECES; q++) {
+        double lo = -8.0 + 16.0 * q / NZ_PIECES, hi = lo + 16.0 / NZ_PIECES;
+        for (int k = 0; k < NZ_GL; k++) {
+            double z = 0.5 * (lo + hi) + 0.5 * (hi - lo) * gx[k];
+            r->z[q * NZ_GL + k] = z;
+            r->g[q * NZ_GL + k] = 0.5 * (hi - lo) * gw[k] * exp(-0.5 * z * z) / sqrt(2.0 * pi);
+        }
+    }
+    /* the point values of the transported density at the nodes of R (elsewhere the step's) */
+    double hx = s->bx.h, hv = s->bv.h;
+    int cx0 = (int)lround((1.0 - 16 * hx - s->box.x_lo) / hx), cx1 = cx0 + 32;
+    int cv0 = (int)lround((-0.7 - s->box.v_lo) / hv), cv1 = (int)lround((0.7 - s->box.v_lo) / hv);
+    for (int i = 0; i < n; i++) {
+        int ix = i % s->nx, iv = i / s->nx;
+        pp[i] = (ix >= cx0 && ix <= cx1 && iv >= cv0 && iv <= cv1)
+                    ? transported(r, s->x[i], s->v[i])
+                    : pn[i];
+    }
+    const double *cn = gp_spline_coefficients(s, pn, work2);
+    double exact = 0.0, rows = 0.0;
+    for (int jv = cv0; jv < cv1; jv++)
+        for (int jx = cx0; jx < cx1; jx++) {
+            double x0 = s->box.x_lo + jx * hx, v0 = s->box.v_lo + jv * hv;
+            for (int a = 0; a < NZ_GL; a++)
+                for (int b = 0; b < NZ_GL; b++) {
+                    double x = x0 + 0.5 * hx * (1.0 + gx[a]), v = v0 + 0.5 * hv * (1.0 + gx[b]);
+                    double w = 0.25 * hx * hv * gw[a] * gw[b];
+                    exact += w * transported(r, x, v);
+                    rows += w * gp_spline_value(s, cn, x, v);
+                }
+        }
+    const double *cp = gp_spline_coefficients(s, pp, work2);
+    double points = 0.0;
+    for (int jv = cv0; jv < cv1; jv++)
+        for (int jx = cx0; jx < cx1; jx++) {
+            double x0 = s->box.x_lo + jx * hx, v0 = s->box.v_lo + jv * hv;
+            for (int a = 0; a < NZ_GL; a++)
+                for (int b = 0; b < NZ_GL; b++) {
+                    double x = x0 + 0.5 * hx * (1.0 + gx[a]), v = v0 + 0.5 * hv * (1.0 + gx[b]);
+                    points += 0.25 * hx * hv * gw[a] * gw[b] * gp_spline_value(s, cp, x, v);
+                }
+        }
+    printf("step from 29T + 3 dt, R = [%.2f, %.2f] x [-0.7, 0.7]: transported %.9f, contact "
+           "rows %+.3e, point values %+.3e\n",
+           s->box.x_lo + cx0 * hx, s->box.x_lo + cx1 * hx, exact, rows - exact, points - exact);
+    CHECK(exact > 0.1); /* the density's peak is in R */
+    CHECK(fabs(rows - exact) < 2e-6);
+    CHECK(fabs(points - exact) > 10.0 * 2e-6);
+    gp_spline_op_free(&op);
+
+    /* 2. a run from the start to 30T, as the scheme steps (with clipping) */
+    double m29 = 0.0;
+    gp_spline_plan_free(pl);
+    pl = NULL;
+    CHECK(gp_spline_plan_create(&pl, s, 0.0, dt, &err) == GP_OK);
+    double *q = malloc((size_t)n * sizeof *q);
+    gp_spline_gaussian(s, 1.1, 0.0, 0.04, 0.04, q);
+    for (int k = 0; k < 30 * M && ok; k++) {
+        ok = pl && gp_spline_plan_step(pl, q, &err) == GP_OK;
+        if (k + 1 == 29 * M)
+            m29 = gp_spline_mass(s, q);
+    }
+    CHECK(ok);
+    double m30 = gp_spline_mass(s, q);
+    printf("mass at 29T %.9f, at 30T %.9f: change over the period %+.3e\n", m29, m30, m30 - m29);
+    CHECK(fabs(m30 - 1.0) < 1e-4);
+    CHECK(fabs(m30 - m29) < 1e-5);
+
+    gp_spline_plan_free(pl);
+    gp_spline_free(s);
+    free(p);
+    free(pn);
+    free(pp);
+    free(q);
+    free(work);
+    free(work2);
+    free(r);
+    return gp_test_finish("test_spline_contact");
+}
