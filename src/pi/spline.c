@@ -69,22 +69,28 @@ static gp_status wall_weights(gp_spline *s, gp_error *err) {
     return st;
 }
 
+/* The contact rows' taper (spline_impl.h) at a distance d from the node, in cells: 1 up to
+ * GP_SPLINE_CONTACT_FLAT, then the C-infinity step 1 - e(t) / (e(t) + e(1 - t)),
+ * e(t) = exp(-1/t), over GP_SPLINE_CONTACT_TAPER cells, then 0. */
+static double contact_taper(double d) {
+    double t = (fabs(d) - GP_SPLINE_CONTACT_FLAT) / GP_SPLINE_CONTACT_TAPER;
+    if (t <= 0.0)
+        return 1.0;
+    if (t >= 1.0)
+        return 0.0;
+    double a = exp(-1.0 / t), b = exp(-1.0 / (1.0 - t));
+    return b / (a + b);
+}
+
 /* The piecewise model's contact row weights (spline_impl.h): for each contact line inside the
- * box, the nearest node, the window of GP_SPLINE_CONTACT_HALF cells on each side (cut at the
- * box) and the window's integral of the spline along x through the unit value at each node
- * (kept where it exceeds 1e-12 h: the cardinal splines decay geometrically). */
+ * box, the nearest node, its window (cut at the box), the tapered node weights along x and
+ * the tapered Gauss–Legendre points of the window's cells. */
 static gp_status contact_weights(gp_spline *s, gp_error *err) {
     s->contact_ix[0] = s->contact_ix[1] = -1;
     if (s->model.type != GP_MODEL_PIECEWISE)
         return GP_OK;
-    double *e = calloc((size_t)s->nx, sizeof *e), *c = calloc((size_t)s->mx, sizeof *c);
-    double *in = calloc((size_t)s->mx, sizeof *in), *om = calloc((size_t)s->nx, sizeof *om);
-    gp_status st = GP_OK;
-    if (!e || !c || !in || !om)
-        st = gp_error_set(err, GP_ERR_NOMEM, "out of memory (contact weights)");
-    else
-        st = gp_gauss_legendre(GP_SPLINE_CONTACT_GL, s->contact_glx, s->contact_glw, err);
-    double h = s->bx.h;
+    double gx[GP_SPLINE_CONTACT_GL], gw[GP_SPLINE_CONTACT_GL], h = s->bx.h;
+    gp_status st = gp_gauss_legendre(GP_SPLINE_CONTACT_GL, gx, gw, err);
     for (int l = 0; l < 2 && st == GP_OK; l++) {
         double line = l == 0 ? -1.0 : 1.0;
         long ic = lround((line - s->box.x_lo) / h);
@@ -93,37 +99,21 @@ static gp_status contact_weights(gp_spline *s, gp_error *err) {
         int lo = ic - GP_SPLINE_CONTACT_HALF < 0 ? 0 : (int)ic - GP_SPLINE_CONTACT_HALF;
         int hi = ic + GP_SPLINE_CONTACT_HALF > s->nx - 1 ? s->nx - 1
                                                          : (int)ic + GP_SPLINE_CONTACT_HALF;
-        s->contact_lo[l] = s->box.x_lo + lo * h;
-        s->contact_hi[l] = hi == s->nx - 1 ? s->box.x_hi : s->box.x_lo + hi * h;
-        memset(in, 0, (size_t)s->mx * sizeof *in);
-        gp_bspline_integrals(&s->bx, s->contact_lo[l], s->contact_hi[l], 0, in);
-        for (int j = 0; j < s->nx; j++) {
-            e[j] = 1.0;
-            gp_bspline_coefficients(&s->bx, e, 1, c, 1);
-            e[j] = 0.0;
-            double sum = 0.0;
-            for (int a = 0; a < s->mx; a++)
-                sum += in[a] * c[a];
-            om[j] = sum;
-        }
-        int k0 = (int)ic - GP_SPLINE_CONTACT_NODES / 2 < 0 ? 0
-                                                           : (int)ic - GP_SPLINE_CONTACT_NODES / 2;
-        int k1 = k0 + GP_SPLINE_CONTACT_NODES - 1 > s->nx - 1 ? s->nx - 1
-                                                               : k0 + GP_SPLINE_CONTACT_NODES - 1;
-        while (k0 < ic && !(fabs(om[k0]) > 1e-12 * h))
-            k0++;
-        while (k1 > ic && !(fabs(om[k1]) > 1e-12 * h))
-            k1--;
         s->contact_ix[l] = (int)ic;
-        s->contact_k0[l] = k0;
-        s->contact_nk[l] = k1 - k0 + 1;
-        for (int k = k0; k <= k1; k++)
-            s->contact_om[l][k - k0] = om[k];
+        s->contact_k0[l] = lo;
+        s->contact_nk[l] = hi - lo + 1;
+        for (int k = lo; k <= hi; k++)
+            s->contact_om[l][k - lo] = s->wx[k] * contact_taper(k - ic);
+        int nq = 0;
+        for (int cell = lo; cell < hi; cell++)
+            for (int g = 0; g < GP_SPLINE_CONTACT_GL; g++) {
+                double u = cell + 0.5 + 0.5 * gx[g]; /* in cells from x_lo */
+                s->contact_qx[l][nq] = s->box.x_lo + u * h;
+                s->contact_qw[l][nq] = 0.5 * h * gw[g] * contact_taper(u - ic);
+                nq++;
+            }
+        s->contact_nq[l] = nq;
     }
-    free(e);
-    free(c);
-    free(in);
-    free(om);
     return st;
 }
 

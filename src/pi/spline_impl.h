@@ -19,14 +19,17 @@
 #define GP_SPLINE_WALL_NODES 12
 
 /* The contact rows of the piecewise model (spline_op.c, contact_row): at the node nearest to
- * a contact line x = -1 or +1 and the slow speeds, the row sets the integral along x of the
- * spline over a window of GP_SPLINE_CONTACT_HALF cells on each side of the node to that of
- * the transported density (Gauss–Legendre of GP_SPLINE_CONTACT_GL points per cell), with the
- * window's integral weights of at most GP_SPLINE_CONTACT_NODES nodes around it. */
-#define GP_SPLINE_CONTACT_HALF 16
+ * a contact line x = -1 or +1 and the slow speeds, the row sets the integral along x of
+ * phi times the spline to that of phi times the transported density, phi a taper that is 1
+ * within GP_SPLINE_CONTACT_FLAT cells of the node and falls smoothly to 0 over the next
+ * GP_SPLINE_CONTACT_TAPER cells (window: GP_SPLINE_CONTACT_HALF cells on each side; the
+ * integral by Gauss–Legendre of GP_SPLINE_CONTACT_GL points per cell). */
+#define GP_SPLINE_CONTACT_FLAT 4
+#define GP_SPLINE_CONTACT_TAPER 20
+#define GP_SPLINE_CONTACT_HALF (GP_SPLINE_CONTACT_FLAT + GP_SPLINE_CONTACT_TAPER)
 #define GP_SPLINE_CONTACT_GL 6
 #define GP_SPLINE_CONTACT_POINTS (2 * GP_SPLINE_CONTACT_HALF * GP_SPLINE_CONTACT_GL)
-#define GP_SPLINE_CONTACT_NODES 64
+#define GP_SPLINE_CONTACT_NODES (2 * GP_SPLINE_CONTACT_HALF + 1)
 
 struct gp_spline {
     gp_model model;
@@ -47,14 +50,13 @@ struct gp_spline {
     double wall_om[GP_SPLINE_WALL_NODES];
     double wall_glx[GP_SPLINE_WALL_GL], wall_glw[GP_SPLINE_WALL_GL];
     /* piecewise model, contact line l (0: x = -1, 1: x = +1): contact_ix[l] = the node nearest
-     * to it (-1: the line is not inside the box), the window [contact_lo[l], contact_hi[l]]
-     * (nodes), and contact_om[l][k] = integral over the window of the spline along x through
-     * the unit value at node contact_k0[l] + k, k < contact_nk[l] (the others' are below
-     * 1e-12 h); the Gauss–Legendre rule on [-1, 1] of the window's cells */
-    int contact_ix[2], contact_k0[2], contact_nk[2];
-    double contact_lo[2], contact_hi[2];
+     * to it (-1: the line is not inside the box); contact_om[l][k] = w_x phi at node
+     * contact_k0[l] + k, k < contact_nk[l] (the nodes of the window, w_x their weights along
+     * x); the window's quadrature points contact_qx[l][q] with weights contact_qw[l][q]
+     * (phi included), q < contact_nq[l] */
+    int contact_ix[2], contact_k0[2], contact_nk[2], contact_nq[2];
     double contact_om[2][GP_SPLINE_CONTACT_NODES];
-    double contact_glx[GP_SPLINE_CONTACT_GL], contact_glw[GP_SPLINE_CONTACT_GL];
+    double contact_qx[2][GP_SPLINE_CONTACT_POINTS], contact_qw[2][GP_SPLINE_CONTACT_POINTS];
 };
 
 /* The prefilter's loops as orphaned `omp for`s (coefficients first in work): call inside

@@ -534,20 +534,16 @@ static gp_status contact_row(const step_ctx *c, int i, int l, scratch *w, int *n
                              long *outside, long *dropped, long *absorbed, gp_error *err) {
     const gp_spline *s = c->s;
     int ix = i % s->nx, iv = i / s->nx, singular;
-    double v = s->v[i], h = s->bx.h, lo = s->contact_lo[l];
-    double inv = 1.0 / s->contact_om[l][ix - s->contact_k0[l]];
-    int cells = (int)lround((s->contact_hi[l] - lo) / h);
-    for (int q = 0; q < cells * GP_SPLINE_CONTACT_GL; q++) {
-        int cell = q / GP_SPLINE_CONTACT_GL, g = q % GP_SPLINE_CONTACT_GL;
-        double x = lo + (cell + 0.5 + 0.5 * s->contact_glx[g]) * h;
-        gp_status st = point_contribs(c, x, v, 0.5 * h * s->contact_glw[g] * inv, w, nc, outside,
-                                      dropped, absorbed, &singular, err);
+    double v = s->v[i], inv = 1.0 / s->contact_om[l][ix - s->contact_k0[l]];
+    for (int q = 0; q < s->contact_nq[l]; q++) {
+        gp_status st = point_contribs(c, s->contact_qx[l][q], v, s->contact_qw[l][q] * inv, w, nc,
+                                      outside, dropped, absorbed, &singular, err);
         if (st != GP_OK)
             return st;
     }
     for (int k = 0; k < s->contact_nk[l]; k++) {
         int j = s->contact_k0[l] + k;
-        if (j == ix)
+        if (j == ix || s->contact_om[l][k] == 0.0)
             continue;
         gp_status st = point_contribs(c, s->x[iv * s->nx + j], v, -s->contact_om[l][k] * inv, w,
                                       nc, outside, dropped, absorbed, &singular, err);
