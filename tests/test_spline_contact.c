@@ -5,7 +5,7 @@
  *
  * 1. One step taken apart: the step from 29T + 3 dt, where the density's peak passes the line
  *    x = +1 at small speeds (with point-value rows this step gained 6.2e-5 of mass, the next
- *    lost 8.9e-5). Over the contact row window at the slow speeds, R = [1 - 16 h_x, 1 + 16 h_x]
+ *    lost 8.9e-5). Over the region of the line at the slow speeds, R = [1 - 16 h_x, 1 + 16 h_x]
  *    x [-0.7, 0.7], the integral of the spline through the step's node values is set against
  *    an independent computation of the transported density's integral there: 4 x 4
  *    Gauss–Legendre points per cell and, for the noise, a composite Gauss–Legendre rule in z
@@ -17,7 +17,7 @@
  * 2. Conservation over a run without renormalisation: the mass at 30T within 1e-4 of 1
  *    (measured 0.99998; with point rows 0.99913: the loss that made the spline's KS distance
  *    to Monte Carlo on C3b larger than the closed-form scheme's), and the change over the
- *    thirtieth period below 1e-5 (measured -1.0e-6; point rows -3.0e-5). */
+ *    thirtieth period below 1e-5 (measured -1.2e-6; point rows -3.0e-5). */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>

@@ -515,10 +515,15 @@ static gp_status wall_row(const step_ctx *c, int i, scratch *w, int *nc, long *o
  * the restoring force has a kink there, and the transported density a sub-cell singularity
  * at the grazing points whose point values, interpolated, do not carry its mass (the spline
  * rings over several cells). The node nearest the line at such a speed, |v| <= c->contact_v,
- * gets the row that makes the integral along x at its v of the spline over the window
- * (gp_spline.contact_lo .. contact_hi) equal that of the transported density f:
- *     p_c = (int_window f(x, v) dx - sum_{k != c} om_k f(x_k, v)) / om_c,
- * the integral by Gauss–Legendre per cell of the window. Returns the line (0, 1) or -1. */
+ * gets the row that makes the integral along x at its v of phi times the spline equal that of
+ * phi times the transported density f, phi the taper of gp_spline (1 near the node, a smooth
+ * step to 0 over many cells):
+ *     p_c = (int phi(x) f(x, v) dx - sum_{k != c} w_k phi_k f(x_k, v)) / w_c,
+ * w_k the node weights along x, the integral by Gauss–Legendre per cell (gp_spline.contact_qx,
+ * contact_qw; w_k phi_k is contact_om). The row's mass is int phi f + sum_k w_k (1 - phi_k) f_k:
+ * exact where phi = 1, the point rows' spline quadrature where phi = 0, and in between the
+ * spline quadrature of phi f, accurate because phi varies slowly on the grid (a cut window
+ * put the cut of any sharp feature at its end on the node). Returns the line (0, 1) or -1. */
 static int contact_node(const step_ctx *c, int i) {
     const gp_spline *s = c->s;
     if (!(c->contact_v > 0.0) || fabs(s->v[i]) > c->contact_v)
