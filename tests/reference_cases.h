@@ -4,6 +4,7 @@
 
 #include <string.h>
 
+#include "gearpi/mc.h"
 #include "gearpi/pi.h"
 
 /* C4's rattle model (SPEC §2.3): alpha 0.05, f0 0.1, f1 0.3, restitution 0.9. */
@@ -28,6 +29,23 @@ static inline gp_pi_problem gp_test_c4_problem(int cx, int cv) {
     pb.points = 2;
     pb.mean_x = 0.0, pb.mean_v = 0.5, pb.var_x = 0.01, pb.var_v = 0.01;
     return pb;
+}
+
+/* C4's Monte Carlo run as the PI problem above sets it (gp_mc_opts_default, then the model,
+ * noise and initial Gaussian), with samples, step dt, one output at *t_out (it must outlive
+ * o) on 20 x 30 display bins over the gap, and seed. */
+static inline void gp_test_c4_mc(gp_mc_opts *o, long samples, double dt, const double *t_out,
+                                 unsigned long long seed) {
+    gp_mc_opts_default(o);
+    o->model = gp_test_c4_model();
+    o->D = 0.005;
+    o->mean[0] = 0.0, o->mean[1] = 0.5, o->var[0] = o->var[1] = 0.01;
+    o->samples = samples;
+    o->dt = dt;
+    o->n_output = 1;
+    o->output = t_out;
+    o->display = (gp_display){20, 30, -1.0, 1.0, -1.5, 1.5};
+    o->seed = seed;
 }
 
 #endif

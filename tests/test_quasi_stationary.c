@@ -378,18 +378,9 @@ static void test_rattle(void) {
         CHECK(0);
         return;
     }
+    const double t_out = C4_PERIODS * TWO_PI;
     gp_mc_opts o;
-    gp_mc_opts_default(&o);
-    o.model = gp_test_c4_model();
-    o.D = 0.005;
-    o.mean[0] = 0.0, o.mean[1] = 0.5, o.var[0] = o.var[1] = 0.01;
-    o.samples = 50000;
-    o.dt = TWO_PI / 200.0;
-    double t_out = C4_PERIODS * TWO_PI;
-    o.n_output = 1;
-    o.output = &t_out;
-    o.display = (gp_display){20, 30, -1.0, 1.0, -1.5, 1.5};
-    o.seed = 11;
+    gp_test_c4_mc(&o, 50000, TWO_PI / 200.0, &t_out, 11);
     o.absorb = back;
     o.record_dt = TWO_PI;
     gp_result r;

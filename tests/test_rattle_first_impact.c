@@ -128,18 +128,9 @@ static void compare(const gp_absorb *a, double periods, double deg_periods,
         !pi_survival("spline", a, 40, 60, periods, 2 * STEPS, half) ||
         !pi_survival("spline", &none, 40, 60, periods, STEPS, mass))
         return;
+    const double t_end = periods * TWO_PI;
     gp_mc_opts o;
-    gp_mc_opts_default(&o);
-    o.model = gp_test_c4_model();
-    o.D = 0.005;
-    o.mean[0] = 0.0, o.mean[1] = 0.5, o.var[0] = o.var[1] = 0.01;
-    o.samples = 50000;
-    o.dt = TWO_PI / 400.0;
-    double t_end = periods * TWO_PI;
-    o.n_output = 1;
-    o.output = &t_end;
-    o.display = (gp_display){20, 30, -1.0, 1.0, -1.5, 1.5};
-    o.seed = 3;
+    gp_test_c4_mc(&o, 50000, TWO_PI / 400.0, &t_end, 3);
     o.absorb = *a;
     o.record_dt = TWO_PI / RECORDS;
     gp_result r;
