@@ -45,12 +45,21 @@ static gp_status wall_weights(gp_spline *s, gp_error *err) {
     int k = s->nx / 2 < GP_SPLINE_WALL_NODES ? s->nx / 2 : GP_SPLINE_WALL_NODES;
     double *e = calloc((size_t)s->nx, sizeof *e), *c = calloc((size_t)s->mx, sizeof *c);
     double *in = calloc((size_t)s->mx, sizeof *in);
+    double glx[GP_SPLINE_WALL_GL], glw[GP_SPLINE_WALL_GL];
     gp_status st = GP_OK;
     if (!e || !c || !in)
         st = gp_error_set(err, GP_ERR_NOMEM, "out of memory (wall weights)");
     else
-        st = gp_gauss_legendre(GP_SPLINE_WALL_GL, s->wall_glx, s->wall_glw, err);
+        st = gp_gauss_legendre(GP_SPLINE_WALL_GL, glx, glw, err);
     if (st == GP_OK) {
+        const double h = s->bx.h;
+        for (int q = 0; q < GP_SPLINE_WALL_POINTS; q++) {
+            int piece = q / GP_SPLINE_WALL_GL, g = q % GP_SPLINE_WALL_GL;
+            double hi = h * pow(GP_SPLINE_WALL_GRADING, piece + 1 - GP_SPLINE_WALL_PIECES);
+            double lo = piece == 0 ? 0.0 : hi / GP_SPLINE_WALL_GRADING;
+            s->wall_qd[q] = 0.5 * (lo + hi) + 0.5 * (hi - lo) * glx[g];
+            s->wall_qw[q] = 0.5 * (hi - lo) * glw[g];
+        }
         gp_bspline_integrals(&s->bx, s->box.x_lo, s->box.x_lo + s->bx.h, 0, in);
         for (int j = 0; j < k; j++) {
             e[j] = 1.0;

@@ -14,9 +14,13 @@
  * grading), and the end cell's integral weights of the first GP_SPLINE_WALL_NODES nodes. */
 #define GP_SPLINE_WALL_GL 4
 #define GP_SPLINE_WALL_PIECES 4
-#define GP_SPLINE_WALL_GRADING 4.0
+#define GP_SPLINE_WALL_GRADING 4.0 /* first piece h/64: matches a 400-point rule (SPLINE.md) */
 #define GP_SPLINE_WALL_POINTS (GP_SPLINE_WALL_GL * GP_SPLINE_WALL_PIECES)
-#define GP_SPLINE_WALL_NODES 12
+#define GP_SPLINE_WALL_NODES 12 /* the cubic's om_k fall by 3.7 per node: |om_11| < 1e-5 h */
+/* a node this close to x = +-1 lies on a wall of the rattle model */
+#define GP_SPLINE_ON_WALL 1e-12
+/* column runs of the operator (spline_runs.c): run_len is one byte, longer runs are split */
+#define GP_SPLINE_RUN_MAX 255
 
 /* The contact rows of the piecewise model (spline_op.c, contact_row): at the node nearest to
  * a contact line x = -1 or +1 and the slow speeds, the row sets the integral along x of
@@ -24,6 +28,8 @@
  * within GP_SPLINE_CONTACT_FLAT cells of the node and falls smoothly to 0 over the next
  * GP_SPLINE_CONTACT_TAPER cells (window: GP_SPLINE_CONTACT_HALF cells on each side; the
  * integral by Gauss–Legendre of GP_SPLINE_CONTACT_GL points per cell). */
+/* FLAT and TAPER chosen from the measured table of windows and tapers in docs/SPLINE.md,
+ * "Contact lines of the piecewise model" (not derived) */
 #define GP_SPLINE_CONTACT_FLAT 4
 #define GP_SPLINE_CONTACT_TAPER 20
 #define GP_SPLINE_CONTACT_HALF (GP_SPLINE_CONTACT_FLAT + GP_SPLINE_CONTACT_TAPER)
@@ -44,11 +50,12 @@ struct gp_spline {
     double *x, *v, *w; /* n node coordinates and weights (flat) */
     double *wx, *wv;   /* 1-D node weights */
     /* rattle model: wall_om[k] = integral over the end cell [x_lo, x_lo + h] of the spline
-     * through the unit value at node k, k < wall_k (mirrored at x_hi), and the Gauss–Legendre
-     * rule on [-1, 1] of the end cell's pieces; wall_k = 0 for the other models */
+     * through the unit value at node k, k < wall_k (mirrored at x_hi), and the graded rule
+     * of the end cell: points at distances wall_qd from the wall, weights wall_qw; wall_k =
+     * 0 for the other models */
     int wall_k;
     double wall_om[GP_SPLINE_WALL_NODES];
-    double wall_glx[GP_SPLINE_WALL_GL], wall_glw[GP_SPLINE_WALL_GL];
+    double wall_qd[GP_SPLINE_WALL_POINTS], wall_qw[GP_SPLINE_WALL_POINTS];
     /* piecewise model, contact line l (0: x = -1, 1: x = +1): contact_ix[l] = the node nearest
      * to it (-1: the line is not inside the box); contact_om[l][k] = w_x phi at node
      * contact_k0[l] + k, k < contact_nk[l] (the nodes of the window, w_x their weights along

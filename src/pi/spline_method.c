@@ -145,8 +145,8 @@ static void continue_survivors(const gp_spline *s, const double *p_in, double *q
         if (jx < 0 || jx >= nx)
             break;
         /* Lagrange weights at offset m of the nodes at offsets 0, -1, .., -(fit - 1) */
-        double wl[16];
-        for (int k = 0; k < fit && k < 16; k++) {
+        double wl[GHOST_FIT];
+        for (int k = 0; k < fit; k++) {
             double l = 1.0;
             for (int r = 0; r < fit; r++)
                 if (r != k)
@@ -155,7 +155,8 @@ static void continue_survivors(const gp_spline *s, const double *p_in, double *q
         }
         double taper = 1.0;
         if (m > 2) {
-            double c = cos(1.5707963267948966 * (m - 2) / (double)(depth - 1));
+            const double half_pi = 1.5707963267948966;
+            double c = cos(half_pi * (m - 2) / (double)(depth - 1));
             taper = c * c;
         }
         for (int iv = 0; iv < nv; iv++) {

@@ -241,7 +241,8 @@ static int push(block *b, int col, double val) {
     b->col[b->count] = col;
     b->val[b->count] = val;
     b->count++;
-    if (b->run_open && col == b->last_col + 1 && b->run_len[b->n_runs - 1] < 255) {
+    if (b->run_open && col == b->last_col + 1 &&
+        b->run_len[b->n_runs - 1] < GP_SPLINE_RUN_MAX) {
         b->run_len[b->n_runs - 1]++;
     } else {
         if (b->n_runs == b->cap_runs) {
@@ -472,42 +473,42 @@ static int pressed_wall_node(const step_ctx *c, int i) {
     if (s->wall_k == 0 || !(s->model.restitution < 1.0) || (ix != 0 && ix != s->nx - 1))
         return 0;
     double x = s->x[i], v = s->v[i];
-    if (!(fabs(fabs(x) - 1.0) < 1e-12))
+    if (!(fabs(fabs(x) - 1.0) < GP_SPLINE_ON_WALL))
         return 0; /* a box edge inside the gap, not a wall */
     double a = gp_model_accel(&s->model, c->tb, x, 0.0);
     int pressed = x < 0.0 ? a < 0.0 : a > 0.0;
     return pressed && v * v < 2.0 * fabs(a) * s->bx.h;
 }
 
+/* One term of an integral row (wall_row, contact_row): the pairs of point (x, v) with
+ * weight wgt; a point without a unique past contributes nothing and its pairs are counted
+ * as dropped. */
+static gp_status row_term(const step_ctx *c, double x, double v, double wgt, scratch *w,
+                          int *nc, long *outside, long *dropped, long *absorbed, gp_error *err) {
+    int singular;
+    gp_status st = point_contribs(c, x, v, wgt, w, nc, outside, dropped, absorbed, &singular,
+                                  err);
+    if (st == GP_OK && singular)
+        *dropped += c->nh;
+    return st;
+}
+
 static gp_status wall_row(const step_ctx *c, int i, scratch *w, int *nc, long *outside,
                           long *dropped, long *absorbed, gp_error *err) {
     const gp_spline *s = c->s;
-    int ix = i % s->nx, iv = i / s->nx, singular;
-    double dir = ix == 0 ? 1.0 : -1.0, x = s->x[i], v = s->v[i], h = s->bx.h;
+    int ix = i % s->nx, iv = i / s->nx;
+    double dir = ix == 0 ? 1.0 : -1.0, x = s->x[i], v = s->v[i];
     double inv = 1.0 / s->wall_om[0];
-    for (int q = 0; q < GP_SPLINE_WALL_POINTS; q++) {
-        int piece = q / GP_SPLINE_WALL_GL, g = q % GP_SPLINE_WALL_GL;
-        double hi = h * pow(GP_SPLINE_WALL_GRADING, piece + 1 - GP_SPLINE_WALL_PIECES);
-        double lo = piece == 0 ? 0.0 : hi / GP_SPLINE_WALL_GRADING;
-        double d = 0.5 * (lo + hi) + 0.5 * (hi - lo) * s->wall_glx[g];
-        double wgt = 0.5 * (hi - lo) * s->wall_glw[g] * inv;
-        gp_status st = point_contribs(c, x + dir * d, v, wgt, w, nc, outside, dropped, absorbed,
-                                      &singular, err);
-        if (st != GP_OK)
-            return st;
-        if (singular)
-            *dropped += c->nh;
-    }
-    for (int k = 1; k < s->wall_k; k++) {
+    gp_status st = GP_OK;
+    for (int q = 0; st == GP_OK && q < GP_SPLINE_WALL_POINTS; q++)
+        st = row_term(c, x + dir * s->wall_qd[q], v, s->wall_qw[q] * inv, w, nc, outside,
+                      dropped, absorbed, err);
+    for (int k = 1; st == GP_OK && k < s->wall_k; k++) {
         int j = iv * s->nx + (ix == 0 ? k : s->nx - 1 - k);
-        gp_status st = point_contribs(c, s->x[j], v, -s->wall_om[k] * inv, w, nc, outside,
-                                      dropped, absorbed, &singular, err);
-        if (st != GP_OK)
-            return st;
-        if (singular)
-            *dropped += c->nh;
+        st = row_term(c, s->x[j], v, -s->wall_om[k] * inv, w, nc, outside, dropped, absorbed,
+                      err);
     }
-    return GP_OK;
+    return st;
 }
 
 /* Contact lines of the piecewise model (docs/SPLINE.md, "Contact lines"). Where the backward
@@ -538,24 +539,20 @@ static int contact_node(const step_ctx *c, int i) {
 static gp_status contact_row(const step_ctx *c, int i, int l, scratch *w, int *nc,
                              long *outside, long *dropped, long *absorbed, gp_error *err) {
     const gp_spline *s = c->s;
-    int ix = i % s->nx, iv = i / s->nx, singular;
+    int ix = i % s->nx, iv = i / s->nx;
     double v = s->v[i], inv = 1.0 / s->contact_om[l][ix - s->contact_k0[l]];
-    for (int q = 0; q < s->contact_nq[l]; q++) {
-        gp_status st = point_contribs(c, s->contact_qx[l][q], v, s->contact_qw[l][q] * inv, w, nc,
-                                      outside, dropped, absorbed, &singular, err);
-        if (st != GP_OK)
-            return st;
-    }
-    for (int k = 0; k < s->contact_nk[l]; k++) {
+    gp_status st = GP_OK;
+    for (int q = 0; st == GP_OK && q < s->contact_nq[l]; q++)
+        st = row_term(c, s->contact_qx[l][q], v, s->contact_qw[l][q] * inv, w, nc, outside,
+                      dropped, absorbed, err);
+    for (int k = 0; st == GP_OK && k < s->contact_nk[l]; k++) {
         int j = s->contact_k0[l] + k;
         if (j == ix || s->contact_om[l][k] == 0.0)
             continue;
-        gp_status st = point_contribs(c, s->x[iv * s->nx + j], v, -s->contact_om[l][k] * inv, w,
-                                      nc, outside, dropped, absorbed, &singular, err);
-        if (st != GP_OK)
-            return st;
+        st = row_term(c, s->x[iv * s->nx + j], v, -s->contact_om[l][k] * inv, w, nc, outside,
+                      dropped, absorbed, err);
     }
-    return GP_OK;
+    return st;
 }
 
 /* The contributions of node i; *nc of them, outside/dropped pair counts updated.

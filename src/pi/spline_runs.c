@@ -11,7 +11,6 @@
 
 #include "pi/spline_impl.h"
 
-#define RUN_MAX 255 /* run_len is one byte: longer runs are split */
 
 /* The runs of row i: counted, and written from index r when run_col is not NULL. A run
  * starts where a column does not follow the previous one or the run is full; written
@@ -26,7 +25,7 @@ static long row_runs(const gp_spline_op *op, int i, int *run_col, unsigned char 
     long count = 0;
     int len = 0, prev = col[begin] - 2; /* the first entry starts a run */
     for (long e = begin; e < end; e++) {
-        int c = col[e], start = (c != prev + 1) | (len == RUN_MAX);
+        int c = col[e], start = (c != prev + 1) | (len == GP_SPLINE_RUN_MAX);
         count += start;
         len = start ? 1 : len + 1;
         prev = c;
