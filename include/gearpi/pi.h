@@ -133,6 +133,9 @@ gp_status gp_pi_restore(gp_pi *pi, long steps, const double *p, const gp_pi_stat
  * sum w_i p_i over those points (for the spline scheme the integral of the interpolant it
  * removes). Does nothing when a is NULL or inactive. Always GP_OK. */
 gp_status gp_pi_absorb(gp_pi *pi, const gp_absorb *a, double *removed, gp_error *err);
+/* The native points that gp_pi_absorb empties for region a: inside[i] = 1 or 0 (n bytes,
+ * caller's); returns 1 if any point is inside, 0 if none or a is NULL or inactive. */
+int gp_pi_region_mask(const gp_pi *pi, const gp_absorb *a, unsigned char *inside);
 
 /* The absorbing region of the engine's options (o->absorb, active or not; owned by pi), and
  * the step length dt: what the one-period operator of steady.h needs to know of a first-

@@ -367,20 +367,43 @@ gp_status gp_pi_restore(gp_pi *pi, long steps, const double *p, const gp_pi_stat
  * node columns on x = level, whose values the next step computes itself (a node there with
  * v > 0 comes from inside the emptied region, one with v < 0 from outside it), so the
  * interpolant approaches the one-sided density of the survivors at the boundary. */
+#define REGION_TOL 1e-9 /* of the points' x range: nearer the level is on the boundary */
+static double region_tol(const gp_pi_points *q) {
+    double x_lo = q->x[0], x_hi = q->x[0];
+    for (int i = 1; i < q->n; i++) {
+        x_lo = fmin(x_lo, q->x[i]);
+        x_hi = fmax(x_hi, q->x[i]);
+    }
+    return REGION_TOL * (x_hi - x_lo > 0.0 ? x_hi - x_lo : 1.0);
+}
+
+static int in_region(const gp_absorb *a, double x, double tol) {
+    double d = a->below ? a->level - x : x - a->level;
+    return d > tol;
+}
+
+int gp_pi_region_mask(const gp_pi *pi, const gp_absorb *a, unsigned char *inside) {
+    const gp_pi_points *q = &pi->pts;
+    memset(inside, 0, (size_t)q->n);
+    if (!a || !a->active || q->n < 1)
+        return 0;
+    double tol = region_tol(q);
+    int any = 0;
+    for (int i = 0; i < q->n; i++) {
+        inside[i] = (unsigned char)in_region(a, q->x[i], tol);
+        any |= inside[i];
+    }
+    return any;
+}
+
 gp_status gp_pi_absorb(gp_pi *pi, const gp_absorb *a, double *removed, gp_error *err) {
     (void)err;
     double gone = 0.0;
     if (a && a->active) {
         const gp_pi_points *q = &pi->pts;
-        double x_lo = q->x[0], x_hi = q->x[0];
-        for (int i = 1; i < q->n; i++) {
-            x_lo = fmin(x_lo, q->x[i]);
-            x_hi = fmax(x_hi, q->x[i]);
-        }
-        double tol = 1e-9 * (x_hi - x_lo > 0.0 ? x_hi - x_lo : 1.0);
+        double tol = region_tol(q);
         for (int i = 0; i < q->n; i++) {
-            double d = a->below ? a->level - q->x[i] : q->x[i] - a->level;
-            if (d > tol && pi->p[i] != 0.0) {
+            if (in_region(a, q->x[i], tol) && pi->p[i] != 0.0) {
                 gone += q->w[i] * pi->p[i];
                 pi->p[i] = 0.0;
             }

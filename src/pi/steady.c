@@ -56,26 +56,10 @@ void gp_steady_opts_default(gp_steady_opts *o) {
     o->anderson_max = 200;
 }
 
-/* The points of pi inside its absorbing region, as gp_pi_absorb finds them (x beyond the
- * level by more than 1e-9 of the points' x range), into inside (n); 0 if none or the region
- * is inactive. */
+/* The points of pi inside its absorbing region, as gp_pi_absorb finds them, into inside
+ * (n); 0 if none or the region is inactive. */
 static int region_points(const gp_pi *pi, unsigned char *inside) {
-    const gp_absorb *a = gp_pi_absorbing(pi);
-    int n = gp_pi_n_points(pi), any = 0;
-    const double *x = gp_pi_points_x(pi);
-    memset(inside, 0, (size_t)n);
-    if (!a || !a->active || n < 1)
-        return 0;
-    double lo = x[0], hi = x[0];
-    for (int i = 1; i < n; i++)
-        lo = fmin(lo, x[i]), hi = fmax(hi, x[i]);
-    double tol = 1e-9 * (hi - lo > 0.0 ? hi - lo : 1.0);
-    for (int i = 0; i < n; i++) {
-        double d = a->below ? a->level - x[i] : x[i] - a->level;
-        inside[i] = d > tol;
-        any |= inside[i];
-    }
-    return any;
+    return gp_pi_region_mask(pi, gp_pi_absorbing(pi), inside);
 }
 
 static void empty_region(const unsigned char *inside, double *p, int n) {
