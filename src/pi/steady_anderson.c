@@ -85,9 +85,10 @@ done:
 /* Ritz values of the period map's Jacobian J from the iteration's differences: the columns
  * dX_j of the iterates and dG_j = J dX_j (to first order) of their images;
  * B = argmin || sqrt(w) (dG - dX B) ||, i.e. B = R^-1 Q^T sqrt(w) dG with sqrt(w) dX = Q R,
- * represents J on span dX (Rayleigh-Ritz). cols: the m stored columns' indices; Q, R
- * scratch (n x m, m x m, leading dimension ld). Up to want eigenvalues of B into re, im. */
-static int ritz_from_differences(const double *w, int n, const double *dX, const double *dG,
+ * represents J on span dX (Rayleigh-Ritz); sw = sqrt(w) of the point weights. cols: the m
+ * stored columns' indices; Q, R scratch (n x m, m x m, leading dimension ld). Up to want
+ * eigenvalues of B into re, im. */
+static int ritz_from_differences(const double *sw, int n, const double *dX, const double *dG,
                                  const int *cols, int m, double *Q, double *R, int ld,
                                  int want, double *re, double *im) {
     int kept = 0, idx[64];
@@ -97,7 +98,7 @@ static int ritz_from_differences(const double *w, int n, const double *dX, const
         const double *dx = dX + (size_t)cols[j] * n;
         double *q = Q + (size_t)kept * n, norm0 = 0.0;
         for (int i = 0; i < n; i++) {
-            q[i] = sqrt(w[i]) * dx[i];
+            q[i] = sw[i] * dx[i];
             norm0 += q[i] * q[i];
         }
         for (int l = 0; l < kept; l++) {
@@ -131,7 +132,7 @@ static int ritz_from_differences(const double *w, int n, const double *dX, const
                 const double *ql = Q + (size_t)l * n;
                 double d = 0.0;
                 for (int i = 0; i < n; i++)
-                    d += ql[i] * sqrt(w[i]) * dg[i];
+                    d += ql[i] * sw[i] * dg[i];
                 c[l] = d;
             }
             for (int l = kept - 1; l >= 0; l--) {
@@ -177,14 +178,14 @@ static void qr_drop_oldest(double *Q, double *R, double *dG, int n, int m, int l
     memmove(dG, dG + n, (size_t)(m - 1) * (size_t)n * sizeof *dG);
 }
 
-/* Append sqrt(w) df as the newest column m of Q R (Gram-Schmidt, twice: Giraud et al.,
+/* Append sw df (sw = sqrt(w)) as the newest column m of Q R (Gram-Schmidt, twice: Giraud et al.,
  * Numer. Math. 101 (2005)); 0 (nothing appended) if it is nearly in the span of the others
  * (its orthogonal part below 1e-8 of its norm). O(m n). */
-static int qr_append(double *Q, double *R, int n, int m, int ld, const double *w,
+static int qr_append(double *Q, double *R, int n, int m, int ld, const double *sw,
                      const double *df) {
     double *q = Q + (size_t)m * n, norm0 = 0.0;
     for (int i = 0; i < n; i++) {
-        q[i] = sqrt(w[i]) * df[i];
+        q[i] = sw[i] * df[i];
         norm0 += q[i] * q[i];
     }
     for (int j = 0; j < m; j++)
@@ -237,16 +238,19 @@ gp_status gp_steady_anderson(gp_steady_solve *s, double *x, double *y, int depth
     double *f = malloc((size_t)n * sizeof *f), *df = malloc((size_t)n * sizeof *df);
     double *R = malloc((size_t)depth * (size_t)depth * sizeof *R);
     double *gam = malloc((size_t)depth * sizeof *gam);
+    double *sw = malloc((size_t)n * sizeof *sw); /* sqrt(w), once */
     double *recX = NULL, *recG = NULL, *recQ = NULL, *recR = NULL;
     gp_status st = GP_OK;
     *res = INFINITY;
     *ratio = NAN;
     *apps = 0;
-    if (!dG || !Q || !fp || !gp || !f || !df || !R || !gam) {
+    if (!dG || !Q || !fp || !gp || !f || !df || !R || !gam || !sw) {
         st = gp_error_set(err, GP_ERR_NOMEM, "steady state: out of memory (Anderson, %d x %d)",
                           n, depth);
         goto done;
     }
+    for (int i = 0; i < n; i++)
+        sw[i] = sqrt(w[i]);
     int m = 0; /* differences in the factorisation, oldest first */
     int nrec = 0;
     double first_dx = 0.0;
@@ -307,7 +311,7 @@ gp_status gp_steady_anderson(gp_steady_solve *s, double *x, double *y, int depth
                 qr_drop_oldest(Q, R, dG, n, m, depth);
                 m--;
             }
-            if (qr_append(Q, R, n, m, depth, w, df)) {
+            if (qr_append(Q, R, n, m, depth, sw, df)) {
                 double *dg = dG + (size_t)m * n;
                 for (int i = 0; i < n; i++)
                     dg[i] = y[i] - gp[i];
@@ -332,7 +336,7 @@ gp_status gp_steady_anderson(gp_steady_solve *s, double *x, double *y, int depth
             const double *ql = Q + (size_t)l * n;
             double d = 0.0;
             for (int i = 0; i < n; i++)
-                d += ql[i] * sqrt(w[i]) * f[i];
+                d += ql[i] * sw[i] * f[i];
             gam[l] = d;
         }
         for (int l = m - 1; l >= 0; l--) {
@@ -361,8 +365,8 @@ gp_status gp_steady_anderson(gp_steady_solve *s, double *x, double *y, int depth
         int cols[GP_STEADY_RITZ_MAX];
         for (int j = 0; j < nrec; j++)
             cols[j] = j;
-        *n_ritz = ritz_from_differences(w, n, recX, recG, cols, nrec, recQ, recR, GP_STEADY_RITZ_MAX,
-                                        want, ritz_re, ritz_im);
+        *n_ritz = ritz_from_differences(sw, n, recX, recG, cols, nrec, recQ, recR,
+                                        GP_STEADY_RITZ_MAX, want, ritz_re, ritz_im);
     }
 done:
     free(dG);
@@ -373,6 +377,7 @@ done:
     free(df);
     free(R);
     free(gam);
+    free(sw);
     free(recX);
     free(recG);
     free(recQ);
