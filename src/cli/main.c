@@ -5,6 +5,8 @@
 #include <string.h>
 #include <unistd.h>
 
+#include <omp.h>
+
 #include "cli/commands.h"
 
 static const struct {
@@ -38,20 +40,19 @@ static void usage(FILE *out) {
 /* OpenMP threads that wait by spinning take the processor from a thread that another
  * process has preempted: on a shared machine a two-thread run then takes 2-7 times as long
  * (docs/PERFORMANCE.md, "OpenMP waiting"). libgomp reads its wait policy once, when it is
- * loaded, so unless the user chose one (OMP_WAIT_POLICY or GOMP_SPINCOUNT), the program
- * starts itself again with OMP_WAIT_POLICY=passive. If that cannot be done it runs on as
- * it is. */
+ * loaded, so unless the user chose one (OMP_WAIT_POLICY or GOMP_SPINCOUNT), a subcommand
+ * starts the program again with OMP_WAIT_POLICY=passive (not the top-level help, the
+ * version or a one-thread run). If that cannot be done it runs on as it is. */
 static void prefer_passive_waiting(char **argv) {
-    if (getenv("OMP_WAIT_POLICY") || getenv("GOMP_SPINCOUNT"))
+    if (getenv("OMP_WAIT_POLICY") || getenv("GOMP_SPINCOUNT") || omp_get_max_threads() < 2)
         return;
-    if (setenv("OMP_WAIT_POLICY", "passive", 0) != 0)
+    if (setenv("OMP_WAIT_POLICY", "passive", 1) != 0)
         return;
     execv("/proc/self/exe", argv);
     /* still here: no re-start; the variable set now no longer matters to libgomp */
 }
 
 int main(int argc, char **argv) {
-    prefer_passive_waiting(argv);
     if (argc < 2 || !strcmp(argv[1], "--help") || !strcmp(argv[1], "-h") ||
         !strcmp(argv[1], "help")) {
         usage(argc < 2 ? stderr : stdout);
@@ -62,8 +63,10 @@ int main(int argc, char **argv) {
         return 0;
     }
     for (size_t i = 0; i < sizeof commands / sizeof commands[0]; i++)
-        if (!strcmp(argv[1], commands[i].name))
+        if (!strcmp(argv[1], commands[i].name)) {
+            prefer_passive_waiting(argv);
             return commands[i].run(argc - 1, argv + 1);
+        }
     fprintf(stderr, "gearpi: unknown command '%s'\n\n", argv[1]);
     usage(stderr);
     return 2;
