@@ -82,6 +82,26 @@ done:
     return got;
 }
 
+/* The least-squares coefficients of sqrt(w) v on the factored columns sqrt(w) dX = Q R
+ * (Q n x m, R m x m row-major, leading dimension ld; sw = sqrt(w)): out = R^-1 Q^T (sw v),
+ * m values. */
+static void qr_least_squares(const double *Q, const double *R, int ld, int n, int m,
+                             const double *sw, const double *v, double *out) {
+    for (int l = 0; l < m; l++) {
+        const double *ql = Q + (size_t)l * n;
+        double d = 0.0;
+        for (int i = 0; i < n; i++)
+            d += ql[i] * sw[i] * v[i];
+        out[l] = d;
+    }
+    for (int l = m - 1; l >= 0; l--) {
+        double r = out[l];
+        for (int k = l + 1; k < m; k++)
+            r -= R[(size_t)l * ld + k] * out[k];
+        out[l] = r / R[(size_t)l * ld + l];
+    }
+}
+
 /* Ritz values of the period map's Jacobian J from the iteration's differences: the columns
  * dX_j of the iterates and dG_j = J dX_j (to first order) of their images;
  * B = argmin || sqrt(w) (dG - dX B) ||, i.e. B = R^-1 Q^T sqrt(w) dG with sqrt(w) dX = Q R,
@@ -123,29 +143,15 @@ static int ritz_from_differences(const double *sw, int n, const double *dX, cons
     }
     if (kept < 3)
         return 0;
-    double *B = malloc((size_t)kept * kept * sizeof *B), *c = malloc((size_t)kept * sizeof *c);
+    double *B = malloc((size_t)kept * kept * sizeof *B);
     int got = 0;
-    if (B && c) {
-        for (int j = 0; j < kept; j++) { /* column j of B: R^-1 Q^T sqrt(w) dG_j */
-            const double *dg = dG + (size_t)idx[j] * n;
-            for (int l = 0; l < kept; l++) {
-                const double *ql = Q + (size_t)l * n;
-                double d = 0.0;
-                for (int i = 0; i < n; i++)
-                    d += ql[i] * sw[i] * dg[i];
-                c[l] = d;
-            }
-            for (int l = kept - 1; l >= 0; l--) {
-                double v = c[l];
-                for (int k = l + 1; k < kept; k++)
-                    v -= R[(size_t)l * ld + k] * B[(size_t)j * kept + k];
-                B[(size_t)j * kept + l] = v / R[(size_t)l * ld + l];
-            }
-        }
+    if (B) {
+        for (int j = 0; j < kept; j++) /* column j of B: R^-1 Q^T sqrt(w) dG_j */
+            qr_least_squares(Q, R, ld, n, kept, sw, dG + (size_t)idx[j] * n,
+                             B + (size_t)j * kept);
         got = dense_eigenvalues(B, kept, want < kept - 2 ? want : kept - 2, re, im);
     }
     free(B);
-    free(c);
     return got;
 }
 
@@ -331,20 +337,7 @@ gp_status gp_steady_anderson(gp_steady_solve *s, double *x, double *y, int depth
         }
         memcpy(fp, f, (size_t)n * sizeof *fp);
         memcpy(gp, y, (size_t)n * sizeof *gp);
-        /* gamma = R^-1 Q^T sqrt(w) f */
-        for (int l = 0; l < m; l++) {
-            const double *ql = Q + (size_t)l * n;
-            double d = 0.0;
-            for (int i = 0; i < n; i++)
-                d += ql[i] * sw[i] * f[i];
-            gam[l] = d;
-        }
-        for (int l = m - 1; l >= 0; l--) {
-            double v = gam[l];
-            for (int j = l + 1; j < m; j++)
-                v -= R[(size_t)l * depth + j] * gam[j];
-            gam[l] = v / R[(size_t)l * depth + l];
-        }
+        qr_least_squares(Q, R, depth, n, m, sw, f, gam); /* gamma = R^-1 Q^T sqrt(w) f */
         /* x = g - sum gamma_l dG_l, at mass 1 */
         memcpy(x, y, (size_t)n * sizeof *x);
         for (int l = 0; l < m; l++) {
