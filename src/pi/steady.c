@@ -69,21 +69,46 @@ static void empty_region(const unsigned char *inside, double *p, int n) {
                 p[i] = 0.0;
 }
 
-/* One period from the current phase of pi: in -> out (distinct), work 2n; after every step
- * the points flagged in inside (or NULL) are emptied. */
-static gp_status apply_period(gp_pi *pi, int M, const double *in, double *out, double *work,
-                              int linear, const unsigned char *inside, gp_error *err) {
-    int n = gp_pi_n_points(pi);
-    int k0 = (int)(gp_pi_steps(pi) % M);
-    const double *src = in;
-    for (int s = 0; s < M; s++) {
-        double *dst = s == M - 1 ? out : work + (size_t)(s % 2) * (size_t)n;
-        gp_status st = gp_pi_apply_phase(pi, (k0 + s) % M, src, dst, linear, err);
+/* One period from pi's phase, x -> y (distinct; s->work: 2n for the steps between), every
+ * step linear or the scheme's own. A linear step with the clipping pattern in play (s->mode,
+ * the scheme's step is clip(W_k x) up to a rescaling that changes only the scale): MASKED
+ * zeroes the nodes of mask k (Z_k W_k, linear), WALK records the step's negative nodes as
+ * mask k and zeroes them (the scheme's step, to scale). After every step the region's points
+ * (s->inside, or NULL) are emptied. With integral: the trapezoidal rule over the steps of
+ * the mass after each step, in time units (the survival within the period from x). */
+static gp_status period_steps(const gp_steady_solve *s, const double *x, double *y, int linear,
+                              double *integral, gp_error *err) {
+    int n = s->n, M = s->M;
+    int k0 = (int)(gp_pi_steps(s->pi) % M);
+    int masked = linear && s->mode != GP_STEADY_LINEAR;
+    double dt = gp_pi_step_length(s->pi), sum = 0.0;
+    double prev = integral ? gp_steady_mass_of(s->w, x, n) : 0.0;
+    const double *src = x;
+    for (int q = 0; q < M; q++) {
+        double *dst = q == M - 1 ? y : s->work + (size_t)(q % 2) * (size_t)n;
+        int k = (k0 + q) % M;
+        gp_status st = gp_pi_apply_phase(s->pi, k, src, dst, linear, err);
         if (st != GP_OK)
             return st;
-        empty_region(inside, dst, n);
+        if (masked) {
+            unsigned char *mk = s->mask + (size_t)k * (size_t)n;
+            for (int i = 0; i < n; i++) {
+                if (s->mode == GP_STEADY_WALK)
+                    mk[i] = dst[i] < 0.0;
+                if (mk[i])
+                    dst[i] = 0.0;
+            }
+        }
+        empty_region(s->inside, dst, n);
+        if (integral) {
+            double m = gp_steady_mass_of(s->w, dst, n);
+            sum += 0.5 * (prev + m) * dt;
+            prev = m;
+        }
         src = dst;
     }
+    if (integral)
+        *integral = sum;
     return GP_OK;
 }
 
@@ -99,7 +124,9 @@ gp_status gp_pi_apply_period(gp_pi *pi, const double *p_in, double *p_out, doubl
     if (!inside)
         return gp_error_set(err, GP_ERR_NOMEM, "steady state: out of memory (%d points)", n);
     int any = region_points(pi, inside);
-    gp_status st = apply_period(pi, M, p_in, p_out, work, 1, any ? inside : NULL, err);
+    gp_steady_solve s = {.pi = pi, .n = n, .M = M, .w = gp_pi_points_w(pi), .work = work,
+                         .mode = GP_STEADY_LINEAR, .inside = any ? inside : NULL};
+    gp_status st = period_steps(&s, p_in, p_out, 1, NULL, err);
     free(inside);
     return st;
 }
@@ -164,39 +191,11 @@ typedef gp_steady_solve solve;
 
 enum { LINEAR = GP_STEADY_LINEAR, MASKED = GP_STEADY_MASKED, WALK = GP_STEADY_WALK };
 
-/* One period from pi's phase with the clipping pattern of the scheme's steps (the spline
- * scheme's step is clip(W_k x), up to a rescaling that changes only the scale): MASKED
- * applies Z_k W_k with Z_k zeroing the nodes in mask k (linear), WALK applies the linear
- * step, records its negative nodes as mask k and zeroes them (the scheme's step, to scale). */
-static gp_status masked_period(solve *s, const double *in, double *out, gp_error *err) {
-    int n = s->n, M = s->M;
-    int k0 = (int)(gp_pi_steps(s->pi) % M);
-    const double *src = in;
-    for (int q = 0; q < M; q++) {
-        double *dst = q == M - 1 ? out : s->work + (size_t)(q % 2) * (size_t)n;
-        int k = (k0 + q) % M;
-        gp_status st = gp_pi_apply_phase(s->pi, k, src, dst, 1, err);
-        if (st != GP_OK)
-            return st;
-        unsigned char *mk = s->mask + (size_t)k * (size_t)n;
-        for (int i = 0; i < n; i++) {
-            if (s->mode == WALK)
-                mk[i] = dst[i] < 0.0;
-            if (mk[i])
-                dst[i] = 0.0;
-        }
-        empty_region(s->inside, dst, n);
-        src = dst;
-    }
-    return GP_OK;
-}
-
-/* y = P x (linear or the scheme's steps), counted and reported. */
-gp_status gp_steady_period(gp_steady_solve *s, const double *x, double *y, int linear,
-                           gp_error *err) {
-    gp_status st = linear && s->mode != LINEAR ? masked_period(s, x, y, err)
-                                                : apply_period(s->pi, s->M, x, y, s->work,
-                                                               linear, s->inside, err);
+/* y = P x, counted and reported; with integral, the survival within the period integrated
+ * (period_steps). */
+static gp_status counted_period(solve *s, const double *x, double *y, int linear,
+                                double *integral, gp_error *err) {
+    gp_status st = period_steps(s, x, y, linear, integral, err);
     if (st != GP_OK)
         return st;
     s->info->applications++;
@@ -210,29 +209,22 @@ gp_status gp_steady_period(gp_steady_solve *s, const double *x, double *y, int l
     return GP_OK;
 }
 
-/* The survival within one period of the scheme's own steps from p (mass 1), the region
- * emptied after every step: its integral over the period by the trapezoidal rule over the
- * steps (*integral, in time units) and its value at the end (*end). One application. */
-static gp_status within_period(solve *s, const double *p, double *y, double *integral,
-                               double *end, gp_error *err) {
-    int n = s->n, M = s->M;
-    int k0 = (int)(gp_pi_steps(s->pi) % M);
-    double dt = gp_pi_step_length(s->pi), prev = gp_steady_mass_of(s->w, p, n), sum = 0.0;
-    const double *src = p;
-    for (int q = 0; q < M; q++) {
-        double *dst = q % 2 ? y : s->work;
-        gp_status st = gp_pi_apply_phase(s->pi, (k0 + q) % M, src, dst, 0, err);
-        if (st != GP_OK)
-            return st;
-        empty_region(s->inside, dst, n);
-        double m = gp_steady_mass_of(s->w, dst, n);
-        sum += 0.5 * (prev + m) * dt;
-        prev = m;
-        src = dst;
-    }
-    *integral = sum;
-    *end = prev;
-    s->info->applications++;
+gp_status gp_steady_period(gp_steady_solve *s, const double *x, double *y, int linear,
+                           gp_error *err) {
+    return counted_period(s, x, y, linear, NULL, err);
+}
+
+gp_status gp_steady_measured_period(gp_steady_solve *s, const double *x, double mass_in,
+                                    double *y, int linear, gp_steady_measure *m,
+                                    gp_error *err) {
+    gp_status st = gp_steady_period(s, x, y, linear, err);
+    if (st != GP_OK)
+        return st;
+    m->mass_in = isnan(mass_in) ? gp_steady_mass_of(s->w, x, s->n) : mass_in;
+    m->mass_out = gp_steady_mass_of(s->w, y, s->n);
+    m->ratio = m->mass_out / m->mass_in;
+    m->ok = m->mass_in > 0.0 && m->mass_out > 0.0 && isfinite(m->mass_out);
+    m->residual = m->ok ? gp_steady_residual_of(s->w, y, x, m->ratio, s->n) : INFINITY;
     return GP_OK;
 }
 
@@ -250,18 +242,18 @@ static gp_status step_to_steady(solve *s, double *p, double *y, long max_periods
     long k = 0;
     s->expected = info->applications + max_periods;
     for (k = 0; k < max_periods; k++) {
-        gp_status st = gp_steady_period(s, p, y, 0, err);
+        gp_steady_measure m;
+        gp_status st = gp_steady_measured_period(s, p, NAN, y, 0, &m, err);
         if (st != GP_OK)
             return st;
-        double m0 = gp_steady_mass_of(s->w, p, s->n), m1 = gp_steady_mass_of(s->w, y, s->n);
-        if (!(m1 > 0.0) || !isfinite(m1))
+        if (!m.ok)
             return gp_error_set(err, GP_ERR_NUMERIC,
                                 "steady state: stepping: the mass after period %ld is %g", k + 1,
-                                m1);
-        res = gp_steady_residual_of(s->w, y, p, m1 / m0, s->n);
-        *ratio = m1 / m0;
+                                m.mass_out);
+        res = m.residual;
+        *ratio = m.ratio;
         for (int i = 0; i < s->n; i++)
-            p[i] = y[i] / m1;
+            p[i] = y[i] / m.mass_out;
         if (res <= s->o->tol) {
             k++;
             break;
@@ -444,13 +436,13 @@ static gp_status frozen_clipping(solve *s, double *vec, double *y, double *lambd
         return gp_error_set(err, GP_ERR_NOMEM, "steady state: out of memory (clipping pattern)");
     int round = 0, ok = 1, solves = 0;
     for (; round < o->clip_rounds; round++) {
+        gp_steady_measure walk;
         s->mode = WALK;
-        gp_status st = gp_steady_period(s, vec, y, 1, err);
+        gp_status st = gp_steady_measured_period(s, vec, NAN, y, 1, &walk, err);
         s->mode = LINEAR;
         if (st != GP_OK)
             return st;
-        double m0 = gp_steady_mass_of(s->w, vec, n), m1 = gp_steady_mass_of(s->w, y, n);
-        walk_res = m1 > 0.0 ? gp_steady_residual_of(s->w, y, vec, m1 / m0, n) : INFINITY;
+        walk_res = walk.residual;
         if (walk_res <= o->tol)
             break;
         double lam = NAN;
@@ -465,12 +457,12 @@ static gp_status frozen_clipping(solve *s, double *vec, double *y, double *lambd
         memcpy(vec, y, (size_t)n * sizeof *vec);
     }
     /* the residual by the scheme's own steps */
-    gp_status st = gp_steady_period(s, vec, y, 0, err);
+    gp_steady_measure m;
+    gp_status st = gp_steady_measured_period(s, vec, NAN, y, 0, &m, err);
     if (st != GP_OK)
         return st;
-    double m0 = gp_steady_mass_of(s->w, vec, n), m1 = gp_steady_mass_of(s->w, y, n);
-    double res = m1 > 0.0 ? gp_steady_residual_of(s->w, y, vec, m1 / m0, n) : INFINITY;
-    *lambda1 = m1 / m0; /* the mass the scheme's period keeps */
+    double res = m.residual;
+    *lambda1 = m.ratio; /* the mass the scheme's period keeps */
     memcpy(info->lambda_re, keep.lambda_re, sizeof info->lambda_re);
     memcpy(info->lambda_im, keep.lambda_im, sizeof info->lambda_im);
     info->n_lambda = keep.n_lambda;
@@ -547,11 +539,12 @@ static gp_status accelerate(solve *s, double *vec, double *y, double *lambda1, i
         return GP_OK;
     }
     if (info->clipped > 0.0) { /* rounding left negative values: measure again */
-        st = gp_steady_period(s, vec, y, 0, err);
+        gp_steady_measure m;
+        st = gp_steady_measured_period(s, vec, 1.0, y, 0, &m, err);
         if (st != GP_OK)
             return st;
-        ratio = gp_steady_mass_of(s->w, y, n);
-        info->residual = gp_steady_residual_of(s->w, y, vec, ratio, n);
+        ratio = m.ratio;
+        info->residual = m.residual;
     }
     *lambda1 = ratio;
     info->accelerated = 1;
@@ -610,11 +603,11 @@ gp_status gp_pi_steady(gp_pi *pi, const gp_steady_opts *o, gp_steady_info *info,
 
     /* where stepping would start: the residual of pi's density, and the start vector */
     s.expected = 1 + o->start_periods;
-    st = gp_steady_period(&s, p, y, 1, err);
+    gp_steady_measure m;
+    st = gp_steady_measured_period(&s, p, 1.0, y, 1, &m, err);
     if (st != GP_OK)
         goto done;
-    double m1 = gp_steady_mass_of(s.w, y, n);
-    info->start_residual = gp_steady_residual_of(s.w, y, p, m1, n);
+    info->start_residual = m.residual;
     memcpy(vec, o->start_periods > 0 ? y : p, (size_t)n * sizeof *vec);
     for (int k = 1; k < o->start_periods; k++) {
         st = gp_steady_period(&s, vec, y, 1, err);
@@ -677,12 +670,13 @@ gp_status gp_pi_steady(gp_pi *pi, const gp_steady_opts *o, gp_steady_info *info,
         if (!(info->residual <= o->tol))
             say(info, "residual %.3g above the target %.3g", info->residual, o->tol);
     } else {
-        st = gp_steady_period(&s, vec, y, final_linear, err);
+        st = gp_steady_measured_period(&s, vec, 1.0, y, final_linear, &m, err);
         if (st != GP_OK)
             goto done;
         if (!final_linear)
-            ratio = gp_steady_mass_of(s.w, y, n); /* vec has mass 1 */
-        info->residual = gp_steady_residual_of(s.w, y, vec, final_linear ? lambda1 : ratio, n);
+            ratio = m.ratio; /* the mass the scheme's period keeps */
+        info->residual = final_linear ? gp_steady_residual_of(s.w, y, vec, lambda1, n)
+                                      : m.residual;
         if (!(info->residual <= o->tol) && o->anderson_depth > 0) {
             double before = info->residual, res = NAN, last = NAN;
             long k = 0;
@@ -726,10 +720,10 @@ gp_status gp_pi_steady(gp_pi *pi, const gp_steady_opts *o, gp_steady_info *info,
                   "a transient alternates between two densities and decays like |lambda_2|^k)",
             info->lambda_re[1]);
     if (info->absorbing) {
-        double T = M * gp_pi_step_length(pi), inside = NAN, end = NAN;
+        double T = M * gp_pi_step_length(pi), inside = NAN;
         /* E tau = int_0^inf S dt = (int_0^T s(u) du) / (1 - lambda): from the quasi-stationary
          * state the survival repeats scaled by lambda every period */
-        st = within_period(&s, vec, y, &inside, &end, err);
+        st = counted_period(&s, vec, y, 0, &inside, err);
         if (st != GP_OK)
             goto done;
         info->survival_ratio = ratio;

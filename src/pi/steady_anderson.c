@@ -273,23 +273,23 @@ gp_status gp_steady_anderson(gp_steady_solve *s, double *x, double *y, int depth
     }
     s->expected = s->info->applications + max_apps;
     for (long k = 0; k < max_apps; k++) {
-        st = gp_steady_period(s, x, y, 0, err);
+        gp_steady_measure mp;
+        st = gp_steady_measured_period(s, x, NAN, y, 0, &mp, err);
         if (st != GP_OK)
             goto done;
         (*apps)++;
-        double m0 = gp_steady_mass_of(w, x, n), m1 = gp_steady_mass_of(w, y, n);
-        if (!(m1 > 0.0) || !isfinite(m1) || !(m0 > 0.0)) {
+        if (!mp.ok) {
             st = gp_error_set(err, GP_ERR_NUMERIC,
                               "steady state: Anderson: the mass after application %ld is %g",
-                              k + 1, m1);
+                              k + 1, mp.mass_out);
             goto done;
         }
-        *ratio = m1 / m0;
-        *res = gp_steady_residual_of(w, y, x, *ratio, n);
+        *ratio = mp.ratio;
+        *res = mp.residual;
         if (*res <= s->o->tol || k + 1 == max_apps)
             break;
-        for (int i = 0; i < n; i++) { /* g = y / m1 (in y), f = g - x */
-            y[i] /= m1;
+        for (int i = 0; i < n; i++) { /* g = y / mass (in y), f = g - x */
+            y[i] /= mp.mass_out;
             f[i] = y[i] - x[i];
         }
         if (k > 0) {

@@ -35,6 +35,17 @@ double gp_steady_residual_of(const double *w, const double *y, const double *p, 
  * progress function (GP_ERR_INTERRUPTED when it asks to stop). x, y: n values, distinct. */
 gp_status gp_steady_period(gp_steady_solve *s, const double *x, double *y, int linear,
                            gp_error *err);
+/* What one period did to x: the masses of x and of its image y, their ratio (the mass the
+ * period keeps), ok = 1 when both masses are positive (and finite), and the residual
+ * ||y - ratio x||_1 / ||x||_1 (INFINITY unless ok). */
+typedef struct gp_steady_measure {
+    double mass_in, mass_out, ratio, residual;
+    int ok;
+} gp_steady_measure;
+/* y = P x as gp_steady_period, and its measure into *m; mass_in: the mass of x when the
+ * caller has scaled it (1.0), NAN to compute it. */
+gp_status gp_steady_measured_period(gp_steady_solve *s, const double *x, double mass_in,
+                                    double *y, int linear, gp_steady_measure *m, gp_error *err);
 /* Anderson acceleration of the scheme's own period, renormalised to mass 1, from x (n, mass
  * 1; the last iterate on return, y its image): stops at s->o->tol or after max_apps
  * applications; *ratio the mass ratio of the last period, *res its residual, *apps the
