@@ -17,12 +17,23 @@
  * 2. Conservation over a run without renormalisation: the mass at 30T within 1e-4 of 1
  *    (measured 0.99998; with point rows 0.99913: the loss that made the spline's KS distance
  *    to Monte Carlo on C3b larger than the closed-form scheme's), and the change over the
- *    thirtieth period below 1e-5 (measured -1.2e-6; point rows -3.0e-5). */
+ *    thirtieth period below 1e-5 (measured -1.2e-6; point rows -3.0e-5).
+ * 3. First passage into x < -1 (the first back-side contact; docs/SPLINE.md, "Contact rows
+ *    with an absorbing region"): the window of x = -1 reaches into the region and that line
+ *    has no contact rows; the window of x = +1, [-0.2, 2.2], lies outside it and keeps them.
+ *    (a) The step of 1. with the region on: no backward path of the independent rule from R
+ *    reaches x < -1 (so the transported density in R is the one computed there), and the
+ *    absorbing operator's rows meet it within the same 2e-6 (measured -7.5e-7; point rows
+ *    6.2e-5). (b) A first-passage run of gp_pi_run to 30T: survival + absorbed probability
+ *    + what left otherwise is 1, and "otherwise" is the box edges plus the steps' mass error
+ *    (as in 2., whose run without the region keeps 0.99998 and bounds it by 1e-4); it must
+ *    be below 1e-4 (measured 2.6e-5; point rows 8.7e-4). */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 
 #include "gearpi/grid.h"
+#include "gearpi/pi.h"
 #include "pi/spline_impl.h"
 #include "testutil.h"
 
@@ -35,6 +46,7 @@ typedef struct exact_rule {
     const double *c; /* coefficients of the step's start density */
     double t0, dt;
     double z[NZ], g[NZ];
+    long in_region; /* backward points with x < -1 (the region of part 3) */
 } exact_rule;
 
 static void back(const gp_spline *s, double ta, double tb, double x, double v, double out[2]) {
@@ -52,15 +64,18 @@ static double transported(const exact_rule *r, double x, double v) {
     const gp_spline *s = r->s;
     double tb = r->t0 + r->dt, tm = r->t0 + 0.5 * r->dt, sigma = sqrt(s->D * r->dt), y[2], S[2];
     back(s, tb, tm, x, v, y);
+    exact_rule *rw = (exact_rule *)r;
+    rw->in_region += y[0] < -1.0;
     double sum = 0.0;
     for (int k = 0; k < NZ; k++) {
         back(s, tm, r->t0, y[0], y[1] + sigma * r->z[k], S);
+        rw->in_region += S[0] < -1.0;
         sum += r->g[k] * gp_spline_value(s, r->c, S[0], S[1]);
     }
     return exp(s->damping * r->dt) * sum;
 }
 
-static gp_spline *c3b(void) {
+static gp_model c3b_model(void) {
     gp_model m = {0};
     m.type = GP_MODEL_PIECEWISE;
     m.alpha = 0.1;
@@ -70,10 +85,17 @@ static gp_spline *c3b(void) {
     m.kappa1 = 1.2;
     m.kappa2 = 0.8;
     m.duty = 0.5;
+    return m;
+}
+
+/* C3b's spline on 100 x 72 cells, with the absorbing region x < -1 if `absorb`. */
+static gp_spline *c3b(int absorb) {
+    gp_model m = c3b_model();
     gp_spline_opts o;
     gp_spline_opts_default(&o);
     o.flow.rtol = 1e-8; /* the engine's flow tolerances */
     o.flow.atol = 1e-10;
+    o.absorb = (gp_absorb){absorb, 1, -1.0};
     gp_spline_box box = {-1.8, 3.2, -1.8, 1.8, 100, 72};
     gp_spline *s = NULL;
     gp_error err;
@@ -83,7 +105,7 @@ static gp_spline *c3b(void) {
 }
 
 int main(void) {
-    gp_spline *s = c3b();
+    gp_spline *s = c3b(0);
     CHECK(s != NULL);
     if (!s)
         return gp_test_finish("test_spline_contact");
@@ -170,6 +192,39 @@ int main(void) {
     CHECK(fabs(points - exact) > 10.0 * 2e-6);
     gp_spline_op_free(&op);
 
+    /* 3a. the same step with the region x < -1 absorbing */
+    gp_spline *sa = c3b(1);
+    CHECK(sa && sa->contact_ix[0] < 0 && sa->contact_ix[1] == s->contact_ix[1]);
+    CHECK(r->in_region == 0);
+    if (sa) {
+        gp_spline_op opa;
+        CHECK(gp_spline_op_build(sa, n0 * dt, dt, &opa, &err) == GP_OK);
+        for (int i = 0; i < n; i++) {
+            double sum = 0.0;
+            for (long e = opa.row_ptr[i]; e < opa.row_ptr[i + 1]; e++)
+                sum += opa.val[e] * c[opa.col[e]];
+            pn[i] = sum;
+        }
+        gp_spline_op_free(&opa);
+        const double *ca = gp_spline_coefficients(sa, pn, work2);
+        double rows_a = 0.0;
+        for (int jv = cv0; jv < cv1; jv++)
+            for (int jx = cx0; jx < cx1; jx++) {
+                double x0 = s->box.x_lo + jx * hx, v0 = s->box.v_lo + jv * hv;
+                for (int a = 0; a < NZ_GL; a++)
+                    for (int b = 0; b < NZ_GL; b++) {
+                        double x = x0 + 0.5 * hx * (1.0 + gx[a]);
+                        double v = v0 + 0.5 * hv * (1.0 + gx[b]);
+                        rows_a += 0.25 * hx * hv * gw[a] * gw[b] * gp_spline_value(sa, ca, x, v);
+                    }
+            }
+        printf("the same step, x < -1 absorbing: rows %+.3e (backward points of R in the "
+               "region: %ld)\n",
+               rows_a - exact, r->in_region);
+        CHECK(fabs(rows_a - exact) < 2e-6);
+        gp_spline_free(sa);
+    }
+
     /* 2. a run from the start to 30T, as the scheme steps (with clipping) */
     double m29 = 0.0;
     gp_spline_plan_free(pl);
@@ -187,6 +242,40 @@ int main(void) {
     printf("mass at 29T %.9f, at 30T %.9f: change over the period %+.3e\n", m29, m30, m30 - m29);
     CHECK(fabs(m30 - 1.0) < 1e-4);
     CHECK(fabs(m30 - m29) < 1e-5);
+
+    /* 3b. first passage into x < -1 by gp_pi_run */
+    gp_pi_problem pb = {0};
+    pb.model = c3b_model();
+    pb.D = 2.0 * pi * 0.0004;
+    pb.x_lo = -1.8, pb.x_hi = 3.2, pb.v_lo = -1.8, pb.v_hi = 1.8;
+    pb.cells_x = 100, pb.cells_v = 72;
+    pb.points = 2;
+    pb.mean_x = 1.1, pb.mean_v = 0.0, pb.var_x = pb.var_v = 0.04;
+    gp_pi_opts po;
+    gp_pi_opts_default(&po);
+    snprintf(po.scheme, sizeof po.scheme, "spline");
+    po.dt = dt;
+    po.absorb = (gp_absorb){1, 1, -1.0};
+    double t_end = 30.0 * T;
+    gp_pi_outputs out = {0};
+    out.t_end = t_end;
+    out.n_times = 1;
+    out.times = &t_end;
+    out.display_nx = 100, out.display_nv = 72;
+    gp_result res;
+    CHECK(gp_pi_run(&pb, &po, &out, &res, NULL, &err) == GP_OK);
+    CHECK(res.n_survival == 30 * M + 1);
+    if (res.n_survival == 30 * M + 1) {
+        double absorbed = 0.0, surv = res.survival[30 * M];
+        for (int k = 1; k <= 30 * M; k++)
+            absorbed += res.first_passage[k] * (res.survival_t[k] - res.survival_t[k - 1]);
+        printf("first passage into x < -1 by 30T: survival %.6f, absorbed %.6f, otherwise "
+               "lost %+.3e\n",
+               surv, absorbed, 1.0 - surv - absorbed);
+        CHECK(absorbed > 0.01); /* the region is reached */
+        CHECK(fabs(1.0 - surv - absorbed) < 1e-4);
+    }
+    gp_result_free(&res);
 
     gp_spline_plan_free(pl);
     gp_spline_free(s);

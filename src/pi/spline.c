@@ -91,9 +91,24 @@ static double contact_taper(double d) {
     return b / (a + b);
 }
 
+/* Whether the x-interval [a, b] lies outside the open absorbing region of opts.absorb
+ * (an end on its boundary, within the node tolerance of spline_op.c, counts as outside). */
+static int outside_region(const gp_spline *s, double a, double b) {
+    const gp_absorb *r = &s->opts.absorb;
+    if (!r->active)
+        return 1;
+    double width = s->box.x_hi - s->box.x_lo, tol = 1e-9 * (width > 0.0 ? width : 1.0);
+    double sign = r->below ? -1.0 : 1.0;
+    return sign * (a - r->level) <= tol && sign * (b - r->level) <= tol;
+}
+
 /* The piecewise model's contact row weights (spline_impl.h): for each contact line inside the
  * box, the nearest node, its window (cut at the box), the tapered node weights along x and
- * the tapered Gauss–Legendre points of the window's cells. */
+ * the tapered Gauss–Legendre points of the window's cells. With a first-passage region
+ * (opts.absorb) a line gets rows only if its whole window lies outside the region: the
+ * survivors' density jumps at the region's boundary, and the spline quadrature of the
+ * tapered density across that jump would land on the contact node, as a cut window does
+ * (docs/SPLINE.md, "Contact rows with an absorbing region"). */
 static gp_status contact_weights(gp_spline *s, gp_error *err) {
     s->contact_ix[0] = s->contact_ix[1] = -1;
     if (s->model.type != GP_MODEL_PIECEWISE)
@@ -108,6 +123,8 @@ static gp_status contact_weights(gp_spline *s, gp_error *err) {
         int lo = ic - GP_SPLINE_CONTACT_HALF < 0 ? 0 : (int)ic - GP_SPLINE_CONTACT_HALF;
         int hi = ic + GP_SPLINE_CONTACT_HALF > s->nx - 1 ? s->nx - 1
                                                          : (int)ic + GP_SPLINE_CONTACT_HALF;
+        if (!outside_region(s, s->box.x_lo + lo * h, s->box.x_lo + hi * h))
+            continue;
         s->contact_ix[l] = (int)ic;
         s->contact_k0[l] = lo;
         s->contact_nk[l] = hi - lo + 1;

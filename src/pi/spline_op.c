@@ -650,7 +650,9 @@ gp_status gp_spline_op_build(const gp_spline *s, double t0, double dt, gp_spline
         c->node_tol = 1e-9 * (width > 0.0 ? width : 1.0);
         c->wall = gp_absorb_wall(&s->opts.absorb, &s->model);
     }
-    if (s->model.type == GP_MODEL_PIECEWISE && !c->absorb) {
+    if (s->model.type == GP_MODEL_PIECEWISE) {
+        /* (with opts.absorb, only the lines whose window lies outside the region have a
+         * contact node: spline.c) */
         /* the speeds of the paths that can turn at a contact line within the step: the
          * largest force there at the step's ends and middle over dt, the noise of the step
          * to 4 sigma, and two node spacings */
