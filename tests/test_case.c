@@ -615,7 +615,41 @@ static void test_physical_section(void) {
     expect_error("physical k1", text, 1, set3, "physical.k1", "does not apply");
 }
 
+/* [pi] steady_anderson_depth and steady_anderson_max: read, written back (round trip), depth
+ * 0 the same case as steady_method = arnoldi, contradictions and bad values refused. */
+static void test_steady_keys(void) {
+    const char *set[] = {"pi.steady_anderson_depth=7", "pi.steady_anderson_max=55"};
+    gp_case a, b;
+    CHECK(parse(piecewise_case, 2, set, &a) == GP_OK);
+    CHECK(a.pi.steady_anderson_depth == 7 && a.pi.steady_anderson_max == 55 &&
+          !a.pi.steady_arnoldi);
+    CHECK(parse(a.text, 0, NULL, &b) == GP_OK);
+    same_case(&a, &b);
+    gp_case_free(&a);
+    gp_case_free(&b);
+    const char *zero[] = {"pi.steady_anderson_depth=0"}, *arn[] = {"pi.steady_method=arnoldi"};
+    CHECK(parse(piecewise_case, 1, zero, &a) == GP_OK);
+    CHECK(parse(piecewise_case, 1, arn, &b) == GP_OK);
+    CHECK(a.pi.steady_arnoldi == 1 && a.pi.steady_anderson_depth == 0);
+    same_case(&a, &b);
+    gp_case_free(&a);
+    gp_case_free(&b);
+    const char *deep[] = {"pi.steady_anderson_depth=101"}, *half[] = {"pi.steady_anderson_depth=2.5"};
+    const char *none[] = {"pi.steady_anderson_max=0"};
+    const char *both[] = {"pi.steady_method=arnoldi", "pi.steady_anderson_depth=5"};
+    const char *both0[] = {"pi.steady_method=anderson", "pi.steady_anderson_depth=0"};
+    const char *budget[] = {"pi.steady_method=arnoldi", "pi.steady_anderson_max=9"};
+    expect_error("depth 101", piecewise_case, 1, deep, "pi.steady_anderson_depth", "[0, 100]");
+    expect_error("depth 2.5", piecewise_case, 1, half, "pi.steady_anderson_depth", "whole");
+    expect_error("max 0", piecewise_case, 1, none, "pi.steady_anderson_max", "range");
+    expect_error("arnoldi + depth", piecewise_case, 2, both, "steady_anderson_depth", "arnoldi");
+    expect_error("anderson + depth 0", piecewise_case, 2, both0, "steady_anderson_depth",
+                 "anderson");
+    expect_error("arnoldi + max", piecewise_case, 2, budget, "steady_anderson_max", "Arnoldi");
+}
+
 int main(void) {
+    test_steady_keys();
     test_parse_time();
     test_scheme_names();
     test_values_and_defaults();

@@ -60,7 +60,12 @@ typedef struct gp_case {
         /* gearpi pi --steady (steady.h; 0: its defaults) */
         double steady_tol;     /* target residual (default 1e-10) */
         double steady_gap_min; /* fall back to stepping below this eigenvalue gap (1e-3) */
-        int steady_arnoldi;    /* 1: ARPACK's Arnoldi method alone (steady_method = arnoldi) */
+        int steady_arnoldi;    /* 1: ARPACK's Arnoldi method alone (steady_method = arnoldi,
+                                  or steady_anderson_depth = 0) */
+        int steady_anderson_depth; /* differences kept by the Anderson acceleration, 1..100
+                                      (0: the default, 30) */
+        long steady_anderson_max;  /* its applications at most before Arnoldi (or, without
+                                      linear steps, stepping) takes over (0: default 200) */
     } pi;
     struct {
         long samples;

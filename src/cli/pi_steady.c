@@ -30,6 +30,10 @@ int gp_cli_steady_setup(gp_cli_steady *s, const gp_case *c, const gp_cli_sets *s
         s->opts.tol = c->pi.steady_tol;
     if (c->pi.steady_gap_min > 0)
         s->opts.gap_min = c->pi.steady_gap_min;
+    if (c->pi.steady_anderson_depth > 0) /* [pi] steady_anderson_depth, steady_anderson_max */
+        s->opts.anderson_depth = c->pi.steady_anderson_depth;
+    if (c->pi.steady_anderson_max > 0)
+        s->opts.anderson_max = c->pi.steady_anderson_max;
     if (c->pi.steady_arnoldi) /* [pi] steady_method = arnoldi: ARPACK straight away */
         s->opts.anderson_depth = 0;
     s->period = gp_model_period(&c->model);

@@ -107,6 +107,8 @@ static const known_key known[] = {
     {"pi", "steady_tol", ALL, 0},
     {"pi", "steady_gap_min", ALL, 0},
     {"pi", "steady_method", ALL, 0},
+    {"pi", "steady_anderson_depth", ALL, 0},
+    {"pi", "steady_anderson_max", ALL, 0},
     {"mc", "samples", ALL, 0},
     {"mc", "dt", ALL, 0},
     {"mc", "seed", ALL, 0},
@@ -698,6 +700,27 @@ static gp_status read_pi(reader *r, gp_case *c) {
             return bad(r, sm, "'%s' is not anderson (the default: Anderson acceleration of the "
                               "scheme's period) or arnoldi (ARPACK alone)", sm->value);
     }
+    /* the acceleration's depth and budget; depth 0 is Arnoldi at once, the same as
+     * steady_method = arnoldi, and a method that says otherwise is refused */
+    gp_case_entry *sd = find(r, "pi", "steady_anderson_depth");
+    gp_case_entry *sx = find(r, "pi", "steady_anderson_max");
+    long depth, max_apps;
+    if ((st = get_int(r, "pi", "steady_anderson_depth", 0, 0, 100, &depth)) != GP_OK ||
+        (st = get_int(r, "pi", "steady_anderson_max", 0, 1, 100000, &max_apps)) != GP_OK)
+        return st;
+    if (sd && depth > 0 && c->pi.steady_arnoldi)
+        return bad(r, sd, "%ld differences for the Anderson acceleration, but steady_method = "
+                          "arnoldi asks for ARPACK alone (depth 0)", depth);
+    if (sd && depth == 0 && sm && !c->pi.steady_arnoldi)
+        return bad(r, sd, "0 is Arnoldi at once (steady_method = arnoldi), but steady_method = "
+                          "anderson asks for the acceleration (depth 1..100, default 30)");
+    if (sd && depth == 0)
+        c->pi.steady_arnoldi = 1;
+    if (sx && c->pi.steady_arnoldi)
+        return bad(r, sx, "the Anderson acceleration's budget, but the steady state is by "
+                          "Arnoldi alone (steady_method = arnoldi or steady_anderson_depth = 0)");
+    c->pi.steady_anderson_depth = (int)depth;
+    c->pi.steady_anderson_max = max_apps;
     /* spline scheme options (docs/SPLINE.md) */
     gp_case_entry *so = find(r, "pi", "spline.outside");
     c->pi.spline_outside = 0;

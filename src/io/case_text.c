@@ -177,6 +177,10 @@ gp_status gp_case_format(const gp_case *c, const char *comments, char **out, gp_
         key_num(&b, "steady_tol", c->pi.steady_tol);
     if (c->pi.steady_arnoldi)
         put(&b, "steady_method = arnoldi\n");
+    if (c->pi.steady_anderson_depth)
+        put(&b, "steady_anderson_depth = %d\n", c->pi.steady_anderson_depth);
+    if (c->pi.steady_anderson_max)
+        put(&b, "steady_anderson_max = %ld\n", c->pi.steady_anderson_max);
 
     if (c->reliability.absorb.active) { /* only when set: other cases keep their text */
         char region[64];
