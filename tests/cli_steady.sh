@@ -7,7 +7,10 @@
 # |lambda_2| ~ 0.62, below the tolerance 1e-7 used, each density divided by its mass as the
 # box leaks 1.2e-6 a period), explicit --set time.end/time.output kept, the steady_*
 # attributes in the file; a near-period-2 case (the piecewise model in permanent contact,
-# one step of half a damped natural period): reported with what it means, and as a warning.
+# one step of half a damped natural period): reported with what it means, and as a warning;
+# the case keys steady_tol, steady_gap_min, steady_method, steady_anderson_depth (depth 5
+# against 30: more applications, the same density) and steady_anderson_max (Arnoldi takes
+# over), bad values refused; Arnoldi alone refused for the spline's continued tail.
 set -u
 : "${GEARPI:?}" "${GP_SOURCE_DIR:?}" "${GP_BUILD_DIR:?}"
 tmp=$(mktemp -d "$GP_BUILD_DIR/cli_steady.XXXXXX")
@@ -120,6 +123,40 @@ grep -q "(Anderson acceleration)" "$tmp/k1.err" && ok || bad "default method not
   2>"$tmp/k6.err"
 [ $? -eq 1 ] && grep -q "steady_method" "$tmp/k6.err" && [ ! -e "$tmp/k6.h5" ] && ok ||
   bad "steady_method = power accepted: $(cat "$tmp/k6.err")"
+# [pi] steady_anderson_depth and steady_anderson_max change the solve: depth 5 needs more
+# applications than the default 30 (measured 28 against 22) and reaches the same density
+# (each within residual / gap of the fixed point: L1 below 2e-9 at every output, measured
+# 1.1e-10); a budget of 2 applications hands over to Arnoldi (said so), residual <= 1e-10
+apps() { awk '$1 == "applications" { print $2 }' "$1"; }
+"$GEARPI" pi "$CASE" -o "$tmp/k7.h5" --steady "${SMALL[@]}" --set pi.steady_anderson_depth=5 \
+  2>"$tmp/k7.err" && ok || bad "steady_anderson_depth = 5: $(cat "$tmp/k7.err")"
+"$GEARPI" pi "$CASE" -o "$tmp/k8.h5" --steady "${SMALL[@]}" 2>"$tmp/k8.err" && ok || bad "default"
+a7=$(apps "$tmp/k7.err") a8=$(apps "$tmp/k8.err")
+[ -n "$a7" ] && [ -n "$a8" ] && [ "$a7" -gt "$a8" ] && ok ||
+  bad "depth 5: $a7 applications, depth 30: $a8 (expected more with depth 5)"
+"$GEARPI" compare "$tmp/k7.h5" "$tmp/k8.h5" --csv >"$tmp/k78.csv" 2>&1 &&
+  awk -F, 'NR > 1 { n++; if (!($4 < 2e-9)) bad = 1 } END { exit !(n >= 5 && !bad) }' \
+    "$tmp/k78.csv" && ok || bad "depth 5 and 30 differ: $(cat "$tmp/k78.csv")"
+echo "steady_anderson_depth 5: $a7 applications, 30: $a8"
+"$GEARPI" pi "$CASE" -o "$tmp/k9.h5" --steady "${SMALL[@]}" --set pi.steady_anderson_max=2 \
+  2>"$tmp/k9.err" && grep -q "not converged after 2 applications.*Arnoldi instead" "$tmp/k9.err" &&
+  ok || bad "steady_anderson_max = 2 not used: $(cat "$tmp/k9.err")"
+res=$(awk '$1 == "residual" { print $2 }' "$tmp/k9.err")
+awk -v r="$res" 'BEGIN { exit !(r != "" && r + 0 <= 1e-10) }' && ok ||
+  bad "residual $res above 1e-10 after Arnoldi took over"
+for bad_set in "pi.steady_anderson_depth=101" "pi.steady_anderson_max=0" \
+  "pi.steady_method=arnoldi --set pi.steady_anderson_depth=5"; do
+  # shellcheck disable=SC2086
+  "$GEARPI" pi "$CASE" -o "$tmp/k10.h5" --steady "${SMALL[@]}" --set $bad_set 2>"$tmp/k10.err"
+  [ $? -eq 1 ] && grep -q "steady_anderson" "$tmp/k10.err" && [ ! -e "$tmp/k10.h5" ] && ok ||
+    bad "$bad_set accepted: $(cat "$tmp/k10.err")"
+done
+# the spline's continued tail has no linear steps: Arnoldi alone is refused with the reason
+# (the accelerated solve with the tail: test_steady_tail)
+"$GEARPI" pi "$CASE" -o "$tmp/k11.h5" --steady "${SMALL[@]}" --set pi.scheme=spline \
+  --set pi.spline.outside=tail --set pi.steady_method=arnoldi 2>"$tmp/k11.err"
+[ $? -ne 0 ] && grep -q "tail is not linear" "$tmp/k11.err" && grep -q "Anderson" "$tmp/k11.err" &&
+  ok || bad "Arnoldi alone with the tail: $(cat "$tmp/k11.err")"
 
 # with an absorbing region: the quasi-stationary density, its survival per period, escape
 # rate and mean first passage in the table and the file; the run's own survival after one

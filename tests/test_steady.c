@@ -21,8 +21,10 @@
  *     again here by gp_pi_apply_period. The accelerated solve's lambda_2 (a Ritz value from
  *     the iteration's differences) against ARPACK's on the same operator (Arnoldi alone,
  *     anderson_depth 0), within 1e-3, and the two densities within the bound above. The
- *     spline scheme likewise against long stepping by its own (clipping) steps.
- * (c) the fall-back (gap_min = 1): the stepping answer, with the message.
+ *     spline scheme likewise against long stepping by its own (clipping) steps. (The spline
+ *     with the continued outside tail, whose steps have no linear form: test_steady_tail.)
+ * (c) the fall-back (gap_min = 1): the stepping answer, with the message; and an
+ *     acceleration stopped before it converges (anderson_max = 3): Arnoldi takes over.
  * (d) a near-period-2 operator: the linear oscillator with one step dt = pi / omega_d, half a
  *     damped natural period, so that the mean rotates by pi each step and the first modes
  *     have eigenvalue -exp(-zeta dt) (period2 reported); the decision logic also on lists
@@ -36,6 +38,7 @@
 
 #include "gearpi/h5.h"
 #include "gearpi/steady.h"
+#include "steady_cases.h"
 #include "testutil.h"
 
 #define TWO_PI 6.28318530717958647692
@@ -178,57 +181,13 @@ static void test_linear_oscillator(void) {
 
 /* ---- C3a on a coarse grid ----------------------------------------------------------- */
 
-static gp_pi_problem c3a(int cx, int cv) {
-    gp_pi_problem pb;
-    memset(&pb, 0, sizeof pb);
-    pb.model.type = GP_MODEL_PIECEWISE;
-    pb.model.alpha = 0.1, pb.model.f0 = 0.4, pb.model.f1 = 0.1, pb.model.omega = 0.85;
-    pb.model.kappa1 = 1.2, pb.model.kappa2 = 0.8, pb.model.duty = 0.5;
-    pb.D = TWO_PI * 0.0009;
-    pb.x_lo = -1.8, pb.x_hi = 3.2, pb.v_lo = -1.8, pb.v_hi = 1.8;
-    pb.cells_x = cx, pb.cells_v = cv;
-    pb.points = 2;
-    pb.mean_x = 1.1, pb.mean_v = 0.0, pb.var_x = 0.04, pb.var_v = 0.04;
-    return pb;
-}
-
-/* Step pi period by period until ||P p - lambda p||_1 / ||p||_1 <= tol (lambda the mass
- * ratio); returns the last residual, *periods the periods stepped. */
-static double mass_ratio = NAN; /* of the last period stepped by step_until */
-
-static double step_until(gp_pi *pi, double tol, int max_periods, int M, int *periods) {
-    int n = gp_pi_n_points(pi);
-    const double *w = gp_pi_points_w(pi);
-    double *prev = malloc((size_t)n * sizeof *prev), res = INFINITY;
-    gp_error err;
-    int k;
-    for (k = 0; k < max_periods && res > tol; k++) {
-        memcpy(prev, gp_pi_density(pi), (size_t)n * sizeof *prev);
-        for (int s = 0; s < M; s++)
-            if (gp_pi_step(pi, &err) != GP_OK) {
-                fprintf(stderr, "%s\n", err.message);
-                free(prev);
-                return NAN;
-            }
-        const double *p = gp_pi_density(pi);
-        double m0 = 0.0, m1 = 0.0, d = 0.0, l = 0.0;
-        for (int i = 0; i < n; i++)
-            m0 += w[i] * prev[i], m1 += w[i] * p[i];
-        for (int i = 0; i < n; i++)
-            d += w[i] * fabs(p[i] - m1 / m0 * prev[i]), l += w[i] * fabs(prev[i]);
-        res = d / l;
-        mass_ratio = m1 / m0;
-    }
-    free(prev);
-    *periods = k;
-    return res;
-}
-
-static void test_c3a(const char *scheme, int force_fallback) {
-    gp_pi_problem pb = c3a(25, 18);
+/* fallback: 0 none, 1 gap_min = 1 (the gap test), 2 anderson_max = 3 (not converged) */
+static void test_c3a(const char *scheme, int fallback) {
+    gp_pi_problem pb = c3a_problem(25, 18);
     gp_pi_opts o;
     gp_pi_opts_default(&o);
     snprintf(o.scheme, sizeof o.scheme, "%s", scheme);
+    int force_fallback = fallback == 1;
     double T = gp_model_period(&pb.model);
     int M = 12;
     o.dt = T / M;
@@ -247,6 +206,8 @@ static void test_c3a(const char *scheme, int force_fallback) {
     gp_steady_opts_default(&so);
     if (force_fallback)
         so.gap_min = 1.0;
+    if (fallback == 2)
+        so.anderson_max = 3;
     gp_steady_info info;
     gp_status st = gp_pi_steady(a, &so, &info, &err);
     CHECK(st == GP_OK);
@@ -254,7 +215,8 @@ static void test_c3a(const char *scheme, int force_fallback) {
         fprintf(stderr, "%s\n", err.message);
     CHECK(gp_pi_steps(a) == 0);
     int periods = 0;
-    double r_k = step_until(b, 1e-11, 2000, M, &periods);
+    double mass_ratio = NAN;
+    double r_k = step_until(b, 1e-11, 2000, M, &periods, &mass_ratio);
     int n = gp_pi_n_points(a);
     /* the stepped density to mass 1, as the steady one */
     double *q = malloc((size_t)n * sizeof *q), mq = 0.0;
@@ -292,7 +254,8 @@ static void test_c3a(const char *scheme, int force_fallback) {
            "%.4g residual %.3g (again: linear %.3g, stepped %.3g), start residual %.3g, %ld applications, %.2f s, "
            "stepping would need %.1f periods; long stepping: %d periods to %.3g; L1 apart %.3g "
            "(bound %.3g); message: %s\n",
-           force_fallback ? 'c' : 'b', scheme, force_fallback ? " (gap_min = 1)" : "",
+           fallback ? 'c' : 'b', scheme,
+           fallback == 1 ? " (gap_min = 1)" : fallback == 2 ? " (anderson_max = 3)" : "",
            info.lambda_re[0],
            info.lambda_re[1], info.lambda_im[1], a2, info.gap, info.residual, res_linear, res_step,
            info.start_residual, info.applications, info.seconds, info.stepping_periods, periods,
@@ -307,6 +270,11 @@ static void test_c3a(const char *scheme, int force_fallback) {
     if (force_fallback) {
         CHECK(strstr(info.message, "fell back to stepping") != NULL);
         CHECK(strstr(info.message, "gap_min") != NULL);
+    } else if (fallback == 2) {
+        /* the acceleration stopped after 3 applications: Arnoldi takes over */
+        CHECK(!info.accelerated);
+        CHECK(strstr(info.message, "not converged after 3 applications") != NULL);
+        CHECK(strstr(info.message, "Arnoldi instead") != NULL);
     } else {
         /* lambda_1 is the mass the stepped density keeps per period at convergence (for
          * the spline: of the scheme's own clipping steps, which the acceleration iterates) */
@@ -315,7 +283,7 @@ static void test_c3a(const char *scheme, int force_fallback) {
         CHECK(a2 < 1.0 && info.gap > 1e-3);
         CHECK(info.applications < periods); /* the point of the method */
     }
-    if (linear && !force_fallback) {
+    if (linear && !fallback) {
         /* Arnoldi alone (ARPACK on the same operator): its lambda_2 against the Ritz value
          * of the accelerated solve, and its density against the accelerated one */
         gp_pi *c = NULL;
@@ -436,7 +404,7 @@ static gp_status prepare_steady(void *ctx, gp_pi *pi, gp_error *err) {
 }
 
 static void test_run_prepared(void) {
-    gp_pi_problem pb = c3a(25, 18);
+    gp_pi_problem pb = c3a_problem(25, 18);
     gp_pi_opts o;
     gp_pi_opts_default(&o);
     snprintf(o.scheme, sizeof o.scheme, "closed-form");
@@ -504,6 +472,7 @@ int main(void) {
     test_linear_oscillator();
     test_c3a("closed-form", 0);
     test_c3a("closed-form", 1);
+    test_c3a("closed-form", 2);
     test_c3a("spline", 0);
     test_period2_operator();
     test_run_prepared();

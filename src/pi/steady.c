@@ -522,8 +522,9 @@ static gp_status accelerate(solve *s, double *vec, double *y, double *lambda1, i
         kept++;
     }
     if (!(res <= o->tol) || kept < 1) {
-        say(info, "Anderson: %s after %ld applications (residual %.3g): Arnoldi instead",
-            res <= o->tol ? "no Ritz value of the period map" : "not converged", k, res);
+        say(info, "Anderson: %s after %ld applications (residual %.3g): %s instead",
+            res <= o->tol ? "no Ritz value of the period map" : "not converged", k, res,
+            s->no_linear ? "stepping (the steps have no linear form for Arnoldi)" : "Arnoldi");
         memcpy(vec, start, (size_t)n * sizeof *vec);
         free(start);
         return GP_OK;
@@ -571,7 +572,8 @@ gp_status gp_pi_steady(gp_pi *pi, const gp_steady_opts *o, gp_steady_info *info,
     gp_status st = check_opts(o, n, err);
     if (st != GP_OK)
         return st;
-    solve s = {pi, o, info, n, M, gp_pi_points_w(pi), NULL, 0, NULL, LINEAR, NULL};
+    solve s = {.pi = pi, .o = o, .info = info, .n = n, .M = M, .w = gp_pi_points_w(pi),
+               .mode = LINEAR};
     double *work = malloc(2 * (size_t)n * sizeof *work);
     double *p = malloc((size_t)n * sizeof *p), *y = malloc((size_t)n * sizeof *y);
     double *vec = malloc((size_t)n * sizeof *vec);
@@ -601,16 +603,38 @@ gp_status gp_pi_steady(gp_pi *pi, const gp_steady_opts *o, gp_steady_info *info,
     for (int i = 0; i < n; i++)
         p[i] /= m0;
 
-    /* where stepping would start: the residual of pi's density, and the start vector */
+    /* where stepping would start: the residual of pi's density, and the start vector, one
+     * period linearly (the operator Arnoldi would see). A scheme whose steps have no linear
+     * form (the spline's continued tail, which is fitted to the density) refuses that: then
+     * the scheme's own steps make the start, the acceleration iterates them as always, and
+     * its fall-back is stepping, not Arnoldi. */
     s.expected = 1 + o->start_periods;
     gp_steady_measure m;
-    st = gp_steady_measured_period(&s, p, 1.0, y, 1, &m, err);
+    gp_error why;
+    gp_error_clear(&why);
+    st = gp_steady_measured_period(&s, p, 1.0, y, 1, &m, &why);
+    if (st == GP_ERR_INVALID || st == GP_ERR_UNSUPPORTED) {
+        st = gp_steady_measured_period(&s, p, 1.0, y, 0, &m, err);
+        if (st == GP_OK && o->anderson_depth == 0) {
+            st = gp_error_set(err, GP_ERR_UNSUPPORTED,
+                              "steady state: Arnoldi alone (anderson_depth 0, steady_method = "
+                              "arnoldi) needs linear steps, which this scheme has not (%s): "
+                              "the Anderson acceleration (the default) iterates its own steps",
+                              why.message);
+            goto done;
+        }
+        s.no_linear = st == GP_OK;
+        if (s.no_linear)
+            say(info, "the steps have no linear form: the start by the scheme's own steps, no "
+                      "Arnoldi");
+    } else if (st != GP_OK && err)
+        *err = why;
     if (st != GP_OK)
         goto done;
     info->start_residual = m.residual;
     memcpy(vec, o->start_periods > 0 ? y : p, (size_t)n * sizeof *vec);
     for (int k = 1; k < o->start_periods; k++) {
-        st = gp_steady_period(&s, vec, y, 1, err);
+        st = gp_steady_period(&s, vec, y, !s.no_linear, err);
         if (st != GP_OK)
             goto done;
         memcpy(vec, y, (size_t)n * sizeof *vec);
@@ -626,7 +650,7 @@ gp_status gp_pi_steady(gp_pi *pi, const gp_steady_opts *o, gp_steady_info *info,
     }
     if (accelerated)
         ok = 1;
-    else {
+    else if (!s.no_linear) {
         st = arnoldi(&s, vec, vec, &lambda1, &ok, err);
         if (st != GP_OK)
             goto done;
@@ -664,6 +688,11 @@ gp_status gp_pi_steady(gp_pi *pi, const gp_steady_opts *o, gp_steady_info *info,
             goto done;
         say(info, "fell back to stepping: %ld periods to residual %.3g%s", k, info->residual,
             info->residual <= o->tol ? "" : " (not converged within fallback_periods)");
+        if (info->n_lambda == 0) { /* no eigenvalues found: lambda_1 is what stepping keeps */
+            info->n_lambda = 1;
+            info->lambda_re[0] = ratio, info->lambda_im[0] = 0.0;
+            info->mass_loss = 1.0 - ratio;
+        }
         memcpy(vec, p, (size_t)n * sizeof *vec);
     } else if (accelerated) {
         ratio = lambda1; /* the residual was measured by the scheme's own period */

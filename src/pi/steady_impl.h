@@ -19,6 +19,8 @@ typedef struct gp_steady_solve {
     int mode;       /* what period() applies with linear = 1: LINEAR, MASKED or WALK */
     const unsigned char *inside; /* n: the points of the absorbing region, emptied after
                                     every step; NULL: no absorbing region */
+    int no_linear;  /* 1: the scheme's steps have no linear form (the spline's continued
+                       tail): the scheme's own steps only, no Arnoldi */
 } gp_steady_solve;
 
 /* what gp_steady_period applies with linear = 1 (solve.mode) */
