@@ -2,6 +2,7 @@
 #include "cli/cli.h"
 
 #include <errno.h>
+#include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
 #include <unistd.h>
@@ -26,6 +27,34 @@ int gp_cli_load_case(const char *cmd, const char *path, const gp_cli_sets *sets,
 int gp_cli_fail(const char *cmd, const gp_error *err) {
     fprintf(stderr, "gearpi %s: %s\n", cmd, err->message[0] ? err->message : gp_status_string(err->status));
     return 1;
+}
+
+int gp_cli_usage_exit(int opt, void (*usage)(FILE *)) {
+    usage(opt == 'h' ? stdout : stderr);
+    return opt == 'h' ? 0 : 2;
+}
+
+int gp_cli_parse_whole(const char *cmd, const char *name, const char *text, long lo, long hi,
+                       long *out) {
+    char *e;
+    errno = 0;
+    long v = strtol(text, &e, 10);
+    if (e == text || *e || errno || v < lo || v > hi) {
+        fprintf(stderr, "gearpi %s: --%s %s: need a whole number %ld..%ld\n", cmd, name, text, lo,
+                hi);
+        return -1;
+    }
+    *out = v;
+    return 0;
+}
+
+int gp_cli_operands(const char *cmd, int got, int want, const char *what,
+                    void (*usage)(FILE *)) {
+    if (got == want)
+        return 0;
+    fprintf(stderr, "gearpi %s: expected %s (got %d arguments)\n", cmd, what, got);
+    usage(stderr);
+    return 2;
 }
 
 int gp_cli_stderr_is_tty(void) { return isatty(STDERR_FILENO); }
@@ -79,4 +108,12 @@ int gp_cli_out_commit(const char *who, gp_cli_out_file *o) {
         return -1;
     }
     return 0;
+}
+
+void gp_cli_out_abandon(gp_cli_out_file *o) {
+    if (o->f) {
+        fclose(o->f);
+        o->f = NULL;
+        remove(o->tmp);
+    }
 }

@@ -27,6 +27,21 @@ int gp_cli_load_case(const char *cmd, const char *path, const gp_cli_sets *sets,
 /* Print "gearpi CMD: message" for err to stderr; returns the exit status to use (1). */
 int gp_cli_fail(const char *cmd, const gp_error *err);
 
+/* The end of a subcommand's option loop, for -h / --help and for an option it does not
+ * know (getopt's '?'): usage on stdout and status 0 for 'h', on stderr and 2 otherwise.
+ * Returns the exit status. */
+int gp_cli_usage_exit(int opt, void (*usage)(FILE *));
+
+/* The whole number of option --name (text, from lo to hi) into *out; on error prints
+ * "gearpi CMD: --NAME TEXT: need a whole number LO..HI" to stderr and returns -1. */
+int gp_cli_parse_whole(const char *cmd, const char *name, const char *text, long lo, long hi,
+                       long *out);
+
+/* Check the count of operands: got == want, else prints "gearpi CMD: expected WHAT (got
+ * GOT arguments)" and the usage to stderr and returns 2 (0 when they match). */
+int gp_cli_operands(const char *cmd, int got, int want, const char *what,
+                    void (*usage)(FILE *));
+
 /* mkdir -p: create dir and its missing parents. Returns 0, or -1 with errno set. */
 int gp_cli_make_dirs(const char *dir);
 
@@ -43,6 +58,9 @@ int gp_cli_out_open(const char *who, gp_cli_out_file *o, const char *dir, const 
 
 /* Close and rename into place; on a write error print it, remove the temporary, return -1. */
 int gp_cli_out_commit(const char *who, gp_cli_out_file *o);
+
+/* Close and remove the temporary of an output not committed (nothing if none is open). */
+void gp_cli_out_abandon(gp_cli_out_file *o);
 
 /* The reliability table of a result (reliability_table.c): per output time and for the
  * last-period average, the region probabilities, rates and mean impact speeds (rattle: at

@@ -150,12 +150,8 @@ int gp_cmd_basin(int argc, char **argv) {
             if (parse_count("--threads", optarg, 0, 4096, &threads))
                 return 2;
             break;
-        case 'h':
-            usage(stdout);
-            return 0;
         default:
-            usage(stderr);
-            return 2;
+            return gp_cli_usage_exit(c, usage);
         }
     }
     if (optind != argc - 1 || !outdir) {

@@ -165,20 +165,12 @@ int gp_cmd_compare(int argc, char **argv) {
         case 'c':
             csv = 1;
             break;
-        case 'h':
-            usage(stdout);
-            return 0;
         default:
-            usage(stderr);
-            return 2;
+            return gp_cli_usage_exit(opt, usage);
         }
     }
-    if (argc - optind != 2) {
-        fprintf(stderr, "gearpi %s: expected two result files (got %d arguments)\n", CMD,
-                argc - optind);
-        usage(stderr);
+    if (gp_cli_operands(CMD, argc - optind, 2, "two result files", usage))
         return 2;
-    }
     const char *pa = argv[optind], *pb = argv[optind + 1];
     gp_result a, b;
     gp_error err;

@@ -53,14 +53,6 @@ static void usage(FILE *out) {
             DEFAULT_SAMPLES);
 }
 
-static void out_abandon(gp_cli_out_file *o) {
-    if (o->f) {
-        fclose(o->f);
-        o->f = NULL;
-        remove(o->tmp);
-    }
-}
-
 static int parse_state(const char *text, double *x, double *v) {
     char *end;
     errno = 0;
@@ -151,6 +143,44 @@ done:
     return rc;
 }
 
+/* The trajectory from s0 at t0 as n states into dir/history.csv (section 0: samples over
+ * [t0, t1], columns t,x,v) or dir/poincare.csv (section 1: the section points k0 .. k0 + n - 1,
+ * columns k,t,x,v). Returns the exit status. */
+static int write_states(const gp_model *m, const gp_flow_opts *fo, double t0, double t1,
+                        gp_state s0, long n, long k0, int section, const char *dir) {
+    double *t = malloc((size_t)(n > 0 ? n : 1) * sizeof *t);
+    gp_state *s = malloc((size_t)(n > 0 ? n : 1) * sizeof *s);
+    int rc = 1;
+    gp_cli_out_file of = {0};
+    if (!t || !s) {
+        fprintf(stderr, "gearpi " CMD ": out of memory for %ld %s\n", n,
+                section ? "section points" : "samples");
+        goto done;
+    }
+    gp_error err;
+    gp_error_clear(&err);
+    gp_status st = section ? gp_det_poincare(m, fo, t0, s0, k0, n, t, s, &err)
+                           : gp_det_trajectory(m, fo, t0, t1, s0, n, t, s, &err);
+    if (st != GP_OK) {
+        rc = gp_cli_fail(CMD, &err);
+        goto done;
+    }
+    if (gp_cli_out_open("gearpi " CMD, &of, dir, section ? "poincare.csv" : "history.csv"))
+        goto done;
+    fprintf(of.f, section ? "k,t,x,v\n" : "t,x,v\n");
+    for (long i = 0; i < n; i++) {
+        if (section)
+            fprintf(of.f, "%ld,", k0 + i);
+        fprintf(of.f, "%.17g,%.17g,%.17g\n", t[i], s[i].x, s[i].v);
+    }
+    rc = gp_cli_out_commit("gearpi " CMD, &of) != 0;
+done:
+    gp_cli_out_abandon(&of);
+    free(t);
+    free(s);
+    return rc;
+}
+
 static int write_history(const gp_model *m, const gp_flow_opts *fo, double t0, double t1,
                          gp_state s0, long samples, const char *dir) {
     double T = gp_model_period(m);
@@ -160,64 +190,14 @@ static int write_history(const gp_model *m, const gp_flow_opts *fo, double t0, d
         return 1;
     }
     long n = (long)llround(per) + 1;
-    if (n < 2)
-        n = 2;
-    double *t = malloc((size_t)n * sizeof *t);
-    gp_state *s = malloc((size_t)n * sizeof *s);
-    int rc = 1;
-    gp_cli_out_file of = {0};
-    if (!t || !s) {
-        fprintf(stderr, "gearpi " CMD ": out of memory for %ld samples\n", n);
-        goto done;
-    }
-    gp_error err;
-    gp_error_clear(&err);
-    if (gp_det_trajectory(m, fo, t0, t1, s0, n, t, s, &err) != GP_OK) {
-        rc = gp_cli_fail(CMD, &err);
-        goto done;
-    }
-    if (gp_cli_out_open("gearpi " CMD, &of, dir, "history.csv"))
-        goto done;
-    fprintf(of.f, "t,x,v\n");
-    for (long i = 0; i < n; i++)
-        fprintf(of.f, "%.17g,%.17g,%.17g\n", t[i], s[i].x, s[i].v);
-    rc = gp_cli_out_commit("gearpi " CMD, &of) != 0;
-done:
-    out_abandon(&of);
-    free(t);
-    free(s);
-    return rc;
+    return write_states(m, fo, t0, t1, s0, n < 2 ? 2 : n, 0, 0, dir);
 }
 
 static int write_poincare(const gp_model *m, const gp_flow_opts *fo, double t0, double t1,
                           gp_state s0, const char *dir) {
     long k0;
     long n = gp_det_poincare_range(gp_model_period(m), t0, t1, &k0);
-    double *t = malloc((size_t)(n > 0 ? n : 1) * sizeof *t);
-    gp_state *s = malloc((size_t)(n > 0 ? n : 1) * sizeof *s);
-    int rc = 1;
-    gp_cli_out_file of = {0};
-    if (!t || !s) {
-        fprintf(stderr, "gearpi " CMD ": out of memory for %ld section points\n", n);
-        goto done;
-    }
-    gp_error err;
-    gp_error_clear(&err);
-    if (gp_det_poincare(m, fo, t0, s0, k0, n, t, s, &err) != GP_OK) {
-        rc = gp_cli_fail(CMD, &err);
-        goto done;
-    }
-    if (gp_cli_out_open("gearpi " CMD, &of, dir, "poincare.csv"))
-        goto done;
-    fprintf(of.f, "k,t,x,v\n");
-    for (long i = 0; i < n; i++)
-        fprintf(of.f, "%ld,%.17g,%.17g,%.17g\n", k0 + i, t[i], s[i].x, s[i].v);
-    rc = gp_cli_out_commit("gearpi " CMD, &of) != 0;
-done:
-    out_abandon(&of);
-    free(t);
-    free(s);
-    return rc;
+    return write_states(m, fo, t0, t1, s0, n, k0, 1, dir);
 }
 
 int gp_cmd_det(int argc, char **argv) {
@@ -263,12 +243,8 @@ int gp_cmd_det(int argc, char **argv) {
             if (gp_cli_add_set(&sets, optarg))
                 return 2;
             break;
-        case 'h':
-            usage(stdout);
-            return 0;
         default:
-            usage(stderr);
-            return 2;
+            return gp_cli_usage_exit(c, usage);
         }
     }
     if (optind != argc - 1) {

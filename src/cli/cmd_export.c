@@ -78,20 +78,12 @@ int gp_cmd_export(int argc, char **argv) {
         case 'e':
             with_se = 1;
             break;
-        case 'h':
-            usage(stdout);
-            return 0;
         default:
-            usage(stderr);
-            return 2;
+            return gp_cli_usage_exit(opt, usage);
         }
     }
-    if (argc - optind != 1) {
-        fprintf(stderr, "gearpi %s: expected one result file (got %d arguments)\n", CMD,
-                argc - optind);
-        usage(stderr);
+    if (gp_cli_operands(CMD, argc - optind, 1, "one result file", usage))
         return 2;
-    }
     gp_csv_table what;
     if (!what_text || gp_csv_table_parse(what_text, &what)) {
         fprintf(stderr,

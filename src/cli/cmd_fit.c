@@ -113,12 +113,8 @@ int gp_cmd_fit(int argc, char **argv) {
             if (gp_cli_add_set(&sets, optarg))
                 return 2;
             break;
-        case 'h':
-            usage(stdout);
-            return 0;
         default:
-            usage(stderr);
-            return 2;
+            return gp_cli_usage_exit(opt, usage);
         }
     }
     if (argc - optind > 1) {

@@ -231,19 +231,13 @@ int gp_cmd_mc(int argc, char **argv) {
                 return 2;
             break;
         case OPT_THREADS:
-        case OPT_EVERY: {
-            char *e;
-            errno = 0;
-            long v = strtol(optarg, &e, 10);
-            long hi = c == OPT_THREADS ? 1024 : 1000000000L;
-            if (e == optarg || *e || errno || v < 1 || v > hi) {
-                fprintf(stderr, "gearpi " CMD ": --%s %s: need a whole number 1..%ld\n",
-                        c == OPT_THREADS ? "threads" : "checkpoint-every", optarg, hi);
+            if (gp_cli_parse_whole(CMD, "threads", optarg, 1, 1024, &threads))
                 return 2;
-            }
-            *(c == OPT_THREADS ? &threads : &every) = v;
             break;
-        }
+        case OPT_EVERY:
+            if (gp_cli_parse_whole(CMD, "checkpoint-every", optarg, 1, 1000000000L, &every))
+                return 2;
+            break;
         case OPT_CKPT:
             ckpath = optarg;
             break;
@@ -260,12 +254,8 @@ int gp_cmd_mc(int argc, char **argv) {
         case OPT_DRY:
             dry = 1;
             break;
-        case 'h':
-            usage(stdout);
-            return 0;
         default:
-            usage(stderr);
-            return 2;
+            return gp_cli_usage_exit(c, usage);
         }
     }
     if (optind != argc - 1 || (!outpath && !dry)) {

@@ -538,12 +538,8 @@ int gp_cmd_plot(int argc, char **argv) {
         case OPT_NO_RUN:
             a.no_run = 1;
             break;
-        case 'h':
-            usage(stdout);
-            return 0;
         default:
-            usage(stderr);
-            return 2;
+            return gp_cli_usage_exit(c, usage);
         }
     }
     int n = argc - optind;

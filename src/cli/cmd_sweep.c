@@ -489,19 +489,13 @@ int gp_cmd_sweep(int argc, char **argv) {
             }
             break;
         case OPT_THREADS:
-        case OPT_MAX: {
-            char *e;
-            errno = 0;
-            long v = strtol(optarg, &e, 10);
-            long hi = c == OPT_THREADS ? 1024 : GP_SWEEP_MAX_POINTS;
-            if (e == optarg || *e || errno || v < 1 || v > hi) {
-                fprintf(stderr, "gearpi " CMD ": --%s %s: need a whole number 1..%ld\n",
-                        c == OPT_THREADS ? "threads" : "max-points", optarg, hi);
+            if (gp_cli_parse_whole(CMD, "threads", optarg, 1, 1024, &threads))
                 return 2;
-            }
-            *(c == OPT_THREADS ? &threads : &max_points) = v;
             break;
-        }
+        case OPT_MAX:
+            if (gp_cli_parse_whole(CMD, "max-points", optarg, 1, GP_SWEEP_MAX_POINTS, &max_points))
+                return 2;
+            break;
         case OPT_RESTART: restart = 1; break;
         case OPT_TABLE: table = optarg; break;
         case OPT_NOCOST: no_cost = 1; break;
@@ -516,8 +510,8 @@ int gp_cmd_sweep(int argc, char **argv) {
             }
             break;
         }
-        case 'h': usage(stdout); return 0;
-        default: usage(stderr); return 2;
+        default:
+            return gp_cli_usage_exit(c, usage);
         }
     }
     if (table || branches) {
