@@ -1,6 +1,8 @@
 /* Shared helpers of the subcommands (see cli.h). */
 #include "cli/cli.h"
 
+#include "gearpi/h5.h"
+
 #include <errno.h>
 #include <stdlib.h>
 #include <string.h>
@@ -27,6 +29,26 @@ int gp_cli_load_case(const char *cmd, const char *path, const gp_cli_sets *sets,
 int gp_cli_fail(const char *cmd, const gp_error *err) {
     fprintf(stderr, "gearpi %s: %s\n", cmd, err->message[0] ? err->message : gp_status_string(err->status));
     return 1;
+}
+
+int gp_cli_write_result(const char *cmd, gp_result *r, const gp_case *cs, const char *path,
+                        const char *ckpath) {
+    gp_error err;
+    gp_error_clear(&err);
+    snprintf(r->noise_given, sizeof r->noise_given, "%s",
+             cs->noise.given == GP_NOISE_GIVEN_S0 ? "S0" : "D");
+    r->noise_given_value = cs->noise.given_value;
+    r->case_text = cs->text ? strdup(cs->text) : NULL;
+    if (cs->text && !r->case_text) {
+        gp_error_set(&err, GP_ERR_NOMEM, "out of memory");
+        return gp_cli_fail(cmd, &err);
+    }
+    if (gp_result_write_h5(r, path, &err) != GP_OK)
+        return gp_cli_fail(cmd, &err);
+    if (ckpath && access(ckpath, F_OK) == 0 && unlink(ckpath) != 0)
+        fprintf(stderr, "gearpi %s: warning: cannot remove the checkpoint %s: %s\n", cmd, ckpath,
+                strerror(errno));
+    return 0;
 }
 
 int gp_cli_usage_exit(int opt, void (*usage)(FILE *)) {

@@ -42,6 +42,13 @@ int gp_cli_parse_whole(const char *cmd, const char *name, const char *text, long
 int gp_cli_operands(const char *cmd, int got, int want, const char *what,
                     void (*usage)(FILE *));
 
+/* The end of a run command (mc, pi): record the case in r (its text, the noise as given),
+ * write r to path (HDF5) and remove the checkpoint file ckpath (may be NULL) if it exists.
+ * Prints a failure as "gearpi CMD: message"; returns the exit status (0, or 1 when nothing
+ * was written). r stays the caller's. */
+int gp_cli_write_result(const char *cmd, gp_result *r, const gp_case *cs, const char *path,
+                        const char *ckpath);
+
 /* mkdir -p: create dir and its missing parents. Returns 0, or -1 with errno set. */
 int gp_cli_make_dirs(const char *dir);
 

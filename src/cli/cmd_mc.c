@@ -346,25 +346,11 @@ int gp_cmd_mc(int argc, char **argv) {
         return gp_cli_fail(CMD, &err);
     }
     r.wall_seconds = wall;
-    snprintf(r.noise_given, sizeof r.noise_given, "%s",
-             cs.noise.given == GP_NOISE_GIVEN_S0 ? "S0" : "D");
-    r.noise_given_value = cs.noise.given_value;
-    r.case_text = cs.text ? strdup(cs.text) : NULL;
-    if (cs.text && !r.case_text) {
-        gp_error_set(&err, GP_ERR_NOMEM, "out of memory");
+    if (gp_cli_write_result(CMD, &r, &cs, outpath, ckpath)) {
         gp_result_free(&r);
         gp_case_free(&cs);
-        return gp_cli_fail(CMD, &err);
+        return 1;
     }
-    st = gp_result_write_h5(&r, outpath, &err);
-    if (st != GP_OK) {
-        gp_result_free(&r);
-        gp_case_free(&cs);
-        return gp_cli_fail(CMD, &err);
-    }
-    if (ckpath && access(ckpath, F_OK) == 0 && unlink(ckpath) != 0)
-        fprintf(stderr, "gearpi " CMD ": warning: cannot remove the checkpoint %s: %s\n", ckpath,
-                strerror(errno));
     if (!quiet)
         summary(&cs, &o, &r, &stats, outpath);
     gp_result_free(&r);
