@@ -15,7 +15,8 @@
  * eigenvalues as Ritz values from its differences; ARPACK when that does not converge.
  * For ARPACK P is applied linearly: the spline scheme's clipping of negative node values
  * after each step is left out (the method's apply_linear); the eigenvector is clipped once
- * at the end.
+ * at the end. Steps with no linear form (the spline's continued tail, pi.spline.outside =
+ * tail) are iterated by the acceleration alone, with stepping as its fall-back.
  * Norms are the quadrature L1 norm of the native points, ||p||_1 = sum_i w_i |p_i|.
  * Units: dimensionless time (SPEC 2). */
 #ifndef GEARPI_STEADY_H
@@ -55,7 +56,8 @@ typedef struct gp_steady_opts {
                             of the scheme's own steps, with this many differences kept
                             (default 30; 0: Arnoldi at once); if it does not converge within
                             anderson_max applications: Arnoldi, and after Arnoldi the same
-                            acceleration before the rounds of clip_rounds (docs/STEADY.md) */
+                            acceleration before the rounds of clip_rounds; for steps with no
+                            linear form: stepping instead of Arnoldi (docs/STEADY.md) */
     long anderson_max;   /* applications of the acceleration at most (default 200) */
 } gp_steady_opts;
 
@@ -115,15 +117,18 @@ typedef struct gp_steady_info {
  * in info.message), with negative values clipped once at the end. The step count of pi is
  * left where it was (the density of the next gp_pi_step is the steady one at the next
  * phase). An autonomous system (one phase) uses P = W. GP_ERR_INVALID for a non-periodic
- * setting (per_step); GP_ERR_INTERRUPTED if the progress function asks to stop. A fall-back
- * to stepping is not an error (info.fell_back). info may be NULL. */
+ * setting (per_step); GP_ERR_INTERRUPTED if the progress function asks to stop;
+ * GP_ERR_UNSUPPORTED for Arnoldi alone (anderson_depth 0) on steps with no linear form (the
+ * spline's continued tail). A fall-back to stepping is not an error (info.fell_back). info
+ * may be NULL. */
 gp_status gp_pi_steady(gp_pi *pi, const gp_steady_opts *o, gp_steady_info *info,
                        gp_error *err);
 
 /* Apply the one-period operator to p_in (gp_pi_n_points values) into p_out, linearly:
  * the phase operators from pi's current phase on, without clipping or renormalisation,
  * each followed by emptying pi's absorbing region when it has one (gp_pi_absorbing), and
- * without changing pi's density or step count. work: 2 * gp_pi_n_points doubles. */
+ * without changing pi's density or step count. work: 2 * gp_pi_n_points doubles. The
+ * scheme's error when its steps have no linear form (the spline's continued tail). */
 gp_status gp_pi_apply_period(gp_pi *pi, const double *p_in, double *p_out, double *work,
                              gp_error *err);
 

@@ -25,7 +25,12 @@
  * ratio of a period is measured on the density returned by one period of the scheme's own
  * steps (those of the run that follows), and the residual too; the spline's linear steps
  * lack the continuation of the survivors into the region that its own steps make
- * (spline_method.c), so there the polish by stepping does the last part. */
+ * (spline_method.c), so there the polish by stepping does the last part.
+ *
+ * Steps with no linear form (the spline's continued tail: its fit to the density near the
+ * box edge) refuse the first, linear, application: the start vector is then made by the
+ * scheme's own steps, the acceleration iterates them as always, and its fall-back is
+ * stepping instead of Arnoldi. */
 #include <math.h>
 #include <omp.h>
 #include <stdarg.h>
