@@ -5,14 +5,8 @@
 # files written (names, headers, shapes, axes), the table on stdout and bad input.
 set -u
 : "${GEARPI:?set GEARPI to the gearpi program}"
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
-fail=0
-check() { # check DESCRIPTION COMMAND...
-    local what=$1
-    shift
-    if "$@"; then echo "ok: $what"; else echo "FAIL: $what"; fail=1; fi
-}
+. "$(dirname "$0")/shell_common.sh"
+gp_scratch
 
 cat >"$work/well.ini" <<'INI'
 [model]

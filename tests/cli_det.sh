@@ -4,14 +4,8 @@
 # and section times), --from, and the rejection of bad input.
 set -u
 : "${GEARPI:?set GEARPI to the gearpi program}"
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
-fail=0
-check() { # check DESCRIPTION COMMAND...
-    local what=$1
-    shift
-    if "$@"; then echo "ok: $what"; else echo "FAIL: $what"; fail=1; fi
-}
+. "$(dirname "$0")/shell_common.sh"
+gp_scratch
 
 # x'' + 2 zeta x' + k x = f0 + f1 cos(w t): the smooth model with eps = a0 = a3 = 0.
 cat >"$work/linear.ini" <<'INI'

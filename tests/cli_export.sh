@@ -6,15 +6,9 @@
 set -u
 : "${GEARPI:?}" "${GP_BUILD_DIR:?}"
 SAMPLE="$GP_BUILD_DIR/test_h5_sample"
-tmp=$(mktemp -d "$GP_BUILD_DIR/cli_export.XXXXXX")
-trap 'rm -rf "$tmp"' EXIT
-fails=0
-checks=0
-ok() { checks=$((checks + 1)); }
-bad() { checks=$((checks + 1)); fails=$((fails + 1)); echo "FAIL: $*" >&2; }
-expect() { if [ "$1" = "$2" ]; then ok; else bad "$3: got '$1', expected '$2'"; fi; }
-# true if awk condition holds
-awk_true() { awk "BEGIN { exit !($1) }"; }
+. "$(dirname "$0")/shell_common.sh"
+gp_scratch "$GP_BUILD_DIR/cli_export.XXXXXX"
+tmp=$work
 
 "$SAMPLE" --write "$tmp/pi.h5" --method pi --mean-x 0.3 || { echo "cannot write sample" >&2; exit 1; }
 "$SAMPLE" --write "$tmp/mc.h5" --method mc --mean-x 0.3 || exit 1

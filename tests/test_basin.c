@@ -9,6 +9,7 @@
 #include <string.h>
 
 #include "gearpi/det.h"
+#include "reference_cases.h"
 #include "testutil.h"
 
 /* x'' + 2 zeta x' + a1 x + a3 x^3 = 0 as the smooth model with eps = f0 = f1 = a0 = 0. */
@@ -24,19 +25,6 @@ static gp_model duffing(double zeta, double a1, double a3) {
 
 static double duffing_energy(const gp_model *m, double x, double v) {
     return 0.5 * v * v + 0.5 * m->a1 * x * x + 0.25 * m->a3 * x * x * x * x;
-}
-
-static gp_model c3(double omega) {
-    gp_model m = {0};
-    m.type = GP_MODEL_PIECEWISE;
-    m.omega = omega;
-    m.alpha = 0.1;
-    m.f0 = 0.4;
-    m.f1 = 0.1;
-    m.kappa1 = 1.2;
-    m.kappa2 = 0.8;
-    m.duty = 0.5;
-    return m;
 }
 
 static void test_double_well(void) {
@@ -221,7 +209,7 @@ static int same_basin(const gp_basin *a, const gp_basin *b) {
 }
 
 static void test_c3(void) {
-    gp_model m = c3(0.75);
+    gp_model m = gp_test_c3_model(0.75);
     gp_basin_opts o;
     c3_opts(&o, 20, 16);
     counter cnt = {0, 0, 0, 0, 1};
@@ -294,7 +282,7 @@ static void test_c3(void) {
 }
 
 static void test_invalid(void) {
-    gp_model m = c3(0.75);
+    gp_model m = gp_test_c3_model(0.75);
     gp_basin_opts o;
     gp_basin b;
     gp_error err;

@@ -22,6 +22,7 @@
 #include "gearpi/h5.h"
 #include "gearpi/mc.h"
 #include "gearpi/pi.h"
+#include "reference_cases.h"
 #include "testutil.h"
 
 static const double two_pi = 6.28318530717958647692;
@@ -83,15 +84,7 @@ typedef struct pi_case {
 /* C3a (SPEC 2.2) on a coarse grid, closed-form scheme, dt = T/12, 3 periods. */
 static void c3a(pi_case *c) {
     memset(c, 0, sizeof *c);
-    gp_model *m = &c->pb.model;
-    m->type = GP_MODEL_PIECEWISE;
-    m->alpha = 0.1, m->f0 = 0.4, m->f1 = 0.1, m->omega = 0.85;
-    m->kappa1 = 1.2, m->kappa2 = 0.8, m->duty = 0.5;
-    c->pb.D = two_pi * 0.0009;
-    c->pb.x_lo = -1.8, c->pb.x_hi = 3.2, c->pb.cells_x = 25;
-    c->pb.v_lo = -1.8, c->pb.v_hi = 1.8, c->pb.cells_v = 18;
-    c->pb.points = 2;
-    c->pb.mean_x = 1.1, c->pb.var_x = 0.04, c->pb.var_v = 0.04;
+    c->pb = gp_test_c3_problem(0.85, 0.0009, 25, 18);
     gp_pi_opts_default(&c->o);
     strcpy(c->o.scheme, "closed-form");
     double T = two_pi / 0.85;
@@ -106,9 +99,7 @@ static void c3a(pi_case *c) {
 /* C4 (SPEC 2.3, s = 0.9) on a coarse grid, spline scheme, dt = T/20, 1.5 periods. */
 static void c4(pi_case *c) {
     memset(c, 0, sizeof *c);
-    gp_model *m = &c->pb.model;
-    m->type = GP_MODEL_RATTLE;
-    m->alpha = 0.05, m->f0 = 0.1, m->f1 = 0.3, m->omega = 1.0, m->restitution = 0.9;
+    c->pb.model = gp_test_rattle_model(0.05, 0.1, 0.3, 0.9);
     c->pb.D = 0.005;
     c->pb.x_lo = -1, c->pb.x_hi = 1, c->pb.cells_x = 16;
     c->pb.v_lo = -1.5, c->pb.v_hi = 1.5, c->pb.cells_v = 24;
@@ -272,9 +263,7 @@ static void test_pi_resume_mismatch(void) {
 
 static void mc_c3a(gp_mc_opts *o, double *out) {
     gp_mc_opts_default(o);
-    o->model.type = GP_MODEL_PIECEWISE;
-    o->model.alpha = 0.1, o->model.f0 = 0.4, o->model.f1 = 0.1, o->model.omega = 0.85;
-    o->model.kappa1 = 1.2, o->model.kappa2 = 0.8, o->model.duty = 0.5;
+    o->model = gp_test_c3_model(0.85);
     o->D = two_pi * 0.0009;
     o->mean[0] = 1.1, o->var[0] = 0.04, o->var[1] = 0.04;
     o->samples = 20 * GP_MC_BLOCK + 77; /* 21 blocks, the last one short */

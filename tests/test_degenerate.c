@@ -35,6 +35,7 @@
  *    p0 mapped by gp_model_flow, plus the noise variance D dt. */
 #include "pi/source_scheme.h"
 #include "pi/transition.h"
+#include "reference_cases.h"
 #include "testutil.h"
 
 #include "gearpi/grid.h"
@@ -94,18 +95,6 @@ static double node_polynomial_max(const gp_grid *g) {
     return best * 1.0001 / fact;
 }
 
-static gp_model rattle(double alpha, double f0, double f1, double s) {
-    gp_model m;
-    memset(&m, 0, sizeof m);
-    m.type = GP_MODEL_RATTLE;
-    m.omega = 1.0;
-    m.alpha = alpha;
-    m.f0 = f0;
-    m.f1 = f1;
-    m.restitution = s;
-    return m;
-}
-
 /* One step of the operator from the grid values of p0. Returns p1 (malloc'ed) or NULL. */
 static double *apply_step(const gp_model *m, double D, double t0, double dt, const gp_grid *g,
                           const double *p0, int normalize) {
@@ -140,7 +129,7 @@ typedef struct free_errors {
 static free_errors free_flight_case(int cells_x, int k) {
     free_errors r = {0, 0, 0, 0, 0, -1e300, 0};
     const double alpha = 0.05, f0 = 0.1, D = 0.4, dt = 2 * PI / 50, t0 = 0.3;
-    gp_model m = rattle(alpha, f0, 0.0, 0.9);
+    gp_model m = gp_test_rattle_model(alpha, f0, 0.0, 0.9);
     gp_grid g;
     gp_error err;
     CHECK(gp_grid_create(&g, -1.0, 1.0, cells_x, -1.6, 1.6, 32, k, &err) == GP_OK);
@@ -265,7 +254,7 @@ static void brute_force_line(const impact_setup *c, const double *p, int iv, int
 
 static void impact_case(int cells_x, int cells_v, int normalize, double out[6], double ref_out[6]) {
     impact_setup c;
-    c.m = rattle(0.05, 0.1, 0.3, 0.9);
+    c.m = gp_test_rattle_model(0.05, 0.1, 0.3, 0.9);
     c.D = 0.05;
     c.t0 = 0.7;
     c.dt = 2 * PI / 20;

@@ -41,6 +41,7 @@
  *    free-flight roots alone, x1 - phi v - b1, to 1e-7 of its largest value (measured 2e-12),
  *    while the wall changed it by more than 10 % of that value. */
 #include "pi/source_scheme.h"
+#include "reference_cases.h"
 #include "testutil.h"
 
 #include "gearpi/grid.h"
@@ -52,18 +53,6 @@
 #include <string.h>
 
 static const double PI = 3.14159265358979323846;
-
-static gp_model rattle(double alpha, double f0, double f1, double s) {
-    gp_model m;
-    memset(&m, 0, sizeof m);
-    m.type = GP_MODEL_RATTLE;
-    m.omega = 1.0;
-    m.alpha = alpha;
-    m.f0 = f0;
-    m.f1 = f1;
-    m.restitution = s;
-    return m;
-}
 
 /* p on the grid: independent Gaussians (mean mx, mv; sd sx, sv; correlation rho). */
 static double *gaussian_on_grid(const gp_grid *g, double mx, double mv, double sx, double sv,
@@ -117,7 +106,7 @@ static double *step(const gp_model *m, double D, double t0, double dt, double tr
 static void free_flight(int k) {
     const double alpha = 0.05, f0 = 0.1, dt = 2 * PI / 50, t0 = 0.3, sigma = 0.02;
     const double D = sigma * sigma / dt;
-    gp_model m = rattle(alpha, f0, 0.0, 0.9);
+    gp_model m = gp_test_rattle_model(alpha, f0, 0.0, 0.9);
     gp_grid g;
     gp_error err;
     CHECK(gp_grid_create(&g, -1.0, 1.0, 20, -1.6, 1.6, 32 * 3 / k, k, &err) == GP_OK);
@@ -174,7 +163,7 @@ static void v_exit(void) {
     const int k = 3;
     const double alpha = 0.05, f0 = 0.1, dt = 2 * PI / 50, t0 = 0.3, sigma = 0.2, r = 9.0;
     const double D = sigma * sigma / dt;
-    gp_model m = rattle(alpha, f0, 0.0, 0.9);
+    gp_model m = gp_test_rattle_model(alpha, f0, 0.0, 0.9);
     gp_grid g;
     gp_error err;
     CHECK(gp_grid_create(&g, -1.0, 1.0, 10, -1.0, 1.0, 20, k, &err) == GP_OK);
@@ -223,7 +212,7 @@ static void v_exit(void) {
 
 static void sticking(void) {
     const double D = 0.05, dt = 2 * PI / 10, t0 = 1.0;
-    gp_model m = rattle(0.05, 0.1, 0.3, 0.2);
+    gp_model m = gp_test_rattle_model(0.05, 0.1, 0.3, 0.2);
     gp_grid g;
     gp_error err;
     CHECK(gp_grid_create(&g, -1.0, 1.0, 40, -1.5, 1.5, 60, 2, &err) == GP_OK);
@@ -278,7 +267,7 @@ static void sticking(void) {
 static void c4_coarse(void) {
     gp_pi_problem pb;
     memset(&pb, 0, sizeof pb);
-    pb.model = rattle(0.05, 0.1, 0.3, 0.9);
+    pb.model = gp_test_rattle_model(0.05, 0.1, 0.3, 0.9);
     pb.D = 0.005;
     pb.x_lo = -1, pb.x_hi = 1, pb.v_lo = -1.5, pb.v_hi = 1.5;
     pb.cells_x = 20, pb.cells_v = 30, pb.points = 2;
@@ -332,7 +321,7 @@ static void c4_coarse(void) {
 static void first_impact(int wall, int k) {
     const double alpha = 0.05, f0 = 0.1 * wall, dt = 0.5, t0 = 0.3, sigma = 0.05;
     const double D = sigma * sigma / dt;
-    gp_model m = rattle(alpha, f0, 0.0, 0.9);
+    gp_model m = gp_test_rattle_model(alpha, f0, 0.0, 0.9);
     gp_grid g;
     gp_error err;
     CHECK(gp_grid_create(&g, -1.0, 1.0, 16, -1.5, 1.5, 30, k, &err) == GP_OK);

@@ -7,6 +7,7 @@
 
 #include "det/det_impl.h"
 #include "gearpi/det.h"
+#include "reference_cases.h"
 #include "testutil.h"
 
 static const double PI = 3.14159265358979323846;
@@ -226,13 +227,7 @@ static void test_cycle_period(void) {
 /* C4 (SPEC §2.3): the response from (0, 0.5) is aperiodic; its section at t = kT up to
  * t = 300 is not a finite set, and the trajectory stays in the gap |x| <= 1. */
 static void test_rattle_aperiodic(double s) {
-    gp_model m = {0};
-    m.type = GP_MODEL_RATTLE;
-    m.omega = 1.0;
-    m.alpha = 0.05;
-    m.f0 = 0.1;
-    m.f1 = 0.3;
-    m.restitution = s;
+    gp_model m = gp_test_rattle_model(0.05, 0.1, 0.3, s);
     gp_flow_opts fo;
     gp_flow_opts_default(&fo);
     gp_error err;
@@ -285,15 +280,7 @@ static void test_rattle_aperiodic(double s) {
  * 190 rtol over 40T (1.9e-8 at the default rtol 1e-10, 1.6e-11 at 1e-13), so two
  * integrations agree within 2 x 2e-8 plus a margin: 5e-8. */
 static void test_piecewise_history(void) {
-    gp_model m = {0};
-    m.type = GP_MODEL_PIECEWISE;
-    m.omega = 0.75;
-    m.alpha = 0.1;
-    m.f0 = 0.4;
-    m.f1 = 0.1;
-    m.kappa1 = 1.2;
-    m.kappa2 = 0.8;
-    m.duty = 0.5;
+    gp_model m = gp_test_c3_model(0.75);
     const double T = gp_model_period(&m);
     /* a switch time off by a few ulp is put on the switch; others are left alone */
     double half = 1.5 * T;

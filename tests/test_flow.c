@@ -4,6 +4,7 @@
  * double-sided impacts, forward-backward round trips, the impact law, chatter ending in
  * sticking with bounded work and release at the analytic instant, and case C4. */
 #include "gearpi/model.h"
+#include "reference_cases.h"
 #include "testutil.h"
 
 #include <complex.h>
@@ -98,33 +99,6 @@ static double lin_cross(const linsol *s, double level, int dir, double ta, doubl
 
 /* ---- model utilities ------------------------------------------------------------------ */
 
-static gp_model piecewise_model(double alpha, double f0, double f1, double omega, double k1,
-                                double k2, double duty) {
-    gp_model m;
-    memset(&m, 0, sizeof m);
-    m.type = GP_MODEL_PIECEWISE;
-    m.alpha = alpha;
-    m.f0 = f0;
-    m.f1 = f1;
-    m.omega = omega;
-    m.kappa1 = k1;
-    m.kappa2 = k2;
-    m.duty = duty;
-    return m;
-}
-
-static gp_model rattle_model(double alpha, double f0, double f1, double s) {
-    gp_model m;
-    memset(&m, 0, sizeof m);
-    m.type = GP_MODEL_RATTLE;
-    m.alpha = alpha;
-    m.f0 = f0;
-    m.f1 = f1;
-    m.omega = 1.0;
-    m.restitution = s;
-    return m;
-}
-
 static void test_utilities(void) {
     gp_model_type ty;
     CHECK(gp_model_type_parse("piecewise", &ty) == 0 && ty == GP_MODEL_PIECEWISE);
@@ -134,10 +108,10 @@ static void test_utilities(void) {
     CHECK(strcmp(gp_model_type_name(GP_MODEL_RATTLE), "rattle") == 0);
     CHECK(gp_model_type_name((gp_model_type)42) == NULL);
 
-    gp_model m = piecewise_model(0.1, 0.4, 0.1, 0.85, 1.2, 0.8, 0.5);
+    gp_model m = gp_test_piecewise_model(0.1, 0.4, 0.1, 0.85, 1.2, 0.8, 0.5);
     const double T = 2.0 * M_PI / 0.85;
     CHECK_CLOSE(gp_model_period(&m), T, 1e-15);
-    gp_model r = rattle_model(0.05, 0.1, 0.3, 0.9);
+    gp_model r = gp_test_rattle_model(0.05, 0.1, 0.3, 0.9);
     r.omega = 3.0; /* ignored by the rattle model */
     CHECK_CLOSE(gp_model_period(&r), 2.0 * M_PI, 1e-15);
     /* Square wave: kappa1 on [kT, kT + T/2), kappa2 on [kT + T/2, (k+1)T); at a switch the
@@ -317,7 +291,7 @@ static void test_piecewise(void) {
     /* Zero-stiffness flight: from u = -0.8 moving up slowly the teeth stay separated for a
      * while; compare with u'' + alpha u' = f0 + f1 cos(W t) before the first contact. */
     {
-        gp_model m = piecewise_model(0.1, 0.4, 0.1, 0.85, 1.2, 0.8, 0.5);
+        gp_model m = gp_test_piecewise_model(0.1, 0.4, 0.1, 0.85, 1.2, 0.8, 0.5);
         linsol ls = lin_make(0.1, 0.0, 0.4, 0.1, 0.0, 0.85, 0.0, -0.8, 0.0);
         const double tc = lin_cross(&ls, 1.0, +1, 0.0, 50.0, 1e-3);
         CHECK(tc > 2.0 && tc < 50.0);
@@ -349,7 +323,7 @@ static void test_piecewise(void) {
     /* Double-sided impacts: a strongly forced pair, against the independent closed-form
      * integration, then back to the start. */
     {
-        gp_model m = piecewise_model(0.1, 0.1, 0.5, 0.8, 1.2, 0.8, 0.5);
+        gp_model m = gp_test_piecewise_model(0.1, 0.1, 0.5, 0.8, 1.2, 0.8, 0.5);
         const double T = gp_model_period(&m);
         const double t1 = 6.0 * T;
         pw_ref ref = piecewise_reference(&m, 0.0, t1, 0.0, 1.0);
@@ -387,7 +361,7 @@ static void test_piecewise(void) {
 
     /* C3 (single-sided regime), from an off-grid start and phase, against the reference. */
     {
-        gp_model m = piecewise_model(0.1, 0.4, 0.1, 0.85, 1.2, 0.8, 0.5);
+        gp_model m = gp_test_piecewise_model(0.1, 0.4, 0.1, 0.85, 1.2, 0.8, 0.5);
         const double T = gp_model_period(&m);
         pw_ref ref = piecewise_reference(&m, 0.3, 10.0 * T, 1.1, 0.0);
         gp_state s = {.x = 1.1, .v = 0.0};
@@ -398,7 +372,7 @@ static void test_piecewise(void) {
 
     /* Step budget: GP_ERR_STEP naming t and the state. */
     {
-        gp_model m = piecewise_model(0.1, 0.4, 0.1, 0.85, 1.2, 0.8, 0.5);
+        gp_model m = gp_test_piecewise_model(0.1, 0.4, 0.1, 0.85, 1.2, 0.8, 0.5);
         gp_flow_opts few = o;
         few.max_steps = 10;
         gp_state s = {.x = 1.1, .v = 0.0};
@@ -430,7 +404,7 @@ static void test_rattle(void) {
 
     /* Free flight and the first impact of C4 (s = 0.9) from (0, 0.5). */
     {
-        gp_model m = rattle_model(0.05, 0.1, 0.3, 0.9);
+        gp_model m = gp_test_rattle_model(0.05, 0.1, 0.3, 0.9);
         linsol ls = rattle_flight(&m, 0.0, 0.0, 0.5);
         /* The closed form also satisfies x = -f1 sin t + f0 t / alpha + c1 + c2 e^{-alpha t}
          * (checked at one instant as a guard against a wrong particular solution). */
@@ -508,7 +482,7 @@ static void test_rattle(void) {
      * phase samples the force with steps of at most T/16. */
     {
         const double a = 0.5, s_ = 0.8, alpha = 0.05;
-        gp_model m = rattle_model(alpha, a, 0.0, s_);
+        gp_model m = gp_test_rattle_model(alpha, a, 0.0, s_);
         linsol fl = lin_make(alpha, 0.0, a, 0.0, 0.0, 1.0, 0.0, 0.5, 0.0);
         const double t_imp = lin_cross(&fl, 1.0, +1, 0.0, 10.0, 1e-3);
         double xi, vi;
@@ -536,7 +510,7 @@ static void test_rattle(void) {
         CHECK(gp_model_flow(&m, &o, 40.0, 30.0, &s, NULL, &err) == GP_ERR_UNSUPPORTED);
         CHECK(strlen(err.message) > 0);
         /* The mirror image: a force into the lower wall sticks there. */
-        gp_model ml = rattle_model(alpha, -a, 0.0, s_);
+        gp_model ml = gp_test_rattle_model(alpha, -a, 0.0, s_);
         gp_state sl = {.x = -0.5, .v = 0.0};
         CHECK(gp_model_flow(&ml, &o, 0.0, t_end, &sl, &rec2, &err) == GP_OK);
         CHECK(sl.stuck == GP_STUCK_LOW && sl.x == -1.0 && sl.v == 0.0);
@@ -558,7 +532,7 @@ static void test_rattle(void) {
      * t_r = phi + pi + asin(f0 / (f1 R)). */
     {
         const double alpha = 0.05, f0 = 0.5, f1 = 1.0;
-        gp_model m = rattle_model(alpha, f0, f1, 0.8);
+        gp_model m = gp_test_rattle_model(alpha, f0, f1, 0.8);
         const double R = sqrt(1.0 + alpha * alpha), phi = atan(alpha);
         const double tr = phi + M_PI + asin(f0 / (f1 * R));
         gp_state s = {.x = 0.95, .v = 0.0};
@@ -587,7 +561,7 @@ static void test_rattle(void) {
     /* C4 to t = 300 for s = 0.9 and 0.8: no error, the state stays in the gap, and fast. */
     for (int k = 0; k < 2; k++) {
         const double s_ = k == 0 ? 0.9 : 0.8;
-        gp_model m = rattle_model(0.05, 0.1, 0.3, s_);
+        gp_model m = gp_test_rattle_model(0.05, 0.1, 0.3, s_);
         gp_state s = {.x = 0.0, .v = 0.5};
         const double t_start = seconds_now();
         long steps = 0;
@@ -614,7 +588,7 @@ static void test_rattle(void) {
 
     /* Round trip with impacts (s = 0.9, no sticking): forward 15, back to the start. */
     {
-        gp_model m = rattle_model(0.05, 0.1, 0.3, 0.9);
+        gp_model m = gp_test_rattle_model(0.05, 0.1, 0.3, 0.9);
         gp_state s = {.x = 0.0, .v = 0.5};
         gp_flow_record rec, rec_b;
         CHECK(gp_model_flow(&m, &o, 0.0, 15.0, &s, &rec, &err) == GP_OK);
@@ -629,7 +603,7 @@ static void test_rattle(void) {
 
     /* States outside the gap are refused; a state on the wall moving outward impacts at once. */
     {
-        gp_model m = rattle_model(0.05, 0.1, 0.3, 0.9);
+        gp_model m = gp_test_rattle_model(0.05, 0.1, 0.3, 0.9);
         gp_state s = {.x = 1.5, .v = 0.0};
         CHECK(gp_model_flow(&m, &o, 0.0, 1.0, &s, NULL, &err) == GP_ERR_INVALID);
         gp_state w = {.x = -1.0, .v = -0.4};
@@ -649,7 +623,7 @@ static void test_faults(void) {
     gp_flow_opts o;
     gp_flow_opts_default(&o);
     gp_error err;
-    gp_model m = piecewise_model(0.1, NAN, 0.1, 0.85, 1.2, 0.8, 0.5);
+    gp_model m = gp_test_piecewise_model(0.1, NAN, 0.1, 0.85, 1.2, 0.8, 0.5);
     gp_state s = {.x = 0.3, .v = 0.2};
     gp_error_clear(&err);
     CHECK(gp_model_flow(&m, &o, 0.0, 1.0, &s, NULL, &err) == GP_ERR_NUMERIC);
@@ -664,7 +638,7 @@ static void test_faults(void) {
     CHECK(b.x == 2.0 && b.v == 0.0);
     CHECK(strstr(err.message, "t =") != NULL);
     printf("blow-up: %s\n", err.message);
-    gp_model r = rattle_model(0.05, 0.1, 0.3, 0.9);
+    gp_model r = gp_test_rattle_model(0.05, 0.1, 0.3, 0.9);
     o.max_steps = 20;
     gp_state rs = {.x = 0.0, .v = 0.5};
     CHECK(gp_model_flow(&r, &o, 0.0, 100.0, &rs, NULL, &err) == GP_ERR_STEP);

@@ -8,6 +8,7 @@
  * that stay below the wall not counted. */
 #include "gearpi/model.h"
 #include "model/linear_piece.h"
+#include "reference_cases.h"
 #include "testutil.h"
 
 #include <math.h>
@@ -236,26 +237,11 @@ static void test_exit(void) {
 
 /* ---- the piecewise flow: closed form against Dormand–Prince -------------------------------- */
 
-static gp_model piecewise(double alpha, double f0, double f1, double omega, double k1, double k2,
-                          double duty) {
-    gp_model m;
-    memset(&m, 0, sizeof m);
-    m.type = GP_MODEL_PIECEWISE;
-    m.alpha = alpha;
-    m.f0 = f0;
-    m.f1 = f1;
-    m.omega = omega;
-    m.kappa1 = k1;
-    m.kappa2 = k2;
-    m.duty = duty;
-    return m;
-}
-
 static void test_against_dopri(void) {
     const gp_model models[3] = {
-        piecewise(0.1, 0.4, 0.1, 0.85, 1.2, 0.8, 0.5), /* C3a */
-        piecewise(0.1, 0.1, 0.5, 0.8, 1.2, 0.8, 0.5),  /* double-sided impacts */
-        piecewise(0.3, 0.2, 0.6, 1.7, 2.0, 0.0, 0.3),  /* zero stiffness phase, duty 0.3 */
+        gp_test_piecewise_model(0.1, 0.4, 0.1, 0.85, 1.2, 0.8, 0.5), /* C3a */
+        gp_test_piecewise_model(0.1, 0.1, 0.5, 0.8, 1.2, 0.8, 0.5),  /* double-sided impacts */
+        gp_test_piecewise_model(0.3, 0.2, 0.6, 1.7, 2.0, 0.0, 0.3),  /* zero stiffness phase, duty 0.3 */
     };
     gp_flow_opts closed, dopri;
     gp_flow_opts_default(&closed);
@@ -325,7 +311,7 @@ static void test_against_dopri(void) {
  * the contact law acts only during the excursion, for a time ~ sqrt(d), so the final state
  * differs from the separated law by O(kappa d^2). */
 static void test_grazing(void) {
-    const gp_model m = piecewise(0.1, 0.1, 0.5, 0.8, 1.2, 0.8, 0.5);
+    const gp_model m = gp_test_piecewise_model(0.1, 0.1, 0.5, 0.8, 1.2, 0.8, 0.5);
     const double T = gp_model_period(&m);
     gp_flow_opts o;
     gp_flow_opts_default(&o);
@@ -481,7 +467,7 @@ static void test_rattle_vs_dopri(void) {
 
 /* A start on the wall at rest, on both sides of the switch, and a budget error. */
 static void test_edges(void) {
-    const gp_model m = piecewise(0.1, 0.4, 0.1, 0.85, 1.2, 0.8, 0.5);
+    const gp_model m = gp_test_piecewise_model(0.1, 0.4, 0.1, 0.85, 1.2, 0.8, 0.5);
     gp_flow_opts o, d;
     gp_flow_opts_default(&o);
     d = o;

@@ -9,6 +9,7 @@
 #include <string.h>
 
 #include "gearpi/mc.h"
+#include "reference_cases.h"
 #include "testutil.h"
 
 static int same_doubles(const double *a, const double *b, size_t n) {
@@ -41,14 +42,7 @@ static int same_result(const gp_result *a, const gp_result *b) {
 
 static void c3a(gp_mc_opts *o) {
     gp_mc_opts_default(o);
-    o->model.type = GP_MODEL_PIECEWISE;
-    o->model.alpha = 0.1;
-    o->model.f0 = 0.4;
-    o->model.f1 = 0.1;
-    o->model.omega = 0.85;
-    o->model.kappa1 = 1.2;
-    o->model.kappa2 = 0.8;
-    o->model.duty = 0.5;
+    o->model = gp_test_c3_model(0.85);
     o->D = 2.0 * 3.14159265358979323846 * 0.0009;
     o->mean[0] = 1.1;
     o->var[0] = 0.04;
@@ -59,12 +53,8 @@ static void c3a(gp_mc_opts *o) {
 
 static void c4(gp_mc_opts *o) {
     gp_mc_opts_default(o);
-    o->model.type = GP_MODEL_RATTLE;
-    o->model.omega = 1.0;
-    o->model.alpha = 0.05;
-    o->model.f0 = 0.25; /* presses on the upper wall most of the time (D = 0: sticking) */
-    o->model.f1 = 0.3;
-    o->model.restitution = 0.5;
+    /* f0 0.25 presses on the upper wall most of the time (D = 0: sticking) */
+    o->model = gp_test_rattle_model(0.05, 0.25, 0.3, 0.5);
     o->D = 0.005;
     o->mean[1] = 0.5;
     o->var[0] = 0.01;

@@ -15,25 +15,13 @@
 #include <string.h>
 
 #include "gearpi/pi.h"
+#include "reference_cases.h"
 #include "testutil.h"
 
 static const double two_pi = 6.28318530717958647692;
 
 static void c3a(gp_pi_problem *pb, gp_pi_opts *o) {
-    memset(pb, 0, sizeof *pb);
-    pb->model.type = GP_MODEL_PIECEWISE;
-    pb->model.alpha = 0.1;
-    pb->model.f0 = 0.4;
-    pb->model.f1 = 0.1;
-    pb->model.omega = 0.85;
-    pb->model.kappa1 = 1.2;
-    pb->model.kappa2 = 0.8;
-    pb->model.duty = 0.5;
-    pb->D = two_pi * 0.0009;
-    pb->x_lo = -1.8, pb->x_hi = 3.2, pb->cells_x = 50;
-    pb->v_lo = -1.8, pb->v_hi = 1.8, pb->cells_v = 36;
-    pb->points = 2;
-    pb->mean_x = 1.1, pb->mean_v = 0.0, pb->var_x = 0.04, pb->var_v = 0.04;
+    *pb = gp_test_c3_problem(0.85, 0.0009, 50, 36);
     gp_pi_opts_default(o);
     strcpy(o->scheme, "closed-form");
     o->dt = two_pi / 0.85 / 12;

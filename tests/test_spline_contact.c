@@ -35,6 +35,7 @@
 #include "gearpi/grid.h"
 #include "gearpi/pi.h"
 #include "pi/spline_impl.h"
+#include "reference_cases.h"
 #include "testutil.h"
 
 static const double pi = 3.14159265358979323846;
@@ -75,22 +76,9 @@ static double transported(const exact_rule *r, double x, double v) {
     return exp(s->damping * r->dt) * sum;
 }
 
-static gp_model c3b_model(void) {
-    gp_model m = {0};
-    m.type = GP_MODEL_PIECEWISE;
-    m.alpha = 0.1;
-    m.f0 = 0.4;
-    m.f1 = 0.1;
-    m.omega = 0.75;
-    m.kappa1 = 1.2;
-    m.kappa2 = 0.8;
-    m.duty = 0.5;
-    return m;
-}
-
 /* C3b's spline on 100 x 72 cells, with the absorbing region x < -1 if `absorb`. */
 static gp_spline *c3b(int absorb) {
-    gp_model m = c3b_model();
+    gp_model m = gp_test_c3_model(0.75);
     gp_spline_opts o;
     gp_spline_opts_default(&o);
     o.flow.rtol = 1e-8; /* the engine's flow tolerances */
@@ -244,13 +232,7 @@ int main(void) {
     CHECK(fabs(m30 - m29) < 1e-5);
 
     /* 3b. first passage into x < -1 by gp_pi_run */
-    gp_pi_problem pb = {0};
-    pb.model = c3b_model();
-    pb.D = 2.0 * pi * 0.0004;
-    pb.x_lo = -1.8, pb.x_hi = 3.2, pb.v_lo = -1.8, pb.v_hi = 1.8;
-    pb.cells_x = 100, pb.cells_v = 72;
-    pb.points = 2;
-    pb.mean_x = 1.1, pb.mean_v = 0.0, pb.var_x = pb.var_v = 0.04;
+    gp_pi_problem pb = gp_test_c3_problem(0.75, 0.0004, 100, 72);
     gp_pi_opts po;
     gp_pi_opts_default(&po);
     snprintf(po.scheme, sizeof po.scheme, "spline");

@@ -19,6 +19,7 @@
 
 #include "pi/method.h"
 #include "pi/spline.h"
+#include "reference_cases.h"
 #include "testutil.h"
 
 extern const gp_pi_method gp_pi_method_spline;
@@ -33,30 +34,6 @@ static gp_model smooth_forced(void) {
     m.a3 = 0.2;
     m.f0 = 0.1;
     m.f1 = 0.3;
-    return m;
-}
-
-static gp_model piecewise(void) {
-    gp_model m = {0};
-    m.type = GP_MODEL_PIECEWISE;
-    m.omega = 0.85;
-    m.alpha = 0.1;
-    m.f0 = 0.4;
-    m.f1 = 0.1;
-    m.kappa1 = 1.2;
-    m.kappa2 = 0.8;
-    m.duty = 0.5;
-    return m;
-}
-
-static gp_model rattle(double s) {
-    gp_model m = {0};
-    m.type = GP_MODEL_RATTLE;
-    m.omega = 1.0;
-    m.alpha = 0.05;
-    m.f0 = 0.1;
-    m.f1 = 0.3;
-    m.restitution = s;
     return m;
 }
 
@@ -106,7 +83,7 @@ static void test_threads(void) {
 }
 
 static void test_phases(void) {
-    gp_model m = piecewise();
+    gp_model m = gp_test_c3_model(0.85);
     gp_spline_opts o;
     gp_spline_opts_default(&o);
     o.threads = 1;
@@ -202,17 +179,17 @@ static void test_jacobians(void) {
     compare_jacobians("smooth", smooth_forced(), 0.02, (gp_spline_box){-2.5, 2.5, -2.5, 2.5, 20, 20},
                       0.4, 0.3, 1e-6, 1.0);
     /* the piecewise flow is C1 only across |x| = 1: differences there are less accurate */
-    compare_jacobians("piecewise", piecewise(), 0.02, (gp_spline_box){-1.8, 3.2, -1.8, 1.8, 24, 20},
+    compare_jacobians("piecewise", gp_test_c3_model(0.85), 0.02, (gp_spline_box){-1.8, 3.2, -1.8, 1.8, 24, 20},
                       1.0, 0.6, 1e-6, 0.95);
     /* impacts: rows whose difference stencil straddles a grazing or an impact differ */
-    compare_jacobians("rattle s = 0.9", rattle(0.9), 0.005, (gp_spline_box){-1, 1, -1.5, 1.5, 30, 30},
+    compare_jacobians("rattle s = 0.9", gp_test_rattle_model(0.05, 0.1, 0.3, 0.9), 0.005, (gp_spline_box){-1, 1, -1.5, 1.5, 30, 30},
                       0.0, 0.3, 1e-6, 0.9);
 }
 
 static void test_frame(void) {
     /* p(x, v) = (1 + 0.3 x)(1 - 0.2 v + 0.1 v^2) on [-1.5, 2] x [-1, 1.5]: quadratic per axis,
      * reproduced exactly by the spline (cubic along x, quintic along v) */
-    gp_model m = piecewise();
+    gp_model m = gp_test_c3_model(0.85);
     gp_spline_opts o;
     gp_spline_opts_default(&o);
     o.degree_x = 3;
@@ -359,7 +336,7 @@ static void test_errors(void) {
     gp_spline_box small = {-2, 2, -2, 2, 5, 20};
     CHECK(gp_spline_create(&s, &m, 0.1, &small, &o, &err) == GP_ERR_INVALID);
     CHECK(strstr(err.message, "cells") != NULL);
-    gp_model r = rattle(0.9);
+    gp_model r = gp_test_rattle_model(0.05, 0.1, 0.3, 0.9);
     gp_spline_box wide = {-1.2, 1.2, -1, 1, 20, 20};
     CHECK(gp_spline_create(&s, &r, 0.1, &wide, &o, &err) == GP_ERR_INVALID);
     CHECK(strstr(err.message, "gap") != NULL);

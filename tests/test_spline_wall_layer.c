@@ -27,6 +27,7 @@
 
 #include "gearpi/grid.h"
 #include "pi/spline_impl.h"
+#include "reference_cases.h"
 #include "testutil.h"
 
 static const double pi = 3.14159265358979323846;
@@ -79,13 +80,7 @@ static double transported(const gp_spline *s, const double *c, const double *zq,
 }
 
 static gp_spline *c4(int cells_x, int cells_v) {
-    gp_model m = {0};
-    m.type = GP_MODEL_RATTLE;
-    m.omega = 1.0;
-    m.alpha = 0.05;
-    m.f0 = 0.1;
-    m.f1 = 0.3;
-    m.restitution = 0.9;
+    gp_model m = gp_test_rattle_model(0.05, 0.1, 0.3, 0.9);
     gp_spline_opts o;
     gp_spline_opts_default(&o);
     o.flow.rtol = 1e-8; /* the engine's flow tolerances */
