@@ -133,17 +133,22 @@ typedef struct saver {
     long last; /* steps (PI) or blocks (MC) of the last snapshot */
 } saver;
 
+/* Write ck (kind and state set) with this version and v's case text; last: its steps or
+ * blocks. */
+static gp_status save_checkpoint(saver *v, gp_checkpoint *ck, long last, gp_error *err) {
+    strcpy(ck->version, GP_VERSION);
+    ck->case_text = (char *)v->case_text;
+    v->calls++;
+    v->last = last;
+    return gp_checkpoint_write(v->path, ck, err);
+}
+
 static gp_status save_pi(void *ctx, const gp_pi_snapshot *s, gp_error *err) {
-    saver *v = ctx;
     gp_checkpoint ck;
     memset(&ck, 0, sizeof ck);
     strcpy(ck.kind, "pi");
-    strcpy(ck.version, GP_VERSION);
-    ck.case_text = (char *)v->case_text;
     ck.pi = *s;
-    v->calls++;
-    v->last = s->steps;
-    return gp_checkpoint_write(v->path, &ck, err);
+    return save_checkpoint(ctx, &ck, s->steps, err);
 }
 
 /* Run c stopped after step `at` (snapshots every `every` steps), then resume from the file,
@@ -278,16 +283,11 @@ static void mc_c3a(gp_mc_opts *o, double *out) {
 }
 
 static gp_status save_mc(void *ctx, const gp_mc_snapshot *s, gp_error *err) {
-    saver *v = ctx;
     gp_checkpoint ck;
     memset(&ck, 0, sizeof ck);
     strcpy(ck.kind, "mc");
-    strcpy(ck.version, GP_VERSION);
-    ck.case_text = (char *)v->case_text;
     ck.mc = *s;
-    v->calls++;
-    v->last = s->blocks_done;
-    return gp_checkpoint_write(v->path, &ck, err);
+    return save_checkpoint(ctx, &ck, s->blocks_done, err);
 }
 
 static void test_mc_resume(void) {

@@ -36,6 +36,7 @@
 #include "pi/source_scheme.h"
 #include "pi/transition.h"
 #include "reference_cases.h"
+#include "degenerate_step.h"
 #include "testutil.h"
 
 #include "gearpi/grid.h"
@@ -102,18 +103,7 @@ static double *apply_step(const gp_model *m, double D, double t0, double dt, con
     gp_flow_opts_default(&fo);
     gp_source_step step = {.model = m, .D = D, .grid = g, .t0 = t0, .dt = dt, .truncation = 8.0,
                            .flow = &fo, .normalize = normalize};
-    gp_op op;
-    gp_error err;
-    gp_status st = gp_source_step_build(&gp_source_scheme_degenerate, &step, 0, &op, &err);
-    CHECK(st == GP_OK);
-    if (st != GP_OK) {
-        fprintf(stderr, "  build failed: %s\n", err.message);
-        return NULL;
-    }
-    double *p1 = malloc((size_t)g->n * sizeof *p1);
-    gp_op_apply(&op, p0, p1, 1);
-    gp_op_free(&op);
-    return p1;
+    return gp_test_degenerate_apply(&step, 0, p0);
 }
 
 typedef struct free_errors {

@@ -42,6 +42,7 @@
  *    while the wall changed it by more than 10 % of that value. */
 #include "pi/source_scheme.h"
 #include "reference_cases.h"
+#include "degenerate_step.h"
 #include "testutil.h"
 
 #include "gearpi/grid.h"
@@ -77,18 +78,7 @@ static double *step_wall(const gp_model *m, double D, double t0, double dt, doub
     gp_source_step s = {.model = m, .D = D, .grid = g, .t0 = t0, .dt = dt,
                         .truncation = truncation, .flow = &fo, .normalize = normalize,
                         .absorb_wall = absorb_wall};
-    gp_op op;
-    gp_error err;
-    gp_status st = gp_source_step_build(&gp_source_scheme_degenerate, &s, threads, &op, &err);
-    CHECK(st == GP_OK);
-    if (st != GP_OK) {
-        fprintf(stderr, "  build failed: %s\n", err.message);
-        return NULL;
-    }
-    double *p1 = malloc((size_t)g->n * sizeof *p1);
-    gp_op_apply(&op, p0, p1, 1);
-    gp_op_free(&op);
-    return p1;
+    return gp_test_degenerate_apply(&s, threads, p0);
 }
 
 static double *step_threads(const gp_model *m, double D, double t0, double dt, double truncation,

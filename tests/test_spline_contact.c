@@ -76,6 +76,42 @@ static double transported(const exact_rule *r, double x, double v) {
     return exp(s->damping * r->dt) * sum;
 }
 
+/* The cells [cx0, cx1) x [cv0, cv1) of the grid, integrated by NZ_GL x NZ_GL Gauss–Legendre
+ * points per cell (gx, gw on [-1, 1]). */
+typedef struct cells {
+    int cx0, cx1, cv0, cv1;
+    double gx[NZ_GL], gw[NZ_GL];
+} cells;
+
+/* The integral over R of the spline with coefficients coef, or (coef NULL) of r's
+ * transported density. */
+static double cells_integral(const exact_rule *r, const cells *R, const double *coef) {
+    const gp_spline *s = r->s;
+    double hx = s->bx.h, hv = s->bv.h, sum = 0.0;
+    for (int jv = R->cv0; jv < R->cv1; jv++)
+        for (int jx = R->cx0; jx < R->cx1; jx++) {
+            double x0 = s->box.x_lo + jx * hx, v0 = s->box.v_lo + jv * hv;
+            for (int a = 0; a < NZ_GL; a++)
+                for (int b = 0; b < NZ_GL; b++) {
+                    double x = x0 + 0.5 * hx * (1.0 + R->gx[a]);
+                    double v = v0 + 0.5 * hv * (1.0 + R->gx[b]);
+                    double w = 0.25 * hx * hv * R->gw[a] * R->gw[b];
+                    sum += w * (coef ? gp_spline_value(s, coef, x, v) : transported(r, x, v));
+                }
+        }
+    return sum;
+}
+
+/* out = op c: the step's node values without clipping. */
+static void apply_op(const gp_spline_op *op, const double *c, int n, double *out) {
+    for (int i = 0; i < n; i++) {
+        double sum = 0.0;
+        for (long e = op->row_ptr[i]; e < op->row_ptr[i + 1]; e++)
+            sum += op->val[e] * c[op->col[e]];
+        out[i] = sum;
+    }
+}
+
 /* C3b's spline on 100 x 72 cells, with the absorbing region x < -1 if `absorb`. */
 static gp_spline *c3b(int absorb) {
     gp_model m = gp_test_c3_model(0.75);
@@ -118,17 +154,13 @@ int main(void) {
     gp_spline_op op;
     CHECK(gp_spline_op_build(s, n0 * dt, dt, &op, &err) == GP_OK);
     const double *c = gp_spline_coefficients(s, p, work);
-    for (int i = 0; i < n; i++) {
-        double sum = 0.0;
-        for (long e = op.row_ptr[i]; e < op.row_ptr[i + 1]; e++)
-            sum += op.val[e] * c[op.col[e]];
-        pn[i] = sum;
-    }
+    apply_op(&op, c, n, pn);
     r->s = s;
     r->c = c;
     r->t0 = n0 * dt;
     r->dt = dt;
-    double gx[NZ_GL], gw[NZ_GL];
+    cells R;
+    double *gx = R.gx, *gw = R.gw;
     CHECK(gp_gauss_legendre(NZ_GL, gx, gw, &err) == GP_OK);
     for (int q = 0; q < NZ_PIECES; q++) {
         double lo = -8.0 + 16.0 * q / NZ_PIECES, hi = lo + 16.0 / NZ_PIECES;
@@ -142,6 +174,7 @@ int main(void) {
     double hx = s->bx.h, hv = s->bv.h;
     int cx0 = (int)lround((1.0 - 16 * hx - s->box.x_lo) / hx), cx1 = cx0 + 32;
     int cv0 = (int)lround((-0.7 - s->box.v_lo) / hv), cv1 = (int)lround((0.7 - s->box.v_lo) / hv);
+    R.cx0 = cx0, R.cx1 = cx1, R.cv0 = cv0, R.cv1 = cv1;
     for (int i = 0; i < n; i++) {
         int ix = i % s->nx, iv = i / s->nx;
         pp[i] = (ix >= cx0 && ix <= cx1 && iv >= cv0 && iv <= cv1)
@@ -149,29 +182,9 @@ int main(void) {
                     : pn[i];
     }
     const double *cn = gp_spline_coefficients(s, pn, work2);
-    double exact = 0.0, rows = 0.0;
-    for (int jv = cv0; jv < cv1; jv++)
-        for (int jx = cx0; jx < cx1; jx++) {
-            double x0 = s->box.x_lo + jx * hx, v0 = s->box.v_lo + jv * hv;
-            for (int a = 0; a < NZ_GL; a++)
-                for (int b = 0; b < NZ_GL; b++) {
-                    double x = x0 + 0.5 * hx * (1.0 + gx[a]), v = v0 + 0.5 * hv * (1.0 + gx[b]);
-                    double w = 0.25 * hx * hv * gw[a] * gw[b];
-                    exact += w * transported(r, x, v);
-                    rows += w * gp_spline_value(s, cn, x, v);
-                }
-        }
+    double exact = cells_integral(r, &R, NULL), rows = cells_integral(r, &R, cn);
     const double *cp = gp_spline_coefficients(s, pp, work2);
-    double points = 0.0;
-    for (int jv = cv0; jv < cv1; jv++)
-        for (int jx = cx0; jx < cx1; jx++) {
-            double x0 = s->box.x_lo + jx * hx, v0 = s->box.v_lo + jv * hv;
-            for (int a = 0; a < NZ_GL; a++)
-                for (int b = 0; b < NZ_GL; b++) {
-                    double x = x0 + 0.5 * hx * (1.0 + gx[a]), v = v0 + 0.5 * hv * (1.0 + gx[b]);
-                    points += 0.25 * hx * hv * gw[a] * gw[b] * gp_spline_value(s, cp, x, v);
-                }
-        }
+    double points = cells_integral(r, &R, cp);
     printf("step from 29T + 3 dt, R = [%.2f, %.2f] x [-0.7, 0.7]: transported %.9f, contact "
            "rows %+.3e, point values %+.3e\n",
            s->box.x_lo + cx0 * hx, s->box.x_lo + cx1 * hx, exact, rows - exact, points - exact);
@@ -187,25 +200,9 @@ int main(void) {
     if (sa) {
         gp_spline_op opa;
         CHECK(gp_spline_op_build(sa, n0 * dt, dt, &opa, &err) == GP_OK);
-        for (int i = 0; i < n; i++) {
-            double sum = 0.0;
-            for (long e = opa.row_ptr[i]; e < opa.row_ptr[i + 1]; e++)
-                sum += opa.val[e] * c[opa.col[e]];
-            pn[i] = sum;
-        }
+        apply_op(&opa, c, n, pn);
         gp_spline_op_free(&opa);
-        const double *ca = gp_spline_coefficients(sa, pn, work2);
-        double rows_a = 0.0;
-        for (int jv = cv0; jv < cv1; jv++)
-            for (int jx = cx0; jx < cx1; jx++) {
-                double x0 = s->box.x_lo + jx * hx, v0 = s->box.v_lo + jv * hv;
-                for (int a = 0; a < NZ_GL; a++)
-                    for (int b = 0; b < NZ_GL; b++) {
-                        double x = x0 + 0.5 * hx * (1.0 + gx[a]);
-                        double v = v0 + 0.5 * hv * (1.0 + gx[b]);
-                        rows_a += 0.25 * hx * hv * gw[a] * gw[b] * gp_spline_value(sa, ca, x, v);
-                    }
-            }
+        double rows_a = cells_integral(r, &R, gp_spline_coefficients(sa, pn, work2));
         printf("the same step, x < -1 absorbing: rows %+.3e (backward points of R in the "
                "region: %ld)\n",
                rows_a - exact, r->in_region);
