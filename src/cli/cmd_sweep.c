@@ -493,7 +493,8 @@ int gp_cmd_sweep(int argc, char **argv) {
                 return 2;
             break;
         case OPT_MAX:
-            if (gp_cli_parse_whole(CMD, "max-points", optarg, 1, GP_SWEEP_MAX_POINTS, &max_points))
+            if (gp_cli_parse_whole(CMD, "max-points", optarg, 1, GP_SWEEP_MAX_POINTS,
+                                   &max_points))
                 return 2;
             break;
         case OPT_RESTART: restart = 1; break;

@@ -219,17 +219,22 @@ gp_status gp_sweep_write_h5(const gp_sweep_data *d, const char *path, gp_error *
 
 /* ---- reading ------------------------------------------------------------------------ */
 
-static char *get_attr_str(sw *w, hid_t loc, const char *name) {
+/* A fixed-length string: the attribute (attr 1) or the dataset (attr 0) name of loc, as a
+ * malloc'ed C string (NULL, recorded as the failure, when it cannot be read). */
+static char *get_string(sw *w, hid_t loc, const char *name, int attr) {
     if (w->failed)
         return NULL;
-    hid_t a = H5Aopen(loc, name, H5P_DEFAULT);
-    hid_t t = a < 0 ? -1 : H5Aget_type(a);
+    hid_t o = attr ? H5Aopen(loc, name, H5P_DEFAULT) : H5Dopen2(loc, name, H5P_DEFAULT);
+    hid_t t = o < 0 ? -1 : attr ? H5Aget_type(o) : H5Dget_type(o);
     char *s = NULL;
     if (t >= 0 && H5Tget_class(t) == H5T_STRING && !H5Tis_variable_str(t)) {
         size_t n = H5Tget_size(t);
         hid_t mt = str_type(n + 1);
         s = mt < 0 ? NULL : calloc(n + 1, 1);
-        if (s && H5Aread(a, mt, s) < 0) {
+        herr_t rd = !s    ? 0
+                    : attr ? H5Aread(o, mt, s)
+                           : H5Dread(o, mt, H5S_ALL, H5S_ALL, H5P_DEFAULT, s);
+        if (rd < 0) {
             free(s);
             s = NULL;
         }
@@ -238,11 +243,15 @@ static char *get_attr_str(sw *w, hid_t loc, const char *name) {
     }
     if (t >= 0)
         H5Tclose(t);
-    if (a >= 0)
-        H5Aclose(a);
+    if (o >= 0)
+        attr ? H5Aclose(o) : H5Dclose(o);
     if (!s)
-        fail(w, "cannot read the string attribute", name);
+        fail(w, attr ? "cannot read the string attribute" : "cannot read the text", name);
     return s;
+}
+
+static char *get_attr_str(sw *w, hid_t loc, const char *name) {
+    return get_string(w, loc, name, 1);
 }
 
 static int get_attr_int(sw *w, hid_t loc, const char *name) {
@@ -255,32 +264,6 @@ static int get_attr_int(sw *w, hid_t loc, const char *name) {
     if (a >= 0)
         H5Aclose(a);
     return v;
-}
-
-static char *get_text(sw *w, hid_t loc, const char *name) {
-    if (w->failed)
-        return NULL;
-    hid_t d = H5Dopen2(loc, name, H5P_DEFAULT);
-    hid_t t = d < 0 ? -1 : H5Dget_type(d);
-    char *s = NULL;
-    if (t >= 0 && H5Tget_class(t) == H5T_STRING && !H5Tis_variable_str(t)) {
-        size_t n = H5Tget_size(t);
-        hid_t mt = str_type(n + 1);
-        s = mt < 0 ? NULL : calloc(n + 1, 1);
-        if (s && H5Dread(d, mt, H5S_ALL, H5S_ALL, H5P_DEFAULT, s) < 0) {
-            free(s);
-            s = NULL;
-        }
-        if (mt >= 0)
-            H5Tclose(mt);
-    }
-    if (t >= 0)
-        H5Tclose(t);
-    if (d >= 0)
-        H5Dclose(d);
-    if (!s)
-        fail(w, "cannot read the text", name);
-    return s;
 }
 
 /* Read a dataset of exactly n elements (any shape) into buf. */
@@ -361,7 +344,7 @@ gp_status gp_sweep_read_h5(const char *path, gp_sweep_data *d, gp_error *err) {
     char *sets = get_attr_str(&w, f, "sets");
     char *spec_text = get_attr_str(&w, f, "sweep");
     int n_params = get_attr_int(&w, f, "n_params");
-    char *case_text = get_text(&w, f, "case");
+    char *case_text = get_string(&w, f, "case", 0);
     gp_sweep_spec spec;
     gp_sweep_spec_default(&spec);
     gp_status st = GP_OK;
