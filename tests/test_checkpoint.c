@@ -290,6 +290,24 @@ static gp_status save_mc(void *ctx, const gp_mc_snapshot *s, gp_error *err) {
     return save_checkpoint(ctx, &ck, s->blocks_done, err);
 }
 
+/* Run o stopped after block 7 (snapshots every 3 blocks into path, case text "mc case"):
+ * part gets what the stopped run returns, f the checkpoint it left; returns the record of
+ * its snapshots. */
+static saver stop_mc(const gp_mc_opts *o, const char *path, gp_result *part, gp_checkpoint *f) {
+    gp_mc_opts s = *o;
+    stopper st = {7};
+    s.progress.fn = stop_at;
+    s.progress.ctx = &st;
+    saver sv = {path, "mc case", 0, -1};
+    s.snapshot = save_mc;
+    s.snapshot_ctx = &sv;
+    s.snapshot_every = 3;
+    gp_error err;
+    CHECK(gp_mc_run(&s, part, NULL, &err) == GP_ERR_INTERRUPTED);
+    CHECK(gp_checkpoint_read(path, f, &err) == GP_OK);
+    return sv;
+}
+
 static void test_mc_resume(void) {
     char path[128];
     path_in_dir(path, sizeof path, "mc.ckpt");
@@ -301,19 +319,10 @@ static void test_mc_resume(void) {
     gp_mc_stats fs, ds;
     CHECK(gp_mc_run(&o, &full, &fs, &err) == GP_OK);
     for (int threads = 1; threads <= 2; threads++) {
-        gp_mc_opts s = o;
-        stopper st = {7};
-        s.progress.fn = stop_at;
-        s.progress.ctx = &st;
-        saver sv = {path, "mc case", 0, -1};
-        s.snapshot = save_mc;
-        s.snapshot_ctx = &sv;
-        s.snapshot_every = 3;
-        CHECK(gp_mc_run(&s, &part, NULL, &err) == GP_ERR_INTERRUPTED);
+        gp_checkpoint f;
+        saver sv = stop_mc(&o, path, &part, &f);
         CHECK(part.n_frames == 0);
         CHECK(sv.calls >= 2 && sv.last >= 7 && sv.last < 21);
-        gp_checkpoint f;
-        CHECK(gp_checkpoint_read(path, &f, &err) == GP_OK);
         CHECK(gp_checkpoint_check(&f, path, "mc", GP_VERSION, "mc case", &err) == GP_OK);
         long stopped = f.mc.blocks_done;
         gp_mc_opts r = o;
@@ -382,17 +391,8 @@ static void test_mc_resume_reliability(void) {
     CHECK(gp_mc_run(&o, &full, NULL, &err) == GP_OK);
     double absorbed = full.n_survival > 0 ? 1.0 - full.survival[full.n_survival - 1] : 0.0;
     CHECK(absorbed > 0.05 && full.period_reliability.rate_separation > 0.0);
-    gp_mc_opts s = o;
-    stopper st = {7};
-    s.progress.fn = stop_at;
-    s.progress.ctx = &st;
-    saver sv = {path, "mc case", 0, -1};
-    s.snapshot = save_mc;
-    s.snapshot_ctx = &sv;
-    s.snapshot_every = 3;
-    CHECK(gp_mc_run(&s, &part, NULL, &err) == GP_ERR_INTERRUPTED);
     gp_checkpoint f;
-    CHECK(gp_checkpoint_read(path, &f, &err) == GP_OK);
+    stop_mc(&o, path, &part, &f);
     CHECK(f.mc.n_tally_sums > 0 && f.mc.n_tally_counts > 0);
     gp_mc_opts r = o;
     r.threads = 1;
