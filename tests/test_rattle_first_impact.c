@@ -16,8 +16,15 @@
  *     against MC 0.49548 +- 0.00224 and 0.16612 +- 0.00166 (with 1e5 samples and the seed 1:
  *     0.4958, 0.1682). The MC's own step bias is not in the tolerance: S(2.5T) is 0.1692 at
  *     T/200 and 0.1670 at T/1000 (2e5 samples, 1 se 0.0008).
- * (b) The first-passage density integrates to the absorbed probability: survival +
- *     absorbed = the start mass to 1e-12 (the absorbed mass of a step is its loss of mass).
+ * (b) The absorbed probability F(t) (the first-passage density integrated; each step's is what
+ *     the scheme reports it absorbed, gp_pi_step_absorbed) against the MC's at the same
+ *     records, with the tolerance of (a) built from F (4 binomial se of F, at least 3/N, the
+ *     grid and step changes of F, the mass error). survival + F falls short of the start by
+ *     the other losses of the steps (edges, the spline's mass change at the walls): printed;
+ *     measured at most 1.8e-3 (a gain) on 40 x 60 by 2.5T, 6.8e-4 on 60 x 90, 8.4e-3 (a
+ *     loss) on 40 x 60 at T/200 (a step too short for that grid); degenerate below 1e-13.
+ *     Measured: largest |MC - PI| / tolerance of F 0.32 (+1) and 0.18 (-1), degenerate 0.54
+ *     and 0.40.
  * (c) A level beyond a wall is refused by both (GP_ERR_INVALID), and so is a first impact
  *     with a scheme that does not serve the rattle model (closure), and with the degenerate
  *     scheme a step that could travel half the gap (T/4); a level inside the gap is a plain
@@ -52,7 +59,7 @@
  * records: S[k], k = 0 .. periods * RECORDS; with the region inactive the mass in box
  * instead (the scheme's own mass error: C4's spline PI gains mass at the walls). */
 static int pi_survival(const char *scheme, const gp_absorb *a, int cx, int cv, double periods,
-                       int steps, double *S) {
+                       int steps, double *S, double *F) {
     gp_pi_problem pb = gp_test_c4_problem(cx, cv);
     gp_pi_opts o;
     gp_pi_opts_default(&o);
@@ -80,13 +87,28 @@ static int pi_survival(const char *scheme, const gp_absorb *a, int cx, int cv, d
         }
         if (k > 0)
             absorbed += r.first_passage[k] * o.dt;
-        worst = fmax(worst, fabs(r.survival[k] + absorbed - r.survival[0]));
-        if (k % (steps / RECORDS) == 0)
+        if (fabs(r.survival[0] - r.survival[k] - absorbed) > fabs(worst))
+            worst = r.survival[0] - r.survival[k] - absorbed;
+        if (k % (steps / RECORDS) == 0) {
             S[k / (steps / RECORDS)] = r.survival[k];
+            F[k / (steps / RECORDS)] = absorbed;
+        }
     }
-    CHECK(worst <= 1e-12);
+    if (a->active)
+        printf("  %s %d x %d at T/%d: other losses (start - survival - absorbed) at most %+.2g\n",
+               scheme, cx, cv, steps, worst);
     gp_result_free(&r);
     return ok;
+}
+
+/* The MC's absorbed probability by record k (the first-passage density integrated) and 4 of
+ * its binomial standard errors, at least 3/N, in *tol4. */
+static double mc_absorbed(const gp_result *r, int k, long samples, double *tol4) {
+    double F = 0.0;
+    for (int i = 1; i <= k; i++)
+        F += r->first_passage[i] * (r->survival_t[i] - r->survival_t[i - 1]);
+    *tol4 = 4.0 * fmax(sqrt(fmax(F * (1.0 - F), 0.0) / (double)samples), 0.75 / (double)samples);
+    return F;
 }
 
 /* The degenerate scheme's survival against the MC run r (records every T/RECORDS) up to
@@ -94,12 +116,13 @@ static int pi_survival(const char *scheme, const gp_absorb *a, int cx, int cv, d
 static void compare_degenerate(const gp_absorb *a, double periods, const gp_result *r,
                                long samples, const double *deg_mass) {
     double coarse[3 * RECORDS + 1], fine[3 * RECORDS + 1], twice[3 * RECORDS + 1];
-    if (!pi_survival("degenerate", a, 30, 45, periods, DEG_STEPS, coarse) ||
-        !pi_survival("degenerate", a, 40, 60, periods, DEG_STEPS, fine) ||
-        !pi_survival("degenerate", a, 30, 45, periods, DEG_STEPS / 2, twice))
+    double Fc[3 * RECORDS + 1], Ff[3 * RECORDS + 1], Ft[3 * RECORDS + 1];
+    if (!pi_survival("degenerate", a, 30, 45, periods, DEG_STEPS, coarse, Fc) ||
+        !pi_survival("degenerate", a, 40, 60, periods, DEG_STEPS, fine, Ff) ||
+        !pi_survival("degenerate", a, 30, 45, periods, DEG_STEPS / 2, twice, Ft))
         return;
     const int n_rec = (int)lround(periods * RECORDS);
-    double worst = 0.0;
+    double worst = 0.0, worst_F = 0.0;
     printf("  degenerate PI at T/%d: t/T, MC survival +- se, PI 40 x 60, 30 x 45, 30 x 45 at "
            "T/%d, |mass - 1| without absorption (30 x 45)\n",
            DEG_STEPS, DEG_STEPS / 2);
@@ -114,19 +137,26 @@ static void compare_degenerate(const gp_absorb *a, double periods, const gp_resu
         CHECK_CLOSE(r->survival[k], fine[k], tol);
         if (tol > 0.0)
             worst = fmax(worst, fabs(r->survival[k] - fine[k]) / tol);
+        double F = mc_absorbed(r, k, samples, &tol);
+        tol += fabs(Ff[k] - Fc[k]) + fabs(Ft[k] - Fc[k]) + fabs(deg_mass[k] - 1.0);
+        CHECK_CLOSE(F, Ff[k], tol);
+        if (tol > 0.0)
+            worst_F = fmax(worst_F, fabs(F - Ff[k]) / tol);
     }
-    printf("  largest |MC - degenerate PI| / tolerance: %.2f\n", worst);
+    printf("  largest |MC - degenerate PI| / tolerance: survival %.2f, absorbed %.2f\n", worst,
+           worst_F);
 }
 
 static void compare(const gp_absorb *a, double periods, double deg_periods,
                     const double *deg_mass) {
     double coarse[3 * RECORDS + 1], fine[3 * RECORDS + 1], half[3 * RECORDS + 1];
-    double mass[3 * RECORDS + 1];
+    double mass[3 * RECORDS + 1], Fc[3 * RECORDS + 1], Ff[3 * RECORDS + 1];
+    double Fh[3 * RECORDS + 1], Fn[3 * RECORDS + 1];
     const gp_absorb none = {0, 0, 0.0};
-    if (!pi_survival("spline", a, 40, 60, periods, STEPS, coarse) ||
-        !pi_survival("spline", a, 60, 90, periods, STEPS, fine) ||
-        !pi_survival("spline", a, 40, 60, periods, 2 * STEPS, half) ||
-        !pi_survival("spline", &none, 40, 60, periods, STEPS, mass))
+    if (!pi_survival("spline", a, 40, 60, periods, STEPS, coarse, Fc) ||
+        !pi_survival("spline", a, 60, 90, periods, STEPS, fine, Ff) ||
+        !pi_survival("spline", a, 40, 60, periods, 2 * STEPS, half, Fh) ||
+        !pi_survival("spline", &none, 40, 60, periods, STEPS, mass, Fn))
         return;
     const double t_end = periods * TWO_PI;
     gp_mc_opts o;
@@ -143,7 +173,7 @@ static void compare(const gp_absorb *a, double periods, double deg_periods,
     }
     const int n_rec = (int)lround(periods * RECORDS);
     CHECK(r.n_survival == n_rec + 1);
-    double worst = 0.0;
+    double worst = 0.0, worst_F = 0.0;
     printf("first impact on x = %+g (C4, s = 0.9): t/T, MC survival +- se, PI 60 x 90, "
            "40 x 60, 40 x 60 at T/%d, |mass - 1| without absorption (40 x 60)\n",
            a->level, 2 * STEPS);
@@ -159,8 +189,13 @@ static void compare(const gp_absorb *a, double periods, double deg_periods,
         CHECK_CLOSE(r.survival[k], fine[k], tol);
         if (tol > 0.0)
             worst = fmax(worst, fabs(r.survival[k] - fine[k]) / tol);
+        double F = mc_absorbed(&r, k, o.samples, &tol);
+        tol += fabs(Ff[k] - Fc[k]) + fabs(Fh[k] - Fc[k]) + fabs(mass[k] - 1.0);
+        CHECK_CLOSE(F, Ff[k], tol);
+        if (tol > 0.0)
+            worst_F = fmax(worst_F, fabs(F - Ff[k]) / tol);
     }
-    printf("  largest |MC - PI| / tolerance: %.2f\n", worst);
+    printf("  largest |MC - PI| / tolerance: survival %.2f, absorbed %.2f\n", worst, worst_F);
     compare_degenerate(a, deg_periods, &r, o.samples, deg_mass);
     gp_result_free(&r);
 }
@@ -218,7 +253,8 @@ static void test_refusals(void) {
 int main(void) {
     const gp_absorb hi = {1, 0, 1.0}, lo = {1, 1, -1.0}, none = {0, 0, 0.0};
     double deg_mass[3 * RECORDS + 1];
-    if (!pi_survival("degenerate", &none, 30, 45, 1.3, DEG_STEPS, deg_mass))
+    double unused[3 * RECORDS + 1];
+    if (!pi_survival("degenerate", &none, 30, 45, 1.3, DEG_STEPS, deg_mass, unused))
         return gp_test_finish("test_rattle_first_impact");
     compare(&hi, 0.5, 0.4, deg_mass);
     compare(&lo, 2.5, 1.3, deg_mass);

@@ -116,6 +116,13 @@ const double *gp_pi_points_w(const gp_pi *pi);
 /* The current density on the native points (owned by pi; valid until the next step). */
 const double *gp_pi_density(const gp_pi *pi);
 
+/* The probability the last step absorbed inside it (o->absorb: the spline's pairs whose
+ * paths meet the region or impact the absorbing wall, the degenerate scheme's start points
+ * whose step impacts it), left out of the density: the step's loss of mass less what it
+ * lost through the box edges, dropped where the flow sticks or lost to truncation. 0 before
+ * the first step, after gp_pi_restore and without an absorbing region. */
+double gp_pi_step_absorbed(const gp_pi *pi);
+
 /* Replace the current density (n = gp_pi_n_points values, copied). GP_ERR_INVALID, naming
  * the point, for a value that is not finite. */
 gp_status gp_pi_set_density(gp_pi *pi, const double *p, gp_error *err);
@@ -129,9 +136,12 @@ gp_status gp_pi_restore(gp_pi *pi, long steps, const double *p, const gp_pi_stat
 
 /* First passage: set the current density to 0 at the native points inside the open
  * region a (x < level or x > level; points on x = level, to 1e-9 of the box width, keep
- * their value: see engine.c); *removed (may be NULL) gets the native-quadrature mass taken,
- * sum w_i p_i over those points (for the spline scheme the integral of the interpolant it
- * removes). Does nothing when a is NULL or inactive. Always GP_OK. */
+ * their value: see engine.c); *removed (may be NULL) gets the probability absorbed: the
+ * native-quadrature mass taken, sum w_i p_i over those points (for the spline scheme the
+ * integral of the interpolant it removes), plus what the steps since the last call absorbed
+ * inside them (gp_pi_step_absorbed; with o->absorb the spline's paths through the region,
+ * and on the rattle model the first impacts on the wall, where no point lies beyond it).
+ * Does nothing when a is NULL or inactive. Always GP_OK. */
 gp_status gp_pi_absorb(gp_pi *pi, const gp_absorb *a, double *removed, gp_error *err);
 /* The native points that gp_pi_absorb empties for region a: inside[i] = 1 or 0 (n bytes,
  * caller's); returns 1 if any point is inside, 0 if none or a is NULL or inactive. */
@@ -169,7 +179,9 @@ typedef struct gp_pi_snapshot {
     double *density;   /* result.n_native values after those steps */
     gp_result result;  /* what the run has produced so far: native points, the frames of the
                           output times passed (result.n_frames of them) and the mass history
-                          (steps + 1 entries); display grid as the run's */
+                          (steps + 1 entries); display grid as the run's. result.steady: 0
+                          from gp_pi_run (the caller may fill it: gearpi pi --steady); a run
+                          resumed from the snapshot copies it into its result */
     gp_pi_stats stats; /* the engine's statistics (gp_pi_restore takes the losses from it) */
 } gp_pi_snapshot;
 

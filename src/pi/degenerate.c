@@ -31,12 +31,16 @@
  *
  * First impact on a wall (s->absorb_wall, reliability.absorb = x<-1 or x>1): a start point
  * whose deterministic step impacts that wall (or sticks on it) is absorbed, and both forms
- * leave it out: its probability leaves the density in that step (gp_pi_run counts the step's
- * loss of mass as absorbed). Which wall a step impacted is read from its start: the step is
- * checked to travel less than half the gap, |x(t) - y1| < 1 (a bound from |v'| <= alpha |v|
- * + |f0| + |f1| sqrt(1 + alpha^2), impacts only slowing the motion), so it cannot reach the
- * wall on the far side of x = 0. Within a step the path is the deterministic one (the noise
- * enters at the step's end), so the survival carries the scheme's O(dt) step error
+ * leave it out: its probability leaves the density in that step. The probability left out
+ * is reported per source point (s->absorbed: the column mass its left-out roots would have
+ * carried in the box, computed per line in deg_prepare; the normalised form's share of the
+ * column total), and the engine counts sum_j w_j p_j absorbed_j as the step's absorbed
+ * probability, apart from what leaves the box and the literal form's own mass error. Which
+ * wall a step impacted is read from its start: the step is checked to travel less than half
+ * the gap, |x(t) - y1| < 1 (a bound from |v'| <= alpha |v| + |f0| + |f1| sqrt(1 + alpha^2),
+ * impacts only slowing the motion), so it cannot reach the wall on the far side of x = 0.
+ * Within a step the path is the deterministic one (the noise enters at the step's end), so
+ * the survival carries the scheme's O(dt) step error
  * (measured on C4 in docs/RELIABILITY.md). */
 #include "pi/degenerate.h"
 
@@ -186,6 +190,9 @@ static void free_state(void *p) {
     free(d);
 }
 
+static gp_status literal_absorbed_line(const gp_source_step *s, const gp_deg_state *d, int iv,
+                                       gp_error *err);
+
 static gp_status deg_prepare(const gp_source_step *s, void **state, gp_error *err) {
     const gp_grid *g = s->grid;
     if (s->model->type != GP_MODEL_RATTLE)
@@ -231,8 +238,12 @@ static gp_status deg_prepare(const gp_source_step *s, void **state, gp_error *er
         return st;
     }
 #pragma omp parallel for schedule(dynamic)
-    for (int iv = 0; iv < g->nv; iv++)
+    for (int iv = 0; iv < g->nv; iv++) {
         status[iv] = build_line(s, g->v[iv], &d->line[iv], &errs[iv]);
+        /* the literal form's absorbed fractions (the normalised items write their own) */
+        if (status[iv] == GP_OK && s->absorbed && s->absorb_wall && !s->normalize)
+            status[iv] = literal_absorbed_line(s, d, iv, &errs[iv]);
+    }
     for (int iv = 0; iv < g->nv && st == GP_OK; iv++)
         if (status[iv] != GP_OK) {
             st = status[iv];
@@ -330,6 +341,71 @@ static gp_status find_root(const gp_source_step *s, const gp_deg_state *d, const
     return GP_OK;
 }
 
+/* Lagrange weights ell[a] of the k points of the cell holding y1 on a line; returns the cell. */
+static int cell_lagrange(const gp_grid *g, double y1, double *ell) {
+    int c = (int)floor((y1 - g->x_lo) / g->hx);
+    if (c < 0)
+        c = 0;
+    if (c > g->cells_x - 1)
+        c = g->cells_x - 1;
+    double xi = 2.0 * (y1 - g->x_lo - c * g->hx) / g->hx - 1.0;
+    for (int a = 0; a < g->k; a++) {
+        double l = 1.0;
+        for (int b = 0; b < g->k; b++)
+            if (b != a)
+                l *= (xi - g->node[b]) / (g->node[a] - g->node[b]);
+        ell[a] = l;
+    }
+    return c;
+}
+
+/* The literal form's absorbed fractions on line iv (s->absorbed): for every root that
+ * deg_item leaves out as absorbed, the column mass its entries would have carried in the
+ * box, sum_jv wx_ix wv_jv W / (wx_source wv_iv), added to its k source points. Lines are
+ * independent (their source points are their own), the targets taken in a fixed order. */
+static gp_status literal_absorbed_line(const gp_source_step *s, const gp_deg_state *d, int iv,
+                                       gp_error *err) {
+    const gp_grid *g = s->grid;
+    const gp_deg_line *L = &d->line[iv];
+    double v = g->v[iv];
+    for (int ix = 0; ix < g->nx; ix++) {
+        double x1 = g->x[ix];
+        for (int i = 0; i + 1 < L->n; i++) {
+            const gp_deg_node *A = &L->node[i], *B = &L->node[i + 1];
+            gp_deg_behaviour b = A->b;
+            if (!gp_deg_same_behaviour(b, B->b) ||
+                (b.stuck == GP_FREE && b.impacts == 0 && b.stick_events == 0))
+                continue; /* no impact: nothing absorbed */
+            double fa = A->mu1 - x1, fb = B->mu1 - x1;
+            if (!((fa <= 0.0 && fb > 0.0) || (fa >= 0.0 && fb < 0.0)))
+                continue;
+            double y1, mu2, slope, ell[GP_GL_MAX];
+            gp_status st = find_root(s, d, A, B, v, x1, &y1, &mu2, &slope, err);
+            if (st != GP_OK)
+                return st;
+            if (!(fabs(slope) > 0.0) || !isfinite(slope) || !isfinite(mu2) ||
+                !gp_deg_absorbed(s, y1, b))
+                continue;
+            int c = cell_lagrange(g, y1, ell);
+            double base = g->wv[iv] / (fabs(slope) * sqrt_two_pi * d->sigma);
+            double reach = s->truncation * d->sigma, carried = 0.0;
+            for (int jv = 0; jv < g->nv; jv++) {
+                double u = g->v[jv] - mu2;
+                if (u < -reach)
+                    continue;
+                if (u > reach)
+                    break;
+                double z = u / d->sigma;
+                carried += g->wx[ix] * g->wv[jv] * base * exp(-0.5 * z * z);
+            }
+            for (int a = 0; a < g->k; a++)
+                s->absorbed[gp_grid_index(g, c * g->k + a, iv)] +=
+                    carried * ell[a] / (g->wx[c * g->k + a] * g->wv[iv]);
+        }
+    }
+    return GP_OK;
+}
+
 static gp_status deg_item(const gp_source_step *s, const void *state, long item, gp_op_sink *sink,
                           gp_error *err) {
     const gp_deg_state *d = state;
@@ -355,19 +431,8 @@ static gp_status deg_item(const gp_source_step *s, const void *state, long item,
         if (gp_deg_absorbed(s, y1, A->b)) /* impacted the absorbing wall: absorbed */
             continue;
         /* Lagrange weights of the cell's k points on this line at y1 */
-        int c = (int)floor((y1 - g->x_lo) / g->hx);
-        if (c < 0)
-            c = 0;
-        if (c > g->cells_x - 1)
-            c = g->cells_x - 1;
-        double xi = 2.0 * (y1 - g->x_lo - c * g->hx) / g->hx - 1.0, ell[GP_GL_MAX];
-        for (int a = 0; a < k; a++) {
-            double l = 1.0;
-            for (int b = 0; b < k; b++)
-                if (b != a)
-                    l *= (xi - g->node[b]) / (g->node[a] - g->node[b]);
-            ell[a] = l;
-        }
+        double ell[GP_GL_MAX];
+        int c = cell_lagrange(g, y1, ell);
         /* the Gaussian in x2 at the target points of column ix */
         double base = g->wv[iv] / (fabs(slope) * sqrt_two_pi * d->sigma);
         double reach = s->truncation * d->sigma;

@@ -46,7 +46,10 @@
  *
  * First impact on a wall (s->absorb_wall): the rule points whose step impacts that wall
  * (gp_deg_absorbed) give nothing; the column total stays 1, so the engine does not scale the
- * column back up and the absorbed part stays out, as the part leaving the box does. */
+ * column back up and the absorbed part stays out, as the part leaving the box does. Their
+ * share of the column, sum om l_a(y) / (wx_a wv_iv) over them, is the source point's
+ * absorbed fraction (s->absorbed): column mass in box + absorbed + the part leaving the box
+ * is 1, to rounding. */
 #include "pi/degenerate.h"
 
 #include <math.h>
@@ -125,6 +128,7 @@ typedef struct cell_work {
     int *jv;             /* nv: v targets */
     double *share;       /* nv: their shares */
     double *mass;        /* k x k: mass from source node a to target node b of one group */
+    double *taken;       /* k: the absorbed rule points' int l_a over the source line (x) */
 } cell_work;
 
 /* The x targets of an end state: the k nodes of the cell holding mu1 with the shares
@@ -208,6 +212,13 @@ static gp_status piece(const cell_work *w, double a, double b, int depth, gp_err
         gp_status st = piece(w, a, mid, depth + 1, err);
         return st != GP_OK ? st : piece(w, mid, b, depth + 1, err);
     }
+    for (int q = 0; q < d->m; q++) /* the absorbed share of each source node (x part) */
+        if (absorbed[q]) {
+            double src[GP_GL_MAX];
+            lagrange(g, 2.0 * (y[q] - w->lo) / g->hx - 1.0, src);
+            for (int s = 0; s < k; s++)
+                w->taken[s] += 0.5 * (b - a) * d->gl_w[q] * src[s];
+        }
     int together = hi2 - lo2 <= 1e-6 * d->sigma;
     int tx[GP_GL_MAX], ntx = 0, tq[GP_GL_MAX];
     double psi[GP_GL_MAX], src[GP_GL_MAX], group_mu2 = 0.0;
@@ -360,19 +371,25 @@ gp_status gp_deg_normalized_item(const gp_source_step *s, const gp_deg_state *d,
     int *jv = malloc((size_t)g->nv * sizeof *jv);
     double *share = malloc((size_t)g->nv * sizeof *share), *bp = NULL;
     double *mass = malloc((size_t)g->k * g->k * sizeof *mass);
+    double *taken = calloc((size_t)g->k, sizeof *taken);
     int n_bp = 0;
     gp_status st = GP_OK;
-    if (!jv || !share || !mass)
+    if (!jv || !share || !mass || !taken)
         st = gp_error_set(err, GP_ERR_NOMEM, "degenerate transition: out of memory");
     if (st == GP_OK)
         st = breakpoints(s, d, &d->line[iv], g->v[iv], lo, hi, &bp, &n_bp, err);
-    cell_work w = {s, d, iv, c, lo, sink, jv, share, mass};
+    cell_work w = {s, d, iv, c, lo, sink, jv, share, mass, taken};
     for (int i = 0; st == GP_OK && i + 1 < n_bp; i++)
         if (bp[i + 1] > bp[i])
             st = piece(&w, bp[i], bp[i + 1], 0, err);
     /* the column is normalised by construction: its total over the continued pattern is 1 */
     for (int a = 0; st == GP_OK && a < g->k; a++)
         st = gp_op_set_column_total(sink, gp_grid_index(g, c * g->k + a, iv), 1.0);
+    /* the absorbed fraction of each source node: its absorbed rule points' share of the
+     * column total 1 (om l_a over wx_a wv_iv; this item alone writes these points) */
+    for (int a = 0; st == GP_OK && s->absorbed && a < g->k; a++)
+        s->absorbed[gp_grid_index(g, c * g->k + a, iv)] = taken[a] / g->wx[c * g->k + a];
+    free(taken);
     free(jv);
     free(share);
     free(mass);

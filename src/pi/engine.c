@@ -32,6 +32,8 @@ struct gp_pi {
     void **phase;            /* M planned operators (NULL until planned); 1 slot with per_step */
     gp_pi_phase_info *info;  /* their info */
     double *p, *work;        /* current density and the next */
+    double step_absorbed;    /* probability absorbed inside the last step (method.h) */
+    double pending;          /* ... inside the steps since gp_pi_absorb last counted it */
     gp_pi_stats stats;
 };
 
@@ -100,6 +102,7 @@ void gp_pi_free(gp_pi *pi) {
         if (pi->phase[k])
             pi->method->free_phase(pi->phase[k]);
         free(pi->info[k].loss);
+        free(pi->info[k].absorbed);
     }
     free(pi->phase);
     free(pi->info);
@@ -226,7 +229,7 @@ static gp_status plan_slot(gp_pi *pi, int k, double t_start, gp_error *err) {
     if (pi->phase[k])
         return GP_OK;
     double w0 = omp_get_wtime();
-    gp_pi_phase_info info = {0, NULL, 0.0, 0};
+    gp_pi_phase_info info = {0, NULL, 0.0, 0, NULL};
     gp_status st = pi->method->plan(pi->state, t_start, pi->dt, &pi->phase[k], &info, err);
     if (st != GP_OK) {
         pi->phase[k] = NULL;
@@ -250,6 +253,7 @@ gp_status gp_pi_step(gp_pi *pi, gp_error *err) {
         pi->method->free_phase(pi->phase[0]);
         pi->phase[0] = NULL;
         free(pi->info[0].loss);
+        free(pi->info[0].absorbed);
         memset(&pi->info[0], 0, sizeof pi->info[0]);
     }
     if (!pi->phase[k]) {
@@ -261,8 +265,11 @@ gp_status gp_pi_step(gp_pi *pi, gp_error *err) {
             return st;
         }
     }
-    double w0 = omp_get_wtime();
-    gp_status st = pi->method->apply(pi->state, pi->phase[k], pi->p, pi->work, err);
+    double w0 = omp_get_wtime(), absorbed = 0.0;
+    gp_status st = pi->method->apply_counted
+                       ? pi->method->apply_counted(pi->state, pi->phase[k], pi->p, pi->work,
+                                                   &absorbed, err)
+                       : pi->method->apply(pi->state, pi->phase[k], pi->p, pi->work, err);
     if (st != GP_OK) {
         gp_error_prefix(err, "path integration: step %ld (t = %.10g -> %.10g)", pi->n + 1,
                         gp_pi_time(pi), gp_pi_time(pi) + pi->dt);
@@ -278,6 +285,13 @@ gp_status gp_pi_step(gp_pi *pi, gp_error *err) {
         pi->stats.step_loss_net += dropped;
         if (fabs(dropped) > pi->stats.step_loss_max)
             pi->stats.step_loss_max = fabs(dropped);
+    }
+    const double *frac = pi->info[k].absorbed;
+    if (frac) { /* the start points the step absorbed (method.h), in a fixed order */
+        double taken = 0.0;
+        for (int j = 0; j < n; j++)
+            taken += pi->pts.w[j] * pi->p[j] * frac[j];
+        absorbed += taken;
     }
     double mass = 0.0;
     for (int i = 0; i < n; i++)
@@ -295,6 +309,8 @@ gp_status gp_pi_step(gp_pi *pi, gp_error *err) {
     pi->n++;
     pi->stats.steps = pi->n;
     pi->stats.step_seconds += omp_get_wtime() - w0;
+    pi->step_absorbed = absorbed;
+    pi->pending += absorbed;
     return GP_OK;
 }
 
@@ -327,6 +343,7 @@ const double *gp_pi_points_x(const gp_pi *pi) { return pi->pts.x; }
 const double *gp_pi_points_v(const gp_pi *pi) { return pi->pts.v; }
 const double *gp_pi_points_w(const gp_pi *pi) { return pi->pts.w; }
 const double *gp_pi_density(const gp_pi *pi) { return pi->p; }
+double gp_pi_step_absorbed(const gp_pi *pi) { return pi->step_absorbed; }
 const char *gp_pi_scheme(const gp_pi *pi) { return pi->opts.scheme; }
 void gp_pi_get_stats(const gp_pi *pi, gp_pi_stats *s) { *s = pi->stats; }
 
@@ -349,6 +366,7 @@ gp_status gp_pi_restore(gp_pi *pi, long steps, const double *p, const gp_pi_stat
         return st;
     pi->n = steps;
     pi->stats.steps = steps;
+    pi->step_absorbed = pi->pending = 0.0; /* a snapshot is taken after gp_pi_absorb */
     if (carried) {
         pi->stats.step_loss_max = carried->step_loss_max;
         pi->stats.step_loss_sum = carried->step_loss_sum;
@@ -361,12 +379,14 @@ gp_status gp_pi_restore(gp_pi *pi, long steps, const double *p, const gp_pi_stat
     return GP_OK;
 }
 
-/* First passage (gp_pi_absorb): the open region x < level (or x > level) is emptied.
- * Points within 1e-9 of the box width of the level count as on the boundary and keep their
- * value: the boundary does not belong to the region. For the spline scheme these are the
- * node columns on x = level, whose values the next step computes itself (a node there with
- * v > 0 comes from inside the emptied region, one with v < 0 from outside it), so the
- * interpolant approaches the one-sided density of the survivors at the boundary. */
+/* First passage (gp_pi_absorb): the probability the steps since the last call absorbed
+ * inside them (the methods report it: method.h) is counted, and the open region x < level
+ * (or x > level) is emptied. Points within 1e-9 of the box width of the level count as on
+ * the boundary and keep their value: the boundary does not belong to the region. For the
+ * spline scheme these are the node columns on x = level, whose values the next step
+ * computes itself (a node there with v > 0 comes from inside the emptied region, one with
+ * v < 0 from outside it), so the interpolant approaches the one-sided density of the
+ * survivors at the boundary. */
 #define REGION_TOL 1e-9 /* of the points' x range: nearer the level is on the boundary */
 static double region_tol(const gp_pi_points *q) {
     double x_lo = q->x[0], x_hi = q->x[0];
@@ -400,6 +420,8 @@ gp_status gp_pi_absorb(gp_pi *pi, const gp_absorb *a, double *removed, gp_error 
     (void)err;
     double gone = 0.0;
     if (a && a->active) {
+        gone = pi->pending; /* absorbed inside the steps since the last call */
+        pi->pending = 0.0;
         const gp_pi_points *q = &pi->pts;
         double tol = region_tol(q);
         for (int i = 0; i < q->n; i++) {

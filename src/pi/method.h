@@ -25,6 +25,11 @@ typedef struct gp_pi_phase_info {
                               malloc'ed by the method, freed by the engine; may be NULL */
     double source_loss_max; /* largest |loss| */
     long normalized;        /* source points whose q was normalised */
+    double *absorbed;       /* n: the fraction of each source point's probability that the
+                               step absorbed inside it (first impact on a wall: the degenerate
+                               scheme's start points left out), malloc'ed by the method, freed by
+                               the engine, which takes sum_j w_j p_j absorbed_j as the step's
+                               absorbed probability; NULL: none */
 } gp_pi_phase_info;
 
 typedef struct gp_pi_method {
@@ -42,6 +47,13 @@ typedef struct gp_pi_method {
     /* p_out = W p_in over the native points. */
     gp_status (*apply)(const void *state, const void *phase, const double *p_in, double *p_out,
                        gp_error *err);
+    /* Optional (NULL: the engine steps with apply): apply, and *absorbed = the probability
+     * the step absorbed inside it and left out of p_out (first passage, gp_pi_opts.absorb:
+     * the spline's pairs whose paths meet the region or impact the absorbing wall). The
+     * engine steps with it when present; apply itself may hand that probability on in
+     * another way (the spline: as values on the region's nodes). */
+    gp_status (*apply_counted)(const void *state, const void *phase, const double *p_in,
+                               double *p_out, double *absorbed, gp_error *err);
     /* Optional (NULL: apply is linear): p_out = W p_in without the method's nonlinear
      * corrections (the spline scheme's clipping of negative values), for the eigenvector
      * of the one-period operator (steady.h). */

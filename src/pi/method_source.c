@@ -124,17 +124,22 @@ static gp_status src_plan(void *state, double t0, double dt, void **phase, gp_pi
     gp_op *op = calloc(1, sizeof *op);
     double *loss = malloc((size_t)g->n * sizeof *loss);
     double *scale = malloc((size_t)g->n * sizeof *scale);
-    if (!op || !loss || !scale) {
+    /* first impact on a wall: the scheme reports the fraction it absorbs per source point */
+    double *absorbed = s->absorb_wall ? calloc((size_t)g->n, sizeof *absorbed) : NULL;
+    if (!op || !loss || !scale || (s->absorb_wall && !absorbed)) {
         free(op);
         free(loss);
         free(scale);
+        free(absorbed);
         return gp_error_set(err, GP_ERR_NOMEM, "path integration: out of memory");
     }
+    step.absorbed = absorbed;
     gp_status st = gp_source_step_build(s->scheme, &step, s->threads, op, err);
     if (st != GP_OK) {
         free(op);
         free(loss);
         free(scale);
+        free(absorbed);
         return st;
     }
     /* loss_j from the continued-pattern total; where a scheme gives none, from the mass in box */
@@ -160,6 +165,7 @@ static gp_status src_plan(void *state, double t0, double dt, void **phase, gp_pi
     info->loss = loss;
     info->source_loss_max = worst;
     info->normalized = n_normalized;
+    info->absorbed = absorbed;
     *phase = op;
     return GP_OK;
 }

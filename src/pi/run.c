@@ -9,6 +9,8 @@
  * history, loss statistics) is handed to the caller's snapshot function every K steps and
  * when the progress function asks to stop; a run resumed from such a snapshot takes the
  * same steps on the same operators and gives the same bits as one that was never stopped.
+ * The snapshot's result.steady (what the caller's steady-state solve found, which the caller
+ * puts into the snapshot it keeps) goes into the resumed result's steady.
  *
  * Reliability (reliability_pi.h): every frame gets the Rice-formula rates, mean impact speeds
  * and impact-speed densities of its density and its region masses; the quantities are also
@@ -20,10 +22,12 @@
  * with the region beyond a wall (gp_absorb_wall): a path is absorbed at its first impact on
  * that wall, inside the steps of the rattle model's schemes (spline_op.c: the backward
  * sub-paths; degenerate.c: the start points whose deterministic step impacts it; the
- * Gaussian schemes, which do not serve the rattle model, refuse it);
- * no point lies beyond the wall, so the absorbed mass of a step is its whole loss of mass
- * (the survivors' density has no other exit than the velocity edges of the box and, for
- * s < 1, the mass the scheme drops where the flow sticks: docs/RELIABILITY.md).
+ * Gaussian schemes, which do not serve the rattle model, refuse it). In either case the
+ * absorbed mass of a step is what the method reports it absorbed inside the step
+ * (gp_pi_step_absorbed) plus what gp_pi_absorb empties from the region, which gp_pi_absorb
+ * returns: the step's other losses (through the velocity edges of the box, the mass the
+ * spline drops where the flow sticks, truncation) are not counted as absorbed, so survival
+ * + absorbed falls short of the start mass by them (docs/RELIABILITY.md).
  *
  * Warnings (gp_result.warnings), found from the finished history so that a resumed run
  * finds the same ones:
@@ -423,6 +427,7 @@ gp_status gp_pi_run_prepared(const gp_pi_problem *pb, const gp_pi_opts *o,
             st = gp_result_push_history(r, rs->result.history_t[i], rs->result.history_mass[i],
                                         err);
         first = rs->steps + 1;
+        r->steady = rs->result.steady; /* the start's steady state, found before the stop */
         if (st == GP_OK)
             st = resume_reliability(pb, pi, rs, &period, r, err);
     } else {
@@ -439,17 +444,12 @@ gp_status gp_pi_run_prepared(const gp_pi_problem *pb, const gp_pi_opts *o,
             st = fill_frame(pb, pi, &d, n, &r->frames[next++], err);
     }
     for (long s = first; st == GP_OK && s <= n_steps; s++) {
-        double before = 0.0;
-        if (wall)
-            gp_pi_moments(pi, &before, mean, cov, region);
         st = gp_pi_step(pi, err);
-        if (st == GP_OK)
+        if (st == GP_OK) /* absorbed inside the step (reported by the method) and in the region */
             st = gp_pi_absorb(pi, &o->absorb, &gone, err);
         if (st != GP_OK)
             break;
         gp_pi_moments(pi, &mass, mean, cov, region);
-        if (wall) /* no point lies beyond the wall: the step's loss is the absorbed mass */
-            gone = before - mass;
         record_survival(r, s, gp_pi_time(pi), mass, gone / o->dt);
         st = gp_pi_period_add(&period, pi, pb, s, region, r, err);
         if (st == GP_OK)

@@ -28,6 +28,10 @@ typedef struct gp_source_step {
                                   or +1, a start point whose deterministic step impacts that wall
                                   is absorbed (the degenerate scheme leaves it out, so its column
                                   keeps less than 1); 0: none. Other schemes ignore it */
+    double *absorbed;          /* with absorb_wall (may be NULL): grid->n values, zeroed by the
+                                  caller; the degenerate scheme writes the fraction of each
+                                  source point's probability it absorbs (the column mass the
+                                  left-out start points would carry: degenerate.c) */
 } gp_source_step;
 
 typedef struct gp_source_scheme {

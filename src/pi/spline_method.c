@@ -11,6 +11,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "gearpi/reliability.h"
 #include "pi/method.h"
 #include "pi/spline_impl.h"
 
@@ -171,8 +172,26 @@ static void continue_survivors(const gp_spline *s, const double *p_in, double *q
     }
 }
 
-static gp_status m_apply(const void *state, const void *phase, const double *p_in, double *p_out,
-                         gp_error *err) {
+/* A step. With an absorbing region: the probability absorbed inside the step is the step's
+ * loss of mass less its other losses, sum_k e_k c_k over the coefficients c of the density
+ * as given (the continued values carry no probability) with e = op->absorb_edge, each basis
+ * function's integral less what all its pairs starting in the box carry (spline_op.c): what
+ * the step without absorption would lose through the box edges, drop where the flow sticks,
+ * or lose or gain by quadrature. Half-plane region: all coefficients. First impact on a
+ * rattle wall: only the coefficients whose support lies farther from that wall than
+ * (k + 1) cells plus a step's travel at the box's largest speed, because next to the wall
+ * e_k carries the node quadrature of the thin strip of just-impacted states (a cell wide or
+ * less), which is O(1) wrong: on C4 (40 x 60, T/100, first impact on -1) the absorbed pairs'
+ * own form sum_k a_k c_k gives 0.559 by 2.5T where the step losses give 0.830 and Monte
+ * Carlo 0.834 +- 0.002, and the rest, 0.27, shows in e_k next to the wall. Next to the wall
+ * every loss is counted as absorbed (a corner of the velocity edges, a drop on that wall,
+ * which needs an impact there). Survival + absorbed + other losses is the start mass. The
+ * absorbed probability goes to *absorbed (the engine's count, apply_counted), or with
+ * absorbed NULL (apply) onto the region's nodes, spread evenly, for a caller that empties
+ * and counts the region after the step (gp_pi_absorb); beyond a wall there are no nodes,
+ * and apply alone loses it. */
+static gp_status step(const void *state, const void *phase, const double *p_in, double *p_out,
+                      double *absorbed, gp_error *err) {
     const method_state *ms = state;
     double *work = malloc((size_t)gp_spline_work_size(ms->s) * sizeof *work);
     if (!work)
@@ -187,19 +206,26 @@ static gp_status m_apply(const void *state, const void *phase, const double *p_i
         }
         continue_survivors(ms->s, p_in, q);
         gp_spline_apply(ms->s, phase, q, p_out, work, &info);
-        /* the probability absorbed inside the step, handed to the engine's bookkeeping:
-         * spread over the region's nodes, which gp_pi_absorb empties and counts right after
-         * the step (gp_pi_run). It is the step's loss of mass less what it loses through
-         * the box edges (spline_op.c), taken on the density as given (the continued values
-         * carry no probability): survival + absorbed + edge losses is the start mass. */
         const gp_spline_op *op = phase;
         const gp_spline *s = ms->s;
         const double *c0 = gp_spline_coefficients(s, p_in, q); /* q is free now */
         double edge = 0.0, before = 0.0, after = 0.0, wsum = 0.0;
         double sign = s->opts.absorb.below ? -1.0 : 1.0;
         double width = s->box.x_hi - s->box.x_lo, tol = 1e-9 * (width > 0.0 ? width : 1.0);
-        for (long k = 0; op->absorb_edge && k < (long)s->mx * s->mv; k++)
-            edge += op->absorb_edge[k] * c0[k];
+        int near_lo = -1, near_hi = s->mx; /* wall: the coefficients next to it (above) */
+        if (gp_absorb_wall(&s->opts.absorb, &s->model)) {
+            double vmax = fmax(fabs(s->box.v_lo), fabs(s->box.v_hi));
+            int reach = s->kx + 1 + (int)ceil(vmax * op->dt / s->bx.h);
+            if (s->opts.absorb.below)
+                near_lo = reach;
+            else
+                near_hi = s->mx - 1 - reach;
+        }
+        for (long k = 0; op->absorb_edge && k < (long)s->mx * s->mv; k++) {
+            int ax = (int)(k % s->mx);
+            if (ax > near_lo && ax < near_hi)
+                edge += op->absorb_edge[k] * c0[k];
+        }
         for (int i = 0; i < s->n; i++) {
             before += s->w[i] * p_in[i];
             after += s->w[i] * p_out[i];
@@ -208,7 +234,9 @@ static gp_status m_apply(const void *state, const void *phase, const double *p_i
         }
         double gone = before - after - edge;
         free(q);
-        if (wsum > 0.0)
+        if (absorbed)
+            *absorbed = gone;
+        else if (wsum > 0.0)
             for (int i = 0; i < s->n; i++)
                 if (sign * (s->x[i] - s->opts.absorb.level) > tol)
                     p_out[i] = gone / wsum;
@@ -223,6 +251,17 @@ static gp_status m_apply(const void *state, const void *phase, const double *p_i
     if (info.min_value < st->min_value)
         st->min_value = info.min_value;
     return GP_OK;
+}
+
+static gp_status m_apply(const void *state, const void *phase, const double *p_in, double *p_out,
+                         gp_error *err) {
+    return step(state, phase, p_in, p_out, NULL, err);
+}
+
+static gp_status m_apply_counted(const void *state, const void *phase, const double *p_in,
+                                 double *p_out, double *absorbed, gp_error *err) {
+    *absorbed = 0.0;
+    return step(state, phase, p_in, p_out, absorbed, err);
 }
 
 /* The linear part of a step (steady.h): prefilter + sparse product, no clipping (a view of
@@ -295,6 +334,7 @@ const gp_pi_method gp_pi_method_spline = {
     .plan = m_plan,
     .free_phase = m_free_phase,
     .apply = m_apply,
+    .apply_counted = m_apply_counted,
     .apply_linear = m_apply_linear,
     .interpolate = m_interpolate,
     .display = m_display,
