@@ -131,14 +131,24 @@ static void from_case(const gp_case *c, gp_pi_problem *pb, gp_pi_opts *o, gp_pi_
     out->display_nv = c->display.nv;
 }
 
-/* The checkpoint writer handed to the engine (ctx: a gp_cli_checkpointer). */
+/* What the checkpoint writer needs: the writer, and the steady-state solve (NULL without
+ * --steady), whose findings go into the checkpoint so that a resumed run carries them. */
+typedef struct checkpoint_ctx {
+    gp_cli_checkpointer *cp;
+    const gp_cli_steady *steady;
+} checkpoint_ctx;
+
+/* The checkpoint writer handed to the engine (ctx: a checkpoint_ctx). */
 static gp_status write_checkpoint(void *ctx, const gp_pi_snapshot *s, gp_error *err) {
     (void)err;
+    const checkpoint_ctx *c = ctx;
     gp_checkpoint ck;
     memset(&ck, 0, sizeof ck);
     snprintf(ck.kind, sizeof ck.kind, "pi");
     ck.pi = *s;
-    return gp_cli_checkpointer_write(ctx, &ck, s->steps);
+    if (c->steady && c->steady->ran)
+        gp_cli_steady_fill(c->steady, &ck.pi.result.steady);
+    return gp_cli_checkpointer_write(c->cp, &ck, s->steps);
 }
 
 static void print_estimate(const gp_case *cs, const gp_pi_problem *pb, const gp_pi_opts *o,
@@ -301,9 +311,10 @@ int gp_cmd_pi(int argc, char **argv) {
     }
     gp_cli_checkpointer cp;
     gp_cli_checkpointer_init(&cp, CMD, ckpath, cs.text);
+    checkpoint_ctx cctx = {&cp, steady ? &sd : NULL};
     if (ckpath) {
         chk.snapshot = write_checkpoint;
-        chk.ctx = &cp;
+        chk.ctx = &cctx;
         long per_period = (long)llround(period / o.dt);
         chk.every = every ? every : (per_period >= 1 ? per_period : 1);
     }
@@ -387,7 +398,7 @@ int gp_cmd_pi(int argc, char **argv) {
                     f->t / period, f->mass, f->mean[0], f->mean[1], f->cov[0], f->cov[1], f->cov[2]);
         }
         if (steady)
-            gp_cli_steady_print(&sd, stderr);
+            gp_cli_steady_print(&sd, &r, stderr);
         gp_cli_print_reliability(stderr, &r, cs.model.type);
         fprintf(stderr, "  wrote %s\n", outpath);
     }

@@ -81,11 +81,11 @@ gp_status gp_cli_steady_prepare(void *ctx, gp_pi *pi, gp_error *err) {
     return GP_OK;
 }
 
-gp_status gp_cli_steady_record(const gp_cli_steady *s, gp_result *r, gp_error *err) {
+void gp_cli_steady_fill(const gp_cli_steady *s, gp_result_steady *o) {
+    memset(o, 0, sizeof *o);
     if (!s->ran)
-        return GP_OK;
+        return;
     const gp_steady_info *in = &s->info;
-    gp_result_steady *o = &r->steady;
     o->on = 1;
     o->lambda1 = in->n_lambda >= 1 ? in->lambda_re[0] : NAN;
     o->lambda2_re = in->n_lambda >= 2 ? in->lambda_re[1] : NAN;
@@ -100,6 +100,24 @@ gp_status gp_cli_steady_record(const gp_cli_steady *s, gp_result *r, gp_error *e
     o->escape_rate = in->escape_rate;
     o->mean_first_passage = in->mean_first_passage;
     o->mean_periods = in->mean_periods;
+}
+
+gp_status gp_cli_steady_record(const gp_cli_steady *s, gp_result *r, gp_error *err) {
+    if (!s->ran) { /* resumed: r->steady came with the checkpoint (gp_pi_run_prepared) */
+        const gp_result_steady *q = &r->steady;
+        if (!q->on || !(q->fell_back || q->period2 || !(q->residual <= s->opts.tol)))
+            return GP_OK;
+        char text[400];
+        snprintf(text, sizeof text,
+                 "steady state (found before the resume): %s; residual %.3g (target %.3g)",
+                 q->fell_back ? "found by stepping (fall-back)"
+                 : q->period2 ? "lambda_2 is close to -1 (a near period 2T)"
+                              : "the residual is above the target",
+                 q->residual, s->opts.tol);
+        return gp_result_add_warning(r, text, err);
+    }
+    gp_cli_steady_fill(s, &r->steady);
+    const gp_steady_info *in = &s->info;
     if (in->fell_back || in->period2 || !(in->residual <= s->opts.tol)) {
         char text[400];
         snprintf(text, sizeof text, "steady state: %s", in->message);
@@ -108,9 +126,41 @@ gp_status gp_cli_steady_record(const gp_cli_steady *s, gp_result *r, gp_error *e
     return GP_OK;
 }
 
-void gp_cli_steady_print(const gp_cli_steady *s, FILE *out) {
+/* The table of a resumed run, from what the checkpoint carried (r->steady). */
+static void print_carried(const gp_cli_steady *s, const gp_result_steady *q, FILE *out) {
+    double phase = fmod(s->t0, s->period);
+    fprintf(out, "  periodic steady state at the phase t0 mod T = %.6g (%.4gT), found before the "
+                 "resume%s (from the checkpoint):\n",
+            phase, phase / s->period, q->fell_back ? " by stepping (fall-back)" : "");
+    fprintf(out, "    lambda_1       %.12f\n", q->lambda1);
+    if (q->absorbing) {
+        fprintf(out, "    quasi-stationary: the survivors' settled density (absorbing region; "
+                     "shown scaled to mass 1)\n");
+        fprintf(out, "    survival       %.12f  per period once settled\n", q->survival_ratio);
+        if (q->survival_ratio > 0.0 && q->survival_ratio < 1.0)
+            fprintf(out, "    escape rate    %.6g per unit time; first passage mean time %.6g = "
+                         "%.6gT; %.6g periods\n",
+                    q->escape_rate, q->mean_first_passage, q->mean_first_passage / s->period,
+                    q->mean_periods);
+    }
+    if (isfinite(q->lambda2_re))
+        fprintf(out, "    |lambda_2|     %.6f  (lambda_2 = %.6g%+.6gi)\n",
+                hypot(q->lambda2_re, q->lambda2_im), q->lambda2_re, q->lambda2_im);
+    fprintf(out, "    gap            %.4g\n", q->gap);
+    fprintf(out, "    residual       %.3g  (target %.3g)\n", q->residual, s->opts.tol);
+    fprintf(out, "    applications   %ld of P\n", q->applications);
+    if (q->period2)
+        fprintf(out, "    period 2T      lambda_2 is close to -1: a near period doubling; the "
+                     "density shown is the T-periodic one\n");
+}
+
+void gp_cli_steady_print(const gp_cli_steady *s, const gp_result *r, FILE *out) {
     if (!s->ran) {
-        fprintf(out, "  steady state: resumed run (the starting density was computed before)\n");
+        if (r && r->steady.on)
+            print_carried(s, &r->steady, out);
+        else
+            fprintf(out, "  steady state: resumed run (the starting density was computed "
+                         "before; the checkpoint does not say what the solve found)\n");
         return;
     }
     const gp_steady_info *in = &s->info;

@@ -33,12 +33,19 @@ int gp_cli_steady_setup(gp_cli_steady *s, const gp_case *c, const gp_cli_sets *s
 /* The gp_pi_prepare_fn of the run: gp_pi_steady on its engine (ctx: the gp_cli_steady). */
 gp_status gp_cli_steady_prepare(void *ctx, gp_pi *pi, gp_error *err);
 
+/* What the solve found, as a result keeps it (*o zeroed, on = 0, if no solve was made): for
+ * the result and for the checkpoints of the run, so that a resumed run carries it too. */
+void gp_cli_steady_fill(const gp_cli_steady *s, gp_result_steady *o);
+
 /* Put what the solve found into the result (r->steady, and a warning line for a fall-back,
- * a near-period-2T response or a residual above the target). */
+ * a near-period-2T response or a residual above the target). A resumed run made no solve:
+ * r->steady is what the checkpoint carried (gp_pi_run_prepared), and the warning is made
+ * from it. */
 gp_status gp_cli_steady_record(const gp_cli_steady *s, gp_result *r, gp_error *err);
 
 /* The short table of the solve (to out): lambda_1, |lambda_2|, gap, residual, applications,
- * seconds, what stepping would need, and what a near-period-2T response means. */
-void gp_cli_steady_print(const gp_cli_steady *s, FILE *out);
+ * seconds, what stepping would need, and what a near-period-2T response means; for a
+ * resumed run the figures r->steady carried from the checkpoint (r may be NULL). */
+void gp_cli_steady_print(const gp_cli_steady *s, const gp_result *r, FILE *out);
 
 #endif

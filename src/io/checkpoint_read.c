@@ -313,6 +313,23 @@ static void read_pi(reader *rd, hid_t file, gp_pi_snapshot *s) {
     free(mx);
     free(mv);
     free(nat);
+    if (!rd->failed && g >= 0 && H5Aexists(g, "steady") > 0) { /* optional: steady.on 0 */
+        gp_result_steady *q = &r->steady;
+        q->on = (int)attr_i64(rd, g, "steady", 1, 1);
+        q->lambda1 = attr_f64(rd, g, "steady_lambda1");
+        q->lambda2_re = attr_f64(rd, g, "steady_lambda2_re");
+        q->lambda2_im = attr_f64(rd, g, "steady_lambda2_im");
+        q->gap = attr_f64(rd, g, "steady_gap");
+        q->residual = attr_f64(rd, g, "steady_residual");
+        q->applications = attr_i64(rd, g, "steady_applications", 0, LONG_MAX);
+        q->period2 = (int)attr_i64(rd, g, "steady_period2", 0, 1);
+        q->fell_back = (int)attr_i64(rd, g, "steady_fell_back", 0, 1);
+        q->absorbing = (int)attr_i64(rd, g, "steady_absorbing", 0, 1);
+        q->survival_ratio = attr_f64(rd, g, "qs_survival_ratio");
+        q->escape_rate = attr_f64(rd, g, "qs_escape_rate");
+        q->mean_first_passage = attr_f64(rd, g, "qs_mean_first_passage");
+        q->mean_periods = attr_f64(rd, g, "qs_mean_periods");
+    }
     char rel[512]; /* survival and the running period sum, when present (h5_reliability.h) */
     if (!rd->failed && g >= 0 && gp_h5_read_pi_reliability_state(g, r, s->steps, rel, sizeof rel))
         rfail(rd, GP_ERR_IO, "%s", rel);

@@ -213,6 +213,23 @@ static void write_pi(writer *w, hid_t file, const gp_pi_snapshot *s) {
     free(mx);
     free(mv);
     free(nat);
+    if (r->steady.on) { /* what the steady-state solve found (optional: absent, steady.on 0) */
+        const gp_result_steady *q = &r->steady;
+        attr_i64(w, g, "steady", 1);
+        attr_f64(w, g, "steady_lambda1", q->lambda1);
+        attr_f64(w, g, "steady_lambda2_re", q->lambda2_re);
+        attr_f64(w, g, "steady_lambda2_im", q->lambda2_im);
+        attr_f64(w, g, "steady_gap", q->gap);
+        attr_f64(w, g, "steady_residual", q->residual);
+        attr_i64(w, g, "steady_applications", q->applications);
+        attr_i64(w, g, "steady_period2", q->period2);
+        attr_i64(w, g, "steady_fell_back", q->fell_back);
+        attr_i64(w, g, "steady_absorbing", q->absorbing);
+        attr_f64(w, g, "qs_survival_ratio", q->survival_ratio);
+        attr_f64(w, g, "qs_escape_rate", q->escape_rate);
+        attr_f64(w, g, "qs_mean_first_passage", q->mean_first_passage);
+        attr_f64(w, g, "qs_mean_periods", q->mean_periods);
+    }
     char rel[512]; /* survival and the running period sum (h5_reliability.h) */
     if (!w->failed && g >= 0 && gp_h5_write_pi_reliability_state(g, r, s->steps, rel, sizeof rel))
         fail(w, GP_ERR_IO, "reliability state:", rel);
