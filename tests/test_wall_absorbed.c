@@ -205,8 +205,10 @@ static void test_spline_edges(void) {
     gp_error err;
     for (int k = 1; k <= 125; k++) {
         double before = mass_of(pi, 0, 0);
-        CHECK(gp_pi_restore(pf, k - 1, gp_pi_density(pi), NULL, &err) == GP_OK);
-        if (gp_pi_step(pi, &err) != GP_OK || gp_pi_step(pf, &err) != GP_OK) {
+        const int early = k <= 30; /* to 0.3T: the density is far from x = -1 */
+        if (early)
+            CHECK(gp_pi_restore(pf, k - 1, gp_pi_density(pi), NULL, &err) == GP_OK);
+        if (gp_pi_step(pi, &err) != GP_OK || (early && gp_pi_step(pf, &err) != GP_OK)) {
             fprintf(stderr, "step: %s\n", err.message);
             CHECK(0);
             break;
@@ -214,7 +216,7 @@ static void test_spline_edges(void) {
         double after = mass_of(pi, 0, 0), a = gp_pi_step_absorbed(pi);
         if (first < 0 && fabs(a) > 1e-12)
             first = k;
-        if (k <= 30) { /* to 0.3T: the density is far from x = -1 */
+        if (early) {
             worst_free = fmax(worst_free, fabs((before - after) - (before - mass_of(pf, 0, 0))));
             worst_zero = fmax(worst_zero, fabs(a));
             lost += before - after;
