@@ -10,20 +10,11 @@
 #include <string.h>
 
 #include "gearpi/pi.h"
+#include "reference_cases.h"
 
-/* C3a's model and noise (D = 2 pi S0), box and initial Gaussian on cx x cv cells. */
+/* C3a's PI problem (reference_cases.h: Omega = 0.85, S0 = 0.0009) on cx x cv cells. */
 static inline gp_pi_problem c3a_problem(int cx, int cv) {
-    gp_pi_problem pb;
-    memset(&pb, 0, sizeof pb);
-    pb.model.type = GP_MODEL_PIECEWISE;
-    pb.model.alpha = 0.1, pb.model.f0 = 0.4, pb.model.f1 = 0.1, pb.model.omega = 0.85;
-    pb.model.kappa1 = 1.2, pb.model.kappa2 = 0.8, pb.model.duty = 0.5;
-    pb.D = 6.28318530717958647692 * 0.0009;
-    pb.x_lo = -1.8, pb.x_hi = 3.2, pb.v_lo = -1.8, pb.v_hi = 1.8;
-    pb.cells_x = cx, pb.cells_v = cv;
-    pb.points = 2;
-    pb.mean_x = 1.1, pb.mean_v = 0.0, pb.var_x = 0.04, pb.var_v = 0.04;
-    return pb;
+    return gp_test_c3_problem(0.85, 0.0009, cx, cv);
 }
 
 /* Step pi period by period (M steps) until ||P p - lambda p||_1 / ||p||_1 <= tol (lambda

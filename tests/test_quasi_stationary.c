@@ -55,29 +55,12 @@
 #define FIT_FROM 15    /* periods */
 #define FIT_TO 35
 
-static gp_model model(void) {
-    gp_model m;
-    memset(&m, 0, sizeof m);
-    m.type = GP_MODEL_PIECEWISE;
-    m.alpha = 0.1, m.f0 = 0.4, m.f1 = 0.1, m.omega = 0.85;
-    m.kappa1 = 1.2, m.kappa2 = 0.8, m.duty = 0.5;
-    return m;
-}
+static gp_model model(void) { return gp_test_c3_model(0.85); } /* C3a's */
 
 static const double S0 = 0.004;
 static const gp_absorb back = {1, 1, -1.0}; /* x < -1 */
 
-static gp_pi_problem problem(int cx, int cv) {
-    gp_pi_problem pb;
-    memset(&pb, 0, sizeof pb);
-    pb.model = model();
-    pb.D = TWO_PI * S0;
-    pb.x_lo = -1.8, pb.x_hi = 3.2, pb.v_lo = -1.8, pb.v_hi = 1.8;
-    pb.cells_x = cx, pb.cells_v = cv;
-    pb.points = 2;
-    pb.mean_x = 1.1, pb.mean_v = 0.0, pb.var_x = 0.04, pb.var_v = 0.04;
-    return pb;
-}
+static gp_pi_problem problem(int cx, int cv) { return gp_test_c3_problem(0.85, S0, cx, cv); }
 
 static gp_pi_opts pi_opts(void) {
     gp_pi_opts o;
