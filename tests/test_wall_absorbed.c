@@ -313,7 +313,10 @@ static void test_mc_agreement(void) {
         old_out = fmax(old_out, fabs(Ffo[k] - cum) / tol);
     }
     printf("  largest |MC - PI| / tolerance %.2f; the old rule's %.2f\n", worst, old_out);
-    CHECK(old_out > 1.0); /* the case shows the old accounting's error */
+    /* the case shows the old accounting's error: it rests on the spline's mass change at
+     * s = 0.5 (not its absorption); should the scheme come to conserve mass there, choose
+     * another case for this check rather than drop it */
+    CHECK(old_out > 1.0);
     gp_result_free(&r);
 }
 
