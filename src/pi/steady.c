@@ -623,7 +623,7 @@ gp_status gp_pi_steady(gp_pi *pi, const gp_steady_opts *o, gp_steady_info *info,
         if (st == GP_OK && o->anderson_depth == 0) {
             st = gp_error_set(err, GP_ERR_UNSUPPORTED,
                               "steady state: Arnoldi alone (anderson_depth 0, steady_method = "
-                              "arnoldi) needs linear steps, which this scheme has not (%s): "
+                              "arnoldi) needs linear steps, which this scheme lacks (%s): "
                               "the Anderson acceleration (the default) iterates its own steps",
                               why.message);
             goto done;
