@@ -237,6 +237,16 @@ static void test_exit(void) {
 
 /* ---- the piecewise flow: closed form against Dormand–Prince -------------------------------- */
 
+/* The flow options compared: the default (closed form) and Dormand–Prince at rtol 1e-12,
+ * atol 1e-14 (the reference). */
+static void closed_and_dopri(gp_flow_opts *closed, gp_flow_opts *dopri) {
+    gp_flow_opts_default(closed);
+    *dopri = *closed;
+    dopri->method = GP_FLOW_DOPRI5;
+    dopri->rtol = 1e-12;
+    dopri->atol = 1e-14;
+}
+
 static void test_against_dopri(void) {
     const gp_model models[3] = {
         gp_test_piecewise_model(0.1, 0.4, 0.1, 0.85, 1.2, 0.8, 0.5), /* C3a */
@@ -244,11 +254,7 @@ static void test_against_dopri(void) {
         gp_test_piecewise_model(0.3, 0.2, 0.6, 1.7, 2.0, 0.0, 0.3),  /* zero stiffness phase, duty 0.3 */
     };
     gp_flow_opts closed, dopri;
-    gp_flow_opts_default(&closed);
-    dopri = closed;
-    dopri.method = GP_FLOW_DOPRI5;
-    dopri.rtol = 1e-12;
-    dopri.atol = 1e-14;
+    closed_and_dopri(&closed, &dopri);
     int n = 0, with_crossings = 0, equal_records = 0, mismatches = 0;
     long crossings = 0, switches = 0, steps_closed = 0, steps_dopri = 0;
     double worst = 0.0, worst_contact = 0.0;
@@ -385,11 +391,7 @@ static void test_rattle_vs_dopri(void) {
     models[1] = (gp_model){.type = GP_MODEL_RATTLE, .omega = 1.0, .alpha = 0.1, .f0 = 0.4,
                            .f1 = 0.2, .restitution = 0.5};
     gp_flow_opts closed, dopri;
-    gp_flow_opts_default(&closed);
-    dopri = closed;
-    dopri.method = GP_FLOW_DOPRI5;
-    dopri.rtol = 1e-12;
-    dopri.atol = 1e-14;
+    closed_and_dopri(&closed, &dopri);
     closed.atol = 1e-14; /* the same sticking thresholds */
     int n = 0, refused = 0, same_status = 0, impacts = 0, sticks = 0, chatter_diff = 0;
     double worst = 0.0;
