@@ -36,6 +36,7 @@
 #include "gearpi/pi.h"
 #include "pi/spline_impl.h"
 #include "reference_cases.h"
+#include "spline_product.h"
 #include "testutil.h"
 
 static const double pi = 3.14159265358979323846;
@@ -102,16 +103,6 @@ static double cells_integral(const exact_rule *r, const cells *R, const double *
     return sum;
 }
 
-/* out = op c: the step's node values without clipping. */
-static void apply_op(const gp_spline_op *op, const double *c, int n, double *out) {
-    for (int i = 0; i < n; i++) {
-        double sum = 0.0;
-        for (long e = op->row_ptr[i]; e < op->row_ptr[i + 1]; e++)
-            sum += op->val[e] * c[op->col[e]];
-        out[i] = sum;
-    }
-}
-
 /* C3b's spline on 100 x 72 cells, with the absorbing region x < -1 if `absorb`. */
 static gp_spline *c3b(int absorb) {
     gp_model m = gp_test_c3_model(0.75);
@@ -154,7 +145,7 @@ int main(void) {
     gp_spline_op op;
     CHECK(gp_spline_op_build(s, n0 * dt, dt, &op, &err) == GP_OK);
     const double *c = gp_spline_coefficients(s, p, work);
-    apply_op(&op, c, n, pn);
+    gp_test_spline_product(&op, c, n, pn);
     r->s = s;
     r->c = c;
     r->t0 = n0 * dt;
@@ -200,7 +191,7 @@ int main(void) {
     if (sa) {
         gp_spline_op opa;
         CHECK(gp_spline_op_build(sa, n0 * dt, dt, &opa, &err) == GP_OK);
-        apply_op(&opa, c, n, pn);
+        gp_test_spline_product(&opa, c, n, pn);
         gp_spline_op_free(&opa);
         double rows_a = cells_integral(r, &R, gp_spline_coefficients(sa, pn, work2));
         printf("the same step, x < -1 absorbing: rows %+.3e (backward points of R in the "

@@ -28,6 +28,7 @@
 #include "gearpi/grid.h"
 #include "pi/spline_impl.h"
 #include "reference_cases.h"
+#include "spline_product.h"
 #include "testutil.h"
 
 static const double pi = 3.14159265358979323846;
@@ -115,12 +116,7 @@ static void end_cell_rows(int cells_v) {
     gp_spline_op op;
     CHECK(gp_spline_op_build(s, t0, dt, &op, &err) == GP_OK);
     const double *c = gp_spline_coefficients(s, p, work);
-    for (int i = 0; i < n; i++) {
-        double sum = 0.0;
-        for (long e = op.row_ptr[i]; e < op.row_ptr[i + 1]; e++)
-            sum += op.val[e] * c[op.col[e]];
-        pg[i] = sum;
-    }
+    gp_test_spline_product(&op, c, n, pg);
     const double *cg = gp_spline_coefficients(s, pg, work2);
     enum { NU = 200, PIECES = 8, NG = 8 };
     double zq[NU], gx[NG], gw[NG], g4x[4], g4w[4];
