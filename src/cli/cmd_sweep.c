@@ -155,12 +155,19 @@ static void put_value(double v) {
         printf(",%.17g", v);
 }
 
-static int print_table(const char *path, int no_cost) {
-    gp_sweep_data d;
+/* Read the sweep file path into d; on failure print "gearpi WHO: message" and return 1. */
+static int read_sweep(const char *who, const char *path, gp_sweep_data *d) {
     gp_error err;
     gp_error_clear(&err);
-    if (gp_sweep_read_h5(path, &d, &err) != GP_OK)
-        return gp_cli_fail(CMD, &err);
+    if (gp_sweep_read_h5(path, d, &err) != GP_OK)
+        return gp_cli_fail(who, &err);
+    return 0;
+}
+
+static int print_table(const char *path, int no_cost) {
+    gp_sweep_data d;
+    if (read_sweep(CMD, path, &d))
+        return 1;
     const gp_sweep_spec *s = &d.spec;
     printf("index,%s", s->param[0]);
     if (s->n_params > 1)
@@ -191,10 +198,8 @@ static int print_table(const char *path, int no_cost) {
 
 static int print_branches(const char *path) {
     gp_sweep_data d;
-    gp_error err;
-    gp_error_clear(&err);
-    if (gp_sweep_read_h5(path, &d, &err) != GP_OK)
-        return gp_cli_fail(CMD, &err);
+    if (read_sweep(CMD, path, &d))
+        return 1;
     const gp_sweep_spec *s = &d.spec;
     const int n1 = s->n_values[0], B = GP_SWEEP_MAX_BRANCHES, C = GP_SWEEP_DET_COUNT;
     printf("direction,row,%s", s->param[0]);
