@@ -84,7 +84,7 @@ int main(void) {
     gp_steady_opts so;
     gp_steady_opts_default(&so);
     so.anderson_depth = 0;
-    CHECK(gp_pi_apply_period(pi, p0, y, work, &err) != GP_OK);
+    CHECK(gp_pi_apply_period(pi, p0, y, work, &err) == GP_ERR_UNSUPPORTED);
     gp_error_clear(&err);
     CHECK(gp_pi_steady(pi, &so, NULL, &err) == GP_ERR_UNSUPPORTED);
     CHECK(strstr(err.message, "tail is not linear") != NULL);

@@ -56,7 +56,8 @@ typedef struct gp_pi_method {
                                double *p_out, double *absorbed, gp_error *err);
     /* Optional (NULL: apply is linear): p_out = W p_in without the method's nonlinear
      * corrections (the spline scheme's clipping of negative values), for the eigenvector
-     * of the one-period operator (steady.h). */
+     * of the one-period operator (steady.h). GP_ERR_UNSUPPORTED when the phase's step
+     * has no linear form (the steady solve then iterates the method's own steps). */
     gp_status (*apply_linear)(const void *state, const void *phase, const double *p_in,
                               double *p_out, gp_error *err);
     /* The method's interpolant of p at (x, v); 0 outside the box. */

@@ -272,7 +272,7 @@ static gp_status m_apply_linear(const void *state, const void *phase, const doub
     const method_state *ms = state;
     const gp_spline_op *op = phase;
     if (op->tail_ptr)
-        return gp_error_set(err, GP_ERR_INVALID,
+        return gp_error_set(err, GP_ERR_UNSUPPORTED,
                             "spline scheme: the continued outside tail is not linear");
     double *work = malloc((size_t)gp_spline_work_size(ms->s) * sizeof *work);
     if (!work)

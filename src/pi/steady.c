@@ -618,7 +618,7 @@ gp_status gp_pi_steady(gp_pi *pi, const gp_steady_opts *o, gp_steady_info *info,
     gp_error why;
     gp_error_clear(&why);
     st = gp_steady_measured_period(&s, p, 1.0, y, 1, &m, &why);
-    if (st == GP_ERR_INVALID || st == GP_ERR_UNSUPPORTED) {
+    if (st == GP_ERR_UNSUPPORTED) {
         st = gp_steady_measured_period(&s, p, 1.0, y, 0, &m, err);
         if (st == GP_OK && o->anderson_depth == 0) {
             st = gp_error_set(err, GP_ERR_UNSUPPORTED,
