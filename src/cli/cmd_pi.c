@@ -4,14 +4,12 @@
  * (--dry-run prints the estimate and stops), writes checkpoints (--checkpoint, and on
  * SIGINT/SIGTERM) and continues from them (--resume), shows a progress line on a
  * terminal, prints the run's warnings and a summary. */
-#include <errno.h>
 #include <getopt.h>
 #include <math.h>
 #include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <unistd.h>
 
 #include "cli/checkpointer.h"
 #include "cli/cli.h"
@@ -222,19 +220,13 @@ int gp_cmd_pi(int argc, char **argv) {
                 return 2;
             break;
         case OPT_THREADS:
-        case OPT_EVERY: {
-            char *e;
-            errno = 0;
-            long v = strtol(optarg, &e, 10);
-            long hi = c == OPT_THREADS ? 1024 : 1000000000L;
-            if (e == optarg || *e || errno || v < 1 || v > hi) {
-                fprintf(stderr, "gearpi " CMD ": --%s %s: need a whole number 1..%ld\n",
-                        c == OPT_THREADS ? "threads" : "checkpoint-every", optarg, hi);
+            if (gp_cli_parse_whole(CMD, "threads", optarg, 1, 1024, &threads))
                 return 2;
-            }
-            *(c == OPT_THREADS ? &threads : &every) = v;
             break;
-        }
+        case OPT_EVERY:
+            if (gp_cli_parse_whole(CMD, "checkpoint-every", optarg, 1, 1000000000L, &every))
+                return 2;
+            break;
         case OPT_CKPT: ckpath = optarg; break;
         case OPT_RESUME: resume = optarg; break;
         case OPT_MAXMEM:
@@ -246,8 +238,7 @@ int gp_cmd_pi(int argc, char **argv) {
             break;
         case OPT_DRY: dry = 1; break;
         case OPT_STEADY: steady = 1; break;
-        case 'h': usage(stdout); return 0;
-        default: usage(stderr); return 2;
+        default: return gp_cli_usage_exit(c, usage);
         }
     }
     if (optind != argc - 1 || (!outpath && !dry)) {
@@ -346,26 +337,13 @@ int gp_cmd_pi(int argc, char **argv) {
         gp_case_free(&cs);
         return gp_cli_fail(CMD, &err);
     }
-    snprintf(r.noise_given, sizeof r.noise_given, "%s",
-             cs.noise.given == GP_NOISE_GIVEN_S0 ? "S0" : "D");
-    r.noise_given_value = cs.noise.given_value;
     snprintf(r.version, sizeof r.version, "%s", GP_VERSION);
-    r.case_text = cs.text ? strdup(cs.text) : NULL;
-    if (cs.text && !r.case_text) {
-        gp_error_set(&err, GP_ERR_NOMEM, "out of memory");
+    int written = gp_cli_write_result(CMD, &r, &cs, outpath, ckpath);
+    if (written) {
         gp_result_free(&r);
         gp_case_free(&cs);
-        return gp_cli_fail(CMD, &err);
+        return written;
     }
-    st = gp_result_write_h5(&r, outpath, &err);
-    if (st != GP_OK) {
-        gp_result_free(&r);
-        gp_case_free(&cs);
-        return gp_cli_fail(CMD, &err);
-    }
-    if (ckpath && access(ckpath, F_OK) == 0 && unlink(ckpath) != 0)
-        fprintf(stderr, "gearpi " CMD ": warning: cannot remove the checkpoint %s: %s\n", ckpath,
-                strerror(errno));
     for (const char *w = r.warnings; w && *w;) {
         size_t len = strcspn(w, "\n");
         fprintf(stderr, "gearpi " CMD ": warning: %.*s\n", (int)len, w);
