@@ -16,15 +16,10 @@
 set -u
 : "${GEARPI:?}" "${GP_BUILD_DIR:?}" "${GP_SOURCE_DIR:?}"
 SAMPLE="$GP_BUILD_DIR/test_h5_sample"
-tmp=$(mktemp -d "$GP_BUILD_DIR/cli_plot.XXXXXX")
-trap 'rm -rf "$tmp"' EXIT
-fails=0
-checks=0
-ok() { checks=$((checks + 1)); }
-bad() { checks=$((checks + 1)); fails=$((fails + 1)); echo "FAIL: $*" >&2; }
-expect() { if [ "$1" = "$2" ]; then ok; else bad "$3: got '$1', expected '$2'"; fi; }
-# awk condition over nothing: exit status 0 if true
-holds() { awk "BEGIN { exit !($1) }"; }
+. "$(dirname "$0")/shell_common.sh"
+gp_scratch "$GP_BUILD_DIR/cli_plot.XXXXXX"
+tmp=$work
+holds() { awk_true "$1"; } # awk condition over nothing: exit status 0 if true
 
 "${CC:-cc}" -std=c11 -O2 -Wall -Wextra -Werror -o "$tmp/png_check" "$GP_SOURCE_DIR/tests/png_check.c" -lz \
   || { echo "cannot build png_check" >&2; exit 1; }

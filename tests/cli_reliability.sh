@@ -10,14 +10,9 @@
 # step's share against the split-scheme oracle), so 1% is the tolerance here.
 set -u
 : "${GEARPI:?}" "${GP_BUILD_DIR:?}" "${GP_SOURCE_DIR:?}"
-tmp=$(mktemp -d "$GP_BUILD_DIR/cli_reliability.XXXXXX")
-trap 'rm -rf "$tmp"' EXIT
-fails=0
-checks=0
-ok() { checks=$((checks + 1)); }
-bad() { checks=$((checks + 1)); fails=$((fails + 1)); echo "FAIL: $*" >&2; }
-expect() { if [ "$1" = "$2" ]; then ok; else bad "$3: got '$1', expected '$2'"; fi; }
-awk_true() { awk "BEGIN { exit !($1) }"; }
+. "$(dirname "$0")/shell_common.sh"
+gp_scratch "$GP_BUILD_DIR/cli_reliability.XXXXXX"
+tmp=$work
 
 cat > "$tmp/osc.ini" <<'EOF'
 ; linear oscillator at its stationary density (cli_reliability.sh)
