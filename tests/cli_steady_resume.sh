@@ -9,12 +9,9 @@
 # The attributes are read by tests/steady_attrs.c (HDF5 C API), built here.
 set -u
 : "${GEARPI:?}" "${GP_SOURCE_DIR:?}" "${GP_BUILD_DIR:?}"
-tmp=$(mktemp -d "$GP_BUILD_DIR/cli_steady_resume.XXXXXX")
-trap 'rm -rf "$tmp"' EXIT
-fails=0
-checks=0
-ok() { checks=$((checks + 1)); }
-bad() { checks=$((checks + 1)); fails=$((fails + 1)); echo "FAIL: $*" >&2; }
+. "$(dirname "$0")/shell_common.sh"
+gp_scratch "$GP_BUILD_DIR/cli_steady_resume.XXXXXX"
+tmp=$work
 CASE="$GP_SOURCE_DIR/examples/c4-first-impact.ini"
 
 # shellcheck disable=SC2046
@@ -85,6 +82,26 @@ for word in lambda_1 survival residual applications; do
   b=$(awk -v w="$word" '$1 == w { print $2; exit }' "$tmp/resume.err")
   [ -n "$a" ] && [ "$a" = "$b" ] && ok || bad "$word: $a in the reference, $b after the resume"
 done
+
+# ---- a fall-back (gap_min = 1): the result's warning is the same after a resume --------
+rc=finished
+for periods in 20 80 320; do
+  FB=(--set grid.x=-1,1,20 --set grid.v=-1.5,1.5,30 --set "time.end=${periods}T"
+      --set "time.output=T,${periods}T" --set pi.steady_gap_min=1 --steady --threads 2)
+  rm -f "$tmp/f.ckpt" "$tmp/f.h5"
+  rc=$(interrupt "$tmp/f.ckpt" "$GEARPI" pi "$CASE" -o "$tmp/f.h5" "${FB[@]}" -q \
+    --checkpoint "$tmp/f.ckpt" --checkpoint-every 1 2>"$tmp/fint.err")
+  [ "$rc" = 0 ] || break
+done
+[ "$rc" = 130 ] && ok || bad "fall-back run stopped by SIGINT: exit $rc: $(cat "$tmp/fint.err")"
+"$GEARPI" pi "$CASE" -o "$tmp/f.h5" "${FB[@]}" --resume "$tmp/f.ckpt" -q 2>"$tmp/fresume.err" &&
+  ok || bad "fall-back resume failed: $(cat "$tmp/fresume.err")"
+"$GEARPI" pi "$CASE" -o "$tmp/ffull.h5" "${FB[@]}" -q 2>"$tmp/ffull.err" && ok ||
+  bad "fall-back reference run: $(cat "$tmp/ffull.err")"
+wa=$(grep "warning: steady" "$tmp/ffull.err")
+wb=$(grep "warning: steady" "$tmp/fresume.err")
+[ -n "$wa" ] && ok || bad "no steady-state warning for a fall-back: $(cat "$tmp/ffull.err")"
+[ "$wa" = "$wb" ] && ok || bad "the warnings differ after the resume: '$wa' against '$wb'"
 
 # ---- a checkpoint without the steady figures (a run without --steady) ------------------
 rc=finished

@@ -102,27 +102,29 @@ void gp_cli_steady_fill(const gp_cli_steady *s, gp_result_steady *o) {
     o->mean_periods = in->mean_periods;
 }
 
+/* The result's warning about a steady state that is not what was asked (a fall-back, a
+ * near period 2T, a residual above the target), from what the result records, so that a
+ * resumed run writes the same text as one never stopped; 0 if none is due. The table gives
+ * the solve's own account (its note). */
+static int steady_warning(const gp_result_steady *q, double tol, char *text, size_t size) {
+    if (!q->on || !(q->fell_back || q->period2 || !(q->residual <= tol)))
+        return 0;
+    snprintf(text, size, "steady state: %s; residual %.3g (target %.3g)",
+             q->fell_back ? "found by stepping (fall-back: the gap is too small or the solve "
+                            "did not converge)"
+             : q->period2 ? "lambda_2 is close to -1 (a near period 2T)"
+                          : "the residual is above the target",
+             q->residual, tol);
+    return 1;
+}
+
 gp_status gp_cli_steady_record(const gp_cli_steady *s, gp_result *r, gp_error *err) {
-    if (!s->ran) { /* resumed: r->steady came with the checkpoint (gp_pi_run_prepared) */
-        const gp_result_steady *q = &r->steady;
-        if (!q->on || !(q->fell_back || q->period2 || !(q->residual <= s->opts.tol)))
-            return GP_OK;
-        char text[400];
-        snprintf(text, sizeof text,
-                 "steady state (found before the resume): %s; residual %.3g (target %.3g)",
-                 q->fell_back ? "found by stepping (fall-back)"
-                 : q->period2 ? "lambda_2 is close to -1 (a near period 2T)"
-                              : "the residual is above the target",
-                 q->residual, s->opts.tol);
+    if (s->ran)
+        gp_cli_steady_fill(s, &r->steady);
+    /* else resumed: r->steady came with the checkpoint (gp_pi_run_prepared) */
+    char text[400];
+    if (steady_warning(&r->steady, s->opts.tol, text, sizeof text))
         return gp_result_add_warning(r, text, err);
-    }
-    gp_cli_steady_fill(s, &r->steady);
-    const gp_steady_info *in = &s->info;
-    if (in->fell_back || in->period2 || !(in->residual <= s->opts.tol)) {
-        char text[400];
-        snprintf(text, sizeof text, "steady state: %s", in->message);
-        return gp_result_add_warning(r, text, err);
-    }
     return GP_OK;
 }
 
@@ -132,7 +134,8 @@ static void print_carried(const gp_cli_steady *s, const gp_result_steady *q, FIL
     fprintf(out, "  periodic steady state at the phase t0 mod T = %.6g (%.4gT), found before the "
                  "resume%s (from the checkpoint):\n",
             phase, phase / s->period, q->fell_back ? " by stepping (fall-back)" : "");
-    fprintf(out, "    lambda_1       %.12f\n", q->lambda1);
+    if (isfinite(q->lambda1))
+        fprintf(out, "    lambda_1       %.12f\n", q->lambda1);
     if (q->absorbing) {
         fprintf(out, "    quasi-stationary: the survivors' settled density (absorbing region; "
                      "shown scaled to mass 1)\n");
@@ -146,7 +149,8 @@ static void print_carried(const gp_cli_steady *s, const gp_result_steady *q, FIL
     if (isfinite(q->lambda2_re))
         fprintf(out, "    |lambda_2|     %.6f  (lambda_2 = %.6g%+.6gi)\n",
                 hypot(q->lambda2_re, q->lambda2_im), q->lambda2_re, q->lambda2_im);
-    fprintf(out, "    gap            %.4g\n", q->gap);
+    if (isfinite(q->gap))
+        fprintf(out, "    gap            %.4g\n", q->gap);
     fprintf(out, "    residual       %.3g  (target %.3g)\n", q->residual, s->opts.tol);
     fprintf(out, "    applications   %ld of P\n", q->applications);
     if (q->period2)
