@@ -97,6 +97,8 @@ static int pi_survival(const char *scheme, const gp_absorb *a, int cx, int cv, d
     if (a->active)
         printf("  %s %d x %d at T/%d: other losses (start - survival - absorbed) at most %+.2g\n",
                scheme, cx, cv, steps, worst);
+    if (a->active && strcmp(scheme, "degenerate") == 0) /* it loses only through the edges */
+        CHECK(fabs(worst) <= 1e-12);
     gp_result_free(&r);
     return ok;
 }

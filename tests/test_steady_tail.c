@@ -139,6 +139,9 @@ int main(void) {
     CHECK(strstr(ib.message, "fell back to stepping") != NULL);
     CHECK(ib.residual <= 1e-10);
     CHECK(res_b <= 1e-10);
+    /* a fall-back reports lambda_1 as the mass ratio of its last stepped period */
+    CHECK(ib.n_lambda >= 1);
+    CHECK_CLOSE(ib.lambda_re[0], ratio, 1e-9);
     CHECK(db <= bound);
 
     free(p0);

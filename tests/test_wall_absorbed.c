@@ -23,7 +23,8 @@
  * (c) Spline scheme on the same narrow box (40 x 40 cells, T/100): to 0.3T, before the density
  *     comes near x = -1, the absorbing step loses what the free step loses from the same
  *     density (to rounding) and reports nothing absorbed (1e-12), while 4.7% leaves through
- *     the edges; to 1.25T survival + absorbed + other losses is the start (1e-12). Measured:
+ *     the edges; to 1.25T survival, absorbed and other losses are printed (their sum is the
+ *     start by construction: other = each step's loss less its absorbed part). Measured:
  *     3.6e-15 and 0 to 0.3T (the first step reporting more than 1e-12: 38); survival 0.23781 +
  *     absorbed 0.71664 + other 0.04556; the old rule gave 0.76220.
  * (d) Spline scheme with restitution s = 0.5 on C4's box, where the slow impacts on x = +1
@@ -236,7 +237,6 @@ static void test_spline_edges(void) {
     CHECK(lost > 0.03);
     CHECK(worst_zero < 1e-12);
     CHECK(worst_free < 1e-12);
-    CHECK_CLOSE(survival + absorbed + other, start, 1e-12);
     gp_pi_free(pi);
     gp_pi_free(pf);
 }

@@ -123,8 +123,9 @@ const double *gp_pi_density(const gp_pi *pi);
  * the first step, after gp_pi_restore and without an absorbing region. */
 double gp_pi_step_absorbed(const gp_pi *pi);
 
-/* Replace the current density (n = gp_pi_n_points values, copied). GP_ERR_INVALID, naming
- * the point, for a value that is not finite. */
+/* Replace the current density (n = gp_pi_n_points values, copied); what the last step
+ * absorbed is forgotten (gp_pi_step_absorbed and the next gp_pi_absorb count from here).
+ * GP_ERR_INVALID, naming the point, for a value that is not finite. */
 gp_status gp_pi_set_density(gp_pi *pi, const double *p, gp_error *err);
 
 /* Continue a run: set the step count to steps (time t0 + steps dt), the density to p
@@ -179,9 +180,11 @@ typedef struct gp_pi_snapshot {
     double *density;   /* result.n_native values after those steps */
     gp_result result;  /* what the run has produced so far: native points, the frames of the
                           output times passed (result.n_frames of them) and the mass history
-                          (steps + 1 entries); display grid as the run's. result.steady: 0
-                          from gp_pi_run (the caller may fill it: gearpi pi --steady); a run
-                          resumed from the snapshot copies it into its result */
+                          (steps + 1 entries); display grid as the run's. result.steady: what
+                          the run's result carries (0 from gp_pi_run, unless the run was
+                          itself resumed from a snapshot that had it; the caller may fill it:
+                          gearpi pi --steady); a run resumed from the snapshot copies it into
+                          its result */
     gp_pi_stats stats; /* the engine's statistics (gp_pi_restore takes the losses from it) */
 } gp_pi_snapshot;
 

@@ -354,6 +354,8 @@ gp_status gp_pi_set_density(gp_pi *pi, const double *p, gp_error *err) {
                                 "path integration: density value %d (x = %.10g, v = %.10g) is %g",
                                 i, pi->pts.x[i], pi->pts.v[i], p[i]);
     memcpy(pi->p, p, (size_t)pi->pts.n * sizeof *p);
+    pi->pending = 0.0; /* no step has absorbed anything of this density yet */
+    pi->step_absorbed = 0.0;
     return GP_OK;
 }
 

@@ -142,14 +142,15 @@ static gp_status src_plan(void *state, double t0, double dt, void **phase, gp_pi
         free(absorbed);
         return st;
     }
-    /* loss_j from the continued-pattern total; where a scheme gives none, from the mass in box */
+    /* loss_j from the continued-pattern total; where a scheme gives none, from the mass in
+     * box, less the fraction absorbed at a wall (that is not a truncation loss) */
     gp_op_column_mass(op, g->w, loss);
     double worst = 0.0;
     long n_normalized = 0;
     for (int j = 0; j < g->n; j++) {
         double tot = op->col_total[j];
         int known = isfinite(tot);
-        double kept = known ? tot : loss[j];
+        double kept = known ? tot : loss[j] + (absorbed ? absorbed[j] : 0.0);
         loss[j] = 1.0 - kept;
         if (fabs(loss[j]) > worst)
             worst = fabs(loss[j]);

@@ -183,8 +183,9 @@ static void continue_survivors(const gp_spline *s, const double *p_in, double *q
  * e_k carries the node quadrature of the thin strip of just-impacted states (a cell wide or
  * less), which is O(1) wrong: on C4 (40 x 60, T/100, first impact on -1) the absorbed pairs'
  * own form sum_k a_k c_k gives 0.559 by 2.5T where the step losses give 0.830 and Monte
- * Carlo 0.834 +- 0.002, and the rest, 0.27, shows in e_k next to the wall. Next to the wall
- * every loss is counted as absorbed (a corner of the velocity edges, a drop on that wall,
+ * Carlo 0.834 +- 0.002, and the rest, 0.27, shows in e_k next to the wall. (That exclusion
+ * only where the box ends on the wall: a box edge inside the gap is an ordinary edge, and
+ * its losses are not absorbed.) Next to the wall every loss is counted as absorbed (a corner of the velocity edges, a drop on that wall,
  * which needs an impact there). Survival + absorbed + other losses is the start mass. The
  * absorbed probability goes to *absorbed (the engine's count, apply_counted), or with
  * absorbed NULL (apply) onto the region's nodes, spread evenly, for a caller that empties
@@ -213,7 +214,9 @@ static gp_status step(const void *state, const void *phase, const double *p_in, 
         double sign = s->opts.absorb.below ? -1.0 : 1.0;
         double width = s->box.x_hi - s->box.x_lo, tol = 1e-9 * (width > 0.0 ? width : 1.0);
         int near_lo = -1, near_hi = s->mx; /* wall: the coefficients next to it (above) */
-        if (gp_absorb_wall(&s->opts.absorb, &s->model)) {
+        int wall = gp_absorb_wall(&s->opts.absorb, &s->model);
+        double edge_x = s->opts.absorb.below ? s->box.x_lo : s->box.x_hi;
+        if (wall && fabs(fabs(edge_x) - 1.0) < GP_SPLINE_ON_WALL) { /* the box ends at the wall */
             double vmax = fmax(fabs(s->box.v_lo), fabs(s->box.v_hi));
             int reach = s->kx + 1 + (int)ceil(vmax * op->dt / s->bx.h);
             if (s->opts.absorb.below)

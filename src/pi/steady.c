@@ -619,8 +619,7 @@ gp_status gp_pi_steady(gp_pi *pi, const gp_steady_opts *o, gp_steady_info *info,
     gp_error_clear(&why);
     st = gp_steady_measured_period(&s, p, 1.0, y, 1, &m, &why);
     if (st == GP_ERR_UNSUPPORTED) {
-        st = gp_steady_measured_period(&s, p, 1.0, y, 0, &m, err);
-        if (st == GP_OK && o->anderson_depth == 0) {
+        if (o->anderson_depth == 0) {
             st = gp_error_set(err, GP_ERR_UNSUPPORTED,
                               "steady state: Arnoldi alone (anderson_depth 0, steady_method = "
                               "arnoldi) needs linear steps, which this scheme lacks (%s): "
@@ -628,6 +627,7 @@ gp_status gp_pi_steady(gp_pi *pi, const gp_steady_opts *o, gp_steady_info *info,
                               why.message);
             goto done;
         }
+        st = gp_steady_measured_period(&s, p, 1.0, y, 0, &m, err);
         s.no_linear = st == GP_OK;
         if (s.no_linear)
             say(info, "the steps have no linear form: the start by the scheme's own steps, no "
