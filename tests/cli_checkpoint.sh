@@ -10,26 +10,10 @@
 # missing --resume file.
 set -u
 : "${GEARPI:?}" "${GP_SOURCE_DIR:?}" "${GP_BUILD_DIR:?}"
-tmp=$(mktemp -d "$GP_BUILD_DIR/cli_checkpoint.XXXXXX")
-trap 'rm -rf "$tmp"' EXIT
-fails=0
-checks=0
-ok() { checks=$((checks + 1)); }
-bad() { checks=$((checks + 1)); fails=$((fails + 1)); echo "FAIL: $*" >&2; }
+. "$(dirname "$0")/shell_common.sh"
+gp_scratch "$GP_BUILD_DIR/cli_checkpoint.XXXXXX"
+tmp=$work
 CASE="$GP_SOURCE_DIR/examples/c3a.ini"
-
-# Start "$@" in the background, wait for checkpoint $ck, then send signal $sig.
-# Prints the exit status; "finished" if the run ended before its first checkpoint.
-interrupt() {
-  local ck=$1 sig=$2
-  shift 2
-  "$@" &
-  local pid=$!
-  while [ ! -e "$ck" ] && kill -0 $pid 2>/dev/null; do sleep 0.02; done
-  kill -s "$sig" $pid 2>/dev/null
-  wait $pid
-  echo $?
-}
 
 # Compare the tables of two results byte for byte.
 same_tables() {
@@ -56,7 +40,7 @@ for periods in 400 1600 6400; do
   PI=(--set grid.x=-1.8,3.2,25 --set grid.v=-1.8,1.8,18 --set "time.end=${periods}T"
       --set "time.output=T,$((periods / 2))T,${periods}T")
   rm -f "$tmp/pi.ckpt" "$tmp/r.h5"
-  rc=$(interrupt "$tmp/pi.ckpt" INT "$GEARPI" pi "$CASE" -o "$tmp/r.h5" "${PI[@]}" -q \
+  rc=$(gp_interrupt "$tmp/pi.ckpt" INT "$GEARPI" pi "$CASE" -o "$tmp/r.h5" "${PI[@]}" -q \
     --threads 2 --checkpoint "$tmp/pi.ckpt" --checkpoint-every 100 2>"$tmp/int.err")
   [ "$rc" = 0 ] || break
 done
@@ -98,7 +82,7 @@ for blocks in 200 800 3200; do
   MC=(--set mc.samples=$((blocks * 1024)) --set time.end=2T --set "time.output=T,2T"
       --set mc.dt=T/100)
   rm -f "$tmp/mc.ckpt" "$tmp/m.h5"
-  rc=$(interrupt "$tmp/mc.ckpt" TERM "$GEARPI" mc "$CASE" -o "$tmp/m.h5" "${MC[@]}" -q \
+  rc=$(gp_interrupt "$tmp/mc.ckpt" TERM "$GEARPI" mc "$CASE" -o "$tmp/m.h5" "${MC[@]}" -q \
     --threads 2 --checkpoint "$tmp/mc.ckpt" --checkpoint-every 10 2>"$tmp/term.err")
   [ "$rc" = 0 ] || break
 done

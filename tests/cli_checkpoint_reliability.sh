@@ -6,32 +6,17 @@
 # densities and survival as a run never stopped, byte for byte (exported with 17 digits).
 set -u
 : "${GEARPI:?}" "${GP_SOURCE_DIR:?}" "${GP_BUILD_DIR:?}"
-tmp=$(mktemp -d "$GP_BUILD_DIR/cli_checkpoint_reliability.XXXXXX")
-trap 'rm -rf "$tmp"' EXIT
-fails=0
-checks=0
-ok() { checks=$((checks + 1)); }
-bad() { checks=$((checks + 1)); fails=$((fails + 1)); echo "FAIL: $*" >&2; }
+. "$(dirname "$0")/shell_common.sh"
+gp_scratch "$GP_BUILD_DIR/cli_checkpoint_reliability.XXXXXX"
+tmp=$work
 CASE="$GP_SOURCE_DIR/examples/c3a.ini"
-
-# Start "$@" in the background, wait for checkpoint $1, then SIGTERM it; print the exit status.
-interrupt() {
-  local ck=$1
-  shift
-  "$@" &
-  local pid=$!
-  while [ ! -e "$ck" ] && kill -0 $pid 2>/dev/null; do sleep 0.02; done
-  kill -s TERM $pid 2>/dev/null
-  wait $pid
-  echo $?
-}
 
 rc=finished
 for blocks in 200 800 3200; do
   MC=(--set mc.samples=$((blocks * 1024)) --set time.end=2T --set "time.output=T,2T"
       --set mc.dt=T/100 --set "reliability.absorb=u<0.5")
   rm -f "$tmp/mc.ckpt" "$tmp/m.h5"
-  rc=$(interrupt "$tmp/mc.ckpt" "$GEARPI" mc "$CASE" -o "$tmp/m.h5" "${MC[@]}" -q \
+  rc=$(gp_interrupt "$tmp/mc.ckpt" TERM "$GEARPI" mc "$CASE" -o "$tmp/m.h5" "${MC[@]}" -q \
     --threads 2 --checkpoint "$tmp/mc.ckpt" --checkpoint-every 10 2>"$tmp/term.err")
   [ "$rc" = 0 ] || break
 done

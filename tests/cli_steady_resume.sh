@@ -19,18 +19,6 @@ CASE="$GP_SOURCE_DIR/examples/c4-first-impact.ini"
   "$GP_SOURCE_DIR/tests/steady_attrs.c" $(pkg-config --cflags --libs hdf5) ||
   { echo "cannot build steady_attrs" >&2; exit 1; }
 
-# Start "$@" in the background, wait for checkpoint $1, then SIGINT; prints the exit status.
-interrupt() {
-  local ck=$1
-  shift
-  "$@" &
-  local pid=$!
-  while [ ! -e "$ck" ] && kill -0 $pid 2>/dev/null; do sleep 0.02; done
-  kill -s INT $pid 2>/dev/null
-  wait $pid
-  echo $?
-}
-
 same_tables() {
   local a=$1 b=$2
   shift 2
@@ -53,7 +41,7 @@ for periods in 20 80 320; do
   ARGS=(--set grid.x=-1,1,20 --set grid.v=-1.5,1.5,30 --set "time.end=${periods}T"
         --set "time.output=T,${periods}T" --steady --threads 2)
   rm -f "$tmp/s.ckpt" "$tmp/r.h5"
-  rc=$(interrupt "$tmp/s.ckpt" "$GEARPI" pi "$CASE" -o "$tmp/r.h5" "${ARGS[@]}" -q \
+  rc=$(gp_interrupt "$tmp/s.ckpt" INT "$GEARPI" pi "$CASE" -o "$tmp/r.h5" "${ARGS[@]}" -q \
     --checkpoint "$tmp/s.ckpt" --checkpoint-every 1 2>"$tmp/int.err")
   [ "$rc" = 0 ] || break
 done
@@ -89,7 +77,7 @@ for periods in 20 80 320; do
   FB=(--set grid.x=-1,1,20 --set grid.v=-1.5,1.5,30 --set "time.end=${periods}T"
       --set "time.output=T,${periods}T" --set pi.steady_gap_min=1 --steady --threads 2)
   rm -f "$tmp/f.ckpt" "$tmp/f.h5"
-  rc=$(interrupt "$tmp/f.ckpt" "$GEARPI" pi "$CASE" -o "$tmp/f.h5" "${FB[@]}" -q \
+  rc=$(gp_interrupt "$tmp/f.ckpt" INT "$GEARPI" pi "$CASE" -o "$tmp/f.h5" "${FB[@]}" -q \
     --checkpoint "$tmp/f.ckpt" --checkpoint-every 1 2>"$tmp/fint.err")
   [ "$rc" = 0 ] || break
 done
@@ -109,7 +97,7 @@ for periods in 20 80 320; do
   PLAIN=(--set grid.x=-1,1,20 --set grid.v=-1.5,1.5,30 --set "time.end=${periods}T"
          --set "time.output=T,${periods}T" --threads 2)
   rm -f "$tmp/p.ckpt" "$tmp/p.h5"
-  rc=$(interrupt "$tmp/p.ckpt" "$GEARPI" pi "$CASE" -o "$tmp/p.h5" "${PLAIN[@]}" -q \
+  rc=$(gp_interrupt "$tmp/p.ckpt" INT "$GEARPI" pi "$CASE" -o "$tmp/p.h5" "${PLAIN[@]}" -q \
     --checkpoint "$tmp/p.ckpt" --checkpoint-every 1 2>"$tmp/pint.err")
   [ "$rc" = 0 ] || break
 done
