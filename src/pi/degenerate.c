@@ -359,48 +359,115 @@ static int cell_lagrange(const gp_grid *g, double y1, double *ell) {
     return c;
 }
 
-/* The literal form's absorbed fractions on line iv (s->absorbed): for every root that
- * deg_item leaves out as absorbed, the column mass its entries would have carried in the
- * box, sum_jv wx_ix wv_jv W / (wx_source wv_iv), added to its k source points. Lines are
- * independent (their source points are their own), the targets taken in a fixed order. */
+/* A start point y1 on line iv whose step ends at x1 = x_ix: mu2 its end speed, slope
+ * d mu1 / d y1 there, b what its step did. */
+typedef struct deg_root {
+    double y1, mu2, slope;
+    gp_deg_behaviour b;
+} deg_root;
+
+typedef gp_status (*deg_root_fn)(const gp_source_step *s, const gp_deg_state *d, int iv, int ix,
+                                 const deg_root *r, void *ctx, gp_error *err);
+
+/* Every root of mu1(., v_iv) = x_ix between samples of one behaviour (with impacted set: only
+ * those whose steps impact), in the order of the samples, with a finite nonzero slope and a
+ * finite end speed, handed to fn. */
+static gp_status for_each_root(const gp_source_step *s, const gp_deg_state *d, int iv, int ix,
+                               int impacted, deg_root_fn fn, void *ctx, gp_error *err) {
+    const gp_deg_line *L = &d->line[iv];
+    double v = s->grid->v[iv], x1 = s->grid->x[ix];
+    for (int i = 0; i + 1 < L->n; i++) {
+        const gp_deg_node *A = &L->node[i], *B = &L->node[i + 1];
+        deg_root r = {.b = A->b};
+        if (!gp_deg_same_behaviour(r.b, B->b) ||
+            (impacted && r.b.stuck == GP_FREE && r.b.impacts == 0 && r.b.stick_events == 0))
+            continue;
+        double fa = A->mu1 - x1, fb = B->mu1 - x1;
+        if (!((fa <= 0.0 && fb > 0.0) || (fa >= 0.0 && fb < 0.0)))
+            continue;
+        gp_status st = find_root(s, d, A, B, v, x1, &r.y1, &r.mu2, &r.slope, err);
+        if (st != GP_OK)
+            return st;
+        if (!(fabs(r.slope) > 0.0) || !isfinite(r.slope) || !isfinite(r.mu2))
+            continue;
+        if ((st = fn(s, d, iv, ix, &r, ctx, err)) != GP_OK)
+            return st;
+    }
+    return GP_OK;
+}
+
+/* One root of the literal form's absorbed fractions (s->absorbed): for a root that deg_item
+ * leaves out as absorbed, the column mass its entries would have carried in the box,
+ * sum_jv wx_ix wv_jv W / (wx_source wv_iv), added to its k source points. */
+static gp_status absorbed_root(const gp_source_step *s, const gp_deg_state *d, int iv, int ix,
+                               const deg_root *r, void *ctx, gp_error *err) {
+    (void)ctx, (void)err;
+    const gp_grid *g = s->grid;
+    if (!gp_deg_absorbed(s, r->y1, r->b))
+        return GP_OK;
+    double ell[GP_GL_MAX];
+    int c = cell_lagrange(g, r->y1, ell);
+    double base = g->wv[iv] / (fabs(r->slope) * sqrt_two_pi * d->sigma);
+    double reach = s->truncation * d->sigma, carried = 0.0;
+    for (int jv = 0; jv < g->nv; jv++) {
+        double u = g->v[jv] - r->mu2;
+        if (u < -reach)
+            continue;
+        if (u > reach)
+            break;
+        double z = u / d->sigma;
+        carried += g->wx[ix] * g->wv[jv] * base * exp(-0.5 * z * z);
+    }
+    for (int a = 0; a < g->k; a++)
+        s->absorbed[gp_grid_index(g, c * g->k + a, iv)] +=
+            carried * ell[a] / (g->wx[c * g->k + a] * g->wv[iv]);
+    return GP_OK;
+}
+
+/* The literal form's absorbed fractions on line iv. Lines are independent (their source
+ * points are their own), the targets taken in a fixed order. */
 static gp_status literal_absorbed_line(const gp_source_step *s, const gp_deg_state *d, int iv,
                                        gp_error *err) {
+    for (int ix = 0; ix < s->grid->nx; ix++) {
+        gp_status st = for_each_root(s, d, iv, ix, 1, absorbed_root, NULL, err);
+        if (st != GP_OK)
+            return st;
+    }
+    return GP_OK;
+}
+
+/* One root of the literal form's item: its entries W[(ix, jv)][(c k + a, iv)] (unless the
+ * step impacted the absorbing wall: absorbed, left out). */
+static gp_status literal_root(const gp_source_step *s, const gp_deg_state *d, int iv, int ix,
+                              const deg_root *r, void *sink_ctx, gp_error *err) {
+    gp_op_sink *sink = sink_ctx;
     const gp_grid *g = s->grid;
-    const gp_deg_line *L = &d->line[iv];
-    double v = g->v[iv];
-    for (int ix = 0; ix < g->nx; ix++) {
-        double x1 = g->x[ix];
-        for (int i = 0; i + 1 < L->n; i++) {
-            const gp_deg_node *A = &L->node[i], *B = &L->node[i + 1];
-            gp_deg_behaviour b = A->b;
-            if (!gp_deg_same_behaviour(b, B->b) ||
-                (b.stuck == GP_FREE && b.impacts == 0 && b.stick_events == 0))
-                continue; /* no impact: nothing absorbed */
-            double fa = A->mu1 - x1, fb = B->mu1 - x1;
-            if (!((fa <= 0.0 && fb > 0.0) || (fa >= 0.0 && fb < 0.0)))
+    int k = g->k;
+    if (gp_deg_absorbed(s, r->y1, r->b)) /* impacted the absorbing wall: absorbed */
+        return GP_OK;
+    /* Lagrange weights of the cell's k points on this line at y1 */
+    double ell[GP_GL_MAX];
+    int c = cell_lagrange(g, r->y1, ell);
+    /* the Gaussian in x2 at the target points of column ix */
+    double base = g->wv[iv] / (fabs(r->slope) * sqrt_two_pi * d->sigma);
+    double reach = s->truncation * d->sigma;
+    for (int jv = 0; jv < g->nv; jv++) {
+        double u = g->v[jv] - r->mu2;
+        if (u < -reach)
+            continue;
+        if (u > reach)
+            break;
+        double w = base * exp(-0.5 * (u / d->sigma) * (u / d->sigma));
+        int target = gp_grid_index(g, ix, jv);
+        for (int a = 0; a < k; a++) {
+            if (ell[a] == 0.0)
                 continue;
-            double y1, mu2, slope, ell[GP_GL_MAX];
-            gp_status st = find_root(s, d, A, B, v, x1, &y1, &mu2, &slope, err);
+            gp_status st = gp_op_add(sink, target, gp_grid_index(g, c * k + a, iv), w * ell[a]);
             if (st != GP_OK)
-                return st;
-            if (!(fabs(slope) > 0.0) || !isfinite(slope) || !isfinite(mu2) ||
-                !gp_deg_absorbed(s, y1, b))
-                continue;
-            int c = cell_lagrange(g, y1, ell);
-            double base = g->wv[iv] / (fabs(slope) * sqrt_two_pi * d->sigma);
-            double reach = s->truncation * d->sigma, carried = 0.0;
-            for (int jv = 0; jv < g->nv; jv++) {
-                double u = g->v[jv] - mu2;
-                if (u < -reach)
-                    continue;
-                if (u > reach)
-                    break;
-                double z = u / d->sigma;
-                carried += g->wx[ix] * g->wv[jv] * base * exp(-0.5 * z * z);
-            }
-            for (int a = 0; a < g->k; a++)
-                s->absorbed[gp_grid_index(g, c * g->k + a, iv)] +=
-                    carried * ell[a] / (g->wx[c * g->k + a] * g->wv[iv]);
+                return gp_error_set(err, st,
+                                    "degenerate transition: cannot store an entry "
+                                    "(target %d, source %d, weight %g)",
+                                    target, gp_grid_index(g, c * k + a, iv), w * ell[a]);
         }
     }
     return GP_OK;
@@ -412,51 +479,8 @@ static gp_status deg_item(const gp_source_step *s, const void *state, long item,
     if (s->normalize)
         return gp_deg_normalized_item(s, d, item, sink, err);
     const gp_grid *g = s->grid;
-    int iv = (int)(item / g->nx), ix = (int)(item % g->nx), k = g->k;
-    const gp_deg_line *L = &d->line[iv];
-    double v = g->v[iv], x1 = g->x[ix];
-    for (int i = 0; i + 1 < L->n; i++) {
-        const gp_deg_node *A = &L->node[i], *B = &L->node[i + 1];
-        if (!gp_deg_same_behaviour(A->b, B->b))
-            continue;
-        double fa = A->mu1 - x1, fb = B->mu1 - x1;
-        if (!((fa <= 0.0 && fb > 0.0) || (fa >= 0.0 && fb < 0.0)))
-            continue;
-        double y1, mu2, slope;
-        gp_status st = find_root(s, d, A, B, v, x1, &y1, &mu2, &slope, err);
-        if (st != GP_OK)
-            return st;
-        if (!(fabs(slope) > 0.0) || !isfinite(slope) || !isfinite(mu2))
-            continue;
-        if (gp_deg_absorbed(s, y1, A->b)) /* impacted the absorbing wall: absorbed */
-            continue;
-        /* Lagrange weights of the cell's k points on this line at y1 */
-        double ell[GP_GL_MAX];
-        int c = cell_lagrange(g, y1, ell);
-        /* the Gaussian in x2 at the target points of column ix */
-        double base = g->wv[iv] / (fabs(slope) * sqrt_two_pi * d->sigma);
-        double reach = s->truncation * d->sigma;
-        for (int jv = 0; jv < g->nv; jv++) {
-            double u = g->v[jv] - mu2;
-            if (u < -reach)
-                continue;
-            if (u > reach)
-                break;
-            double w = base * exp(-0.5 * (u / d->sigma) * (u / d->sigma));
-            int target = gp_grid_index(g, ix, jv);
-            for (int a = 0; a < k; a++) {
-                if (ell[a] == 0.0)
-                    continue;
-                st = gp_op_add(sink, target, gp_grid_index(g, c * k + a, iv), w * ell[a]);
-                if (st != GP_OK)
-                    return gp_error_set(err, st,
-                                        "degenerate transition: cannot store an entry "
-                                        "(target %d, source %d, weight %g)",
-                                        target, gp_grid_index(g, c * k + a, iv), w * ell[a]);
-            }
-        }
-    }
-    return GP_OK;
+    return for_each_root(s, d, (int)(item / g->nx), (int)(item % g->nx), 0, literal_root, sink,
+                         err);
 }
 
 const gp_source_scheme gp_source_scheme_degenerate = {
