@@ -68,6 +68,10 @@ void gp_grid_region_masses(const gp_grid *g, const double *p, double out[3]);
  * density given on the points; 0 outside the box. */
 double gp_grid_interpolate(const gp_grid *g, const double *p, double x, double v);
 
+/* The Lagrange basis of the grid's k Gauss-Legendre reference nodes (g->node) at xi in
+ * [-1, 1] (a cell mapped onto the reference interval): ell[a], a < k. */
+void gp_grid_lagrange(const gp_grid *g, double xi, double *ell);
+
 /* Interpolation stencil of (x, v): the k x k point indices of the cell containing it and
  * their Lagrange weights, so that the interpolant is sum_s weight[s] p[index[s]].
  * Arrays hold at least k*k entries. Returns the stencil size (k*k), or 0 outside the box.

@@ -348,14 +348,7 @@ static int cell_lagrange(const gp_grid *g, double y1, double *ell) {
         c = 0;
     if (c > g->cells_x - 1)
         c = g->cells_x - 1;
-    double xi = 2.0 * (y1 - g->x_lo - c * g->hx) / g->hx - 1.0;
-    for (int a = 0; a < g->k; a++) {
-        double l = 1.0;
-        for (int b = 0; b < g->k; b++)
-            if (b != a)
-                l *= (xi - g->node[b]) / (g->node[a] - g->node[b]);
-        ell[a] = l;
-    }
+    gp_grid_lagrange(g, 2.0 * (y1 - g->x_lo - c * g->hx) / g->hx - 1.0, ell);
     return c;
 }
 

@@ -65,17 +65,6 @@ long gp_deg_normalized_items(const gp_source_step *s) {
     return (long)s->grid->nv * s->grid->cells_x;
 }
 
-/* Lagrange basis of the k reference nodes at xi in [-1, 1]. */
-static void lagrange(const gp_grid *g, double xi, double *ell) {
-    for (int a = 0; a < g->k; a++) {
-        double l = 1.0;
-        for (int b = 0; b < g->k; b++)
-            if (b != a)
-                l *= (xi - g->node[b]) / (g->node[a] - g->node[b]);
-        ell[a] = l;
-    }
-}
-
 /* Shares of N(mu2, sigma^2) at the in-box v points, normalised over the continued pattern
  * within reach: jv[s], share[s] (sum of all shares over the pattern: 1). Returns the count
  * (0: everything beyond the box), -1 if the reach spans absurdly many cells. A Gaussian
@@ -149,7 +138,7 @@ static int x_shares(const gp_grid *g, double mu1, int stuck, int *tx, double *ps
         cc = 0;
     if (cc > g->cells_x - 1)
         cc = g->cells_x - 1;
-    lagrange(g, 2.0 * (mu1 - g->x_lo - cc * g->hx) / g->hx - 1.0, psi);
+    gp_grid_lagrange(g, 2.0 * (mu1 - g->x_lo - cc * g->hx) / g->hx - 1.0, psi);
     for (int b = 0; b < g->k; b++)
         tx[b] = cc * g->k + b;
     return g->k;
@@ -215,7 +204,7 @@ static gp_status piece(const cell_work *w, double a, double b, int depth, gp_err
     for (int q = 0; q < d->m; q++) /* the absorbed share of each source node (x part) */
         if (absorbed[q]) {
             double src[GP_GL_MAX];
-            lagrange(g, 2.0 * (y[q] - w->lo) / g->hx - 1.0, src);
+            gp_grid_lagrange(g, 2.0 * (y[q] - w->lo) / g->hx - 1.0, src);
             for (int s = 0; s < k; s++)
                 w->taken[s] += 0.5 * (b - a) * d->gl_w[q] * src[s];
         }
@@ -244,7 +233,7 @@ static gp_status piece(const cell_work *w, double a, double b, int depth, gp_err
             ntx = nq;
             group_mu2 = mu2[q];
         }
-        lagrange(g, 2.0 * (y[q] - w->lo) / g->hx - 1.0, src);
+        gp_grid_lagrange(g, 2.0 * (y[q] - w->lo) / g->hx - 1.0, src);
         double om = 0.5 * (b - a) * d->gl_w[q] * g->wv[w->iv];
         for (int s = 0; s < k; s++)
             for (int i = 0; i < nq; i++)

@@ -210,10 +210,20 @@ void gp_grid_region_masses(const gp_grid *g, const double *p, double out[3]) {
         }
 }
 
+void gp_grid_lagrange(const gp_grid *g, double xi, double *ell) {
+    for (int a = 0; a < g->k; a++) {
+        double l = 1.0;
+        for (int b = 0; b < g->k; b++)
+            if (b != a)
+                l *= (xi - g->node[b]) / (g->node[a] - g->node[b]);
+        ell[a] = l;
+    }
+}
+
 /* Cell of coordinate y along an axis and the Lagrange weights of its k points at y;
  * returns the cell, or -1 outside [lo, hi]. */
-static int axis_basis(double y, double lo, double hi, double h, int cells, int k,
-                      const double *node, double *L) {
+static int axis_basis(const gp_grid *g, double y, double lo, double hi, double h, int cells,
+                      double *L) {
     if (!(y >= lo && y <= hi))
         return -1;
     int c = (int)floor((y - lo) / h);
@@ -221,22 +231,15 @@ static int axis_basis(double y, double lo, double hi, double h, int cells, int k
         c = cells - 1;
     if (c < 0)
         c = 0;
-    double xi = 2.0 * (y - lo - c * h) / h - 1.0;
-    for (int a = 0; a < k; a++) {
-        double l = 1.0;
-        for (int b = 0; b < k; b++)
-            if (b != a)
-                l *= (xi - node[b]) / (node[a] - node[b]);
-        L[a] = l;
-    }
+    gp_grid_lagrange(g, 2.0 * (y - lo - c * h) / h - 1.0, L);
     return c;
 }
 
 int gp_grid_stencil(const gp_grid *g, double x, double v, int *index, double *weight) {
     double Lx[GP_GL_MAX], Lv[GP_GL_MAX];
     int k = g->k;
-    int cx = axis_basis(x, g->x_lo, g->x_hi, g->hx, g->cells_x, k, g->node, Lx);
-    int cv = axis_basis(v, g->v_lo, g->v_hi, g->hv, g->cells_v, k, g->node, Lv);
+    int cx = axis_basis(g, x, g->x_lo, g->x_hi, g->hx, g->cells_x, Lx);
+    int cv = axis_basis(g, v, g->v_lo, g->v_hi, g->hv, g->cells_v, Lv);
     if (cx < 0 || cv < 0)
         return 0;
     int s = 0;
@@ -251,8 +254,8 @@ int gp_grid_stencil(const gp_grid *g, double x, double v, int *index, double *we
 double gp_grid_interpolate(const gp_grid *g, const double *p, double x, double v) {
     double Lx[GP_GL_MAX], Lv[GP_GL_MAX];
     int k = g->k;
-    int cx = axis_basis(x, g->x_lo, g->x_hi, g->hx, g->cells_x, k, g->node, Lx);
-    int cv = axis_basis(v, g->v_lo, g->v_hi, g->hv, g->cells_v, k, g->node, Lv);
+    int cx = axis_basis(g, x, g->x_lo, g->x_hi, g->hx, g->cells_x, Lx);
+    int cv = axis_basis(g, v, g->v_lo, g->v_hi, g->hv, g->cells_v, Lv);
     if (cx < 0 || cv < 0)
         return 0.0;
     double s = 0.0;
