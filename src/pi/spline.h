@@ -63,6 +63,12 @@ typedef struct gp_spline_opts {
     gp_absorb absorb;            /* first passage (default inactive): a pair (node, z_j) whose
                                     path of the step meets this open half-plane in x contributes
                                     0, a node inside it gets an empty row (docs/RELIABILITY.md) */
+    int rest_mean;               /* rattle, s < 1: the wall node at rest (v = 0) on a wall that
+                                    the force does not press takes the mean of its two wall
+                                    neighbours instead of its point value, which cuts a loop
+                                    through the impact that is unstable at low restitution or
+                                    short steps (docs/SPLINE.md, "Open: low restitution");
+                                    0 (default): the point value */
 } gp_spline_opts;
 
 void gp_spline_opts_default(gp_spline_opts *o);

@@ -23,8 +23,10 @@
  * come from the represented density. Such a pair (node, z_j) contributes nothing and is
  * counted as dropped: the mass that sticks leaves the density. Such a node (on a wall at
  * v ~ 0) gets the limit from the gap (s = 1) or the mean of its neighbours along the wall
- * (s < 1, where the density jumps at v = 0); see row_contribs. For s < 1 the slow wall nodes
- * of a pressed wall read the end cell's integral instead of the point value (wall_row).
+ * (s < 1, where the density jumps at v = 0); see row_contribs. With opts.rest_mean the node at
+ * rest on a wall that the force does not press takes that mean too (wall_rest_node). For s < 1
+ * the slow wall nodes of a pressed wall read the end cell's integral instead of the point value
+ * (wall_row).
  *
  * First passage (opts.absorb, an open half-plane in x): the path of a pair, S_j at t0
  * flowing to Z_j at tm, the kick to Y, Y flowing to X at tb, is absorbed if it is in the
@@ -555,6 +557,50 @@ static gp_status contact_row(const step_ctx *c, int i, int l, scratch *w, int *n
     return st;
 }
 
+/* The wall node at rest (v = 0 on a wall, s < 1) as the mean of its two neighbours along v on
+ * the wall, each a point row: the two one-sided limits of the density, which jumps at v = 0
+ * by the impact law (p(w, -s u) = p(w, u) / s^2). *ok = 0 (and the contributions are to be
+ * discarded) if the node is at a v edge or a neighbour has no unique past. */
+static gp_status wall_mean_row(const step_ctx *c, int i, scratch *w, int *nc, long *outside,
+                               long *dropped, long *absorbed, int *ok, gp_error *err) {
+    const gp_spline *s = c->s;
+    int iv = i / s->nx, ix = i % s->nx, a = 1, b = 1;
+    double x = s->x[i];
+    gp_status st = GP_OK;
+    *ok = 0;
+    if (iv == 0 || iv == s->nv - 1)
+        return GP_OK;
+    st = point_contribs(c, x, s->v[(iv - 1) * s->nx + ix], 0.5, w, nc, outside, dropped,
+                        absorbed, &a, err);
+    if (st == GP_OK)
+        st = point_contribs(c, x, s->v[(iv + 1) * s->nx + ix], 0.5, w, nc, outside, dropped,
+                            absorbed, &b, err);
+    *ok = st == GP_OK && !a && !b;
+    return st;
+}
+
+/* The wall node at rest on a wall that the force does not press, with opts.rest_mean (rattle,
+ * s < 1; docs/SPLINE.md, "Open: low restitution"; row_contribs asks after pressed_wall_node,
+ * which takes the node at rest of a pressed wall). The node sits on the jump of the wall
+ * density at v = 0, and its point value (the jump's middle after the step's noise, about
+ * (1 + 1/s^2) / 2 times the
+ * incoming limit) is read back by the spline on the incoming side next to v = 0 and returns
+ * through the next impact multiplied by 1/s^2: a loop whose gain exceeds 1 for small s or
+ * short steps (C4's box at s = 0.5, 40 x 60 cells, T/200: 1.29 per step). The node takes the
+ * mean of its neighbours along the wall instead (wall_mean_row), as a pressed node without a
+ * past does, which reads the jump from the two sides rather than from itself. Off by default:
+ * it moves C4 (s = 0.9) by up to 4% of its L1 distance to Monte Carlo, and at s = 0.5 the
+ * scheme, then stable, loses mass at the pulled wall (docs/SPLINE.md). */
+static int wall_rest_node(const step_ctx *c, int i) {
+    const gp_spline *s = c->s;
+    int ix = i % s->nx;
+    if (!s->opts.rest_mean || s->wall_k == 0 || !(s->model.restitution < 1.0) ||
+        (ix != 0 && ix != s->nx - 1))
+        return 0;
+    return fabs(fabs(s->x[i]) - 1.0) < GP_SPLINE_ON_WALL &&
+           fabs(s->v[i]) < 1e-9 * s->bv.h;
+}
+
 /* The contributions of node i; *nc of them, outside/dropped pair counts updated.
  * A singular node (see point_contribs) occurs on a wall of the rattle model at v ~ 0:
  *  - s = 1: the node is evaluated 1e-3 of a cell inside the gap (the elastic flow has a
@@ -573,6 +619,17 @@ static gp_status row_contribs(const step_ctx *c, int i, scratch *w, int *nc, lon
     w->na = 0;
     if (pressed_wall_node(c, i))
         return wall_row(c, i, w, nc, outside, dropped, absorbed, err);
+    if (wall_rest_node(c, i)) {
+        int ok;
+        gp_status st = wall_mean_row(c, i, w, nc, outside, dropped, absorbed, &ok, err);
+        if (st == GP_OK && !ok) {
+            *nc = 0;
+            w->nt = 0;
+            w->na = 0;
+            *dropped += c->nh;
+        }
+        return st;
+    }
     int line = contact_node(c, i);
     if (line >= 0)
         return contact_row(c, i, line, w, nc, outside, dropped, absorbed, err);
@@ -587,18 +644,8 @@ static gp_status row_contribs(const step_ctx *c, int i, scratch *w, int *nc, lon
             st = point_contribs(c, xin, v, 1.0, w, nc, outside, dropped, absorbed, &singular,
                                 err);
             ok = (st == GP_OK && !singular);
-        } else {
-            int iv = i / s->nx, ix = i % s->nx;
-            if (iv > 0 && iv < s->nv - 1) {
-                int a, b;
-                st = point_contribs(c, x, s->v[(iv - 1) * s->nx + ix], 0.5, w, nc, outside,
-                                    dropped, absorbed, &a, err);
-                if (st == GP_OK)
-                    st = point_contribs(c, x, s->v[(iv + 1) * s->nx + ix], 0.5, w, nc, outside,
-                                        dropped, absorbed, &b, err);
-                ok = (st == GP_OK && !a && !b);
-            }
-        }
+        } else
+            st = wall_mean_row(c, i, w, nc, outside, dropped, absorbed, &ok, err);
         if (st != GP_OK)
             return st;
     }
