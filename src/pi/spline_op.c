@@ -583,9 +583,9 @@ static gp_status wall_mean_row(const step_ctx *c, int i, scratch *w, int *nc, lo
  * s < 1; docs/SPLINE.md, "Open: low restitution"; row_contribs asks after pressed_wall_node,
  * which takes the node at rest of a pressed wall). The node sits on the jump of the wall
  * density at v = 0, and its point value (the jump's middle after the step's noise, about
- * (1 + 1/s^2) / 2 times the
- * incoming limit) is read back by the spline on the incoming side next to v = 0 and returns
- * through the next impact multiplied by 1/s^2: a loop whose gain exceeds 1 for small s or
+ * (1 + 1/s^2) / 2 times the incoming limit) is read back by the spline on the incoming side
+ * next to v = 0 and returns through the next impact multiplied by 1/s^2: a loop whose gain
+ * exceeds 1 for small s or
  * short steps (C4's box at s = 0.5, 40 x 60 cells, T/200: 1.29 per step). The node takes the
  * mean of its neighbours along the wall instead (wall_mean_row), as a pressed node without a
  * past does, which reads the jump from the two sides rather than from itself. Off by default:
