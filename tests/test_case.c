@@ -648,7 +648,29 @@ static void test_steady_keys(void) {
     expect_error("arnoldi + max", piecewise_case, 2, budget, "steady_anderson_max", "Arnoldi");
 }
 
+/* pi.spline.wall_rest: mean (default) or point, kept by the canonical text; others refused */
+static void test_wall_rest_key(void) {
+    const char *point[] = {"pi.spline.wall_rest=point"}, *mean[] = {"pi.spline.wall_rest=MEAN"};
+    gp_case a, b;
+    CHECK(parse(piecewise_case, 0, NULL, &a) == GP_OK);
+    CHECK(a.pi.spline_wall_rest_point == 0);
+    gp_case_free(&a);
+    CHECK(parse(piecewise_case, 1, mean, &a) == GP_OK);
+    CHECK(a.pi.spline_wall_rest_point == 0);
+    gp_case_free(&a);
+    CHECK(parse(piecewise_case, 1, point, &a) == GP_OK);
+    CHECK(a.pi.spline_wall_rest_point == 1);
+    CHECK(parse(a.text, 0, NULL, &b) == GP_OK);
+    CHECK(b.pi.spline_wall_rest_point == 1);
+    same_case(&a, &b);
+    gp_case_free(&a);
+    gp_case_free(&b);
+    const char *bad[] = {"pi.spline.wall_rest=median"};
+    expect_error("wall_rest median", piecewise_case, 1, bad, "pi.spline.wall_rest", "mean or point");
+}
+
 int main(void) {
+    test_wall_rest_key();
     test_steady_keys();
     test_parse_time();
     test_scheme_names();

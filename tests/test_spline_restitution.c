@@ -1,24 +1,25 @@
 /* The spline scheme (SPEC 3.4) on the rattle model (SPEC 2.3) at low restitution: C4's set-up
  * (alpha 0.05, f0 0.1, f1 0.3, D 0.005, the gap [-1, 1] x [-1.5, 1.5], the start at (0, 0.5)
- * with variances 0.01) with s = 0.5 (docs/SPLINE.md, "Open: low restitution").
+ * with variances 0.01) with s = 0.5 (docs/SPLINE.md, "Low restitution").
  *
  * (a) The loop at the wall node at rest on a pulled wall. One frozen step operator (t = 0,
  *     where a = 0.4 pulls away from x = -1; 40 x 60 cells, T/200; clipping off) iterated from a
  *     bump at the corner (1, 0): the growth per step of the iterate's norm converges to the
  *     largest eigenvalue in modulus. The exact step cannot create probability (transport with
  *     its Jacobian and the convolution in v keep mass, the box edges only lose it), so an
- *     eigenvalue above 1 is the scheme's. With the node's point value (the default) it is
- *     above 1.1 (measured 1.2873, the blow-up of docs/SPLINE.md); with opts.rest_mean at most
+ *     eigenvalue above 1 is the scheme's. With the node's point value (rest_mean 0, the
+ *     former default) it is above 1.1 (measured 1.2873, the blow-up of docs/SPLINE.md); with opts.rest_mean at most
  *     1 + 1e-3 (measured 0.9964).
  * (b) With opts.rest_mean, stepping C4's set-up at s = 0.5 (40 x 60 cells, T/100) to 2.25T:
  *     the mass stays within 5% of the start (measured -2.4% on 40 x 60, -1.2% on 80 x 120: a
- *     first-order loss at the pulled wall; the default gains 7.0% by then at T/100 and blows
- *     up at T/200), and P(x > 0.9), the exact integral of the spline over the end strip,
+ *     first-order loss at the pulled wall; the point value gains 7.0% by then at T/100 and
+ *     blows up at T/200), and P(x > 0.9), the exact integral of the spline over the end strip,
  *     agrees with Monte Carlo (gp_mc_run, 1e5 samples, T/400) within 4 binomial se plus the
- *     grid allowance |P(40 x 60) - P(80 x 120)|, and the default's P lies outside that
- *     (measured: MC 0.1062 +- 0.0010, PI 0.1063 / 0.1042, tolerance 0.0060; the default
- *     0.1679). What is not fixed: with rest_mean the mass keeps falling, 0.76 at 5T and 0.54 at
- *     10T on 40 x 60 (docs/SPLINE.md), so the option stays off by default. */
+ *     grid allowance |P(40 x 60) - P(80 x 120)|, and the point value's P lies outside that
+ *     (measured: MC 0.1062 +- 0.0010, PI 0.1063 / 0.1042, tolerance 0.0060; the point value
+ *     0.1679). rest_mean = 1 is the default (gp_spline_opts_default) because it is stable.
+ *     What is not fixed: with it the mass keeps falling, 0.76 at 5T and 0.54 at 10T on
+ *     40 x 60 (docs/SPLINE.md), which the run's mass warning reports. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>

@@ -57,6 +57,8 @@ typedef struct gp_case {
         int spline_outside;   /* beyond the box: 0 zero (absorbing), 1 tail continuation */
         int spline_degree_x, spline_degree_v; /* B-spline degrees, 3 or 5 (0: automatic) */
         int spline_hermite;   /* Gauss–Hermite nodes, 1..64 (0: automatic) */
+        int spline_wall_rest_point; /* rattle: the wall node at rest by its point value (1) or
+                                       by its wall neighbours' mean (0, default) */
         /* gearpi pi --steady (steady.h; 0: its defaults) */
         double steady_tol;     /* target residual (default 1e-10) */
         double steady_gap_min; /* fall back to stepping below this eigenvalue gap (1e-3) */

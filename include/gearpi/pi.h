@@ -50,6 +50,10 @@ typedef struct gp_pi_opts {
      * the box (absorbing), 1 the tail continuation; B-spline degrees 3 or 5 per axis;
      * Gauss–Hermite nodes 1..64 */
     int spline_outside, spline_degree_x, spline_degree_v, spline_hermite;
+    /* rattle model, s < 1: the spline's wall node at rest (v = 0) on a wall that the force does
+     * not press: 0 the mean of its two wall neighbours (default), 1 its own point value
+     * (unstable at low restitution: docs/SPLINE.md, "Low restitution") */
+    int spline_wall_rest_point;
     gp_absorb absorb;    /* gp_pi_run: first passage into this region (inactive by default):
                             the density there is set to 0 at the start and after every step
                             (gp_pi_absorb), the result gets survival and first passage.

@@ -104,6 +104,7 @@ static const known_key known[] = {
     {"pi", "spline.degree_x", ALL, 0},
     {"pi", "spline.degree_v", ALL, 0},
     {"pi", "spline.hermite", ALL, 0},
+    {"pi", "spline.wall_rest", ALL, 0},
     {"pi", "steady_tol", ALL, 0},
     {"pi", "steady_gap_min", ALL, 0},
     {"pi", "steady_method", ALL, 0},
@@ -729,6 +730,14 @@ static gp_status read_pi(reader *r, gp_case *c) {
             c->pi.spline_outside = 1;
         else if (strcasecmp(so->value, "zero") != 0)
             return bad(r, so, "'%s' is not zero or tail", so->value);
+    }
+    gp_case_entry *wr = find(r, "pi", "spline.wall_rest");
+    c->pi.spline_wall_rest_point = 0;
+    if (wr) {
+        if (!strcasecmp(wr->value, "point"))
+            c->pi.spline_wall_rest_point = 1;
+        else if (strcasecmp(wr->value, "mean") != 0)
+            return bad(r, wr, "'%s' is not mean or point", wr->value);
     }
     long dx, dv, nh;
     if ((st = get_int(r, "pi", "spline.degree_x", 0, 0, 5, &dx)) != GP_OK ||

@@ -24,6 +24,7 @@ void gp_case_pi_setup(const gp_case *c, gp_pi_problem *pb, gp_pi_opts *o) {
     o->renormalize = c->pi.renormalize;
     o->mass_warning = c->pi.mass_warning;
     o->spline_outside = c->pi.spline_outside; /* pi.spline.* */
+    o->spline_wall_rest_point = c->pi.spline_wall_rest_point;
     o->spline_degree_x = c->pi.spline_degree_x;
     o->spline_degree_v = c->pi.spline_degree_v;
     o->spline_hermite = c->pi.spline_hermite;

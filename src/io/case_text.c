@@ -165,6 +165,8 @@ gp_status gp_case_format(const gp_case *c, const char *comments, char **out, gp_
     key_num(&b, "truncation", c->pi.truncation);
     if (c->pi.spline_outside) /* spline options only when set: other cases keep their text */
         put(&b, "spline.outside = tail\n");
+    if (c->pi.spline_wall_rest_point)
+        put(&b, "spline.wall_rest = point\n");
     if (c->pi.spline_degree_x)
         put(&b, "spline.degree_x = %d\n", c->pi.spline_degree_x);
     if (c->pi.spline_degree_v)

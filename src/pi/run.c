@@ -225,8 +225,8 @@ static gp_status step_warnings(const gp_pi_problem *pb, double dt, gp_result *r,
     return st;
 }
 
-static gp_status mass_warnings(const gp_pi_opts *o, const gp_pi_stats *ps, gp_result *r,
-                               gp_error *err) {
+static gp_status mass_warnings(const gp_pi_problem *pb, const gp_pi_opts *o,
+                               const gp_pi_stats *ps, gp_result *r, gp_error *err) {
     if (r->n_history < 1)
         return GP_OK;
     const double *m = r->history_mass, *t = r->history_t;
@@ -255,14 +255,22 @@ static gp_status mass_warnings(const gp_pi_opts *o, const gp_pi_stats *ps, gp_re
     }
     gp_status st = GP_OK;
     double T = r->period;
+    const int spline = strcmp(o->scheme, "spline") == 0;
+    /* the spline's walls at low restitution change the mass (docs/SPLINE.md) */
+    char walls[200] = "";
+    if (spline && pb->model.type == GP_MODEL_RATTLE && pb->model.restitution < 1.0)
+        snprintf(walls, sizeof walls,
+                 "; at restitution s = %g < 1 the spline scheme's walls also change the mass "
+                 "(docs/SPLINE.md, \"Low restitution\"): pi.scheme = degenerate conserves it",
+                 pb->model.restitution);
     if (first >= 0 && thr < 1.0)
         st = warn(r, err,
                   "mass lost: the mass in box fell by %.3g (from %.9f to %.9f) by t = %.6g "
                   "(%.6gT), more than mass_warning = %g; the lowest, %.9f, at t = %.6g "
                   "(%.6gT). Probability left the box through its edges or was dropped by the "
-                  "scheme: enlarge the box if the density should stay inside",
+                  "scheme: enlarge the box if the density should stay inside%s",
                   m[0] - m[first], m[0], m[first], t[first], t[first] / T, thr, m[worst],
-                  t[worst], t[worst] / T);
+                  t[worst], t[worst] / T, walls);
     if (st == GP_OK && o->renormalize && 1.0 - ps->renorm_kept > thr && thr < 1.0)
         st = warn(r, err,
                   "mass lost: renormalisation rescaled the density after every step; the steps "
@@ -273,9 +281,12 @@ static gp_status mass_warnings(const gp_pi_opts *o, const gp_pi_stats *ps, gp_re
     if (st == GP_OK && top > 1.01 && !o->renormalize)
         st = warn(r, err,
                   "mass above 1: the mass in box rose to %.6g at t = %.6g (%.6gT); probability "
-                  "cannot exceed 1: q is narrower than the grid resolves; refine the grid, "
-                  "normalise q or use the spline scheme",
-                  top, t[high], t[high] / T);
+                  "cannot exceed 1: %s%s",
+                  top, t[high], t[high] / T,
+                  spline ? "the grid does not resolve the density; refine the grid"
+                         : "q is narrower than the grid resolves; refine the grid, normalise q "
+                           "or use the spline scheme",
+                  walls);
     free(kept);
     return st;
 }
@@ -482,7 +493,7 @@ gp_status gp_pi_run_prepared(const gp_pi_problem *pb, const gp_pi_opts *o,
     if (st == GP_OK)
         st = step_warnings(pb, o->dt, r, err);
     if (st == GP_OK)
-        st = mass_warnings(o, &ps, r, err);
+        st = mass_warnings(pb, o, &ps, r, err);
     if (st != GP_OK)
         gp_result_free(r);
     return st;

@@ -21,6 +21,7 @@ void gp_spline_opts_default(gp_spline_opts *o) {
     o->fd_step = 1e-3;
     gp_flow_opts_default(&o->flow);
     o->absorb.active = 0; /* no absorbing region: the operator of the free process */
+    o->rest_mean = 1;     /* stable at any restitution (docs/SPLINE.md, "Low restitution") */
 }
 
 void gp_spline_degrees(const gp_spline_opts *o, const gp_model *m, int *kx, int *kv) {

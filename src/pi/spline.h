@@ -67,8 +67,8 @@ typedef struct gp_spline_opts {
                                     the force does not press takes the mean of its two wall
                                     neighbours instead of its point value, which cuts a loop
                                     through the impact that is unstable at low restitution or
-                                    short steps (docs/SPLINE.md, "Open: low restitution");
-                                    0 (default): the point value */
+                                    short steps (docs/SPLINE.md, "Low restitution");
+                                    1 (default); 0: the point value */
 } gp_spline_opts;
 
 void gp_spline_opts_default(gp_spline_opts *o);

@@ -54,6 +54,7 @@ static gp_status m_create(const gp_pi_problem *pb, const gp_pi_opts *o, int norm
     so.degree_x = o->spline_degree_x;
     so.degree_v = o->spline_degree_v;
     so.hermite = o->spline_hermite;
+    so.rest_mean = !o->spline_wall_rest_point;
     so.absorb = o->absorb; /* first passage inside the steps (spline_op.c) */
     gp_spline_box box = {pb->x_lo, pb->x_hi, pb->v_lo, pb->v_hi, pb->cells_x, pb->cells_v};
     method_state *ms = calloc(1, sizeof *ms);

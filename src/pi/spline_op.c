@@ -23,8 +23,9 @@
  * come from the represented density. Such a pair (node, z_j) contributes nothing and is
  * counted as dropped: the mass that sticks leaves the density. Such a node (on a wall at
  * v ~ 0) gets the limit from the gap (s = 1) or the mean of its neighbours along the wall
- * (s < 1, where the density jumps at v = 0); see row_contribs. With opts.rest_mean the node at
- * rest on a wall that the force does not press takes that mean too (wall_rest_node). For s < 1
+ * (s < 1, where the density jumps at v = 0); see row_contribs. With opts.rest_mean (the
+ * default) the node at rest on a wall that the force does not press takes that mean too
+ * (wall_rest_node). For s < 1
  * the slow wall nodes of a pressed wall read the end cell's integral instead of the point value
  * (wall_row).
  *
@@ -580,7 +581,7 @@ static gp_status wall_mean_row(const step_ctx *c, int i, scratch *w, int *nc, lo
 }
 
 /* The wall node at rest on a wall that the force does not press, with opts.rest_mean (rattle,
- * s < 1; docs/SPLINE.md, "Open: low restitution"; row_contribs asks after pressed_wall_node,
+ * s < 1; docs/SPLINE.md, "Low restitution"; row_contribs asks after pressed_wall_node,
  * which takes the node at rest of a pressed wall). The node sits on the jump of the wall
  * density at v = 0, and its point value (the jump's middle after the step's noise, about
  * (1 + 1/s^2) / 2 times the incoming limit) is read back by the spline on the incoming side
