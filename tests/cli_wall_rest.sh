@@ -5,8 +5,8 @@
 # unstable there and the mass in box grows past any probability (measured 1.31 at 5T; the
 # test asks > 1.1); with the default (the mean of its wall neighbours) it stays bounded and
 # falls instead (measured 0.763, peak 1.028; asked: below 1.05 throughout), and the
-# "mass lost" warning names the degenerate scheme, which conserves mass there (its mass at 5T
-# within 1e-3 of 1: measured 0.9999995 at 10T).
+# "mass lost" warning names the degenerate scheme, which conserves mass there (asked: its mass
+# at 5T within 1e-3 of 1 and no mass warning; measured 0.9999995 at 10T).
 set -u
 : "${GEARPI:?}" "${GP_SOURCE_DIR:?}" "${GP_BUILD_DIR:?}"
 . "$(dirname "$0")/shell_common.sh"

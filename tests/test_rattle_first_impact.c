@@ -12,7 +12,7 @@
  *     |PI(T/200) - PI(T/100)| (40 x 60) + the scheme's own mass error |mass - 1| of the run
  *     without absorption (40 x 60: C4's spline PI changes its mass by up to 2e-3 by 3T), for
  *     the wall +1 up to 0.5T and the wall -1 up to 2.5T. Measured: largest |MC - PI| /
- *     tolerance 0.49 (+1) and 0.31 (-1); on -1 at 1T and 2.5T, PI 0.49662 and 0.16878
+ *     tolerance 0.49 (+1) and 0.29 (-1); on -1 at 1T and 2.5T, PI 0.49662 and 0.16867
  *     against MC 0.49548 +- 0.00224 and 0.16612 +- 0.00166 (with 1e5 samples and the seed 1:
  *     0.4958, 0.1682). The MC's own step bias is not in the tolerance: S(2.5T) is 0.1692 at
  *     T/200 and 0.1670 at T/1000 (2e5 samples, 1 se 0.0008).
@@ -23,7 +23,7 @@
  *     the other losses of the steps (edges, the spline's mass change at the walls): printed;
  *     measured at most 1.8e-3 (a gain) on 40 x 60 by 2.5T, 6.8e-4 on 60 x 90, 8.4e-3 (a
  *     loss) on 40 x 60 at T/200 (a step too short for that grid); degenerate below 1e-13.
- *     Measured: largest |MC - PI| / tolerance of F 0.32 (+1) and 0.18 (-1), degenerate 0.54
+ *     Measured: largest |MC - PI| / tolerance of F 0.32 (+1) and 0.17 (-1), degenerate 0.54
  *     and 0.40.
  * (c) A level beyond a wall is refused by both (GP_ERR_INVALID), and so is a first impact
  *     with a scheme that does not serve the rattle model (closure), and with the degenerate

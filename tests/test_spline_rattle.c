@@ -17,7 +17,7 @@
  * the wall: zero for f0 = 0), checked at 1e-6 per step.
  * Then s = 0.8 (inelastic: chatter and sticking where the force presses on the wall) from
  * the same start: the density must stay finite and non-negative, and its mass within 10%
- * of the start's over t = 20 (measured: -4.6%; -3.1% on 80 x 100 cells; +0.8 .. -4.6% as the
+ * of the start's over t = 20 (measured: -4.9%, -4.6% with the former point value at rest; -3.1% on 80 x 100 cells; +0.8 .. -4.6% as the
  * speed band of the pressed wall rows changes by a factor 4 either way, docs/SPLINE.md,
  * "Pressed walls"). With the wall node's point value in every wall row the scheme gained
  * about 2% of the mass per unit time here. */

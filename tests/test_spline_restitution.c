@@ -3,7 +3,7 @@
  * with variances 0.01) with s = 0.5 (docs/SPLINE.md, "Low restitution").
  *
  * (a) The loop at the wall node at rest on a pulled wall. One frozen step operator (t = 0,
- *     where a = 0.4 pulls away from x = -1; 40 x 60 cells, T/200; clipping off) iterated from a
+ *     where a = 0.085 pulls away from x = -1; 40 x 60 cells, T/200; clipping off) iterated from a
  *     bump at the corner (1, 0): the growth per step of the iterate's norm converges to the
  *     largest eigenvalue in modulus. The exact step cannot create probability (transport with
  *     its Jacobian and the convolution in v keep mass, the box edges only lose it), so an
@@ -148,13 +148,13 @@ int main(void) {
     for (int iv = 0; iv < 60; iv++)
         mc += r.frames[0].joint[iv * 20 + 19] * 0.1 * 0.05;
     double se = sqrt(mc * (1.0 - mc) / (double)o.samples), tol = 4.0 * se + fabs(p40 - p80);
-    printf("(b) s = 0.5 at 2.25T, T/100: mass %.4f (40 x 60), %.4f (80 x 120), %.4f (default, "
-           "40 x 60); P(x > 0.9) MC %.4f +- %.4f, PI %.4f / %.4f (default %.4f), tolerance %.4f\n",
+    printf("(b) s = 0.5 at 2.25T, T/100: mass %.4f (40 x 60), %.4f (80 x 120), %.4f (point value, "
+           "40 x 60); P(x > 0.9) MC %.4f +- %.4f, PI %.4f / %.4f (point value %.4f), tolerance %.4f\n",
            m40, m80, m40d, mc, se, p40, p80, p40d, tol);
     CHECK(fabs(m40 - 1.0) <= 0.05);
     CHECK(fabs(m80 - 1.0) <= 0.05);
     CHECK_CLOSE(p40, mc, tol);
-    CHECK(fabs(p40d - mc) > tol); /* the default's error is outside it */
+    CHECK(fabs(p40d - mc) > tol); /* the point value's error is outside it */
     gp_result_free(&r);
     return gp_test_finish("test_spline_restitution");
 }

@@ -17,7 +17,7 @@
  *    wall within a few steps, so the excess feeds itself and grew exponentially (40 x 240:
  *    mass 2.27 at 10T, 25.7 at 30T).
  * 2. Conservation where the point-value rows made the scheme unstable: on 40 x 240 cells
- *    (h_v = h_x / 4) the mass must stay within 0.5% of 1 up to 10T (measured: 1.0027) and
+ *    (h_v = h_x / 4) the mass must stay within 0.5% of 1 up to 10T (measured: 1.0029) and
  *    change by less than 4e-4 over the tenth period (measured 1.5e-4; the 40 x 60 grid of C4
  *    gains 1.65e-4 per period in its periodic regime, 80 x 120 loses 1.1e-4, 160 x 240 loses
  *    5.7e-5: docs/SPLINE.md). */

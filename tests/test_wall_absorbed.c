@@ -25,8 +25,8 @@
  *     density (to rounding) and reports nothing absorbed (1e-12), while 4.7% leaves through
  *     the edges; to 1.25T survival, absorbed and other losses are printed (their sum is the
  *     start by construction: other = each step's loss less its absorbed part). Measured:
- *     3.6e-15 and 0 to 0.3T (the first step reporting more than 1e-12: 38); survival 0.23781 +
- *     absorbed 0.71664 + other 0.04556; the old rule gave 0.76220.
+ *     3.6e-15 and 0 to 0.3T (the first step reporting more than 1e-12: 38); survival 0.23692 +
+ *     absorbed 0.71752 + other 0.04556; the old rule gave 0.76308.
  * (d) Spline scheme with restitution s = 0.5 on C4's box, where the slow impacts on x = +1
  *     chatter and stick and the spline gains 3-5% of mass by 1.25T without any absorption.
  *     The absorbed probability F(t) (the first-passage density integrated) on 50 x 75 at
@@ -35,8 +35,11 @@
  *     + |F(50 x 75) - F(40 x 60)|; and the old rule's F = 1 - S outside that tolerance
  *     somewhere. No step allowance: at T/200 the 40 x 60 grid is too coarse for the step
  *     (docs/RELIABILITY.md: the step and the grid are refined together). Measured: largest
- *     |MC - PI| / tolerance 0.23 (at 1.25T MC 0.02028 +- 0.00070, PI 0.01941 / 0.02043), the
+ *     |MC - PI| / tolerance 0.22 (at 1.25T MC 0.02028 +- 0.00070, PI 0.01941 / 0.02054), the
  *     old rule's 121 (-0.0071 at 0.65T, where nothing has reached x = -1).
+ * (b) also: the literal form's truncation loss (summed over the steps) is the same with the
+ *     wall absorbing as without, to 1e-12 (the absorbed fraction is not a truncation loss;
+ *     counting it as one doubled the loss per step on 20 x 30 cells).
  * Numbers measured are printed and quoted in docs/RELIABILITY.md. */
 #include <math.h>
 #include <omp.h>
@@ -178,11 +181,19 @@ static void test_degenerate_literal(void) {
         double gone;
         CHECK(gp_pi_absorb(pi, &wall_lo, &gone, &err) == GP_OK);
     }
+    /* the truncation loss of a source point is what its column loses besides the absorbed
+     * fraction: the same with the wall absorbing as without */
+    gp_pi_stats sa, sf;
+    gp_pi_get_stats(pi, &sa);
+    gp_pi_get_stats(pf, &sf);
     printf("(b) degenerate literal form, 30 x 30, T/40, to 1.1T: absorbed %.6f (largest step "
-           "%.4f); per step |free mass - absorbing mass - absorbed| <= %.2g\n",
-           absorbed, largest, worst);
+           "%.4f); per step |free mass - absorbing mass - absorbed| <= %.2g; truncation loss "
+           "summed over the steps (both engines step the same densities) %.15g (free %.15g)\n",
+           absorbed, largest, worst, sa.step_loss_net, sf.step_loss_net);
     CHECK(worst < 1e-13);
     CHECK(absorbed > 0.3);
+    CHECK(fabs(sf.step_loss_net) > 1e-3);
+    CHECK_CLOSE(sa.step_loss_net, sf.step_loss_net, 1e-12);
     gp_pi_free(pi);
     gp_pi_free(pf);
 }

@@ -257,12 +257,14 @@ static gp_status mass_warnings(const gp_pi_problem *pb, const gp_pi_opts *o,
     double T = r->period;
     const int spline = strcmp(o->scheme, "spline") == 0;
     /* the spline's walls at low restitution change the mass (docs/SPLINE.md) */
-    char walls[200] = "";
+    char walls[320] = "";
     if (spline && pb->model.type == GP_MODEL_RATTLE && pb->model.restitution < 1.0)
         snprintf(walls, sizeof walls,
                  "; at restitution s = %g < 1 the spline scheme's walls also change the mass "
-                 "(docs/SPLINE.md, \"Low restitution\"): pi.scheme = degenerate conserves it",
-                 pb->model.restitution);
+                 "(docs/SPLINE.md, \"Low restitution\")%s: pi.scheme = degenerate conserves it",
+                 pb->model.restitution,
+                 o->spline_wall_rest_point ? ", and pi.spline.wall_rest = point is unstable there"
+                                           : "");
     if (first >= 0 && thr < 1.0)
         st = warn(r, err,
                   "mass lost: the mass in box fell by %.3g (from %.9f to %.9f) by t = %.6g "

@@ -589,9 +589,11 @@ static gp_status wall_mean_row(const step_ctx *c, int i, scratch *w, int *nc, lo
  * exceeds 1 for small s or
  * short steps (C4's box at s = 0.5, 40 x 60 cells, T/200: 1.29 per step). The node takes the
  * mean of its neighbours along the wall instead (wall_mean_row), as a pressed node without a
- * past does, which reads the jump from the two sides rather than from itself. Off by default:
- * it moves C4 (s = 0.9) by up to 4% of its L1 distance to Monte Carlo, and at s = 0.5 the
- * scheme, then stable, loses mass at the pulled wall (docs/SPLINE.md). */
+ * past does, which reads the jump from the two sides rather than from itself. The default
+ * (opts.rest_mean = 1; 0 restores the point value, unstable at low s or short steps); it
+ * moves C4 (s = 0.9) by less than 1% of its L1 distance to Monte Carlo, and at s <= 0.7 the
+ * scheme, then stable, loses mass at the pulled wall (docs/SPLINE.md, "Low restitution").
+ * Only where a node sits at v = 0 (an even number of v cells on a symmetric box). */
 static int wall_rest_node(const step_ctx *c, int i) {
     const gp_spline *s = c->s;
     int ix = i % s->nx;
