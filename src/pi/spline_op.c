@@ -623,15 +623,17 @@ static gp_status row_contribs(const step_ctx *c, int i, scratch *w, int *nc, lon
     if (pressed_wall_node(c, i))
         return wall_row(c, i, w, nc, outside, dropped, absorbed, err);
     if (wall_rest_node(c, i)) {
+        long outside0 = *outside, dropped0 = *dropped, absorbed0 = *absorbed;
         int ok;
         gp_status st = wall_mean_row(c, i, w, nc, outside, dropped, absorbed, &ok, err);
-        if (st == GP_OK && !ok) {
-            *nc = 0;
-            w->nt = 0;
-            w->na = 0;
-            *dropped += c->nh;
-        }
-        return st;
+        if (st != GP_OK || ok)
+            return st;
+        /* a neighbour without a regular past: the node's own row below, as without the rule
+         * (the neighbours' counts taken back) */
+        *nc = 0;
+        w->nt = 0;
+        w->na = 0;
+        *outside = outside0, *dropped = dropped0, *absorbed = absorbed0;
     }
     int line = contact_node(c, i);
     if (line >= 0)
