@@ -35,17 +35,28 @@ same_tables() {
   return 0
 }
 
+# stopped_run TAG [OPTION...]: gearpi pi on C4 (20 x 30 cells) with OPTIONs for 20, 80 or 320
+# periods until SIGINT at its first checkpoint $tmp/TAG.ckpt stops it (a run that ends first
+# is made longer); leaves its arguments in RUN and its exit status in rc, stderr in
+# $tmp/TAG.int.err.
+stopped_run() {
+  local tag=$1
+  shift
+  rc=finished
+  for periods in 20 80 320; do
+    RUN=(--set grid.x=-1,1,20 --set grid.v=-1.5,1.5,30 --set "time.end=${periods}T"
+         --set "time.output=T,${periods}T" "$@" --threads 2)
+    rm -f "$tmp/$tag.ckpt" "$tmp/$tag.h5"
+    rc=$(gp_interrupt "$tmp/$tag.ckpt" INT "$GEARPI" pi "$CASE" -o "$tmp/$tag.h5" "${RUN[@]}" -q \
+      --checkpoint "$tmp/$tag.ckpt" --checkpoint-every 1 2>"$tmp/$tag.int.err")
+    [ "$rc" = 0 ] || break
+  done
+}
+
 # ---- a --steady run, stopped after its first checkpoint, resumed -----------------------
-rc=finished
-for periods in 20 80 320; do
-  ARGS=(--set grid.x=-1,1,20 --set grid.v=-1.5,1.5,30 --set "time.end=${periods}T"
-        --set "time.output=T,${periods}T" --steady --threads 2)
-  rm -f "$tmp/s.ckpt" "$tmp/r.h5"
-  rc=$(gp_interrupt "$tmp/s.ckpt" INT "$GEARPI" pi "$CASE" -o "$tmp/r.h5" "${ARGS[@]}" -q \
-    --checkpoint "$tmp/s.ckpt" --checkpoint-every 1 2>"$tmp/int.err")
-  [ "$rc" = 0 ] || break
-done
-[ "$rc" = 130 ] && ok || bad "--steady run stopped by SIGINT: exit $rc (want 130): $(cat "$tmp/int.err")"
+stopped_run s --steady
+ARGS=("${RUN[@]}")
+[ "$rc" = 130 ] && ok || bad "--steady run stopped by SIGINT: exit $rc (want 130): $(cat "$tmp/s.int.err")"
 [ -s "$tmp/s.ckpt" ] && ok || bad "no checkpoint after SIGINT"
 grep -qa "qs_survival_ratio" "$tmp/s.ckpt" && ok || bad "the checkpoint lacks the steady state's figures"
 
@@ -72,16 +83,9 @@ for word in lambda_1 survival residual applications; do
 done
 
 # ---- a fall-back (gap_min = 1): the result's warning is the same after a resume --------
-rc=finished
-for periods in 20 80 320; do
-  FB=(--set grid.x=-1,1,20 --set grid.v=-1.5,1.5,30 --set "time.end=${periods}T"
-      --set "time.output=T,${periods}T" --set pi.steady_gap_min=1 --steady --threads 2)
-  rm -f "$tmp/f.ckpt" "$tmp/f.h5"
-  rc=$(gp_interrupt "$tmp/f.ckpt" INT "$GEARPI" pi "$CASE" -o "$tmp/f.h5" "${FB[@]}" -q \
-    --checkpoint "$tmp/f.ckpt" --checkpoint-every 1 2>"$tmp/fint.err")
-  [ "$rc" = 0 ] || break
-done
-[ "$rc" = 130 ] && ok || bad "fall-back run stopped by SIGINT: exit $rc: $(cat "$tmp/fint.err")"
+stopped_run f --set pi.steady_gap_min=1 --steady
+FB=("${RUN[@]}")
+[ "$rc" = 130 ] && ok || bad "fall-back run stopped by SIGINT: exit $rc: $(cat "$tmp/f.int.err")"
 "$GEARPI" pi "$CASE" -o "$tmp/f.h5" "${FB[@]}" --resume "$tmp/f.ckpt" -q 2>"$tmp/fresume.err" &&
   ok || bad "fall-back resume failed: $(cat "$tmp/fresume.err")"
 "$GEARPI" pi "$CASE" -o "$tmp/ffull.h5" "${FB[@]}" -q 2>"$tmp/ffull.err" && ok ||
@@ -92,16 +96,9 @@ wb=$(grep "warning: steady" "$tmp/fresume.err")
 [ "$wa" = "$wb" ] && ok || bad "the warnings differ after the resume: '$wa' against '$wb'"
 
 # ---- a checkpoint without the steady figures (a run without --steady) ------------------
-rc=finished
-for periods in 20 80 320; do
-  PLAIN=(--set grid.x=-1,1,20 --set grid.v=-1.5,1.5,30 --set "time.end=${periods}T"
-         --set "time.output=T,${periods}T" --threads 2)
-  rm -f "$tmp/p.ckpt" "$tmp/p.h5"
-  rc=$(gp_interrupt "$tmp/p.ckpt" INT "$GEARPI" pi "$CASE" -o "$tmp/p.h5" "${PLAIN[@]}" -q \
-    --checkpoint "$tmp/p.ckpt" --checkpoint-every 1 2>"$tmp/pint.err")
-  [ "$rc" = 0 ] || break
-done
-[ "$rc" = 130 ] && ok || bad "plain run stopped by SIGINT: exit $rc: $(cat "$tmp/pint.err")"
+stopped_run p
+PLAIN=("${RUN[@]}")
+[ "$rc" = 130 ] && ok || bad "plain run stopped by SIGINT: exit $rc: $(cat "$tmp/p.int.err")"
 grep -qa "steady_lambda1" "$tmp/p.ckpt" && bad "steady figures in a plain run's checkpoint" || ok
 "$GEARPI" pi "$CASE" -o "$tmp/p.h5" "${PLAIN[@]}" --resume "$tmp/p.ckpt" -q 2>"$tmp/presume.err" &&
   ok || bad "plain resume failed: $(cat "$tmp/presume.err")"
