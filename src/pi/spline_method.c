@@ -26,7 +26,18 @@ typedef struct method_state {
     gp_spline *s;
     interp_cache *cache;      /* mutable behind the engine's const state */
     gp_spline_stats *stats;   /* clipping record (mutable likewise) */
+    double *scratch;          /* a step's work (gp_spline_work_size), then with an absorbing
+                                 region the continued values (max(work, n)); mutable
+                                 likewise: the engine applies one step at a time */
 } method_state;
+
+/* The doubles of a step's scratch: the prefilter's work, and with an absorbing region room for
+ * the continued values after it. */
+static long work_doubles(const gp_spline *s) { return gp_spline_work_size(s); }
+static long scratch_doubles(const gp_spline *s) {
+    long w = work_doubles(s);
+    return s->opts.absorb.active ? w + (w > s->n ? w : s->n) : w;
+}
 
 static void m_destroy(void *state) {
     method_state *ms = state;
@@ -39,6 +50,7 @@ static void m_destroy(void *state) {
         free(ms->cache);
     }
     free(ms->stats);
+    free(ms->scratch);
     gp_spline_free(ms->s);
     free(ms);
 }
@@ -67,12 +79,13 @@ static gp_status m_create(const gp_pi_problem *pb, const gp_pi_opts *o, int norm
     }
     ms->cache = calloc(1, sizeof *ms->cache);
     ms->stats = calloc(1, sizeof *ms->stats);
+    ms->scratch = malloc((size_t)scratch_doubles(ms->s) * sizeof *ms->scratch);
     if (ms->cache) {
         omp_init_lock(&ms->cache->lock);
         ms->cache->p = malloc((size_t)ms->s->n * sizeof *ms->cache->p);
         ms->cache->work = malloc((size_t)gp_spline_work_size(ms->s) * sizeof *ms->cache->work);
     }
-    if (!ms->cache || !ms->stats || !ms->cache->p || !ms->cache->work) {
+    if (!ms->cache || !ms->stats || !ms->scratch || !ms->cache->p || !ms->cache->work) {
         m_destroy(ms);
         return gp_error_set(err, GP_ERR_NOMEM, "spline scheme: out of memory");
     }
@@ -194,18 +207,12 @@ static void continue_survivors(const gp_spline *s, const double *p_in, double *q
  * and apply alone loses it. */
 static gp_status step(const void *state, const void *phase, const double *p_in, double *p_out,
                       double *absorbed, gp_error *err) {
+    (void)err;
     const method_state *ms = state;
-    double *work = malloc((size_t)gp_spline_work_size(ms->s) * sizeof *work);
-    if (!work)
-        return gp_error_set(err, GP_ERR_NOMEM, "spline scheme: out of memory");
+    double *work = ms->scratch;
     gp_spline_apply_info info;
     if (ms->s->opts.absorb.active) {
-        long nq = gp_spline_work_size(ms->s) > ms->s->n ? gp_spline_work_size(ms->s) : ms->s->n;
-        double *q = malloc((size_t)nq * sizeof *q); /* the continued values, then scratch */
-        if (!q) {
-            free(work);
-            return gp_error_set(err, GP_ERR_NOMEM, "spline scheme: out of memory");
-        }
+        double *q = work + work_doubles(ms->s); /* the continued values, then scratch */
         continue_survivors(ms->s, p_in, q);
         gp_spline_apply(ms->s, phase, q, p_out, work, &info);
         const gp_spline_op *op = phase;
@@ -237,7 +244,6 @@ static gp_status step(const void *state, const void *phase, const double *p_in, 
                 wsum += s->w[i];
         }
         double gone = before - after - edge;
-        free(q);
         if (absorbed)
             *absorbed = gone;
         else if (wsum > 0.0)
@@ -246,7 +252,6 @@ static gp_status step(const void *state, const void *phase, const double *p_in, 
                     p_out[i] = gone / wsum;
     } else
         gp_spline_apply(ms->s, phase, p_in, p_out, work, &info);
-    free(work);
     gp_spline_stats *st = ms->stats;
     st->steps++;
     st->clipped_sum += info.clipped;
@@ -278,13 +283,9 @@ static gp_status m_apply_linear(const void *state, const void *phase, const doub
     if (op->tail_ptr)
         return gp_error_set(err, GP_ERR_UNSUPPORTED,
                             "spline scheme: the continued outside tail is not linear");
-    double *work = malloc((size_t)gp_spline_work_size(ms->s) * sizeof *work);
-    if (!work)
-        return gp_error_set(err, GP_ERR_NOMEM, "spline scheme: out of memory");
     gp_spline view = *ms->s; /* read-only copy sharing the arrays */
     view.opts.clip = GP_SPLINE_CLIP_OFF;
-    gp_spline_apply(&view, op, p_in, p_out, work, NULL);
-    free(work);
+    gp_spline_apply(&view, op, p_in, p_out, ms->scratch, NULL);
     return GP_OK;
 }
 
