@@ -389,6 +389,17 @@ static gp_status for_each_root(const gp_source_step *s, const gp_deg_state *d, i
     return GP_OK;
 }
 
+/* The target speeds of the Gaussian N(mu2, sigma^2) cut at reach: v points jv in [*lo, *hi). */
+static void speed_window(const gp_grid *g, double mu2, double reach, int *lo, int *hi) {
+    int jv = 0;
+    while (jv < g->nv && g->v[jv] - mu2 < -reach)
+        jv++;
+    *lo = jv;
+    while (jv < g->nv && !(g->v[jv] - mu2 > reach))
+        jv++;
+    *hi = jv;
+}
+
 /* One root of the literal form's absorbed fractions (s->absorbed): for a root that deg_item
  * leaves out as absorbed, the column mass its entries would have carried in the box,
  * sum_jv wx_ix wv_jv W / (wx_source wv_iv), added to its k source points. */
@@ -401,14 +412,11 @@ static gp_status absorbed_root(const gp_source_step *s, const gp_deg_state *d, i
     double ell[GP_GL_MAX];
     int c = cell_lagrange(g, r->y1, ell);
     double base = g->wv[iv] / (fabs(r->slope) * sqrt_two_pi * d->sigma);
-    double reach = s->truncation * d->sigma, carried = 0.0;
-    for (int jv = 0; jv < g->nv; jv++) {
-        double u = g->v[jv] - r->mu2;
-        if (u < -reach)
-            continue;
-        if (u > reach)
-            break;
-        double z = u / d->sigma;
+    double carried = 0.0;
+    int lo, hi;
+    speed_window(g, r->mu2, s->truncation * d->sigma, &lo, &hi);
+    for (int jv = lo; jv < hi; jv++) {
+        double z = (g->v[jv] - r->mu2) / d->sigma;
         carried += g->wx[ix] * g->wv[jv] * base * exp(-0.5 * z * z);
     }
     for (int a = 0; a < g->k; a++)
@@ -443,14 +451,11 @@ static gp_status literal_root(const gp_source_step *s, const gp_deg_state *d, in
     int c = cell_lagrange(g, r->y1, ell);
     /* the Gaussian in x2 at the target points of column ix */
     double base = g->wv[iv] / (fabs(r->slope) * sqrt_two_pi * d->sigma);
-    double reach = s->truncation * d->sigma;
-    for (int jv = 0; jv < g->nv; jv++) {
-        double u = g->v[jv] - r->mu2;
-        if (u < -reach)
-            continue;
-        if (u > reach)
-            break;
-        double w = base * exp(-0.5 * (u / d->sigma) * (u / d->sigma));
+    int lo, hi;
+    speed_window(g, r->mu2, s->truncation * d->sigma, &lo, &hi);
+    for (int jv = lo; jv < hi; jv++) {
+        double z = (g->v[jv] - r->mu2) / d->sigma;
+        double w = base * exp(-0.5 * z * z);
         int target = gp_grid_index(g, ix, jv);
         for (int a = 0; a < k; a++) {
             if (ell[a] == 0.0)
