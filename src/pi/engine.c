@@ -34,6 +34,7 @@ struct gp_pi {
     double *p, *work;        /* current density and the next */
     double step_absorbed;    /* probability absorbed inside the last step (method.h) */
     double pending;          /* ... inside the steps since gp_pi_absorb last counted it */
+    double region_tol;       /* points this near an absorbing level are on its boundary */
     gp_pi_stats stats;
 };
 
@@ -69,6 +70,18 @@ static int autonomous(const gp_model *m) {
         return m->f1 == 0.0;
     }
     return 0;
+}
+
+/* x nearer an absorbing level than 1e-9 of the points' x range is on its boundary
+ * (gp_pi_absorb); computed once per engine. */
+#define REGION_TOL 1e-9
+static double region_tol(const gp_pi_points *q) {
+    double x_lo = q->n > 0 ? q->x[0] : 0.0, x_hi = x_lo;
+    for (int i = 1; i < q->n; i++) {
+        x_lo = fmin(x_lo, q->x[i]);
+        x_hi = fmax(x_hi, q->x[i]);
+    }
+    return REGION_TOL * (x_hi - x_lo > 0.0 ? x_hi - x_lo : 1.0);
 }
 
 /* Operators of a run: M = T/dt for a periodic system (T/dt must be whole), 1 for an
@@ -181,6 +194,7 @@ gp_status gp_pi_create(gp_pi **out, const gp_pi_problem *pb, const gp_pi_opts *o
         double dx = pi->pts.x[i] - pb->mean_x, dv = pi->pts.v[i] - pb->mean_v;
         pi->p[i] = cx * exp(-0.5 * dx * dx / pb->var_x) * cv * exp(-0.5 * dv * dv / pb->var_v);
     }
+    pi->region_tol = region_tol(&pi->pts);
     pi->stats.phases = phases;
     pi->stats.normalized = pi->normalize;
     pi->stats.renorm_kept = 1.0;
@@ -389,16 +403,6 @@ gp_status gp_pi_restore(gp_pi *pi, long steps, const double *p, const gp_pi_stat
  * computes itself (a node there with v > 0 comes from inside the emptied region, one with
  * v < 0 from outside it), so the interpolant approaches the one-sided density of the
  * survivors at the boundary. */
-#define REGION_TOL 1e-9 /* of the points' x range: nearer the level is on the boundary */
-static double region_tol(const gp_pi_points *q) {
-    double x_lo = q->x[0], x_hi = q->x[0];
-    for (int i = 1; i < q->n; i++) {
-        x_lo = fmin(x_lo, q->x[i]);
-        x_hi = fmax(x_hi, q->x[i]);
-    }
-    return REGION_TOL * (x_hi - x_lo > 0.0 ? x_hi - x_lo : 1.0);
-}
-
 static int in_region(const gp_absorb *a, double x, double tol) {
     double d = a->below ? a->level - x : x - a->level;
     return d > tol;
@@ -409,7 +413,7 @@ int gp_pi_region_mask(const gp_pi *pi, const gp_absorb *a, unsigned char *inside
     memset(inside, 0, (size_t)q->n);
     if (!a || !a->active || q->n < 1)
         return 0;
-    double tol = region_tol(q);
+    double tol = pi->region_tol;
     int any = 0;
     for (int i = 0; i < q->n; i++) {
         inside[i] = (unsigned char)in_region(a, q->x[i], tol);
@@ -425,7 +429,7 @@ gp_status gp_pi_absorb(gp_pi *pi, const gp_absorb *a, double *removed, gp_error 
         gone = pi->pending; /* absorbed inside the steps since the last call */
         pi->pending = 0.0;
         const gp_pi_points *q = &pi->pts;
-        double tol = region_tol(q);
+        double tol = pi->region_tol;
         for (int i = 0; i < q->n; i++) {
             if (in_region(a, q->x[i], tol) && pi->p[i] != 0.0) {
                 gone += q->w[i] * pi->p[i];
