@@ -92,15 +92,22 @@ static double contact_taper(double d) {
     return b / (a + b);
 }
 
-/* Whether the x-interval [a, b] lies outside the open absorbing region of opts.absorb
- * (an end on its boundary, within the node tolerance of spline_op.c, counts as outside). */
-static int outside_region(const gp_spline *s, double a, double b) {
+#define REGION_REL_TOL 1e-9 /* of the box width */
+double gp_spline_region_tol(const gp_spline *s) {
+    double width = s->box.x_hi - s->box.x_lo;
+    return REGION_REL_TOL * (width > 0.0 ? width : 1.0);
+}
+
+int gp_spline_in_region(const gp_spline *s, double x) {
     const gp_absorb *r = &s->opts.absorb;
-    if (!r->active)
-        return 1;
-    double width = s->box.x_hi - s->box.x_lo, tol = 1e-9 * (width > 0.0 ? width : 1.0);
     double sign = r->below ? -1.0 : 1.0;
-    return sign * (a - r->level) <= tol && sign * (b - r->level) <= tol;
+    return r->active && sign * (x - r->level) > gp_spline_region_tol(s);
+}
+
+/* Whether the x-interval [a, b] lies outside the open absorbing region of opts.absorb
+ * (an end on its boundary counts as outside; the region is a half-plane). */
+static int outside_region(const gp_spline *s, double a, double b) {
+    return !gp_spline_in_region(s, a) && !gp_spline_in_region(s, b);
 }
 
 /* The piecewise model's contact row weights (spline_impl.h): for each contact line inside the

@@ -75,6 +75,12 @@ void gp_spline_prefilter(const gp_spline *s, const double *p, double *work);
  * by op; replaced if present). Fails only for lack of memory (op's entries unchanged). */
 gp_status gp_spline_op_index_runs(gp_spline_op *op, int threads, gp_error *err);
 
+/* The absorbing region of opts.absorb: a point nearer its level than gp_spline_region_tol
+ * (1e-9 of the box width, the rule of gp_pi_absorb) is on the boundary, which does not belong
+ * to the open region; gp_spline_in_region(s, x): x lies inside it (0 without a region). */
+double gp_spline_region_tol(const gp_spline *s);
+int gp_spline_in_region(const gp_spline *s, double x);
+
 /* Threads of the parallel regions: opts.threads, or the OpenMP default. */
 int gp_spline_threads(const gp_spline *s);
 

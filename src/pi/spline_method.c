@@ -142,13 +142,11 @@ static void continue_survivors(const gp_spline *s, const double *p_in, double *q
     const gp_absorb *a = &s->opts.absorb;
     int nx = s->nx, nv = s->nv, fit = GHOST_FIT, depth = s->kx + 1;
     memcpy(q, p_in, (size_t)s->n * sizeof *q);
-    double sign = a->below ? -1.0 : 1.0, width = s->box.x_hi - s->box.x_lo;
-    double tol = 1e-9 * (width > 0.0 ? width : 1.0);
     /* the last safe node along x, walking into the region: ib, direction dir */
     int dir = a->below ? -1 : 1, ib = -1;
     for (int ix = 0; ix < nx; ix++) {
         int jx = a->below ? nx - 1 - ix : ix;
-        if (sign * (s->x[jx] - a->level) <= tol)
+        if (!gp_spline_in_region(s, s->x[jx]))
             ib = jx;
         else
             break;
@@ -219,8 +217,6 @@ static gp_status step(const void *state, const void *phase, const double *p_in, 
         const gp_spline *s = ms->s;
         const double *c0 = gp_spline_coefficients(s, p_in, q); /* q is free now */
         double edge = 0.0, before = 0.0, after = 0.0, wsum = 0.0;
-        double sign = s->opts.absorb.below ? -1.0 : 1.0;
-        double width = s->box.x_hi - s->box.x_lo, tol = 1e-9 * (width > 0.0 ? width : 1.0);
         int near_lo = -1, near_hi = s->mx; /* wall: the coefficients next to it (above) */
         int wall = gp_absorb_wall(&s->opts.absorb, &s->model);
         double edge_x = s->opts.absorb.below ? s->box.x_lo : s->box.x_hi;
@@ -240,7 +236,7 @@ static gp_status step(const void *state, const void *phase, const double *p_in, 
         for (int i = 0; i < s->n; i++) {
             before += s->w[i] * p_in[i];
             after += s->w[i] * p_out[i];
-            if (sign * (s->x[i] - s->opts.absorb.level) > tol)
+            if (gp_spline_in_region(s, s->x[i]))
                 wsum += s->w[i];
         }
         double gone = before - after - edge;
@@ -248,7 +244,7 @@ static gp_status step(const void *state, const void *phase, const double *p_in, 
             *absorbed = gone;
         else if (wsum > 0.0)
             for (int i = 0; i < s->n; i++)
-                if (sign * (s->x[i] - s->opts.absorb.level) > tol)
+                if (gp_spline_in_region(s, s->x[i]))
                     p_out[i] = gone / wsum;
     } else
         gp_spline_apply(ms->s, phase, p_in, p_out, work, &info);

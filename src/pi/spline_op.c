@@ -698,8 +698,7 @@ gp_status gp_spline_op_build(const gp_spline *s, double t0, double dt, gp_spline
         c->absorb = 1;
         c->sign = s->opts.absorb.below ? -1.0 : 1.0;
         c->level = s->opts.absorb.level;
-        double width = s->box.x_hi - s->box.x_lo;
-        c->node_tol = 1e-9 * (width > 0.0 ? width : 1.0);
+        c->node_tol = gp_spline_region_tol(s);
         c->wall = gp_absorb_wall(&s->opts.absorb, &s->model);
     }
     if (s->model.type == GP_MODEL_PIECEWISE) {
