@@ -50,8 +50,8 @@ typedef struct gp_pi_method {
     /* Optional (NULL: the engine steps with apply): apply, and *absorbed = the probability
      * the step absorbed inside it and left out of p_out (first passage, gp_pi_opts.absorb:
      * the spline's pairs whose paths meet the region or impact the absorbing wall). The
-     * engine steps with it when present; apply itself may hand that probability on in
-     * another way (the spline: as values on the region's nodes). */
+     * engine steps with it when present; apply does not count it (its callers, the
+     * steady solve's steps, empty the region and keep only what survives). */
     gp_status (*apply_counted)(const void *state, const void *phase, const double *p_in,
                                double *p_out, double *absorbed, gp_error *err);
     /* Optional (NULL: apply is linear): p_out = W p_in without the method's nonlinear

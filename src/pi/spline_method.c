@@ -26,6 +26,8 @@ typedef struct method_state {
     gp_spline *s;
     interp_cache *cache;      /* mutable behind the engine's const state */
     gp_spline_stats *stats;   /* clipping record (mutable likewise) */
+    int near_lo, near_hi;     /* first impact on a wall at a box edge: the coefficients
+                                 along x outside (near_lo, near_hi) are next to it (step) */
     double *scratch;          /* a step's work (gp_spline_work_size), then with an absorbing
                                  region the continued values (max(work, n)); mutable
                                  likewise: the engine applies one step at a time */
@@ -55,6 +57,22 @@ static void m_destroy(void *state) {
     free(ms);
 }
 
+/* The coefficients along x next to an absorbing wall on which the box ends, for a step of
+ * dt: those within (k + 1) cells plus a step's travel at the box's largest speed (step). */
+static void wall_window(const gp_spline *s, double dt, int *near_lo, int *near_hi) {
+    *near_lo = -1, *near_hi = s->mx;
+    int wall = s->opts.absorb.active && gp_absorb_wall(&s->opts.absorb, &s->model);
+    double edge_x = s->opts.absorb.below ? s->box.x_lo : s->box.x_hi;
+    if (!wall || !(fabs(fabs(edge_x) - 1.0) < GP_SPLINE_ON_WALL))
+        return;
+    double vmax = fmax(fabs(s->box.v_lo), fabs(s->box.v_hi));
+    int reach = s->kx + 1 + (int)ceil(vmax * dt / s->bx.h);
+    if (s->opts.absorb.below)
+        *near_lo = reach;
+    else
+        *near_hi = s->mx - 1 - reach;
+}
+
 static gp_status m_create(const gp_pi_problem *pb, const gp_pi_opts *o, int normalize,
                           void **state, gp_pi_points *pts, gp_error *err) {
     (void)normalize; /* the scheme conserves mass by construction: nothing to normalise */
@@ -80,6 +98,7 @@ static gp_status m_create(const gp_pi_problem *pb, const gp_pi_opts *o, int norm
     ms->cache = calloc(1, sizeof *ms->cache);
     ms->stats = calloc(1, sizeof *ms->stats);
     ms->scratch = malloc((size_t)scratch_doubles(ms->s) * sizeof *ms->scratch);
+    wall_window(ms->s, o->dt, &ms->near_lo, &ms->near_hi);
     if (ms->cache) {
         omp_init_lock(&ms->cache->lock);
         ms->cache->p = malloc((size_t)ms->s->n * sizeof *ms->cache->p);
@@ -138,7 +157,7 @@ static void m_free_phase(void *phase) {
  * T/64 on 56 cells), with it 0.270 / 0.271 / 0.266; an untapered continuation over twice
  * the support makes the edge-loss bookkeeping fail on coarse grids (docs/RELIABILITY.md). */
 #define GHOST_FIT 3 /* a quadratic */
-static void continue_survivors(const gp_spline *s, const double *p_in, double *q) {
+static int continue_survivors(const gp_spline *s, const double *p_in, double *q) {
     const gp_absorb *a = &s->opts.absorb;
     int nx = s->nx, nv = s->nv, fit = GHOST_FIT, depth = s->kx + 1;
     memcpy(q, p_in, (size_t)s->n * sizeof *q);
@@ -151,8 +170,8 @@ static void continue_survivors(const gp_spline *s, const double *p_in, double *q
         else
             break;
     }
-    if (ib < 0 || fit > nx)
-        return;
+    if (ib < 0 || fit > nx || ib == (a->below ? 0 : nx - 1))
+        return 0; /* no safe node, or none in the region: q is p_in */
     for (int m = 1; m <= depth; m++) {
         int jx = ib + dir * m;
         if (jx < 0 || jx >= nx)
@@ -182,6 +201,7 @@ static void continue_survivors(const gp_spline *s, const double *p_in, double *q
             q[iv * nx + jx] = val * taper;
         }
     }
+    return 1;
 }
 
 /* A step. With an absorbing region: the probability absorbed inside the step is the step's
@@ -199,10 +219,9 @@ static void continue_survivors(const gp_spline *s, const double *p_in, double *q
  * only where the box ends on the wall: a box edge inside the gap is an ordinary edge, and
  * its losses are not absorbed.) Next to the wall every loss is counted as absorbed (a corner of the velocity edges, a drop on that wall,
  * which needs an impact there). Survival + absorbed + other losses is the start mass. The
- * absorbed probability goes to *absorbed (the engine's count, apply_counted), or with
- * absorbed NULL (apply) onto the region's nodes, spread evenly, for a caller that empties
- * and counts the region after the step (gp_pi_absorb); beyond a wall there are no nodes,
- * and apply alone loses it. */
+ * absorbed probability goes to *absorbed (the engine's count, apply_counted); with absorbed
+ * NULL (apply: the steady solve's steps, which empty the region after each step and count
+ * only what survives) it is not computed. */
 static gp_status step(const void *state, const void *phase, const double *p_in, double *p_out,
                       double *absorbed, gp_error *err) {
     (void)err;
@@ -210,42 +229,26 @@ static gp_status step(const void *state, const void *phase, const double *p_in, 
     double *work = ms->scratch;
     gp_spline_apply_info info;
     if (ms->s->opts.absorb.active) {
-        double *q = work + work_doubles(ms->s); /* the continued values, then scratch */
-        continue_survivors(ms->s, p_in, q);
-        gp_spline_apply(ms->s, phase, q, p_out, work, &info);
-        const gp_spline_op *op = phase;
         const gp_spline *s = ms->s;
-        const double *c0 = gp_spline_coefficients(s, p_in, q); /* q is free now */
-        double edge = 0.0, before = 0.0, after = 0.0, wsum = 0.0;
-        int near_lo = -1, near_hi = s->mx; /* wall: the coefficients next to it (above) */
-        int wall = gp_absorb_wall(&s->opts.absorb, &s->model);
-        double edge_x = s->opts.absorb.below ? s->box.x_lo : s->box.x_hi;
-        if (wall && fabs(fabs(edge_x) - 1.0) < GP_SPLINE_ON_WALL) { /* the box ends at the wall */
-            double vmax = fmax(fabs(s->box.v_lo), fabs(s->box.v_hi));
-            int reach = s->kx + 1 + (int)ceil(vmax * op->dt / s->bx.h);
-            if (s->opts.absorb.below)
-                near_lo = reach;
-            else
-                near_hi = s->mx - 1 - reach;
+        double *q = work + work_doubles(s); /* the continued values, then scratch */
+        int continued = continue_survivors(s, p_in, q);
+        gp_spline_apply(s, phase, continued ? q : p_in, p_out, work, &info);
+        if (absorbed) {
+            const gp_spline_op *op = phase;
+            /* the coefficients of p_in: the step's own (work) unless it stepped q */
+            const double *c0 = continued ? gp_spline_coefficients(s, p_in, q) : work;
+            double edge = 0.0, before = 0.0, after = 0.0;
+            for (long k = 0; op->absorb_edge && k < (long)s->mx * s->mv; k++) {
+                int ax = (int)(k % s->mx);
+                if (ax > ms->near_lo && ax < ms->near_hi)
+                    edge += op->absorb_edge[k] * c0[k];
+            }
+            for (int i = 0; i < s->n; i++) {
+                before += s->w[i] * p_in[i];
+                after += s->w[i] * p_out[i];
+            }
+            *absorbed = before - after - edge;
         }
-        for (long k = 0; op->absorb_edge && k < (long)s->mx * s->mv; k++) {
-            int ax = (int)(k % s->mx);
-            if (ax > near_lo && ax < near_hi)
-                edge += op->absorb_edge[k] * c0[k];
-        }
-        for (int i = 0; i < s->n; i++) {
-            before += s->w[i] * p_in[i];
-            after += s->w[i] * p_out[i];
-            if (gp_spline_in_region(s, s->x[i]))
-                wsum += s->w[i];
-        }
-        double gone = before - after - edge;
-        if (absorbed)
-            *absorbed = gone;
-        else if (wsum > 0.0)
-            for (int i = 0; i < s->n; i++)
-                if (gp_spline_in_region(s, s->x[i]))
-                    p_out[i] = gone / wsum;
     } else
         gp_spline_apply(ms->s, phase, p_in, p_out, work, &info);
     gp_spline_stats *st = ms->stats;
