@@ -72,6 +72,10 @@ double gp_grid_interpolate(const gp_grid *g, const double *p, double x, double v
  * [-1, 1] (a cell mapped onto the reference interval): ell[a], a < k. */
 void gp_grid_lagrange(const gp_grid *g, double xi, double *ell);
 
+/* The cell of coordinate y along an axis (from lo, cell width h, `cells` cells), clamped to
+ * [0, cells), and the Lagrange weights ell[a] of its k points at y; returns the cell. */
+int gp_grid_axis_cell(const gp_grid *g, double y, double lo, double h, int cells, double *ell);
+
 /* Interpolation stencil of (x, v): the k x k point indices of the cell containing it and
  * their Lagrange weights, so that the interpolant is sum_s weight[s] p[index[s]].
  * Arrays hold at least k*k entries. Returns the stencil size (k*k), or 0 outside the box.

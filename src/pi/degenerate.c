@@ -343,13 +343,7 @@ static gp_status find_root(const gp_source_step *s, const gp_deg_state *d, const
 
 /* Lagrange weights ell[a] of the k points of the cell holding y1 on a line; returns the cell. */
 static int cell_lagrange(const gp_grid *g, double y1, double *ell) {
-    int c = (int)floor((y1 - g->x_lo) / g->hx);
-    if (c < 0)
-        c = 0;
-    if (c > g->cells_x - 1)
-        c = g->cells_x - 1;
-    gp_grid_lagrange(g, 2.0 * (y1 - g->x_lo - c * g->hx) / g->hx - 1.0, ell);
-    return c;
+    return gp_grid_axis_cell(g, y1, g->x_lo, g->hx, g->cells_x, ell);
 }
 
 /* A start point y1 on line iv whose step ends at x1 = x_ix: mu2 its end speed, slope

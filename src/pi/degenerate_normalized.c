@@ -133,12 +133,7 @@ static int x_shares(const gp_grid *g, double mu1, int stuck, int *tx, double *ps
         psi[0] = 1.0;
         return 1;
     }
-    int cc = (int)floor((mu1 - g->x_lo) / g->hx);
-    if (cc < 0)
-        cc = 0;
-    if (cc > g->cells_x - 1)
-        cc = g->cells_x - 1;
-    gp_grid_lagrange(g, 2.0 * (mu1 - g->x_lo - cc * g->hx) / g->hx - 1.0, psi);
+    int cc = gp_grid_axis_cell(g, mu1, g->x_lo, g->hx, g->cells_x, psi);
     for (int b = 0; b < g->k; b++)
         tx[b] = cc * g->k + b;
     return g->k;

@@ -220,19 +220,23 @@ void gp_grid_lagrange(const gp_grid *g, double xi, double *ell) {
     }
 }
 
+int gp_grid_axis_cell(const gp_grid *g, double y, double lo, double h, int cells, double *ell) {
+    int c = (int)floor((y - lo) / h);
+    if (c >= cells)
+        c = cells - 1;
+    if (c < 0)
+        c = 0;
+    gp_grid_lagrange(g, 2.0 * (y - lo - c * h) / h - 1.0, ell);
+    return c;
+}
+
 /* Cell of coordinate y along an axis and the Lagrange weights of its k points at y;
  * returns the cell, or -1 outside [lo, hi]. */
 static int axis_basis(const gp_grid *g, double y, double lo, double hi, double h, int cells,
                       double *L) {
     if (!(y >= lo && y <= hi))
         return -1;
-    int c = (int)floor((y - lo) / h);
-    if (c >= cells)
-        c = cells - 1;
-    if (c < 0)
-        c = 0;
-    gp_grid_lagrange(g, 2.0 * (y - lo - c * h) / h - 1.0, L);
-    return c;
+    return gp_grid_axis_cell(g, y, lo, h, cells, L);
 }
 
 int gp_grid_stencil(const gp_grid *g, double x, double v, int *index, double *weight) {
