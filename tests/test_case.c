@@ -10,6 +10,7 @@
 #include "gearpi/case.h"
 #include "gearpi/fit.h"
 #include "gearpi/physical.h"
+#include "gearpi/pi.h"
 #include "testutil.h"
 
 #define TWO_PI 6.283185307179586476925286766559
@@ -204,15 +205,21 @@ static void test_parse_time(void) {
 }
 
 static void test_scheme_names(void) {
-    gp_scheme s;
-    for (int i = 0; i < 4; i++) {
-        const char *name = gp_scheme_name((gp_scheme)i);
-        CHECK(name != NULL);
-        CHECK(gp_scheme_parse(name, &s) == 0 && s == (gp_scheme)i);
+    /* the registry: every entry found by its own name, case-insensitively; the default first */
+    CHECK(gp_pi_scheme_count() >= 4);
+    for (int i = 0; i < gp_pi_scheme_count(); i++) {
+        const gp_pi_scheme_info *s = gp_pi_scheme_at(i);
+        CHECK(s != NULL && s->name != NULL && s->summary != NULL && s->models != 0);
+        CHECK(gp_pi_scheme_find(s->name) == s);
     }
-    CHECK(gp_scheme_parse("Closed-Form", &s) == 0 && s == GP_SCHEME_CLOSED_FORM);
-    CHECK(gp_scheme_parse("splines", &s) == -1);
-    CHECK(gp_scheme_name((gp_scheme)7) == NULL);
+    CHECK(strcmp(gp_pi_scheme_at(0)->name, "spline") == 0);
+    CHECK(gp_pi_scheme_find("Closed-Form") == gp_pi_scheme_find("closed-form"));
+    CHECK(gp_pi_scheme_find("splines") == NULL && gp_pi_scheme_find(NULL) == NULL);
+    CHECK(gp_pi_scheme_at(gp_pi_scheme_count()) == NULL && gp_pi_scheme_at(-1) == NULL);
+    char names[256];
+    CHECK(strcmp(gp_pi_scheme_names(names, sizeof names, ", "),
+                 "spline, closed-form, closure, degenerate") == 0);
+    CHECK(strcmp(gp_pi_scheme_names(names, 9, " "), "spline c") == 0); /* truncated */
 }
 
 static void test_values_and_defaults(void) {
@@ -234,7 +241,7 @@ static void test_values_and_defaults(void) {
     CHECK(c.time.n_output == 4);
     CHECK(c.time.output[0] == 0);
     CHECK_CLOSE(c.time.output[2], 25.25 * T, 1e-13);
-    CHECK(c.pi.scheme == GP_SCHEME_CLOSURE);
+    CHECK(strcmp(c.pi.scheme, "closure") == 0);
     /* defaults */
     CHECK(c.grid.points == 2);
     CHECK(c.time.start == 0);
@@ -254,7 +261,7 @@ static void test_values_and_defaults(void) {
     /* piecewise: duty 0.5, spline with normalize off, S0 -> D = 2 pi S0, output = end */
     CHECK(parse(piecewise_case, 0, NULL, &c) == GP_OK);
     CHECK(c.model.duty == 0.5);
-    CHECK(c.pi.scheme == GP_SCHEME_SPLINE && c.pi.normalize == 0);
+    CHECK(strcmp(c.pi.scheme, "spline") == 0 && c.pi.normalize == 0);
     CHECK(c.noise.given == GP_NOISE_GIVEN_S0 && c.noise.given_value == 0.0009);
     CHECK_CLOSE(c.noise.D, TWO_PI * 0.0009, 1e-18);
     CHECK(c.time.n_output == 1 && c.time.output[0] == c.time.end);
@@ -287,7 +294,7 @@ static void test_values_and_defaults(void) {
     CHECK(c.time.n_output == 3 && c.time.output[0] == c.time.start);
     CHECK(c.pi.normalize == 1 && c.pi.renormalize == 1 && c.pi.truncation == 4.5);
     CHECK(c.display.nx == 7 && c.display.nv == 9);
-    CHECK(c.pi.scheme == GP_SCHEME_CLOSED_FORM);
+    CHECK(strcmp(c.pi.scheme, "closed-form") == 0);
     gp_case_free(&c);
 
     /* normalize may be switched off for a source scheme */

@@ -40,7 +40,7 @@ static void check_c3(const char *name, double omega, int s0, double r, double en
     CHECK_CLOSE(c.time.dt, T / 12, 1e-15);
     CHECK_CLOSE(c.time.end, end_periods * T, 1e-12);
     CHECK_CLOSE(c.time.output[c.time.n_output - 1], end_periods * T, 1e-12);
-    CHECK(c.pi.scheme == GP_SCHEME_CLOSED_FORM);
+    CHECK(strcmp(c.pi.scheme, "closed-form") == 0);
     gp_case_free(&c);
 }
 
@@ -63,7 +63,7 @@ static void check_c4(const char *name, double s) {
             found |= fabs(c.time.output[i] - want[k]) < 5e-4;
         CHECK(found);
     }
-    CHECK(c.pi.scheme == GP_SCHEME_DEGENERATE);
+    CHECK(strcmp(c.pi.scheme, "degenerate") == 0);
     gp_case_free(&c);
 }
 
@@ -105,7 +105,7 @@ int main(void) {
     CHECK(c.grid.v.lo == -1.2 && c.grid.v.hi == 1.4 && c.grid.v.cells == 35);
     CHECK(c.grid.x.cells * c.grid.points == 64 && c.grid.v.cells * c.grid.points == 70);
     CHECK_CLOSE(c.time.dt, T / 4, 1e-15);
-    CHECK(c.pi.scheme == GP_SCHEME_CLOSURE);
+    CHECK(strcmp(c.pi.scheme, "closure") == 0);
     const double want[] = {0, 5, 15, 25, 25.25, 25.5, 25.75, 26};
     CHECK(c.time.n_output == 8);
     for (int i = 0; i < 8 && i < c.time.n_output; i++)

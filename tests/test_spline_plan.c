@@ -267,7 +267,7 @@ static void test_adapter(void) {
     o.threads = 1;
     gp_flow_opts_default(&o.flow);
     const gp_pi_method *m = &gp_pi_method_spline;
-    CHECK(!strcmp(m->name, "spline"));
+    CHECK(!strcmp(m->info.name, "spline"));
     void *state = NULL, *phase = NULL;
     gp_pi_points pts;
     gp_error err;

@@ -13,13 +13,6 @@
 
 typedef enum { GP_NOISE_GIVEN_D = 0, GP_NOISE_GIVEN_S0 } gp_noise_given;
 
-typedef enum {
-    GP_SCHEME_SPLINE = 0,    /* SPEC 3.4, the default */
-    GP_SCHEME_CLOSED_FORM,   /* SPEC 3.2 (piecewise) */
-    GP_SCHEME_CLOSURE,       /* SPEC 3.1 (smooth) */
-    GP_SCHEME_DEGENERATE     /* SPEC 3.3 (rattle) */
-} gp_scheme;
-
 /* One axis of the state-space box: [lo, hi] split into `cells` equal cells. */
 typedef struct gp_axis {
     double lo, hi;
@@ -48,7 +41,7 @@ typedef struct gp_case {
         double output[GP_CASE_MAX_OUTPUTS];   /* ascending, within [start, end] */
     } time;
     struct {
-        gp_scheme scheme;
+        char scheme[32];      /* the registered scheme's name (gp_pi_scheme_find, pi.h) */
         int normalize;        /* normalise q over target points per source point */
         int renormalize;      /* rescale the density to mass 1 after each step (off) */
         double truncation;    /* q truncated beyond this many standard deviations */
@@ -120,9 +113,5 @@ struct gp_pi_opts;
  * pi.spline.* options and the absorbing region. Everything else at its default
  * (gp_pi_opts_default); threads 0. Writes only the caller's structs. */
 void gp_case_pi_setup(const gp_case *c, struct gp_pi_problem *pb, struct gp_pi_opts *o);
-
-/* "spline" | "closed-form" | "closure" | "degenerate". */
-const char *gp_scheme_name(gp_scheme s);
-int gp_scheme_parse(const char *name, gp_scheme *s);
 
 #endif

@@ -11,6 +11,8 @@
 #ifndef GEARPI_PI_H
 #define GEARPI_PI_H
 
+#include <stddef.h>
+
 #include "gearpi/error.h"
 #include "gearpi/model.h"
 #include "gearpi/progress.h"
@@ -62,6 +64,25 @@ typedef struct gp_pi_opts {
 } gp_pi_opts;
 
 #define GP_PI_MASS_WARNING_DEFAULT 1e-3
+
+/* A registered path-integration scheme as the case reader, the CLI and messages see it
+ * (the registry: src/pi/schemes.c). Static data owned by the library. */
+typedef struct gp_pi_scheme_info {
+    const char *name;      /* its pi.scheme name: "spline", "closed-form", ... */
+    const char *summary;   /* one line for --help and messages */
+    unsigned models;       /* the model types it serves: bit (1u << gp_model_type) */
+    int normalize_default; /* pi.normalize when the case does not set it */
+} gp_pi_scheme_info;
+
+/* The number of registered schemes; entry 0 is the default scheme. */
+int gp_pi_scheme_count(void);
+/* Scheme i in [0, gp_pi_scheme_count()), NULL outside. */
+const gp_pi_scheme_info *gp_pi_scheme_at(int i);
+/* Scheme by name (case-insensitive), NULL if unknown. */
+const gp_pi_scheme_info *gp_pi_scheme_find(const char *name);
+/* The registered names joined by sep, in registry order, into buf (size bytes, truncated
+ * if short); returns buf. */
+const char *gp_pi_scheme_names(char *buf, size_t size, const char *sep);
 
 /* Defaults: scheme "closed-form", dt 0 (must be set), truncation 6, normalize -1,
  * renormalize 0, per_step 0, threads 0, flow from gp_flow_opts_default but with rtol 1e-8

@@ -14,6 +14,7 @@
 
 #include "gearpi/fit.h"
 #include "gearpi/physical.h"
+#include "gearpi/pi.h"
 #include "gearpi/reliability.h"
 #include "io/case_impl.h"
 #include "model/validate.h"
@@ -655,19 +656,37 @@ static gp_status read_time(reader *r, gp_case *c, double period) {
     return GP_OK;
 }
 
+/* "scheme S is for model type M only (T serves every model)", from the registry. */
+static gp_status scheme_model_mismatch(reader *r, const gp_case_entry *e,
+                                       const gp_pi_scheme_info *scheme) {
+    char types[128] = "", every[128] = "";
+    const unsigned all = (1u << GP_MODEL_SMOOTH) | (1u << GP_MODEL_PIECEWISE) |
+                         (1u << GP_MODEL_RATTLE);
+    for (int t = GP_MODEL_SMOOTH; t <= GP_MODEL_RATTLE; t++)
+        if (scheme->models & (1u << t))
+            snprintf(types + strlen(types), sizeof types - strlen(types), "%s%s",
+                     types[0] ? " or " : "", gp_model_type_name((gp_model_type)t));
+    for (int i = 0; i < gp_pi_scheme_count(); i++)
+        if ((gp_pi_scheme_at(i)->models & all) == all)
+            snprintf(every + strlen(every), sizeof every - strlen(every), "%s%s",
+                     every[0] ? ", " : "", gp_pi_scheme_at(i)->name);
+    return bad(r, e, "scheme %s is for model type %s only (%s serves every model)", scheme->name,
+               types, every);
+}
+
 static gp_status read_pi(reader *r, gp_case *c) {
     gp_status st;
     gp_case_entry *e = find(r, "pi", "scheme");
-    c->pi.scheme = GP_SCHEME_SPLINE;
-    if (e && gp_scheme_parse(e->value, &c->pi.scheme) != 0)
-        return bad(r, e, "unknown scheme '%s' (known: spline, closed-form, closure, degenerate)",
-                   e->value);
-    static const gp_model_type needs[] = {0, GP_MODEL_PIECEWISE, GP_MODEL_SMOOTH,
-                                          GP_MODEL_RATTLE};
-    if (c->pi.scheme != GP_SCHEME_SPLINE && needs[c->pi.scheme] != r->type)
-        return bad(r, e, "scheme %s is for model type %s only (spline serves every model)",
-                   gp_scheme_name(c->pi.scheme), gp_model_type_name(needs[c->pi.scheme]));
-    if ((st = get_flag(r, "pi", "normalize", c->pi.scheme != GP_SCHEME_SPLINE,
+    const gp_pi_scheme_info *scheme = e ? gp_pi_scheme_find(e->value) : gp_pi_scheme_at(0);
+    if (!scheme) {
+        char known[256];
+        return bad(r, e, "unknown scheme '%s' (known: %s)", e->value,
+                   gp_pi_scheme_names(known, sizeof known, ", "));
+    }
+    if (!(scheme->models & (1u << r->type)))
+        return scheme_model_mismatch(r, e, scheme);
+    snprintf(c->pi.scheme, sizeof c->pi.scheme, "%s", scheme->name);
+    if ((st = get_flag(r, "pi", "normalize", scheme->normalize_default,
                        &c->pi.normalize)) != GP_OK ||
         (st = get_flag(r, "pi", "renormalize", 0, &c->pi.renormalize)) != GP_OK ||
         (st = get_number(r, "pi", "truncation", NULL, DEFAULT_TRUNCATION, &c->pi.truncation)) !=

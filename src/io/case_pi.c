@@ -17,7 +17,7 @@ void gp_case_pi_setup(const gp_case *c, gp_pi_problem *pb, gp_pi_opts *o) {
     pb->mean_x = c->initial.mean_x, pb->mean_v = c->initial.mean_v;
     pb->var_x = c->initial.var_x, pb->var_v = c->initial.var_v;
     gp_pi_opts_default(o);
-    snprintf(o->scheme, sizeof o->scheme, "%s", gp_scheme_name(c->pi.scheme));
+    snprintf(o->scheme, sizeof o->scheme, "%s", c->pi.scheme);
     o->dt = c->time.dt;
     o->truncation = c->pi.truncation;
     o->normalize = c->pi.normalize;

@@ -160,7 +160,7 @@ gp_status gp_case_format(const gp_case *c, const char *comments, char **out, gp_
     }
 
     put(&b, "\n[pi]\nnormalize = %s\nrenormalize = %s\nscheme = %s\n", on_off(c->pi.normalize),
-        on_off(c->pi.renormalize), gp_scheme_name(c->pi.scheme));
+        on_off(c->pi.renormalize), c->pi.scheme);
     key_num(&b, "mass_warning", c->pi.mass_warning);
     key_num(&b, "truncation", c->pi.truncation);
     if (c->pi.spline_outside) /* spline options only when set: other cases keep their text */

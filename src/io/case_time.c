@@ -76,23 +76,3 @@ gp_status gp_parse_time(const char *text, double period, double *out, gp_error *
     *out = t;
     return GP_OK;
 }
-
-static const char *const scheme_names[] = {"spline", "closed-form", "closure", "degenerate"};
-
-const char *gp_scheme_name(gp_scheme s) {
-    if ((int)s < 0 || (int)s >= (int)(sizeof scheme_names / sizeof scheme_names[0]))
-        return NULL;
-    return scheme_names[s];
-}
-
-int gp_scheme_parse(const char *name, gp_scheme *s) {
-    if (!name)
-        return -1;
-    for (int i = 0; i < (int)(sizeof scheme_names / sizeof scheme_names[0]); i++) {
-        if (!strcasecmp(name, scheme_names[i])) {
-            *s = (gp_scheme)i;
-            return 0;
-        }
-    }
-    return -1;
-}

@@ -476,8 +476,10 @@ static gp_status deg_item(const gp_source_step *s, const void *state, long item,
 }
 
 const gp_source_scheme gp_source_scheme_degenerate = {
-    .name = "degenerate",
-    .models = 1u << GP_MODEL_RATTLE,
+    .info = {.name = "degenerate",
+             .summary = "rattle model: delta in x, Gaussian in v (MODELS.md 3.3)",
+             .models = 1u << GP_MODEL_RATTLE,
+             .normalize_default = 1},
     .prepare = deg_prepare,
     .n_items = deg_items,
     .item = deg_item,

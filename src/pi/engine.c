@@ -149,9 +149,10 @@ gp_status gp_pi_create(gp_pi **out, const gp_pi_problem *pb, const gp_pi_opts *o
     if (!isfinite(t0))
         return gp_error_set(err, GP_ERR_INVALID, "path integration: start time %g", t0);
     const gp_pi_method *m = gp_pi_method_find(o->scheme);
+    char known[256];
     if (!m)
         return gp_error_set(err, GP_ERR_INVALID, "path integration: unknown scheme '%s' (known: %s)",
-                            o->scheme, gp_pi_method_names());
+                            o->scheme, gp_pi_scheme_names(known, sizeof known, " "));
 
     int phases = 1;
     st = count_phases(&pb->model, o, &phases, err);
@@ -164,7 +165,7 @@ gp_status gp_pi_create(gp_pi **out, const gp_pi_problem *pb, const gp_pi_opts *o
     pi->method = m;
     pi->model = pb->model;
     pi->opts = *o;
-    pi->normalize = o->normalize < 0 ? m->normalize_default : (o->normalize != 0);
+    pi->normalize = o->normalize < 0 ? m->info.normalize_default : (o->normalize != 0);
     pi->t0 = t0;
     pi->dt = o->dt;
     pi->phases = phases;
@@ -580,9 +581,10 @@ gp_status gp_pi_estimate(const gp_pi_problem *pb, const gp_pi_opts *o, const gp_
                             "path integration: truncation %g standard deviations (need >= 1)",
                             o->truncation);
     const gp_pi_method *m = gp_pi_method_find(o->scheme);
+    char known[256];
     if (!m)
         return gp_error_set(err, GP_ERR_INVALID, "path integration: unknown scheme '%s' (known: %s)",
-                            o->scheme, gp_pi_method_names());
+                            o->scheme, gp_pi_scheme_names(known, sizeof known, " "));
     int spline = m != &gp_pi_method_source;
     if (!(pb->x_lo < pb->x_hi) || !(pb->v_lo < pb->v_hi) || !isfinite(pb->x_hi - pb->x_lo) ||
         !isfinite(pb->v_hi - pb->v_lo) || pb->cells_x < 1 || pb->cells_v < 1 ||

@@ -33,8 +33,8 @@ typedef struct gp_pi_phase_info {
 } gp_pi_phase_info;
 
 typedef struct gp_pi_method {
-    const char *name;      /* scheme name as in gp_pi_opts.scheme ("source": the table's) */
-    int normalize_default; /* normalise when opts.normalize == -1 */
+    gp_pi_scheme_info info; /* the scheme's name as in gp_pi_opts.scheme ("source": the
+                               source-scheme table's), summary, models, normalize default */
     /* Set up: validate, build the points. *state is freed with destroy. */
     gp_status (*create)(const gp_pi_problem *pb, const gp_pi_opts *o, int normalize,
                         void **state, gp_pi_points *pts, gp_error *err);
@@ -89,8 +89,5 @@ gp_status gp_pi_apply_phase(gp_pi *pi, int k, const double *p_in, double *p_out,
 
 /* Method by scheme name (a source scheme's name gives the source method); NULL if unknown. */
 const gp_pi_method *gp_pi_method_find(const char *name);
-
-/* A space-separated list of the known scheme names (static text), for messages. */
-const char *gp_pi_method_names(void);
 
 #endif

@@ -58,9 +58,9 @@ static gp_status src_create(const gp_pi_problem *pb, const gp_pi_opts *o, int no
     const gp_source_scheme *sc = gp_source_scheme_find(o->scheme);
     if (!sc)
         return gp_error_set(err, GP_ERR_INVALID, "path integration: unknown scheme '%s'", o->scheme);
-    if (!(sc->models & (1u << pb->model.type)))
+    if (!(sc->info.models & (1u << pb->model.type)))
         return gp_error_set(err, GP_ERR_UNSUPPORTED,
-                            "path integration: scheme '%s' does not serve the %s model", sc->name,
+                            "path integration: scheme '%s' does not serve the %s model", sc->info.name,
                             gp_model_type_name(pb->model.type) ? gp_model_type_name(pb->model.type)
                                                                : "unknown");
     source_state *s = calloc(1, sizeof *s);
@@ -190,8 +190,11 @@ static double src_interpolate(const void *state, const double *p, double x, doub
 }
 
 const gp_pi_method gp_pi_method_source = {
-    .name = "source",
-    .normalize_default = 1,
+    .info = {.name = "source",
+             .summary = "the source schemes on the Gauss-Legendre grid",
+             .models = (1u << GP_MODEL_SMOOTH) | (1u << GP_MODEL_PIECEWISE) |
+                       (1u << GP_MODEL_RATTLE),
+             .normalize_default = 1},
     .create = src_create,
     .destroy = src_destroy,
     .plan = src_plan,

@@ -73,8 +73,11 @@ static gp_status cf_item(const gp_source_step *s, const void *state, long item, 
 }
 
 const gp_source_scheme gp_source_scheme_closed_form = {
-    .name = "closed-form",
-    .models = 1u << GP_MODEL_PIECEWISE,
+    .info = {.name = "closed-form",
+             .summary = "piecewise model: Gaussian q, mean from the event-located flow, "
+                        "closed-form covariance by contact regime (MODELS.md 3.2)",
+             .models = 1u << GP_MODEL_PIECEWISE,
+             .normalize_default = 1},
     .prepare = cf_prepare,
     .n_items = cf_items,
     .item = cf_item,

@@ -26,8 +26,10 @@ static gp_status closure_item(const gp_source_step *s, const void *state, long i
 }
 
 const gp_source_scheme gp_source_scheme_closure = {
-    .name = "closure",
-    .models = 1u << GP_MODEL_SMOOTH,
+    .info = {.name = "closure",
+             .summary = "smooth model: Gaussian q from Gaussian-closure moments (MODELS.md 3.1)",
+             .models = 1u << GP_MODEL_SMOOTH,
+             .normalize_default = 1},
     .prepare = NULL,
     .n_items = closure_items,
     .item = closure_item,

@@ -1,36 +1,67 @@
-/* The table of path-integration schemes: the source schemes on the Gauss–Legendre grid
- * (SPEC 3.1–3.3, source_scheme.h) and the methods with their own discretisation
- * (method.h). Adding a scheme is adding its file and one line here. */
-#include <string.h>
+/* The registry of path-integration schemes: one line per scheme. The source schemes on the
+ * Gauss–Legendre grid (MODELS.md 3.1–3.3, source_scheme.h) share the source method; the
+ * methods with their own discretisation (method.h) are their own scheme. The first line is
+ * the default scheme. Adding a scheme is adding its file and one line here. */
+#include <stddef.h>
+#include <stdio.h>
+#include <strings.h>
 
 #include "pi/method.h"
 #include "pi/source_scheme.h"
 
-static const gp_source_scheme *const source_schemes[] = {
-    &gp_source_scheme_closed_form,
-    &gp_source_scheme_closure,
-    &gp_source_scheme_degenerate,
+typedef struct scheme_entry {
+    const gp_pi_scheme_info *info;
+    const gp_pi_method *method;    /* the engine's method */
+    const gp_source_scheme *source; /* the source scheme (NULL for other methods) */
+} scheme_entry;
+
+static const scheme_entry registry[] = {
+    {&gp_pi_method_spline.info, &gp_pi_method_spline, NULL},
+    {&gp_source_scheme_closed_form.info, &gp_pi_method_source, &gp_source_scheme_closed_form},
+    {&gp_source_scheme_closure.info, &gp_pi_method_source, &gp_source_scheme_closure},
+    {&gp_source_scheme_degenerate.info, &gp_pi_method_source, &gp_source_scheme_degenerate},
 };
+#define N_SCHEMES ((int)(sizeof registry / sizeof registry[0]))
 
-/* Methods with their own discretisation, e.g. the interpolation scheme of SPEC 3.4. */
-static const gp_pi_method *const other_methods[] = {&gp_pi_method_spline};
-
-const gp_source_scheme *gp_source_scheme_find(const char *name) {
+static const scheme_entry *entry_find(const char *name) {
     if (!name)
         return NULL;
-    for (size_t i = 0; i < sizeof source_schemes / sizeof source_schemes[0]; i++)
-        if (!strcmp(source_schemes[i]->name, name))
-            return source_schemes[i];
+    for (int i = 0; i < N_SCHEMES; i++)
+        if (!strcasecmp(registry[i].info->name, name))
+            return &registry[i];
     return NULL;
+}
+
+int gp_pi_scheme_count(void) { return N_SCHEMES; }
+
+const gp_pi_scheme_info *gp_pi_scheme_at(int i) {
+    return i >= 0 && i < N_SCHEMES ? registry[i].info : NULL;
+}
+
+const gp_pi_scheme_info *gp_pi_scheme_find(const char *name) {
+    const scheme_entry *e = entry_find(name);
+    return e ? e->info : NULL;
+}
+
+const gp_source_scheme *gp_source_scheme_find(const char *name) {
+    const scheme_entry *e = entry_find(name);
+    return e ? e->source : NULL;
 }
 
 const gp_pi_method *gp_pi_method_find(const char *name) {
-    if (gp_source_scheme_find(name))
-        return &gp_pi_method_source;
-    for (size_t i = 0; i < sizeof other_methods / sizeof other_methods[0]; i++)
-        if (other_methods[i] && name && !strcmp(other_methods[i]->name, name))
-            return other_methods[i];
-    return NULL;
+    const scheme_entry *e = entry_find(name);
+    return e ? e->method : NULL;
 }
 
-const char *gp_pi_method_names(void) { return "spline closed-form closure degenerate"; }
+const char *gp_pi_scheme_names(char *buf, size_t size, const char *sep) {
+    size_t used = 0;
+    if (size)
+        buf[0] = '\0';
+    for (int i = 0; i < N_SCHEMES && used < size; i++) {
+        int n = snprintf(buf + used, size - used, "%s%s", i ? sep : "", registry[i].info->name);
+        if (n < 0)
+            break;
+        used += (size_t)n;
+    }
+    return buf;
+}

@@ -10,6 +10,7 @@
 #include "gearpi/error.h"
 #include "gearpi/grid.h"
 #include "gearpi/model.h"
+#include "gearpi/pi.h"
 #include "pi/operator.h"
 
 /* Everything one step t0 -> t0 + dt needs (read-only during the build). */
@@ -35,8 +36,8 @@ typedef struct gp_source_step {
 } gp_source_step;
 
 typedef struct gp_source_scheme {
-    const char *name;           /* "closed-form", "closure", "degenerate" */
-    unsigned models;            /* supported model types: bit (1u << gp_model_type) */
+    gp_pi_scheme_info info;     /* name ("closed-form", "closure", "degenerate"), summary,
+                                   supported model types, normalize default (pi.h) */
     /* Optional (may be NULL): per-step precomputation shared by all items, e.g. the
      * deterministic step map of every grid point. *state is passed to items and freed
      * with release. Runs on the calling thread (it may use OpenMP itself). */

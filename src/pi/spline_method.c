@@ -331,8 +331,12 @@ static gp_status m_moments(const void *state, const double *p, double *mass, dou
 }
 
 const gp_pi_method gp_pi_method_spline = {
-    .name = "spline",
-    .normalize_default = 0,
+    .info = {.name = "spline",
+             .summary = "every model (the default): backward path integration with B-spline "
+                        "interpolation on the cell-corner nodes (MODELS.md 3.4)",
+             .models = (1u << GP_MODEL_SMOOTH) | (1u << GP_MODEL_PIECEWISE) |
+                       (1u << GP_MODEL_RATTLE),
+             .normalize_default = 0},
     .create = m_create,
     .destroy = m_destroy,
     .plan = m_plan,
