@@ -5,7 +5,9 @@
 # deterministic branches are identical; both ranks computed points (the work queue hands
 # them out dynamically); every point was computed once. With five processes rank 0 only
 # serves (and, with --write-every 1000, writes the file once at the end): the same records,
-# none computed by rank 0. Skipped (77) when mpirun is
+# none computed by rank 0. The steady-state method too (C3b over Omega = 0.7:0.9:0.05, the
+# sweep of issue 16): ARPACK's start vectors are fixed, so that lambda2 of a point does not
+# depend on the points its rank computed before. Skipped (77) when mpirun is
 # missing or gearpi was built without MPI.
 set -u
 : "${GEARPI:?}" "${GP_SOURCE_DIR:?}" "${GP_BUILD_DIR:?}"
@@ -75,6 +77,27 @@ check "records of 5 processes (rank 0 serving only, one write at the end) equal 
 ranks=$(tail -n +2 "$tmp/five-full.csv" | cut -d, -f"$rank_col" | sort -u | tr '\n' ' ')
 check "rank 0 computed nothing with 5 processes (ranks: $ranks)" \
   [ -z "$(tail -n +2 "$tmp/five-full.csv" | cut -d, -f"$rank_col" | grep -x 0)" ]
+
+# the steady state (Anderson acceleration, its Ritz values by ARPACK) at five points: one
+# process and two give the same records, lambda2 included
+STEADY=(--set grid.x=-1.8,3.2,25 --set grid.v=-1.8,1.8,18 --set sweep.param=model.omega
+        --set sweep.values=0.7:0.9:0.05 --set sweep.search=8,6 --threads 1 -q)
+"$GEARPI" sweep "$CASE" -o "$tmp/st1.h5" "${STEADY[@]}" 2>"$tmp/st1.err"
+check "steady sweep, one process, exits 0 ($(cat "$tmp/st1.err"))" [ $? -eq 0 ]
+mpirun -n 2 --oversubscribe "$GEARPI" sweep "$CASE" -o "$tmp/st2.h5" "${STEADY[@]}" \
+  >"$tmp/st2.out" 2>"$tmp/st2.err"
+st=$?
+check "steady sweep, mpirun -n 2, exits 0 (got $st: $(tail -3 "$tmp/st2.err"))" [ $st -eq 0 ]
+"$GEARPI" sweep --table "$tmp/st1.h5" --no-cost > "$tmp/st1.csv"
+"$GEARPI" sweep --table "$tmp/st2.h5" --no-cost > "$tmp/st2.csv"
+l2=$(head -1 "$tmp/st1.csv" | tr ',' '\n' | grep -nx lambda2 | cut -d: -f1)
+check "steady sweep: lambda2 at every point (got $(tail -n +2 "$tmp/st1.csv" | cut -d, -f"$l2" | tr '\n' ' '))" \
+  [ -z "$(tail -n +2 "$tmp/st1.csv" | cut -d, -f"$l2" | grep -v '^0\.')" ]
+check "steady sweep: records of 2 processes equal those of 1, bit for bit ($(diff "$tmp/st1.csv" "$tmp/st2.csv" | wc -l) diff lines)" \
+  cmp -s "$tmp/st1.csv" "$tmp/st2.csv"
+"$GEARPI" sweep --table "$tmp/st2.h5" > "$tmp/st2-full.csv"
+ranks=$(tail -n +2 "$tmp/st2-full.csv" | cut -d, -f"$rank_col" | sort -u | tr '\n' ' ')
+check "steady sweep: both ranks computed points (ranks: $ranks)" [ "$ranks" = "0 1 " ]
 
 echo "cli_sweep_mpi: $checks checks, $fails failed"
 [ $fails -eq 0 ]

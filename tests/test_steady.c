@@ -28,7 +28,11 @@
  * (d) a near-period-2 operator: the linear oscillator with one step dt = pi / omega_d, half a
  *     damped natural period, so that the mean rotates by pi each step and the first modes
  *     have eigenvalue -exp(-zeta dt) (period2 reported); the decision logic also on lists
- *     of eigenvalues. */
+ *     of eigenvalues.
+ * (e) repeatable: the same solve twice in one process, with an ARPACK run between them that
+ *     draws on ARPACK's own random start (info = 0), gives the same bits (eigenvalues and
+ *     density), by acceleration (whose Ritz values ARPACK computes) and by Arnoldi alone:
+ *     a result may not depend on what ran before in the process (a sweep point on a rank). */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -38,6 +42,7 @@
 
 #include "gearpi/h5.h"
 #include "gearpi/steady.h"
+#include "pi/arpack.h"
 #include "steady_cases.h"
 #include "testutil.h"
 
@@ -467,7 +472,87 @@ static void test_run_prepared(void) {
     gp_result_free(&r);
 }
 
+/* An ARPACK run with its own random start vector (info = 0) on diag(1..n): it advances the
+ * random state that dnaupd keeps between calls. Returns 1 if it converged. */
+static int arpack_own_start(void) {
+    enum { N = 40, NCV = 12 };
+    gp_fint n = N, nev = 2, ncv = NCV, ldv = N, lworkl = 3 * NCV * NCV + 6 * NCV, ido = 0,
+            info = 0;
+    gp_fint iparam[11] = {0}, ipntr[14] = {0};
+    double tol = 0.0, resid[N], v[N * NCV], workd[3 * N], workl[3 * NCV * NCV + 6 * NCV];
+    iparam[0] = 1, iparam[2] = 300, iparam[6] = 1;
+    for (;;) {
+        dnaupd_(&ido, "I", &n, "LM", &nev, &tol, resid, &ncv, v, &ldv, iparam, ipntr, workd,
+                workl, &lworkl, &info, 1, 2);
+        if (ido != -1 && ido != 1)
+            break;
+        const double *x = workd + ipntr[0] - 1;
+        double *y = workd + ipntr[1] - 1;
+        for (int i = 0; i < N; i++)
+            y[i] = (i + 1.0) * x[i];
+    }
+    return info == 0;
+}
+
+typedef struct solved {
+    gp_steady_info info;
+    double *p;
+    int n;
+} solved;
+
+static void solve_c3a(int anderson, solved *out) {
+    memset(out, 0, sizeof *out);
+    gp_pi_problem pb = c3a_problem(25, 18);
+    gp_pi_opts o;
+    gp_pi_opts_default(&o);
+    snprintf(o.scheme, sizeof o.scheme, "closed-form");
+    o.dt = gp_model_period(&pb.model) / 12;
+    gp_error err;
+    gp_error_clear(&err);
+    gp_pi *pi = NULL;
+    CHECK(gp_pi_create(&pi, &pb, &o, 0.0, &err) == GP_OK);
+    gp_steady_opts so;
+    gp_steady_opts_default(&so);
+    if (!anderson)
+        so.anderson_depth = 0;
+    gp_status st = pi ? gp_pi_steady(pi, &so, &out->info, &err) : GP_ERR_INVALID;
+    CHECK(st == GP_OK);
+    if (st != GP_OK)
+        fprintf(stderr, "repeatable: %s\n", err.message);
+    else {
+        out->n = gp_pi_n_points(pi);
+        out->p = malloc((size_t)out->n * sizeof *out->p);
+        if (out->p)
+            memcpy(out->p, gp_pi_density(pi), (size_t)out->n * sizeof *out->p);
+    }
+    gp_pi_free(pi);
+}
+
+static void test_repeatable(void) {
+    for (int anderson = 1; anderson >= 0; anderson--) {
+        solved a, b;
+        solve_c3a(anderson, &a);
+        CHECK(arpack_own_start());
+        solve_c3a(anderson, &b);
+        CHECK(a.info.accelerated == anderson && b.info.accelerated == anderson);
+        CHECK(a.info.n_lambda >= 2 && a.info.n_lambda == b.info.n_lambda);
+        int same = a.info.n_lambda == b.info.n_lambda;
+        for (int k = 0; same && k < a.info.n_lambda; k++)
+            same = !memcmp(&a.info.lambda_re[k], &b.info.lambda_re[k], sizeof(double)) &&
+                   !memcmp(&a.info.lambda_im[k], &b.info.lambda_im[k], sizeof(double));
+        CHECK(same);
+        if (!same)
+            fprintf(stderr, "repeatable (%s): lambda_2 %.17g, then %.17g\n",
+                    anderson ? "accelerated" : "Arnoldi", a.info.lambda_re[1],
+                    b.info.lambda_re[1]);
+        CHECK(a.p && b.p && a.n == b.n && !memcmp(a.p, b.p, (size_t)a.n * sizeof *a.p));
+        free(a.p);
+        free(b.p);
+    }
+}
+
 int main(void) {
+    test_repeatable();
     test_classify();
     test_linear_oscillator();
     test_c3a("closed-form", 0);

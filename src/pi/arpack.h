@@ -9,8 +9,24 @@
 #define GEARPI_PI_ARPACK_H
 
 #include <stddef.h>
+#include <stdint.h>
 
 typedef int gp_fint; /* Fortran INTEGER and LOGICAL of libarpack2 */
+
+/* A start vector for dnaupd with info = 1 that is a function of n alone: resid[i] uniform
+ * in [-1, 1) from a counter-based hash of i (the finaliser of SplitMix64, Steele, Lea &
+ * Flood, OOPSLA 2014). With info = 0 ARPACK draws the start vector from its own random
+ * state (dgetv0's saved seed), which depends on every earlier call in the process, so the
+ * results would depend on what ran before (another sweep point, another rank). */
+static inline void gp_arpack_start(double *resid, int n) {
+    for (int i = 0; i < n; i++) {
+        uint64_t z = (uint64_t)i + 0x9E3779B97F4A7C15u * (uint64_t)(i + 1);
+        z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9u;
+        z = (z ^ (z >> 27)) * 0x94D049BB133111EBu;
+        z ^= z >> 31;
+        resid[i] = (double)(z >> 11) * 0x1.0p-52 - 1.0;
+    }
+}
 
 void dnaupd_(gp_fint *ido, const char *bmat, const gp_fint *n, const char *which,
              const gp_fint *nev, const double *tol, double *resid, const gp_fint *ncv,

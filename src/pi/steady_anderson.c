@@ -15,10 +15,11 @@
 
 /* The eigenvalues of largest modulus of the dense m x m matrix B (column-major), by ARPACK
  * with the basis the whole space (ncv = m: the Arnoldi factorisation is then a similarity
- * transformation and its Ritz values are B's eigenvalues). At most want (<= m - 2) of them
+ * transformation and its Ritz values are B's eigenvalues), from a fixed start vector (the
+ * values' last bits do not depend on earlier ARPACK calls). At most want (<= m - 2) of them
  * into re, im, largest modulus first; returns how many (0 if ARPACK failed). */
 static int dense_eigenvalues(const double *B, int m, int want, double *re, double *im) {
-    gp_fint N = m, nev = want, ncv = m, ldv = m, lworkl = 3 * m * m + 6 * m, ido = 0, ainfo = 0;
+    gp_fint N = m, nev = want, ncv = m, ldv = m, lworkl = 3 * m * m + 6 * m, ido = 0, ainfo = 1;
     gp_fint iparam[11] = {0}, ipntr[14] = {0};
     if (want < 1 || want > m - 2)
         return 0;
@@ -33,6 +34,7 @@ static int dense_eigenvalues(const double *B, int m, int want, double *re, doubl
     int got = 0;
     if (!resid || !v || !workd || !workl || !workev || !select || want > GP_STEADY_MAX_EV)
         goto done;
+    gp_arpack_start(resid, m); /* info = 1: our start vector, not ARPACK's random state */
     for (;;) {
         dnaupd_(&ido, "I", &N, "LM", &nev, &tol, resid, &ncv, v, &ldv, iparam, ipntr, workd,
                 workl, &lworkl, &ainfo, 1, 2);
