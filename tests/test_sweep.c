@@ -28,6 +28,7 @@
 #include <unistd.h>
 
 #include "gearpi/sweep.h"
+#include "gearpi/sweep_case.h"
 #include "testutil.h"
 
 #define TWO_PI 6.28318530717958647692
@@ -369,8 +370,8 @@ static void test_branches(void) {
         free(up), free(down), free(rest);
         return;
     }
-    CHECK(gp_sweep_det_row(&pb, 0, +1, 0, NULL, up, &err) == GP_OK);
-    CHECK(gp_sweep_det_row(&pb, 0, -1, 0, NULL, down, &err) == GP_OK);
+    CHECK(gp_sweep_det_row(&s, gp_sweep_problem_case, &pb, 0, +1, 0, NULL, up, &err) == GP_OK);
+    CHECK(gp_sweep_det_row(&s, gp_sweep_problem_case, &pb, 0, -1, 0, NULL, down, &err) == GP_OK);
     int periodic = 0;
     for (int dir = 0; dir < 2; dir++)
         for (int i1 = 0; i1 < n1; i1++) {

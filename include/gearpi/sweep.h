@@ -6,8 +6,9 @@
  * the previous value's attractors, so that jump hysteresis shows (Kahraman & Singh,
  * "Non-linear dynamics of a spur gear pair", J. Sound Vib. 142 (1990): frequency-response
  * curves by sweeping Omega up and down). The numerics know nothing of files or MPI: a point
- * is computed from an in-memory case text, and its record depends only on that case and
- * the attractors given (not on the rank or the threads that computed it). The HDF5 file
+ * is computed from its gp_case (built by the caller: gp_sweep_case_fn), and its record
+ * depends only on that case and the attractors given (not on the rank or the threads that
+ * computed it, nor on what the process computed before). The HDF5 file
  * of a whole sweep (gp_sweep_data) is written by src/io/h5_sweep.c (docs/SWEEP.md).
  * Units: dimensionless (SPEC 2); rates per unit dimensionless time. */
 #ifndef GEARPI_SWEEP_H
@@ -85,20 +86,11 @@ long gp_sweep_n_points(const gp_sweep_spec *s);
 gp_status gp_sweep_split_text(const char *text, const char *name, gp_sweep_spec *s,
                               char **rest, gp_error *err);
 
-/* What a sweep evaluates: the case text without [sweep], its name for messages, and the
- * --set overrides that are not sweep.* (all only read). */
-typedef struct gp_sweep_problem {
-    const char *case_text;
-    const char *case_name;
-    int n_set;
-    const char *const *set;
-    const gp_sweep_spec *spec;
-} gp_sweep_problem;
-
-/* The case at point index (the parameter values applied as the last overrides, printed
- * with %.17g), validated by gp_case_parse: free with gp_case_free. */
-gp_status gp_sweep_point_case(const gp_sweep_problem *pb, long index, gp_case *c,
-                              gp_error *err);
+/* The case of point index (0 .. gp_sweep_n_points - 1) of a sweep, built by the caller:
+ * the numerics do not read case files (the case-file builder is gp_sweep_problem_case of
+ * sweep_case.h, in the I/O layer). On GP_OK *c is filled and its taker frees it with
+ * gp_case_free; otherwise the reason is in err. */
+typedef gp_status (*gp_sweep_case_fn)(void *ctx, long index, gp_case *c, gp_error *err);
 
 /* The parameter values of point index into v[0], v[1] (v[1] = 0 for one parameter). */
 void gp_sweep_point_values(const gp_sweep_spec *s, long index, double v[2]);
@@ -141,15 +133,17 @@ enum {
 /* Column names (GP_SWEEP_DET_COUNT entries). */
 extern const char *const gp_sweep_det_names[GP_SWEEP_DET_COUNT];
 
-/* Follow the deterministic branches along one row of the sweep (index2 fixed: the points
- * index2 * n1 + i1) in one direction (+1: i1 = 0, 1, ...; -1: from the last value down):
- * at the first value an attractor search (a basin map of search_nx x search_nv start
- * states over the case's box), then at each next value every live branch is integrated
- * from its previous stroboscopic state. out: n1 x GP_SWEEP_MAX_BRANCHES x
- * GP_SWEEP_DET_COUNT doubles, indexed by i1 (not by the order of the walk). threads: of
- * the searches (results do not depend on it). progress: one unit per value. */
-gp_status gp_sweep_det_row(const gp_sweep_problem *pb, int index2, int direction, int threads,
-                           const gp_progress *progress, double *out, gp_error *err);
+/* Follow the deterministic branches along one row of the sweep spec (index2 fixed: the
+ * points index2 * n1 + i1, their cases from point_case(ctx, ...)) in one direction (+1:
+ * i1 = 0, 1, ...; -1: from the last value down): at the first value an attractor search (a
+ * basin map of search_nx x search_nv start states over the case's box), then at each next
+ * value every live branch is integrated from its previous stroboscopic state. out: n1 x
+ * GP_SWEEP_MAX_BRANCHES x GP_SWEEP_DET_COUNT doubles, indexed by i1 (not by the order of
+ * the walk). threads: of the searches (results do not depend on it). progress: one unit
+ * per value. */
+gp_status gp_sweep_det_row(const gp_sweep_spec *spec, gp_sweep_case_fn point_case, void *ctx,
+                           int index2, int direction, int threads, const gp_progress *progress,
+                           double *out, gp_error *err);
 
 /* The distinct periodic attractors of the branch records of one value in both directions
  * (up, down: GP_SWEEP_MAX_BRANCHES x GP_SWEEP_DET_COUNT each; either may be NULL): states
@@ -211,7 +205,7 @@ enum {
 /* Column names (GP_SWEEP_REC_COUNT entries). */
 extern const char *const gp_sweep_record_names[GP_SWEEP_REC_COUNT];
 
-/* Compute the record of the point whose case is c (from gp_sweep_point_case), with the
+/* Compute the record of the point whose case is c (gp_sweep_case_fn), with the
  * deterministic attractors att at that value (may be NULL: none). threads: OpenMP threads
  * of the path integration (0: default; the record does not depend on it). progress is
  * called after every period applied or stepped (a nonzero answer stops with

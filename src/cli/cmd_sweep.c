@@ -23,6 +23,7 @@
 #include "cli/sweep_mpi.h"
 #include "gearpi/plot.h"
 #include "gearpi/sweep.h"
+#include "gearpi/sweep_case.h"
 
 #define CMD "sweep"
 /* Up to this many processes rank 0 computes points too; beyond, it only serves. */
@@ -438,11 +439,11 @@ static gp_status run_branches(run *r, gp_error *err) {
         if (d->det_done[row])
             continue;
         double t0 = gp_cli_wall_time();
-        gp_status st = gp_sweep_det_row(&r->pb, row, +1, r->threads, &stop,
-                                        d->det_up + row * row_size, err);
+        gp_status st = gp_sweep_det_row(r->pb.spec, gp_sweep_problem_case, &r->pb, row, +1,
+                                        r->threads, &stop, d->det_up + row * row_size, err);
         if (st == GP_OK)
-            st = gp_sweep_det_row(&r->pb, row, -1, r->threads, &stop,
-                                  d->det_down + row * row_size, err);
+            st = gp_sweep_det_row(r->pb.spec, gp_sweep_problem_case, &r->pb, row, -1,
+                                  r->threads, &stop, d->det_down + row * row_size, err);
         if (st != GP_OK)
             return st;
         d->det_done[row] = 1;

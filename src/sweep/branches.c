@@ -196,9 +196,9 @@ static gp_status search(const gp_case *c, const gp_sweep_spec *sp, int threads, 
     return st;
 }
 
-gp_status gp_sweep_det_row(const gp_sweep_problem *pb, int index2, int direction, int threads,
-                           const gp_progress *progress, double *out, gp_error *err) {
-    const gp_sweep_spec *sp = pb->spec;
+gp_status gp_sweep_det_row(const gp_sweep_spec *sp, gp_sweep_case_fn point_case, void *ctx,
+                           int index2, int direction, int threads, const gp_progress *progress,
+                           double *out, gp_error *err) {
     const int n1 = sp->n_values[0], B = GP_SWEEP_MAX_BRANCHES, C = GP_SWEEP_DET_COUNT;
     const double tol = match_tol(sp);
     int live[GP_SWEEP_MAX_BRANCHES] = {0}, used = 0;
@@ -212,7 +212,7 @@ gp_status gp_sweep_det_row(const gp_sweep_problem *pb, int index2, int direction
         for (int b = 0; b < B; b++)
             row[(size_t)b * C + GP_SWEEP_DET_MERGED] = -1;
         gp_case c;
-        st = gp_sweep_point_case(pb, (long)index2 * n1 + i1, &c, err);
+        st = point_case(ctx, (long)index2 * n1 + i1, &c, err);
         if (st != GP_OK)
             break;
         for (int b = 0; b < used && st == GP_OK; b++) {
