@@ -14,6 +14,9 @@
 #  - the deterministic branches are there in both directions, two coexisting solutions
 #    at Omega = 0.75 (SPEC 2.2);
 #  - gearpi plot SWEEP.h5 draws a PNG that is not blank, its data holding every point;
+#  - a point that fails (C3b with D = r on 25 x 18 cells loses all its probability) is
+#    recorded as failed with its message, the others are computed, the exit status is 1
+#    with a summary line, --table shows each point's status; a resumed run does not redo it;
 #  - bad specs are refused with a reason: no parameter, a malformed range, an unknown
 #    sweep key, a key the case does not have, a [sweep] line of the case file.
 set -u
@@ -152,13 +155,66 @@ check "SIGINT message says how to continue" grep -q "stopped by SIGINT .*run the
 n_done=$(column "$tmp/s1.csv" done | grep -c 1)
 n_all=$(tail -n +2 "$tmp/s1.csv" | wc -l)
 check "interrupted sweep kept some points but not all ($n_done of $n_all)" \
-  [ "$n_done" -ge 1 ] && [ "$n_done" -lt "$n_all" ]
+  [ "$n_done" -ge 1 -a "$n_done" -lt "$n_all" ]
 "$GEARPI" sweep "$CASE" -o "$tmp/s.h5" "${SMALL[@]}" --set "sweep.values=$values" 2>"$tmp/s2.err"
 check "resumed after SIGINT exits 0" [ $? -eq 0 ]
 "$GEARPI" sweep --table "$tmp/s.h5" > "$tmp/s2.csv"
 check "after SIGINT and resume every point computed once" \
   [ -z "$(column "$tmp/s2.csv" evaluations | grep -vx 1)" ]
 check "after resume all done" [ -z "$(column "$tmp/s2.csv" done | grep -vx 1)" ]
+
+# ---- failed points: recorded, the sweep goes on ------------------------------------------
+# C3b with D = r on 25 x 18 cells: the closed-form transition is narrower than a cell and the
+# steady solve's period loses all the probability ("no probability left in the box") at
+# every Omega of 0.7:0.9:0.05 (issue 16); with D = 0.0025 or 0.003 it does not. So a sweep of
+# noise.D over 0.0025, 0.0004, 0.003 fails at its middle point only.
+DCASE="$GP_SOURCE_DIR/examples/c3b-D.ini"
+FAILS=(--set grid.x=-1.8,3.2,25 --set grid.v=-1.8,1.8,18 --set sweep.search=8,6 --threads 2)
+"$GEARPI" sweep "$DCASE" -o "$tmp/f5.h5" "${FAILS[@]}" --set sweep.param=model.omega \
+  --set sweep.values=0.7:0.9:0.05 2>"$tmp/f5.err"
+check "every point failing: exit 1 (got $?)" [ $? -eq 1 ]
+check "every point failing: the summary says 5 of 5 ($(tail -1 "$tmp/f5.err"))" \
+  grep -q "^gearpi sweep: 5 of 5 points failed (the first: point 0, model.omega = 0.7: .*no probability left in the box" "$tmp/f5.err"
+check "every point failing: each is told, and the sweep goes on" \
+  [ "$(grep -c "FAILED (numerical failure).*the sweep goes on" "$tmp/f5.err")" -eq 5 ]
+"$GEARPI" sweep --table "$tmp/f5.h5" > "$tmp/f5.csv"
+check "every point failing: all done and failed in the table" \
+  [ "$(column "$tmp/f5.csv" status | tr '\n' ' ')" = "failed failed failed failed failed " -a \
+    "$(column "$tmp/f5.csv" done | tr '\n' ' ')" = "1 1 1 1 1 " ]
+MIXED=("${FAILS[@]}" --set sweep.param=noise.D --set sweep.values=0.0025,0.0004,0.003)
+"$GEARPI" sweep "$DCASE" -o "$tmp/f.h5" "${MIXED[@]}" 2>"$tmp/f.err"
+check "a failed point: exit 1 (got $?)" [ $? -eq 1 ]
+check "a failed point: summary line ($(tail -1 "$tmp/f.err"))" \
+  grep -q "^gearpi sweep: 1 of 3 points failed (the first: point 1, noise.d = 0.0004: .*no probability left in the box.*--table" "$tmp/f.err"
+"$GEARPI" sweep --table "$tmp/f.h5" --no-cost > "$tmp/f.csv"
+check "a failed point: status ok failed ok" \
+  [ "$(column "$tmp/f.csv" status | tr '\n' ' ')" = "ok failed ok " ]
+check "a failed point: its message in the last column, the others empty" \
+  [ "$(tail -n +2 "$tmp/f.csv" | awk -F, '{ print ($NF ~ /^"sweep: no probability left in the box at t = [0-9.]+"$/) ? "m" : ($NF == "" ? "-" : "?") }' | tr -d '\n')" = "-m-" ]
+awk -F, -v m="$(col "$tmp/f.csv" mass)" -v r="$(col "$tmp/f.csv" rms_x)" \
+  'NR > 1 { print ($m == "nan" && $r == "nan") ? "nan" : ($m > 0.9 && $r > 0) ? "num" : "?" }' \
+  "$tmp/f.csv" > "$tmp/f-rec.txt"
+check "a failed point: its record NaN, the others computed ($(tr '\n' ' ' < "$tmp/f-rec.txt"))" \
+  [ "$(tr '\n' ' ' < "$tmp/f-rec.txt")" = "num nan num " ]
+# resumed: a failed point is done, not redone; the result is that of the whole run
+"$GEARPI" sweep "$DCASE" -o "$tmp/g.h5" "${MIXED[@]}" --max-points 2 -q 2>"$tmp/g.err"
+check "--max-points 2 over the failed point: exit 1 (got $?)" [ $? -eq 1 ]
+"$GEARPI" sweep "$DCASE" -o "$tmp/g.h5" "${MIXED[@]}" 2>"$tmp/g2.err"
+check "resumed with a failed point: exit 1 (got $?)" [ $? -eq 1 ]
+check "resumed with a failed point: 1 point computed" grep -q "^gearpi sweep: 1 points computed" "$tmp/g2.err"
+"$GEARPI" sweep --table "$tmp/g.h5" --no-cost > "$tmp/g.csv"
+check "resumed with a failed point: every point computed once" \
+  [ "$(column "$tmp/g.csv" evaluations | tr '\n' ' ')" = "1 1 1 " ]
+check "resumed with a failed point: the table of the uninterrupted run" cmp -s "$tmp/f.csv" "$tmp/g.csv"
+"$GEARPI" sweep "$DCASE" -o "$tmp/g.h5" "${MIXED[@]}" 2>"$tmp/g3.err"
+check "complete sweep with a failed point again: exit 1, nothing computed, the summary" \
+  [ $? -eq 1 -a -n "$(grep "^gearpi sweep: 0 points computed" "$tmp/g3.err")" -a \
+    -n "$(grep "^gearpi sweep: 1 of 3 points failed" "$tmp/g3.err")" ]
+fig=$("$GEARPI" plot "$tmp/f.h5" -o "$tmp/fig/failed.png" 2>"$tmp/pf.err")
+check "gearpi plot of a sweep with a failed point ($(cat "$tmp/pf.err"))" [ "$fig" = "$tmp/fig/failed.png" ]
+n_random=$(awk '/^#/ { next } /^$/ { blank++; next } { if (blank >= 2) set++; blank = 0 }
+  set == 0 && $1 != "NaN" { n++ } END { print n + 0 }' "$tmp/fig/failed.dat")
+check "figure data: the 2 computed points, not the failed one (got $n_random)" [ "$n_random" -eq 2 ]
 
 # ---- bad specs ---------------------------------------------------------------------------
 expect_error() { # message, then the arguments

@@ -7,7 +7,8 @@
 # serves (and, with --write-every 1000, writes the file once at the end): the same records,
 # none computed by rank 0. The steady-state method too (C3b over Omega = 0.7:0.9:0.05, the
 # sweep of issue 16): ARPACK's start vectors are fixed, so that lambda2 of a point does not
-# depend on the points its rank computed before. Skipped (77) when mpirun is
+# depend on the points its rank computed before. A point that fails on a worker is recorded
+# (status and message) as it is by one process. Skipped (77) when mpirun is
 # missing or gearpi was built without MPI.
 set -u
 : "${GEARPI:?}" "${GP_SOURCE_DIR:?}" "${GP_BUILD_DIR:?}"
@@ -98,6 +99,27 @@ check "steady sweep: records of 2 processes equal those of 1, bit for bit ($(dif
 "$GEARPI" sweep --table "$tmp/st2.h5" > "$tmp/st2-full.csv"
 ranks=$(tail -n +2 "$tmp/st2-full.csv" | cut -d, -f"$rank_col" | sort -u | tr '\n' ' ')
 check "steady sweep: both ranks computed points (ranks: $ranks)" [ "$ranks" = "0 1 " ]
+
+# a failed point (C3b with D = r loses its probability on 25 x 18 cells at noise.D = 0.0004;
+# cli_sweep.sh) computed by a worker: five processes, so that rank 0 computes nothing and
+# the failure travels as a message; the file equals the single-process one
+DCASE="$GP_SOURCE_DIR/examples/c3b-D.ini"
+MIXED=(--set grid.x=-1.8,3.2,25 --set grid.v=-1.8,1.8,18 --set sweep.search=8,6
+       --set sweep.param=noise.D --set sweep.values=0.0025,0.0004,0.003 --threads 1 -q)
+"$GEARPI" sweep "$DCASE" -o "$tmp/f1.h5" "${MIXED[@]}" 2>"$tmp/f1.err"
+check "a failed point, one process: exit 1 (got $?)" [ $? -eq 1 ]
+mpirun -n 5 --oversubscribe "$GEARPI" sweep "$DCASE" -o "$tmp/f5.h5" "${MIXED[@]}" \
+  >"$tmp/f5.out" 2>"$tmp/f5.err"
+st=$?
+check "a failed point, mpirun -n 5: exit 1 (got $st: $(tail -3 "$tmp/f5.err"))" [ $st -eq 1 ]
+check "a failed point, mpirun -n 5: the summary line" \
+  grep -q "^gearpi sweep: 1 of 3 points failed (the first: point 1" "$tmp/f5.err"
+"$GEARPI" sweep --table "$tmp/f1.h5" --no-cost > "$tmp/f1.csv"
+"$GEARPI" sweep --table "$tmp/f5.h5" --no-cost > "$tmp/f5.csv"
+check "a failed point: status column ok failed ok" \
+  [ "$(tail -n +2 "$tmp/f5.csv" | cut -d, -f4 | tr '\n' ' ')" = "ok failed ok " ]
+check "a failed point: the table of 5 processes (status and message too) equals that of 1" \
+  cmp -s "$tmp/f1.csv" "$tmp/f5.csv"
 
 echo "cli_sweep_mpi: $checks checks, $fails failed"
 [ $fails -eq 0 ]

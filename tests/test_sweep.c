@@ -422,6 +422,15 @@ static void test_file(void) {
     for (long i = 0; i < d.n_points * GP_SWEEP_REC_COUNT; i++)
         d.record[i] = i % 7 == 0 ? NAN : 1.0 / (double)(i + 3);
     d.done[3] = 1, d.evaluations[3] = 1, d.rank[3] = 1, d.cost[3] = 0.25;
+    /* two failed points, the longer message second */
+    CHECK(gp_sweep_data_fail(&d, 7, GP_ERR_NUMERIC, "no probability \"left\"", &err) == GP_OK);
+    CHECK(gp_sweep_data_fail(&d, 5, GP_ERR_CASE, "a much longer message, with a comma", &err) ==
+          GP_OK);
+    CHECK(gp_sweep_data_fail(&d, 10, GP_ERR_NUMERIC, "x", &err) == GP_ERR_INVALID);
+    CHECK(gp_sweep_data_fail(&d, 2, GP_OK, "x", &err) == GP_ERR_INVALID);
+    CHECK(d.done[7] == 1 && d.status[7] == GP_ERR_NUMERIC && isnan(d.record[7 * GP_SWEEP_REC_COUNT + 1]));
+    long first = 0;
+    CHECK(gp_sweep_data_failed(&d, &first) == 2 && first == 5);
     d.det_done[1] = 1;
     size_t det = (size_t)2 * 5 * GP_SWEEP_MAX_BRANCHES * GP_SWEEP_DET_COUNT;
     for (size_t i = 0; i < det; i++)
@@ -439,6 +448,11 @@ static void test_file(void) {
         CHECK(!memcmp(e.det_up, d.det_up, det * sizeof(double)));
         CHECK(!memcmp(e.det_down, d.det_down, det * sizeof(double)));
         CHECK(e.done[3] == 1 && e.done[2] == 0 && e.rank[3] == 1 && e.cost[3] == 0.25);
+        CHECK(e.status[3] == GP_OK && e.status[5] == GP_ERR_CASE && e.status[7] == GP_ERR_NUMERIC);
+        CHECK(e.message[3] == NULL && e.message[5] && e.message[7]);
+        CHECK(e.message[5] && !strcmp(e.message[5], "a much longer message, with a comma"));
+        CHECK(e.message[7] && !strcmp(e.message[7], "no probability \"left\""));
+        CHECK(gp_sweep_data_failed(&e, &first) == 2 && first == 5);
         CHECK(e.det_done[1] == 1 && e.det_done[0] == 0);
         CHECK(!strcmp(e.sets, "a.b=1\n") && !strcmp(e.case_name, "c3"));
         e.spec.values[1][1] = 3e-4; /* another sweep */

@@ -237,7 +237,10 @@ typedef struct gp_sweep_data {
     gp_sweep_spec spec;      /* with its values (owned) */
     long n_points;
     double *record;          /* n_points x GP_SWEEP_REC_COUNT */
-    int *done;               /* 1: the point's record is final */
+    int *done;               /* 1: the point is final (computed, or failed: status) */
+    int *status;             /* gp_status of a done point: GP_OK, or why it failed (its
+                                record then NaN); GP_OK for points not done */
+    char **message;          /* per point: the failure's message (owned), NULL if none */
     int *evaluations;        /* how many times the point was computed (1 normally) */
     int *rank;               /* MPI rank that computed it (0 without MPI) */
     double *cost;            /* wall seconds of the point (not part of the result proper) */
@@ -252,6 +255,15 @@ gp_status gp_sweep_data_init(gp_sweep_data *d, const gp_sweep_spec *spec, const 
                              const char *case_name, const char *case_text, const char *sets,
                              gp_error *err);
 void gp_sweep_data_free(gp_sweep_data *d);
+
+/* Record point index as failed: done, status (not GP_OK), record NaN, a copy of message.
+ * GP_ERR_NOMEM if the message cannot be copied (the point is then left as it was). */
+gp_status gp_sweep_data_fail(gp_sweep_data *d, long index, gp_status status,
+                             const char *message, gp_error *err);
+
+/* Points that are done with a status other than GP_OK; *first (may be NULL) gets the
+ * lowest such index (-1 if none). */
+long gp_sweep_data_failed(const gp_sweep_data *d, long *first);
 
 /* Same sweep (case text, sets, spec text and values bit for bit)? 1 yes; else 0 and why
  * (why may be NULL). */

@@ -90,15 +90,23 @@ static void usage(FILE *out) {
             "                     that rank 0 is not busy writing; the file is always\n"
             "                     written at the end and when stopped by a signal)\n"
             "      --table FILE   print the records of a sweep file as CSV (one row per point,\n"
-            "                     undone points too, with done = 0); --no-cost leaves out the\n"
-            "                     rank and wall-time columns (which differ from run to run)\n"
+            "                     undone points too, with done = 0; status ok, failed or\n"
+            "                     todo; the message of a failed point last); --no-cost leaves\n"
+            "                     out the rank and wall-time columns (which differ from run to\n"
+            "                     run)\n"
             "      --branches FILE  print the deterministic branches as CSV\n"
             "  -q, --quiet        no line per point\n"
             "  -h, --help         this text\n"
             "\n"
+            "A point that fails (e.g. no probability left in the box) is recorded as failed\n"
+            "with its message (status and message columns of --table; its record NaN) and the\n"
+            "sweep goes on with the other points; a resumed run does not redo it (--restart\n"
+            "does).\n"
+            "\n"
             "Exit status: 0 (also when --max-points stopped the sweep early: the summary says\n"
-            "how many points are left), 1 on an error, 2 on bad usage, 128 + the signal when\n"
-            "stopped by SIGINT or SIGTERM. Figure: gearpi plot SWEEP.h5.\n"
+            "how many points are left), 1 on an error or when a point of the file failed (a\n"
+            "summary line names the first), 2 on bad usage, 128 + the signal when stopped by\n"
+            "SIGINT or SIGTERM. Figure: gearpi plot SWEEP.h5.\n"
             "Example: gearpi sweep examples/c3_sweep.ini -o c3-sweep.h5\n"
             "         gearpi sweep examples/c3b.ini -o s.h5 --set sweep.param=model.omega \\\n"
             "                --set sweep.values=0.6:0.9:0.05 --set time.dt=T/12\n");
@@ -156,6 +164,17 @@ static void put_value(double v) {
         printf(",%.17g", v);
 }
 
+/* text as one quoted CSV field (RFC 4180): quotes doubled, line breaks as spaces. */
+static void put_quoted(const char *text) {
+    putchar('"');
+    for (const char *c = text; *c; c++) {
+        if (*c == '"')
+            putchar('"');
+        putchar(*c == '\n' || *c == '\r' ? ' ' : *c);
+    }
+    putchar('"');
+}
+
 /* Read the sweep file path into d; on failure print "gearpi WHO: message" and return 1. */
 static int read_sweep(const char *who, const char *path, gp_sweep_data *d) {
     gp_error err;
@@ -173,12 +192,12 @@ static int print_table(const char *path, int no_cost) {
     printf("index,%s", s->param[0]);
     if (s->n_params > 1)
         printf(",%s", s->param[1]);
-    printf(",done,evaluations");
+    printf(",done,status,evaluations");
     if (!no_cost)
         printf(",rank,cost_seconds");
     for (int k = 0; k < GP_SWEEP_REC_COUNT; k++)
         printf(",%s", gp_sweep_record_names[k]);
-    printf("\n");
+    printf(",message\n");
     for (long i = 0; i < d.n_points; i++) {
         double v[2];
         gp_sweep_point_values(s, i, v);
@@ -186,11 +205,16 @@ static int print_table(const char *path, int no_cost) {
         put_value(v[0]);
         if (s->n_params > 1)
             put_value(v[1]);
-        printf(",%d,%d", d.done[i], d.evaluations[i]);
+        int failed = d.done[i] && d.status[i] != GP_OK;
+        printf(",%d,%s,%d", d.done[i], !d.done[i] ? "todo" : failed ? "failed" : "ok",
+               d.evaluations[i]);
         if (!no_cost)
             printf(",%d,%.6g", d.rank[i], d.cost[i]);
         for (int k = 0; k < GP_SWEEP_REC_COUNT; k++)
             put_value(d.record[i * GP_SWEEP_REC_COUNT + k]);
+        printf(",");
+        if (failed) /* one CSV field: quoted, inner quotes doubled, on one line */
+            put_quoted(d.message[i] ? d.message[i] : "");
         printf("\n");
     }
     gp_sweep_data_free(&d);
@@ -370,13 +394,6 @@ static gp_status run_compute(void *ctx, long index, const gp_sweep_attractors *a
     gp_case_free(&c);
     if (pp.tty)
         fprintf(stderr, "\r\033[K");
-    if (st != GP_OK && st != GP_ERR_INTERRUPTED) {
-        double v[2];
-        gp_sweep_point_values(r->pb.spec, index, v);
-        if (err)
-            gp_error_prefix(err, "point %ld (%s = %.10g)", index, r->pb.spec->param[0],
-                            v[0]);
-    }
     if (st == GP_OK && note[0] && !r->quiet)
         fprintf(stderr, "gearpi " CMD ": point %ld: %s\n", index, note);
     *cost = gp_cli_wall_time() - t0;
@@ -392,12 +409,19 @@ static void run_attractors(void *ctx, long index, gp_sweep_attractors *att) {
     gp_sweep_attractors_of(r->d->det_up + off, r->d->det_down + off, tol, att);
 }
 
-static gp_status run_store(void *ctx, long index, const double *record, double cost, int rank,
-                           gp_error *err) {
+static gp_status run_store(void *ctx, long index, gp_status status, const char *message,
+                           const double *record, double cost, int rank, gp_error *err) {
     run *r = ctx;
     gp_sweep_data *d = r->d;
-    memcpy(d->record + index * GP_SWEEP_REC_COUNT, record, GP_SWEEP_REC_COUNT * sizeof *record);
-    d->done[index] = 1;
+    if (status == GP_OK) {
+        memcpy(d->record + index * GP_SWEEP_REC_COUNT, record,
+               GP_SWEEP_REC_COUNT * sizeof *record);
+        d->done[index] = 1;
+    } else {
+        gp_status st = gp_sweep_data_fail(d, index, status, message, err);
+        if (st != GP_OK)
+            return st;
+    }
     d->evaluations[index]++;
     d->rank[index] = rank;
     d->cost[index] = cost;
@@ -408,7 +432,7 @@ static gp_status run_store(void *ctx, long index, const double *record, double c
             return st;
     }
     r->stored++;
-    if (!r->quiet) {
+    if (!r->quiet || status != GP_OK) { /* a failure is told even with -q */
         double v[2];
         gp_sweep_point_values(&d->spec, index, v);
         double el = gp_cli_wall_time() - r->start;
@@ -418,12 +442,17 @@ static gp_status run_store(void *ctx, long index, const double *record, double c
                 d->spec.param[0], v[0]);
         if (d->spec.n_params > 1)
             fprintf(stderr, ", %s = %.6g", d->spec.param[1], v[1]);
-        fprintf(stderr,
-                ": mean x %.4g, rms x %.4g, p(sep) %.3g, p(back) %.3g, peaks %.0f (rank %d, "
-                "%.2f s; %.0f s so far, about %.0f s left)\n",
-                record[GP_SWEEP_MEAN_X], record[GP_SWEEP_RMS_X], record[GP_SWEEP_P_SEPARATED],
-                record[GP_SWEEP_P_BACK], record[GP_SWEEP_PEAKS], rank, cost, el,
-                r->stored > 0 ? el / (double)r->stored * (double)left : NAN);
+        if (status != GP_OK)
+            fprintf(stderr, ": FAILED (%s): %s (rank %d, %.2f s); the sweep goes on\n",
+                    gp_status_string(status), message, rank, cost);
+        else
+            fprintf(stderr,
+                    ": mean x %.4g, rms x %.4g, p(sep) %.3g, p(back) %.3g, peaks %.0f (rank "
+                    "%d, %.2f s; %.0f s so far, about %.0f s left)\n",
+                    record[GP_SWEEP_MEAN_X], record[GP_SWEEP_RMS_X],
+                    record[GP_SWEEP_P_SEPARATED], record[GP_SWEEP_P_BACK],
+                    record[GP_SWEEP_PEAKS], rank, cost, el,
+                    r->stored > 0 ? el / (double)r->stored * (double)left : NAN);
     }
     return GP_OK;
 }
@@ -703,13 +732,25 @@ int gp_cmd_sweep(int argc, char **argv) {
             rc = 128 + sig;
         } else if (st != GP_OK) {
             rc = gp_cli_fail(CMD, &run_err);
-        } else if (!quiet) {
-            long left = n_todo - computed;
-            fprintf(stderr, "gearpi " CMD ": %ld points computed in %.2f s on %d process%s; %s: "
-                    "%ld of %ld done%s\n",
-                    computed, gp_cli_wall_time() - r.start, size, size > 1 ? "es" : "", out,
-                    r.done_before + computed, r.total,
-                    left > 0 ? " (--max-points: run the same command to continue)" : "");
+        } else {
+            long left = n_todo - computed, first = -1;
+            long n_failed = gp_sweep_data_failed(&d, &first);
+            if (!quiet)
+                fprintf(stderr, "gearpi " CMD ": %ld points computed in %.2f s on %d process%s; "
+                        "%s: %ld of %ld done%s\n",
+                        computed, gp_cli_wall_time() - r.start, size, size > 1 ? "es" : "", out,
+                        r.done_before + computed, r.total,
+                        left > 0 ? " (--max-points: run the same command to continue)" : "");
+            if (n_failed > 0) {
+                /* the failed points are done: a resumed run does not redo them */
+                double v[2];
+                gp_sweep_point_values(&d.spec, first, v);
+                fprintf(stderr, "gearpi " CMD ": %ld of %ld points failed (the first: point %ld, "
+                        "%s = %.10g: %s); gearpi sweep --table %s shows each point's status\n",
+                        n_failed, r.total, first, d.spec.param[0], v[0],
+                        d.message[first] ? d.message[first] : "", out);
+                rc = 1;
+            }
         }
     } else if (st == GP_ERR_INTERRUPTED && sig) {
         rc = 128 + sig;

@@ -2,7 +2,8 @@
  * (MPI-3.1 standard, point-to-point: MPI_Isend/Irecv/Iprobe; Gropp, Lusk & Skjellum,
  * "Using MPI", ch. 3, the self-scheduling pattern). Rank 0 keeps the queue, computes
  * points itself and serves the workers from its computation's progress callback; workers
- * ask for a point, compute it, send its record and ask again. Waiting is by polling with a
+ * ask for a point, compute it, send its record (or its failure: status and message) and ask
+ * again. Waiting is by polling with a
  * 1 ms sleep, so that idle ranks leave the cores to the working ones (the machine may be
  * oversubscribed). Without GP_HAVE_MPI, or with one process, the loop is serial. A record
  * depends only on the point's case and attractors, so any distribution gives the same
@@ -20,8 +21,9 @@
 
 /* the task message: index, number of attractors, then per attractor period, x[8], v[8] */
 #define TASK_LEN (2 + GP_SWEEP_MAX_ATTRACTORS * (1 + 2 * GP_DET_MAX_ORDER))
-/* the result message: index, status (0 ok, 1 error, 2 interrupted), cost, record */
-#define RESULT_LEN (3 + GP_SWEEP_REC_COUNT)
+/* the result message: index, code (0 ok, 1 failed, 2 interrupted), cost, the gp_status of
+ * a failure (its message follows with TAG_ERROR), record */
+#define RESULT_LEN (4 + GP_SWEEP_REC_COUNT)
 enum { TAG_RESULT = 1, TAG_TASK = 2, TAG_ERROR = 3 };
 
 int gp_sweep_mpi_available(void) {
@@ -168,22 +170,23 @@ static void serve(master *m) {
         MPI_Recv(res, RESULT_LEN, MPI_DOUBLE, src, TAG_RESULT, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
         long index = (long)res[0];
         int code = (int)res[1];
-        if (index >= 0 && code == 0) {
+        if (index >= 0 && (code == 0 || code == 1)) {
+            char message[GP_ERROR_MESSAGE_MAX] = "";
+            gp_status pst = GP_OK;
+            if (code == 1) {
+                MPI_Recv(message, GP_ERROR_MESSAGE_MAX, MPI_CHAR, src, TAG_ERROR,
+                         MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+                message[GP_ERROR_MESSAGE_MAX - 1] = '\0';
+                int c = (int)res[3];
+                pst = c > GP_OK && c < GP_STATUS_COUNT ? (gp_status)c : GP_ERR_NUMERIC;
+            }
             gp_error e;
             gp_error_clear(&e);
-            gp_status st = m->r->store(m->r->ctx, index, res + 3, res[2], src, &e);
+            gp_status st = m->r->store(m->r->ctx, index, pst, message, res + 4, res[2], src, &e);
             if (st != GP_OK)
                 failed(m, st, &e);
             else
                 m->stored++;
-        } else if (index >= 0 && code == 1) {
-            gp_error e;
-            gp_error_clear(&e);
-            MPI_Recv(e.message, GP_ERROR_MESSAGE_MAX, MPI_CHAR, src, TAG_ERROR, MPI_COMM_WORLD,
-                     MPI_STATUS_IGNORE);
-            e.message[GP_ERROR_MESSAGE_MAX - 1] = '\0';
-            e.status = GP_ERR_NUMERIC;
-            failed(m, GP_ERR_NUMERIC, &e);
         } else if (index >= 0) {
             m->stopping = 1; /* the worker was interrupted */
             if (m->first == GP_OK)
@@ -239,10 +242,11 @@ static void worker(const gp_sweep_runner *r) {
             return;
         gp_error_clear(&e);
         double cost = 0;
-        gp_status st = r->compute(r->ctx, index, &att, &poll, res + 3, &cost, &e);
+        gp_status st = r->compute(r->ctx, index, &att, &poll, res + 4, &cost, &e);
         res[0] = (double)index;
         res[1] = st == GP_OK ? 0 : (st == GP_ERR_INTERRUPTED ? 2 : 1);
         res[2] = cost;
+        res[3] = (double)st;
     }
 }
 #endif
@@ -275,8 +279,13 @@ gp_status gp_sweep_mpi_run(const gp_sweep_runner *r, const long *todo, long n_to
         gp_error e;
         gp_error_clear(&e);
         gp_status st = r->compute(r->ctx, index, &att, &poll, rec, &cost, &e);
-        if (st == GP_OK)
-            st = r->store(r->ctx, index, rec, cost, 0, &e);
+        if (st != GP_ERR_INTERRUPTED) {
+            gp_error se;
+            gp_error_clear(&se);
+            st = r->store(r->ctx, index, st, st == GP_OK ? "" : e.message, rec, cost, 0, &se);
+            if (st != GP_OK)
+                e = se;
+        }
         if (st == GP_OK)
             m.stored++;
         else

@@ -1,7 +1,8 @@
 /* The HDF5 file of a parameter sweep (sweep.h, gp_sweep_data; layout in docs/SWEEP.md):
  * the sweep's identity as root attributes (the case text as the dataset /case), the
- * parameter values, one record row per point with its done flag, evaluation counter, rank
- * and cost, and the deterministic branches of both directions. Written like the results
+ * parameter values, one record row per point with its done flag, status, evaluation
+ * counter, rank and cost, the messages of the failed points, and the deterministic branches
+ * of both directions. Written like the results
  * (h5_write.c): built in memory with the core driver, written to PATH.tmp.<pid>, fsynced
  * and renamed onto PATH, so an interruption at any moment leaves either the old or the new
  * file. HDF5 C API 1.10. */
@@ -17,7 +18,8 @@
 #include "io/h5_impl.h"
 
 #define SWEEP_FORMAT "gearpi-sweep"
-#define SWEEP_FORMAT_VERSION 1
+/* 2: /points/status and /points/message (failed points); 1 (read too): every done point ok */
+#define SWEEP_FORMAT_VERSION 2
 
 typedef struct sw {
     const char *path;
@@ -130,6 +132,42 @@ static void put_text(sw *w, hid_t loc, const char *name, const char *s) {
         H5Tclose(t);
 }
 
+/* The messages of the failed points (done, status not GP_OK) in point order, as a 1-D
+ * dataset of fixed-length strings (as long as the longest; no entries if none failed). */
+static void put_messages(sw *w, hid_t loc, const gp_sweep_data *d) {
+    if (w->failed)
+        return;
+    size_t len = 1;
+    hsize_t n = 0;
+    for (long i = 0; i < d->n_points; i++)
+        if (d->done[i] && d->status[i] != GP_OK) {
+            size_t l = d->message[i] ? strlen(d->message[i]) + 1 : 1;
+            len = l > len ? l : len;
+            n++;
+        }
+    char *buf = calloc(n > 0 ? (size_t)n : 1, len);
+    if (!buf) {
+        fail(w, "out of memory for", "/points/message");
+        return;
+    }
+    size_t k = 0;
+    for (long i = 0; i < d->n_points; i++)
+        if (d->done[i] && d->status[i] != GP_OK) {
+            if (d->message[i])
+                memcpy(buf + k * len, d->message[i], strlen(d->message[i]));
+            k++;
+        }
+    hid_t t = str_type(len);
+    if (t < 0)
+        fail(w, "cannot make a string type for", "message");
+    hid_t ds = put_dset(w, loc, "message", t, t, 1, &n, buf);
+    if (ds >= 0)
+        H5Dclose(ds);
+    if (t >= 0)
+        H5Tclose(t);
+    free(buf);
+}
+
 static void build(sw *w, hid_t f, const gp_sweep_data *d) {
     const gp_sweep_spec *s = &d->spec;
     put_attr_str(w, f, "format", SWEEP_FORMAT);
@@ -152,6 +190,8 @@ static void build(sw *w, hid_t f, const gp_sweep_data *d) {
     hsize_t rd[2] = {N, GP_SWEEP_REC_COUNT};
     put_doubles(w, g, "record", 2, rd, d->record, gp_sweep_record_names, GP_SWEEP_REC_COUNT);
     put_ints(w, g, "done", N, d->done);
+    put_ints(w, g, "status", N, d->status);
+    put_messages(w, g, d);
     put_ints(w, g, "evaluations", N, d->evaluations);
     put_ints(w, g, "rank", N, d->rank);
     put_doubles(w, g, "cost", 1, &N, d->cost, NULL, 0);
@@ -294,6 +334,57 @@ static hsize_t dset_size(hid_t loc, const char *name) {
     return m < 0 ? 0 : (hsize_t)m;
 }
 
+/* /points/message into the failed points' messages (after /points/done and status). */
+static void get_messages(sw *w, hid_t f, gp_sweep_data *d) {
+    if (w->failed)
+        return;
+    long n_failed = 0;
+    for (long i = 0; i < d->n_points; i++) {
+        if (d->status[i] < 0 || d->status[i] >= GP_STATUS_COUNT ||
+            (d->status[i] != GP_OK && !d->done[i])) {
+            fail(w, "bad entry of dataset", "points/status");
+            return;
+        }
+        n_failed += d->status[i] != GP_OK;
+    }
+    hid_t ds = H5Dopen2(f, "points/message", H5P_DEFAULT);
+    hid_t t = ds < 0 ? -1 : H5Dget_type(ds);
+    size_t len = t >= 0 && H5Tget_class(t) == H5T_STRING && !H5Tis_variable_str(t)
+                     ? H5Tget_size(t)
+                     : 0;
+    if (t >= 0)
+        H5Tclose(t);
+    if (ds >= 0)
+        H5Dclose(ds);
+    if (len == 0 || len > GP_ERROR_MESSAGE_MAX) {
+        fail(w, "missing or bad dataset", "points/message");
+        return;
+    }
+    hid_t mt = str_type(len + 1);
+    char *buf = mt < 0 ? NULL : calloc((size_t)(n_failed > 0 ? n_failed : 1), len + 1);
+    if (!buf)
+        fail(w, "out of memory for", "points/message");
+    else
+        get_data(w, f, "points/message", mt, (hsize_t)n_failed, buf);
+    long k = 0;
+    for (long i = 0; !w->failed && i < d->n_points; i++) {
+        if (d->status[i] == GP_OK)
+            continue;
+        const char *m = buf + (size_t)k++ * (len + 1);
+        size_t l = strnlen(m, len);
+        d->message[i] = malloc(l + 1);
+        if (!d->message[i]) {
+            fail(w, "out of memory for", "points/message");
+            break;
+        }
+        memcpy(d->message[i], m, l);
+        d->message[i][l] = '\0';
+    }
+    free(buf);
+    if (mt >= 0)
+        H5Tclose(mt);
+}
+
 /* Rebuild the options from the canonical "key = value" lines. */
 static gp_status parse_spec_text(const char *text, gp_sweep_spec *s, gp_error *err) {
     for (const char *b = text; *b;) {
@@ -337,7 +428,7 @@ gp_status gp_sweep_read_h5(const char *path, gp_sweep_data *d, gp_error *err) {
     if (!w.failed && strcmp(format, SWEEP_FORMAT))
         fail(&w, "not a sweep file: format is", format);
     int fv = get_attr_int(&w, f, "format_version");
-    if (!w.failed && fv != SWEEP_FORMAT_VERSION)
+    if (!w.failed && fv != SWEEP_FORMAT_VERSION && fv != 1)
         fail(&w, "unknown format_version of", "the sweep layout");
     char *version = get_attr_str(&w, f, "version");
     char *name = get_attr_str(&w, f, "case_name");
@@ -377,6 +468,10 @@ gp_status gp_sweep_read_h5(const char *path, gp_sweep_data *d, gp_error *err) {
         hsize_t det = (hsize_t)d->n_rows * n1 * GP_SWEEP_MAX_BRANCHES * GP_SWEEP_DET_COUNT;
         get_data(&w, f, "points/record", H5T_NATIVE_DOUBLE, N * GP_SWEEP_REC_COUNT, d->record);
         get_data(&w, f, "points/done", H5T_NATIVE_INT, N, d->done);
+        if (fv >= 2) {
+            get_data(&w, f, "points/status", H5T_NATIVE_INT, N, d->status);
+            get_messages(&w, f, d);
+        }
         get_data(&w, f, "points/evaluations", H5T_NATIVE_INT, N, d->evaluations);
         get_data(&w, f, "points/rank", H5T_NATIVE_INT, N, d->rank);
         get_data(&w, f, "points/cost", H5T_NATIVE_DOUBLE, N, d->cost);

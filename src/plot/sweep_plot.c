@@ -31,7 +31,7 @@ static long write_random(FILE *f, const gp_sweep_data *d, int row) {
     long kept = 0;
     for (int i1 = 0; i1 < n1; i1++) {
         long i = (long)row * n1 + i1;
-        if (!d->done[i])
+        if (!d->done[i] || (d->status && d->status[i] != GP_OK)) /* not done, or failed */
             continue;
         const double *r = d->record + i * GP_SWEEP_REC_COUNT;
         put(f, d->spec.values[0][i1]);
@@ -105,7 +105,7 @@ gp_status gp_plot_sweep(const struct gp_sweep_data *d, const gp_plot_opts *o, co
         return gp_error_set(err, GP_ERR_INVALID, "plot: no sweep to draw");
     long done = 0;
     for (long i = 0; i < d->n_points; i++)
-        done += d->done[i];
+        done += d->done[i] && (!d->status || d->status[i] == GP_OK);
     if (done == 0)
         return gp_error_set(err, GP_ERR_INVALID,
                             "plot: the sweep has no finished point yet (gearpi sweep goes on "

@@ -1,5 +1,6 @@
 /* A whole sweep in memory (sweep.h, gp_sweep_data): the identity of the sweep (case text,
- * overrides, options, values) and, per point, its record, flags and cost; per row the
+ * overrides, options, values) and, per point, its record, flags, status (a failed point's
+ * message) and cost; per row the
  * deterministic branches in both directions. The HDF5 file holds exactly this. */
 #include <math.h>
 #include <stdio.h>
@@ -48,6 +49,8 @@ gp_status gp_sweep_data_init(gp_sweep_data *d, const gp_sweep_spec *spec, const 
                  GP_SWEEP_MAX_BRANCHES * GP_SWEEP_DET_COUNT;
     d->record = malloc((size_t)n * GP_SWEEP_REC_COUNT * sizeof *d->record);
     d->done = calloc((size_t)n, sizeof *d->done);
+    d->status = calloc((size_t)n, sizeof *d->status);
+    d->message = calloc((size_t)n, sizeof *d->message);
     d->evaluations = calloc((size_t)n, sizeof *d->evaluations);
     d->rank = calloc((size_t)n, sizeof *d->rank);
     d->cost = calloc((size_t)n, sizeof *d->cost);
@@ -55,7 +58,7 @@ gp_status gp_sweep_data_init(gp_sweep_data *d, const gp_sweep_spec *spec, const 
     d->det_up = calloc(det, sizeof *d->det_up);
     d->det_down = calloc(det, sizeof *d->det_down);
     if (!ok || !d->case_name || !d->case_text || !d->sets || !d->spec_text || !d->record ||
-        !d->done || !d->evaluations || !d->rank || !d->cost || !d->det_done || !d->det_up ||
+        !d->done || !d->status || !d->message || !d->evaluations || !d->rank || !d->cost || !d->det_done || !d->det_up ||
         !d->det_down) {
         gp_sweep_data_free(d);
         return gp_error_set(err, GP_ERR_NOMEM, "sweep of %ld points: out of memory", n);
@@ -75,6 +78,10 @@ void gp_sweep_data_free(gp_sweep_data *d) {
     free(d->spec_text);
     free(d->record);
     free(d->done);
+    free(d->status);
+    for (long i = 0; d->message && i < d->n_points; i++)
+        free(d->message[i]);
+    free(d->message);
     free(d->evaluations);
     free(d->rank);
     free(d->cost);
@@ -82,6 +89,35 @@ void gp_sweep_data_free(gp_sweep_data *d) {
     free(d->det_up);
     free(d->det_down);
     memset(d, 0, sizeof *d);
+}
+
+gp_status gp_sweep_data_fail(gp_sweep_data *d, long index, gp_status status,
+                             const char *message, gp_error *err) {
+    if (index < 0 || index >= d->n_points || status == GP_OK)
+        return gp_error_set(err, GP_ERR_INVALID, "sweep: cannot mark point %ld of %ld failed",
+                            index, d->n_points);
+    char *m = dup_text(message);
+    if (!m)
+        return gp_error_set(err, GP_ERR_NOMEM, "sweep: out of memory");
+    free(d->message[index]);
+    d->message[index] = m;
+    d->done[index] = 1;
+    d->status[index] = (int)status;
+    for (int k = 0; k < GP_SWEEP_REC_COUNT; k++)
+        d->record[index * GP_SWEEP_REC_COUNT + k] = NAN;
+    return GP_OK;
+}
+
+long gp_sweep_data_failed(const gp_sweep_data *d, long *first) {
+    long n = 0;
+    if (first)
+        *first = -1;
+    for (long i = 0; i < d->n_points; i++)
+        if (d->done[i] && d->status[i] != GP_OK) {
+            if (n++ == 0 && first)
+                *first = i;
+        }
+    return n;
 }
 
 int gp_sweep_data_same(const gp_sweep_data *a, const gp_sweep_data *b, char *why, int n_why) {
