@@ -4,12 +4,14 @@
  * the case's whole horizon (40T, 30T, 30T) take at the measured speed. Prints a markdown
  * table. bench_mc --full runs the 1e6-sample cases themselves (minutes).
  * bench_mc --numpy SAMPLES,STEPS,WALL_S,CPU_S (a run of bench/numpy_euler.py on C3a,
- * measured by bench/run.sh in the same run) adds that row and the ratios to it. */
+ * measured by bench/run.sh in the same run) adds that row and the ratios to it. Last, the
+ * speed of one deterministic rattle trajectory (gp_model_flow). */
 #include <omp.h>
 #include <stdio.h>
 #include <string.h>
 
 #include "gearpi/mc.h"
+#include "gearpi/model.h"
 #include "timing.h"
 
 static const double two_pi = 6.28318530717958647692;
@@ -97,6 +99,44 @@ static void run(const bench_case *bc, long samples, double periods, int threads)
     }
 }
 
+/* One deterministic C4 trajectory (rattle, alpha 0.05, f0 0.1, f1 0.3) from (0, 0.5) to
+ * t = 300 in 3000 calls of gp_model_flow, for restitution 0.9 and 0.8 (0.8: chatter and
+ * sticking): the wall time of the event-driven flow (formerly a bound of 1 s in
+ * tests/test_flow.c, which now checks only its correctness). Best of 3. */
+static void flow_rows(void) {
+    printf("\nDeterministic flow (gp_model_flow, one thread): C4 from (0, 0.5) to t = 300 in\n"
+           "3000 calls, best of 3.\n\n");
+    printf("| restitution | wall s | steps | impacts | stick events |\n|---|---|---|---|---|\n");
+    for (int k = 0; k < 2; k++) {
+        const double r = k == 0 ? 0.9 : 0.8;
+        gp_model m = {.type = GP_MODEL_RATTLE, .omega = 1.0, .alpha = 0.05, .f0 = 0.1,
+                      .f1 = 0.3, .restitution = r};
+        gp_flow_opts o;
+        gp_flow_opts_default(&o);
+        double best = 1e300;
+        long steps = 0;
+        int impacts = 0, sticks = 0, ok = 1;
+        for (int rep = 0; rep < 3; rep++) {
+            gp_state s = {.x = 0.0, .v = 0.5};
+            steps = 0, impacts = 0, sticks = 0;
+            double t0 = bench_wall();
+            for (int i = 0; i < 3000 && ok; i++) {
+                gp_flow_record rec;
+                ok = gp_model_flow(&m, &o, 0.1 * i, 0.1 * (i + 1), &s, &rec, NULL) == GP_OK;
+                steps += rec.steps;
+                impacts += rec.impacts;
+                sticks += rec.stick_events;
+            }
+            double el = bench_wall() - t0;
+            best = el < best ? el : best;
+        }
+        if (ok)
+            printf("| %.1f | %.4f | %ld | %d | %d |\n", r, best, steps, impacts, sticks);
+        else
+            printf("| %.1f | failed | | | |\n", r);
+    }
+}
+
 int main(int argc, char **argv) {
     int full = 0;
     for (int a = 1; a < argc; a++) {
@@ -181,6 +221,7 @@ int main(int argc, char **argv) {
         if (all > 1)
             run(cases[i], 100000, 5.0, all);
     }
+    flow_rows();
     if (c3a_threads > 0)
         printf("\nTarget (issue 7): 5e8 sample-steps/s on 2 cores for the piecewise model. C3a on %d\n"
                "threads: %.3g by wall time here; %.3g per CPU second, i.e. %.3g on %d free cores.\n",

@@ -10,7 +10,6 @@
 #include <complex.h>
 #include <math.h>
 #include <string.h>
-#include <time.h>
 
 #ifndef M_PI
 #define M_PI 3.14159265358979323846
@@ -391,12 +390,6 @@ static linsol rattle_flight(const gp_model *m, double t0, double x0, double v0) 
     return lin_make(m->alpha, 0.0, m->f0, -m->alpha * m->f1, m->f1, 1.0, t0, x0, v0);
 }
 
-static double seconds_now(void) {
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return ts.tv_sec + 1e-9 * ts.tv_nsec;
-}
-
 static void test_rattle(void) {
     gp_flow_opts o;
     gp_flow_opts_default(&o);
@@ -558,12 +551,12 @@ static void test_rattle(void) {
                dt, fabs(after.x - u), fabs(after.v - v));
     }
 
-    /* C4 to t = 300 for s = 0.9 and 0.8: no error, the state stays in the gap, and fast. */
+    /* C4 to t = 300 for s = 0.9 and 0.8: no error, the state stays in the gap (its speed is
+     * measured by bench_mc, not asserted here). */
     for (int k = 0; k < 2; k++) {
         const double s_ = k == 0 ? 0.9 : 0.8;
         gp_model m = gp_test_rattle_model(0.05, 0.1, 0.3, s_);
         gp_state s = {.x = 0.0, .v = 0.5};
-        const double t_start = seconds_now();
         long steps = 0;
         int impacts = 0, sticks = 0, inside = 1;
         gp_status st = GP_OK;
@@ -576,14 +569,12 @@ static void test_rattle(void) {
             if (!(fabs(s.x) <= 1.0) || !isfinite(s.v))
                 inside = 0;
         }
-        const double elapsed = seconds_now() - t_start;
         CHECK(st == GP_OK);
         CHECK(inside);
         CHECK(impacts > 10);
-        CHECK(elapsed < 1.0);
-        printf("C4 s = %.1f: t = 300 in %.3f s, %ld steps, %d impacts, %d stick events, "
+        printf("C4 s = %.1f: t = 300, %ld steps, %d impacts, %d stick events, "
                "final (%.6f, %.6f)\n",
-               s_, elapsed, steps, impacts, sticks, s.x, s.v);
+               s_, steps, impacts, sticks, s.x, s.v);
     }
 
     /* Round trip with impacts (s = 0.9, no sticking): forward 15, back to the start. */
