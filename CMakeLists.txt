@@ -68,6 +68,33 @@ endif()
 # Tests: every tests/test_*.c is one executable and one ctest test;
 # every tests/cli_*.sh is a shell test that gets the program as $GEARPI.
 enable_testing()
+# ctest labels: every test is quick or slow (slow: about 10 s or more in the optimised build
+# on a loaded 2-core machine); asan marks the tests that make check runs again under
+# AddressSanitizer + UndefinedBehaviorSanitizer (ctest -L asan): the fast unit tests, the
+# case, export, compare, steady, sweep and reliability commands, and cli_robust (garbage
+# input). A new test is quick and not under ASan until listed here.
+set(GP_TESTS_SLOW cli_accuracy cli_checkpoint cli_checkpoint_reliability cli_plot
+  cli_reliability cli_reliability_mc cli_reproduce_quick cli_robust cli_steady
+  cli_steady_resume cli_sweep cli_sweep_mpi cli_wall_rest test_closure
+  test_degenerate_normalized test_quasi_stationary test_rattle_first_impact
+  test_reliability_mc test_spline_contact test_spline_duffing test_spline_restitution
+  test_spline_wall_layer test_steady_tail test_wall_absorbed)
+set(GP_TESTS_ASAN test_bspline test_case test_case_examples test_closed_form test_compare
+  test_det test_fit test_flow test_flow_closed test_grid test_h5 test_h5_sample test_mc_flow
+  test_mc_normal test_ode test_physical test_pi_linear test_pi_operator test_pi_regions
+  test_regress_h5 test_reliability test_spline_hermite test_spline_kernels test_steady
+  test_steady_tail test_sweep cli_case_errors cli_compare cli_export cli_reliability
+  cli_robust cli_steady cli_steady_resume cli_sweep)
+function(gp_test_labels name)
+  set(labels quick)
+  if(name IN_LIST GP_TESTS_SLOW)
+    set(labels slow)
+  endif()
+  if(name IN_LIST GP_TESTS_ASAN)
+    list(APPEND labels asan)
+  endif()
+  set_tests_properties(${name} PROPERTIES LABELS "${labels}")
+endfunction()
 file(GLOB GP_TEST_SOURCES CONFIGURE_DEPENDS tests/test_*.c)
 foreach(src ${GP_TEST_SOURCES})
   get_filename_component(name ${src} NAME_WE)
@@ -79,6 +106,7 @@ foreach(src ${GP_TEST_SOURCES})
   # passive OpenMP waiting, as gearpi itself chooses (src/cli/main.c): spinning threads
   # slow a loaded machine's test run several-fold
   set_tests_properties(${name} PROPERTIES TIMEOUT 600 ENVIRONMENT "OMP_WAIT_POLICY=passive")
+  gp_test_labels(${name})
 endforeach()
 file(GLOB GP_CLI_TESTS CONFIGURE_DEPENDS tests/cli_*.sh)
 foreach(script ${GP_CLI_TESTS})
@@ -86,6 +114,7 @@ foreach(script ${GP_CLI_TESTS})
   add_test(NAME ${name} COMMAND bash ${script})
   set_tests_properties(${name} PROPERTIES TIMEOUT 600 SKIP_RETURN_CODE 77
     ENVIRONMENT "GEARPI=$<TARGET_FILE:gearpi>;GP_SOURCE_DIR=${CMAKE_SOURCE_DIR};GP_BUILD_DIR=${CMAKE_BINARY_DIR}")
+  gp_test_labels(${name})
 endforeach()
 
 # Benchmarks: bench/bench_*.c, built on request (make bench), never run as tests; the
