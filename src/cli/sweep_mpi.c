@@ -3,9 +3,8 @@
  * "Using MPI", ch. 3, the self-scheduling pattern). Rank 0 keeps the queue, computes
  * points itself and serves the workers from its computation's progress callback; workers
  * ask for a point, compute it, send its record (or its failure: status and message) and ask
- * again. Waiting is by polling with a
- * 1 ms sleep, so that idle ranks leave the cores to the working ones (the machine may be
- * oversubscribed). Without GP_HAVE_MPI, or with one process, the loop is serial. A record
+ * again. Waiting is by polling with a 1 ms sleep, so that idle ranks leave the cores to the
+ * working ones (the machine may be oversubscribed). Without GP_HAVE_MPI, or with one process, the loop is serial. A record
  * depends only on the point's case and attractors, so any distribution gives the same
  * bits. */
 #include "cli/sweep_mpi.h"
