@@ -1,0 +1,433 @@
+/* The variational flow of the three models (docs/CHAOS.md): the state and its tangent
+ * vectors integrated together, Y' = J(t, y) Y, by the event-located RK 4(5) integrator of
+ * ode.h, with the hybrid rules of gp_model_flow (docs/MODELS.md §2.1-§2.3) and the saltation
+ * matrix of each event:
+ * - stiffness switches of the square wave at fixed instants: the switching surface
+ *   t = t_s does not depend on the state, so S = I (the vector field jumps, the flow's
+ *   derivative does not);
+ * - the kinks of g at |u| = 1: the field is continuous across the surface, f+ = f-, so
+ *   S = I + (f+ - f-) n^T / (n^T f-) = I (only the Jacobian jumps, which the next piece's
+ *   variational equation takes up);
+ * - rattle impacts at x = w = +-1 with v+ = -s v-: S = [[-s, 0], [(1+s) F / v-, -s]]
+ *   (gp_rattle_impact_saltation), det S = s^2;
+ * - sticking (chatter ended): every nearby state sticks too and is released at the same
+ *   instant in the same state (w, 0), so the tangent vectors become 0.
+ * Forward in time only. */
+#include "gearpi/lyapunov.h"
+#include "gearpi/ode.h"
+
+#include <math.h>
+#include <string.h>
+
+typedef struct {
+    const gp_model *m;
+    int dim, k;
+    double kappa; /* piecewise: stiffness of the current segment */
+    int region;   /* piecewise: -1, 0, +1 */
+} var_ctx;
+
+/* Vector field f and its Jacobian J (row-major dim x dim) in the current mode. */
+static void field(const var_ctx *c, double t, const double *y, double *f, double *J) {
+    const gp_model *m = c->m;
+    const double x = y[0], v = y[1];
+    f[0] = v;
+    J[0] = 0.0;
+    J[1] = 1.0;
+    switch (m->type) {
+    case GP_MODEL_SMOOTH: {
+        const double cw = cos(m->omega * t);
+        const double g = m->a0 + x * (m->a1 + m->a3 * x * x);
+        f[1] = m->f0 + m->f1 * cw - 2.0 * m->zeta * v - (1.0 + m->eps * cw) * g;
+        J[2] = -(1.0 + m->eps * cw) * (m->a1 + 3.0 * m->a3 * x * x);
+        J[3] = -2.0 * m->zeta;
+        break;
+    }
+    case GP_MODEL_PIECEWISE: {
+        const double g = (c->region > 0) ? x - 1.0 : (c->region < 0) ? x + 1.0 : 0.0;
+        f[1] = m->f0 + m->f1 * cos(m->omega * t) - m->alpha * v - c->kappa * g;
+        J[2] = (c->region != 0) ? -c->kappa : 0.0;
+        J[3] = -m->alpha;
+        break;
+    }
+    case GP_MODEL_RATTLE:
+        f[1] = gp_model_accel(m, t, x, v);
+        J[2] = 0.0;
+        J[3] = -m->alpha;
+        break;
+    }
+}
+
+static int var_rhs(double t, const double *y, double *dydt, void *params) {
+    const var_ctx *c = params;
+    const int d = c->dim;
+    double J[GP_LYAP_MAX_DIM * GP_LYAP_MAX_DIM];
+    field(c, t, y, dydt, J);
+    for (int j = 0; j < c->k; j++) {
+        const double *Y = y + d + j * d;
+        double *dY = dydt + d + j * d;
+        for (int r = 0; r < d; r++) {
+            double acc = 0.0;
+            for (int q = 0; q < d; q++)
+                acc += J[r * d + q] * Y[q];
+            dY[r] = acc;
+        }
+    }
+    for (int i = 0; i < d * (1 + c->k); i++)
+        if (!isfinite(dydt[i]))
+            return 1;
+    return 0;
+}
+
+/* Piecewise: separated, guard 0 is u - 1 (rising), guard 1 is u + 1 (falling); in contact,
+ * guard 0 is u -+ 1 towards separation. Rattle: guard 0 x - 1 (rising), guard 1 x + 1
+ * (falling). */
+static void var_guards(double t, const double *y, double *g, void *params) {
+    (void)t;
+    const var_ctx *c = params;
+    if (c->m->type == GP_MODEL_PIECEWISE && c->region != 0) {
+        g[0] = (c->region > 0) ? y[0] - 1.0 : y[0] + 1.0;
+        return;
+    }
+    g[0] = y[0] - 1.0;
+    g[1] = y[0] + 1.0;
+}
+
+void gp_var_state_init(gp_var_state *s, const double *x0, int k) {
+    memset(s, 0, sizeof *s);
+    s->dim = 2;
+    s->k = k;
+    s->stuck = GP_FREE;
+    for (int i = 0; i < s->dim; i++)
+        s->y[i] = x0[i];
+    for (int j = 0; j < k; j++)
+        s->tangent[j * s->dim + j] = 1.0;
+}
+
+/* The force at rest of the rattle model, F(t) = f0 + f1 (sin t - alpha cos t). */
+static double rattle_force(const gp_model *m, double t) { return gp_model_accel(m, t, 0.0, 0.0); }
+
+gp_status gp_rattle_impact_saltation(const gp_model *m, double t, const double *x_minus,
+                                     double *S, gp_error *err) {
+    if (!m || m->type != GP_MODEL_RATTLE)
+        return gp_error_set(err, GP_ERR_INVALID, "impact saltation: not a rattle model");
+    const double vm = x_minus[1];
+    if (!(vm != 0.0) || !isfinite(vm))
+        return gp_error_set(err, GP_ERR_INVALID,
+                            "impact saltation: the impact velocity must be nonzero (v- = %g)",
+                            vm);
+    const double s = m->restitution;
+    S[0] = -s;
+    S[1] = 0.0;
+    S[2] = (1.0 + s) * rattle_force(m, t) / vm;
+    S[3] = -s;
+    return GP_OK;
+}
+
+/* Y <- S Y for the k tangent vectors (S row-major d x d). */
+static void apply_saltation(gp_var_state *s, const double *S) {
+    const int d = s->dim;
+    for (int j = 0; j < s->k; j++) {
+        double *Y = s->tangent + j * d, out[GP_LYAP_MAX_DIM];
+        for (int r = 0; r < d; r++) {
+            double acc = 0.0;
+            for (int q = 0; q < d; q++)
+                acc += S[r * d + q] * Y[q];
+            out[r] = acc;
+        }
+        memcpy(Y, out, (size_t)d * sizeof *Y);
+    }
+}
+
+static void collapse(gp_var_state *s) {
+    memset(s->tangent, 0, sizeof s->tangent);
+}
+
+typedef struct {
+    const gp_model *m;
+    const gp_flow_opts *o;
+    gp_var_record *rec;
+    long used;     /* integrator steps of this call, accepted + rejected */
+    double h_hint; /* first step of the next piece (0: automatic) */
+} flow_ctx;
+
+/* Integrate state and tangents from *t towards te within the mode c, stopping at the first
+ * guard crossing; returns the guard that fired or -1, with *t advanced. */
+static gp_status piece(flow_ctx *fc, var_ctx *c, int n_guards, const int *direction,
+                       double *t, double te, gp_var_state *s, int *fired, gp_error *err) {
+    const int d = s->dim;
+    gp_ode_system sys = {.dim = d * (1 + s->k), .rhs = var_rhs, .n_guards = n_guards,
+                         .guards = var_guards, .params = c};
+    for (int i = 0; i < n_guards; i++)
+        sys.direction[i] = direction[i];
+    double y[GP_ODE_MAX_DIM];
+    memcpy(y, s->y, (size_t)d * sizeof *y);
+    memcpy(y + d, s->tangent, (size_t)(d * s->k) * sizeof *y);
+    gp_ode_opts oo;
+    gp_ode_opts_default(&oo);
+    oo.rtol = fc->o->rtol;
+    oo.atol = fc->o->atol;
+    oo.h_max = fc->o->h_max;
+    oo.h_init = fc->h_hint;
+    oo.max_steps = fc->o->max_steps - fc->used;
+    if (oo.max_steps <= 0)
+        return gp_error_set(err, GP_ERR_STEP,
+                            "variational flow: step budget of %ld used up at t = %.17g",
+                            fc->o->max_steps, *t);
+    gp_ode_event ev;
+    gp_ode_stats stats;
+    gp_status st = gp_ode_integrate(&sys, &oo, *t, te, y, &ev, &stats, err);
+    fc->used += stats.steps + stats.rejected;
+    fc->rec->steps += stats.steps;
+    if (st != GP_OK)
+        return gp_error_prefix(err, "variational flow from t = %.17g, (x, v) = (%.17g, %.17g)",
+                               *t, s->y[0], s->y[1]);
+    if (stats.h_last > 0.0)
+        fc->h_hint = stats.h_last;
+    memcpy(s->y, y, (size_t)d * sizeof *y);
+    memcpy(s->tangent, y + d, (size_t)(d * s->k) * sizeof *y);
+    *fired = ev.guard;
+    *t = (ev.guard >= 0) ? ev.t : te;
+    return GP_OK;
+}
+
+/* ---- piecewise and smooth models ------------------------------------------------------ */
+
+/* Region of a start state (forward in time); on a boundary, by the velocity, then by the
+ * acceleration (as the piecewise flow). */
+static int start_region(const gp_model *m, double t, const double *y) {
+    const double x = y[0], v = y[1];
+    if (x > 1.0)
+        return 1;
+    if (x < -1.0)
+        return -1;
+    if (fabs(x) < 1.0)
+        return 0;
+    const double w = (x > 0.0) ? 1.0 : -1.0;
+    double side = v * w;
+    if (side == 0.0)
+        side = gp_model_accel(m, t, x, v) * w;
+    return side > 0.0 ? (int)w : 0;
+}
+
+static gp_status flow_smooth_piecewise(flow_ctx *fc, double t0, double t1, gp_var_state *s,
+                                       gp_error *err) {
+    const gp_model *m = fc->m;
+    var_ctx c = {.m = m, .dim = s->dim, .k = s->k, .kappa = 0.0, .region = 0};
+    const int pw = (m->type == GP_MODEL_PIECEWISE);
+    if (pw)
+        c.region = start_region(m, t0, s->y);
+    double t = t0;
+    while (t < t1) {
+        double ts;
+        const int at_switch = pw && gp_model_switch_times(m, t, t1, &ts, 1) == 1;
+        const double te = at_switch ? ts : t1;
+        if (pw)
+            c.kappa = gp_model_stiffness(m, 0.5 * (t + te));
+        while (t < te) {
+            int fired = -1;
+            gp_status st;
+            if (!pw) {
+                st = piece(fc, &c, 0, NULL, &t, te, s, &fired, err);
+            } else if (c.region == 0) {
+                static const int dir2[2] = {+1, -1};
+                st = piece(fc, &c, 2, dir2, &t, te, s, &fired, err);
+            } else {
+                const int dir1[1] = {-c.region};
+                st = piece(fc, &c, 1, dir1, &t, te, s, &fired, err);
+            }
+            if (st != GP_OK)
+                return st;
+            if (fired >= 0) { /* a kink of g: saltation matrix I */
+                fc->rec->crossings++;
+                c.region = (c.region == 0) ? ((fired == 0) ? 1 : -1) : 0;
+            }
+        }
+        if (at_switch) /* a stiffness switch at a fixed instant: saltation matrix I */
+            fc->rec->switches++;
+    }
+    return GP_OK;
+}
+
+/* ---- rattle model ---------------------------------------------------------------------- */
+
+/* Sign of the force pressing on wall w at t (> 0: into the wall), as the rattle flow. */
+static int pressing(const gp_model *m, double t, int w) {
+    double f = w * rattle_force(m, t);
+    if (f == 0.0)
+        f = w * rattle_force(m, t + 1e-7 * gp_model_period(m));
+    return (f > 0.0) - (f < 0.0);
+}
+
+/* The state is on wall w: the impact law with its saltation matrix if it moves outward,
+ * then sticking (tangents collapse) or a new flight, by the chatter rule of the rattle flow
+ * (docs/MODELS.md §2.3). */
+static void wall_forward(flow_ctx *fc, double t, gp_var_state *s, int w) {
+    const gp_model *m = fc->m;
+    s->y[0] = w;
+    if (w * s->y[1] > 0.0) {
+        double S[4];
+        const double xm[2] = {(double)w, s->y[1]};
+        gp_rattle_impact_saltation(m, t, xm, S, NULL);
+        apply_saltation(s, S);
+        s->y[1] = -m->restitution * s->y[1];
+        fc->rec->impacts++;
+    }
+    const double speed = fabs(s->y[1]);
+    const int press = pressing(m, t, w);
+    if (speed <= fc->o->atol) {
+        if (press >= 0) {
+            s->y[1] = 0.0;
+            s->stuck = w;
+            collapse(s);
+            fc->rec->sticks++;
+        }
+        return;
+    }
+    const double a = w * gp_model_accel(m, t, s->y[0], s->y[1]);
+    if (press > 0 && a > 0.0) {
+        const double tau = 2.0 * speed / a;
+        const double sr = m->restitution;
+        const double total = (sr < 1.0) ? tau / (1.0 - sr) : tau;
+        const double depth = 0.5 * speed * speed / a;
+        if (total <= fc->o->chatter_time || depth <= fc->o->atol) {
+            s->y[1] = 0.0;
+            s->stuck = w;
+            collapse(s);
+            fc->rec->sticks++;
+            return;
+        }
+        if (fc->h_hint <= 0.0 || fc->h_hint > 0.25 * tau)
+            fc->h_hint = 0.25 * tau;
+    }
+}
+
+typedef struct {
+    const gp_model *m;
+    int wall;
+} stuck_params;
+
+static int stuck_rhs(double t, const double *y, double *dydt, void *params) {
+    (void)t;
+    (void)y;
+    (void)params;
+    dydt[0] = 0.0;
+    return 0;
+}
+
+static void stuck_guard(double t, const double *y, double *g, void *params) {
+    (void)y;
+    const stuck_params *p = params;
+    g[0] = p->wall * rattle_force(p->m, t);
+}
+
+static gp_status flow_rattle(flow_ctx *fc, double t0, double t1, gp_var_state *s,
+                             gp_error *err) {
+    const gp_model *m = fc->m;
+    const double T = gp_model_period(m);
+    var_ctx c = {.m = m, .dim = s->dim, .k = s->k};
+    if (s->stuck != GP_FREE) {
+        if (s->stuck != GP_STUCK_HIGH && s->stuck != GP_STUCK_LOW)
+            return gp_error_set(err, GP_ERR_INVALID, "variational flow: unknown stuck flag %d",
+                                s->stuck);
+        s->y[0] = s->stuck;
+        s->y[1] = 0.0;
+    } else if (fabs(s->y[0]) > 1.0) {
+        if (fabs(s->y[0]) > 1.0 + 1e-9)
+            return gp_error_set(err, GP_ERR_INVALID,
+                                "variational flow: state (x, v) = (%.17g, %.17g) lies outside "
+                                "the gap [-1, 1]",
+                                s->y[0], s->y[1]);
+        s->y[0] = (s->y[0] > 0.0) ? 1.0 : -1.0;
+    }
+    double t = t0;
+    while (t < t1) {
+        if (s->stuck != GP_FREE) {
+            const int w = s->stuck;
+            if (pressing(m, t, w) < 0) {
+                s->stuck = GP_FREE;
+                continue;
+            }
+            stuck_params sp = {.m = m, .wall = w};
+            gp_ode_system sys = {.dim = 1, .rhs = stuck_rhs, .n_guards = 1,
+                                 .guards = stuck_guard, .direction = {-1}, .params = &sp};
+            gp_ode_opts oo;
+            gp_ode_opts_default(&oo);
+            oo.h_init = T / 64.0;
+            oo.h_max = (fc->o->h_max > 0.0) ? fmin(fc->o->h_max, T / 16.0) : T / 16.0;
+            oo.max_steps = fc->o->max_steps - fc->used;
+            double y = 0.0;
+            gp_ode_event ev;
+            gp_ode_stats stats;
+            gp_status st = gp_ode_integrate(&sys, &oo, t, t1, &y, &ev, &stats, err);
+            fc->used += stats.steps + stats.rejected;
+            if (st != GP_OK)
+                return gp_error_prefix(err, "variational flow stuck at x = %d from t = %.17g", w,
+                                       t);
+            if (ev.guard < 0)
+                break;
+            t = ev.t;
+            s->stuck = GP_FREE; /* released at (w, 0); the tangents stay 0 */
+            fc->h_hint = 0.0;
+            continue;
+        }
+        if (fabs(s->y[0]) == 1.0) {
+            wall_forward(fc, t, s, s->y[0] > 0.0 ? 1 : -1);
+            if (s->stuck != GP_FREE)
+                continue;
+        }
+        static const int dir2[2] = {+1, -1};
+        int fired = -1;
+        gp_status st = piece(fc, &c, 2, dir2, &t, t1, s, &fired, err);
+        if (st != GP_OK)
+            return st;
+        if (fabs(s->y[0]) > 1.0 + 1e-6)
+            return gp_error_set(err, GP_ERR_NUMERIC,
+                                "variational flow: an impact was missed near t = %.17g, "
+                                "(x, v) = (%.17g, %.17g)",
+                                t, s->y[0], s->y[1]);
+        if (fired < 0) {
+            if (fabs(s->y[0]) > 1.0)
+                s->y[0] = (s->y[0] > 0.0) ? 1.0 : -1.0;
+            break;
+        }
+        s->y[0] = (fired == 0) ? 1.0 : -1.0;
+        if (t >= t1)
+            wall_forward(fc, t, s, (int)s->y[0]);
+    }
+    return GP_OK;
+}
+
+gp_status gp_var_flow(const gp_model *m, const gp_flow_opts *o, double t0, double t1,
+                      gp_var_state *s, gp_var_record *rec, gp_error *err) {
+    gp_var_record local;
+    if (!rec)
+        rec = &local;
+    memset(rec, 0, sizeof *rec);
+    if (!m || !s)
+        return gp_error_set(err, GP_ERR_INVALID, "variational flow: no model or no state");
+    if (s->dim != 2 || s->k < 0 || s->k > s->dim || s->dim * (1 + s->k) > GP_ODE_MAX_DIM)
+        return gp_error_set(err, GP_ERR_UNSUPPORTED,
+                            "variational flow: dimension %d with %d tangent vectors (the "
+                            "models have dimension 2; state and tangents at most %d numbers)",
+                            s->dim, s->k, GP_ODE_MAX_DIM);
+    gp_flow_opts opts;
+    if (o)
+        opts = *o;
+    else
+        gp_flow_opts_default(&opts);
+    if (opts.max_steps <= 0)
+        opts.max_steps = 1000000;
+    if (!(t1 >= t0) || !isfinite(t0) || !isfinite(t1))
+        return gp_error_set(err, GP_ERR_INVALID,
+                            "variational flow: forward in time only (t0 = %g, t1 = %g)", t0, t1);
+    for (int i = 0; i < s->dim; i++)
+        if (!isfinite(s->y[i]))
+            return gp_error_set(err, GP_ERR_INVALID, "variational flow: non-finite state");
+    gp_var_state work = *s;
+    flow_ctx fc = {.m = m, .o = &opts, .rec = rec, .used = 0, .h_hint = 0.0};
+    gp_status st = (m->type == GP_MODEL_RATTLE) ? flow_rattle(&fc, t0, t1, &work, err)
+                                                : flow_smooth_piecewise(&fc, t0, t1, &work, err);
+    if (st == GP_OK)
+        *s = work;
+    return st;
+}
