@@ -24,6 +24,7 @@ static const struct {
     {"compare", gp_cmd_compare, "distances between two results (PI or MC)"},
     {"plot", gp_cmd_plot, "figures of results, deterministic responses and basins (gnuplot)"},
     {"sweep", gp_cmd_sweep, "random frequency response: a case over parameter values (MPI)"},
+    {"lyapunov", gp_cmd_lyapunov, "Lyapunov spectrum and 0-1 test of the deterministic response"},
 };
 
 static void usage(FILE *out) {

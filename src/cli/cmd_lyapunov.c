@@ -1,0 +1,254 @@
+/* gearpi lyapunov: the Lyapunov spectrum of a case's deterministic response, by the
+ * variational equations through every event with their saltation matrices and QR
+ * re-orthonormalisation (Benettin), and the 0-1 test for chaos on the stroboscopic series
+ * (docs/CHAOS.md). A client of lyapunov.h. */
+#include <errno.h>
+#include <getopt.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "cli/cli.h"
+#include "cli/commands.h"
+#include "gearpi/case.h"
+#include "gearpi/lyapunov.h"
+
+#define CMD "lyapunov"
+
+static void usage(FILE *out) {
+    gp_lyap_opts d;
+    gp_lyap_opts_default(&d);
+    fprintf(out,
+            "usage: gearpi lyapunov CASE [--transient N] [--periods N] [--start X,V]\n"
+            "                       [--qr N] [--blocks N] [--running FILE] [--no-01]\n"
+            "                       [--set SECTION.KEY=VALUE]...\n"
+            "\n"
+            "The Lyapunov exponents of the noise-free response of the case's model from the\n"
+            "[initial] mean (or --start) at [time] start: the average exponential rates at\n"
+            "which nearby trajectories separate (> 0) or close in (< 0), one per direction of\n"
+            "the state space. A largest exponent above 0 means chaos; a periodic response has\n"
+            "all exponents below 0; their sum is the average rate of change of phase-space\n"
+            "volume (-alpha for the smooth and piecewise models, -alpha + ln(s^2) times the\n"
+            "impact rate for the rattle model).\n"
+            "\n"
+            "Method: the variational equation dY/dt = J(t, y) Y is integrated with the state\n"
+            "(RK 4(5), located events); at each event the tangent vectors are multiplied by\n"
+            "the saltation matrix (identity at stiffness switches and at the kinks |u| = 1;\n"
+            "[[-s, 0], [(1 + s) F / v-, -s]] at an impact; zero at sticking, which makes every\n"
+            "exponent -inf); QR re-orthonormalisation (Benettin) --qr times a period. Then the\n"
+            "0-1 test for chaos (Gottwald-Melbourne, correlation method, median over 100\n"
+            "random c) on the displacement sampled once a period. docs/CHAOS.md explains it.\n"
+            "\n"
+            "options:\n"
+            "      --transient N  periods integrated and discarded first (default %ld)\n"
+            "      --periods N    periods averaged over (default %ld; the 0-1 test needs 100)\n"
+            "      --start X,V    start state (displacement, velocity) instead of the mean\n"
+            "      --qr N         re-orthonormalisations per period (default %d)\n"
+            "      --blocks N     blocks of the averaging periods for the spread (default %d)\n"
+            "      --running FILE write the running estimate: header period,lambda1,lambda2\n"
+            "                     (per unit time, after each averaging period)\n"
+            "      --no-01        skip the 0-1 test (it costs about periods^2 / 10 per c)\n"
+            "      --set S.K=V    override a case key (repeatable), e.g. --set model.omega=0.8\n"
+            "  -h, --help         this text\n"
+            "\n"
+            "stdout  CSV, header i,per_time,per_period,spread_per_time,spread_per_period:\n"
+            "        one row per exponent, largest first: the exponent per unit\n"
+            "        (dimensionless) time and per period T, and its spread: half the range\n"
+            "        of the running estimate at the ends of the last half of the blocks (the\n"
+            "        estimate has converged when the spread is small against the exponent).\n"
+            "        -inf when the response sticks to a wall while averaging.\n"
+            "stderr  a summary, one 'key: value' per line: period, averaging time, the sum of\n"
+            "        the exponents, the standard error of the block means of each exponent,\n"
+            "        the events per period (switches, kink crossings, impacts, sticking), for\n"
+            "        the rattle model the predicted sum -alpha + ln(s^2) x impact rate, and\n"
+            "        the 0-1 test's K (near 0: regular, near 1: chaotic).\n"
+            "\n"
+            "All quantities are dimensionless (docs/MODELS.md §5). Numbers are written with\n"
+            "17 significant digits.\n",
+            d.transient, d.periods, d.qr_per_period, d.blocks);
+}
+
+static int parse_state(const char *text, double *x, double *v) {
+    char *end;
+    errno = 0;
+    *x = strtod(text, &end);
+    if (end == text || *end != ',' || errno)
+        return -1;
+    const char *second = end + 1;
+    *v = strtod(second, &end);
+    if (end == second || *end != '\0' || errno || !isfinite(*x) || !isfinite(*v))
+        return -1;
+    return 0;
+}
+
+static int write_running(const char *path, const gp_lyap_result *r, long first_period) {
+    FILE *f = fopen(path, "w");
+    if (!f) {
+        fprintf(stderr, "gearpi " CMD ": cannot write %s: %s\n", path, strerror(errno));
+        return -1;
+    }
+    fprintf(f, "period");
+    for (int e = 0; e < r->dim; e++)
+        fprintf(f, ",lambda%d", e + 1);
+    fprintf(f, "\n");
+    for (long i = 0; i < r->periods; i++) {
+        fprintf(f, "%ld", first_period + i + 1);
+        for (int e = 0; e < r->dim; e++)
+            fprintf(f, ",%.17g", r->running[i * r->dim + e]);
+        fprintf(f, "\n");
+    }
+    if (fclose(f) != 0) {
+        fprintf(stderr, "gearpi " CMD ": cannot write %s\n", path);
+        return -1;
+    }
+    return 0;
+}
+
+int gp_cmd_lyapunov(int argc, char **argv) {
+    enum { OPT_TRANSIENT = 256, OPT_PERIODS, OPT_START, OPT_QR, OPT_BLOCKS, OPT_RUNNING,
+           OPT_NO01, OPT_SET };
+    static const struct option longopts[] = {{"transient", required_argument, NULL, OPT_TRANSIENT},
+                                             {"periods", required_argument, NULL, OPT_PERIODS},
+                                             {"start", required_argument, NULL, OPT_START},
+                                             {"qr", required_argument, NULL, OPT_QR},
+                                             {"blocks", required_argument, NULL, OPT_BLOCKS},
+                                             {"running", required_argument, NULL, OPT_RUNNING},
+                                             {"no-01", no_argument, NULL, OPT_NO01},
+                                             {"set", required_argument, NULL, OPT_SET},
+                                             {"help", no_argument, NULL, 'h'},
+                                             {NULL, 0, NULL, 0}};
+    gp_lyap_opts lo;
+    gp_lyap_opts_default(&lo);
+    const char *start = NULL, *running = NULL;
+    int zero_one = 1;
+    gp_cli_sets sets = {0};
+    int c;
+    long val;
+    optind = 1;
+    while ((c = getopt_long(argc, argv, "h", longopts, NULL)) != -1) {
+        switch (c) {
+        case OPT_TRANSIENT:
+            if (gp_cli_parse_whole(CMD, "transient", optarg, 0, 100000000, &val))
+                return 2;
+            lo.transient = val;
+            break;
+        case OPT_PERIODS:
+            if (gp_cli_parse_whole(CMD, "periods", optarg, 2, 100000000, &val))
+                return 2;
+            lo.periods = val;
+            break;
+        case OPT_QR:
+            if (gp_cli_parse_whole(CMD, "qr", optarg, 1, 10000, &val))
+                return 2;
+            lo.qr_per_period = (int)val;
+            break;
+        case OPT_BLOCKS:
+            if (gp_cli_parse_whole(CMD, "blocks", optarg, 2, 10000, &val))
+                return 2;
+            lo.blocks = (int)val;
+            break;
+        case OPT_START:
+            start = optarg;
+            break;
+        case OPT_RUNNING:
+            running = optarg;
+            break;
+        case OPT_NO01:
+            zero_one = 0;
+            break;
+        case OPT_SET:
+            if (gp_cli_add_set(&sets, optarg))
+                return 2;
+            break;
+        default:
+            return gp_cli_usage_exit(c, usage);
+        }
+    }
+    const int bad = gp_cli_operands(CMD, argc - optind, 1, "one case file", usage);
+    if (bad)
+        return bad;
+    if (lo.blocks > lo.periods) {
+        fprintf(stderr, "gearpi " CMD ": --blocks %d exceeds --periods %ld\n", lo.blocks,
+                lo.periods);
+        return 2;
+    }
+    double x0[2];
+    if (start && parse_state(start, &x0[0], &x0[1])) {
+        fprintf(stderr, "gearpi " CMD ": --start needs X,V (two numbers), got '%s'\n", start);
+        return 2;
+    }
+    gp_case cs;
+    if (gp_cli_load_case(CMD, argv[optind], &sets, &cs))
+        return 1;
+    if (!start) {
+        x0[0] = cs.initial.mean_x;
+        x0[1] = cs.initial.mean_v;
+    }
+    const gp_model *m = &cs.model;
+    const double T = gp_model_period(m);
+    gp_error err;
+    gp_error_clear(&err);
+    gp_lyap_result r;
+    int rc = 1;
+    if (gp_lyapunov_spectrum(m, &lo, cs.time.start, x0, &r, &err) != GP_OK) {
+        rc = gp_cli_fail(CMD, &err);
+        gp_case_free(&cs);
+        return rc;
+    }
+    printf("i,per_time,per_period,spread_per_time,spread_per_period\n");
+    double sum = 0.0;
+    for (int e = 0; e < r.dim; e++) {
+        printf("%d,%.17g,%.17g,%.17g,%.17g\n", e + 1, r.per_time[e], r.per_period[e],
+               r.spread[e], r.spread[e] * T);
+        sum += r.per_time[e];
+    }
+    fflush(stdout);
+    const double P = (double)r.periods;
+    fprintf(stderr, "period: %.17g\n", T);
+    fprintf(stderr, "averaging time: %.17g (%ld periods after %ld)\n", r.time, r.periods,
+            lo.transient);
+    fprintf(stderr, "sum of exponents per unit time: %.17g\n", sum);
+    for (int e = 0; e < r.dim; e++)
+        fprintf(stderr, "block standard error %d per unit time: %.3g\n", e + 1, r.block_se[e]);
+    fprintf(stderr, "events per period: %.6g switches, %.6g kink crossings, %.6g impacts, "
+                    "%.6g sticking\n",
+            (double)r.events.switches / P, (double)r.events.crossings / P,
+            (double)r.events.impacts / P, (double)r.events.sticks / P);
+    if (m->type == GP_MODEL_RATTLE) {
+        const double s = m->restitution;
+        fprintf(stderr, "predicted sum (-alpha + ln(s^2) x impact rate): %.17g\n",
+                -m->alpha + log(s * s) * (double)r.events.impacts / r.time);
+        if (r.events.sticks > 0)
+            fprintf(stderr, "sticking: the response sticks to a wall; every nearby state sticks "
+                            "and is released with it, so the exponents are -inf\n");
+    }
+    if (zero_one) {
+        if (r.periods < 100) {
+            fprintf(stderr, "0-1 test K: not computed (needs --periods 100 or more)\n");
+        } else {
+            double *series = malloc((size_t)r.periods * sizeof *series);
+            double K = NAN;
+            if (!series) {
+                fprintf(stderr, "gearpi " CMD ": out of memory\n");
+                goto done;
+            }
+            for (long i = 0; i < r.periods; i++)
+                series[i] = r.strobe[(i + 1) * r.dim];
+            gp_status st = gp_zero_one_test(series, r.periods, 100, 1, &K, &err);
+            free(series);
+            if (st != GP_OK) {
+                rc = gp_cli_fail(CMD, &err);
+                goto done;
+            }
+            fprintf(stderr, "0-1 test K: %.4f\n", K);
+        }
+    }
+    if (running && write_running(running, &r, lo.transient))
+        goto done;
+    rc = 0;
+done:
+    gp_lyap_result_free(&r);
+    gp_case_free(&cs);
+    return rc;
+}
