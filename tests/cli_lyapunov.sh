@@ -17,38 +17,41 @@ expect "$(head -1 "$work/c3a.csv")" "i,per_time,per_period,spread_per_time,sprea
 expect "$(wc -l <"$work/c3a.csv")" 3 "rows (header + 2 exponents)"
 expect "$(cut -d, -f1 "$work/c3a.csv" | tail -2 | tr '\n' ' ')" "1 2 " "exponent numbers"
 T=$(awk -F': ' '/^period:/ {print $2}' "$work/c3a.err")
-awk_true "($T - 2 * 3.14159265358979 / 0.85)^2 < 1e-20" || bad "period $T"
+awk_true "($T - 2 * 3.14159265358979 / 0.85)^2 < 1e-20" && ok || bad "period $T"
+# a start outside the rattle gap is refused with a message
+"$GEARPI" lyapunov "$ex/c4.ini" --start 2,0 >/dev/null 2>"$work/e" && bad "start outside the gap accepted" ||
+    { grep -q "outside the gap" "$work/e" && ok || bad "start outside the gap: $(cat "$work/e")"; }
 awk -F, -v T="$T" 'NR > 1 { d = $3 - $2 * T; if (d < 0) d = -d; if (d > 1e-12) exit 1 }' \
     "$work/c3a.csv" && ok || bad "per_period = per_time x T"
 awk -F, 'NR > 1 { if ($2 > -0.049 || $2 < -0.051) exit 1 }' "$work/c3a.csv" && ok ||
     bad "C3a exponents near -0.05: $(cat "$work/c3a.csv")"
 sum=$(awk -F': ' '/^sum of exponents/ {print $2}' "$work/c3a.err")
-awk_true "($sum + 0.1)^2 < 1e-12" || bad "C3a sum $sum, expected -alpha = -0.1"
+awk_true "($sum + 0.1)^2 < 1e-12" && ok || bad "C3a sum $sum, expected -alpha = -0.1"
 K=$(awk -F': ' '/^0-1 test K/ {print $2}' "$work/c3a.err")
-awk_true "$K < 0.1 && $K > -0.1" || bad "C3a K = $K"
+awk_true "$K < 0.1 && $K > -0.1" && ok || bad "C3a K = $K"
 expect "$(head -1 "$work/run.csv")" "period,lambda1,lambda2" "running header"
 expect "$(wc -l <"$work/run.csv")" 401 "running rows"
 last=$(tail -1 "$work/run.csv" | cut -d, -f2)
 first=$(sed -n 2p "$work/c3a.csv" | cut -d, -f2)
-awk_true "($last - $first)^2 < 1e-24" || bad "last running estimate $last against $first"
+awk_true "($last - $first)^2 < 1e-24" && ok || bad "last running estimate $last against $first"
 expect "$(tail -1 "$work/run.csv" | cut -d, -f1)" 450 "running: period numbers count the transient"
 
 # C4 (rattle, s = 0.9): chaotic, largest exponent > 0, K near 1, sum as predicted
 "$GEARPI" lyapunov "$ex/c4.ini" --transient 100 --periods 1000 >"$work/c4.csv" \
     2>"$work/c4.err" || bad "c4 run failed"
 l1=$(sed -n 2p "$work/c4.csv" | cut -d, -f2)
-awk_true "$l1 > 0.03" || bad "C4 largest exponent $l1"
+awk_true "$l1 > 0.03" && ok || bad "C4 largest exponent $l1"
 K=$(awk -F': ' '/^0-1 test K/ {print $2}' "$work/c4.err")
-awk_true "$K > 0.9" || bad "C4 K = $K"
+awk_true "$K > 0.9" && ok || bad "C4 K = $K"
 sum=$(awk -F': ' '/^sum of exponents/ {print $2}' "$work/c4.err")
 pred=$(awk -F': ' '/^predicted sum/ {print $2}' "$work/c4.err")
-awk_true "($sum - $pred)^2 < 1e-12" || bad "C4 sum $sum, predicted $pred"
+awk_true "($sum - $pred)^2 < 1e-12" && ok || bad "C4 sum $sum, predicted $pred"
 
 # --set and --start reach the run: s = 0.8 from (0, 0.5) is periodic; the other C3b attractor
 "$GEARPI" lyapunov "$ex/c4.ini" --set model.restitution=0.8 --periods 300 --transient 100 \
     >"$work/c4s.csv" 2>"$work/c4s.err" || bad "c4 s = 0.8 failed"
 l1=$(sed -n 2p "$work/c4s.csv" | cut -d, -f2)
-awk_true "$l1 < 0" || bad "C4 at s = 0.8: largest exponent $l1"
+awk_true "$l1 < 0" && ok || bad "C4 at s = 0.8: largest exponent $l1"
 "$GEARPI" lyapunov "$ex/c3b.ini" --start 1.6944,-0.0472 --periods 200 --no-01 \
     >"$work/c3b.csv" 2>"$work/c3b.err" || bad "c3b --start failed"
 grep -q "0 kink crossings" "$work/c3b.err" && ok || bad "C3b's contact attractor: $(cat "$work/c3b.err")"

@@ -133,7 +133,8 @@ static void test_piecewise_sum(void) {
         CHECK(r.events.crossings > 0);
         CHECK(r.events.switches == 2 * r.periods);
         CHECK_CLOSE(sum, -m.alpha, 1e-6);
-        CHECK(r.per_time[0] >= r.per_time[1] - 1e-12);
+        /* largest first, up to the convergence error of a complex pair */
+        CHECK(r.per_time[0] >= r.per_time[1] - 1e-3);
         gp_lyap_result_free(&r);
     }
 }

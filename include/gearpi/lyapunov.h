@@ -70,7 +70,10 @@ void gp_lyap_opts_default(gp_lyap_opts *o);
 
 typedef struct gp_lyap_result {
     int dim;
-    double per_time[GP_LYAP_MAX_DIM];   /* exponents per unit (dimensionless) time, descending */
+    double per_time[GP_LYAP_MAX_DIM];   /* exponents per unit (dimensionless) time, in the
+                                           order of the QR columns: largest first once
+                                           converged (the two of a complex pair of Floquet
+                                           multipliers differ by the convergence error) */
     double per_period[GP_LYAP_MAX_DIM]; /* the same times T */
     double spread[GP_LYAP_MAX_DIM];     /* per unit time: half the range of the running
                                            estimate at the ends of the last half of blocks */
