@@ -8,6 +8,8 @@
  *   gp_model_flow, its determinant against s^2 exp(-alpha dt) and the tangent vectors of
  *   the variational flow against it; the sum of the exponents against -alpha + ln(s^2) x
  *   the impact rate of the same trajectory;
+ * - C4 at s = 0.8 (period 1): each exponent against log |mu| / T of the Floquet multipliers
+ *   by central differences of gp_model_flow;
  * - the largest exponent against the divergence of two nearby trajectories of gp_model_flow
  *   with renormalisation every period (C3a, C4 at s = 0.8 and 0.9);
  * - sticking (C4 at s = 0.5): the tangent vectors collapse, the exponents are -inf. */
@@ -231,6 +233,46 @@ static void test_rattle_sum(void) {
     }
 }
 
+/* C4 at s = 0.8 settles on a period-1 orbit with two impacts per period: its exponents per
+ * period are log |mu| of the Floquet multipliers, the eigenvalues of the one-period map's
+ * Jacobian, here by central differences of gp_model_flow at the orbit's stroboscopic point. */
+static void test_floquet(void) {
+    gp_model m = gp_test_rattle_model(0.05, 0.1, 0.3, 0.8);
+    const double T = gp_model_period(&m);
+    gp_flow_opts fo = tight_flow();
+    gp_error err;
+    gp_state p = {0.0, 0.5, GP_FREE};
+    CHECK(gp_model_flow(&m, &fo, 0.0, 300.0 * T, &p, NULL, &err) == GP_OK);
+    gp_state q = p;
+    CHECK(gp_model_flow(&m, &fo, 300.0 * T, 301.0 * T, &q, NULL, &err) == GP_OK);
+    CHECK_CLOSE(q.x, p.x, 1e-9); /* period 1 */
+    CHECK_CLOSE(q.v, p.v, 1e-9);
+    const double h = 1e-6;
+    double J[4];
+    for (int j = 0; j < 2; j++) {
+        gp_state a = p, b = p;
+        if (j == 0)
+            a.x += h, b.x -= h;
+        else
+            a.v += h, b.v -= h;
+        CHECK(gp_model_flow(&m, &fo, 300.0 * T, 301.0 * T, &a, NULL, &err) == GP_OK);
+        CHECK(gp_model_flow(&m, &fo, 300.0 * T, 301.0 * T, &b, NULL, &err) == GP_OK);
+        J[j] = (a.x - b.x) / (2 * h);
+        J[2 + j] = (a.v - b.v) / (2 * h);
+    }
+    const double tr = J[0] + J[3], det = J[0] * J[3] - J[1] * J[2], disc = tr * tr - 4 * det;
+    CHECK(disc > 0.0); /* real multipliers */
+    const double mu1 = 0.5 * (tr + (tr > 0 ? 1 : -1) * sqrt(disc)), mu2 = det / mu1;
+    const double l1 = log(fmax(fabs(mu1), fabs(mu2))) / T, l2 = log(fmin(fabs(mu1), fabs(mu2))) / T;
+    gp_lyap_result r = spectrum(&m, 0.0, 0.5, 300, 500);
+    printf("C4 s = 0.8: Floquet multipliers %.10f %.10f -> %.8f %.8f per unit time; "
+           "spectrum %.8f %.8f\n",
+           mu1, mu2, l1, l2, r.per_time[0], r.per_time[1]);
+    CHECK_CLOSE(r.per_time[0], l1, 1e-6);
+    CHECK_CLOSE(r.per_time[1], l2, 1e-6);
+    gp_lyap_result_free(&r);
+}
+
 /* Largest exponent from two trajectories of gp_model_flow d0 apart, renormalised to d0
  * every period (Benettin's two-trajectory form), against the variational one. */
 static double divergence_exponent(const gp_model *m, double x0, double v0, long transient,
@@ -332,6 +374,7 @@ int main(void) {
     test_piecewise_sum();
     test_impact_saltation();
     test_rattle_sum();
+    test_floquet();
     test_divergence();
     test_sticking();
     test_invalid();
