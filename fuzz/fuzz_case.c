@@ -1,5 +1,5 @@
 /* libFuzzer target for the case-file reader and the parameter validation
- * (gp_case_parse, include/gearpi/case.h; gp_model_validate, model.h; gp_parse_time).
+ * (gp_case_parse, include/gearpi/case_file.h; gp_model_validate, model.h; gp_parse_time).
  *
  * Input layout: the bytes up to the first NUL are the case text; every further
  * NUL-terminated piece (at most MAX_SETS) is one "--set section.key=value" override,
@@ -17,7 +17,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "gearpi/case.h"
+#include "gearpi/case_file.h"
 #include "gearpi/model.h"
 
 #define MAX_SETS 8

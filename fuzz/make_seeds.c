@@ -17,7 +17,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "gearpi/case.h"
+#include "gearpi/case_file.h"
 #include "gearpi/h5.h"
 #include "gearpi/result.h"
 

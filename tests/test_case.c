@@ -7,7 +7,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "gearpi/case.h"
+#include "gearpi/case_file.h"
 #include "gearpi/fit.h"
 #include "gearpi/physical.h"
 #include "gearpi/pi.h"

@@ -5,7 +5,7 @@
 #include <stdio.h>
 #include <string.h>
 
-#include "gearpi/case.h"
+#include "gearpi/case_file.h"
 #include "testutil.h"
 
 #define TWO_PI 6.283185307179586476925286766559

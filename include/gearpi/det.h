@@ -47,6 +47,12 @@ int gp_det_cycle_period(const gp_state *pts, long n, int max_order, double tol);
 
 /* ---- basins of attraction --------------------------------------------------------- */
 
+/* Defaults of gp_basin_opts_default (and of the case keys of [basin]). */
+#define GP_BASIN_NX_DEFAULT 100
+#define GP_BASIN_NV_DEFAULT 72
+#define GP_BASIN_MAX_PERIODS_DEFAULT 300
+#define GP_BASIN_TOL_DEFAULT 1e-6
+
 typedef struct gp_basin_opts {
     int nx, nv;        /* start states per axis: the cell centres of the box */
     double x_lo, x_hi; /* box of start states (displacement) */
@@ -64,7 +70,7 @@ typedef struct gp_basin_opts {
     gp_flow_opts flow; /* integrator tolerances */
 } gp_basin_opts;
 
-/* Defaults: 100 x 72 over [-1, 1]^2, t0 = 0, transient 50, max_periods 500, max_order 8,
+/* Defaults: 100 x 72 over [-1, 1]^2, t0 = 0, transient 50, max_periods 300, max_order 8,
  * tol 1e-6, match_tol 0 (automatic), escape 1e3, threads 0, flow rtol 1e-9, atol 1e-11. */
 void gp_basin_opts_default(gp_basin_opts *o);
 

@@ -6,6 +6,8 @@
 
 #include "gearpi/error.h"
 
+#define GP_FIT_POINTS_DEFAULT 261 /* the source's fit of C2 (the case's [fit] points) */
+
 typedef struct gp_fit {
     double a0, a1, a3; /* coefficients of g_c (dimensionless, like x) */
     double residual;   /* root-mean-square of g_c(x_i) - g(x_i) over the n points */

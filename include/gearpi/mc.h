@@ -55,6 +55,12 @@ typedef struct gp_mc_snapshot {
  * the call only. A status other than GP_OK stops the run with it. */
 typedef gp_status (*gp_mc_snapshot_fn)(void *ctx, const gp_mc_snapshot *s, gp_error *err);
 
+/* Defaults (gp_mc_opts_default and the case keys of [mc]). */
+#define GP_MC_SAMPLES_DEFAULT 1000000L    /* samples N */
+#define GP_MC_SEED_DEFAULT 1ULL
+#define GP_MC_STEPS_PER_PERIOD_DEFAULT 1000 /* the case's mc.dt: T / this */
+#define GP_MC_RATE_WINDOW_PARTS_DEFAULT 100 /* rate_window 0: the window is T / this */
+
 /* Plain options of a run. Times are dimensionless; output times must lie on the step
  * grid t_start + k dt (k integer), and so must the stiffness switches of the piecewise
  * model, or they are located inside their step. */
@@ -97,7 +103,8 @@ typedef struct gp_mc_opts {
      * change the paths. Snapshots hold the counts (and the survival): a resumed run counts
      * the same bits as one never stopped. */
     int reliability;
-    double rate_window; /* > 0, rounded to whole steps (at least one); 0: T/12 */
+    double rate_window; /* > 0, rounded to whole steps (at least one); 0: T/100
+                           (T / GP_MC_RATE_WINDOW_PARTS_DEFAULT) */
     /* First passage: a sample entering absorb's region is absorbed (no statistic counts it
      * from then on); gp_result gets the survival and the first-passage-time density at the
      * records: every record_dt (rounded to whole steps; 0: every step) and at the end. */
@@ -114,9 +121,9 @@ typedef struct gp_mc_opts {
 
 #define GP_MC_MAX_OUTPUT 4096
 
-/* Defaults: D 0, mean 0, var 0, 1e5 samples, dt 0 (must be set), t_start 0, no outputs,
+/* Defaults: D 0, mean 0, var 0, 1e6 samples (GP_MC_SAMPLES_DEFAULT), dt 0 (must be set), t_start 0, no outputs,
  * seed 1, threads 0, chatter_time 1e-9, stick_speed 1e-12, escape 1e3, display 64 x 64 on
- * [-2, 2]^2, no progress, coarsen 0, no reliability counting, rate_window 0 (T/12), no
+ * [-2, 2]^2, no progress, coarsen 0, no reliability counting, rate_window 0 (T/100), no
  * absorption, record_dt 0, absorb_discrete 0. The model is zeroed (must be set). */
 void gp_mc_opts_default(gp_mc_opts *o);
 

@@ -14,6 +14,8 @@ typedef enum {
     GP_MODEL_RATTLE      /* SPEC 2.3: rigid impacts with restitution, sticking */
 } gp_model_type;
 
+#define GP_MODEL_DUTY_DEFAULT 0.5 /* piecewise: Th / T when not given */
+
 /* Dimensionless parameters. Fields not used by a model type are ignored. */
 typedef struct gp_model {
     gp_model_type type;

@@ -19,6 +19,7 @@
 #include "gearpi/result.h"
 
 #define GP_PI_TRUNCATION_DEFAULT 6.0 /* standard deviations (Mahalanobis radius) */
+#define GP_PI_POINTS_DEFAULT 2       /* Gauss–Legendre points per cell and axis (a case's) */
 
 /* The problem: model, noise, box and grid, initial density. */
 typedef struct gp_pi_problem {

@@ -61,6 +61,12 @@ typedef struct gp_steady_opts {
     long anderson_max;   /* applications of the acceleration at most (default 200) */
 } gp_steady_opts;
 
+/* The defaults above that a case can change ([pi] steady_*). */
+#define GP_STEADY_TOL_DEFAULT 1e-10
+#define GP_STEADY_GAP_MIN_DEFAULT 1e-3
+#define GP_STEADY_ANDERSON_DEPTH_DEFAULT 30
+#define GP_STEADY_ANDERSON_MAX_DEFAULT 200
+
 /* The defaults above. */
 void gp_steady_opts_default(gp_steady_opts *o);
 

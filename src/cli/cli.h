@@ -5,7 +5,7 @@
 
 #include <stdio.h>
 
-#include "gearpi/case.h"
+#include "gearpi/case_file.h"
 #include "gearpi/error.h"
 #include "gearpi/result.h"
 

@@ -120,12 +120,12 @@ static void from_case(const gp_case *c, gp_mc_opts *o) {
                               fmax(fabs(c->grid.v.lo), fabs(c->grid.v.hi)));
     if (o->escape <= 10.0 * reach)
         o->escape = 10.0 * reach;
-    /* reliability counts in the window of [mc] rate_window (default T/100: short against the
-     * period over which the rates change with the phase, so that the count estimates the
-     * instantaneous rate that path integration gives at t, shifted by W/2 at most);
-     * first passage with [reliability] absorb, recorded every PI step */
+    /* reliability counts in the window of [mc] rate_window (0: the library's default T/100,
+     * mc.h: short against the period over which the rates change with the phase, so that
+     * the count estimates the instantaneous rate that path integration gives at t, shifted
+     * by W/2 at most); first passage with [reliability] absorb, recorded every PI step */
     o->reliability = 1;
-    o->rate_window = c->mc.rate_window > 0 ? c->mc.rate_window : gp_model_period(&c->model) / 100.0;
+    o->rate_window = c->mc.rate_window;
     o->absorb = c->reliability.absorb;
     o->record_dt = c->time.dt;
 }

@@ -4,6 +4,7 @@
 
 int gp_cmd_fit(int argc, char **argv);
 int gp_cmd_convert(int argc, char **argv);
+int gp_cmd_case(int argc, char **argv);
 int gp_cmd_det(int argc, char **argv);
 int gp_cmd_basin(int argc, char **argv);
 int gp_cmd_pi(int argc, char **argv);

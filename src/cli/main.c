@@ -16,6 +16,7 @@ static const struct {
 } commands[] = {
     {"fit", gp_cmd_fit, "least-squares cubic fit of the backlash law (SPEC 2.1)"},
     {"convert", gp_cmd_convert, "print the dimensionless case implied by [physical] gear data"},
+    {"case", gp_cmd_case, "the case keys (--keys), or a case's canonical text after --set"},
     {"det", gp_cmd_det, "deterministic response: time history, Poincare section, states"},
     {"basin", gp_cmd_basin, "domains of attraction of the periodic solutions over the box"},
     {"pi", gp_cmd_pi, "evolve the probability density by path integration"},

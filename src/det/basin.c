@@ -26,17 +26,17 @@ typedef struct start_result {
 
 void gp_basin_opts_default(gp_basin_opts *o) {
     memset(o, 0, sizeof *o);
-    o->nx = 100;
-    o->nv = 72;
+    o->nx = GP_BASIN_NX_DEFAULT;
+    o->nv = GP_BASIN_NV_DEFAULT;
     o->x_lo = -1.0;
     o->x_hi = 1.0;
     o->v_lo = -1.0;
     o->v_hi = 1.0;
     o->t0 = 0.0;
     o->transient = 50;
-    o->max_periods = 500;
+    o->max_periods = GP_BASIN_MAX_PERIODS_DEFAULT;
     o->max_order = GP_DET_MAX_ORDER;
-    o->tol = 1e-6;
+    o->tol = GP_BASIN_TOL_DEFAULT;
     o->match_tol = 0.0;
     o->escape = 1e3;
     o->threads = 0;

@@ -5,7 +5,7 @@
 
 #include <stddef.h>
 
-#include "gearpi/case.h"
+#include "gearpi/case_file.h"
 
 /* One "key = value" of the file (set < 0) or of the override set[k] (set = k). */
 typedef struct gp_case_entry {

@@ -1,170 +1,46 @@
-/* The case reader (SPEC §7): collect the entries of the INI file (case_collect.c),
- * apply the --set overrides, then interpret and validate them section by section into
- * a gp_case, with messages that name the file, the line (or the override) and the key.
- * [fit] computes a0 a1 a3 (SPEC 2.1, fit.h); [physical] converts gear data (SPEC §5,
- * physical.h). The key list is documented in docs/CASEFILE.md. */
+/* The case reader (docs/MODELS.md §7): collect the entries of the INI file
+ * (case_collect.c), apply the --set overrides, then interpret and validate them section by
+ * section into a gp_case, with messages that name the file, the line (or the override)
+ * and the key. Which keys exist, their types, defaults, ranges and models: the key table
+ * (gp_case_keys, src/case/case_keys.c); plain keys are read by their rows
+ * (case_values.c), the keys with cross-key logic here: [fit] computes a0 a1 a3
+ * (docs/MODELS.md §2.1, fit.h), [physical] converts gear data (§5, physical.h), D or S0,
+ * the times in multiples of T, the scheme and the steady-state method. */
 #include <ctype.h>
 #include <errno.h>
 #include <math.h>
-#include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <strings.h>
 
 #include "gearpi/fit.h"
+#include "gearpi/mc.h"
 #include "gearpi/physical.h"
 #include "gearpi/pi.h"
-#include "gearpi/reliability.h"
-#include "io/case_impl.h"
+#include "io/case_reader.h"
 #include "model/validate.h"
 
 #define TWO_PI 6.283185307179586476925286766559
-
-/* Defaults named by SPEC §7 and the issue "Foundation". */
-#define DEFAULT_DUTY 0.5
-#define DEFAULT_POINTS 2
-#define DEFAULT_MC_SAMPLES 1000000L
-#define DEFAULT_MC_STEPS_PER_PERIOD 1000.0
-#define DEFAULT_MC_SEED 1ULL
-#define DEFAULT_BASIN_NX 100
-#define DEFAULT_BASIN_NV 72
-#define DEFAULT_BASIN_MAX_PERIODS 300
-#define DEFAULT_BASIN_TOL 1e-6
-#define DEFAULT_TRUNCATION 6.0
-#define DEFAULT_MASS_WARNING 1e-3 /* as GP_PI_MASS_WARNING_DEFAULT (pi.h) */
-#define DEFAULT_FIT_POINTS 261 /* the source's fit of C2 */
-#define MAX_GL_POINTS 8        /* Gauss–Legendre points per cell and axis */
 #define KAPPA_MEAN_TOL 1e-6    /* |duty kappa1 + (1 - duty) kappa2 - 1| allowed */
 
-/* Which model types a key applies to. */
-enum { SM = 1 << GP_MODEL_SMOOTH, PW = 1 << GP_MODEL_PIECEWISE, RA = 1 << GP_MODEL_RATTLE,
-       ALL = SM | PW | RA };
-/* flags */
-enum { FROM_PHYSICAL = 1 /* [model] key computed when [physical] is given */ };
+typedef gp_case_reader reader;
+#define bad gp_case_bad
+#define missing gp_case_missing
+#define find gp_case_find
+#define value_number gp_case_value_number
+#define value_time gp_case_value_time
+#define split_list gp_case_split_list
 
-typedef struct {
-    const char *section, *key;
-    int types, flags;
-} known_key;
-
-static const known_key known[] = {
-    {"model", "type", ALL, 0},
-    {"model", "zeta", SM, FROM_PHYSICAL},
-    {"model", "eps", SM, 0},
-    {"model", "omega", SM | PW, FROM_PHYSICAL},
-    {"model", "f0", ALL, FROM_PHYSICAL},
-    {"model", "f1", ALL, FROM_PHYSICAL},
-    {"model", "a0", SM, 0},
-    {"model", "a1", SM, 0},
-    {"model", "a3", SM, 0},
-    {"model", "alpha", PW | RA, FROM_PHYSICAL},
-    {"model", "kappa1", PW, FROM_PHYSICAL},
-    {"model", "kappa2", PW, FROM_PHYSICAL},
-    {"model", "duty", PW, FROM_PHYSICAL},
-    {"model", "restitution", RA, 0},
-    {"fit", "lo", SM, 0},
-    {"fit", "hi", SM, 0},
-    {"fit", "contact", SM, 0},
-    {"fit", "points", SM, 0},
-    {"physical", "j1", SM | PW, 0},
-    {"physical", "j2", SM | PW, 0},
-    {"physical", "r1", ALL, 0},
-    {"physical", "r2", SM | PW, 0},
-    {"physical", "k0", SM, 0},
-    {"physical", "k1", PW, 0},
-    {"physical", "k2", PW, 0},
-    {"physical", "duty", PW, 0},
-    {"physical", "c", SM | PW, 0},
-    {"physical", "b", ALL, 0},
-    {"physical", "t1", ALL, 0},
-    {"physical", "t2", SM | PW, 0},
-    {"physical", "wm", SM | PW, 0},
-    {"physical", "f1", SM | PW, 0},
-    {"physical", "i1", RA, 0},
-    {"physical", "d1", RA, 0},
-    {"physical", "a", RA, 0},
-    {"physical", "w", RA, 0},
-    {"noise", "d", ALL, 0},
-    {"noise", "s0", ALL, 0},
-    {"initial", "mean", ALL, 0},
-    {"initial", "var", ALL, 0},
-    {"grid", "x", ALL, 0},
-    {"grid", "v", ALL, 0},
-    {"grid", "points", ALL, 0},
-    {"time", "dt", ALL, 0},
-    {"time", "start", ALL, 0},
-    {"time", "end", ALL, 0},
-    {"time", "output", ALL, 0},
-    {"pi", "scheme", ALL, 0},
-    {"pi", "normalize", ALL, 0},
-    {"pi", "renormalize", ALL, 0},
-    {"pi", "truncation", ALL, 0},
-    {"pi", "mass_warning", ALL, 0},
-    {"pi", "spline.outside", ALL, 0},
-    {"pi", "spline.degree_x", ALL, 0},
-    {"pi", "spline.degree_v", ALL, 0},
-    {"pi", "spline.hermite", ALL, 0},
-    {"pi", "spline.wall_rest", ALL, 0},
-    {"pi", "steady_tol", ALL, 0},
-    {"pi", "steady_gap_min", ALL, 0},
-    {"pi", "steady_method", ALL, 0},
-    {"pi", "steady_anderson_depth", ALL, 0},
-    {"pi", "steady_anderson_max", ALL, 0},
-    {"mc", "samples", ALL, 0},
-    {"mc", "dt", ALL, 0},
-    {"mc", "seed", ALL, 0},
-    {"mc", "rate_window", ALL, 0},
-    {"basin", "nx", ALL, 0},
-    {"basin", "nv", ALL, 0},
-    {"basin", "max_periods", ALL, 0},
-    {"basin", "tol", ALL, 0},
-    {"display", "nx", ALL, 0},
-    {"display", "nv", ALL, 0},
-    {"reliability", "absorb", ALL, 0},
-};
-#define N_KNOWN ((int)(sizeof known / sizeof known[0]))
-
-/* The interpretation context. */
-typedef struct {
-    gp_case_entries es;
-    gp_error *err;
-    gp_model_type type;
-    int physical; /* a [physical] section is present */
-} reader;
-
-/* ---- messages ---------------------------------------------------------------------- */
-
-static gp_status bad(reader *r, const gp_case_entry *e, const char *fmt, ...)
-    __attribute__((format(printf, 3, 4)));
-
-/* "where: section.key: message" */
-static gp_status bad(reader *r, const gp_case_entry *e, const char *fmt, ...) {
-    char where[1200], msg[GP_ERROR_MESSAGE_MAX];
-    gp_case_where(&r->es, e, where, sizeof where);
-    va_list ap;
-    va_start(ap, fmt);
-    vsnprintf(msg, sizeof msg, fmt, ap);
-    va_end(ap);
-    return gp_error_set(r->err, GP_ERR_CASE, "%s: %s.%s: %s", where, e->section, e->spelled, msg);
+/* The row of a key (the table has every key the reader reads). */
+static const gp_case_key *row(const char *section, const char *key) {
+    return gp_case_key_find(section, key);
 }
 
-static gp_status missing(reader *r, const char *section, const char *key, const char *why) {
-    return gp_error_set(r->err, GP_ERR_CASE, "%s: %s.%s: missing (%s)", r->es.file, section, key,
-                        why);
-}
-
-/* ---- lookup and values ------------------------------------------------------------- */
-
-static gp_case_entry *find(reader *r, const char *section, const char *key) {
-    for (int i = 0; i < r->es.n; i++) {
-        gp_case_entry *e = &r->es.e[i];
-        if (!strcmp(e->section, section) && !strcmp(e->key, key)) {
-            e->used = 1;
-            return e;
-        }
-    }
-    return NULL;
+/* A key by its row, with the default def. */
+static gp_status get_key(reader *r, const char *section, const char *key, gp_case *c,
+                         double period, double def, const char *why) {
+    return gp_case_read_key(r, row(section, key), c, period, def, why);
 }
 
 static int has_section(const reader *r, const char *section) {
@@ -181,56 +57,6 @@ static const gp_case_entry *first_in_section(const reader *r, const char *sectio
     return NULL;
 }
 
-/* Parse one number (all of s, blanks around allowed); 0 ok, 1 not a number, 2 not finite. */
-static int parse_number(const char *s, double *x) {
-    while (isspace((unsigned char)*s))
-        s++;
-    if (!*s)
-        return 1;
-    char *end;
-    errno = 0;
-    double v = strtod(s, &end);
-    if (end == s)
-        return 1;
-    while (isspace((unsigned char)*end))
-        end++;
-    if (*end)
-        return 1;
-    if (!isfinite(v))
-        return 2;
-    *x = v;
-    return 0;
-}
-
-/* Split a comma list into at most max items (copies into buf); returns the count or -1
- * if there are more than max. */
-static int split_list(const char *value, char *buf, size_t bufsize, char **items, int max) {
-    snprintf(buf, bufsize, "%s", value);
-    int n = 0;
-    char *p = buf;
-    for (;;) {
-        char *comma = strchr(p, ',');
-        if (comma)
-            *comma = '\0';
-        if (n == max)
-            return -1;
-        items[n++] = p;
-        if (!comma)
-            break;
-        p = comma + 1;
-    }
-    return n;
-}
-
-static gp_status value_number(reader *r, const gp_case_entry *e, const char *text, double *x) {
-    int rc = parse_number(text, x);
-    if (rc == 1)
-        return bad(r, e, "'%s' is not a number", text);
-    if (rc == 2)
-        return bad(r, e, "'%s' is not a finite number (NaN and Inf are not allowed)", text);
-    return GP_OK;
-}
-
 /* A number key; required keys without default get `why` in the message. */
 static gp_status get_number(reader *r, const char *section, const char *key, const char *why,
                             double def, double *x) {
@@ -244,91 +70,20 @@ static gp_status get_number(reader *r, const char *section, const char *key, con
     return value_number(r, e, e->value, x);
 }
 
-/* An integer in [lo, hi] (written as an integer or in exponent form, 1e6). */
-static gp_status value_int(reader *r, const gp_case_entry *e, const char *text, long lo,
-                           long hi, long *out) {
-    double x;
-    gp_status st = value_number(r, e, text, &x);
-    if (st != GP_OK)
-        return st;
-    if (x != floor(x))
-        return bad(r, e, "'%s' is not a whole number", text);
-    if (x < (double)lo || x > (double)hi)
-        return bad(r, e, "%s is out of range [%ld, %ld]", text, lo, hi);
-    *out = (long)x;
-    return GP_OK;
-}
-
-static gp_status get_int(reader *r, const char *section, const char *key, long def, long lo,
-                         long hi, long *out) {
-    gp_case_entry *e = find(r, section, key);
-    if (!e) {
-        *out = def;
-        return GP_OK;
-    }
-    return value_int(r, e, e->value, lo, hi, out);
-}
-
-static gp_status get_flag(reader *r, const char *section, const char *key, int def, int *out) {
-    gp_case_entry *e = find(r, section, key);
-    if (!e) {
-        *out = def;
-        return GP_OK;
-    }
-    static const char *const yes[] = {"on", "yes", "true", "1"}, *const no[] = {"off", "no", "false", "0"};
-    for (int i = 0; i < 4; i++) {
-        if (!strcasecmp(e->value, yes[i])) {
-            *out = 1;
-            return GP_OK;
-        }
-        if (!strcasecmp(e->value, no[i])) {
-            *out = 0;
-            return GP_OK;
-        }
-    }
-    return bad(r, e, "'%s' is not on or off", e->value);
-}
-
-/* A list of exactly n numbers ("x, v"). */
-static gp_status get_pair(reader *r, const char *section, const char *key, const char *why,
-                          double *a, double *b) {
-    gp_case_entry *e = find(r, section, key);
-    if (!e)
-        return missing(r, section, key, why);
-    char buf[1024], *items[3];
-    int n = split_list(e->value, buf, sizeof buf, items, 3);
-    if (n != 2)
-        return bad(r, e, "expected two numbers separated by a comma, got '%s'", e->value);
-    gp_status st = value_number(r, e, items[0], a);
-    if (st == GP_OK)
-        st = value_number(r, e, items[1], b);
-    return st;
-}
-
-/* A time (number or multiple of T). */
-static gp_status value_time(reader *r, const gp_case_entry *e, const char *text, double period,
-                            double *t) {
-    gp_error terr;
-    if (gp_parse_time(text, period, t, &terr) != GP_OK)
-        return bad(r, e, "%s", terr.message);
-    return GP_OK;
-}
-
-static gp_status get_time(reader *r, const char *section, const char *key, const char *why,
-                          double def, double period, double *t) {
-    gp_case_entry *e = find(r, section, key);
-    if (!e) {
-        if (why)
-            return missing(r, section, key, why);
-        *t = def;
-        return GP_OK;
-    }
-    return value_time(r, e, e->value, period, t);
-}
-
 /* ---- sections ---------------------------------------------------------------------- */
 
-/* Every entry must be a known key of a known section that applies to the model type. */
+/* "model fit physical ...": the sections of the key table, for a message. */
+static void section_names(char *buf, size_t n) {
+    int nk;
+    const gp_case_key *k = gp_case_keys(&nk);
+    buf[0] = '\0';
+    for (int i = 0; i < nk; i++)
+        if (i == 0 || strcmp(k[i].section, k[i - 1].section))
+            snprintf(buf + strlen(buf), n - strlen(buf), "%s%s", buf[0] ? " " : "",
+                     k[i].section);
+}
+
+/* Every entry must be a key of the table that applies to the model type. */
 static gp_status check_known(reader *r, int typed) {
     for (int i = 0; i < r->es.n; i++) {
         if (!strcmp(r->es.e[i].section, "sweep")) { /* read by gearpi sweep (sweep.h) only */
@@ -336,29 +91,22 @@ static gp_status check_known(reader *r, int typed) {
             continue;
         }
         const gp_case_entry *e = &r->es.e[i];
-        int section_known = 0, k;
-        for (k = 0; k < N_KNOWN; k++) {
-            if (!strcmp(known[k].section, e->section)) {
-                section_known = 1;
-                if (!strcmp(known[k].key, e->key))
-                    break;
-            }
-        }
-        if (!section_known) {
-            char where[1200];
+        if (!gp_case_section_known(e->section)) {
+            char where[1200], known[256];
             gp_case_where(&r->es, e, where, sizeof where);
+            section_names(known, sizeof known);
             return gp_error_set(r->err, GP_ERR_CASE,
-                                "%s: unknown section [%s] (of key %s; known: model fit physical "
-                                "noise initial grid time pi mc basin display reliability)",
-                                where, e->section, e->spelled);
+                                "%s: unknown section [%s] (of key %s; known: %s)", where,
+                                e->section, e->spelled, known);
         }
-        if (k == N_KNOWN)
+        const gp_case_key *k = gp_case_key_find(e->section, e->key);
+        if (!k)
             return bad(r, e, "unknown key");
         if (!typed)
             continue;
-        if (!(known[k].types & (1 << r->type)))
+        if (!(k->models & (1u << r->type)))
             return bad(r, e, "does not apply to model type %s", gp_model_type_name(r->type));
-        if (r->physical && (known[k].flags & FROM_PHYSICAL))
+        if (r->physical && (k->flags & GP_CASE_KEY_FROM_PHYSICAL))
             return bad(r, e, "is computed from [physical]; give one or the other");
     }
     return GP_OK;
@@ -408,7 +156,8 @@ static gp_status read_physical(reader *r, gp_model *m, gp_physical_scales *sc) {
         } else {
             if ((st = get_number(r, "physical", "k1", why, 0, &g.k1)) != GP_OK ||
                 (st = get_number(r, "physical", "k2", why, 0, &g.k2)) != GP_OK ||
-                (st = get_number(r, "physical", "duty", NULL, DEFAULT_DUTY, &g.duty)) != GP_OK)
+                (st = get_number(r, "physical", "duty", NULL, row("physical", "duty")->def_value,
+                                   &g.duty)) != GP_OK)
                 return st;
             st = gp_physical_piecewise(&g, m, sc, &perr);
         }
@@ -432,14 +181,11 @@ static gp_status read_fit(reader *r, gp_case *c) {
     static const char *const why = "needed by [fit]";
     gp_status st;
     const gp_case_entry *first = first_in_section(r, "fit");
-    if ((st = get_number(r, "fit", "lo", why, 0, &c->fit.lo)) != GP_OK ||
-        (st = get_number(r, "fit", "hi", why, 0, &c->fit.hi)) != GP_OK ||
-        (st = get_number(r, "fit", "contact", why, 0, &c->fit.contact)) != GP_OK)
-        return st;
-    long n = 0;
-    if ((st = get_int(r, "fit", "points", DEFAULT_FIT_POINTS, 3, 10000000, &n)) != GP_OK)
-        return st;
-    c->fit.points = (int)n;
+    static const char *const keys[] = {"lo", "hi", "contact", "points"};
+    for (int i = 0; i < 4; i++)
+        if ((st = get_key(r, "fit", keys[i], c, 0, row("fit", keys[i])->def_value, why)) !=
+            GP_OK)
+            return st;
     static const char *const coef[] = {"a0", "a1", "a3"};
     for (int i = 0; i < 3; i++) {
         gp_case_entry *e = find(r, "model", coef[i]);
@@ -470,23 +216,14 @@ static gp_status read_model(reader *r, gp_case *c, gp_physical_scales *sc) {
     snprintf(why, sizeof why, "required for model type %s", gp_model_type_name(r->type));
     if (r->physical && (st = read_physical(r, m, sc)) != GP_OK)
         return st;
-    struct { const char *key; double *x; int types, from_physical; double def; int required; } p[] = {
-        {"zeta", &m->zeta, SM, 1, 0, 1},
-        {"eps", &m->eps, SM, 0, 0, 1},
-        {"omega", &m->omega, SM | PW, 1, 0, 1},
-        {"f0", &m->f0, ALL, 1, 0, 1},
-        {"f1", &m->f1, ALL, 1, 0, 1},
-        {"alpha", &m->alpha, PW | RA, 1, 0, 1},
-        {"kappa1", &m->kappa1, PW, 1, 0, 1},
-        {"kappa2", &m->kappa2, PW, 1, 0, 1},
-        {"duty", &m->duty, PW, 1, DEFAULT_DUTY, 0},
-        {"restitution", &m->restitution, RA, 0, 0, 1},
-    };
-    for (size_t i = 0; i < sizeof p / sizeof p[0]; i++) {
-        if (!(p[i].types & (1 << r->type)) || (r->physical && p[i].from_physical))
+    int nk; /* the model's own parameters, by their rows */
+    const gp_case_key *k = gp_case_keys(&nk);
+    for (int i = 0; i < nk; i++) {
+        if (strcmp(k[i].section, "model") || (k[i].flags & GP_CASE_KEY_CUSTOM) ||
+            !(k[i].models & (1u << r->type)) ||
+            (r->physical && (k[i].flags & GP_CASE_KEY_FROM_PHYSICAL)))
             continue;
-        if ((st = get_number(r, "model", p[i].key, p[i].required ? why : NULL, p[i].def,
-                             p[i].x)) != GP_OK)
+        if ((st = gp_case_read_key(r, &k[i], c, 0, k[i].def_value, why)) != GP_OK)
             return st;
     }
     if (r->type == GP_MODEL_RATTLE)
@@ -497,11 +234,10 @@ static gp_status read_model(reader *r, gp_case *c, gp_physical_scales *sc) {
                 return st;
         } else {
             static const char *const coef[] = {"a0", "a1", "a3"};
-            double *x[] = {&m->a0, &m->a1, &m->a3};
             for (int i = 0; i < 3; i++)
-                if ((st = get_number(r, "model", coef[i],
-                                     "give a0 a1 a3, or a [fit] section that computes them", 0,
-                                     x[i])) != GP_OK)
+                if ((st = get_key(r, "model", coef[i], c, 0, 0,
+                                  "give a0 a1 a3, or a [fit] section that computes them")) !=
+                    GP_OK)
                     return st;
         }
     }
@@ -553,47 +289,12 @@ static gp_status read_noise(reader *r, gp_case *c) {
 }
 
 static gp_status read_initial(reader *r, gp_case *c) {
-    gp_status st;
-    if ((st = get_pair(r, "initial", "mean", "x, v of the initial Gaussian", &c->initial.mean_x,
-                       &c->initial.mean_v)) != GP_OK ||
-        (st = get_pair(r, "initial", "var", "var_x, var_v of the initial Gaussian",
-                       &c->initial.var_x, &c->initial.var_v)) != GP_OK)
+    gp_status st = gp_case_read_plain(r, "initial", c, 0);
+    if (st != GP_OK)
         return st;
     if (!(c->initial.var_x > 0 && c->initial.var_v > 0))
         return bad(r, find(r, "initial", "var"), "variances must be positive (got %.15g, %.15g)",
                    c->initial.var_x, c->initial.var_v);
-    return GP_OK;
-}
-
-static gp_status read_axis(reader *r, const char *key, gp_axis *a) {
-    gp_case_entry *e = find(r, "grid", key);
-    if (!e)
-        return missing(r, "grid", key, "lo, hi, cells");
-    char buf[1024], *items[4];
-    int n = split_list(e->value, buf, sizeof buf, items, 4);
-    if (n != 3)
-        return bad(r, e, "expected lo, hi, cells, got '%s'", e->value);
-    gp_status st;
-    long cells = 0;
-    if ((st = value_number(r, e, items[0], &a->lo)) != GP_OK ||
-        (st = value_number(r, e, items[1], &a->hi)) != GP_OK)
-        return st;
-    if ((st = value_int(r, e, items[2], 1, 1000000, &cells)) != GP_OK)
-        return st;
-    if (!(a->lo < a->hi))
-        return bad(r, e, "lo = %.15g must be below hi = %.15g", a->lo, a->hi);
-    a->cells = (int)cells;
-    return GP_OK;
-}
-
-static gp_status read_grid(reader *r, gp_case *c) {
-    gp_status st;
-    long points = 0;
-    if ((st = read_axis(r, "x", &c->grid.x)) != GP_OK ||
-        (st = read_axis(r, "v", &c->grid.v)) != GP_OK ||
-        (st = get_int(r, "grid", "points", DEFAULT_POINTS, 1, MAX_GL_POINTS, &points)) != GP_OK)
-        return st;
-    c->grid.points = (int)points;
     return GP_OK;
 }
 
@@ -604,12 +305,11 @@ static int cmp_double(const void *a, const void *b) {
 
 static gp_status read_time(reader *r, gp_case *c, double period) {
     gp_status st;
-    if ((st = get_time(r, "time", "dt", "the path-integration step, e.g. T/12", 0, period,
-                       &c->time.dt)) != GP_OK ||
-        (st = get_time(r, "time", "start", NULL, 0, period, &c->time.start)) != GP_OK ||
-        (st = get_time(r, "time", "end", "the last time, e.g. 40T", 0, period, &c->time.end)) !=
-            GP_OK)
-        return st;
+    static const char *const keys[] = {"dt", "start", "end"};
+    for (int i = 0; i < 3; i++)
+        if ((st = get_key(r, "time", keys[i], c, period, row("time", keys[i])->def_value,
+                          NULL)) != GP_OK)
+            return st;
     if (!(c->time.dt > 0))
         return bad(r, find(r, "time", "dt"), "the time step must be positive (got %.15g)",
                    c->time.dt);
@@ -686,50 +386,19 @@ static gp_status read_pi(reader *r, gp_case *c) {
     if (!(scheme->models & (1u << r->type)))
         return scheme_model_mismatch(r, e, scheme);
     snprintf(c->pi.scheme, sizeof c->pi.scheme, "%s", scheme->name);
-    if ((st = get_flag(r, "pi", "normalize", scheme->normalize_default,
-                       &c->pi.normalize)) != GP_OK ||
-        (st = get_flag(r, "pi", "renormalize", 0, &c->pi.renormalize)) != GP_OK ||
-        (st = get_number(r, "pi", "truncation", NULL, DEFAULT_TRUNCATION, &c->pi.truncation)) !=
+    if ((st = get_key(r, "pi", "normalize", c, 0, scheme->normalize_default, NULL)) !=
             GP_OK ||
-        (st = get_number(r, "pi", "mass_warning", NULL, DEFAULT_MASS_WARNING,
-                         &c->pi.mass_warning)) != GP_OK)
+        (st = gp_case_read_plain(r, "pi", c, 0)) != GP_OK)
         return st;
-    if (!(c->pi.truncation > 0))
-        return bad(r, find(r, "pi", "truncation"), "must be positive (standard deviations)");
-    if (!(c->pi.mass_warning >= 0))
-        return bad(r, find(r, "pi", "mass_warning"),
-                   "must be >= 0 (probability lost from the box before a warning; 1: never)");
     /* the periodic steady state of gearpi pi --steady (0: its defaults, steady.h) */
-    if ((st = get_number(r, "pi", "steady_tol", NULL, 0.0, &c->pi.steady_tol)) != GP_OK ||
-        (st = get_number(r, "pi", "steady_gap_min", NULL, 0.0, &c->pi.steady_gap_min)) != GP_OK)
-        return st;
-    if (find(r, "pi", "steady_tol") && !(c->pi.steady_tol > 0 && c->pi.steady_tol < 1))
-        return bad(r, find(r, "pi", "steady_tol"),
-                   "must lie in (0, 1): the residual asked of the steady density (default 1e-10)");
-    if (find(r, "pi", "steady_gap_min") &&
-        !(c->pi.steady_gap_min > 0 && c->pi.steady_gap_min <= 1))
-        return bad(r, find(r, "pi", "steady_gap_min"),
-                   "must lie in (0, 1]: below this gap 1 - |lambda_2|/|lambda_1| the steady "
-                   "state is found by stepping (default 1e-3)");
     gp_case_entry *sm = find(r, "pi", "steady_method");
-    c->pi.steady_arnoldi = 0;
-    if (sm) {
-        if (!strcasecmp(sm->value, "arnoldi"))
-            c->pi.steady_arnoldi = 1;
-        else if (strcasecmp(sm->value, "anderson") != 0)
-            return bad(r, sm, "'%s' is not anderson (the default: Anderson acceleration of the "
-                              "scheme's period) or arnoldi (ARPACK alone)", sm->value);
-    }
     /* the acceleration's depth and budget; depth 0 is Arnoldi at once, the same as
      * steady_method = arnoldi, and a method that says otherwise is refused */
     gp_case_entry *sd = find(r, "pi", "steady_anderson_depth");
     gp_case_entry *sx = find(r, "pi", "steady_anderson_max");
-    long depth, max_apps;
-    if ((st = get_int(r, "pi", "steady_anderson_depth", 0, 0, 100, &depth)) != GP_OK ||
-        (st = get_int(r, "pi", "steady_anderson_max", 0, 1, 100000, &max_apps)) != GP_OK)
-        return st;
+    int depth = c->pi.steady_anderson_depth;
     if (sd && depth > 0 && c->pi.steady_arnoldi)
-        return bad(r, sd, "%ld differences for the Anderson acceleration, but steady_method = "
+        return bad(r, sd, "%d differences for the Anderson acceleration, but steady_method = "
                           "arnoldi asks for ARPACK alone (depth 0)", depth);
     if (sd && depth == 0 && sm && !c->pi.steady_arnoldi)
         return bad(r, sd, "0 is Arnoldi at once (steady_method = arnoldi), but steady_method = "
@@ -739,111 +408,42 @@ static gp_status read_pi(reader *r, gp_case *c) {
     if (sx && c->pi.steady_arnoldi)
         return bad(r, sx, "the Anderson acceleration's budget, but the steady state is by "
                           "Arnoldi alone (steady_method = arnoldi or steady_anderson_depth = 0)");
-    c->pi.steady_anderson_depth = (int)depth;
-    c->pi.steady_anderson_max = max_apps;
-    /* spline scheme options (docs/SPLINE.md) */
-    gp_case_entry *so = find(r, "pi", "spline.outside");
-    c->pi.spline_outside = 0;
-    if (so) {
-        if (!strcasecmp(so->value, "tail"))
-            c->pi.spline_outside = 1;
-        else if (strcasecmp(so->value, "zero") != 0)
-            return bad(r, so, "'%s' is not zero or tail", so->value);
+    /* spline degrees: 3 or 5 (docs/SPLINE.md) */
+    static const char *const degree[] = {"spline.degree_x", "spline.degree_v"};
+    for (int i = 0; i < 2; i++) {
+        if ((st = get_key(r, "pi", degree[i], c, 0, 0, NULL)) != GP_OK)
+            return st;
+        int d = i == 0 ? c->pi.spline_degree_x : c->pi.spline_degree_v;
+        if (d != 0 && d != 3 && d != 5)
+            return bad(r, find(r, "pi", degree[i]), "must be 3 or 5 (0: automatic)");
     }
-    gp_case_entry *wr = find(r, "pi", "spline.wall_rest");
-    c->pi.spline_wall_rest_point = 0;
-    if (wr) {
-        if (!strcasecmp(wr->value, "point"))
-            c->pi.spline_wall_rest_point = 1;
-        else if (strcasecmp(wr->value, "mean") != 0)
-            return bad(r, wr, "'%s' is not mean or point", wr->value);
-    }
-    long dx, dv, nh;
-    if ((st = get_int(r, "pi", "spline.degree_x", 0, 0, 5, &dx)) != GP_OK ||
-        (st = get_int(r, "pi", "spline.degree_v", 0, 0, 5, &dv)) != GP_OK ||
-        (st = get_int(r, "pi", "spline.hermite", 0, 0, 64, &nh)) != GP_OK)
-        return st;
-    if (dx != 0 && dx != 3 && dx != 5)
-        return bad(r, find(r, "pi", "spline.degree_x"), "must be 3 or 5 (0: automatic)");
-    if (dv != 0 && dv != 3 && dv != 5)
-        return bad(r, find(r, "pi", "spline.degree_v"), "must be 3 or 5 (0: automatic)");
-    c->pi.spline_degree_x = (int)dx;
-    c->pi.spline_degree_v = (int)dv;
-    c->pi.spline_hermite = (int)nh;
     return GP_OK;
 }
 
 static gp_status read_mc(reader *r, gp_case *c, double period) {
     gp_status st;
-    if ((st = get_int(r, "mc", "samples", DEFAULT_MC_SAMPLES, 1, 1000000000000L,
-                      &c->mc.samples)) != GP_OK ||
-        (st = get_time(r, "mc", "dt", NULL, period / DEFAULT_MC_STEPS_PER_PERIOD, period,
-                       &c->mc.dt)) != GP_OK)
+    if ((st = get_key(r, "mc", "dt", c, period, period / GP_MC_STEPS_PER_PERIOD_DEFAULT,
+                      NULL)) != GP_OK)
         return st;
     if (!(c->mc.dt > 0))
         return bad(r, find(r, "mc", "dt"), "the time step must be positive (got %.17g)", c->mc.dt);
-    if ((st = get_time(r, "mc", "rate_window", NULL, 0.0, period, &c->mc.rate_window)) != GP_OK)
+    if ((st = get_key(r, "mc", "rate_window", c, period, 0, NULL)) != GP_OK)
         return st;
     if (!(c->mc.rate_window >= 0) || !isfinite(c->mc.rate_window))
         return bad(r, find(r, "mc", "rate_window"),
-                   "the counting window must be >= 0 (0: T/100; got %.17g)",
-                   c->mc.rate_window);
-    c->mc.seed = DEFAULT_MC_SEED;
-    gp_case_entry *e = find(r, "mc", "seed");
-    if (e) {
-        const char *s = e->value;
-        char *end;
-        errno = 0;
-        unsigned long long seed = strtoull(s, &end, 10);
-        while (isspace((unsigned char)*end))
-            end++;
-        if (!isdigit((unsigned char)s[0]) || *end || errno == ERANGE)
-            return bad(r, e, "'%s' is not a seed (a whole number 0 .. 2^64-1)", s);
-        c->mc.seed = seed;
-    }
-    return GP_OK;
+                   "the counting window must be >= 0 (0: T/%d; got %.17g)",
+                   GP_MC_RATE_WINDOW_PARTS_DEFAULT, c->mc.rate_window);
+    return gp_case_read_plain(r, "mc", c, period); /* samples, seed */
 }
 
-static gp_status read_basin(reader *r, gp_case *c) {
-    gp_status st;
-    long nx = 0, nv = 0, maxp = 0;
-    if ((st = get_int(r, "basin", "nx", DEFAULT_BASIN_NX, 1, 100000, &nx)) != GP_OK ||
-        (st = get_int(r, "basin", "nv", DEFAULT_BASIN_NV, 1, 100000, &nv)) != GP_OK ||
-        (st = get_int(r, "basin", "max_periods", DEFAULT_BASIN_MAX_PERIODS, 1, 100000000,
-                      &maxp)) != GP_OK ||
-        (st = get_number(r, "basin", "tol", NULL, DEFAULT_BASIN_TOL, &c->basin.tol)) != GP_OK)
-        return st;
-    if (!(c->basin.tol > 0))
-        return bad(r, find(r, "basin", "tol"), "must be positive");
-    c->basin.nx = (int)nx;
-    c->basin.nv = (int)nv;
-    c->basin.max_periods = (int)maxp;
-    return GP_OK;
-}
-
+/* [display]: the default is the grid's resolution, cells x points per axis. */
 static gp_status read_display(reader *r, gp_case *c) {
     gp_status st;
-    long nx = 0, nv = 0;
-    if ((st = get_int(r, "display", "nx", (long)c->grid.x.cells * c->grid.points, 1, 100000,
-                      &nx)) != GP_OK ||
-        (st = get_int(r, "display", "nv", (long)c->grid.v.cells * c->grid.points, 1, 100000,
-                      &nv)) != GP_OK)
+    if ((st = get_key(r, "display", "nx", c, 0, (double)c->grid.x.cells * c->grid.points,
+                      NULL)) != GP_OK ||
+        (st = get_key(r, "display", "nv", c, 0, (double)c->grid.v.cells * c->grid.points,
+                      NULL)) != GP_OK)
         return st;
-    c->display.nx = (int)nx;
-    c->display.nv = (int)nv;
-    return GP_OK;
-}
-
-/* [reliability] absorb: an absorbing half-plane (gp_absorb_parse). */
-static gp_status read_reliability(reader *r, gp_case *c) {
-    gp_case_entry *e = find(r, "reliability", "absorb");
-    memset(&c->reliability, 0, sizeof c->reliability);
-    if (!e)
-        return GP_OK;
-    gp_error pe;
-    gp_error_clear(&pe);
-    if (gp_absorb_parse(e->value, &c->reliability.absorb, &pe) != GP_OK)
-        return bad(r, e, "%s", pe.message);
     return GP_OK;
 }
 
@@ -906,10 +506,12 @@ static gp_status interpret(const char *text, const char *name, int n_set,
         goto done;
     double period = gp_model_period(&c->model);
     if ((st = read_noise(&r, c)) != GP_OK || (st = read_initial(&r, c)) != GP_OK ||
-        (st = read_grid(&r, c)) != GP_OK || (st = read_time(&r, c, period)) != GP_OK ||
-        (st = read_pi(&r, c)) != GP_OK || (st = read_mc(&r, c, period)) != GP_OK ||
-        (st = read_basin(&r, c)) != GP_OK || (st = read_display(&r, c)) != GP_OK ||
-        (st = read_reliability(&r, c)) != GP_OK)
+        (st = gp_case_read_plain(&r, "grid", c, period)) != GP_OK ||
+        (st = read_time(&r, c, period)) != GP_OK || (st = read_pi(&r, c)) != GP_OK ||
+        (st = read_mc(&r, c, period)) != GP_OK ||
+        (st = gp_case_read_plain(&r, "basin", c, period)) != GP_OK ||
+        (st = read_display(&r, c)) != GP_OK ||
+        (st = gp_case_read_plain(&r, "reliability", c, period)) != GP_OK)
         goto done;
     for (int i = 0; i < r.es.n; i++) /* keys of the table not read for this case */
         if (!r.es.e[i].used) {
@@ -994,11 +596,4 @@ gp_status gp_case_load(const char *path, int n_set, const char *const *set, gp_c
     if (st == GP_OK)
         snprintf(c->path, sizeof c->path, "%s", path);
     return st;
-}
-
-void gp_case_free(gp_case *c) {
-    if (!c)
-        return;
-    free(c->text);
-    c->text = NULL;
 }

@@ -1,6 +1,6 @@
 /* The canonical text of a case: every section and key with its effective value
  * (numbers in the shortest of %.15g, %.16g, %.17g that reads back as the same double),
- * sections and keys sorted by name. It is dimensionless and loadable: a case read from it is the
+ * in the order of the key table (gp_case_keys: sections sorted by name). It is dimensionless and loadable: a case read from it is the
  * same case. Results keep it as an attribute; `gearpi convert` prints it. */
 #include <stdarg.h>
 #include <stdio.h>
@@ -45,8 +45,6 @@ static void put(text_buf *b, const char *fmt, ...) {
     }
 }
 
-static const char *on_off(int x) { return x ? "on" : "off"; }
-
 /* The shortest of %.15g, %.16g, %.17g that reads back as the same double. */
 static void num(text_buf *b, double x) {
     char buf[40];
@@ -64,21 +62,119 @@ static void key_num(text_buf *b, const char *key, double x) {
     put(b, "\n");
 }
 
-static void key_int(text_buf *b, const char *key, long x) { put(b, "%s = %ld\n", key, x); }
-
-static void key_axis(text_buf *b, const char *key, const gp_axis *a) {
-    put(b, "%s = ", key);
-    num(b, a->lo);
-    put(b, ", ");
-    num(b, a->hi);
-    put(b, ", %d\n", a->cells);
+/* [noise]: the intensity as given; an S0 shows the D it means as a comment. */
+static void write_noise(text_buf *b, const gp_case *c) {
+    if (c->noise.given == GP_NOISE_GIVEN_S0) {
+        put(b, "; D = 2 pi S0 = ");
+        num(b, c->noise.D);
+        put(b, "\n");
+        key_num(b, "S0", c->noise.given_value);
+    } else {
+        key_num(b, "D", c->noise.D);
+    }
 }
 
-static void key_pair(text_buf *b, const char *key, double x, double y) {
-    put(b, "%s = ", key);
-    num(b, x);
-    put(b, ", ");
-    num(b, y);
+/* time.output: 4 a line, so that lines stay short for the reader. */
+static void write_outputs(text_buf *b, const gp_case *c) {
+    put(b, "output = ");
+    for (int i = 0; i < c->time.n_output; i++) {
+        put(b, "%s", i == 0 ? "" : (i % 4 ? ", " : ",\n    "));
+        num(b, c->time.output[i]);
+    }
+    put(b, "\n");
+}
+
+/* Choice i of a row: its registry's name, or the i-th of its '|' list. */
+static void put_choice(text_buf *b, const gp_case_key *k, int i) {
+    if (k->registry) {
+        const char *name = k->registry(i);
+        put(b, "%s", name ? name : "?");
+        return;
+    }
+    const char *p = k->choices;
+    for (int j = 0; p && j < i; j++)
+        if ((p = strchr(p, '|')) != NULL)
+            p++;
+    put(b, "%.*s", p ? (int)strcspn(p, "|") : 1, p ? p : "?");
+}
+
+/* Is the value of a GP_CASE_KEY_WRITE_SET key unset (0, inactive)? */
+static int unset(const gp_case_key *k, const void *field) {
+    switch (k->type) {
+    case GP_CASE_KEY_NUMBER:
+    case GP_CASE_KEY_TIME:
+        return *(const double *)field == 0;
+    case GP_CASE_KEY_COUNT:
+        return (k->flags & GP_CASE_KEY_LONG) ? *(const long *)field == 0
+                                             : *(const int *)field == 0;
+    case GP_CASE_KEY_FLAG:
+    case GP_CASE_KEY_CHOICE:
+        return *(const int *)field == 0;
+    case GP_CASE_KEY_REGION:
+        return !((const gp_absorb *)field)->active;
+    default:
+        return 0;
+    }
+}
+
+/* "key = value" of one row from its field of c. */
+static void write_key(text_buf *b, const gp_case_key *k, const gp_case *c) {
+    const void *f = (const char *)c + k->field;
+    if (!strcmp(k->section, "noise")) { /* D or S0, as given: the D row writes it */
+        if (!strcmp(k->key, "D"))
+            write_noise(b, c);
+        return;
+    }
+    if (k->type == GP_CASE_KEY_TIMES) {
+        write_outputs(b, c);
+        return;
+    }
+    if ((k->flags & GP_CASE_KEY_WRITE_SET) && unset(k, f))
+        return; /* only when set: other cases keep their text */
+    put(b, "%s = ", k->key);
+    switch (k->type) {
+    case GP_CASE_KEY_NUMBER:
+    case GP_CASE_KEY_TIME:
+        num(b, *(const double *)f);
+        break;
+    case GP_CASE_KEY_COUNT:
+        put(b, "%ld", (k->flags & GP_CASE_KEY_LONG) ? *(const long *)f : (long)*(const int *)f);
+        break;
+    case GP_CASE_KEY_FLAG:
+        put(b, "%s", *(const int *)f ? "on" : "off");
+        break;
+    case GP_CASE_KEY_CHOICE:
+        if (k->flags & GP_CASE_KEY_NAME)
+            put(b, "%s", (const char *)f);
+        else
+            put_choice(b, k, *(const int *)f);
+        break;
+    case GP_CASE_KEY_NUMBERS:
+        for (int i = 0; i < k->items; i++) {
+            put(b, "%s", i ? ", " : "");
+            num(b, ((const double *)f)[i]);
+        }
+        break;
+    case GP_CASE_KEY_AXIS: {
+        const gp_axis *a = f;
+        num(b, a->lo);
+        put(b, ", ");
+        num(b, a->hi);
+        put(b, ", %d", a->cells);
+        break;
+    }
+    case GP_CASE_KEY_REGION: {
+        char region[64];
+        gp_absorb_format(f, region, sizeof region);
+        put(b, "%s", region);
+        break;
+    }
+    case GP_CASE_KEY_SEED:
+        put(b, "%llu", *(const unsigned long long *)f);
+        break;
+    case GP_CASE_KEY_TIMES:
+        break;
+    }
     put(b, "\n");
 }
 
@@ -87,119 +183,28 @@ gp_status gp_case_format(const gp_case *c, const char *comments, char **out, gp_
     if (!b.s)
         return gp_error_set(err, GP_ERR_NOMEM, "out of memory for the case text");
     b.s[0] = '\0';
-    const gp_model *m = &c->model;
     if (comments)
         put(&b, "%s", comments);
-
-    put(&b, "\n[basin]\n");
-    key_int(&b, "max_periods", c->basin.max_periods);
-    key_int(&b, "nv", c->basin.nv);
-    key_int(&b, "nx", c->basin.nx);
-    key_num(&b, "tol", c->basin.tol);
-
-    put(&b, "\n[display]\n");
-    key_int(&b, "nv", c->display.nv);
-    key_int(&b, "nx", c->display.nx);
-
-    put(&b, "\n[grid]\n");
-    key_int(&b, "points", c->grid.points);
-    key_axis(&b, "v", &c->grid.v);
-    key_axis(&b, "x", &c->grid.x);
-
-    put(&b, "\n[initial]\n");
-    key_pair(&b, "mean", c->initial.mean_x, c->initial.mean_v);
-    key_pair(&b, "var", c->initial.var_x, c->initial.var_v);
-
-    put(&b, "\n[mc]\n");
-    key_num(&b, "dt", c->mc.dt);
-    if (c->mc.rate_window > 0) /* only when set: other cases keep their text */
-        key_num(&b, "rate_window", c->mc.rate_window);
-    key_int(&b, "samples", c->mc.samples);
-    put(&b, "seed = %llu\n", c->mc.seed);
-
-    put(&b, "\n[model]\n");
-    switch (m->type) {
-    case GP_MODEL_SMOOTH:
-        key_num(&b, "a0", m->a0);
-        key_num(&b, "a1", m->a1);
-        key_num(&b, "a3", m->a3);
-        key_num(&b, "eps", m->eps);
-        key_num(&b, "f0", m->f0);
-        key_num(&b, "f1", m->f1);
-        key_num(&b, "omega", m->omega);
-        put(&b, "type = smooth\n");
-        key_num(&b, "zeta", m->zeta);
-        break;
-    case GP_MODEL_PIECEWISE:
-        key_num(&b, "alpha", m->alpha);
-        key_num(&b, "duty", m->duty);
-        key_num(&b, "f0", m->f0);
-        key_num(&b, "f1", m->f1);
-        key_num(&b, "kappa1", m->kappa1);
-        key_num(&b, "kappa2", m->kappa2);
-        key_num(&b, "omega", m->omega);
-        put(&b, "type = piecewise\n");
-        break;
-    case GP_MODEL_RATTLE:
-        key_num(&b, "alpha", m->alpha);
-        key_num(&b, "f0", m->f0);
-        key_num(&b, "f1", m->f1);
-        key_num(&b, "restitution", m->restitution);
-        put(&b, "type = rattle\n");
-        break;
+    int n;
+    const gp_case_key *keys = gp_case_keys(&n); /* in the order of the text */
+    const char *section = NULL;                 /* the header written last */
+    for (int i = 0; i < n; i++) {
+        const gp_case_key *k = &keys[i];
+        if ((k->flags & GP_CASE_KEY_NOT_WRITTEN) || k->field < 0 ||
+            !(k->models & (1u << c->model.type)))
+            continue;
+        size_t before = b.n;
+        int header = !section || strcmp(section, k->section);
+        if (header)
+            put(&b, "\n[%s]\n", k->section);
+        size_t after_header = b.n;
+        write_key(&b, k, c);
+        if (header && b.n == after_header)
+            b.n = before, b.s[b.n] = '\0'; /* nothing written: no header (a section of
+                                              keys written only when set) */
+        else if (header)
+            section = k->section;
     }
-
-    put(&b, "\n[noise]\n");
-    if (c->noise.given == GP_NOISE_GIVEN_S0) {
-        put(&b, "; D = 2 pi S0 = ");
-        num(&b, c->noise.D);
-        put(&b, "\n");
-        key_num(&b, "S0", c->noise.given_value);
-    } else {
-        key_num(&b, "D", c->noise.D);
-    }
-
-    put(&b, "\n[pi]\nnormalize = %s\nrenormalize = %s\nscheme = %s\n", on_off(c->pi.normalize),
-        on_off(c->pi.renormalize), c->pi.scheme);
-    key_num(&b, "mass_warning", c->pi.mass_warning);
-    key_num(&b, "truncation", c->pi.truncation);
-    if (c->pi.spline_outside) /* spline options only when set: other cases keep their text */
-        put(&b, "spline.outside = tail\n");
-    if (c->pi.spline_wall_rest_point)
-        put(&b, "spline.wall_rest = point\n");
-    if (c->pi.spline_degree_x)
-        put(&b, "spline.degree_x = %d\n", c->pi.spline_degree_x);
-    if (c->pi.spline_degree_v)
-        put(&b, "spline.degree_v = %d\n", c->pi.spline_degree_v);
-    if (c->pi.spline_hermite)
-        put(&b, "spline.hermite = %d\n", c->pi.spline_hermite);
-    if (c->pi.steady_gap_min > 0) /* steady options only when set, as the spline's */
-        key_num(&b, "steady_gap_min", c->pi.steady_gap_min);
-    if (c->pi.steady_tol > 0)
-        key_num(&b, "steady_tol", c->pi.steady_tol);
-    if (c->pi.steady_arnoldi)
-        put(&b, "steady_method = arnoldi\n");
-    if (c->pi.steady_anderson_depth)
-        put(&b, "steady_anderson_depth = %d\n", c->pi.steady_anderson_depth);
-    if (c->pi.steady_anderson_max)
-        put(&b, "steady_anderson_max = %ld\n", c->pi.steady_anderson_max);
-
-    if (c->reliability.absorb.active) { /* only when set: other cases keep their text */
-        char region[64];
-        gp_absorb_format(&c->reliability.absorb, region, sizeof region);
-        put(&b, "\n[reliability]\nabsorb = %s\n", region);
-    }
-
-    put(&b, "\n[time]\n");
-    key_num(&b, "dt", c->time.dt);
-    key_num(&b, "end", c->time.end);
-    put(&b, "output = ");
-    for (int i = 0; i < c->time.n_output; i++) { /* 4 a line: lines stay short for the reader */
-        put(&b, "%s", i == 0 ? "" : (i % 4 ? ", " : ",\n    "));
-        num(&b, c->time.output[i]);
-    }
-    put(&b, "\n");
-    key_num(&b, "start", c->time.start);
     if (b.failed) {
         free(b.s);
         return gp_error_set(err, GP_ERR_NOMEM, "out of memory for the case text");

@@ -62,8 +62,8 @@ const char *gp_mc_scheme_name(void) {
 
 void gp_mc_opts_default(gp_mc_opts *o) {
     memset(o, 0, sizeof *o);
-    o->samples = 100000;
-    o->seed = 1;
+    o->samples = GP_MC_SAMPLES_DEFAULT;
+    o->seed = GP_MC_SEED_DEFAULT;
     o->chatter_time = 1e-9;
     o->stick_speed = 1e-12;
     o->escape = 1e3;
@@ -696,7 +696,8 @@ static long whole_steps(double duration, double h) {
 static gp_status tally_for(const gp_mc_opts *o, const gp_mc_ctx *c, int nchunks, gp_mc_tally *t,
                            gp_error *err) {
     const double T = gp_model_period(&o->model);
-    const long len = o->reliability ? whole_steps(o->rate_window > 0.0 ? o->rate_window : T / 12.0,
+    const long len = o->reliability ? whole_steps(o->rate_window > 0.0 ? o->rate_window
+                                                                 : T / GP_MC_RATE_WINDOW_PARTS_DEFAULT,
                                                   c->h)
                                     : 1;
     const long period = o->reliability ? whole_steps(T, c->h) : 0;

@@ -46,19 +46,19 @@
 
 void gp_steady_opts_default(gp_steady_opts *o) {
     memset(o, 0, sizeof *o);
-    o->tol = 1e-10;
+    o->tol = GP_STEADY_TOL_DEFAULT;
     o->nev = 2;
     o->ncv = 0;
     o->max_restarts = 300;
-    o->gap_min = 1e-3;
+    o->gap_min = GP_STEADY_GAP_MIN_DEFAULT;
     o->period2_detect = 1;
     o->period2_gap = 0.05;
     o->fallback_periods = 2000;
     o->start_periods = 1;
     o->polish_periods = 300;
     o->clip_rounds = 4;
-    o->anderson_depth = 30;
-    o->anderson_max = 200;
+    o->anderson_depth = GP_STEADY_ANDERSON_DEPTH_DEFAULT;
+    o->anderson_max = GP_STEADY_ANDERSON_MAX_DEFAULT;
 }
 
 /* The points of pi inside its absorbing region, as gp_pi_absorb finds them, into inside

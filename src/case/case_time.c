@@ -1,6 +1,5 @@
-/* Times of a case (SPEC §7): a number, or a multiple of the period T written as
- * "T", "25.25T", "2*T", "T/12", "3T/4", "-T/4" (spaces allowed between the parts);
- * and the names of the path-integration schemes. */
+/* Times of a case (docs/MODELS.md §7): a number, or a multiple of the period T written as
+ * "T", "25.25T", "2*T", "T/12", "3T/4", "-T/4" (spaces allowed between the parts). */
 #include <ctype.h>
 #include <math.h>
 #include <stdlib.h>

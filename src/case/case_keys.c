@@ -1,0 +1,307 @@
+/* The table of the case keys (case.h): one row per key with its type, default, range,
+ * the models it applies to and a line of help. It drives the case reader (its checks and
+ * the generic reading of plain keys, src/io/case_ini.c), the canonical writer
+ * (src/io/case_text.c) and the reference (`gearpi case --keys`, docs/CASEFILE.md).
+ * Defaults are the library's named constants (mc.h, det.h, pi.h, steady.h, fit.h,
+ * model.h). The rows are in the order of the canonical text: sections sorted by name,
+ * and within a section the order in which the text lists the keys. */
+#include <math.h>
+#include <stddef.h>
+#include <strings.h>
+
+#include "gearpi/case.h"
+#include "gearpi/det.h"
+#include "gearpi/fit.h"
+#include "gearpi/mc.h"
+#include "gearpi/model.h"
+#include "gearpi/pi.h"
+#include "gearpi/steady.h"
+
+#define STR_(x) #x
+#define STR(x) STR_(x)
+#define FIELD(member) ((ptrdiff_t)offsetof(gp_case, member))
+#define NONE ((ptrdiff_t)-1)
+
+#define SM (1u << GP_MODEL_SMOOTH)
+#define PW (1u << GP_MODEL_PIECEWISE)
+#define RA (1u << GP_MODEL_RATTLE)
+#define ALL GP_CASE_MODELS_ALL
+
+enum { REQ = GP_CASE_KEY_REQUIRED, PHYS = GP_CASE_KEY_FROM_PHYSICAL,
+       CUSTOM = GP_CASE_KEY_CUSTOM, SET = GP_CASE_KEY_WRITE_SET,
+       FOLDED = GP_CASE_KEY_NOT_WRITTEN, LONG = GP_CASE_KEY_LONG,
+       LO_OPEN = GP_CASE_KEY_LO_OPEN, HI_OPEN = GP_CASE_KEY_HI_OPEN,
+       NAME = GP_CASE_KEY_NAME };
+
+/* The registries a choice can come from: the model types and the PI schemes. */
+static const char *model_type_at(int i) {
+    return i >= 0 && i <= GP_MODEL_RATTLE ? gp_model_type_name((gp_model_type)i) : NULL;
+}
+
+static const char *scheme_at(int i) {
+    const gp_pi_scheme_info *s = gp_pi_scheme_at(i);
+    return s ? s->name : NULL;
+}
+
+/* A [model] parameter: a number, required where it applies. */
+#define MODEL(k, types, extra, member, text)                                                 \
+    {.section = "model", .key = k, .type = GP_CASE_KEY_NUMBER, .models = types,           \
+     .flags = REQ | (extra), .field = FIELD(model.member), .help = text}
+
+/* A [physical] number: read with the conversion (src/io/case_ini.c), folded into [model]. */
+#define PHYSICAL(k, types, unit_help)                                                        \
+    {.section = "physical", .key = k, .type = GP_CASE_KEY_NUMBER, .models = types,        \
+     .flags = REQ | CUSTOM | FOLDED, .field = NONE, .help = unit_help}
+
+static const gp_case_key keys[] = {
+    /* [basin] */
+    {.section = "basin", .key = "max_periods", .type = GP_CASE_KEY_COUNT,
+     .def_value = GP_BASIN_MAX_PERIODS_DEFAULT, .lo = 1, .hi = 100000000, .range = "1 .. 1e8",
+     .models = ALL, .field = FIELD(basin.max_periods),
+     .help = "give up (unsettled) after this many periods"},
+    {.section = "basin", .key = "nv", .type = GP_CASE_KEY_COUNT,
+     .def_value = GP_BASIN_NV_DEFAULT, .lo = 1, .hi = 100000, .range = "1 .. 100000",
+     .models = ALL, .field = FIELD(basin.nv), .help = "start states along v over the box"},
+    {.section = "basin", .key = "nx", .type = GP_CASE_KEY_COUNT,
+     .def_value = GP_BASIN_NX_DEFAULT, .lo = 1, .hi = 100000, .range = "1 .. 100000",
+     .models = ALL, .field = FIELD(basin.nx), .help = "start states along x over the box"},
+    {.section = "basin", .key = "tol", .type = GP_CASE_KEY_NUMBER,
+     .def_value = GP_BASIN_TOL_DEFAULT, .lo = 0, .hi = INFINITY, .range = "> 0",
+     .models = ALL, .flags = LO_OPEN, .field = FIELD(basin.tol),
+     .out_of_range = "must be positive",
+     .help = "stroboscopic states closer than this are the same"},
+
+    /* [display] */
+    {.section = "display", .key = "nv", .type = GP_CASE_KEY_COUNT, .def = "v cells x points",
+     .lo = 1, .hi = 100000, .range = "1 .. 100000", .models = ALL, .flags = CUSTOM,
+     .field = FIELD(display.nv), .help = "bins of the uniform display grid along v"},
+    {.section = "display", .key = "nx", .type = GP_CASE_KEY_COUNT, .def = "x cells x points",
+     .lo = 1, .hi = 100000, .range = "1 .. 100000", .models = ALL, .flags = CUSTOM,
+     .field = FIELD(display.nx), .help = "bins of the uniform display grid along x"},
+
+    /* [fit]: a0 a1 a3 of the smooth model by least squares (fit.h) */
+    {.section = "fit", .key = "lo", .type = GP_CASE_KEY_NUMBER, .range = "< hi", .models = SM,
+     .flags = REQ | CUSTOM | FOLDED, .field = FIELD(fit.lo),
+     .help = "fitting interval: its lower end"},
+    {.section = "fit", .key = "hi", .type = GP_CASE_KEY_NUMBER, .range = "> lo", .models = SM,
+     .flags = REQ | CUSTOM | FOLDED, .field = FIELD(fit.hi),
+     .help = "fitting interval: its upper end"},
+    {.section = "fit", .key = "contact", .type = GP_CASE_KEY_NUMBER, .models = SM,
+     .flags = REQ | CUSTOM | FOLDED, .field = FIELD(fit.contact),
+     .help = "contact point x_c: g = 0 for x <= x_c, g = x - x_c above"},
+    {.section = "fit", .key = "points", .type = GP_CASE_KEY_COUNT,
+     .def_value = GP_FIT_POINTS_DEFAULT, .lo = 3, .hi = 10000000, .range = "3 .. 1e7",
+     .models = SM, .flags = CUSTOM | FOLDED, .field = FIELD(fit.points),
+     .help = "evenly spaced points of the fit (the source's: 261)"},
+
+    /* [grid] */
+    {.section = "grid", .key = "points", .type = GP_CASE_KEY_COUNT,
+     .def_value = GP_PI_POINTS_DEFAULT, .lo = 1, .hi = 8, .range = "1 .. 8", .models = ALL,
+     .field = FIELD(grid.points),
+     .help = "Gauss–Legendre points per cell and axis (source schemes)"},
+    {.section = "grid", .key = "v", .type = GP_CASE_KEY_AXIS, .range = "lo, hi, cells",
+     .models = ALL, .flags = REQ, .field = FIELD(grid.v),
+     .help = "velocity range and cell count (lo < hi, 1 .. 1e6 cells)"},
+    {.section = "grid", .key = "x", .type = GP_CASE_KEY_AXIS, .range = "lo, hi, cells",
+     .models = ALL, .flags = REQ, .field = FIELD(grid.x),
+     .help = "displacement range and cell count (lo < hi, 1 .. 1e6 cells)"},
+
+    /* [initial] */
+    {.section = "initial", .key = "mean", .type = GP_CASE_KEY_NUMBERS, .items = 2,
+     .range = "x, v of the initial Gaussian", .models = ALL, .flags = REQ,
+     .field = FIELD(initial.mean_x), .help = "x, v: mean of the independent initial Gaussians"},
+    {.section = "initial", .key = "var", .type = GP_CASE_KEY_NUMBERS, .items = 2,
+     .range = "var_x, var_v of the initial Gaussian", .models = ALL, .flags = REQ,
+     .field = FIELD(initial.var_x), .help = "var_x, var_v: their variances, > 0"},
+
+    /* [mc] */
+    {.section = "mc", .key = "dt", .type = GP_CASE_KEY_TIME,
+     .def = "T/" STR(GP_MC_STEPS_PER_PERIOD_DEFAULT), .range = "> 0", .models = ALL,
+     .flags = CUSTOM, .field = FIELD(mc.dt), .help = "Monte Carlo time step"},
+    {.section = "mc", .key = "rate_window", .type = GP_CASE_KEY_TIME,
+     .def = "T/" STR(GP_MC_RATE_WINDOW_PARTS_DEFAULT), .range = ">= 0 (0: the default)",
+     .models = ALL, .flags = CUSTOM | SET, .field = FIELD(mc.rate_window),
+     .help = "window (t - W, t] of the crossing and impact rates at output t, rounded to "
+             "whole steps (docs/RELIABILITY.md)"},
+    {.section = "mc", .key = "samples", .type = GP_CASE_KEY_COUNT,
+     .def_value = GP_MC_SAMPLES_DEFAULT, .lo = 1, .hi = 1e12, .range = "1 .. 1e12",
+     .models = ALL, .flags = LONG, .field = FIELD(mc.samples), .help = "sample paths"},
+    {.section = "mc", .key = "seed", .type = GP_CASE_KEY_SEED,
+     .def_value = (double)GP_MC_SEED_DEFAULT, .range = "0 .. 2^64-1", .models = ALL,
+     .field = FIELD(mc.seed), .help = "seed of the random numbers"},
+
+    /* [model]: the parameters of docs/MODELS.md §2, in the canonical text's order */
+    MODEL("a0", SM, CUSTOM, a0, "cubic backlash law a0 + a1 x + a3 x^3; or a [fit] section"),
+    MODEL("a1", SM, CUSTOM, a1, "cubic backlash coefficient of x; or a [fit] section"),
+    MODEL("a3", SM, CUSTOM, a3, "cubic backlash coefficient of x^3; or a [fit] section"),
+    MODEL("alpha", PW | RA, PHYS, alpha, "damping, > 0"),
+    {.section = "model", .key = "duty", .type = GP_CASE_KEY_NUMBER,
+     .def_value = GP_MODEL_DUTY_DEFAULT, .range = "(0, 1)", .models = PW, .flags = PHYS,
+     .field = FIELD(model.duty), .help = "Th/T: the share of the period with kappa1"},
+    MODEL("eps", SM, 0, eps, "relative amplitude of the harmonic mesh stiffness, |eps| < 1"),
+    MODEL("f0", ALL, PHYS, f0, "static load (smooth: before subtracting a0)"),
+    MODEL("f1", ALL, PHYS, f1, "harmonic load (rattle: excitation amplitude)"),
+    MODEL("kappa1", PW, PHYS, kappa1,
+          "stiffness on [0, duty T), > 0; duty kappa1 + (1 - duty) kappa2 = 1"),
+    MODEL("kappa2", PW, PHYS, kappa2, "stiffness on [duty T, T), > 0"),
+    MODEL("omega", SM | PW, PHYS, omega, "excitation frequency over natural frequency, > 0"),
+    MODEL("restitution", RA, 0, restitution, "s in (0, 1]: v+ = -s v- at an impact"),
+    {.section = "model", .key = "type", .type = GP_CASE_KEY_CHOICE, .range = "a model",
+     .models = ALL, .flags = REQ | CUSTOM, .registry = model_type_at,
+     .field = FIELD(model.type), .help = "the model (docs/MODELS.md §2)"},
+    MODEL("zeta", SM, PHYS, zeta, "damping ratio, > 0"),
+
+    /* [noise]: exactly one of D and S0 */
+    {.section = "noise", .key = "D", .type = GP_CASE_KEY_NUMBER, .def = "(or S0)",
+     .range = "> 0", .models = ALL, .flags = CUSTOM, .field = FIELD(noise.D),
+     .help = "delta intensity: E[xi(t) xi(t+tau)] = D delta(tau)"},
+    {.section = "noise", .key = "S0", .type = GP_CASE_KEY_NUMBER, .def = "(or D)",
+     .range = "> 0", .models = ALL, .flags = CUSTOM, .field = NONE,
+     .help = "two-sided power spectral density; D = 2 pi S0"},
+
+    /* [physical]: gear data in SI units (docs/MODELS.md §5, physical.h) */
+    PHYSICAL("J1", SM | PW, "kg m^2: mass moment of inertia of the pinion"),
+    PHYSICAL("J2", SM | PW, "kg m^2: mass moment of inertia of the gear"),
+    PHYSICAL("r1", ALL, "m: base radius of the pinion (rattle: of the rattling gear)"),
+    PHYSICAL("r2", SM | PW, "m: base radius of the gear"),
+    PHYSICAL("k0", SM, "N/m: mean mesh stiffness"),
+    PHYSICAL("k1", PW, "N/m: mesh stiffness on the first share of the mesh period"),
+    PHYSICAL("k2", PW, "N/m: mesh stiffness on the rest of it"),
+    {.section = "physical", .key = "duty", .type = GP_CASE_KEY_NUMBER,
+     .def_value = GP_MODEL_DUTY_DEFAULT, .range = "(0, 1)", .models = PW,
+     .flags = CUSTOM | FOLDED, .field = NONE, .help = "Th/Tm: the share with k1"},
+    PHYSICAL("c", SM | PW, "N s/m: mesh damping, > 0"),
+    PHYSICAL("b", ALL, "m: half backlash, > 0"),
+    PHYSICAL("T1", ALL, "N m: torque on the pinion (rattle: drag torque)"),
+    PHYSICAL("T2", SM | PW, "N m: torque on the gear"),
+    PHYSICAL("wm", SM | PW, "rad/s: mesh (excitation) frequency"),
+    PHYSICAL("F1", SM | PW, "N: harmonic excitation force on the line of action"),
+    PHYSICAL("I1", RA, "kg m^2: inertia of the rattling gear"),
+    PHYSICAL("d1", RA, "N m s: its viscous damping, > 0"),
+    PHYSICAL("a", RA, "m: amplitude of the driving gear's motion on the line of action"),
+    PHYSICAL("w", RA, "rad/s: its frequency"),
+
+    /* [pi] */
+    {.section = "pi", .key = "normalize", .type = GP_CASE_KEY_FLAG,
+     .def = "the scheme's (on for source schemes)", .models = ALL, .flags = CUSTOM,
+     .field = FIELD(pi.normalize),
+     .help = "normalise q over the target points per source point"},
+    {.section = "pi", .key = "renormalize", .type = GP_CASE_KEY_FLAG, .def_value = 0,
+     .models = ALL, .field = FIELD(pi.renormalize),
+     .help = "rescale the density to mass 1 after each step (recorded when on)"},
+    {.section = "pi", .key = "scheme", .type = GP_CASE_KEY_CHOICE, .range = "a scheme",
+     .models = ALL, .flags = CUSTOM | NAME, .registry = scheme_at, .field = FIELD(pi.scheme),
+     .help = "the path-integration scheme (docs/MODELS.md §3; each serves its models)"},
+    {.section = "pi", .key = "mass_warning", .type = GP_CASE_KEY_NUMBER,
+     .def_value = GP_PI_MASS_WARNING_DEFAULT, .lo = 0, .hi = INFINITY, .range = ">= 0",
+     .models = ALL, .field = FIELD(pi.mass_warning),
+     .out_of_range = "must be >= 0 (probability lost from the box before a warning; 1: never)",
+     .help = "warn when the mass in the box has fallen by more than this (1: never)"},
+    {.section = "pi", .key = "truncation", .type = GP_CASE_KEY_NUMBER,
+     .def_value = GP_PI_TRUNCATION_DEFAULT, .lo = 0, .hi = INFINITY, .range = "> 0",
+     .models = ALL, .flags = LO_OPEN, .field = FIELD(pi.truncation),
+     .out_of_range = "must be positive (standard deviations)",
+     .help = "q is cut beyond this many standard deviations"},
+    {.section = "pi", .key = "spline.outside", .type = GP_CASE_KEY_CHOICE, .def_value = 0,
+     .range = "zero | tail", .models = ALL, .flags = SET, .choices = "zero|tail",
+     .field = FIELD(pi.spline_outside),
+     .help = "spline: zero beyond the box (absorbing) or the tail continued from the edges"},
+    {.section = "pi", .key = "spline.wall_rest", .type = GP_CASE_KEY_CHOICE, .def_value = 0,
+     .range = "mean | point", .models = ALL, .flags = SET, .choices = "mean|point",
+     .field = FIELD(pi.spline_wall_rest_point),
+     .help = "spline, rattle at s < 1: the wall node at rest by its neighbours' mean or its "
+             "point value (docs/SPLINE.md)"},
+    {.section = "pi", .key = "spline.degree_x", .type = GP_CASE_KEY_COUNT,
+     .def = "0 (automatic)", .lo = 0, .hi = 5, .range = "3 or 5 (0: automatic)",
+     .models = ALL, .flags = CUSTOM | SET, .field = FIELD(pi.spline_degree_x),
+     .help = "spline: B-spline degree along x (automatic: 5, rattle 3)"},
+    {.section = "pi", .key = "spline.degree_v", .type = GP_CASE_KEY_COUNT,
+     .def = "0 (automatic)", .lo = 0, .hi = 5, .range = "3 or 5 (0: automatic)",
+     .models = ALL, .flags = CUSTOM | SET, .field = FIELD(pi.spline_degree_v),
+     .help = "spline: B-spline degree along v (automatic: 5)"},
+    {.section = "pi", .key = "spline.hermite", .type = GP_CASE_KEY_COUNT,
+     .def = "0 (automatic)", .lo = 0, .hi = 64, .range = "0 .. 64", .models = ALL,
+     .flags = SET, .field = FIELD(pi.spline_hermite),
+     .help = "spline: Gauss–Hermite nodes of the noise integral"},
+    {.section = "pi", .key = "steady_gap_min", .type = GP_CASE_KEY_NUMBER,
+     .def = STR(GP_STEADY_GAP_MIN_DEFAULT), .lo = 0, .hi = 1, .range = "(0, 1]",
+     .models = ALL, .flags = SET | LO_OPEN, .field = FIELD(pi.steady_gap_min),
+     .out_of_range = "must lie in (0, 1]: below this gap 1 - |lambda_2|/|lambda_1| the steady "
+                     "state is found by stepping (default " STR(GP_STEADY_GAP_MIN_DEFAULT) ")",
+     .help = "--steady: below this gap 1 - |lambda_2|/|lambda_1| the steady state is found "
+             "by stepping"},
+    {.section = "pi", .key = "steady_tol", .type = GP_CASE_KEY_NUMBER,
+     .def = STR(GP_STEADY_TOL_DEFAULT), .lo = 0, .hi = 1, .range = "(0, 1)", .models = ALL,
+     .flags = SET | LO_OPEN | HI_OPEN, .field = FIELD(pi.steady_tol),
+     .out_of_range = "must lie in (0, 1): the residual asked of the steady density (default "
+                     STR(GP_STEADY_TOL_DEFAULT) ")",
+     .help = "--steady: the residual asked of the periodic steady density (docs/STEADY.md)"},
+    {.section = "pi", .key = "steady_method", .type = GP_CASE_KEY_CHOICE, .def_value = 0,
+     .range = "anderson | arnoldi", .models = ALL, .flags = SET, .choices = "anderson|arnoldi",
+     .field = FIELD(pi.steady_arnoldi),
+     .out_of_range = "anderson (the default: Anderson acceleration of the scheme's period) or "
+                     "arnoldi (ARPACK alone)",
+     .help = "--steady: Anderson acceleration of the scheme's periods, or ARPACK's Arnoldi "
+             "method alone"},
+    {.section = "pi", .key = "steady_anderson_depth", .type = GP_CASE_KEY_COUNT,
+     .def = STR(GP_STEADY_ANDERSON_DEPTH_DEFAULT), .lo = 0, .hi = 100, .range = "0 .. 100",
+     .models = ALL, .flags = SET, .field = FIELD(pi.steady_anderson_depth),
+     .help = "--steady: differences kept by the Anderson acceleration (0: Arnoldi at once)"},
+    {.section = "pi", .key = "steady_anderson_max", .type = GP_CASE_KEY_COUNT,
+     .def = STR(GP_STEADY_ANDERSON_MAX_DEFAULT), .lo = 1, .hi = 100000,
+     .range = "1 .. 100000", .models = ALL, .flags = SET | LONG,
+     .field = FIELD(pi.steady_anderson_max),
+     .help = "--steady: applications of the acceleration at most before Arnoldi takes over"},
+
+    /* [reliability] */
+    {.section = "reliability", .key = "absorb", .type = GP_CASE_KEY_REGION, .def = "none",
+     .range = "x<LEVEL | x>LEVEL (u for x)", .models = ALL, .flags = SET,
+     .field = FIELD(reliability.absorb),
+     .help = "absorbing half-plane for first passage (docs/RELIABILITY.md)"},
+
+    /* [time]: times are numbers or multiples of the period (gp_parse_time) */
+    {.section = "time", .key = "dt", .type = GP_CASE_KEY_TIME,
+     .range = "the path-integration step, e.g. T/12", .models = ALL, .flags = REQ | CUSTOM,
+     .field = FIELD(time.dt), .help = "path-integration step, > 0"},
+    {.section = "time", .key = "end", .type = GP_CASE_KEY_TIME,
+     .range = "the last time, e.g. 40T", .models = ALL, .flags = REQ | CUSTOM,
+     .field = FIELD(time.end), .help = "end time, > start"},
+    {.section = "time", .key = "output", .type = GP_CASE_KEY_TIMES, .def = "end",
+     .range = "within [start, end], at most " STR(GP_CASE_MAX_OUTPUTS), .models = ALL,
+     .flags = CUSTOM, .field = FIELD(time.output),
+     .help = "output times (sorted on reading)"},
+    {.section = "time", .key = "start", .type = GP_CASE_KEY_TIME, .def_value = 0,
+     .models = ALL, .flags = CUSTOM, .field = FIELD(time.start), .help = "start time"},
+};
+
+#define N_KEYS ((int)(sizeof keys / sizeof keys[0]))
+
+const gp_case_key *gp_case_keys(int *n) {
+    if (n)
+        *n = N_KEYS;
+    return keys;
+}
+
+const gp_case_key *gp_case_key_find(const char *section, const char *key) {
+    if (!section || !key)
+        return NULL;
+    for (int i = 0; i < N_KEYS; i++)
+        if (!strcasecmp(keys[i].section, section) && !strcasecmp(keys[i].key, key))
+            return &keys[i];
+    return NULL;
+}
+
+int gp_case_section_known(const char *section) {
+    if (!section)
+        return 0;
+    for (int i = 0; i < N_KEYS; i++)
+        if (!strcasecmp(keys[i].section, section))
+            return 1;
+    return 0;
+}
+
+const char *gp_case_key_type_name(gp_case_key_type type) {
+    static const char *const names[] = {"number", "count", "flag",   "time",   "times",
+                                        "numbers", "axis", "choice", "region", "seed"};
+    return (int)type >= 0 && (size_t)type < sizeof names / sizeof names[0] ? names[type] : NULL;
+}
