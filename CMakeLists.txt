@@ -80,6 +80,15 @@ foreach(src ${GP_TEST_SOURCES})
   # slow a loaded machine's test run several-fold
   set_tests_properties(${name} PROPERTIES TIMEOUT 600 ENVIRONMENT "OMP_WAIT_POLICY=passive")
 endforeach()
+# A model as a plug-in: the toy of tests/toy_model.c compiled in by its own file and one
+# registry line (tests/toy_models.def): the registry (src/model/registry.c) built with that
+# list, linked ahead of the library's.
+add_executable(test_model_plugin tests/plugin_model.c tests/toy_model.c src/model/registry.c
+  tests/testutil.c)
+target_include_directories(test_model_plugin PRIVATE src tests)
+target_compile_definitions(test_model_plugin PRIVATE GP_MODEL_LIST="toy_models.def")
+target_link_libraries(test_model_plugin PRIVATE gearpi_lib)
+add_test(NAME test_model_plugin COMMAND test_model_plugin)
 file(GLOB GP_CLI_TESTS CONFIGURE_DEPENDS tests/cli_*.sh)
 foreach(script ${GP_CLI_TESTS})
   get_filename_component(name ${script} NAME_WE)

@@ -6,8 +6,11 @@
 #ifndef GEARPI_MODEL_H
 #define GEARPI_MODEL_H
 
+#include "gearpi/case_key.h"
 #include "gearpi/error.h"
 
+/* The registered models (gp_model_info below; the list: src/model/models.def). A type is
+ * an index into the registry; the first three are these. */
 typedef enum {
     GP_MODEL_SMOOTH = 0, /* SPEC 2.1: cubic (smoothed) backlash, harmonic stiffness */
     GP_MODEL_PIECEWISE,  /* SPEC 2.2: piecewise-linear backlash, square-wave stiffness */
@@ -114,5 +117,48 @@ typedef struct gp_flow_record {
  * the past may be a sticking phase and is not unique. */
 gp_status gp_model_flow(const gp_model *m, const gp_flow_opts *o, double t0, double t1,
                         gp_state *s, gp_flow_record *rec, gp_error *err);
+
+/* ---- the model registry ------------------------------------------------------------ */
+
+/* Impact laws of a model (gp_model_info.impact). */
+enum {
+    GP_MODEL_CONTACT = 1u << 0, /* backlash: the mesh force acts beyond |x| = 1 */
+    GP_MODEL_WALLS = 1u << 1    /* rigid walls at x = +-1: v+ = -s v- (restitution), sticking */
+};
+
+/* One registered model: what the library and the case reader know of it. One file per
+ * model defines its entry (smooth.c, piecewise.c, rattle.c), one line of
+ * src/model/models.def registers it. Static data owned by the library. */
+typedef struct gp_model_info {
+    const char *name;          /* model.type: "smooth", "piecewise", "rattle" */
+    const char *summary;       /* one line: the equation of motion */
+    const char *coords[2];     /* names of the coordinates: displacement, velocity */
+    double (*period)(const gp_model *m);                  /* T of the excitation */
+    double (*stiffness)(const gp_model *m, double t);     /* mesh stiffness; NULL: 0 */
+    double (*accel)(const gp_model *m, double t, double x, double v); /* drift, free motion */
+    int (*switch_times)(const gp_model *m, double t0, double t1, double *out,
+                        int max);  /* switches of the vector field in (t0, t1]; NULL: none */
+    unsigned impact;           /* GP_MODEL_CONTACT | GP_MODEL_WALLS, or 0 */
+    gp_status (*check)(const gp_model *m, const char **param, gp_error *err); /* validation:
+                                  on failure *param names the parameter (its case key) */
+    gp_status (*flow)(const gp_model *m, const gp_flow_opts *o, double t0, double t1,
+                      gp_state *s, gp_flow_record *rec, gp_error *err); /* as gp_model_flow,
+                                  o, s, rec non-NULL, rec zeroed */
+    const gp_case_key *keys;   /* its [model] keys, sorted by key (fields: offsets in
+                                  gp_model, flag GP_CASE_KEY_IN_MODEL) */
+    int n_keys;
+} gp_model_info;
+
+/* The impact law of m's model (GP_MODEL_CONTACT, GP_MODEL_WALLS; 0 for none or an
+ * unknown type). */
+unsigned gp_model_impact(const gp_model *m);
+
+/* The number of registered models. */
+int gp_model_count(void);
+/* The model of type (an index in [0, gp_model_count())), NULL outside. */
+const gp_model_info *gp_model_info_at(int type);
+/* The model named name (case-sensitive, as gp_model_type_parse), NULL if unknown; *type
+ * (may be NULL) gets its index. */
+const gp_model_info *gp_model_info_find(const char *name, int *type);
 
 #endif

@@ -4,7 +4,8 @@
  * (src/io/case_text.c) and the reference (`gearpi case --keys`, docs/CASEFILE.md).
  * Defaults are the library's named constants (mc.h, det.h, pi.h, steady.h, fit.h,
  * model.h). The rows are in the order of the canonical text: sections sorted by name,
- * and within a section the order in which the text lists the keys. */
+ * and within a section the order in which the text lists the keys. A model's own
+ * parameters are its rows in its registry entry (gp_model_info.keys, model.h). */
 #include <math.h>
 #include <stddef.h>
 #include <strings.h>
@@ -35,18 +36,14 @@ enum { REQ = GP_CASE_KEY_REQUIRED, PHYS = GP_CASE_KEY_FROM_PHYSICAL,
 
 /* The registries a choice can come from: the model types and the PI schemes. */
 static const char *model_type_at(int i) {
-    return i >= 0 && i <= GP_MODEL_RATTLE ? gp_model_type_name((gp_model_type)i) : NULL;
+    const gp_model_info *m = gp_model_info_at(i);
+    return m ? m->name : NULL;
 }
 
 static const char *scheme_at(int i) {
     const gp_pi_scheme_info *s = gp_pi_scheme_at(i);
     return s ? s->name : NULL;
 }
-
-/* A [model] parameter: a number, required where it applies. */
-#define MODEL(k, types, extra, member, text)                                                 \
-    {.section = "model", .key = k, .type = GP_CASE_KEY_NUMBER, .models = types,           \
-     .flags = REQ | (extra), .field = FIELD(model.member), .help = text}
 
 /* A [physical] number: read with the conversion (src/io/case_ini.c), folded into [model]. */
 #define PHYSICAL(k, types, unit_help)                                                        \
@@ -130,26 +127,11 @@ static const gp_case_key keys[] = {
      .def_value = (double)GP_MC_SEED_DEFAULT, .range = "0 .. 2^64-1", .models = ALL,
      .field = FIELD(mc.seed), .help = "seed of the random numbers"},
 
-    /* [model]: the parameters of docs/MODELS.md §2, in the canonical text's order */
-    MODEL("a0", SM, CUSTOM, a0, "cubic backlash law a0 + a1 x + a3 x^3; or a [fit] section"),
-    MODEL("a1", SM, CUSTOM, a1, "cubic backlash coefficient of x; or a [fit] section"),
-    MODEL("a3", SM, CUSTOM, a3, "cubic backlash coefficient of x^3; or a [fit] section"),
-    MODEL("alpha", PW | RA, PHYS, alpha, "damping, > 0"),
-    {.section = "model", .key = "duty", .type = GP_CASE_KEY_NUMBER,
-     .def_value = GP_MODEL_DUTY_DEFAULT, .range = "(0, 1)", .models = PW, .flags = PHYS,
-     .field = FIELD(model.duty), .help = "Th/T: the share of the period with kappa1"},
-    MODEL("eps", SM, 0, eps, "relative amplitude of the harmonic mesh stiffness, |eps| < 1"),
-    MODEL("f0", ALL, PHYS, f0, "static load (smooth: before subtracting a0)"),
-    MODEL("f1", ALL, PHYS, f1, "harmonic load (rattle: excitation amplitude)"),
-    MODEL("kappa1", PW, PHYS, kappa1,
-          "stiffness on [0, duty T), > 0; duty kappa1 + (1 - duty) kappa2 = 1"),
-    MODEL("kappa2", PW, PHYS, kappa2, "stiffness on [duty T, T), > 0"),
-    MODEL("omega", SM | PW, PHYS, omega, "excitation frequency over natural frequency, > 0"),
-    MODEL("restitution", RA, 0, restitution, "s in (0, 1]: v+ = -s v- at an impact"),
+    /* [model]: the type; each model's parameters are its own rows (gp_model_info.keys,
+     * in its file), which the writer puts in sorted order around this one */
     {.section = "model", .key = "type", .type = GP_CASE_KEY_CHOICE, .range = "a model",
      .models = ALL, .flags = REQ | CUSTOM, .registry = model_type_at,
      .field = FIELD(model.type), .help = "the model (docs/MODELS.md §2)"},
-    MODEL("zeta", SM, PHYS, zeta, "damping ratio, > 0"),
 
     /* [noise]: exactly one of D and S0 */
     {.section = "noise", .key = "D", .type = GP_CASE_KEY_NUMBER, .def = "(or S0)",
@@ -282,13 +264,38 @@ const gp_case_key *gp_case_keys(int *n) {
     return keys;
 }
 
+const gp_case_key *gp_case_model_key(int type, const char *key) {
+    const gp_model_info *m = gp_model_info_at(type);
+    for (int i = 0; m && key && i < m->n_keys; i++)
+        if (!strcasecmp(m->keys[i].key, key))
+            return &m->keys[i];
+    return NULL;
+}
+
 const gp_case_key *gp_case_key_find(const char *section, const char *key) {
     if (!section || !key)
         return NULL;
     for (int i = 0; i < N_KEYS; i++)
         if (!strcasecmp(keys[i].section, section) && !strcasecmp(keys[i].key, key))
             return &keys[i];
+    if (strcasecmp(section, "model") != 0)
+        return NULL;
+    for (int t = 0; t < gp_model_count(); t++) { /* a model's own key */
+        const gp_case_key *k = gp_case_model_key(t, key);
+        if (k)
+            return k;
+    }
     return NULL;
+}
+
+unsigned gp_case_key_models(const gp_case_key *k) {
+    if (!k || !(k->flags & GP_CASE_KEY_IN_MODEL))
+        return k ? k->models : 0;
+    unsigned models = 0;
+    for (int t = 0; t < gp_model_count() && t < 32; t++)
+        if (gp_case_model_key(t, k->key))
+            models |= 1u << t;
+    return models;
 }
 
 int gp_case_section_known(const char *section) {

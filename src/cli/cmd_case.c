@@ -82,12 +82,15 @@ static void range_text(const gp_case_key *k, char *buf, size_t n) {
 
 static void models_text(const gp_case_key *k, char *buf, size_t n) {
     buf[0] = '\0';
-    if ((k->models & GP_CASE_MODELS_ALL) == GP_CASE_MODELS_ALL) {
+    const unsigned models = gp_case_key_models(k);
+    const int count = gp_model_count() < 32 ? gp_model_count() : 32;
+    const unsigned every = count == 32 ? 0xffffffffu : (1u << count) - 1u;
+    if ((models & every) == every) {
         snprintf(buf, n, "all");
         return;
     }
-    for (int t = GP_MODEL_SMOOTH; t <= GP_MODEL_RATTLE; t++)
-        if (k->models & (1u << t))
+    for (int t = 0; t < count; t++)
+        if (models & (1u << t))
             snprintf(buf + strlen(buf), n - strlen(buf), "%s%s", buf[0] ? ", " : "",
                      gp_model_type_name((gp_model_type)t));
 }
@@ -103,12 +106,46 @@ static void cell(FILE *out, const char *s) {
     fputs(" |", out);
 }
 
-static int print_keys(int markdown) {
-    int n;
+#define MAX_ROWS 512
+
+/* The rows of the reference: the table's, with the models' own [model] keys (each key
+ * once, sorted) around model.type. */
+static int reference_rows(const gp_case_key **rows) {
+    int n, m = 0;
     const gp_case_key *keys = gp_case_keys(&n);
+    for (int i = 0; i < n && m < MAX_ROWS; i++) {
+        if (strcmp(keys[i].section, "model") || strcmp(keys[i].key, "type")) {
+            rows[m++] = &keys[i];
+            continue;
+        }
+        const int first = m;
+        rows[m++] = &keys[i];
+        for (int t = 0; t < gp_model_count(); t++) {
+            const gp_model_info *info = gp_model_info_at(t);
+            for (int j = 0; j < info->n_keys && m < MAX_ROWS; j++) {
+                int seen = 0;
+                for (int q = first; q < m && !seen; q++)
+                    seen = !strcmp(rows[q]->key, info->keys[j].key);
+                if (!seen)
+                    rows[m++] = &info->keys[j];
+            }
+        }
+        for (int a = first + 1; a < m; a++) /* insertion sort by key */
+            for (int q = a; q > first && strcmp(rows[q - 1]->key, rows[q]->key) > 0; q--) {
+                const gp_case_key *t = rows[q];
+                rows[q] = rows[q - 1];
+                rows[q - 1] = t;
+            }
+    }
+    return m;
+}
+
+static int print_keys(int markdown) {
+    static const gp_case_key *keys[MAX_ROWS];
+    const int n = reference_rows(keys);
     char def[128], range[256], models[64];
     for (int i = 0; i < n; i++) {
-        const gp_case_key *k = &keys[i];
+        const gp_case_key *k = keys[i];
         default_text(k, def, sizeof def);
         range_text(k, range, sizeof range);
         models_text(k, models, sizeof models);
@@ -118,7 +155,7 @@ static int print_keys(int markdown) {
                    type, def, range[0] ? "; " : "", range, models, k->help);
             continue;
         }
-        if (i == 0 || strcmp(k->section, keys[i - 1].section)) {
+        if (i == 0 || strcmp(k->section, keys[i - 1]->section)) {
             printf("%s### [%s]\n\n", i ? "\n" : "", k->section);
             printf("| key | type | default | range | models | meaning |\n"
                    "|---|---|---|---|---|---|\n");

@@ -143,10 +143,10 @@ static void summary(const gp_case *cs, const gp_mc_opts *o, const gp_result *r,
             r->wall_seconds, s->threads, s->threads == 1 ? "" : "s",
             r->wall_seconds > 0 ? s->sample_steps / r->wall_seconds : NAN,
             s->sample_steps > 0 ? 100.0 * (double)s->event_steps / s->sample_steps : 0.0);
-    if (o->model.type == GP_MODEL_PIECEWISE)
+    if (gp_model_info_at((int)o->model.type)->switch_times) /* contact and switches */
         fprintf(stderr, "  contact crossings %ld, steps split at a stiffness switch %ld\n",
                 s->crossings, s->switches);
-    if (o->model.type == GP_MODEL_RATTLE)
+    if (gp_model_impact(&o->model) & GP_MODEL_WALLS)
         fprintf(stderr, "  impacts %ld, chatter ended by sticking %ld, releases %ld\n", s->impacts,
                 s->sticks, s->releases);
     if (s->capped)

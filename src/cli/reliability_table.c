@@ -44,7 +44,9 @@ static void row(FILE *out, const char *label, const gp_reliability *a, const gp_
 void gp_cli_print_reliability(FILE *out, const gp_result *r, gp_model_type type) {
     if (!r->has_reliability && !r->absorb.active)
         return;
-    int with_se = !strcmp(r->method, "mc"), rattle = type == GP_MODEL_RATTLE;
+    const gp_model_info *model = gp_model_info_at((int)type);
+    int with_se = !strcmp(r->method, "mc");
+    int rattle = model && (model->impact & GP_MODEL_WALLS); /* impacts on walls */
     int w = with_se ? 21 : 12;
     double T = r->period;
     if (r->has_reliability) {

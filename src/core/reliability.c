@@ -112,7 +112,7 @@ gp_status gp_reliability_rice(gp_density_fn p, const void *ctx, const gp_model *
     memcpy(region, r->region, sizeof region);
     memset(r, 0, sizeof *r);
     memcpy(r->region, region, sizeof region);
-    if (m->type == GP_MODEL_RATTLE) {
+    if (gp_model_impact(m) & GP_MODEL_WALLS) { /* impacts on the walls x = -1, +1 */
         crossing(&q, -1.0, -1, v_lo, v_hi, pn, pp, &r->rate_wall[0], &r->mean_wall_speed[0]);
         crossing(&q, 1.0, +1, v_lo, v_hi, pn, pp, &r->rate_wall[1], &r->mean_wall_speed[1]);
     } else {
@@ -204,7 +204,7 @@ void gp_absorb_format(const gp_absorb *a, char *buf, int n) {
 }
 
 int gp_absorb_wall(const gp_absorb *a, const gp_model *m) {
-    if (!a || !a->active || !m || m->type != GP_MODEL_RATTLE)
+    if (!a || !a->active || !(gp_model_impact(m) & GP_MODEL_WALLS))
         return 0;
     if (a->below && a->level == -1.0)
         return -1;
@@ -214,7 +214,7 @@ int gp_absorb_wall(const gp_absorb *a, const gp_model *m) {
 }
 
 gp_status gp_absorb_check(const gp_absorb *a, const gp_model *m, gp_error *err) {
-    if (!a || !a->active || !m || m->type != GP_MODEL_RATTLE)
+    if (!a || !a->active || !(gp_model_impact(m) & GP_MODEL_WALLS))
         return GP_OK;
     if ((a->below && a->level < -1.0) || (!a->below && a->level > 1.0)) {
         char text[64];

@@ -104,7 +104,9 @@ static gp_status check_known(reader *r, int typed) {
             return bad(r, e, "unknown key");
         if (!typed)
             continue;
-        if (!(k->models & (1u << r->type)))
+        if (k->flags & GP_CASE_KEY_IN_MODEL) /* the model's own row, if it has the key */
+            k = gp_case_model_key((int)r->type, e->key);
+        if (!k || !(gp_case_key_models(k) & (1u << r->type)))
             return bad(r, e, "does not apply to model type %s", gp_model_type_name(r->type));
         if (r->physical && (k->flags & GP_CASE_KEY_FROM_PHYSICAL))
             return bad(r, e, "is computed from [physical]; give one or the other");
@@ -112,11 +114,23 @@ static gp_status check_known(reader *r, int typed) {
     return GP_OK;
 }
 
+/* The registered model names: "a, b, c" (sep ", ") or "a, b or c" (last " or "). */
+static void model_names(char *buf, size_t size, const char *last) {
+    buf[0] = '\0';
+    const int n = gp_model_count();
+    for (int t = 0; t < n; t++)
+        snprintf(buf + strlen(buf), size - strlen(buf), "%s%s",
+                 t == 0 ? "" : (t == n - 1 ? last : ", "), gp_model_info_at(t)->name);
+}
+
 static gp_status read_type(reader *r) {
+    char known[256];
     gp_case_entry *e = find(r, "model", "type");
-    if (!e)
-        return missing(r, "model", "type", "smooth, piecewise or rattle");
-    char name[16];
+    if (!e) {
+        model_names(known, sizeof known, " or ");
+        return missing(r, "model", "type", known);
+    }
+    char name[32];
     size_t n = strlen(e->value);
     if (n < sizeof name) {
         for (size_t i = 0; i <= n; i++)
@@ -124,7 +138,8 @@ static gp_status read_type(reader *r) {
         if (gp_model_type_parse(name, &r->type) == 0)
             return GP_OK;
     }
-    return bad(r, e, "unknown model type '%s' (known: smooth, piecewise, rattle)", e->value);
+    model_names(known, sizeof known, ", ");
+    return bad(r, e, "unknown model type '%s' (known: %s)", e->value, known);
 }
 
 /* [physical]: fills the dimensionless parameters it determines; the scales go to text. */
@@ -216,11 +231,10 @@ static gp_status read_model(reader *r, gp_case *c, gp_physical_scales *sc) {
     snprintf(why, sizeof why, "required for model type %s", gp_model_type_name(r->type));
     if (r->physical && (st = read_physical(r, m, sc)) != GP_OK)
         return st;
-    int nk; /* the model's own parameters, by their rows */
-    const gp_case_key *k = gp_case_keys(&nk);
-    for (int i = 0; i < nk; i++) {
-        if (strcmp(k[i].section, "model") || (k[i].flags & GP_CASE_KEY_CUSTOM) ||
-            !(k[i].models & (1u << r->type)) ||
+    const gp_model_info *info = gp_model_info_at((int)r->type);
+    const gp_case_key *k = info->keys; /* the model's own parameters, by their rows */
+    for (int i = 0; i < info->n_keys; i++) {
+        if ((k[i].flags & GP_CASE_KEY_CUSTOM) ||
             (r->physical && (k[i].flags & GP_CASE_KEY_FROM_PHYSICAL)))
             continue;
         if ((st = gp_case_read_key(r, &k[i], c, 0, k[i].def_value, why)) != GP_OK)
@@ -234,11 +248,13 @@ static gp_status read_model(reader *r, gp_case *c, gp_physical_scales *sc) {
                 return st;
         } else {
             static const char *const coef[] = {"a0", "a1", "a3"};
-            for (int i = 0; i < 3; i++)
-                if ((st = get_key(r, "model", coef[i], c, 0, 0,
-                                  "give a0 a1 a3, or a [fit] section that computes them")) !=
-                    GP_OK)
+            for (int i = 0; i < 3; i++) {
+                const gp_case_key *ck = gp_case_model_key((int)r->type, coef[i]);
+                if ((st = gp_case_read_key(r, ck, c, 0, 0,
+                                           "give a0 a1 a3, or a [fit] section that computes "
+                                           "them")) != GP_OK)
                     return st;
+            }
         }
     }
     const char *param;
@@ -360,9 +376,9 @@ static gp_status read_time(reader *r, gp_case *c, double period) {
 static gp_status scheme_model_mismatch(reader *r, const gp_case_entry *e,
                                        const gp_pi_scheme_info *scheme) {
     char types[128] = "", every[128] = "";
-    const unsigned all = (1u << GP_MODEL_SMOOTH) | (1u << GP_MODEL_PIECEWISE) |
-                         (1u << GP_MODEL_RATTLE);
-    for (int t = GP_MODEL_SMOOTH; t <= GP_MODEL_RATTLE; t++)
+    const int n_models = gp_model_count() < 32 ? gp_model_count() : 32;
+    const unsigned all = n_models == 32 ? 0xffffffffu : (1u << n_models) - 1u;
+    for (int t = 0; t < n_models; t++)
         if (scheme->models & (1u << t))
             snprintf(types + strlen(types), sizeof types - strlen(types), "%s%s",
                      types[0] ? " or " : "", gp_model_type_name((gp_model_type)t));
@@ -383,7 +399,16 @@ static gp_status read_pi(reader *r, gp_case *c) {
         return bad(r, e, "unknown scheme '%s' (known: %s)", e->value,
                    gp_pi_scheme_names(known, sizeof known, ", "));
     }
-    if (!(scheme->models & (1u << r->type)))
+    int served = 0; /* a model that no scheme serves (a plug-in for deterministic and Monte
+                       Carlo runs) takes any name: the engine refuses a pi run */
+    for (int i = 0; i < gp_pi_scheme_count() && !served; i++)
+        served = (gp_pi_scheme_at(i)->models & (1u << r->type)) != 0;
+    if (served && !(scheme->models & (1u << r->type)) && !e)
+        return gp_error_set(r->err, GP_ERR_CASE,
+                            "%s: pi.scheme: the default scheme %s does not serve model type %s; "
+                            "give pi.scheme",
+                            r->es.file, scheme->name, gp_model_type_name(r->type));
+    if (served && !(scheme->models & (1u << r->type)))
         return scheme_model_mismatch(r, e, scheme);
     snprintf(c->pi.scheme, sizeof c->pi.scheme, "%s", scheme->name);
     if ((st = get_key(r, "pi", "normalize", c, 0, scheme->normalize_default, NULL)) !=

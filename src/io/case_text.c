@@ -119,7 +119,8 @@ static int unset(const gp_case_key *k, const void *field) {
 
 /* "key = value" of one row from its field of c. */
 static void write_key(text_buf *b, const gp_case_key *k, const gp_case *c) {
-    const void *f = (const char *)c + k->field;
+    const void *f = (k->flags & GP_CASE_KEY_IN_MODEL) ? (const char *)&c->model + k->field
+                                                      : (const char *)c + k->field;
     if (!strcmp(k->section, "noise")) { /* D or S0, as given: the D row writes it */
         if (!strcmp(k->key, "D"))
             write_noise(b, c);
@@ -178,6 +179,19 @@ static void write_key(text_buf *b, const gp_case_key *k, const gp_case *c) {
     put(b, "\n");
 }
 
+/* [model]: the model's own rows (sorted by key) with the type among them in its place. */
+static void write_model(text_buf *b, const gp_case_key *type, const gp_case *c) {
+    const gp_model_info *m = gp_model_info_at((int)c->model.type);
+    int i = 0;
+    for (; m && i < m->n_keys && strcmp(m->keys[i].key, "type") < 0; i++)
+        if (m->keys[i].field >= 0 && !(m->keys[i].flags & GP_CASE_KEY_NOT_WRITTEN))
+            write_key(b, &m->keys[i], c);
+    write_key(b, type, c);
+    for (; m && i < m->n_keys; i++)
+        if (m->keys[i].field >= 0 && !(m->keys[i].flags & GP_CASE_KEY_NOT_WRITTEN))
+            write_key(b, &m->keys[i], c);
+}
+
 gp_status gp_case_format(const gp_case *c, const char *comments, char **out, gp_error *err) {
     text_buf b = {malloc(4096), 0, 4096, 0};
     if (!b.s)
@@ -198,7 +212,10 @@ gp_status gp_case_format(const gp_case *c, const char *comments, char **out, gp_
         if (header)
             put(&b, "\n[%s]\n", k->section);
         size_t after_header = b.n;
-        write_key(&b, k, c);
+        if (!strcmp(k->section, "model") && !strcmp(k->key, "type"))
+            write_model(&b, k, c);
+        else
+            write_key(&b, k, c);
         if (header && b.n == after_header)
             b.n = before, b.s[b.n] = '\0'; /* nothing written: no header (a section of
                                               keys written only when set) */

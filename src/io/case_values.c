@@ -261,7 +261,10 @@ static void store_default(const gp_case_key *k, void *field, double def) {
 gp_status gp_case_read_key(gp_case_reader *r, const gp_case_key *k, gp_case *c,
                            double period, double def, const char *why) {
     gp_case_entry *e = gp_case_find(r, k->section, k->key);
-    void *field = k->field >= 0 ? (char *)c + k->field : NULL;
+    void *field = k->field < 0 ? NULL
+                  : (k->flags & GP_CASE_KEY_IN_MODEL)
+                      ? (char *)&c->model + k->field
+                      : (char *)c + k->field;
     if (!e) {
         if (k->flags & GP_CASE_KEY_REQUIRED)
             return gp_case_missing(r, k->section, k->key, why ? why : k->range);

@@ -19,6 +19,23 @@ int gp_square_wave_switches(const gp_model *m);
 /* The switch instant k T (second = 0) or k T + duty T (second = 1). */
 double gp_switch_time(const gp_model *m, double period, long k, int second);
 
+/* Index k of the period [k T, (k + 1) T) that holds t, with the rounding of
+ * gp_switch_time. */
+long gp_period_index(double t, double period);
+
+/* The square-wave stiffness: kappa1 on [k T, k T + duty T), kappa2 after (piecewise). */
+double gp_square_wave_stiffness(const gp_model *m, double t);
+
+/* The square wave's switch instants in (t0, t1] (as gp_model_switch_times). */
+int gp_square_wave_switch_times(const gp_model *m, double t0, double t1, double *out,
+                                int max);
+
+/* The flow of a smooth vector field: gp_model_accel integrated by the Dormand–Prince
+ * pair without events (a model without guards, e.g. a plug-in's; arguments as
+ * gp_model_flow). */
+gp_status gp_flow_free(const gp_model *m, const gp_flow_opts *o, double t0, double t1,
+                       gp_state *s, gp_flow_record *rec, gp_error *err);
+
 /* The first switch instant strictly after t (dir > 0) or strictly before t (dir < 0);
  * +-INFINITY if the model has none. */
 double gp_next_switch(const gp_model *m, double t, int dir);

@@ -12,8 +12,11 @@
 #include "gearpi/model.h"
 #include "model/flow_impl.h"
 #include "model/linear_piece.h"
+#include "model/model_keys.h"
+#include "model/validate.h"
 
 #include <math.h>
+#include <stddef.h>
 
 typedef struct {
     const gp_model *m;
@@ -217,3 +220,67 @@ gp_status gp_flow_piecewise(const gp_model *m, const gp_flow_opts *o, double t0,
         return flow_closed(m, o, t0, t1, s, rec, err);
     return flow_dopri(m, o, t0, t1, s, rec, err);
 }
+
+/* ---- the model's entry (model.h, src/model/models.def) ------------------------------ */
+
+static const double two_pi = 6.283185307179586476925286766559;
+
+static double pw_period(const gp_model *m) { return two_pi / m->omega; }
+
+static double pw_accel(const gp_model *m, double t, double x, double v) {
+    return m->f0 + m->f1 * cos(m->omega * t) - m->alpha * v -
+           gp_model_stiffness(m, t) * gp_backlash(x);
+}
+
+/* Finite values, damping, frequency and stiffness phases > 0, duty in (0, 1). (That the
+ * stiffness averages to 1 is the case reader's check.) */
+static gp_status pw_check(const gp_model *m, const char **param, gp_error *err) {
+    gp_model_named p[] = {{"alpha", m->alpha}, {"f0", m->f0},         {"f1", m->f1},
+                          {"omega", m->omega}, {"kappa1", m->kappa1}, {"kappa2", m->kappa2},
+                          {"duty", m->duty}};
+    gp_status st = gp_model_check_finite(p, (int)(sizeof p / sizeof p[0]), param, err);
+    if (st != GP_OK)
+        return st;
+    if (!(m->alpha > 0))
+        return gp_model_fail(param, "alpha", err, "damping must be positive", m->alpha);
+    if (!(m->omega > 0))
+        return gp_model_fail(param, "omega", err, "frequency must be positive", m->omega);
+    if (!(m->kappa1 > 0))
+        return gp_model_fail(param, "kappa1", err, "stiffness must be positive", m->kappa1);
+    if (!(m->kappa2 > 0))
+        return gp_model_fail(param, "kappa2", err, "stiffness must be positive", m->kappa2);
+    if (!(m->duty > 0 && m->duty < 1))
+        return gp_model_fail(param, "duty", err, "duty ratio Th/T must lie in (0, 1)", m->duty);
+    return GP_OK;
+}
+
+static const gp_case_key pw_keys[] = {
+    GP_MODEL_KEY("alpha", GP_CASE_KEY_FROM_PHYSICAL, alpha, "damping, > 0"),
+    {.section = "model", .key = "duty", .type = GP_CASE_KEY_NUMBER,
+     .def_value = GP_MODEL_DUTY_DEFAULT, .range = "(0, 1)",
+     .flags = GP_CASE_KEY_IN_MODEL | GP_CASE_KEY_FROM_PHYSICAL,
+     .field = (ptrdiff_t)offsetof(gp_model, duty),
+     .help = "Th/T: the share of the period with kappa1"},
+    GP_MODEL_KEY("f0", GP_CASE_KEY_FROM_PHYSICAL, f0, "static load (smooth: before subtracting a0)"),
+    GP_MODEL_KEY("f1", GP_CASE_KEY_FROM_PHYSICAL, f1, "harmonic load (rattle: excitation amplitude)"),
+    GP_MODEL_KEY("kappa1", GP_CASE_KEY_FROM_PHYSICAL, kappa1,
+                 "stiffness on [0, duty T), > 0; duty kappa1 + (1 - duty) kappa2 = 1"),
+    GP_MODEL_KEY("kappa2", GP_CASE_KEY_FROM_PHYSICAL, kappa2, "stiffness on [duty T, T), > 0"),
+    GP_MODEL_KEY("omega", GP_CASE_KEY_FROM_PHYSICAL, omega,
+                 "excitation frequency over natural frequency, > 0"),
+};
+
+const gp_model_info gp_model_piecewise = {
+    .name = "piecewise",
+    .summary = "u'' + alpha u' + kappa(t) g(u) = f0 + f1 cos(Omega t) + xi",
+    .coords = {"u", "v"},
+    .period = pw_period,
+    .stiffness = gp_square_wave_stiffness,
+    .accel = pw_accel,
+    .switch_times = gp_square_wave_switch_times,
+    .impact = GP_MODEL_CONTACT,
+    .check = pw_check,
+    .flow = gp_flow_piecewise,
+    .keys = pw_keys,
+    .n_keys = GP_MODEL_N_KEYS(pw_keys),
+};

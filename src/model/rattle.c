@@ -20,6 +20,8 @@
 #include "gearpi/model.h"
 #include "model/flow_impl.h"
 #include "model/linear_piece.h"
+#include "model/model_keys.h"
+#include "model/validate.h"
 
 #include <math.h>
 #include <stddef.h>
@@ -326,3 +328,54 @@ gp_status gp_flow_rattle(const gp_model *m, const gp_flow_opts *o, double t0, do
         *s = work;
     return st;
 }
+
+/* ---- the model's entry (model.h, src/model/models.def) ------------------------------ */
+
+static const double two_pi = 6.283185307179586476925286766559;
+
+static double rattle_period(const gp_model *m) {
+    (void)m;
+    return two_pi; /* omega = 1 */
+}
+
+static double rattle_accel(const gp_model *m, double t, double x, double v) {
+    (void)x;
+    return gp_rattle_force(m, t) - m->alpha * v;
+}
+
+/* Finite values, damping > 0, restitution in (0, 1]. */
+static gp_status rattle_check(const gp_model *m, const char **param, gp_error *err) {
+    gp_model_named p[] = {{"alpha", m->alpha},
+                          {"f0", m->f0},
+                          {"f1", m->f1},
+                          {"restitution", m->restitution}};
+    gp_status st = gp_model_check_finite(p, (int)(sizeof p / sizeof p[0]), param, err);
+    if (st != GP_OK)
+        return st;
+    if (!(m->alpha > 0))
+        return gp_model_fail(param, "alpha", err, "damping must be positive", m->alpha);
+    if (!(m->restitution > 0 && m->restitution <= 1))
+        return gp_model_fail(param, "restitution", err, "restitution must lie in (0, 1]",
+                             m->restitution);
+    return GP_OK;
+}
+
+static const gp_case_key rattle_keys[] = {
+    GP_MODEL_KEY("alpha", GP_CASE_KEY_FROM_PHYSICAL, alpha, "damping, > 0"),
+    GP_MODEL_KEY("f0", GP_CASE_KEY_FROM_PHYSICAL, f0, "static load (smooth: before subtracting a0)"),
+    GP_MODEL_KEY("f1", GP_CASE_KEY_FROM_PHYSICAL, f1, "harmonic load (rattle: excitation amplitude)"),
+    GP_MODEL_KEY("restitution", 0, restitution, "s in (0, 1]: v+ = -s v- at an impact"),
+};
+
+const gp_model_info gp_model_rattle = {
+    .name = "rattle",
+    .summary = "x'' + alpha x' = f0 + f1 (sin t - alpha cos t) + xi, impacts at x = +-1",
+    .coords = {"x", "v"},
+    .period = rattle_period,
+    .accel = rattle_accel,
+    .impact = GP_MODEL_WALLS,
+    .check = rattle_check,
+    .flow = gp_flow_rattle,
+    .keys = rattle_keys,
+    .n_keys = GP_MODEL_N_KEYS(rattle_keys),
+};

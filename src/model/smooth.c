@@ -4,7 +4,9 @@
  * forcing's cos(w t) of the stages by the addition theorem from one base instant. */
 #include "gearpi/model.h"
 #include "model/flow_impl.h"
+#include "model/model_keys.h"
 #include "model/trig_small.h"
+#include "model/validate.h"
 
 #include <math.h>
 #include <stddef.h>
@@ -69,3 +71,67 @@ gp_status gp_flow_smooth(const gp_model *m, const gp_flow_opts *o, double t0, do
     s->stuck = GP_FREE;
     return GP_OK;
 }
+
+/* ---- the model's entry (model.h, src/model/models.def) ------------------------------ */
+
+static const double two_pi = 6.283185307179586476925286766559;
+
+static double smooth_period(const gp_model *m) { return two_pi / m->omega; }
+
+static double smooth_stiffness(const gp_model *m, double t) {
+    return 1.0 + m->eps * cos(m->omega * t);
+}
+
+static double smooth_accel(const gp_model *m, double t, double x, double v) {
+    const double c = cos(m->omega * t);
+    const double g = m->a0 + x * (m->a1 + m->a3 * x * x);
+    return m->f0 + m->f1 * c - 2.0 * m->zeta * v - (1.0 + m->eps * c) * g;
+}
+
+/* Finite values, damping and frequency > 0, a stiffness that stays positive. */
+static gp_status smooth_check(const gp_model *m, const char **param, gp_error *err) {
+    gp_model_named p[] = {{"zeta", m->zeta}, {"eps", m->eps}, {"omega", m->omega},
+                          {"f0", m->f0},     {"f1", m->f1},   {"a0", m->a0},
+                          {"a1", m->a1},     {"a3", m->a3}};
+    gp_status st = gp_model_check_finite(p, (int)(sizeof p / sizeof p[0]), param, err);
+    if (st != GP_OK)
+        return st;
+    if (!(m->zeta > 0))
+        return gp_model_fail(param, "zeta", err, "damping must be positive", m->zeta);
+    if (!(m->omega > 0))
+        return gp_model_fail(param, "omega", err, "frequency must be positive", m->omega);
+    if (!(fabs(m->eps) < 1))
+        return gp_model_fail(param, "eps", err,
+                             "|eps| must be below 1 (stiffness 1 + eps cos wt must stay positive)",
+                             m->eps);
+    return GP_OK;
+}
+
+/* a0 a1 a3 are read by hand: given, or computed by [fit] */
+static const gp_case_key smooth_keys[] = {
+    GP_MODEL_KEY("a0", GP_CASE_KEY_CUSTOM, a0,
+                 "cubic backlash law a0 + a1 x + a3 x^3; or a [fit] section"),
+    GP_MODEL_KEY("a1", GP_CASE_KEY_CUSTOM, a1, "cubic backlash coefficient of x; or a [fit] section"),
+    GP_MODEL_KEY("a3", GP_CASE_KEY_CUSTOM, a3,
+                 "cubic backlash coefficient of x^3; or a [fit] section"),
+    GP_MODEL_KEY("eps", 0, eps, "relative amplitude of the harmonic mesh stiffness, |eps| < 1"),
+    GP_MODEL_KEY("f0", GP_CASE_KEY_FROM_PHYSICAL, f0, "static load (smooth: before subtracting a0)"),
+    GP_MODEL_KEY("f1", GP_CASE_KEY_FROM_PHYSICAL, f1, "harmonic load (rattle: excitation amplitude)"),
+    GP_MODEL_KEY("omega", GP_CASE_KEY_FROM_PHYSICAL, omega,
+                 "excitation frequency over natural frequency, > 0"),
+    GP_MODEL_KEY("zeta", GP_CASE_KEY_FROM_PHYSICAL, zeta, "damping ratio, > 0"),
+};
+
+const gp_model_info gp_model_smooth = {
+    .name = "smooth",
+    .summary = "x'' + 2 zeta x' + (1 + eps cos wt)(a0 + a1 x + a3 x^3) = f0 + f1 cos wt + xi",
+    .coords = {"x", "v"},
+    .period = smooth_period,
+    .stiffness = smooth_stiffness,
+    .accel = smooth_accel,
+    .impact = GP_MODEL_CONTACT,
+    .check = smooth_check,
+    .flow = gp_flow_smooth,
+    .keys = smooth_keys,
+    .n_keys = GP_MODEL_N_KEYS(smooth_keys),
+};
