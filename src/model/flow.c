@@ -60,14 +60,14 @@ static int free_rhs(double t, const double *y, double *dydt, void *params) {
     return isfinite(dydt[1]) ? 0 : -1;
 }
 
-gp_status gp_flow_free(const gp_model *m, const gp_flow_opts *o, double t0, double t1,
-                       gp_state *s, gp_flow_record *rec, gp_error *err) {
-    gp_ode_system sys = {.dim = 2, .rhs = free_rhs, .params = (void *)m};
+gp_status gp_flow_integrate(const gp_model *m, const gp_ode_system *sys, const gp_flow_opts *o,
+                            double t0, double t1, gp_state *s, gp_flow_record *rec,
+                            gp_error *err) {
     gp_ode_opts oo;
     gp_flow_ode_opts(o, o->max_steps, 0.0, &oo);
     double y[2] = {s->x, s->v};
     gp_ode_stats stats;
-    gp_status st = gp_ode_integrate(&sys, &oo, t0, t1, y, NULL, &stats, err);
+    gp_status st = gp_ode_integrate(sys, &oo, t0, t1, y, NULL, &stats, err);
     rec->steps = stats.steps;
     if (st != GP_OK)
         return gp_error_prefix(err, "%s model flow from t = %.17g, (x, v) = (%.17g, %.17g)",
@@ -76,4 +76,10 @@ gp_status gp_flow_free(const gp_model *m, const gp_flow_opts *o, double t0, doub
     s->v = y[1];
     s->stuck = GP_FREE;
     return GP_OK;
+}
+
+gp_status gp_flow_free(const gp_model *m, const gp_flow_opts *o, double t0, double t1,
+                       gp_state *s, gp_flow_record *rec, gp_error *err) {
+    gp_ode_system sys = {.dim = 2, .rhs = free_rhs, .params = (void *)m};
+    return gp_flow_integrate(m, &sys, o, t0, t1, s, rec, err);
 }

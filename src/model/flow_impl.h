@@ -30,6 +30,13 @@ double gp_square_wave_stiffness(const gp_model *m, double t);
 int gp_square_wave_switch_times(const gp_model *m, double t0, double t1, double *out,
                                 int max);
 
+/* A flow without events: the system sys (dimension 2, y = (x, v)) integrated by the
+ * Dormand–Prince pair from t0 to t1 with o's tolerances and budget, into s (free); on
+ * failure s is unchanged and the message is prefixed "<model> model flow from t = ...". */
+gp_status gp_flow_integrate(const gp_model *m, const gp_ode_system *sys, const gp_flow_opts *o,
+                            double t0, double t1, gp_state *s, gp_flow_record *rec,
+                            gp_error *err);
+
 /* The flow of a smooth vector field: gp_model_accel integrated by the Dormand–Prince
  * pair without events (a model without guards, e.g. a plug-in's; arguments as
  * gp_model_flow). */

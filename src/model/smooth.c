@@ -57,19 +57,7 @@ gp_status gp_flow_smooth(const gp_model *m, const gp_flow_opts *o, double t0, do
                          gp_state *s, gp_flow_record *rec, gp_error *err) {
     smooth_params p = {.m = m, .forced = (m->f1 != 0.0 || m->eps != 0.0), .have_base = 0};
     gp_ode_system sys = {.dim = 2, .rhs = smooth_rhs, .params = &p};
-    gp_ode_opts oo;
-    gp_flow_ode_opts(o, o->max_steps, 0.0, &oo);
-    double y[2] = {s->x, s->v};
-    gp_ode_stats stats;
-    gp_status st = gp_ode_integrate(&sys, &oo, t0, t1, y, NULL, &stats, err);
-    rec->steps = stats.steps;
-    if (st != GP_OK)
-        return gp_error_prefix(err, "smooth model flow from t = %.17g, (x, v) = (%.17g, %.17g)",
-                               t0, s->x, s->v);
-    s->x = y[0];
-    s->v = y[1];
-    s->stuck = GP_FREE;
-    return GP_OK;
+    return gp_flow_integrate(m, &sys, o, t0, t1, s, rec, err);
 }
 
 /* ---- the model's entry (model.h, src/model/models.def) ------------------------------ */
