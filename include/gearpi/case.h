@@ -1,10 +1,14 @@
-/* A case: everything one run needs (SPEC §7), read from an INI file with
- * `--set section.key=value` overrides, validated, with errors that name the
- * file, the line and the key. This is the I/O layer: the numerics take the
- * parts of a case they need (model, noise intensity, grid, times). */
+/* A case: everything one run needs (docs/MODELS.md §7) as plain data: the model, the
+ * noise, the initial density, the grid, the times and the options of each method, with
+ * the table of its keys (gp_case_keys: section, key, type, default, range, models, help)
+ * and the adapter to the path-integration engine. Numerics level: reading a case file
+ * is case_file.h (the I/O layer). */
 #ifndef GEARPI_CASE_H
 #define GEARPI_CASE_H
 
+#include <stddef.h>
+
+#include "gearpi/case_key.h"
 #include "gearpi/error.h"
 #include "gearpi/model.h"
 #include "gearpi/result.h" /* gp_absorb */
@@ -90,15 +94,6 @@ typedef struct gp_case {
     char *text; /* canonical case text after overrides ("[section]\nkey = value\n..."); owned */
 } gp_case;
 
-/* Read, override and validate a case file. set holds n_set strings "section.key=value".
- * On error c is left empty (nothing to free) and err names file:line: key. */
-gp_status gp_case_load(const char *path, int n_set, const char *const *set, gp_case *c,
-                       gp_error *err);
-
-/* The same from a string in memory; name is used in messages in place of a file name. */
-gp_status gp_case_parse(const char *text, const char *name, int n_set, const char *const *set,
-                        gp_case *c, gp_error *err);
-
 /* Release what a loaded case owns (c may be NULL). */
 void gp_case_free(gp_case *c);
 
@@ -113,5 +108,33 @@ struct gp_pi_opts;
  * pi.spline.* options and the absorbing region. Everything else at its default
  * (gp_pi_opts_default); threads 0. Writes only the caller's structs. */
 void gp_case_pi_setup(const gp_case *c, struct gp_pi_problem *pb, struct gp_pi_opts *o);
+
+/* ---- the case keys (the row type: case_key.h) ----------------------------------- */
+
+/* The table of the case keys, in the order of the canonical text (sections sorted by
+ * name); *n gets the count. The [model] parameters are each model's own rows
+ * (gp_model_info.keys, model.h); the table has model.type. Static data owned by the
+ * library. */
+const gp_case_key *gp_case_keys(int *n);
+
+/* The row of section.key (case-insensitive), NULL if there is none; a [model] key that is
+ * no row of the table is looked up among the models' own keys (the first model that has
+ * it). */
+const gp_case_key *gp_case_key_find(const char *section, const char *key);
+
+/* The [model] row key of the model of type (its entry's keys, model.h), NULL if that model
+ * has no such key. */
+const gp_case_key *gp_case_model_key(int type, const char *key);
+
+/* The models a row applies to, bit (1u << type): its models field, or for a model's own
+ * key every registered model that has that key. */
+unsigned gp_case_key_models(const gp_case_key *k);
+
+/* "number", "count", "flag", "time", "times", "numbers", "axis", "choice", "region",
+ * "seed"; NULL for an unknown type. */
+const char *gp_case_key_type_name(gp_case_key_type type);
+
+/* Nonzero if some row has this section (case-insensitive). */
+int gp_case_section_known(const char *section);
 
 #endif

@@ -120,12 +120,12 @@ static void from_case(const gp_case *c, gp_mc_opts *o) {
                               fmax(fabs(c->grid.v.lo), fabs(c->grid.v.hi)));
     if (o->escape <= 10.0 * reach)
         o->escape = 10.0 * reach;
-    /* reliability counts in the window of [mc] rate_window (default T/100: short against the
-     * period over which the rates change with the phase, so that the count estimates the
-     * instantaneous rate that path integration gives at t, shifted by W/2 at most);
-     * first passage with [reliability] absorb, recorded every PI step */
+    /* reliability counts in the window of [mc] rate_window (0: the library's default T/100,
+     * mc.h: short against the period over which the rates change with the phase, so that
+     * the count estimates the instantaneous rate that path integration gives at t, shifted
+     * by W/2 at most); first passage with [reliability] absorb, recorded every PI step */
     o->reliability = 1;
-    o->rate_window = c->mc.rate_window > 0 ? c->mc.rate_window : gp_model_period(&c->model) / 100.0;
+    o->rate_window = c->mc.rate_window;
     o->absorb = c->reliability.absorb;
     o->record_dt = c->time.dt;
 }
@@ -143,10 +143,10 @@ static void summary(const gp_case *cs, const gp_mc_opts *o, const gp_result *r,
             r->wall_seconds, s->threads, s->threads == 1 ? "" : "s",
             r->wall_seconds > 0 ? s->sample_steps / r->wall_seconds : NAN,
             s->sample_steps > 0 ? 100.0 * (double)s->event_steps / s->sample_steps : 0.0);
-    if (o->model.type == GP_MODEL_PIECEWISE)
+    if (gp_model_info_at((int)o->model.type)->switch_times) /* contact and switches */
         fprintf(stderr, "  contact crossings %ld, steps split at a stiffness switch %ld\n",
                 s->crossings, s->switches);
-    if (o->model.type == GP_MODEL_RATTLE)
+    if (gp_model_impact(&o->model) & GP_MODEL_WALLS)
         fprintf(stderr, "  impacts %ld, chatter ended by sticking %ld, releases %ld\n", s->impacts,
                 s->sticks, s->releases);
     if (s->capped)
