@@ -4,6 +4,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 
+#include "gearpi/case_file.h"
 #include "gearpi/sweep_case.h"
 
 gp_status gp_sweep_point_case(const gp_sweep_problem *pb, long index, gp_case *c,
