@@ -46,7 +46,7 @@ endif()
 # that sits on top of them. The numerics never include an io header.
 file(GLOB GP_LIB_SOURCES CONFIGURE_DEPENDS
   src/core/*.c src/model/*.c src/ode/*.c src/pi/*.c src/mc/*.c src/det/*.c
-  src/io/*.c src/plot/*.c src/sweep/*.c)
+  src/io/*.c src/plot/*.c src/sweep/*.c src/nd/*.c)
 add_library(gearpi_lib STATIC ${GP_LIB_SOURCES})
 set_target_properties(gearpi_lib PROPERTIES OUTPUT_NAME gearpi)
 target_include_directories(gearpi_lib PUBLIC include PRIVATE src ${RANDOM123_INCLUDE_DIR})

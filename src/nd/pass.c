@@ -1,0 +1,402 @@
+/* One-dimensional passes of the d-dimensional engine (gearpi/nd.h, docs/NDIM.md).
+ *
+ * A pass along axis a visits every fiber (grid line along a) once. Fibers are taken in
+ * blocks of LANES neighbours: for a > 0 the block is LANES consecutive fibers of the
+ * same outer index, whose element j is LANES contiguous doubles in memory (one 128-byte
+ * load per j, never a strided element-by-element read); for a = 0 the block is LANES
+ * rows, each contiguous. The block is gathered into a buffer laid out [j][lane] with
+ * `pad` zeros at both ends, prefiltered there (the recursions run along j, the
+ * arithmetic across the lanes: SIMD), then
+ *   - map pass: transposed to [lane][j] and evaluated per lane with the fiber's six
+ *     weights (constant along the fiber for a shift: a 6-tap FIR vectorised along j);
+ *   - Gaussian pass: convolved in place of [j][lane] with one kernel for all fibers.
+ * The result is written back in place. A fiber's arithmetic does not depend on its
+ * block, its lane or the thread, so the bits do not depend on the thread count.
+ *
+ * Boundary: the data are continued by zeros outside the box, and the coefficients are
+ * those of the interpolant on the whole line (the prefilter's initial values for
+ * zero-continued data are exact: causal c+[0] = x[0], anticausal c[N-1] = z/(z^2-1)
+ * c+[N-1]) over the box and `pad` nodes beyond; coefficients farther out (|z1|^pad of
+ * the edge values and smaller) are dropped. */
+#include <math.h>
+#include <omp.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "gearpi/nd.h"
+#include "nd/quintic.h"
+
+#define LANES 16
+#define PAD 6 /* coefficients kept beyond each end: |z1|^6 = 6e-3 of the edge values */
+
+typedef struct fibers {
+    long n;      /* nodes per fiber */
+    long stride; /* between a fiber's elements */
+    long inner;  /* fibers per outer index (= stride) */
+    long count;  /* fibers */
+    long blocks;
+    int contiguous; /* every block is LANES fibers with consecutive bases */
+} fibers;
+
+static fibers fibers_of(const gp_nd_grid *g, int axis) {
+    fibers f;
+    f.n = g->n[axis];
+    f.stride = g->stride[axis];
+    f.inner = f.stride;
+    f.count = g->size / f.n;
+    f.blocks = (f.count + LANES - 1) / LANES;
+    f.contiguous = (f.inner % LANES) == 0;
+    return f;
+}
+
+static long fiber_base(const fibers *f, long k) {
+    long o = k / f->inner, i = k % f->inner;
+    return o * f->n * f->inner + i;
+}
+
+static int threads_of(int threads) { return threads > 0 ? threads : omp_get_max_threads(); }
+
+/* Gather block `blk` into buf[(j + pad) * LANES + b], zeros in the pads and the unused
+ * lanes; base[] receives the lanes' bases, the return value the lanes in use. */
+static int gather(const fibers *f, const double *p, long blk, int pad, double *buf,
+                  long *base) {
+    long k0 = blk * LANES, n = f->n, s = f->stride, np = n + 2 * pad;
+    int nb = (int)(f->count - k0 < LANES ? f->count - k0 : LANES);
+    for (int b = 0; b < nb; b++)
+        base[b] = fiber_base(f, k0 + b);
+    memset(buf, 0, sizeof(double) * (size_t)(pad * LANES));
+    memset(buf + (pad + n) * LANES, 0, sizeof(double) * (size_t)(pad * LANES));
+    if (f->contiguous) {
+        for (long j = 0; j < n; j++) {
+            const double *src = p + base[0] + j * s;
+            double *dst = buf + (j + pad) * LANES;
+#pragma omp simd
+            for (int b = 0; b < LANES; b++)
+                dst[b] = src[b];
+        }
+    } else {
+        if (nb < LANES)
+            for (long j = 0; j < n; j++)
+                for (int b = nb; b < LANES; b++)
+                    buf[(j + pad) * LANES + b] = 0.0;
+        if (s == 1) {
+            for (int b = 0; b < nb; b++) {
+                const double *src = p + base[b];
+                for (long j = 0; j < n; j++)
+                    buf[(j + pad) * LANES + b] = src[j];
+            }
+        } else {
+            for (long j = 0; j < n; j++)
+                for (int b = 0; b < nb; b++)
+                    buf[(j + pad) * LANES + b] = p[base[b] + j * s];
+        }
+    }
+    (void)np;
+    return nb;
+}
+
+/* Quintic interpolation coefficients of np points per lane, in place on c[k][lane]. */
+static void prefilter(double *c, long np) {
+    const double z[2] = {GP_ND_Z1, GP_ND_Z2};
+    const double lambda = (1.0 - z[0]) * (1.0 - 1.0 / z[0]) * (1.0 - z[1]) * (1.0 - 1.0 / z[1]);
+    for (long k = 0; k < np; k++) {
+        double *ck = c + k * LANES;
+#pragma omp simd
+        for (int b = 0; b < LANES; b++)
+            ck[b] *= lambda;
+    }
+    for (int q = 0; q < 2; q++) {
+        const double zq = z[q], end = zq / (zq * zq - 1.0);
+        for (long k = 1; k < np; k++) {
+            double *ck = c + k * LANES;
+            const double *cp = ck - LANES;
+#pragma omp simd
+            for (int b = 0; b < LANES; b++)
+                ck[b] += zq * cp[b];
+        }
+        double *cl = c + (np - 1) * LANES;
+#pragma omp simd
+        for (int b = 0; b < LANES; b++)
+            cl[b] *= end;
+        for (long k = np - 2; k >= 0; k--) {
+            double *ck = c + k * LANES;
+            const double *cn = ck + LANES;
+#pragma omp simd
+            for (int b = 0; b < LANES; b++)
+                ck[b] = zq * (cn[b] - ck[b]);
+        }
+    }
+}
+
+/* Write out[j][lane] (jb = 1) or out[lane][j] (jb = 0) back to the block's fibers. */
+static void scatter(const fibers *f, double *p, const long *base, int nb, const double *out,
+                    int jb) {
+    long n = f->n, s = f->stride;
+    if (f->contiguous) {
+        for (long j = 0; j < n; j++) {
+            double *dst = p + base[0] + j * s;
+            if (jb) {
+                const double *src = out + j * LANES;
+#pragma omp simd
+                for (int b = 0; b < LANES; b++)
+                    dst[b] = src[b];
+            } else {
+                for (int b = 0; b < LANES; b++)
+                    dst[b] = out[b * n + j];
+            }
+        }
+    } else if (s == 1) {
+        for (int b = 0; b < nb; b++) {
+            double *dst = p + base[b];
+            if (jb)
+                for (long j = 0; j < n; j++)
+                    dst[j] = out[j * LANES + b];
+            else
+                memcpy(dst, out + b * n, sizeof(double) * (size_t)n);
+        }
+    } else {
+        for (long j = 0; j < n; j++)
+            for (int b = 0; b < nb; b++)
+                p[base[b] + j * s] = jb ? out[j * LANES + b] : out[b * n + j];
+    }
+}
+
+/* Coordinates of the fiber at flat base index `base` (z[axis] = 0, and 0 beyond d). */
+static void fiber_coords(const gp_nd_grid *g, int axis, long base, double *z) {
+    for (int a = g->d; a < GP_ND_MAX_DIM; a++)
+        z[a] = 0.0;
+    for (int a = 0; a < g->d; a++)
+        z[a] = a == axis ? 0.0 : gp_nd_coord(g, a, (base / g->stride[a]) % g->n[a]);
+}
+
+/* One evaluation with taps partly outside the kept coefficients [0, np). */
+static double eval_checked(const double *c, long np, long q, const double *w) {
+    double sum = 0.0;
+    for (int t = 0; t < 6; t++)
+        if (q + t >= 0 && q + t < np)
+            sum += w[t] * c[q + t];
+    return sum;
+}
+
+/* Evaluate one lane: out[j] = gain P(alpha j + beta), indices in node units, c the
+ * lane's np = n + 2 PAD coefficients (coefficient k of the fiber at c[k + PAD]). */
+static void eval_lane(const double *c, long n, double alpha, double beta, double gain,
+                      double *out) {
+    long np = n + 2 * PAD;
+    if (alpha == 1.0) {
+        double fl = floor(beta), w[6];
+        if (!(fabs(fl) < (double)(4 * n))) { /* departures all far outside */
+            memset(out, 0, sizeof(double) * (size_t)n);
+            return;
+        }
+        long i0 = (long)fl;
+        gp_nd_weights5(beta - fl, w);
+        for (int t = 0; t < 6; t++)
+            w[t] *= gain;
+        /* node j reads c[q .. q + 5], q = j + i0 - 2 + PAD */
+        long jlo = 2 - PAD - i0, jhi = np - 6 - i0 + 2 - PAD;
+        if (jlo < 0)
+            jlo = 0;
+        if (jhi > n - 1)
+            jhi = n - 1;
+        if (jlo > jhi) {
+            jlo = n;
+            jhi = n - 1;
+        }
+        for (long j = 0; j < jlo && j < n; j++)
+            out[j] = eval_checked(c, np, j + i0 - 2 + PAD, w);
+        const long q0 = i0 - 2 + PAD;
+        const double w0 = w[0], w1 = w[1], w2 = w[2], w3 = w[3], w4 = w[4], w5 = w[5];
+#pragma omp simd
+        for (long j = jlo; j <= jhi; j++) {
+            const long q = q0 + j;
+            out[j] = w0 * c[q] + w1 * c[q + 1] + w2 * c[q + 2] + w3 * c[q + 3] + w4 * c[q + 4] +
+                     w5 * c[q + 5];
+        }
+        for (long j = jhi + 1 > jlo ? jhi + 1 : jlo; j < n; j++)
+            out[j] = eval_checked(c, np, j + i0 - 2 + PAD, w);
+        return;
+    }
+    for (long j = 0; j < n; j++) {
+        double u = alpha * (double)j + beta, fl = floor(u), w[6];
+        if (!(fabs(fl) < (double)(4 * n))) {
+            out[j] = 0.0;
+            continue;
+        }
+        long q = (long)fl - 2 + PAD;
+        gp_nd_weights5(u - fl, w);
+        double sum;
+        if (q >= 0 && q + 5 < np)
+            sum = w[0] * c[q] + w[1] * c[q + 1] + w[2] * c[q + 2] + w[3] * c[q + 3] +
+                  w[4] * c[q + 4] + w[5] * c[q + 5];
+        else
+            sum = eval_checked(c, np, q, w);
+        out[j] = gain * sum;
+    }
+}
+
+static gp_status check_axis(const gp_nd_grid *g, const double *p, int axis, gp_error *err) {
+    if (!g || !p || axis < 0 || axis >= g->d)
+        return gp_error_set(err, GP_ERR_INVALID, "nd pass: no grid or density, or axis %d "
+                                                 "outside 0..d-1", axis);
+    return GP_OK;
+}
+
+gp_status gp_nd_pass_map(const gp_nd_grid *g, double *p, int axis, double alpha, double gain,
+                         gp_nd_offset_fn offset, void *ctx, int threads, gp_error *err) {
+    gp_status st = check_axis(g, p, axis, err);
+    if (st != GP_OK)
+        return st;
+    if (!isfinite(alpha) || alpha == 0.0 || !isfinite(gain))
+        return gp_error_set(err, GP_ERR_INVALID, "nd pass: map with alpha %g, gain %g", alpha,
+                            gain);
+    fibers f = fibers_of(g, axis);
+    long n = f.n, np = n + 2 * PAD;
+    double h = g->h[axis], lo = g->lo[axis];
+    int failed = 0;
+#pragma omp parallel num_threads(threads_of(threads))
+    {
+        double *buf = aligned_alloc(64, sizeof(double) * (size_t)(np * LANES));
+        double *tr = aligned_alloc(64, sizeof(double) * (size_t)(np * LANES));
+        double *out = aligned_alloc(64, sizeof(double) * (size_t)(n * LANES));
+        if (!buf || !tr || !out) {
+#pragma omp atomic write
+            failed = 1;
+        }
+#pragma omp barrier
+        if (!failed) {
+#pragma omp for schedule(static)
+            for (long blk = 0; blk < f.blocks; blk++) {
+                long base[LANES];
+                double beta[LANES], z[GP_ND_MAX_DIM];
+                int nb = gather(&f, p, blk, PAD, buf, base);
+                for (int b = 0; b < nb; b++) {
+                    double off = 0.0;
+                    if (offset) {
+                        fiber_coords(g, axis, base[b], z);
+                        off = offset(z, ctx);
+                    }
+                    /* departure alpha z + off in node units: z = lo + j h */
+                    beta[b] = (alpha * lo + off - lo) / h;
+                }
+                prefilter(buf, np);
+                for (int b = 0; b < nb; b++)
+                    for (long k = 0; k < np; k++)
+                        tr[b * np + k] = buf[k * LANES + b];
+                for (int b = 0; b < nb; b++)
+                    eval_lane(tr + b * np, n, alpha, beta[b], gain, out + b * n);
+                for (int b = nb; b < LANES; b++)
+                    memset(out + b * n, 0, sizeof(double) * (size_t)n);
+                scatter(&f, p, base, nb, out, 0);
+            }
+        }
+        free(buf);
+        free(tr);
+        free(out);
+    }
+    if (failed)
+        return gp_error_set(err, GP_ERR_NOMEM, "nd pass: out of memory for fiber buffers");
+    return GP_OK;
+}
+
+/* The Gaussian convolution of the spline: G(m) = int beta5(m - y) phi(y) dy, sigma in
+ * node units, for |m| <= K; composite 8-point Gauss-Legendre over each unit piece of
+ * beta5, sub-divided to resolve phi, then normalised to sum 1 (the exact sum). */
+static void gauss_kernel(double sigma, int K, double *G) {
+    static const double xg[4] = {0.18343464249564980, 0.52553240991632899, 0.79666647741362674,
+                                 0.96028985649753623};
+    static const double wg[4] = {0.36268378337836198, 0.31370664587788729, 0.22238103445337447,
+                                 0.10122853629037626};
+    int sub = (int)ceil(2.0 / sigma);
+    if (sub < 1)
+        sub = 1;
+    if (sub > 4000)
+        sub = 4000;
+    double total = 0.0;
+    for (int m = -K; m <= K; m++) {
+        double sum = 0.0;
+        for (int piece = -3; piece < 3; piece++) { /* x in [piece, piece + 1) */
+            int s = 2 - piece;
+            for (int k = 0; k < sub; k++) {
+                double a = piece + (double)k / sub, half = 0.5 / sub;
+                for (int q = 0; q < 8; q++) {
+                    double xi = q < 4 ? -xg[3 - q] : xg[q - 4], wq = q < 4 ? wg[3 - q] : wg[q - 4];
+                    double x = a + half * (1.0 + xi), w[6], y = (m - x) / sigma;
+                    gp_nd_weights5(x - piece, w);
+                    sum += half * wq * w[s] * exp(-0.5 * y * y);
+                }
+            }
+        }
+        G[m + K] = sum / (sigma * 2.5066282746310002);
+        total += G[m + K];
+    }
+    for (int m = 0; m <= 2 * K; m++)
+        G[m] /= total;
+}
+
+gp_status gp_nd_pass_gauss(const gp_nd_grid *g, double *p, int axis, double sigma, int threads,
+                           gp_error *err) {
+    gp_status st = check_axis(g, p, axis, err);
+    if (st != GP_OK)
+        return st;
+    if (!(sigma >= 0.0) || !isfinite(sigma))
+        return gp_error_set(err, GP_ERR_INVALID, "nd pass: Gaussian with sigma %g", sigma);
+    if (sigma == 0.0)
+        return GP_OK;
+    double s = sigma / g->h[axis];
+    int K = (int)ceil(3.0 + 8.5 * s);
+    if (K > 4 * g->n[axis])
+        return gp_error_set(err, GP_ERR_INVALID,
+                            "nd pass: Gaussian of sd %g is wider than the axis", sigma);
+    double *G = malloc(sizeof(double) * (size_t)(2 * K + 1));
+    if (!G)
+        return gp_error_set(err, GP_ERR_NOMEM, "nd pass: out of memory");
+    gauss_kernel(s, K, G);
+    fibers f = fibers_of(g, axis);
+    long n = f.n;
+    int pad = K > PAD ? K : PAD;
+    long np = n + 2 * pad;
+    int failed = 0;
+#pragma omp parallel num_threads(threads_of(threads))
+    {
+        double *buf = aligned_alloc(64, sizeof(double) * (size_t)(np * LANES));
+        double *out = aligned_alloc(64, sizeof(double) * (size_t)(n * LANES));
+        if (!buf || !out) {
+#pragma omp atomic write
+            failed = 1;
+        }
+#pragma omp barrier
+        if (!failed) {
+#pragma omp for schedule(static)
+            for (long blk = 0; blk < f.blocks; blk++) {
+                long base[LANES];
+                int nb = gather(&f, p, blk, pad, buf, base);
+                prefilter(buf, np);
+                /* p_new(j) = sum_m G(m) c(j - m) */
+                for (long j = 0; j < n; j++) {
+                    double acc[LANES];
+#pragma omp simd
+                    for (int b = 0; b < LANES; b++)
+                        acc[b] = 0.0;
+                    for (int m = -K; m <= K; m++) {
+                        const double gm = G[m + K], *c = buf + (j - m + pad) * LANES;
+#pragma omp simd
+                        for (int b = 0; b < LANES; b++)
+                            acc[b] += gm * c[b];
+                    }
+                    double *o = out + j * LANES;
+#pragma omp simd
+                    for (int b = 0; b < LANES; b++)
+                        o[b] = acc[b];
+                }
+                scatter(&f, p, base, nb, out, 1);
+            }
+        }
+        free(buf);
+        free(out);
+    }
+    free(G);
+    if (failed)
+        return gp_error_set(err, GP_ERR_NOMEM, "nd pass: out of memory for fiber buffers");
+    return GP_OK;
+}
