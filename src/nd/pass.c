@@ -253,6 +253,10 @@ gp_status gp_nd_pass_map(const gp_nd_grid *g, double *p, int axis, double alpha,
     fibers f = fibers_of(g, axis);
     long n = f.n, np = n + 2 * PAD;
     double h = g->h[axis], lo = g->lo[axis];
+    /* a contraction towards 0 inside the box keeps every fiber's mass in the box: its node
+     * sum (a quadrature of the interpolant, off by O(1e-8) per pass at 2-3 cells per sd)
+     * is set back to the input's */
+    int keep_sum = !offset && fabs(alpha) > 1.0 && lo <= 0.0 && g->hi[axis] >= 0.0;
     int failed = 0;
 #pragma omp parallel num_threads(threads_of(threads))
     {
@@ -279,12 +283,32 @@ gp_status gp_nd_pass_map(const gp_nd_grid *g, double *p, int axis, double alpha,
                     /* departure alpha z + off in node units: z = lo + j h */
                     beta[b] = (alpha * lo + off - lo) / h;
                 }
+                double sum_in[LANES];
+                if (keep_sum)
+                    for (int b = 0; b < nb; b++) {
+                        double sm = 0.0;
+                        for (long j = 0; j < n; j++)
+                            sm += buf[(j + PAD) * LANES + b];
+                        sum_in[b] = sm;
+                    }
                 prefilter(buf, np);
                 for (int b = 0; b < nb; b++)
                     for (long k = 0; k < np; k++)
                         tr[b * np + k] = buf[k * LANES + b];
-                for (int b = 0; b < nb; b++)
-                    eval_lane(tr + b * np, n, alpha, beta[b], gain, out + b * n);
+                for (int b = 0; b < nb; b++) {
+                    double *o = out + b * n;
+                    eval_lane(tr + b * np, n, alpha, beta[b], gain, o);
+                    if (keep_sum) {
+                        double sm = 0.0;
+                        for (long j = 0; j < n; j++)
+                            sm += o[j];
+                        if (sm > 0.0 && sum_in[b] > 0.0) {
+                            double r = sum_in[b] / sm;
+                            for (long j = 0; j < n; j++)
+                                o[j] *= r;
+                        }
+                    }
+                }
                 for (int b = nb; b < LANES; b++)
                     memset(out + b * n, 0, sizeof(double) * (size_t)n);
                 scatter(&f, p, base, nb, out, 0);
