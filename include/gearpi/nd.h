@@ -67,8 +67,8 @@ typedef double (*gp_nd_offset_fn)(const double *z, void *ctx);
  * interpolant of the fiber's nodes (zero outside the box) and beta = offset(z, ctx)
  * (offset NULL: beta = 0). alpha = 1 is a pure shift (a shift or a kick of the split,
  * departure z - flow); a scaling z -> a z has alpha = 1/a, gain = 1/|a| (the Jacobian).
- * A contraction towards 0 (offset NULL, |a| < 1, 0 inside the axis) keeps every fiber's
- * node sum exactly (a per-fiber factor 1 + O(interpolation error)). In place on p. */
+ * With alpha != 1, a fiber whose departures from both ends of the box cover the box (no
+ * mass leaves) keeps its node sum exactly (a factor 1 + O(interpolation error)). In place. */
 gp_status gp_nd_pass_map(const gp_nd_grid *g, double *p, int axis, double alpha, double gain,
                          gp_nd_offset_fn offset, void *ctx, int threads, gp_error *err);
 
@@ -116,7 +116,9 @@ typedef struct gp_nd_step {
     gp_nd_grid grid;
     gp_nd_linear model;
     double h;
-    int n_pass;
+    int n_pass;       /* passes planned: join, head, body, tail */
+    int n_join, n_body;
+    int per_step;     /* passes per step in a run of several steps */
     gp_nd_pass *pass; /* owned */
 } gp_nd_step;
 

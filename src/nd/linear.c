@@ -7,12 +7,16 @@
  *   O(h), the Ornstein-Uhlenbeck block S: z_S -> E z_S + eta, E = exp(A_SS h),
  *     eta ~ N(0, Sigma), Sigma = int_0^h e^{A_SS u} B_SS e^{A_SS^T u} du (Van Loan).
  *     With Sigma = L Lambda L^T (LDL^T, the block ordered by greedy pivoting in grid
- *     units) and M = L^-1 E = Lm D Um (LU): push the density
- *     forward by Um (unit shears), D (scalings, Jacobian 1/|D_i|), Lm (unit shears),
- *     convolve each axis with N(0, Lambda_i), push forward by L (unit shears). Every
- *     shear z_i += sum_j c_j z_j is a shift constant along fiber i.
+ *     units) and M = L^-1 E = Lm D Um (LU): z -> L (M z + zeta), zeta ~ N(0, Lambda):
+ *     push the density forward by M (row by row: each row's scaling and shears are one
+ *     affine map along its axis, Jacobian 1/|D_i|), convolve each axis with
+ *     N(0, Lambda_i), push forward by L (unit shears, each a shift constant along
+ *     fiber i).
  * A step: R_{o_0}(h/2) .. R_{o_{m-1}}(h/2) O(h) R_{o_{m-1}}(h/2) .. R_{o_0}(h/2); between
- * two steps the two outer half flows are one pass of R_{o_0}(h). */
+ * two steps the half flows of the leading group of mutually commuting rows (the kicks of
+ * x'' + C x' + K x = f) are one pass of R(h) each. O(h) is one affine pass per row of the
+ * block for M (the scaling and both shears of LU), the convolutions and the shears of
+ * L: 3k - 1 passes for a block of k. */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -183,30 +187,31 @@ static gp_status ou_passes(const gp_nd_linear *m, const double *h_axis, double h
         return gp_error_set(err, GP_ERR_NUMERIC,
                             "nd linear: the OU block's map has a zero pivot (reorder the "
                             "coordinates)");
-    double c[NM];
-    /* Um = D^-1 U: z_r += sum_{j > r} Um_rj z_j, rows in increasing order */
+    /* Push forward by M = Lm D Um, one affine pass per row in increasing order: row r
+     * holds w_r = D_r (z_r + sum_{j>r} Um_rj z_j) - sum_{i<r} Lmi_ri w_i, the rows j > r
+     * still old and the rows i < r already new (Lmi = Lm^-1). */
+    double Lmi[NM * NM];
+    gp_nd_unit_lower_inverse(k, Lm, Lmi);
     for (int r = 0; r < k; r++) {
-        for (int j = 0; j < k; j++)
-            c[j] = j > r ? U[r * k + j] / U[r * k + r] : 0.0;
-        add_shear(list, np, S[r], S, k, c);
-    }
-    for (int r = 0; r < k; r++) {
-        double s = U[r * k + r];
-        if (s != 1.0) {
-            struct gp_nd_pass ps;
-            memset(&ps, 0, sizeof ps);
-            ps.kind = PASS_MAP;
-            ps.axis = S[r];
-            ps.alpha = 1.0 / s;
-            ps.gain = 1.0 / fabs(s);
-            list[(*np)++] = ps;
+        double dr = U[r * k + r];
+        struct gp_nd_pass ps;
+        memset(&ps, 0, sizeof ps);
+        ps.kind = PASS_MAP;
+        ps.axis = S[r];
+        /* departure z_r = w_r / D_r - sum_{j>r} Um_rj z_j + sum_{i<r} Lmi_ri w_i / D_r */
+        ps.alpha = 1.0 / dr;
+        ps.gain = 1.0 / fabs(dr);
+        int any = dr != 1.0;
+        for (int j = r + 1; j < k; j++) {
+            ps.coef[S[j]] = -U[r * k + j] / dr;
+            any |= ps.coef[S[j]] != 0.0;
         }
-    }
-    /* Lm: z_r += sum_{j < r} Lm_rj z_j, rows in decreasing order */
-    for (int r = k - 1; r >= 0; r--) {
-        for (int j = 0; j < k; j++)
-            c[j] = j < r ? Lm[r * k + j] : 0.0;
-        add_shear(list, np, S[r], S, k, c);
+        for (int i = 0; i < r; i++) {
+            ps.coef[S[i]] = Lmi[r * k + i] / dr;
+            any |= ps.coef[S[i]] != 0.0;
+        }
+        if (any)
+            list[(*np)++] = ps;
     }
     for (int r = 0; r < k; r++)
         if (lam[r] > 0.0) {
@@ -217,12 +222,22 @@ static gp_status ou_passes(const gp_nd_linear *m, const double *h_axis, double h
             ps.sigma = sqrt(lam[r]);
             list[(*np)++] = ps;
         }
+    /* push forward by L: z_r += sum_{j<r} L_rj z_j, rows in decreasing order */
+    double c[NM];
     for (int r = k - 1; r >= 0; r--) {
         for (int j = 0; j < k; j++)
             c[j] = j < r ? L[r * k + j] : 0.0;
         add_shear(list, np, S[r], S, k, c);
     }
     return GP_OK;
+}
+
+/* Rows i and k commute when neither's flow reads the other's coordinate. */
+static int rows_commute(const gp_nd_linear *m, int i, int k) {
+    int d = m->d;
+    int ik = !(m->ou[i] && m->ou[k]) && m->A[i * d + k] != 0.0;
+    int ki = !(m->ou[i] && m->ou[k]) && m->A[k * d + i] != 0.0;
+    return !ik && !ki;
 }
 
 gp_status gp_nd_step_plan(gp_nd_step *s, const gp_nd_grid *g, const gp_nd_linear *m, double h,
@@ -247,39 +262,52 @@ gp_status gp_nd_step_plan(gp_nd_step *s, const gp_nd_grid *g, const gp_nd_linear
                                                      "outside 0..d-1", i);
     }
     memset(s, 0, sizeof *s);
-    /* at most: 2 m + 1 row passes, and for the OU block of k: 3k shears, k scalings,
-     * k convolutions */
-    int cap = 2 * d + 2 + 5 * d;
+    /* at most 4 m row passes (join, head, body, tail) and 3 k for the OU block */
+    int cap = 4 * d + 3 * d + 1;
     s->pass = calloc((size_t)cap, sizeof *s->pass);
     if (!s->pass)
         return gp_error_set(err, GP_ERR_NOMEM, "nd step: out of memory");
     s->grid = *g;
     s->model = *m;
     s->h = h;
+    /* the leading group of mutually commuting rows: between two steps its two half
+     * flows R(h/2) R(h/2) of each row become one R(h) */
+    int group = 0;
+    while (group < m->n_order) {
+        int ok = 1;
+        for (int k = 0; k < group; k++)
+            ok &= rows_commute(m, m->order[k], m->order[group]);
+        if (!ok)
+            break;
+        group++;
+    }
     int np = 0;
-    /* list layout: [0] = R_{o_0}(h) (between steps), then the step's own passes */
-    struct gp_nd_pass full;
-    memset(&full, 0, sizeof full);
-    int full_any = m->n_order > 0 && row_pass(m, m->order[0], h, &full);
-    s->pass[np++] = full;
-    if (!full_any)
-        s->pass[0].kind = PASS_MAP, s->pass[0].axis = -1; /* nothing to do */
-    for (int k = 0; k < m->n_order; k++) {
-        struct gp_nd_pass ps;
+    struct gp_nd_pass ps;
+    for (int k = 0; k < group; k++) /* join */
+        if (row_pass(m, m->order[k], h, &ps))
+            s->pass[np++] = ps;
+    s->n_join = np;
+    for (int k = 0; k < group; k++) /* head */
         if (row_pass(m, m->order[k], 0.5 * h, &ps))
             s->pass[np++] = ps;
-    }
+    int body0 = np;
+    for (int k = group; k < m->n_order; k++)
+        if (row_pass(m, m->order[k], 0.5 * h, &ps))
+            s->pass[np++] = ps;
     gp_status st = ou_passes(m, g->h, h, s->pass, &np, err);
     if (st != GP_OK) {
         gp_nd_step_free(s);
         return st;
     }
-    for (int k = m->n_order - 1; k >= 0; k--) {
-        struct gp_nd_pass ps;
+    for (int k = m->n_order - 1; k >= group; k--)
         if (row_pass(m, m->order[k], 0.5 * h, &ps))
             s->pass[np++] = ps;
-    }
+    s->n_body = np - body0;
+    for (int k = group - 1; k >= 0; k--) /* tail */
+        if (row_pass(m, m->order[k], 0.5 * h, &ps))
+            s->pass[np++] = ps;
     s->n_pass = np;
+    s->per_step = s->n_join + s->n_body;
     return GP_OK;
 }
 
@@ -292,8 +320,6 @@ void gp_nd_step_free(gp_nd_step *s) {
 
 static gp_status run_pass(const gp_nd_step *s, const struct gp_nd_pass *ps, double *p,
                           int threads, gp_error *err) {
-    if (ps->axis < 0)
-        return GP_OK;
     if (ps->kind == PASS_GAUSS)
         return gp_nd_pass_gauss(&s->grid, p, ps->axis, ps->sigma, threads, err);
     int any = 0;
@@ -304,26 +330,29 @@ static gp_status run_pass(const gp_nd_step *s, const struct gp_nd_pass *ps, doub
                           err);
 }
 
+static gp_status run_range(const gp_nd_step *s, int from, int count, double *p, int threads,
+                           gp_error *err) {
+    for (int k = from; k < from + count; k++) {
+        gp_status st = run_pass(s, &s->pass[k], p, threads, err);
+        if (st != GP_OK)
+            return st;
+    }
+    return GP_OK;
+}
+
 gp_status gp_nd_step_run(const gp_nd_step *s, double *p, long steps, int threads,
                          gp_error *err) {
     if (!s || !s->pass || !p || steps < 0)
         return gp_error_set(err, GP_ERR_INVALID, "nd step: not planned, or steps < 0");
-    /* the first and the last pass of the step are R_{o_0}(h/2) when that row has a
-     * drift; then two neighbouring steps share one R_{o_0}(h) */
-    int merge = s->pass[0].axis >= 0 && s->n_pass >= 3;
-    for (long t = 0; t < steps; t++) {
-        int first = (merge && t > 0) ? 2 : 1;
-        if (merge && t > 0) {
-            gp_status st = run_pass(s, &s->pass[0], p, threads, err);
-            if (st != GP_OK)
-                return st;
-        }
-        int last = (merge && t + 1 < steps) ? s->n_pass - 1 : s->n_pass;
-        for (int k = first; k < last; k++) {
-            gp_status st = run_pass(s, &s->pass[k], p, threads, err);
-            if (st != GP_OK)
-                return st;
-        }
+    if (steps == 0)
+        return GP_OK;
+    int nj = s->n_join, head = nj, body = 2 * nj, tail = 2 * nj + s->n_body;
+    gp_status st = run_range(s, head, nj, p, threads, err);
+    for (long t = 0; st == GP_OK && t < steps; t++) {
+        st = run_range(s, body, s->n_body, p, threads, err);
+        if (st == GP_OK)
+            st = t + 1 < steps ? run_range(s, 0, nj, p, threads, err)
+                               : run_range(s, tail, nj, p, threads, err);
     }
-    return GP_OK;
+    return st;
 }

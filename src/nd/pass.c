@@ -26,16 +26,20 @@
 #include "gearpi/nd.h"
 #include "nd/quintic.h"
 
-#define LANES 16
-#define PAD 6 /* coefficients kept beyond each end: |z1|^6 = 6e-3 of the edge values */
+#define LANES 32 /* fibers per block: 4 AVX-512 vectors of independent recursions */
+#define PAD 6     /* coefficients kept beyond each end: |z1|^6 = 6e-3 of the edge values */
 
+/* Blocks of a pass along one axis. Axis 0 (stride 1): LANES consecutive rows. Other
+ * axes: per outer index, chunks of LANES consecutive fibers (the last chunk of an outer
+ * index may be narrower), so that element j of the block is contiguous in memory. */
 typedef struct fibers {
     long n;      /* nodes per fiber */
     long stride; /* between a fiber's elements */
     long inner;  /* fibers per outer index (= stride) */
     long count;  /* fibers */
+    long chunks; /* blocks per outer index (axes > 0) */
     long blocks;
-    int contiguous; /* every block is LANES fibers with consecutive bases */
+    int rows;    /* axis 0 */
 } fibers;
 
 static fibers fibers_of(const gp_nd_grid *g, int axis) {
@@ -44,67 +48,79 @@ static fibers fibers_of(const gp_nd_grid *g, int axis) {
     f.stride = g->stride[axis];
     f.inner = f.stride;
     f.count = g->size / f.n;
-    f.blocks = (f.count + LANES - 1) / LANES;
-    f.contiguous = (f.inner % LANES) == 0;
+    f.rows = f.stride == 1;
+    if (f.rows) {
+        f.chunks = 0;
+        f.blocks = (f.count + LANES - 1) / LANES;
+    } else {
+        f.chunks = (f.inner + LANES - 1) / LANES;
+        f.blocks = (f.count / f.inner) * f.chunks;
+    }
     return f;
-}
-
-static long fiber_base(const fibers *f, long k) {
-    long o = k / f->inner, i = k % f->inner;
-    return o * f->n * f->inner + i;
 }
 
 static int threads_of(int threads) { return threads > 0 ? threads : omp_get_max_threads(); }
 
-/* Gather block `blk` into buf[(j + pad) * LANES + b], zeros in the pads and the unused
- * lanes; base[] receives the lanes' bases, the return value the lanes in use. */
-static int gather(const fibers *f, const double *p, long blk, int pad, double *buf,
-                  long *base) {
-    long k0 = blk * LANES, n = f->n, s = f->stride, np = n + 2 * pad;
-    int nb = (int)(f->count - k0 < LANES ? f->count - k0 : LANES);
-    for (int b = 0; b < nb; b++)
-        base[b] = fiber_base(f, k0 + b);
+/* Gather block `blk` into buf[(j + pad) * LANES + b], times `scale`, zeros in the pads
+ * and the unused lanes; base[] receives the lanes' bases, the return value the lanes in
+ * use. */
+static int gather(const fibers *f, const double *p, long blk, int pad, double scale,
+                  double *buf, long *base) {
+    long n = f->n, s = f->stride;
+    int nb;
     memset(buf, 0, sizeof(double) * (size_t)(pad * LANES));
     memset(buf + (pad + n) * LANES, 0, sizeof(double) * (size_t)(pad * LANES));
-    if (f->contiguous) {
-        for (long j = 0; j < n; j++) {
-            const double *src = p + base[0] + j * s;
-            double *dst = buf + (j + pad) * LANES;
-#pragma omp simd
-            for (int b = 0; b < LANES; b++)
-                dst[b] = src[b];
-        }
-    } else {
+    if (f->rows) {
+        long k0 = blk * LANES;
+        nb = (int)(f->count - k0 < LANES ? f->count - k0 : LANES);
+        for (int b = 0; b < nb; b++)
+            base[b] = (k0 + b) * n;
         if (nb < LANES)
             for (long j = 0; j < n; j++)
                 for (int b = nb; b < LANES; b++)
                     buf[(j + pad) * LANES + b] = 0.0;
-        if (s == 1) {
-            for (int b = 0; b < nb; b++) {
-                const double *src = p + base[b];
-                for (long j = 0; j < n; j++)
-                    buf[(j + pad) * LANES + b] = src[j];
-            }
-        } else {
+        for (int b = 0; b < nb; b++) {
+            const double *src = p + base[b];
             for (long j = 0; j < n; j++)
-                for (int b = 0; b < nb; b++)
-                    buf[(j + pad) * LANES + b] = p[base[b] + j * s];
+                buf[(j + pad) * LANES + b] = scale * src[j];
+        }
+        return nb;
+    }
+    long o = blk / f->chunks, c = blk % f->chunks;
+    long base0 = o * n * f->inner + c * LANES;
+    nb = (int)(f->inner - c * LANES < LANES ? f->inner - c * LANES : LANES);
+    for (int b = 0; b < nb; b++)
+        base[b] = base0 + b;
+    if (nb == LANES) {
+        for (long j = 0; j < n; j++) {
+            const double *src = p + base0 + j * s;
+            double *dst = buf + (j + pad) * LANES;
+#pragma omp simd
+            for (int b = 0; b < LANES; b++)
+                dst[b] = scale * src[b];
+        }
+    } else {
+        for (long j = 0; j < n; j++) {
+            const double *src = p + base0 + j * s;
+            double *dst = buf + (j + pad) * LANES;
+            for (int b = 0; b < nb; b++)
+                dst[b] = scale * src[b];
+            for (int b = nb; b < LANES; b++)
+                dst[b] = 0.0;
         }
     }
-    (void)np;
     return nb;
 }
 
-/* Quintic interpolation coefficients of np points per lane, in place on c[k][lane]. */
+/* lambda of the quintic prefilter: prod over the poles of (1 - z)(1 - 1/z) */
+#define PREFILTER_GAIN                                                                     \
+    ((1.0 - GP_ND_Z1) * (1.0 - 1.0 / GP_ND_Z1) * (1.0 - GP_ND_Z2) * (1.0 - 1.0 / GP_ND_Z2))
+
+/* Quintic interpolation coefficients of np points per lane, in place on c[k][lane]; the
+ * data were multiplied by PREFILTER_GAIN when gathered. The recursions are written with
+ * fma so that each step's dependency chain is one operation. */
 static void prefilter(double *c, long np) {
     const double z[2] = {GP_ND_Z1, GP_ND_Z2};
-    const double lambda = (1.0 - z[0]) * (1.0 - 1.0 / z[0]) * (1.0 - z[1]) * (1.0 - 1.0 / z[1]);
-    for (long k = 0; k < np; k++) {
-        double *ck = c + k * LANES;
-#pragma omp simd
-        for (int b = 0; b < LANES; b++)
-            ck[b] *= lambda;
-    }
     for (int q = 0; q < 2; q++) {
         const double zq = z[q], end = zq / (zq * zq - 1.0);
         for (long k = 1; k < np; k++) {
@@ -112,7 +128,7 @@ static void prefilter(double *c, long np) {
             const double *cp = ck - LANES;
 #pragma omp simd
             for (int b = 0; b < LANES; b++)
-                ck[b] += zq * cp[b];
+                ck[b] = fma(zq, cp[b], ck[b]);
         }
         double *cl = c + (np - 1) * LANES;
 #pragma omp simd
@@ -123,7 +139,7 @@ static void prefilter(double *c, long np) {
             const double *cn = ck + LANES;
 #pragma omp simd
             for (int b = 0; b < LANES; b++)
-                ck[b] = zq * (cn[b] - ck[b]);
+                ck[b] = fma(zq, cn[b], -zq * ck[b]);
         }
     }
 }
@@ -132,20 +148,7 @@ static void prefilter(double *c, long np) {
 static void scatter(const fibers *f, double *p, const long *base, int nb, const double *out,
                     int jb) {
     long n = f->n, s = f->stride;
-    if (f->contiguous) {
-        for (long j = 0; j < n; j++) {
-            double *dst = p + base[0] + j * s;
-            if (jb) {
-                const double *src = out + j * LANES;
-#pragma omp simd
-                for (int b = 0; b < LANES; b++)
-                    dst[b] = src[b];
-            } else {
-                for (int b = 0; b < LANES; b++)
-                    dst[b] = out[b * n + j];
-            }
-        }
-    } else if (s == 1) {
+    if (f->rows) {
         for (int b = 0; b < nb; b++) {
             double *dst = p + base[b];
             if (jb)
@@ -154,10 +157,24 @@ static void scatter(const fibers *f, double *p, const long *base, int nb, const 
             else
                 memcpy(dst, out + b * n, sizeof(double) * (size_t)n);
         }
-    } else {
-        for (long j = 0; j < n; j++)
+        return;
+    }
+    for (long j = 0; j < n; j++) {
+        double *dst = p + base[0] + j * s;
+        if (jb) {
+            const double *src = out + j * LANES;
+            if (nb == LANES) {
+#pragma omp simd
+                for (int b = 0; b < LANES; b++)
+                    dst[b] = src[b];
+            } else {
+                for (int b = 0; b < nb; b++)
+                    dst[b] = src[b];
+            }
+        } else {
             for (int b = 0; b < nb; b++)
-                p[base[b] + j * s] = jb ? out[j * LANES + b] : out[b * n + j];
+                dst[b] = out[b * n + j];
+        }
     }
 }
 
@@ -217,21 +234,49 @@ static void eval_lane(const double *c, long n, double alpha, double beta, double
             out[j] = eval_checked(c, np, j + i0 - 2 + PAD, w);
         return;
     }
-    for (long j = 0; j < n; j++) {
-        double u = alpha * (double)j + beta, fl = floor(u), w[6];
-        if (!(fabs(fl) < (double)(4 * n))) {
-            out[j] = 0.0;
-            continue;
+    /* a general map: node j departs from u = alpha j + beta = (j + m_j) + t_j with
+     * m_j = floor((alpha - 1) j + beta) (t_j within rounding of [0, 1): the polynomial
+     * pieces continue smoothly). m_j is constant on runs of about 1 / |alpha - 1| nodes;
+     * on a run the taps are contiguous and the weights are computed in SIMD. Runs whose
+     * taps leave the kept coefficients go node by node. */
+    const double lim = (double)(4 * n);
+    long j = 0;
+    while (j < n) {
+        double e0 = (alpha - 1.0) * (double)j + beta;
+        e0 = e0 < -lim ? -lim : (e0 > lim ? lim : e0);
+        long m = (long)floor(e0), j1;
+        /* the run ends where (alpha - 1) j + beta leaves [m, m + 1) */
+        double da = alpha - 1.0;
+        double jc = da > 0.0 ? ceil(((double)(m + 1) - beta) / da)
+                             : floor(((double)m - beta) / da) + 1.0;
+        j1 = jc > (double)n ? n : (long)jc;
+        if (j1 <= j)
+            j1 = j + 1;
+        long q0 = m - 2 + PAD; /* node j reads c[q0 + j .. q0 + j + 5] */
+        if (q0 + j >= 0 && q0 + j1 - 1 <= np - 6) {
+            const double *cq = c + q0;
+            const double k120 = gain / 120.0;
+#pragma omp simd
+            for (long i = j; i < j1; i++) {
+                double t = alpha * (double)i + beta - (double)(i + m), r = 1.0 - t;
+                double t2 = t * t, r2 = r * r;
+                double w0 = r2 * r2 * r;
+                double w1 = 26.0 + t * (-50.0 + t * (20.0 + t * (20.0 + t * (-20.0 + t * 5.0))));
+                double w2 = 66.0 + t2 * (-60.0 + t2 * (30.0 - t * 10.0));
+                double w3 = 66.0 + r2 * (-60.0 + r2 * (30.0 - r * 10.0));
+                double w4 = 26.0 + r * (-50.0 + r * (20.0 + r * (20.0 + r * (-20.0 + r * 5.0))));
+                double w5 = t2 * t2 * t;
+                out[i] = k120 * (w0 * cq[i] + w1 * cq[i + 1] + w2 * cq[i + 2] + w3 * cq[i + 3] +
+                                 w4 * cq[i + 4] + w5 * cq[i + 5]);
+            }
+        } else {
+            for (long i = j; i < j1; i++) {
+                double t = alpha * (double)i + beta - (double)(i + m), w[6];
+                gp_nd_weights5(t, w);
+                out[i] = gain * eval_checked(c, np, q0 + i, w);
+            }
         }
-        long q = (long)fl - 2 + PAD;
-        gp_nd_weights5(u - fl, w);
-        double sum;
-        if (q >= 0 && q + 5 < np)
-            sum = w[0] * c[q] + w[1] * c[q + 1] + w[2] * c[q + 2] + w[3] * c[q + 3] +
-                  w[4] * c[q + 4] + w[5] * c[q + 5];
-        else
-            sum = eval_checked(c, np, q, w);
-        out[j] = gain * sum;
+        j = j1;
     }
 }
 
@@ -253,10 +298,11 @@ gp_status gp_nd_pass_map(const gp_nd_grid *g, double *p, int axis, double alpha,
     fibers f = fibers_of(g, axis);
     long n = f.n, np = n + 2 * PAD;
     double h = g->h[axis], lo = g->lo[axis];
-    /* a contraction towards 0 inside the box keeps every fiber's mass in the box: its node
-     * sum (a quadrature of the interpolant, off by O(1e-8) per pass at 2-3 cells per sd)
-     * is set back to the input's */
-    int keep_sum = !offset && fabs(alpha) > 1.0 && lo <= 0.0 && g->hi[axis] >= 0.0;
+    /* a map with alpha != 1 whose departures from the box's ends cover the whole box keeps
+     * the fiber's mass inside: its node sum (a quadrature of the interpolant, off by
+     * O(1e-8) per pass at 2-3 cells per sd) is set back to the input's. A shift keeps the
+     * node sum by itself (sum of the coefficients). */
+    int keep_sum = alpha != 1.0;
     int failed = 0;
 #pragma omp parallel num_threads(threads_of(threads))
     {
@@ -273,7 +319,7 @@ gp_status gp_nd_pass_map(const gp_nd_grid *g, double *p, int axis, double alpha,
             for (long blk = 0; blk < f.blocks; blk++) {
                 long base[LANES];
                 double beta[LANES], z[GP_ND_MAX_DIM];
-                int nb = gather(&f, p, blk, PAD, buf, base);
+                int nb = gather(&f, p, blk, PAD, PREFILTER_GAIN, buf, base);
                 for (int b = 0; b < nb; b++) {
                     double off = 0.0;
                     if (offset) {
@@ -289,7 +335,7 @@ gp_status gp_nd_pass_map(const gp_nd_grid *g, double *p, int axis, double alpha,
                         double sm = 0.0;
                         for (long j = 0; j < n; j++)
                             sm += buf[(j + PAD) * LANES + b];
-                        sum_in[b] = sm;
+                        sum_in[b] = sm / PREFILTER_GAIN;
                     }
                 prefilter(buf, np);
                 for (int b = 0; b < nb; b++)
@@ -298,7 +344,8 @@ gp_status gp_nd_pass_map(const gp_nd_grid *g, double *p, int axis, double alpha,
                 for (int b = 0; b < nb; b++) {
                     double *o = out + b * n;
                     eval_lane(tr + b * np, n, alpha, beta[b], gain, o);
-                    if (keep_sum) {
+                    double u0 = beta[b], u1 = alpha * (double)(n - 1) + beta[b];
+                    if (keep_sum && fmin(u0, u1) <= 0.0 && fmax(u0, u1) >= (double)(n - 1)) {
                         double sm = 0.0;
                         for (long j = 0; j < n; j++)
                             sm += o[j];
@@ -394,7 +441,7 @@ gp_status gp_nd_pass_gauss(const gp_nd_grid *g, double *p, int axis, double sigm
 #pragma omp for schedule(static)
             for (long blk = 0; blk < f.blocks; blk++) {
                 long base[LANES];
-                int nb = gather(&f, p, blk, pad, buf, base);
+                int nb = gather(&f, p, blk, pad, PREFILTER_GAIN, buf, base);
                 prefilter(buf, np);
                 /* p_new(j) = sum_m G(m) c(j - m) */
                 for (long j = 0; j < n; j++) {
