@@ -105,7 +105,7 @@ static void run_c7(const c7_start *c7, int n, double h, const double *ts, int nt
         CHECK(gp_nd_step_run(&s, p, steps, 0, &err) == GP_OK);
         double wall = omp_get_wtime() - w0;
         ndx_split(&md, h, steps, sm, sP);
-        t = ts[k];
+        t += steps * h; /* ts[k] to within h/2: the exact answer is taken at t */
         double em[4], eP[16];
         if (t < 399.0) {
             memcpy(em, m0, sizeof em);
