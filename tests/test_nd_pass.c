@@ -222,7 +222,53 @@ static void test_reductions(void) {
     gp_nd_free(p);
 }
 
+/* d = 5 (nothing assumes d <= 4): kicks along the last and the first axis, moments
+ * against the exact sheared Gaussian, bits on 1 and 2 threads */
+static void test_five_dims(void) {
+    gp_error err;
+    gp_nd_grid g;
+    double lo[5], hi[5], mean[5] = {0.1, -0.1, 0.2, 0.0, -0.2}, cov[25] = {0};
+    int n[5];
+    for (int a = 0; a < 5; a++) {
+        lo[a] = -4.0;
+        hi[a] = 4.0;
+        n[a] = 14 + a % 2;
+        cov[a * 5 + a] = 0.64;
+    }
+    cov[1] = cov[5] = 0.1;
+    CHECK(gp_nd_grid_init(&g, 5, lo, hi, n, &err) == GP_OK);
+    double *p[2];
+    for (int k = 0; k < 2; k++) {
+        p[k] = gp_nd_alloc(&g, &err);
+        gp_nd_gaussian(&g, mean, cov, p[k], k + 1, &err);
+        lin_ctx c4 = {.coef = {-0.3, 0.0, 0.2}, .c0 = 0.0}; /* z4 += 0.3 z0 - 0.2 z2 */
+        CHECK(gp_nd_pass_map(&g, p[k], 4, 1.0, 1.0, lin_offset, &c4, k + 1, &err) == GP_OK);
+        lin_ctx c0 = {.coef = {0.0, 0.0, 0.0, 0.0, 0.25}, .c0 = 0.1}; /* z0 += -0.25 z4 - 0.1 */
+        CHECK(gp_nd_pass_map(&g, p[k], 0, 1.0, 1.0, lin_offset, &c0, k + 1, &err) == GP_OK);
+    }
+    CHECK(memcmp(p[0], p[1], sizeof(double) * (size_t)g.size) == 0);
+    shear_moments(5, 4, 0, 0.3, 0.0, mean, cov);
+    shear_moments(5, 4, 2, -0.2, 0.0, mean, cov);
+    shear_moments(5, 0, 4, -0.25, -0.1, mean, cov);
+    double mass, mm[5], cc[25];
+    CHECK(gp_nd_moments(&g, p[0], &mass, mm, cc, 2, &err) == GP_OK);
+    double em = 0.0, ec = 0.0;
+    for (int a = 0; a < 5; a++)
+        em = fmax(em, fabs(mm[a] - mean[a]));
+    for (int k = 0; k < 25; k++)
+        ec = fmax(ec, fabs(cc[k] - cov[k]));
+    printf("5-D kicks at %ld nodes (spacing 0.77 sd): mass - 1 %.1e, mean error %.1e, "
+           "covariance error %.1e\n",
+           g.size, mass - 1.0, em, ec);
+    CHECK_CLOSE(mass, 1.0, 1e-5); /* measured -1.1e-6, 1.3e-6, 1.2e-5 */
+    CHECK(em < 2e-5);
+    CHECK(ec < 1e-4);
+    gp_nd_free(p[0]);
+    gp_nd_free(p[1]);
+}
+
 int main(void) {
+    test_five_dims();
     test_shear_2d();
     test_passes_3d();
     test_reductions();

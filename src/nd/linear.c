@@ -262,8 +262,9 @@ gp_status gp_nd_step_plan(gp_nd_step *s, const gp_nd_grid *g, const gp_nd_linear
                                                      "outside 0..d-1", i);
     }
     memset(s, 0, sizeof *s);
-    /* at most 4 m row passes (join, head, body, tail) and 3 k for the OU block */
-    int cap = 4 * d + 3 * d + 1;
+    /* join, head and tail: the g rows of the leading group each; the body: the other
+     * m - g rows twice and 3k - 1 for the OU block: g + 2m + 3k - 1 <= 6d - 1 in all */
+    int cap = 7 * d + 1;
     s->pass = calloc((size_t)cap, sizeof *s->pass);
     if (!s->pass)
         return gp_error_set(err, GP_ERR_NOMEM, "nd step: out of memory");
