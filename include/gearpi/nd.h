@@ -111,7 +111,10 @@ gp_status gp_nd_linear_dof(gp_nd_linear *m, int N, const double *C, const double
 typedef struct gp_nd_pass gp_nd_pass;
 
 /* A planned step of length h (units of time) of model m on grid g: every pass's
- * parameters computed once. Free with gp_nd_step_free. */
+ * parameters computed once (copies of g and m are kept; the caller's may go). Between
+ * two steps of one run the half flows of the leading group of mutually commuting rows
+ * merge into one pass each (per_step counts the passes of such a step). Free with
+ * gp_nd_step_free. */
 typedef struct gp_nd_step {
     gp_nd_grid grid;
     gp_nd_linear model;
@@ -122,11 +125,15 @@ typedef struct gp_nd_step {
     gp_nd_pass *pass; /* owned */
 } gp_nd_step;
 
+/* Plan s (GP_ERR_INVALID for a noisy coordinate outside the OU block, a row listed
+ * twice, d or h out of range; GP_ERR_NUMERIC if the OU block's map has a zero pivot). */
 gp_status gp_nd_step_plan(gp_nd_step *s, const gp_nd_grid *g, const gp_nd_linear *m, double h,
                           gp_error *err);
+/* Release what s owns and zero it (s may be NULL). */
 void gp_nd_step_free(gp_nd_step *s);
 
-/* Advance p (in place) by `steps` steps of s. */
+/* Advance the density p (g->size doubles, caller's) in place by `steps` steps of s:
+ * time advances by steps h. */
 gp_status gp_nd_step_run(const gp_nd_step *s, double *p, long steps, int threads,
                          gp_error *err);
 
