@@ -156,6 +156,23 @@ int main(void) {
     printf("velocity bias ratio T/12 : T/48 = %.2f (h^2: 16)\n", r);
     CHECK(r > 12.0 && r < 20.0);
 
+    /* a row with a drift left out of the order is refused, not dropped */
+    {
+        double C = 0.1, K = 1.0, f = 0.0, D = 0.0036;
+        gp_nd_linear md;
+        gp_nd_linear_dof(&md, 1, &C, &K, &f, &D, NULL);
+        md.n_order = 1; /* the kick only */
+        gp_nd_grid g;
+        double lo[2] = {-1, -1}, hi[2] = {1, 1};
+        int n[2] = {16, 16};
+        gp_nd_grid_init(&g, 2, lo, hi, n, NULL);
+        gp_nd_step s;
+        gp_error err;
+        CHECK(gp_nd_step_plan(&s, &g, &md, 0.1, &err) == GP_ERR_INVALID);
+        md.n_order = 2;
+        md.B[0] = 0.1; /* noise on x, outside the OU block */
+        CHECK(gp_nd_step_plan(&s, &g, &md, 0.1, &err) == GP_ERR_INVALID);
+    }
     double l1a, l1b, l1c, *p1, *p2;
     ou_oscillator(1, 0.25, 36, 0, &l1a, NULL);
     ou_oscillator(1, 0.125, 48, 1, &l1b, &p1);

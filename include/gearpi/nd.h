@@ -126,7 +126,8 @@ typedef struct gp_nd_step {
 } gp_nd_step;
 
 /* Plan s (GP_ERR_INVALID for a noisy coordinate outside the OU block, a row listed
- * twice, d or h out of range; GP_ERR_NUMERIC if the OU block's map has a zero pivot). */
+ * twice or a row with a drift outside the block left out of the order, d or h out of
+ * range; GP_ERR_NUMERIC if the OU block's map has a zero pivot). On error s is zeroed. */
 gp_status gp_nd_step_plan(gp_nd_step *s, const gp_nd_grid *g, const gp_nd_linear *m, double h,
                           gp_error *err);
 /* Release what s owns and zero it (s may be NULL). */

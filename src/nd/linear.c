@@ -246,6 +246,7 @@ gp_status gp_nd_step_plan(gp_nd_step *s, const gp_nd_grid *g, const gp_nd_linear
         m->n_order > m->d)
         return gp_error_set(err, GP_ERR_INVALID,
                             "nd step: needs a grid and a model of the same dimension and h > 0");
+    memset(s, 0, sizeof *s);
     int d = m->d;
     for (int i = 0; i < d; i++)
         for (int j = 0; j < d; j++)
@@ -260,6 +261,14 @@ gp_status gp_nd_step_plan(gp_nd_step *s, const gp_nd_grid *g, const gp_nd_linear
         if (i < 0 || i >= d || seen[i]++)
             return gp_error_set(err, GP_ERR_INVALID, "nd step: order lists row %d twice or "
                                                      "outside 0..d-1", i);
+    }
+    for (int i = 0; i < d; i++) {
+        struct gp_nd_pass probe;
+        if (!seen[i] && row_pass(m, i, h, &probe))
+            return gp_error_set(err, GP_ERR_INVALID,
+                                "nd step: row %d has a drift outside the OU block but is not "
+                                "in the order",
+                                i);
     }
     memset(s, 0, sizeof *s);
     /* join, head and tail: the g rows of the leading group each; the body: the other
