@@ -80,6 +80,17 @@ foreach(src ${GP_TEST_SOURCES})
   # slow a loaded machine's test run several-fold
   set_tests_properties(${name} PROPERTIES TIMEOUT 600 ENVIRONMENT "OMP_WAIT_POLICY=passive")
 endforeach()
+# A scheme is one file and one line of the registry's list: tests/toy adds a toy scheme
+# by its own file and a list that is the standard one plus one line, compiled into the
+# registry (src/pi/schemes.c, whose object then takes the place of the library's).
+add_executable(test_toy_scheme tests/toy/test_toy_scheme.c tests/toy/toy_scheme.c
+  src/pi/schemes.c tests/testutil.c)
+target_include_directories(test_toy_scheme PRIVATE src tests ${RANDOM123_INCLUDE_DIR})
+target_link_libraries(test_toy_scheme PRIVATE gearpi_lib)
+target_compile_definitions(test_toy_scheme PRIVATE GP_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+  GP_SCHEME_LIST="toy/scheme_list.h")
+add_test(NAME test_toy_scheme COMMAND test_toy_scheme)
+set_tests_properties(test_toy_scheme PROPERTIES TIMEOUT 600 ENVIRONMENT "OMP_WAIT_POLICY=passive")
 file(GLOB GP_CLI_TESTS CONFIGURE_DEPENDS tests/cli_*.sh)
 foreach(script ${GP_CLI_TESTS})
   get_filename_component(name ${script} NAME_WE)

@@ -72,6 +72,9 @@ typedef struct gp_pi_scheme_info {
     const char *summary;   /* one line for --help and messages */
     unsigned models;       /* the model types it serves: bit (1u << gp_model_type) */
     int normalize_default; /* pi.normalize when the case does not set it */
+    int first_impact;      /* 1: absorbs a path at its first impact on a wall of the rattle
+                              model inside its steps (gp_absorb_wall); 0: refuses that region
+                              (every scheme serves the levels that gp_pi_absorb empties) */
 } gp_pi_scheme_info;
 
 /* The number of registered schemes; entry 0 is the default scheme. */

@@ -25,6 +25,28 @@
 
 #define CMD "pi"
 
+/* The registered schemes, name and summary wrapped after column 80 (pi.h's registry). */
+static void print_schemes(FILE *out) {
+    enum { INDENT = 15, WIDTH = 84 };
+    for (int i = 0; i < gp_pi_scheme_count(); i++) {
+        const gp_pi_scheme_info *s = gp_pi_scheme_at(i);
+        int col = fprintf(out, "  %-*s", INDENT - 3, s->name);
+        col += fprintf(out, " ");
+        for (const char *w = s->summary; *w;) {
+            size_t len = strcspn(w, " ");
+            if (col > INDENT && col + (int)len > WIDTH) {
+                col = fprintf(out, "\n%*s", INDENT, "") - 1;
+            } else if (col > INDENT) {
+                col += fprintf(out, " ");
+            }
+            col += fprintf(out, "%.*s", (int)len, w);
+            w += len;
+            w += strspn(w, " ");
+        }
+        fprintf(out, "\n");
+    }
+}
+
 static void usage(FILE *out) {
     fprintf(out,
             "usage: gearpi pi CASE -o RESULT.h5 [--set SECTION.KEY=VALUE]... [--threads N]\n"
@@ -36,15 +58,11 @@ static void usage(FILE *out) {
             "[grid] box, from [time] start to end in steps of dt, and writes the density at\n"
             "each [time] output to RESULT.h5 (written atomically: a temporary, then renamed).\n"
             "\n"
-            "schemes ([pi] scheme):\n"
-            "  spline       every model (the default): backward path integration with B-spline\n"
-            "               interpolation on the cell-corner nodes (SPEC 3.4)\n"
-            "  closed-form  piecewise model: Gaussian q, mean from the event-located flow,\n"
-            "               closed-form covariance by contact regime (SPEC 3.2)\n"
-            "  closure      smooth model: Gaussian q from Gaussian-closure moments (SPEC 3.1)\n"
-            "  degenerate   rattle model: delta in x, Gaussian in v (SPEC 3.3)\n"
-            "The source schemes (closed-form, closure, degenerate) keep the density on [grid]\n"
-            "points x points Gauss-Legendre points per cell.\n"
+            "schemes ([pi] scheme):\n");
+    print_schemes(out);
+    fprintf(out,
+            "The source schemes (MODELS.md 3.1-3.3) keep the density on [grid] points x points\n"
+            "Gauss-Legendre points per cell.\n"
             "For a periodic model T/dt must be a whole number: one operator is built per\n"
             "phase of the period and reused every period.\n"
             "\n"

@@ -475,13 +475,26 @@ static gp_status deg_item(const gp_source_step *s, const void *state, long item,
                          err);
 }
 
+/* Resources (gp_pi_estimate): row i meets the 2 r sigma_v / hv + 1 source lines within
+ * r sigma_v of it, with k x k Lagrange entries on each (the k points of the target's and of
+ * the root's cell). */
+static double deg_row_entries(const gp_pi_problem *pb, const gp_pi_opts *o, double hx,
+                              double hv) {
+    (void)hx;
+    int k = pb->points;
+    double r = o->truncation, sv = sqrt(pb->D * o->dt);
+    return (double)k * k * (2.0 * r * sv / hv + 1.0);
+}
+
 const gp_source_scheme gp_source_scheme_degenerate = {
     .info = {.name = "degenerate",
              .summary = "rattle model: delta in x, Gaussian in v (MODELS.md 3.3)",
              .models = 1u << GP_MODEL_RATTLE,
-             .normalize_default = 1},
+             .normalize_default = 1,
+             .first_impact = 1},
     .prepare = deg_prepare,
     .n_items = deg_items,
     .item = deg_item,
     .release = free_state,
+    .row_entries = deg_row_entries,
 };

@@ -16,8 +16,6 @@
 #include "gearpi/grid.h"
 #include "gearpi/pi.h"
 #include "pi/method.h"
-#include "pi/spline.h"
-#include "pi/spline_hermite.h"
 
 struct gp_pi {
     const gp_pi_method *method;
@@ -50,7 +48,7 @@ struct gp_pi {
 
 void gp_pi_opts_default(gp_pi_opts *o) {
     memset(o, 0, sizeof *o);
-    strcpy(o->scheme, "closed-form");
+    strcpy(o->scheme, gp_pi_scheme_library_default);
     o->truncation = GP_PI_TRUNCATION_DEFAULT;
     o->normalize = -1;
     gp_flow_opts_default(&o->flow);
@@ -510,20 +508,20 @@ gp_status gp_pi_display(const gp_pi *pi, const gp_display *d, double *joint, gp_
 }
 
 /* ---- resources ---------------------------------------------------------------------
- * Entries of one step operator, from the problem alone. Gaussian source schemes: column j
- * holds the grid points within the Mahalanobis radius r of q(. | X_j); q is taken as the
- * transition of free flight over dt (variances D dt^3/3 and D dt, correlation sqrt(3)/2),
- * whose ellipse has area pi r^2 sigma_x sigma_v / 2; with point spacings hx, hv the
- * expected count of grid points inside it (over its position relative to the grid) is that
- * area over hx hv. Degenerate scheme: row i meets the 2 r sigma_v / hv + 1 source lines
- * within r sigma_v of it, with k x k Lagrange entries on each (the k points of the target's
- * and of the root's cell). Spline scheme: row i sums the (kx + 1)(kv + 1) B-spline patches
- * of its Gauss–Hermite start points, which lie along a curve spanning Lv = 2 z_max sigma_v
- * / hv cells in v (z_max the largest node) and Lx = Lv hv dt / (2 hx) in x (half a step's
- * drift); the union of patches along a curve covers about (kx + 1)(kv + 1) + (kx + 1) Lv +
- * (kv + 1) Lx coefficients, at most n_h whole patches. Measured against the operators the
- * schemes build (tests/test_faults.c) the estimates lie within a factor of 2, above the
- * true count where the flow carries part of the box outside it. */
+ * The method estimates the native points and the entries per row of one step operator
+ * (gp_pi_method.estimate: the source schemes in method_source.c and their own files, the
+ * spline in spline_method.c); measured against the operators the schemes build
+ * (tests/test_faults.c) the estimates lie within a factor of 2, above the true count where
+ * the flow carries part of the box outside it. The rest (memory of the operators kept, of
+ * the frames and of the engine, and the work) follows from them here. */
+
+gp_status gp_pi_box_error(const gp_pi_problem *pb, gp_error *err) {
+    return gp_error_set(err, GP_ERR_INVALID,
+                        "path integration: box [%g, %g] x [%g, %g] with %d x %d cells and %d "
+                        "points per cell",
+                        pb->x_lo, pb->x_hi, pb->v_lo, pb->v_hi, pb->cells_x, pb->cells_v,
+                        pb->points);
+}
 
 /* Index of time t on the step grid t0 + m dt, or -1 if it is not on it (to 1e-6 dt);
  * the rule of the driver (run.c). */
@@ -532,37 +530,6 @@ static long grid_step(double t, double t0, double dt) {
     if (!(m >= 0.0) || !(m < 9e18) || fabs(t0 + m * dt - t) > 1e-6 * dt)
         return -1;
     return (long)m;
-}
-
-static double spline_row_entries(const gp_pi_problem *pb, const gp_pi_opts *o) {
-    int kx = pb->model.type == GP_MODEL_RATTLE ? 3 : 5, kv = 5; /* gp_spline_degrees */
-    if (o->spline_degree_x > 0)
-        kx = o->spline_degree_x;
-    if (o->spline_degree_v > 0)
-        kv = o->spline_degree_v;
-    double hx = (pb->x_hi - pb->x_lo) / pb->cells_x, hv = (pb->v_hi - pb->v_lo) / pb->cells_v;
-    double sv = sqrt(pb->D * o->dt);
-    int nh = o->spline_hermite > 0 ? o->spline_hermite
-                                   : gp_spline_hermite_nodes(&pb->model, pb->D, o->dt, hv);
-    if (nh > GP_HERMITE_MAX)
-        nh = GP_HERMITE_MAX;
-    double z[GP_HERMITE_MAX], g[GP_HERMITE_MAX];
-    double zmax = gp_hermite_rule(nh, z, g, NULL) == GP_OK ? z[nh - 1] : sqrt(4.0 * nh + 2.0);
-    double span_v = 2.0 * zmax * sv / hv, span_x = 0.5 * o->dt * span_v * hv / hx; /* cells */
-    double row = (kx + 1.0) * (kv + 1.0) + (kx + 1.0) * span_v + (kv + 1.0) * span_x;
-    double whole = (double)nh * (kx + 1) * (kv + 1);
-    return row < whole ? row : whole;
-}
-
-static double source_row_entries(const gp_pi_problem *pb, const gp_pi_opts *o) {
-    int k = pb->points;
-    double hx = (pb->x_hi - pb->x_lo) / ((double)pb->cells_x * k);
-    double hv = (pb->v_hi - pb->v_lo) / ((double)pb->cells_v * k);
-    double r = o->truncation, sv = sqrt(pb->D * o->dt), sx = sv * o->dt / sqrt(3.0);
-    if (!strcmp(o->scheme, "degenerate"))
-        return (double)k * k * (2.0 * r * sv / hv + 1.0);
-    const double pi_ = 3.14159265358979323846;
-    return 0.5 * pi_ * r * r * sx * sv / (hx * hv);
 }
 
 gp_status gp_pi_estimate(const gp_pi_problem *pb, const gp_pi_opts *o, const gp_pi_outputs *out,
@@ -585,15 +552,13 @@ gp_status gp_pi_estimate(const gp_pi_problem *pb, const gp_pi_opts *o, const gp_
     if (!m)
         return gp_error_set(err, GP_ERR_INVALID, "path integration: unknown scheme '%s' (known: %s)",
                             o->scheme, gp_pi_scheme_names(known, sizeof known, " "));
-    int spline = m != &gp_pi_method_source;
     if (!(pb->x_lo < pb->x_hi) || !(pb->v_lo < pb->v_hi) || !isfinite(pb->x_hi - pb->x_lo) ||
-        !isfinite(pb->v_hi - pb->v_lo) || pb->cells_x < 1 || pb->cells_v < 1 ||
-        (!spline && (pb->points < 1 || pb->points > GP_GL_MAX)))
-        return gp_error_set(err, GP_ERR_INVALID,
-                            "path integration: box [%g, %g] x [%g, %g] with %d x %d cells and %d "
-                            "points per cell",
-                            pb->x_lo, pb->x_hi, pb->v_lo, pb->v_hi, pb->cells_x, pb->cells_v,
-                            pb->points);
+        !isfinite(pb->v_hi - pb->v_lo) || pb->cells_x < 1 || pb->cells_v < 1)
+        return gp_pi_box_error(pb, err);
+    gp_pi_size size;
+    st = m->estimate(pb, o, &size, err);
+    if (st != GP_OK)
+        return st;
     if (!(pb->var_x > 0.0) || !(pb->var_v > 0.0) || !isfinite(pb->mean_x) || !isfinite(pb->mean_v))
         return gp_error_set(err, GP_ERR_INVALID,
                             "path integration: initial density mean (%g, %g), variances (%g, %g) "
@@ -628,19 +593,17 @@ gp_status gp_pi_estimate(const gp_pi_problem *pb, const gp_pi_opts *o, const gp_
         return gp_error_set(err, GP_ERR_INVALID, "path integration: display grid %d x %d",
                             out->display_nx, out->display_nv);
 
-    double n = spline ? (pb->cells_x + 1.0) * (pb->cells_v + 1.0)
-                      : (double)pb->cells_x * pb->points * pb->cells_v * pb->points;
-    double row = spline ? spline_row_entries(pb, o) : source_row_entries(pb, o);
+    double n = size.points, row = size.row_entries;
     int kept = phases > 0 ? phases : 1;
     res->points = n < 9e18 ? (long)n : -1;
     res->phases = kept;
     res->steps = n_steps;
     res->nnz_phase = row * n;
     res->nnz = res->nnz_phase * kept;
-    /* CSR: 8-byte value + 4-byte index per entry, 8-byte row offsets (spline: and tail
-     * offsets), n doubles of loss and column totals per phase (source schemes); building
-     * one phase holds its entries once more with their target index (16 bytes). */
-    double per_phase_fixed = (spline ? 16.0 : 24.0) * n;
+    /* CSR: 8-byte value + 4-byte index per entry, the method's bytes per point (row
+     * offsets, ...); building one phase holds its entries once more with their target
+     * index (16 bytes). */
+    double per_phase_fixed = size.phase_bytes_per_point * n;
     res->operator_bytes = kept * (12.0 * res->nnz_phase + per_phase_fixed) + 16.0 * res->nnz_phase;
     double frame = 8.0 * ((double)out->display_nx * out->display_nv + out->display_nx +
                           out->display_nv + n);

@@ -1,10 +1,12 @@
 /* A path-integration method as the engine (engine.c) sees it: a discretisation of the
- * density on native points with quadrature weights, step operators planned per phase,
- * and an interpolant. The source schemes (SPEC 3.1–3.3) share one method over the
- * Gauss–Legendre grid (method_source.c); a method with its own discretisation, such as
- * the interpolation scheme of SPEC 3.4 ("spline": uniform nodes, B-splines, backward
- * integration), is one more file defining a gp_pi_method and one line in schemes.c.
- * Private to the path-integration engine. */
+ * density on native points with quadrature weights, step operators planned per phase, an
+ * interpolant, and what the rest of the tree asks of it (the resources of a run, the advice
+ * of the mass warnings; the scheme's name, models and absorbing regions are in its
+ * gp_pi_scheme_info). The source schemes (MODELS.md 3.1–3.3) share one method over the
+ * Gauss–Legendre grid (method_source.c); a method with its own discretisation, such as the
+ * interpolation scheme of MODELS.md 3.4 (uniform nodes, B-splines, backward integration),
+ * is one more file defining a gp_pi_method and one line GP_SCHEME_METHOD(name) in
+ * scheme_list.h (tests/toy shows one). Private to the path-integration engine. */
 #ifndef GEARPI_PI_METHOD_H
 #define GEARPI_PI_METHOD_H
 
@@ -32,6 +34,15 @@ typedef struct gp_pi_phase_info {
                                absorbed probability; NULL: none */
 } gp_pi_phase_info;
 
+/* A method's share of the resources of a run (gp_pi_estimate, pi.h), from the problem
+ * alone: the native points, the estimated entries per row of one step operator, and the
+ * bytes per point a planned phase keeps besides its entries. */
+typedef struct gp_pi_size {
+    double points;
+    double row_entries;
+    double phase_bytes_per_point;
+} gp_pi_size;
+
 typedef struct gp_pi_method {
     gp_pi_scheme_info info; /* the scheme's name as in gp_pi_opts.scheme ("source": the
                                source-scheme table's), summary, models, normalize default */
@@ -39,6 +50,11 @@ typedef struct gp_pi_method {
     gp_status (*create)(const gp_pi_problem *pb, const gp_pi_opts *o, int normalize,
                         void **state, gp_pi_points *pts, gp_error *err);
     void (*destroy)(void *state);
+    /* The size of the discretisation of pb before anything is allocated (the box and the
+     * step are checked by the engine); GP_ERR_INVALID, naming the box, for a grid the
+     * method cannot build. */
+    gp_status (*estimate)(const gp_pi_problem *pb, const gp_pi_opts *o, gp_pi_size *size,
+                          gp_error *err);
     /* Plan the step t0 -> t0 + dt: *phase freed with free_phase; info->loss allocated
      * by the method (malloc) and freed by the engine. */
     gp_status (*plan)(void *state, double t0, double dt, void **phase, gp_pi_phase_info *info,
@@ -72,12 +88,17 @@ typedef struct gp_pi_method {
      * interpolant (needed where native points sit on the region boundaries x = +-1). */
     gp_status (*moments)(const void *state, const double *p, double *mass, double mean[2],
                          double cov[3], double region[3], gp_error *err);
+    /* The advice of the driver's "mass above 1" warning (run.c): what to change. */
+    const char *mass_above_advice;
+    /* Optional (NULL: none): a note appended to the driver's mass warnings, where the
+     * method itself changes the mass of pb (buf gets "" when it does not), size bytes. */
+    void (*mass_note)(const gp_pi_problem *pb, const gp_pi_opts *o, char *buf, size_t size);
 } gp_pi_method;
 
-/* Methods of this tree (schemes.c lists them; each is defined in its own file). The
- * source method serves every scheme of the source-scheme table (source_scheme.h). */
-extern const gp_pi_method gp_pi_method_source; /* method_source.c */
-extern const gp_pi_method gp_pi_method_spline; /* spline_method.c (SPEC 3.4) */
+/* The source method (method_source.c) serves every scheme of the source-scheme table
+ * (source_scheme.h). The other methods are declared by the registry's list
+ * (scheme_list.h), each defined in its own file. */
+extern const gp_pi_method gp_pi_method_source;
 
 /* Engine internals for the periodic steady state (steady.c, engine.c): the phases M of
  * the period (0: per-step operators), and p_out = W_k p_in for phase k in [0, M) (planned
@@ -89,5 +110,12 @@ gp_status gp_pi_apply_phase(gp_pi *pi, int k, const double *p_in, double *p_out,
 
 /* Method by scheme name (a source scheme's name gives the source method); NULL if unknown. */
 const gp_pi_method *gp_pi_method_find(const char *name);
+
+/* GP_ERR_INVALID naming pb's box, cells and points per cell (for a method's estimate). */
+gp_status gp_pi_box_error(const gp_pi_problem *pb, gp_error *err);
+
+/* The scheme of gp_pi_opts_default (the library's default; the case file's is entry 0 of
+ * the registry). */
+extern const char gp_pi_scheme_library_default[];
 
 #endif

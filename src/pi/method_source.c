@@ -189,6 +189,37 @@ static double src_interpolate(const void *state, const double *p, double x, doub
     return gp_grid_interpolate(&s->grid, p, x, v);
 }
 
+/* Resources: n = cells x points per axis. A Gaussian scheme's column j holds the grid points
+ * within the Mahalanobis radius r of q(. | X_j); q is taken as the transition of free
+ * flight over dt (variances D dt^3/3 and D dt, correlation sqrt(3)/2), whose ellipse has
+ * area pi r^2 sigma_x sigma_v / 2; with point spacings hx, hv the expected count of grid
+ * points inside it (over its position relative to the grid) is that area over hx hv. A
+ * scheme with another transition gives its own count (gp_source_scheme.row_entries). */
+static double gaussian_row_entries(const gp_pi_problem *pb, const gp_pi_opts *o, double hx,
+                                   double hv) {
+    double r = o->truncation, sv = sqrt(pb->D * o->dt), sx = sv * o->dt / sqrt(3.0);
+    const double pi_ = 3.14159265358979323846;
+    return 0.5 * pi_ * r * r * sx * sv / (hx * hv);
+}
+
+static gp_status src_estimate(const gp_pi_problem *pb, const gp_pi_opts *o, gp_pi_size *size,
+                              gp_error *err) {
+    const gp_source_scheme *sc = gp_source_scheme_find(o->scheme);
+    if (!sc)
+        return gp_error_set(err, GP_ERR_INVALID, "path integration: unknown scheme '%s'", o->scheme);
+    int k = pb->points;
+    if (k < 1 || k > GP_GL_MAX)
+        return gp_pi_box_error(pb, err);
+    double hx = (pb->x_hi - pb->x_lo) / ((double)pb->cells_x * k);
+    double hv = (pb->v_hi - pb->v_lo) / ((double)pb->cells_v * k);
+    size->points = (double)pb->cells_x * pb->points * pb->cells_v * pb->points;
+    size->row_entries = sc->row_entries ? sc->row_entries(pb, o, hx, hv)
+                                        : gaussian_row_entries(pb, o, hx, hv);
+    /* 8-byte row offsets, n doubles of loss and of column totals per phase */
+    size->phase_bytes_per_point = 24.0;
+    return GP_OK;
+}
+
 const gp_pi_method gp_pi_method_source = {
     .info = {.name = "source",
              .summary = "the source schemes on the Gauss-Legendre grid",
@@ -197,8 +228,11 @@ const gp_pi_method gp_pi_method_source = {
              .normalize_default = 1},
     .create = src_create,
     .destroy = src_destroy,
+    .estimate = src_estimate,
     .plan = src_plan,
     .free_phase = src_free_phase,
     .apply = src_apply,
     .interpolate = src_interpolate,
+    .mass_above_advice = "q is narrower than the grid resolves; refine the grid, normalise q "
+                         "or use the spline scheme",
 };

@@ -52,6 +52,7 @@
 
 #include "gearpi/pi.h"
 #include "gearpi/reliability.h"
+#include "pi/method.h"
 #include "pi/reliability_pi.h"
 
 static gp_status fill_frame(const gp_pi_problem *pb, const gp_pi *pi, const gp_display *d,
@@ -255,16 +256,11 @@ static gp_status mass_warnings(const gp_pi_problem *pb, const gp_pi_opts *o,
     }
     gp_status st = GP_OK;
     double T = r->period;
-    const int spline = strcmp(o->scheme, "spline") == 0;
-    /* the spline's walls at low restitution change the mass (docs/SPLINE.md) */
+    /* the method's own note, where it changes the mass itself (method.h) */
+    const gp_pi_method *method = gp_pi_method_find(o->scheme);
     char walls[320] = "";
-    if (spline && pb->model.type == GP_MODEL_RATTLE && pb->model.restitution < 1.0)
-        snprintf(walls, sizeof walls,
-                 "; at restitution s = %g < 1 the spline scheme's walls also change the mass "
-                 "(docs/SPLINE.md, \"Low restitution\")%s: pi.scheme = degenerate conserves it",
-                 pb->model.restitution,
-                 o->spline_wall_rest_point ? ", and pi.spline.wall_rest = point is unstable there"
-                                           : "");
+    if (method && method->mass_note)
+        method->mass_note(pb, o, walls, sizeof walls);
     if (first >= 0 && thr < 1.0)
         st = warn(r, err,
                   "mass lost: the mass in box fell by %.3g (from %.9f to %.9f) by t = %.6g "
@@ -285,9 +281,8 @@ static gp_status mass_warnings(const gp_pi_problem *pb, const gp_pi_opts *o,
                   "mass above 1: the mass in box rose to %.6g at t = %.6g (%.6gT); probability "
                   "cannot exceed 1: %s%s",
                   top, t[high], t[high] / T,
-                  spline ? "the grid does not resolve the density; refine the grid"
-                         : "q is narrower than the grid resolves; refine the grid, normalise q "
-                           "or use the spline scheme",
+                  method && method->mass_above_advice ? method->mass_above_advice
+                                                      : "refine the grid",
                   walls);
     free(kept);
     return st;
@@ -349,6 +344,28 @@ static gp_status resume_reliability(const gp_pi_problem *pb, gp_pi *pi,
 
 /* ---- the run ----------------------------------------------------------------------- */
 
+/* The schemes that absorb at the first impact on a wall (gp_pi_scheme_info.first_impact),
+ * in registry order, as "a, b and c", into buf (size bytes); returns buf. */
+static const char *first_impact_schemes(char *buf, size_t size) {
+    int count = 0, total = 0;
+    for (int i = 0; i < gp_pi_scheme_count(); i++)
+        total += gp_pi_scheme_at(i)->first_impact != 0;
+    size_t used = 0;
+    buf[0] = '\0';
+    for (int i = 0; i < gp_pi_scheme_count() && used < size; i++) {
+        const gp_pi_scheme_info *s = gp_pi_scheme_at(i);
+        if (!s->first_impact)
+            continue;
+        const char *sep = count == 0 ? "" : (count == total - 1 ? " and " : ", ");
+        int n = snprintf(buf + used, size - used, "%s%s", sep, s->name);
+        if (n < 0)
+            break;
+        used += (size_t)n;
+        count++;
+    }
+    return buf;
+}
+
 gp_status gp_pi_run(const gp_pi_problem *pb, const gp_pi_opts *o, const gp_pi_outputs *out,
                     gp_result *r, gp_pi_stats *stats, gp_error *err) {
     return gp_pi_run_checkpointed(pb, o, out, NULL, r, stats, err);
@@ -379,12 +396,16 @@ gp_status gp_pi_run_prepared(const gp_pi_problem *pb, const gp_pi_opts *o,
         return gp_error_prefix(err, "path integration");
     /* rattle: absorbed at the first impact on a wall, inside the steps of its schemes */
     const int wall = gp_absorb_wall(&o->absorb, &pb->model);
-    if (wall && strcmp(o->scheme, "spline") != 0 && strcmp(o->scheme, "degenerate") != 0)
+    const gp_pi_scheme_info *scheme = gp_pi_scheme_find(o->scheme);
+    if (wall && scheme && !scheme->first_impact) {
+        char which[256];
         return gp_error_set(err, GP_ERR_INVALID,
                             "path integration: the first impact on a wall (absorbing x %s) "
                             "is computed inside the steps of the rattle model's schemes, "
-                            "spline and degenerate, not by '%s'",
-                            wall < 0 ? "< -1" : "> 1", o->scheme);
+                            "%s, not by '%s'",
+                            wall < 0 ? "< -1" : "> 1", first_impact_schemes(which, sizeof which),
+                            o->scheme);
+    }
     if (o->absorb.active && o->renormalize)
         return gp_error_set(err, GP_ERR_INVALID,
                             "path integration: an absorbing region with renormalisation: the "

@@ -1,13 +1,29 @@
-/* The registry of path-integration schemes: one line per scheme. The source schemes on the
+/* The registry of path-integration schemes: the list of scheme_list.h (GP_SCHEME_LIST names
+ * another list, for a build with more schemes: tests/toy). The source schemes on the
  * Gauss–Legendre grid (MODELS.md 3.1–3.3, source_scheme.h) share the source method; the
- * methods with their own discretisation (method.h) are their own scheme. The first line is
- * the default scheme. Adding a scheme is adding its file and one line here. */
+ * methods with their own discretisation (method.h) are their own scheme. The first entry
+ * is the case file's default scheme. Adding a scheme is adding its file and one line to
+ * the list; what the rest of the tree asks about a scheme is in its table
+ * (gp_pi_scheme_info, gp_pi_method, gp_source_scheme). */
 #include <stddef.h>
 #include <stdio.h>
 #include <strings.h>
 
 #include "pi/method.h"
 #include "pi/source_scheme.h"
+
+#ifndef GP_SCHEME_LIST
+#define GP_SCHEME_LIST "pi/scheme_list.h"
+#endif
+
+/* The library's default scheme (gp_pi_opts_default), kept from before the registry. */
+const char gp_pi_scheme_library_default[] = "closed-form";
+
+#define GP_SCHEME_METHOD(m) extern const gp_pi_method m;
+#define GP_SCHEME_SOURCE(s) extern const gp_source_scheme s;
+#include GP_SCHEME_LIST
+#undef GP_SCHEME_METHOD
+#undef GP_SCHEME_SOURCE
 
 typedef struct scheme_entry {
     const gp_pi_scheme_info *info;
@@ -16,10 +32,11 @@ typedef struct scheme_entry {
 } scheme_entry;
 
 static const scheme_entry registry[] = {
-    {&gp_pi_method_spline.info, &gp_pi_method_spline, NULL},
-    {&gp_source_scheme_closed_form.info, &gp_pi_method_source, &gp_source_scheme_closed_form},
-    {&gp_source_scheme_closure.info, &gp_pi_method_source, &gp_source_scheme_closure},
-    {&gp_source_scheme_degenerate.info, &gp_pi_method_source, &gp_source_scheme_degenerate},
+#define GP_SCHEME_METHOD(m) {&m.info, &m, NULL},
+#define GP_SCHEME_SOURCE(s) {&s.info, &gp_pi_method_source, &s},
+#include GP_SCHEME_LIST
+#undef GP_SCHEME_METHOD
+#undef GP_SCHEME_SOURCE
 };
 #define N_SCHEMES ((int)(sizeof registry / sizeof registry[0]))
 

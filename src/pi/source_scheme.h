@@ -2,7 +2,8 @@
  * lives on the Gauss–Legendre grid of grid.h and builds one step's sparse operator
  * (operator.h) item by item. The engine (src/pi/engine.c) plans one operator per phase
  * of the period with it, normalises and applies it. A scheme is one const table of
- * functions in its own file; the engine finds it by name in src/pi/schemes.c.
+ * functions in its own file and one line GP_SCHEME_SOURCE(name) in scheme_list.h; the
+ * engine finds it by name in the registry (schemes.c).
  * Private to the path-integration engine. */
 #ifndef GEARPI_PI_SOURCE_SCHEME_H
 #define GEARPI_PI_SOURCE_SCHEME_H
@@ -36,7 +37,7 @@ typedef struct gp_source_step {
 } gp_source_step;
 
 typedef struct gp_source_scheme {
-    gp_pi_scheme_info info;     /* name ("closed-form", "closure", "degenerate"), summary,
+    gp_pi_scheme_info info;     /* name (as in gp_pi_opts.scheme), summary,
                                    supported model types, normalize default (pi.h) */
     /* Optional (may be NULL): per-step precomputation shared by all items, e.g. the
      * deterministic step map of every grid point. *state is passed to items and freed
@@ -48,6 +49,9 @@ typedef struct gp_source_scheme {
     gp_status (*item)(const gp_source_step *s, const void *state, long item, gp_op_sink *sink,
                       gp_error *err);
     void (*release)(void *state); /* may be NULL */
+    /* Optional (NULL: the Gaussian estimate, method_source.c): the expected entries of one
+     * row of the step operator for pb (gp_pi_estimate), hx, hv the point spacings. */
+    double (*row_entries)(const gp_pi_problem *pb, const gp_pi_opts *o, double hx, double hv);
 } gp_source_scheme;
 
 /* The schemes of this tree (defined in their own files). */

@@ -8,11 +8,13 @@
  * comparison per call. */
 #include <math.h>
 #include <omp.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "gearpi/reliability.h"
 #include "pi/method.h"
+#include "pi/spline_hermite.h"
 #include "pi/spline_impl.h"
 
 typedef struct interp_cache {
@@ -330,15 +332,60 @@ static gp_status m_moments(const void *state, const double *p, double *mass, dou
     return GP_OK;
 }
 
+/* Resources (gp_pi_estimate): n = the cell-corner nodes; row i sums the (kx + 1)(kv + 1)
+ * B-spline patches of its Gauss–Hermite start points, which lie along a curve spanning
+ * Lv = 2 z_max sigma_v / hv cells in v (z_max the largest node) and Lx = Lv hv dt / (2 hx)
+ * in x (half a step's drift); the union of patches along a curve covers about
+ * (kx + 1)(kv + 1) + (kx + 1) Lv + (kv + 1) Lx coefficients, at most n_h whole patches. */
+static gp_status m_estimate(const gp_pi_problem *pb, const gp_pi_opts *o, gp_pi_size *size,
+                            gp_error *err) {
+    (void)err;
+    int kx = pb->model.type == GP_MODEL_RATTLE ? 3 : 5, kv = 5; /* gp_spline_degrees */
+    if (o->spline_degree_x > 0)
+        kx = o->spline_degree_x;
+    if (o->spline_degree_v > 0)
+        kv = o->spline_degree_v;
+    double hx = (pb->x_hi - pb->x_lo) / pb->cells_x, hv = (pb->v_hi - pb->v_lo) / pb->cells_v;
+    double sv = sqrt(pb->D * o->dt);
+    int nh = o->spline_hermite > 0 ? o->spline_hermite
+                                   : gp_spline_hermite_nodes(&pb->model, pb->D, o->dt, hv);
+    if (nh > GP_HERMITE_MAX)
+        nh = GP_HERMITE_MAX;
+    double z[GP_HERMITE_MAX], g[GP_HERMITE_MAX];
+    double zmax = gp_hermite_rule(nh, z, g, NULL) == GP_OK ? z[nh - 1] : sqrt(4.0 * nh + 2.0);
+    double span_v = 2.0 * zmax * sv / hv, span_x = 0.5 * o->dt * span_v * hv / hx; /* cells */
+    double row = (kx + 1.0) * (kv + 1.0) + (kx + 1.0) * span_v + (kv + 1.0) * span_x;
+    double whole = (double)nh * (kx + 1) * (kv + 1);
+    size->points = (pb->cells_x + 1.0) * (pb->cells_v + 1.0);
+    size->row_entries = row < whole ? row : whole;
+    size->phase_bytes_per_point = 16.0; /* 8-byte row and tail offsets */
+    return GP_OK;
+}
+
+/* The mass warnings' note: the walls at low restitution change the mass (docs/SPLINE.md). */
+static void m_mass_note(const gp_pi_problem *pb, const gp_pi_opts *o, char *buf, size_t size) {
+    if (size)
+        buf[0] = '\0';
+    if (pb->model.type == GP_MODEL_RATTLE && pb->model.restitution < 1.0)
+        snprintf(buf, size,
+                 "; at restitution s = %g < 1 the spline scheme's walls also change the mass "
+                 "(docs/SPLINE.md, \"Low restitution\")%s: pi.scheme = degenerate conserves it",
+                 pb->model.restitution,
+                 o->spline_wall_rest_point ? ", and pi.spline.wall_rest = point is unstable there"
+                                           : "");
+}
+
 const gp_pi_method gp_pi_method_spline = {
     .info = {.name = "spline",
              .summary = "every model (the default): backward path integration with B-spline "
                         "interpolation on the cell-corner nodes (MODELS.md 3.4)",
              .models = (1u << GP_MODEL_SMOOTH) | (1u << GP_MODEL_PIECEWISE) |
                        (1u << GP_MODEL_RATTLE),
-             .normalize_default = 0},
+             .normalize_default = 0,
+             .first_impact = 1},
     .create = m_create,
     .destroy = m_destroy,
+    .estimate = m_estimate,
     .plan = m_plan,
     .free_phase = m_free_phase,
     .apply = m_apply,
@@ -347,4 +394,6 @@ const gp_pi_method gp_pi_method_spline = {
     .interpolate = m_interpolate,
     .display = m_display,
     .moments = m_moments,
+    .mass_above_advice = "the grid does not resolve the density; refine the grid",
+    .mass_note = m_mass_note,
 };
