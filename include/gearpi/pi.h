@@ -198,9 +198,6 @@ void gp_pi_moments(const gp_pi *pi, double *mass, double mean[2], double cov[3],
 /* Statistics so far. */
 void gp_pi_get_stats(const gp_pi *pi, gp_pi_stats *s);
 
-/* The scheme's name (as in opts) and whether it normalises q. */
-const char *gp_pi_scheme(const gp_pi *pi);
-
 /* The state of a gp_pi_run between two steps: enough to continue it bit for bit
  * (checkpoint.h keeps it in a file). */
 typedef struct gp_pi_snapshot {

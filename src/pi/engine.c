@@ -357,7 +357,6 @@ const double *gp_pi_points_v(const gp_pi *pi) { return pi->pts.v; }
 const double *gp_pi_points_w(const gp_pi *pi) { return pi->pts.w; }
 const double *gp_pi_density(const gp_pi *pi) { return pi->p; }
 double gp_pi_step_absorbed(const gp_pi *pi) { return pi->step_absorbed; }
-const char *gp_pi_scheme(const gp_pi *pi) { return pi->opts.scheme; }
 void gp_pi_get_stats(const gp_pi *pi, gp_pi_stats *s) { *s = pi->stats; }
 
 gp_status gp_pi_set_density(gp_pi *pi, const double *p, gp_error *err) {

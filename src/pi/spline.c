@@ -272,10 +272,6 @@ gp_status gp_spline_create(gp_spline **out, const gp_model *m, double D, const g
 }
 
 int gp_spline_n_nodes(const gp_spline *s) { return s->n; }
-void gp_spline_shape(const gp_spline *s, int *nx, int *nv) {
-    *nx = s->nx;
-    *nv = s->nv;
-}
 const double *gp_spline_nodes_x(const gp_spline *s) { return s->x; }
 const double *gp_spline_nodes_v(const gp_spline *s) { return s->v; }
 const double *gp_spline_nodes_w(const gp_spline *s) { return s->w; }

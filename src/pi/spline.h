@@ -94,7 +94,6 @@ void gp_spline_free(gp_spline *s); /* s may be NULL */
 /* The node grid: nx * nv nodes; coordinates and quadrature weights of node i = iv*nx + ix
  * (arrays of n owned by s; the weights integrate the spline of the node values exactly). */
 int gp_spline_n_nodes(const gp_spline *s);
-void gp_spline_shape(const gp_spline *s, int *nx, int *nv);
 const double *gp_spline_nodes_x(const gp_spline *s);
 const double *gp_spline_nodes_v(const gp_spline *s);
 const double *gp_spline_nodes_w(const gp_spline *s);

@@ -70,12 +70,6 @@ gp_status gp_plot_file_open(gp_plot_file *pf, const char *base, const char *ext,
     return GP_OK;
 }
 
-gp_status gp_plot_stream_check(FILE *f, const char *path, gp_error *err) {
-    if (ferror(f))
-        return gp_error_set(err, GP_ERR_IO, "plot: writing %s failed", path);
-    return GP_OK;
-}
-
 gp_status gp_plot_file_commit(gp_plot_file *pf, gp_error *err) {
     int bad = ferror(pf->f) != 0;
     if (fclose(pf->f) != 0)

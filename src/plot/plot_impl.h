@@ -62,7 +62,4 @@ const char *gp_plot_colour(int i);
 void gp_plot_script_names(const char *base, const gp_plot_opts *o, char *data, size_t nd,
                           char *figure, size_t nf);
 
-/* Finish a file's writing: GP_ERR_IO naming path if the stream has failed. */
-gp_status gp_plot_stream_check(FILE *f, const char *path, gp_error *err);
-
 #endif
