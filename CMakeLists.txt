@@ -30,7 +30,7 @@ pkg_check_modules(INIH REQUIRED IMPORTED_TARGET inih)
 pkg_check_modules(HDF5 REQUIRED IMPORTED_TARGET hdf5)
 find_package(OpenMP REQUIRED COMPONENTS C)
 find_path(RANDOM123_INCLUDE_DIR Random123/philox.h REQUIRED)
-# ARPACK (arpack-ng): the Arnoldi solver of the periodic steady state (src/pi/steady.c)
+# ARPACK (arpack-ng): the Arnoldi solver of the periodic steady state (src/pi/steady/steady.c)
 find_library(ARPACK_LIBRARY NAMES arpack REQUIRED)
 # MPI (OpenMPI) for `gearpi sweep` across processes: optional (GP_MPI=AUTO finds it if present)
 set(GP_MPI AUTO CACHE STRING "Build the MPI sweep driver: AUTO, ON or OFF")
@@ -45,7 +45,7 @@ endif()
 # The library: numerics (core, model, ode, pi, mc, det) and the I/O layer (io, plot)
 # that sits on top of them. The numerics never include an io header.
 file(GLOB GP_LIB_SOURCES CONFIGURE_DEPENDS
-  src/core/*.c src/model/*.c src/ode/*.c src/pi/*.c src/mc/*.c src/det/*.c
+  src/core/*.c src/model/*.c src/ode/*.c src/pi/*/*.c src/mc/*.c src/det/*.c
   src/io/*.c src/plot/*.c src/sweep/*.c)
 add_library(gearpi_lib STATIC ${GP_LIB_SOURCES})
 set_target_properties(gearpi_lib PROPERTIES OUTPUT_NAME gearpi)
@@ -82,9 +82,9 @@ foreach(src ${GP_TEST_SOURCES})
 endforeach()
 # A scheme is one file and one line of the registry's list: tests/toy adds a toy scheme
 # by its own file and a list that is the standard one plus one line, compiled into the
-# registry (src/pi/schemes.c, whose object then takes the place of the library's).
+# registry (src/pi/engine/schemes.c, whose object then takes the place of the library's).
 add_executable(test_toy_scheme tests/toy/test_toy_scheme.c tests/toy/toy_scheme.c
-  src/pi/schemes.c tests/testutil.c)
+  src/pi/engine/schemes.c tests/testutil.c)
 target_include_directories(test_toy_scheme PRIVATE src tests ${RANDOM123_INCLUDE_DIR})
 target_link_libraries(test_toy_scheme PRIVATE gearpi_lib)
 target_compile_definitions(test_toy_scheme PRIVATE GP_SOURCE_DIR="${CMAKE_SOURCE_DIR}"

@@ -2,7 +2,7 @@
  * bandwidth. C3a (SPEC 2.2) with the closed-form scheme (SPEC 3.2) on 50 x 36 cells of
  * 2 x 2 Gauss points (the source's resolution) and on 4x and 16x as many points: the
  * assembly time per phase (flows, Gaussian columns, rows, normalisation: what the engine's
- * planning does, src/pi/method_source.c), the time of one application p_out = W p_in
+ * planning does, src/pi/source/method_source.c), the time of one application p_out = W p_in
  * (gp_op_apply), the entries, the bytes one application must move at least (values and
  * column indices of every entry, the row offsets, p_in read once, p_out written once) and
  * the bandwidth that gives, beside a STREAM-like triad a[i] = b[i] + s c[i] (McCalpin's
@@ -17,8 +17,8 @@
 
 #include "gearpi/grid.h"
 #include "gearpi/pi.h"
-#include "pi/operator.h"
-#include "pi/source_scheme.h"
+#include "pi/engine/operator.h"
+#include "pi/source/source_scheme.h"
 #include "timing.h"
 
 #define REPS 7 /* repetitions per round; the best is reported (STREAM's convention) */

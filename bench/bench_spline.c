@@ -13,7 +13,7 @@
 #include <time.h>
 
 #include "gearpi/grid.h"
-#include "pi/spline.h"
+#include "pi/spline/spline.h"
 
 static double exact_unnormalised(double x, double v) {
     return exp(-2.0 * (0.5 * v * v - 0.5 * x * x + x * x * x * x / 16.0));

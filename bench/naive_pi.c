@@ -9,7 +9,7 @@
 #include <math.h>
 #include <string.h>
 
-#include "pi/transition.h"
+#include "pi/source/transition.h"
 
 static const double two_pi = 6.28318530717958647692;
 

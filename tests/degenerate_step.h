@@ -6,7 +6,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 
-#include "pi/source_scheme.h"
+#include "pi/source/source_scheme.h"
 #include "testutil.h"
 
 /* The operator of step (built on `threads` threads, 0: the default) applied to the values p0

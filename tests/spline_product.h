@@ -2,7 +2,7 @@
 #ifndef GEARPI_TEST_SPLINE_PRODUCT_H
 #define GEARPI_TEST_SPLINE_PRODUCT_H
 
-#include "pi/spline.h"
+#include "pi/spline/spline.h"
 
 /* out[i] = sum over row i of op of the entries times the coefficients c: the step's node
  * values without clipping (n rows; out is the caller's). */

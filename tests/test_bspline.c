@@ -1,4 +1,4 @@
-/* Tests of the interpolating B-splines (src/pi/bspline.c): the basis against the closed
+/* Tests of the interpolating B-splines (src/pi/spline/bspline.c): the basis against the closed
  * forms of the cubic B-spline, exact reproduction of polynomials of degree <= k (which
  * not-a-knot interpolation guarantees), the derivative weights against differences, the order of convergence h^(k+1) measured by
  * halving h, exact integrals of polynomials through the integrals and the node weights,
@@ -7,7 +7,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "pi/bspline.h"
+#include "pi/spline/bspline.h"
 #include "testutil.h"
 
 static double poly(int deg, double x) { /* a fixed polynomial of exact degree deg */

@@ -12,7 +12,7 @@
  * about log10(1/(alpha kappa dt^3)) digits, all of them at alpha dt = 1e-8) fails.
  * The covariance cov_xv is compared relative to sqrt(var_x var_v): it passes through zero
  * (g(dt) = 0) where a relative test of it alone would be meaningless. */
-#include "pi/transition.h"
+#include "pi/source/transition.h"
 #include "testutil.h"
 
 #include <math.h>

@@ -26,7 +26,7 @@
  *    The allowance is small beside 4 standard errors (1.8 % for a
  *    variance at 1e5 paths), so a closure that drops the variance terms of E[x^3]
  *    (an error of order 3 a3 m10 var_x dt^2 ~ 1e-3 in the mean, 7 standard errors) fails. */
-#include "pi/transition.h"
+#include "pi/source/transition.h"
 #include "testutil.h"
 
 #include "gearpi/model.h"

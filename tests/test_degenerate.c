@@ -33,8 +33,8 @@
  *    (b) Mass, mean and covariance after the step must match the moments of the pushed-
  *    forward density computed with no root finding at all: composite Gauss–Legendre nodes of
  *    p0 mapped by gp_model_flow, plus the noise variance D dt. */
-#include "pi/source_scheme.h"
-#include "pi/transition.h"
+#include "pi/source/source_scheme.h"
+#include "pi/source/transition.h"
 #include "reference_cases.h"
 #include "degenerate_step.h"
 #include "testutil.h"

@@ -1,5 +1,5 @@
 /* The normalised form of the degenerate transition (SPEC 3.3, issue 3 point 2;
- * src/pi/degenerate_normalized.c): each source point's q sums to 1 over the grid pattern,
+ * src/pi/source/degenerate_normalized.c): each source point's q sums to 1 over the grid pattern,
  * so one step changes the mass only by what leaves the box.
  *
  * 1. Free flight (f1 = 0: the step map is affine, mu1 = y1 + phi y2 + b1,
@@ -40,7 +40,7 @@
  *    mass to 1e-11 (as in 1). The literal form with the wall equals the sum over the
  *    free-flight roots alone, x1 - phi v - b1, to 1e-7 of its largest value (measured 2e-12),
  *    while the wall changed it by more than 10 % of that value. */
-#include "pi/source_scheme.h"
+#include "pi/source/source_scheme.h"
 #include "reference_cases.h"
 #include "degenerate_step.h"
 #include "testutil.h"

@@ -1,4 +1,4 @@
-/* The sparse step operator (src/pi/operator.h): assembly from items that contribute in any
+/* The sparse step operator (src/pi/engine/operator.h): assembly from items that contribute in any
  * order (source-oriented and target-oriented, with duplicate entries) against a dense
  * matrix built serially in this file; bit-identical operators and products for 1 and 2
  * threads; column masses and scaling; error reporting of the lowest failing item. */
@@ -6,7 +6,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "pi/operator.h"
+#include "pi/engine/operator.h"
 #include "testutil.h"
 
 #define N 1500 /* points: several chunks of items */

@@ -34,7 +34,7 @@
 
 #include "gearpi/grid.h"
 #include "gearpi/pi.h"
-#include "pi/spline_impl.h"
+#include "pi/spline/spline_impl.h"
 #include "reference_cases.h"
 #include "spline_product.h"
 #include "testutil.h"

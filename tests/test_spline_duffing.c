@@ -29,7 +29,7 @@
 #include <stdlib.h>
 
 #include "gearpi/grid.h"
-#include "pi/spline.h"
+#include "pi/spline/spline.h"
 #include "testutil.h"
 
 static double exact_unnormalised(double x, double v) {

@@ -1,10 +1,10 @@
-/* Tests of the Gauss–Hermite rule for the standard normal law (src/pi/spline_hermite.c):
+/* Tests of the Gauss–Hermite rule for the standard normal law (src/pi/spline/spline_hermite.c):
  * the closed forms for 1, 2 and 3 nodes, exactness for the moments E Z^(2m) = (2m-1)!!
  * up to degree 2n - 1 (and, at degree 2n, the known defect n! = E He_n(Z)^2), symmetry and positivity, and argument errors. */
 #include <math.h>
 #include <string.h>
 
-#include "pi/spline_hermite.h"
+#include "pi/spline/spline_hermite.h"
 #include "testutil.h"
 
 static void test_small(void) {

@@ -9,9 +9,9 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "pi/bspline.h"
-#include "pi/operator.h"
-#include "pi/spline_impl.h"
+#include "pi/spline/bspline.h"
+#include "pi/engine/operator.h"
+#include "pi/spline/spline_impl.h"
 #include "testutil.h"
 
 /* N_k(u) = 1/k! sum_j (-1)^j C(k+1, j) (u - j)_+^k, the cardinal B-spline on [0, k + 1]. */

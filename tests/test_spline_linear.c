@@ -21,7 +21,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 
-#include "pi/spline.h"
+#include "pi/spline/spline.h"
 #include "testutil.h"
 
 #define TWO_PI 6.28318530717958647692

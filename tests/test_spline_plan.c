@@ -17,8 +17,8 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "pi/method.h"
-#include "pi/spline.h"
+#include "pi/engine/method.h"
+#include "pi/spline/spline.h"
 #include "reference_cases.h"
 #include "testutil.h"
 

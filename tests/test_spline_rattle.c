@@ -25,7 +25,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 
-#include "pi/spline.h"
+#include "pi/spline/spline.h"
 #include "testutil.h"
 
 static const double alpha = 0.5, D = 0.5, f0 = 0.5;

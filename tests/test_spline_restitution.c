@@ -25,7 +25,7 @@
 #include <stdlib.h>
 
 #include "gearpi/mc.h"
-#include "pi/spline.h"
+#include "pi/spline/spline.h"
 #include "reference_cases.h"
 #include "testutil.h"
 

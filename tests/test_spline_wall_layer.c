@@ -26,7 +26,7 @@
 #include <stdlib.h>
 
 #include "gearpi/grid.h"
-#include "pi/spline_impl.h"
+#include "pi/spline/spline_impl.h"
 #include "reference_cases.h"
 #include "spline_product.h"
 #include "testutil.h"

@@ -66,7 +66,7 @@ typedef struct gp_pi_opts {
 #define GP_PI_MASS_WARNING_DEFAULT 1e-3
 
 /* A registered path-integration scheme as the case reader, the CLI and messages see it
- * (the registry: src/pi/schemes.c). Static data owned by the library. */
+ * (the registry: src/pi/engine/schemes.c). Static data owned by the library. */
 typedef struct gp_pi_scheme_info {
     const char *name;      /* its pi.scheme name: "spline", "closed-form", ... */
     const char *summary;   /* one line for --help and messages */

@@ -5,7 +5,7 @@
  * points, estimate, plan, apply, interpolate, and the advice of the mass warnings. */
 #include <stdlib.h>
 
-#include "pi/method.h"
+#include "pi/engine/method.h"
 
 typedef struct toy_state {
     int nx, nv;

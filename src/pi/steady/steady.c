@@ -40,9 +40,9 @@
 
 #include "gearpi/reliability.h"
 #include "gearpi/steady.h"
-#include "pi/arpack.h"
-#include "pi/method.h"
-#include "pi/steady_impl.h"
+#include "pi/steady/arpack.h"
+#include "pi/engine/method.h"
+#include "pi/steady/steady_impl.h"
 
 void gp_steady_opts_default(gp_steady_opts *o) {
     memset(o, 0, sizeof *o);

@@ -8,7 +8,7 @@
  * (k-1)/2 knots next to each end (de Boor 2001, ch. XIII). It is banded with kl = ku =
  * k + 1 and is factored like LINPACK's dgbfa: elimination with partial pivoting inside
  * the band, multipliers kept in place and interchanges applied in order. */
-#include "pi/bspline.h"
+#include "pi/spline/bspline.h"
 
 #include <math.h>
 #include <stdlib.h>

@@ -5,8 +5,8 @@
 #ifndef GEARPI_PI_SPLINE_IMPL_H
 #define GEARPI_PI_SPLINE_IMPL_H
 
-#include "pi/bspline.h"
-#include "pi/spline.h"
+#include "pi/spline/bspline.h"
+#include "pi/spline/spline.h"
 
 /* The end-cell integral of a pressed wall node's row (spline_op.c, wall_row): Gauss–Legendre
  * of GP_SPLINE_WALL_GL points on each of GP_SPLINE_WALL_PIECES pieces of the end cell of

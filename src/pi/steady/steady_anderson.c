@@ -7,8 +7,8 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "pi/arpack.h"
-#include "pi/steady_impl.h"
+#include "pi/steady/arpack.h"
+#include "pi/steady/steady_impl.h"
 
 
 /* ---- eigenvalues of a small dense matrix ------------------------------------------- */

@@ -42,7 +42,7 @@
  * Within a step the path is the deterministic one (the noise enters at the step's end), so
  * the survival carries the scheme's O(dt) step error
  * (measured on C4 in docs/RELIABILITY.md). */
-#include "pi/degenerate.h"
+#include "pi/source/degenerate.h"
 
 #include <math.h>
 #include <stdlib.h>

@@ -8,7 +8,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "pi/spline_impl.h"
+#include "pi/spline/spline_impl.h"
 
 /* bins[i * m + a] = (1 / width) int over bin i of B_a, for n bins of [lo, hi]. */
 static void bin_averages(const gp_bspline *b, int n, double lo, double hi, double *bins) {

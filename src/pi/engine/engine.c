@@ -15,7 +15,7 @@
 
 #include "gearpi/grid.h"
 #include "gearpi/pi.h"
-#include "pi/method.h"
+#include "pi/engine/method.h"
 
 struct gp_pi {
     const gp_pi_method *method;

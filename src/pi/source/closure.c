@@ -7,7 +7,7 @@
  * equations are integrated over one step from a point start (m20 = x^2, m11 = x v,
  * m02 = v^2) with the Dormand–Prince RK 4(5) of ode.h, and the transition density is the
  * Gaussian with the resulting mean and covariance. For a3 = 0 the closure is exact. */
-#include "pi/transition.h"
+#include "pi/source/transition.h"
 
 #include "gearpi/ode.h"
 

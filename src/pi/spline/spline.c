@@ -9,7 +9,7 @@
 #include <string.h>
 
 #include "gearpi/grid.h"
-#include "pi/spline_impl.h"
+#include "pi/spline/spline_impl.h"
 
 void gp_spline_opts_default(gp_spline_opts *o) {
     memset(o, 0, sizeof *o);

@@ -52,8 +52,8 @@
 
 #include "gearpi/pi.h"
 #include "gearpi/reliability.h"
-#include "pi/method.h"
-#include "pi/reliability_pi.h"
+#include "pi/engine/method.h"
+#include "pi/engine/reliability_pi.h"
 
 static gp_status fill_frame(const gp_pi_problem *pb, const gp_pi *pi, const gp_display *d,
                             int n_native, gp_frame *f, gp_error *err) {

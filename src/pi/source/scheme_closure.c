@@ -4,8 +4,8 @@
  * Exact for a linear system (a3 = 0). */
 #include <stddef.h>
 
-#include "pi/gauss_column.h"
-#include "pi/source_scheme.h"
+#include "pi/source/gauss_column.h"
+#include "pi/source/source_scheme.h"
 
 static long closure_items(const gp_source_step *s, const void *state) {
     (void)state;

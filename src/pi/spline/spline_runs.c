@@ -9,7 +9,7 @@
  * changes an operator's pattern (and checks the builder in test_spline_kernels). */
 #include <stdlib.h>
 
-#include "pi/spline_impl.h"
+#include "pi/spline/spline_impl.h"
 
 
 /* The runs of row i: counted, and written from index r when run_col is not NULL. A run

@@ -8,7 +8,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "pi/spline_impl.h"
+#include "pi/spline/spline_impl.h"
 
 struct gp_spline_plan {
     const gp_spline *s;

@@ -21,7 +21,7 @@
  * no 0/0 and no loss of digits beyond a small constant factor (about one digit at worst).
  * The zero-stiffness case has its own short form with expm1 and a series for small alpha dt.
  * The mean is not computed here: it is the deterministic step (gp_model_flow). */
-#include "pi/transition.h"
+#include "pi/source/transition.h"
 
 #include <math.h>
 

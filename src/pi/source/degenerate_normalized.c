@@ -50,7 +50,7 @@
  * share of the column, sum om l_a(y) / (wx_a wv_iv) over them, is the source point's
  * absorbed fraction (s->absorbed): column mass in box + absorbed + the part leaving the box
  * is 1, to rounding. */
-#include "pi/degenerate.h"
+#include "pi/source/degenerate.h"
 
 #include <math.h>
 #include <stdlib.h>

@@ -1,6 +1,6 @@
 /* The interface of a source path-integration scheme (SPEC 3.1–3.3): a scheme that
  * lives on the Gauss–Legendre grid of grid.h and builds one step's sparse operator
- * (operator.h) item by item. The engine (src/pi/engine.c) plans one operator per phase
+ * (operator.h) item by item. The engine (src/pi/engine/engine.c) plans one operator per phase
  * of the period with it, normalises and applies it. A scheme is one const table of
  * functions in its own file and one line GP_SCHEME_SOURCE(name) in scheme_list.h; the
  * engine finds it by name in the registry (schemes.c).
@@ -12,7 +12,7 @@
 #include "gearpi/grid.h"
 #include "gearpi/model.h"
 #include "gearpi/pi.h"
-#include "pi/operator.h"
+#include "pi/engine/operator.h"
 
 /* Everything one step t0 -> t0 + dt needs (read-only during the build). */
 typedef struct gp_source_step {
@@ -55,12 +55,12 @@ typedef struct gp_source_scheme {
 } gp_source_scheme;
 
 /* The schemes of this tree (defined in their own files). */
-extern const gp_source_scheme gp_source_scheme_closed_form; /* src/pi/scheme_closed_form.c */
-extern const gp_source_scheme gp_source_scheme_closure;     /* src/pi/scheme_closure.c */
-/* SPEC 3.3, rattle model: src/pi/degenerate.c (literal) and degenerate_normalized.c. */
+extern const gp_source_scheme gp_source_scheme_closed_form; /* src/pi/source/scheme_closed_form.c */
+extern const gp_source_scheme gp_source_scheme_closure;     /* src/pi/source/scheme_closure.c */
+/* SPEC 3.3, rattle model: src/pi/source/degenerate.c (literal) and degenerate_normalized.c. */
 extern const gp_source_scheme gp_source_scheme_degenerate;
 
-/* Scheme by name, NULL if unknown (src/pi/schemes.c). */
+/* Scheme by name, NULL if unknown (src/pi/engine/schemes.c). */
 const gp_source_scheme *gp_source_scheme_find(const char *name);
 
 /* Build the operator of one step with scheme sc (threads <= 0: OpenMP default). */

@@ -13,9 +13,9 @@
 #include <string.h>
 
 #include "gearpi/reliability.h"
-#include "pi/method.h"
-#include "pi/spline_hermite.h"
-#include "pi/spline_impl.h"
+#include "pi/engine/method.h"
+#include "pi/spline/spline_hermite.h"
+#include "pi/spline/spline_impl.h"
 
 typedef struct interp_cache {
     omp_lock_t lock;

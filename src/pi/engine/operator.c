@@ -5,7 +5,7 @@
  * in that order, each row by one thread: the operator does not depend on the number of
  * threads or on the schedule. Application is a row-parallel CSR product (compressed
  * sparse rows: Saad, Iterative Methods for Sparse Linear Systems, 2nd ed., 2003, 3.4). */
-#include "pi/operator.h"
+#include "pi/engine/operator.h"
 
 #if defined(__AVX512F__)
 #include <immintrin.h>

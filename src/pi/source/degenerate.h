@@ -7,7 +7,7 @@
 #define GEARPI_PI_DEGENERATE_H
 
 #include "gearpi/grid.h"
-#include "pi/source_scheme.h"
+#include "pi/source/source_scheme.h"
 
 /* What the deterministic step did from a start point. */
 typedef struct gp_deg_behaviour {

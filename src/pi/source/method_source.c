@@ -10,8 +10,8 @@
 
 #include "gearpi/grid.h"
 #include "gearpi/reliability.h"
-#include "pi/method.h"
-#include "pi/source_scheme.h"
+#include "pi/engine/method.h"
+#include "pi/source/source_scheme.h"
 
 typedef struct source_state {
     gp_grid grid;

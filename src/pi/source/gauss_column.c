@@ -3,7 +3,7 @@
  * r = s->truncation of its mean (the tail beyond it holds e^{-r^2/2} of the mass), times
  * the source weight w_j. The same sum is continued over the point pattern beyond the box,
  * so that normalisation corrects only the quadrature and truncation error. */
-#include "pi/gauss_column.h"
+#include "pi/source/gauss_column.h"
 
 #include <math.h>
 

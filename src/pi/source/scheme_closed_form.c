@@ -11,8 +11,8 @@
 #include <math.h>
 #include <stdlib.h>
 
-#include "pi/gauss_column.h"
-#include "pi/source_scheme.h"
+#include "pi/source/gauss_column.h"
+#include "pi/source/source_scheme.h"
 
 typedef struct cf_state {
     double kappa; /* mean stiffness over the step */

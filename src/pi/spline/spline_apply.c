@@ -8,8 +8,8 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "pi/operator.h"
-#include "pi/spline_impl.h"
+#include "pi/engine/operator.h"
+#include "pi/spline/spline_impl.h"
 
 /* The continued tail at a pair starting outside the box, or (end zone) inside it within
  * TAIL_ZONE node spacings of an edge. Along the axis of the edge, log s is sampled at the

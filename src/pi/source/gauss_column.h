@@ -4,8 +4,8 @@
 #ifndef GEARPI_PI_GAUSS_COLUMN_H
 #define GEARPI_PI_GAUSS_COLUMN_H
 
-#include "pi/source_scheme.h"
-#include "pi/transition.h"
+#include "pi/source/source_scheme.h"
+#include "pi/source/transition.h"
 
 /* Contribute source point j's column for the Gaussian q (mean, covariance) to sink, and its
  * quadrature total over the grid pattern continued beyond the box (operator.h). Returns

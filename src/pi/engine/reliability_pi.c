@@ -5,7 +5,7 @@
  * Gauss–Legendre panels per quintic piece, for the source schemes' per-cell Lagrange
  * interpolants (degree points - 1 <= 3 for the usual 2 x 2 points) exact within a cell;
  * the rule error is then far below the interpolation error of the density itself. */
-#include "pi/reliability_pi.h"
+#include "pi/engine/reliability_pi.h"
 
 #include <math.h>
 #include <string.h>

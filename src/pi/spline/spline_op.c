@@ -46,8 +46,8 @@
 #include <string.h>
 
 #include "gearpi/reliability.h"
-#include "pi/spline_hermite.h"
-#include "pi/spline_impl.h"
+#include "pi/spline/spline_hermite.h"
+#include "pi/spline/spline_impl.h"
 
 #define K1 (GP_BSPLINE_MAX_DEGREE + 1)
 #define ROWS_PER_BLOCK 32

@@ -3,8 +3,8 @@
  * satisfy phi_n' = sqrt(n) phi_{n-1}; their n roots lie in |z| < sqrt(4n + 2) and are
  * simple, so a fine scan finds one sign change per root and Newton's method (guarded by
  * the bracket) converges to machine precision. */
-#include "pi/spline_hermite.h"
-#include "pi/spline.h"
+#include "pi/spline/spline_hermite.h"
+#include "pi/spline/spline.h"
 
 #include <math.h>
 #include <stddef.h>

@@ -9,11 +9,11 @@
 #include <stdio.h>
 #include <strings.h>
 
-#include "pi/method.h"
-#include "pi/source_scheme.h"
+#include "pi/engine/method.h"
+#include "pi/source/source_scheme.h"
 
 #ifndef GP_SCHEME_LIST
-#define GP_SCHEME_LIST "pi/scheme_list.h"
+#define GP_SCHEME_LIST "pi/engine/scheme_list.h"
 #endif
 
 /* The library's default scheme (gp_pi_opts_default), kept from before the registry. */
