@@ -133,7 +133,7 @@ static int run_pi(void *arg, void *out) {
     gp_result r;
     gp_error err;
     double w0 = bench_wall(), c0 = bench_cpu();
-    if (gp_pi_run(&pb, &o, &po, &r, NULL, &err) != GP_OK) {
+    if (gp_pi_run(&pb, &o, &po, NULL, &r, NULL, &err) != GP_OK) {
         fprintf(stderr, "bench_accuracy: %s: %s\n", pc->scheme, err.message);
         return 1;
     }
@@ -167,7 +167,7 @@ static int run_mc(void *arg, void *out) {
     gp_result r;
     gp_error err;
     double w0 = bench_wall(), c0 = bench_cpu();
-    if (gp_mc_run(&o, &r, NULL, &err) != GP_OK) {
+    if (gp_mc_run(&o, NULL, &r, NULL, &err) != GP_OK) {
         fprintf(stderr, "bench_accuracy: mc: %s\n", err.message);
         return 1;
     }

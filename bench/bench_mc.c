@@ -53,7 +53,7 @@ static int run_child(void *arg, void *result) {
     gp_mc_stats st;
     gp_error err;
     const double cpu0 = bench_cpu();
-    const gp_status status = gp_mc_run(&o, &r, &st, &err);
+    const gp_status status = gp_mc_run(&o, NULL, &r, &st, &err);
     const double cpu = bench_cpu() - cpu0;
     if (status != GP_OK) {
         fprintf(stderr, "bench_mc: %s: %s\n", bc->name, err.message);

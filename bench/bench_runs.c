@@ -52,7 +52,7 @@ static int run(void *arg) {
     gp_pi_stats st;
     gp_error err;
     double w0 = bench_wall(), c0 = bench_cpu();
-    if (gp_pi_run(&pb, &o, &out, &r, &st, &err) != GP_OK) {
+    if (gp_pi_run(&pb, &o, &out, NULL, &r, &st, &err) != GP_OK) {
         fprintf(stderr, "bench_runs: %s %d x %d: %s\n", rc->scheme, rc->cells_x, rc->cells_v,
                 err.message);
         return 1;

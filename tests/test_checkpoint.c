@@ -143,7 +143,8 @@ static gp_status save_checkpoint(saver *v, gp_checkpoint *ck, long last, gp_erro
     return gp_checkpoint_write(v->path, ck, err);
 }
 
-static gp_status save_pi(void *ctx, const gp_pi_snapshot *s, gp_error *err) {
+static gp_status save_pi(void *ctx, const void *state, gp_error *err) {
+    const gp_pi_snapshot *s = state;
     gp_checkpoint ck;
     memset(&ck, 0, sizeof ck);
     strcpy(ck.kind, "pi");
@@ -162,15 +163,13 @@ static void pi_resume_case(const pi_case *c, long at, long every, long again, co
     gp_error err;
     gp_result full, part, done;
     gp_pi_stats fs, ds;
-    CHECK(gp_pi_run(&c->pb, &c->o, &c->out, &full, &fs, &err) == GP_OK);
+    CHECK(gp_pi_run(&c->pb, &c->o, &c->out, NULL, &full, &fs, &err) == GP_OK);
 
     pi_case s = *c;
     stopper st = {at};
-    s.out.progress.fn = stop_at;
-    s.out.progress.ctx = &st;
     saver sv = {path, text, 0, -1};
-    gp_pi_checkpointing ck = {save_pi, &sv, every, NULL};
-    gp_status rc = gp_pi_run_checkpointed(&s.pb, &s.o, &s.out, &ck, &part, NULL, &err);
+    gp_run_control ck = {{stop_at, &st}, NULL, save_pi, &sv, every, NULL};
+    gp_status rc = gp_pi_run(&s.pb, &s.o, &s.out, &ck, &part, NULL, &err);
     CHECK(rc == GP_ERR_INTERRUPTED);
     CHECK(part.n_frames == 0 && part.frames == NULL); /* nothing returned */
     CHECK(sv.last == at);                             /* the state at the stop */
@@ -181,9 +180,9 @@ static void pi_resume_case(const pi_case *c, long at, long every, long again, co
         gp_checkpoint f;
         CHECK(gp_checkpoint_read(path, &f, &err) == GP_OK);
         stopper st2 = {again};
-        s.out.progress.ctx = &st2;
+        ck.progress.ctx = &st2;
         ck.resume = &f.pi;
-        rc = gp_pi_run_checkpointed(&s.pb, &s.o, &s.out, &ck, &part, NULL, &err);
+        rc = gp_pi_run(&s.pb, &s.o, &s.out, &ck, &part, NULL, &err);
         CHECK(rc == GP_ERR_INTERRUPTED && sv.last == again);
         gp_checkpoint_free(&f);
         stops++;
@@ -194,8 +193,8 @@ static void pi_resume_case(const pi_case *c, long at, long every, long again, co
     CHECK(f.pi.steps == (again > 0 ? again : at));
     pi_case r = *c;
     r.o.threads = 1; /* the result does not depend on the threads */
-    gp_pi_checkpointing ck2 = {NULL, NULL, 0, &f.pi};
-    CHECK(gp_pi_run_checkpointed(&r.pb, &r.o, &r.out, &ck2, &done, &ds, &err) == GP_OK);
+    gp_run_control ck2 = {{NULL, NULL}, NULL, NULL, NULL, 0, &f.pi};
+    CHECK(gp_pi_run(&r.pb, &r.o, &r.out, &ck2, &done, &ds, &err) == GP_OK);
     /* the accumulated statistics are carried over as well */
     int same = same_result(&full, &done) && ds.steps == fs.steps &&
                same_bits(&ds.step_loss_max, &fs.step_loss_max, 1) &&
@@ -233,30 +232,28 @@ static void test_pi_resume_mismatch(void) {
     path_in_dir(path, sizeof path, "pi.ckpt");
     stopper st = {6};
     pi_case s = c;
-    s.out.progress.fn = stop_at;
-    s.out.progress.ctx = &st;
     saver sv = {path, "x", 0, -1};
-    gp_pi_checkpointing ck = {save_pi, &sv, 0, NULL};
+    gp_run_control ck = {{stop_at, &st}, NULL, save_pi, &sv, 0, NULL};
     gp_result r;
     gp_error err;
-    CHECK(gp_pi_run_checkpointed(&s.pb, &s.o, &s.out, &ck, &r, NULL, &err) ==
+    CHECK(gp_pi_run(&s.pb, &s.o, &s.out, &ck, &r, NULL, &err) ==
           GP_ERR_INTERRUPTED);
     gp_checkpoint f;
     CHECK(gp_checkpoint_read(path, &f, &err) == GP_OK);
-    gp_pi_checkpointing ck2 = {NULL, NULL, 0, &f.pi};
+    gp_run_control ck2 = {{NULL, NULL}, NULL, NULL, NULL, 0, &f.pi};
     pi_case other = c;
     other.pb.cells_x = 26; /* another grid */
-    CHECK(gp_pi_run_checkpointed(&other.pb, &other.o, &other.out, &ck2, &r, NULL, &err) ==
+    CHECK(gp_pi_run(&other.pb, &other.o, &other.out, &ck2, &r, NULL, &err) ==
           GP_ERR_INVALID);
     CHECK(strstr(err.message, "cannot resume") != NULL);
     other = c;
     other.out.display_nx = 31; /* another display grid */
-    CHECK(gp_pi_run_checkpointed(&other.pb, &other.o, &other.out, &ck2, &r, NULL, &err) ==
+    CHECK(gp_pi_run(&other.pb, &other.o, &other.out, &ck2, &r, NULL, &err) ==
           GP_ERR_INVALID);
     other = c;
     other.times[0] = c.times[0] / 3.0; /* an output already passed that the state lacks */
     other.out.times = other.times;
-    CHECK(gp_pi_run_checkpointed(&other.pb, &other.o, &other.out, &ck2, &r, NULL, &err) ==
+    CHECK(gp_pi_run(&other.pb, &other.o, &other.out, &ck2, &r, NULL, &err) ==
           GP_ERR_INVALID);
     CHECK(strstr(err.message, "frames") != NULL);
     CHECK(r.n_frames == 0);
@@ -282,7 +279,8 @@ static void mc_c3a(gp_mc_opts *o, double *out) {
     o->threads = 2;
 }
 
-static gp_status save_mc(void *ctx, const gp_mc_snapshot *s, gp_error *err) {
+static gp_status save_mc(void *ctx, const void *state, gp_error *err) {
+    const gp_mc_snapshot *s = state;
     gp_checkpoint ck;
     memset(&ck, 0, sizeof ck);
     strcpy(ck.kind, "mc");
@@ -294,16 +292,11 @@ static gp_status save_mc(void *ctx, const gp_mc_snapshot *s, gp_error *err) {
  * part gets what the stopped run returns, f the checkpoint it left; returns the record of
  * its snapshots. */
 static saver stop_mc(const gp_mc_opts *o, const char *path, gp_result *part, gp_checkpoint *f) {
-    gp_mc_opts s = *o;
     stopper st = {7};
-    s.progress.fn = stop_at;
-    s.progress.ctx = &st;
     saver sv = {path, "mc case", 0, -1};
-    s.snapshot = save_mc;
-    s.snapshot_ctx = &sv;
-    s.snapshot_every = 3;
+    gp_run_control rc = {{stop_at, &st}, NULL, save_mc, &sv, 3, NULL};
     gp_error err;
-    CHECK(gp_mc_run(&s, part, NULL, &err) == GP_ERR_INTERRUPTED);
+    CHECK(gp_mc_run(o, &rc, part, NULL, &err) == GP_ERR_INTERRUPTED);
     CHECK(gp_checkpoint_read(path, f, &err) == GP_OK);
     return sv;
 }
@@ -317,7 +310,7 @@ static void test_mc_resume(void) {
     gp_error err;
     gp_result full, part, done;
     gp_mc_stats fs, ds;
-    CHECK(gp_mc_run(&o, &full, &fs, &err) == GP_OK);
+    CHECK(gp_mc_run(&o, NULL, &full, &fs, &err) == GP_OK);
     for (int threads = 1; threads <= 2; threads++) {
         gp_checkpoint f;
         saver sv = stop_mc(&o, path, &part, &f);
@@ -327,8 +320,8 @@ static void test_mc_resume(void) {
         long stopped = f.mc.blocks_done;
         gp_mc_opts r = o;
         r.threads = threads;
-        r.resume = &f.mc;
-        CHECK(gp_mc_run(&r, &done, &ds, &err) == GP_OK);
+        gp_run_control from = {{NULL, NULL}, NULL, NULL, NULL, 0, &f.mc};
+        CHECK(gp_mc_run(&r, &from, &done, &ds, &err) == GP_OK);
         int same = same_result(&full, &done);
         CHECK(same);
         /* event counts carried over as well */
@@ -340,8 +333,7 @@ static void test_mc_resume(void) {
         /* the snapshot must be of this run */
         gp_mc_opts other = o;
         other.samples += GP_MC_BLOCK;
-        other.resume = &f.mc;
-        CHECK(gp_mc_run(&other, &done, NULL, &err) == GP_ERR_INVALID);
+        CHECK(gp_mc_run(&other, &from, &done, NULL, &err) == GP_ERR_INVALID);
         CHECK(strstr(err.message, "cannot resume") != NULL);
         gp_checkpoint_free(&f);
     }
@@ -388,7 +380,7 @@ static void test_mc_resume_reliability(void) {
     o.record_dt = out[0] / 10;
     gp_error err;
     gp_result full, part, done;
-    CHECK(gp_mc_run(&o, &full, NULL, &err) == GP_OK);
+    CHECK(gp_mc_run(&o, NULL, &full, NULL, &err) == GP_OK);
     double absorbed = full.n_survival > 0 ? 1.0 - full.survival[full.n_survival - 1] : 0.0;
     CHECK(absorbed > 0.05 && full.period_reliability.rate_separation > 0.0);
     gp_checkpoint f;
@@ -396,8 +388,8 @@ static void test_mc_resume_reliability(void) {
     CHECK(f.mc.n_tally_sums > 0 && f.mc.n_tally_counts > 0);
     gp_mc_opts r = o;
     r.threads = 1;
-    r.resume = &f.mc;
-    CHECK(gp_mc_run(&r, &done, NULL, &err) == GP_OK);
+    gp_run_control from = {{NULL, NULL}, NULL, NULL, NULL, 0, &f.mc};
+    CHECK(gp_mc_run(&r, &from, &done, NULL, &err) == GP_OK);
     int same = same_reliability(&full, &done);
     CHECK(same);
     printf("  mc reliability and survival: stopped after %ld of 21 blocks, resumed: %s "
@@ -408,15 +400,14 @@ static void test_mc_resume_reliability(void) {
     /* a checkpoint without the counts does not resume a run that counts */
     long keep = f.mc.n_tally_sums;
     f.mc.n_tally_sums = 0;
-    CHECK(gp_mc_run(&r, &done, NULL, &err) == GP_ERR_INVALID);
+    CHECK(gp_mc_run(&r, &from, &done, NULL, &err) == GP_ERR_INVALID);
     CHECK(strstr(err.message, "reliability counts") != NULL);
     f.mc.n_tally_sums = keep;
     /* nor one with counts a run without them */
     gp_mc_opts plain = o;
     plain.reliability = 0;
     plain.absorb.active = 0;
-    plain.resume = &f.mc;
-    CHECK(gp_mc_run(&plain, &done, NULL, &err) == GP_ERR_INVALID);
+    CHECK(gp_mc_run(&plain, &from, &done, NULL, &err) == GP_ERR_INVALID);
     gp_checkpoint_free(&f);
     gp_result_free(&full);
     unlink(path);

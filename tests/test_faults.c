@@ -135,7 +135,7 @@ static void expect_run_fails(const gp_pi_problem *pb, const gp_pi_opts *o, gp_st
     gp_result r;
     gp_error err;
     gp_error_clear(&err);
-    gp_status st = gp_pi_run(pb, o, &out, &r, NULL, &err);
+    gp_status st = gp_pi_run(pb, o, &out, NULL, &r, NULL, &err);
     CHECK(st == want);
     CHECK(r.n_frames == 0 && r.frames == NULL && r.n_history == 0);
     for (int i = 0; parts[i]; i++)
@@ -186,7 +186,7 @@ static void test_mc_faults(void) {
         o.threads = threads;
         gp_result r;
         gp_error err;
-        gp_status st = gp_mc_run(&o, &r, NULL, &err);
+        gp_status st = gp_mc_run(&o, NULL, &r, NULL, &err);
         CHECK(st == GP_ERR_NUMERIC);
         CHECK(r.n_frames == 0 && r.frames == NULL);
         CHECK(has(err.message, "not finite after step 1 (t = 0 ->"));
@@ -200,7 +200,7 @@ static void test_mc_faults(void) {
     o.samples = 500;
     gp_result r;
     gp_error err;
-    CHECK(gp_mc_run(&o, &r, NULL, &err) == GP_OK);
+    CHECK(gp_mc_run(&o, NULL, &r, NULL, &err) == GP_OK);
     gp_result_free(&r);
 }
 
@@ -211,7 +211,7 @@ static gp_status run(const gp_pi_problem *pb, const gp_pi_opts *o, int periods, 
     double T = gp_model_period(&pb->model), times[1] = {periods * T};
     gp_pi_outputs out = {0.0, periods * T, 1, times, 8, 8, {NULL, NULL}};
     gp_error err;
-    gp_status s = gp_pi_run(pb, o, &out, r, st, &err);
+    gp_status s = gp_pi_run(pb, o, &out, NULL, r, st, &err);
     if (s != GP_OK)
         fprintf(stderr, "run: %s\n", err.message);
     return s;
@@ -352,7 +352,7 @@ static void estimate_vs_built(const gp_pi_problem *pb, const gp_pi_opts *o, cons
     CHECK(gp_pi_estimate(pb, o, &out, &e, &err) == GP_OK);
     gp_result r;
     gp_pi_stats st;
-    CHECK(gp_pi_run(pb, o, &out, &r, &st, &err) == GP_OK);
+    CHECK(gp_pi_run(pb, o, &out, NULL, &r, &st, &err) == GP_OK);
     CHECK(e.points == r.n_native && e.steps == 1);
     CHECK(st.planned == 1);
     double ratio = e.nnz_phase / (double)st.nnz;
@@ -432,12 +432,12 @@ static void test_estimates(void) {
     mo.coarsen = 2;
     mo.threads = 1;
     gp_mc_resources me;
-    CHECK(gp_mc_estimate(&mo, &me, &err) == GP_OK);
+    CHECK(gp_mc_estimate(&mo, NULL, &me, &err) == GP_OK);
     CHECK(me.blocks == 6 && me.chunks == 6 && me.threads == 1 && me.steps == 300);
     CHECK(me.sample_steps == (double)mo.samples * 300.0 && me.normals == 4.0 * me.sample_steps);
     CHECK(me.bytes >= 3.0 * 100 * 72 * 8 * 3); /* counts, joint and its errors of 3 outputs */
     mo.dt = 0.0;
-    CHECK(gp_mc_estimate(&mo, &me, &err) == GP_ERR_INVALID);
+    CHECK(gp_mc_estimate(&mo, NULL, &me, &err) == GP_ERR_INVALID);
 }
 
 int main(void) {

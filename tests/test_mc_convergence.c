@@ -38,7 +38,7 @@ static int run(int coarsen, gp_result *r) {
     o.output = out;
     o.n_output = 1;
     gp_error err;
-    gp_status s = gp_mc_run(&o, r, NULL, &err);
+    gp_status s = gp_mc_run(&o, NULL, r, NULL, &err);
     if (s != GP_OK)
         fprintf(stderr, "coarsen %d: %s\n", coarsen, err.message);
     return s == GP_OK;

@@ -91,7 +91,7 @@ static void check_threads(const char *label, gp_mc_opts *o, double t1, double t2
     gp_error err;
     for (int k = 0; k < 3; k++) {
         o->threads = k + 1;
-        gp_status s = gp_mc_run(o, &r[k], &st[k], &err);
+        gp_status s = gp_mc_run(o, NULL, &r[k], &st[k], &err);
         CHECK(s == GP_OK);
         if (s != GP_OK) {
             fprintf(stderr, "%s: %s\n", label, err.message);
@@ -111,7 +111,7 @@ static void check_threads(const char *label, gp_mc_opts *o, double t1, double t2
     o->seed += 1;
     o->threads = 2;
     gp_result other;
-    gp_status s = gp_mc_run(o, &other, NULL, &err);
+    gp_status s = gp_mc_run(o, NULL, &other, NULL, &err);
     CHECK(s == GP_OK);
     if (s == GP_OK) {
         CHECK(!same_result(&r[0], &other));
@@ -135,7 +135,7 @@ static void check_against_paths(gp_mc_opts *o, double t1) {
     CHECK(s != NULL);
     if (!s)
         return;
-    gp_status st1 = gp_mc_run(o, &r, NULL, &err);
+    gp_status st1 = gp_mc_run(o, NULL, &r, NULL, &err);
     gp_status st2 = gp_mc_paths(o, 0, N, s, NULL, &err);
     CHECK(st1 == GP_OK && st2 == GP_OK);
     if (st1 != GP_OK || st2 != GP_OK) {
@@ -235,18 +235,24 @@ static void check_progress_and_interrupt(void) {
     o.n_output = 1;
     o.threads = 1;
     progress_log log = {0, 0, 0, 0, 1};
-    o.progress = (gp_progress){on_progress, &log};
+    gp_run_control rc = {{on_progress, &log}, NULL, NULL, NULL, 0, NULL};
     gp_result r;
     gp_error err;
-    CHECK(gp_mc_run(&o, &r, NULL, &err) == GP_OK);
+    CHECK(gp_mc_run(&o, &rc, &r, NULL, &err) == GP_OK);
     CHECK(log.calls >= 8 && log.monotone && log.last_done == 8 && log.last_total == 8);
     gp_result_free(&r);
     progress_log stop = {0, 0, 0, 3, 1};
-    o.progress = (gp_progress){on_progress, &stop};
-    gp_status s = gp_mc_run(&o, &r, NULL, &err);
+    rc.progress = (gp_progress){on_progress, &stop};
+    gp_status s = gp_mc_run(&o, &rc, &r, NULL, &err);
     CHECK(s == GP_ERR_INTERRUPTED);
     CHECK(r.frames == NULL && r.n_frames == 0);
     CHECK(stop.last_done == 3);
+    /* the interrupt flag stops the run as progress does, after the block that saw it */
+    volatile sig_atomic_t flag = 1;
+    progress_log flagged = {0, 0, 0, 0, 1};
+    gp_run_control ic = {{on_progress, &flagged}, &flag, NULL, NULL, 0, NULL};
+    CHECK(gp_mc_run(&o, &ic, &r, NULL, &err) == GP_ERR_INTERRUPTED);
+    CHECK(flagged.last_done == 1 && r.n_frames == 0);
     printf("progress: %ld calls; interrupted after %ld blocks: %s\n", log.calls, stop.last_done,
            err.message);
 }
@@ -255,7 +261,7 @@ static void expect_invalid(const char *what, const gp_mc_opts *o) {
     gp_result r;
     gp_error err;
     gp_error_clear(&err);
-    gp_status s = gp_mc_run(o, &r, NULL, &err);
+    gp_status s = gp_mc_run(o, NULL, &r, NULL, &err);
     CHECK(s == GP_ERR_INVALID);
     CHECK(err.message[0] != '\0');
     CHECK(r.frames == NULL);
@@ -271,7 +277,7 @@ static void check_invalid(void) {
     o.n_output = 2;
     gp_result r;
     gp_error err;
-    CHECK(gp_mc_run(&o, &r, NULL, &err) == GP_OK);
+    CHECK(gp_mc_run(&o, NULL, &r, NULL, &err) == GP_OK);
     gp_result_free(&r);
     gp_mc_opts b = o;
     double off[2] = {10 * o.dt, 20.5 * o.dt};

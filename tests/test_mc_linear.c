@@ -134,7 +134,7 @@ int main(void) {
     gp_mc_stats st;
     gp_error err;
     gp_error_clear(&err);
-    gp_status s = gp_mc_run(&o, &r, &st, &err);
+    gp_status s = gp_mc_run(&o, NULL, &r, &st, &err);
     CHECK(s == GP_OK);
     if (s != GP_OK) {
         fprintf(stderr, "%s\n", err.message);

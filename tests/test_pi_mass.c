@@ -85,9 +85,9 @@ static void test_threads(void) {
     gp_pi_stats s1, s2;
     gp_error err;
     o.threads = 1;
-    CHECK(gp_pi_run(&pb, &o, &out, &r1, &s1, &err) == GP_OK);
+    CHECK(gp_pi_run(&pb, &o, &out, NULL, &r1, &s1, &err) == GP_OK);
     o.threads = 2;
-    CHECK(gp_pi_run(&pb, &o, &out, &r2, &s2, &err) == GP_OK);
+    CHECK(gp_pi_run(&pb, &o, &out, NULL, &r2, &s2, &err) == GP_OK);
     CHECK(r1.n_frames == 3 && r2.n_frames == 3);
     CHECK(r1.n_history == 37 && r2.n_history == 37);
     CHECK(r1.n_native == 100 * 72);
@@ -176,11 +176,11 @@ static void test_misuse(void) {
     double times[1] = {T / 24};
     gp_pi_outputs out = {0.0, T, 1, times, 10, 10, {NULL, NULL}};
     gp_result r;
-    CHECK(gp_pi_run(&pb, &o, &out, &r, NULL, &err) == GP_ERR_INVALID);
+    CHECK(gp_pi_run(&pb, &o, &out, NULL, &r, NULL, &err) == GP_ERR_INVALID);
     CHECK(strstr(err.message, "step grid") != NULL);
     out.n_times = 0;
     out.t_end = T * 1.01;
-    CHECK(gp_pi_run(&pb, &o, &out, &r, NULL, &err) == GP_ERR_INVALID);
+    CHECK(gp_pi_run(&pb, &o, &out, NULL, &r, NULL, &err) == GP_ERR_INVALID);
 }
 
 int main(void) {

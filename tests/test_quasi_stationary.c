@@ -165,7 +165,7 @@ static void test_against_mc(const qs *coarse, const qs *fine) {
     o.record_dt = T;
     gp_result r;
     gp_error err;
-    gp_status st = gp_mc_run(&o, &r, NULL, &err);
+    gp_status st = gp_mc_run(&o, NULL, &r, NULL, &err);
     CHECK(st == GP_OK);
     if (st != GP_OK) {
         fprintf(stderr, "mc: %s\n", err.message);
@@ -217,7 +217,7 @@ static void test_stepping(const qs *coarse) {
     gp_pi_outputs out = {0.0, 40 * T, 1, times, 20, 20, {NULL, NULL}};
     gp_result r;
     gp_error err;
-    gp_status st = gp_pi_run(&pb, &o, &out, &r, NULL, &err);
+    gp_status st = gp_pi_run(&pb, &o, &out, NULL, &r, NULL, &err);
     CHECK(st == GP_OK && r.n_survival == 40 * STEPS + 1);
     if (st == GP_OK && r.n_survival == 40 * STEPS + 1) {
         double ratio = r.survival[40 * STEPS] / r.survival[39 * STEPS];
@@ -234,7 +234,8 @@ static void test_stepping(const qs *coarse) {
     gp_steady_info info;
     out.t_end = 5 * T;
     times[0] = 5 * T;
-    st = gp_pi_run_prepared(&pb, &o, &out, NULL, prepare_qs, &info, &r, NULL, &err);
+    out.start = (gp_pi_start){prepare_qs, &info};
+    st = gp_pi_run(&pb, &o, &out, NULL, &r, NULL, &err);
     CHECK(st == GP_OK && r.n_survival == 5 * STEPS + 1);
     if (st == GP_OK && r.n_survival == 5 * STEPS + 1) {
         double worst = 0.0;
@@ -327,7 +328,7 @@ static int c4_run(int cx, int cv, int absorbing, double *S) {
     gp_pi_outputs out = {0.0, t_end, 1, &t_end, 20, 20, {NULL, NULL}};
     gp_result r;
     gp_error err;
-    if (gp_pi_run(&pb, &o, &out, &r, NULL, &err) != GP_OK)
+    if (gp_pi_run(&pb, &o, &out, NULL, &r, NULL, &err) != GP_OK)
         return 0;
     for (int k = 0; k <= C4_PERIODS; k++)
         S[k] = absorbing ? r.survival[100 * k] : r.history_mass[100 * k];
@@ -367,7 +368,7 @@ static void test_rattle(void) {
     o.absorb = back;
     o.record_dt = TWO_PI;
     gp_result r;
-    gp_status st = gp_mc_run(&o, &r, NULL, &err);
+    gp_status st = gp_mc_run(&o, NULL, &r, NULL, &err);
     CHECK(st == GP_OK && r.n_survival == C4_PERIODS + 1);
     if (st != GP_OK || r.n_survival != C4_PERIODS + 1) {
         if (st == GP_OK)

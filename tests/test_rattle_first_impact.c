@@ -70,7 +70,7 @@ static int pi_survival(const char *scheme, const gp_absorb *a, int cx, int cv, d
     gp_pi_outputs out = {0.0, t_end, 1, &t_end, 20, 20, {NULL, NULL}};
     gp_result r;
     gp_error err;
-    gp_status st = gp_pi_run(&pb, &o, &out, &r, NULL, &err);
+    gp_status st = gp_pi_run(&pb, &o, &out, NULL, &r, NULL, &err);
     CHECK(st == GP_OK);
     if (st != GP_OK) {
         fprintf(stderr, "pi: %s\n", err.message);
@@ -167,7 +167,7 @@ static void compare(const gp_absorb *a, double periods, double deg_periods,
     o.record_dt = TWO_PI / RECORDS;
     gp_result r;
     gp_error err;
-    gp_status st = gp_mc_run(&o, &r, NULL, &err);
+    gp_status st = gp_mc_run(&o, NULL, &r, NULL, &err);
     CHECK(st == GP_OK);
     if (st != GP_OK) {
         fprintf(stderr, "mc: %s\n", err.message);
@@ -213,29 +213,29 @@ static void test_refusals(void) {
     gp_result r;
     gp_error err;
     o.absorb = (gp_absorb){1, 0, 1.5}; /* beyond the wall */
-    CHECK(gp_pi_run(&pb, &o, &out, &r, NULL, &err) == GP_ERR_INVALID);
+    CHECK(gp_pi_run(&pb, &o, &out, NULL, &r, NULL, &err) == GP_ERR_INVALID);
     CHECK(strstr(err.message, "x>1") != NULL);
     o.absorb = (gp_absorb){1, 1, -1.0};
     snprintf(o.scheme, sizeof o.scheme, "closure"); /* a Gaussian scheme: not for rattle */
-    CHECK(gp_pi_run(&pb, &o, &out, &r, NULL, &err) == GP_ERR_INVALID);
+    CHECK(gp_pi_run(&pb, &o, &out, NULL, &r, NULL, &err) == GP_ERR_INVALID);
     CHECK(strstr(err.message, "spline and degenerate") != NULL);
     /* the degenerate scheme reads the wall of an impact from the step's start: refused for
      * a step that could travel half the gap (T/4 at |v| <= 1.5: up to 2.4) */
     snprintf(o.scheme, sizeof o.scheme, "degenerate");
     o.dt = TWO_PI / 4;
     t_end = out.t_end = 2 * o.dt;
-    CHECK(gp_pi_run(&pb, &o, &out, &r, NULL, &err) == GP_ERR_INVALID);
+    CHECK(gp_pi_run(&pb, &o, &out, NULL, &r, NULL, &err) == GP_ERR_INVALID);
     CHECK(strstr(err.message, "half the gap") != NULL);
     o.dt = TWO_PI / STEPS;
     t_end = out.t_end = 2 * o.dt;
     /* two steps: the start density is 10 sd away from x = -1, nothing reaches it */
-    CHECK(gp_pi_run(&pb, &o, &out, &r, NULL, &err) == GP_OK && r.n_survival == 3);
+    CHECK(gp_pi_run(&pb, &o, &out, NULL, &r, NULL, &err) == GP_OK && r.n_survival == 3);
     if (r.n_survival == 3)
         CHECK_CLOSE(r.survival[2], r.survival[0], 1e-9);
     gp_result_free(&r);
     snprintf(o.scheme, sizeof o.scheme, "spline");
     o.absorb = (gp_absorb){1, 0, 0.5}; /* inside the gap: a plain region */
-    CHECK(gp_pi_run(&pb, &o, &out, &r, NULL, &err) == GP_OK && r.n_survival == 3);
+    CHECK(gp_pi_run(&pb, &o, &out, NULL, &r, NULL, &err) == GP_OK && r.n_survival == 3);
     gp_result_free(&r);
 
     gp_mc_opts m;
@@ -248,7 +248,7 @@ static void test_refusals(void) {
     m.output = &t_end;
     m.display = (gp_display){20, 30, -1.0, 1.0, -1.5, 1.5};
     m.absorb = (gp_absorb){1, 1, -1.25};
-    CHECK(gp_mc_run(&m, &r, NULL, &err) == GP_ERR_INVALID);
+    CHECK(gp_mc_run(&m, NULL, &r, NULL, &err) == GP_ERR_INVALID);
     CHECK(strstr(err.message, "x<-1") != NULL);
 }
 

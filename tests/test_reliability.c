@@ -318,7 +318,7 @@ static void test_rice_stationary(void) {
     out.display_nx = out.display_nv = 56;
     gp_result r;
     gp_error err;
-    CHECK(gp_pi_run(&pb, &o, &out, &r, NULL, &err) == GP_OK);
+    CHECK(gp_pi_run(&pb, &o, &out, NULL, &r, NULL, &err) == GP_OK);
     if (r.n_frames != 1)
         return;
     const gp_frame *f = &r.frames[0];
@@ -517,7 +517,7 @@ static void test_absorbing_run(void) {
     out.times = times;
     out.display_nx = out.display_nv = 20;
     gp_result r;
-    CHECK(gp_pi_run(&pb, &o, &out, &r, NULL, &err) == GP_OK);
+    CHECK(gp_pi_run(&pb, &o, &out, NULL, &r, NULL, &err) == GP_OK);
     CHECK(r.absorb.active && r.absorb.below && r.absorb.level == -1.0);
     CHECK(r.n_survival == 65 && r.n_history == 65);
     if (r.n_survival != 65) {
@@ -553,7 +553,7 @@ static void test_absorbing_run(void) {
         gp_pi_opts bad = o;
         bad.renormalize = 1;
         gp_result x;
-        CHECK(gp_pi_run(&pb, &bad, &out, &x, NULL, &err) == GP_ERR_INVALID);
+        CHECK(gp_pi_run(&pb, &bad, &out, NULL, &x, NULL, &err) == GP_ERR_INVALID);
         CHECK(strstr(err.message, "renormal") != NULL);
     }
     /* HDF5: the datasets back, bit for bit */
@@ -735,7 +735,7 @@ static double pi_absorbed(int cells, double dt, double end, double *counted) {
     out.times = times;
     out.display_nx = out.display_nv = 8;
     gp_result r;
-    if (gp_pi_run(&pb, &o, &out, &r, NULL, &err) != GP_OK)
+    if (gp_pi_run(&pb, &o, &out, NULL, &r, NULL, &err) != GP_OK)
         return NAN;
     double absorbed = 1.0 - r.survival[r.n_survival - 1];
     *counted = 1.0 - r.survival[0];
@@ -791,7 +791,8 @@ static int stop_after(void *ctx, long done, long total, double t, double mass) {
     return done >= *(const long *)ctx;
 }
 
-static gp_status save_file(void *ctx, const gp_pi_snapshot *s, gp_error *err) {
+static gp_status save_file(void *ctx, const void *state, gp_error *err) {
+    const gp_pi_snapshot *s = state;
     gp_checkpoint ck;
     memset(&ck, 0, sizeof ck);
     strcpy(ck.kind, "pi");
@@ -819,24 +820,21 @@ static void test_resume(void) {
     out.times = times;
     out.display_nx = out.display_nv = 14;
     gp_result full, part, done;
-    CHECK(gp_pi_run(&pb, &o, &out, &full, NULL, &err) == GP_OK);
+    CHECK(gp_pi_run(&pb, &o, &out, NULL, &full, NULL, &err) == GP_OK);
     char path[] = "/tmp/test_reliability_ck_XXXXXX";
     int fd = mkstemp(path);
     if (fd >= 0)
         close(fd);
     long at = 21; /* inside the last period, steps 17 .. 32 */
-    gp_pi_outputs stopped = out;
-    stopped.progress.fn = stop_after;
-    stopped.progress.ctx = &at;
-    gp_pi_checkpointing ck = {save_file, path, 0, NULL};
-    CHECK(gp_pi_run_checkpointed(&pb, &o, &stopped, &ck, &part, NULL, &err) ==
+    gp_run_control ck = {{stop_after, &at}, NULL, save_file, path, 0, NULL};
+    CHECK(gp_pi_run(&pb, &o, &out, &ck, &part, NULL, &err) ==
           GP_ERR_INTERRUPTED);
     gp_checkpoint f;
     CHECK(gp_checkpoint_read(path, &f, &err) == GP_OK);
     CHECK(f.pi.steps == at && f.pi.result.n_survival == at + 1 &&
           f.pi.result.has_period_reliability == 2);
-    gp_pi_checkpointing ck2 = {NULL, NULL, 0, &f.pi};
-    CHECK(gp_pi_run_checkpointed(&pb, &o, &out, &ck2, &done, NULL, &err) == GP_OK);
+    gp_run_control ck2 = {{NULL, NULL}, NULL, NULL, NULL, 0, &f.pi};
+    CHECK(gp_pi_run(&pb, &o, &out, &ck2, &done, NULL, &err) == GP_OK);
     int same = done.has_period_reliability == 1 && full.has_period_reliability == 1 &&
                !memcmp(&done.period_reliability, &full.period_reliability,
                        sizeof full.period_reliability) &&

@@ -96,7 +96,7 @@ static void test_linear_oscillator(void) {
     o.rate_window = steps * h;
     gp_result r;
     gp_error err;
-    gp_status st = gp_mc_run(&o, &r, NULL, &err);
+    gp_status st = gp_mc_run(&o, NULL, &r, NULL, &err);
     CHECK(st == GP_OK);
     if (st != GP_OK) {
         fprintf(stderr, "%s\n", err.message);
@@ -251,11 +251,11 @@ static void test_paths_unchanged(const char *name, void (*make)(gp_mc_opts *)) {
     o.threads = 1;
     gp_result plain, counted, threads3;
     gp_error err;
-    CHECK(gp_mc_run(&o, &plain, NULL, &err) == GP_OK);
+    CHECK(gp_mc_run(&o, NULL, &plain, NULL, &err) == GP_OK);
     o.reliability = 1;
-    CHECK(gp_mc_run(&o, &counted, NULL, &err) == GP_OK);
+    CHECK(gp_mc_run(&o, NULL, &counted, NULL, &err) == GP_OK);
     o.threads = 3;
-    CHECK(gp_mc_run(&o, &threads3, NULL, &err) == GP_OK);
+    CHECK(gp_mc_run(&o, NULL, &threads3, NULL, &err) == GP_OK);
     CHECK(!plain.has_reliability && counted.has_reliability);
     CHECK(same_frames(&plain, &counted));
     int same = 1;
@@ -306,7 +306,7 @@ static int pi_c3(int M, double rate[4], double region[3]) {
                          .display_nx = 50, .display_nv = 36};
     gp_result r;
     gp_error err;
-    if (gp_pi_run(&pb, &po, &out, &r, NULL, &err) != GP_OK) {
+    if (gp_pi_run(&pb, &po, &out, NULL, &r, NULL, &err) != GP_OK) {
         fprintf(stderr, "pi: %s\n", err.message);
         return 0;
     }
@@ -351,7 +351,7 @@ static void test_pi_c3(void) {
     o.rate_window = T;
     gp_result r;
     gp_error err;
-    if (gp_mc_run(&o, &r, NULL, &err) != GP_OK) {
+    if (gp_mc_run(&o, NULL, &r, NULL, &err) != GP_OK) {
         fprintf(stderr, "mc: %s\n", err.message);
         CHECK(0);
         return;
@@ -408,7 +408,7 @@ static int pi_free(int refine, double *S) {
                          .display_nx = 25, .display_nv = 22};
     gp_result r;
     gp_error err;
-    if (gp_pi_run(&pb, &po, &out, &r, NULL, &err) != GP_OK || r.n_survival != 2 * FREE_M + 1) {
+    if (gp_pi_run(&pb, &po, &out, NULL, &r, NULL, &err) != GP_OK || r.n_survival != 2 * FREE_M + 1) {
         fprintf(stderr, "pi: %s\n", err.message);
         return 0;
     }
@@ -442,13 +442,13 @@ static void test_first_passage(void) {
     o.absorb_discrete = 1;
     gp_result d, c;
     gp_error err;
-    if (gp_mc_run(&o, &d, NULL, &err) != GP_OK) {
+    if (gp_mc_run(&o, NULL, &d, NULL, &err) != GP_OK) {
         fprintf(stderr, "mc: %s\n", err.message);
         CHECK(0);
         return;
     }
     o.absorb_discrete = 0;
-    CHECK(gp_mc_run(&o, &c, NULL, &err) == GP_OK);
+    CHECK(gp_mc_run(&o, NULL, &c, NULL, &err) == GP_OK);
     CHECK(d.n_survival == 2 * FREE_M + 1 && c.n_survival == d.n_survival);
     /* samples that met the drive flank's stiffness: at most this many re-contacts */
     const double drive = d.frames[0].reliability.rate_recontact * o.rate_window;
@@ -520,9 +520,9 @@ static void test_continuous_absorption(void) {
     o.absorb_discrete = 1;
     gp_result d, c;
     gp_error err;
-    CHECK(gp_mc_run(&o, &d, NULL, &err) == GP_OK);
+    CHECK(gp_mc_run(&o, NULL, &d, NULL, &err) == GP_OK);
     o.absorb_discrete = 0;
-    CHECK(gp_mc_run(&o, &c, NULL, &err) == GP_OK);
+    CHECK(gp_mc_run(&o, NULL, &c, NULL, &err) == GP_OK);
     CHECK(d.n_survival == 13 && c.n_survival == 13);
     const double S0 = 1.0 - Phi(-1.0 / sqrt(sx2));
     CHECK_CLOSE(c.survival[0], S0, 4.0 * c.survival_se[0]);

@@ -233,7 +233,7 @@ int main(void) {
     out.times = &t_end;
     out.display_nx = 100, out.display_nv = 72;
     gp_result res;
-    CHECK(gp_pi_run(&pb, &po, &out, &res, NULL, &err) == GP_OK);
+    CHECK(gp_pi_run(&pb, &po, &out, NULL, &res, NULL, &err) == GP_OK);
     CHECK(res.n_survival == 30 * M + 1);
     if (res.n_survival == 30 * M + 1) {
         double absorbed = 0.0, surv = res.survival[30 * M];

@@ -139,7 +139,7 @@ int main(void) {
     o.display = (gp_display){20, 60, -1.0, 1.0, -1.5, 1.5};
     gp_result r;
     gp_error err;
-    if (gp_mc_run(&o, &r, NULL, &err) != GP_OK) {
+    if (gp_mc_run(&o, NULL, &r, NULL, &err) != GP_OK) {
         fprintf(stderr, "mc: %s\n", err.message);
         CHECK(0);
         return gp_test_finish("test_spline_restitution");

@@ -420,7 +420,8 @@ static void test_run_prepared(void) {
     gp_pi_stats stats;
     gp_error err;
     gp_error_clear(&err);
-    gp_status st = gp_pi_run_prepared(&pb, &o, &out, NULL, prepare_steady, &so, &r, &stats, &err);
+    out.start = (gp_pi_start){prepare_steady, &so};
+    gp_status st = gp_pi_run(&pb, &o, &out, NULL, &r, &stats, &err);
     CHECK(st == GP_OK);
     if (st != GP_OK) {
         fprintf(stderr, "%s\n", err.message);

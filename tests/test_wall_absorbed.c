@@ -268,7 +268,7 @@ static int pi_absorbed(int cx, int cv, int steps, double periods, double s, doub
     gp_pi_outputs out = {0.0, t_end, 1, &t_end, 10, 10, {NULL, NULL}};
     gp_result r;
     gp_error err;
-    if (gp_pi_run(&pb, &o, &out, &r, NULL, &err) != GP_OK) {
+    if (gp_pi_run(&pb, &o, &out, NULL, &r, NULL, &err) != GP_OK) {
         fprintf(stderr, "pi: %s\n", err.message);
         CHECK(0);
         return 0;
@@ -302,7 +302,7 @@ static void test_mc_agreement(void) {
     o.record_dt = TWO_PI / 20; /* records every T/20 */
     gp_result r;
     gp_error err;
-    if (gp_mc_run(&o, &r, NULL, &err) != GP_OK) {
+    if (gp_mc_run(&o, NULL, &r, NULL, &err) != GP_OK) {
         fprintf(stderr, "mc: %s\n", err.message);
         CHECK(0);
         return;

@@ -10,7 +10,7 @@
 
 #include "gearpi/error.h"
 #include "gearpi/model.h"
-#include "gearpi/progress.h"
+#include "gearpi/run.h"
 #include "gearpi/result.h"
 
 /* Samples per block: the unit of work of a thread and of the vectorised kernels. */
@@ -51,10 +51,6 @@ typedef struct gp_mc_snapshot {
     unsigned long long *tally_counts;
 } gp_mc_snapshot;
 
-/* Called by gp_mc_run with its state; the snapshot belongs to the run and is valid during
- * the call only. A status other than GP_OK stops the run with it. */
-typedef gp_status (*gp_mc_snapshot_fn)(void *ctx, const gp_mc_snapshot *s, gp_error *err);
-
 /* Plain options of a run. Times are dimensionless; output times must lie on the step
  * grid t_start + k dt (k integer), and so must the stiffness switches of the piecewise
  * model, or they are located inside their step. */
@@ -76,19 +72,9 @@ typedef struct gp_mc_opts {
                              force sticks (as gp_flow_opts.atol) */
     double escape;        /* |x| or |v| beyond this: the sample has escaped and is
                              frozen (the smooth model's softening spring diverges) */
-    gp_progress progress; /* called after each block: done / total blocks */
     int coarsen;          /* 0 .. GP_MC_MAX_COARSEN: drive the samples with the Wiener path of
                              a run with step dt / 2^coarsen (same seed), each increment the sum
                              of 2^coarsen finer ones: common random numbers for step studies */
-    /* Checkpoints (optional): the blocks are run in rounds of snapshot_every blocks
-     * (0: one round), snapshot is called after every round but the last, and, when progress
-     * asks to stop, with the state of the finished blocks before GP_ERR_INTERRUPTED. */
-    gp_mc_snapshot_fn snapshot;
-    void *snapshot_ctx;
-    long snapshot_every;
-    /* Resume (optional): continue from this state of a run with the same options (not
-     * owned; read during gp_mc_run). */
-    const gp_mc_snapshot *resume;
     /* Reliability (reliability.h; counting in src/mc/tally.c). reliability = 1: count per
      * sample the crossings of x = +-1 (backlash models) or the wall impacts (rattle) in the
      * window (t - rate_window, t] of every output time t and over the last whole period of
@@ -116,7 +102,7 @@ typedef struct gp_mc_opts {
 
 /* Defaults: D 0, mean 0, var 0, 1e5 samples, dt 0 (must be set), t_start 0, no outputs,
  * seed 1, threads 0, chatter_time 1e-9, stick_speed 1e-12, escape 1e3, display 64 x 64 on
- * [-2, 2]^2, no progress, coarsen 0, no reliability counting, rate_window 0 (T/12), no
+ * [-2, 2]^2, coarsen 0, no reliability counting, rate_window 0 (T/12), no
  * absorption, record_dt 0, absorb_discrete 0. The model is zeroed (must be set). */
 void gp_mc_opts_default(gp_mc_opts *o);
 
@@ -141,9 +127,13 @@ typedef struct gp_mc_stats {
  * errors) and the mass history at the output times. stats may be NULL.
  * GP_ERR_INVALID for bad options, GP_ERR_NOMEM, GP_ERR_INTERRUPTED if progress asked to
  * stop, GP_ERR_NUMERIC naming the sample, the step and the state if a sample's state is
- * not finite at an output or at the end (r is then empty). A resumed run (o->resume)
- * gives the same bits as one never stopped. */
-gp_status gp_mc_run(const gp_mc_opts *o, gp_result *r, gp_mc_stats *stats, gp_error *err);
+ * not finite at an output or at the end (r is then empty). rc (NULL: none; run.h) is told
+ * of every block done and may stop the run; the blocks run in rounds of
+ * rc->checkpoint_every blocks (0: one round), rc->checkpoint gets a gp_mc_snapshot after
+ * every round but the last and at a stop; a run resumed from one (rc->resume, a const
+ * gp_mc_snapshot *) gives the same bits as one never stopped. */
+gp_status gp_mc_run(const gp_mc_opts *o, const gp_run_control *rc, gp_result *r,
+                    gp_mc_stats *stats, gp_error *err);
 
 /* The states of samples first .. first + count - 1 at every output time, exactly as a run
  * with the same options computes them: states[i * n_output + k] is sample first + i at
@@ -166,7 +156,8 @@ typedef struct gp_mc_resources {
 } gp_mc_resources;
 
 /* Check o and estimate its run's resources into *res (GP_ERR_INVALID as gp_mc_run). */
-gp_status gp_mc_estimate(const gp_mc_opts *o, gp_mc_resources *res, gp_error *err);
+gp_status gp_mc_estimate(const gp_mc_opts *o, const gp_run_control *rc, gp_mc_resources *res,
+                         gp_error *err);
 
 /* Name of the integrator, as stored in gp_result.scheme. */
 const char *gp_mc_scheme_name(void);

@@ -15,8 +15,8 @@
 
 #include "gearpi/error.h"
 #include "gearpi/model.h"
-#include "gearpi/progress.h"
 #include "gearpi/result.h"
+#include "gearpi/run.h"
 
 #define GP_PI_TRUNCATION_DEFAULT 6.0 /* standard deviations (Mahalanobis radius) */
 
@@ -213,9 +213,16 @@ typedef struct gp_pi_snapshot {
     gp_pi_stats stats; /* the engine's statistics (gp_pi_restore takes the losses from it) */
 } gp_pi_snapshot;
 
-/* Called by gp_pi_run with its state; the snapshot and its arrays belong to the run and
- * are valid during the call only. A status other than GP_OK stops the run with it. */
-typedef gp_status (*gp_pi_snapshot_fn)(void *ctx, const gp_pi_snapshot *s, gp_error *err);
+/* The start density of gp_pi_run: fn (NULL: none) is called once on the run's engine,
+ * after it is created at out->t0 with the initial Gaussian and before the first frame and
+ * step (not when resuming); it may replace the density, e.g. by the periodic steady state
+ * (steady.h, gp_pi_steady), and must leave the step count at 0. A status other than GP_OK
+ * stops the run with it. */
+typedef gp_status (*gp_pi_start_fn)(void *ctx, gp_pi *pi, gp_error *err);
+typedef struct gp_pi_start {
+    gp_pi_start_fn fn;
+    void *ctx;
+} gp_pi_start;
 
 /* What the driver produces. */
 typedef struct gp_pi_outputs {
@@ -223,22 +230,10 @@ typedef struct gp_pi_outputs {
     int n_times;               /* output times, ascending, each on the step grid */
     const double *times;
     int display_nx, display_nv; /* display grid (bins) over the box */
-    gp_progress progress;      /* called after every step with the mass in box */
+    gp_pi_start start;         /* the start density (fn NULL: pb's initial Gaussian) */
 } gp_pi_outputs;
 
-/* Checkpoints and resume of gp_pi_run_checkpointed. */
-typedef struct gp_pi_checkpointing {
-    /* snapshot (NULL: none) is called after every every-th step (0: never) and, when
-     * progress asks to stop, with the state at the stop before GP_ERR_INTERRUPTED. */
-    gp_pi_snapshot_fn snapshot;
-    void *ctx;
-    long every;
-    /* continue from this state of a run of the same problem, options and outputs (NULL:
-     * from the initial density; not owned, read during the call) */
-    const gp_pi_snapshot *resume;
-} gp_pi_checkpointing;
-
-/* Run from the initial density at out->t0 to out->t_end and fill r
+/* Run from the initial density at out->t0 (or out->start's) to out->t_end and fill r
  * (allocated here: free with gp_result_free). r gets method "pi", the scheme, D, period,
  * dt, native points, one frame per output time (native density, display density of
  * gp_pi_display, marginals integrated from the display density, mean, covariance, mass and
@@ -248,29 +243,14 @@ typedef struct gp_pi_checkpointing {
  * scales: see run.c). noise_given, case_text, version and wall_seconds are left for the
  * caller. stats may be NULL. Numerical faults (a density that is not finite, a negative
  * total mass, a transition that cannot be computed) fail with GP_ERR_NUMERIC or
- * GP_ERR_STEP naming the step and the point; r is then empty. */
-gp_status gp_pi_run(const gp_pi_problem *pb, const gp_pi_opts *o, const gp_pi_outputs *out,
-                    gp_result *r, gp_pi_stats *stats, gp_error *err);
-
-/* gp_pi_run with checkpoints and resume (ck may be NULL: gp_pi_run). A run resumed from a
- * snapshot takes the same steps on the same operators and gives the same bits as one never
+ * GP_ERR_STEP naming the step and the point; r is then empty.
+ * rc (NULL: none; run.h) reports every step, stops on request (GP_ERR_INTERRUPTED, after a
+ * checkpoint), hands a gp_pi_snapshot to rc->checkpoint every rc->checkpoint_every steps,
+ * and resumes from rc->resume (a const gp_pi_snapshot *): a run resumed from a snapshot
+ * takes the same steps on the same operators and gives the same bits as one never
  * stopped. */
-gp_status gp_pi_run_checkpointed(const gp_pi_problem *pb, const gp_pi_opts *o,
-                                 const gp_pi_outputs *out, const gp_pi_checkpointing *ck,
-                                 gp_result *r, gp_pi_stats *stats, gp_error *err);
-
-/* Called by gp_pi_run_prepared once on the run's engine, after it is created at out->t0
- * with the initial Gaussian and before the first frame and step (not when resuming): it
- * may replace the density, e.g. by the periodic steady state (steady.h, gp_pi_steady), and
- * must leave the step count at 0. A status other than GP_OK stops the run with it. */
-typedef gp_status (*gp_pi_prepare_fn)(void *ctx, gp_pi *pi, gp_error *err);
-
-/* gp_pi_run_checkpointed starting from the density that prepare (NULL: none) leaves on the
- * engine, on the same planned operators (nothing is planned twice). */
-gp_status gp_pi_run_prepared(const gp_pi_problem *pb, const gp_pi_opts *o,
-                             const gp_pi_outputs *out, const gp_pi_checkpointing *ck,
-                             gp_pi_prepare_fn prepare, void *prepare_ctx, gp_result *r,
-                             gp_pi_stats *stats, gp_error *err);
+gp_status gp_pi_run(const gp_pi_problem *pb, const gp_pi_opts *o, const gp_pi_outputs *out,
+                    const gp_run_control *rc, gp_result *r, gp_pi_stats *stats, gp_error *err);
 
 /* Resources of a run, estimated from the problem alone before anything is allocated. */
 typedef struct gp_pi_resources {

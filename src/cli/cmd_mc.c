@@ -171,9 +171,11 @@ static void summary(const gp_case *cs, const gp_mc_opts *o, const gp_result *r,
     fprintf(stderr, "  wrote %s\n", outpath);
 }
 
-/* The checkpoint writer handed to the engine (ctx: a gp_cli_checkpointer). */
-static gp_status write_checkpoint(void *ctx, const gp_mc_snapshot *s, gp_error *err) {
+/* The checkpoint writer handed to the run (run.h; ctx: a gp_cli_checkpointer, state: a
+ * gp_mc_snapshot). */
+static gp_status write_checkpoint(void *ctx, const void *state, gp_error *err) {
     (void)err;
+    const gp_mc_snapshot *s = state;
     gp_checkpoint ck;
     memset(&ck, 0, sizeof ck);
     snprintf(ck.kind, sizeof ck.kind, "mc");
@@ -283,14 +285,16 @@ int gp_cmd_mc(int argc, char **argv) {
     gp_error_clear(&err);
     gp_cli_checkpointer cp;
     gp_cli_checkpointer_init(&cp, CMD, ckpath, cs.text);
+    gp_run_control rc;
+    memset(&rc, 0, sizeof rc);
     if (ckpath) { /* the checkpoint holds the reliability counts and survival too (mc.h) */
-        o.snapshot = write_checkpoint;
-        o.snapshot_ctx = &cp;
-        o.snapshot_every = every ? every : 16;
+        rc.checkpoint = write_checkpoint;
+        rc.checkpoint_ctx = &cp;
+        rc.checkpoint_every = every ? every : 16;
     }
 
     gp_mc_resources est;
-    if (gp_mc_estimate(&o, &est, &err) != GP_OK) {
+    if (gp_mc_estimate(&o, &rc, &est, &err) != GP_OK) {
         gp_case_free(&cs);
         return gp_cli_fail(CMD, &err);
     }
@@ -322,16 +326,16 @@ int gp_cmd_mc(int argc, char **argv) {
             gp_case_free(&cs);
             return gp_cli_fail(CMD, &err);
         }
-        o.resume = &ck.mc;
+        rc.resume = &ck.mc;
     }
 
     gp_cli_progress prog;
-    gp_progress inner = gp_cli_progress_start(&prog, CMD, period);
-    o.progress = gp_cli_progress_stoppable(&inner);
+    rc.progress = gp_cli_progress_start(&prog, CMD, period);
+    rc.interrupt = gp_cli_interrupt_flag();
     gp_cli_signals_install();
     gp_result r;
     gp_mc_stats stats;
-    gp_status st = gp_mc_run(&o, &r, &stats, &err);
+    gp_status st = gp_mc_run(&o, &rc, &r, &stats, &err);
     double wall = gp_cli_progress_finish(&prog);
     int sig = gp_cli_signal_caught();
     gp_cli_signals_restore();

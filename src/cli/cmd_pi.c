@@ -154,10 +154,12 @@ typedef struct checkpoint_ctx {
     const gp_cli_steady *steady;
 } checkpoint_ctx;
 
-/* The checkpoint writer handed to the engine (ctx: a checkpoint_ctx). */
-static gp_status write_checkpoint(void *ctx, const gp_pi_snapshot *s, gp_error *err) {
+/* The checkpoint writer handed to the run (run.h; ctx: a checkpoint_ctx, state: a
+ * gp_pi_snapshot). */
+static gp_status write_checkpoint(void *ctx, const void *state, gp_error *err) {
     (void)err;
     const checkpoint_ctx *c = ctx;
+    const gp_pi_snapshot *s = state;
     gp_checkpoint ck;
     memset(&ck, 0, sizeof ck);
     snprintf(ck.kind, sizeof ck.kind, "pi");
@@ -308,7 +310,8 @@ int gp_cmd_pi(int argc, char **argv) {
 
     gp_checkpoint ck;
     memset(&ck, 0, sizeof ck);
-    gp_pi_checkpointing chk = {NULL, NULL, 0, NULL};
+    gp_run_control rc;
+    memset(&rc, 0, sizeof rc);
     if (resume) {
         if (gp_checkpoint_read(resume, &ck, &err) != GP_OK ||
             gp_checkpoint_check(&ck, resume, "pi", GP_VERSION, cs.text, &err) != GP_OK) {
@@ -316,26 +319,27 @@ int gp_cmd_pi(int argc, char **argv) {
             gp_case_free(&cs);
             return gp_cli_fail(CMD, &err);
         }
-        chk.resume = &ck.pi;
+        rc.resume = &ck.pi;
     }
     gp_cli_checkpointer cp;
     gp_cli_checkpointer_init(&cp, CMD, ckpath, cs.text);
     checkpoint_ctx cctx = {&cp, steady ? &sd : NULL};
     if (ckpath) {
-        chk.snapshot = write_checkpoint;
-        chk.ctx = &cctx;
+        rc.checkpoint = write_checkpoint;
+        rc.checkpoint_ctx = &cctx;
         long per_period = (long)llround(period / o.dt);
-        chk.every = every ? every : (per_period >= 1 ? per_period : 1);
+        rc.checkpoint_every = every ? every : (per_period >= 1 ? per_period : 1);
     }
 
     gp_cli_progress prog;
-    gp_progress inner = gp_cli_progress_start(&prog, CMD, period);
-    out.progress = gp_cli_progress_stoppable(&inner);
+    rc.progress = gp_cli_progress_start(&prog, CMD, period);
+    rc.interrupt = gp_cli_interrupt_flag();
+    if (steady)
+        out.start = (gp_pi_start){gp_cli_steady_prepare, &sd};
     gp_cli_signals_install();
     gp_result r;
     gp_pi_stats stats;
-    gp_status st = gp_pi_run_prepared(&pb, &o, &out, &chk, steady ? gp_cli_steady_prepare : NULL,
-                                      &sd, &r, &stats, &err);
+    gp_status st = gp_pi_run(&pb, &o, &out, &rc, &r, &stats, &err);
     double wall = gp_cli_progress_finish(&prog);
     int sig = gp_cli_signal_caught();
     gp_cli_signals_restore();

@@ -121,7 +121,7 @@ static int steady_warning(const gp_result_steady *q, double tol, char *text, siz
 gp_status gp_cli_steady_record(const gp_cli_steady *s, gp_result *r, gp_error *err) {
     if (s->ran)
         gp_cli_steady_fill(s, &r->steady);
-    /* else resumed: r->steady came with the checkpoint (gp_pi_run_prepared) */
+    /* else resumed: r->steady came with the checkpoint (gp_pi_run) */
     char text[400];
     if (steady_warning(&r->steady, s->opts.tol, text, sizeof text))
         return gp_result_add_warning(r, text, err);

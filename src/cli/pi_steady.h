@@ -30,7 +30,7 @@ typedef struct gp_cli_steady {
 int gp_cli_steady_setup(gp_cli_steady *s, const gp_case *c, const gp_cli_sets *sets,
                         gp_pi_outputs *out);
 
-/* The gp_pi_prepare_fn of the run: gp_pi_steady on its engine (ctx: the gp_cli_steady). */
+/* The run's start (gp_pi_start_fn): gp_pi_steady on its engine (ctx: the gp_cli_steady). */
 gp_status gp_cli_steady_prepare(void *ctx, gp_pi *pi, gp_error *err);
 
 /* What the solve found, as a result keeps it (*o zeroed, on = 0, if no solve was made): for
@@ -39,7 +39,7 @@ void gp_cli_steady_fill(const gp_cli_steady *s, gp_result_steady *o);
 
 /* Put what the solve found into the result (r->steady, and a warning line for a fall-back,
  * a near-period-2T response or a residual above the target). A resumed run made no solve:
- * r->steady is what the checkpoint carried (gp_pi_run_prepared), and the warning is made
+ * r->steady is what the checkpoint carried (gp_pi_run), and the warning is made
  * from it. */
 gp_status gp_cli_steady_record(const gp_cli_steady *s, gp_result *r, gp_error *err);
 

@@ -36,6 +36,7 @@ void gp_cli_signals_install(void) {
 void gp_cli_signals_restore(void) { set_action(SIG_DFL); }
 
 int gp_cli_signal_caught(void) { return (int)caught; }
+const volatile sig_atomic_t *gp_cli_interrupt_flag(void) { return &caught; }
 
 static int stoppable(void *ctx, long done, long total, double t, double mass) {
     const gp_progress *inner = ctx;

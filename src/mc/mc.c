@@ -644,7 +644,8 @@ static int threads_for(const gp_mc_opts *o, int nchunks) {
 static gp_status tally_for(const gp_mc_opts *o, const gp_mc_ctx *c, int nchunks, gp_mc_tally *t,
                            gp_error *err);
 
-gp_status gp_mc_estimate(const gp_mc_opts *o, gp_mc_resources *res, gp_error *err) {
+gp_status gp_mc_estimate(const gp_mc_opts *o, const gp_run_control *rc, gp_mc_resources *res,
+                         gp_error *err) {
     memset(res, 0, sizeof *res);
     gp_mc_ctx c;
     gp_status st = setup(o, &c, err);
@@ -661,7 +662,7 @@ gp_status gp_mc_estimate(const gp_mc_opts *o, gp_mc_resources *res, gp_error *er
     const double line = (double)o->display.nx + o->display.nv;
     /* bin counts and chunk sums (accumulate.c); a snapshot copies them once more */
     double acc = o->n_output * (8.0 * bins + (double)res->chunks * sizeof(gp_mc_chunk_acc));
-    res->histogram_bytes = o->snapshot ? 2.0 * acc : acc;
+    res->histogram_bytes = rc && rc->checkpoint ? 2.0 * acc : acc;
     /* per thread: x, v, four normals, a coarsened normal (doubles), stuck flags, a list */
     res->thread_bytes = res->threads * (double)GP_MC_BLOCK * (7.0 * 8.0 + 1.0 + sizeof(int));
     /* frames: joint and its errors, marginals and theirs */
@@ -759,8 +760,12 @@ static gp_status fill_reliability(const gp_mc_opts *o, const gp_mc_ctx *c, const
     return st;
 }
 
-gp_status gp_mc_run(const gp_mc_opts *o, gp_result *r, gp_mc_stats *stats, gp_error *err) {
+gp_status gp_mc_run(const gp_mc_opts *o, const gp_run_control *rc, gp_result *r,
+                    gp_mc_stats *stats, gp_error *err) {
     memset(r, 0, sizeof *r);
+    const gp_run_control none = {{NULL, NULL}, NULL, NULL, NULL, 0, NULL};
+    if (!rc)
+        rc = &none;
     const double t_begin = omp_get_wtime();
     gp_mc_ctx c;
     gp_status st = setup(o, &c, err);
@@ -789,8 +794,8 @@ gp_status gp_mc_run(const gp_mc_opts *o, gp_result *r, gp_mc_stats *stats, gp_er
     if (ok) {
         for (int ch = 0; ch < nchunks; ch++)
             next[ch] = gp_mc_chunk_begin(ch, nblocks, nchunks);
-        if (o->resume)
-            st = gp_mc_resume_from(o->resume, o, nblocks, nchunks, &acc, with_rel ? &tally : NULL, next,
+        if (rc->resume)
+            st = gp_mc_resume_from(rc->resume, o, nblocks, nchunks, &acc, with_rel ? &tally : NULL, next,
                              &done, &total, err);
     }
     if (!ok || st != GP_OK) {
@@ -807,7 +812,7 @@ gp_status gp_mc_run(const gp_mc_opts *o, gp_result *r, gp_mc_stats *stats, gp_er
 
     /* Rounds of at most `every` blocks; each chunk's blocks run in order on one thread. */
     const double t_end = o->output[o->n_output - 1];
-    const long every = o->snapshot_every > 0 ? o->snapshot_every : nblocks;
+    const long every = rc->checkpoint_every > 0 ? rc->checkpoint_every : nblocks;
     int stop = 0, failed = 0;
     fault bad = {0, 0, NAN, NAN, NAN, NAN};
     while (st == GP_OK && done < nblocks && !stop && !failed) {
@@ -854,7 +859,7 @@ gp_status gp_mc_run(const gp_mc_opts *o, gp_result *r, gp_mc_stats *stats, gp_er
                     long d;
 #pragma omp atomic capture
                     d = ++done;
-                    if (tid == 0 && gp_progress_report(&o->progress, d, nblocks, t_end, NAN)) {
+                    if (tid == 0 && gp_run_report(rc, d, nblocks, t_end, NAN)) {
 #pragma omp atomic write
                         stop = 1;
                     }
@@ -866,8 +871,8 @@ gp_status gp_mc_run(const gp_mc_opts *o, gp_result *r, gp_mc_stats *stats, gp_er
         gp_mc_counts sofar = total;
         for (int i = 0; i < threads; i++)
             add_counts(&sofar, &counts[i]);
-        if (o->snapshot && (stop || (o->snapshot_every > 0 && done < nblocks)))
-            st = gp_mc_take_snapshot(o, &acc, with_rel ? &tally : NULL, nchunks, next, done, &sofar,
+        if (rc->checkpoint && (stop || (rc->checkpoint_every > 0 && done < nblocks)))
+            st = gp_mc_take_snapshot(o, rc, &acc, with_rel ? &tally : NULL, nchunks, next, done, &sofar,
                                err);
     }
     for (int i = 0; i < threads; i++) {
@@ -890,7 +895,7 @@ gp_status gp_mc_run(const gp_mc_opts *o, gp_result *r, gp_mc_stats *stats, gp_er
         free(c.out_step);
         return st;
     }
-    if (gp_progress_report(&o->progress, nblocks, nblocks, t_end, NAN)) {
+    if (gp_run_report(rc, nblocks, nblocks, t_end, NAN)) {
         /* finished anyway: the request to stop came too late to matter */
     }
 

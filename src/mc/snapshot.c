@@ -107,8 +107,9 @@ gp_status gp_mc_resume_from(const gp_mc_snapshot *s, const gp_mc_opts *o, long n
     return GP_OK;
 }
 
-/* Hand the state of the finished blocks to the caller's snapshot function. */
-gp_status gp_mc_take_snapshot(const gp_mc_opts *o, const gp_mc_acc *acc,
+/* Hand the state of the finished blocks to the caller's checkpoint function (run.h). */
+gp_status gp_mc_take_snapshot(const gp_mc_opts *o, const gp_run_control *rc,
+                              const gp_mc_acc *acc,
                               const gp_mc_tally *tally, int nchunks, long *next, long done,
                               const gp_mc_counts *total, gp_error *err) {
     size_t n_hist = (size_t)o->n_output * acc->n_bins;
@@ -144,7 +145,7 @@ gp_status gp_mc_take_snapshot(const gp_mc_opts *o, const gp_mc_acc *acc,
     for (size_t i = 0; i < n_rec; i++)
         record_put(&acc->chunks[i], s.sums + i * GP_MC_SNAPSHOT_RECORD);
     counts_put(total, s.counts);
-    gp_status st = o->snapshot(o->snapshot_ctx, &s, err);
+    gp_status st = rc->checkpoint(rc->checkpoint_ctx, &s, err);
     free(s.hist);
     free(s.sums);
     free(s.tally_sums);

@@ -20,7 +20,8 @@ gp_status gp_mc_resume_from(const gp_mc_snapshot *s, const gp_mc_opts *o, long n
 
 /* Hand the state of the finished blocks to o->snapshot (the arrays it sees live only during
  * the call). */
-gp_status gp_mc_take_snapshot(const gp_mc_opts *o, const gp_mc_acc *acc,
+gp_status gp_mc_take_snapshot(const gp_mc_opts *o, const gp_run_control *rc,
+                              const gp_mc_acc *acc,
                               const gp_mc_tally *tally, int nchunks, long *next, long done,
                               const gp_mc_counts *total, gp_error *err);
 

@@ -7,7 +7,8 @@
  *    case names an unknown one), and gp_case_pi_setup hands it to the engine;
  *  - gp_pi_estimate uses its estimate (one entry per row);
  *  - gp_pi_create / gp_pi_step / gp_pi_run run it: the identity keeps the initial density
- *    bit for bit, in every frame and in the mass history;
+ *    bit for bit, in every frame and in the mass history (and the run control's interrupt
+ *    flag stops it);
  *  - the driver refuses a first impact on a wall with it (its table says it does not
  *    absorb there), naming the schemes that do. */
 #include <stdio.h>
@@ -81,7 +82,7 @@ static void test_case_and_run(void) {
     gp_pi_free(pi);
 
     gp_result r;
-    st = gp_pi_run(&pb, &o, &out, &r, NULL, &err);
+    st = gp_pi_run(&pb, &o, &out, NULL, &r, NULL, &err);
     CHECK(st == GP_OK);
     if (st != GP_OK) {
         fprintf(stderr, "  %s\n", err.message);
@@ -97,9 +98,15 @@ static void test_case_and_run(void) {
         CHECK(r.history_mass[i] == r.history_mass[0]);
     gp_result_free(&r);
 
+    /* the run control's interrupt flag stops the run after the step that saw it */
+    volatile sig_atomic_t flag = 1;
+    gp_run_control rc = {{NULL, NULL}, &flag, NULL, NULL, 0, NULL};
+    CHECK(gp_pi_run(&pb, &o, &out, &rc, &r, NULL, &err) == GP_ERR_INTERRUPTED);
+    CHECK(strstr(err.message, "step 1 of 5") != NULL && r.n_frames == 0);
+
     /* c4 is the rattle model: a first impact on the wall x = -1 is not the toy's */
     o.absorb = (gp_absorb){1, 1, -1.0};
-    CHECK(gp_pi_run(&pb, &o, &out, &r, NULL, &err) == GP_ERR_INVALID);
+    CHECK(gp_pi_run(&pb, &o, &out, NULL, &r, NULL, &err) == GP_ERR_INVALID);
     CHECK(strstr(err.message, "not by 'toy'") != NULL);
     CHECK(strstr(err.message, "spline and degenerate") != NULL);
 }

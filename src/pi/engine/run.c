@@ -1,4 +1,4 @@
-/* The path-integration driver (gp_pi_run, pi.h): from the initial Gaussian to the end
+/* The path-integration driver (gp_pi_run, pi.h, with the run control of run.h): from the initial Gaussian to the end
  * time, a gp_result frame at each output time and the mass in box after every step.
  * The display density is gp_pi_display's (for the source schemes the bin average of the
  * per-cell Lagrange interpolant of the Gauss points, by a 4 x 4 midpoint rule in each
@@ -6,8 +6,8 @@
  * moments and region masses use the native quadrature.
  *
  * Checkpoints: the state between two steps (density, step count, frames done, mass
- * history, loss statistics) is handed to the caller's snapshot function every K steps and
- * when the progress function asks to stop; a run resumed from such a snapshot takes the
+ * history, loss statistics) is handed to the caller's checkpoint function every K steps and
+ * when the run is asked to stop; a run resumed from such a snapshot takes the
  * same steps on the same operators and gives the same bits as one that was never stopped.
  * The snapshot's result.steady (what the caller's steady-state solve found, which the caller
  * puts into the snapshot it keeps) goes into the resumed result's steady.
@@ -90,7 +90,7 @@ static long step_index(double t, double t0, double dt) {
 
 /* ---- checkpoints ------------------------------------------------------------------- */
 
-static gp_status call_snapshot(const gp_pi_checkpointing *ck, const gp_pi *pi,
+static gp_status call_snapshot(const gp_run_control *rc, const gp_pi *pi,
                                const gp_result *r, int frames_done, gp_error *err) {
     gp_pi_snapshot s;
     s.steps = gp_pi_steps(pi);
@@ -98,7 +98,7 @@ static gp_status call_snapshot(const gp_pi_checkpointing *ck, const gp_pi *pi,
     s.result = *r;                          /* a view: the frames done so far */
     s.result.n_frames = frames_done;
     gp_pi_get_stats(pi, &s.stats);
-    return ck->snapshot(ck->ctx, &s, err);
+    return rc->checkpoint(rc->checkpoint_ctx, &s, err);
 }
 
 static int same_display(const gp_display *a, const gp_display *b) {
@@ -367,24 +367,11 @@ static const char *first_impact_schemes(char *buf, size_t size) {
 }
 
 gp_status gp_pi_run(const gp_pi_problem *pb, const gp_pi_opts *o, const gp_pi_outputs *out,
-                    gp_result *r, gp_pi_stats *stats, gp_error *err) {
-    return gp_pi_run_checkpointed(pb, o, out, NULL, r, stats, err);
-}
-
-gp_status gp_pi_run_checkpointed(const gp_pi_problem *pb, const gp_pi_opts *o,
-                                 const gp_pi_outputs *out, const gp_pi_checkpointing *ck,
-                                 gp_result *r, gp_pi_stats *stats, gp_error *err) {
-    return gp_pi_run_prepared(pb, o, out, ck, NULL, NULL, r, stats, err);
-}
-
-gp_status gp_pi_run_prepared(const gp_pi_problem *pb, const gp_pi_opts *o,
-                             const gp_pi_outputs *out, const gp_pi_checkpointing *ck,
-                             gp_pi_prepare_fn prepare, void *prepare_ctx, gp_result *r,
-                             gp_pi_stats *stats, gp_error *err) {
+                    const gp_run_control *rc, gp_result *r, gp_pi_stats *stats, gp_error *err) {
     memset(r, 0, sizeof *r);
-    const gp_pi_checkpointing none = {NULL, NULL, 0, NULL};
-    if (!ck)
-        ck = &none;
+    const gp_run_control none = {{NULL, NULL}, NULL, NULL, NULL, 0, NULL};
+    if (!rc)
+        rc = &none;
     gp_pi_resources res;
     gp_status st = gp_pi_estimate(pb, o, out, &res, err); /* checks steps and output times */
     if (st != GP_OK)
@@ -450,7 +437,7 @@ gp_status gp_pi_run_prepared(const gp_pi_problem *pb, const gp_pi_opts *o,
     int next = 0;
     long first = 1;
     double mass, mean[2], cov[3], region[3];
-    const gp_pi_snapshot *rs = ck->resume;
+    const gp_pi_snapshot *rs = rc->resume;
     if (rs) {
         st = check_resume(rs, out, o->dt, n_steps, r, err);
         if (st == GP_OK)
@@ -465,8 +452,8 @@ gp_status gp_pi_run_prepared(const gp_pi_problem *pb, const gp_pi_opts *o,
         if (st == GP_OK)
             st = resume_reliability(pb, pi, rs, &period, r, err);
     } else {
-        if (prepare)
-            st = prepare(prepare_ctx, pi, err);
+        if (out->start.fn)
+            st = out->start.fn(out->start.ctx, pi, err);
         if (st == GP_OK)
             st = gp_pi_absorb(pi, &o->absorb, &gone, err);
         gp_pi_moments(pi, &mass, mean, cov, region);
@@ -495,10 +482,10 @@ gp_status gp_pi_run_prepared(const gp_pi_problem *pb, const gp_pi_opts *o,
             st = fill_frame(pb, pi, &d, n, &r->frames[next++], err);
         if (st != GP_OK)
             break;
-        int stop = gp_progress_report(&out->progress, s, n_steps, gp_pi_time(pi), mass);
-        int due = ck->every > 0 && s % ck->every == 0 && s < n_steps;
-        if (ck->snapshot && (stop || due))
-            st = call_snapshot(ck, pi, r, next, err);
+        int stop = gp_run_report(rc, s, n_steps, gp_pi_time(pi), mass);
+        int due = rc->checkpoint_every > 0 && s % rc->checkpoint_every == 0 && s < n_steps;
+        if (rc->checkpoint && (stop || due))
+            st = call_snapshot(rc, pi, r, next, err);
         if (st == GP_OK && stop)
             st = gp_error_set(err, GP_ERR_INTERRUPTED,
                               "path integration: stopped at t = %.10g (step %ld of %ld)",
