@@ -13,7 +13,9 @@
 #include <time.h>
 
 #include "gearpi/grid.h"
-#include "pi/spline/spline.h"
+#include "gearpi/pi.h"
+#include "pi/engine/method.h"
+#include "pi/spline/spline_engine.h"
 
 static double exact_unnormalised(double x, double v) {
     return exp(-2.0 * (0.5 * v * v - 0.5 * x * x + x * x * x * x / 16.0));
@@ -38,38 +40,49 @@ static int run(int cells, double dt, gp_spline_outside outside, int threads, row
     m.zeta = 0.5;
     m.a1 = -1.0;
     m.a3 = 0.25;
-    gp_spline_opts o;
-    gp_spline_opts_default(&o);
+    /* the spline scheme through the engine, with the spline's own flow tolerances */
+    gp_pi_problem pb = {.model = m, .D = 1.0, .x_lo = -4, .x_hi = 4, .v_lo = -4, .v_hi = 4,
+                        .cells_x = cells, .cells_v = cells, .var_x = 1.0, .var_v = 0.5};
+    gp_pi_opts o;
+    gp_pi_opts_default(&o);
+    snprintf(o.scheme, sizeof o.scheme, "spline");
+    o.dt = dt;
     o.threads = threads;
-    o.outside = outside;
-    gp_spline_box box = {-4, 4, -4, 4, cells, cells};
-    gp_spline *s = NULL;
-    gp_spline_plan *pl = NULL;
+    o.spline_outside = outside == GP_SPLINE_OUTSIDE_TAIL;
+    gp_flow_opts_default(&o.flow);
+    gp_pi *pi = NULL;
     gp_error err;
-    if (gp_spline_create(&s, &m, 1.0, &box, &o, &err) != GP_OK ||
-        gp_spline_plan_create(&pl, s, 0.0, dt, &err) != GP_OK) {
+    if (gp_pi_create(&pi, &pb, &o, 0.0, &err) != GP_OK) {
         fprintf(stderr, "bench_spline: %s\n", err.message);
         return 0;
     }
+    const gp_spline *s = gp_spline_of(pi);
     int n = gp_spline_n_nodes(s);
     double *p = malloc((size_t)n * sizeof *p), *prev = malloc((size_t)n * sizeof *prev);
     const double *X = gp_spline_nodes_x(s), *V = gp_spline_nodes_v(s), *W = gp_spline_nodes_w(s);
     gp_spline_gaussian(s, 0.0, 0.0, 1.0, 0.5, p);
-    double w0 = omp_get_wtime();
-    if (gp_spline_plan_prepare(pl, &err) != GP_OK) {
+    if (gp_pi_set_density(pi, p, &err) != GP_OK) {
         fprintf(stderr, "bench_spline: %s\n", err.message);
         return 0;
     }
-    out->plan_s = omp_get_wtime() - w0;
+    /* plan the one phase before the timed steps: the step of p into prev (discarded) */
+    if (gp_pi_apply_phase(pi, 0, p, prev, 0, &err) != GP_OK) {
+        fprintf(stderr, "bench_spline: %s\n", err.message);
+        return 0;
+    }
+    gp_pi_stats es;
+    gp_pi_get_stats(pi, &es);
+    out->plan_s = es.plan_seconds;
     long chunk = lround(1.25 / dt), k = 0;
     double change = 1.0, c0 = cpu_seconds();
-    w0 = omp_get_wtime();
+    double w0 = omp_get_wtime();
     while (change > 3e-7 && k * dt < 40.0) {
         double m0 = gp_spline_mass(s, p);
         for (int i = 0; i < n; i++)
             prev[i] = p[i] / m0;
         for (long j = 0; j < chunk; j++, k++)
-            gp_spline_plan_step(pl, p, &err);
+            gp_pi_step(pi, &err);
+        memcpy(p, gp_pi_density(pi), (size_t)n * sizeof *p);
         double m1 = gp_spline_mass(s, p); /* the shape: the absorbing box leaks */
         change = 0.0;
         for (int i = 0; i < n; i++)
@@ -107,7 +120,7 @@ static int run(int cells, double dt, gp_spline_outside outside, int threads, row
             rel = fmax(rel, fabs(p[i] / mass / e - 1.0));
     }
     gp_spline_stats st;
-    gp_spline_plan_stats(pl, &st);
+    gp_spline_engine_stats(pi, &st);
     out->l1 = l1;
     out->rel = rel;
     out->nnz = st.nnz;
@@ -115,8 +128,7 @@ static int run(int cells, double dt, gp_spline_outside outside, int threads, row
     free(work);
     free(p);
     free(prev);
-    gp_spline_plan_free(pl);
-    gp_spline_free(s);
+    gp_pi_free(pi);
     return 1;
 }
 

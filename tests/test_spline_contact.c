@@ -37,6 +37,7 @@
 #include "pi/spline/spline_impl.h"
 #include "reference_cases.h"
 #include "spline_product.h"
+#include "spline_run.h"
 #include "testutil.h"
 
 static const double pi = 3.14159265358979323846;
@@ -103,6 +104,18 @@ static double cells_integral(const exact_rule *r, const cells *R, const double *
     return sum;
 }
 
+/* C3b's engine on 100 x 72 cells with the spline scheme, from the Gaussian (1.1, 0),
+ * variances 0.04, with steps of dt and the engine's flow tolerances. */
+static gp_pi *c3b_engine(double dt) {
+    gp_model m = gp_test_c3_model(0.75);
+    gp_pi_opts po;
+    gp_test_spline_opts(&po, dt, 0);
+    po.flow.rtol = 1e-8;
+    po.flow.atol = 1e-10;
+    gp_spline_box box = {-1.8, 3.2, -1.8, 1.8, 100, 72};
+    return gp_test_spline_engine(&m, 2.0 * pi * 0.0004, box, &po, 0.0, 1.1, 0.0, 0.04, 0.04);
+}
+
 /* C3b's spline on 100 x 72 cells, with the absorbing region x < -1 if `absorb`. */
 static gp_spline *c3b(int absorb) {
     gp_model m = gp_test_c3_model(0.75);
@@ -126,20 +139,24 @@ int main(void) {
         return gp_test_finish("test_spline_contact");
     const int M = 12;
     const double T = 2.0 * pi / 0.75, dt = T / M;
-    gp_spline_plan *pl = NULL;
+    gp_pi *run = c3b_engine(dt);
     gp_error err;
-    CHECK(gp_spline_plan_create(&pl, s, 0.0, dt, &err) == GP_OK);
-    int n = s->n, ok = 1;
+    CHECK(run != NULL);
+    int n = s->n, ok = run != NULL;
     double *p = malloc((size_t)n * sizeof *p), *pn = malloc((size_t)n * sizeof *pn);
     double *pp = malloc((size_t)n * sizeof *pp);
     double *work = malloc((size_t)gp_spline_work_size(s) * sizeof *work);
     double *work2 = malloc((size_t)gp_spline_work_size(s) * sizeof *work2);
     exact_rule *r = malloc(sizeof *r);
-    gp_spline_gaussian(s, 1.1, 0.0, 0.04, 0.04, p);
     const int n0 = 29 * M + 3;
     for (int k = 0; k < n0 && ok; k++)
-        ok = pl && gp_spline_plan_step(pl, p, &err) == GP_OK;
+        ok = gp_pi_step(run, &err) == GP_OK;
     CHECK(ok);
+    if (run)
+        gp_test_spline_density(run, p);
+    else
+        gp_spline_gaussian(s, 1.1, 0.0, 0.04, 0.04, p);
+    gp_pi_free(run);
 
     /* 1. the step from n0 dt, without clipping: pn = op(spline of p) */
     gp_spline_op op;
@@ -203,18 +220,17 @@ int main(void) {
 
     /* 2. a run from the start to 30T, as the scheme steps (with clipping) */
     double m29 = 0.0;
-    gp_spline_plan_free(pl);
-    pl = NULL;
-    CHECK(gp_spline_plan_create(&pl, s, 0.0, dt, &err) == GP_OK);
-    double *q = malloc((size_t)n * sizeof *q);
-    gp_spline_gaussian(s, 1.1, 0.0, 0.04, 0.04, q);
+    run = c3b_engine(dt);
+    CHECK(run != NULL);
+    ok = run != NULL;
     for (int k = 0; k < 30 * M && ok; k++) {
-        ok = pl && gp_spline_plan_step(pl, q, &err) == GP_OK;
+        ok = gp_pi_step(run, &err) == GP_OK;
         if (k + 1 == 29 * M)
-            m29 = gp_spline_mass(s, q);
+            m29 = gp_spline_mass(s, gp_pi_density(run));
     }
     CHECK(ok);
-    double m30 = gp_spline_mass(s, q);
+    double m30 = run ? gp_spline_mass(s, gp_pi_density(run)) : 0.0;
+    gp_pi_free(run);
     printf("mass at 29T %.9f, at 30T %.9f: change over the period %+.3e\n", m29, m30, m30 - m29);
     CHECK(fabs(m30 - 1.0) < 1e-4);
     CHECK(fabs(m30 - m29) < 1e-5);
@@ -247,12 +263,10 @@ int main(void) {
     }
     gp_result_free(&res);
 
-    gp_spline_plan_free(pl);
     gp_spline_free(s);
     free(p);
     free(pn);
     free(pp);
-    free(q);
     free(work);
     free(work2);
     free(r);

@@ -30,6 +30,7 @@
 
 #include "gearpi/grid.h"
 #include "pi/spline/spline.h"
+#include "spline_run.h"
 #include "testutil.h"
 
 static double exact_unnormalised(double x, double v) {
@@ -57,8 +58,7 @@ typedef struct measured {
 /* Step to stationarity on cells x cells; the start is the Gaussian (1, 0.5) if from is
  * NULL, else the spline of the previous grid's stationary density *from (freed here). */
 typedef struct density {
-    gp_spline *s;
-    double *p;
+    gp_pi *pi; /* its spline and density: gp_spline_of, gp_pi_density */
 } density;
 
 static int stationary(int cells, double dt, gp_spline_outside outside, density *from,
@@ -69,34 +69,32 @@ static int stationary(int cells, double dt, gp_spline_outside outside, density *
     m.zeta = 0.5;
     m.a1 = -1.0;
     m.a3 = 0.25;
-    gp_spline_opts o;
-    gp_spline_opts_default(&o);
-    o.threads = 1;
-    o.outside = outside;
+    gp_pi_opts o;
+    gp_test_spline_opts(&o, dt, 1);
+    o.spline_outside = outside == GP_SPLINE_OUTSIDE_TAIL;
     gp_spline_box box = {-4, 4, -4, 4, cells, cells};
-    gp_spline *s = NULL;
-    gp_spline_plan *pl = NULL;
     gp_error err;
-    if (gp_spline_create(&s, &m, 1.0, &box, &o, &err) != GP_OK ||
-        gp_spline_plan_create(&pl, s, 0.0, dt, &err) != GP_OK) {
-        fprintf(stderr, "%s\n", err.message);
+    gp_pi *pi = gp_test_spline_engine(&m, 1.0, box, &o, 0.0, 0.0, 0.0, 1.0, 0.5);
+    if (!pi)
         return 0;
-    }
+    const gp_spline *s = gp_spline_of(pi);
     int n = gp_spline_n_nodes(s);
-    double *p = malloc((size_t)n * sizeof *p), *prev = malloc((size_t)n * sizeof *prev);
+    double *prev = malloc((size_t)n * sizeof *prev);
     double *work = malloc((size_t)gp_spline_work_size(s) * sizeof *work);
     const double *X = gp_spline_nodes_x(s), *V = gp_spline_nodes_v(s), *W = gp_spline_nodes_w(s);
-    if (!from)
-        gp_spline_gaussian(s, 0.0, 0.0, 1.0, 0.5, p);
-    else {
-        double *w2 = malloc((size_t)gp_spline_work_size(from->s) * sizeof *w2);
-        const double *c2 = gp_spline_coefficients(from->s, from->p, w2);
+    if (from) {
+        const gp_spline *s2 = gp_spline_of(from->pi);
+        double *w2 = malloc((size_t)gp_spline_work_size(s2) * sizeof *w2);
+        const double *c2 = gp_spline_coefficients(s2, gp_pi_density(from->pi), w2);
+        double *q = malloc((size_t)n * sizeof *q);
         for (int i = 0; i < n; i++)
-            p[i] = gp_spline_value(from->s, c2, X[i], V[i]);
+            q[i] = gp_spline_value(s2, c2, X[i], V[i]);
+        CHECK(gp_pi_set_density(pi, q, &err) == GP_OK);
+        free(q);
         free(w2);
-        free(from->p);
-        gp_spline_free(from->s);
+        gp_pi_free(from->pi);
     }
+    const double *p = gp_pi_density(pi);
     long chunk = lround(1.25 / dt), k = 0;
     double change = 1.0;
     while (change > 3e-7 && k * dt < 40.0) {
@@ -104,10 +102,11 @@ static int stationary(int cells, double dt, gp_spline_outside outside, density *
         for (int i = 0; i < n; i++)
             prev[i] = p[i] / m0;
         for (long j = 0; j < chunk; j++, k++)
-            if (gp_spline_plan_step(pl, p, &err) != GP_OK) {
+            if (gp_pi_step(pi, &err) != GP_OK) {
                 fprintf(stderr, "%s\n", err.message);
                 return 0;
             }
+        p = gp_pi_density(pi);
         double m1 = gp_spline_mass(s, p); /* the shape: an absorbing box leaks */
         change = 0.0;
         for (int i = 0; i < n; i++)
@@ -139,7 +138,7 @@ static int stationary(int cells, double dt, gp_spline_outside outside, density *
             rel_inner = fmax(rel_inner, r);
     }
     gp_spline_stats st;
-    gp_spline_plan_stats(pl, &st);
+    gp_spline_engine_stats(pi, &st);
     *out = (measured){l1, rel_all, rel_inner, k * dt, mass};
     printf("%d x %d nodes, dt %g, outside %s: stationary at t = %.2f, mass %.8f, L1 %.3e, "
            "relative error (p > 1e-6 peak) %.2f%%, >= 0.5 from the edges %.2f%%, clipped %.1e, "
@@ -149,14 +148,10 @@ static int stationary(int cells, double dt, gp_spline_outside outside, density *
            1e3 * st.step_seconds / st.steps, st.nnz);
     free(prev);
     free(work);
-    gp_spline_plan_free(pl);
-    if (keep) {
-        keep->s = s;
-        keep->p = p;
-    } else {
-        free(p);
-        gp_spline_free(s);
-    }
+    if (keep)
+        keep->pi = pi;
+    else
+        gp_pi_free(pi);
     return 1;
 }
 
@@ -168,8 +163,7 @@ int main(void) {
 #if !defined(__OPTIMIZE__) || defined(__SANITIZE_ADDRESS__)
     /* unoptimised or sanitised build: the 121 x 121 stage would take minutes */
     printf("121 x 121 stage skipped in this (unoptimised or sanitised) build\n");
-    free(d.p);
-    gp_spline_free(d.s);
+    gp_pi_free(d.pi);
     (void)b;
     return gp_test_finish("test_spline_duffing");
 #endif

@@ -22,6 +22,7 @@
 #include <stdlib.h>
 
 #include "pi/spline/spline.h"
+#include "spline_run.h"
 #include "testutil.h"
 
 #define TWO_PI 6.28318530717958647692
@@ -108,22 +109,17 @@ static int run(int cells, int steps_per_period, int periods, run_result *out) {
     m.zeta = zeta;
     m.a1 = 1.0;
     m.f0 = f0;
-    gp_spline_opts o;
-    gp_spline_opts_default(&o);
-    o.threads = 1;
-    gp_spline_box box = {-L, L, -L, L, cells, cells};
-    gp_spline *s = NULL;
-    gp_spline_plan *pl = NULL;
-    gp_error err;
-    if (gp_spline_create(&s, &m, D, &box, &o, &err) != GP_OK) {
-        fprintf(stderr, "%s\n", err.message);
-        return 0;
-    }
-    int n = gp_spline_n_nodes(s);
-    double *p = malloc((size_t)n * sizeof *p);
-    gp_spline_gaussian(s, 0.8, 0.0, 0.02, 0.02, p);
     double dt = TWO_PI / steps_per_period;
-    CHECK(gp_spline_plan_create(&pl, s, 0.0, dt, &err) == GP_OK);
+    gp_pi_opts o;
+    gp_test_spline_opts(&o, dt, 1);
+    gp_spline_box box = {-L, L, -L, L, cells, cells};
+    gp_error err;
+    gp_pi *pi = gp_test_spline_engine(&m, D, box, &o, 0.0, 0.8, 0.0, 0.02, 0.02);
+    if (!pi)
+        return 0;
+    const gp_spline *s = gp_spline_of(pi);
+    int n = gp_spline_n_nodes(s);
+    const double *p = gp_pi_density(pi);
     gp_display d = {60, 60, -L, L, -L, L};
     gp_result r;
     CHECK(gp_result_alloc(&r, &d, 1, n, 0, &err) == GP_OK);
@@ -135,10 +131,11 @@ static int run(int cells, int steps_per_period, int periods, run_result *out) {
     *out = (run_result){0};
     for (int k = 1; k <= periods; k++) {
         for (int j = 0; j < steps_per_period; j++) {
-            if (gp_spline_plan_step(pl, p, &err) != GP_OK) {
+            if (gp_pi_step(pi, &err) != GP_OK) {
                 fprintf(stderr, "%s\n", err.message);
                 return 0;
             }
+            p = gp_pi_density(pi);
             rk4(y, t, dt, 400);
             t += dt;
             congruence(M, cs);
@@ -168,7 +165,7 @@ static int run(int cells, int steps_per_period, int periods, run_result *out) {
     }
     out->l1 = l1;
     gp_spline_stats st;
-    gp_spline_plan_stats(pl, &st);
+    gp_spline_engine_stats(pi, &st);
     out->clipped = st.clipped_sum;
     CHECK(st.phases == 1 && st.built == 1); /* autonomous: one operator for every step */
     printf("%d cells, T/%d: mass change/period %.2e, mean %.2e, cov vs split %.2e, vs SDE "
@@ -176,9 +173,7 @@ static int run(int cells, int steps_per_period, int periods, run_result *out) {
            cells, steps_per_period, out->mass_change, out->mean_err, out->split_err,
            out->lyap_err, out->l1, out->clipped, 1e3 * st.step_seconds / st.steps);
     gp_result_free(&r);
-    free(p);
-    gp_spline_plan_free(pl);
-    gp_spline_free(s);
+    gp_pi_free(pi);
     return 1;
 }
 

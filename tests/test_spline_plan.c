@@ -1,8 +1,9 @@
 /* Properties of the spline scheme's machinery (src/pi/spline*.c) that need no density
  * oracle:
  *  - results are bit-identical for 1 and 2 threads (operator build and steps);
- *  - a periodic plan builds each of its M phases once, and its steps agree with
- *    operators built afresh for every step (to rounding: the times differ in the last bit);
+ *  - an engine (gp_pi_create with the spline scheme) on a periodic system builds each of
+ *    its M phases once, and its steps agree with operators built afresh for every step (to
+ *    rounding: the times differ in the last bit);
  *  - the Liouville Jacobians (exp(damping t), 1/s^2 per impact) agree with central
  *    differences of the backward maps, for the smooth model, the piecewise model (contact
  *    and stiffness switches) and the rattle model (impacts with s = 0.9);
@@ -20,6 +21,7 @@
 #include "pi/engine/method.h"
 #include "pi/spline/spline.h"
 #include "reference_cases.h"
+#include "spline_run.h"
 #include "testutil.h"
 
 extern const gp_pi_method gp_pi_method_spline;
@@ -59,14 +61,17 @@ static void test_threads(void) {
         if (!s)
             return;
         CHECK(gp_spline_op_build(s, 0.3, 0.2, &op[t], NULL) == GP_OK);
-        gp_spline_plan *pl = NULL;
-        CHECK(gp_spline_plan_create(&pl, s, 0.0, gp_model_period(&m) / 8, NULL) == GP_OK);
+        gp_pi_opts po;
+        gp_test_spline_opts(&po, gp_model_period(&m) / 8, t + 1);
+        gp_pi *pi = gp_test_spline_engine(&m, 0.02, box, &po, 0.0, 0.5, 0.0, 0.05, 0.05);
+        CHECK(pi != NULL);
         int n = gp_spline_n_nodes(s);
-        p[t] = malloc((size_t)n * sizeof *p[t]);
-        gp_spline_gaussian(s, 0.5, 0.0, 0.05, 0.05, p[t]);
-        for (int k = 0; k < 12; k++)
-            CHECK(gp_spline_plan_step(pl, p[t], NULL) == GP_OK);
-        gp_spline_plan_free(pl);
+        p[t] = calloc((size_t)n, sizeof *p[t]);
+        for (int k = 0; pi && k < 12; k++)
+            CHECK(gp_pi_step(pi, NULL) == GP_OK);
+        if (pi)
+            gp_test_spline_density(pi, p[t]);
+        gp_pi_free(pi);
         gp_spline_free(s);
     }
     CHECK(op[0].nnz == op[1].nnz && op[0].nnz > 0);
@@ -87,29 +92,36 @@ static void test_phases(void) {
     gp_spline_opts o;
     gp_spline_opts_default(&o);
     o.threads = 1;
-    gp_spline *s = make(&m, 2 * 3.14159265358979 * 0.0009, (gp_spline_box){-1.8, 3.2, -1.8, 1.8, 40, 30}, &o);
-    CHECK(s != NULL);
-    if (!s)
-        return;
-    int M = 8, n = gp_spline_n_nodes(s);
+    gp_spline_box box = {-1.8, 3.2, -1.8, 1.8, 40, 30};
+    gp_spline *s = make(&m, 2 * 3.14159265358979 * 0.0009, box, &o);
+    int M = 8;
     double dt = gp_model_period(&m) / M;
-    gp_spline_plan *pl = NULL;
-    CHECK(gp_spline_plan_create(&pl, s, 0.0, dt, NULL) == GP_OK);
+    gp_pi_opts po;
+    gp_test_spline_opts(&po, dt, 1);
+    gp_pi *pi = gp_test_spline_engine(&m, 2 * 3.14159265358979 * 0.0009, box, &po, 0.0, 1.1, 0.0,
+                                      0.04, 0.04);
+    CHECK(s != NULL && pi != NULL);
+    if (!s || !pi) {
+        gp_spline_free(s);
+        gp_pi_free(pi);
+        return;
+    }
+    int n = gp_spline_n_nodes(s);
     double *p = malloc((size_t)n * sizeof *p), *q = malloc((size_t)n * sizeof *q),
            *r = malloc((size_t)n * sizeof *r);
     double *work = malloc((size_t)gp_spline_work_size(s) * sizeof *work);
-    gp_spline_gaussian(s, 1.1, 0.0, 0.04, 0.04, p);
-    memcpy(q, p, (size_t)n * sizeof *p);
+    gp_spline_gaussian(s, 1.1, 0.0, 0.04, 0.04, q);
     for (int k = 0; k < 3 * M; k++) {
-        CHECK(gp_spline_plan_step(pl, p, NULL) == GP_OK);
+        CHECK(gp_pi_step(pi, NULL) == GP_OK);
         gp_spline_op op;
         CHECK(gp_spline_op_build(s, k * dt, dt, &op, NULL) == GP_OK);
         gp_spline_apply(s, &op, q, r, work, NULL);
         memcpy(q, r, (size_t)n * sizeof *q);
         gp_spline_op_free(&op);
     }
+    gp_test_spline_density(pi, p);
     gp_spline_stats st;
-    gp_spline_plan_stats(pl, &st);
+    CHECK(gp_spline_engine_stats(pi, &st));
     CHECK(st.phases == M && st.built == M && st.steps == 3 * M);
     double worst = 0.0, peak = 0.0;
     for (int i = 0; i < n; i++) {
@@ -120,12 +132,12 @@ static void test_phases(void) {
            "peak\n",
            st.built, st.steps, worst / peak);
     CHECK(worst <= 1e-9 * peak);
-    CHECK(fabs(gp_spline_plan_time(pl) - 3 * gp_model_period(&m)) < 1e-12);
+    CHECK(fabs(gp_pi_time(pi) - 3 * gp_model_period(&m)) < 1e-12);
     free(p);
     free(q);
     free(r);
     free(work);
-    gp_spline_plan_free(pl);
+    gp_pi_free(pi);
     gp_spline_free(s);
 }
 
@@ -347,11 +359,33 @@ static void test_errors(void) {
     gp_spline_op op;
     CHECK(gp_spline_op_build(s, 0.0, -1.0, &op, &err) == GP_ERR_INVALID);
     CHECK(op.row_ptr == NULL);
-    gp_spline_plan *pl = NULL;
-    CHECK(gp_spline_plan_create(&pl, s, 0.0, 0.0, &err) == GP_ERR_INVALID && !pl);
     gp_spline_free(s);
     gp_spline_free(NULL);
-    gp_spline_plan_free(NULL);
+    /* through the engine: a bad clip rule, a step of 0 */
+    gp_pi_opts po;
+    double T8 = gp_model_period(&m) / 8;
+    gp_test_spline_opts(&po, T8, 1);
+    po.spline_clip = 3;
+    CHECK(gp_test_spline_engine(&m, 0.1, box, &po, 0.0, 0.0, 0.0, 0.1, 0.1) == NULL);
+    gp_pi *pi = NULL;
+    gp_pi_problem pb = {.model = m, .D = 0.1, .x_lo = -2, .x_hi = 2, .v_lo = -2, .v_hi = 2,
+                        .cells_x = 20, .cells_v = 20, .var_x = 0.1, .var_v = 0.1};
+    CHECK(gp_pi_create(&pi, &pb, &po, 0.0, &err) == GP_ERR_INVALID && !pi);
+    CHECK(strstr(err.message, "clip rule 3") != NULL);
+    po.spline_clip = 0;
+    po.dt = 0.0;
+    CHECK(gp_pi_create(&pi, &pb, &po, 0.0, &err) == GP_ERR_INVALID && !pi);
+    po.dt = T8;
+    CHECK(gp_pi_create(&pi, &pb, &po, 0.0, &err) == GP_OK && gp_spline_of(pi) != NULL);
+    gp_pi_free(pi);
+    snprintf(po.scheme, sizeof po.scheme, "closure");
+    pb.points = 2;
+    if (gp_pi_create(&pi, &pb, &po, 0.0, &err) != GP_OK)
+        fprintf(stderr, "%s\n", err.message);
+    CHECK(pi && gp_spline_of(pi) == NULL);
+    gp_spline_stats st;
+    CHECK(pi && !gp_spline_engine_stats(pi, &st) && st.built == 0);
+    gp_pi_free(pi);
     gp_spline_op_free(NULL);
 }
 

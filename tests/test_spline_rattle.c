@@ -26,26 +26,23 @@
 #include <stdlib.h>
 
 #include "pi/spline/spline.h"
+#include "spline_run.h"
 #include "testutil.h"
 
 static const double alpha = 0.5, D = 0.5, f0 = 0.5;
 
-static gp_spline *make(double restitution) {
+/* An engine with steps of 0.02 from the Gaussian (0, 0), variances (0.1, 0.3). */
+static gp_pi *make(double restitution) {
     gp_model m = {0};
     m.type = GP_MODEL_RATTLE;
     m.omega = 1.0;
     m.alpha = alpha;
     m.f0 = f0;
     m.restitution = restitution;
-    gp_spline_opts o;
-    gp_spline_opts_default(&o);
-    o.threads = 1;
+    gp_pi_opts o;
+    gp_test_spline_opts(&o, 0.02, 1);
     gp_spline_box box = {-1.0, 1.0, -5.0, 5.0, 40, 100};
-    gp_spline *s = NULL;
-    gp_error err;
-    if (gp_spline_create(&s, &m, D, &box, &o, &err) != GP_OK)
-        fprintf(stderr, "%s\n", err.message);
-    return s;
+    return gp_test_spline_engine(&m, D, box, &o, 0.0, 0.0, 0.0, 0.1, 0.3);
 }
 
 static double exact_unnormalised(double x, double v) {
@@ -53,18 +50,17 @@ static double exact_unnormalised(double x, double v) {
 }
 
 static void elastic(void) {
-    gp_spline *s = make(1.0);
-    CHECK(s != NULL);
-    if (!s)
+    gp_pi *pi = make(1.0);
+    CHECK(pi != NULL);
+    if (!pi)
         return;
-    const double dt = 0.02;
-    gp_spline_plan *pl = NULL;
+    const double dt = gp_pi_step_length(pi);
+    const gp_spline *s = gp_spline_of(pi);
     gp_error err;
-    CHECK(gp_spline_plan_create(&pl, s, 0.0, dt, &err) == GP_OK);
     int n = gp_spline_n_nodes(s);
     const double *X = gp_spline_nodes_x(s), *V = gp_spline_nodes_v(s), *W = gp_spline_nodes_w(s);
-    double *p = malloc((size_t)n * sizeof *p), *prev = malloc((size_t)n * sizeof *prev);
-    gp_spline_gaussian(s, 0.0, 0.0, 0.1, 0.3, p);
+    double *prev = malloc((size_t)n * sizeof *prev);
+    const double *p = gp_pi_density(pi);
     long chunk = lround(1.25 / dt), k = 0;
     double change = 1.0, mass_prev = 0.0, mass_rate = 0.0;
     while (change > 3e-7 && k * dt < 60.0) {
@@ -72,7 +68,8 @@ static void elastic(void) {
         for (int i = 0; i < n; i++)
             prev[i] = p[i] / mass_prev;
         for (long j = 0; j < chunk; j++, k++)
-            CHECK(gp_spline_plan_step(pl, p, &err) == GP_OK);
+            CHECK(gp_pi_step(pi, &err) == GP_OK);
+        p = gp_pi_density(pi);
         double mk = gp_spline_mass(s, p); /* the shape: the mass drifts by 2e-7 per step */
         change = 0.0;
         for (int i = 0; i < n; i++)
@@ -92,7 +89,7 @@ static void elastic(void) {
             rel = fmax(rel, fabs(p[i] / mass / e - 1.0));
     }
     gp_spline_stats st;
-    gp_spline_plan_stats(pl, &st);
+    gp_spline_engine_stats(pi, &st);
     printf("s = 1: stationary at t = %.2f, L1 %.3e, relative error (p > 1e-6 peak) %.4f%%, "
            "mass change %.2e per step, clipped %.1e, dropped %ld, %.2f ms/step\n",
            k * dt, l1, 100 * rel, mass_rate, st.clipped_sum, st.dropped,
@@ -101,43 +98,37 @@ static void elastic(void) {
     CHECK(rel <= 5e-3);
     CHECK(mass_rate <= 1e-6);
     CHECK(st.phases == 1);
-    free(p);
     free(prev);
-    gp_spline_plan_free(pl);
-    gp_spline_free(s);
+    gp_pi_free(pi);
 }
 
 static void inelastic(void) {
-    gp_spline *s = make(0.8);
-    CHECK(s != NULL);
-    if (!s)
+    gp_pi *pi = make(0.8);
+    CHECK(pi != NULL);
+    if (!pi)
         return;
-    gp_spline_plan *pl = NULL;
+    const gp_spline *s = gp_spline_of(pi);
     gp_error err;
-    CHECK(gp_spline_plan_create(&pl, s, 0.0, 0.02, &err) == GP_OK);
     int n = gp_spline_n_nodes(s);
-    double *p = malloc((size_t)n * sizeof *p);
-    gp_spline_gaussian(s, 0.0, 0.0, 0.1, 0.3, p);
-    double m0 = gp_spline_mass(s, p), peak = 0.0;
+    double m0 = gp_spline_mass(s, gp_pi_density(pi)), peak = 0.0;
     int ok = 1;
     for (long k = 0; k < 1000 && ok; k++)
-        ok = gp_spline_plan_step(pl, p, &err) == GP_OK;
+        ok = gp_pi_step(pi, &err) == GP_OK;
     CHECK(ok);
+    const double *p = gp_pi_density(pi);
     for (int i = 0; i < n; i++) {
         CHECK(isfinite(p[i]) && p[i] >= 0.0); /* clipped */
         peak = fmax(peak, p[i]);
     }
     gp_spline_stats st;
-    gp_spline_plan_stats(pl, &st);
+    gp_spline_engine_stats(pi, &st);
     double m1 = gp_spline_mass(s, p);
     printf("s = 0.8: mass %.6f -> %.6f over t = 20, most negative value %.2e of the peak, "
            "clipped %.2e, dropped pairs %ld\n",
            m0, m1, st.min_value / peak, st.clipped_sum, st.dropped);
     CHECK(peak > 0.0 && isfinite(m1));
     CHECK(fabs(m1 / m0 - 1.0) <= 0.1);
-    free(p);
-    gp_spline_plan_free(pl);
-    gp_spline_free(s);
+    gp_pi_free(pi);
 }
 
 int main(void) {

@@ -17,7 +17,7 @@
  *     agrees with Monte Carlo (gp_mc_run, 1e5 samples, T/400) within 4 binomial se plus the
  *     grid allowance |P(40 x 60) - P(80 x 120)|, and the point value's P lies outside that
  *     (measured: MC 0.1062 +- 0.0010, PI 0.1063 / 0.1042, tolerance 0.0060; the point value
- *     0.1679). rest_mean = 1 is the default (gp_spline_opts_default) because it is stable.
+ *     0.1679). rest_mean = 1 is the default (gp_pi_opts.spline_wall_rest_point = 0) because it is stable.
  *     What is not fixed: with it the mass keeps falling, 0.76 at 5T and 0.54 at 10T on
  *     40 x 60 (docs/SPLINE.md), which the run's mass warning reports. */
 #include <math.h>
@@ -25,53 +25,47 @@
 #include <stdlib.h>
 
 #include "gearpi/mc.h"
+#include "pi/engine/method.h"
 #include "pi/spline/spline.h"
 #include "reference_cases.h"
+#include "spline_run.h"
 #include "testutil.h"
 
 #define TWO_PI 6.28318530717958647692
 
-static gp_spline *make(int cx, int cv, int rest_mean, int clip_off) {
+/* The spline engine of C4 at s = 0.5 on cx x cv cells with steps of dt from the C4 start. */
+static gp_pi *make(int cx, int cv, int rest_mean, int clip_off, double dt) {
     gp_model m = gp_test_c4_model();
     m.omega = 1.0;
     m.restitution = 0.5;
-    gp_spline_opts o;
-    gp_spline_opts_default(&o);
-    o.threads = 1;
-    o.rest_mean = rest_mean;
-    if (clip_off)
-        o.clip = GP_SPLINE_CLIP_OFF;
+    gp_pi_opts o;
+    gp_test_spline_opts(&o, dt, 1);
+    o.spline_wall_rest_point = !rest_mean;
+    o.spline_clip = clip_off ? 2 : 0;
     gp_spline_box box = {-1.0, 1.0, -1.5, 1.5, cx, cv};
-    gp_spline *s = NULL;
-    gp_error err;
-    if (gp_spline_create(&s, &m, 0.005, &box, &o, &err) != GP_OK)
-        fprintf(stderr, "%s\n", err.message);
-    return s;
+    return gp_test_spline_engine(&m, 0.005, box, &o, 0.0, 0.0, 0.5, 0.01, 0.01);
 }
 
 /* (a): growth per step of the frozen operator's iterates (its largest eigenvalue in modulus) */
 static double frozen_growth(int rest_mean) {
-    gp_spline *s = make(40, 60, rest_mean, 1);
-    CHECK(s != NULL);
-    if (!s)
+    gp_pi *pi = make(40, 60, rest_mean, 1, TWO_PI / 200);
+    CHECK(pi != NULL);
+    if (!pi)
         return NAN;
-    gp_spline_op op;
     gp_error err;
     double lam = NAN;
-    if (gp_spline_op_build(s, 0.0, TWO_PI / 200, &op, &err) != GP_OK) {
-        fprintf(stderr, "%s\n", err.message);
-        CHECK(0);
-        gp_spline_free(s);
-        return NAN;
-    }
-    int n = gp_spline_n_nodes(s);
-    const double *X = gp_spline_nodes_x(s), *V = gp_spline_nodes_v(s);
+    int n = gp_pi_n_points(pi);
+    const double *X = gp_pi_points_x(pi), *V = gp_pi_points_v(pi);
     double *p = malloc((size_t)n * sizeof *p), *q = malloc((size_t)n * sizeof *q);
-    double *work = malloc((size_t)gp_spline_work_size(s) * sizeof *work);
     for (int i = 0; i < n; i++)
         p[i] = exp(-((X[i] - 1.0) * (X[i] - 1.0) + V[i] * V[i]) / 0.02);
     for (int k = 0; k < 1500; k++) {
-        gp_spline_apply(s, &op, p, q, work, NULL);
+        /* the step from t = 0 as the scheme applies it, clipping off (spline_clip = 2) */
+        if (gp_pi_apply_phase(pi, 0, p, q, 0, &err) != GP_OK) {
+            fprintf(stderr, "%s\n", err.message);
+            CHECK(0);
+            break;
+        }
         double a = 0.0, b = 0.0;
         for (int i = 0; i < n; i++)
             a += q[i] * q[i], b += p[i] * p[i];
@@ -81,29 +75,25 @@ static double frozen_growth(int rest_mean) {
     }
     free(p);
     free(q);
-    free(work);
-    gp_spline_op_free(&op);
-    gp_spline_free(s);
+    gp_pi_free(pi);
     return lam;
 }
 
 /* (b): mass and P(x > 0.9) at t_end from the C4 start, T/100 */
 static int stepped(int cx, int cv, int rest_mean, double t_end, double *mass, double *p_end) {
-    gp_spline *s = make(cx, cv, rest_mean, 0);
-    CHECK(s != NULL);
-    if (!s)
+    gp_pi *pi = make(cx, cv, rest_mean, 0, TWO_PI / 100);
+    CHECK(pi != NULL);
+    if (!pi)
         return 0;
-    gp_spline_plan *pl = NULL;
+    const gp_spline *s = gp_spline_of(pi);
     gp_error err;
-    int ok = gp_spline_plan_create(&pl, s, 0.0, TWO_PI / 100, &err) == GP_OK;
-    int n = gp_spline_n_nodes(s);
-    double *p = malloc((size_t)n * sizeof *p);
-    gp_spline_gaussian(s, 0.0, 0.5, 0.01, 0.01, p);
-    double m0 = gp_spline_mass(s, p);
+    int ok = 1;
+    double m0 = gp_spline_mass(s, gp_pi_density(pi));
     long steps = lround(t_end / (TWO_PI / 100));
     for (long k = 0; ok && k < steps; k++)
-        ok = gp_spline_plan_step(pl, p, &err) == GP_OK;
+        ok = gp_pi_step(pi, &err) == GP_OK;
     CHECK(ok);
+    const double *p = gp_pi_density(pi);
     /* P(x > 0.9): the spline's exact bin integrals on a display whose last x bin is the strip */
     gp_display d = {20, 60, -1.0, 1.0, -1.5, 1.5};
     double *joint = malloc(20 * 60 * sizeof *joint);
@@ -115,9 +105,7 @@ static int stepped(int cx, int cv, int rest_mean, double t_end, double *mass, do
     *mass = gp_spline_mass(s, p) / m0;
     *p_end = strip;
     free(joint);
-    free(p);
-    gp_spline_plan_free(pl);
-    gp_spline_free(s);
+    gp_pi_free(pi);
     return ok;
 }
 

@@ -29,6 +29,7 @@
 #include "pi/spline/spline_impl.h"
 #include "reference_cases.h"
 #include "spline_product.h"
+#include "spline_run.h"
 #include "testutil.h"
 
 static const double pi = 3.14159265358979323846;
@@ -80,36 +81,33 @@ static double transported(const gp_spline *s, const double *c, const double *zq,
     return ja * sum / nu;
 }
 
-static gp_spline *c4(int cells_x, int cells_v) {
+/* C4's spline engine with steps of T/100 from the C4 start, the engine's flow tolerances. */
+static gp_pi *c4(int cells_x, int cells_v) {
     gp_model m = gp_test_rattle_model(0.05, 0.1, 0.3, 0.9);
-    gp_spline_opts o;
-    gp_spline_opts_default(&o);
-    o.flow.rtol = 1e-8; /* the engine's flow tolerances */
+    gp_pi_opts o;
+    gp_test_spline_opts(&o, 2.0 * pi / 100, 0);
+    o.flow.rtol = 1e-8;
     o.flow.atol = 1e-10;
     gp_spline_box box = {-1.0, 1.0, -1.5, 1.5, cells_x, cells_v};
-    gp_spline *s = NULL;
-    gp_error err;
-    if (gp_spline_create(&s, &m, 0.005, &box, &o, &err) != GP_OK)
-        fprintf(stderr, "%s\n", err.message);
-    return s;
+    return gp_test_spline_engine(&m, 0.005, box, &o, 0.0, 0.0, 0.5, 0.01, 0.01);
 }
 
 static void end_cell_rows(int cells_v) {
-    gp_spline *s = c4(40, cells_v);
-    gp_spline_plan *pl = NULL;
+    gp_pi *run = c4(40, cells_v);
     gp_error err;
     const double T = 2.0 * pi, dt = T / 100;
-    CHECK(s && gp_spline_plan_create(&pl, s, 0.0, dt, &err) == GP_OK);
-    if (!s || !pl)
+    CHECK(run != NULL);
+    if (!run)
         return;
+    const gp_spline *s = gp_spline_of(run);
     int n = s->n, ok = 1;
-    double *p = malloc((size_t)n * sizeof *p), *pg = malloc((size_t)n * sizeof *pg);
+    double *pg = malloc((size_t)n * sizeof *pg);
     double *work = malloc((size_t)gp_spline_work_size(s) * sizeof *work);
     double *work2 = malloc((size_t)gp_spline_work_size(s) * sizeof *work2);
-    gp_spline_gaussian(s, 0.0, 0.5, 0.01, 0.01, p);
     for (int k = 0; k < 300 && ok; k++)
-        ok = gp_spline_plan_step(pl, p, &err) == GP_OK;
+        ok = gp_pi_step(run, &err) == GP_OK;
     CHECK(ok);
+    const double *p = gp_pi_density(run);
     double t0 = 3.0 * T, h = s->bx.h;
     double a = gp_model_accel(&s->model, t0 + dt, 1.0, 0.0);
     CHECK(a > 0.0); /* the force presses on x = +1 */
@@ -161,45 +159,39 @@ static void end_cell_rows(int cells_v) {
     CHECK(worst <= 5e-3);
     CHECK(point_max - 1.0 > 10.0 * worst);
     gp_spline_op_free(&op);
-    free(p);
     free(pg);
     free(work);
     free(work2);
-    gp_spline_plan_free(pl);
-    gp_spline_free(s);
+    gp_pi_free(run);
 }
 
 static void conservation(void) {
-    gp_spline *s = c4(40, 240);
-    gp_spline_plan *pl = NULL;
+    gp_pi *run = c4(40, 240);
     gp_error err;
-    const double T = 2.0 * pi, dt = T / 100;
-    CHECK(s && gp_spline_plan_create(&pl, s, 0.0, dt, &err) == GP_OK);
-    if (!s || !pl)
+    CHECK(run != NULL);
+    if (!run)
         return;
-    double *p = malloc((size_t)s->n * sizeof *p), m9 = 0.0;
-    gp_spline_gaussian(s, 0.0, 0.5, 0.01, 0.01, p);
-    double m0 = gp_spline_mass(s, p), worst = 0.0;
+    const gp_spline *s = gp_spline_of(run);
+    double m9 = 0.0;
+    double m0 = gp_spline_mass(s, gp_pi_density(run)), worst = 0.0;
     int ok = 1;
     for (int k = 1; k <= 1000 && ok; k++) {
-        ok = gp_spline_plan_step(pl, p, &err) == GP_OK;
-        double m = gp_spline_mass(s, p) / m0;
+        ok = gp_pi_step(run, &err) == GP_OK;
+        double m = gp_spline_mass(s, gp_pi_density(run)) / m0;
         worst = fmax(worst, fabs(m - 1.0));
         if (k == 900)
             m9 = m;
     }
     CHECK(ok);
-    double m10 = gp_spline_mass(s, p) / m0;
+    double m10 = gp_spline_mass(s, gp_pi_density(run)) / m0;
     gp_spline_stats st;
-    gp_spline_plan_stats(pl, &st);
+    gp_spline_engine_stats(run, &st);
     printf("C4, 40 x 240 cells, T/100: mass %.6f at 9T, %.6f at 10T (largest |m - 1| %.2e), "
            "clipped %.2e, dropped pairs %ld\n",
            m9, m10, worst, st.clipped_sum, st.dropped);
     CHECK(worst <= 5e-3);
     CHECK(fabs(m10 - m9) <= 4e-4);
-    free(p);
-    gp_spline_plan_free(pl);
-    gp_spline_free(s);
+    gp_pi_free(run);
 }
 
 int main(void) {

@@ -328,6 +328,8 @@ gp_status gp_pi_step(gp_pi *pi, gp_error *err) {
 }
 
 int gp_pi_phase_count(const gp_pi *pi) { return pi->phases; }
+const gp_pi_method *gp_pi_method_of(const gp_pi *pi) { return pi->method; }
+void *gp_pi_method_state(const gp_pi *pi) { return pi->state; }
 
 gp_status gp_pi_apply_phase(gp_pi *pi, int k, const double *p_in, double *p_out, int linear,
                             gp_error *err) {

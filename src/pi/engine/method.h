@@ -108,6 +108,11 @@ int gp_pi_phase_count(const gp_pi *pi);
 gp_status gp_pi_apply_phase(gp_pi *pi, int k, const double *p_in, double *p_out, int linear,
                             gp_error *err);
 
+/* The method of engine pi and its state (the method's own accessors check the method
+ * first: spline_engine.h). */
+const gp_pi_method *gp_pi_method_of(const gp_pi *pi);
+void *gp_pi_method_state(const gp_pi *pi);
+
 /* Method by scheme name (a source scheme's name gives the source method); NULL if unknown. */
 const gp_pi_method *gp_pi_method_find(const char *name);
 

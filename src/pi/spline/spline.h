@@ -194,16 +194,12 @@ gp_status gp_spline_fill_frame(const gp_spline *s, const double *p, double t,
 gp_status gp_spline_display(const gp_spline *s, const double *p, const gp_display *d,
                             double *joint, gp_error *err);
 
-/* A plan: the operators of every phase of the step grid t0 + n dt, built once on first
- * use and reused each period (one phase for an autonomous system; for a periodic one
- * M = T/dt phases when T/dt is a whole number to 1e-9, else a new operator each step). */
-typedef struct gp_spline_plan gp_spline_plan;
-
+/* What an engine running the scheme did (gp_spline_engine_stats, spline_engine.h). */
 typedef struct gp_spline_stats {
     int phases;          /* M (0: rebuilt every step) */
     long built;          /* operators built */
     long steps;          /* steps taken */
-    long nnz;            /* entries of the cached operators */
+    long nnz;            /* entries of the operators built */
     int hermite;         /* Gauss–Hermite nodes */
     double plan_seconds; /* building operators */
     double step_seconds; /* applying them */
@@ -214,19 +210,5 @@ typedef struct gp_spline_stats {
     long outside;        /* pairs starting outside the box, over built operators */
     long dropped;        /* pairs without a unique past, over built operators */
 } gp_spline_stats;
-
-/* Plan steps of dt from t0 for s (which must outlive the plan). */
-gp_status gp_spline_plan_create(gp_spline_plan **out, const gp_spline *s, double t0, double dt,
-                                gp_error *err);
-void gp_spline_plan_free(gp_spline_plan *pl); /* pl may be NULL */
-
-/* Build every phase's operator now (else each is built on first use). */
-gp_status gp_spline_plan_prepare(gp_spline_plan *pl, gp_error *err);
-
-/* Advance p (node values, in place) by one step from the plan's current time. */
-gp_status gp_spline_plan_step(gp_spline_plan *pl, double *p, gp_error *err);
-
-double gp_spline_plan_time(const gp_spline_plan *pl); /* t0 + steps * dt */
-void gp_spline_plan_stats(const gp_spline_plan *pl, gp_spline_stats *st);
 
 #endif

@@ -1,7 +1,7 @@
 /* The inside of the spline scheme (spline.h), shared by its files: spline.c (set-up,
  * grid, coefficients), spline_op.c (building step operators), spline_runs.c (their
  * product layout), spline_apply.c (applying them), spline_hermite.c (the noise
- * quadrature), spline_frame.c (integrals for result frames), spline_plan.c (phases). */
+ * quadrature), spline_frame.c (integrals for result frames). */
 #ifndef GEARPI_PI_SPLINE_IMPL_H
 #define GEARPI_PI_SPLINE_IMPL_H
 

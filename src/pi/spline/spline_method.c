@@ -14,6 +14,7 @@
 
 #include "gearpi/reliability.h"
 #include "pi/engine/method.h"
+#include "pi/spline/spline_engine.h"
 #include "pi/spline/spline_hermite.h"
 #include "pi/spline/spline_impl.h"
 
@@ -27,7 +28,7 @@ typedef struct interp_cache {
 typedef struct method_state {
     gp_spline *s;
     interp_cache *cache;      /* mutable behind the engine's const state */
-    gp_spline_stats *stats;   /* clipping record (mutable likewise) */
+    gp_spline_stats *stats;   /* the scheme's record (spline_engine.h; mutable likewise) */
     int near_lo, near_hi;     /* first impact on a wall at a box edge: the coefficients
                                  along x outside (near_lo, near_hi) are next to it (step) */
     double *scratch;          /* a step's work (gp_spline_work_size), then with an absorbing
@@ -87,6 +88,13 @@ static gp_status m_create(const gp_pi_problem *pb, const gp_pi_opts *o, int norm
     so.degree_v = o->spline_degree_v;
     so.hermite = o->spline_hermite;
     so.rest_mean = !o->spline_wall_rest_point;
+    if (o->spline_clip < 0 || o->spline_clip > 2)
+        return gp_error_set(err, GP_ERR_INVALID,
+                            "spline scheme: clip rule %d (0 conserve, 1 zero, 2 off)",
+                            o->spline_clip);
+    so.clip = o->spline_clip == 2   ? GP_SPLINE_CLIP_OFF
+              : o->spline_clip == 1 ? GP_SPLINE_CLIP_ZERO
+                                    : GP_SPLINE_CLIP_CONSERVE;
     so.absorb = o->absorb; /* first passage inside the steps (spline_op.c) */
     gp_spline_box box = {pb->x_lo, pb->x_hi, pb->v_lo, pb->v_hi, pb->cells_x, pb->cells_v};
     method_state *ms = calloc(1, sizeof *ms);
@@ -133,6 +141,7 @@ static gp_status m_plan(void *state, double t0, double dt, void **phase, gp_pi_p
     info->loss = NULL;
     info->source_loss_max = 0.0;
     ms->stats->built++;
+    ms->stats->hermite = op->hermite;
     ms->stats->nnz += op->nnz;
     ms->stats->outside += op->outside;
     ms->stats->dropped += op->dropped;
@@ -256,6 +265,7 @@ static gp_status step(const void *state, const void *phase, const double *p_in, 
     gp_spline_stats *st = ms->stats;
     st->steps++;
     st->clipped_sum += info.clipped;
+    st->inflow_sum += info.inflow;
     if (info.clipped > st->clipped_max)
         st->clipped_max = info.clipped;
     if (info.min_value < st->min_value)
@@ -373,6 +383,35 @@ static void m_mass_note(const gp_pi_problem *pb, const gp_pi_opts *o, char *buf,
                  pb->model.restitution,
                  o->spline_wall_rest_point ? ", and pi.spline.wall_rest = point is unstable there"
                                            : "");
+}
+
+extern const gp_pi_method gp_pi_method_spline;
+
+static const method_state *spline_state(const gp_pi *pi) {
+    return pi && gp_pi_method_of(pi) == &gp_pi_method_spline ? gp_pi_method_state(pi) : NULL;
+}
+
+const gp_spline *gp_spline_of(const gp_pi *pi) {
+    const method_state *ms = spline_state(pi);
+    return ms ? ms->s : NULL;
+}
+
+int gp_spline_engine_stats(const gp_pi *pi, gp_spline_stats *st) {
+    const method_state *ms = spline_state(pi);
+    memset(st, 0, sizeof *st);
+    if (!ms)
+        return 0;
+    *st = *ms->stats;
+    gp_pi_stats es;
+    gp_pi_get_stats(pi, &es);
+    st->phases = es.phases;
+    st->steps = es.steps;
+    st->plan_seconds = es.plan_seconds;
+    st->step_seconds = es.step_seconds;
+    if (!st->hermite) /* nothing planned yet: what the first phase will use */
+        st->hermite = ms->s->opts.hermite > 0 ? ms->s->opts.hermite
+                                              : gp_spline_hermite_auto(ms->s, gp_pi_step_length(pi));
+    return 1;
 }
 
 const gp_pi_method gp_pi_method_spline = {
