@@ -54,6 +54,7 @@ static int run(void *arg) {
     gp_pi_problem pb = c3a_problem(nc->cells_x, nc->cells_v);
     gp_pi_opts o;
     gp_pi_opts_default(&o);
+    snprintf(o.scheme, sizeof o.scheme, "closed-form");
     double T = gp_model_period(&pb.model);
     o.dt = T / 12.0;
     o.normalize = 0;

@@ -11,7 +11,7 @@
  *    mass, mean, covariance, region masses, bin averages and marginals against their
  *    closed forms;
  *  - the engine adapter (gp_pi_method_spline) plans, applies and interpolates like the
- *    direct API;
+ *    direct API, and is the library's default scheme;
  *  - invalid options and boxes are refused with a message. */
 #include <math.h>
 #include <stdio.h>
@@ -280,6 +280,10 @@ static void test_adapter(void) {
     gp_flow_opts_default(&o.flow);
     const gp_pi_method *m = &gp_pi_method_spline;
     CHECK(!strcmp(m->info.name, "spline"));
+    /* the library's default scheme is the registry's first entry, the case file's default */
+    gp_pi_opts dflt;
+    gp_pi_opts_default(&dflt);
+    CHECK(!strcmp(dflt.scheme, gp_pi_scheme_at(0)->name) && !strcmp(dflt.scheme, "spline"));
     void *state = NULL, *phase = NULL;
     gp_pi_points pts;
     gp_error err;

@@ -33,7 +33,8 @@ typedef struct gp_pi_problem {
 
 /* Options of the numerics. Set with gp_pi_opts_default, then change fields. */
 typedef struct gp_pi_opts {
-    char scheme[32];     /* "closed-form" | "closure" | "degenerate" (| "spline" when present) */
+    char scheme[32];     /* a registered scheme (gp_pi_scheme_names): "spline" (default),
+                            "closed-form", "closure", "degenerate" */
     double dt;           /* step (> 0). Periodic systems need T/dt integer (to 1e-9) */
     double truncation;   /* q kept within this Mahalanobis radius (default 6: tail e^-18) */
     int normalize;       /* -1: scheme default (on for source schemes); 0 off; 1 rescale each
@@ -91,7 +92,7 @@ const gp_pi_scheme_info *gp_pi_scheme_find(const char *name);
  * if short); returns buf. */
 const char *gp_pi_scheme_names(char *buf, size_t size, const char *sep);
 
-/* Defaults: scheme "closed-form", dt 0 (must be set), truncation 6, normalize -1,
+/* Defaults: scheme the registry's first entry ("spline", as in the case file), dt 0 (must be set), truncation 6, normalize -1,
  * renormalize 0, per_step 0, threads 0, flow from gp_flow_opts_default but with rtol 1e-8
  * and atol 1e-10 (far below the width of q: engine.c), mass_warning 1e-3. */
 void gp_pi_opts_default(gp_pi_opts *o);

@@ -10,6 +10,7 @@
  * work before anything is allocated (the estimate is described above it). */
 #include <math.h>
 #include <omp.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -48,7 +49,8 @@ struct gp_pi {
 
 void gp_pi_opts_default(gp_pi_opts *o) {
     memset(o, 0, sizeof *o);
-    strcpy(o->scheme, gp_pi_scheme_library_default);
+    /* the registry's first entry, the case file's default too */
+    snprintf(o->scheme, sizeof o->scheme, "%s", gp_pi_scheme_at(0)->name);
     o->truncation = GP_PI_TRUNCATION_DEFAULT;
     o->normalize = -1;
     gp_flow_opts_default(&o->flow);

@@ -119,8 +119,4 @@ const gp_pi_method *gp_pi_method_find(const char *name);
 /* GP_ERR_INVALID naming pb's box, cells and points per cell (for a method's estimate). */
 gp_status gp_pi_box_error(const gp_pi_problem *pb, gp_error *err);
 
-/* The scheme of gp_pi_opts_default (the library's default; the case file's is entry 0 of
- * the registry). */
-extern const char gp_pi_scheme_library_default[];
-
 #endif

@@ -2,7 +2,7 @@
  * another list, for a build with more schemes: tests/toy). The source schemes on the
  * Gauss–Legendre grid (MODELS.md 3.1–3.3, source_scheme.h) share the source method; the
  * methods with their own discretisation (method.h) are their own scheme. The first entry
- * is the case file's default scheme. Adding a scheme is adding its file and one line to
+ * is the default scheme, of the case file and of gp_pi_opts_default. Adding a scheme is adding its file and one line to
  * the list; what the rest of the tree asks about a scheme is in its table
  * (gp_pi_scheme_info, gp_pi_method, gp_source_scheme). */
 #include <stddef.h>
@@ -15,9 +15,6 @@
 #ifndef GP_SCHEME_LIST
 #define GP_SCHEME_LIST "pi/engine/scheme_list.h"
 #endif
-
-/* The library's default scheme (gp_pi_opts_default), kept from before the registry. */
-const char gp_pi_scheme_library_default[] = "closed-form";
 
 #define GP_SCHEME_METHOD(m) extern const gp_pi_method m;
 #define GP_SCHEME_SOURCE(s) extern const gp_source_scheme s;
