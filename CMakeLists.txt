@@ -30,7 +30,7 @@ pkg_check_modules(INIH REQUIRED IMPORTED_TARGET inih)
 pkg_check_modules(HDF5 REQUIRED IMPORTED_TARGET hdf5)
 find_package(OpenMP REQUIRED COMPONENTS C)
 find_path(RANDOM123_INCLUDE_DIR Random123/philox.h REQUIRED)
-# ARPACK (arpack-ng): the Arnoldi solver of the periodic steady state (src/pi/steady.c)
+# ARPACK (arpack-ng): the Arnoldi solver of the periodic steady state (src/pi/steady/steady.c)
 find_library(ARPACK_LIBRARY NAMES arpack REQUIRED)
 # MPI (OpenMPI) for `gearpi sweep` across processes: optional (GP_MPI=AUTO finds it if present)
 set(GP_MPI AUTO CACHE STRING "Build the MPI sweep driver: AUTO, ON or OFF")
@@ -45,7 +45,7 @@ endif()
 # The library: numerics (core, model, ode, pi, mc, det) and the I/O layer (io, plot)
 # that sits on top of them. The numerics never include an io header.
 file(GLOB GP_LIB_SOURCES CONFIGURE_DEPENDS
-  src/core/*.c src/model/*.c src/ode/*.c src/pi/*.c src/mc/*.c src/det/*.c
+  src/core/*.c src/model/*.c src/ode/*.c src/pi/*/*.c src/mc/*.c src/det/*.c
   src/case/*.c src/io/*.c src/plot/*.c src/sweep/*.c src/nd/*.c)
 add_library(gearpi_lib STATIC ${GP_LIB_SOURCES})
 set_target_properties(gearpi_lib PROPERTIES OUTPUT_NAME gearpi)
@@ -78,13 +78,14 @@ set(GP_TESTS_SLOW cli_accuracy cli_checkpoint cli_checkpoint_reliability cli_plo
   cli_steady_resume cli_sweep cli_sweep_mpi cli_wall_rest test_closure
   test_degenerate_normalized test_quasi_stationary test_rattle_first_impact
   test_reliability_mc test_spline_contact test_spline_duffing test_spline_restitution
-  test_spline_wall_layer test_steady_tail test_wall_absorbed)
+  test_spline_wall_layer test_steady_tail test_wall_absorbed test_nd_c7)
 set(GP_TESTS_ASAN test_bspline test_case test_case_examples test_closed_form test_compare
   test_det test_fit test_flow test_flow_closed test_grid test_h5 test_h5_sample test_mc_flow
   test_mc_normal test_ode test_physical test_pi_linear test_pi_operator test_pi_regions
   test_regress_h5 test_reliability test_spline_hermite test_spline_kernels test_steady
   test_steady_tail test_sweep cli_case_errors cli_compare cli_export cli_reliability
-  cli_robust cli_steady cli_steady_resume cli_sweep)
+  cli_robust cli_steady cli_steady_resume cli_sweep test_case_keys test_model_plugin
+  test_toy_scheme test_zero_one test_mc_se cli_casefile_keys)
 function(gp_test_labels name)
   set(labels quick)
   if(name IN_LIST GP_TESTS_SLOW)
@@ -117,6 +118,19 @@ target_include_directories(test_model_plugin PRIVATE src tests)
 target_compile_definitions(test_model_plugin PRIVATE GP_MODEL_LIST="toy_models.def")
 target_link_libraries(test_model_plugin PRIVATE gearpi_lib)
 add_test(NAME test_model_plugin COMMAND test_model_plugin)
+gp_test_labels(test_model_plugin)
+# A scheme is one file and one line of the registry's list: tests/toy adds a toy scheme
+# by its own file and a list that is the standard one plus one line, compiled into the
+# registry (src/pi/engine/schemes.c, whose object then takes the place of the library's).
+add_executable(test_toy_scheme tests/toy/test_toy_scheme.c tests/toy/toy_scheme.c
+  src/pi/engine/schemes.c tests/testutil.c)
+target_include_directories(test_toy_scheme PRIVATE src tests ${RANDOM123_INCLUDE_DIR})
+target_link_libraries(test_toy_scheme PRIVATE gearpi_lib)
+target_compile_definitions(test_toy_scheme PRIVATE GP_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+  GP_SCHEME_LIST="toy/scheme_list.h")
+add_test(NAME test_toy_scheme COMMAND test_toy_scheme)
+set_tests_properties(test_toy_scheme PROPERTIES TIMEOUT 600 ENVIRONMENT "OMP_WAIT_POLICY=passive")
+gp_test_labels(test_toy_scheme)
 file(GLOB GP_CLI_TESTS CONFIGURE_DEPENDS tests/cli_*.sh)
 foreach(script ${GP_CLI_TESTS})
   get_filename_component(name ${script} NAME_WE)
