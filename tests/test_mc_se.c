@@ -112,7 +112,7 @@ static int run(gp_mc_opts *o, unsigned long long seed, gp_result *res) {
     o->seed = seed;
     gp_error err;
     gp_error_clear(&err);
-    gp_status st = gp_mc_run(o, res, NULL, &err);
+    gp_status st = gp_mc_run(o, NULL, res, NULL, &err);
     CHECK(st == GP_OK);
     if (st != GP_OK)
         fprintf(stderr, "seed %llu: %s\n", seed, err.message);

@@ -42,7 +42,7 @@
 
 #include "gearpi/h5.h"
 #include "gearpi/steady.h"
-#include "pi/arpack.h"
+#include "pi/steady/arpack.h"
 #include "steady_cases.h"
 #include "testutil.h"
 

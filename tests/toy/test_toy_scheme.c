@@ -15,6 +15,7 @@
 #include <string.h>
 
 #include "gearpi/case.h"
+#include "gearpi/case_file.h"
 #include "gearpi/pi.h"
 #include "testutil.h"
 
