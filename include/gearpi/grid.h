@@ -7,24 +7,15 @@
  * nx = cells_x * k coordinates grid->x[] are ascending; the same along v. The point
  * (ix, iv) has the flat index i = iv * nx + ix (x fastest, as the display grid of
  * result.h) and the weight w[i] = wx[ix] * wv[iv] (units of area in the (x, v) plane).
- * Nodes and weights on [-1, 1] are tabulated data for k <= GP_GL_TABLE_MAX and computed
- * by Newton iteration on the Legendre polynomial beyond. */
+ * Nodes and weights on [-1, 1] come from quadrature.h. */
 #ifndef GEARPI_GRID_H
 #define GEARPI_GRID_H
 
 #include "gearpi/error.h"
+#include "gearpi/quadrature.h" /* the rules in each cell (gp_gauss_legendre) */
+#include "gearpi/export.h"
 
-#define GP_GL_TABLE_MAX 10 /* k up to this from tables */
-#define GP_GL_MAX 64       /* largest k accepted */
-
-/* Gauss–Legendre rule with k points on [-1, 1] (1 <= k <= GP_GL_MAX): nodes ascending
- * and weights written to caller arrays of k doubles. Exact for polynomials of degree
- * <= 2k - 1. */
-gp_status gp_gauss_legendre(int k, double *nodes, double *weights, gp_error *err);
-
-/* The same computed by Newton iteration on P_k (any k in 1..GP_GL_MAX), never from the
- * tables; exposed so that tests can check the tables against it. */
-gp_status gp_gauss_legendre_newton(int k, double *nodes, double *weights, gp_error *err);
+GP_BEGIN_DECLS
 
 typedef struct gp_grid {
     double x_lo, x_hi, v_lo, v_hi; /* the box */
@@ -81,5 +72,7 @@ int gp_grid_axis_cell(const gp_grid *g, double y, double lo, double h, int cells
  * Arrays hold at least k*k entries. Returns the stencil size (k*k), or 0 outside the box.
  * For schemes that evaluate the density at off-grid points (SPEC 3.3). */
 int gp_grid_stencil(const gp_grid *g, double x, double v, int *index, double *weight);
+
+GP_END_DECLS
 
 #endif

@@ -1,100 +1,11 @@
-/* Gauss–Legendre rules and the cell grid of the source path-integration schemes
- * (SPEC 3.5; see grid.h). Nodes and weights for k <= GP_GL_TABLE_MAX are data (computed
- * to 40 digits from the roots of the Legendre polynomial P_k, w = 2 / ((1 - x^2) P_k'(x)^2));
- * beyond, Newton iteration on P_k from the starting guesses cos(pi (i - 1/4) / (k + 1/2))
- * (Abramowitz & Stegun 22.16.6 and 25.4.29). Interpolation is the tensor Lagrange
+/* The cell grid of the source path-integration schemes (docs/MODELS.md §3.5; grid.h), with the
+ * Gauss–Legendre rules of quadrature.h in each cell. Interpolation is the tensor Lagrange
  * interpolant through a cell's k x k points. */
 #include "gearpi/grid.h"
 
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
-
-static const double pi = 3.14159265358979323846;
-
-/* For k = 1..GP_GL_TABLE_MAX: k nodes (ascending) then k weights, at offset k (k - 1). */
-static const double gl_table[] = {
-    /* k = 1 */
-    0.0,
-    2.0,
-    /* k = 2 */
-    -0.577350269189625764509, 0.577350269189625764509,
-    1.0, 1.0,
-    /* k = 3 */
-    -0.774596669241483377036, 0.0, 0.774596669241483377036,
-    0.555555555555555555556, 0.888888888888888888889, 0.555555555555555555556,
-    /* k = 4 */
-    -0.861136311594052575224, -0.339981043584856264803, 0.339981043584856264803, 0.861136311594052575224,
-    0.347854845137453857373, 0.652145154862546142627, 0.652145154862546142627, 0.347854845137453857373,
-    /* k = 5 */
-    -0.906179845938663992798, -0.538469310105683091036, 0.0, 0.538469310105683091036, 0.906179845938663992798,
-    0.236926885056189087514, 0.478628670499366468041, 0.568888888888888888889, 0.478628670499366468041, 0.236926885056189087514,
-    /* k = 6 */
-    -0.932469514203152027812, -0.661209386466264513661, -0.238619186083196908631, 0.238619186083196908631, 0.661209386466264513661, 0.932469514203152027812,
-    0.17132449237917034504, 0.36076157304813860757, 0.46791393457269104739, 0.46791393457269104739, 0.36076157304813860757, 0.17132449237917034504,
-    /* k = 7 */
-    -0.949107912342758524526, -0.741531185599394439864, -0.405845151377397166907, 0.0, 0.405845151377397166907, 0.741531185599394439864, 0.949107912342758524526,
-    0.129484966168869693271, 0.279705391489276667901, 0.38183005050511894495, 0.417959183673469387755, 0.38183005050511894495, 0.279705391489276667901, 0.129484966168869693271,
-    /* k = 8 */
-    -0.960289856497536231684, -0.796666477413626739592, -0.525532409916328985818, -0.183434642495649804939, 0.183434642495649804939, 0.525532409916328985818, 0.796666477413626739592, 0.960289856497536231684,
-    0.101228536290376259153, 0.222381034453374470544, 0.313706645877887287338, 0.362683783378361982965, 0.362683783378361982965, 0.313706645877887287338, 0.222381034453374470544, 0.101228536290376259153,
-    /* k = 9 */
-    -0.968160239507626089836, -0.836031107326635794299, -0.613371432700590397309, -0.324253423403808929039, 0.0, 0.324253423403808929039, 0.613371432700590397309, 0.836031107326635794299, 0.968160239507626089836,
-    0.0812743883615744119719, 0.180648160694857404058, 0.260610696402935462319, 0.312347077040002840069, 0.330239355001259763165, 0.312347077040002840069, 0.260610696402935462319, 0.180648160694857404058, 0.0812743883615744119719,
-    /* k = 10 */
-    -0.973906528517171720078, -0.865063366688984510732, -0.679409568299024406234, -0.433395394129247190799, -0.148874338981631210885, 0.148874338981631210885, 0.433395394129247190799, 0.679409568299024406234, 0.865063366688984510732, 0.973906528517171720078,
-    0.0666713443086881375936, 0.149451349150580593146, 0.219086362515982043996, 0.269266719309996355091, 0.295524224714752870174, 0.295524224714752870174, 0.269266719309996355091, 0.219086362515982043996, 0.149451349150580593146, 0.0666713443086881375936,
-};
-
-gp_status gp_gauss_legendre_newton(int k, double *nodes, double *weights, gp_error *err) {
-    if (k < 1 || k > GP_GL_MAX)
-        return gp_error_set(err, GP_ERR_INVALID,
-                            "Gauss-Legendre: %d points per cell (need 1..%d)", k, GP_GL_MAX);
-    for (int i = 0; i < k; i++) {
-        /* i-th root from the top, then stored ascending at k - 1 - i */
-        double x = cos(pi * (i + 0.75) / (k + 0.5));
-        double dp = 1.0;
-        for (int it = 0; it < 100; it++) {
-            double p0 = 1.0, p1 = x; /* P_0, P_1; recurrence (m+1) P_{m+1} = (2m+1) x P_m - m P_{m-1} */
-            for (int m = 1; m < k; m++) {
-                double p2 = ((2 * m + 1) * x * p1 - m * p0) / (m + 1);
-                p0 = p1;
-                p1 = p2;
-            }
-            /* p1 = P_k(x), p0 = P_{k-1}(x); P_k' = k (x P_k - P_{k-1}) / (x^2 - 1) */
-            dp = k * (x * p1 - p0) / (x * x - 1.0);
-            double dx = p1 / dp;
-            x -= dx;
-            if (fabs(dx) <= 1e-16 * fmax(1.0, fabs(x)))
-                break;
-        }
-        /* one more evaluation of P_k' at the converged root for the weight */
-        double p0 = 1.0, p1 = x;
-        for (int m = 1; m < k; m++) {
-            double p2 = ((2 * m + 1) * x * p1 - m * p0) / (m + 1);
-            p0 = p1;
-            p1 = p2;
-        }
-        dp = k * (x * p1 - p0) / (x * x - 1.0);
-        nodes[k - 1 - i] = x;
-        weights[k - 1 - i] = 2.0 / ((1.0 - x * x) * dp * dp);
-    }
-    if (k % 2 == 1)
-        nodes[k / 2] = 0.0; /* the middle root is exactly zero */
-    return GP_OK;
-}
-
-gp_status gp_gauss_legendre(int k, double *nodes, double *weights, gp_error *err) {
-    if (k < 1 || k > GP_GL_MAX)
-        return gp_error_set(err, GP_ERR_INVALID,
-                            "Gauss-Legendre: %d points per cell (need 1..%d)", k, GP_GL_MAX);
-    if (k > GP_GL_TABLE_MAX)
-        return gp_gauss_legendre_newton(k, nodes, weights, err);
-    const double *t = gl_table + (size_t)k * (size_t)(k - 1);
-    memcpy(nodes, t, (size_t)k * sizeof *nodes);
-    memcpy(weights, t + k, (size_t)k * sizeof *weights);
-    return GP_OK;
-}
 
 void gp_grid_free(gp_grid *g) {
     if (!g)

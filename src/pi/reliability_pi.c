@@ -1,5 +1,5 @@
 /* Reliability quantities of a path-integration run (reliability_pi.h): Rice's formula
- * (gp_reliability_rice, src/core/reliability.c) on the scheme's interpolant of the current
+ * (gp_reliability_rice, src/model/reliability.c) on the scheme's interpolant of the current
  * density, and their mean over the steps of the last whole period. The velocity rule has
  * 8 points per cell of the v axis (at least 64): for the spline scheme two 4-point
  * Gauss–Legendre panels per quintic piece, for the source schemes' per-cell Lagrange

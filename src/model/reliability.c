@@ -17,7 +17,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "gearpi/grid.h"
+#include "gearpi/quadrature.h"
 
 #define PANEL_POINTS 4 /* Gauss–Legendre points per panel and per speed bin */
 
