@@ -42,16 +42,52 @@ if(NOT GP_MPI STREQUAL "OFF")
   endif()
 endif()
 
-# The library: numerics (core, model, ode, pi, mc, det) and the I/O layer (io, plot)
-# that sits on top of them. The numerics never include an io header.
-file(GLOB GP_LIB_SOURCES CONFIGURE_DEPENDS
-  src/core/*.c src/model/*.c src/ode/*.c src/pi/*.c src/mc/*.c src/det/*.c
-  src/io/*.c src/plot/*.c src/sweep/*.c)
-add_library(gearpi_lib STATIC ${GP_LIB_SOURCES})
-set_target_properties(gearpi_lib PROPERTIES OUTPUT_NAME gearpi)
-target_include_directories(gearpi_lib PUBLIC include PRIVATE src ${RANDOM123_INCLUDE_DIR})
-target_link_libraries(gearpi_lib PUBLIC PkgConfig::INIH PkgConfig::HDF5 OpenMP::OpenMP_C
-  ${ARPACK_LIBRARY} m)
+# The library, in layers (scripts/check_layers.sh: no #include and no call points up one):
+#   numerics  core < ode < model < det, pi, mc < case < sweep: libm, OpenMP, ARPACK only
+#   io        case files (libinih), HDF5, CSV, checkpoints: over numerics
+#   plot      gnuplot scripts and runs: over io
+# Each layer is an OBJECT library whose target_link_libraries name the layer below and the
+# outside libraries it uses, so that this graph is the dependency graph. The layers are
+# compiled once, position-independent and with hidden symbols (include/gearpi/export.h
+# makes the public headers' declarations visible), and combined into the two products:
+# libgearpi.a (target gearpi_lib: the program, the tests and the benches link it) and
+# libgearpi.so (gearpi_shared: exports the public gp_ API only).
+file(GLOB GP_NUMERICS_SOURCES CONFIGURE_DEPENDS
+  src/core/*.c src/ode/*.c src/model/*.c src/det/*.c src/pi/*.c src/pi/*/*.c src/mc/*.c
+  src/case/*.c src/sweep/*.c)
+file(GLOB GP_IO_SOURCES CONFIGURE_DEPENDS src/io/*.c)
+file(GLOB GP_PLOT_SOURCES CONFIGURE_DEPENDS src/plot/*.c)
+add_library(gp_numerics OBJECT ${GP_NUMERICS_SOURCES})
+target_link_libraries(gp_numerics PUBLIC OpenMP::OpenMP_C ${ARPACK_LIBRARY} m)
+add_library(gp_io OBJECT ${GP_IO_SOURCES})
+target_link_libraries(gp_io PUBLIC gp_numerics PkgConfig::INIH PkgConfig::HDF5)
+add_library(gp_plot OBJECT ${GP_PLOT_SOURCES})
+target_link_libraries(gp_plot PUBLIC gp_io)
+set(GP_LAYERS gp_numerics gp_io gp_plot)
+foreach(layer ${GP_LAYERS})
+  target_include_directories(${layer} PUBLIC include PRIVATE src ${RANDOM123_INCLUDE_DIR})
+  set_target_properties(${layer} PROPERTIES POSITION_INDEPENDENT_CODE ON
+    C_VISIBILITY_PRESET hidden)
+  # calls between public functions stay direct (and inlinable) inside the library
+  target_compile_options(${layer} PRIVATE -fno-semantic-interposition)
+endforeach()
+
+# the layers' object files, for the check of their calls (tests/cli_layers.sh)
+file(GENERATE OUTPUT ${CMAKE_BINARY_DIR}/layer_objects.txt CONTENT
+  "$<JOIN:$<TARGET_OBJECTS:gp_numerics>;$<TARGET_OBJECTS:gp_io>;$<TARGET_OBJECTS:gp_plot>,\n>\n")
+
+add_library(gearpi_lib STATIC)
+target_link_libraries(gearpi_lib PUBLIC ${GP_LAYERS})
+add_library(gearpi_shared SHARED)
+target_link_libraries(gearpi_shared PRIVATE ${GP_LAYERS})
+target_link_options(gearpi_shared PRIVATE -Wl,--version-script=${CMAKE_SOURCE_DIR}/cmake/gearpi.map)
+if(NOT GP_SANITIZE AND NOT GP_FUZZ) # clang leaves a shared library's sanitizer calls open
+  target_link_options(gearpi_shared PRIVATE -Wl,--no-undefined)
+endif()
+set_property(TARGET gearpi_shared APPEND PROPERTY LINK_DEPENDS ${CMAKE_SOURCE_DIR}/cmake/gearpi.map)
+set_target_properties(gearpi_lib gearpi_shared PROPERTIES OUTPUT_NAME gearpi)
+set_target_properties(gearpi_shared PROPERTIES VERSION ${PROJECT_VERSION}
+  SOVERSION ${PROJECT_VERSION_MAJOR})
 
 file(GLOB GP_CLI_SOURCES CONFIGURE_DEPENDS src/cli/*.c)
 add_executable(gearpi ${GP_CLI_SOURCES})
@@ -64,6 +100,9 @@ if(MPI_C_FOUND)
 else()
   message(STATUS "gearpi: MPI not found or GP_MPI=OFF: sweeps run in one process")
 endif()
+
+# cmake --install: headers, both libraries, gearpi.pc, the program, manual pages
+include(cmake/install.cmake)
 
 # Tests: every tests/test_*.c is one executable and one ctest test;
 # every tests/cli_*.sh is a shell test that gets the program as $GEARPI.
@@ -113,7 +152,9 @@ if(GP_FUZZ)
     message(FATAL_ERROR "GP_FUZZ needs clang (configure with CC=clang)")
   endif()
   set(GP_FUZZ_SAN -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
-  target_compile_options(gearpi_lib PUBLIC -fsanitize=fuzzer-no-link ${GP_FUZZ_SAN} -g)
+  foreach(layer ${GP_LAYERS})
+    target_compile_options(${layer} PUBLIC -fsanitize=fuzzer-no-link ${GP_FUZZ_SAN} -g)
+  endforeach()
   target_link_options(gearpi_lib INTERFACE ${GP_FUZZ_SAN})
   foreach(name fuzz_case fuzz_h5)
     add_executable(${name} fuzz/${name}.c)

@@ -20,17 +20,20 @@ build: deps $(BUILD)/CMakeCache.txt
 demo: build
 	@bash scripts/demo.sh $(GEARPI)
 
-# The whole suite in the optimised build, then the fast unit tests again under
-# AddressSanitizer + UndefinedBehaviorSanitizer (make check-asan runs every test so).
+# The whole suite in the optimised build (-march=native: the AVX-512 kernels where the
+# machine has them; it also installs the build into $(BUILD)/stage and builds
+# examples/c-api against it, tests/cli_install.sh), then the fast unit tests again under
+# AddressSanitizer + UndefinedBehaviorSanitizer in a portable build (-DGP_NATIVE=OFF:
+# the kernels' portable C paths; make check-asan runs every test so).
 ASAN_QUICK = test_ode|test_flow|test_case|test_fit|test_physical|test_grid|test_bspline|test_h5|test_compare|test_regress_h5|test_pi_operator|test_pi_regions|test_pi_linear|test_closed_form|test_mc_normal|test_mc_flow|test_spline_hermite|test_det|cli_case_errors|cli_export|cli_compare|test_steady|test_reliability$$|test_sweep|test_spline_kernels|cli_steady|cli_sweep$$|cli_reliability$$
 check: build
 	ctest --test-dir $(BUILD) --output-on-failure -j$(JOBS)
-	cmake -S . -B $(BUILD_ASAN) -DCMAKE_BUILD_TYPE=Debug -DGP_SANITIZE=ON -DGP_WERROR=ON
+	cmake -S . -B $(BUILD_ASAN) -DCMAKE_BUILD_TYPE=Debug -DGP_SANITIZE=ON -DGP_WERROR=ON -DGP_NATIVE=OFF
 	cmake --build $(BUILD_ASAN) -j$(JOBS)
 	ASAN_OPTIONS=detect_leaks=1 ctest --test-dir $(BUILD_ASAN) --output-on-failure -j$(JOBS) -R '$(ASAN_QUICK)'
 
 check-asan: deps
-	cmake -S . -B $(BUILD_ASAN) -DCMAKE_BUILD_TYPE=Debug -DGP_SANITIZE=ON -DGP_WERROR=ON
+	cmake -S . -B $(BUILD_ASAN) -DCMAKE_BUILD_TYPE=Debug -DGP_SANITIZE=ON -DGP_WERROR=ON -DGP_NATIVE=OFF
 	cmake --build $(BUILD_ASAN) -j$(JOBS)
 	ASAN_OPTIONS=detect_leaks=1 ctest --test-dir $(BUILD_ASAN) --output-on-failure -j$(JOBS)
 

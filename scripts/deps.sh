@@ -16,6 +16,7 @@ packages=(
   valgrind                           # make check-valgrind
   libarpack2-dev                     # Arnoldi (ARPACK) for the periodic steady state
   libopenmpi-dev openmpi-bin         # MPI sweeps (optional at configure time)
+  help2man man-db                    # manual pages from --help; man -l reads them in check
 )
 if [ "${1:-}" = "--bench" ]; then
   packages+=(python3-numpy)          # bench/numpy_euler.py (make bench)

@@ -8,6 +8,9 @@
 #include "gearpi/error.h"
 #include "gearpi/model.h"
 #include "gearpi/result.h" /* gp_absorb */
+#include "gearpi/export.h"
+
+GP_BEGIN_DECLS
 
 #define GP_CASE_MAX_OUTPUTS 256
 
@@ -124,5 +127,7 @@ void gp_case_pi_setup(const gp_case *c, struct gp_pi_problem *pb, struct gp_pi_o
 /* "spline" | "closed-form" | "closure" | "degenerate". */
 const char *gp_scheme_name(gp_scheme s);
 int gp_scheme_parse(const char *name, gp_scheme *s);
+
+GP_END_DECLS
 
 #endif

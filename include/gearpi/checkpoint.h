@@ -10,6 +10,9 @@
 #include "gearpi/error.h"
 #include "gearpi/mc.h"
 #include "gearpi/pi.h"
+#include "gearpi/export.h"
+
+GP_BEGIN_DECLS
 
 /* Version of the checkpoint layout (root attribute format_version). */
 #define GP_CHECKPOINT_FORMAT_VERSION 1
@@ -44,5 +47,7 @@ void gp_checkpoint_free(gp_checkpoint *ck);
  * quoted). */
 gp_status gp_checkpoint_check(const gp_checkpoint *ck, const char *path, const char *kind,
                               const char *version, const char *case_text, gp_error *err);
+
+GP_END_DECLS
 
 #endif

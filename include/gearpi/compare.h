@@ -17,6 +17,9 @@
 
 #include "gearpi/error.h"
 #include "gearpi/result.h"
+#include "gearpi/export.h"
+
+GP_BEGIN_DECLS
 
 /* Scalar quantities of a frame, compared side by side. */
 enum {
@@ -71,5 +74,7 @@ void gp_resample_joint(const gp_display *from, const double *p, const gp_display
 /* The same along one axis: n bins on [lo, hi] onto m bins on [to_lo, to_hi]. */
 void gp_resample_line(double lo, double hi, int n, const double *p, double to_lo, double to_hi,
                       int m, double *out);
+
+GP_END_DECLS
 
 #endif

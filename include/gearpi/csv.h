@@ -8,6 +8,9 @@
 
 #include "gearpi/error.h"
 #include "gearpi/result.h"
+#include "gearpi/export.h"
+
+GP_BEGIN_DECLS
 
 typedef enum {
     GP_CSV_JOINT = 0,  /* x,v,p on the display grid (x fastest) */
@@ -41,5 +44,7 @@ int gp_csv_table_per_time(gp_csv_table t);
  * GP_ERR_INVALID for a bad request, GP_ERR_IO if the stream fails. */
 gp_status gp_result_write_csv(const gp_result *r, gp_csv_table what, int frame, int with_se,
                               FILE *out, gp_error *err);
+
+GP_END_DECLS
 
 #endif

@@ -9,6 +9,9 @@
 #include "gearpi/error.h"
 #include "gearpi/model.h"
 #include "gearpi/progress.h"
+#include "gearpi/export.h"
+
+GP_BEGIN_DECLS
 
 /* Largest period (in multiples of T) that the cycle detection looks for. */
 #define GP_DET_MAX_ORDER 8
@@ -105,5 +108,7 @@ gp_status gp_basin_compute(const gp_model *m, const gp_basin_opts *o, const gp_p
 
 /* Release what b owns (b may be NULL); b is left empty. */
 void gp_basin_free(gp_basin *b);
+
+GP_END_DECLS
 
 #endif

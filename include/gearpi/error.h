@@ -5,6 +5,10 @@
 #ifndef GEARPI_ERROR_H
 #define GEARPI_ERROR_H
 
+#include "gearpi/export.h"
+
+GP_BEGIN_DECLS
+
 #define GP_STATUS_LIST(X)                                                      \
     X(GP_OK, "success")                                                        \
     X(GP_ERR_INVALID, "invalid argument")                                      \
@@ -43,5 +47,7 @@ void gp_error_clear(gp_error *err);
 
 /* Static text for a status code. */
 const char *gp_status_string(gp_status status);
+
+GP_END_DECLS
 
 #endif

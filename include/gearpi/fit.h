@@ -5,6 +5,9 @@
 #define GEARPI_FIT_H
 
 #include "gearpi/error.h"
+#include "gearpi/export.h"
+
+GP_BEGIN_DECLS
 
 typedef struct gp_fit {
     double a0, a1, a3; /* coefficients of g_c (dimensionless, like x) */
@@ -21,5 +24,7 @@ double gp_fit_eval(const gp_fit *f, double x);
  * n x 3 design matrix). Needs finite lo < hi, finite contact, n >= 3; else GP_ERR_INVALID. */
 gp_status gp_fit_backlash(double lo, double hi, double contact, int n, gp_fit *out,
                           gp_error *err);
+
+GP_END_DECLS
 
 #endif

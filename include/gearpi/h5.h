@@ -9,6 +9,9 @@
 
 #include "gearpi/error.h"
 #include "gearpi/result.h"
+#include "gearpi/export.h"
+
+GP_BEGIN_DECLS
 
 /* Version of the layout written (root attribute format_version). */
 #define GP_H5_FORMAT_VERSION 1
@@ -21,5 +24,7 @@ gp_status gp_result_write_h5(const gp_result *r, const char *path, gp_error *err
 /* Read a result written by gp_result_write_h5 into *r (allocated here: free with
  * gp_result_free). On error *r is left empty and err names the file and the item. */
 gp_status gp_result_read_h5(const char *path, gp_result *r, gp_error *err);
+
+GP_END_DECLS
 
 #endif

@@ -12,6 +12,9 @@
 #include "gearpi/model.h"
 #include "gearpi/progress.h"
 #include "gearpi/result.h"
+#include "gearpi/export.h"
+
+GP_BEGIN_DECLS
 
 /* Samples per block: the unit of work of a thread and of the vectorised kernels. */
 #define GP_MC_BLOCK 1024
@@ -170,5 +173,7 @@ gp_status gp_mc_estimate(const gp_mc_opts *o, gp_mc_resources *res, gp_error *er
 
 /* Name of the integrator, as stored in gp_result.scheme. */
 const char *gp_mc_scheme_name(void);
+
+GP_END_DECLS
 
 #endif

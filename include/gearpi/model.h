@@ -7,6 +7,9 @@
 #define GEARPI_MODEL_H
 
 #include "gearpi/error.h"
+#include "gearpi/export.h"
+
+GP_BEGIN_DECLS
 
 typedef enum {
     GP_MODEL_SMOOTH = 0, /* SPEC 2.1: cubic (smoothed) backlash, harmonic stiffness */
@@ -112,5 +115,7 @@ typedef struct gp_flow_record {
  * the past may be a sticking phase and is not unique. */
 gp_status gp_model_flow(const gp_model *m, const gp_flow_opts *o, double t0, double t1,
                         gp_state *s, gp_flow_record *rec, gp_error *err);
+
+GP_END_DECLS
 
 #endif

@@ -7,6 +7,9 @@
 #define GEARPI_ODE_H
 
 #include "gearpi/error.h"
+#include "gearpi/export.h"
+
+GP_BEGIN_DECLS
 
 #define GP_ODE_MAX_DIM 8
 #define GP_ODE_MAX_GUARDS 4
@@ -77,5 +80,7 @@ typedef struct gp_ode_stats {
 gp_status gp_ode_integrate(const gp_ode_system *sys, const gp_ode_opts *opts, double t0,
                            double t1, double *y, gp_ode_event *event, gp_ode_stats *stats,
                            gp_error *err);
+
+GP_END_DECLS
 
 #endif

@@ -8,6 +8,9 @@
 
 #include "gearpi/error.h"
 #include "gearpi/model.h"
+#include "gearpi/export.h"
+
+GP_BEGIN_DECLS
 
 /* A gear pair (chapters 2 and 3). */
 typedef struct gp_gear_pair {
@@ -57,5 +60,7 @@ gp_status gp_physical_piecewise(const gp_gear_pair *g, gp_model *m,
 /* Chapter 4: sets alpha, f0, f1 and omega = 1 of m (restitution untouched). */
 gp_status gp_physical_rattle(const gp_rattle_gear *g, gp_model *m, gp_physical_scales *scales,
                              gp_error *err);
+
+GP_END_DECLS
 
 #endif

@@ -15,6 +15,9 @@
 #include "gearpi/model.h"
 #include "gearpi/progress.h"
 #include "gearpi/result.h"
+#include "gearpi/export.h"
+
+GP_BEGIN_DECLS
 
 #define GP_PI_TRUNCATION_DEFAULT 6.0 /* standard deviations (Mahalanobis radius) */
 
@@ -271,5 +274,7 @@ typedef struct gp_pi_resources {
  * Gauss–Hermite start points (spline); it aims at a factor of 2 of the real count. */
 gp_status gp_pi_estimate(const gp_pi_problem *pb, const gp_pi_opts *o, const gp_pi_outputs *out,
                          gp_pi_resources *res, gp_error *err);
+
+GP_END_DECLS
 
 #endif

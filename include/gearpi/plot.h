@@ -15,6 +15,9 @@
 #include "gearpi/det.h"
 #include "gearpi/error.h"
 #include "gearpi/result.h"
+#include "gearpi/export.h"
+
+GP_BEGIN_DECLS
 
 typedef enum { GP_PLOT_PNG = 0, GP_PLOT_SVG, GP_PLOT_PDF } gp_plot_format;
 
@@ -153,5 +156,7 @@ gp_status gp_plot_survival(const gp_result *const *results, int n, const gp_plot
  * (a path as seen from the caller; NULL: not checked). */
 gp_status gp_plot_run(const char *program, const char *script, const char *figure, char *log,
                       size_t log_size, gp_error *err);
+
+GP_END_DECLS
 
 #endif

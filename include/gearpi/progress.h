@@ -4,6 +4,10 @@
 #ifndef GEARPI_PROGRESS_H
 #define GEARPI_PROGRESS_H
 
+#include "gearpi/export.h"
+
+GP_BEGIN_DECLS
+
 /* Called after each unit of work: done of total units, simulated time t, and the
  * probability mass in the box (NaN where not meaningful). Return nonzero to ask the
  * engine to stop early (it then returns GP_ERR_INTERRUPTED). */
@@ -19,5 +23,7 @@ static inline int gp_progress_report(const gp_progress *p, long done, long total
                                      double mass) {
     return (p && p->fn) ? p->fn(p->ctx, done, total, t, mass) : 0;
 }
+
+GP_END_DECLS
 
 #endif

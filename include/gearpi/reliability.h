@@ -16,6 +16,9 @@
 #include "gearpi/error.h"
 #include "gearpi/model.h"
 #include "gearpi/result.h"
+#include "gearpi/export.h"
+
+GP_BEGIN_DECLS
 
 /* gp_reliability, gp_absorb and GP_IMPACT_BINS are defined in result.h (a result carries
  * them). */
@@ -68,5 +71,7 @@ gp_status gp_absorb_check(const gp_absorb *a, const gp_model *m, gp_error *err);
 
 /* Canonical text of a ("x<-1", or "none"), into buf of size n. */
 void gp_absorb_format(const gp_absorb *a, char *buf, int n);
+
+GP_END_DECLS
 
 #endif

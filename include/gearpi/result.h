@@ -7,6 +7,9 @@
 #define GEARPI_RESULT_H
 
 #include "gearpi/error.h"
+#include "gearpi/export.h"
+
+GP_BEGIN_DECLS
 
 /* Named regions of SPEC 3.5, by displacement: */
 #define GP_N_REGIONS 3
@@ -166,5 +169,7 @@ void gp_result_free(gp_result *r);
 
 /* Index of the frame whose time is closest to t, or -1 if none is within tol. */
 int gp_result_find_frame(const gp_result *r, double t, double tol);
+
+GP_END_DECLS
 
 #endif

@@ -24,6 +24,9 @@
 
 #include "gearpi/error.h"
 #include "gearpi/pi.h"
+#include "gearpi/export.h"
+
+GP_BEGIN_DECLS
 
 #define GP_STEADY_MAX_EV 8
 
@@ -138,5 +141,7 @@ gp_status gp_pi_apply_period(gp_pi *pi, const double *p_in, double *p_out, doubl
  * back to stepping (gap < o->gap_min and not period-2T). */
 void gp_steady_classify(const double *re, const double *im, int n, const gp_steady_opts *o,
                         double *gap, int *period2, int *fall_back);
+
+GP_END_DECLS
 
 #endif

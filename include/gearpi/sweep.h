@@ -17,6 +17,9 @@
 #include "gearpi/det.h"
 #include "gearpi/error.h"
 #include "gearpi/progress.h"
+#include "gearpi/export.h"
+
+GP_BEGIN_DECLS
 
 #define GP_SWEEP_MAX_PARAMS 2
 #define GP_SWEEP_MAX_VALUES 100000    /* per parameter */
@@ -270,5 +273,7 @@ gp_status gp_sweep_write_h5(const gp_sweep_data *d, const char *path, gp_error *
 gp_status gp_sweep_read_h5(const char *path, gp_sweep_data *d, gp_error *err);
 /* 1 if path is an HDF5 file with the root attribute format = "gearpi-sweep". */
 int gp_sweep_is_h5(const char *path);
+
+GP_END_DECLS
 
 #endif
