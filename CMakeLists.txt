@@ -81,7 +81,11 @@ target_link_libraries(gearpi_lib PUBLIC ${GP_LAYERS})
 add_library(gearpi_shared SHARED)
 target_link_libraries(gearpi_shared PRIVATE ${GP_LAYERS})
 target_link_options(gearpi_shared PRIVATE -Wl,--version-script=${CMAKE_SOURCE_DIR}/cmake/gearpi.map)
-if(NOT GP_SANITIZE AND NOT GP_FUZZ) # clang leaves a shared library's sanitizer calls open
+if(GP_SANITIZE OR GP_FUZZ)
+  # the sanitizer builds test the code, not the products: no shared library unless asked
+  # (make gearpi_shared), no install rules, no manual pages
+  set_target_properties(gearpi_shared PROPERTIES EXCLUDE_FROM_ALL ON)
+else() # (clang leaves a shared library's sanitizer calls open)
   target_link_options(gearpi_shared PRIVATE -Wl,--no-undefined)
 endif()
 set_property(TARGET gearpi_shared APPEND PROPERTY LINK_DEPENDS ${CMAKE_SOURCE_DIR}/cmake/gearpi.map)
@@ -102,7 +106,9 @@ else()
 endif()
 
 # cmake --install: headers, both libraries, gearpi.pc, the program, manual pages
-include(cmake/install.cmake)
+if(NOT GP_SANITIZE AND NOT GP_FUZZ)
+  include(cmake/install.cmake)
+endif()
 
 # Tests: every tests/test_*.c is one executable and one ctest test;
 # every tests/cli_*.sh is a shell test that gets the program as $GEARPI.

@@ -17,9 +17,9 @@ tmp=$work
 CC=${CC:-cc}
 command -v "$CC" >/dev/null || { echo "no C compiler: skipped"; exit 77; }
 
-# a sanitizer build's library needs its runtime first in any program: a user's build is not one
-if nm -D --undefined-only "$GP_BUILD_DIR/libgearpi.so" 2>/dev/null | grep -qE ' __(asan|ubsan|tsan)_'; then
-  echo "sanitizer build: skipped (the optimised build runs this test)"
+# the sanitizer builds make no products (CMakeLists.txt): the optimised build runs this test
+if grep -qE '^GP_(SANITIZE|FUZZ):BOOL=ON' "$GP_BUILD_DIR/CMakeCache.txt" 2>/dev/null; then
+  echo "sanitizer build: skipped"
   exit 77
 fi
 

@@ -12,6 +12,11 @@ set -u
 gp_scratch "$GP_BUILD_DIR/cli_symbols.XXXXXX"
 tmp=$work
 CC=${CC:-cc}
+# the sanitizer builds make no products (CMakeLists.txt): the optimised build runs this test
+if grep -qE '^GP_(SANITIZE|FUZZ):BOOL=ON' "$GP_BUILD_DIR/CMakeCache.txt" 2>/dev/null; then
+  echo "sanitizer build: skipped"
+  exit 77
+fi
 lib=$GP_BUILD_DIR/libgearpi.so
 [ -f "$lib" ] || { echo "FAIL: no $lib"; exit 1; }
 command -v nm >/dev/null || { echo "no nm: skipped"; exit 77; }
