@@ -20,17 +20,20 @@ build: deps $(BUILD)/CMakeCache.txt
 demo: build
 	@bash scripts/demo.sh $(GEARPI)
 
-# The whole suite in the optimised build, then the tests labelled asan again under
-# AddressSanitizer + UndefinedBehaviorSanitizer (labels in CMakeLists.txt: quick, slow,
-# asan; make check-asan runs every test so).
+# The whole suite in the optimised build (-march=native: the AVX-512 kernels where the
+# machine has them; it also installs the build into $(BUILD)/stage and builds
+# examples/c-api against it, tests/cli_install.sh), then the tests labelled asan again
+# under AddressSanitizer + UndefinedBehaviorSanitizer in a portable build
+# (-DGP_NATIVE=OFF: the kernels' portable C paths). Labels in CMakeLists.txt: quick,
+# slow, asan; make check-asan runs every test so.
 check: build
 	ctest --test-dir $(BUILD) --output-on-failure -j$(JOBS)
-	cmake -S . -B $(BUILD_ASAN) -DCMAKE_BUILD_TYPE=Debug -DGP_SANITIZE=ON -DGP_WERROR=ON
+	cmake -S . -B $(BUILD_ASAN) -DCMAKE_BUILD_TYPE=Debug -DGP_SANITIZE=ON -DGP_WERROR=ON -DGP_NATIVE=OFF
 	cmake --build $(BUILD_ASAN) -j$(JOBS)
 	ASAN_OPTIONS=detect_leaks=1 ctest --test-dir $(BUILD_ASAN) --output-on-failure -j$(JOBS) -L asan
 
 check-asan: deps
-	cmake -S . -B $(BUILD_ASAN) -DCMAKE_BUILD_TYPE=Debug -DGP_SANITIZE=ON -DGP_WERROR=ON
+	cmake -S . -B $(BUILD_ASAN) -DCMAKE_BUILD_TYPE=Debug -DGP_SANITIZE=ON -DGP_WERROR=ON -DGP_NATIVE=OFF
 	cmake --build $(BUILD_ASAN) -j$(JOBS)
 	ASAN_OPTIONS=detect_leaks=1 ctest --test-dir $(BUILD_ASAN) --output-on-failure -j$(JOBS)
 

@@ -12,6 +12,9 @@
 #include "gearpi/error.h"
 #include "gearpi/model.h"
 #include "gearpi/result.h" /* gp_absorb */
+#include "gearpi/export.h"
+
+GP_BEGIN_DECLS
 
 #define GP_CASE_MAX_OUTPUTS 256
 
@@ -136,5 +139,7 @@ const char *gp_case_key_type_name(gp_case_key_type type);
 
 /* Nonzero if some row has this section (case-insensitive). */
 int gp_case_section_known(const char *section);
+
+GP_END_DECLS
 
 #endif

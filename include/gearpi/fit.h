@@ -5,6 +5,9 @@
 #define GEARPI_FIT_H
 
 #include "gearpi/error.h"
+#include "gearpi/export.h"
+
+GP_BEGIN_DECLS
 
 #define GP_FIT_POINTS_DEFAULT 261 /* the source's fit of C2 (the case's [fit] points) */
 
@@ -23,5 +26,7 @@ double gp_fit_eval(const gp_fit *f, double x);
  * n x 3 design matrix). Needs finite lo < hi, finite contact, n >= 3; else GP_ERR_INVALID. */
 gp_status gp_fit_backlash(double lo, double hi, double contact, int n, gp_fit *out,
                           gp_error *err);
+
+GP_END_DECLS
 
 #endif

@@ -12,6 +12,9 @@
 #include "gearpi/model.h"
 #include "gearpi/run.h"
 #include "gearpi/result.h"
+#include "gearpi/export.h"
+
+GP_BEGIN_DECLS
 
 /* Samples per block: the unit of work of a thread and of the vectorised kernels. */
 #define GP_MC_BLOCK 1024
@@ -168,5 +171,7 @@ gp_status gp_mc_estimate(const gp_mc_opts *o, const gp_run_control *rc, gp_mc_re
 
 /* Name of the integrator, as stored in gp_result.scheme. */
 const char *gp_mc_scheme_name(void);
+
+GP_END_DECLS
 
 #endif

@@ -8,6 +8,9 @@
 
 #include "gearpi/case_key.h"
 #include "gearpi/error.h"
+#include "gearpi/export.h"
+
+GP_BEGIN_DECLS
 
 /* The registered models (gp_model_info below; the list: src/model/models.def). A type is
  * an index into the registry; the first three are these. */
@@ -160,5 +163,7 @@ const gp_model_info *gp_model_info_at(int type);
 /* The model named name (case-sensitive, as gp_model_type_parse), NULL if unknown; *type
  * (may be NULL) gets its index. */
 const gp_model_info *gp_model_info_find(const char *name, int *type);
+
+GP_END_DECLS
 
 #endif
