@@ -5,9 +5,9 @@
 # The library is built in layers (CMakeLists.txt, cmake/layers.cmake), each over the ones
 # below it only:
 #
-#   core < ode < model < {det, pi, mc} < case < sweep < io < plot < cli
+#   core < ode < model < {det, pi, mc, nd} < case < sweep < io < plot < cli
 #
-# det, pi and mc are peers: none of them includes another. A file of src/<dir>/ (or of a
+# det, pi, mc and nd are peers: none of them includes another. A file of src/<dir>/ (or of a
 # folder below it, src/pi/<folder>/) belongs to <dir>'s layer; a public header
 # include/gearpi/<name>.h to the layer of the table HEADER_LAYER below. Every
 # `#include "..."` of a file under src/ or include/gearpi/ must name a header of its own
@@ -28,21 +28,22 @@ root=${1:-$(cd "$(dirname "$0")/.." && pwd)}
 cd "$root" || exit 2
 
 # --- the layers, lowest first; peers share a rank ---
-declare -A RANK=([core]=0 [ode]=1 [model]=2 [det]=3 [pi]=3 [mc]=3 [case]=4 [sweep]=5
+declare -A RANK=([core]=0 [ode]=1 [model]=2 [det]=3 [pi]=3 [mc]=3 [nd]=3 [case]=4 [sweep]=5
   [io]=6 [plot]=7 [cli]=8)
 
 # --- the public headers' layers ---
 declare -A HEADER_LAYER=(
   [error]=core [progress]=core [result]=core [compare]=core [quadrature]=core
-  [export]=core
+  [export]=core [run]=core [case_key]=core
   [ode]=ode
   [model]=model [physical]=model [fit]=model [reliability]=model
-  [det]=det
+  [det]=det [lyapunov]=det
+  [nd]=nd
   [grid]=pi [pi]=pi [steady]=pi
   [mc]=mc
   [case]=case
   [sweep]=sweep
-  [h5]=io [csv]=io [checkpoint]=io [case_io]=io
+  [h5]=io [csv]=io [checkpoint]=io [case_io]=io [case_file]=io [sweep_case]=io
   [plot]=plot
 )
 
@@ -50,13 +51,8 @@ declare -A HEADER_LAYER=(
 # includes: "file:included-header"
 KNOWN=(
 )
-# calls: "layer:symbol". KNOWN VIOLATION, fixed on another branch: the sweep calls the
-# case reader and the case's data functions, which live in src/io until the case data
-# moves to src/case and the sweep takes a parsed case.
+# calls: "layer:symbol"
 KNOWN_CALLS=(
-  sweep:gp_case_parse
-  sweep:gp_case_free
-  sweep:gp_case_pi_setup
 )
 
 # The layer of a public header, in REPLY: the table, else a src/ folder or a src/ file of

@@ -42,13 +42,12 @@ printf 'int gp_case_load(void);\nint gp_planted(void) { return gp_case_load(); }
 bash "$check" "$GP_SOURCE_DIR" "$tmp/objects" >"$tmp/call" 2>&1 && bad "planted call passed"
 grep -q "call violation: src/ode/planted.c: calls gp_case_load .*io" "$tmp/call" && ok ||
   { cat "$tmp/call"; bad "planted call not reported"; }
-# an allow-listed call no longer made (the objects of src/sweep left out) fails the check
-grep -v '/src/sweep/' "$objects" >"$tmp/objects"
-if bash "$check" "$GP_SOURCE_DIR" "$tmp/objects" >"$tmp/gone" 2>&1; then
-  # passing is right only with an empty allow-list
-  n_known=$(sed -n '/^KNOWN_CALLS=(/,/^)/p' "$GP_SOURCE_DIR/scripts/check_layers.sh" |
-    grep -cvE '^ *(#|$)|KNOWN_CALLS=\(|^\)')
-  [ "$n_known" -eq 0 ] && ok || bad "stale allow-list ($n_known calls) passed"
+# an allow-listed call that is no longer made fails the check (a copy of the check with
+# one planted entry), so that the allow-list stays current
+sed 's/^KNOWN_CALLS=(/KNOWN_CALLS=(\n  sweep:gp_no_such_call/' "$check" >"$tmp/check_stale.sh"
+grep -q 'gp_no_such_call' "$tmp/check_stale.sh" || bad "cannot plant the allow-list entry"
+if bash "$tmp/check_stale.sh" "$GP_SOURCE_DIR" "$objects" >"$tmp/gone" 2>&1; then
+  bad "stale allow-list entry passed"
 else
   grep -q "is gone" "$tmp/gone" && ok || { cat "$tmp/gone"; bad "stale allow-list not reported"; }
 fi

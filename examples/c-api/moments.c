@@ -35,7 +35,7 @@ int main(int argc, char **argv) {
     out.display_nv = c.display.nv;
 
     gp_result r;
-    gp_status st = gp_pi_run(&pb, &o, &out, &r, NULL, &err);
+    gp_status st = gp_pi_run(&pb, &o, &out, NULL, &r, NULL, &err);
     if (st != GP_OK) {
         fprintf(stderr, "moments: %s: %s\n", c.path, err.message);
         gp_case_free(&c);

@@ -6,6 +6,9 @@
 
 #include "gearpi/case.h"
 #include "gearpi/error.h"
+#include "gearpi/export.h"
+
+GP_BEGIN_DECLS
 
 /* Read, override and validate a case file. set holds n_set strings "section.key=value".
  * On error c is left empty (nothing to free) and err names file:line: key. On success c
@@ -16,5 +19,7 @@ gp_status gp_case_load(const char *path, int n_set, const char *const *set, gp_c
 /* The same from a string in memory; name is used in messages in place of a file name. */
 gp_status gp_case_parse(const char *text, const char *name, int n_set, const char *const *set,
                         gp_case *c, gp_error *err);
+
+GP_END_DECLS
 
 #endif

@@ -4,6 +4,9 @@
 #define GEARPI_CASE_KEY_H
 
 #include <stddef.h>
+#include "gearpi/export.h"
+
+GP_BEGIN_DECLS
 
 /* What a key's value is. */
 typedef enum gp_case_key_type {
@@ -61,5 +64,7 @@ typedef struct gp_case_key {
     const char *out_of_range; /* number: the reader's message for a value out of range */
     const char *help;       /* one line */
 } gp_case_key;
+
+GP_END_DECLS
 
 #endif

@@ -13,6 +13,9 @@
 
 #include "gearpi/error.h"
 #include "gearpi/model.h"
+#include "gearpi/export.h"
+
+GP_BEGIN_DECLS
 
 /* Largest state dimension the arrays hold. The integrator carries the state and its k
  * tangent vectors together, so dim (1 + k) <= GP_ODE_MAX_DIM (ode.h) also applies. */
@@ -102,5 +105,7 @@ void gp_lyap_result_free(gp_lyap_result *r);
  * series: n >= 100 numbers (caller's). */
 gp_status gp_zero_one_test(const double *series, long n, int n_c, uint64_t seed, double *K,
                            gp_error *err);
+
+GP_END_DECLS
 
 #endif

@@ -21,6 +21,9 @@
 #define GEARPI_ND_H
 
 #include "gearpi/error.h"
+#include "gearpi/export.h"
+
+GP_BEGIN_DECLS
 
 #define GP_ND_MAX_DIM 16
 
@@ -153,5 +156,7 @@ gp_status gp_nd_marginal1(const gp_nd_grid *g, const double *p, int a, double *o
  * a fastest; integrates to the mass with h[a] h[b]). */
 gp_status gp_nd_marginal2(const gp_nd_grid *g, const double *p, int a, int b, double *out,
                           int threads, gp_error *err);
+
+GP_END_DECLS
 
 #endif

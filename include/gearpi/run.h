@@ -11,6 +11,9 @@
 
 #include "gearpi/error.h"
 #include "gearpi/progress.h"
+#include "gearpi/export.h"
+
+GP_BEGIN_DECLS
 
 /* Called with the run's state: a const gp_pi_snapshot * from gp_pi_run, a const
  * gp_mc_snapshot * from gp_mc_run; the state belongs to the run and is valid during the
@@ -44,5 +47,7 @@ static inline int gp_run_report(const gp_run_control *c, long done, long total, 
     int stop = gp_progress_report(&c->progress, done, total, t, mass);
     return stop || (c->interrupt && *c->interrupt);
 }
+
+GP_END_DECLS
 
 #endif

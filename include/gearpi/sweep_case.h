@@ -8,6 +8,9 @@
 #include "gearpi/case.h"
 #include "gearpi/error.h"
 #include "gearpi/sweep.h"
+#include "gearpi/export.h"
+
+GP_BEGIN_DECLS
 
 /* What a sweep evaluates: the case text without [sweep], its name for messages, and the
  * --set overrides that are not sweep.* (all only read, owned by the caller). */
@@ -27,5 +30,7 @@ gp_status gp_sweep_point_case(const gp_sweep_problem *pb, long index, gp_case *c
 
 /* gp_sweep_point_case as a gp_sweep_case_fn: ctx is a const gp_sweep_problem *. */
 gp_status gp_sweep_problem_case(void *ctx, long index, gp_case *c, gp_error *err);
+
+GP_END_DECLS
 
 #endif

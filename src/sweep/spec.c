@@ -8,7 +8,6 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "gearpi/case_file.h" /* gp_case_parse */
 #include "gearpi/sweep.h"
 
 void gp_sweep_spec_default(gp_sweep_spec *s) {
