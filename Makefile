@@ -83,20 +83,20 @@ check-valgrind: deps
 clean:
 	rm -rf $(BUILD) $(BUILD_ASAN)
 
-# Every reference experiment of SPEC 2 with its figures: out/reproduce/index.html
+# Every reference experiment of docs/MODELS.md §2 with its figures: out/reproduce/index.html
 # (REPRODUCE_QUICK=1: the reduced variant of the tests).
 .PHONY: reproduce
 reproduce: build
 	@bash scripts/reproduce.sh $(GEARPI)
 
-# The accuracy study of issue 5 (docs/ACCURACY.md): every path-integration scheme against
+# The accuracy study (docs/ACCURACY.md): every path-integration scheme against
 # a Monte Carlo reference of ACCURACY_SAMPLES samples (default 1e7, cached in
 # out/accuracy/mcref) on C3a, C3b and C4 as the grid is refined (scripts/accuracy.sh).
 .PHONY: accuracy
 accuracy: build
 	@bash scripts/accuracy.sh $(GEARPI)
 
-# Tail probabilities down to 1e-5 (issue 9, docs/RELIABILITY.md): spline PI of C3a and C3b
+# Tail probabilities down to 1e-5 (docs/RELIABILITY.md): spline PI of C3a and C3b
 # against long stroboscopic Monte Carlo runs (cached in out/tails: minutes once, then the
 # analysis only; TAILS_SAMPLES, TAILS_PERIODS, TAILS_BURN) (scripts/tails.sh). Not in check.
 .PHONY: tails

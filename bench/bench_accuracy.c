@@ -1,5 +1,5 @@
-/* Benchmark 5 of issue 7: path integration against Monte Carlo at equal accuracy for C3a
- * (SPEC 2.2) at 40T. The reference is a high-sample Monte Carlo density, cached (130 s of
+/* Benchmark 5 of docs/PERFORMANCE.md: path integration against Monte Carlo at equal accuracy for
+ * C3a (MODELS.md §2.2) at 40T. The reference is a high-sample Monte Carlo density, cached (130 s of
  * CPU per 1e6 samples): K runs of gearpi mc with 1e6 samples each and seeds 1..K
  * (REF_DIR/c3a_seed<k>.h5, made by `bash bench/run.sh --reference BUILD_DIR`). The run of
  * seed 1 is "Monte Carlo with 1e6 samples"; the mean of the joint histograms of seeds
@@ -194,7 +194,7 @@ int main(int argc, char **argv) {
     if (bench_in_child_out(run_mc, NULL, &mc, sizeof mc) != 0)
         return 1;
     printf("C3a at 40T, joint density on 100 x 72 bins. Reference: Monte Carlo with %d x 1e6\n"
-           "samples (seeds 2..%d, cached in %s; the issue asks for 1e7: what fits here).\n"
+           "samples (seeds 2..%d, cached in %s; the target is 1e7: what fits here).\n"
            "Monte Carlo with 1e6 samples (seed 1): L1 = %.4f to the reference (%.4f of it\n"
            "expected from the standard errors of both alone), %.0f s wall, %.0f s CPU\n"
            "(a run of %ld samples here, times %.0f; peak memory %.0f MiB).\n\n",

@@ -1,5 +1,5 @@
-/* Benchmark 1 of issue 7: the step application of path integration against memory
- * bandwidth. C3a (SPEC 2.2) with the closed-form scheme (SPEC 3.2) on 50 x 36 cells of
+/* Benchmark 1 of docs/PERFORMANCE.md: the step application of path integration against memory
+ * bandwidth. C3a (MODELS.md §2.2) with the closed-form scheme (MODELS.md §3.2) on 50 x 36 cells of
  * 2 x 2 Gauss points (the source's resolution) and on 4x and 16x as many points: the
  * assembly time per phase (flows, Gaussian columns, rows, normalisation: what the engine's
  * planning does, src/pi/method_source.c), the time of one application p_out = W p_in

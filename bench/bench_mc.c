@@ -182,7 +182,7 @@ int main(int argc, char **argv) {
             run(cases[i], 100000, 5.0, all);
     }
     if (c3a_threads > 0)
-        printf("\nTarget (issue 7): 5e8 sample-steps/s on 2 cores for the piecewise model. C3a on %d\n"
+        printf("\nTarget: 5e8 sample-steps/s on 2 cores for the piecewise model. C3a on %d\n"
                "threads: %.3g by wall time here; %.3g per CPU second, i.e. %.3g on %d free cores.\n",
                c3a_threads, c3a_wall_rate, c3a_cpu_rate, c3a_cpu_rate * omp_get_num_procs(),
                omp_get_num_procs());

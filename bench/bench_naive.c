@@ -1,7 +1,7 @@
-/* Benchmark 3 of issue 7: the engine against the naive baseline (naive_pi.h: every pair of
- * points at every step, the flow of every source point at every step, no reuse across
- * periods) for C3a (SPEC 2.2) with the closed-form scheme (SPEC 3.2) to 40T, one thread
- * each. Both run unnormalised (the source describes no normalisation), the engine with its
+/* Benchmark 3 of docs/PERFORMANCE.md: the engine against the naive baseline (naive_pi.h: every pair
+ * of points at every step, the flow of every source point at every step, no reuse across
+ * periods) for C3a (MODELS.md §2.2) with the closed-form scheme (MODELS.md §3.2) to 40T, one
+ * thread each. Both run unnormalised (the source describes no normalisation), the engine with its
  * default truncation at 6 standard deviations. The naive run goes the whole way on a small
  * grid; on larger grids it runs a few steps and its 40T time is that per-step time times
  * 480 (its cost per step is the same at every step: n flows and n^2 Gaussians), and the

@@ -1,6 +1,6 @@
-/* Benchmark 2 and 6 of issue 7: whole path-integration runs of C3a (SPEC 2.2) from the
- * initial Gaussian to 40T (480 steps of T/12) through gp_pi_run, planning included, for the
- * source scheme (closed-form, SPEC 3.2) and the default scheme (spline, SPEC 3.4): at
+/* Benchmark 2 and 6 of docs/PERFORMANCE.md: whole path-integration runs of C3a (MODELS.md §2.2)
+ * from the initial Gaussian to 40T (480 steps of T/12) through gp_pi_run, planning included, for the
+ * source scheme (closed-form, MODELS.md §3.2) and the default scheme (spline, MODELS.md §3.4): at
  * 100 x 72 points (50 x 36 cells of 2 x 2 Gauss points; 99 x 71 cells = 100 x 72 nodes for
  * the spline) with one thread and all threads, at 256 x 256 spline nodes, and each scheme
  * at three sizes for the peak resident memory: refining C3a's box, and at C3a's resolution
@@ -81,8 +81,8 @@ int main(int argc, char **argv) {
     printf("C3a to 40T (480 steps of T/12) by gp_pi_run, output at 40T on 100 x 72 display bins.\n"
            "plan: building the 12 phase operators; step: applying them 480 times; wall and\n"
            "CPU: the whole run (set-up, planning, stepping, the frame); RSS: peak resident\n"
-           "memory of the run's process; bytes/entry: RSS per stored operator entry. Targets\n"
-           "(issue 7): 100 x 72 points under 1 s wall on 2 cores for both schemes, 256 x 256\n"
+           "memory of the run's process; bytes/entry: RSS per stored operator entry. Targets:\n"
+           "100 x 72 points under 1 s wall on 2 cores for both schemes, 256 x 256\n"
            "spline nodes under 20 s. Box: C3a's, or the cells of its 50 x 36 (49 x 35) row on a box\n"
            "2x or 4x as wide per axis (the same resolution: memory per point stays the same).\n"
            "threads: 1, or automatic as gearpi pi without --threads (all threads, but products\n"

@@ -1,6 +1,6 @@
-/* Benchmark of the spline path-integration scheme (SPEC 3.4) on the double-well Duffing
- * oscillator of issue 5 (x'' + x' - x + 0.25 x^3 = xi, D = 1, box [-4, 4]^2): the
- * stationary density from a Gaussian start on 81 x 81 and 121 x 121 nodes, its L1 error
+/* Benchmark of the spline path-integration scheme (MODELS.md §3.4) on the double-well Duffing
+ * oscillator of docs/SPLINE.md, "Accuracy" (x'' + x' - x + 0.25 x^3 = xi, D = 1, box [-4, 4]^2):
+ * the stationary density from a Gaussian start on 81 x 81 and 121 x 121 nodes, its L1 error
  * against the exact density and the largest relative error where the exact density
  * exceeds 1e-6 of its peak, for both rules beyond the box, and the wall and CPU time per
  * step with 1 and with all threads (the results are identical). Prints markdown.
@@ -128,7 +128,7 @@ int main(int argc, char **argv) {
     printf("Quintic B-splines, automatic Gauss–Hermite nodes, from the Gaussian (0, 0), (1, 0.5) "
            "until the L1 change of the normalised density per 1.25 time units is below 3e-7. L1: int |p - p_exact| over "
            "the box (both normalised); rel: largest relative error at the nodes where p_exact > "
-           "1e-6 of its peak. Targets (issue 5): L1 <= 1e-4 (81^2), <= 2e-5 (121^2), rel <= 5%%. "
+           "1e-6 of its peak. Targets: L1 <= 1e-4 (81^2), <= 2e-5 (121^2), rel <= 5%%. "
            "Per step: wall and CPU time of one step (prefilter + sparse product).\n\n");
     printf("| nodes | dt | beyond box | threads | L1 | rel | t stationary | plan s | Hermite nodes "
            "| entries | ms/step wall | ms/step CPU |\n");

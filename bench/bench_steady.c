@@ -1,4 +1,4 @@
-/* Benchmark of the periodic steady state (issue 9, point 1; steady.h): C3a (SPEC 2.2) at
+/* Benchmark of the periodic steady state (docs/STEADY.md; steady.h): C3a (MODELS.md §2.2) at
  * its case grid and step (examples/c3a.ini: closed-form scheme, 50 x 36 cells of 2 x 2
  * Gauss points, dt = T/12), the steady density by gp_pi_steady against plain stepping from
  * the case's initial density until the same residual ||P p - lambda p||_1 / ||p||_1 <= 1e-10

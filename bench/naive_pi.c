@@ -1,6 +1,6 @@
 /* The naive baseline (naive_pi.h): dense path integration with the closed-form transition
- * of SPEC 3.2, everything recomputed at every step. The covariance follows the rule of
- * SPEC 3.2 (contact, separated, or contact with the equivalent stiffness
+ * of MODELS.md §3.2, everything recomputed at every step. The covariance follows the rule of
+ * MODELS.md §3.2 (contact, separated, or contact with the equivalent stiffness
  * kappa_e = (dt_e / dt) kappa for a step that changes regime), kappa being the mean
  * stiffness over the step; the formulas themselves are the library's (transition.h), as
  * this baseline differs from the engine in the algorithm, not in the model. */

@@ -1,5 +1,5 @@
-/* The naive baseline of issue 7 (benchmark 3): path integration of the piecewise model with
- * the closed-form Gaussian transition (SPEC 3.2) done the way the source describes it,
+/* The naive baseline of docs/PERFORMANCE.md (target 3): path integration of the piecewise model
+ * with the closed-form Gaussian transition (MODELS.md §3.2) done the way the source describes it,
  *     p_n(X_i) = sum_j q(X_i | X_j) w_j p_{n-1}(X_j)   over every pair of grid points,
  * with q's mean (the flow of the step) and covariance recomputed for every source point at
  * every step, nothing kept from one step or period to the next, no truncation and no

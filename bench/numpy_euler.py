@@ -1,6 +1,6 @@
 #!/usr/bin/python3
-"""Benchmark 4 of issue 7, the comparison row: Monte Carlo of C3a (SPEC 2.2) as a
-vectorised numpy Euler-Maruyama loop over all samples at once,
+"""Benchmark 4 of docs/PERFORMANCE.md, the comparison row: Monte Carlo of C3a
+(docs/MODELS.md §2.2) as a vectorised numpy Euler-Maruyama loop over all samples at once,
 
     x' = v,  v' = f0 + f1 cos(Omega t) - alpha v - kappa(t) g(x) + xi(t),
     g(x) = x - clip(x, -1, 1),  kappa = kappa1 on [kT, kT + T/2), kappa2 after,

@@ -1,6 +1,6 @@
 /* Helpers shared by the benchmarks (header only: every bench/bench_*.c is its own
  * program): wall and CPU clocks, peak resident memory, one measurement in a child
- * process (so that its ru_maxrss is its own), and the C3a case of SPEC 2.2 as plain
+ * process (so that its ru_maxrss is its own), and the C3a case of MODELS.md §2.2 as plain
  * structs. Benchmarks are not part of the library and may print. */
 #ifndef GEARPI_BENCH_TIMING_H
 #define GEARPI_BENCH_TIMING_H
@@ -94,7 +94,7 @@ static inline int bench_in_child_out(int (*fn)(void *, void *), void *arg, void 
     return rc;
 }
 
-/* C3a (SPEC 2.2, examples/c3a.ini): Omega = 0.85, S0 = r = 0.0009 (D = 2 pi r). */
+/* C3a (MODELS.md §2.2, examples/c3a.ini): Omega = 0.85, S0 = r = 0.0009 (D = 2 pi r). */
 static inline gp_model bench_c3a_model(void) {
     return (gp_model){.type = GP_MODEL_PIECEWISE, .omega = 0.85, .f0 = 0.4, .f1 = 0.1,
                       .alpha = 0.1, .kappa1 = 1.2, .kappa2 = 0.8, .duty = 0.5};

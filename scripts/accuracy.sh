@@ -1,15 +1,15 @@
 #!/usr/bin/env bash
-# The accuracy study of issue 5, point 4: each path-integration scheme against a
+# The accuracy study of docs/ACCURACY.md: each path-integration scheme against a
 # high-sample Monte Carlo reference on C3a (40T), C3b (30T) and C4 (30T) as the grid is
 # refined, beside each run's wall and CPU time and its mass history; writes
 # docs/ACCURACY.md. The distances are those of `gearpi compare` (L1 of the joint
 # density, Kolmogorov-Smirnov of the marginals, the MC noise floor), the region masses
-# those of the results (SPEC 3.5) with the MC standard errors.
+# those of the results (docs/MODELS.md §3.5) with the MC standard errors.
 #
 #   scripts/accuracy.sh [GEARPI]                    (make accuracy)
 #
 # Environment:
-#   ACCURACY_SAMPLES=N    samples of the MC reference (default 1e7, as issue 5 asks)
+#   ACCURACY_SAMPLES=N    samples of the MC reference (default 1e7, the study's target)
 #   ACCURACY_SAMPLES2=N   samples of the second reference, other seed, that measures the
 #                         noise floor independently (default N/4)
 #   ACCURACY_MC_THREADS   threads of the MC runs (default 2; the result does not depend
@@ -350,7 +350,7 @@ cat <<EOF
 
 **Monte Carlo reference.** Per case, \`gearpi mc\` with the sample count above (seed 1)
 and \`mc.dt = T/$(get "${have[0]}" mc_div)\`; a second reference (by default a quarter
-of the samples; seed 2) measures the noise. Issue 5 asks for at least 1e7 samples$samples_note
+of the samples; seed 2) measures the noise. The study asks for at least 1e7 samples$samples_note
 (about an hour on this shared machine: 8e7 sample-steps per second on two threads;
 the references are then cached in \`out/accuracy/mcref/\`) with
 

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The main job a newcomer sees: C3b (SPEC 2.2, Omega = 0.75, two coexisting periodic
+# The main job a newcomer sees: C3b (docs/MODELS.md §2.2, Omega = 0.75, two coexisting periodic
 # solutions) by path integration with the default scheme and by Monte Carlo with 1e6
 # samples, the comparison table, and the joint and marginal figures with the two
 # deterministic attractors marked.
@@ -10,7 +10,7 @@ mkdir -p "$out"
 case=examples/c3b.ini
 start=$(date +%s)
 
-echo "== gearpi demo: C3b (SPEC 2.2), Omega = 0.75, two coexisting periodic solutions"
+echo "== gearpi demo: C3b (docs/MODELS.md §2.2), Omega = 0.75, two coexisting periodic solutions"
 echo "-- deterministic attractors and their basins (50 x 36 start states)"
 "$gearpi" basin "$case" --set basin.nx=50 --set basin.nv=36 -o "$out/basin"
 # The path integration on 100 x 72 cells (101 x 73 nodes, the Monte Carlo histogram's bins):

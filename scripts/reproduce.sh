@@ -1,17 +1,17 @@
 #!/usr/bin/env bash
-# Reproduce every reference experiment of SPEC §2 (the list of issue 6) and write the
+# Reproduce every reference experiment of docs/MODELS.md §2 and write the
 # figures with a plain page out/reproduce/index.html: each figure with a one-line
 # caption naming its experiment, and the table of PI-MC distances (gearpi compare).
 #
 #   scripts/reproduce.sh [GEARPI]          (make reproduce)
 #
-#   C2   smoothed backlash (SPEC 2.1): deterministic x(t), v(t); densities at 0, 5T, 15T,
+#   C2   smoothed backlash (docs/MODELS.md §2.1): deterministic x(t), v(t); densities at 0, 5T, 15T,
 #        25T; at 25.25T ... 26T with the deterministic states marked; three noise levels
 #        r = 0.03, 0.06, 0.09 (D = r^2) at 25T
-#   C3   piecewise backlash, square-wave stiffness (SPEC 2.2): the two periodic solutions
+#   C3   piecewise backlash, square-wave stiffness (docs/MODELS.md §2.2): the two periodic solutions
 #        at Omega = 0.75 and their basins (C3c); PI against MC, joint and marginals, for
 #        C3a at 40T and C3b at 30T; densities at 39.25T ... 40T with marks (C3d, on C3a)
-#   C4   rattling (SPEC 2.3): deterministic time histories, phase plot and Poincare
+#   C4   rattling (docs/MODELS.md §2.3): deterministic time histories, phase plot and Poincare
 #        section; PI against MC at 30T; densities at 39.25T ... 40T for s = 0.9 and
 #        s = 0.8; D = 0.0025 and 0.0075 at 40T
 #   C3 sweep  the random frequency response over Omega = 0.5 ... 1.5 (gearpi sweep of
@@ -149,7 +149,7 @@ echo "reproduce: $gearpi -> $out ($(mc_samples_note))"
 
 # ==== C2 ==================================================================================
 c2="$ex/c2.ini"
-section "C2: smoothed backlash, harmonic mesh stiffness (SPEC 2.1)"
+section "C2: smoothed backlash, harmonic mesh stiffness (docs/MODELS.md §2.1)"
 if run "C2 det" "$gearpi" det "$c2" -o "$data/c2-det"; then
   figure c2-det-history "C2: deterministic response x(t), v(t) from the initial mean (-0.9, 0), 0 ... 26T" \
     "$data/c2-det" -k history --case "$c2" --name C2
@@ -186,7 +186,7 @@ done
 
 # ==== C3c: the two periodic solutions at Omega = 0.75 and their basins ====================
 c3c="$ex/c3-basin.ini"
-section "C3: piecewise-linear backlash, square-wave mesh stiffness (SPEC 2.2)"
+section "C3: piecewise-linear backlash, square-wave mesh stiffness (docs/MODELS.md §2.2)"
 marks_c3b=()
 if run "C3c basin" "$gearpi" basin "$c3c" "${c3_grid[@]}" "${basin_opts[@]}" -o "$data/c3c-basin"; then
   figure c3c-basin "C3c: domains of attraction of the periodic solutions at Omega = 0.75, + their states at t = kT" \
@@ -248,7 +248,7 @@ for c in c3a c3b; do
 done
 
 # ==== C4 ==================================================================================
-section "C4: rattling gear, rigid impacts with restitution (SPEC 2.3)"
+section "C4: rattling gear, rigid impacts with restitution (docs/MODELS.md §2.3)"
 c4="$ex/c4.ini"
 c4b="$ex/c4-s08.ini"
 if run "C4 det" "$gearpi" det "$c4" -o "$data/c4-det"; then
@@ -303,7 +303,7 @@ if [ ${#results[@]} -gt 0 ]; then
     "${results[@]}" -k marginals --time 30T --log --name "C4 (s = 0.9)"
 fi
 
-# ==== C3 swept over Omega: the random frequency response (issue 10) =========================
+# ==== C3 swept over Omega: the random frequency response (docs/SWEEP.md) ====================
 # gearpi sweep of examples/c3_sweep.ini: 21 values of Omega on 50 x 36 cells, steady state
 # at each, branches swept up and down (about 4 s of processor time). The quick variant runs
 # 5 of the values (on the same grid: on coarser ones the spline operator is no longer close
@@ -333,7 +333,7 @@ esc() { sed -e 's/&/\&amp;/g' -e 's/</\&lt;/g' -e 's/>/\&gt;/g'; }
   echo 'figure img{width:100%;border:1px solid #ddd}figcaption{font-size:0.9em}'
   echo 'table{border-collapse:collapse}td,th{border:1px solid #bbb;padding:0.2em 0.6em;text-align:right}'
   echo 'td:first-child{text-align:left}</style></head><body>'
-  echo '<h1>gearpi: the reference experiments of SPEC §2</h1>'
+  echo '<h1>gearpi: the reference experiments of docs/MODELS.md §2</h1>'
   printf '<p>%s, %s variant, %s s. Program: <code>%s</code> (%s). Commands and messages: <a href="log.txt">log.txt</a>.</p>\n' \
     "$(date -u '+%Y-%m-%d %H:%M UTC')" "$(mc_samples_note)" "$elapsed" "$(printf '%s' "$gearpi" | esc)" \
     "$("$gearpi" --version 2>/dev/null | esc)"

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Tail probabilities down to 1e-5 (issue 9, point 4): the spline path integration of C3a
+# Tail probabilities down to 1e-5 (docs/RELIABILITY.md): the spline path integration of C3a
 # and C3b against long Monte Carlo runs sampled stroboscopically at the output phase.
 #
 # Monte Carlo: TAILS_SAMPLES independent paths (default 262144) from the case's initial

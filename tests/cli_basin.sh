@@ -74,7 +74,7 @@ check "1 and 2 threads write identical files" \
     cmp -s "$work/one/map.csv" "$work/two/map.csv"
 check "... and identical attractors" cmp -s "$work/one/attractors.csv" "$work/two/attractors.csv"
 
-# C3c (SPEC 2.2) on a reduced grid: two coexisting stable period-1 solutions, the
+# C3c (docs/MODELS.md §2.2) on a reduced grid: two coexisting stable period-1 solutions, the
 # no-impact one (always in drive-side contact, x > 1) and the single-sided impact one
 if [ -n "${GP_SOURCE_DIR:-}" ] && [ -f "$GP_SOURCE_DIR/examples/c3-basin.ini" ]; then
     "$GEARPI" basin "$GP_SOURCE_DIR/examples/c3-basin.ini" -o "$work/c3" --set basin.nx=20 \

@@ -102,7 +102,7 @@ expect_error "fit points" "--points" -- "$GEARPI" fit --points 2
 expect_error "fit lo" "--lo" -- "$GEARPI" fit --lo x
 expect_error "fit lo >= hi" "below" -- "$GEARPI" fit --lo 1 --hi 1
 
-# good input: fit of C2's stated problem (SPEC 2.1: about 0.903, 1.087, -0.209)
+# good input: fit of C2's stated problem (docs/MODELS.md §2.1: about 0.903, 1.087, -0.209)
 checks=$((checks + 1))
 if out=$("$GEARPI" fit 2>&1); then
     a0=$(echo "$out" | sed -n 's/^a0 = //p')

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Checkpoints of gearpi pi and mc (issue 8, point 3). A run started in the background with
+# Checkpoints of gearpi pi and mc (docs/ROBUSTNESS.md). A run started in the background with
 # --checkpoint is stopped by SIGINT (pi) or SIGTERM (mc) once its first checkpoint has
 # appeared: it exits with 128 + the signal, says where the checkpoint is, and writes no
 # result. Before the resume, a checkpoint of another case (one --set differs) or given to

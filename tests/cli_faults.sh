@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Numerical faults and resources at the command line (issue 8, points 2 and 4):
+# Numerical faults and resources at the command line (docs/ROBUSTNESS.md):
 #  - a flow that blows up (pi, closure and spline), a Gaussian-closure covariance that is
 #    not positive definite, and Monte Carlo samples that stop being finite: exit 1, one
 #    message naming the step and the point or sample, no result file;

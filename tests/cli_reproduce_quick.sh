@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The reduced variant of scripts/reproduce.sh (REPRODUCE_QUICK=1: coarse grids, 20000
 # MC samples): it must finish without a failed step, and every figure of the list below
-# (the experiments of SPEC 2 as issue 6 lists them) must exist beside its data and
+# (the experiments of docs/MODELS.md §2) must exist beside its data and
 # script, be a valid PNG that is not blank (decoded by tests/png_check.c: several
 # colours, a least fraction of non-background pixels), and appear on index.html with
 # its caption; the PI-MC table must have one row per comparison with distances in

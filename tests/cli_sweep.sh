@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# gearpi sweep (issue 10) on a tiny sweep: C3b on 25 x 18 cells (closed-form scheme), three
+# gearpi sweep (docs/SWEEP.md) on a tiny sweep: C3b on 25 x 18 cells (closed-form scheme), three
 # values of Omega, stepping 10 periods. Checks, with the evaluation counter of the file
 # (/points/evaluations: how many times each point was computed) as the timing-free
 # evidence:
@@ -12,7 +12,7 @@
 #  - a complete sweep run again computes nothing; a file of another sweep is refused
 #    (and left alone), --restart replaces it;
 #  - the deterministic branches are there in both directions, two coexisting solutions
-#    at Omega = 0.75 (SPEC 2.2);
+#    at Omega = 0.75 (docs/MODELS.md §2.2);
 #  - gearpi plot SWEEP.h5 draws a PNG that is not blank, its data holding every point;
 #  - bad specs are refused with a reason: no parameter, a malformed range, an unknown
 #    sweep key, a key the case does not have, a [sweep] line of the case file.

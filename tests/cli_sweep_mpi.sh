@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# gearpi sweep under MPI (issue 10): `mpirun -n 2 --oversubscribe gearpi sweep` on a tiny
+# gearpi sweep under MPI (docs/SWEEP.md): `mpirun -n 2 --oversubscribe gearpi sweep` on a tiny
 # sweep (C3b on 25 x 18 cells, five values of Omega, 10 periods stepped) gives exactly the
 # single-process result: the records (printed with %.17g, so bit for bit) and the
 # deterministic branches are identical; both ranks computed points (the work queue hands

@@ -1,4 +1,4 @@
-/* One step of the degenerate scheme (SPEC 3.3) applied to grid values, for the tests of
+/* One step of the degenerate scheme (MODELS.md §3.3) applied to grid values, for the tests of
  * that scheme (header only). */
 #ifndef GEARPI_TEST_DEGENERATE_STEP_H
 #define GEARPI_TEST_DEGENERATE_STEP_H

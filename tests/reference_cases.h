@@ -1,4 +1,4 @@
-/* The reference cases of SPEC §2 as the C tests set them up (header only). */
+/* The reference cases of MODELS.md §2 as the C tests set them up (header only). */
 #ifndef GEARPI_TEST_REFERENCE_CASES_H
 #define GEARPI_TEST_REFERENCE_CASES_H
 
@@ -7,7 +7,7 @@
 #include "gearpi/mc.h"
 #include "gearpi/pi.h"
 
-/* The piecewise-linear backlash model (SPEC §2.2) with these parameters. */
+/* The piecewise-linear backlash model (MODELS.md §2.2) with these parameters. */
 static inline gp_model gp_test_piecewise_model(double alpha, double f0, double f1, double omega,
                                                double kappa1, double kappa2, double duty) {
     gp_model m;
@@ -18,7 +18,7 @@ static inline gp_model gp_test_piecewise_model(double alpha, double f0, double f
     return m;
 }
 
-/* C3's gear pair (SPEC §2.2): alpha 0.1, f0 0.4, f1 0.1, kappa 1.2 / 0.8, duty 0.5, at the
+/* C3's gear pair (MODELS.md §2.2): alpha 0.1, f0 0.4, f1 0.1, kappa 1.2 / 0.8, duty 0.5, at the
  * mesh frequency omega (C3a 0.85, C3b 0.75). */
 static inline gp_model gp_test_c3_model(double omega) {
     return gp_test_piecewise_model(0.1, 0.4, 0.1, omega, 1.2, 0.8, 0.5);
@@ -39,7 +39,7 @@ static inline gp_pi_problem gp_test_c3_problem(double omega, double S0, int cx, 
     return pb;
 }
 
-/* The rattle model (SPEC §2.3) with these parameters (omega 1: its period is 2 pi). */
+/* The rattle model (MODELS.md §2.3) with these parameters (omega 1: its period is 2 pi). */
 static inline gp_model gp_test_rattle_model(double alpha, double f0, double f1,
                                             double restitution) {
     gp_model m;
@@ -49,7 +49,7 @@ static inline gp_model gp_test_rattle_model(double alpha, double f0, double f1,
     return m;
 }
 
-/* C4's rattle model (SPEC §2.3): alpha 0.05, f0 0.1, f1 0.3, restitution 0.9. */
+/* C4's rattle model (MODELS.md §2.3): alpha 0.05, f0 0.1, f1 0.3, restitution 0.9. */
 static inline gp_model gp_test_c4_model(void) {
     gp_model m;
     memset(&m, 0, sizeof m);

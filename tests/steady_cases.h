@@ -1,5 +1,5 @@
 /* What the steady-state tests (test_steady, test_steady_tail) share: C3a's PI problem
- * (SPEC 2.2, Omega = 0.85, S0 = 0.0009, the box of examples/c3a.ini) on a chosen grid,
+ * (MODELS.md §2.2, Omega = 0.85, S0 = 0.0009, the box of examples/c3a.ini) on a chosen grid,
  * and the reference they compare with, long stepping until the period residual is small. */
 #ifndef GEARPI_TESTS_STEADY_CASES_H
 #define GEARPI_TESTS_STEADY_CASES_H

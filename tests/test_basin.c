@@ -1,7 +1,7 @@
 /* Tests of the basin-of-attraction map (det.h): the unforced double-well Duffing
  * oscillator (two stable equilibria; start states below the saddle energy can never
  * leave their well; point symmetry gives equal fractions), a softening spring whose
- * outer start states escape, C3 at Omega = 0.75 (SPEC §2.2: two coexisting stable
+ * outer start states escape, C3 at Omega = 0.75 (MODELS.md §2.2: two coexisting stable
  * periodic solutions), independence of the thread count, progress and interruption. */
 #include <math.h>
 #include <omp.h>

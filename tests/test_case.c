@@ -1,4 +1,4 @@
-/* Tests of the case reader (SPEC §7): time parsing, defaults, case-insensitive keys,
+/* Tests of the case reader (MODELS.md §7): time parsing, defaults, case-insensitive keys,
  * --set overrides, S0 -> D = 2 pi S0, [fit] and [physical], the canonical text (read back
  * it gives the same case), and one test per class of bad input: status GP_ERR_CASE and a
  * message that names the file and line (or the override) and the key. */
@@ -265,7 +265,7 @@ static void test_values_and_defaults(void) {
     CHECK(parse(rattle_case, 0, NULL, &c) == GP_OK);
     CHECK(c.model.omega == 1 && c.model.restitution == 0.9);
     CHECK_CLOSE(c.time.dt, TWO_PI / 100, 1e-16);
-    CHECK_CLOSE(c.time.output[0], 188.49555921538757, 1e-12); /* 30T, SPEC 2.3: 188.496 */
+    CHECK_CLOSE(c.time.output[0], 188.49555921538757, 1e-12); /* 30T, MODELS.md §2.3: 188.496 */
     gp_case_free(&c);
 
     /* every default can be set */
@@ -371,7 +371,7 @@ static void test_overrides(void) {
     expect_error("eps", buf, 1, set1, where, "model.eps");
 }
 
-/* One test per class of bad input (the point 2). */
+/* One test per class of bad input (docs/CASEFILE.md, "Errors"). */
 static void test_bad_input(void) {
     char buf[8192];
     /* unknown section and key */

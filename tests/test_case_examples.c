@@ -1,5 +1,5 @@
 /* Every case file in examples/ loads and validates, and the reference cases carry the numbers
- * SPEC §2 gives for them (model, noise convention, box, step, scheme). */
+ * MODELS.md §2 gives for them (model, noise convention, box, step, scheme). */
 #include <dirent.h>
 #include <math.h>
 #include <stdio.h>
@@ -55,7 +55,7 @@ static void check_c4(const char *name, double s) {
     CHECK(c.grid.x.lo == -1 && c.grid.x.hi == 1);
     CHECK(c.grid.v.lo == -1.5 && c.grid.v.hi == 1.5);
     CHECK_CLOSE(c.time.dt, TWO_PI / 100, 1e-15);
-    /* SPEC 2.3's output times: 188.496 (30T) and 246.615 .. 251.327 (39.25T .. 40T) */
+    /* MODELS.md §2.3's output times: 188.496 (30T) and 246.615 .. 251.327 (39.25T .. 40T) */
     const double want[] = {188.496, 246.615, 248.186, 249.757, 251.327};
     for (int k = 0; k < 5; k++) {
         int found = 0;
@@ -90,7 +90,7 @@ int main(void) {
     printf("%d example cases load\n", n);
     CHECK(n >= 9);
 
-    /* C2 (SPEC 2.1) */
+    /* C2 (MODELS.md §2.1) */
     gp_case c;
     CHECK(load("c2.ini", &c));
     double T = TWO_PI / 1.1;
@@ -112,7 +112,7 @@ int main(void) {
         CHECK_CLOSE(c.time.output[i], want[i] * T, 1e-12);
     gp_case_free(&c);
 
-    /* C3 (SPEC 2.2) */
+    /* C3 (MODELS.md §2.2) */
     check_c3("c3a.ini", 0.85, 1, 0.0009, 40);
     check_c3("c3b.ini", 0.75, 1, 0.0004, 30);
     check_c3("c3a-D.ini", 0.85, 0, 0.0009, 40);
@@ -122,7 +122,7 @@ int main(void) {
     CHECK(c.basin.nx == 100 && c.basin.nv == 72);
     gp_case_free(&c);
 
-    /* C4 (SPEC 2.3) */
+    /* C4 (MODELS.md §2.3) */
     check_c4("c4.ini", 0.9);
     check_c4("c4-s08.ini", 0.8);
 

@@ -1,4 +1,4 @@
-/* Checkpoint and resume (issue 8, point 3): a run stopped by its progress callback hands
+/* Checkpoint and resume (docs/ROBUSTNESS.md): a run stopped by its progress callback hands
  * its state to the snapshot function; that state, written to a checkpoint file and read
  * back, continues the run to a result that is bit for bit the result of a run never
  * stopped. Checked for path integration (closed-form scheme on the piecewise model, whose
@@ -81,7 +81,7 @@ typedef struct pi_case {
     double times[3];
 } pi_case;
 
-/* C3a (SPEC 2.2) on a coarse grid, closed-form scheme, dt = T/12, 3 periods. */
+/* C3a (MODELS.md §2.2) on a coarse grid, closed-form scheme, dt = T/12, 3 periods. */
 static void c3a(pi_case *c) {
     memset(c, 0, sizeof *c);
     c->pb = gp_test_c3_problem(0.85, 0.0009, 25, 18);
@@ -96,7 +96,7 @@ static void c3a(pi_case *c) {
     c->out.display_nx = 30, c->out.display_nv = 20;
 }
 
-/* C4 (SPEC 2.3, s = 0.9) on a coarse grid, spline scheme, dt = T/20, 1.5 periods. */
+/* C4 (MODELS.md §2.3, s = 0.9) on a coarse grid, spline scheme, dt = T/20, 1.5 periods. */
 static void c4(pi_case *c) {
     memset(c, 0, sizeof *c);
     c->pb.model = gp_test_rattle_model(0.05, 0.1, 0.3, 0.9);

@@ -1,4 +1,4 @@
-/* Closed-form transition covariances (SPEC 3.2) against an independent computation:
+/* Closed-form transition covariances (MODELS.md §3.2) against an independent computation:
  * the Lyapunov equation P' = A P + P A^T + B B^T, P(0) = 0, A = [[0, 1], [-kappa, -alpha]],
  * B = (0, sqrt D), integrated with a classical RK4 of fixed small steps (long double).
  *
@@ -97,7 +97,7 @@ static void check_free(double alpha, double dt, const char *what) {
                 what, alpha, dt, cov[0], cov[1], cov[2], ref[0], ref[1], ref[2]);
 }
 
-/* The source's under-damped formulas as printed (SPEC 3.2), for a well-conditioned step. */
+/* The source's under-damped formulas as printed (MODELS.md §3.2), for a well-conditioned step. */
 static void source_formula(double kappa, double alpha, double G0, double dt, double cov[3]) {
     double w0 = sqrt(kappa), z = alpha / (2 * w0), wd = w0 * sqrt(1 - z * z);
     double ex = exp(-2 * z * w0 * dt), s2 = sin(2 * wd * dt), c2 = cos(2 * wd * dt);

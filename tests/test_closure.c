@@ -1,7 +1,7 @@
-/* Gaussian-closure transition (SPEC 3.1) against independent computations.
+/* Gaussian-closure transition (MODELS.md §3.1) against independent computations.
  *
  * 1. a3 = 0 (linear): the closure is exact. With constant stiffness (eps = 0) the mean is
- *    the analytic forced-oscillator solution and the covariance the closed form of SPEC 3.2
+ *    the analytic forced-oscillator solution and the covariance the closed form of MODELS.md §3.2
  *    (kappa = a1, alpha = 2 zeta), itself tested against the Lyapunov equation. With
  *    eps != 0 both come from a fixed-step RK4 of the mean and Lyapunov equations of the
  *    time-varying linear system, written here. Tolerance: the closure integrates the raw

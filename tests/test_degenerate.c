@@ -1,4 +1,4 @@
-/* Degenerate transition of the rattle model (SPEC 3.3) as a step operator.
+/* Degenerate transition of the rattle model (MODELS.md §3.3) as a step operator.
  *
  * 1. Free flight (f1 = 0): the step map is affine,
  *        mu1 = y1 + phi y2 + b1,  mu2 = e^{-alpha dt} y2 + b2,  phi = (1 - e^{-alpha dt})/alpha,

@@ -1,7 +1,7 @@
 /* Tests of the deterministic response (det.h): time histories and Poincaré sections
  * of a linear forced oscillator against its exact solution, the stroboscopic index
  * range, the cycle detection on constructed sequences, and the aperiodic response of
- * the rattling model C4 (SPEC §2.3). */
+ * the rattling model C4 (MODELS.md §2.3). */
 #include <math.h>
 #include <stdlib.h>
 
@@ -144,7 +144,7 @@ static void test_linear_trajectory(void) {
         CHECK_CLOSE(at[i].v, v, FLOW_TOL);
     }
     CHECK(at[0].x == at[1].x && at[0].v == at[1].v);
-    /* a start time that is not 0: the phase of the excitation is absolute (SPEC §1) */
+    /* a start time that is not 0: the phase of the excitation is absolute (MODELS.md §1) */
     double t2[1] = {T + 1.0};
     gp_state from_T, direct;
     gp_state sT = s[40]; /* the state at t = T */
@@ -224,7 +224,7 @@ static void test_cycle_period(void) {
     CHECK_CLOSE(gp_det_distance(&a, &b), 5.0, 1e-15);
 }
 
-/* C4 (SPEC §2.3): the response from (0, 0.5) is aperiodic; its section at t = kT up to
+/* C4 (MODELS.md §2.3): the response from (0, 0.5) is aperiodic; its section at t = kT up to
  * t = 300 is not a finite set, and the trajectory stays in the gap |x| <= 1. */
 static void test_rattle_aperiodic(double s) {
     gp_model m = gp_test_rattle_model(0.05, 0.1, 0.3, s);
@@ -273,7 +273,7 @@ static void test_rattle_aperiodic(double s) {
     free(h);
 }
 
-/* C3 (SPEC 2.2): a time history with 100 samples per period passes the stiffness switches
+/* C3 (MODELS.md §2.2): a time history with 100 samples per period passes the stiffness switches
  * at kT and kT + T/2 with sample times i * 40T / 4000 that miss them by rounding only;
  * its samples at t = kT agree with the Poincare section (a separate integration). A
  * convergence study of the section against rtol 1e-14 gives a global error of about

@@ -1,4 +1,4 @@
-/* Numerical faults and resources (issue 8, points 2 and 4), by fault injection:
+/* Numerical faults and resources (docs/ROBUSTNESS.md), by fault injection:
  *  - a density set to NaN through gp_pi_set_density is refused, naming the point;
  *  - densities that overflow or whose total mass is negative stop the next step with an
  *    error naming the step, the time and the point, and leave the engine where it was;
@@ -49,7 +49,7 @@ static void c3a(gp_pi_problem *pb, gp_pi_opts *o) {
     o->dt = two_pi / 0.85 / 12;
 }
 
-/* C2 (SPEC 2.1) with the source's coefficients, closure scheme, dt = T/4. */
+/* C2 (MODELS.md §2.1) with the source's coefficients, closure scheme, dt = T/4. */
 static void c2(gp_pi_problem *pb, gp_pi_opts *o) {
     memset(pb, 0, sizeof *pb);
     gp_model *m = &pb->model;

@@ -1,10 +1,10 @@
-/* Tests of the least-squares cubic backlash fit (SPEC 2.1, fit.h).
+/* Tests of the least-squares cubic backlash fit (MODELS.md §2.1, fit.h).
  * The fit (Householder QR) is checked against an independent solution of the same
  * problem (the 3x3 normal equations in long double, solved by Cramer's rule, on the
  * unscaled columns), against the optimality conditions (the residual is orthogonal to
  * the columns 1, x, x^3; moving any coefficient increases the sum of squares), against
  * exact cases (a contact law that is linear or zero on the whole interval is fitted
- * exactly), and against the values SPEC 2.1 states for C2's problem. */
+ * exactly), and against the values MODELS.md §2.1 states for C2's problem. */
 #include <math.h>
 #include <stdio.h>
 
@@ -104,12 +104,12 @@ static void check_problem(double lo, double hi, double xc, int n) {
 }
 
 int main(void) {
-    /* C2's stated problem (SPEC 2.1): about 0.903, 1.087, -0.209 */
+    /* C2's stated problem (MODELS.md §2.1): about 0.903, 1.087, -0.209 */
     gp_fit f;
     CHECK(gp_fit_backlash(-1.7, 0.9, -0.9, 261, &f, NULL) == GP_OK);
     printf("C2 fit: a0 = %.6f, a1 = %.6f, a3 = %.6f, rms residual = %.6f\n", f.a0, f.a1, f.a3,
            f.residual);
-    CHECK_CLOSE(f.a0, 0.903, 5e-4); /* SPEC's values are rounded to three decimals */
+    CHECK_CLOSE(f.a0, 0.903, 5e-4); /* MODELS.md §2.1's values are rounded to three decimals */
     CHECK_CLOSE(f.a1, 1.087, 5e-4);
     CHECK_CLOSE(f.a3, -0.209, 5e-4);
     check_problem(-1.7, 0.9, -0.9, 261);

@@ -139,7 +139,7 @@ static void test_utilities(void) {
     CHECK(gp_model_switch_times(&r, 0.0, 100.0, sw, 16) == 0);
     CHECK_CLOSE(gp_model_stiffness(&sm, 2.0), 1.0 + 0.065 * cos(2.2), 1e-15);
     CHECK(gp_model_stiffness(&r, 1.0) == 0.0);
-    /* Accelerations as written in SPEC 2. */
+    /* Accelerations as written in MODELS.md §2. */
     CHECK_CLOSE(gp_model_accel(&m, 0.1, 1.5, 0.2), 0.4 + 0.1 * cos(0.085) - 0.02 - 1.2 * 0.5,
                 1e-15);
     CHECK_CLOSE(gp_model_accel(&m, 0.1, 0.5, 0.2), 0.4 + 0.1 * cos(0.085) - 0.02, 1e-15);

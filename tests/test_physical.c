@@ -1,4 +1,4 @@
-/* Tests of the conversion from gear data to dimensionless parameters (SPEC §5,
+/* Tests of the conversion from gear data to dimensionless parameters (MODELS.md §5,
  * physical.h) on examples worked by hand, with numbers chosen so the arithmetic is exact
  * enough to follow; and the checks of bad data. */
 #include <math.h>
@@ -43,7 +43,7 @@ static void test_piecewise(void) {
      *   k1 = 3, k2 = 1 N/m, duty 0.5:  k_m = 0.5*3 + 0.5*1 = 2 N/m
      *   kappa1 = 3/2 = 1.5, kappa2 = 1/2 = 0.5
      *   w0 = sqrt(k_m / m) = 2;  alpha = c / sqrt(m k_m) = 0.2 / 1 = 0.2
-     *   (SPEC §5: c_bar = c (r1^2/J1 + r2^2/J2) = 0.2 (1 + 1) = 0.4 and the stiffness per
+     *   (MODELS.md §5: c_bar = c (r1^2/J1 + r2^2/J2) = 0.2 (1 + 1) = 0.4 and the stiffness per
      *    unit mass k_m (1 + 1) = 4, so c_bar / sqrt(4) = 0.2 too)
      *   f0 = 1, omega = 1.5, f1 = 0.25 as above.
      * And with duty 0.25: k_m = 0.25*3 + 0.75*1 = 1.5, kappa1 = 2, kappa2 = 2/3,

@@ -1,4 +1,4 @@
-/* Region masses (SPEC 3.5: x < -1, |x| < 1, x > 1) of a Gaussian density straddling the
+/* Region masses (MODELS.md §3.5: x < -1, |x| < 1, x > 1) of a Gaussian density straddling the
  * boundary x = 1, for every path-integration scheme: the spline scheme has a node column
  * exactly on x = 1, which must be split between the regions as its interpolant is, not
  * assigned wholly to one side. Exact values from the normal CDF. */

@@ -2,7 +2,7 @@
  * of the one-period operator with the back flank absorbing, against an independent Monte
  * Carlo estimate of the escape rate.
  *
- * Case: C3a's model (SPEC 2.2, Omega = 0.85) with more noise, S0 = 0.004 (D = 2 pi S0), and
+ * Case: C3a's model (MODELS.md §2.2, Omega = 0.85) with more noise, S0 = 0.004 (D = 2 pi S0), and
  * the back-side contact region x < -1 absorbing: a first back-side impact comes within
  * about 22 periods from the settled state, so that the survival's long-time slope is seen
  * in 35 periods.

@@ -1,4 +1,4 @@
-/* First impact of the rattle model (SPEC 2.3) on a wall: reliability.absorb = x>1 (x<-1) on
+/* First impact of the rattle model (MODELS.md §2.3) on a wall: reliability.absorb = x>1 (x<-1) on
  * the rattle model absorbs a path at its first impact on the wall x = +1 (x = -1).
  *
  * Case C4 (alpha 0.05, f0 0.1, f1 0.3, D 0.005, s 0.9, initial (0, 0.5) with variances

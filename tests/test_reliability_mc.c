@@ -1,4 +1,4 @@
-/* Monte Carlo reliability quantities (issue 9, point 4): counting crossings and impacts.
+/* Monte Carlo reliability quantities (docs/RELIABILITY.md): counting crossings and impacts.
  *
  * (a) The stationary linear oscillator x'' + 2 zeta x' + x = xi (smooth model, eps = a0 =
  * a3 = f0 = f1 = 0), started from its exact stationary Gaussian (var x = var v =
@@ -25,7 +25,7 @@
  * scheme together, the T/24 value being the one compared).
  * (d) First passage of the zero-stiffness model: the piecewise model in its gap is
  * u'' + alpha u' = f0 + f1 cos(Omega t) + xi, the zero-stiffness system (a Gaussian process,
- * SPEC 3.2's separated formulas are exact for it). With the back flank absorbing
+ * MODELS.md §3.2's separated formulas are exact for it). With the back flank absorbing
  * (x < -1) and the mean load pushing away from the drive flank (f0 < 0), a sample meets no
  * stiffness before it is absorbed (the samples that reach x = +1 are counted: a bound on
  * the difference it makes). kappa1 = kappa2 = 0 is refused by the model's validation, and

@@ -1,6 +1,6 @@
 /* The spline scheme at the contact lines of the piecewise model (docs/SPLINE.md, "Contact
- * lines"). Case C3b (SPEC 2.2: alpha 0.1, f0 0.4, f1 0.1, Omega 0.75, kappa 1.2 / 0.8, Th = T/2,
- * D = 2 pi 0.0004), 100 x 72 cells on [-1.8, 3.2] x [-1.8, 1.8], dt = T/12, from the case's
+ * lines"). Case C3b (MODELS.md §2.2: alpha 0.1, f0 0.4, f1 0.1, Omega 0.75, kappa 1.2 / 0.8,
+ * Th = T/2, D = 2 pi 0.0004), 100 x 72 cells on [-1.8, 3.2] x [-1.8, 1.8], dt = T/12, from the case's
  * Gaussian start.
  *
  * 1. One step taken apart: the step from 29T + 3 dt, where the density's peak passes the line

@@ -1,4 +1,4 @@
-/* The accuracy targets of issue 5 for the spline scheme (SPEC 3.4) on the double-well
+/* The accuracy targets of docs/SPLINE.md for the spline scheme (MODELS.md §3.4) on the double-well
  * Duffing oscillator x'' + 2 zeta x' - x + 0.25 x^3 = xi, zeta = 0.5, D = 1, box
  * [-4, 4]^2 (smooth model: a1 = -1, a3 = 0.25, eps = f0 = f1 = 0), whose stationary density
  * is exact: p ∝ exp(-(4 zeta / D)(v^2/2 - x^2/2 + x^4/16)).

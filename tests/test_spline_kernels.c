@@ -1,5 +1,5 @@
-/* Tests of the fast kernels of the spline scheme's step (issue 7): the closed-form cubic and
- * quintic B-spline weights against the truncated-power formula of the cardinal B-spline
+/* Tests of the fast kernels of the spline scheme's step (docs/PERFORMANCE.md): the closed-form cubic
+ * and quintic B-spline weights against the truncated-power formula of the cardinal B-spline
  * (evaluated in long double), the run kernel of the sparse product (gp_op_row_runs)
  * against a plain sum with the rounding bound of a sum, the run index of an operator
  * (spline_runs.c) against its column indices (and the split of runs longer than 255), the

@@ -1,4 +1,4 @@
-/* The spline scheme (SPEC 3.4) on a linear oscillator, where the density stays Gaussian
+/* The spline scheme (MODELS.md §3.4) on a linear oscillator, where the density stays Gaussian
  * and everything is known exactly: x'' + 2 zeta x' + x = f0 + xi (smooth model with
  * a1 = 1, a3 = 0), from a Gaussian start, over three natural periods.
  *
@@ -12,7 +12,7 @@
  *  - the covariance of the SDE itself (Lyapunov equation P' = A P + P A^T + B B^T by RK4):
  *    the scheme converges to it at second order in dt, checked by halving dt;
  *  - the density: the Gaussian with the oracle mean and covariance (L1 distance);
- *  - mass: conserved to 1e-6 per period (the target of issue 5) without renormalisation,
+ *  - mass: conserved to 1e-6 per period (the target of docs/SPLINE.md) without renormalisation,
  *    the density staying >= 7 standard deviations inside the box.
  * Tolerances: about 10 x what was measured (docs/SPLINE.md; quintic, 96 x 96 cells,
  * dt = T/64: mean 3.7e-10, covariance against the split-scheme oracle 2.4e-10, L1 1.4e-6,
@@ -185,7 +185,7 @@ static int run(int cells, int steps_per_period, int periods, run_result *out) {
 int main(void) {
     run_result a, b;
     CHECK(run(96, 64, 3, &a));
-    CHECK(a.mass_change <= 1e-6); /* issue 5 */
+    CHECK(a.mass_change <= 1e-6); /* docs/SPLINE.md, "Accuracy" */
     CHECK(a.mean_err <= 5e-9);
     CHECK(a.split_err <= 3e-9);
     CHECK(a.l1 <= 1.5e-5);

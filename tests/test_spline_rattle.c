@@ -1,7 +1,7 @@
-/* The spline scheme (SPEC 3.4) on the rattling model (SPEC 2.3) with elastic impacts
+/* The spline scheme (MODELS.md §3.4) on the rattling model (MODELS.md §2.3) with elastic impacts
  * (s = 1), no harmonic forcing (f1 = 0) and a constant force f0: the energy
  * v^2/2 - f0 x is kept by the flight and by the impacts, so the stationary density is
- * exactly p ∝ exp(-(2 alpha / D)(v^2/2 - f0 x)) on the gap |x| < 1 (issue 5). Here
+ * exactly p ∝ exp(-(2 alpha / D)(v^2/2 - f0 x)) on the gap |x| < 1. Here
  * alpha = 0.5, D = 0.5, f0 = 0.5: p ∝ exp(x - v^2), largest on the wall x = 1 that the
  * force presses on. Box: the gap times [-5, 5] (the density at |v| = 5 is e^-25 of its
  * peak: no loss through the edges), 40 x 100 cells, dt = 0.02; nodes lie on both walls

@@ -1,5 +1,5 @@
-/* The spline scheme (SPEC 3.4) on the rattle model (SPEC 2.3) at low restitution: C4's set-up
- * (alpha 0.05, f0 0.1, f1 0.3, D 0.005, the gap [-1, 1] x [-1.5, 1.5], the start at (0, 0.5)
+/* The spline scheme (MODELS.md §3.4) on the rattle model (MODELS.md §2.3) at low restitution: C4's
+ * set-up (alpha 0.05, f0 0.1, f1 0.3, D 0.005, the gap [-1, 1] x [-1.5, 1.5], the start at (0, 0.5)
  * with variances 0.01) with s = 0.5 (docs/SPLINE.md, "Low restitution").
  *
  * (a) The loop at the wall node at rest on a pulled wall. One frozen step operator (t = 0,

@@ -1,5 +1,5 @@
 /* The spline scheme at the pressed walls of the rattle model with s < 1 (docs/SPLINE.md,
- * "Walls of the rattle model", "Pressed walls"). Case C4 (SPEC 2.3: alpha 0.05, f0 0.1,
+ * "Walls of the rattle model", "Pressed walls"). Case C4 (MODELS.md §2.3: alpha 0.05, f0 0.1,
  * f1 0.3, D 0.005, s 0.9, box [-1, 1] x [-1.5, 1.5], start (0, 0.5)), dt = T/100.
  *
  * 1. One step taken apart (40 x 60 and 40 x 240 cells, from 3T, when the force presses on

@@ -12,7 +12,7 @@
  *     on Gaussians, exact for a linear system): it differs from the SDE's at O(dt^2). The
  *     steady density must match the Gaussian of the discrete covariance to interpolation
  *     accuracy, and the exact one within the discrete-vs-exact distance plus that.
- * (b) C3a (piecewise model of SPEC 2.2, Omega = 0.85, S0 = 0.0009) with the closed-form
+ * (b) C3a (piecewise model of MODELS.md §2.2, Omega = 0.85, S0 = 0.0009) with the closed-form
  *     scheme (linear: no clipping) on a coarse grid: the steady density against long
  *     stepping from the case's initial density, stopped when its period residual r_K is
  *     below 1e-11. The distance of the stepped density to the fixed point is then at most

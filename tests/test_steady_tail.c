@@ -2,7 +2,7 @@
  * (pi.spline.outside = tail, docs/SPLINE.md). Its steps fit the tail to the density, so they
  * have no linear form: the solve makes its start vector by the scheme's own steps, the
  * Anderson acceleration iterates them as always, and its fall-back is stepping, not Arnoldi.
- * C3a (SPEC 2.2) on 35 x 25 cells, dt = T/12, against long stepping with the same tail from
+ * C3a (MODELS.md §2.2) on 35 x 25 cells, dt = T/12, against long stepping with the same tail from
  * the case's initial density, stopped when its period residual r_K is below 1e-11: the
  * stepped density is then within about r_K / (1 - |lambda_2|) of the fixed point, and the
  * test allows 10 times that plus 1e-9 (as test_steady (b)). Checked:

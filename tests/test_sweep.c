@@ -17,7 +17,7 @@
  *    region probabilities (normal tails) and Rice's up-crossing rate of x = 1,
  *    nu+ = phi_x(1) E[v+] with v ~ N(m', Var v); both by stepping and by the steady state
  *    (whose |lambda_2| is exp(-zeta T));
- *  - the deterministic branches of C3 around Omega = 0.75 (SPEC 2.2: two coexisting
+ *  - the deterministic branches of C3 around Omega = 0.75 (MODELS.md §2.2: two coexisting
  *    periodic solutions): every periodic branch state returns onto itself after p T under
  *    the flow (an independent integration), and both directions see both solutions;
  *  - the sweep file: write, read back bit for bit, identity check. */

@@ -3,7 +3,7 @@
  * the step (gp_pi_step_absorbed, method.h), apart from what leaves the box through its
  * velocity edges, what the spline drops or gains where the flow sticks, and truncation.
  *
- * Case C4 (SPEC 2.3: alpha 0.05, f0 0.1, f1 0.3, D 0.005, initial (0, 0.5), variances 0.01),
+ * Case C4 (MODELS.md §2.3: alpha 0.05, f0 0.1, f1 0.3, D 0.005, initial (0, 0.5), variances 0.01),
  * first impact on x = -1 (the first impacts from 0.7T on, after the rebound from x = +1).
  * (a) Degenerate scheme, normalised form, on a narrow velocity box |v| <= 1 (30 x 30 cells,
  *     T/40, to 1.25T), where 4% of the probability leaves through the velocity edges before

@@ -1,4 +1,4 @@
-/* A case: everything one run needs (SPEC §7), read from an INI file with
+/* A case: everything one run needs (MODELS.md §7), read from an INI file with
  * `--set section.key=value` overrides, validated, with errors that name the
  * file, the line and the key. This is the I/O layer: the numerics take the
  * parts of a case they need (model, noise intensity, grid, times). */
@@ -14,10 +14,10 @@
 typedef enum { GP_NOISE_GIVEN_D = 0, GP_NOISE_GIVEN_S0 } gp_noise_given;
 
 typedef enum {
-    GP_SCHEME_SPLINE = 0,    /* SPEC 3.4, the default */
-    GP_SCHEME_CLOSED_FORM,   /* SPEC 3.2 (piecewise) */
-    GP_SCHEME_CLOSURE,       /* SPEC 3.1 (smooth) */
-    GP_SCHEME_DEGENERATE     /* SPEC 3.3 (rattle) */
+    GP_SCHEME_SPLINE = 0,    /* MODELS.md §3.4, the default */
+    GP_SCHEME_CLOSED_FORM,   /* MODELS.md §3.2 (piecewise) */
+    GP_SCHEME_CLOSURE,       /* MODELS.md §3.1 (smooth) */
+    GP_SCHEME_DEGENERATE     /* MODELS.md §3.3 (rattle) */
 } gp_scheme;
 
 /* One axis of the state-space box: [lo, hi] split into `cells` equal cells. */

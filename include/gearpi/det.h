@@ -1,8 +1,8 @@
-/* The deterministic (noise-free) response of SPEC §4: states at chosen instants,
+/* The deterministic (noise-free) response of MODELS.md §4: states at chosen instants,
  * time histories sampled uniformly, stroboscopic Poincaré sections at t = kT, and
  * basin-of-attraction maps that classify start states by the periodic solution they
  * settle on. Everything is built on the hybrid flow gp_model_flow (model.h).
- * All quantities are dimensionless (SPEC §5); T is gp_model_period. */
+ * All quantities are dimensionless (MODELS.md §5); T is gp_model_period. */
 #ifndef GEARPI_DET_H
 #define GEARPI_DET_H
 

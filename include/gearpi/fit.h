@@ -1,4 +1,4 @@
-/* Least-squares cubic for the smoothed backlash of SPEC 2.1: g_c(x) = a0 + a1 x + a3 x^3
+/* Least-squares cubic for the smoothed backlash of MODELS.md §2.1: g_c(x) = a0 + a1 x + a3 x^3
  * fitted on n evenly spaced points of [lo, hi] to the one-sided contact law
  * g(x) = 0 for x <= x_c, g(x) = x - x_c for x > x_c. */
 #ifndef GEARPI_FIT_H
@@ -11,7 +11,7 @@ typedef struct gp_fit {
     double residual;   /* root-mean-square of g_c(x_i) - g(x_i) over the n points */
 } gp_fit;
 
-/* The contact law g(x) of SPEC 2.1 with contact point x_c. */
+/* The contact law g(x) of MODELS.md §2.1 with contact point x_c. */
 double gp_fit_contact_law(double x, double contact);
 
 /* The fitted cubic g_c(x). */

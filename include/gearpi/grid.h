@@ -1,4 +1,4 @@
-/* The state-space grid of the source path-integration schemes (SPEC 3.5): the box
+/* The state-space grid of the source path-integration schemes (MODELS.md §3.5): the box
  * [x_lo, x_hi] x [v_lo, v_hi] split into cells_x x cells_v equal cells, each carrying
  * k x k Gauss–Legendre points. The density lives on those points and integrals over
  * the box are sums with the product Gauss weights.
@@ -60,7 +60,7 @@ void gp_grid_moments(const gp_grid *g, const double *p, double *mass, double mea
                      double cov[3]);
 
 /* Integral of p over the points with x < a (region < 0), a <= x <= b (0) or x > b (> 0)
- * for the regions of SPEC 3.5 (a = -1, b = 1): writes out[3] = (x < -1, |x| <= 1, x > 1).
+ * for the regions of MODELS.md §3.5 (a = -1, b = 1): writes out[3] = (x < -1, |x| <= 1, x > 1).
  * The split is by quadrature point, so it is exact only where -1 and 1 are cell edges. */
 void gp_grid_region_masses(const gp_grid *g, const double *p, double out[3]);
 
@@ -79,7 +79,7 @@ int gp_grid_axis_cell(const gp_grid *g, double y, double lo, double h, int cells
 /* Interpolation stencil of (x, v): the k x k point indices of the cell containing it and
  * their Lagrange weights, so that the interpolant is sum_s weight[s] p[index[s]].
  * Arrays hold at least k*k entries. Returns the stencil size (k*k), or 0 outside the box.
- * For schemes that evaluate the density at off-grid points (SPEC 3.3). */
+ * For schemes that evaluate the density at off-grid points (MODELS.md §3.3). */
 int gp_grid_stencil(const gp_grid *g, double x, double v, int *index, double *weight);
 
 #endif

@@ -1,4 +1,4 @@
-/* Monte Carlo simulation of the three gear models (SPEC §4): N sample paths of
+/* Monte Carlo simulation of the three gear models (MODELS.md §4): N sample paths of
  * dX = A(X, t) dt + B dW from an initial Gaussian, with a weak order-2 scheme for
  * additive noise and the discontinuities (stiffness switches, contact crossings, impacts,
  * sticking) located inside the steps; histograms, moments and region masses with standard
@@ -60,7 +60,7 @@ typedef gp_status (*gp_mc_snapshot_fn)(void *ctx, const gp_mc_snapshot *s, gp_er
  * model, or they are located inside their step. */
 typedef struct gp_mc_opts {
     gp_model model;
-    double D;               /* delta intensity of the white noise (SPEC §1), >= 0 */
+    double D;               /* delta intensity of the white noise (MODELS.md §1), >= 0 */
     double mean[2], var[2]; /* initial Gaussian: independent x and v (var >= 0) */
     long samples;           /* N >= 1 */
     double dt;              /* step > 0 */

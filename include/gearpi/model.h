@@ -1,4 +1,4 @@
-/* The three gear models of SPEC §2 as data, and their deterministic flow.
+/* The three gear models of MODELS.md §2 as data, and their deterministic flow.
  * A gp_model is a plain struct of dimensionless parameters; the hybrid flow
  * (contact crossings, stiffness switches, impacts with restitution, sticking)
  * is computed by gp_model_flow: in closed form on the linear pieces (piecewise model,
@@ -9,16 +9,16 @@
 #include "gearpi/error.h"
 
 typedef enum {
-    GP_MODEL_SMOOTH = 0, /* SPEC 2.1: cubic (smoothed) backlash, harmonic stiffness */
-    GP_MODEL_PIECEWISE,  /* SPEC 2.2: piecewise-linear backlash, square-wave stiffness */
-    GP_MODEL_RATTLE      /* SPEC 2.3: rigid impacts with restitution, sticking */
+    GP_MODEL_SMOOTH = 0, /* MODELS.md §2.1: cubic (smoothed) backlash, harmonic stiffness */
+    GP_MODEL_PIECEWISE,  /* MODELS.md §2.2: piecewise-linear backlash, square-wave stiffness */
+    GP_MODEL_RATTLE      /* MODELS.md §2.3: rigid impacts with restitution, sticking */
 } gp_model_type;
 
 /* Dimensionless parameters. Fields not used by a model type are ignored. */
 typedef struct gp_model {
     gp_model_type type;
     double omega;  /* excitation frequency, period T = 2 pi / omega (rattle: omega = 1) */
-    double f0, f1; /* static and harmonic load as written in SPEC §2 (smooth: before -a0) */
+    double f0, f1; /* static and harmonic load as written in MODELS.md §2 (smooth: before -a0) */
     /* smooth: x'' + 2 zeta x' + (1 + eps cos wt)(a0 + a1 x + a3 x^3) = f0 + f1 cos wt + xi */
     double zeta, eps, a0, a1, a3;
     /* piecewise: u'' + alpha u' + kappa(t) g(u) = f0 + f1 cos(Omega t) + xi;
@@ -52,7 +52,7 @@ double gp_model_accel(const gp_model *m, double t, double x, double v);
  * t1 <= t0). Zero for smooth and rattle. */
 int gp_model_switch_times(const gp_model *m, double t0, double t1, double *out, int max);
 
-/* Contact regions of SPEC 3.5: -1 back-side contact (x < -1), 0 separated (|x| < 1),
+/* Contact regions of MODELS.md §3.5: -1 back-side contact (x < -1), 0 separated (|x| < 1),
  * +1 drive-side contact (x > 1). */
 int gp_model_region(double x);
 

@@ -1,5 +1,5 @@
-/* From gear data (SI units) to the dimensionless parameters of SPEC §2, by the scalings
- * of SPEC §5. Chapters 2 and 3: a gear pair reduced to its relative displacement along
+/* From gear data (SI units) to the dimensionless parameters of MODELS.md §2, by the scalings
+ * of MODELS.md §5. Chapters 2 and 3: a gear pair reduced to its relative displacement along
  * the line of action, x = b x~, t = t~ / w0. Chapter 4: a rattling gear, t = t~ / w,
  * x = b x~. Only the parameters that carry units are converted; dimensionless ones
  * (eps, a0 a1 a3, restitution) stay in the model as given. */
@@ -18,7 +18,7 @@ typedef struct gp_gear_pair {
     double duty;     /* Th / Tm, share of the mesh period with stiffness k1 (chapter 3) */
     double c;        /* mesh damping, N s/m (> 0) */
     double b;        /* half backlash, m (> 0) */
-    double T1, T2;   /* torques on pinion and gear, N m, combined as in SPEC §5 */
+    double T1, T2;   /* torques on pinion and gear, N m, combined as in MODELS.md §5 */
     double wm;       /* mesh (excitation) frequency, rad/s (> 0) */
     double F1;       /* amplitude of the harmonic excitation force on the line of action, N */
 } gp_gear_pair;

@@ -1,4 +1,4 @@
-/* Path integration (SPEC 3): the joint density p(x, v, t) of a gear model advanced step
+/* Path integration (MODELS.md §3): the joint density p(x, v, t) of a gear model advanced step
  * by step, p_n = W_n p_{n-1}, with W_n the sparse step operator of the chosen scheme.
  * For a periodic system the operator depends only on the phase n mod M (M = T/dt):
  * each phase is planned once and reused every period (FFTW's plan/execute).
@@ -7,7 +7,7 @@
  * advances a density one step at a time, and a driver (gp_pi_run) that runs from the
  * initial Gaussian to the end time and fills a gp_result. Inputs are plain structs (the
  * model, the noise intensity, the grid, the times), never a case file. Units: all
- * dimensionless (SPEC 2); D is the delta intensity of SPEC 1. */
+ * dimensionless (MODELS.md §2); D is the delta intensity of MODELS.md §1. */
 #ifndef GEARPI_PI_H
 #define GEARPI_PI_H
 

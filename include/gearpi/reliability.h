@@ -1,5 +1,5 @@
 /* Reliability quantities of the random response: what a gear engineer reads off the
- * density (issue "Periodic steady state and reliability quantities"). For the backlash
+ * density (docs/RELIABILITY.md). For the backlash
  * models (smooth, piecewise) with half gap 1: probability of drive-side contact (x > 1),
  * separation (|x| <= 1) and back-side contact (x < -1); mean rates of crossing the
  * contact boundaries by Rice's formula, the probability flux through x = c,
@@ -8,7 +8,7 @@
  * tooth separation is a down-crossing of x = 1, a back-side impact a down-crossing of
  * x = -1. For the rattle model the walls x = -1 and x = +1 take the impacts: the rate at a
  * wall is the flux of incoming velocity (v < 0 at x = -1, v > 0 at x = +1), its mean
- * impact speed int |v|^2 p dv / rate. Units: dimensionless time (SPEC 2): rates are per
+ * impact speed int |v|^2 p dv / rate. Units: dimensionless time (MODELS.md §2): rates are per
  * unit time, speeds in units of the dimensionless velocity. */
 #ifndef GEARPI_RELIABILITY_H
 #define GEARPI_RELIABILITY_H

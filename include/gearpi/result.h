@@ -8,7 +8,7 @@
 
 #include "gearpi/error.h"
 
-/* Named regions of SPEC 3.5, by displacement: */
+/* Named regions of MODELS.md §3.5, by displacement: */
 #define GP_N_REGIONS 3
 enum { GP_REGION_BACK = 0 /* x < -1 */, GP_REGION_SEPARATED = 1 /* |x| < 1 */,
        GP_REGION_DRIVE = 2 /* x > 1 */ };

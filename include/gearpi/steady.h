@@ -18,7 +18,7 @@
  * at the end. Steps with no linear form (the spline's continued tail, pi.spline.outside =
  * tail) are iterated by the acceleration alone, with stepping as its fall-back.
  * Norms are the quadrature L1 norm of the native points, ||p||_1 = sum_i w_i |p_i|.
- * Units: dimensionless time (SPEC 2). */
+ * Units: dimensionless time (MODELS.md §2). */
 #ifndef GEARPI_STEADY_H
 #define GEARPI_STEADY_H
 

@@ -1,4 +1,4 @@
-/* Parameter sweeps: the random frequency response of a gear pair (issue 10). A sweep runs
+/* Parameter sweeps: the random frequency response of a gear pair (docs/SWEEP.md). A sweep runs
  * one case at many values of one or two numeric case keys (model.omega, noise.s0, ...):
  * at each value the periodic steady density by path integration (steady.h, with stepping
  * as the fall-back) gives a fixed-size record of period-averaged statistics, and the
@@ -9,7 +9,7 @@
  * is computed from an in-memory case text, and its record depends only on that case and
  * the attractors given (not on the rank or the threads that computed it). The HDF5 file
  * of a whole sweep (gp_sweep_data) is written by src/io/h5_sweep.c (docs/SWEEP.md).
- * Units: dimensionless (SPEC 2); rates per unit dimensionless time. */
+ * Units: dimensionless (MODELS.md §2); rates per unit dimensionless time. */
 #ifndef GEARPI_SWEEP_H
 #define GEARPI_SWEEP_H
 
@@ -159,7 +159,7 @@ void gp_sweep_attractors_of(const double *up, const double *down, double match_t
                             gp_sweep_attractors *out);
 
 /* Dimensionless mesh force of model m at time t and displacement x: smooth
- * kappa(t) (a0 + a1 x + a3 x^3), piecewise kappa(t) g(x) with the dead zone g of SPEC 2.2;
+ * kappa(t) (a0 + a1 x + a3 x^3), piecewise kappa(t) g(x) with the dead zone g of MODELS.md §2.2;
  * rattle: NaN (no mesh stiffness). At a stiffness switch the mean of the two sides (so that
  * period averages of samples on the step grid are trapezoid rules). */
 double gp_sweep_mesh_force(const gp_model *m, double t, double x);

@@ -1,5 +1,5 @@
 /* gearpi basin: domains of attraction of the periodic solutions of a case's
- * deterministic model over its state-space box (SPEC §4, C3c), written as CSV, with
+ * deterministic model over its state-space box (MODELS.md §4, C3c), written as CSV, with
  * the table of attractors on stdout. A client of gp_basin_compute (det.h). */
 #include <errno.h>
 #include <getopt.h>
@@ -54,8 +54,8 @@ static void usage(FILE *out) {
             "                least x: the state at t = t0 + kT, a start for `gearpi det\n"
             "                --from x,v`), and the fraction of all start states it attracts\n"
             "\n"
-            "All quantities are dimensionless (SPEC §5). The same table is printed on stdout,\n"
-            "with the counts of start states that did not settle.\n");
+            "All quantities are dimensionless (docs/MODELS.md §5). The same table is printed\n"
+            "on stdout, with the counts of start states that did not settle.\n");
 }
 
 static int write_map(const gp_basin *b, const char *dir) {

@@ -1,5 +1,5 @@
 /* gearpi convert: print the dimensionless case a case file implies, after --set overrides,
- * [fit] and [physical] (SPEC §5) have been applied: the canonical case text, a case file
+ * [fit] and [physical] (MODELS.md §5) have been applied: the canonical case text, a case file
  * that runs as it is. A client of case.h. */
 #include <errno.h>
 #include <getopt.h>
@@ -22,14 +22,15 @@ static void usage(FILE *out) {
             "it gives the same results as running CASE with the same overrides.\n"
             "\n"
             "What gets converted:\n"
-            "  [physical]  gear data in SI units (SPEC 5) become the dimensionless [model]\n"
-            "              parameters; the data and the scales (equivalent mass, natural\n"
-            "              frequency w0, length b, time 1/w0) are kept as comments. Keys:\n"
+            "  [physical]  gear data in SI units (docs/MODELS.md §5) become the dimensionless\n"
+            "              [model] parameters; the data and the scales (equivalent mass,\n"
+            "              natural frequency w0, length b, time 1/w0) are kept as comments.\n"
+            "              Keys:\n"
             "                smooth:    J1 J2 r1 r2 k0 c b T1 T2 wm F1\n"
             "                piecewise: J1 J2 r1 r2 k1 k2 duty c b T1 T2 wm F1\n"
             "                rattle:    I1 d1 T1 r1 b a w\n"
             "              (docs/CASEFILE.md gives their meaning and units)\n"
-            "  [fit]       lo hi contact points become a0 a1 a3 (SPEC 2.1)\n"
+            "  [fit]       lo hi contact points become a0 a1 a3 (docs/MODELS.md §2.1)\n"
             "  times       T/12, 40T, ... become numbers, with T = 2 pi / omega\n"
             "  noise       S0 stays S0 (D = 2 pi S0 is shown as a comment)\n"
             "\n"

@@ -1,4 +1,4 @@
-/* gearpi det: the deterministic (noise-free) response of a case (SPEC §4): a time
+/* gearpi det: the deterministic (noise-free) response of a case (MODELS.md §4): a time
  * history and the stroboscopic Poincaré section written as CSV, and the state at chosen
  * instants printed on stdout. A client of det.h. */
 #include <errno.h>
@@ -47,9 +47,9 @@ static void usage(FILE *out) {
             "              t = kT for every whole k with start <= kT <= end\n"
             "--times       stdout: header t,x,v, then one line per instant in the order given\n"
             "\n"
-            "All quantities are dimensionless (SPEC §5: displacement in units of the half\n"
-            "backlash, time in units of the inverse natural frequency). Numbers are written\n"
-            "with 17 significant digits.\n",
+            "All quantities are dimensionless (docs/MODELS.md §5: displacement in units of the\n"
+            "half backlash, time in units of the inverse natural frequency). Numbers are\n"
+            "written with 17 significant digits.\n",
             DEFAULT_SAMPLES);
 }
 

@@ -1,4 +1,4 @@
-/* gearpi fit: the least-squares cubic of the smoothed backlash (SPEC 2.1) for a
+/* gearpi fit: the least-squares cubic of the smoothed backlash (MODELS.md §2.1) for a
  * fitting problem given by options, by a case's [fit] section, or C2's stated problem.
  * A client of fit.h and case.h. */
 #include <getopt.h>
@@ -12,7 +12,7 @@
 #include "gearpi/fit.h"
 
 #define CMD "fit"
-/* C2's stated problem (SPEC 2.1) */
+/* C2's stated problem (MODELS.md §2.1) */
 #define DEFAULT_LO -1.7
 #define DEFAULT_HI 0.9
 #define DEFAULT_CONTACT -0.9
@@ -23,7 +23,7 @@ static void usage(FILE *out) {
             "usage: gearpi fit [CASE] [--lo X] [--hi X] [--contact XC] [--points N]\n"
             "                  [--set SECTION.KEY=VALUE]...\n"
             "\n"
-            "The smooth gear model (SPEC 2.1) replaces the one-sided contact law\n"
+            "The smooth gear model (docs/MODELS.md §2.1) replaces the one-sided contact law\n"
             "    g(x) = 0 for x <= XC,   g(x) = x - XC for x > XC\n"
             "by the cubic g_c(x) = a0 + a1 x + a3 x^3, fitted by least squares on N evenly\n"
             "spaced points of [X_lo, X_hi] (both ends included). This command solves that\n"

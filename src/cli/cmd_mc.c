@@ -1,4 +1,4 @@
-/* gearpi mc: Monte Carlo simulation of a case (SPEC §4), written as HDF5
+/* gearpi mc: Monte Carlo simulation of a case (MODELS.md §4), written as HDF5
  * (docs/FORMAT.md). A client of mc.h: maps the case to the engine's plain options, checks
  * the estimated memory against the host's before starting (--dry-run prints the estimate
  * and stops), writes checkpoints of the finished blocks (--checkpoint, and on SIGINT or

@@ -1,4 +1,4 @@
-/* gearpi pi: evolve the probability density of a case by path integration (SPEC 3) and
+/* gearpi pi: evolve the probability density of a case by path integration (MODELS.md §3) and
  * write the result as HDF5 (docs/FORMAT.md). A client of pi.h: maps the case to the
  * engine's plain options, checks the estimated memory against the host's before starting
  * (--dry-run prints the estimate and stops), writes checkpoints (--checkpoint, and on
@@ -38,11 +38,12 @@ static void usage(FILE *out) {
             "\n"
             "schemes ([pi] scheme):\n"
             "  spline       every model (the default): backward path integration with B-spline\n"
-            "               interpolation on the cell-corner nodes (SPEC 3.4)\n"
+            "               interpolation on the cell-corner nodes (docs/MODELS.md §3.4)\n"
             "  closed-form  piecewise model: Gaussian q, mean from the event-located flow,\n"
-            "               closed-form covariance by contact regime (SPEC 3.2)\n"
-            "  closure      smooth model: Gaussian q from Gaussian-closure moments (SPEC 3.1)\n"
-            "  degenerate   rattle model: delta in x, Gaussian in v (SPEC 3.3)\n"
+            "               closed-form covariance by contact regime (docs/MODELS.md §3.2)\n"
+            "  closure      smooth model: Gaussian q from Gaussian-closure moments\n"
+            "               (docs/MODELS.md §3.1)\n"
+            "  degenerate   rattle model: delta in x, Gaussian in v (docs/MODELS.md §3.3)\n"
             "The source schemes (closed-form, closure, degenerate) keep the density on [grid]\n"
             "points x points Gauss-Legendre points per cell.\n"
             "For a periodic model T/dt must be a whole number: one operator is built per\n"

@@ -14,7 +14,7 @@ static const struct {
     int (*run)(int argc, char **argv);
     const char *summary;
 } commands[] = {
-    {"fit", gp_cmd_fit, "least-squares cubic fit of the backlash law (SPEC 2.1)"},
+    {"fit", gp_cmd_fit, "least-squares cubic fit of the backlash law (docs/MODELS.md §2.1)"},
     {"convert", gp_cmd_convert, "print the dimensionless case implied by [physical] gear data"},
     {"det", gp_cmd_det, "deterministic response: time history, Poincare section, states"},
     {"basin", gp_cmd_basin, "domains of attraction of the periodic solutions over the box"},
@@ -34,7 +34,8 @@ static void usage(FILE *out) {
     for (size_t i = 0; i < sizeof commands / sizeof commands[0]; i++)
         fprintf(out, "  %-9s %s\n", commands[i].name, commands[i].summary);
     fprintf(out, "\nA case file (INI) describes the model, noise, initial density, grid and times;\n"
-                 "any key can be overridden with --set section.key=value. See examples/.\n");
+                 "any key can be overridden with --set section.key=value. See examples/,\n"
+                 "docs/CASEFILE.md (the keys) and docs/MODELS.md (the models and methods).\n");
 }
 
 /* OpenMP threads that wait by spinning take the processor from a thread that another

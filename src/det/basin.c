@@ -1,4 +1,4 @@
-/* Basins of attraction (SPEC §4, source chapter 3, C3c): every start state of a grid
+/* Basins of attraction (MODELS.md §4, source chapter 3, C3c): every start state of a grid
  * over the box (cell centres) is followed stroboscopically, one period T at a time
  * (gp_model_flow), until its sequence of states at t0 + kT settles onto a period-p
  * orbit (gp_det_cycle_period, looked for after a transient) or max_periods pass.

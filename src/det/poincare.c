@@ -1,4 +1,4 @@
-/* Stroboscopic Poincaré sections (SPEC §4): the states at t = kT of one trajectory of
+/* Stroboscopic Poincaré sections (MODELS.md §4): the states at t = kT of one trajectory of
  * the T-periodic system, one flow of a period at a time (gp_model_flow). */
 #include "det/det_impl.h"
 #include "gearpi/det.h"

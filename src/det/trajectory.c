@@ -1,4 +1,4 @@
-/* Deterministic time histories (SPEC §4): the state at chosen instants of one
+/* Deterministic time histories (MODELS.md §4): the state at chosen instants of one
  * trajectory, obtained by advancing the hybrid flow (gp_model_flow: adaptive RK 4(5)
  * with event location) from one instant to the next. */
 #include "det/det_impl.h"

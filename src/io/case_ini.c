@@ -1,7 +1,7 @@
-/* The case reader (SPEC §7): collect the entries of the INI file (case_collect.c),
+/* The case reader (MODELS.md §7): collect the entries of the INI file (case_collect.c),
  * apply the --set overrides, then interpret and validate them section by section into
  * a gp_case, with messages that name the file, the line (or the override) and the key.
- * [fit] computes a0 a1 a3 (SPEC 2.1, fit.h); [physical] converts gear data (SPEC §5,
+ * [fit] computes a0 a1 a3 (MODELS.md §2.1, fit.h); [physical] converts gear data (MODELS.md §5,
  * physical.h). The key list is documented in docs/CASEFILE.md. */
 #include <ctype.h>
 #include <errno.h>
@@ -20,7 +20,7 @@
 
 #define TWO_PI 6.283185307179586476925286766559
 
-/* Defaults named by SPEC §7 and the issue "Foundation". */
+/* Defaults named by MODELS.md §7 and docs/CASEFILE.md. */
 #define DEFAULT_DUTY 0.5
 #define DEFAULT_POINTS 2
 #define DEFAULT_MC_SAMPLES 1000000L
@@ -524,8 +524,8 @@ static gp_status read_model(reader *r, gp_case *c, gp_physical_scales *sc) {
                 e = find(r, "model", "kappa1");
             if (e)
                 return bad(r, e,
-                           "the stiffness must average to 1 (SPEC 2.2): duty kappa1 + (1 - duty) "
-                           "kappa2 = %.15g; with kappa1 = %.15g use kappa2 = %.15g",
+                           "the stiffness must average to 1 (docs/MODELS.md §2.2): duty kappa1 + "
+                           "(1 - duty) kappa2 = %.15g; with kappa1 = %.15g use kappa2 = %.15g",
                            mean, m->kappa1, (1 - m->duty * m->kappa1) / (1 - m->duty));
         }
     }
@@ -846,7 +846,7 @@ static char *provenance(const reader *r, const gp_case *c, const gp_physical_sca
                               c->fit.lo, c->fit.hi, c->fit.contact, c->fit.points,
                               c->fit.residual);
     if (r->physical) {
-        n += (size_t)snprintf(s + n, cap - n, "; converted from [physical] (SPEC 5):\n");
+        n += (size_t)snprintf(s + n, cap - n, "; converted from [physical] (docs/MODELS.md §5):\n");
         for (int i = 0; i < r->es.n && n < cap - 200; i++)
             if (!strcmp(r->es.e[i].section, "physical"))
                 n += (size_t)snprintf(s + n, cap - n, ";   %s = %s\n", r->es.e[i].spelled,

@@ -1,4 +1,4 @@
-/* Times of a case (SPEC §7): a number, or a multiple of the period T written as
+/* Times of a case (MODELS.md §7): a number, or a multiple of the period T written as
  * "T", "25.25T", "2*T", "T/12", "3T/4", "-T/4" (spaces allowed between the parts);
  * and the names of the path-integration schemes. */
 #include <ctype.h>

@@ -9,7 +9,7 @@
  * piece advanced with the region held fixed (its error is O(h^4) for D = 0), by Newton's
  * method kept inside the bracket of its monotone pieces. Piecewise model: after a crossing the
  * piece continues in the region entered (the vector field is continuous there). Rattle model
- * (SPEC 2.3): at an impact x is set to the wall and v+ = -s v-; as in the deterministic flow
+ * (MODELS.md §2.3): at an impact x is set to the wall and v+ = -s v-; as in the deterministic flow
  * (model/rattle.c), a rebound slower than stick_speed, or an impact sequence that would accumulate
  * (a geometric series of flight times 2 |v| / a) within chatter_time, sticks to the wall (x = +-1,
  * v = 0). A stuck sample stays while the force at rest presses into the wall; it is released at the

@@ -1,4 +1,4 @@
-/* Monte Carlo simulation of the gear models (SPEC §4): the driver.
+/* Monte Carlo simulation of the gear models (MODELS.md §4): the driver.
  *
  * Method. Each sample path of dX = A(X, t) dt + B dW, B = (0, sigma), sigma^2 = D, starts
  * from the initial Gaussian (the rattle model's is truncated to the gap) and is advanced

@@ -1,7 +1,7 @@
 /* Private parts of the Monte Carlo engine shared by its files: the run context (model,
  * step, noise coefficients, linear propagators, generator), the constants of one step,
  * the vectorised kernels of the steps without events and the event path of one sample.
- * Units: dimensionless time and state as in SPEC §2. */
+ * Units: dimensionless time and state as in MODELS.md §2. */
 #ifndef GEARPI_MC_IMPL_H
 #define GEARPI_MC_IMPL_H
 

@@ -1,4 +1,4 @@
-/* Least-squares fit of the cubic backlash approximation (SPEC 2.1).
+/* Least-squares fit of the cubic backlash approximation (MODELS.md §2.1).
  * Method: Householder QR of the n x 3 design matrix [1, x/h, (x/h)^3] (h = max(|lo|, |hi|),
  * a column scaling that keeps the entries of order one), applied to the right-hand side,
  * then back-substitution; the residual is the norm of the last n - 3 entries of Q^T b.

@@ -7,7 +7,7 @@
 #include "gearpi/model.h"
 #include "gearpi/ode.h"
 
-/* Dead-zone law g(u) of SPEC 2.2: u - 1 (u >= 1), 0 (|u| < 1), u + 1 (u <= -1). */
+/* Dead-zone law g(u) of MODELS.md §2.2: u - 1 (u >= 1), 0 (|u| < 1), u + 1 (u <= -1). */
 double gp_backlash(double u);
 
 /* Rattle: f0 + f1 (sin t - alpha cos t), the acceleration at rest (v = 0). */

@@ -1,5 +1,5 @@
-/* The three gear models of SPEC §2 as functions of time and state: period, names,
- * mesh stiffness (harmonic, SPEC 2.1; square wave, SPEC 2.2), free-motion acceleration,
+/* The three gear models of MODELS.md §2 as functions of time and state: period, names,
+ * mesh stiffness (harmonic, MODELS.md §2.1; square wave, MODELS.md §2.2), free-motion acceleration,
  * stiffness switch instants and contact regions, and the flow options' defaults.
  * The square wave's switch instants are k T and k T + duty T, always computed by the
  * one expression of switch_time() so that the stiffness and the switch list agree. */

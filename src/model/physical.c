@@ -1,9 +1,9 @@
-/* Conversion of gear data to the dimensionless models (SPEC §5).
+/* Conversion of gear data to the dimensionless models (MODELS.md §5).
  * Gear pair: m x'' + c x' + k(t) b g(x/b) = F + F1 cos(wm t) along the line of action, with
  * m = J1 J2 / (J1 r2^2 + J2 r1^2) and F = (J2 T1 r1 + J1 T2 r2) / (J1 r2^2 + J2 r1^2).
  * With x = b x~ and t = t~ / w0, w0 = sqrt(k_ref / m), dividing by m b w0^2 gives
  * x~'' + (c / sqrt(m k_ref)) x~' + (k / k_ref) g = F / (m b w0^2) + F1 / (m b w0^2) cos(...),
- * so 2 zeta = alpha = c / sqrt(m k_ref), omega = wm / w0, f0 = F / (b w0^2 m). SPEC §5's
+ * so 2 zeta = alpha = c / sqrt(m k_ref), omega = wm / w0, f0 = F / (b w0^2 m). MODELS.md §5's
  * alpha = c_bar / sqrt(k_m) is the same number when both c and k_m are taken per unit
  * equivalent mass (c_bar = c / m, since 1/m = r1^2/J1 + r2^2/J2, and k_m / m).
  * Rattle: t~ = w t, alpha = d1 / (I1 w), f0 = T1 r1 / (I1 b w^2), f1 = a / b. */

@@ -1,4 +1,4 @@
-/* Flow of the piecewise-linear backlash model with square-wave mesh stiffness (SPEC 2.2):
+/* Flow of the piecewise-linear backlash model with square-wave mesh stiffness (MODELS.md §2.2):
  * u'' + alpha u' + kappa(t) g(u) = f0 + f1 cos(Omega t).
  * The flow is a hybrid system (as in SUNDIALS-style event handling, cf. Hairer, Nørsett &
  * Wanner I, II.6): the time axis is cut at the stiffness switches k T and k T + duty T

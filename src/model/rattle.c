@@ -1,4 +1,4 @@
-/* Flow of the rattling (vibro-impact) model (SPEC 2.3): free flight
+/* Flow of the rattling (vibro-impact) model (MODELS.md §2.3): free flight
  * x'' + alpha x' = f0 + f1 (sin t - alpha cos t) in the gap -1 < x < 1, impacts at
  * x = +1 moving outward and x = -1 moving outward as events, v+ = -s v-.
  * Chatter (s < 1 with the force pushing into the wall): after an impact with speed |v+|

@@ -1,4 +1,4 @@
-/* Flow of the smoothed-backlash model (SPEC 2.1):
+/* Flow of the smoothed-backlash model (MODELS.md §2.1):
  * x'' + 2 zeta x' + (1 + eps cos wt)(a0 + a1 x + a3 x^3) = f0 + f1 cos wt,
  * a smooth ODE integrated by the adaptive Dormand–Prince 5(4) pair without events; the
  * forcing's cos(w t) of the stages by the addition theorem from one base instant. */
@@ -35,7 +35,7 @@ static double cos_wt(smooth_params *p, double t) {
     return p->cb * cd - p->sb * sd;
 }
 
-/* The acceleration of gp_model_accel (SPEC 2.1). */
+/* The acceleration of gp_model_accel (MODELS.md §2.1). */
 static int smooth_rhs(double t, const double *y, double *dydt, void *params) {
     smooth_params *p = params;
     const gp_model *m = p->m;

@@ -1,4 +1,4 @@
-/* Checks of the dimensionless model parameters of SPEC §2: finite values, positive
+/* Checks of the dimensionless model parameters of MODELS.md §2: finite values, positive
  * damping and frequency, positive stiffness phases, a duty ratio inside (0, 1), a
  * harmonic stiffness that stays positive (|eps| < 1), restitution in (0, 1].
  * The rattle model ignores omega (its period is 2 pi). */

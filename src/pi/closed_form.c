@@ -1,9 +1,9 @@
-/* Closed-form covariance of the source's Gaussian transition (SPEC 3.2): the covariance
+/* Closed-form covariance of the source's Gaussian transition (MODELS.md §3.2): the covariance
  * after dt of x'' + alpha x' + kappa x = xi, E[xi(t) xi(t+s)] = D delta(s), started from a
  * point. With g the impulse response (g(0) = 0, g'(0) = 1) it is
  *     var_x = D int_0^dt g^2,  cov_xv = D g(dt)^2 / 2,  var_v = D int_0^dt g'^2
  * (Lyapunov equation P' = A P + P A^T + B B^T, P(0) = 0), which is what the source's
- * formulas (its chapter 3; SPEC 3.2) write out for the under-damped case.
+ * formulas (its chapter 3; MODELS.md §3.2) write out for the under-damped case.
  *
  * Method. With lambda_{1,2} = (-alpha +- d)/2 the roots of l^2 + alpha l + kappa and
  * d^2 = alpha^2 - 4 kappa (negative when under-damped: d = 2 i w_d), g = (e^{l1 s} - e^{l2 s})/d,

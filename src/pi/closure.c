@@ -1,4 +1,4 @@
-/* Gaussian-closure transition of the smooth (cubic) model (SPEC 3.1, the source's
+/* Gaussian-closure transition of the smooth (cubic) model (MODELS.md §3.1, the source's
  * chapter 2): the first and second moments m_ij = E[x^i v^j] of
  *     x'' + 2 zeta x' + kap(t) (a1 x + a3 x^3) = F(t) + xi,
  *     kap = 1 + eps cos wt,  F = (f0 - a0) + (f1 - eps a0) cos wt,

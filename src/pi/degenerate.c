@@ -1,4 +1,4 @@
-/* Degenerate transition of the rattling model (SPEC 3.3, the source's chapter 4):
+/* Degenerate transition of the rattling model (MODELS.md §3.3, the source's chapter 4):
  *     q(x1, x2 | y) = delta(x1 - mu1(y)) N(x2; mu2(y), D dt),
  * mu(y) the deterministic state after the step (gp_model_flow: impacts, chatter and
  * sticking located as events). The delta turns the step into a line integral:

@@ -1,5 +1,5 @@
 /* Internals shared by the two forms of the degenerate transition of the rattle model
- * (SPEC 3.3): the step map sampled along each source line y2 = v of the grid, with the
+ * (MODELS.md §3.3): the step map sampled along each source line y2 = v of the grid, with the
  * boundaries between behaviours (impacts, sticking) located (degenerate.c), used by the
  * literal source scheme (degenerate.c) and by its normalised form (degenerate_normalized.c).
  * Private to the path-integration engine. */

@@ -1,5 +1,5 @@
-/* The normalised form of the degenerate transition of the rattle model (SPEC 3.3; issue 3,
- * point 2): the same q = delta(x1 - mu1(y)) N(x2; mu2(y), D dt), discretised so that each
+/* The normalised form of the degenerate transition of the rattle model (MODELS.md §3.3):
+ * the same q = delta(x1 - mu1(y)) N(x2; mu2(y), D dt), discretised so that each
  * source point's q sums to exactly 1 over the target points of the grid pattern continued
  * beyond the box; what the step loses is then only what leaves the box.
  *

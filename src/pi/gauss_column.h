@@ -1,4 +1,4 @@
-/* One column of a Gaussian source scheme's step operator (SPEC 3.1, 3.2): the entries
+/* One column of a Gaussian source scheme's step operator (MODELS.md §3.1, 3.2): the entries
  * W_ij = q(X_i | X_j) w_j for a bivariate Gaussian q, truncated at a Mahalanobis radius.
  * Private to the path-integration engine. */
 #ifndef GEARPI_PI_GAUSS_COLUMN_H

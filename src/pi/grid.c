@@ -1,5 +1,5 @@
 /* Gauss–Legendre rules and the cell grid of the source path-integration schemes
- * (SPEC 3.5; see grid.h). Nodes and weights for k <= GP_GL_TABLE_MAX are data (computed
+ * (MODELS.md §3.5; see grid.h). Nodes and weights for k <= GP_GL_TABLE_MAX are data (computed
  * to 40 digits from the roots of the Legendre polynomial P_k, w = 2 / ((1 - x^2) P_k'(x)^2));
  * beyond, Newton iteration on P_k from the starting guesses cos(pi (i - 1/4) / (k + 1/2))
  * (Abramowitz & Stegun 22.16.6 and 25.4.29). Interpolation is the tensor Lagrange

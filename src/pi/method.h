@@ -1,8 +1,8 @@
 /* A path-integration method as the engine (engine.c) sees it: a discretisation of the
  * density on native points with quadrature weights, step operators planned per phase,
- * and an interpolant. The source schemes (SPEC 3.1–3.3) share one method over the
+ * and an interpolant. The source schemes (MODELS.md §3.1–3.3) share one method over the
  * Gauss–Legendre grid (method_source.c); a method with its own discretisation, such as
- * the interpolation scheme of SPEC 3.4 ("spline": uniform nodes, B-splines, backward
+ * the interpolation scheme of MODELS.md §3.4 ("spline": uniform nodes, B-splines, backward
  * integration), is one more file defining a gp_pi_method and one line in schemes.c.
  * Private to the path-integration engine. */
 #ifndef GEARPI_PI_METHOD_H
@@ -77,7 +77,7 @@ typedef struct gp_pi_method {
 /* Methods of this tree (schemes.c lists them; each is defined in its own file). The
  * source method serves every scheme of the source-scheme table (source_scheme.h). */
 extern const gp_pi_method gp_pi_method_source; /* method_source.c */
-extern const gp_pi_method gp_pi_method_spline; /* spline_method.c (SPEC 3.4) */
+extern const gp_pi_method gp_pi_method_spline; /* spline_method.c (MODELS.md §3.4) */
 
 /* Engine internals for the periodic steady state (steady.c, engine.c): the phases M of
  * the period (0: per-step operators), and p_out = W_k p_in for phase k in [0, M) (planned

@@ -1,5 +1,5 @@
-/* The source method: path integration on the Gauss–Legendre cell grid (SPEC 3.5) with
- * the step operator assembled by a source scheme (SPEC 3.1–3.3, source_scheme.h) and
+/* The source method: path integration on the Gauss–Legendre cell grid (MODELS.md §3.5) with
+ * the step operator assembled by a source scheme (MODELS.md §3.1–3.3, source_scheme.h) and
  * optionally normalised per source point (operator.h: by the quadrature mass of q on the
  * point pattern continued beyond the box, so that mass leaving the box stays lost; only
  * the columns whose scheme gives that total: the Gaussian schemes, and the degenerate one,

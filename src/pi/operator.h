@@ -1,6 +1,6 @@
 /* The sparse step operator of path integration: one step t_{n-1} -> t_n is
  *     p_n[i] = sum_j W[i][j] p_{n-1}[j]
- * over the grid points (SPEC 3), stored in compressed sparse rows (row i = target point).
+ * over the grid points (MODELS.md §3), stored in compressed sparse rows (row i = target point).
  * A scheme builds W by contributing entries (target i, source j, weight W_ij) from
  * independent work items (a source point, a target point, anything the scheme likes);
  * gp_op_build runs the items in parallel (OpenMP) and assembles the rows so that the
@@ -8,7 +8,7 @@
  * chunk's entries are kept in item order, and each row is summed by one thread in that
  * order (no atomics on floats). Duplicate (i, j) entries are summed.
  *
- * For a Gaussian source scheme (SPEC 3.1, 3.2) with source weights w_j the entry is
+ * For a Gaussian source scheme (MODELS.md §3.1, 3.2) with source weights w_j the entry is
  * W_ij = q(X_i | X_j) w_j. Private to the path-integration engine. */
 #ifndef GEARPI_PI_OPERATOR_H
 #define GEARPI_PI_OPERATOR_H

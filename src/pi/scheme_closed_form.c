@@ -1,4 +1,4 @@
-/* The closed-form Gaussian scheme of the piecewise-linear model (SPEC 3.2, source chapter 3):
+/* The closed-form Gaussian scheme of the piecewise-linear model (MODELS.md §3.2, source chapter 3):
  * q(. | X_j) is Gaussian with the mean = the deterministic state after one step
  * (gp_model_flow: event-located RK 4(5), contact crossings and stiffness switches exact) and
  * the covariance of the damped linear oscillator of the step's regime (transition.h):

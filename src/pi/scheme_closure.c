@@ -1,4 +1,4 @@
-/* The Gaussian-closure scheme of the smooth (cubic) model (SPEC 3.1, source chapter 2):
+/* The Gaussian-closure scheme of the smooth (cubic) model (MODELS.md §3.1, source chapter 2):
  * q(. | X_j) is Gaussian with the mean and covariance of the moment equations closed with
  * Gaussian closure, integrated over one step from the point X_j (gp_closure_transition).
  * Exact for a linear system (a3 = 0). */

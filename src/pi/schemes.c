@@ -1,5 +1,5 @@
 /* The table of path-integration schemes: the source schemes on the Gauss–Legendre grid
- * (SPEC 3.1–3.3, source_scheme.h) and the methods with their own discretisation
+ * (MODELS.md §3.1–3.3, source_scheme.h) and the methods with their own discretisation
  * (method.h). Adding a scheme is adding its file and one line here. */
 #include <string.h>
 
@@ -12,7 +12,7 @@ static const gp_source_scheme *const source_schemes[] = {
     &gp_source_scheme_degenerate,
 };
 
-/* Methods with their own discretisation, e.g. the interpolation scheme of SPEC 3.4. */
+/* Methods with their own discretisation, e.g. the interpolation scheme of MODELS.md §3.4. */
 static const gp_pi_method *const other_methods[] = {&gp_pi_method_spline};
 
 const gp_source_scheme *gp_source_scheme_find(const char *name) {

@@ -1,4 +1,4 @@
-/* The interpolation path-integration scheme "spline" (SPEC 3.4), the accurate default for
+/* The interpolation path-integration scheme "spline" (MODELS.md §3.4), the accurate default for
  * all three models. The density lives on the uniform node grid of the box (the cell
  * corners: cells + 1 nodes per axis) and is interpolated by tensor-product B-splines
  * (bspline.h). One step t0 -> t0 + dt is the Strang splitting of the Fokker–Planck operator
@@ -19,7 +19,7 @@
  * (1968); for the saltation determinant of an impact, di Bernardo et al., Piecewise-smooth
  * Dynamical Systems (2008), §2.5 / §7.
  *
- * All quantities are dimensionless (SPEC 2); densities are per unit area of the (x, v)
+ * All quantities are dimensionless (MODELS.md §2); densities are per unit area of the (x, v)
  * plane; node values are stored x fastest: p[iv * nx + ix]. Results do not depend on the
  * number of threads. Private to the path-integration engine. */
 #ifndef GEARPI_PI_SPLINE_H

@@ -1,6 +1,6 @@
 /* Gauss–Hermite quadrature for the standard normal law: nodes z_j and weights g_j with
  * sum_j g_j f(z_j) ~ E f(Z), Z ~ N(0, 1), exact for polynomials of degree <= 2n - 1.
- * Used by the spline scheme (SPEC 3.4) for the Gaussian convolution in v over a step.
+ * Used by the spline scheme (MODELS.md §3.4) for the Gaussian convolution in v over a step.
  * Nodes are the roots of the orthonormal (probabilists') Hermite polynomial of degree n,
  * bracketed by a scan and refined by Newton's method; g_j = 1 / sum_i phi_i(z_j)^2
  * (Christoffel numbers). Reference: Gautschi, Orthogonal Polynomials: Computation and

@@ -1,4 +1,4 @@
-/* The spline scheme (spline.h, SPEC 3.4) as a method of the path-integration engine
+/* The spline scheme (spline.h, MODELS.md §3.4) as a method of the path-integration engine
  * (method.h): native points = the node grid with the spline's quadrature weights, one
  * operator per planned step, apply = prefilter + sparse product + clipping.
  * The display hook gives the exact bin averages of the spline (gp_spline_display).

@@ -10,7 +10,7 @@
  * emitted in ascending column order; rows are built in fixed blocks that are concatenated
  * in block order, so the operator is bit-identical for any number of threads.
  *
- * Jacobians. Liouville: the drift (v, a) has divergence -damping everywhere (SPEC 2), so a
+ * Jacobians. Liouville: the drift (v, a) has divergence -damping everywhere (MODELS.md §2), so a
  * smooth backward map over a time tau has det exp(damping * tau); an impact v+ = -s v-
  * has saltation determinant s^2 (di Bernardo et al. 2008), so each impact crossed
  * backwards multiplies by 1/s^2; contact and stiffness switches are continuous in the

@@ -1,4 +1,4 @@
-/* Figure of a basin-of-attraction map (SPEC 4, C3c): every start state of the grid is
+/* Figure of a basin-of-attraction map (MODELS.md §4, C3c): every start state of the grid is
  * a pixel coloured by the attractor it settles on (gnuplot "with rgbimage", colours
  * written into the data so that they are exact), grey where none was found; the
  * attractors' stroboscopic states are marked "+" with their numbers. */

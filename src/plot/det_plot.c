@@ -1,4 +1,4 @@
-/* Figures of the deterministic response (SPEC 4) from `gearpi det` outputs: time
+/* Figures of the deterministic response (MODELS.md §4) from `gearpi det` outputs: time
  * histories x(t) above v(t), the phase plot v against x with the stroboscopic points,
  * and the Poincare section x(kT), v(kT); several responses overlaid (for example the
  * two coexisting periodic solutions of C3 at Omega = 0.75). */

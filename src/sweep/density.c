@@ -1,7 +1,7 @@
 /* What a sweep reads off one density (sweep.h): the number of peaks (local maxima of the
  * display density above a fraction of its maximum, 8-neighbourhood, plateaus counted once),
  * the probability near given states (a quadrature sum over the points within a radius),
- * and the mesh force whose moments are the dynamic load (SPEC 2.1, 2.2). */
+ * and the mesh force whose moments are the dynamic load (MODELS.md §2.1, 2.2). */
 #include <math.h>
 
 #include "gearpi/sweep.h"
