@@ -109,7 +109,7 @@ gp_status gp_hermite_rule(int n, double *z, double *g, gp_error *err) {
  * k-th derivative of the spline jumps by O(h) times p's (k+1)-th), so they need no node
  * each: one more node per h_v in sigma keeps the nodes' spacing at the centre below the
  * pieces' there. An impact of the rattle model is a jump of the backward map, hence of
- * the integrand, where Gauss rules lose their order: there the rule of session 1,
+ * the integrand, where Gauss rules lose their order: there the first rule,
  * 8 + ceil(2 r), is kept (C4 at 40T moved by an L1 distance of 1e-2 with 7 nodes instead
  * of 9). The convergence study of docs/SPLINE.md fixed the constants. */
 int gp_spline_hermite_nodes(const gp_model *m, double D, double dt, double h_v) {
