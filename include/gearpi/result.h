@@ -11,7 +11,7 @@
 
 GP_BEGIN_DECLS
 
-/* Named regions of SPEC 3.5, by displacement: */
+/* Named regions of MODELS.md §3.5, by displacement: */
 #define GP_N_REGIONS 3
 enum { GP_REGION_BACK = 0 /* x < -1 */, GP_REGION_SEPARATED = 1 /* |x| < 1 */,
        GP_REGION_DRIVE = 2 /* x > 1 */ };
