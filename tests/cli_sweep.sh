@@ -166,7 +166,7 @@ check "after resume all done" [ -z "$(column "$tmp/s2.csv" done | grep -vx 1)" ]
 # ---- failed points: recorded, the sweep goes on ------------------------------------------
 # C3b with D = r on 25 x 18 cells: the closed-form transition is narrower than a cell and the
 # steady solve's period loses all the probability ("no probability left in the box") at
-# every Omega of 0.7:0.9:0.05 (issue 16); with D = 0.0025 or 0.003 it does not. So a sweep of
+# every Omega of 0.7:0.9:0.05; with D = 0.0025 or 0.003 it does not. So a sweep of
 # noise.D over 0.0025, 0.0004, 0.003 fails at its middle point only.
 DCASE="$GP_SOURCE_DIR/examples/c3b-D.ini"
 FAILS=(--set grid.x=-1.8,3.2,25 --set grid.v=-1.8,1.8,18 --set sweep.search=8,6 --threads 2)

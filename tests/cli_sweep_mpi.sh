@@ -6,7 +6,7 @@
 # them out dynamically); every point was computed once. With five processes rank 0 only
 # serves (and, with --write-every 1000, writes the file once at the end): the same records,
 # none computed by rank 0. The steady-state method too (C3b over Omega = 0.7:0.9:0.05, the
-# sweep of issue 16): ARPACK's start vectors are fixed, so that lambda2 of a point does not
+# sweep that once differed between processes): ARPACK's start vectors are fixed, so that lambda2 of a point does not
 # depend on the points its rank computed before. A point that fails on a worker is recorded
 # (status and message) as it is by one process. Skipped (77) when mpirun is
 # missing or gearpi was built without MPI.

@@ -1,4 +1,4 @@
-/* The normalised form of the degenerate transition (SPEC 3.3, issue 3 point 2;
+/* The normalised form of the degenerate transition (MODELS.md §3.3;
  * src/pi/source/degenerate_normalized.c): each source point's q sums to 1 over the grid pattern,
  * so one step changes the mass only by what leaves the box.
  *

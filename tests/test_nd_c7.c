@@ -4,7 +4,7 @@
  *    t = 10 and 50, and the stationary ones (the Lyapunov equation) at t = 400;
  *  - the exact moments of the split itself (interpolation error alone);
  *  - the L1 distance of the 4-D density and of each 2-D marginal to the exact Gaussian.
- * The issue's targets: means within 1e-3 of exact, every covariance entry within 2%
+ * The targets: means within 1e-3 of exact, every covariance entry within 2%
  * (entries smaller than a tenth of sd_i sd_j: within 2% of a tenth of sd_i sd_j). The
  * test runs a coarse grid (docs/NDIM.md gives the convergence study that sets its
  * tolerances); GP_ND_C7_N (nodes per axis) and GP_ND_C7_H (step) replace it for that
@@ -49,7 +49,7 @@ static double l1_density(const gp_nd_grid *g, const double *p, const double *m, 
     return s * gp_nd_cell_volume(g);
 }
 
-/* worst covariance error by the rule, as a fraction (pass: <= 0.02) */
+/* worst covariance error by the target's rule, as a fraction (pass: <= 0.02) */
 static double cov_score(const double *c, const double *P) {
     double worst = 0.0;
     for (int i = 0; i < 4; i++)
@@ -144,7 +144,7 @@ static void run_c7(const c7_start *c7, int n, double h, const double *ts, int nt
         /* the engine against its own split: the interpolation error */
         CHECK(mean_split < 2e-4);
         CHECK(cs < 0.01);
-        /* against the exact answer: the targets */
+        /* against the exact answer: the targets */
         CHECK(mean_err < 1e-3);
         CHECK(ce < 0.02);
         CHECK(worst2 < tol_marg);

@@ -55,7 +55,7 @@ static void oscillator(int k, double proto_v, double *var_x, double *var_v) {
     /* BAOAB on a harmonic oscillator: var_x exact, var_v = var (1 - omega^2 h^2 / 4) */
     double want_v = 0.018 * (1.0 - h * h / 4.0);
     printf("oscillator T/%d (%d passes/step): var_x %.5f var_v %.5f (split exactly: %.5f %.5f; "
-           "0.018 (1 - w^2 h^2/4) = %.5f; the issue's prototype: var_v %.5f), mass - 1 %.2e, "
+           "0.018 (1 - w^2 h^2/4) = %.5f; a numpy prototype: var_v %.5f), mass - 1 %.2e, "
            "|mean| %.1e\n",
            k, s.per_step, cc[0], cc[3], sP[0], sP[3], want_v, proto_v, mass - 1.0,
            fabs(mm[0]) + fabs(mm[1]));

@@ -1,4 +1,4 @@
-/* Region masses (SPEC 3.5: x < -1, |x| < 1, x > 1) of a Gaussian density straddling the
+/* Region masses (MODELS.md §3.5: x < -1, |x| < 1, x > 1) of a Gaussian density straddling the
  * boundary x = 1, for every path-integration scheme: spline and closed-form (piecewise
  * model), closure (smooth model) on the box [-1.8, 3.2], and degenerate (rattle model),
  * whose box is the gap [-1, 1], so that x = 1 is its edge (the wall) and all the mass in

@@ -1,4 +1,4 @@
-/* gearpi pi: evolve the probability density of a case by path integration (SPEC 3) and
+/* gearpi pi: evolve the probability density of a case by path integration (MODELS.md §3) and
  * write the result as HDF5 (docs/FORMAT.md). A client of pi.h: maps the case to the
  * engine's plain options, checks the estimated memory against the host's before starting
  * (--dry-run prints the estimate and stops), writes checkpoints (--checkpoint, and on

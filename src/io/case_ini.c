@@ -277,7 +277,7 @@ static gp_status read_model(reader *r, gp_case *c, gp_physical_scales *sc) {
                 e = find(r, "model", "kappa1");
             if (e)
                 return bad(r, e,
-                           "the stiffness must average to 1 (SPEC 2.2): duty kappa1 + (1 - duty) "
+                           "the stiffness must average to 1 (docs/MODELS.md §2.2): duty kappa1 + (1 - duty) "
                            "kappa2 = %.15g; with kappa1 = %.15g use kappa2 = %.15g",
                            mean, m->kappa1, (1 - m->duty * m->kappa1) / (1 - m->duty));
         }
@@ -490,7 +490,7 @@ static char *provenance(const reader *r, const gp_case *c, const gp_physical_sca
                               c->fit.lo, c->fit.hi, c->fit.contact, c->fit.points,
                               c->fit.residual);
     if (r->physical) {
-        n += (size_t)snprintf(s + n, cap - n, "; converted from [physical] (SPEC 5):\n");
+        n += (size_t)snprintf(s + n, cap - n, "; converted from [physical] (docs/MODELS.md §5):\n");
         for (int i = 0; i < r->es.n && n < cap - 200; i++)
             if (!strcmp(r->es.e[i].section, "physical"))
                 n += (size_t)snprintf(s + n, cap - n, ";   %s = %s\n", r->es.e[i].spelled,

@@ -1,4 +1,4 @@
-/* The interface of a source path-integration scheme (SPEC 3.1–3.3): a scheme that
+/* The interface of a source path-integration scheme (MODELS.md §3.1–3.3): a scheme that
  * lives on the Gauss–Legendre grid of grid.h and builds one step's sparse operator
  * (operator.h) item by item. The engine (src/pi/engine/engine.c) plans one operator per phase
  * of the period with it, normalises and applies it. A scheme is one const table of
@@ -17,7 +17,7 @@
 /* Everything one step t0 -> t0 + dt needs (read-only during the build). */
 typedef struct gp_source_step {
     const gp_model *model;
-    double D;                  /* delta intensity of the white noise (SPEC 1) */
+    double D;                  /* delta intensity of the white noise (MODELS.md §1) */
     const gp_grid *grid;       /* source and target points */
     double t0, dt;             /* start of the step and its length */
     double truncation;         /* keep q within this many standard deviations (Mahalanobis) */
@@ -57,7 +57,7 @@ typedef struct gp_source_scheme {
 /* The schemes of this tree (defined in their own files). */
 extern const gp_source_scheme gp_source_scheme_closed_form; /* src/pi/source/scheme_closed_form.c */
 extern const gp_source_scheme gp_source_scheme_closure;     /* src/pi/source/scheme_closure.c */
-/* SPEC 3.3, rattle model: src/pi/source/degenerate.c (literal) and degenerate_normalized.c. */
+/* MODELS.md §3.3, rattle model: src/pi/source/degenerate.c (literal) and degenerate_normalized.c. */
 extern const gp_source_scheme gp_source_scheme_degenerate;
 
 /* Scheme by name, NULL if unknown (src/pi/engine/schemes.c). */
