@@ -154,13 +154,13 @@ foreach(src ${GP_TEST_SOURCES})
   set_tests_properties(${name} PROPERTIES TIMEOUT 600 ENVIRONMENT "OMP_WAIT_POLICY=passive")
   gp_test_labels(${name})
 endforeach()
-# A model as a plug-in: the toy of tests/toy_model.c compiled in by its own file and one
-# registry line (tests/toy_models.def): the registry (src/model/registry.c) built with that
+# A model as a plug-in: the toy of tests/toy/toy_model.c compiled in by its own file and one
+# registry line (tests/toy/toy_models.def): the registry (src/model/registry.c) built with that
 # list, linked ahead of the library's.
-add_executable(test_model_plugin tests/plugin_model.c tests/toy_model.c src/model/registry.c
+add_executable(test_model_plugin tests/toy/test_model_plugin.c tests/toy/toy_model.c src/model/registry.c
   tests/testutil.c)
 target_include_directories(test_model_plugin PRIVATE src tests)
-target_compile_definitions(test_model_plugin PRIVATE GP_MODEL_LIST="toy_models.def")
+target_compile_definitions(test_model_plugin PRIVATE GP_MODEL_LIST="toy/toy_models.def")
 target_link_libraries(test_model_plugin PRIVATE gearpi_lib)
 add_test(NAME test_model_plugin COMMAND test_model_plugin)
 gp_test_labels(test_model_plugin)

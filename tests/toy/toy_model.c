@@ -1,6 +1,6 @@
-/* A toy model for the registry test (plugin_model.c): the linear oscillator
+/* A toy model for the registry test (test_model_plugin.c): the linear oscillator
  * x'' + 2 zeta x' + x = f0 + f1 cos(omega t) + xi, compiled in by this file and one line of
- * tests/toy_models.def, nothing else. It reuses gp_model's zeta, omega, f0 and f1. */
+ * tests/toy/toy_models.def, nothing else. It reuses gp_model's zeta, omega, f0 and f1. */
 #include <math.h>
 #include <stddef.h>
 

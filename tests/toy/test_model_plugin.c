@@ -1,5 +1,5 @@
 /* A model as a plug-in (test_model_plugin): the registry built with the standard list plus
- * the toy linear oscillator of toy_model.c (tests/toy_models.def). The toy's case is read
+ * the toy linear oscillator of toy_model.c (tests/toy/toy_models.def). The toy's case is read
  * with the keys its entry carries, checked by its own validation, written back in
  * canonical form, and its deterministic flow (gp_model_flow through the entry) matches the
  * closed form of the damped linear oscillator, free and forced. */
