@@ -126,9 +126,10 @@ void gp_pi_free(gp_pi *pi) {
     free(pi);
 }
 
-gp_status gp_pi_create(gp_pi **out, const gp_pi_problem *pb, const gp_pi_opts *o, double t0,
-                       gp_error *err) {
-    *out = NULL;
+/* The checks gp_pi_create and gp_pi_estimate share: the model's parameters, D > 0, the
+ * step dt > 0 and the truncation radius >= 1. */
+static gp_status check_model_and_step(const gp_pi_problem *pb, const gp_pi_opts *o,
+                                      gp_error *err) {
     gp_status st = gp_model_validate(&pb->model, err);
     if (st != GP_OK)
         return gp_error_prefix(err, "path integration");
@@ -141,6 +142,15 @@ gp_status gp_pi_create(gp_pi **out, const gp_pi_problem *pb, const gp_pi_opts *o
         return gp_error_set(err, GP_ERR_INVALID,
                             "path integration: truncation %g standard deviations (need >= 1)",
                             o->truncation);
+    return GP_OK;
+}
+
+gp_status gp_pi_create(gp_pi **out, const gp_pi_problem *pb, const gp_pi_opts *o, double t0,
+                       gp_error *err) {
+    *out = NULL;
+    gp_status st = check_model_and_step(pb, o, err);
+    if (st != GP_OK)
+        return st;
     if (!(pb->var_x > 0.0) || !(pb->var_v > 0.0) || !isfinite(pb->mean_x) || !isfinite(pb->mean_v))
         return gp_error_set(err, GP_ERR_INVALID,
                             "path integration: initial density mean (%g, %g), variances (%g, %g) "
@@ -538,18 +548,9 @@ static long grid_step(double t, double t0, double dt) {
 gp_status gp_pi_estimate(const gp_pi_problem *pb, const gp_pi_opts *o, const gp_pi_outputs *out,
                          gp_pi_resources *res, gp_error *err) {
     memset(res, 0, sizeof *res);
-    gp_status st = gp_model_validate(&pb->model, err);
+    gp_status st = check_model_and_step(pb, o, err);
     if (st != GP_OK)
-        return gp_error_prefix(err, "path integration");
-    if (!(pb->D > 0.0) || !isfinite(pb->D))
-        return gp_error_set(err, GP_ERR_INVALID,
-                            "path integration: noise intensity D = %g (need D > 0)", pb->D);
-    if (!(o->dt > 0.0) || !isfinite(o->dt))
-        return gp_error_set(err, GP_ERR_INVALID, "path integration: step dt = %g (need dt > 0)", o->dt);
-    if (!(o->truncation >= 1.0) || !isfinite(o->truncation))
-        return gp_error_set(err, GP_ERR_INVALID,
-                            "path integration: truncation %g standard deviations (need >= 1)",
-                            o->truncation);
+        return st;
     const gp_pi_method *m = gp_pi_method_find(o->scheme);
     char known[256];
     if (!m)
