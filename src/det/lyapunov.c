@@ -29,6 +29,30 @@ void gp_lyap_result_free(gp_lyap_result *r) {
     r->strobe = NULL;
 }
 
+static double euclidean_norm(const double *q, int d) {
+    double sum = 0.0;
+    for (int i = 0; i < d; i++)
+        sum += q[i] * q[i];
+    return sqrt(sum);
+}
+
+/* Column j of the tangent matrix of s minus its projections on the columns before it
+ * (modified Gram-Schmidt, twice); returns the Euclidean norm of what is left. */
+static double orthogonalise(gp_var_state *s, int j) {
+    const int d = s->dim;
+    double *q = s->tangent + j * d;
+    for (int pass = 0; pass < 2; pass++)
+        for (int p = 0; p < j; p++) {
+            const double *qp = s->tangent + p * d;
+            double dot = 0.0;
+            for (int i = 0; i < d; i++)
+                dot += qp[i] * q[i];
+            for (int i = 0; i < d; i++)
+                q[i] -= dot * qp[i];
+        }
+    return euclidean_norm(q, d);
+}
+
 /* QR of the tangent matrix (columns of s): the columns become orthonormal, logr[j] =
  * log R_jj (-INFINITY for a column that vanished, which is replaced by a unit vector
  * orthogonal to the ones before). */
@@ -36,23 +60,8 @@ static void qr_step(gp_var_state *s, double *logr) {
     const int d = s->dim;
     for (int j = 0; j < s->k; j++) {
         double *q = s->tangent + j * d;
-        double norm0 = 0.0;
-        for (int i = 0; i < d; i++)
-            norm0 += q[i] * q[i];
-        norm0 = sqrt(norm0);
-        for (int pass = 0; pass < 2; pass++)
-            for (int p = 0; p < j; p++) {
-                const double *qp = s->tangent + p * d;
-                double dot = 0.0;
-                for (int i = 0; i < d; i++)
-                    dot += qp[i] * q[i];
-                for (int i = 0; i < d; i++)
-                    q[i] -= dot * qp[i];
-            }
-        double norm = 0.0;
-        for (int i = 0; i < d; i++)
-            norm += q[i] * q[i];
-        norm = sqrt(norm);
+        const double norm0 = euclidean_norm(q, d);
+        const double norm = orthogonalise(s, j);
         if (norm > 1e-300 * (1.0 + norm0) && isfinite(norm)) {
             logr[j] = log(norm);
             for (int i = 0; i < d; i++)
@@ -64,19 +73,7 @@ static void qr_step(gp_var_state *s, double *logr) {
         for (int e = 0; e < d; e++) {
             for (int i = 0; i < d; i++)
                 q[i] = (i == e) ? 1.0 : 0.0;
-            for (int pass = 0; pass < 2; pass++)
-                for (int p = 0; p < j; p++) {
-                    const double *qp = s->tangent + p * d;
-                    double dot = 0.0;
-                    for (int i = 0; i < d; i++)
-                        dot += qp[i] * q[i];
-                    for (int i = 0; i < d; i++)
-                        q[i] -= dot * qp[i];
-                }
-            double nn = 0.0;
-            for (int i = 0; i < d; i++)
-                nn += q[i] * q[i];
-            nn = sqrt(nn);
+            const double nn = orthogonalise(s, j);
             if (nn > 0.5) {
                 for (int i = 0; i < d; i++)
                     q[i] /= nn;
