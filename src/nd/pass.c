@@ -280,6 +280,34 @@ static void eval_lane(const double *c, long n, double alpha, double beta, double
     }
 }
 
+/* One thread's buffers of a pass: the gathered block [j][lane] with its padding (buf),
+ * its transpose [lane][j] (tr, map pass only; NULL otherwise) and the result (out). */
+typedef struct lane_buffers {
+    double *buf, *tr, *out;
+} lane_buffers;
+
+/* Allocates the buffers for fibers of n nodes padded to np; returns 0 if one is missing
+ * (the others are then freed by lane_buffers_free all the same). */
+static int lane_buffers_alloc(lane_buffers *w, long np, long n, int transposed) {
+    w->buf = aligned_alloc(64, sizeof(double) * (size_t)(np * LANES));
+    w->tr = transposed ? aligned_alloc(64, sizeof(double) * (size_t)(np * LANES)) : NULL;
+    w->out = aligned_alloc(64, sizeof(double) * (size_t)(n * LANES));
+    return w->buf && (w->tr || !transposed) && w->out;
+}
+
+static void lane_buffers_free(lane_buffers *w) {
+    free(w->buf);
+    free(w->tr);
+    free(w->out);
+}
+
+/* The status of a pass whose threads set failed when their buffers were missing. */
+static gp_status pass_status(int failed, gp_error *err) {
+    if (failed)
+        return gp_error_set(err, GP_ERR_NOMEM, "nd pass: out of memory for fiber buffers");
+    return GP_OK;
+}
+
 static gp_status check_axis(const gp_nd_grid *g, const double *p, int axis, gp_error *err) {
     if (!g || !p || axis < 0 || axis >= g->d)
         return gp_error_set(err, GP_ERR_INVALID, "nd pass: no grid or density, or axis %d "
@@ -306,15 +334,14 @@ gp_status gp_nd_pass_map(const gp_nd_grid *g, double *p, int axis, double alpha,
     int failed = 0;
 #pragma omp parallel num_threads(threads_of(threads))
     {
-        double *buf = aligned_alloc(64, sizeof(double) * (size_t)(np * LANES));
-        double *tr = aligned_alloc(64, sizeof(double) * (size_t)(np * LANES));
-        double *out = aligned_alloc(64, sizeof(double) * (size_t)(n * LANES));
-        if (!buf || !tr || !out) {
+        lane_buffers w;
+        if (!lane_buffers_alloc(&w, np, n, 1)) {
 #pragma omp atomic write
             failed = 1;
         }
 #pragma omp barrier
         if (!failed) {
+            double *buf = w.buf, *tr = w.tr, *out = w.out;
 #pragma omp for schedule(static)
             for (long blk = 0; blk < f.blocks; blk++) {
                 long base[LANES];
@@ -361,13 +388,9 @@ gp_status gp_nd_pass_map(const gp_nd_grid *g, double *p, int axis, double alpha,
                 scatter(&f, p, base, nb, out, 0);
             }
         }
-        free(buf);
-        free(tr);
-        free(out);
+        lane_buffers_free(&w);
     }
-    if (failed)
-        return gp_error_set(err, GP_ERR_NOMEM, "nd pass: out of memory for fiber buffers");
-    return GP_OK;
+    return pass_status(failed, err);
 }
 
 /* The Gaussian convolution of the spline: G(m) = int beta5(m - y) phi(y) dy, sigma in
@@ -430,14 +453,14 @@ gp_status gp_nd_pass_gauss(const gp_nd_grid *g, double *p, int axis, double sigm
     int failed = 0;
 #pragma omp parallel num_threads(threads_of(threads))
     {
-        double *buf = aligned_alloc(64, sizeof(double) * (size_t)(np * LANES));
-        double *out = aligned_alloc(64, sizeof(double) * (size_t)(n * LANES));
-        if (!buf || !out) {
+        lane_buffers w;
+        if (!lane_buffers_alloc(&w, np, n, 0)) {
 #pragma omp atomic write
             failed = 1;
         }
 #pragma omp barrier
         if (!failed) {
+            double *buf = w.buf, *out = w.out;
 #pragma omp for schedule(static)
             for (long blk = 0; blk < f.blocks; blk++) {
                 long base[LANES];
@@ -463,11 +486,8 @@ gp_status gp_nd_pass_gauss(const gp_nd_grid *g, double *p, int axis, double sigm
                 scatter(&f, p, base, nb, out, 1);
             }
         }
-        free(buf);
-        free(out);
+        lane_buffers_free(&w);
     }
     free(G);
-    if (failed)
-        return gp_error_set(err, GP_ERR_NOMEM, "nd pass: out of memory for fiber buffers");
-    return GP_OK;
+    return pass_status(failed, err);
 }
