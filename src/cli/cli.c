@@ -4,6 +4,7 @@
 #include "gearpi/h5.h"
 
 #include <errno.h>
+#include <math.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
@@ -67,6 +68,19 @@ int gp_cli_parse_whole(const char *cmd, const char *name, const char *text, long
         return -1;
     }
     *out = v;
+    return 0;
+}
+
+int gp_cli_parse_state(const char *text, double *x, double *v) {
+    char *end;
+    errno = 0;
+    *x = strtod(text, &end);
+    if (end == text || *end != ',' || errno)
+        return -1;
+    const char *second = end + 1;
+    *v = strtod(second, &end);
+    if (end == second || *end != '\0' || errno || !isfinite(*x) || !isfinite(*v))
+        return -1;
     return 0;
 }
 

@@ -37,6 +37,10 @@ int gp_cli_usage_exit(int opt, void (*usage)(FILE *));
 int gp_cli_parse_whole(const char *cmd, const char *name, const char *text, long lo, long hi,
                        long *out);
 
+/* A state "X,V" (displacement, velocity: two finite numbers, as --start and --from take)
+ * into *x and *v; returns 0, or -1 without a message (the caller names the option). */
+int gp_cli_parse_state(const char *text, double *x, double *v);
+
 /* Check the count of operands: got == want, else prints "gearpi CMD: expected WHAT (got
  * GOT arguments)" and the usage to stderr and returns 2 (0 when they match). */
 int gp_cli_operands(const char *cmd, int got, int want, const char *what,

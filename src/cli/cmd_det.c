@@ -53,19 +53,6 @@ static void usage(FILE *out) {
             DEFAULT_SAMPLES);
 }
 
-static int parse_state(const char *text, double *x, double *v) {
-    char *end;
-    errno = 0;
-    *x = strtod(text, &end);
-    if (end == text || *end != ',' || errno)
-        return -1;
-    const char *second = end + 1;
-    *v = strtod(second, &end);
-    if (end == second || *end != '\0' || errno || !isfinite(*x) || !isfinite(*v))
-        return -1;
-    return 0;
-}
-
 typedef struct instant {
     double t;
     long index;
@@ -258,7 +245,7 @@ int gp_cmd_det(int argc, char **argv) {
         return 2;
     }
     gp_state s0 = {0, 0, GP_FREE};
-    if (from && parse_state(from, &s0.x, &s0.v)) {
+    if (from && gp_cli_parse_state(from, &s0.x, &s0.v)) {
         fprintf(stderr, "gearpi " CMD ": --from needs X,V (two numbers), got '%s'\n", from);
         return 2;
     }

@@ -73,19 +73,6 @@ static void usage(FILE *out) {
             d.transient, d.periods, d.qr_per_period, d.blocks);
 }
 
-static int parse_state(const char *text, double *x, double *v) {
-    char *end;
-    errno = 0;
-    *x = strtod(text, &end);
-    if (end == text || *end != ',' || errno)
-        return -1;
-    const char *second = end + 1;
-    *v = strtod(second, &end);
-    if (end == second || *end != '\0' || errno || !isfinite(*x) || !isfinite(*v))
-        return -1;
-    return 0;
-}
-
 static int write_running(const char *path, const gp_lyap_result *r, long first_period) {
     FILE *f = fopen(path, "w");
     if (!f) {
@@ -178,7 +165,7 @@ int gp_cmd_lyapunov(int argc, char **argv) {
         return 2;
     }
     double x0[2];
-    if (start && parse_state(start, &x0[0], &x0[1])) {
+    if (start && gp_cli_parse_state(start, &x0[0], &x0[1])) {
         fprintf(stderr, "gearpi " CMD ": --start needs X,V (two numbers), got '%s'\n", start);
         return 2;
     }
