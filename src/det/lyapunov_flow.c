@@ -26,7 +26,10 @@ typedef struct {
     int region;   /* piecewise: -1, 0, +1 */
 } var_ctx;
 
-/* Vector field f and its Jacobian J (row-major dim x dim) in the current mode. */
+/* Vector field f and its Jacobian J (row-major dim x dim) in the current mode: the model's
+ * own drift (gp_model_accel) where it holds in every mode (smooth, rattle); the piecewise
+ * model in the mode of the piece (kappa of the segment, g of the region), which the
+ * integrator's trial stages beyond a guard must keep. */
 static void field(const var_ctx *c, double t, const double *y, double *f, double *J) {
     const gp_model *m = c->m;
     const double x = y[0], v = y[1];
@@ -34,14 +37,11 @@ static void field(const var_ctx *c, double t, const double *y, double *f, double
     J[0] = 0.0;
     J[1] = 1.0;
     switch (m->type) {
-    case GP_MODEL_SMOOTH: {
-        const double cw = cos(m->omega * t);
-        const double g = m->a0 + x * (m->a1 + m->a3 * x * x);
-        f[1] = m->f0 + m->f1 * cw - 2.0 * m->zeta * v - (1.0 + m->eps * cw) * g;
-        J[2] = -(1.0 + m->eps * cw) * (m->a1 + 3.0 * m->a3 * x * x);
+    case GP_MODEL_SMOOTH:
+        f[1] = gp_model_accel(m, t, x, v);
+        J[2] = -gp_model_stiffness(m, t) * (m->a1 + 3.0 * m->a3 * x * x);
         J[3] = -2.0 * m->zeta;
         break;
-    }
     case GP_MODEL_PIECEWISE: {
         const double g = (c->region > 0) ? x - 1.0 : (c->region < 0) ? x + 1.0 : 0.0;
         f[1] = m->f0 + m->f1 * cos(m->omega * t) - m->alpha * v - c->kappa * g;
@@ -196,12 +196,8 @@ static gp_status piece(flow_ctx *fc, var_ctx *c, int n_guards, const int *direct
  * acceleration (as the piecewise flow). */
 static int start_region(const gp_model *m, double t, const double *y) {
     const double x = y[0], v = y[1];
-    if (x > 1.0)
-        return 1;
-    if (x < -1.0)
-        return -1;
-    if (fabs(x) < 1.0)
-        return 0;
+    if (fabs(x) != 1.0)
+        return gp_model_region(x);
     const double w = (x > 0.0) ? 1.0 : -1.0;
     double side = v * w;
     if (side == 0.0)
