@@ -286,13 +286,18 @@ typedef struct lane_buffers {
     double *buf, *tr, *out;
 } lane_buffers;
 
-/* Allocates the buffers for fibers of n nodes padded to np; returns 0 if one is missing
- * (the others are then freed by lane_buffers_free all the same). */
-static int lane_buffers_alloc(lane_buffers *w, long np, long n, int transposed) {
+/* Allocates the calling thread's buffers for fibers of n nodes padded to np; if one is
+ * missing, sets the pass's *failed (shared by the threads; the buffers that were
+ * allocated are freed by lane_buffers_free all the same). */
+static void lane_buffers_alloc(lane_buffers *w, long np, long n, int transposed,
+                               int *failed) {
     w->buf = aligned_alloc(64, sizeof(double) * (size_t)(np * LANES));
     w->tr = transposed ? aligned_alloc(64, sizeof(double) * (size_t)(np * LANES)) : NULL;
     w->out = aligned_alloc(64, sizeof(double) * (size_t)(n * LANES));
-    return w->buf && (w->tr || !transposed) && w->out;
+    if (!w->buf || (transposed && !w->tr) || !w->out) {
+#pragma omp atomic write
+        *failed = 1;
+    }
 }
 
 static void lane_buffers_free(lane_buffers *w) {
@@ -335,10 +340,7 @@ gp_status gp_nd_pass_map(const gp_nd_grid *g, double *p, int axis, double alpha,
 #pragma omp parallel num_threads(threads_of(threads))
     {
         lane_buffers w;
-        if (!lane_buffers_alloc(&w, np, n, 1)) {
-#pragma omp atomic write
-            failed = 1;
-        }
+        lane_buffers_alloc(&w, np, n, 1, &failed);
 #pragma omp barrier
         if (!failed) {
             double *buf = w.buf, *tr = w.tr, *out = w.out;
@@ -454,10 +456,7 @@ gp_status gp_nd_pass_gauss(const gp_nd_grid *g, double *p, int axis, double sigm
 #pragma omp parallel num_threads(threads_of(threads))
     {
         lane_buffers w;
-        if (!lane_buffers_alloc(&w, np, n, 0)) {
-#pragma omp atomic write
-            failed = 1;
-        }
+        lane_buffers_alloc(&w, np, n, 0, &failed);
 #pragma omp barrier
         if (!failed) {
             double *buf = w.buf, *out = w.out;
