@@ -133,6 +133,22 @@ static void test_utilities(void) {
         CHECK(gp_model_stiffness(&m, sw[i] - 1e-9) != after);
     }
     CHECK(gp_model_switch_times(&m, 0.0, 3.0 * T, sw, 2) == 2);
+
+    /* The options a flow runs with: the defaults for NULL; the caller's, with a missing
+     * step budget (0 or negative) taken from the defaults. */
+    gp_flow_opts def, given, run;
+    gp_flow_opts_default(&def);
+    gp_flow_opts_resolve(NULL, &run);
+    CHECK(run.rtol == def.rtol && run.atol == def.atol && run.max_steps == def.max_steps &&
+          run.chatter_time == def.chatter_time && run.method == def.method);
+    given = def;
+    given.rtol = 1e-6;
+    given.max_steps = 0;
+    gp_flow_opts_resolve(&given, &run);
+    CHECK(run.rtol == 1e-6 && run.max_steps == def.max_steps && def.max_steps > 0);
+    given.max_steps = 17;
+    gp_flow_opts_resolve(&given, &run);
+    CHECK(run.max_steps == 17 && run.rtol == 1e-6);
     gp_model sm = {.type = GP_MODEL_SMOOTH, .omega = 1.1, .eps = 0.065, .zeta = 0.05};
     CHECK(gp_model_switch_times(&sm, 0.0, 100.0, sw, 16) == 0);
     CHECK(gp_model_switch_times(&r, 0.0, 100.0, sw, 16) == 0);

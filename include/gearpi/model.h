@@ -97,6 +97,10 @@ typedef struct gp_flow_opts {
  * method GP_FLOW_AUTO. */
 void gp_flow_opts_default(gp_flow_opts *o);
 
+/* The options a flow runs with, into *out: *o, or the defaults if o is NULL, with a
+ * max_steps <= 0 replaced by the default budget. */
+void gp_flow_opts_resolve(const gp_flow_opts *o, gp_flow_opts *out);
+
 /* What happened during one call of gp_model_flow (all zero-initialised by the call). */
 typedef struct gp_flow_record {
     double time_in_contact; /* piecewise: time with |x| >= 1 (both flanks); smooth: 0 */

@@ -407,12 +407,7 @@ gp_status gp_var_flow(const gp_model *m, const gp_flow_opts *o, double t0, doubl
                             "models have dimension 2; state and tangents at most %d numbers)",
                             s->dim, s->k, GP_ODE_MAX_DIM);
     gp_flow_opts opts;
-    if (o)
-        opts = *o;
-    else
-        gp_flow_opts_default(&opts);
-    if (opts.max_steps <= 0)
-        opts.max_steps = 1000000;
+    gp_flow_opts_resolve(o, &opts);
     if (!(t1 >= t0) || !isfinite(t0) || !isfinite(t1))
         return gp_error_set(err, GP_ERR_INVALID,
                             "variational flow: forward in time only (t0 = %g, t1 = %g)", t0, t1);

@@ -32,12 +32,7 @@ gp_status gp_model_flow(const gp_model *m, const gp_flow_opts *o, double t0, dou
     if (!m || !s)
         return gp_error_set(err, GP_ERR_INVALID, "model flow: no model or no state given");
     gp_flow_opts opts;
-    if (o)
-        opts = *o;
-    else
-        gp_flow_opts_default(&opts);
-    if (opts.max_steps <= 0)
-        opts.max_steps = 1000000;
+    gp_flow_opts_resolve(o, &opts);
     if (!(opts.rtol >= 0.0 && opts.atol >= 0.0 && opts.rtol + opts.atol > 0.0) ||
         !(opts.h_max >= 0.0) || !(opts.chatter_time >= 0.0))
         return gp_error_set(err, GP_ERR_INVALID, "model flow: invalid tolerances or limits");

@@ -135,3 +135,13 @@ void gp_flow_opts_default(gp_flow_opts *o) {
     o->chatter_time = 1e-9;
     o->method = GP_FLOW_AUTO;
 }
+
+void gp_flow_opts_resolve(const gp_flow_opts *o, gp_flow_opts *out) {
+    gp_flow_opts_default(out);
+    if (!o)
+        return;
+    const long budget = out->max_steps;
+    *out = *o;
+    if (out->max_steps <= 0)
+        out->max_steps = budget;
+}
