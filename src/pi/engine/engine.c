@@ -145,17 +145,24 @@ static gp_status check_model_and_step(const gp_pi_problem *pb, const gp_pi_opts 
     return GP_OK;
 }
 
+/* The initial Gaussian: finite means, positive variances. */
+static gp_status check_initial(const gp_pi_problem *pb, gp_error *err) {
+    if (!(pb->var_x > 0.0) || !(pb->var_v > 0.0) || !isfinite(pb->mean_x) || !isfinite(pb->mean_v))
+        return gp_error_set(err, GP_ERR_INVALID,
+                            "path integration: initial density mean (%g, %g), variances (%g, %g) "
+                            "(need positive variances)",
+                            pb->mean_x, pb->mean_v, pb->var_x, pb->var_v);
+    return GP_OK;
+}
+
 gp_status gp_pi_create(gp_pi **out, const gp_pi_problem *pb, const gp_pi_opts *o, double t0,
                        gp_error *err) {
     *out = NULL;
     gp_status st = check_model_and_step(pb, o, err);
     if (st != GP_OK)
         return st;
-    if (!(pb->var_x > 0.0) || !(pb->var_v > 0.0) || !isfinite(pb->mean_x) || !isfinite(pb->mean_v))
-        return gp_error_set(err, GP_ERR_INVALID,
-                            "path integration: initial density mean (%g, %g), variances (%g, %g) "
-                            "(need positive variances)",
-                            pb->mean_x, pb->mean_v, pb->var_x, pb->var_v);
+    if ((st = check_initial(pb, err)) != GP_OK)
+        return st;
     if (!isfinite(t0))
         return gp_error_set(err, GP_ERR_INVALID, "path integration: start time %g", t0);
     const gp_pi_method *m = gp_pi_method_find(o->scheme);
@@ -563,11 +570,8 @@ gp_status gp_pi_estimate(const gp_pi_problem *pb, const gp_pi_opts *o, const gp_
     st = m->estimate(pb, o, &size, err);
     if (st != GP_OK)
         return st;
-    if (!(pb->var_x > 0.0) || !(pb->var_v > 0.0) || !isfinite(pb->mean_x) || !isfinite(pb->mean_v))
-        return gp_error_set(err, GP_ERR_INVALID,
-                            "path integration: initial density mean (%g, %g), variances (%g, %g) "
-                            "(need positive variances)",
-                            pb->mean_x, pb->mean_v, pb->var_x, pb->var_v);
+    if ((st = check_initial(pb, err)) != GP_OK)
+        return st;
     int phases;
     st = count_phases(&pb->model, o, &phases, err);
     if (st != GP_OK)

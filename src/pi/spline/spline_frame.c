@@ -83,14 +83,10 @@ gp_status gp_spline_fill_frame(const gp_spline *s, const double *p, double t,
     double *bv = malloc((size_t)d->nv * mv * sizeof *bv);
     double *tx = malloc((size_t)mv * d->nx * sizeof *tx); /* tx[av * nx + ix] */
     double *rowsum = calloc(6 * (size_t)mv, sizeof *rowsum);
+    gp_status st = GP_OK;
     if (!work || !in || !bx || !bv || !tx || !rowsum) {
-        free(work);
-        free(in);
-        free(bx);
-        free(bv);
-        free(tx);
-        free(rowsum);
-        return gp_error_set(err, GP_ERR_NOMEM, "spline frame: out of memory");
+        st = gp_error_set(err, GP_ERR_NOMEM, "spline frame: out of memory");
+        goto done;
     }
     const double *c = gp_spline_coefficients(s, p, work);
     const gp_spline_box *B = &s->box;
@@ -162,11 +158,12 @@ gp_status gp_spline_fill_frame(const gp_spline *s, const double *p, double t,
     }
     if (f->native)
         memcpy(f->native, p, (size_t)s->n * sizeof *p);
+done:
     free(work);
     free(in);
     free(bx);
     free(bv);
     free(tx);
     free(rowsum);
-    return GP_OK;
+    return st;
 }
