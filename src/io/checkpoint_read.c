@@ -3,14 +3,11 @@
  * recorded beside it, counts within bounds, and the stored case hash against the stored
  * case text. Nothing is allocated from a size before the size is checked against its
  * limit. HDF5 C API 1.10; its error printing is off during the call. */
-#include <errno.h>
 #include <limits.h>
 #include <math.h>
-#include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <unistd.h>
 
 #include "io/checkpoint_impl.h"
 #include "io/h5_reliability.h"
@@ -19,36 +16,12 @@
 #define MAX_ELEMENTS ((hsize_t)1 << 31) /* largest array accepted */
 #define MAX_STRING ((size_t)16 << 20)   /* largest string accepted (16 MiB) */
 
-typedef struct reader {
-    const char *path;
-    gp_error *err;
-    int failed;
-    gp_status status;
-} reader;
-
-static void rfail(reader *rd, gp_status st, const char *fmt, ...)
-    __attribute__((format(printf, 3, 4)));
-
-static void rfail(reader *rd, gp_status st, const char *fmt, ...) {
-    if (rd->failed)
-        return;
-    char what[600], h5[400];
-    va_list ap;
-    va_start(ap, fmt);
-    vsnprintf(what, sizeof what, fmt, ap);
-    va_end(ap);
-    gp_h5_take_message(h5, sizeof h5);
-    rd->status = gp_error_set(rd->err, st, "cannot read checkpoint '%s': %s%s%s%s", rd->path, what,
-                              h5[0] ? " (HDF5: " : "", h5, h5[0] ? ")" : "");
-    rd->failed = 1;
-}
-
 /* Open scalar attribute name of class cls. */
-static hid_t open_attr(reader *rd, hid_t loc, const char *name, H5T_class_t cls) {
+static hid_t open_attr(gp_h5_reader *rd, hid_t loc, const char *name, H5T_class_t cls) {
     if (rd->failed)
         return -1;
     if (H5Aexists(loc, name) <= 0) {
-        rfail(rd, GP_ERR_IO, "attribute '%s' is missing", name);
+        gp_h5_fail(rd, GP_ERR_IO, "attribute '%s' is missing", name);
         return -1;
     }
     hid_t a = H5Aopen(loc, name, H5P_DEFAULT);
@@ -62,54 +35,56 @@ static hid_t open_attr(reader *rd, hid_t loc, const char *name, H5T_class_t cls)
     if (!ok) {
         if (a >= 0)
             H5Aclose(a);
-        rfail(rd, GP_ERR_IO, "attribute '%s' is not %s", name,
-              cls == H5T_FLOAT ? "a number" : cls == H5T_INTEGER ? "an integer" : "a string");
+        gp_h5_fail(rd, GP_ERR_IO, "attribute '%s' is not %s", name,
+                   cls == H5T_FLOAT     ? "a number"
+                   : cls == H5T_INTEGER ? "an integer"
+                                        : "a string");
         return -1;
     }
     return a;
 }
 
-static double attr_f64(reader *rd, hid_t loc, const char *name) {
+static double attr_f64(gp_h5_reader *rd, hid_t loc, const char *name) {
     double v = NAN;
     hid_t a = open_attr(rd, loc, name, H5T_FLOAT);
     if (a >= 0 && H5Aread(a, H5T_NATIVE_DOUBLE, &v) < 0)
-        rfail(rd, GP_ERR_IO, "cannot read attribute '%s'", name);
+        gp_h5_fail(rd, GP_ERR_IO, "cannot read attribute '%s'", name);
     if (a >= 0)
         H5Aclose(a);
     return v;
 }
 
-static long attr_i64(reader *rd, hid_t loc, const char *name, long lo, long hi) {
+static long attr_i64(gp_h5_reader *rd, hid_t loc, const char *name, long lo, long hi) {
     long long v = 0;
     hid_t a = open_attr(rd, loc, name, H5T_INTEGER);
     if (a >= 0 && H5Aread(a, H5T_NATIVE_LLONG, &v) < 0)
-        rfail(rd, GP_ERR_IO, "cannot read attribute '%s'", name);
+        gp_h5_fail(rd, GP_ERR_IO, "cannot read attribute '%s'", name);
     if (a >= 0)
         H5Aclose(a);
     if (!rd->failed && (v < lo || v > hi))
-        rfail(rd, GP_ERR_IO, "attribute '%s' is %lld, outside [%ld, %ld]", name, v, lo, hi);
+        gp_h5_fail(rd, GP_ERR_IO, "attribute '%s' is %lld, outside [%ld, %ld]", name, v, lo, hi);
     return rd->failed ? 0 : (long)v;
 }
 
-static unsigned long long attr_u64(reader *rd, hid_t loc, const char *name) {
+static unsigned long long attr_u64(gp_h5_reader *rd, hid_t loc, const char *name) {
     unsigned long long v = 0;
     hid_t a = open_attr(rd, loc, name, H5T_INTEGER);
     if (a >= 0 && H5Aread(a, H5T_NATIVE_ULLONG, &v) < 0)
-        rfail(rd, GP_ERR_IO, "cannot read attribute '%s'", name);
+        gp_h5_fail(rd, GP_ERR_IO, "cannot read attribute '%s'", name);
     if (a >= 0)
         H5Aclose(a);
     return v;
 }
 
 /* A fixed-length string from attribute a or (a < 0) dataset d, malloc'ed; NULL on error. */
-static char *read_string(reader *rd, hid_t a, hid_t d, const char *name) {
+static char *read_string(gp_h5_reader *rd, hid_t a, hid_t d, const char *name) {
     hid_t ft = a >= 0 ? H5Aget_type(a) : H5Dget_type(d);
     char *s = NULL;
     if (ft < 0 || H5Tget_class(ft) != H5T_STRING || H5Tis_variable_str(ft) != 0) {
-        rfail(rd, GP_ERR_IO, "'%s' is not a fixed-length string", name);
+        gp_h5_fail(rd, GP_ERR_IO, "'%s' is not a fixed-length string", name);
     } else if (H5Tget_size(ft) > MAX_STRING) {
-        rfail(rd, GP_ERR_IO, "'%s' is a string of %zu bytes (at most %zu)", name,
-              H5Tget_size(ft), MAX_STRING);
+        gp_h5_fail(rd, GP_ERR_IO, "'%s' is a string of %zu bytes (at most %zu)", name,
+                   H5Tget_size(ft), MAX_STRING);
     } else {
         size_t size = H5Tget_size(ft);
         hid_t mt = H5Tcopy(H5T_C_S1);
@@ -120,7 +95,7 @@ static char *read_string(reader *rd, hid_t a, hid_t d, const char *name) {
         if (st >= 0)
             st = a >= 0 ? H5Aread(a, mt, s) : H5Dread(d, mt, H5S_ALL, H5S_ALL, H5P_DEFAULT, s);
         if (st < 0) {
-            rfail(rd, s ? GP_ERR_IO : GP_ERR_NOMEM, "cannot read '%s'", name);
+            gp_h5_fail(rd, s ? GP_ERR_IO : GP_ERR_NOMEM, "cannot read '%s'", name);
             free(s);
             s = NULL;
         }
@@ -132,7 +107,7 @@ static char *read_string(reader *rd, hid_t a, hid_t d, const char *name) {
     return s;
 }
 
-static char *attr_string(reader *rd, hid_t loc, const char *name) {
+static char *attr_string(gp_h5_reader *rd, hid_t loc, const char *name) {
     hid_t a = open_attr(rd, loc, name, H5T_STRING);
     if (a < 0)
         return NULL;
@@ -141,25 +116,25 @@ static char *attr_string(reader *rd, hid_t loc, const char *name) {
     return s;
 }
 
-static void attr_string_into(reader *rd, hid_t loc, const char *name, char *buf, size_t cap) {
+static void attr_string_into(gp_h5_reader *rd, hid_t loc, const char *name, char *buf, size_t cap) {
     char *s = attr_string(rd, loc, name);
     if (s && strlen(s) >= cap)
-        rfail(rd, GP_ERR_IO, "attribute '%s' is longer than %zu characters", name, cap - 1);
+        gp_h5_fail(rd, GP_ERR_IO, "attribute '%s' is longer than %zu characters", name, cap - 1);
     else if (s)
         memcpy(buf, s, strlen(s) + 1);
     free(s);
 }
 
-static char *dset_string(reader *rd, hid_t loc, const char *name) {
+static char *dset_string(gp_h5_reader *rd, hid_t loc, const char *name) {
     if (rd->failed)
         return NULL;
     if (H5Lexists(loc, name, H5P_DEFAULT) <= 0) {
-        rfail(rd, GP_ERR_IO, "dataset '%s' is missing", name);
+        gp_h5_fail(rd, GP_ERR_IO, "dataset '%s' is missing", name);
         return NULL;
     }
     hid_t d = H5Dopen2(loc, name, H5P_DEFAULT);
     if (d < 0) {
-        rfail(rd, GP_ERR_IO, "cannot open dataset '%s'", name);
+        gp_h5_fail(rd, GP_ERR_IO, "cannot open dataset '%s'", name);
         return NULL;
     }
     char *s = read_string(rd, -1, d, name);
@@ -169,16 +144,17 @@ static char *dset_string(reader *rd, hid_t loc, const char *name) {
 
 /* Read one-dimensional dataset `name` of exactly n elements of class cls into a new array
  * of n elements of elem bytes (memory type mtype); NULL on error. */
-static void *dset(reader *rd, hid_t loc, const char *name, H5T_class_t cls, hid_t mtype,
+static void *dset(gp_h5_reader *rd, hid_t loc, const char *name, H5T_class_t cls, hid_t mtype,
                   size_t elem, hsize_t n) {
     if (rd->failed)
         return NULL;
     if (n > MAX_ELEMENTS) {
-        rfail(rd, GP_ERR_IO, "dataset '%s' would have %llu elements", name, (unsigned long long)n);
+        gp_h5_fail(rd, GP_ERR_IO, "dataset '%s' would have %llu elements", name,
+                   (unsigned long long)n);
         return NULL;
     }
     if (H5Lexists(loc, name, H5P_DEFAULT) <= 0) {
-        rfail(rd, GP_ERR_IO, "dataset '%s' is missing", name);
+        gp_h5_fail(rd, GP_ERR_IO, "dataset '%s' is missing", name);
         return NULL;
     }
     hid_t d = H5Dopen2(loc, name, H5P_DEFAULT);
@@ -189,15 +165,15 @@ static void *dset(reader *rd, hid_t loc, const char *name, H5T_class_t cls, hid_
              H5Sget_simple_extent_dims(sp, dims, NULL) == 1 && dims[0] == n;
     void *buf = NULL;
     if (d < 0)
-        rfail(rd, GP_ERR_IO, "cannot open dataset '%s'", name);
+        gp_h5_fail(rd, GP_ERR_IO, "cannot open dataset '%s'", name);
     else if (!ok)
-        rfail(rd, GP_ERR_IO, "dataset '%s' is not a list of %llu %s", name, (unsigned long long)n,
-              cls == H5T_FLOAT ? "numbers" : "integers");
+        gp_h5_fail(rd, GP_ERR_IO, "dataset '%s' is not a list of %llu %s", name,
+                   (unsigned long long)n, cls == H5T_FLOAT ? "numbers" : "integers");
     else if (!(buf = malloc(n ? (size_t)n * elem : 1)))
-        rfail(rd, GP_ERR_NOMEM, "out of memory for dataset '%s' (%llu elements)", name,
-              (unsigned long long)n);
+        gp_h5_fail(rd, GP_ERR_NOMEM, "out of memory for dataset '%s' (%llu elements)", name,
+                   (unsigned long long)n);
     else if (n > 0 && H5Dread(d, mtype, H5S_ALL, H5S_ALL, H5P_DEFAULT, buf) < 0) {
-        rfail(rd, GP_ERR_IO, "cannot read dataset '%s'", name);
+        gp_h5_fail(rd, GP_ERR_IO, "cannot read dataset '%s'", name);
         free(buf);
         buf = NULL;
     }
@@ -210,36 +186,36 @@ static void *dset(reader *rd, hid_t loc, const char *name, H5T_class_t cls, hid_
     return buf;
 }
 
-static double *dset_f64(reader *rd, hid_t loc, const char *name, hsize_t n) {
+static double *dset_f64(gp_h5_reader *rd, hid_t loc, const char *name, hsize_t n) {
     return dset(rd, loc, name, H5T_FLOAT, H5T_NATIVE_DOUBLE, sizeof(double), n);
 }
 
 /* A dataset of 64-bit integers into a new array of longs. */
-static long *dset_i64(reader *rd, hid_t loc, const char *name, hsize_t n) {
+static long *dset_i64(gp_h5_reader *rd, hid_t loc, const char *name, hsize_t n) {
     long long *x = dset(rd, loc, name, H5T_INTEGER, H5T_NATIVE_LLONG, sizeof(long long), n);
     long *y = x ? malloc((n ? (size_t)n : 1) * sizeof *y) : NULL;
     if (x && !y)
-        rfail(rd, GP_ERR_NOMEM, "out of memory for dataset '%s'", name);
+        gp_h5_fail(rd, GP_ERR_NOMEM, "out of memory for dataset '%s'", name);
     for (hsize_t i = 0; y && i < n; i++)
         y[i] = (long)x[i];
     free(x);
     return y;
 }
 
-static hid_t open_group(reader *rd, hid_t loc, const char *name) {
+static hid_t open_group(gp_h5_reader *rd, hid_t loc, const char *name) {
     if (rd->failed)
         return -1;
     if (H5Lexists(loc, name, H5P_DEFAULT) <= 0) {
-        rfail(rd, GP_ERR_IO, "group '%s' is missing", name);
+        gp_h5_fail(rd, GP_ERR_IO, "group '%s' is missing", name);
         return -1;
     }
     hid_t g = H5Gopen2(loc, name, H5P_DEFAULT);
     if (g < 0)
-        rfail(rd, GP_ERR_IO, "cannot open group '%s'", name);
+        gp_h5_fail(rd, GP_ERR_IO, "cannot open group '%s'", name);
     return g;
 }
 
-static void read_pi(reader *rd, hid_t file, gp_pi_snapshot *s) {
+static void read_pi(gp_h5_reader *rd, hid_t file, gp_pi_snapshot *s) {
     hid_t g = open_group(rd, file, "pi");
     s->steps = attr_i64(rd, g, "steps", 0, LONG_MAX - 1);
     long n = attr_i64(rd, g, "n_native", 1, INT_MAX);
@@ -260,16 +236,16 @@ static void read_pi(reader *rd, hid_t file, gp_pi_snapshot *s) {
     s->stats.steps = s->steps;
     if (!rd->failed && (!(d.x_lo < d.x_hi) || !(d.v_lo < d.v_hi) || !isfinite(d.x_hi - d.x_lo) ||
                         !isfinite(d.v_hi - d.v_lo)))
-        rfail(rd, GP_ERR_IO, "the display box [%g, %g] x [%g, %g] is not a box", d.x_lo, d.x_hi,
-              d.v_lo, d.v_hi);
+        gp_h5_fail(rd, GP_ERR_IO, "the display box [%g, %g] x [%g, %g] is not a box", d.x_lo,
+                   d.x_hi, d.v_lo, d.v_hi);
     hsize_t nj = (hsize_t)d.nx * (hsize_t)d.nv;
     if (!rd->failed && (nj > MAX_ELEMENTS || (hsize_t)nf * (nj + (hsize_t)n) > MAX_ELEMENTS))
-        rfail(rd, GP_ERR_IO, "%ld frames of %d x %d bins and %ld points are implausibly large",
-              nf, d.nx, d.nv, n);
+        gp_h5_fail(rd, GP_ERR_IO, "%ld frames of %d x %d bins and %ld points are implausibly large",
+                   nf, d.nx, d.nv, n);
     if (!rd->failed) {
         gp_error e;
         if (gp_result_alloc(&s->result, &d, (int)nf, (int)n, 0, &e) != GP_OK)
-            rfail(rd, e.status, "%s", e.message);
+            gp_h5_fail(rd, e.status, "%s", e.message);
     }
     gp_result *r = &s->result;
     s->density = dset_f64(rd, g, "density", (hsize_t)n);
@@ -289,9 +265,9 @@ static void read_pi(reader *rd, hid_t file, gp_pi_snapshot *s) {
         for (long i = 0; !rd->failed && i <= s->steps; i++) {
             gp_error e;
             if (!isfinite(ht[i]) || !isfinite(hm[i]))
-                rfail(rd, GP_ERR_IO, "mass history entry %ld is not finite", i);
+                gp_h5_fail(rd, GP_ERR_IO, "mass history entry %ld is not finite", i);
             else if (gp_result_push_history(r, ht[i], hm[i], &e) != GP_OK)
-                rfail(rd, e.status, "%s", e.message);
+                gp_h5_fail(rd, e.status, "%s", e.message);
         }
         for (long i = 0; i < nf; i++) {
             gp_frame *f = &r->frames[i];
@@ -301,7 +277,7 @@ static void read_pi(reader *rd, hid_t file, gp_pi_snapshot *s) {
             memcpy(f->marginal_v, mv + (size_t)i * (size_t)d.nv, (size_t)d.nv * sizeof *mv);
             memcpy(f->native, nat + (size_t)i * (size_t)n, (size_t)n * sizeof *nat);
             if (!rd->failed && !isfinite(f->t))
-                rfail(rd, GP_ERR_IO, "frame %ld has time %g", i, f->t);
+                gp_h5_fail(rd, GP_ERR_IO, "frame %ld has time %g", i, f->t);
         }
     }
     for (int k = 0; k < 3; k++)
@@ -332,12 +308,12 @@ static void read_pi(reader *rd, hid_t file, gp_pi_snapshot *s) {
     }
     char rel[512]; /* survival and the running period sum, when present (h5_reliability.h) */
     if (!rd->failed && g >= 0 && gp_h5_read_pi_reliability_state(g, r, s->steps, rel, sizeof rel))
-        rfail(rd, GP_ERR_IO, "%s", rel);
+        gp_h5_fail(rd, GP_ERR_IO, "%s", rel);
     if (g >= 0)
         H5Gclose(g);
 }
 
-static void read_mc(reader *rd, hid_t file, gp_mc_snapshot *s) {
+static void read_mc(gp_h5_reader *rd, hid_t file, gp_mc_snapshot *s) {
     hid_t g = open_group(rd, file, "mc");
     s->samples = attr_i64(rd, g, "samples", 1, LONG_MAX);
     s->n_output = (int)attr_i64(rd, g, "n_output", 1, GP_MC_MAX_OUTPUT);
@@ -356,7 +332,7 @@ static void read_mc(reader *rd, hid_t file, gp_mc_snapshot *s) {
     free(counts);
     for (int k = 0; !rd->failed && k < GP_MC_SNAPSHOT_COUNTS; k++)
         if (s->counts[k] < 0)
-            rfail(rd, GP_ERR_IO, "event count %d is negative", k);
+            gp_h5_fail(rd, GP_ERR_IO, "event count %d is negative", k);
     if (!rd->failed && g >= 0 && H5Aexists(g, "n_tally_sums") > 0) { /* optional */
         s->n_tally_sums = attr_i64(rd, g, "n_tally_sums", 0, 1L << 40);
         s->n_tally_counts = attr_i64(rd, g, "n_tally_counts", 0, 1L << 40);
@@ -368,62 +344,46 @@ static void read_mc(reader *rd, hid_t file, gp_mc_snapshot *s) {
     }
     for (hsize_t i = 0; !rd->failed && i < n_hist; i++)
         if (s->hist[i] > (unsigned long long)s->samples)
-            rfail(rd, GP_ERR_IO, "bin count %llu (entry %llu of 'hist') exceeds the %ld samples",
-                  s->hist[i], (unsigned long long)i, s->samples);
+            gp_h5_fail(rd, GP_ERR_IO,
+                       "bin count %llu (entry %llu of 'hist') exceeds the %ld samples", s->hist[i],
+                       (unsigned long long)i, s->samples);
     if (g >= 0)
         H5Gclose(g);
 }
 
-static void read_file(reader *rd, hid_t file, gp_checkpoint *ck) {
+static void read_file(gp_h5_reader *rd, hid_t file, void *ctx) {
+    gp_checkpoint *ck = ctx;
     char *format = attr_string(rd, file, "format");
     if (format && strcmp(format, GP_CHECKPOINT_FORMAT_NAME))
-        rfail(rd, GP_ERR_IO, "not a gearpi checkpoint (attribute 'format' is '%.100s')", format);
+        gp_h5_fail(rd, GP_ERR_IO, "not a gearpi checkpoint (attribute 'format' is '%.100s')",
+                   format);
     free(format);
     long version = attr_i64(rd, file, "format_version", 1, INT_MAX);
     if (!rd->failed && version > GP_CHECKPOINT_FORMAT_VERSION)
-        rfail(rd, GP_ERR_UNSUPPORTED, "layout version %ld is newer than this program reads (%d)",
-              version, GP_CHECKPOINT_FORMAT_VERSION);
+        gp_h5_fail(rd, GP_ERR_UNSUPPORTED,
+                   "layout version %ld is newer than this program reads (%d)", version,
+                   GP_CHECKPOINT_FORMAT_VERSION);
     attr_string_into(rd, file, "kind", ck->kind, sizeof ck->kind);
     attr_string_into(rd, file, "version", ck->version, sizeof ck->version);
     unsigned long long hash = attr_u64(rd, file, "case_hash");
     ck->case_text = dset_string(rd, file, "case");
     if (!rd->failed && gp_checkpoint_hash(ck->case_text) != hash)
-        rfail(rd, GP_ERR_IO, "the case text does not match its hash %016llx (damaged file)", hash);
+        gp_h5_fail(rd, GP_ERR_IO, "the case text does not match its hash %016llx (damaged file)",
+                   hash);
     if (!rd->failed && !strcmp(ck->kind, "pi"))
         read_pi(rd, file, &ck->pi);
     else if (!rd->failed && !strcmp(ck->kind, "mc"))
         read_mc(rd, file, &ck->mc);
     else if (!rd->failed)
-        rfail(rd, GP_ERR_IO, "unknown kind '%s' (pi or mc)", ck->kind);
+        gp_h5_fail(rd, GP_ERR_IO, "unknown kind '%s' (pi or mc)", ck->kind);
 }
 
 gp_status gp_checkpoint_read(const char *path, gp_checkpoint *ck, gp_error *err) {
     if (!path || !ck)
         return gp_error_set(err, GP_ERR_INVALID, "read checkpoint: no path or no checkpoint");
     memset(ck, 0, sizeof *ck);
-    if (access(path, R_OK) != 0)
-        return gp_error_set(err, GP_ERR_IO, "cannot read checkpoint '%s': %s", path,
-                            strerror(errno));
-    reader rd = {path, err, 0, GP_OK};
-    gp_h5_quiet quiet;
-    gp_h5_quiet_begin(&quiet);
-    if (H5Fis_hdf5(path) <= 0) {
-        H5Eclear2(H5E_DEFAULT);
-        rfail(&rd, GP_ERR_IO, "not an HDF5 file");
-    }
-    hid_t fapl = rd.failed ? -1 : gp_h5_file_access();
-    hid_t file = fapl < 0 ? -1 : H5Fopen(path, H5F_ACC_RDONLY, fapl);
-    if (!rd.failed && file < 0)
-        rfail(&rd, GP_ERR_IO, "cannot open the file");
-    if (file >= 0) {
-        read_file(&rd, file, ck);
-        if (H5Fclose(file) < 0)
-            rfail(&rd, GP_ERR_IO, "closing the file");
-    }
-    if (fapl >= 0)
-        H5Pclose(fapl);
-    gp_h5_quiet_end(&quiet);
-    if (rd.failed)
+    gp_status st = gp_h5_read_file(path, "checkpoint ", read_file, ck, err);
+    if (st != GP_OK)
         gp_checkpoint_free(ck);
-    return rd.failed ? rd.status : GP_OK;
+    return st;
 }

@@ -4,6 +4,7 @@
 
 #include <errno.h>
 #include <fcntl.h>
+#include <stdarg.h>
 #include <unistd.h>
 
 #include <stdio.h>
@@ -88,4 +89,45 @@ herr_t gp_h5_put_attr(hid_t loc, const char *name, hid_t ftype, hid_t mtype, int
     if (sp >= 0)
         H5Sclose(sp);
     return st;
+}
+
+void gp_h5_fail(gp_h5_reader *rd, gp_status st, const char *fmt, ...) {
+    if (rd->failed)
+        return;
+    char what[600], h5[400];
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(what, sizeof what, fmt, ap);
+    va_end(ap);
+    gp_h5_take_message(h5, sizeof h5);
+    rd->status = gp_error_set(rd->err, st, "cannot read %s'%s': %s%s%s%s", rd->what, rd->path, what,
+                              h5[0] ? " (HDF5: " : "", h5, h5[0] ? ")" : "");
+    rd->failed = 1;
+}
+
+gp_status gp_h5_read_file(const char *path, const char *what,
+                          void (*read)(gp_h5_reader *rd, hid_t file, void *ctx), void *ctx,
+                          gp_error *err) {
+    if (access(path, R_OK) != 0)
+        return gp_error_set(err, GP_ERR_IO, "cannot read %s'%s': %s", what, path, strerror(errno));
+    gp_h5_reader rd = {path, what, err, 0, GP_OK};
+    gp_h5_quiet quiet;
+    gp_h5_quiet_begin(&quiet);
+    if (H5Fis_hdf5(path) <= 0) {
+        H5Eclear2(H5E_DEFAULT);
+        gp_h5_fail(&rd, GP_ERR_IO, "not an HDF5 file");
+    }
+    hid_t fapl = rd.failed ? -1 : gp_h5_file_access();
+    hid_t file = fapl < 0 ? -1 : H5Fopen(path, H5F_ACC_RDONLY, fapl);
+    if (!rd.failed && file < 0)
+        gp_h5_fail(&rd, GP_ERR_IO, "cannot open the file");
+    if (file >= 0) {
+        read(&rd, file, ctx);
+        if (H5Fclose(file) < 0)
+            gp_h5_fail(&rd, GP_ERR_IO, "closing the file");
+    }
+    if (fapl >= 0)
+        H5Pclose(fapl);
+    gp_h5_quiet_end(&quiet);
+    return rd.failed ? rd.status : GP_OK;
 }

@@ -8,6 +8,8 @@
 
 #include <hdf5.h>
 
+#include "gearpi/error.h"
+
 /* Value of the root attribute "format". */
 #define GP_H5_FORMAT_NAME "gearpi-result"
 
@@ -45,6 +47,28 @@ int gp_h5_write_file(const char *path, const unsigned char *data, size_t n, int 
  * is left open); the writers record the failure in their own state. */
 herr_t gp_h5_put_attr(hid_t loc, const char *name, hid_t ftype, hid_t mtype, int rank,
                       const hsize_t *dims, const void *value);
+
+/* State of one validating read: the file (for messages), what it is ("checkpoint " or ""),
+ * the caller's error, and the first failure (later ones are dropped). */
+typedef struct gp_h5_reader {
+    const char *path;
+    const char *what;
+    gp_error *err;
+    int failed;
+    gp_status status;
+} gp_h5_reader;
+
+/* Record the first failure as "cannot read WHAT'PATH': ITEM (HDF5: ...)", taking HDF5's
+ * message off its error stack; no-op once rd has failed. */
+void gp_h5_fail(gp_h5_reader *rd, gp_status st, const char *fmt, ...)
+    __attribute__((format(printf, 3, 4)));
+
+/* Read the HDF5 file path (what: "checkpoint " or "", for messages): check it is readable
+ * and HDF5, open it read-only with HDF5's printing off, call read(rd, file, ctx), close.
+ * Returns GP_OK or the first failure (message in err); the caller frees ctx on failure. */
+gp_status gp_h5_read_file(const char *path, const char *what,
+                          void (*read)(gp_h5_reader *rd, hid_t file, void *ctx), void *ctx,
+                          gp_error *err);
 
 /* Longest case text stored as the root attribute "case" (the earliest format keeps
  * attributes in the object header, below 64 KiB); a longer one is the dataset /case. */

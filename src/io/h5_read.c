@@ -4,14 +4,11 @@
  * HDF5 C API 1.10 (H5Fopen, H5Aread, H5Dread). */
 #include "gearpi/h5.h"
 
-#include <errno.h>
 #include <limits.h>
 #include <math.h>
-#include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <unistd.h>
 
 #include "io/h5_impl.h"
 #include "io/h5_reliability.h"
@@ -23,56 +20,33 @@
 #define MAX_FLOAT_SIZE 16
 #define MAX_STRING_SIZE ((size_t)16 << 20)
 
-typedef struct reader {
-    const char *path;
-    gp_error *err;
-    int failed;
-    gp_status status;
-} reader;
-
-/* Record the first failure: "cannot read 'PATH': ITEM ... (HDF5: ...)". */
-static void rfail(reader *rd, gp_status st, const char *fmt, ...) __attribute__((format(printf, 3, 4)));
-static void rfail(reader *rd, gp_status st, const char *fmt, ...) {
-    if (rd->failed)
-        return;
-    char what[600], h5[400];
-    va_list ap;
-    va_start(ap, fmt);
-    vsnprintf(what, sizeof what, fmt, ap);
-    va_end(ap);
-    gp_h5_take_message(h5, sizeof h5);
-    rd->status = gp_error_set(rd->err, st, "cannot read '%s': %s%s%s%s", rd->path, what,
-                              h5[0] ? " (HDF5: " : "", h5, h5[0] ? ")" : "");
-    rd->failed = 1;
-}
-
 static int exists(hid_t loc, const char *name) { return H5Lexists(loc, name, H5P_DEFAULT) > 0; }
 
-static hid_t open_group(reader *rd, hid_t loc, const char *name, const char *where) {
+static hid_t open_group(gp_h5_reader *rd, hid_t loc, const char *name, const char *where) {
     if (rd->failed)
         return -1;
     if (!exists(loc, name)) {
-        rfail(rd, GP_ERR_IO, "group %s is missing", where);
+        gp_h5_fail(rd, GP_ERR_IO, "group %s is missing", where);
         return -1;
     }
     hid_t g = H5Gopen2(loc, name, H5P_DEFAULT);
     if (g < 0)
-        rfail(rd, GP_ERR_IO, "cannot open group %s", where);
+        gp_h5_fail(rd, GP_ERR_IO, "cannot open group %s", where);
     return g;
 }
 
 /* Open a one-element attribute of the given type class. */
-static hid_t open_attr(reader *rd, hid_t loc, const char *where, const char *name,
+static hid_t open_attr(gp_h5_reader *rd, hid_t loc, const char *where, const char *name,
                        H5T_class_t cls) {
     if (rd->failed)
         return -1;
     if (H5Aexists(loc, name) <= 0) {
-        rfail(rd, GP_ERR_IO, "attribute '%s' of %s is missing", name, where);
+        gp_h5_fail(rd, GP_ERR_IO, "attribute '%s' of %s is missing", name, where);
         return -1;
     }
     hid_t a = H5Aopen(loc, name, H5P_DEFAULT);
     if (a < 0) {
-        rfail(rd, GP_ERR_IO, "cannot open attribute '%s' of %s", name, where);
+        gp_h5_fail(rd, GP_ERR_IO, "cannot open attribute '%s' of %s", name, where);
         return -1;
     }
     hid_t t = H5Aget_type(a), sp = H5Aget_space(a);
@@ -85,40 +59,41 @@ static hid_t open_attr(reader *rd, hid_t loc, const char *where, const char *nam
     const char *want = cls == H5T_FLOAT ? "a floating-point number"
                        : cls == H5T_INTEGER ? "an integer" : "a string";
     if (c != cls || n != 1) {
-        rfail(rd, GP_ERR_IO, "attribute '%s' of %s is not %s", name, where, want);
+        gp_h5_fail(rd, GP_ERR_IO, "attribute '%s' of %s is not %s", name, where, want);
         H5Aclose(a);
         return -1;
     }
     return a;
 }
 
-static void attr_read(reader *rd, hid_t loc, const char *where, const char *name,
+static void attr_read(gp_h5_reader *rd, hid_t loc, const char *where, const char *name,
                       H5T_class_t cls, hid_t mtype, void *out) {
     hid_t a = open_attr(rd, loc, where, name, cls);
     if (a < 0)
         return;
     if (H5Aread(a, mtype, out) < 0)
-        rfail(rd, GP_ERR_IO, "cannot read attribute '%s' of %s", name, where);
+        gp_h5_fail(rd, GP_ERR_IO, "cannot read attribute '%s' of %s", name, where);
     H5Aclose(a);
 }
 
-static double attr_double(reader *rd, hid_t loc, const char *where, const char *name) {
+static double attr_double(gp_h5_reader *rd, hid_t loc, const char *where, const char *name) {
     double v = 0.0;
     attr_read(rd, loc, where, name, H5T_FLOAT, H5T_NATIVE_DOUBLE, &v);
     return v;
 }
 
-static long long attr_integer(reader *rd, hid_t loc, const char *where, const char *name,
+static long long attr_integer(gp_h5_reader *rd, hid_t loc, const char *where, const char *name,
                               long long lo, long long hi) {
     long long v = 0;
     attr_read(rd, loc, where, name, H5T_INTEGER, H5T_NATIVE_LLONG, &v);
     if (!rd->failed && (v < lo || v > hi))
-        rfail(rd, GP_ERR_IO, "attribute '%s' of %s is %lld, outside [%lld, %lld]", name, where,
-              v, lo, hi);
+        gp_h5_fail(rd, GP_ERR_IO, "attribute '%s' of %s is %lld, outside [%lld, %lld]", name, where,
+                   v, lo, hi);
     return rd->failed ? 0 : v;
 }
 
-static unsigned long long attr_u64(reader *rd, hid_t loc, const char *where, const char *name) {
+static unsigned long long attr_u64(gp_h5_reader *rd, hid_t loc, const char *where,
+                                   const char *name) {
     unsigned long long v = 0;
     attr_read(rd, loc, where, name, H5T_INTEGER, H5T_NATIVE_ULLONG, &v);
     return v;
@@ -126,30 +101,30 @@ static unsigned long long attr_u64(reader *rd, hid_t loc, const char *where, con
 
 /* Read a scalar string (fixed or variable length) from attribute a or, if a < 0,
  * dataset d, as a new malloc'ed string; NULL after an error. */
-static char *read_string(reader *rd, hid_t a, hid_t d, const char *item) {
+static char *read_string(gp_h5_reader *rd, hid_t a, hid_t d, const char *item) {
     char *s = NULL;
     hid_t ft = a >= 0 ? H5Aget_type(a) : H5Dget_type(d);
     htri_t vlen = ft < 0 || H5Tget_class(ft) != H5T_STRING ? -1 : H5Tis_variable_str(ft);
     hid_t mt = vlen < 0 ? -1 : H5Tcopy(H5T_C_S1);
     if (mt < 0 || H5Tset_cset(mt, H5Tget_cset(ft)) < 0) {
-        rfail(rd, GP_ERR_IO, "%s is not a string", item);
+        gp_h5_fail(rd, GP_ERR_IO, "%s is not a string", item);
     } else if (vlen) {
         char *v = NULL;
         herr_t st = H5Tset_size(mt, H5T_VARIABLE);
         if (st >= 0)
             st = a >= 0 ? H5Aread(a, mt, &v) : H5Dread(d, mt, H5S_ALL, H5S_ALL, H5P_DEFAULT, &v);
         if (st < 0) {
-            rfail(rd, GP_ERR_IO, "cannot read %s", item);
+            gp_h5_fail(rd, GP_ERR_IO, "cannot read %s", item);
         } else {
             s = strdup(v ? v : "");
             if (!s)
-                rfail(rd, GP_ERR_NOMEM, "out of memory for %s", item);
+                gp_h5_fail(rd, GP_ERR_NOMEM, "out of memory for %s", item);
         }
         if (v)
             H5free_memory(v);
     } else if (H5Tget_size(ft) > MAX_STRING_SIZE) {
-        rfail(rd, GP_ERR_IO, "%s is a string of %zu bytes, longer than %zu", item,
-              H5Tget_size(ft), MAX_STRING_SIZE);
+        gp_h5_fail(rd, GP_ERR_IO, "%s is a string of %zu bytes, longer than %zu", item,
+                   H5Tget_size(ft), MAX_STRING_SIZE);
     } else {
         size_t size = H5Tget_size(ft);
         s = calloc(size + 1, 1);
@@ -159,9 +134,9 @@ static char *read_string(reader *rd, hid_t a, hid_t d, const char *item) {
         if (st >= 0)
             st = a >= 0 ? H5Aread(a, mt, s) : H5Dread(d, mt, H5S_ALL, H5S_ALL, H5P_DEFAULT, s);
         if (!s)
-            rfail(rd, GP_ERR_NOMEM, "out of memory for %s", item);
+            gp_h5_fail(rd, GP_ERR_NOMEM, "out of memory for %s", item);
         else if (st < 0)
-            rfail(rd, GP_ERR_IO, "cannot read %s", item);
+            gp_h5_fail(rd, GP_ERR_IO, "cannot read %s", item);
         if (st < 0) {
             free(s);
             s = NULL;
@@ -175,7 +150,7 @@ static char *read_string(reader *rd, hid_t a, hid_t d, const char *item) {
 }
 
 /* A string attribute as a new malloc'ed string, or NULL. */
-static char *attr_string(reader *rd, hid_t loc, const char *where, const char *name) {
+static char *attr_string(gp_h5_reader *rd, hid_t loc, const char *where, const char *name) {
     hid_t a = open_attr(rd, loc, where, name, H5T_STRING);
     if (a < 0)
         return NULL;
@@ -187,7 +162,7 @@ static char *attr_string(reader *rd, hid_t loc, const char *where, const char *n
 }
 
 /* The case text: root attribute "case", or dataset /case when it is too long for one. */
-static char *case_text(reader *rd, hid_t file) {
+static char *case_text(gp_h5_reader *rd, hid_t file) {
     if (rd->failed)
         return NULL;
     if (H5Aexists(file, "case") > 0)
@@ -196,7 +171,7 @@ static char *case_text(reader *rd, hid_t file) {
         return NULL;
     hid_t d = H5Dopen2(file, "case", H5P_DEFAULT);
     if (d < 0) {
-        rfail(rd, GP_ERR_IO, "cannot open dataset /case");
+        gp_h5_fail(rd, GP_ERR_IO, "cannot open dataset /case");
         return NULL;
     }
     char *s = read_string(rd, -1, d, "dataset /case");
@@ -205,29 +180,29 @@ static char *case_text(reader *rd, hid_t file) {
 }
 
 /* A string attribute into a fixed buffer of cap bytes (error if it does not fit). */
-static void attr_string_into(reader *rd, hid_t loc, const char *where, const char *name,
+static void attr_string_into(gp_h5_reader *rd, hid_t loc, const char *where, const char *name,
                              char *buf, size_t cap) {
     char *s = attr_string(rd, loc, where, name);
     if (s && strlen(s) >= cap)
-        rfail(rd, GP_ERR_IO, "attribute '%s' of %s is longer than %zu characters", name, where,
-              cap - 1);
+        gp_h5_fail(rd, GP_ERR_IO, "attribute '%s' of %s is longer than %zu characters", name, where,
+                   cap - 1);
     else if (s)
         memcpy(buf, s, strlen(s) + 1);
     free(s);
 }
 
 /* Open a floating-point dataset of the given rank and return its shape in dims. */
-static hid_t open_dset(reader *rd, hid_t loc, const char *where, const char *name, int rank,
+static hid_t open_dset(gp_h5_reader *rd, hid_t loc, const char *where, const char *name, int rank,
                        hsize_t *dims) {
     if (rd->failed)
         return -1;
     if (!exists(loc, name)) {
-        rfail(rd, GP_ERR_IO, "dataset %s/%s is missing", where, name);
+        gp_h5_fail(rd, GP_ERR_IO, "dataset %s/%s is missing", where, name);
         return -1;
     }
     hid_t d = H5Dopen2(loc, name, H5P_DEFAULT);
     if (d < 0) {
-        rfail(rd, GP_ERR_IO, "cannot open dataset %s/%s", where, name);
+        gp_h5_fail(rd, GP_ERR_IO, "cannot open dataset %s/%s", where, name);
         return -1;
     }
     hid_t t = H5Dget_type(d), sp = H5Dget_space(d);
@@ -235,21 +210,21 @@ static hid_t open_dset(reader *rd, hid_t loc, const char *where, const char *nam
     size_t size = t < 0 ? 0 : H5Tget_size(t);
     int r = sp < 0 ? -1 : H5Sget_simple_extent_ndims(sp);
     if (c != H5T_FLOAT)
-        rfail(rd, GP_ERR_IO, "dataset %s/%s is not floating-point", where, name);
+        gp_h5_fail(rd, GP_ERR_IO, "dataset %s/%s is not floating-point", where, name);
     else if (size < 2 || size > MAX_FLOAT_SIZE) /* HDF5 would allocate n * size to convert */
-        rfail(rd, GP_ERR_IO, "dataset %s/%s has floating-point elements of %zu bytes", where,
-              name, size);
+        gp_h5_fail(rd, GP_ERR_IO, "dataset %s/%s has floating-point elements of %zu bytes", where,
+                   name, size);
     else if (r != rank)
-        rfail(rd, GP_ERR_IO, "dataset %s/%s has rank %d, expected %d", where, name, r, rank);
+        gp_h5_fail(rd, GP_ERR_IO, "dataset %s/%s has rank %d, expected %d", where, name, r, rank);
     else if (rank > 0 && H5Sget_simple_extent_dims(sp, dims, NULL) < 0)
-        rfail(rd, GP_ERR_IO, "cannot read the shape of dataset %s/%s", where, name);
+        gp_h5_fail(rd, GP_ERR_IO, "cannot read the shape of dataset %s/%s", where, name);
     if (t >= 0)
         H5Tclose(t);
     if (sp >= 0)
         H5Sclose(sp);
     for (int i = 0; !rd->failed && i < rank; i++)
         if (dims[i] > MAX_ELEMENTS)
-            rfail(rd, GP_ERR_IO, "dataset %s/%s is implausibly large", where, name);
+            gp_h5_fail(rd, GP_ERR_IO, "dataset %s/%s is implausibly large", where, name);
     if (rd->failed) {
         H5Dclose(d);
         return -1;
@@ -258,7 +233,7 @@ static hid_t open_dset(reader *rd, hid_t loc, const char *where, const char *nam
 }
 
 /* Length of a one-dimensional floating-point dataset (0 after an error). */
-static hsize_t dset_length(reader *rd, hid_t loc, const char *where, const char *name) {
+static hsize_t dset_length(gp_h5_reader *rd, hid_t loc, const char *where, const char *name) {
     hsize_t n = 0;
     hid_t d = open_dset(rd, loc, where, name, 1, &n);
     if (d < 0)
@@ -268,7 +243,7 @@ static hsize_t dset_length(reader *rd, hid_t loc, const char *where, const char 
 }
 
 /* Read a dataset whose shape must be exactly expect[0..rank-1] (rank 0: scalar). */
-static void dset_read(reader *rd, hid_t loc, const char *where, const char *name, int rank,
+static void dset_read(gp_h5_reader *rd, hid_t loc, const char *where, const char *name, int rank,
                       const hsize_t *expect, double *out) {
     hsize_t dims[2] = {0, 0};
     hid_t d = open_dset(rd, loc, where, name, rank, dims);
@@ -277,30 +252,31 @@ static void dset_read(reader *rd, hid_t loc, const char *where, const char *name
     for (int i = 0; i < rank; i++)
         if (dims[i] != expect[i]) {
             if (rank == 1)
-                rfail(rd, GP_ERR_IO, "dataset %s/%s has %llu elements, expected %llu", where,
-                      name, (unsigned long long)dims[0], (unsigned long long)expect[0]);
+                gp_h5_fail(rd, GP_ERR_IO, "dataset %s/%s has %llu elements, expected %llu", where,
+                           name, (unsigned long long)dims[0], (unsigned long long)expect[0]);
             else
-                rfail(rd, GP_ERR_IO, "dataset %s/%s has shape %llu x %llu, expected %llu x %llu",
-                      where, name, (unsigned long long)dims[0], (unsigned long long)dims[1],
-                      (unsigned long long)expect[0], (unsigned long long)expect[1]);
+                gp_h5_fail(rd, GP_ERR_IO,
+                           "dataset %s/%s has shape %llu x %llu, expected %llu x %llu", where, name,
+                           (unsigned long long)dims[0], (unsigned long long)dims[1],
+                           (unsigned long long)expect[0], (unsigned long long)expect[1]);
             break;
         }
     hsize_t n = 1;
     for (int i = 0; i < rank; i++)
         n *= expect[i];
     if (!rd->failed && n > 0 && H5Dread(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, out) < 0)
-        rfail(rd, GP_ERR_IO, "cannot read dataset %s/%s", where, name);
+        gp_h5_fail(rd, GP_ERR_IO, "cannot read dataset %s/%s", where, name);
     H5Dclose(d);
 }
 
-static void dset_read1(reader *rd, hid_t loc, const char *where, const char *name, hsize_t n,
+static void dset_read1(gp_h5_reader *rd, hid_t loc, const char *where, const char *name, hsize_t n,
                        double *out) {
     hsize_t e[1] = {n};
     dset_read(rd, loc, where, name, 1, e, out);
 }
 
 /* The display grid from /grid: counts, finite bounds, and centres that match them. */
-static void read_display(reader *rd, hid_t grid, gp_display *d) {
+static void read_display(gp_h5_reader *rd, hid_t grid, gp_display *d) {
     d->nx = (int)attr_integer(rd, grid, "/grid", "nx", 1, INT_MAX);
     d->nv = (int)attr_integer(rd, grid, "/grid", "nv", 1, INT_MAX);
     d->x_lo = attr_double(rd, grid, "/grid", "x_lo");
@@ -311,12 +287,12 @@ static void read_display(reader *rd, hid_t grid, gp_display *d) {
         return;
     if (!isfinite(d->x_lo) || !isfinite(d->x_hi) || !(d->x_lo < d->x_hi) ||
         !isfinite(d->v_lo) || !isfinite(d->v_hi) || !(d->v_lo < d->v_hi)) {
-        rfail(rd, GP_ERR_IO, "/grid bounds [%g, %g] x [%g, %g] are not a box", d->x_lo, d->x_hi,
-              d->v_lo, d->v_hi);
+        gp_h5_fail(rd, GP_ERR_IO, "/grid bounds [%g, %g] x [%g, %g] are not a box", d->x_lo,
+                   d->x_hi, d->v_lo, d->v_hi);
         return;
     }
     if ((hsize_t)d->nx * (hsize_t)d->nv > MAX_ELEMENTS) {
-        rfail(rd, GP_ERR_IO, "/grid of %d x %d bins is implausibly large", d->nx, d->nv);
+        gp_h5_fail(rd, GP_ERR_IO, "/grid of %d x %d bins is implausibly large", d->nx, d->nv);
         return;
     }
     int n[2] = {d->nx, d->nv};
@@ -324,7 +300,7 @@ static void read_display(reader *rd, hid_t grid, gp_display *d) {
     for (int k = 0; k < 2 && !rd->failed; k++) {
         double *c = malloc((size_t)n[k] * sizeof *c);
         if (!c) {
-            rfail(rd, GP_ERR_NOMEM, "out of memory for /grid/%s", axis[k]);
+            gp_h5_fail(rd, GP_ERR_NOMEM, "out of memory for /grid/%s", axis[k]);
             return;
         }
         dset_read1(rd, grid, "/grid", axis[k], (hsize_t)n[k], c);
@@ -332,14 +308,15 @@ static void read_display(reader *rd, hid_t grid, gp_display *d) {
         for (int i = 0; !rd->failed && i < n[k]; i++) {
             double want = k == 0 ? gp_display_x(d, i) : gp_display_v(d, i);
             if (!(fabs(c[i] - want) <= 1e-9 * h))
-                rfail(rd, GP_ERR_IO, "/grid/%s[%d] = %g is not the bin centre %g of the bounds",
-                      axis[k], i, c[i], want);
+                gp_h5_fail(rd, GP_ERR_IO,
+                           "/grid/%s[%d] = %g is not the bin centre %g of the bounds", axis[k], i,
+                           c[i], want);
         }
         free(c);
     }
 }
 
-static void read_root(reader *rd, hid_t file, gp_result *r) {
+static void read_root(gp_h5_reader *rd, hid_t file, gp_result *r) {
     attr_string_into(rd, file, "/", "method", r->method, sizeof r->method);
     attr_string_into(rd, file, "/", "scheme", r->scheme, sizeof r->scheme);
     attr_string_into(rd, file, "/", "noise_given", r->noise_given, sizeof r->noise_given);
@@ -370,24 +347,25 @@ static void read_root(reader *rd, hid_t file, gp_result *r) {
         s->fell_back = (int)attr_integer(rd, file, "/", "steady_fell_back", 0, 1);
     }
     if (!rd->failed && !(isfinite(r->period) && r->period > 0))
-        rfail(rd, GP_ERR_IO, "attribute 'period' of / is %g, not a positive number", r->period);
+        gp_h5_fail(rd, GP_ERR_IO, "attribute 'period' of / is %g, not a positive number",
+                   r->period);
 }
 
-static void read_history(reader *rd, hid_t file, gp_result *r) {
+static void read_history(gp_h5_reader *rd, hid_t file, gp_result *r) {
     hid_t g = open_group(rd, file, "mass_history", "/mass_history");
     hsize_t n = dset_length(rd, g, "/mass_history", "t");
     if (!rd->failed && n > INT_MAX)
-        rfail(rd, GP_ERR_IO, "/mass_history is implausibly long");
+        gp_h5_fail(rd, GP_ERR_IO, "/mass_history is implausibly long");
     double *t = rd->failed ? NULL : malloc((size_t)(n ? n : 1) * sizeof *t);
     double *m = rd->failed ? NULL : malloc((size_t)(n ? n : 1) * sizeof *m);
     if (!rd->failed && (!t || !m))
-        rfail(rd, GP_ERR_NOMEM, "out of memory for /mass_history");
+        gp_h5_fail(rd, GP_ERR_NOMEM, "out of memory for /mass_history");
     dset_read1(rd, g, "/mass_history", "t", n, t);
     dset_read1(rd, g, "/mass_history", "mass", n, m);
     for (hsize_t i = 0; !rd->failed && i < n; i++) {
         gp_error e;
         if (gp_result_push_history(r, t[i], m[i], &e) != GP_OK)
-            rfail(rd, e.status, "/mass_history: %s", e.message);
+            gp_h5_fail(rd, e.status, "/mass_history: %s", e.message);
     }
     free(t);
     free(m);
@@ -396,7 +374,7 @@ static void read_history(reader *rd, hid_t file, gp_result *r) {
 }
 
 /* The region dataset must carry the names of gearpi/result.h, in order. */
-static void check_region_names(reader *rd, hid_t g, const char *where) {
+static void check_region_names(gp_h5_reader *rd, hid_t g, const char *where) {
     if (rd->failed)
         return;
     hid_t d = H5Dopen2(g, "region", H5P_DEFAULT);
@@ -429,11 +407,13 @@ static void check_region_names(reader *rd, hid_t g, const char *where) {
     if (d >= 0)
         H5Dclose(d);
     if (!ok)
-        rfail(rd, GP_ERR_IO, "attribute 'names' of %s/region is missing or is not "
-                             "back_contact, separated, drive_contact", where);
+        gp_h5_fail(rd, GP_ERR_IO,
+                   "attribute 'names' of %s/region is missing or is not "
+                   "back_contact, separated, drive_contact",
+                   where);
 }
 
-static void read_frame(reader *rd, hid_t frames, int i, const double *times, gp_result *r,
+static void read_frame(gp_h5_reader *rd, hid_t frames, int i, const double *times, gp_result *r,
                        int with_se) {
     gp_frame *f = &r->frames[i];
     const gp_display *d = &r->display;
@@ -443,8 +423,8 @@ static void read_frame(reader *rd, hid_t frames, int i, const double *times, gp_
     hid_t g = open_group(rd, frames, name, where);
     f->t = attr_double(rd, g, where, "t");
     if (!rd->failed && !(f->t == times[i]))
-        rfail(rd, GP_ERR_IO, "attribute 't' of %s is %.17g but /times[%d] is %.17g", where, f->t,
-              i, times[i]);
+        gp_h5_fail(rd, GP_ERR_IO, "attribute 't' of %s is %.17g but /times[%d] is %.17g", where,
+                   f->t, i, times[i]);
     hsize_t jd[2] = {(hsize_t)d->nv, (hsize_t)d->nx};
     dset_read(rd, g, where, "joint", 2, jd, f->joint);
     dset_read1(rd, g, where, "marginal_x", jd[1], f->marginal_x);
@@ -469,15 +449,17 @@ static void read_frame(reader *rd, hid_t frames, int i, const double *times, gp_
         H5Gclose(g);
 }
 
-static void read_file(reader *rd, hid_t file, gp_result *r) {
+static void read_file(gp_h5_reader *rd, hid_t file, void *ctx) {
+    gp_result *r = ctx;
     char *format = attr_string(rd, file, "/", "format");
     if (format && strcmp(format, GP_H5_FORMAT_NAME))
-        rfail(rd, GP_ERR_IO, "not a gearpi result (attribute 'format' is '%s')", format);
+        gp_h5_fail(rd, GP_ERR_IO, "not a gearpi result (attribute 'format' is '%s')", format);
     free(format);
     long long version = attr_integer(rd, file, "/", "format_version", 1, INT_MAX);
     if (!rd->failed && version > GP_H5_FORMAT_VERSION)
-        rfail(rd, GP_ERR_UNSUPPORTED, "format version %lld is newer than this program reads (%d)",
-              version, GP_H5_FORMAT_VERSION);
+        gp_h5_fail(rd, GP_ERR_UNSUPPORTED,
+                   "format version %lld is newer than this program reads (%d)", version,
+                   GP_H5_FORMAT_VERSION);
 
     gp_display d;
     memset(&d, 0, sizeof d);
@@ -487,10 +469,10 @@ static void read_file(reader *rd, hid_t file, gp_result *r) {
     if (!rd->failed && exists(grid, "native_x"))
         n_native = dset_length(rd, grid, "/grid", "native_x");
     if (!rd->failed && n_native > INT_MAX)
-        rfail(rd, GP_ERR_IO, "/grid/native_x is implausibly long");
+        gp_h5_fail(rd, GP_ERR_IO, "/grid/native_x is implausibly long");
     hsize_t n_frames = dset_length(rd, file, "", "times");
     if (!rd->failed && n_frames > INT_MAX)
-        rfail(rd, GP_ERR_IO, "/times is implausibly long");
+        gp_h5_fail(rd, GP_ERR_IO, "/times is implausibly long");
     hid_t frames = open_group(rd, file, "frames", "/frames");
     int with_se = 0;
     if (!rd->failed && n_frames > 0) {
@@ -502,7 +484,7 @@ static void read_file(reader *rd, hid_t file, gp_result *r) {
     if (!rd->failed) {
         gp_error e;
         if (gp_result_alloc(r, &d, (int)n_frames, (int)n_native, with_se, &e) != GP_OK)
-            rfail(rd, e.status, "%s", e.message);
+            gp_h5_fail(rd, e.status, "%s", e.message);
     }
     read_root(rd, file, r);
     if (n_native > 0) {
@@ -512,17 +494,17 @@ static void read_file(reader *rd, hid_t file, gp_result *r) {
     }
     double *times = rd->failed ? NULL : malloc((size_t)(n_frames ? n_frames : 1) * sizeof *times);
     if (!rd->failed && !times)
-        rfail(rd, GP_ERR_NOMEM, "out of memory for /times");
+        gp_h5_fail(rd, GP_ERR_NOMEM, "out of memory for /times");
     dset_read1(rd, file, "", "times", n_frames, times);
     for (hsize_t i = 0; !rd->failed && i < n_frames; i++)
         if (!isfinite(times[i]))
-            rfail(rd, GP_ERR_IO, "/times[%llu] is not finite", (unsigned long long)i);
+            gp_h5_fail(rd, GP_ERR_IO, "/times[%llu] is not finite", (unsigned long long)i);
     read_history(rd, file, r);
     for (int i = 0; !rd->failed && i < (int)n_frames; i++)
         read_frame(rd, frames, i, times, r, with_se);
     char rel[512];
     if (!rd->failed && gp_h5_read_reliability(file, r, rel, sizeof rel) < 0)
-        rfail(rd, GP_ERR_IO, "%s", rel);
+        gp_h5_fail(rd, GP_ERR_IO, "%s", rel);
     free(times);
     if (frames >= 0)
         H5Gclose(frames);
@@ -534,28 +516,8 @@ gp_status gp_result_read_h5(const char *path, gp_result *r, gp_error *err) {
     if (!r || !path)
         return gp_error_set(err, GP_ERR_INVALID, "read result: no result or no path");
     memset(r, 0, sizeof *r);
-    if (access(path, R_OK) != 0)
-        return gp_error_set(err, GP_ERR_IO, "cannot read '%s': %s", path, strerror(errno));
-    reader rd = {path, err, 0, GP_OK};
-    gp_h5_quiet quiet;
-    gp_h5_quiet_begin(&quiet);
-    if (H5Fis_hdf5(path) <= 0) {
-        H5Eclear2(H5E_DEFAULT);
-        rfail(&rd, GP_ERR_IO, "not an HDF5 file");
-    }
-    hid_t fapl = rd.failed ? -1 : gp_h5_file_access();
-    hid_t file = fapl < 0 ? -1 : H5Fopen(path, H5F_ACC_RDONLY, fapl);
-    if (!rd.failed && file < 0)
-        rfail(&rd, GP_ERR_IO, "cannot open the file");
-    if (file >= 0) {
-        read_file(&rd, file, r);
-        if (H5Fclose(file) < 0)
-            rfail(&rd, GP_ERR_IO, "closing the file");
-    }
-    if (fapl >= 0)
-        H5Pclose(fapl);
-    gp_h5_quiet_end(&quiet);
-    if (rd.failed)
+    gp_status st = gp_h5_read_file(path, "", read_file, r, err);
+    if (st != GP_OK)
         gp_result_free(r);
-    return rd.failed ? rd.status : GP_OK;
+    return st;
 }
