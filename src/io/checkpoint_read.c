@@ -86,19 +86,11 @@ static char *read_string(gp_h5_reader *rd, hid_t a, hid_t d, const char *name) {
         gp_h5_fail(rd, GP_ERR_IO, "'%s' is a string of %zu bytes (at most %zu)", name,
                    H5Tget_size(ft), MAX_STRING);
     } else {
-        size_t size = H5Tget_size(ft);
         hid_t mt = H5Tcopy(H5T_C_S1);
-        s = calloc(size + 1, 1);
-        herr_t st = (mt < 0 || !s) ? -1 : H5Tset_size(mt, size + 1);
-        if (st >= 0)
-            st = H5Tset_strpad(mt, H5T_STR_NULLTERM);
-        if (st >= 0)
-            st = a >= 0 ? H5Aread(a, mt, s) : H5Dread(d, mt, H5S_ALL, H5S_ALL, H5P_DEFAULT, s);
-        if (st < 0) {
-            gp_h5_fail(rd, s ? GP_ERR_IO : GP_ERR_NOMEM, "cannot read '%s'", name);
-            free(s);
-            s = NULL;
-        }
+        int nomem;
+        s = gp_h5_read_fixed_string(a, d, mt, H5Tget_size(ft), &nomem);
+        if (!s)
+            gp_h5_fail(rd, nomem ? GP_ERR_NOMEM : GP_ERR_IO, "cannot read '%s'", name);
         if (mt >= 0)
             H5Tclose(mt);
     }

@@ -8,6 +8,7 @@
 #include <unistd.h>
 
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 const char *const gp_h5_moment_columns[GP_H5_MOMENT_COLUMNS] = {
@@ -130,4 +131,19 @@ gp_status gp_h5_read_file(const char *path, const char *what,
         H5Pclose(fapl);
     gp_h5_quiet_end(&quiet);
     return rd.failed ? rd.status : GP_OK;
+}
+
+char *gp_h5_read_fixed_string(hid_t a, hid_t d, hid_t mt, size_t size, int *nomem) {
+    char *s = calloc(size + 1, 1);
+    *nomem = !s;
+    herr_t st = (mt < 0 || !s) ? -1 : H5Tset_size(mt, size + 1);
+    if (st >= 0)
+        st = H5Tset_strpad(mt, H5T_STR_NULLTERM);
+    if (st >= 0)
+        st = a >= 0 ? H5Aread(a, mt, s) : H5Dread(d, mt, H5S_ALL, H5S_ALL, H5P_DEFAULT, s);
+    if (st < 0) {
+        free(s);
+        s = NULL;
+    }
+    return s;
 }

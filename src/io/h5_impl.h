@@ -70,6 +70,11 @@ gp_status gp_h5_read_file(const char *path, const char *what,
                           void (*read)(gp_h5_reader *rd, hid_t file, void *ctx), void *ctx,
                           gp_error *err);
 
+/* Read the fixed-length string of size bytes held by attribute a or, if a < 0, dataset d,
+ * through the memory string type mt (resized here; mt < 0 fails the read). Returns a new
+ * malloc'ed NUL-terminated string, or NULL with *nomem 1 if memory ran out (else 0). */
+char *gp_h5_read_fixed_string(hid_t a, hid_t d, hid_t mt, size_t size, int *nomem);
+
 /* Longest case text stored as the root attribute "case" (the earliest format keeps
  * attributes in the object header, below 64 KiB); a longer one is the dataset /case. */
 #define GP_H5_CASE_ATTR_MAX 32768

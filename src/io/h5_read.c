@@ -126,21 +126,12 @@ static char *read_string(gp_h5_reader *rd, hid_t a, hid_t d, const char *item) {
         gp_h5_fail(rd, GP_ERR_IO, "%s is a string of %zu bytes, longer than %zu", item,
                    H5Tget_size(ft), MAX_STRING_SIZE);
     } else {
-        size_t size = H5Tget_size(ft);
-        s = calloc(size + 1, 1);
-        herr_t st = s ? H5Tset_size(mt, size + 1) : -1;
-        if (st >= 0)
-            st = H5Tset_strpad(mt, H5T_STR_NULLTERM);
-        if (st >= 0)
-            st = a >= 0 ? H5Aread(a, mt, s) : H5Dread(d, mt, H5S_ALL, H5S_ALL, H5P_DEFAULT, s);
-        if (!s)
+        int nomem;
+        s = gp_h5_read_fixed_string(a, d, mt, H5Tget_size(ft), &nomem);
+        if (nomem)
             gp_h5_fail(rd, GP_ERR_NOMEM, "out of memory for %s", item);
-        else if (st < 0)
+        else if (!s)
             gp_h5_fail(rd, GP_ERR_IO, "cannot read %s", item);
-        if (st < 0) {
-            free(s);
-            s = NULL;
-        }
     }
     if (mt >= 0)
         H5Tclose(mt);
