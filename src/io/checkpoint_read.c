@@ -370,12 +370,12 @@ static void read_file(gp_h5_reader *rd, hid_t file, void *ctx) {
         gp_h5_fail(rd, GP_ERR_IO, "unknown kind '%s' (pi or mc)", ck->kind);
 }
 
+static void release(void *ctx) {
+    gp_checkpoint_free(ctx);
+}
+
 gp_status gp_checkpoint_read(const char *path, gp_checkpoint *ck, gp_error *err) {
     if (!path || !ck)
         return gp_error_set(err, GP_ERR_INVALID, "read checkpoint: no path or no checkpoint");
-    memset(ck, 0, sizeof *ck);
-    gp_status st = gp_h5_read_file(path, "checkpoint ", read_file, ck, err);
-    if (st != GP_OK)
-        gp_checkpoint_free(ck);
-    return st;
+    return gp_h5_read_file(path, "checkpoint ", read_file, ck, sizeof *ck, release, err);
 }

@@ -108,7 +108,8 @@ void gp_h5_fail(gp_h5_reader *rd, gp_status st, const char *fmt, ...) {
 
 gp_status gp_h5_read_file(const char *path, const char *what,
                           void (*read)(gp_h5_reader *rd, hid_t file, void *ctx), void *ctx,
-                          gp_error *err) {
+                          size_t size, void (*release)(void *ctx), gp_error *err) {
+    memset(ctx, 0, size);
     if (access(path, R_OK) != 0)
         return gp_error_set(err, GP_ERR_IO, "cannot read %s'%s': %s", what, path, strerror(errno));
     gp_h5_reader rd = {path, what, err, 0, GP_OK};
@@ -130,6 +131,8 @@ gp_status gp_h5_read_file(const char *path, const char *what,
     if (fapl >= 0)
         H5Pclose(fapl);
     gp_h5_quiet_end(&quiet);
+    if (rd.failed)
+        release(ctx);
     return rd.failed ? rd.status : GP_OK;
 }
 

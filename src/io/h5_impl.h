@@ -63,12 +63,13 @@ typedef struct gp_h5_reader {
 void gp_h5_fail(gp_h5_reader *rd, gp_status st, const char *fmt, ...)
     __attribute__((format(printf, 3, 4)));
 
-/* Read the HDF5 file path (what: "checkpoint " or "", for messages): check it is readable
- * and HDF5, open it read-only with HDF5's printing off, call read(rd, file, ctx), close.
- * Returns GP_OK or the first failure (message in err); the caller frees ctx on failure. */
+/* Read the HDF5 file path (what: "checkpoint " or "", for messages) into ctx (size bytes,
+ * zeroed first): check it is readable and HDF5, open it read-only with HDF5's printing off,
+ * call read(rd, file, ctx), close. Returns GP_OK, or the first failure (message in err)
+ * after release(ctx) has freed what the read allocated. */
 gp_status gp_h5_read_file(const char *path, const char *what,
                           void (*read)(gp_h5_reader *rd, hid_t file, void *ctx), void *ctx,
-                          gp_error *err);
+                          size_t size, void (*release)(void *ctx), gp_error *err);
 
 /* Read the fixed-length string of size bytes held by attribute a or, if a < 0, dataset d,
  * through the memory string type mt (resized here; mt < 0 fails the read). Returns a new

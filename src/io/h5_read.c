@@ -503,12 +503,12 @@ static void read_file(gp_h5_reader *rd, hid_t file, void *ctx) {
         H5Gclose(grid);
 }
 
+static void release(void *ctx) {
+    gp_result_free(ctx);
+}
+
 gp_status gp_result_read_h5(const char *path, gp_result *r, gp_error *err) {
     if (!r || !path)
         return gp_error_set(err, GP_ERR_INVALID, "read result: no result or no path");
-    memset(r, 0, sizeof *r);
-    gp_status st = gp_h5_read_file(path, "", read_file, r, err);
-    if (st != GP_OK)
-        gp_result_free(r);
-    return st;
+    return gp_h5_read_file(path, "", read_file, r, sizeof *r, release, err);
 }
