@@ -195,16 +195,9 @@ static long *dset_i64(gp_h5_reader *rd, hid_t loc, const char *name, hsize_t n) 
 }
 
 static hid_t open_group(gp_h5_reader *rd, hid_t loc, const char *name) {
-    if (rd->failed)
-        return -1;
-    if (H5Lexists(loc, name, H5P_DEFAULT) <= 0) {
-        gp_h5_fail(rd, GP_ERR_IO, "group '%s' is missing", name);
-        return -1;
-    }
-    hid_t g = H5Gopen2(loc, name, H5P_DEFAULT);
-    if (g < 0)
-        gp_h5_fail(rd, GP_ERR_IO, "cannot open group '%s'", name);
-    return g;
+    char shown[64];
+    snprintf(shown, sizeof shown, "'%s'", name);
+    return gp_h5_open_group(rd, loc, name, shown);
 }
 
 static void read_pi(gp_h5_reader *rd, hid_t file, gp_pi_snapshot *s) {

@@ -150,3 +150,16 @@ char *gp_h5_read_fixed_string(hid_t a, hid_t d, hid_t mt, size_t size, int *nome
     }
     return s;
 }
+
+hid_t gp_h5_open_group(gp_h5_reader *rd, hid_t loc, const char *name, const char *shown) {
+    if (rd->failed)
+        return -1;
+    if (H5Lexists(loc, name, H5P_DEFAULT) <= 0) {
+        gp_h5_fail(rd, GP_ERR_IO, "group %s is missing", shown);
+        return -1;
+    }
+    hid_t g = H5Gopen2(loc, name, H5P_DEFAULT);
+    if (g < 0)
+        gp_h5_fail(rd, GP_ERR_IO, "cannot open group %s", shown);
+    return g;
+}

@@ -71,6 +71,10 @@ gp_status gp_h5_read_file(const char *path, const char *what,
                           void (*read)(gp_h5_reader *rd, hid_t file, void *ctx), void *ctx,
                           size_t size, void (*release)(void *ctx), gp_error *err);
 
+/* Open group name of loc (shown as `shown` in messages: "group SHOWN is missing");
+ * close with H5Gclose; < 0 on failure (recorded in rd) or when rd has failed already. */
+hid_t gp_h5_open_group(gp_h5_reader *rd, hid_t loc, const char *name, const char *shown);
+
 /* Read the fixed-length string of size bytes held by attribute a or, if a < 0, dataset d,
  * through the memory string type mt (resized here; mt < 0 fails the read). Returns a new
  * malloc'ed NUL-terminated string, or NULL with *nomem 1 if memory ran out (else 0). */

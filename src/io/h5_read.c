@@ -22,19 +22,6 @@
 
 static int exists(hid_t loc, const char *name) { return H5Lexists(loc, name, H5P_DEFAULT) > 0; }
 
-static hid_t open_group(gp_h5_reader *rd, hid_t loc, const char *name, const char *where) {
-    if (rd->failed)
-        return -1;
-    if (!exists(loc, name)) {
-        gp_h5_fail(rd, GP_ERR_IO, "group %s is missing", where);
-        return -1;
-    }
-    hid_t g = H5Gopen2(loc, name, H5P_DEFAULT);
-    if (g < 0)
-        gp_h5_fail(rd, GP_ERR_IO, "cannot open group %s", where);
-    return g;
-}
-
 /* Open a one-element attribute of the given type class. */
 static hid_t open_attr(gp_h5_reader *rd, hid_t loc, const char *where, const char *name,
                        H5T_class_t cls) {
@@ -343,7 +330,7 @@ static void read_root(gp_h5_reader *rd, hid_t file, gp_result *r) {
 }
 
 static void read_history(gp_h5_reader *rd, hid_t file, gp_result *r) {
-    hid_t g = open_group(rd, file, "mass_history", "/mass_history");
+    hid_t g = gp_h5_open_group(rd, file, "mass_history", "/mass_history");
     hsize_t n = dset_length(rd, g, "/mass_history", "t");
     if (!rd->failed && n > INT_MAX)
         gp_h5_fail(rd, GP_ERR_IO, "/mass_history is implausibly long");
@@ -411,7 +398,7 @@ static void read_frame(gp_h5_reader *rd, hid_t frames, int i, const double *time
     char name[32], where[48];
     snprintf(name, sizeof name, "%04d", i);
     snprintf(where, sizeof where, "/frames/%s", name);
-    hid_t g = open_group(rd, frames, name, where);
+    hid_t g = gp_h5_open_group(rd, frames, name, where);
     f->t = attr_double(rd, g, where, "t");
     if (!rd->failed && !(f->t == times[i]))
         gp_h5_fail(rd, GP_ERR_IO, "attribute 't' of %s is %.17g but /times[%d] is %.17g", where,
@@ -454,7 +441,7 @@ static void read_file(gp_h5_reader *rd, hid_t file, void *ctx) {
 
     gp_display d;
     memset(&d, 0, sizeof d);
-    hid_t grid = open_group(rd, file, "grid", "/grid");
+    hid_t grid = gp_h5_open_group(rd, file, "grid", "/grid");
     read_display(rd, grid, &d);
     hsize_t n_native = 0;
     if (!rd->failed && exists(grid, "native_x"))
@@ -464,10 +451,10 @@ static void read_file(gp_h5_reader *rd, hid_t file, void *ctx) {
     hsize_t n_frames = dset_length(rd, file, "", "times");
     if (!rd->failed && n_frames > INT_MAX)
         gp_h5_fail(rd, GP_ERR_IO, "/times is implausibly long");
-    hid_t frames = open_group(rd, file, "frames", "/frames");
+    hid_t frames = gp_h5_open_group(rd, file, "frames", "/frames");
     int with_se = 0;
     if (!rd->failed && n_frames > 0) {
-        hid_t f0 = open_group(rd, frames, "0000", "/frames/0000");
+        hid_t f0 = gp_h5_open_group(rd, frames, "0000", "/frames/0000");
         with_se = f0 >= 0 && exists(f0, "joint_se");
         if (f0 >= 0)
             H5Gclose(f0);
