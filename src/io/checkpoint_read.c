@@ -169,12 +169,7 @@ static void *dset(gp_h5_reader *rd, hid_t loc, const char *name, H5T_class_t cls
         free(buf);
         buf = NULL;
     }
-    if (t >= 0)
-        H5Tclose(t);
-    if (sp >= 0)
-        H5Sclose(sp);
-    if (d >= 0)
-        H5Dclose(d);
+    gp_h5_close_ids((hid_t[]){t, sp, d}, 3);
     return buf;
 }
 

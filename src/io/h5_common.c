@@ -163,3 +163,19 @@ hid_t gp_h5_open_group(gp_h5_reader *rd, hid_t loc, const char *name, const char
         gp_h5_fail(rd, GP_ERR_IO, "cannot open group %s", shown);
     return g;
 }
+
+/* The close of each kind of id gp_h5_close_ids takes. */
+static const struct {
+    H5I_type_t kind;
+    herr_t (*close)(hid_t);
+} closers[] = {{H5I_DATATYPE, H5Tclose}, {H5I_DATASPACE, H5Sclose}, {H5I_DATASET, H5Dclose},
+               {H5I_ATTR, H5Aclose},     {H5I_GROUP, H5Gclose},     {H5I_GENPROP_LST, H5Pclose}};
+
+void gp_h5_close_ids(const hid_t *ids, int n) {
+    for (int i = 0; i < n; i++) {
+        H5I_type_t kind = ids[i] < 0 ? H5I_BADID : H5Iget_type(ids[i]);
+        for (size_t k = 0; k < sizeof closers / sizeof closers[0]; k++)
+            if (closers[k].kind == kind)
+                closers[k].close(ids[i]);
+    }
+}

@@ -75,6 +75,10 @@ gp_status gp_h5_read_file(const char *path, const char *what,
  * close with H5Gclose; < 0 on failure (recorded in rd) or when rd has failed already. */
 hid_t gp_h5_open_group(gp_h5_reader *rd, hid_t loc, const char *name, const char *shown);
 
+/* Close each of the n ids that is >= 0, in order, with the close of its kind (datatype,
+ * dataspace, dataset, attribute, group or property list); ids < 0 are skipped. */
+void gp_h5_close_ids(const hid_t *ids, int n);
+
 /* Read the fixed-length string of size bytes held by attribute a or, if a < 0, dataset d,
  * through the memory string type mt (resized here; mt < 0 fails the read). Returns a new
  * malloc'ed NUL-terminated string, or NULL with *nomem 1 if memory ran out (else 0). */

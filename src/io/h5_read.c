@@ -374,16 +374,7 @@ static void check_region_names(gp_h5_reader *rd, hid_t g, const char *where) {
         ok = 0;
     }
     free(buf);
-    if (mt >= 0)
-        H5Tclose(mt);
-    if (sp >= 0)
-        H5Sclose(sp);
-    if (ft >= 0)
-        H5Tclose(ft);
-    if (a >= 0)
-        H5Aclose(a);
-    if (d >= 0)
-        H5Dclose(d);
+    gp_h5_close_ids((hid_t[]){mt, sp, ft, a, d}, 5);
     if (!ok)
         gp_h5_fail(rd, GP_ERR_IO,
                    "attribute 'names' of %s/region is missing or is not "

@@ -127,12 +127,7 @@ static void w_columns(io *s, hid_t loc, const char *name) {
         if (H5Aclose(a) < 0)
             st = -1;
     }
-    if (sp >= 0)
-        H5Sclose(sp);
-    if (t >= 0)
-        H5Tclose(t);
-    if (d >= 0)
-        H5Dclose(d);
+    gp_h5_close_ids((hid_t[]){sp, t, d}, 3);
     free(buf);
     if (st < 0)
         failf(s, "attribute columns of %s", name);
@@ -287,12 +282,7 @@ static void r_dset(io *s, hid_t loc, const char *where, const char *name, int ra
         if (isnan(out[i]))
             failf(s, "dataset %s/%s has NaN at element %llu", where, name,
                   (unsigned long long)i);
-    if (t >= 0)
-        H5Tclose(t);
-    if (sp >= 0)
-        H5Sclose(sp);
-    if (d >= 0)
-        H5Dclose(d);
+    gp_h5_close_ids((hid_t[]){t, sp, d}, 3);
 }
 
 static double r_attr_double(io *s, hid_t loc, const char *where, const char *name) {
@@ -325,12 +315,7 @@ static void r_attr_string(io *s, hid_t loc, const char *where, const char *name,
         H5Tset_cset(mt, H5Tget_cset(ft)) < 0 || H5Aread(a, mt, buf) < 0)
         failf(s, "attribute '%s' of %s is missing or not a short string", name, where);
     buf[n - 1] = '\0';
-    if (mt >= 0)
-        H5Tclose(mt);
-    if (ft >= 0)
-        H5Tclose(ft);
-    if (a >= 0)
-        H5Aclose(a);
+    gp_h5_close_ids((hid_t[]){mt, ft, a}, 3);
 }
 
 static void read_reliability(io *s, hid_t file, gp_result *r) {

@@ -124,12 +124,7 @@ static void put_text(sw *w, hid_t loc, const char *name, const char *s) {
     hid_t d = t < 0 || sp < 0 ? -1 : H5Dcreate2(loc, name, t, sp, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
     if (d < 0 || H5Dwrite(d, t, H5S_ALL, H5S_ALL, H5P_DEFAULT, s) < 0)
         fail(w, "cannot write dataset", name);
-    if (d >= 0)
-        H5Dclose(d);
-    if (sp >= 0)
-        H5Sclose(sp);
-    if (t >= 0)
-        H5Tclose(t);
+    gp_h5_close_ids((hid_t[]){d, sp, t}, 3);
 }
 
 /* The messages of the failed points (done, status not GP_OK) in point order, as a 1-D
