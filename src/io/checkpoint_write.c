@@ -59,10 +59,8 @@ static void attr_u64(writer *w, hid_t loc, const char *name, unsigned long long 
 static void string(writer *w, hid_t loc, const char *name, const char *s, int as_dataset) {
     if (w->failed)
         return;
-    hid_t t = H5Tcopy(H5T_C_S1);
-    herr_t st = t < 0 ? -1 : H5Tset_size(t, strlen(s) + 1);
-    if (st >= 0)
-        st = H5Tset_strpad(t, H5T_STR_NULLTERM);
+    hid_t t = gp_h5_string_type(strlen(s) + 1, H5T_CSET_ASCII);
+    herr_t st = t < 0 ? -1 : 0;
     hid_t sp = st < 0 ? -1 : H5Screate(H5S_SCALAR);
     if (sp < 0) {
         st = -1;

@@ -179,3 +179,13 @@ void gp_h5_close_ids(const hid_t *ids, int n) {
                 closers[k].close(ids[i]);
     }
 }
+
+hid_t gp_h5_string_type(size_t size, H5T_cset_t cset) {
+    hid_t t = H5Tcopy(H5T_C_S1);
+    if (t >= 0 && (H5Tset_size(t, size) < 0 || H5Tset_strpad(t, H5T_STR_NULLTERM) < 0 ||
+                   (cset != H5T_CSET_ASCII && H5Tset_cset(t, cset) < 0))) {
+        H5Tclose(t);
+        t = -1;
+    }
+    return t;
+}

@@ -84,6 +84,10 @@ void gp_h5_close_ids(const hid_t *ids, int n);
  * malloc'ed NUL-terminated string, or NULL with *nomem 1 if memory ran out (else 0). */
 char *gp_h5_read_fixed_string(hid_t a, hid_t d, hid_t mt, size_t size, int *nomem);
 
+/* A fixed-length, NUL-terminated string type of size bytes (close with H5Tclose; < 0 on
+ * error): UTF-8 with cset H5T_CSET_UTF8; with H5T_CSET_ASCII, H5T_C_S1's own character set. */
+hid_t gp_h5_string_type(size_t size, H5T_cset_t cset);
+
 /* Longest case text stored as the root attribute "case" (the earliest format keeps
  * attributes in the object header, below 64 KiB); a longer one is the dataset /case. */
 #define GP_H5_CASE_ATTR_MAX 32768

@@ -84,18 +84,8 @@ static void w_attr(io *s, hid_t loc, const char *name, hid_t ftype, hid_t mtype,
         failf(s, "attribute %s", name);
 }
 
-static hid_t string_type(size_t size) {
-    hid_t t = H5Tcopy(H5T_C_S1);
-    if (t >= 0 && (H5Tset_size(t, size) < 0 || H5Tset_strpad(t, H5T_STR_NULLTERM) < 0 ||
-                   H5Tset_cset(t, H5T_CSET_UTF8) < 0)) {
-        H5Tclose(t);
-        return -1;
-    }
-    return t;
-}
-
 static void w_attr_string(io *s, hid_t loc, const char *name, const char *text) {
-    hid_t t = string_type(strlen(text) + 1);
+    hid_t t = gp_h5_string_type(strlen(text) + 1, H5T_CSET_UTF8);
     if (t < 0) {
         failf(s, "string type of attribute %s", name);
         return;
@@ -113,7 +103,7 @@ static void w_columns(io *s, hid_t loc, const char *name) {
         if (strlen(columns[i]) + 1 > size)
             size = strlen(columns[i]) + 1;
     char *buf = calloc(GP_H5_RELIABILITY_COLUMNS, size);
-    hid_t d = H5Dopen2(loc, name, H5P_DEFAULT), t = string_type(size);
+    hid_t d = H5Dopen2(loc, name, H5P_DEFAULT), t = gp_h5_string_type(size, H5T_CSET_UTF8);
     hsize_t dims[1] = {GP_H5_RELIABILITY_COLUMNS};
     hid_t sp = H5Screate_simple(1, dims, NULL);
     hid_t a = (!buf || d < 0 || t < 0 || sp < 0)

@@ -37,13 +37,9 @@ static void fail(sw *w, const char *what, const char *name) {
     w->failed = 1;
 }
 
+/* A fixed-length NUL-terminated ASCII string type of size bytes. */
 static hid_t str_type(size_t size) {
-    hid_t t = H5Tcopy(H5T_C_S1);
-    if (t >= 0 && (H5Tset_size(t, size) < 0 || H5Tset_strpad(t, H5T_STR_NULLTERM) < 0)) {
-        H5Tclose(t);
-        t = -1;
-    }
-    return t;
+    return gp_h5_string_type(size, H5T_CSET_ASCII);
 }
 
 static void put_attr(sw *w, hid_t loc, const char *name, hid_t ft, hid_t mt, const void *v) {

@@ -74,24 +74,11 @@ static void attr_u64(writer *w, hid_t loc, const char *where, const char *name,
     attr_raw(w, loc, where, name, H5T_STD_U64LE, H5T_NATIVE_ULLONG, 0, NULL, &v);
 }
 
-/* A fixed-length, NUL-terminated UTF-8 string type of size bytes (close with H5Tclose). */
-static hid_t string_type(size_t size) {
-    hid_t t = H5Tcopy(H5T_C_S1);
-    if (t < 0)
-        return -1;
-    if (H5Tset_size(t, size) < 0 || H5Tset_strpad(t, H5T_STR_NULLTERM) < 0 ||
-        H5Tset_cset(t, H5T_CSET_UTF8) < 0) {
-        H5Tclose(t);
-        return -1;
-    }
-    return t;
-}
-
 static void attr_string(writer *w, hid_t loc, const char *where, const char *name,
                         const char *s) {
     if (w->failed)
         return;
-    hid_t t = string_type(strlen(s) + 1);
+    hid_t t = gp_h5_string_type(strlen(s) + 1, H5T_CSET_UTF8);
     if (t < 0) {
         fail(w, "string type of attribute '%s' of %s", name, where);
         return;
@@ -105,7 +92,7 @@ static void dset_string(writer *w, hid_t loc, const char *where, const char *nam
                         const char *s) {
     if (w->failed)
         return;
-    hid_t t = string_type(strlen(s) + 1);
+    hid_t t = gp_h5_string_type(strlen(s) + 1, H5T_CSET_UTF8);
     hid_t sp = H5Screate(H5S_SCALAR);
     hid_t d = t < 0 || sp < 0 ? -1
                               : H5Dcreate2(loc, name, t, sp, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
@@ -136,7 +123,7 @@ static void attr_strings(writer *w, hid_t loc, const char *where, const char *na
     }
     for (size_t i = 0; i < n; i++)
         memcpy(buf + i * size, s[i], strlen(s[i]));
-    hid_t t = string_type(size);
+    hid_t t = gp_h5_string_type(size, H5T_CSET_UTF8);
     if (t < 0)
         fail(w, "string type of attribute '%s' of %s", name, where);
     hsize_t dims[1] = {(hsize_t)n};
