@@ -61,22 +61,10 @@ static void string(writer *w, hid_t loc, const char *name, const char *s, int as
         return;
     hid_t t = gp_h5_string_type(strlen(s) + 1, H5T_CSET_ASCII);
     herr_t st = t < 0 ? -1 : 0;
-    hid_t sp = st < 0 ? -1 : H5Screate(H5S_SCALAR);
-    if (sp < 0) {
-        st = -1;
-    } else if (as_dataset) {
-        hid_t d = H5Dcreate2(loc, name, t, sp, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
-        st = d < 0 ? -1 : H5Dwrite(d, t, H5S_ALL, H5S_ALL, H5P_DEFAULT, s);
-        if (d >= 0 && H5Dclose(d) < 0)
-            st = -1;
-    } else {
-        hid_t a = H5Acreate2(loc, name, t, sp, H5P_DEFAULT, H5P_DEFAULT);
-        st = a < 0 ? -1 : H5Awrite(a, t, s);
-        if (a >= 0 && H5Aclose(a) < 0)
-            st = -1;
-    }
-    if (sp >= 0)
-        H5Sclose(sp);
+    if (st >= 0 && as_dataset)
+        st = gp_h5_put_dset(loc, name, t, t, 0, NULL, H5P_DEFAULT, s);
+    else if (st >= 0)
+        st = gp_h5_put_attr(loc, name, t, t, 0, NULL, s);
     if (t >= 0)
         H5Tclose(t);
     if (st < 0)
@@ -89,16 +77,7 @@ static void dset(writer *w, hid_t loc, const char *name, hid_t ftype, hid_t mtyp
     if (w->failed)
         return;
     hsize_t dims[1] = {(hsize_t)n};
-    hid_t sp = H5Screate_simple(1, dims, NULL);
-    hid_t d = sp < 0 ? -1 : H5Dcreate2(loc, name, ftype, sp, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
-    herr_t st = d < 0 ? -1 : 0;
-    if (st == 0 && n > 0)
-        st = H5Dwrite(d, mtype, H5S_ALL, H5S_ALL, H5P_DEFAULT, data);
-    if (d >= 0 && H5Dclose(d) < 0)
-        st = -1;
-    if (sp >= 0)
-        H5Sclose(sp);
-    if (st < 0)
+    if (gp_h5_put_dset(loc, name, ftype, mtype, 1, dims, H5P_DEFAULT, data) < 0)
         fail(w, GP_ERR_IO, "dataset", name);
 }
 

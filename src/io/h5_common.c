@@ -189,3 +189,20 @@ hid_t gp_h5_string_type(size_t size, H5T_cset_t cset) {
     }
     return t;
 }
+
+herr_t gp_h5_put_dset(hid_t loc, const char *name, hid_t ftype, hid_t mtype, int rank,
+                      const hsize_t *dims, hid_t dcpl, const void *data) {
+    hsize_t count = 1;
+    for (int i = 0; i < rank; i++)
+        count *= dims[i];
+    hid_t sp = rank == 0 ? H5Screate(H5S_SCALAR) : H5Screate_simple(rank, dims, NULL);
+    hid_t d = sp < 0 ? -1 : H5Dcreate2(loc, name, ftype, sp, H5P_DEFAULT, dcpl, H5P_DEFAULT);
+    herr_t st = d < 0 ? -1 : 0;
+    if (st == 0 && count > 0)
+        st = H5Dwrite(d, mtype, H5S_ALL, H5S_ALL, H5P_DEFAULT, data);
+    if (d >= 0 && H5Dclose(d) < 0)
+        st = -1;
+    if (sp >= 0)
+        H5Sclose(sp);
+    return st;
+}

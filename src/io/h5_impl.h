@@ -88,6 +88,13 @@ char *gp_h5_read_fixed_string(hid_t a, hid_t d, hid_t mt, size_t size, int *nome
  * error): UTF-8 with cset H5T_CSET_UTF8; with H5T_CSET_ASCII, H5T_C_S1's own character set. */
 hid_t gp_h5_string_type(size_t size, H5T_cset_t cset);
 
+/* Create dataset name of loc, file type ftype, shape dims (rank 0: a scalar), creation
+ * properties dcpl (H5P_DEFAULT or a list), and write data (memory type mtype; not read when
+ * the dataset has no elements). Returns a negative value on any failure (nothing is left
+ * open); the writers record the failure in their own state. */
+herr_t gp_h5_put_dset(hid_t loc, const char *name, hid_t ftype, hid_t mtype, int rank,
+                      const hsize_t *dims, hid_t dcpl, const void *data);
+
 /* Longest case text stored as the root attribute "case" (the earliest format keeps
  * attributes in the object header, below 64 KiB); a longer one is the dataset /case. */
 #define GP_H5_CASE_ATTR_MAX 32768

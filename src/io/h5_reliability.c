@@ -58,21 +58,8 @@ static void w_dset(io *s, hid_t loc, const char *name, int rank, const hsize_t *
                    const double *data) {
     if (s->failed)
         return;
-    hid_t sp = H5Screate_simple(rank, dims, NULL);
-    hid_t d = sp < 0 ? -1
-                     : H5Dcreate2(loc, name, H5T_IEEE_F64LE, sp, H5P_DEFAULT, H5P_DEFAULT,
-                                  H5P_DEFAULT);
-    hsize_t count = 1;
-    for (int i = 0; i < rank; i++)
-        count *= dims[i];
-    herr_t st = d < 0 ? -1 : 0;
-    if (st == 0 && count > 0)
-        st = H5Dwrite(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, data);
-    if (d >= 0 && H5Dclose(d) < 0)
-        st = -1;
-    if (sp >= 0)
-        H5Sclose(sp);
-    if (st < 0)
+    if (gp_h5_put_dset(loc, name, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, rank, dims, H5P_DEFAULT,
+                       data) < 0)
         failf(s, "dataset %s", name);
 }
 

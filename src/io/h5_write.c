@@ -93,14 +93,7 @@ static void dset_string(writer *w, hid_t loc, const char *where, const char *nam
     if (w->failed)
         return;
     hid_t t = gp_h5_string_type(strlen(s) + 1, H5T_CSET_UTF8);
-    hid_t sp = H5Screate(H5S_SCALAR);
-    hid_t d = t < 0 || sp < 0 ? -1
-                              : H5Dcreate2(loc, name, t, sp, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
-    herr_t st = d < 0 ? -1 : H5Dwrite(d, t, H5S_ALL, H5S_ALL, H5P_DEFAULT, s);
-    if (d >= 0 && H5Dclose(d) < 0)
-        st = -1;
-    if (sp >= 0)
-        H5Sclose(sp);
+    herr_t st = t < 0 ? -1 : gp_h5_put_dset(loc, name, t, t, 0, NULL, H5P_DEFAULT, s);
     if (t >= 0)
         H5Tclose(t);
     if (st < 0)
@@ -142,26 +135,17 @@ static void dset(writer *w, hid_t loc, const char *where, const char *name, int 
     hsize_t n = 1;
     for (int i = 0; i < rank; i++)
         n *= dims[i];
-    hid_t sp = rank == 0 ? H5Screate(H5S_SCALAR) : H5Screate_simple(rank, dims, NULL);
     hid_t dcpl = H5Pcreate(H5P_DATASET_CREATE);
-    herr_t st = (sp < 0 || dcpl < 0) ? -1 : 0;
+    herr_t st = dcpl < 0 ? -1 : 0;
     if (st == 0 && w->deflate && n >= COMPRESS_MIN_ELEMENTS) {
         if (H5Pset_chunk(dcpl, rank, dims) < 0 || H5Pset_shuffle(dcpl) < 0 ||
             H5Pset_deflate(dcpl, DEFLATE_LEVEL) < 0)
             st = -1;
     }
-    hid_t d = st < 0 ? -1 : H5Dcreate2(loc, name, H5T_IEEE_F64LE, sp, H5P_DEFAULT, dcpl,
-                                       H5P_DEFAULT);
-    if (d < 0)
-        st = -1;
-    if (st == 0 && n > 0)
-        st = H5Dwrite(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, data);
-    if (d >= 0 && H5Dclose(d) < 0)
-        st = -1;
+    if (st == 0)
+        st = gp_h5_put_dset(loc, name, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, rank, dims, dcpl, data);
     if (dcpl >= 0)
         H5Pclose(dcpl);
-    if (sp >= 0)
-        H5Sclose(sp);
     if (st < 0)
         fail(w, "dataset '%s' of %s", name, where);
 }
