@@ -206,3 +206,14 @@ herr_t gp_h5_put_dset(hid_t loc, const char *name, hid_t ftype, hid_t mtype, int
         H5Sclose(sp);
     return st;
 }
+
+char *gp_h5_pack_strings(const char *const *s, size_t n, size_t *size) {
+    *size = 1;
+    for (size_t i = 0; i < n; i++)
+        if (strlen(s[i]) + 1 > *size)
+            *size = strlen(s[i]) + 1;
+    char *buf = calloc(n, *size);
+    for (size_t i = 0; buf && i < n; i++)
+        memcpy(buf + i * *size, s[i], strlen(s[i]));
+    return buf;
+}

@@ -95,6 +95,10 @@ hid_t gp_h5_string_type(size_t size, H5T_cset_t cset);
 herr_t gp_h5_put_dset(hid_t loc, const char *name, hid_t ftype, hid_t mtype, int rank,
                       const hsize_t *dims, hid_t dcpl, const void *data);
 
+/* The n strings s as one block for a fixed-length string array: *size is the longest
+ * length + 1, string i starts at i * *size, NUL-padded. malloc'ed; NULL if out of memory. */
+char *gp_h5_pack_strings(const char *const *s, size_t n, size_t *size);
+
 /* Longest case text stored as the root attribute "case" (the earliest format keeps
  * attributes in the object header, below 64 KiB); a longer one is the dataset /case. */
 #define GP_H5_CASE_ATTR_MAX 32768

@@ -85,11 +85,8 @@ static void w_attr_string(io *s, hid_t loc, const char *name, const char *text) 
 static void w_columns(io *s, hid_t loc, const char *name) {
     if (s->failed)
         return;
-    size_t size = 1;
-    for (int i = 0; i < GP_H5_RELIABILITY_COLUMNS; i++)
-        if (strlen(columns[i]) + 1 > size)
-            size = strlen(columns[i]) + 1;
-    char *buf = calloc(GP_H5_RELIABILITY_COLUMNS, size);
+    size_t size;
+    char *buf = gp_h5_pack_strings(columns, GP_H5_RELIABILITY_COLUMNS, &size);
     hid_t d = H5Dopen2(loc, name, H5P_DEFAULT), t = gp_h5_string_type(size, H5T_CSET_UTF8);
     hsize_t dims[1] = {GP_H5_RELIABILITY_COLUMNS};
     hid_t sp = H5Screate_simple(1, dims, NULL);
@@ -98,8 +95,6 @@ static void w_columns(io *s, hid_t loc, const char *name) {
                   : H5Acreate2(d, "columns", t, sp, H5P_DEFAULT, H5P_DEFAULT);
     herr_t st = -1;
     if (a >= 0) {
-        for (int i = 0; i < GP_H5_RELIABILITY_COLUMNS; i++)
-            memcpy(buf + (size_t)i * size, columns[i], strlen(columns[i]));
         st = H5Awrite(a, t, buf);
         if (H5Aclose(a) < 0)
             st = -1;

@@ -105,17 +105,12 @@ static void attr_strings(writer *w, hid_t loc, const char *where, const char *na
                          const char *const *s) {
     if (w->failed || n == 0)
         return;
-    size_t size = 1;
-    for (size_t i = 0; i < n; i++)
-        if (strlen(s[i]) + 1 > size)
-            size = strlen(s[i]) + 1;
-    char *buf = calloc(n, size);
+    size_t size;
+    char *buf = gp_h5_pack_strings(s, n, &size);
     if (!buf) {
         nomem(w);
         return;
     }
-    for (size_t i = 0; i < n; i++)
-        memcpy(buf + i * size, s[i], strlen(s[i]));
     hid_t t = gp_h5_string_type(size, H5T_CSET_UTF8);
     if (t < 0)
         fail(w, "string type of attribute '%s' of %s", name, where);
