@@ -245,12 +245,7 @@ static void build_image(writer *w, const gp_checkpoint *ck, const char *name,
                         unsigned char **image, size_t *size) {
     *image = NULL;
     *size = 0;
-    hid_t fapl = gp_h5_file_access();
-    if (fapl >= 0 && H5Pset_fapl_core(fapl, (size_t)1 << 20, 0) < 0) {
-        H5Pclose(fapl);
-        fapl = -1;
-    }
-    hid_t file = fapl < 0 ? -1 : H5Fcreate(name, H5F_ACC_TRUNC, H5P_DEFAULT, fapl);
+    hid_t file = gp_h5_create_image(name);
     if (file < 0)
         fail(w, GP_ERR_IO, "cannot create the file in memory", "");
     string(w, file, "format", GP_CHECKPOINT_FORMAT_NAME, 0);
@@ -279,8 +274,6 @@ static void build_image(writer *w, const gp_checkpoint *ck, const char *name,
     }
     if (file >= 0 && H5Fclose(file) < 0)
         fail(w, GP_ERR_IO, "closing the file in memory", "");
-    if (fapl >= 0)
-        H5Pclose(fapl);
     if (w->failed) {
         free(*image);
         *image = NULL;

@@ -217,3 +217,15 @@ char *gp_h5_pack_strings(const char *const *s, size_t n, size_t *size) {
         memcpy(buf + i * *size, s[i], strlen(s[i]));
     return buf;
 }
+
+hid_t gp_h5_create_image(const char *name) {
+    hid_t fapl = gp_h5_file_access();
+    if (fapl >= 0 && H5Pset_fapl_core(fapl, (size_t)1 << 20, 0) < 0) {
+        H5Pclose(fapl);
+        fapl = -1;
+    }
+    hid_t file = fapl < 0 ? -1 : H5Fcreate(name, H5F_ACC_TRUNC, H5P_DEFAULT, fapl);
+    if (fapl >= 0)
+        H5Pclose(fapl);
+    return file;
+}

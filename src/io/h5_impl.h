@@ -99,6 +99,11 @@ herr_t gp_h5_put_dset(hid_t loc, const char *name, hid_t ftype, hid_t mtype, int
  * length + 1, string i starts at i * *size, NUL-padded. malloc'ed; NULL if out of memory. */
 char *gp_h5_pack_strings(const char *const *s, size_t n, size_t *size);
 
+/* Create the HDF5 file name in memory only (core driver, no backing store, the access
+ * properties of gp_h5_file_access), to take its image with H5Fget_file_image. Close with
+ * H5Fclose; < 0 on error. */
+hid_t gp_h5_create_image(const char *name);
+
 /* Longest case text stored as the root attribute "case" (the earliest format keeps
  * attributes in the object header, below 64 KiB); a longer one is the dataset /case. */
 #define GP_H5_CASE_ATTR_MAX 32768

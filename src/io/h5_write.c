@@ -363,12 +363,7 @@ static void write_frame(writer *w, hid_t frames, int i, const gp_result *r, int 
 static void build_image(writer *w, const gp_result *r, const char *name, unsigned char **image,
                         size_t *size) {
     int with_se = r->n_frames > 0 && r->frames[0].joint_se;
-    hid_t fapl = gp_h5_file_access();
-    if (fapl >= 0 && H5Pset_fapl_core(fapl, (size_t)1 << 20, 0) < 0) {
-        H5Pclose(fapl);
-        fapl = -1;
-    }
-    hid_t file = fapl < 0 ? -1 : H5Fcreate(name, H5F_ACC_TRUNC, H5P_DEFAULT, fapl);
+    hid_t file = gp_h5_create_image(name);
     if (file < 0)
         fail(w, "cannot create the file in memory%s%s", "", "");
     write_root(w, file, r);
@@ -395,8 +390,6 @@ static void build_image(writer *w, const gp_result *r, const char *name, unsigne
     *size = w->failed ? 0 : (size_t)n;
     if (file >= 0 && H5Fclose(file) < 0)
         fail(w, "closing the file in memory%s%s", "", "");
-    if (fapl >= 0)
-        H5Pclose(fapl);
     if (w->failed) {
         free(*image);
         *image = NULL;
