@@ -294,11 +294,9 @@ gp_status gp_checkpoint_write(const char *path, const gp_checkpoint *ck, gp_erro
     gp_status st = is_pi ? check_pi(&ck->pi, path, err) : check_mc(&ck->mc, path, err);
     if (st != GP_OK)
         return st;
-    size_t len = strlen(path) + 32;
-    char *tmp = malloc(len);
+    char *tmp = gp_h5_temp_name(path);
     if (!tmp)
         return gp_error_set(err, GP_ERR_NOMEM, "cannot write checkpoint '%s': out of memory", path);
-    snprintf(tmp, len, "%s.tmp.%ld", path, (long)getpid());
     writer w = {path, err, 0, GP_OK};
     unsigned char *image = NULL;
     size_t size = 0;
@@ -306,20 +304,9 @@ gp_status gp_checkpoint_write(const char *path, const gp_checkpoint *ck, gp_erro
     gp_h5_quiet_begin(&quiet);
     build_image(&w, ck, tmp, &image, &size);
     gp_h5_quiet_end(&quiet);
-    int e = w.failed ? 0 : gp_h5_write_file(tmp, image, size, 0);
-    if (e) {
-        w.status = gp_error_set(err, GP_ERR_IO, "cannot write checkpoint '%s': writing '%s': %s",
-                                path, tmp, strerror(e));
-        w.failed = 1;
-    }
-    if (!w.failed && rename(tmp, path) < 0) {
-        w.status = gp_error_set(err, GP_ERR_IO,
-                                "cannot write checkpoint '%s': renaming '%s' onto it: %s", path,
-                                tmp, strerror(errno));
-        w.failed = 1;
-        unlink(tmp);
-    }
+    if (!w.failed)
+        w.status = gp_h5_put_image(path, tmp, "checkpoint ", image, size, err);
     free(image);
     free(tmp);
-    return w.failed ? w.status : GP_OK;
+    return w.status;
 }

@@ -229,3 +229,27 @@ hid_t gp_h5_create_image(const char *name) {
         H5Pclose(fapl);
     return file;
 }
+
+char *gp_h5_temp_name(const char *path) {
+    size_t len = strlen(path) + 32;
+    char *tmp = malloc(len);
+    if (tmp)
+        snprintf(tmp, len, "%s.tmp.%ld", path, (long)getpid());
+    return tmp;
+}
+
+gp_status gp_h5_put_image(const char *path, const char *tmp, const char *what,
+                          const unsigned char *image, size_t size, gp_error *err) {
+    int e = gp_h5_write_file(tmp, image, size, 0);
+    if (e)
+        return gp_error_set(err, GP_ERR_IO, "cannot write %s'%s': writing '%s': %s", what, path,
+                            tmp, strerror(e));
+    if (rename(tmp, path) < 0) {
+        gp_status st =
+            gp_error_set(err, GP_ERR_IO, "cannot write %s'%s': renaming '%s' onto it: %s", what,
+                         path, tmp, strerror(errno));
+        unlink(tmp);
+        return st;
+    }
+    return GP_OK;
+}

@@ -104,6 +104,16 @@ char *gp_h5_pack_strings(const char *const *s, size_t n, size_t *size);
  * H5Fclose; < 0 on error. */
 hid_t gp_h5_create_image(const char *name);
 
+/* The temporary beside path that a file image is written to first: "PATH.tmp.<pid>",
+ * malloc'ed; NULL if out of memory. */
+char *gp_h5_temp_name(const char *path);
+
+/* Put the file image (size bytes) at path atomically: write it, flushed, to the new file
+ * tmp, then rename tmp onto path; tmp is removed on failure. what: "checkpoint " or "",
+ * for the messages ("cannot write WHAT'PATH': writing 'TMP': ..."). */
+gp_status gp_h5_put_image(const char *path, const char *tmp, const char *what,
+                          const unsigned char *image, size_t size, gp_error *err);
+
 /* Longest case text stored as the root attribute "case" (the earliest format keeps
  * attributes in the object header, below 64 KiB); a longer one is the dataset /case. */
 #define GP_H5_CASE_ATTR_MAX 32768

@@ -402,11 +402,9 @@ gp_status gp_result_write_h5(const gp_result *r, const char *path, gp_error *err
     gp_status st = validate(r, path, err);
     if (st != GP_OK)
         return st;
-    size_t len = strlen(path) + 32;
-    char *tmp = malloc(len);
+    char *tmp = gp_h5_temp_name(path);
     if (!tmp)
         return gp_error_set(err, GP_ERR_NOMEM, "cannot write '%s': out of memory", path);
-    snprintf(tmp, len, "%s.tmp.%ld", path, (long)getpid());
 
     writer w = {path, err, 0, GP_OK, 0};
     unsigned char *image = NULL;
@@ -417,19 +415,9 @@ gp_status gp_result_write_h5(const gp_result *r, const char *path, gp_error *err
     build_image(&w, r, tmp, &image, &size);
     gp_h5_quiet_end(&quiet);
 
-    int e = w.failed ? 0 : gp_h5_write_file(tmp, image, size, 0);
-    if (e) {
-        w.status = gp_error_set(err, GP_ERR_IO, "cannot write '%s': writing '%s': %s", path, tmp,
-                                strerror(e));
-        w.failed = 1;
-    }
-    if (!w.failed && rename(tmp, path) < 0) {
-        w.status = gp_error_set(err, GP_ERR_IO, "cannot write '%s': renaming '%s' onto it: %s",
-                                path, tmp, strerror(errno));
-        w.failed = 1;
-        unlink(tmp);
-    }
+    if (!w.failed)
+        w.status = gp_h5_put_image(path, tmp, "", image, size, err);
     free(image);
     free(tmp);
-    return w.failed ? w.status : GP_OK;
+    return w.status;
 }
