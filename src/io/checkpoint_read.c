@@ -44,23 +44,25 @@ static hid_t open_attr(gp_h5_reader *rd, hid_t loc, const char *name, H5T_class_
     return a;
 }
 
-static double attr_f64(gp_h5_reader *rd, hid_t loc, const char *name) {
-    double v = NAN;
-    hid_t a = open_attr(rd, loc, name, H5T_FLOAT);
-    if (a >= 0 && H5Aread(a, H5T_NATIVE_DOUBLE, &v) < 0)
+/* Read scalar attribute name of class cls into out (memory type mtype). */
+static void attr_read(gp_h5_reader *rd, hid_t loc, const char *name, H5T_class_t cls, hid_t mtype,
+                      void *out) {
+    hid_t a = open_attr(rd, loc, name, cls);
+    if (a >= 0 && H5Aread(a, mtype, out) < 0)
         gp_h5_fail(rd, GP_ERR_IO, "cannot read attribute '%s'", name);
     if (a >= 0)
         H5Aclose(a);
+}
+
+static double attr_f64(gp_h5_reader *rd, hid_t loc, const char *name) {
+    double v = NAN;
+    attr_read(rd, loc, name, H5T_FLOAT, H5T_NATIVE_DOUBLE, &v);
     return v;
 }
 
 static long attr_i64(gp_h5_reader *rd, hid_t loc, const char *name, long lo, long hi) {
     long long v = 0;
-    hid_t a = open_attr(rd, loc, name, H5T_INTEGER);
-    if (a >= 0 && H5Aread(a, H5T_NATIVE_LLONG, &v) < 0)
-        gp_h5_fail(rd, GP_ERR_IO, "cannot read attribute '%s'", name);
-    if (a >= 0)
-        H5Aclose(a);
+    attr_read(rd, loc, name, H5T_INTEGER, H5T_NATIVE_LLONG, &v);
     if (!rd->failed && (v < lo || v > hi))
         gp_h5_fail(rd, GP_ERR_IO, "attribute '%s' is %lld, outside [%ld, %ld]", name, v, lo, hi);
     return rd->failed ? 0 : (long)v;
@@ -68,11 +70,7 @@ static long attr_i64(gp_h5_reader *rd, hid_t loc, const char *name, long lo, lon
 
 static unsigned long long attr_u64(gp_h5_reader *rd, hid_t loc, const char *name) {
     unsigned long long v = 0;
-    hid_t a = open_attr(rd, loc, name, H5T_INTEGER);
-    if (a >= 0 && H5Aread(a, H5T_NATIVE_ULLONG, &v) < 0)
-        gp_h5_fail(rd, GP_ERR_IO, "cannot read attribute '%s'", name);
-    if (a >= 0)
-        H5Aclose(a);
+    attr_read(rd, loc, name, H5T_INTEGER, H5T_NATIVE_ULLONG, &v);
     return v;
 }
 
