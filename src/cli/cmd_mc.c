@@ -18,7 +18,7 @@
 #include "cli/commands.h"
 #include "cli/progress.h"
 #include "cli/resources.h"
-#include "cli/signals.h"
+#include "cli/run_command.h"
 #include "gearpi/case.h"
 #include "gearpi/checkpoint.h"
 #include "gearpi/h5.h"
@@ -72,14 +72,7 @@ static void usage(FILE *out) {
             "                   when the result has been written\n"
             "      --checkpoint-every K\n"
             "                   blocks of %d samples between checkpoints (default 16)\n"
-            "      --resume FILE\n"
-            "                   continue the run saved in FILE (same case and --set options,\n"
-            "                   same program version; refused otherwise) and keep checkpointing\n"
-            "                   into FILE unless --checkpoint names another; the result is\n"
-            "                   bit for bit that of a run never stopped\n"
-            "      --max-memory SIZE\n"
-            "                   refuse a run whose estimated memory exceeds SIZE (e.g. 2G)\n"
-            "                   or the available memory (MemAvailable), whichever is less\n"
+            GP_CLI_RUN_RESUME_HELP
             "      --dry-run    print the estimated memory and work (samples, steps,\n"
             "                   sample-steps) and exit without computing or writing\n"
             "  -q, --quiet      no summary\n"
@@ -202,84 +195,15 @@ static void print_estimate(const gp_case *cs, const gp_mc_opts *o, const gp_mc_r
 }
 
 int gp_cmd_mc(int argc, char **argv) {
-    enum { OPT_SET = 256, OPT_THREADS, OPT_CKPT, OPT_EVERY, OPT_RESUME, OPT_MAXMEM, OPT_DRY };
-    static const struct option longopts[] = {{"out", required_argument, NULL, 'o'},
-                                             {"set", required_argument, NULL, OPT_SET},
-                                             {"threads", required_argument, NULL, OPT_THREADS},
-                                             {"checkpoint", required_argument, NULL, OPT_CKPT},
-                                             {"checkpoint-every", required_argument, NULL, OPT_EVERY},
-                                             {"resume", required_argument, NULL, OPT_RESUME},
-                                             {"max-memory", required_argument, NULL, OPT_MAXMEM},
-                                             {"dry-run", no_argument, NULL, OPT_DRY},
-                                             {"quiet", no_argument, NULL, 'q'},
-                                             {"help", no_argument, NULL, 'h'},
-                                             {NULL, 0, NULL, 0}};
-    const char *outpath = NULL, *ckpath = NULL, *resume = NULL;
-    gp_cli_sets sets = {0};
-    long threads = 0, every = 0;
-    double max_memory = 0;
-    int quiet = 0, dry = 0, c;
-    optind = 1;
-    while ((c = getopt_long(argc, argv, "o:qh", longopts, NULL)) != -1) {
-        switch (c) {
-        case 'o':
-            outpath = optarg;
-            break;
-        case 'q':
-            quiet = 1;
-            break;
-        case OPT_SET:
-            if (gp_cli_add_set(&sets, optarg))
-                return 2;
-            break;
-        case OPT_THREADS:
-            if (gp_cli_parse_whole(CMD, "threads", optarg, 1, 1024, &threads))
-                return 2;
-            break;
-        case OPT_EVERY:
-            if (gp_cli_parse_whole(CMD, "checkpoint-every", optarg, 1, 1000000000L, &every))
-                return 2;
-            break;
-        case OPT_CKPT:
-            ckpath = optarg;
-            break;
-        case OPT_RESUME:
-            resume = optarg;
-            break;
-        case OPT_MAXMEM:
-            if (gp_cli_parse_bytes(optarg, &max_memory)) {
-                fprintf(stderr, "gearpi " CMD ": --max-memory %s: need a size such as 512M or 2G\n",
-                        optarg);
-                return 2;
-            }
-            break;
-        case OPT_DRY:
-            dry = 1;
-            break;
-        default:
-            return gp_cli_usage_exit(c, usage);
-        }
-    }
-    if (optind != argc - 1 || (!outpath && !dry)) {
-        fprintf(stderr, "gearpi " CMD ": %s\n\n",
-                optind > argc - 1 ? "missing CASE"
-                                  : (optind < argc - 1 ? "one CASE only" : "missing -o RESULT.h5"));
-        usage(stderr);
-        return 2;
-    }
-    if (every && !ckpath && !resume) {
-        fprintf(stderr, "gearpi " CMD ": --checkpoint-every needs --checkpoint FILE\n");
-        return 2;
-    }
-    if (!ckpath)
-        ckpath = resume; /* a resumed run goes on checkpointing into its file */
-
+    gp_cli_run_args a = {0};
     gp_case cs;
-    if (gp_cli_load_case(CMD, argv[optind], &sets, &cs))
-        return 1;
+    int started = gp_cli_run_start(CMD, argc, argv, usage, NULL, NULL, &a, &cs);
+    if (started >= 0)
+        return started;
+    const char *outpath = a.outpath, *ckpath = a.ckpath, *resume = a.resume;
     gp_mc_opts o;
     from_case(&cs, &o);
-    o.threads = (int)threads;
+    o.threads = (int)a.threads;
     const double period = gp_model_period(&cs.model);
     gp_error err;
     gp_error_clear(&err);
@@ -290,7 +214,7 @@ int gp_cmd_mc(int argc, char **argv) {
     if (ckpath) { /* the checkpoint holds the reliability counts and survival too (mc.h) */
         rc.checkpoint = write_checkpoint;
         rc.checkpoint_ctx = &cp;
-        rc.checkpoint_every = every ? every : 16;
+        rc.checkpoint_every = a.every ? a.every : 16;
     }
 
     gp_mc_resources est;
@@ -299,8 +223,8 @@ int gp_cmd_mc(int argc, char **argv) {
         return gp_cli_fail(CMD, &err);
     }
     char what[128];
-    double limit = gp_cli_memory_limit(max_memory, what, sizeof what);
-    if (dry) {
+    double limit = gp_cli_memory_limit(a.max_memory, what, sizeof what);
+    if (a.dry) {
         print_estimate(&cs, &o, &est, limit, what);
         gp_case_free(&cs);
         return 0;
@@ -318,44 +242,31 @@ int gp_cmd_mc(int argc, char **argv) {
     }
 
     gp_checkpoint ck;
-    memset(&ck, 0, sizeof ck);
-    if (resume) {
-        if (gp_checkpoint_read(resume, &ck, &err) != GP_OK ||
-            gp_checkpoint_check(&ck, resume, "mc", GP_VERSION, cs.text, &err) != GP_OK) {
-            gp_checkpoint_free(&ck);
-            gp_case_free(&cs);
-            return gp_cli_fail(CMD, &err);
-        }
-        rc.resume = &ck.mc;
+    if (gp_cli_run_resume(CMD, resume, "mc", cs.text, &ck)) {
+        gp_case_free(&cs);
+        return 1;
     }
+    if (resume)
+        rc.resume = &ck.mc;
 
     gp_cli_progress prog;
-    rc.progress = gp_cli_progress_start(&prog, CMD, period);
-    rc.interrupt = gp_cli_interrupt_flag();
-    gp_cli_signals_install();
+    gp_cli_run_begin(&prog, CMD, period, &rc);
     gp_result r;
     gp_mc_stats stats;
     gp_status st = gp_mc_run(&o, &rc, &r, &stats, &err);
-    double wall = gp_cli_progress_finish(&prog);
-    int sig = gp_cli_signal_caught();
-    gp_cli_signals_restore();
     gp_checkpoint_free(&ck);
-    if (st == GP_ERR_INTERRUPTED && sig) {
-        gp_cli_checkpointer_report_stop(&cp, sig, err.message, "checkpoint of %ld blocks");
+    int ended =
+        gp_cli_run_end(&prog, &cp, "checkpoint of %ld blocks", st, &err, &r.wall_seconds);
+    if (ended) {
         gp_case_free(&cs);
-        return 128 + sig;
+        return ended;
     }
-    if (st != GP_OK) {
-        gp_case_free(&cs);
-        return gp_cli_fail(CMD, &err);
-    }
-    r.wall_seconds = wall;
     if (gp_cli_write_result(CMD, &r, &cs, outpath, ckpath)) {
         gp_result_free(&r);
         gp_case_free(&cs);
         return 1;
     }
-    if (!quiet)
+    if (!a.quiet)
         summary(&cs, &o, &r, &stats, outpath);
     gp_result_free(&r);
     gp_case_free(&cs);

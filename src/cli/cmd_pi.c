@@ -17,7 +17,7 @@
 #include "cli/pi_steady.h"
 #include "cli/progress.h"
 #include "cli/resources.h"
-#include "cli/signals.h"
+#include "cli/run_command.h"
 #include "gearpi/case.h"
 #include "gearpi/checkpoint.h"
 #include "gearpi/h5.h"
@@ -98,14 +98,7 @@ static void usage(FILE *out) {
             "                   is removed when the result has been written\n"
             "      --checkpoint-every K\n"
             "                   steps between checkpoints (default: one period, T/dt steps)\n"
-            "      --resume FILE\n"
-            "                   continue the run saved in FILE (same case and --set options,\n"
-            "                   same program version; refused otherwise) and keep checkpointing\n"
-            "                   into FILE unless --checkpoint names another; the result is\n"
-            "                   bit for bit that of a run never stopped\n"
-            "      --max-memory SIZE\n"
-            "                   refuse a run whose estimated memory exceeds SIZE (e.g. 2G)\n"
-            "                   or the available memory (MemAvailable), whichever is less\n"
+            GP_CLI_RUN_RESUME_HELP
             "      --dry-run    print the estimated memory and work (points, steps, operator\n"
             "                   entries, multiply-adds) and exit without computing or writing\n"
             "      --steady     start from the periodic steady state instead of the [initial]\n"
@@ -213,80 +206,23 @@ static int refuse_memory(const gp_pi_problem *pb, const gp_pi_resources *e, doub
 }
 
 int gp_cmd_pi(int argc, char **argv) {
-    enum { OPT_SET = 256, OPT_THREADS, OPT_CKPT, OPT_EVERY, OPT_RESUME, OPT_MAXMEM, OPT_DRY,
-           OPT_STEADY };
-    static const struct option longopts[] = {
-        {"out", required_argument, NULL, 'o'},      {"set", required_argument, NULL, OPT_SET},
-        {"threads", required_argument, NULL, OPT_THREADS},
-        {"checkpoint", required_argument, NULL, OPT_CKPT},
-        {"checkpoint-every", required_argument, NULL, OPT_EVERY},
-        {"resume", required_argument, NULL, OPT_RESUME},
-        {"max-memory", required_argument, NULL, OPT_MAXMEM},
-        {"dry-run", no_argument, NULL, OPT_DRY},    {"quiet", no_argument, NULL, 'q'},
-        {"steady", no_argument, NULL, OPT_STEADY},
-        {"help", no_argument, NULL, 'h'},           {NULL, 0, NULL, 0}};
-    const char *outpath = NULL, *ckpath = NULL, *resume = NULL;
-    gp_cli_sets sets = {0};
-    long threads = 0, every = 0;
-    double max_memory = 0;
-    int quiet = 0, dry = 0, steady = 0, c;
-    optind = 1;
-    while ((c = getopt_long(argc, argv, "o:qh", longopts, NULL)) != -1) {
-        switch (c) {
-        case 'o': outpath = optarg; break;
-        case 'q': quiet = 1; break;
-        case OPT_SET:
-            if (gp_cli_add_set(&sets, optarg))
-                return 2;
-            break;
-        case OPT_THREADS:
-            if (gp_cli_parse_whole(CMD, "threads", optarg, 1, 1024, &threads))
-                return 2;
-            break;
-        case OPT_EVERY:
-            if (gp_cli_parse_whole(CMD, "checkpoint-every", optarg, 1, 1000000000L, &every))
-                return 2;
-            break;
-        case OPT_CKPT: ckpath = optarg; break;
-        case OPT_RESUME: resume = optarg; break;
-        case OPT_MAXMEM:
-            if (gp_cli_parse_bytes(optarg, &max_memory)) {
-                fprintf(stderr, "gearpi " CMD ": --max-memory %s: need a size such as 512M or 2G\n",
-                        optarg);
-                return 2;
-            }
-            break;
-        case OPT_DRY: dry = 1; break;
-        case OPT_STEADY: steady = 1; break;
-        default: return gp_cli_usage_exit(c, usage);
-        }
-    }
-    if (optind != argc - 1 || (!outpath && !dry)) {
-        fprintf(stderr, "gearpi " CMD ": %s\n\n",
-                optind > argc - 1 ? "missing CASE" : (optind < argc - 1 ? "one CASE only" : "missing -o RESULT.h5"));
-        usage(stderr);
-        return 2;
-    }
-    if (every && !ckpath && !resume) {
-        fprintf(stderr, "gearpi " CMD ": --checkpoint-every needs --checkpoint FILE\n");
-        return 2;
-    }
-    if (!ckpath)
-        ckpath = resume; /* a resumed run goes on checkpointing into its file */
-
+    gp_cli_run_args a = {0};
+    int steady = 0;
     gp_case cs;
-    if (gp_cli_load_case(CMD, argv[optind], &sets, &cs))
-        return 1;
+    int started = gp_cli_run_start(CMD, argc, argv, usage, "steady", &steady, &a, &cs);
+    if (started >= 0)
+        return started;
+    const char *outpath = a.outpath, *ckpath = a.ckpath, *resume = a.resume;
     gp_pi_problem pb;
     gp_pi_opts o;
     gp_pi_outputs out;
     from_case(&cs, &pb, &o, &out);
     gp_cli_steady sd; /* --steady (pi_steady.c) */
-    if (steady && gp_cli_steady_setup(&sd, &cs, &sets, &out)) {
+    if (steady && gp_cli_steady_setup(&sd, &cs, &a.sets, &out)) {
         gp_case_free(&cs);
         return 1;
     }
-    o.threads = (int)threads;
+    o.threads = (int)a.threads;
     double period = gp_model_period(&cs.model);
     gp_error err;
     gp_error_clear(&err);
@@ -297,8 +233,8 @@ int gp_cmd_pi(int argc, char **argv) {
         return gp_cli_fail(CMD, &err);
     }
     char what[128];
-    double limit = gp_cli_memory_limit(max_memory, what, sizeof what);
-    if (dry) {
+    double limit = gp_cli_memory_limit(a.max_memory, what, sizeof what);
+    if (a.dry) {
         print_estimate(&cs, &pb, &o, &est, limit, what);
         gp_case_free(&cs);
         return 0;
@@ -309,18 +245,14 @@ int gp_cmd_pi(int argc, char **argv) {
     }
 
     gp_checkpoint ck;
-    memset(&ck, 0, sizeof ck);
+    if (gp_cli_run_resume(CMD, resume, "pi", cs.text, &ck)) {
+        gp_case_free(&cs);
+        return 1;
+    }
     gp_run_control rc;
     memset(&rc, 0, sizeof rc);
-    if (resume) {
-        if (gp_checkpoint_read(resume, &ck, &err) != GP_OK ||
-            gp_checkpoint_check(&ck, resume, "pi", GP_VERSION, cs.text, &err) != GP_OK) {
-            gp_checkpoint_free(&ck);
-            gp_case_free(&cs);
-            return gp_cli_fail(CMD, &err);
-        }
+    if (resume)
         rc.resume = &ck.pi;
-    }
     gp_cli_checkpointer cp;
     gp_cli_checkpointer_init(&cp, CMD, ckpath, cs.text);
     checkpoint_ctx cctx = {&cp, steady ? &sd : NULL};
@@ -328,32 +260,23 @@ int gp_cmd_pi(int argc, char **argv) {
         rc.checkpoint = write_checkpoint;
         rc.checkpoint_ctx = &cctx;
         long per_period = (long)llround(period / o.dt);
-        rc.checkpoint_every = every ? every : (per_period >= 1 ? per_period : 1);
+        rc.checkpoint_every = a.every ? a.every : (per_period >= 1 ? per_period : 1);
     }
 
-    gp_cli_progress prog;
-    rc.progress = gp_cli_progress_start(&prog, CMD, period);
-    rc.interrupt = gp_cli_interrupt_flag();
     if (steady)
         out.start = (gp_pi_start){gp_cli_steady_prepare, &sd};
-    gp_cli_signals_install();
+    gp_cli_progress prog;
+    gp_cli_run_begin(&prog, CMD, period, &rc);
     gp_result r;
     gp_pi_stats stats;
     gp_status st = gp_pi_run(&pb, &o, &out, &rc, &r, &stats, &err);
-    double wall = gp_cli_progress_finish(&prog);
-    int sig = gp_cli_signal_caught();
-    gp_cli_signals_restore();
     gp_checkpoint_free(&ck);
-    if (st == GP_ERR_INTERRUPTED && sig) {
-        gp_cli_checkpointer_report_stop(&cp, sig, err.message, "checkpoint of step %ld");
+    int ended =
+        gp_cli_run_end(&prog, &cp, "checkpoint of step %ld", st, &err, &r.wall_seconds);
+    if (ended) {
         gp_case_free(&cs);
-        return 128 + sig;
+        return ended;
     }
-    if (st != GP_OK) {
-        gp_case_free(&cs);
-        return gp_cli_fail(CMD, &err);
-    }
-    r.wall_seconds = wall;
     if (steady && gp_cli_steady_record(&sd, &r, &err) != GP_OK) {
         gp_result_free(&r);
         gp_case_free(&cs);
@@ -371,7 +294,7 @@ int gp_cmd_pi(int argc, char **argv) {
         fprintf(stderr, "gearpi " CMD ": warning: %.*s\n", (int)len, w);
         w += len + (w[len] == '\n');
     }
-    if (!quiet) {
+    if (!a.quiet) {
         double final_mass = r.n_history > 0 ? r.history_mass[r.n_history - 1] : NAN;
         fprintf(stderr,
                 "gearpi " CMD ": %s, scheme %s, %d native points (%d x %d cells), %ld steps of "
@@ -380,7 +303,8 @@ int gp_cmd_pi(int argc, char **argv) {
                 period / o.dt, pb.D, r.noise_given, r.noise_given_value);
         fprintf(stderr,
                 "  wall %.2f s (planning %d operators: %.2f s, %ld entries; stepping %.2f s)%s\n",
-                wall, (int)stats.planned, stats.plan_seconds, stats.nnz, stats.step_seconds,
+                r.wall_seconds, (int)stats.planned, stats.plan_seconds, stats.nnz,
+                stats.step_seconds,
                 resume ? " since the resume" : "");
         fprintf(stderr, "  q normalised per source point: %s; renormalised each step: %s",
                 stats.normalized ? "yes" : "no", o.renormalize ? "yes" : "no");
