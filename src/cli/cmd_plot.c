@@ -266,6 +266,17 @@ static int draw(const plot_args *a, const char *base) {
     return 0;
 }
 
+/* The end of one figure: st, the status of writing its data and script (err), printed if a
+ * failure, else the figure drawn (draw). 0 on success. */
+static int finish_figure(const plot_args *a, gp_status st, const gp_error *err,
+                         const char *base) {
+    if (st != GP_OK) {
+        gp_cli_fail(CMD, err);
+        return 1;
+    }
+    return draw(a, base);
+}
+
 static void kind_base(const plot_args *a, const char *base, int n_kinds, gp_plot_kind k,
                       char *out, size_t n) {
     (void)a;
@@ -372,11 +383,7 @@ static int plot_results(plot_args *a, int n, char **paths, const gp_plot_kind *k
         } else {
             st = gp_plot_marginals(kinds[k], rp, frames, n, o, kb, &err);
         }
-        if (st != GP_OK) {
-            gp_cli_fail(CMD, &err);
-            goto done;
-        }
-        if (draw(a, kb))
+        if (finish_figure(a, st, &err, kb))
             goto done;
     }
     rc = 0;
@@ -413,11 +420,7 @@ static int plot_det(plot_args *a, int n, char **paths, const gp_plot_kind *kinds
     for (int k = 0; k < n_kinds; k++) {
         char kb[4200];
         kind_base(a, base, n_kinds, kinds[k], kb, sizeof kb);
-        if (gp_plot_det(kinds[k], s, n, o, kb, &err)) {
-            gp_cli_fail(CMD, &err);
-            goto done;
-        }
-        if (draw(a, kb))
+        if (finish_figure(a, gp_plot_det(kinds[k], s, n, o, kb, &err), &err, kb))
             goto done;
     }
     rc = 0;
