@@ -57,6 +57,16 @@ int gp_cli_usage_exit(int opt, void (*usage)(FILE *)) {
     return opt == 'h' ? 0 : 2;
 }
 
+int gp_cli_set_or_exit(int opt, int set_code, const char *arg, gp_cli_sets *sets,
+                       void (*usage)(FILE *), int *status) {
+    if (opt != set_code) {
+        *status = gp_cli_usage_exit(opt, usage);
+        return 1;
+    }
+    *status = gp_cli_add_set(sets, arg) ? 2 : 0;
+    return *status != 0;
+}
+
 int gp_cli_parse_whole(const char *cmd, const char *name, const char *text, long lo, long hi,
                        long *out) {
     char *e;

@@ -32,6 +32,12 @@ int gp_cli_fail(const char *cmd, const gp_error *err);
  * Returns the exit status. */
 int gp_cli_usage_exit(int opt, void (*usage)(FILE *));
 
+/* The end of a case command's option switch: option opt == set_code (--set) adds arg to
+ * sets and returns 0; any other opt ends the loop as gp_cli_usage_exit, *status its exit
+ * status, and returns 1 (so does a --set too many, *status 2). */
+int gp_cli_set_or_exit(int opt, int set_code, const char *arg, gp_cli_sets *sets,
+                       void (*usage)(FILE *), int *status);
+
 /* The whole number of option --name (text, from lo to hi) into *out; on error prints
  * "gearpi CMD: --NAME TEXT: need a whole number LO..HI" to stderr and returns -1. */
 int gp_cli_parse_whole(const char *cmd, const char *name, const char *text, long lo, long hi,

@@ -178,7 +178,7 @@ int gp_cmd_case(int argc, char **argv) {
                                              {"help", no_argument, NULL, 'h'},
                                              {NULL, 0, NULL, 0}};
     gp_cli_sets sets = {0};
-    int keys = 0, markdown = 0, opt;
+    int keys = 0, markdown = 0, opt, status;
     optind = 1;
     while ((opt = getopt_long(argc, argv, "h", longopts, NULL)) != -1) {
         switch (opt) {
@@ -188,12 +188,9 @@ int gp_cmd_case(int argc, char **argv) {
         case 'm':
             markdown = 1;
             break;
-        case 's':
-            if (gp_cli_add_set(&sets, optarg))
-                return 2;
-            break;
         default:
-            return gp_cli_usage_exit(opt, usage);
+            if (gp_cli_set_or_exit(opt, 's', optarg, &sets, usage, &status))
+                return status;
         }
     }
     if (keys) {

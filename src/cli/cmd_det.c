@@ -200,7 +200,7 @@ int gp_cmd_det(int argc, char **argv) {
     const char *outdir = NULL, *from = NULL, *end_text = NULL, *times_text = NULL;
     long samples = DEFAULT_SAMPLES;
     gp_cli_sets sets = {0};
-    int c;
+    int c, status;
     optind = 1;
     while ((c = getopt_long(argc, argv, "o:h", longopts, NULL)) != -1) {
         switch (c) {
@@ -226,12 +226,9 @@ int gp_cmd_det(int argc, char **argv) {
             }
             break;
         }
-        case OPT_SET:
-            if (gp_cli_add_set(&sets, optarg))
-                return 2;
-            break;
         default:
-            return gp_cli_usage_exit(c, usage);
+            if (gp_cli_set_or_exit(c, OPT_SET, optarg, &sets, usage, &status))
+                return status;
         }
     }
     if (optind != argc - 1) {

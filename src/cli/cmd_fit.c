@@ -84,7 +84,7 @@ int gp_cmd_fit(int argc, char **argv) {
         {NULL, 0, NULL, 0}};
     double lo = NAN, hi = NAN, contact = NAN, points = NAN;
     gp_cli_sets sets = {0};
-    int opt;
+    int opt, status;
     optind = 1;
     while ((opt = getopt_long(argc, argv, "h", longopts, NULL)) != -1) {
         switch (opt) {
@@ -109,12 +109,9 @@ int gp_cmd_fit(int argc, char **argv) {
                 return 2;
             }
             break;
-        case 's':
-            if (gp_cli_add_set(&sets, optarg))
-                return 2;
-            break;
         default:
-            return gp_cli_usage_exit(opt, usage);
+            if (gp_cli_set_or_exit(opt, 's', optarg, &sets, usage, &status))
+                return status;
         }
     }
     if (argc - optind > 1) {

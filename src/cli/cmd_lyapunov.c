@@ -114,7 +114,7 @@ int gp_cmd_lyapunov(int argc, char **argv) {
     const char *start = NULL, *running = NULL;
     int zero_one = 1;
     gp_cli_sets sets = {0};
-    int c;
+    int c, status;
     long val;
     optind = 1;
     while ((c = getopt_long(argc, argv, "h", longopts, NULL)) != -1) {
@@ -148,12 +148,9 @@ int gp_cmd_lyapunov(int argc, char **argv) {
         case OPT_NO01:
             zero_one = 0;
             break;
-        case OPT_SET:
-            if (gp_cli_add_set(&sets, optarg))
-                return 2;
-            break;
         default:
-            return gp_cli_usage_exit(c, usage);
+            if (gp_cli_set_or_exit(c, OPT_SET, optarg, &sets, usage, &status))
+                return status;
         }
     }
     const int bad = gp_cli_operands(CMD, argc - optind, 1, "one case file", usage);
