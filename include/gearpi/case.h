@@ -112,6 +112,29 @@ struct gp_pi_opts;
  * (gp_pi_opts_default); threads 0. Writes only the caller's structs. */
 void gp_case_pi_setup(const gp_case *c, struct gp_pi_problem *pb, struct gp_pi_opts *o);
 
+struct gp_pi_outputs;
+struct gp_mc_opts;
+struct gp_basin_opts;
+struct gp_steady_opts;
+/* The driver's outputs of a case (pi.h, gp_pi_run): start and end time, the output times
+ * (pointing into c: c must outlive *out), the display bins; no start function. */
+void gp_case_pi_outputs(const gp_case *c, struct gp_pi_outputs *out);
+
+/* The Monte Carlo options of a case (mc.h): model, D, initial Gaussian, samples, step,
+ * seed, output times (pointing into c), display bins over the grid box, escape at 10 times
+ * the box's reach at least, reliability counts in [mc] rate_window, the absorbing region
+ * recorded every [time] dt. Everything else at its default (gp_mc_opts_default); threads 0. */
+void gp_case_mc_setup(const gp_case *c, struct gp_mc_opts *o);
+
+/* The basin options of a case (det.h): [basin] start states, periods and tolerance over
+ * the grid box, phase [time] start, the default transient but at most half of max_periods;
+ * threads 0. */
+void gp_case_basin_setup(const gp_case *c, struct gp_basin_opts *o);
+
+/* The periodic steady-state options of a case (steady.h): the defaults, changed by the
+ * [pi] steady_* keys that are set. */
+void gp_case_steady_opts(const gp_case *c, struct gp_steady_opts *o);
+
 /* ---- the case keys (the row type: case_key.h) ----------------------------------- */
 
 /* The table of the case keys, in the order of the canonical text (sections sorted by

@@ -148,6 +148,45 @@ gp_status gp_pi_apply_period(gp_pi *pi, const double *p_in, double *p_out, doubl
 void gp_steady_classify(const double *re, const double *im, int n, const gp_steady_opts *o,
                         double *gap, int *period2, int *fall_back);
 
+/* ---- a run started from the steady state (gearpi pi --steady) ------------------------ */
+
+#define GP_STEADY_START_PHASES 5 /* default outputs: 0, T/4, T/2, 3T/4 and T after the start */
+
+/* A gp_pi_run whose start density is the periodic steady state at the phase of its start
+ * time: its frames are steady densities at their phases. Filled by gp_steady_start_setup;
+ * the caller keeps it alive during the run (the run's start function points to it). */
+typedef struct gp_steady_start {
+    gp_steady_opts opts;   /* the solve's options (the caller may set opts.progress, e.g. to
+                              stop the solve on a signal, after the setup) */
+    gp_steady_info info;   /* what the solve found, once ran */
+    int ran;               /* the solve was made (not when the run resumed from a snapshot) */
+    int default_times;     /* the run was set to one period with outputs at its phases */
+    double period, dt, t0; /* T, the step, the start time */
+    int steps_per_period;
+    double times[GP_STEADY_START_PHASES];
+} gp_steady_start;
+
+/* Prepare s for the run of out (out->t0 the start; period T and step dt): out->start
+ * becomes the steady-state start (gp_steady_start_fn, s), and unless times_given the run goes
+ * from the start to one period later with outputs at 0, T/4, T/2, 3T/4 and T after it
+ * (rounded to the step grid; out->times then points into s). o: the solve's options
+ * (gp_case_steady_opts). GP_ERR_INVALID for more than 1e6 steps per period. */
+gp_status gp_steady_start_setup(gp_steady_start *s, const gp_steady_opts *o, double period,
+                                double dt, int times_given, gp_pi_outputs *out,
+                                gp_error *err);
+
+/* The run's start (a gp_pi_start_fn): gp_pi_steady on its engine (ctx: the gp_steady_start). */
+gp_status gp_steady_start_fn(void *ctx, gp_pi *pi, gp_error *err);
+
+/* What the solve found, as a result keeps it (*o zeroed, on = 0, if no solve was made): for
+ * the result and for the checkpoints of the run, so that a resumed run carries it too. */
+void gp_steady_start_fill(const gp_steady_start *s, gp_result_steady *o);
+
+/* Put what the solve found into the result (r->steady, and a warning line for a fall-back,
+ * a near-period-2T response or a residual above the target). A resumed run made no solve:
+ * r->steady is what the checkpoint carried (gp_pi_run), and the warning is made from it. */
+gp_status gp_steady_start_record(const gp_steady_start *s, gp_result *r, gp_error *err);
+
 GP_END_DECLS
 
 #endif

@@ -165,21 +165,10 @@ int gp_cmd_basin(int argc, char **argv) {
     int rc = 1;
     gp_basin b = {0};
     gp_basin_opts o;
-    gp_basin_opts_default(&o);
-    o.nx = cs.basin.nx;
-    o.nv = cs.basin.nv;
-    o.max_periods = cs.basin.max_periods;
-    o.tol = cs.basin.tol;
-    o.x_lo = cs.grid.x.lo;
-    o.x_hi = cs.grid.x.hi;
-    o.v_lo = cs.grid.v.lo;
-    o.v_hi = cs.grid.v.hi;
-    o.t0 = cs.time.start;
+    gp_case_basin_setup(&cs, &o);
     o.threads = threads;
     if (transient >= 0)
         o.transient = transient;
-    else if (o.transient > o.max_periods / 2)
-        o.transient = o.max_periods / 2;
 
     gp_cli_progress pr;
     gp_progress prog = gp_cli_progress_start(&pr, CMD, gp_model_period(&cs.model));

@@ -89,40 +89,6 @@ static void usage(FILE *out) {
             GP_MC_BLOCK, GP_MC_BLOCK);
 }
 
-static void from_case(const gp_case *c, gp_mc_opts *o) {
-    gp_mc_opts_default(o);
-    o->model = c->model;
-    o->D = c->noise.D;
-    o->mean[0] = c->initial.mean_x;
-    o->mean[1] = c->initial.mean_v;
-    o->var[0] = c->initial.var_x;
-    o->var[1] = c->initial.var_v;
-    o->samples = c->mc.samples;
-    o->dt = c->mc.dt;
-    o->seed = c->mc.seed;
-    o->t_start = c->time.start;
-    o->n_output = c->time.n_output;
-    o->output = c->time.output;
-    o->display.nx = c->display.nx;
-    o->display.nv = c->display.nv;
-    o->display.x_lo = c->grid.x.lo;
-    o->display.x_hi = c->grid.x.hi;
-    o->display.v_lo = c->grid.v.lo;
-    o->display.v_hi = c->grid.v.hi;
-    const double reach = fmax(fmax(fabs(c->grid.x.lo), fabs(c->grid.x.hi)),
-                              fmax(fabs(c->grid.v.lo), fabs(c->grid.v.hi)));
-    if (o->escape <= 10.0 * reach)
-        o->escape = 10.0 * reach;
-    /* reliability counts in the window of [mc] rate_window (0: the library's default T/100,
-     * mc.h: short against the period over which the rates change with the phase, so that
-     * the count estimates the instantaneous rate that path integration gives at t, shifted
-     * by W/2 at most); first passage with [reliability] absorb, recorded every PI step */
-    o->reliability = 1;
-    o->rate_window = c->mc.rate_window;
-    o->absorb = c->reliability.absorb;
-    o->record_dt = c->time.dt;
-}
-
 static void summary(const gp_case *cs, const gp_mc_opts *o, const gp_result *r,
                     const gp_mc_stats *s, const char *outpath) {
     const double T = r->period;
@@ -202,7 +168,7 @@ int gp_cmd_mc(int argc, char **argv) {
         return started;
     const char *outpath = a.outpath, *ckpath = a.ckpath, *resume = a.resume;
     gp_mc_opts o;
-    from_case(&cs, &o);
+    gp_case_mc_setup(&cs, &o);
     o.threads = (int)a.threads;
     const double period = gp_model_period(&cs.model);
     gp_error err;

@@ -131,13 +131,7 @@ static void usage(FILE *out) {
 /* Fill the engine's inputs from a case. */
 static void from_case(const gp_case *c, gp_pi_problem *pb, gp_pi_opts *o, gp_pi_outputs *out) {
     gp_case_pi_setup(c, pb, o);
-    memset(out, 0, sizeof *out);
-    out->t0 = c->time.start;
-    out->t_end = c->time.end;
-    out->n_times = c->time.n_output;
-    out->times = c->time.output;
-    out->display_nx = c->display.nx;
-    out->display_nv = c->display.nv;
+    gp_case_pi_outputs(c, out);
 }
 
 /* What the checkpoint writer needs: the writer, and the steady-state solve (NULL without
@@ -158,7 +152,7 @@ static gp_status write_checkpoint(void *ctx, const void *state, gp_error *err) {
     snprintf(ck.kind, sizeof ck.kind, "pi");
     ck.pi = *s;
     if (c->steady && c->steady->ran)
-        gp_cli_steady_fill(c->steady, &ck.pi.result.steady);
+        gp_steady_start_fill(c->steady, &ck.pi.result.steady);
     return gp_cli_checkpointer_write(c->cp, &ck, s->steps);
 }
 
@@ -263,8 +257,6 @@ int gp_cmd_pi(int argc, char **argv) {
         rc.checkpoint_every = a.every ? a.every : (per_period >= 1 ? per_period : 1);
     }
 
-    if (steady)
-        out.start = (gp_pi_start){gp_cli_steady_prepare, &sd};
     gp_cli_progress prog;
     gp_cli_run_begin(&prog, CMD, period, &rc);
     gp_result r;
@@ -277,7 +269,7 @@ int gp_cmd_pi(int argc, char **argv) {
         gp_case_free(&cs);
         return ended;
     }
-    if (steady && gp_cli_steady_record(&sd, &r, &err) != GP_OK) {
+    if (steady && gp_steady_start_record(&sd, &r, &err) != GP_OK) {
         gp_result_free(&r);
         gp_case_free(&cs);
         return gp_cli_fail(CMD, &err);

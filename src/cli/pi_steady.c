@@ -22,110 +22,26 @@ static int set_given(const gp_cli_sets *sets, const char *key) {
     return 0;
 }
 
-int gp_cli_steady_setup(gp_cli_steady *s, const gp_case *c, const gp_cli_sets *sets,
-                        gp_pi_outputs *out) {
-    memset(s, 0, sizeof *s);
-    gp_steady_opts_default(&s->opts);
-    if (c->pi.steady_tol > 0) /* [pi] steady_tol, steady_gap_min */
-        s->opts.tol = c->pi.steady_tol;
-    if (c->pi.steady_gap_min > 0)
-        s->opts.gap_min = c->pi.steady_gap_min;
-    if (c->pi.steady_anderson_depth > 0) /* [pi] steady_anderson_depth, steady_anderson_max */
-        s->opts.anderson_depth = c->pi.steady_anderson_depth;
-    if (c->pi.steady_anderson_max > 0)
-        s->opts.anderson_max = c->pi.steady_anderson_max;
-    if (c->pi.steady_arnoldi) /* [pi] steady_method = arnoldi: ARPACK straight away */
-        s->opts.anderson_depth = 0;
-    s->period = gp_model_period(&c->model);
-    s->dt = c->time.dt;
-    s->t0 = c->time.start;
-    /* a periodic model needs T/dt whole (the engine says so); an autonomous one has a single
-     * operator, and "one period" is then the whole number of steps nearest to T */
-    double ratio = s->period / s->dt;
-    s->steps_per_period = ratio >= 1.5 ? (int)lround(ratio) : 1;
-    if (!(ratio < 1e6)) {
-        fprintf(stderr, "gearpi pi: --steady: T/dt = %.6g steps per period is too many\n",
-                ratio);
-        return 1;
-    }
-    if (set_given(sets, "time.end") || set_given(sets, "time.output"))
-        return 0;
-    s->default_times = 1;
-    int m = s->steps_per_period, k = 0, last = -1;
-    for (int i = 0; i < GP_CLI_STEADY_PHASES; i++) {
-        int step = (int)lround((double)i * m / (GP_CLI_STEADY_PHASES - 1));
-        if (step == last)
-            continue;
-        s->times[k++] = s->t0 + step * s->dt;
-        last = step;
-    }
-    out->t_end = s->t0 + m * s->dt;
-    out->n_times = k;
-    out->times = s->times;
-    return 0;
-}
-
 static int stop_on_signal(void *ctx, long done, long total, double t, double mass) {
     (void)ctx, (void)done, (void)total, (void)t, (void)mass;
     return gp_cli_signal_caught() != 0;
 }
 
-gp_status gp_cli_steady_prepare(void *ctx, gp_pi *pi, gp_error *err) {
-    gp_cli_steady *s = ctx;
+int gp_cli_steady_setup(gp_cli_steady *s, const gp_case *c, const gp_cli_sets *sets,
+                        gp_pi_outputs *out) {
+    gp_steady_opts o;
+    gp_case_steady_opts(c, &o);
+    gp_error err;
+    gp_error_clear(&err);
+    int given = set_given(sets, "time.end") || set_given(sets, "time.output");
+    if (gp_steady_start_setup(s, &o, gp_model_period(&c->model), c->time.dt, given, out, &err) !=
+        GP_OK) {
+        fprintf(stderr, "gearpi pi: --steady: %s\n", err.message);
+        return 1;
+    }
     s->opts.progress.fn = stop_on_signal;
     s->opts.progress.ctx = NULL;
-    gp_status st = gp_pi_steady(pi, &s->opts, &s->info, err);
-    if (st != GP_OK)
-        return st;
-    s->ran = 1;
-    return GP_OK;
-}
-
-void gp_cli_steady_fill(const gp_cli_steady *s, gp_result_steady *o) {
-    memset(o, 0, sizeof *o);
-    if (!s->ran)
-        return;
-    const gp_steady_info *in = &s->info;
-    o->on = 1;
-    o->lambda1 = in->n_lambda >= 1 ? in->lambda_re[0] : NAN;
-    o->lambda2_re = in->n_lambda >= 2 ? in->lambda_re[1] : NAN;
-    o->lambda2_im = in->n_lambda >= 2 ? in->lambda_im[1] : NAN;
-    o->gap = in->gap;
-    o->residual = in->residual;
-    o->applications = in->applications;
-    o->period2 = in->period2;
-    o->fell_back = in->fell_back;
-    o->absorbing = in->absorbing;
-    o->survival_ratio = in->survival_ratio;
-    o->escape_rate = in->escape_rate;
-    o->mean_first_passage = in->mean_first_passage;
-    o->mean_periods = in->mean_periods;
-}
-
-/* The result's warning about a steady state that is not what was asked (a fall-back, a
- * near period 2T, a residual above the target), from what the result records, so that a
- * resumed run writes the same text as one never stopped; 0 if none is due. The table gives
- * the solve's own account (its note). */
-static int steady_warning(const gp_result_steady *q, double tol, char *text, size_t size) {
-    if (!q->on || !(q->fell_back || q->period2 || !(q->residual <= tol)))
-        return 0;
-    snprintf(text, size, "steady state: %s; residual %.3g (target %.3g)",
-             q->fell_back ? "found by stepping (fall-back: the gap is too small or the solve "
-                            "did not converge)"
-             : q->period2 ? "lambda_2 is close to -1 (a near period 2T)"
-                          : "the residual is above the target",
-             q->residual, tol);
-    return 1;
-}
-
-gp_status gp_cli_steady_record(const gp_cli_steady *s, gp_result *r, gp_error *err) {
-    if (s->ran)
-        gp_cli_steady_fill(s, &r->steady);
-    /* else resumed: r->steady came with the checkpoint (gp_pi_run) */
-    char text[400];
-    if (steady_warning(&r->steady, s->opts.tol, text, sizeof text))
-        return gp_result_add_warning(r, text, err);
-    return GP_OK;
+    return 0;
 }
 
 /* The table of a resumed run, from what the checkpoint carried (r->steady). */
