@@ -185,6 +185,13 @@ foreach(script ${GP_CLI_TESTS})
   gp_test_labels(${name})
 endforeach()
 
+# The Python package (python/CMakeLists.txt): when python3-dev and numpy are there, unless
+# GP_PYTHON=OFF; never in the sanitizer and fuzzing builds.
+option(GP_PYTHON "Build the Python package gearpi (skipped without python3-dev, numpy)" ON)
+if(GP_PYTHON AND NOT GP_SANITIZE AND NOT GP_FUZZ)
+  add_subdirectory(python)
+endif()
+
 # Benchmarks: bench/bench_*.c, built on request (make bench), never run as tests; the
 # naive baseline bench/naive_*.c is linked into each.
 file(GLOB GP_BENCH_SOURCES CONFIGURE_DEPENDS bench/bench_*.c)

@@ -3,7 +3,7 @@
 # bench/bench_*.c, each printing markdown) and collects their output, under a header with
 # the date, the machine, the load and the commit, into bench/results.md (replaced on
 # success). bench_mc gets the numpy Euler row (bench/numpy_euler.py, with Debian's
-# python3-numpy: `bash scripts/deps.sh --bench`; skipped, and said so, without it);
+# python3-numpy: `bash scripts/deps.sh`; skipped, and said so, without it);
 # bench_accuracy reads the cached Monte Carlo reference in out/bench/mcref.
 #
 # usage: bash bench/run.sh BUILD_DIR              all benchmarks -> bench/results.md
@@ -80,7 +80,7 @@ if /usr/bin/python3 -c 'import numpy' 2>/dev/null; then
     echo "bench/run.sh: numpy_euler.py failed" >&2
   fi
 else
-  numpy_note="(python3-numpy is not installed: the numpy Euler row is skipped; bash scripts/deps.sh --bench installs it)"
+  numpy_note="(python3-numpy is not installed: the numpy Euler row is skipped; bash scripts/deps.sh installs it)"
 fi
 
 status=0

@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # Install the Debian packages gearpi needs to build, test and plot.
 # Idempotent and non-interactive: packages already present are skipped.
-# usage: bash scripts/deps.sh [--bench]   (--bench: also python3-numpy, for the numpy
-# row of make bench; the build and the tests never need Python)
+# usage: bash scripts/deps.sh   (the C library and program never need Python; the Python
+# package, python/, is built when python3-dev and python3-numpy are there; its figures
+# want python3-matplotlib, not installed here)
 set -euo pipefail
 
 packages=(
@@ -17,10 +18,8 @@ packages=(
   libarpack2-dev                     # Arnoldi (ARPACK) for the periodic steady state
   libopenmpi-dev openmpi-bin         # MPI sweeps (optional at configure time)
   help2man man-db                    # manual pages from --help; man -l reads them in check
+  python3-dev python3-numpy          # the Python package (python/); numpy: make bench too
 )
-if [ "${1:-}" = "--bench" ]; then
-  packages+=(python3-numpy)          # bench/numpy_euler.py (make bench)
-fi
 
 missing=()
 for p in "${packages[@]}"; do
