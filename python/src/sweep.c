@@ -200,6 +200,14 @@ static gp_status run_sweep(gp_sweep_problem *pb, gp_sweep_data *d, const char *o
     return st;
 }
 
+static int fs_or_none(PyObject *o, void *out) {
+    if (o == Py_None) {
+        *(PyObject **)out = NULL;
+        return 1;
+    }
+    return PyUnicode_FSConverter(o, out);
+}
+
 /* sweep(text, name, sets, sweep_sets, threads=0, progress=None, out=None, restart=False):
  * text the case file's bytes (its [sweep] section read), sets the other overrides,
  * sweep_sets "key=value" of the sweep keys (without "sweep."). */
@@ -210,7 +218,7 @@ PyObject *gp_py_sweep(PyObject *self, PyObject *args, PyObject *kw) {
     PyObject *text, *name, *sets, *sweep_sets, *progress = Py_None, *out = NULL;
     int threads = 0, restart = 0;
     if (!PyArg_ParseTupleAndKeywords(args, kw, "SUOO|iOO&p", names, &text, &name, &sets,
-                                     &sweep_sets, &threads, &progress, PyUnicode_FSConverter,
+                                     &sweep_sets, &threads, &progress, fs_or_none,
                                      &out, &restart))
         return NULL;
     PyObject *result = NULL, *name_b = PyUnicode_EncodeFSDefault(name);
