@@ -105,7 +105,7 @@ class Errors(TempDirCase):
         with self.assertRaises(gearpi.CaseError) as cm:
             gearpi.Case.from_dict(d)
         self.assertEqual((cm.exception.file, cm.exception.key), ("(dict)", "model.omega"))
-        self.assertEqual(cm.exception.line, 7)
+        self.assertEqual(cm.exception.line, 6)  # [model], type, alpha, f0, f1, omega
 
     def test_runs(self):
         case = gearpi.Case(example("c3a.ini"), set=small_sets())
