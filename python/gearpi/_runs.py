@@ -19,7 +19,7 @@ def _path(p):
 
 
 def pi(case, steady=False, progress=None, threads=0, checkpoint=None, checkpoint_every=0,
-       resume=None, set=None):
+       resume=None, set=None, progress_interval=0.1):
     """Path integration of the case's density (`gearpi pi`): a Result.
 
     steady=True starts from the periodic steady state (`--steady`: one period with
@@ -28,6 +28,9 @@ def pi(case, steady=False, progress=None, threads=0, checkpoint=None, checkpoint
     at a stop (Ctrl-C); resume=FILE continues such a run, bit for bit as one never stopped
     (it goes on checkpointing into FILE; the file is removed when the run completes).
     threads: OpenMP threads (0: all; the numbers do not depend on it). set: more overrides.
+    progress: None (a bar on a terminal or in Jupyter), True, False, or a function
+    f(stage, done, total, t, mass), called at most every progress_interval seconds (and at
+    the end) from the thread that called pi; True from it stops the run (Interrupted).
     """
     case = _case(case)
     sets = _sets(set)
@@ -37,12 +40,13 @@ def pi(case, steady=False, progress=None, threads=0, checkpoint=None, checkpoint
     with Progress(progress, "pi") as cb:
         core = _gearpi.pi(*case._args(sets), progress=cb, threads=threads,
                           checkpoint=_path(checkpoint), checkpoint_every=checkpoint_every,
-                          resume=_path(resume), steady=steady, times_given=times_given)
+                          resume=_path(resume), steady=steady, times_given=times_given,
+                          interval=progress_interval)
     return Result(core)
 
 
 def mc(case, samples=None, seed=None, progress=None, threads=0, checkpoint=None,
-       checkpoint_every=0, resume=None, set=None):
+       checkpoint_every=0, resume=None, set=None, progress_interval=0.1):
     """Monte Carlo simulation of the case (`gearpi mc`): a Result with standard errors.
     samples and seed override mc.samples and mc.seed; checkpoint / resume as for pi
     (checkpoint_every in blocks, default 16)."""
@@ -55,7 +59,7 @@ def mc(case, samples=None, seed=None, progress=None, threads=0, checkpoint=None,
     with Progress(progress, "mc") as cb:
         core = _gearpi.mc(*case._args(tuple(extra)), progress=cb, threads=threads,
                           checkpoint=_path(checkpoint), checkpoint_every=checkpoint_every,
-                          resume=_path(resume))
+                          resume=_path(resume), interval=progress_interval)
     return Result(core)
 
 

@@ -152,6 +152,7 @@ typedef struct run_args {
     PyObject *checkpoint, *resume; /* bytes paths or NULL */
     int threads, steady, times_given;
     long every;
+    double interval; /* seconds between calls into Python at most (default 0.1) */
 } run_args;
 
 static int fs_or_none(PyObject *o, void *out) {
@@ -164,13 +165,15 @@ static int fs_or_none(PyObject *o, void *out) {
 
 static int parse_run(PyObject *args, PyObject *kw, run_args *a) {
     static char *names[] = {"text", "name", "sets", "progress", "threads", "checkpoint",
-                            "checkpoint_every", "resume", "steady", "times_given", NULL};
+                            "checkpoint_every", "resume", "steady", "times_given", "interval",
+                            NULL};
     memset(a, 0, sizeof *a);
     a->progress = Py_None;
-    return PyArg_ParseTupleAndKeywords(args, kw, "SUO|OiO&lO&pp", names, &a->text, &a->name,
+    a->interval = 0.1;
+    return PyArg_ParseTupleAndKeywords(args, kw, "SUO|OiO&lO&ppd", names, &a->text, &a->name,
                                        &a->sets, &a->progress, &a->threads, fs_or_none,
                                        &a->checkpoint, &a->every, fs_or_none, &a->resume,
-                                       &a->steady, &a->times_given);
+                                       &a->steady, &a->times_given, &a->interval);
 }
 
 static void free_run(run_args *a) {
@@ -253,6 +256,7 @@ PyObject *gp_py_pi(PyObject *self, PyObject *args, PyObject *kw) {
     gp_error_clear(&err);
     gp_py_control ctl;
     gp_py_control_init(&ctl, a.progress, STAGE);
+    ctl.interval = a.interval;
     gp_steady_start *sd = NULL; /* large: on the heap */
     if (a.steady) {
         sd = calloc(1, sizeof *sd);
@@ -330,6 +334,7 @@ PyObject *gp_py_mc(PyObject *self, PyObject *args, PyObject *kw) {
     gp_error_clear(&err);
     gp_py_control ctl;
     gp_py_control_init(&ctl, a.progress, STAGE);
+    ctl.interval = a.interval;
     gp_checkpoint ck;
     if (read_resume(&a, "mc", cs.text, &ck))
         goto done;

@@ -1,0 +1,92 @@
+"""Interrupt and resume: a run stopped by its progress callback (gearpi.Interrupted) or by
+SIGINT (KeyboardInterrupt, as Ctrl-C) leaves its checkpoint, the interpreter goes on, and
+the run resumed from the checkpoint gives the bits of a run never stopped (path
+integration and Monte Carlo)."""
+import os
+import signal
+import threading
+import unittest
+
+import gearpi
+from gp_testing import TempDirCase, example, small_sets
+
+
+class Interrupt(TempDirCase):
+    def setUp(self):
+        super().setUp()
+        self.case = gearpi.Case(example("c3a.ini"), set=small_sets(time__end="4T",
+                                                                    time__output="2T,4T"))
+
+    def stop_after(self, n, calls):
+        def progress(stage, done, total, t, mass):
+            calls.append((stage, done, total))
+            return done >= n
+        return progress
+
+    def test_pi_callback_stop_and_resume(self):
+        whole = gearpi.pi(self.case, progress=False)
+        ck = self.path("pi.ckpt")
+        calls = []
+        with self.assertRaises(gearpi.Interrupted) as cm:
+            gearpi.pi(self.case, checkpoint=ck, checkpoint_every=5,
+                      progress=self.stop_after(17, calls), progress_interval=0)
+        self.assertIn("stopped at", str(cm.exception))
+        self.assertEqual(calls[-1][1], 17)
+        self.assertLess(calls[-1][1], calls[-1][2])  # stopped before the end
+        self.assertTrue(os.path.exists(ck))
+        resumed = gearpi.pi(self.case, resume=ck, progress=False)
+        self.assertResultsBits(resumed, whole)
+        self.assertFalse(os.path.exists(ck))  # removed once the run completed, as the program
+
+    def test_pi_steady_resume(self):
+        sets = {"pi.scheme": "spline", "time.end": "3T", "time.output": "1T,3T"}
+        whole = gearpi.pi(self.case, steady=True, set=sets, progress=False)
+        ck = self.path("steady.ckpt")
+        with self.assertRaises(gearpi.Interrupted):
+            gearpi.pi(self.case, steady=True, set=sets, checkpoint=ck, checkpoint_every=4,
+                      progress=lambda stage, done, total, t, m: stage == "pi" and done >= 20,
+                      progress_interval=0)
+        resumed = gearpi.pi(self.case, steady=True, set=sets, resume=ck, progress=False)
+        self.assertResultsBits(resumed, whole)
+        self.assertEqual(resumed.steady["residual"], whole.steady["residual"])
+
+    def test_mc_callback_stop_and_resume(self):
+        sets = {"mc.samples": "20000"}  # 20 blocks of 1024
+        whole = gearpi.mc(self.case, set=sets, progress=False)
+        ck = self.path("mc.ckpt")
+        with self.assertRaises(gearpi.Interrupted):
+            gearpi.mc(self.case, set=sets, checkpoint=ck, checkpoint_every=2,
+                      progress=self.stop_after(6, []), progress_interval=0, threads=1)
+        self.assertTrue(os.path.exists(ck))
+        resumed = gearpi.mc(self.case, set=sets, resume=ck, progress=False)
+        self.assertResultsBits(resumed, whole)
+
+    def test_ctrl_c(self):
+        """SIGINT while the run holds no GIL: KeyboardInterrupt within a tenth of a second,
+        a checkpoint written, and the resumed run equal to an uninterrupted one."""
+        case = self.case.with_set({"time.end": "40T", "time.output": "20T,40T"})
+        ck = self.path("ctrl-c.ckpt")
+        timer = threading.Timer(0.3, os.kill, (os.getpid(), signal.SIGINT))
+        timer.start()
+        try:
+            with self.assertRaises(KeyboardInterrupt):
+                gearpi.pi(case, checkpoint=ck, checkpoint_every=3, progress=False)
+        finally:
+            timer.cancel()
+        self.assertTrue(os.path.exists(ck))
+        resumed = gearpi.pi(case, resume=ck, progress=False)
+        self.assertResultsBits(resumed, gearpi.pi(case, progress=False))
+
+    def test_exception_in_callback(self):
+        def bad(stage, done, total, t, mass):
+            raise ValueError("from the callback")
+        with self.assertRaisesRegex(ValueError, "from the callback"):
+            gearpi.pi(self.case, progress=bad, progress_interval=0)
+        with self.assertRaisesRegex(ValueError, "from the callback"):
+            gearpi.basin(self.case.with_set({"basin.nx": "8", "basin.nv": "6"}), threads=1,
+                         progress=bad)
+        self.assertEqual(len(gearpi.pi(self.case, progress=False)), 2)
+
+
+if __name__ == "__main__":
+    unittest.main()
