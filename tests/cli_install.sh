@@ -8,7 +8,7 @@
 # Also: what the install holds (headers, both libraries with the shared one's SONAME,
 # gearpi.pc with the staging prefix, the program, one manual page per command that
 # `man -l` reads), the static link through `pkg-config --static`, and every public
-# header compiled as C++ (extern "C").
+# header compiled as C++ (extern "C"); the Python package installed, and built by pip.
 set -u
 : "${GEARPI:?}" "${GP_SOURCE_DIR:?}" "${GP_BUILD_DIR:?}"
 . "$(dirname "$0")/shell_common.sh"
@@ -98,6 +98,39 @@ if command -v c++ >/dev/null; then
   # shellcheck disable=SC2086
   c++ -Wall -Werror "$tmp/t.cc" -o "$tmp/t_cxx" $cflags $libs 2>"$tmp/cxx.log" && ok ||
     { head -20 "$tmp/cxx.log" >&2; bad "the public headers do not compile and link as C++"; }
+fi
+
+# the Python package (when the build made it: python3-dev and numpy present): installed
+# into the staged site directory, it imports without LD_LIBRARY_PATH (its RPATH finds the
+# staged libgearpi.so) and gives the program's moments; and `pip install
+# --no-build-isolation` builds it against the staged library through pkg-config, offline
+py=$(sed -n 's/^Python3_EXECUTABLE:[A-Z]*=//p' "$GP_BUILD_DIR/CMakeCache.txt")
+if ls "$GP_BUILD_DIR"/python/gearpi/_gearpi*.so >/dev/null 2>&1 && [ -x "$py" ]; then
+  site=$(dirname "$(dirname "$(find "$stage" -name '_gearpi*.so' | head -1)")")
+  [ -f "$site/gearpi/__init__.py" ] && ok || bad "the Python package is not installed"
+  loaded=$(ldd "$site"/gearpi/_gearpi*.so | awk '$1 ~ /^libgearpi/ { print $3 }')
+  [ -n "$loaded" ] && [ "$(readlink -f "$loaded")" = "$(readlink -f "$libdir/$soname")" ] && ok ||
+    bad "the installed extension loads '$loaded', not the staged $soname"
+  check_py() { # PYTHONPATH: the moments of the staged package equal the program's
+    PYTHONPATH=$1 "$py" -c "
+import sys, numpy as np, gearpi
+assert gearpi.__file__.startswith(sys.argv[1]), gearpi.__file__
+r = gearpi.pi(gearpi.Case(sys.argv[2], set=sys.argv[4:]), progress=False)
+cli = gearpi.load(sys.argv[3])
+assert np.array_equal(r.moments['mean_x'], cli.moments['mean_x'])
+assert np.array_equal(r.joint()[2], cli.joint()[2])
+" "$1" "$case" "$tmp/c3a.h5" "${set_[@]}" 2>"$tmp/py.err" && ok ||
+      { head -5 "$tmp/py.err" >&2; bad "$2: the package's numbers differ or it fails"; }
+  }
+  check_py "$site" "cmake --install"
+  if "$py" -c "import pip, setuptools" 2>/dev/null; then
+    cp -r "$GP_SOURCE_DIR/python" "$tmp/pysrc" # pip builds in the tree: a copy
+    PIP_NO_INDEX=1 "$py" -m pip install --no-build-isolation --no-deps --target "$tmp/pip" \
+      "$tmp/pysrc" >"$tmp/pip.log" 2>&1 && ok || { tail -5 "$tmp/pip.log" >&2; bad "pip install"; }
+    check_py "$tmp/pip" "pip install"
+  fi
+else
+  echo "the Python package was not built: its checks skipped"
 fi
 
 echo "cli_install: $checks checks, $fails failed"

@@ -12,6 +12,16 @@ program's bit for bit. Errors raise gearpi.Error subclasses with the library's m
 (CaseError: file, line and key). Runs release the GIL, show progress (tqdm if installed),
 and stop cleanly on Ctrl-C (KeyboardInterrupt), after a checkpoint if one was asked for.
 """
+import os as _os
+
+# OpenMP threads that wait by spinning take the processor from threads that another process
+# has preempted: on a shared machine a run then takes several times as long. libgomp reads
+# its wait policy once, when it is loaded (with the extension, just below), so the package
+# chooses passive waiting as the gearpi program does, unless the user chose a policy
+# (docs/PERFORMANCE.md, "OpenMP waiting"; docs/PYTHON.md).
+if "OMP_WAIT_POLICY" not in _os.environ and "GOMP_SPINCOUNT" not in _os.environ:
+    _os.environ["OMP_WAIT_POLICY"] = "passive"
+
 from ._gearpi import (Error, CaseError, InvalidError, FileError, NumericError, OutOfMemory,
                       UnsupportedError, Interrupted, version as __version__)
 from ._case import Case
