@@ -226,13 +226,14 @@ PyObject *gp_py_basin(PyObject *self, PyObject *args, PyObject *kw) {
     gp_status st = gp_basin_compute(&cs.model, &o, &prog, b, &err);
     gp_py_control_acquire(&ctl);
     gp_case_free(&cs);
-    if (st != GP_OK) {
+    if (st != GP_OK || ctl.exc_type) { /* a Python exception first, even at the end */
+        if (st == GP_OK)
+            gp_basin_free(b);
         free(b);
         if (gp_py_control_raise(&ctl))
             return NULL;
         return gp_py_raise(&err);
     }
-    gp_py_control_clear(&ctl);
     PyObject *cap = PyCapsule_New(b, "gearpi.basin", basin_capsule_free);
     if (!cap) {
         gp_basin_free(b);

@@ -200,13 +200,18 @@ static int read_resume(const run_args *a, const char *kind, const char *case_tex
 }
 
 /* The end of a run, GIL held: the result as a Result, or the exception (a Python one that
- * stopped it first). What the checkpointer saved is told on a stop; the checkpoint file is
+ * stopped it first, or came at its last report: Ctrl-C at the end is not lost). What the checkpointer saved is told on a stop; the checkpoint file is
  * removed after a complete run, as the program does once it has written the result. */
 static PyObject *run_end(gp_py_control *ctl, const checkpointer *cp, gp_status st,
                          const gp_error *err, gp_result *r, const gp_case *cs) {
     if (cp->path && cp->failed)
         PyErr_WarnFormat(PyExc_RuntimeWarning, 1, "gearpi: %s; the run went on without it",
                          cp->err.message);
+    if (st == GP_OK && ctl->exc_type) { /* raised at the last report: it still counts */
+        gp_result_free(r);
+        gp_py_control_raise(ctl);
+        return NULL;
+    }
     if (st != GP_OK) {
         if (st == GP_ERR_INTERRUPTED && cp->path && cp->written >= 0 && !cp->failed)
             PySys_WriteStderr("gearpi: %s; checkpoint written to %s: resume=\"%s\" continues it\n",

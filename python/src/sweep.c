@@ -312,12 +312,11 @@ PyObject *gp_py_sweep(PyObject *self, PyObject *args, PyObject *kw) {
     gp_py_control_release(&ctl);
     st = run_sweep(&pb, &d, out_path, threads, &ctl, &err);
     gp_py_control_acquire(&ctl);
-    if (st != GP_OK) {
+    if (st != GP_OK || ctl.exc_type) { /* a Python exception first, even at the end */
         if (!gp_py_control_raise(&ctl))
             gp_py_raise(&err);
         goto done;
     }
-    gp_py_control_clear(&ctl);
     result = sweep_new(&d);
 done:
     gp_sweep_data_free(&d);

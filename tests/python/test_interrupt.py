@@ -62,17 +62,25 @@ class Interrupt(TempDirCase):
         self.assertResultsBits(resumed, whole)
 
     def test_ctrl_c(self):
-        """SIGINT while the run holds no GIL: KeyboardInterrupt within a tenth of a second,
-        a checkpoint written, and the resumed run equal to an uninterrupted one."""
-        case = self.case.with_set({"time.end": "40T", "time.output": "20T,40T"})
+        """SIGINT while the run holds no GIL (sent 50 ms after its first progress report):
+        KeyboardInterrupt at the next report, a checkpoint written, and the resumed run
+        equal to an uninterrupted one."""
+        case = self.case.with_set({"time.end": "160T", "time.output": "80T,160T"})
         ck = self.path("ctrl-c.ckpt")
-        timer = threading.Timer(0.3, os.kill, (os.getpid(), signal.SIGINT))
-        timer.start()
+        timers, reports = [], []
+
+        def progress(stage, done, total, t, mass):
+            reports.append(done)
+            if not timers:
+                timers.append(threading.Timer(0.05, os.kill, (os.getpid(), signal.SIGINT)))
+                timers[0].start()
         try:
             with self.assertRaises(KeyboardInterrupt):
-                gearpi.pi(case, checkpoint=ck, checkpoint_every=3, progress=False)
+                gearpi.pi(case, checkpoint=ck, checkpoint_every=12, progress=progress)
         finally:
-            timer.cancel()
+            for t in timers:
+                t.cancel()
+        self.assertLess(reports[-1], 160 * 12)  # stopped before the end
         self.assertTrue(os.path.exists(ck))
         resumed = gearpi.pi(case, resume=ck, progress=False)
         self.assertResultsBits(resumed, gearpi.pi(case, progress=False))
