@@ -29,18 +29,19 @@ class Bar:
             self._end()
             self.stage = stage
             if self.tqdm is not None:
-                self.bar = self.tqdm(total=total, desc=f"gearpi {self.label}: {stage}",
+                desc = f"gearpi {stage}" if stage == self.label else f"gearpi {self.label}: {stage}"
+                self.bar = self.tqdm(total=total, desc=desc,
                                      unit=" " + _UNITS.get(stage, "units"), leave=False)
         if self.bar is not None:
             if total != self.bar.total:
                 self.bar.total = total
-            self.bar.n = done
+            self.bar.update(done - self.bar.n)
             if mass == mass:  # not NaN
-                self.bar.set_postfix(t=f"{t:.4g}", mass=f"{mass:.6f}", refresh=False)
-            self.bar.refresh()
+                self.bar.set_postfix(t=f"{t:.4g}", mass=f"{mass:.6f}")
         else:
             extra = f", mass {mass:.6f}" if mass == mass else ""
-            sys.stderr.write(f"\r\033[Kgearpi {self.label}: {stage} {done} of {total}{extra}")
+            name = stage if stage == self.label else f"{self.label}: {stage}"
+            sys.stderr.write(f"\r\033[Kgearpi {name} {done} of {total}{extra}")
             sys.stderr.flush()
             self.plain = True
 
