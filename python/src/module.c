@@ -73,7 +73,10 @@ PyObject *gp_py_raise(const gp_error *err) {
     gp_status st = err ? err->status : GP_ERR_INVALID;
     const char *m = err && err->message[0] ? err->message : gp_status_string(st);
     PyObject *cls = exception_of(st);
-    PyObject *e = PyObject_CallFunction(cls, "s", m);
+    /* a message may quote bytes of a bad file: never fail on them */
+    PyObject *text = PyUnicode_DecodeUTF8(m, (Py_ssize_t)strlen(m), "backslashreplace");
+    PyObject *e = text ? PyObject_CallOneArg(cls, text) : NULL;
+    Py_XDECREF(text);
     if (!e)
         return NULL;
     PyObject *name = PyUnicode_FromString(status_name(st));
@@ -107,8 +110,9 @@ static int sets_of(PyObject *sets, const char ***items, int *n, PyObject **keep)
         PyObject *b = PyUnicode_EncodeFSDefault(PyList_GET_ITEM(*keep, i));
         if (!b)
             return -1;
-        PyList_SET_ITEM(*keep, i, b); /* the list keeps the bytes (the old item dropped) */
         (*items)[i] = PyBytes_AS_STRING(b);
+        if (PyList_SetItem(*keep, i, b) < 0) /* the list keeps the bytes, drops the str */
+            return -1;
     }
     *n = (int)m;
     return 0;

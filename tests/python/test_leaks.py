@@ -47,7 +47,9 @@ class Leaks(TempDirCase):
             gearpi.compare(r, m)
 
         self.loop(20, run)  # warm up: caches, first allocations
+        sets = self.case.sets
         counts = (sys.getrefcount(self.case), sys.getrefcount(progress),
+                  [sys.getrefcount(s) for s in sets],
                   sys.getrefcount(gearpi.Result), sys.getrefcount(gearpi._gearpi.Result))
         tracemalloc.start()
         before, rss0 = tracemalloc.take_snapshot(), rss_kib()
@@ -57,6 +59,7 @@ class Leaks(TempDirCase):
         tracemalloc.stop()
         self.assertGreaterEqual(len(calls), 2000)  # the callback ran in every run
         self.assertEqual(counts, (sys.getrefcount(self.case), sys.getrefcount(progress),
+                                  [sys.getrefcount(s) for s in sets],
                                   sys.getrefcount(gearpi.Result),
                                   sys.getrefcount(gearpi._gearpi.Result)))
         grown = sum(s.size_diff for s in after.compare_to(before, "filename"))
