@@ -1,7 +1,8 @@
 """The random frequency response of C3 (examples/c3_sweep.ini: the piecewise backlash model
 at the noise of C3b) over the mesh frequency Omega, as `gearpi sweep` computes it: the
-steady rms displacement of the random response per Omega, with the deterministic branches
-swept up and down (the jump hysteresis around Omega = 0.75), plotted with matplotlib.
+steady mean and RMS displacement of the random response per Omega over the deterministic
+periodic solutions swept up and down (the jump hysteresis around Omega = 0.75), as
+`gearpi plot SWEEP.h5` draws it, and the separation probability and rate, with matplotlib.
 
     PYTHONPATH=build/python python3 examples/python/frequency_response.py [OUTDIR] [VALUES]
 
@@ -27,15 +28,18 @@ case = gearpi.Case(os.path.join(root, "examples", "c3_sweep.ini"),
 s = gearpi.sweep(case, param="model.omega", values=values,
                  out=os.path.join(out, "c3-sweep.h5"))
 
-fig, axes = plt.subplots(2, 1, figsize=(7, 7), sharex=True)
-s.plot("rms_x", ax=axes[0])
-w = s.values[0]
-axes[1].plot(w, s.record["p_separated"], "o-", ms=3, label="P(separated)")
-axes[1].plot(w, s.record["rate_separation"] * 2 * 3.141592653589793 / w, "s-", ms=3,
-             label="separations per period")
-axes[1].set_xlabel("Omega (model.omega)")
-axes[1].legend()
-fig.tight_layout()
+fig = s.plot()  # (a) mean ± RMS over the periodic solutions, (b) RMS of x
 path = os.path.join(out, "frequency-response.png")
+fig.savefig(path, dpi=110)
+print(path)
+fig, ax = plt.subplots(figsize=(7, 3.8))
+w = s.values[0]
+ax.plot(w, s.record["p_separated"], "o-", ms=3, label="P(separated)")
+ax.plot(w, s.record["rate_separation"] * 2 * 3.141592653589793 / w, "s-", ms=3,
+        label="tooth separations per period T = 2 pi / Omega")
+ax.set_xlabel("Omega (model.omega)")
+ax.legend()
+fig.tight_layout()
+path = os.path.join(out, "separation.png")
 fig.savefig(path, dpi=110)
 print(path)

@@ -143,26 +143,63 @@ def plot_basin(b, ax=None):
     return ax.figure
 
 
-def plot_sweep(s, quantity="rms_x", ax=None):
-    """The random frequency response: quantity against the first parameter (the first
-    row for two parameters), with the rms of the deterministic branches up and down."""
+def _branches(s, column):
+    """The deterministic branches' column over the first row, swept up and down: a list of
+    (direction, branch, values with NaN where the branch is not periodic)."""
+    c = s.det_names.index(column)
+    out = []
+    for det, name in ((s.det_up, "up"), (s.det_down, "down")):
+        status = det[0, :, :, 0]
+        y = np.where(status != 0, det[0, :, :, c], np.nan)
+        out += [(name, b, y[:, b]) for b in range(y.shape[1]) if np.any(np.isfinite(y[:, b]))]
+    return out
+
+
+def plot_sweep(s, quantity=None, ax=None):
+    """The frequency response as `gearpi plot SWEEP.h5` draws it (the first row of a
+    two-parameter sweep): (a) the random mean with a band of +- its RMS over the range
+    [x_min, x_max] of the deterministic periodic solutions swept up and down; (b) the RMS
+    of x about the mean, random (total, and its random part sd_x) against the periodic
+    solutions. quantity (a record name) draws that one alone, on ax."""
     plt = _pyplot()
-    if ax is None:
-        _, ax = plt.subplots(figsize=(7, 4.2))
     n1 = len(s.values[0])
     w = s.values[0]
-    y = s.record[quantity][:n1]
-    ax.plot(w, y, "o-", ms=3, label=f"random response: {quantity}")
-    c_rms = s.det_names.index("x_rms")
-    for det, name, style in ((s.det_up, "up", "^"), (s.det_down, "down", "v")):
-        status = det[0, :, :, 0]
-        rms = np.where(status != 0, det[0, :, :, c_rms], np.nan)
-        for b in range(rms.shape[1]):
-            if np.any(np.isfinite(rms[:, b])):
-                ax.plot(w, rms[:, b], style, ms=3, alpha=0.6,
-                        label=f"deterministic x_rms, swept {name}" if b == 0 else None)
-    ax.set_xlabel(s.params[0])
-    ax.set_ylabel(quantity)
-    ax.legend()
-    ax.set_title("frequency response")
-    return ax.figure
+    rec = {k: v[:n1] for k, v in s.record.items()}
+    style = {"up": dict(color="k", ls="-"), "down": dict(color="#d62728", ls="--")}
+    if quantity is not None:
+        if ax is None:
+            _, ax = plt.subplots(figsize=(7, 4.2))
+        ax.plot(w, rec[quantity], "o-", ms=3, label=f"random: {quantity}")
+        ax.set_xlabel(s.params[0])
+        ax.set_ylabel(quantity)
+        ax.legend()
+        return ax.figure
+    fig, (a, b) = plt.subplots(2, 1, figsize=(7.5, 7), sharex=True)
+    a.fill_between(w, rec["mean_x"] - rec["rms_x"], rec["mean_x"] + rec["rms_x"],
+                   color="#1f77b4", alpha=0.25, label="random: mean ± RMS")
+    a.plot(w, rec["mean_x"], "o-", ms=3, color="#1f77b4", label="random: mean")
+    seen = set()
+    for col in ("x_min", "x_max"):
+        for name, _, y in _branches(s, col):
+            a.plot(w, y, lw=1.3, label=None if name in seen else f"periodic, swept {name}: "
+                   "min, max", **style[name])
+            seen.add(name)
+    for edge in (-1.0, 1.0):
+        a.axhline(edge, color="0.5", lw=0.7, ls=":")
+    a.set_ylabel("displacement x")
+    a.set_title("(a) random mean ± RMS over the range of the periodic solutions", fontsize=10)
+    a.legend(fontsize=8)
+    b.plot(w, rec["rms_x"], "o-", ms=3, lw=2, color="#1f77b4", label="random: RMS")
+    b.plot(w, rec["sd_x"], ":", lw=1.2, color="#1f77b4", label="random part (sd)")
+    seen = set()
+    for name, _, y in _branches(s, "x_rms"):
+        b.plot(w, y, "o" if name == "up" else "s", ms=4, mfc="none" if name == "down" else None,
+               color=style[name]["color"], label=None if name in seen else f"periodic, {name}")
+        seen.add(name)
+    b.set_xlabel(s.params[0])
+    b.set_ylabel("RMS of x")
+    b.set_title("(b) RMS about the mean: random (total and random part) and periodic",
+                fontsize=10)
+    b.legend(fontsize=8)
+    fig.tight_layout()
+    return fig

@@ -156,9 +156,10 @@ class Sweep:
         """Write the sweep file (HDF5, the layout of `gearpi sweep -o`)."""
         self._core.save(os.fspath(path))
 
-    def plot(self, quantity="rms_x", ax=None, **kw):
-        """The frequency response: quantity (a record name) against the first parameter,
-        with the deterministic branches' rms (up and down)."""
+    def plot(self, quantity=None, ax=None, **kw):
+        """The frequency response, as `gearpi plot SWEEP.h5` draws it: the random mean ±
+        RMS over the periodic solutions' range, swept up and down, and the RMS of x; or
+        one record quantity (e.g. "p_separated") against the first parameter."""
         from . import _plot
         return _plot.plot_sweep(self, quantity=quantity, ax=ax, **kw)
 
