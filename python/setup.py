@@ -39,5 +39,5 @@ ext = Extension(
 setup(name="gearpi", version=version,
       description="Random response of a spur gear pair: path integration, Monte Carlo, "
                   "deterministic response (the Python interface of libgearpi)",
-      packages=["gearpi"], ext_modules=[ext], python_requires=">=3.9",
+      packages=["gearpi"], ext_modules=[ext], python_requires=">=3.10",
       install_requires=["numpy"], extras_require={"plot": ["matplotlib"], "progress": ["tqdm"]})
