@@ -22,9 +22,6 @@ file(GLOB GP_PY_FILES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/gearpi/*.py)
 Python3_add_library(gearpi_python MODULE WITH_SOABI ${GP_PY_SOURCES})
 target_link_libraries(gearpi_python PRIVATE gearpi_shared Python3::NumPy)
 target_include_directories(gearpi_python PRIVATE ${CMAKE_SOURCE_DIR}/include)
-# the Python headers' own style (casts of function pointers) is not this code's to fix
-target_compile_options(gearpi_python PRIVATE -Wno-missing-field-initializers
-  -Wno-cast-function-type)
 set_target_properties(gearpi_python PROPERTIES OUTPUT_NAME _gearpi
   LIBRARY_OUTPUT_DIRECTORY ${GP_PY_DIR} C_VISIBILITY_PRESET hidden)
 
