@@ -150,6 +150,7 @@ class Sweep:
         self.records = arrays["record"]
         self.record = {n: self.records[:, k] for k, n in enumerate(self.record_names)}
         self.done, self.status = arrays["done"], arrays["status"]
+        self.evaluations = arrays["evaluations"]  # times each point was computed
         self.det_up, self.det_down = arrays["det_up"], arrays["det_down"]
 
     def save(self, path):

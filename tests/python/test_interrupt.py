@@ -85,6 +85,24 @@ class Interrupt(TempDirCase):
         resumed = gearpi.pi(case, resume=ck, progress=False)
         self.assertResultsBits(resumed, gearpi.pi(case, progress=False))
 
+    def test_sweep_continues_its_file(self):
+        """A sweep stopped after its first point keeps it in its file; called again it
+        computes the rest only, and the records equal those of a sweep never stopped."""
+        case = gearpi.Case(example("c3_sweep.ini"), set={"grid.x": "-1.8,3.2,16",
+                                                         "grid.v": "-1.8,1.8,12"})
+        keys = dict(values=[0.7, 0.9], search="4,3", steady_tol=1e-5)
+        whole = gearpi.sweep(case, progress=False, **keys)
+        out = self.path("sweep.h5")
+        with self.assertRaises(gearpi.Interrupted):
+            gearpi.sweep(case, out=out, **keys,
+                         progress=lambda stage, done, total, t, m: stage == "sweep" and done >= 1)
+        part = gearpi.load_sweep(out)
+        self.assertEqual(list(part.done), [1, 0])
+        rest = gearpi.sweep(case, out=out, progress=False, **keys)
+        self.assertEqual(list(rest.evaluations), [1, 1])  # point 0 came from the file
+        self.assertBits(rest.records, whole.records, "records")
+        self.assertBits(gearpi.load_sweep(out).records, whole.records, "file")
+
     def test_exception_in_callback(self):
         def bad(stage, done, total, t, mass):
             raise ValueError("from the callback")
