@@ -34,17 +34,17 @@ declare -A RANK=([core]=0 [ode]=1 [model]=2 [det]=3 [pi]=3 [mc]=3 [nd]=3 [case]=
 # --- the public headers' layers ---
 declare -A HEADER_LAYER=(
   [error]=core [progress]=core [result]=core [compare]=core [quadrature]=core
-  [export]=core [run]=core [case_key]=core
+  [export]=core [run]=core [case_key]=core [nd_result]=core
   [ode]=ode
   [model]=model [physical]=model [fit]=model [reliability]=model
   [det]=det [lyapunov]=det
-  [nd]=nd
+  [nd]=nd [nd_run]=nd
   [grid]=pi [pi]=pi [steady]=pi
-  [mc]=mc
+  [mc]=mc [mc_nd]=mc
   [case]=case
   [sweep]=sweep
-  [h5]=io [csv]=io [checkpoint]=io [case_io]=io [case_file]=io [sweep_case]=io
-  [plot]=plot
+  [h5]=io [nd_h5]=io [csv]=io [checkpoint]=io [case_io]=io [case_file]=io [sweep_case]=io
+  [plot]=plot [nd_plot]=plot
 )
 
 # --- allow-lists (empty them once the violations are fixed) ---

@@ -26,6 +26,29 @@ typedef struct gp_axis {
     int cells;
 } gp_axis;
 
+/* The largest dof and state dimension a case file describes (the d-dimensional engine's
+ * own bound is GP_ND_MAX_DIM, nd.h). */
+#define GP_CASE_ND_MAX_DOF 8
+#define GP_CASE_ND_MAX_DIM (2 * GP_CASE_ND_MAX_DOF)
+
+/* A d-dimensional model's description (gp_model_is_nd, model.h; docs/MODELS.md §8), kept
+ * apart from gp_model: its parameters, grid and initial Gaussian. Zero for the plane
+ * models. Coordinates in the state's order: x_1..x_N, v_1..v_N (axis a < N is x_{a+1},
+ * axis N + i is v_{i+1}). */
+typedef struct gp_case_nd {
+    int d;   /* state dimension: 2 dof for the linear model */
+    int dof; /* [model] dof: N */
+    /* linear (§8.3): x'' + C x' + K x = f + xi, E[xi xi^T] = D delta; N x N row-major */
+    double C[GP_CASE_ND_MAX_DOF * GP_CASE_ND_MAX_DOF], K[GP_CASE_ND_MAX_DOF * GP_CASE_ND_MAX_DOF];
+    double D[GP_CASE_ND_MAX_DOF * GP_CASE_ND_MAX_DOF]; /* [noise] D: N x N, symmetric */
+    double f[GP_CASE_ND_MAX_DOF];
+    /* [grid] x1 .. xN, v1 .. vN: axis over [lo, hi] with cells + 1 grid nodes (both ends) */
+    gp_axis x[GP_CASE_ND_MAX_DOF], v[GP_CASE_ND_MAX_DOF];
+    /* [initial] mean, var: d numbers each (independent Gaussians), in the state's order */
+    double mean[GP_CASE_ND_MAX_DIM], var[GP_CASE_ND_MAX_DIM];
+    int marginals_only; /* [pi] density = marginals: the result keeps no full density */
+} gp_case_nd;
+
 typedef struct gp_case {
     char name[256];  /* file name without directory and extension */
     char path[1024]; /* as given */
@@ -94,6 +117,7 @@ typedef struct gp_case {
         int points;
         double residual;           /* root-mean-square residual of the fit */
     } fit;
+    gp_case_nd nd; /* a d-dimensional model (gp_model_is_nd); zero otherwise */
     char *text; /* canonical case text after overrides ("[section]\nkey = value\n..."); owned */
 } gp_case;
 
@@ -111,6 +135,24 @@ struct gp_pi_opts;
  * pi.spline.* options and the absorbing region. Everything else at its default
  * (gp_pi_opts_default); threads 0. Writes only the caller's structs. */
 void gp_case_pi_setup(const gp_case *c, struct gp_pi_problem *pb, struct gp_pi_opts *o);
+
+/* The grid axis of state coordinate a of a d-dimensional case (x_{a+1} for a < dof, else
+ * v_{a-dof+1}), and its name ("x1", "v2", ...) into buf (n bytes); NULL for a outside. */
+const gp_axis *gp_case_nd_axis(const gp_case *c, int a);
+const char *gp_case_nd_coord(const gp_case *c, int a, char *buf, size_t n);
+
+/* How many numbers a list key k holds in case c: its items, or for the d-dimensional
+ * lists (model.C, model.K, noise.D: dof^2, model.f: dof, initial.mean and var of a
+ * d-dimensional case: d) their count. */
+int gp_case_list_items(const gp_case *c, const gp_case_key *k);
+
+struct gp_nd_problem;
+/* The d-dimensional path-integration problem of a case whose model is d-dimensional
+ * (nd_run.h): the model (the linear model's x'' + C x' + K x = f + xi as gp_nd_linear_dof),
+ * the grid (cells + 1 nodes per axis), the initial Gaussian, the step, the start and the
+ * output times (pointing into c), the kept density; threads 0. GP_ERR_INVALID for a plane
+ * model or a model the engine refuses. */
+gp_status gp_case_nd_pi_setup(const gp_case *c, struct gp_nd_problem *pb, gp_error *err);
 
 /* ---- the case keys (the row type: case_key.h) ----------------------------------- */
 

@@ -20,6 +20,13 @@ typedef enum {
     GP_MODEL_RATTLE      /* MODELS.md §2.3: rigid impacts with restitution, sticking */
 } gp_model_type;
 
+/* The d-dimensional models (gp_model_info.dim, below) are registered after the plane ones;
+ * their types are not gp_model_type's values, so that the plane models' switches need not
+ * name them. */
+enum {
+    GP_MODEL_LINEAR = 3 /* MODELS.md §8.3: x'' + C x' + K x = f + xi, any dof (d = 2 dof) */
+};
+
 #define GP_MODEL_DUTY_DEFAULT 0.5 /* piecewise: Th / T when not given */
 
 /* Dimensionless parameters. Fields not used by a model type are ignored. */
@@ -154,7 +161,20 @@ typedef struct gp_model_info {
     const gp_case_key *keys;   /* its [model] keys, sorted by key (fields: offsets in
                                   gp_model, flag GP_CASE_KEY_IN_MODEL) */
     int n_keys;
+    /* The dimension of its state (docs/MODELS.md §8): 0 for the plane (x, v) of the models
+     * of §2, whose parameters are gp_model's; otherwise the model is d-dimensional, keeps
+     * its parameters in the case's nd description (gp_case_nd, case.h) and runs on the
+     * d-dimensional engine: GP_MODEL_DIM_DOF for d = 2 dof (dof a case key: the linear
+     * model), or a fixed d (a two-stage train of §8.1: 4; a pair under OU load, §8.2: 3). */
+    int dim;
 } gp_model_info;
+
+/* gp_model_info.dim of a model whose d is twice its degrees of freedom (a case key). */
+#define GP_MODEL_DIM_DOF (-1)
+
+/* Nonzero if m's model is d-dimensional (its registry entry's dim is not 0): its state and
+ * parameters are not gp_model's (x, v) but the case's nd description (case.h). */
+int gp_model_is_nd(const gp_model *m);
 
 /* The impact law of m's model (GP_MODEL_CONTACT, GP_MODEL_WALLS; 0 for none or an
  * unknown type). */

@@ -26,7 +26,9 @@
 #define SM (1u << GP_MODEL_SMOOTH)
 #define PW (1u << GP_MODEL_PIECEWISE)
 #define RA (1u << GP_MODEL_RATTLE)
+#define LIN (1u << GP_MODEL_LINEAR)
 #define ALL GP_CASE_MODELS_ALL
+#define PLANE (ALL & ~LIN) /* the models of the plane (x, v) (gp_model_info.dim 0) */
 
 enum { REQ = GP_CASE_KEY_REQUIRED, PHYS = GP_CASE_KEY_FROM_PHYSICAL,
        CUSTOM = GP_CASE_KEY_CUSTOM, SET = GP_CASE_KEY_WRITE_SET,
@@ -45,6 +47,13 @@ static const char *scheme_at(int i) {
     return s ? s->name : NULL;
 }
 
+/* [grid] x1 .. x8, v1 .. v8: an axis of a d-dimensional model's state (read by hand: the
+ * first dof of each are required). */
+#define ND_AXIS(k, member, i, what)                                                          \
+    {.section = "grid", .key = k, .type = GP_CASE_KEY_AXIS, .range = "lo, hi, cells",     \
+     .models = LIN, .flags = CUSTOM | SET, .field = FIELD(nd.member[i]),                  \
+     .help = what " range and cells (cells + 1 grid nodes, both ends included)"}
+
 /* A [physical] number: read with the conversion (src/io/case_ini.c), folded into [model]. */
 #define PHYSICAL(k, types, unit_help)                                                        \
     {.section = "physical", .key = k, .type = GP_CASE_KEY_NUMBER, .models = types,        \
@@ -54,26 +63,26 @@ static const gp_case_key keys[] = {
     /* [basin] */
     {.section = "basin", .key = "max_periods", .type = GP_CASE_KEY_COUNT,
      .def_value = GP_BASIN_MAX_PERIODS_DEFAULT, .lo = 1, .hi = 100000000, .range = "1 .. 1e8",
-     .models = ALL, .field = FIELD(basin.max_periods),
+     .models = PLANE, .field = FIELD(basin.max_periods),
      .help = "give up (unsettled) after this many periods"},
     {.section = "basin", .key = "nv", .type = GP_CASE_KEY_COUNT,
      .def_value = GP_BASIN_NV_DEFAULT, .lo = 1, .hi = 100000, .range = "1 .. 100000",
-     .models = ALL, .field = FIELD(basin.nv), .help = "start states along v over the box"},
+     .models = PLANE, .field = FIELD(basin.nv), .help = "start states along v over the box"},
     {.section = "basin", .key = "nx", .type = GP_CASE_KEY_COUNT,
      .def_value = GP_BASIN_NX_DEFAULT, .lo = 1, .hi = 100000, .range = "1 .. 100000",
-     .models = ALL, .field = FIELD(basin.nx), .help = "start states along x over the box"},
+     .models = PLANE, .field = FIELD(basin.nx), .help = "start states along x over the box"},
     {.section = "basin", .key = "tol", .type = GP_CASE_KEY_NUMBER,
      .def_value = GP_BASIN_TOL_DEFAULT, .lo = 0, .hi = INFINITY, .range = "> 0",
-     .models = ALL, .flags = LO_OPEN, .field = FIELD(basin.tol),
+     .models = PLANE, .flags = LO_OPEN, .field = FIELD(basin.tol),
      .out_of_range = "must be positive",
      .help = "stroboscopic states closer than this are the same"},
 
     /* [display] */
     {.section = "display", .key = "nv", .type = GP_CASE_KEY_COUNT, .def = "v cells x points",
-     .lo = 1, .hi = 100000, .range = "1 .. 100000", .models = ALL, .flags = CUSTOM,
+     .lo = 1, .hi = 100000, .range = "1 .. 100000", .models = PLANE, .flags = CUSTOM,
      .field = FIELD(display.nv), .help = "bins of the uniform display grid along v"},
     {.section = "display", .key = "nx", .type = GP_CASE_KEY_COUNT, .def = "x cells x points",
-     .lo = 1, .hi = 100000, .range = "1 .. 100000", .models = ALL, .flags = CUSTOM,
+     .lo = 1, .hi = 100000, .range = "1 .. 100000", .models = PLANE, .flags = CUSTOM,
      .field = FIELD(display.nx), .help = "bins of the uniform display grid along x"},
 
     /* [fit]: a0 a1 a3 of the smooth model by least squares (fit.h) */
@@ -93,23 +102,42 @@ static const gp_case_key keys[] = {
 
     /* [grid] */
     {.section = "grid", .key = "points", .type = GP_CASE_KEY_COUNT,
-     .def_value = GP_PI_POINTS_DEFAULT, .lo = 1, .hi = 8, .range = "1 .. 8", .models = ALL,
+     .def_value = GP_PI_POINTS_DEFAULT, .lo = 1, .hi = 8, .range = "1 .. 8", .models = PLANE,
      .field = FIELD(grid.points),
      .help = "Gauss–Legendre points per cell and axis (source schemes)"},
     {.section = "grid", .key = "v", .type = GP_CASE_KEY_AXIS, .range = "lo, hi, cells",
-     .models = ALL, .flags = REQ, .field = FIELD(grid.v),
+     .models = PLANE, .flags = REQ, .field = FIELD(grid.v),
      .help = "velocity range and cell count (lo < hi, 1 .. 1e6 cells)"},
+    ND_AXIS("v1", v, 0, "linear: velocity v1:"),
+    ND_AXIS("v2", v, 1, "linear: velocity v2:"),
+    ND_AXIS("v3", v, 2, "linear: velocity v3:"),
+    ND_AXIS("v4", v, 3, "linear: velocity v4:"),
+    ND_AXIS("v5", v, 4, "linear: velocity v5:"),
+    ND_AXIS("v6", v, 5, "linear: velocity v6:"),
+    ND_AXIS("v7", v, 6, "linear: velocity v7:"),
+    ND_AXIS("v8", v, 7, "linear: velocity v8:"),
     {.section = "grid", .key = "x", .type = GP_CASE_KEY_AXIS, .range = "lo, hi, cells",
-     .models = ALL, .flags = REQ, .field = FIELD(grid.x),
+     .models = PLANE, .flags = REQ, .field = FIELD(grid.x),
      .help = "displacement range and cell count (lo < hi, 1 .. 1e6 cells)"},
+    ND_AXIS("x1", x, 0, "linear: displacement x1:"),
+    ND_AXIS("x2", x, 1, "linear: displacement x2:"),
+    ND_AXIS("x3", x, 2, "linear: displacement x3:"),
+    ND_AXIS("x4", x, 3, "linear: displacement x4:"),
+    ND_AXIS("x5", x, 4, "linear: displacement x5:"),
+    ND_AXIS("x6", x, 5, "linear: displacement x6:"),
+    ND_AXIS("x7", x, 6, "linear: displacement x7:"),
+    ND_AXIS("x8", x, 7, "linear: displacement x8:"),
 
     /* [initial] */
     {.section = "initial", .key = "mean", .type = GP_CASE_KEY_NUMBERS, .items = 2,
-     .range = "x, v of the initial Gaussian", .models = ALL, .flags = REQ,
-     .field = FIELD(initial.mean_x), .help = "x, v: mean of the independent initial Gaussians"},
+     .range = "x, v of the initial Gaussian (linear: d numbers)", .models = ALL,
+     .flags = REQ | CUSTOM, .field = FIELD(initial.mean_x),
+     .help = "x, v: mean of the independent initial Gaussians (linear: one per coordinate, "
+             "x1..xN, v1..vN)"},
     {.section = "initial", .key = "var", .type = GP_CASE_KEY_NUMBERS, .items = 2,
-     .range = "var_x, var_v of the initial Gaussian", .models = ALL, .flags = REQ,
-     .field = FIELD(initial.var_x), .help = "var_x, var_v: their variances, > 0"},
+     .range = "var_x, var_v of the initial Gaussian (linear: d numbers)", .models = ALL,
+     .flags = REQ | CUSTOM, .field = FIELD(initial.var_x),
+     .help = "var_x, var_v: their variances, > 0 (linear: one per coordinate)"},
 
     /* [mc] */
     {.section = "mc", .key = "dt", .type = GP_CASE_KEY_TIME,
@@ -117,7 +145,7 @@ static const gp_case_key keys[] = {
      .flags = CUSTOM, .field = FIELD(mc.dt), .help = "Monte Carlo time step"},
     {.section = "mc", .key = "rate_window", .type = GP_CASE_KEY_TIME,
      .def = "T/" STR(GP_MC_RATE_WINDOW_PARTS_DEFAULT), .range = ">= 0 (0: the default)",
-     .models = ALL, .flags = CUSTOM | SET, .field = FIELD(mc.rate_window),
+     .models = PLANE, .flags = CUSTOM | SET, .field = FIELD(mc.rate_window),
      .help = "window (t - W, t] of the crossing and impact rates at output t, rounded to "
              "whole steps (docs/RELIABILITY.md)"},
     {.section = "mc", .key = "samples", .type = GP_CASE_KEY_COUNT,
@@ -131,20 +159,36 @@ static const gp_case_key keys[] = {
      * in its file), which the writer puts in sorted order around this one */
     {.section = "model", .key = "type", .type = GP_CASE_KEY_CHOICE, .range = "a model",
      .models = ALL, .flags = REQ | CUSTOM, .registry = model_type_at,
-     .field = FIELD(model.type), .help = "the model (docs/MODELS.md §2)"},
+     .field = FIELD(model.type), .help = "the model (docs/MODELS.md §2, §8.3)"},
+    /* the linear model of §8.3: x'' + C x' + K x = f + xi (its matrices are the case's nd
+     * description, gp_case_nd; lists read by hand, N x N row-major) */
+    {.section = "model", .key = "dof", .type = GP_CASE_KEY_COUNT, .lo = 1,
+     .hi = GP_CASE_ND_MAX_DOF, .range = "1 .. " STR(GP_CASE_ND_MAX_DOF), .models = LIN,
+     .flags = REQ | CUSTOM, .field = FIELD(nd.dof),
+     .help = "linear: degrees of freedom N (state x1..xN, v1..vN, d = 2 N)"},
+    {.section = "model", .key = "C", .type = GP_CASE_KEY_NUMBERS, .range = "N x N numbers",
+     .models = LIN, .flags = REQ | CUSTOM, .field = FIELD(nd.C),
+     .help = "linear: damping matrix C, row by row"},
+    {.section = "model", .key = "K", .type = GP_CASE_KEY_NUMBERS, .range = "N x N numbers",
+     .models = LIN, .flags = REQ | CUSTOM, .field = FIELD(nd.K),
+     .help = "linear: stiffness matrix K, row by row"},
+    {.section = "model", .key = "f", .type = GP_CASE_KEY_NUMBERS, .range = "N numbers",
+     .models = LIN, .flags = REQ | CUSTOM, .field = FIELD(nd.f),
+     .help = "linear: static load f"},
 
     /* [noise]: exactly one of D and S0 */
     {.section = "noise", .key = "D", .type = GP_CASE_KEY_NUMBER, .def = "(or S0)",
      .range = "> 0", .models = ALL, .flags = CUSTOM, .field = FIELD(noise.D),
-     .help = "delta intensity: E[xi(t) xi(t+tau)] = D delta(tau)"},
+     .help = "delta intensity: E[xi(t) xi(t+tau)] = D delta(tau) (linear: the N x N matrix, "
+             "row by row, symmetric positive semidefinite)"},
     {.section = "noise", .key = "S0", .type = GP_CASE_KEY_NUMBER, .def = "(or D)",
-     .range = "> 0", .models = ALL, .flags = CUSTOM, .field = NONE,
+     .range = "> 0", .models = PLANE, .flags = CUSTOM, .field = NONE,
      .help = "two-sided power spectral density; D = 2 pi S0"},
 
     /* [physical]: gear data in SI units (docs/MODELS.md §5, physical.h) */
     PHYSICAL("J1", SM | PW, "kg m^2: mass moment of inertia of the pinion"),
     PHYSICAL("J2", SM | PW, "kg m^2: mass moment of inertia of the gear"),
-    PHYSICAL("r1", ALL, "m: base radius of the pinion (rattle: of the rattling gear)"),
+    PHYSICAL("r1", SM | PW | RA, "m: base radius of the pinion (rattle: of the rattling gear)"),
     PHYSICAL("r2", SM | PW, "m: base radius of the gear"),
     PHYSICAL("k0", SM, "N/m: mean mesh stiffness"),
     PHYSICAL("k1", PW, "N/m: mesh stiffness on the first share of the mesh period"),
@@ -153,8 +197,8 @@ static const gp_case_key keys[] = {
      .def_value = GP_MODEL_DUTY_DEFAULT, .range = "(0, 1)", .models = PW,
      .flags = CUSTOM | FOLDED, .field = NONE, .help = "Th/Tm: the share with k1"},
     PHYSICAL("c", SM | PW, "N s/m: mesh damping, > 0"),
-    PHYSICAL("b", ALL, "m: half backlash, > 0"),
-    PHYSICAL("T1", ALL, "N m: torque on the pinion (rattle: drag torque)"),
+    PHYSICAL("b", SM | PW | RA, "m: half backlash, > 0"),
+    PHYSICAL("T1", SM | PW | RA, "N m: torque on the pinion (rattle: drag torque)"),
     PHYSICAL("T2", SM | PW, "N m: torque on the gear"),
     PHYSICAL("wm", SM | PW, "rad/s: mesh (excitation) frequency"),
     PHYSICAL("F1", SM | PW, "N: harmonic excitation force on the line of action"),
@@ -168,6 +212,11 @@ static const gp_case_key keys[] = {
      .def = "the scheme's (on for source schemes)", .models = ALL, .flags = CUSTOM,
      .field = FIELD(pi.normalize),
      .help = "normalise q over the target points per source point"},
+    {.section = "pi", .key = "density", .type = GP_CASE_KEY_CHOICE, .def_value = 0,
+     .range = "full | marginals", .models = LIN, .flags = SET, .choices = "full|marginals",
+     .field = FIELD(nd.marginals_only),
+     .help = "d-dimensional result: keep the full density (chunked, compressed) or only its "
+             "1-D and 2-D marginals and moments"},
     {.section = "pi", .key = "renormalize", .type = GP_CASE_KEY_FLAG, .def_value = 0,
      .models = ALL, .field = FIELD(pi.renormalize),
      .help = "rescale the density to mass 1 after each step (recorded when on)"},
@@ -237,7 +286,7 @@ static const gp_case_key keys[] = {
 
     /* [reliability] */
     {.section = "reliability", .key = "absorb", .type = GP_CASE_KEY_REGION, .def = "none",
-     .range = "x<LEVEL | x>LEVEL (u for x)", .models = ALL, .flags = SET,
+     .range = "x<LEVEL | x>LEVEL (u for x)", .models = PLANE, .flags = SET,
      .field = FIELD(reliability.absorb),
      .help = "absorbing half-plane for first passage (docs/RELIABILITY.md)"},
 

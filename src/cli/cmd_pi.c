@@ -14,6 +14,7 @@
 #include "cli/checkpointer.h"
 #include "cli/cli.h"
 #include "cli/commands.h"
+#include "cli/nd_commands.h"
 #include "cli/pi_steady.h"
 #include "cli/progress.h"
 #include "cli/resources.h"
@@ -212,6 +213,13 @@ int gp_cmd_pi(int argc, char **argv) {
     int started = gp_cli_run_start(CMD, argc, argv, usage, "steady", &steady, &a, &cs);
     if (started >= 0)
         return started;
+    if (gp_model_is_nd(&cs.model)) { /* the d-dimensional engine (nd_pi.c) */
+        int status = steady ? (fprintf(stderr, "gearpi " CMD ": --steady is for the plane "
+                                               "models\n"), 2)
+                            : gp_cli_nd_pi(&a, &cs);
+        gp_case_free(&cs);
+        return status;
+    }
     const char *outpath = a.outpath, *ckpath = a.ckpath, *resume = a.resume;
     gp_pi_problem pb;
     gp_pi_opts o;

@@ -223,6 +223,42 @@ static gp_status read_fit(reader *r, gp_case *c) {
     return GP_OK;
 }
 
+/* A required list of exactly n numbers (a d-dimensional model's matrices and vectors). */
+static gp_status read_list(reader *r, const char *section, const char *key, const char *why,
+                           int n, double *out) {
+    gp_case_entry *e = find(r, section, key);
+    if (!e)
+        return missing(r, section, key, why);
+    char buf[4096], *item[GP_CASE_ND_MAX_DOF * GP_CASE_ND_MAX_DOF + 1];
+    if (strlen(e->value) >= sizeof buf)
+        return bad(r, e, "list too long");
+    int got = split_list(e->value, buf, sizeof buf, item, n + 1);
+    if (got != n)
+        return bad(r, e, "expected %d numbers separated by commas, got %s", n,
+                   got < 0 ? "more" : "fewer");
+    for (int i = 0; i < n; i++) {
+        gp_status st = value_number(r, e, item[i], &out[i]);
+        if (st != GP_OK)
+            return st;
+    }
+    return GP_OK;
+}
+
+/* [model] of the linear model (docs/MODELS.md §8.3): dof, then C, K (N x N) and f (N). */
+static gp_status read_nd_model(reader *r, gp_case *c) {
+    gp_status st;
+    static const char *const why = "required for model type linear";
+    if ((st = get_key(r, "model", "dof", c, 0, 0, why)) != GP_OK)
+        return st;
+    int N = c->nd.dof;
+    c->nd.d = 2 * N;
+    if ((st = read_list(r, "model", "C", why, N * N, c->nd.C)) != GP_OK ||
+        (st = read_list(r, "model", "K", why, N * N, c->nd.K)) != GP_OK ||
+        (st = read_list(r, "model", "f", why, N, c->nd.f)) != GP_OK)
+        return st;
+    return GP_OK;
+}
+
 static gp_status read_model(reader *r, gp_case *c, gp_physical_scales *sc) {
     gp_model *m = &c->model;
     gp_status st;
@@ -230,6 +266,8 @@ static gp_status read_model(reader *r, gp_case *c, gp_physical_scales *sc) {
     char why[64];
     snprintf(why, sizeof why, "required for model type %s", gp_model_type_name(r->type));
     if (r->physical && (st = read_physical(r, m, sc)) != GP_OK)
+        return st;
+    if (gp_model_is_nd(m) && (st = read_nd_model(r, c)) != GP_OK)
         return st;
     const gp_model_info *info = gp_model_info_at((int)r->type);
     const gp_case_key *k = info->keys; /* the model's own parameters, by their rows */
@@ -285,7 +323,33 @@ static gp_status read_model(reader *r, gp_case *c, gp_physical_scales *sc) {
     return GP_OK;
 }
 
+/* [noise] D of a d-dimensional model: the N x N intensity, symmetric, with a
+ * non-negative diagonal (its semidefiniteness is the engine's check). */
+static gp_status read_nd_noise(reader *r, gp_case *c) {
+    int N = c->nd.dof;
+    gp_status st = read_list(r, "noise", "D", "the N x N noise intensity, row by row", N * N,
+                             c->nd.D);
+    if (st != GP_OK)
+        return st;
+    gp_case_entry *e = find(r, "noise", "d");
+    for (int i = 0; i < N; i++) {
+        if (!(c->nd.D[i * N + i] >= 0))
+            return bad(r, e, "the diagonal of D must be >= 0 (D%d%d = %.15g)", i + 1, i + 1,
+                       c->nd.D[i * N + i]);
+        for (int j = 0; j < i; j++)
+            if (c->nd.D[i * N + j] != c->nd.D[j * N + i])
+                return bad(r, e, "D must be symmetric (D%d%d = %.15g, D%d%d = %.15g)", i + 1,
+                           j + 1, c->nd.D[i * N + j], j + 1, i + 1, c->nd.D[j * N + i]);
+    }
+    c->noise.given = GP_NOISE_GIVEN_D;
+    c->noise.given_value = c->nd.D[0];
+    c->noise.D = c->nd.D[0];
+    return GP_OK;
+}
+
 static gp_status read_noise(reader *r, gp_case *c) {
+    if (gp_model_is_nd(&c->model))
+        return read_nd_noise(r, c);
     gp_case_entry *d = find(r, "noise", "d"), *s0 = find(r, "noise", "s0");
     if (d && s0)
         return bad(r, s0, "give either D or S0, not both (D = 2 pi S0; line of D: %d)", d->line);
@@ -305,12 +369,40 @@ static gp_status read_noise(reader *r, gp_case *c) {
 }
 
 static gp_status read_initial(reader *r, gp_case *c) {
-    gp_status st = gp_case_read_plain(r, "initial", c, 0);
-    if (st != GP_OK)
+    gp_status st;
+    if (gp_model_is_nd(&c->model)) {
+        int d = c->nd.d;
+        if ((st = read_list(r, "initial", "mean", "one mean per coordinate", d, c->nd.mean)) !=
+                GP_OK ||
+            (st = read_list(r, "initial", "var", "one variance per coordinate", d,
+                            c->nd.var)) != GP_OK)
+            return st;
+        for (int a = 0; a < d; a++)
+            if (!(c->nd.var[a] > 0))
+                return bad(r, find(r, "initial", "var"),
+                           "variances must be positive (item %d is %.15g)", a + 1, c->nd.var[a]);
+        return GP_OK;
+    }
+    if ((st = get_key(r, "initial", "mean", c, 0, 0, NULL)) != GP_OK ||
+        (st = get_key(r, "initial", "var", c, 0, 0, NULL)) != GP_OK)
         return st;
     if (!(c->initial.var_x > 0 && c->initial.var_v > 0))
         return bad(r, find(r, "initial", "var"), "variances must be positive (got %.15g, %.15g)",
                    c->initial.var_x, c->initial.var_v);
+    return GP_OK;
+}
+
+/* [grid] of a d-dimensional model: x1 .. xN and v1 .. vN, each required. */
+static gp_status read_nd_grid(reader *r, gp_case *c) {
+    for (int a = 0; a < c->nd.d; a++) {
+        char key[16];
+        gp_case_nd_coord(c, a, key, sizeof key);
+        gp_status st = get_key(r, "grid", key, c, 0, 0, NULL);
+        if (st != GP_OK)
+            return st;
+        if (gp_case_nd_axis(c, a)->cells == 0)
+            return missing(r, "grid", key, "lo, hi, cells of this coordinate's axis");
+    }
     return GP_OK;
 }
 
@@ -390,9 +482,21 @@ static gp_status scheme_model_mismatch(reader *r, const gp_case_entry *e,
                types, every);
 }
 
+/* The scheme of a d-dimensional model: the d-dimensional engine's split passes (nd.h). */
+#define ND_SCHEME "split"
+
 static gp_status read_pi(reader *r, gp_case *c) {
     gp_status st;
     gp_case_entry *e = find(r, "pi", "scheme");
+    if (gp_model_is_nd(&c->model)) {
+        if (e && strcasecmp(e->value, ND_SCHEME))
+            return bad(r, e, "model type %s runs on the d-dimensional engine: its scheme is "
+                             ND_SCHEME " (docs/NDIM.md)", gp_model_type_name(r->type));
+        snprintf(c->pi.scheme, sizeof c->pi.scheme, ND_SCHEME);
+        if ((st = get_key(r, "pi", "normalize", c, 0, 0, NULL)) != GP_OK)
+            return st;
+        return gp_case_read_plain(r, "pi", c, 0);
+    }
     const gp_pi_scheme_info *scheme = e ? gp_pi_scheme_find(e->value) : gp_pi_scheme_at(0);
     if (!scheme) {
         char known[256];
@@ -532,10 +636,11 @@ static gp_status interpret(const char *text, const char *name, int n_set,
     double period = gp_model_period(&c->model);
     if ((st = read_noise(&r, c)) != GP_OK || (st = read_initial(&r, c)) != GP_OK ||
         (st = gp_case_read_plain(&r, "grid", c, period)) != GP_OK ||
+        (gp_model_is_nd(&c->model) && (st = read_nd_grid(&r, c)) != GP_OK) ||
         (st = read_time(&r, c, period)) != GP_OK || (st = read_pi(&r, c)) != GP_OK ||
         (st = read_mc(&r, c, period)) != GP_OK ||
         (st = gp_case_read_plain(&r, "basin", c, period)) != GP_OK ||
-        (st = read_display(&r, c)) != GP_OK ||
+        (!gp_model_is_nd(&c->model) && (st = read_display(&r, c)) != GP_OK) ||
         (st = gp_case_read_plain(&r, "reliability", c, period)) != GP_OK)
         goto done;
     for (int i = 0; i < r.es.n; i++) /* keys of the table not read for this case */

@@ -64,6 +64,15 @@ static void key_num(text_buf *b, const char *key, double x) {
 
 /* [noise]: the intensity as given; an S0 shows the D it means as a comment. */
 static void write_noise(text_buf *b, const gp_case *c) {
+    if (gp_model_is_nd(&c->model)) { /* the N x N intensity of a d-dimensional model */
+        put(b, "D = ");
+        for (int i = 0; i < c->nd.dof * c->nd.dof; i++) {
+            put(b, "%s", i ? ", " : "");
+            num(b, c->nd.D[i]);
+        }
+        put(b, "\n");
+        return;
+    }
     if (c->noise.given == GP_NOISE_GIVEN_S0) {
         put(b, "; D = 2 pi S0 = ");
         num(b, c->noise.D);
@@ -112,6 +121,8 @@ static int unset(const gp_case_key *k, const void *field) {
         return *(const int *)field == 0;
     case GP_CASE_KEY_REGION:
         return !((const gp_absorb *)field)->active;
+    case GP_CASE_KEY_AXIS:
+        return ((const gp_axis *)field)->cells == 0;
     default:
         return 0;
     }
@@ -151,7 +162,9 @@ static void write_key(text_buf *b, const gp_case_key *k, const gp_case *c) {
             put_choice(b, k, *(const int *)f);
         break;
     case GP_CASE_KEY_NUMBERS:
-        for (int i = 0; i < k->items; i++) {
+        if (gp_model_is_nd(&c->model) && !strcmp(k->section, "initial"))
+            f = !strcmp(k->key, "mean") ? (const void *)c->nd.mean : (const void *)c->nd.var;
+        for (int i = 0; i < gp_case_list_items(c, k); i++) {
             put(b, "%s", i ? ", " : "");
             num(b, ((const double *)f)[i]);
         }

@@ -49,3 +49,8 @@ int gp_model_type_parse(const char *name, gp_model_type *type) {
         *type = (gp_model_type)t;
     return 0;
 }
+
+int gp_model_is_nd(const gp_model *m) {
+    const gp_model_info *i = m ? gp_model_info_at((int)m->type) : NULL;
+    return i && i->dim != 0;
+}

@@ -12,7 +12,7 @@
 #include "testutil.h"
 
 static const char *toy_case = "[model]\n"
-                              "type = linear\n"
+                              "type = toy\n"
                               "zeta = 0.1\n"
                               "omega = 0.8\n"
                               "f0 = 0.25\n"
@@ -33,16 +33,16 @@ static const char *toy_case = "[model]\n"
 static int toy_type = -1;
 
 static void registry(void) {
-    CHECK(gp_model_count() == 4);
+    CHECK(gp_model_count() == 5);
     CHECK(!strcmp(gp_model_info_at(GP_MODEL_SMOOTH)->name, "smooth"));
     CHECK(!strcmp(gp_model_info_at(GP_MODEL_PIECEWISE)->name, "piecewise"));
     CHECK(!strcmp(gp_model_info_at(GP_MODEL_RATTLE)->name, "rattle"));
-    const gp_model_info *toy = gp_model_info_find("linear", &toy_type);
-    CHECK(toy != NULL && toy_type == 3);
-    CHECK(gp_model_info_at(4) == NULL && gp_model_info_find("quadratic", NULL) == NULL);
+    const gp_model_info *toy = gp_model_info_find("toy", &toy_type);
+    CHECK(toy != NULL && toy_type == 4);
+    CHECK(gp_model_info_at(5) == NULL && gp_model_info_find("quadratic", NULL) == NULL);
     gp_model_type t;
-    CHECK(gp_model_type_parse("linear", &t) == 0 && (int)t == toy_type);
-    CHECK(!strcmp(gp_model_type_name(t), "linear"));
+    CHECK(gp_model_type_parse("toy", &t) == 0 && (int)t == toy_type);
+    CHECK(!strcmp(gp_model_type_name(t), "toy"));
 }
 
 static gp_status parse(int n_set, const char *const *set, gp_case *c, gp_error *err) {
@@ -64,7 +64,7 @@ static void case_of_the_toy(void) {
     const double T = 6.283185307179586476925286766559 / 0.8;
     CHECK(gp_model_period(&c.model) == T);
     CHECK(c.time.dt == T / 20 && c.time.end == 4 * T);
-    CHECK(strstr(c.text, "\n[model]\nf0 = 0.25\nf1 = 0.5\nomega = 0.8\ntype = linear\nzeta = 0.1\n"));
+    CHECK(strstr(c.text, "\n[model]\nf0 = 0.25\nf1 = 0.5\nomega = 0.8\ntype = toy\nzeta = 0.1\n"));
     /* the canonical text reads back as the same case */
     gp_error_clear(&err);
     st = gp_case_parse(c.text, "toy-canonical.ini", 0, NULL, &d, &err);
@@ -80,17 +80,17 @@ static void case_of_the_toy(void) {
     /* a key of another model, a missing key, the toy's own validation */
     const char *eps[] = {"model.eps=0.1"};
     CHECK(parse(1, eps, &c, &err) == GP_ERR_CASE);
-    CHECK(strstr(err.message, "model.eps: does not apply to model type linear") != NULL);
+    CHECK(strstr(err.message, "model.eps: does not apply to model type toy") != NULL);
     const char *no_zeta[] = {"model.zeta="};
     CHECK(parse(1, no_zeta, &c, &err) == GP_ERR_CASE);
-    CHECK(strstr(err.message, "model.zeta: missing (required for model type linear)") != NULL);
+    CHECK(strstr(err.message, "model.zeta: missing (required for model type toy)") != NULL);
     const char *neg[] = {"model.zeta=-0.1"};
     CHECK(parse(1, neg, &c, &err) == GP_ERR_CASE);
     CHECK(strstr(err.message, "--set 'model.zeta=-0.1': model.zeta: damping must be positive") !=
           NULL);
     const char *unknown[] = {"model.type=quadratic"};
     CHECK(parse(1, unknown, &c, &err) == GP_ERR_CASE);
-    CHECK(strstr(err.message, "known: smooth, piecewise, rattle, linear") != NULL);
+    CHECK(strstr(err.message, "known: smooth, piecewise, rattle, linear, toy") != NULL);
 }
 
 /* The flow through the entry against the closed form. */

@@ -37,7 +37,7 @@ static const gp_case_key linear_keys[] = { /* sorted by key */
 };
 
 const gp_model_info gp_model_toy_linear = {
-    .name = "linear",
+    .name = "toy",
     .summary = "x'' + 2 zeta x' + x = f0 + f1 cos(omega t) + xi",
     .coords = {"x", "v"},
     .period = linear_period,

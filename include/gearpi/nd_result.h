@@ -1,0 +1,93 @@
+/* The result of a d-dimensional run (docs/MODELS.md §8.5): path integration on the
+ * d-dimensional engine (nd_run.h) or Monte Carlo of a d-dimensional model (mc_nd.h). Per
+ * output time: the mass, the mean vector and covariance matrix, every 1-D marginal, the
+ * 2-D marginal of every pair of coordinates and, optionally, the full density. Written and
+ * read by the HDF5 layer (nd_h5.h; layout in docs/FORMAT.md). Plain data, no I/O.
+ *
+ * Grid: coordinate a has n[a] points lo[a] + i h[a], h[a] = (hi[a] - lo[a]) / (n[a] - 1)
+ * (both ends included). Path integration gives the density at these nodes; Monte Carlo
+ * gives histograms of bins of width h[a] centred on them (the box [lo - h/2, hi + h/2]),
+ * so that the two are compared point by point. Integrals are sums times the cell h[a]. */
+#ifndef GEARPI_ND_RESULT_H
+#define GEARPI_ND_RESULT_H
+
+#include "gearpi/error.h"
+#include "gearpi/export.h"
+
+GP_BEGIN_DECLS
+
+/* The largest d of a result (the engine's GP_ND_MAX_DIM, nd.h). */
+#define GP_ND_RESULT_MAX_DIM 16
+#define GP_ND_RESULT_MAX_PAIRS (GP_ND_RESULT_MAX_DIM * (GP_ND_RESULT_MAX_DIM - 1) / 2)
+
+/* One output time; arrays owned by the result. Standard errors (_se) Monte Carlo only
+ * (else NULL, mass_se 0). */
+typedef struct gp_nd_frame {
+    double t;
+    double mass, mass_se; /* probability in the box */
+    double *mean, *cov;   /* d; d x d row-major (of the density in the box, normalised) */
+    double *mean_se, *cov_se;
+    double *marginal1;    /* every 1-D marginal: coordinate a's n[a] values at m1_offset[a] */
+    double *marginal2;    /* every pair a < b (pair index gp_nd_pair_index): n[a] n[b] values
+                             at m2_offset[pair], a fastest */
+    double *marginal1_se, *marginal2_se;
+    double *density;      /* the full density (size values, axis 0 fastest), or NULL */
+} gp_nd_frame;
+
+typedef struct gp_nd_result {
+    char method[8];  /* "pi" or "mc" */
+    char scheme[32]; /* "split" (the engine's passes) or the Monte Carlo integrator */
+    char model[32];  /* the model's registry name */
+    int d;
+    int n[GP_ND_RESULT_MAX_DIM];
+    double lo[GP_ND_RESULT_MAX_DIM], hi[GP_ND_RESULT_MAX_DIM];
+    char coord[GP_ND_RESULT_MAX_DIM][8]; /* coordinate names: x1, x2, v1, v2, ... */
+    long size;                           /* prod n[a] */
+    long m1_size, m2_size;               /* values of all 1-D and all 2-D marginals */
+    long m1_offset[GP_ND_RESULT_MAX_DIM];
+    long m2_offset[GP_ND_RESULT_MAX_PAIRS];
+    double period; /* T, for times written in T */
+    double dt;     /* PI step or MC step */
+    long samples;  /* MC */
+    unsigned long long seed;
+    int has_se;      /* frames carry standard errors (MC) */
+    int has_density; /* frames carry the full density */
+    int n_frames;
+    gp_nd_frame *frames;
+    int n_history; /* mass in the box after each stretch of steps (PI) or output (MC) */
+    double *history_t, *history_mass;
+    double wall_seconds;
+    char *case_text; /* the whole case, canonical text; owned */
+    char version[32];
+    char *warnings;  /* one per line, or NULL; owned */
+} gp_nd_result;
+
+/* Index of the pair (a, b), a != b, among the d (d - 1) / 2 pairs in the order (0,1),
+ * (0,2), ..., (0,d-1), (1,2), ...; -1 for a bad pair. */
+int gp_nd_pair_index(int d, int a, int b);
+
+/* Set up r for d coordinates (names coords[a], n[a] >= 2 points from lo[a] to hi[a]) and
+ * n_frames zeroed frames, with standard errors if with_se and full densities if
+ * with_density. Everything else zero. Free with gp_nd_result_free. */
+gp_status gp_nd_result_init(gp_nd_result *r, int d, const int *n, const double *lo,
+                            const double *hi, const char *const *coords, int n_frames,
+                            int with_se, int with_density, gp_error *err);
+
+/* Release what r owns and zero it (r may be NULL). */
+void gp_nd_result_free(gp_nd_result *r);
+
+/* Point i of coordinate a: lo[a] + i (hi[a] - lo[a]) / (n[a] - 1). */
+double gp_nd_result_point(const gp_nd_result *r, int a, long i);
+
+/* The coordinate named name, or -1. */
+int gp_nd_result_axis(const gp_nd_result *r, const char *name);
+
+/* Index of the frame whose time is closest to t, or -1 if none is within tol. */
+int gp_nd_result_find_frame(const gp_nd_result *r, double t, double tol);
+
+/* Append (t, mass) to the mass history (grows as needed). */
+gp_status gp_nd_result_push_history(gp_nd_result *r, double t, double mass, gp_error *err);
+
+GP_END_DECLS
+
+#endif

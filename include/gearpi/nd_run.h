@@ -1,0 +1,80 @@
+/* A whole run of the d-dimensional engine (nd.h): from a Gaussian start, planned split
+ * steps of length h to each output time, the result's outputs (docs/MODELS.md §8.5:
+ * mass, mean vector, covariance matrix, every 1-D and 2-D marginal, optionally the full
+ * density) at each, under the run control of run.h (progress, interrupt, checkpoints,
+ * resume). Numerics only: no I/O.
+ *
+ * Steps run in stretches that end at every output and at every multiple of
+ * GP_ND_RUN_STRETCH steps from the start; progress, checkpoints and stops happen at
+ * stretch ends only. Within a stretch consecutive steps share their merged half flows
+ * (gp_nd_step_run), so the stretches are fixed by the problem alone: a run resumed from
+ * any of its checkpoints gives the same bits as one never stopped, for every thread
+ * count. */
+#ifndef GEARPI_ND_RUN_H
+#define GEARPI_ND_RUN_H
+
+#include "gearpi/error.h"
+#include "gearpi/nd.h"
+#include "gearpi/nd_result.h"
+#include "gearpi/run.h"
+#include "gearpi/export.h"
+
+GP_BEGIN_DECLS
+
+#define GP_ND_RUN_STRETCH 16
+
+typedef struct gp_nd_problem {
+    gp_nd_grid grid;
+    gp_nd_linear model;
+    char coord[GP_ND_MAX_DIM][8];  /* coordinate names, in the grid's axis order */
+    double mean0[GP_ND_MAX_DIM];   /* the initial Gaussian: mean */
+    double cov0[GP_ND_MAX_DIM * GP_ND_MAX_DIM]; /* and covariance, d x d */
+    double t0, h;                  /* start time, step (units of time) */
+    int n_times;                   /* output times, ascending, after or at t0, each */
+    const double *times;           /* within 1e-6 h of a whole number of steps (not owned) */
+    int keep_density;              /* the frames keep the full density */
+    int threads;                   /* 0: all; the bits do not depend on it */
+} gp_nd_problem;
+
+/* The state of a run handed to the checkpoint callback (run.h) and taken back by resume:
+ * the density after `step` steps from t0 and the result so far (the first frames_done
+ * frames and the history). Owned by the run during the callback; when resuming, the
+ * caller's (read only). */
+typedef struct gp_nd_snapshot {
+    long step;
+    int frames_done;
+    const double *density;     /* grid.size values */
+    const gp_nd_result *result;
+} gp_nd_snapshot;
+
+/* Run pb into *r (allocated here: free with gp_nd_result_free; method "pi", scheme
+ * "split"). rc may be NULL. GP_ERR_INVALID for an output time off the step or before t0,
+ * GP_ERR_INTERRUPTED after a stop (the checkpoint, if any, written), the engine's errors
+ * otherwise; on error *r is empty. */
+gp_status gp_nd_run(const gp_nd_problem *pb, const gp_run_control *rc, gp_nd_result *r,
+                    gp_error *err);
+
+/* Memory and work of a run, before it starts (gearpi pi --dry-run). */
+typedef struct gp_nd_estimate {
+    long nodes;            /* grid nodes */
+    long steps;            /* steps to the last output */
+    int passes_per_step;   /* 1-D passes per step in a run (merged half flows) */
+    double density_bytes;  /* the density: 8 bytes a node */
+    double buffer_bytes;   /* the passes' fiber-block buffers, all threads */
+    double frames_bytes;   /* the frames: marginals, moments and the kept densities */
+    double bytes;          /* all of them: the run's peak, beyond the program itself */
+    double node_passes;    /* nodes x passes over the run */
+} gp_nd_estimate;
+
+/* The estimate of pb's run for `threads` threads (0: all). */
+gp_status gp_nd_run_estimate(const gp_nd_problem *pb, gp_nd_estimate *e, gp_error *err);
+
+/* Measure the engine's cost of one pass per node on this machine: the CPU-independent
+ * wall seconds per node and pass of a few planned steps of pb's model on a grid of about
+ * 2e5 nodes of pb's dimension (or on pb's own grid if smaller), with `threads` threads. */
+gp_status gp_nd_measure_pass_cost(const gp_nd_problem *pb, double *seconds_per_node_pass,
+                                  gp_error *err);
+
+GP_END_DECLS
+
+#endif

@@ -1,0 +1,71 @@
+/* The d-dimensional part of a case (gp_case_nd, case.h; docs/MODELS.md §8): the axis and
+ * the name of each state coordinate, and the counts of its list keys. */
+#include <stdio.h>
+#include <string.h>
+
+#include "gearpi/case.h"
+#include "gearpi/nd.h"
+#include "gearpi/nd_run.h"
+
+const gp_axis *gp_case_nd_axis(const gp_case *c, int a) {
+    if (!c || a < 0 || a >= c->nd.d)
+        return NULL;
+    int N = c->nd.dof;
+    return a < N ? &c->nd.x[a] : &c->nd.v[a - N];
+}
+
+const char *gp_case_nd_coord(const gp_case *c, int a, char *buf, size_t n) {
+    if (!c || a < 0 || a >= c->nd.d || !buf || n == 0)
+        return NULL;
+    int N = c->nd.dof;
+    snprintf(buf, n, "%c%d", a < N ? 'x' : 'v', ((a < N ? a : a - N) + 1) % 100);
+    return buf;
+}
+
+int gp_case_list_items(const gp_case *c, const gp_case_key *k) {
+    if (!c || !k)
+        return 0;
+    if (!gp_model_is_nd(&c->model))
+        return k->items;
+    int N = c->nd.dof;
+    if (!strcmp(k->section, "initial"))
+        return c->nd.d;
+    if (!strcmp(k->key, "f"))
+        return N;
+    if (!strcmp(k->key, "C") || !strcmp(k->key, "K") || !strcmp(k->key, "D"))
+        return N * N;
+    return k->items;
+}
+
+gp_status gp_case_nd_pi_setup(const gp_case *c, gp_nd_problem *pb, gp_error *err) {
+    memset(pb, 0, sizeof *pb);
+    if (!c || !gp_model_is_nd(&c->model) || (int)c->model.type != (int)GP_MODEL_LINEAR)
+        return gp_error_set(err, GP_ERR_INVALID, "the case's model is not d-dimensional");
+    int d = c->nd.d;
+    if (d > GP_ND_MAX_DIM)
+        return gp_error_set(err, GP_ERR_INVALID, "d = %d is more than the engine's %d", d,
+                            GP_ND_MAX_DIM);
+    gp_status st = gp_nd_linear_dof(&pb->model, c->nd.dof, c->nd.C, c->nd.K, c->nd.f, c->nd.D,
+                                    err);
+    if (st != GP_OK)
+        return st;
+    double lo[GP_ND_MAX_DIM], hi[GP_ND_MAX_DIM];
+    int n[GP_ND_MAX_DIM];
+    for (int a = 0; a < d; a++) {
+        const gp_axis *ax = gp_case_nd_axis(c, a);
+        lo[a] = ax->lo;
+        hi[a] = ax->hi;
+        n[a] = ax->cells + 1;
+        gp_case_nd_coord(c, a, pb->coord[a], sizeof pb->coord[a]);
+        pb->mean0[a] = c->nd.mean[a];
+        pb->cov0[a * d + a] = c->nd.var[a];
+    }
+    if ((st = gp_nd_grid_init(&pb->grid, d, lo, hi, n, err)) != GP_OK)
+        return st;
+    pb->t0 = c->time.start;
+    pb->h = c->time.dt;
+    pb->n_times = c->time.n_output;
+    pb->times = c->time.output;
+    pb->keep_density = !c->nd.marginals_only;
+    return GP_OK;
+}

@@ -1,0 +1,47 @@
+/* `gearpi pi` and `gearpi mc` for a d-dimensional model (gp_model_is_nd; docs/MODELS.md §8,
+ * docs/NDIM.md), and export, compare and plot of d-dimensional results (nd_h5.h): the
+ * commands hand over to these when the case or the result file is d-dimensional. */
+#ifndef GEARPI_CLI_ND_COMMANDS_H
+#define GEARPI_CLI_ND_COMMANDS_H
+
+#include "cli/run_command.h"
+#include "gearpi/case.h"
+#include "gearpi/nd_h5.h"
+#include "gearpi/nd_result.h"
+
+/* The run of case cs (loaded, options in a) by path integration on the d-dimensional
+ * engine / by Monte Carlo; returns the exit status. cs stays the caller's. */
+int gp_cli_nd_pi(const gp_cli_run_args *a, gp_case *cs);
+int gp_cli_nd_mc(const gp_cli_run_args *a, gp_case *cs);
+
+/* The index of the first operand of argv that is a d-dimensional result file, or 0. */
+int gp_cli_nd_operand(int argc, char **argv);
+
+/* gearpi export / compare / plot of d-dimensional results (their own --help). */
+int gp_cmd_export_nd(int argc, char **argv);
+int gp_cmd_compare_nd(int argc, char **argv);
+int gp_cmd_plot_nd(int argc, char **argv);
+
+/* Print the resume hint and so on: the shared helpers of the d-dimensional runs. */
+typedef struct gp_cli_nd_ckpt {
+    gp_cli_checkpointer cp; /* path, messages, what was written */
+    const gp_case *cs;
+} gp_cli_nd_ckpt;
+
+/* Write the checkpoint of r (its first frames_done frames) and state s; a failure is a
+ * warning, printed once (gp_cli_checkpointer's rules). Always GP_OK. */
+gp_status gp_cli_nd_checkpoint(gp_cli_nd_ckpt *c, const gp_nd_result *r, int frames_done,
+                               const char *kind, long step, long n_values,
+                               const double *values);
+
+/* Read the checkpoint path (kind "pi" or "mc") of case cs into r and s and check it
+ * belongs to this case and program version. Returns 0, or 1 after the message. */
+int gp_cli_nd_resume(const char *cmd, const char *path, const char *kind, const gp_case *cs,
+                     gp_nd_result *r, gp_nd_state *s);
+
+/* Write the result (case text and version set here) to path and remove the checkpoint
+ * ckpath (may be NULL); returns 0 or the exit status after the message. */
+int gp_cli_nd_write(const char *cmd, gp_nd_result *r, const gp_case *cs, const char *path,
+                    const char *ckpath);
+
+#endif

@@ -1,0 +1,108 @@
+/* The parts the d-dimensional runs share (nd_commands.h): checkpoints, resume, writing
+ * the result, and the test of an operand for a d-dimensional result file. */
+#include <errno.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "cli/nd_commands.h"
+
+int gp_cli_nd_operand(int argc, char **argv) {
+    for (int i = 1; i < argc; i++)
+        if (argv[i][0] != '-' && gp_nd_result_probe_h5(argv[i]))
+            return i;
+    return 0;
+}
+
+gp_status gp_cli_nd_checkpoint(gp_cli_nd_ckpt *c, const gp_nd_result *r, int frames_done,
+                               const char *kind, long step, long n_values,
+                               const double *values) {
+    gp_nd_result part = *r; /* shallow: the frames done, with the case and the version */
+    part.n_frames = frames_done;
+    part.case_text = c->cs->text;
+    snprintf(part.version, sizeof part.version, "%s", GP_VERSION);
+    part.warnings = NULL;
+    gp_nd_state s;
+    memset(&s, 0, sizeof s);
+    snprintf(s.kind, sizeof s.kind, "%s", kind);
+    s.step = step;
+    s.frames_done = frames_done;
+    s.n_values = n_values;
+    s.values = (double *)values; /* read only */
+    gp_error e;
+    gp_error_clear(&e);
+    if (gp_nd_checkpoint_write(c->cp.path, &part, &s, &e) != GP_OK) {
+        if (c->cp.failures++ == 0)
+            fprintf(stderr, "gearpi %s: warning: %s; the run goes on without it\n", c->cp.cmd,
+                    e.message);
+        c->cp.last_failed = 1;
+        return GP_OK;
+    }
+    c->cp.last_failed = 0;
+    c->cp.written = step;
+    return GP_OK;
+}
+
+/* The first line where two texts differ, for the message. */
+static void first_difference(const char *a, const char *b, char *out, size_t n) {
+    while (*a && *b) {
+        size_t la = strcspn(a, "\n"), lb = strcspn(b, "\n");
+        if (la != lb || strncmp(a, b, la)) {
+            snprintf(out, n, "'%.*s' here, '%.*s' in the checkpoint", (int)lb, b, (int)la, a);
+            return;
+        }
+        a += la + (a[la] == '\n');
+        b += lb + (b[lb] == '\n');
+    }
+    snprintf(out, n, "one text is longer");
+}
+
+int gp_cli_nd_resume(const char *cmd, const char *path, const char *kind, const gp_case *cs,
+                     gp_nd_result *r, gp_nd_state *s) {
+    gp_error err;
+    gp_error_clear(&err);
+    if (gp_nd_checkpoint_read(path, r, s, &err) != GP_OK)
+        return gp_cli_fail(cmd, &err);
+    const char *why = NULL;
+    char diff[600] = "";
+    if (strcmp(s->kind, kind))
+        why = "it is a checkpoint of another command";
+    else if (strcmp(r->version, GP_VERSION))
+        why = "it was written by another program version";
+    else if (!r->case_text || !cs->text || strcmp(r->case_text, cs->text)) {
+        why = "it belongs to another case (or other --set options)";
+        if (r->case_text && cs->text)
+            first_difference(r->case_text, cs->text, diff, sizeof diff);
+    }
+    if (why) {
+        fprintf(stderr, "gearpi %s: cannot resume from %s: %s%s%s\n", cmd, path, why,
+                diff[0] ? ": " : "", diff);
+        gp_nd_result_free(r);
+        free(s->values);
+        memset(s, 0, sizeof *s);
+        return 1;
+    }
+    return 0;
+}
+
+int gp_cli_nd_write(const char *cmd, gp_nd_result *r, const gp_case *cs, const char *path,
+                    const char *ckpath) {
+    gp_error err;
+    gp_error_clear(&err);
+    snprintf(r->version, sizeof r->version, "%s", GP_VERSION);
+    snprintf(r->model, sizeof r->model, "%s", gp_model_type_name(cs->model.type));
+    r->period = gp_model_period(&cs->model);
+    free(r->case_text);
+    r->case_text = cs->text ? strdup(cs->text) : NULL;
+    if (cs->text && !r->case_text) {
+        gp_error_set(&err, GP_ERR_NOMEM, "out of memory");
+        return gp_cli_fail(cmd, &err);
+    }
+    if (gp_nd_result_write_h5(r, path, &err) != GP_OK)
+        return gp_cli_fail(cmd, &err);
+    if (ckpath && access(ckpath, F_OK) == 0 && unlink(ckpath) != 0)
+        fprintf(stderr, "gearpi %s: warning: cannot remove the checkpoint %s: %s\n", cmd, ckpath,
+                strerror(errno));
+    return 0;
+}

@@ -1,0 +1,676 @@
+/* The HDF5 file of a d-dimensional result and of its checkpoint (gearpi/nd_h5.h). Layout
+ * (docs/FORMAT.md): root attributes format, format_version, method, scheme, model, version,
+ * d, period, dt, samples, seed, wall_seconds, has_se, has_density, case (and warnings);
+ * /grid: coords, n, lo, hi; /history: t, mass; /frames: t, mass, mean [frames][d],
+ * cov [frames][d][d] (and mass_se, mean_se, cov_se); /marginal1/C [frames][n_C];
+ * /marginal2/A_B [frames][n_B][n_A] (and _se); /density [frames][n_{d-1}]...[n_0],
+ * chunked, shuffled and deflated; a checkpoint adds /state: kind, step, frames_done,
+ * values. */
+#include "gearpi/nd_h5.h"
+
+#include <errno.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "io/h5_impl.h"
+
+#define ND_FORMAT_NAME "gearpi-nd-result"
+#define MAX_ELEMENTS ((hsize_t)1 << 33)
+
+/* ---- writing ---- */
+
+typedef struct {
+    int failed;
+    char what[256];
+} writer;
+
+static void wfail(writer *w, const char *what) {
+    if (!w->failed)
+        snprintf(w->what, sizeof w->what, "%s", what);
+    w->failed = 1;
+}
+
+static void put_string(writer *w, hid_t loc, const char *name, const char *s) {
+    size_t n = strlen(s) + 1;
+    hid_t t = gp_h5_string_type(n, H5T_CSET_UTF8);
+    if (t < 0 || gp_h5_put_attr(loc, name, t, t, 0, NULL, s) < 0)
+        wfail(w, name);
+    if (t >= 0)
+        H5Tclose(t);
+}
+
+static void put_scalar(writer *w, hid_t loc, const char *name, hid_t ft, hid_t mt,
+                       const void *v) {
+    if (gp_h5_put_attr(loc, name, ft, mt, 0, NULL, v) < 0)
+        wfail(w, name);
+}
+
+static void put_doubles(writer *w, hid_t loc, const char *name, int rank, const hsize_t *dims,
+                        const double *v) {
+    if (gp_h5_put_dset(loc, name, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, rank, dims, H5P_DEFAULT,
+                       v) < 0)
+        wfail(w, name);
+}
+
+/* [frames][m] from the frames' arrays at offset off (member: which array). */
+static void put_per_frame(writer *w, hid_t loc, const char *name, const gp_nd_result *r,
+                          size_t member, long off, long m, int rank, const hsize_t *inner) {
+    size_t nf = (size_t)r->n_frames;
+    double *buf = malloc((nf ? nf : 1) * (size_t)m * sizeof *buf);
+    if (!buf) {
+        wfail(w, "out of memory");
+        return;
+    }
+    for (size_t k = 0; k < nf; k++) {
+        const double *src = *(double *const *)((const char *)&r->frames[k] + member);
+        memcpy(buf + k * (size_t)m, src + off, (size_t)m * sizeof *buf);
+    }
+    hsize_t dims[4] = {nf, 0, 0, 0};
+    for (int i = 0; i < rank - 1; i++)
+        dims[1 + i] = inner[i];
+    put_doubles(w, loc, name, rank, dims, buf);
+    free(buf);
+}
+
+static void write_density(writer *w, hid_t file, const gp_nd_result *r) {
+    int d = r->d, rank = d + 1;
+    hsize_t dims[GP_ND_RESULT_MAX_DIM + 1], chunk[GP_ND_RESULT_MAX_DIM + 1];
+    dims[0] = (hsize_t)r->n_frames;
+    chunk[0] = 1;
+    hsize_t prod = 1;
+    for (int a = 0; a < d; a++) { /* dims[1 + i] is axis d - 1 - i: axis 0 fastest */
+        int ax = d - 1 - a;
+        dims[1 + a] = (hsize_t)r->n[ax];
+    }
+    for (int a = d - 1; a >= 0; a--) { /* whole fast axes up to about 64 Ki values */
+        int ax = d - 1 - a;
+        hsize_t c = prod * r->n[ax] <= 65536 ? (hsize_t)r->n[ax] : 1;
+        chunk[1 + a] = c;
+        prod *= c;
+    }
+    hid_t dcpl = H5Pcreate(H5P_DATASET_CREATE);
+    hid_t sp = H5Screate_simple(rank, dims, NULL);
+    herr_t ok = (dcpl < 0 || sp < 0) ? -1 : H5Pset_chunk(dcpl, rank, chunk);
+    if (ok >= 0)
+        ok = H5Pset_shuffle(dcpl);
+    if (ok >= 0)
+        ok = H5Pset_deflate(dcpl, 4);
+    hid_t ds = ok < 0 ? -1
+                      : H5Dcreate2(file, "density", H5T_IEEE_F64LE, sp, H5P_DEFAULT, dcpl,
+                                   H5P_DEFAULT);
+    for (int k = 0; ds >= 0 && ok >= 0 && k < r->n_frames; k++) {
+        hsize_t start[GP_ND_RESULT_MAX_DIM + 1] = {0}, count[GP_ND_RESULT_MAX_DIM + 1];
+        start[0] = (hsize_t)k;
+        count[0] = 1;
+        for (int a = 1; a < rank; a++)
+            count[a] = dims[a];
+        hid_t fs = H5Dget_space(ds), ms = H5Screate_simple(rank, count, NULL);
+        ok = (fs < 0 || ms < 0) ? -1
+                                : H5Sselect_hyperslab(fs, H5S_SELECT_SET, start, NULL, count, NULL);
+        if (ok >= 0)
+            ok = H5Dwrite(ds, H5T_NATIVE_DOUBLE, ms, fs, H5P_DEFAULT, r->frames[k].density);
+        if (fs >= 0)
+            H5Sclose(fs);
+        if (ms >= 0)
+            H5Sclose(ms);
+    }
+    if (ds < 0 || ok < 0)
+        wfail(w, "density");
+    hid_t ids[] = {ds, sp, dcpl};
+    gp_h5_close_ids(ids, 3);
+}
+
+static void write_all(writer *w, hid_t file, const gp_nd_result *r, const gp_nd_state *s) {
+    int d = r->d, one = GP_ND_H5_FORMAT_VERSION;
+    put_string(w, file, "format", ND_FORMAT_NAME);
+    put_scalar(w, file, "format_version", H5T_STD_I32LE, H5T_NATIVE_INT, &one);
+    put_string(w, file, "method", r->method);
+    put_string(w, file, "scheme", r->scheme);
+    put_string(w, file, "model", r->model);
+    put_string(w, file, "version", r->version);
+    put_string(w, file, "case", r->case_text ? r->case_text : "");
+    if (r->warnings)
+        put_string(w, file, "warnings", r->warnings);
+    put_scalar(w, file, "d", H5T_STD_I32LE, H5T_NATIVE_INT, &d);
+    put_scalar(w, file, "has_se", H5T_STD_I32LE, H5T_NATIVE_INT, &r->has_se);
+    put_scalar(w, file, "has_density", H5T_STD_I32LE, H5T_NATIVE_INT, &r->has_density);
+    put_scalar(w, file, "period", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, &r->period);
+    put_scalar(w, file, "dt", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, &r->dt);
+    put_scalar(w, file, "wall_seconds", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, &r->wall_seconds);
+    put_scalar(w, file, "samples", H5T_STD_I64LE, H5T_NATIVE_LONG, &r->samples);
+    put_scalar(w, file, "seed", H5T_STD_U64LE, H5T_NATIVE_ULLONG, &r->seed);
+    /* grid */
+    hid_t g = H5Gcreate2(file, "grid", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+    if (g < 0) {
+        wfail(w, "grid");
+        return;
+    }
+    const char *names[GP_ND_RESULT_MAX_DIM];
+    for (int a = 0; a < d; a++)
+        names[a] = r->coord[a];
+    size_t sz;
+    char *packed = gp_h5_pack_strings(names, (size_t)d, &sz);
+    hid_t st = packed ? gp_h5_string_type(sz, H5T_CSET_UTF8) : -1;
+    hsize_t nd = (hsize_t)d;
+    if (st < 0 || gp_h5_put_dset(g, "coords", st, st, 1, &nd, H5P_DEFAULT, packed) < 0)
+        wfail(w, "grid/coords");
+    if (st >= 0)
+        H5Tclose(st);
+    free(packed);
+    if (gp_h5_put_dset(g, "n", H5T_STD_I32LE, H5T_NATIVE_INT, 1, &nd, H5P_DEFAULT, r->n) < 0)
+        wfail(w, "grid/n");
+    put_doubles(w, g, "lo", 1, &nd, r->lo);
+    put_doubles(w, g, "hi", 1, &nd, r->hi);
+    H5Gclose(g);
+    /* history */
+    hid_t h = H5Gcreate2(file, "history", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+    hsize_t nh = (hsize_t)r->n_history;
+    if (h < 0) {
+        wfail(w, "history");
+        return;
+    }
+    put_doubles(w, h, "t", 1, &nh, r->history_t);
+    put_doubles(w, h, "mass", 1, &nh, r->history_mass);
+    H5Gclose(h);
+    /* frames: times, moments */
+    hid_t f = H5Gcreate2(file, "frames", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+    if (f < 0) {
+        wfail(w, "frames");
+        return;
+    }
+    int nf = r->n_frames;
+    double *col = malloc((size_t)(nf ? nf : 1) * 2 * sizeof *col);
+    hsize_t hnf = (hsize_t)nf;
+    if (!col) {
+        wfail(w, "out of memory");
+        H5Gclose(f);
+        return;
+    }
+    for (int k = 0; k < nf; k++) {
+        col[k] = r->frames[k].t;
+        col[nf + k] = r->frames[k].mass;
+    }
+    put_doubles(w, f, "t", 1, &hnf, col);
+    put_doubles(w, f, "mass", 1, &hnf, col + nf);
+    hsize_t dd[2] = {(hsize_t)d, (hsize_t)d};
+    put_per_frame(w, f, "mean", r, offsetof(gp_nd_frame, mean), 0, d, 2, dd);
+    put_per_frame(w, f, "cov", r, offsetof(gp_nd_frame, cov), 0, (long)d * d, 3, dd);
+    if (r->has_se) {
+        for (int k = 0; k < nf; k++)
+            col[k] = r->frames[k].mass_se;
+        put_doubles(w, f, "mass_se", 1, &hnf, col);
+        put_per_frame(w, f, "mean_se", r, offsetof(gp_nd_frame, mean_se), 0, d, 2, dd);
+        put_per_frame(w, f, "cov_se", r, offsetof(gp_nd_frame, cov_se), 0, (long)d * d, 3, dd);
+    }
+    free(col);
+    H5Gclose(f);
+    /* marginals */
+    hid_t m1 = H5Gcreate2(file, "marginal1", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+    hid_t m2 = H5Gcreate2(file, "marginal2", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+    for (int a = 0; m1 >= 0 && a < d; a++) {
+        char name[32];
+        hsize_t in[1] = {(hsize_t)r->n[a]};
+        put_per_frame(w, m1, r->coord[a], r, offsetof(gp_nd_frame, marginal1), r->m1_offset[a],
+                      r->n[a], 2, in);
+        if (r->has_se) {
+            snprintf(name, sizeof name, "%s_se", r->coord[a]);
+            put_per_frame(w, m1, name, r, offsetof(gp_nd_frame, marginal1_se), r->m1_offset[a],
+                          r->n[a], 2, in);
+        }
+    }
+    for (int a = 0; m2 >= 0 && a < d; a++)
+        for (int b = a + 1; b < d; b++) {
+            char name[40];
+            int p = gp_nd_pair_index(d, a, b);
+            hsize_t in[2] = {(hsize_t)r->n[b], (hsize_t)r->n[a]};
+            long m = (long)r->n[a] * r->n[b];
+            snprintf(name, sizeof name, "%s_%s", r->coord[a], r->coord[b]);
+            put_per_frame(w, m2, name, r, offsetof(gp_nd_frame, marginal2), r->m2_offset[p], m,
+                          3, in);
+            if (r->has_se) {
+                snprintf(name, sizeof name, "%s_%s_se", r->coord[a], r->coord[b]);
+                put_per_frame(w, m2, name, r, offsetof(gp_nd_frame, marginal2_se),
+                              r->m2_offset[p], m, 3, in);
+            }
+        }
+    if (m1 < 0 || m2 < 0)
+        wfail(w, "marginals");
+    if (m1 >= 0)
+        H5Gclose(m1);
+    if (m2 >= 0)
+        H5Gclose(m2);
+    if (r->has_density)
+        write_density(w, file, r);
+    if (s) {
+        hid_t sg = H5Gcreate2(file, "state", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+        if (sg < 0) {
+            wfail(w, "state");
+            return;
+        }
+        put_string(w, sg, "kind", s->kind);
+        put_scalar(w, sg, "step", H5T_STD_I64LE, H5T_NATIVE_LONG, &s->step);
+        put_scalar(w, sg, "frames_done", H5T_STD_I32LE, H5T_NATIVE_INT, &s->frames_done);
+        hsize_t nv = (hsize_t)s->n_values;
+        put_doubles(w, sg, "values", 1, &nv, s->values);
+        H5Gclose(sg);
+    }
+}
+
+static gp_status write_file(const char *path, const gp_nd_result *r, const gp_nd_state *s,
+                            const char *what, gp_error *err) {
+    if (!r || !path || r->d < 1 || r->d > GP_ND_RESULT_MAX_DIM || (r->n_frames > 0 && !r->frames))
+        return gp_error_set(err, GP_ERR_INVALID, "cannot write %s'%s': inconsistent result",
+                            what, path ? path : "");
+    char *tmp = gp_h5_temp_name(path);
+    if (!tmp)
+        return gp_error_set(err, GP_ERR_NOMEM, "cannot write %s'%s': out of memory", what, path);
+    gp_h5_quiet q;
+    gp_h5_quiet_begin(&q);
+    writer w = {0, ""};
+    hid_t fapl = gp_h5_file_access();
+    hid_t file = fapl < 0 ? -1 : H5Fcreate(tmp, H5F_ACC_EXCL, H5P_DEFAULT, fapl);
+    if (file < 0)
+        wfail(&w, "creating the file");
+    else
+        write_all(&w, file, r, s);
+    if (file >= 0 && H5Fclose(file) < 0)
+        wfail(&w, "closing the file");
+    if (fapl >= 0)
+        H5Pclose(fapl);
+    char h5[256];
+    gp_h5_take_message(h5, sizeof h5);
+    gp_h5_quiet_end(&q);
+    gp_status st = GP_OK;
+    if (w.failed) {
+        st = gp_error_set(err, GP_ERR_IO, "cannot write %s'%s': %s%s%s%s", what, path, w.what,
+                          h5[0] ? " (HDF5: " : "", h5, h5[0] ? ")" : "");
+        unlink(tmp);
+    } else if (rename(tmp, path) < 0) {
+        st = gp_error_set(err, GP_ERR_IO, "cannot write %s'%s': renaming '%s' onto it: %s", what,
+                          path, tmp, strerror(errno));
+        unlink(tmp);
+    }
+    free(tmp);
+    return st;
+}
+
+gp_status gp_nd_result_write_h5(const gp_nd_result *r, const char *path, gp_error *err) {
+    return write_file(path, r, NULL, "", err);
+}
+
+gp_status gp_nd_checkpoint_write(const char *path, const gp_nd_result *r, const gp_nd_state *s,
+                                 gp_error *err) {
+    if (!s)
+        return gp_error_set(err, GP_ERR_INVALID, "checkpoint: no state");
+    return write_file(path, r, s, "checkpoint ", err);
+}
+
+/* ---- reading ---- */
+
+typedef struct {
+    gp_nd_result r;
+    gp_nd_state s;
+    int want_state;
+} read_ctx;
+
+static hid_t open_attr(gp_h5_reader *rd, hid_t loc, const char *name) {
+    if (rd->failed)
+        return -1;
+    if (H5Aexists(loc, name) <= 0) {
+        gp_h5_fail(rd, GP_ERR_IO, "attribute '%s' is missing", name);
+        return -1;
+    }
+    hid_t a = H5Aopen(loc, name, H5P_DEFAULT);
+    if (a < 0)
+        gp_h5_fail(rd, GP_ERR_IO, "cannot open attribute '%s'", name);
+    return a;
+}
+
+static void get_scalar(gp_h5_reader *rd, hid_t loc, const char *name, hid_t mt, void *out) {
+    hid_t a = open_attr(rd, loc, name);
+    if (a < 0)
+        return;
+    hid_t sp = H5Aget_space(a);
+    if (sp < 0 || H5Sget_simple_extent_npoints(sp) != 1 || H5Aread(a, mt, out) < 0)
+        gp_h5_fail(rd, GP_ERR_IO, "attribute '%s' is not one number", name);
+    if (sp >= 0)
+        H5Sclose(sp);
+    H5Aclose(a);
+}
+
+static char *get_string(gp_h5_reader *rd, hid_t loc, const char *name) {
+    hid_t a = open_attr(rd, loc, name);
+    if (a < 0)
+        return NULL;
+    hid_t t = H5Aget_type(a);
+    char *s = NULL;
+    int nomem = 0;
+    if (t >= 0 && H5Tget_class(t) == H5T_STRING && !H5Tis_variable_str(t)) {
+        hid_t mt = H5Tcopy(H5T_C_S1);
+        s = gp_h5_read_fixed_string(a, -1, mt, H5Tget_size(t), &nomem);
+        if (mt >= 0)
+            H5Tclose(mt);
+    }
+    if (!s)
+        gp_h5_fail(rd, nomem ? GP_ERR_NOMEM : GP_ERR_IO, "attribute '%s' is not a string", name);
+    if (t >= 0)
+        H5Tclose(t);
+    H5Aclose(a);
+    return s;
+}
+
+static void get_string_into(gp_h5_reader *rd, hid_t loc, const char *name, char *out, size_t n) {
+    char *s = get_string(rd, loc, name);
+    if (s)
+        snprintf(out, n, "%s", s);
+    free(s);
+}
+
+/* Read dataset name of loc, which must hold exactly n doubles, into out. */
+static void get_doubles(gp_h5_reader *rd, hid_t loc, const char *name, hsize_t n, double *out) {
+    if (rd->failed)
+        return;
+    if (H5Lexists(loc, name, H5P_DEFAULT) <= 0) {
+        gp_h5_fail(rd, GP_ERR_IO, "dataset '%s' is missing", name);
+        return;
+    }
+    hid_t ds = H5Dopen2(loc, name, H5P_DEFAULT);
+    hid_t sp = ds < 0 ? -1 : H5Dget_space(ds);
+    hid_t t = ds < 0 ? -1 : H5Dget_type(ds);
+    if (sp < 0 || t < 0 || H5Tget_class(t) != H5T_FLOAT ||
+        (hsize_t)H5Sget_simple_extent_npoints(sp) != n)
+        gp_h5_fail(rd, GP_ERR_IO, "dataset '%s' is not %llu numbers", name,
+                   (unsigned long long)n);
+    else if (n > 0 && H5Dread(ds, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, out) < 0)
+        gp_h5_fail(rd, GP_ERR_IO, "cannot read dataset '%s'", name);
+    hid_t ids[] = {t, sp, ds};
+    gp_h5_close_ids(ids, 3);
+}
+
+/* The [frames][m] dataset name into each frame's array at offset off. */
+static void get_per_frame(gp_h5_reader *rd, hid_t loc, const char *name, gp_nd_result *r,
+                          size_t member, long off, long m) {
+    size_t nf = (size_t)r->n_frames;
+    double *buf = malloc((nf ? nf : 1) * (size_t)m * sizeof *buf);
+    if (!buf) {
+        gp_h5_fail(rd, GP_ERR_NOMEM, "out of memory for '%s'", name);
+        return;
+    }
+    get_doubles(rd, loc, name, nf * (hsize_t)m, buf);
+    for (size_t k = 0; !rd->failed && k < nf; k++) {
+        double *dst = *(double **)((char *)&r->frames[k] + member);
+        memcpy(dst + off, buf + k * (size_t)m, (size_t)m * sizeof *buf);
+    }
+    free(buf);
+}
+
+static void read_density(gp_h5_reader *rd, hid_t file, gp_nd_result *r) {
+    hid_t ds = H5Dopen2(file, "density", H5P_DEFAULT);
+    hid_t fs = ds < 0 ? -1 : H5Dget_space(ds);
+    int rank = r->d + 1;
+    if (fs < 0 || H5Sget_simple_extent_ndims(fs) != rank ||
+        (hsize_t)H5Sget_simple_extent_npoints(fs) != (hsize_t)r->n_frames * (hsize_t)r->size) {
+        gp_h5_fail(rd, GP_ERR_IO, "dataset 'density' does not fit the grid");
+    } else {
+        for (int k = 0; !rd->failed && k < r->n_frames; k++) {
+            hsize_t start[GP_ND_RESULT_MAX_DIM + 1] = {0}, count[GP_ND_RESULT_MAX_DIM + 1];
+            start[0] = (hsize_t)k;
+            count[0] = 1;
+            for (int a = 0; a < r->d; a++)
+                count[1 + a] = (hsize_t)r->n[r->d - 1 - a];
+            hid_t ms = H5Screate_simple(rank, count, NULL);
+            if (ms < 0 || H5Sselect_hyperslab(fs, H5S_SELECT_SET, start, NULL, count, NULL) < 0 ||
+                H5Dread(ds, H5T_NATIVE_DOUBLE, ms, fs, H5P_DEFAULT, r->frames[k].density) < 0)
+                gp_h5_fail(rd, GP_ERR_IO, "cannot read frame %d of 'density'", k);
+            if (ms >= 0)
+                H5Sclose(ms);
+        }
+    }
+    hid_t ids[] = {fs, ds};
+    gp_h5_close_ids(ids, 2);
+}
+
+static void read_all(gp_h5_reader *rd, hid_t file, read_ctx *c) {
+    char *format = get_string(rd, file, "format");
+    if (!rd->failed && strcmp(format, ND_FORMAT_NAME))
+        gp_h5_fail(rd, GP_ERR_IO, "not a d-dimensional result (format '%s')", format);
+    free(format);
+    int version = 0, d = 0, has_se = 0, has_density = 0;
+    get_scalar(rd, file, "format_version", H5T_NATIVE_INT, &version);
+    if (!rd->failed && version != GP_ND_H5_FORMAT_VERSION)
+        gp_h5_fail(rd, GP_ERR_IO, "format_version %d (this program reads %d)", version,
+                   GP_ND_H5_FORMAT_VERSION);
+    get_scalar(rd, file, "d", H5T_NATIVE_INT, &d);
+    get_scalar(rd, file, "has_se", H5T_NATIVE_INT, &has_se);
+    get_scalar(rd, file, "has_density", H5T_NATIVE_INT, &has_density);
+    if (!rd->failed && (d < 1 || d > GP_ND_RESULT_MAX_DIM))
+        gp_h5_fail(rd, GP_ERR_IO, "attribute 'd' is %d", d);
+    if (rd->failed)
+        return;
+    hid_t g = gp_h5_open_group(rd, file, "grid", "/grid");
+    int n[GP_ND_RESULT_MAX_DIM] = {0};
+    double lo[GP_ND_RESULT_MAX_DIM], hi[GP_ND_RESULT_MAX_DIM];
+    char names[GP_ND_RESULT_MAX_DIM][8];
+    const char *np[GP_ND_RESULT_MAX_DIM];
+    if (g >= 0) {
+        hid_t ds = H5Dopen2(g, "n", H5P_DEFAULT);
+        if (ds < 0 || H5Dread(ds, H5T_NATIVE_INT, H5S_ALL, H5S_ALL, H5P_DEFAULT, n) < 0)
+            gp_h5_fail(rd, GP_ERR_IO, "cannot read /grid/n");
+        if (ds >= 0)
+            H5Dclose(ds);
+        get_doubles(rd, g, "lo", (hsize_t)d, lo);
+        get_doubles(rd, g, "hi", (hsize_t)d, hi);
+        ds = rd->failed ? -1 : H5Dopen2(g, "coords", H5P_DEFAULT);
+        hid_t t = ds < 0 ? -1 : H5Dget_type(ds);
+        size_t sz = t < 0 ? 0 : H5Tget_size(t);
+        char *buf = sz ? calloc((size_t)d, sz + 1) : NULL;
+        hid_t mt = buf ? H5Tcopy(H5T_C_S1) : -1;
+        if (mt < 0 || H5Tset_size(mt, sz) < 0 ||
+            H5Dread(ds, mt, H5S_ALL, H5S_ALL, H5P_DEFAULT, buf) < 0)
+            gp_h5_fail(rd, GP_ERR_IO, "cannot read /grid/coords");
+        for (int a = 0; !rd->failed && a < d; a++) {
+            snprintf(names[a], sizeof names[a], "%.*s", (int)sz, buf + (size_t)a * sz);
+            np[a] = names[a];
+        }
+        free(buf);
+        hid_t ids[] = {mt, t, ds, g};
+        gp_h5_close_ids(ids, 4);
+    }
+    if (rd->failed)
+        return;
+    /* the frame count from /frames/t */
+    hid_t f = gp_h5_open_group(rd, file, "frames", "/frames");
+    hid_t ts = f < 0 ? -1 : H5Dopen2(f, "t", H5P_DEFAULT);
+    hid_t tsp = ts < 0 ? -1 : H5Dget_space(ts);
+    hssize_t nf = tsp < 0 ? -1 : H5Sget_simple_extent_npoints(tsp);
+    hid_t ids0[] = {tsp, ts};
+    gp_h5_close_ids(ids0, 2);
+    if (!rd->failed && (nf < 0 || nf > 100000))
+        gp_h5_fail(rd, GP_ERR_IO, "cannot read /frames/t");
+    gp_error ierr;
+    if (!rd->failed && gp_nd_result_init(&c->r, d, n, lo, hi, np, (int)nf, has_se, has_density,
+                                         &ierr) != GP_OK)
+        gp_h5_fail(rd, ierr.status, "%s", ierr.message);
+    if (rd->failed) {
+        if (f >= 0)
+            H5Gclose(f);
+        return;
+    }
+    gp_nd_result *r = &c->r;
+    get_string_into(rd, file, "method", r->method, sizeof r->method);
+    get_string_into(rd, file, "scheme", r->scheme, sizeof r->scheme);
+    get_string_into(rd, file, "model", r->model, sizeof r->model);
+    get_string_into(rd, file, "version", r->version, sizeof r->version);
+    r->case_text = get_string(rd, file, "case");
+    if (!rd->failed && H5Aexists(file, "warnings") > 0)
+        r->warnings = get_string(rd, file, "warnings");
+    get_scalar(rd, file, "period", H5T_NATIVE_DOUBLE, &r->period);
+    get_scalar(rd, file, "dt", H5T_NATIVE_DOUBLE, &r->dt);
+    get_scalar(rd, file, "wall_seconds", H5T_NATIVE_DOUBLE, &r->wall_seconds);
+    get_scalar(rd, file, "samples", H5T_NATIVE_LONG, &r->samples);
+    get_scalar(rd, file, "seed", H5T_NATIVE_ULLONG, &r->seed);
+    double *col = malloc((size_t)(nf ? nf : 1) * sizeof *col);
+    if (!col)
+        gp_h5_fail(rd, GP_ERR_NOMEM, "out of memory");
+    get_doubles(rd, f, "t", (hsize_t)nf, col);
+    for (int k = 0; !rd->failed && k < nf; k++)
+        r->frames[k].t = col[k];
+    get_doubles(rd, f, "mass", (hsize_t)nf, col);
+    for (int k = 0; !rd->failed && k < nf; k++)
+        r->frames[k].mass = col[k];
+    get_per_frame(rd, f, "mean", r, offsetof(gp_nd_frame, mean), 0, d);
+    get_per_frame(rd, f, "cov", r, offsetof(gp_nd_frame, cov), 0, (long)d * d);
+    if (has_se) {
+        get_doubles(rd, f, "mass_se", (hsize_t)nf, col);
+        for (int k = 0; !rd->failed && k < nf; k++)
+            r->frames[k].mass_se = col[k];
+        get_per_frame(rd, f, "mean_se", r, offsetof(gp_nd_frame, mean_se), 0, d);
+        get_per_frame(rd, f, "cov_se", r, offsetof(gp_nd_frame, cov_se), 0, (long)d * d);
+    }
+    free(col);
+    if (f >= 0)
+        H5Gclose(f);
+    hid_t m1 = gp_h5_open_group(rd, file, "marginal1", "/marginal1");
+    for (int a = 0; m1 >= 0 && a < d; a++) {
+        char name[32];
+        get_per_frame(rd, m1, r->coord[a], r, offsetof(gp_nd_frame, marginal1), r->m1_offset[a],
+                      r->n[a]);
+        snprintf(name, sizeof name, "%s_se", r->coord[a]);
+        if (has_se)
+            get_per_frame(rd, m1, name, r, offsetof(gp_nd_frame, marginal1_se), r->m1_offset[a],
+                          r->n[a]);
+    }
+    if (m1 >= 0)
+        H5Gclose(m1);
+    hid_t m2 = gp_h5_open_group(rd, file, "marginal2", "/marginal2");
+    for (int a = 0; m2 >= 0 && a < d; a++)
+        for (int b = a + 1; b < d; b++) {
+            char name[40];
+            int p = gp_nd_pair_index(d, a, b);
+            long m = (long)r->n[a] * r->n[b];
+            snprintf(name, sizeof name, "%s_%s", r->coord[a], r->coord[b]);
+            get_per_frame(rd, m2, name, r, offsetof(gp_nd_frame, marginal2), r->m2_offset[p], m);
+            snprintf(name, sizeof name, "%s_%s_se", r->coord[a], r->coord[b]);
+            if (has_se)
+                get_per_frame(rd, m2, name, r, offsetof(gp_nd_frame, marginal2_se),
+                              r->m2_offset[p], m);
+        }
+    if (m2 >= 0)
+        H5Gclose(m2);
+    if (!rd->failed && has_density)
+        read_density(rd, file, r);
+    hid_t h = gp_h5_open_group(rd, file, "history", "/history");
+    if (h >= 0) {
+        hid_t ds = H5Dopen2(h, "t", H5P_DEFAULT);
+        hid_t sp = ds < 0 ? -1 : H5Dget_space(ds);
+        hssize_t nh = sp < 0 ? -1 : H5Sget_simple_extent_npoints(sp);
+        hid_t ids[] = {sp, ds};
+        gp_h5_close_ids(ids, 2);
+        double *ht = nh > 0 ? malloc((size_t)nh * sizeof *ht) : NULL;
+        double *hm = nh > 0 ? malloc((size_t)nh * sizeof *hm) : NULL;
+        if (nh < 0 || (nh > 0 && (!ht || !hm)))
+            gp_h5_fail(rd, GP_ERR_IO, "cannot read /history");
+        get_doubles(rd, h, "t", (hsize_t)(nh > 0 ? nh : 0), ht);
+        get_doubles(rd, h, "mass", (hsize_t)(nh > 0 ? nh : 0), hm);
+        for (hssize_t i = 0; !rd->failed && i < nh; i++)
+            if (gp_nd_result_push_history(r, ht[i], hm[i], &ierr) != GP_OK)
+                gp_h5_fail(rd, GP_ERR_NOMEM, "out of memory for the history");
+        free(ht);
+        free(hm);
+        H5Gclose(h);
+    }
+    if (!c->want_state || rd->failed)
+        return;
+    hid_t sg = gp_h5_open_group(rd, file, "state", "/state (not a checkpoint)");
+    if (sg < 0)
+        return;
+    get_string_into(rd, sg, "kind", c->s.kind, sizeof c->s.kind);
+    get_scalar(rd, sg, "step", H5T_NATIVE_LONG, &c->s.step);
+    get_scalar(rd, sg, "frames_done", H5T_NATIVE_INT, &c->s.frames_done);
+    hid_t ds = rd->failed ? -1 : H5Dopen2(sg, "values", H5P_DEFAULT);
+    hid_t sp = ds < 0 ? -1 : H5Dget_space(ds);
+    hssize_t nv = sp < 0 ? -1 : H5Sget_simple_extent_npoints(sp);
+    hid_t ids[] = {sp, ds};
+    gp_h5_close_ids(ids, 2);
+    if (!rd->failed && (nv < 0 || (hsize_t)nv > MAX_ELEMENTS))
+        gp_h5_fail(rd, GP_ERR_IO, "cannot read /state/values");
+    c->s.values = rd->failed ? NULL : malloc((size_t)(nv ? nv : 1) * sizeof(double));
+    if (!rd->failed && !c->s.values)
+        gp_h5_fail(rd, GP_ERR_NOMEM, "out of memory for /state/values");
+    c->s.n_values = nv;
+    get_doubles(rd, sg, "values", (hsize_t)nv, c->s.values);
+    if (!rd->failed && (c->s.frames_done < 0 || c->s.frames_done > r->n_frames || c->s.step < 0))
+        gp_h5_fail(rd, GP_ERR_IO, "/state: step %ld, frames_done %d do not fit", c->s.step,
+                   c->s.frames_done);
+    H5Gclose(sg);
+}
+
+static void read_result(gp_h5_reader *rd, hid_t file, void *vctx) {
+    read_ctx *c = vctx;
+    c->want_state = 0;
+    read_all(rd, file, c);
+}
+
+static void read_checkpoint(gp_h5_reader *rd, hid_t file, void *vctx) {
+    read_ctx *c = vctx;
+    c->want_state = 1;
+    read_all(rd, file, c);
+}
+
+static void release(void *vctx) {
+    read_ctx *c = vctx;
+    gp_nd_result_free(&c->r);
+    free(c->s.values);
+    memset(&c->s, 0, sizeof c->s);
+}
+
+gp_status gp_nd_result_read_h5(const char *path, gp_nd_result *r, gp_error *err) {
+    read_ctx c;
+    gp_status st = gp_h5_read_file(path, "", read_result, &c, sizeof c, release, err);
+    *r = c.r;
+    if (st != GP_OK)
+        memset(r, 0, sizeof *r);
+    return st;
+}
+
+gp_status gp_nd_checkpoint_read(const char *path, gp_nd_result *r, gp_nd_state *s,
+                                gp_error *err) {
+    read_ctx c;
+    gp_status st = gp_h5_read_file(path, "checkpoint ", read_checkpoint, &c, sizeof c, release,
+                                   err);
+    *r = c.r;
+    *s = c.s;
+    if (st != GP_OK) {
+        memset(r, 0, sizeof *r);
+        memset(s, 0, sizeof *s);
+    }
+    return st;
+}
+
+int gp_nd_result_probe_h5(const char *path) {
+    if (!path || access(path, R_OK) != 0)
+        return 0;
+    gp_h5_quiet q;
+    gp_h5_quiet_begin(&q);
+    int yes = 0;
+    if (H5Fis_hdf5(path) > 0) {
+        hid_t fapl = gp_h5_file_access();
+        hid_t file = fapl < 0 ? -1 : H5Fopen(path, H5F_ACC_RDONLY, fapl);
+        if (file >= 0 && H5Aexists(file, "format") > 0) {
+            gp_error e;
+            gp_h5_reader rd = {path, "", &e, 0, GP_OK};
+            char *s = get_string(&rd, file, "format");
+            yes = s && !strcmp(s, ND_FORMAT_NAME);
+            free(s);
+        }
+        if (file >= 0)
+            H5Fclose(file);
+        if (fapl >= 0)
+            H5Pclose(fapl);
+    }
+    H5Eclear2(H5E_DEFAULT);
+    gp_h5_quiet_end(&q);
+    return yes;
+}

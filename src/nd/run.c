@@ -1,0 +1,247 @@
+/* A whole run of the d-dimensional engine (gearpi/nd_run.h): stretches of planned steps
+ * between outputs, the outputs of each frame, checkpoints and resume, the estimate of
+ * memory and work, and the measured cost of a pass. */
+#include <math.h>
+#include <omp.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "gearpi/nd_run.h"
+
+static int threads_of(int threads) { return threads > 0 ? threads : omp_get_max_threads(); }
+
+/* The steps from t0 to output k (GP_ERR_INVALID off the step or before t0). */
+static gp_status output_steps(const gp_nd_problem *pb, int k, long *steps, gp_error *err) {
+    double s = (pb->times[k] - pb->t0) / pb->h;
+    long n = (long)llround(s);
+    if (!(s > -1e-6) || fabs(s - (double)n) > 1e-6 || (k > 0 && pb->times[k] <= pb->times[k - 1]))
+        return gp_error_set(err, GP_ERR_INVALID,
+                            "nd run: output time %.15g is not a whole number of steps h = %.15g "
+                            "after the start %.15g (or the times are not ascending)",
+                            pb->times[k], pb->h, pb->t0);
+    *steps = n;
+    return GP_OK;
+}
+
+/* The outputs of frame f from the density p. */
+static gp_status fill_frame(const gp_nd_problem *pb, const double *p, gp_nd_result *r,
+                            gp_nd_frame *f, gp_error *err) {
+    const gp_nd_grid *g = &pb->grid;
+    int d = g->d, th = pb->threads;
+    gp_status st = gp_nd_moments(g, p, &f->mass, f->mean, f->cov, th, err);
+    for (int a = 0; st == GP_OK && a < d; a++)
+        st = gp_nd_marginal1(g, p, a, f->marginal1 + r->m1_offset[a], th, err);
+    for (int a = 0; st == GP_OK && a < d; a++)
+        for (int b = a + 1; st == GP_OK && b < d; b++)
+            st = gp_nd_marginal2(g, p, a, b, f->marginal2 + r->m2_offset[gp_nd_pair_index(d, a, b)],
+                                 th, err);
+    if (st == GP_OK && f->density)
+        memcpy(f->density, p, (size_t)g->size * sizeof *p);
+    return st;
+}
+
+static gp_status init_result(const gp_nd_problem *pb, gp_nd_result *r, gp_error *err) {
+    const gp_nd_grid *g = &pb->grid;
+    const char *names[GP_ND_MAX_DIM];
+    for (int a = 0; a < g->d; a++)
+        names[a] = pb->coord[a];
+    gp_status st = gp_nd_result_init(r, g->d, g->n, g->lo, g->hi, names, pb->n_times, 0,
+                                     pb->keep_density, err);
+    if (st != GP_OK)
+        return st;
+    memcpy(r->method, "pi", 3);
+    memcpy(r->scheme, "split", 6);
+    r->dt = pb->h;
+    return GP_OK;
+}
+
+/* Take the frames and history of a snapshot into r (resume). */
+static gp_status take_snapshot(const gp_nd_snapshot *s, gp_nd_result *r, double *p,
+                               const gp_nd_grid *g, gp_error *err) {
+    const gp_nd_result *q = s->result;
+    if (!q || !s->density || q->d != g->d || q->size != g->size || s->frames_done < 0 ||
+        s->frames_done > r->n_frames || q->n_frames < s->frames_done ||
+        (r->has_density && s->frames_done > 0 && !q->frames[0].density))
+        return gp_error_set(err, GP_ERR_INVALID, "nd run: the state to resume from does not fit "
+                            "this problem");
+    memcpy(p, s->density, (size_t)g->size * sizeof *p);
+    for (int k = 0; k < s->frames_done; k++) {
+        gp_nd_frame *f = &r->frames[k];
+        const gp_nd_frame *e = &q->frames[k];
+        f->t = e->t;
+        f->mass = e->mass;
+        memcpy(f->mean, e->mean, (size_t)g->d * sizeof(double));
+        memcpy(f->cov, e->cov, (size_t)g->d * g->d * sizeof(double));
+        memcpy(f->marginal1, e->marginal1, (size_t)r->m1_size * sizeof(double));
+        memcpy(f->marginal2, e->marginal2, (size_t)r->m2_size * sizeof(double));
+        if (f->density)
+            memcpy(f->density, e->density, (size_t)g->size * sizeof(double));
+    }
+    for (int i = 0; i < q->n_history; i++) {
+        gp_status st = gp_nd_result_push_history(r, q->history_t[i], q->history_mass[i], err);
+        if (st != GP_OK)
+            return st;
+    }
+    return GP_OK;
+}
+
+gp_status gp_nd_run(const gp_nd_problem *pb, const gp_run_control *rc, gp_nd_result *r,
+                    gp_error *err) {
+    memset(r, 0, sizeof *r);
+    if (!pb || pb->n_times < 1 || !pb->times || !(pb->h > 0))
+        return gp_error_set(err, GP_ERR_INVALID, "nd run: no output times or step");
+    const gp_nd_grid *g = &pb->grid;
+    long total = 0;
+    gp_status st = GP_OK;
+    for (int k = 0; k < pb->n_times && st == GP_OK; k++)
+        st = output_steps(pb, k, &total, err);
+    if (st != GP_OK)
+        return st;
+    if ((st = init_result(pb, r, err)) != GP_OK)
+        return st;
+    double t_start = omp_get_wtime();
+    gp_nd_step s;
+    double *p = NULL;
+    if ((st = gp_nd_step_plan(&s, g, &pb->model, pb->h, err)) != GP_OK)
+        goto fail;
+    if (!(p = gp_nd_alloc(g, err))) {
+        st = GP_ERR_NOMEM;
+        goto fail;
+    }
+    long step = 0;
+    int done = 0;
+    const gp_nd_snapshot *resume = rc ? rc->resume : NULL;
+    if (resume) {
+        if ((st = take_snapshot(resume, r, p, g, err)) != GP_OK)
+            goto fail;
+        step = resume->step;
+        done = resume->frames_done;
+    } else if ((st = gp_nd_gaussian(g, pb->mean0, pb->cov0, p, pb->threads, err)) != GP_OK) {
+        goto fail;
+    }
+    long last_ck = step;
+    for (int k = done; k < pb->n_times; k++) {
+        long target = 0;
+        output_steps(pb, k, &target, err);
+        while (step < target) {
+            long next = (step / GP_ND_RUN_STRETCH + 1) * GP_ND_RUN_STRETCH;
+            if (next > target)
+                next = target;
+            if ((st = gp_nd_step_run(&s, p, next - step, pb->threads, err)) != GP_OK)
+                goto fail;
+            step = next;
+            double mass;
+            if ((st = gp_nd_moments(g, p, &mass, NULL, NULL, pb->threads, err)) != GP_OK)
+                goto fail;
+            if (!isfinite(mass)) {
+                st = gp_error_set(err, GP_ERR_NUMERIC, "nd run: the density is not finite at "
+                                  "step %ld (t = %.9g)", step, pb->t0 + step * pb->h);
+                goto fail;
+            }
+            if ((st = gp_nd_result_push_history(r, pb->t0 + step * pb->h, mass, err)) != GP_OK)
+                goto fail;
+            if (step == target) { /* the frame first, so that a checkpoint here holds it */
+                r->frames[k].t = pb->times[k];
+                if ((st = fill_frame(pb, p, r, &r->frames[k], err)) != GP_OK)
+                    goto fail;
+                done = k + 1;
+            }
+            int stop = gp_run_report(rc, step, total, pb->t0 + step * pb->h, mass);
+            int last = step == total;
+            if (rc && rc->checkpoint && !last &&
+                (stop || (rc->checkpoint_every > 0 && step - last_ck >= rc->checkpoint_every))) {
+                gp_nd_snapshot snap = {step, done, p, r};
+                if ((st = rc->checkpoint(rc->checkpoint_ctx, &snap, err)) != GP_OK)
+                    goto fail;
+                last_ck = step;
+            }
+            if (stop && !last) {
+                st = gp_error_set(err, GP_ERR_INTERRUPTED, "nd run: stopped at step %ld of %ld",
+                                  step, total);
+                goto fail;
+            }
+        }
+        if (done == k) { /* an output at the start (or at a resumed step) */
+            r->frames[k].t = pb->times[k];
+            if ((st = fill_frame(pb, p, r, &r->frames[k], err)) != GP_OK)
+                goto fail;
+            done = k + 1;
+        }
+    }
+    r->wall_seconds = omp_get_wtime() - t_start;
+    gp_nd_free(p);
+    gp_nd_step_free(&s);
+    return GP_OK;
+fail:
+    gp_nd_free(p);
+    gp_nd_step_free(&s);
+    gp_nd_result_free(r);
+    return st;
+}
+
+gp_status gp_nd_run_estimate(const gp_nd_problem *pb, gp_nd_estimate *e, gp_error *err) {
+    memset(e, 0, sizeof *e);
+    if (!pb || pb->n_times < 1 || !pb->times)
+        return gp_error_set(err, GP_ERR_INVALID, "nd estimate: no output times");
+    const gp_nd_grid *g = &pb->grid;
+    gp_nd_step s;
+    gp_status st = gp_nd_step_plan(&s, g, &pb->model, pb->h, err);
+    if (st != GP_OK)
+        return st;
+    e->passes_per_step = s.per_step;
+    gp_nd_step_free(&s);
+    for (int k = 0; k < pb->n_times && st == GP_OK; k++)
+        st = output_steps(pb, k, &e->steps, err);
+    if (st != GP_OK)
+        return st;
+    int nmax = 0, d = g->d;
+    double m1 = 0, m2 = 0;
+    for (int a = 0; a < d; a++) {
+        nmax = g->n[a] > nmax ? g->n[a] : nmax;
+        m1 += g->n[a];
+        for (int b = a + 1; b < d; b++)
+            m2 += (double)g->n[a] * g->n[b];
+    }
+    e->nodes = g->size;
+    e->density_bytes = 8.0 * (double)g->size;
+    e->buffer_bytes = threads_of(pb->threads) * 3.0 * 32 * (nmax + 12) * 8.0;
+    double per_frame = 8.0 * (1 + d + d * d + m1 + m2) +
+                       (pb->keep_density ? e->density_bytes : 0.0);
+    e->frames_bytes = per_frame * pb->n_times;
+    e->bytes = e->density_bytes + e->buffer_bytes + e->frames_bytes;
+    e->node_passes = (double)g->size * e->passes_per_step * (double)e->steps;
+    return GP_OK;
+}
+
+gp_status gp_nd_measure_pass_cost(const gp_nd_problem *pb, double *seconds, gp_error *err) {
+    const gp_nd_grid *g0 = &pb->grid;
+    int d = g0->d, n[GP_ND_MAX_DIM];
+    int side = (int)floor(pow(2e5, 1.0 / d));
+    if (side < 8)
+        side = 8;
+    for (int a = 0; a < d; a++)
+        n[a] = g0->n[a] < side ? g0->n[a] : side;
+    gp_nd_grid g;
+    gp_status st = gp_nd_grid_init(&g, d, g0->lo, g0->hi, n, err);
+    if (st != GP_OK)
+        return st;
+    gp_nd_step s;
+    if ((st = gp_nd_step_plan(&s, &g, &pb->model, pb->h, err)) != GP_OK)
+        return st;
+    double *p = gp_nd_alloc(&g, err);
+    if (!p) {
+        gp_nd_step_free(&s);
+        return GP_ERR_NOMEM;
+    }
+    st = gp_nd_gaussian(&g, pb->mean0, pb->cov0, p, pb->threads, err);
+    const long steps = 4;
+    double w0 = omp_get_wtime();
+    if (st == GP_OK)
+        st = gp_nd_step_run(&s, p, steps, pb->threads, err);
+    double w = omp_get_wtime() - w0;
+    if (st == GP_OK)
+        *seconds = w / ((double)g.size * (double)(s.per_step * steps));
+    gp_nd_free(p);
+    gp_nd_step_free(&s);
+    return st;
+}
