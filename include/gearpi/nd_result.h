@@ -11,6 +11,7 @@
 #ifndef GEARPI_ND_RESULT_H
 #define GEARPI_ND_RESULT_H
 
+#include "gearpi/compare.h"
 #include "gearpi/error.h"
 #include "gearpi/export.h"
 
@@ -87,6 +88,16 @@ int gp_nd_result_find_frame(const gp_nd_result *r, double t, double tol);
 
 /* Append (t, mass) to the mass history (grows as needed). */
 gp_status gp_nd_result_push_history(gp_nd_result *r, double t, double mass, gp_error *err);
+
+/* Distances between the marginals of frame ia of a and frame ib of b (compare.h's L1,
+ * Hellinger, KS and the Monte Carlo noise floor, on the points of a): every 1-D marginal
+ * into dist1[a] (d entries) and every 2-D marginal into dist2[pair] (d (d - 1) / 2; KS
+ * NaN). A marginal of b on another grid is resampled onto a's points (compare.h's
+ * gp_resample_line, gp_resample_joint on bins centred on the points; zero outside b's
+ * box) and *resampled is set. GP_ERR_INVALID for bad frames or other coordinates. */
+gp_status gp_nd_compare_frames(const gp_nd_result *a, int ia, const gp_nd_result *b, int ib,
+                               gp_distances *dist1, gp_distances *dist2, int *resampled,
+                               gp_error *err);
 
 GP_END_DECLS
 

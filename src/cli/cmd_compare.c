@@ -9,6 +9,7 @@
 
 #include "cli/cli.h"
 #include "cli/commands.h"
+#include "cli/nd_commands.h"
 #include "gearpi/case.h"
 #include "gearpi/compare.h"
 #include "gearpi/h5.h"
@@ -150,6 +151,8 @@ static int pick_pairs(const char *pa, const gp_result *a, const char *pb, const 
 }
 
 int gp_cmd_compare(int argc, char **argv) {
+    if (gp_cli_nd_operand(argc, argv)) /* d-dimensional results (nd_compare.c) */
+        return gp_cmd_compare_nd(argc, argv);
     static const struct option longopts[] = {{"time", required_argument, NULL, 't'},
                                              {"csv", no_argument, NULL, 'c'},
                                              {"help", no_argument, NULL, 'h'},

@@ -6,6 +6,7 @@
 
 #include "cli/cli.h"
 #include "cli/commands.h"
+#include "cli/nd_commands.h"
 #include "gearpi/case.h"
 #include "gearpi/csv.h"
 #include "gearpi/h5.h"
@@ -49,6 +50,7 @@ static void usage(FILE *out) {
             "examples:\n"
             "    gearpi export c3a.h5 --what moments\n"
             "    gearpi export c3a.h5 --what joint --time 40T > joint.csv\n");
+    gp_cli_nd_export_usage(out);
 }
 
 /* Print the output times of r as multiples of the period, for messages. */
@@ -60,6 +62,8 @@ static void list_times(const gp_result *r) {
 }
 
 int gp_cmd_export(int argc, char **argv) {
+    if (gp_cli_nd_operand(argc, argv)) /* a d-dimensional result (nd_export.c) */
+        return gp_cmd_export_nd(argc, argv);
     static const struct option longopts[] = {
         {"what", required_argument, NULL, 'w'}, {"time", required_argument, NULL, 't'},
         {"se", no_argument, NULL, 'e'},         {"help", no_argument, NULL, 'h'},

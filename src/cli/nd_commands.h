@@ -17,6 +17,9 @@ int gp_cli_nd_mc(const gp_cli_run_args *a, gp_case *cs);
 /* The index of the first operand of argv that is a d-dimensional result file, or 0. */
 int gp_cli_nd_operand(int argc, char **argv);
 
+/* The d-dimensional part of gearpi export's --help. */
+void gp_cli_nd_export_usage(FILE *out);
+
 /* gearpi export / compare / plot of d-dimensional results (their own --help). */
 int gp_cmd_export_nd(int argc, char **argv);
 int gp_cmd_compare_nd(int argc, char **argv);

@@ -348,7 +348,7 @@ static char *get_string(gp_h5_reader *rd, hid_t loc, const char *name) {
     char *s = NULL;
     int nomem = 0;
     if (t >= 0 && H5Tget_class(t) == H5T_STRING && !H5Tis_variable_str(t)) {
-        hid_t mt = H5Tcopy(H5T_C_S1);
+        hid_t mt = H5Tcopy(t); /* the file's character set */
         s = gp_h5_read_fixed_string(a, -1, mt, H5Tget_size(t), &nomem);
         if (mt >= 0)
             H5Tclose(mt);
@@ -466,7 +466,7 @@ static void read_all(gp_h5_reader *rd, hid_t file, read_ctx *c) {
         hid_t t = ds < 0 ? -1 : H5Dget_type(ds);
         size_t sz = t < 0 ? 0 : H5Tget_size(t);
         char *buf = sz ? calloc((size_t)d, sz + 1) : NULL;
-        hid_t mt = buf ? H5Tcopy(H5T_C_S1) : -1;
+        hid_t mt = buf ? H5Tcopy(t) : -1;
         if (mt < 0 || H5Tset_size(mt, sz) < 0 ||
             H5Dread(ds, mt, H5S_ALL, H5S_ALL, H5P_DEFAULT, buf) < 0)
             gp_h5_fail(rd, GP_ERR_IO, "cannot read /grid/coords");

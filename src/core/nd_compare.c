@@ -1,0 +1,99 @@
+/* Distances between the marginals of two d-dimensional results (nd_result.h), with the
+ * distances of compare.h: each marginal is a density on bins centred on the grid points. */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "gearpi/compare.h"
+#include "gearpi/nd_result.h"
+
+static double spacing(const gp_nd_result *r, int a) {
+    return (r->hi[a] - r->lo[a]) / (r->n[a] - 1);
+}
+
+/* The bins of pair (a, b) of r as a display: x along a, v along b. */
+static gp_display pair_display(const gp_nd_result *r, int a, int b) {
+    double ha = spacing(r, a), hb = spacing(r, b);
+    gp_display d = {r->n[a], r->n[b], r->lo[a] - ha / 2, r->hi[a] + ha / 2, r->lo[b] - hb / 2,
+                    r->hi[b] + hb / 2};
+    return d;
+}
+
+static int same_axis(const gp_nd_result *a, int i, const gp_nd_result *b) {
+    return a->n[i] == b->n[i] && a->lo[i] == b->lo[i] && a->hi[i] == b->hi[i];
+}
+
+static gp_distances distances(const double *pa, const double *pb, const double *sa,
+                              const double *sb, size_t n, double cell, double h1) {
+    gp_distances d;
+    d.l1 = gp_density_l1(pa, pb, n, cell);
+    d.hellinger = gp_density_hellinger(pa, pb, n, cell);
+    d.ks = h1 > 0 ? gp_density_ks(pa, pb, n, h1) : NAN;
+    d.l1_noise = (sa || sb) ? gp_density_l1_noise(sa, sb, n, cell) : 0.0;
+    return d;
+}
+
+gp_status gp_nd_compare_frames(const gp_nd_result *a, int ia, const gp_nd_result *b, int ib,
+                               gp_distances *dist1, gp_distances *dist2, int *resampled,
+                               gp_error *err) {
+    if (!a || !b || ia < 0 || ia >= a->n_frames || ib < 0 || ib >= b->n_frames)
+        return gp_error_set(err, GP_ERR_INVALID, "nd compare: bad frame");
+    if (a->d != b->d)
+        return gp_error_set(err, GP_ERR_INVALID, "nd compare: d = %d against d = %d", a->d, b->d);
+    for (int i = 0; i < a->d; i++)
+        if (strcmp(a->coord[i], b->coord[i]))
+            return gp_error_set(err, GP_ERR_INVALID, "nd compare: coordinate %d is %s against %s",
+                                i, a->coord[i], b->coord[i]);
+    const gp_nd_frame *fa = &a->frames[ia], *fb = &b->frames[ib];
+    int d = a->d, nmax = 0;
+    for (int i = 0; i < d; i++)
+        nmax = a->n[i] > nmax ? a->n[i] : nmax;
+    size_t cap = (size_t)nmax * (size_t)nmax;
+    double *rb = malloc(cap * sizeof *rb), *rs = malloc(cap * sizeof *rs);
+    if (!rb || !rs) {
+        free(rb);
+        free(rs);
+        return gp_error_set(err, GP_ERR_NOMEM, "nd compare: out of memory");
+    }
+    *resampled = 0;
+    for (int i = 0; i < d; i++) {
+        const double *pa = fa->marginal1 + a->m1_offset[i], *pb = fb->marginal1 + b->m1_offset[i];
+        const double *sa = fa->marginal1_se ? fa->marginal1_se + a->m1_offset[i] : NULL;
+        const double *sb = fb->marginal1_se ? fb->marginal1_se + b->m1_offset[i] : NULL;
+        double h = spacing(a, i);
+        if (!same_axis(a, i, b)) {
+            double hb = spacing(b, i);
+            gp_resample_line(b->lo[i] - hb / 2, b->hi[i] + hb / 2, b->n[i], pb, a->lo[i] - h / 2,
+                             a->hi[i] + h / 2, a->n[i], rb);
+            if (sb)
+                gp_resample_line(b->lo[i] - hb / 2, b->hi[i] + hb / 2, b->n[i], sb,
+                                 a->lo[i] - h / 2, a->hi[i] + h / 2, a->n[i], rs);
+            pb = rb;
+            sb = sb ? rs : NULL;
+            *resampled = 1;
+        }
+        dist1[i] = distances(pa, pb, sa, sb, (size_t)a->n[i], h, h);
+    }
+    for (int i = 0; i < d; i++)
+        for (int j = i + 1; j < d; j++) {
+            int p = gp_nd_pair_index(d, i, j);
+            const double *pa = fa->marginal2 + a->m2_offset[p];
+            const double *pb = fb->marginal2 + b->m2_offset[p];
+            const double *sa = fa->marginal2_se ? fa->marginal2_se + a->m2_offset[p] : NULL;
+            const double *sb = fb->marginal2_se ? fb->marginal2_se + b->m2_offset[p] : NULL;
+            if (!same_axis(a, i, b) || !same_axis(a, j, b)) {
+                gp_display da = pair_display(a, i, j), db = pair_display(b, i, j);
+                gp_resample_joint(&db, pb, &da, rb);
+                if (sb)
+                    gp_resample_joint(&db, sb, &da, rs);
+                pb = rb;
+                sb = sb ? rs : NULL;
+                *resampled = 1;
+            }
+            dist2[p] = distances(pa, pb, sa, sb, (size_t)a->n[i] * a->n[j],
+                                 spacing(a, i) * spacing(a, j), 0.0);
+        }
+    free(rb);
+    free(rs);
+    return GP_OK;
+}
