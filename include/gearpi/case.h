@@ -154,6 +154,12 @@ struct gp_nd_problem;
  * model or a model the engine refuses. */
 gp_status gp_case_nd_pi_setup(const gp_case *c, struct gp_nd_problem *pb, gp_error *err);
 
+struct gp_mc_nd_problem;
+/* The Monte Carlo problem of a d-dimensional case (mc_nd.h): the model, the start, the
+ * histograms on the grid's points, [mc] dt, samples and seed, the start and the output
+ * times (pointing into c); threads 0. */
+gp_status gp_case_nd_mc_setup(const gp_case *c, struct gp_mc_nd_problem *pb, gp_error *err);
+
 /* ---- the case keys (the row type: case_key.h) ----------------------------------- */
 
 /* The table of the case keys, in the order of the canonical text (sections sorted by

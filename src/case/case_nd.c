@@ -6,6 +6,7 @@
 #include "gearpi/case.h"
 #include "gearpi/nd.h"
 #include "gearpi/nd_run.h"
+#include "gearpi/mc_nd.h"
 
 const gp_axis *gp_case_nd_axis(const gp_case *c, int a) {
     if (!c || a < 0 || a >= c->nd.d)
@@ -67,5 +68,35 @@ gp_status gp_case_nd_pi_setup(const gp_case *c, gp_nd_problem *pb, gp_error *err
     pb->n_times = c->time.n_output;
     pb->times = c->time.output;
     pb->keep_density = !c->nd.marginals_only;
+    return GP_OK;
+}
+
+gp_status gp_case_nd_mc_setup(const gp_case *c, gp_mc_nd_problem *pb, gp_error *err) {
+    memset(pb, 0, sizeof *pb);
+    if (!c || !gp_model_is_nd(&c->model) || (int)c->model.type != (int)GP_MODEL_LINEAR)
+        return gp_error_set(err, GP_ERR_INVALID, "the case's model is not d-dimensional");
+    int N = c->nd.dof, d = c->nd.d;
+    if (N > GP_MC_ND_MAX_DOF)
+        return gp_error_set(err, GP_ERR_INVALID, "dof = %d is more than %d", N, GP_MC_ND_MAX_DOF);
+    pb->dof = N;
+    memcpy(pb->C, c->nd.C, sizeof(double) * (size_t)(N * N));
+    memcpy(pb->K, c->nd.K, sizeof(double) * (size_t)(N * N));
+    memcpy(pb->D, c->nd.D, sizeof(double) * (size_t)(N * N));
+    memcpy(pb->f, c->nd.f, sizeof(double) * (size_t)N);
+    for (int a = 0; a < d; a++) {
+        const gp_axis *ax = gp_case_nd_axis(c, a);
+        pb->mean0[a] = c->nd.mean[a];
+        pb->var0[a] = c->nd.var[a];
+        pb->n[a] = ax->cells + 1;
+        pb->lo[a] = ax->lo;
+        pb->hi[a] = ax->hi;
+        gp_case_nd_coord(c, a, pb->coord[a], sizeof pb->coord[a]);
+    }
+    pb->t0 = c->time.start;
+    pb->dt = c->mc.dt;
+    pb->n_times = c->time.n_output;
+    pb->times = c->time.output;
+    pb->samples = c->mc.samples;
+    pb->seed = c->mc.seed;
     return GP_OK;
 }

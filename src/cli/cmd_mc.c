@@ -16,6 +16,7 @@
 #include "cli/checkpointer.h"
 #include "cli/cli.h"
 #include "cli/commands.h"
+#include "cli/nd_commands.h"
 #include "cli/progress.h"
 #include "cli/resources.h"
 #include "cli/run_command.h"
@@ -200,6 +201,11 @@ int gp_cmd_mc(int argc, char **argv) {
     int started = gp_cli_run_start(CMD, argc, argv, usage, NULL, NULL, &a, &cs);
     if (started >= 0)
         return started;
+    if (gp_model_is_nd(&cs.model)) { /* a d-dimensional model (nd_mc.c) */
+        int status = gp_cli_nd_mc(&a, &cs);
+        gp_case_free(&cs);
+        return status;
+    }
     const char *outpath = a.outpath, *ckpath = a.ckpath, *resume = a.resume;
     gp_mc_opts o;
     from_case(&cs, &o);

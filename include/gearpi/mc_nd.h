@@ -1,0 +1,67 @@
+/* Monte Carlo of a d-dimensional model (docs/MODELS.md §8; the linear model of §8.3,
+ * x'' + C x' + K x = f + xi, E[xi xi^T] = D delta, on the state (x_1..x_N, v_1..v_N)):
+ * samples from independent Gaussian starts moved by a weak-order-2 splitting, with the
+ * Philox streams of the Monte Carlo engine (mc.h): every variate depends only on the
+ * seed, the sample and the step, so the result does not depend on the thread count.
+ *
+ * The step of length h is the symmetric (BAOAB) composition of exact sub-flows
+ * (Leimkuhler & Matthews): a kick v += (h/2) F(x) with the force F(x) = f - K x, a drift
+ * x += (h/2) v, the exact Ornstein-Uhlenbeck step of the velocities
+ * v -> e^{-C h} v + eta, eta ~ N(0, Sigma_h), Sigma_h = int_0^h e^{-C s} D e^{-C^T s} ds
+ * (Van Loan's block exponential), a drift and a kick. The drift is a straight line at
+ * fixed velocity and the kick is at fixed positions, so that a force with kinks (a
+ * backlash) can locate a crossing exactly within the drift and split the kick there, as
+ * the 2-D kernels do. Its stationary error is O(h^2) (the velocity variance of one mode
+ * is low by (w h)^2 / 4, docs/NDIM.md §5), the same as the d-dimensional engine's split.
+ *
+ * Outputs (nd_result.h): the mass in the box, the mean vector and covariance matrix of all
+ * samples with standard errors, every 1-D and 2-D histogram on bins of width h[a] centred
+ * on the grid points, with standard errors. Numerics only: no I/O. */
+#ifndef GEARPI_MC_ND_H
+#define GEARPI_MC_ND_H
+
+#include "gearpi/error.h"
+#include "gearpi/nd_result.h"
+#include "gearpi/run.h"
+#include "gearpi/export.h"
+
+GP_BEGIN_DECLS
+
+#define GP_MC_ND_MAX_DOF 8
+
+typedef struct gp_mc_nd_problem {
+    int dof; /* N: d = 2 N */
+    double C[GP_MC_ND_MAX_DOF * GP_MC_ND_MAX_DOF], K[GP_MC_ND_MAX_DOF * GP_MC_ND_MAX_DOF];
+    double D[GP_MC_ND_MAX_DOF * GP_MC_ND_MAX_DOF]; /* N x N row-major; D symmetric PSD */
+    double f[GP_MC_ND_MAX_DOF];
+    double mean0[2 * GP_MC_ND_MAX_DOF], var0[2 * GP_MC_ND_MAX_DOF]; /* the start */
+    int n[2 * GP_MC_ND_MAX_DOF];                     /* histogram points per coordinate */
+    double lo[2 * GP_MC_ND_MAX_DOF], hi[2 * GP_MC_ND_MAX_DOF];
+    char coord[2 * GP_MC_ND_MAX_DOF][8];
+    double t0, dt;      /* start, step (time) */
+    int n_times;        /* output times, ascending, each a whole number of steps after */
+    const double *times; /* t0 (within 1e-6 dt); not owned */
+    long samples;
+    unsigned long long seed;
+    int threads; /* 0: all */
+} gp_mc_nd_problem;
+
+/* The state handed to the checkpoint callback (run.h) and taken back by resume: every
+ * sample's state (samples x d, sample-major) after `step` steps, and the result so far. */
+typedef struct gp_mc_nd_snapshot {
+    long step;
+    int frames_done;
+    long n_values;        /* samples d */
+    const double *states;
+    const gp_nd_result *result;
+} gp_mc_nd_snapshot;
+
+/* Run pb into *r (allocated here: gp_nd_result_free; method "mc", scheme "baoab").
+ * Checkpoints every rc->checkpoint_every steps (0: at stops only). GP_ERR_INVALID for
+ * bad sizes, an output time off the step, a noise matrix that is not semidefinite. */
+gp_status gp_mc_nd_run(const gp_mc_nd_problem *pb, const gp_run_control *rc, gp_nd_result *r,
+                       gp_error *err);
+
+GP_END_DECLS
+
+#endif

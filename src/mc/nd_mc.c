@@ -1,0 +1,429 @@
+/* Monte Carlo of the d-dimensional linear model (gearpi/mc_nd.h): BAOAB steps with an
+ * exact Ornstein-Uhlenbeck part, Philox normals keyed by (seed, step, sample), outputs by
+ * reductions over fixed blocks of samples combined in block order (histograms by integer
+ * counts): the bits do not depend on the thread count. */
+#include <math.h>
+#include <omp.h>
+#include <stdint.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "gearpi/mc_nd.h"
+#include "mc/normal.h"
+
+/* Counter word1 of the step normals (group j of four: GP_MC_ND_STREAM + j); the 2-D
+ * kernels use 0 and 1 (normal.h). */
+#define GP_MC_ND_STREAM 16u
+#define BLOCK 4096   /* samples of one reduction block */
+#define STRETCH 64   /* steps between progress reports */
+#define MAXD (2 * GP_MC_ND_MAX_DOF)
+
+typedef struct {
+    int N;
+    double h2;              /* h / 2 */
+    double E[GP_MC_ND_MAX_DOF * GP_MC_ND_MAX_DOF];  /* e^{-C h} */
+    double L[GP_MC_ND_MAX_DOF * GP_MC_ND_MAX_DOF];  /* Sigma_h = L L^T */
+    const gp_mc_nd_problem *pb;
+    gp_mc_rng rng;
+} ou_step;
+
+static int threads_of(int threads) { return threads > 0 ? threads : omp_get_max_threads(); }
+
+static void matmul(int n, const double *a, const double *b, double *c) {
+    for (int i = 0; i < n; i++)
+        for (int j = 0; j < n; j++) {
+            double s = 0.0;
+            for (int k = 0; k < n; k++)
+                s += a[i * n + k] * b[k * n + j];
+            c[i * n + j] = s;
+        }
+}
+
+/* e = exp(a), n x n, by scaling and squaring of a degree-18 Taylor polynomial. */
+static void expm(int n, const double *a, double *e) {
+    double norm = 0.0;
+    for (int i = 0; i < n; i++) {
+        double row = 0.0;
+        for (int j = 0; j < n; j++)
+            row += fabs(a[i * n + j]);
+        norm = fmax(norm, row);
+    }
+    int s = norm > 0.5 ? (int)ceil(log2(norm / 0.5)) : 0;
+    double scale = ldexp(1.0, -s), as[4 * MAXD * MAXD], term[4 * MAXD * MAXD],
+           tmp[4 * MAXD * MAXD];
+    for (int i = 0; i < n * n; i++)
+        as[i] = a[i] * scale;
+    for (int i = 0; i < n * n; i++)
+        e[i] = term[i] = (i % (n + 1) == 0) ? 1.0 : 0.0;
+    for (int k = 1; k <= 18; k++) {
+        matmul(n, term, as, tmp);
+        for (int i = 0; i < n * n; i++) {
+            term[i] = tmp[i] / k;
+            e[i] += term[i];
+        }
+    }
+    for (int k = 0; k < s; k++) {
+        matmul(n, e, e, tmp);
+        memcpy(e, tmp, (size_t)(n * n) * sizeof *e);
+    }
+}
+
+/* E = e^{-C h} and a factor L of Sigma_h (Van Loan 1978: exp of [[C, D], [0, -C^T]] h
+ * gives [[., G12], [0, G22]], E = G22^T, Sigma = E G12). */
+static gp_status plan(ou_step *o, const gp_mc_nd_problem *pb, gp_error *err) {
+    int N = pb->dof, M = 2 * N;
+    double h = pb->dt, blk[4 * MAXD * MAXD], G[4 * MAXD * MAXD];
+    memset(blk, 0, sizeof blk);
+    for (int i = 0; i < N; i++)
+        for (int j = 0; j < N; j++) {
+            blk[i * M + j] = pb->C[i * N + j] * h;            /* -A with A = -C */
+            blk[i * M + N + j] = pb->D[i * N + j] * h;        /* Q */
+            blk[(N + i) * M + N + j] = -pb->C[j * N + i] * h; /* A^T */
+        }
+    expm(M, blk, G);
+    double S[GP_MC_ND_MAX_DOF * GP_MC_ND_MAX_DOF], G12[GP_MC_ND_MAX_DOF * GP_MC_ND_MAX_DOF];
+    for (int i = 0; i < N; i++)
+        for (int j = 0; j < N; j++) {
+            o->E[i * N + j] = G[(N + j) * M + N + i];
+            G12[i * N + j] = G[i * M + N + j];
+        }
+    matmul(N, o->E, G12, S);
+    for (int i = 0; i < N; i++) /* symmetrise */
+        for (int j = 0; j < i; j++)
+            S[i * N + j] = S[j * N + i] = 0.5 * (S[i * N + j] + S[j * N + i]);
+    /* Cholesky with semidefinite pivots set to zero (noise-free directions) */
+    double dmax = 0.0;
+    for (int i = 0; i < N; i++)
+        dmax = fmax(dmax, S[i * N + i]);
+    memset(o->L, 0, sizeof o->L);
+    for (int j = 0; j < N; j++) {
+        double s = S[j * N + j];
+        for (int k = 0; k < j; k++)
+            s -= o->L[j * N + k] * o->L[j * N + k];
+        if (s < -1e-12 * dmax)
+            return gp_error_set(err, GP_ERR_INVALID, "mc nd: the noise intensity D is not "
+                                "positive semidefinite (pivot %d: %.3g)", j + 1, s);
+        if (s <= 1e-14 * dmax)
+            continue;
+        double l = sqrt(s);
+        o->L[j * N + j] = l;
+        for (int i = j + 1; i < N; i++) {
+            double t = S[i * N + j];
+            for (int k = 0; k < j; k++)
+                t -= o->L[i * N + k] * o->L[j * N + k];
+            o->L[i * N + j] = t / l;
+        }
+    }
+    o->N = N;
+    o->h2 = 0.5 * h;
+    o->pb = pb;
+    gp_mc_rng_init(&o->rng, pb->seed);
+    return GP_OK;
+}
+
+static void kick(const ou_step *o, const double *x, double *v) {
+    const gp_mc_nd_problem *pb = o->pb;
+    int N = o->N;
+    for (int i = 0; i < N; i++) {
+        double F = pb->f[i];
+        for (int j = 0; j < N; j++)
+            F -= pb->K[i * N + j] * x[j];
+        v[i] += o->h2 * F;
+    }
+}
+
+/* One BAOAB step of sample s (state z) at step index k. */
+static void baoab(const ou_step *o, double *z, long k, uint64_t s) {
+    int N = o->N;
+    double *x = z, *v = z + N, xi[GP_MC_ND_MAX_DOF + 3], w[GP_MC_ND_MAX_DOF];
+    for (int j = 0; 4 * j < N; j++)
+        gp_mc_normal4(&o->rng, (uint32_t)k, GP_MC_ND_STREAM + (uint32_t)j, s, xi + 4 * j);
+    kick(o, x, v);
+    for (int i = 0; i < N; i++)
+        x[i] += o->h2 * v[i];
+    for (int i = 0; i < N; i++) {
+        double a = 0.0;
+        for (int j = 0; j < N; j++)
+            a += o->E[i * N + j] * v[j];
+        for (int j = 0; j <= i; j++)
+            a += o->L[i * N + j] * xi[j];
+        w[i] = a;
+    }
+    for (int i = 0; i < N; i++) {
+        v[i] = w[i];
+        x[i] += o->h2 * v[i];
+    }
+    kick(o, x, v);
+}
+
+static double spacing(const gp_nd_result *r, int a) {
+    return (r->hi[a] - r->lo[a]) / (r->n[a] - 1);
+}
+
+/* Bin of coordinate a for value z (bins of width h centred on the points), or -1. */
+static long bin(const gp_nd_result *r, int a, double z) {
+    double u = floor((z - r->lo[a]) / spacing(r, a) + 0.5);
+    return (u >= 0 && u < r->n[a]) ? (long)u : -1;
+}
+
+/* The outputs of frame f from the states. */
+static gp_status fill_frame(const gp_mc_nd_problem *pb, const double *z, gp_nd_result *r,
+                            gp_nd_frame *f, gp_error *err) {
+    const int d = r->d, th = threads_of(pb->threads);
+    const long S = pb->samples, nb = (S + BLOCK - 1) / BLOCK;
+    const int w = d + 2 * d * d;
+    double *part = calloc((size_t)nb * w, sizeof *part);
+    long *inside = calloc((size_t)nb, sizeof *inside);
+    long *cnt = calloc((size_t)th * (r->m1_size + r->m2_size), sizeof *cnt);
+    if (!part || !inside || !cnt) {
+        free(part);
+        free(inside);
+        free(cnt);
+        return gp_error_set(err, GP_ERR_NOMEM, "mc nd: out of memory for the outputs");
+    }
+    /* pass 1: sums for the mean, the box count and the histograms */
+#pragma omp parallel num_threads(th)
+    {
+        long *c1 = cnt + (size_t)omp_get_thread_num() * (r->m1_size + r->m2_size);
+        long *c2 = c1 + r->m1_size;
+#pragma omp for schedule(static)
+        for (long b = 0; b < nb; b++) {
+            double *p = part + (size_t)b * w;
+            for (long s = b * BLOCK; s < S && s < (b + 1) * BLOCK; s++) {
+                const double *q = z + (size_t)s * d;
+                long ib[MAXD];
+                int in = 1;
+                for (int a = 0; a < d; a++) {
+                    p[a] += q[a];
+                    ib[a] = bin(r, a, q[a]);
+                    in = in && ib[a] >= 0;
+                    if (ib[a] >= 0)
+                        c1[r->m1_offset[a] + ib[a]]++;
+                }
+                inside[b] += in;
+                for (int a = 0; a < d; a++)
+                    for (int e = a + 1; e < d; e++)
+                        if (ib[a] >= 0 && ib[e] >= 0)
+                            c2[r->m2_offset[gp_nd_pair_index(d, a, e)] - 0 + ib[a] +
+                               (long)r->n[a] * ib[e]]++;
+            }
+        }
+    }
+    double mean[MAXD] = {0};
+    long in_box = 0;
+    for (long b = 0; b < nb; b++) {
+        for (int a = 0; a < d; a++)
+            mean[a] += part[(size_t)b * w + a];
+        in_box += inside[b];
+    }
+    for (int a = 0; a < d; a++)
+        mean[a] /= (double)S;
+    /* pass 2: centred products and their squares */
+#pragma omp parallel for schedule(static) num_threads(th)
+    for (long b = 0; b < nb; b++) {
+        double *p = part + (size_t)b * w + d, *p2 = p + d * d;
+        memset(p, 0, (size_t)(2 * d * d) * sizeof *p);
+        for (long s = b * BLOCK; s < S && s < (b + 1) * BLOCK; s++) {
+            const double *q = z + (size_t)s * d;
+            for (int a = 0; a < d; a++)
+                for (int e = a; e < d; e++) {
+                    double y = (q[a] - mean[a]) * (q[e] - mean[e]);
+                    p[a * d + e] += y;
+                    p2[a * d + e] += y * y;
+                }
+        }
+    }
+    double n = (double)S;
+    for (int a = 0; a < d; a++)
+        for (int e = a; e < d; e++) {
+            double s1 = 0.0, s2 = 0.0;
+            for (long b = 0; b < nb; b++) {
+                s1 += part[(size_t)b * w + d + a * d + e];
+                s2 += part[(size_t)b * w + d + d * d + a * d + e];
+            }
+            double c = S > 1 ? s1 / (n - 1) : 0.0;
+            double vq = S > 1 ? fmax(s2 - s1 * s1 / n, 0.0) / (n - 1) : 0.0;
+            f->cov[a * d + e] = f->cov[e * d + a] = c;
+            f->cov_se[a * d + e] = f->cov_se[e * d + a] = sqrt(vq / n);
+        }
+    for (int a = 0; a < d; a++) {
+        f->mean[a] = mean[a];
+        f->mean_se[a] = sqrt(f->cov[a * d + a] / n);
+    }
+    f->mass = (double)in_box / n;
+    f->mass_se = sqrt(f->mass * (1.0 - f->mass) / n);
+    /* histograms: integer counts, summed over the threads in any order */
+    for (int t = 1; t < th; t++) {
+        const long *ct = cnt + (size_t)t * (r->m1_size + r->m2_size);
+        for (long i = 0; i < r->m1_size + r->m2_size; i++)
+            cnt[i] += ct[i];
+    }
+    for (int a = 0; a < d; a++) {
+        double cell = spacing(r, a);
+        for (int i = 0; i < r->n[a]; i++) {
+            double c = (double)cnt[r->m1_offset[a] + i];
+            f->marginal1[r->m1_offset[a] + i] = c / (n * cell);
+            f->marginal1_se[r->m1_offset[a] + i] = sqrt(c * (1.0 - c / n)) / (n * cell);
+        }
+    }
+    for (int a = 0; a < d; a++)
+        for (int e = a + 1; e < d; e++) {
+            long off = r->m2_offset[gp_nd_pair_index(d, a, e)];
+            double cell = spacing(r, a) * spacing(r, e);
+            for (long i = 0; i < (long)r->n[a] * r->n[e]; i++) {
+                double c = (double)cnt[r->m1_size + off + i];
+                f->marginal2[off + i] = c / (n * cell);
+                f->marginal2_se[off + i] = sqrt(c * (1.0 - c / n)) / (n * cell);
+            }
+        }
+    free(part);
+    free(inside);
+    free(cnt);
+    return GP_OK;
+}
+
+static gp_status output_steps(const gp_mc_nd_problem *pb, int k, long *steps, gp_error *err) {
+    double s = (pb->times[k] - pb->t0) / pb->dt;
+    long n = (long)llround(s);
+    if (!(s > -1e-6) || fabs(s - (double)n) > 1e-6 || (k > 0 && pb->times[k] <= pb->times[k - 1]))
+        return gp_error_set(err, GP_ERR_INVALID,
+                            "mc nd: output time %.15g is not a whole number of steps dt = %.15g "
+                            "after the start %.15g (or the times are not ascending)",
+                            pb->times[k], pb->dt, pb->t0);
+    *steps = n;
+    return GP_OK;
+}
+
+static gp_status resume_from(const gp_mc_nd_snapshot *s, gp_nd_result *r, double *z, long nz,
+                             gp_error *err) {
+    const gp_nd_result *q = s->result;
+    if (!q || !s->states || s->n_values != nz || q->d != r->d || s->frames_done < 0 ||
+        s->frames_done > r->n_frames || q->n_frames < s->frames_done || !q->has_se)
+        return gp_error_set(err, GP_ERR_INVALID, "mc nd: the state to resume from does not fit "
+                            "this problem");
+    memcpy(z, s->states, (size_t)nz * sizeof *z);
+    int d = r->d;
+    for (int k = 0; k < s->frames_done; k++) {
+        gp_nd_frame *f = &r->frames[k];
+        const gp_nd_frame *e = &q->frames[k];
+        f->t = e->t;
+        f->mass = e->mass;
+        f->mass_se = e->mass_se;
+        memcpy(f->mean, e->mean, (size_t)d * sizeof(double));
+        memcpy(f->mean_se, e->mean_se, (size_t)d * sizeof(double));
+        memcpy(f->cov, e->cov, (size_t)d * d * sizeof(double));
+        memcpy(f->cov_se, e->cov_se, (size_t)d * d * sizeof(double));
+        memcpy(f->marginal1, e->marginal1, (size_t)r->m1_size * sizeof(double));
+        memcpy(f->marginal1_se, e->marginal1_se, (size_t)r->m1_size * sizeof(double));
+        memcpy(f->marginal2, e->marginal2, (size_t)r->m2_size * sizeof(double));
+        memcpy(f->marginal2_se, e->marginal2_se, (size_t)r->m2_size * sizeof(double));
+    }
+    for (int i = 0; i < q->n_history; i++) {
+        gp_status st = gp_nd_result_push_history(r, q->history_t[i], q->history_mass[i], err);
+        if (st != GP_OK)
+            return st;
+    }
+    return GP_OK;
+}
+
+gp_status gp_mc_nd_run(const gp_mc_nd_problem *pb, const gp_run_control *rc, gp_nd_result *r,
+                       gp_error *err) {
+    memset(r, 0, sizeof *r);
+    if (!pb || pb->dof < 1 || pb->dof > GP_MC_ND_MAX_DOF || pb->samples < 2 || !(pb->dt > 0) ||
+        pb->n_times < 1 || !pb->times)
+        return gp_error_set(err, GP_ERR_INVALID, "mc nd: bad problem (dof, samples, dt or "
+                            "output times)");
+    const int d = 2 * pb->dof, th = threads_of(pb->threads);
+    long total = 0;
+    gp_status st = GP_OK;
+    for (int k = 0; k < pb->n_times && st == GP_OK; k++)
+        st = output_steps(pb, k, &total, err);
+    ou_step o;
+    if (st != GP_OK || (st = plan(&o, pb, err)) != GP_OK)
+        return st;
+    const char *names[MAXD];
+    for (int a = 0; a < d; a++)
+        names[a] = pb->coord[a];
+    if ((st = gp_nd_result_init(r, d, pb->n, pb->lo, pb->hi, names, pb->n_times, 1, 0, err)) !=
+        GP_OK)
+        return st;
+    memcpy(r->method, "mc", 3);
+    memcpy(r->scheme, "baoab", 6);
+    r->dt = pb->dt;
+    r->samples = pb->samples;
+    r->seed = pb->seed;
+    double w0 = omp_get_wtime();
+    const long S = pb->samples, nz = S * d;
+    double *z = malloc((size_t)nz * sizeof *z);
+    if (!z) {
+        gp_nd_result_free(r);
+        return gp_error_set(err, GP_ERR_NOMEM, "mc nd: out of memory for %ld samples", S);
+    }
+    long step = 0;
+    int done = 0;
+    const gp_mc_nd_snapshot *res = rc ? rc->resume : NULL;
+    if (res) {
+        if ((st = resume_from(res, r, z, nz, err)) != GP_OK)
+            goto fail;
+        step = res->step;
+        done = res->frames_done;
+    } else {
+#pragma omp parallel for schedule(static) num_threads(th)
+        for (long s = 0; s < S; s++) {
+            double g[MAXD + 3];
+            for (int j = 0; 4 * j < d; j++)
+                gp_mc_normal4(&o.rng, (uint32_t)j, GP_MC_STREAM_INITIAL, (uint64_t)s, g + 4 * j);
+            for (int a = 0; a < d; a++)
+                z[(size_t)s * d + a] = pb->mean0[a] + sqrt(pb->var0[a]) * g[a];
+        }
+    }
+    long last_ck = step;
+    for (int k = done; k < pb->n_times; k++) {
+        long target = 0;
+        output_steps(pb, k, &target, err);
+        while (step < target) {
+            long next = step + STRETCH < target ? step + STRETCH : target;
+#pragma omp parallel for schedule(static) num_threads(th)
+            for (long s = 0; s < S; s++)
+                for (long q = step; q < next; q++)
+                    baoab(&o, z + (size_t)s * d, q, (uint64_t)s);
+            step = next;
+            if (step == target) {
+                r->frames[k].t = pb->times[k];
+                if ((st = fill_frame(pb, z, r, &r->frames[k], err)) != GP_OK ||
+                    (st = gp_nd_result_push_history(r, pb->times[k], r->frames[k].mass, err)) !=
+                        GP_OK)
+                    goto fail;
+                done = k + 1;
+            }
+            int stop = gp_run_report(rc, step, total, pb->t0 + step * pb->dt, NAN);
+            int last = step == total;
+            if (rc && rc->checkpoint && !last &&
+                (stop || (rc->checkpoint_every > 0 && step - last_ck >= rc->checkpoint_every))) {
+                gp_mc_nd_snapshot snap = {step, done, nz, z, r};
+                if ((st = rc->checkpoint(rc->checkpoint_ctx, &snap, err)) != GP_OK)
+                    goto fail;
+                last_ck = step;
+            }
+            if (stop && !last) {
+                st = gp_error_set(err, GP_ERR_INTERRUPTED, "mc nd: stopped at step %ld of %ld",
+                                  step, total);
+                goto fail;
+            }
+        }
+        if (done == k) {
+            r->frames[k].t = pb->times[k];
+            if ((st = fill_frame(pb, z, r, &r->frames[k], err)) != GP_OK ||
+                (st = gp_nd_result_push_history(r, pb->times[k], r->frames[k].mass, err)) != GP_OK)
+                goto fail;
+            done = k + 1;
+        }
+    }
+    r->wall_seconds = omp_get_wtime() - w0;
+    free(z);
+    return GP_OK;
+fail:
+    free(z);
+    gp_nd_result_free(r);
+    return st;
+}
