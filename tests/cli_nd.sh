@@ -73,6 +73,15 @@ out=$("$GEARPI" compare "$tmp/pi1.h5" "$tmp/pi2.h5" --csv) || bad "compare --csv
 expect "$(echo "$out" | wc -l)" "31" "csv rows: 3 times x 10 marginals + header"
 echo "$out" | awk -F, 'NR > 1 && $3 != 0 { exit 1 }' && ok || bad "PI against its own bits"
 
+# plot: the scripts of a pair map (PI beside MC) and of the marginals, axes named
+out=$("$GEARPI" plot "$tmp/pi1.h5" "$tmp/mc1.h5" --axes x2,v1 --time 1.92 -o "$tmp/fig" --no-run) ||
+  bad "plot failed"
+expect "$out" "$tmp/fig-map.gp
+$tmp/fig-marginals.gp" "plot scripts"
+grep -q "set xlabel '{/:Italic x2}'" "$tmp/fig-map.gp" && ok || bad "map axis names"
+grep -q "p}({/:Italic v1})" "$tmp/fig-marginals.gp" && ok || bad "marginal axis names"
+"$GEARPI" plot "$tmp/pi1.h5" --axes x2,x2 --no-run -o "$tmp/f2" 2>/dev/null && bad "x2,x2 accepted" || ok
+
 # dry run: nodes, passes, a measured cost
 out=$("$GEARPI" pi "$CASE" "${G[@]}" --dry-run 2>&1) || bad "dry run failed"
 echo "$out" | grep -q "65536 nodes; 24 steps of h = 0.08; 11 passes per step" && ok ||

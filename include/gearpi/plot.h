@@ -70,6 +70,8 @@ typedef struct gp_plot_opts {
     const char *const *labels; /* results: legend and panel title of input i instead of the
                                   built "PI (scheme)" (NULL, or a NULL entry: built); as many
                                   entries as inputs */
+    const char *axis_x, *axis_v; /* names of the two axes of the densities and marginals
+                                    (NULL: "x" and "v"): a pair of a d-dimensional result */
 } gp_plot_opts;
 
 /* Defaults: PNG, default size, linear scale, no name, built title and labels, plain t, all

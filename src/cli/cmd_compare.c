@@ -41,6 +41,7 @@ static void usage(FILE *out) {
             "                    both results need an output time within 1e-6 T of it\n"
             "      --csv         one CSV row per time instead of the table\n"
             "  -h, --help        this text\n");
+    gp_cli_nd_usage(out, "compare");
 }
 
 static void list_times(const char *path, const gp_result *r) {

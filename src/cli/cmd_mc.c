@@ -88,6 +88,7 @@ static void usage(FILE *out) {
             "error, 2 on bad usage, 128 + the signal when stopped by SIGINT or SIGTERM.\n"
             "Example: gearpi mc examples/c3a.ini -o c3a-mc.h5 --set mc.samples=100000\n",
             GP_MC_BLOCK, GP_MC_BLOCK);
+    gp_cli_nd_usage(out, "mc");
 }
 
 static void from_case(const gp_case *c, gp_mc_opts *o) {

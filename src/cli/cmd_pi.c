@@ -127,6 +127,7 @@ static void usage(FILE *out) {
             "an error, 2 on bad usage, 128 + the signal when stopped by SIGINT or SIGTERM.\n"
             "Example: gearpi pi examples/c3a.ini -o c3a.h5 --set grid.x=-1.8,3.2,100\n"
             "         --checkpoint c3a.ckpt      (after Ctrl-C: the same with --resume c3a.ckpt)\n");
+    gp_cli_nd_usage(out, "pi");
 }
 
 /* Fill the engine's inputs from a case. */

@@ -13,6 +13,7 @@
 
 #include "cli/cli.h"
 #include "cli/commands.h"
+#include "cli/nd_commands.h"
 #include "gearpi/case.h"
 #include "gearpi/h5.h"
 #include "gearpi/model.h"
@@ -90,6 +91,7 @@ static void usage(FILE *out) {
             "Titles carry the case name, the method and scheme, and the time in periods T.\n"
             "The program run is gnuplot from PATH, or $GEARPI_GNUPLOT if set.\n"
             "Example: gearpi plot c3b-pi.h5 c3b-mc.h5 --time 30T --det examples/c3b.ini -o c3b\n");
+    gp_cli_nd_usage(out, "plot");
 }
 
 typedef enum { IN_RESULT = 0, IN_DET, IN_BASIN } input_type;
@@ -446,6 +448,8 @@ static int plot_basin(plot_args *a, const char *path, const char *base, gp_plot_
 }
 
 int gp_cmd_plot(int argc, char **argv) {
+    if (gp_cli_nd_operand(argc, argv)) /* d-dimensional results (nd_plot.c) */
+        return gp_cmd_plot_nd(argc, argv);
     enum {
         OPT_LOG = 256, OPT_MARK, OPT_DET, OPT_CASE, OPT_SET, OPT_NAME, OPT_TITLE, OPT_SIZE,
         OPT_AFTER, OPT_LEGEND, OPT_NO_RUN, OPT_MARK_LABEL

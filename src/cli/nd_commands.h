@@ -17,6 +17,9 @@ int gp_cli_nd_mc(const gp_cli_run_args *a, gp_case *cs);
 /* The index of the first operand of argv that is a d-dimensional result file, or 0. */
 int gp_cli_nd_operand(int argc, char **argv);
 
+/* The d-dimensional paragraph of the --help of gearpi pi, mc, compare or plot (cmd). */
+void gp_cli_nd_usage(FILE *out, const char *cmd);
+
 /* The d-dimensional part of gearpi export's --help. */
 void gp_cli_nd_export_usage(FILE *out);
 

@@ -106,3 +106,33 @@ int gp_cli_nd_write(const char *cmd, gp_nd_result *r, const gp_case *cs, const c
                 strerror(errno));
     return 0;
 }
+
+void gp_cli_nd_usage(FILE *out, const char *cmd) {
+    if (!strcmp(cmd, "pi"))
+        fprintf(out,
+                "\nd-dimensional models (docs/MODELS.md §8; type = linear, any dof: §8.3) run on\n"
+                "the d-dimensional engine of split one-dimensional passes (docs/NDIM.md): [grid]\n"
+                "x1 .. xN, v1 .. vN (lo, hi, cells: cells + 1 nodes), [time] dt the step h. The\n"
+                "result (docs/FORMAT.md) holds the moments, every 1-D and 2-D marginal and, unless\n"
+                "[pi] density = marginals, the full density (chunked, compressed). --dry-run gives\n"
+                "the nodes, the bytes, the passes per step and the time from a cost per node and\n"
+                "pass measured on a small grid; checkpoints and --resume as above, bit for bit.\n"
+                "Example: gearpi pi examples/c7.ini -o c7.h5\n");
+    else if (!strcmp(cmd, "mc"))
+        fprintf(out,
+                "\nd-dimensional models (docs/MODELS.md §8): BAOAB steps of [mc] dt with an exact\n"
+                "Ornstein-Uhlenbeck step of the velocities (weak order 2), the same Philox\n"
+                "streams; histograms on bins centred on the [grid] nodes, every 1-D and 2-D\n"
+                "marginal, the mean vector and covariance matrix with standard errors.\n"
+                "Example: gearpi mc examples/c7.ini -o c7-mc.h5\n");
+    else if (!strcmp(cmd, "compare"))
+        fprintf(out,
+                "\nd-dimensional results (docs/MODELS.md §8.5): the same distances and noise floors\n"
+                "for every 1-D and every 2-D marginal, moments side by side (gearpi compare\n"
+                "A.h5 B.h5 --help with such files for the details).\n");
+    else if (!strcmp(cmd, "plot"))
+        fprintf(out,
+                "\nd-dimensional results (docs/MODELS.md §8.5): --axes A,B picks the pair (default\n"
+                "x1,v1); kinds map, surface (its 2-D marginal) and marginals (p(A), p(B); PI as\n"
+                "lines, MC as steps). Example: gearpi plot c7.h5 c7-mc.h5 --axes x1,v2 -o c7\n");
+}

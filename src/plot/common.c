@@ -232,3 +232,8 @@ const char *gp_plot_colour(int i) {
                                     "#8c6d1f", "#e7298a", "#4d4d4d", "#66a61e"};
     return c[(i % 8 + 8) % 8];
 }
+
+const char *gp_plot_axis(const gp_plot_opts *o, int axis) {
+    const char *name = o ? (axis ? o->axis_v : o->axis_x) : NULL;
+    return name ? name : (axis ? "v" : "x");
+}

@@ -107,13 +107,13 @@ static void write_scale(FILE *f, const gp_plot_opts *o, double pmax) {
     fputs(palette, f);
     if (o->log_scale) {
         fprintf(f, "lmax = log10(pmax); lmin = lmax - %d\n", LOG_DECADES);
-        fputs("set cbrange [lmin:lmax]\n"
-              "set cblabel 'log_{10} {/:Italic p}({/:Italic x}, {/:Italic v})'\n",
-              f);
+        fputs("set cbrange [lmin:lmax]\n", f);
+        fprintf(f, "set cblabel 'log_{10} {/:Italic p}({/:Italic %s}, {/:Italic %s})'\n",
+                gp_plot_axis(o, 0), gp_plot_axis(o, 1));
     } else {
-        fputs("set cbrange [0:pmax]  # negative values (interpolation undershoot) show as 0\n"
-              "set cblabel '{/:Italic p}({/:Italic x}, {/:Italic v})'\n",
-              f);
+        fputs("set cbrange [0:pmax]  # negative values (interpolation undershoot) show as 0\n", f);
+        fprintf(f, "set cblabel '{/:Italic p}({/:Italic %s}, {/:Italic %s})'\n",
+                gp_plot_axis(o, 0), gp_plot_axis(o, 1));
     }
 }
 
@@ -191,8 +191,9 @@ static void write_map_script(FILE *f, const gp_result *const *results, const int
     write_scale(f, o, pmax);
     for (int i = 0; i < n; i++)
         write_contours(f, o, i);
-    fputs("set xlabel '{/:Italic x}'\nset ylabel '{/:Italic v}'\n"
-          "set bmargin at screen 0.16\n"
+    fprintf(f, "set xlabel '{/:Italic %s}'\nset ylabel '{/:Italic %s}'\n", gp_plot_axis(o, 0),
+            gp_plot_axis(o, 1));
+    fputs("set bmargin at screen 0.16\n"
           "set tics out\nset grid front lc rgb '#bbbbbb' lw 0.5 dt 3\n",
           f);
     contour_title(ctitle, sizeof ctitle, o);
@@ -259,9 +260,10 @@ static void write_surface_script(FILE *f, const gp_result *const *results, const
     write_scale(f, o, pmax);
     fputs("set view 58, 32\nset xyplane at 0\nset pm3d at s depthorder border lw 0.3 "
           "lc rgb '#00000030'\n"
-          "set xlabel '{/:Italic x}'\nset ylabel '{/:Italic v}'\n"
           "set key top right samplen 2\n",
           f);
+    fprintf(f, "set xlabel '{/:Italic %s}'\nset ylabel '{/:Italic %s}'\n", gp_plot_axis(o, 0),
+            gp_plot_axis(o, 1));
     if (o->log_scale)
         fputs("set zlabel 'log_{10} {/:Italic p}' rotate parallel\nset zrange [lmin:lmax]\n", f);
     else

@@ -101,7 +101,7 @@ static void write_panel(FILE *f, const gp_result *const *results, const int *fra
     }
     fprintf(f, "\nset xrange [%.10g:%.10g]\n", lo, hi);
     fprintf(f, "set xlabel '{/:Italic %s}'\nset ylabel '{/:Italic p}({/:Italic %s})'\n",
-            axis ? "v" : "x", axis ? "v" : "x");
+            gp_plot_axis(o, axis), gp_plot_axis(o, axis));
     double top = rg.max > 0 ? rg.max : 1;
     if (o->log_scale) {
         double bottom = rg.min_positive;
@@ -176,8 +176,8 @@ gp_status gp_plot_marginals(gp_plot_kind kind, const gp_result *const *results,
         fputs("set multiplot layout 1,2 title ", f);
         gp_plot_put_string(f, title);
         fputs(" noenhanced font ',14'\n", f);
-        write_panel(f, results, frames, n, 0, o, "displacement", tt);
-        write_panel(f, results, frames, n, 1, o, "velocity", tt);
+        write_panel(f, results, frames, n, 0, o, o->axis_x ? o->axis_x : "displacement", tt);
+        write_panel(f, results, frames, n, 1, o, o->axis_v ? o->axis_v : "velocity", tt);
         fputs("unset multiplot\n", f);
     } else {
         write_panel(f, results, frames, n, kind == GP_PLOT_MARGINAL_V, o, title, tt);

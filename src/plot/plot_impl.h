@@ -47,6 +47,9 @@ void gp_plot_time_text(char *buf, size_t n, double t, double period);
 
 /* "PI (closed-form)" or "MC (euler, 1e6 samples)" for a result. */
 void gp_plot_result_label(const gp_result *r, char *buf, size_t n);
+
+/* The name of axis 0 (x) or 1 (v) of the densities: o's axis_x, axis_v, or "x", "v". */
+const char *gp_plot_axis(const gp_plot_opts *o, int axis);
 /* The label of input i: o->labels[i] if given, else the built one. */
 void gp_plot_input_label(const gp_plot_opts *o, int i, const gp_result *r, char *buf, size_t n);
 
