@@ -53,6 +53,13 @@ expect "$(echo "$out" | head -1)" "v1,p,p_se" "mc marginal --se header"
 "$GEARPI" export "$tmp/pi1.h5" --what marginal --axes x1 2>/dev/null && bad "no --time accepted" || ok
 "$GEARPI" export "$tmp/pi1.h5" --what joint 2>/dev/null && bad "joint accepted" || ok
 
+# [pi] density = marginals: the same moments and marginals, no full density
+"$GEARPI" pi "$CASE" "${G[@]}" --set pi.density=marginals -o "$tmp/pim.h5" -q || bad "marginals only"
+expect "$("$GEARPI" export "$tmp/pim.h5" --what moments | md5sum)" \
+       "$("$GEARPI" export "$tmp/pi1.h5" --what moments | md5sum)" "moments without the density"
+awk_true "$(stat -c %s "$tmp/pim.h5") < $(stat -c %s "$tmp/pi1.h5") / 2" && ok ||
+  bad "a result without the density is smaller"
+
 # threads: the same bits
 for w in moments; do
   expect "$("$GEARPI" export "$tmp/pi1.h5" --what $w | md5sum)" \

@@ -202,7 +202,8 @@ static void pi_bits(void) {
     gp_nd_problem pb2 = pb;
     pb2.times = &bad_t;
     pb2.n_times = 1;
-    CHECK(gp_nd_run(&pb2, NULL, &r3, &err) == GP_ERR_INVALID);
+    gp_nd_result r4;
+    CHECK(gp_nd_run(&pb2, NULL, &r4, &err) == GP_ERR_INVALID && r4.frames == NULL);
     /* the estimate: 16^4 nodes, 11 passes per step, 40 steps */
     gp_nd_estimate e;
     CHECK(gp_nd_run_estimate(&pb, &e, &err) == GP_OK);

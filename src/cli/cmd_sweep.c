@@ -614,8 +614,13 @@ int gp_cmd_sweep(int argc, char **argv) {
     gp_case probe;
     for (int k = 0; k < 2 && st == GP_OK; k++) {
         st = gp_sweep_point_case(&r.pb, k ? r.total - 1 : 0, &probe, &err);
-        if (st == GP_OK)
-            gp_case_free(&probe);
+        if (st != GP_OK)
+            break;
+        if (gp_model_is_nd(&probe.model))
+            st = gp_error_set(&err, GP_ERR_UNSUPPORTED, "model type %s has a state of dimension "
+                              "%d, not (x, v): gearpi pi and gearpi mc run it (docs/NDIM.md)",
+                              gp_model_type_name(probe.model.type), probe.nd.d);
+        gp_case_free(&probe);
     }
     if (st != GP_OK) {
         free(rest);
