@@ -9,6 +9,7 @@
 
 #include "cli/cli.h"
 #include "cli/commands.h"
+#include "cli/nd_commands.h"
 #include "gearpi/case.h"
 #include "gearpi/compare.h"
 #include "gearpi/h5.h"
@@ -40,6 +41,7 @@ static void usage(FILE *out) {
             "                    both results need an output time within 1e-6 T of it\n"
             "      --csv         one CSV row per time instead of the table\n"
             "  -h, --help        this text\n");
+    gp_cli_nd_usage(out, "compare");
 }
 
 static void list_times(const char *path, const gp_result *r) {
@@ -150,6 +152,8 @@ static int pick_pairs(const char *pa, const gp_result *a, const char *pb, const 
 }
 
 int gp_cmd_compare(int argc, char **argv) {
+    if (gp_cli_nd_operand(argc, argv)) /* d-dimensional results (nd_compare.c) */
+        return gp_cmd_compare_nd(argc, argv);
     static const struct option longopts[] = {{"time", required_argument, NULL, 't'},
                                              {"csv", no_argument, NULL, 'c'},
                                              {"help", no_argument, NULL, 'h'},

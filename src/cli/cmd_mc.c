@@ -16,6 +16,7 @@
 #include "cli/checkpointer.h"
 #include "cli/cli.h"
 #include "cli/commands.h"
+#include "cli/nd_commands.h"
 #include "cli/progress.h"
 #include "cli/resources.h"
 #include "cli/run_command.h"
@@ -87,6 +88,7 @@ static void usage(FILE *out) {
             "error, 2 on bad usage, 128 + the signal when stopped by SIGINT or SIGTERM.\n"
             "Example: gearpi mc examples/c3a.ini -o c3a-mc.h5 --set mc.samples=100000\n",
             GP_MC_BLOCK, GP_MC_BLOCK);
+    gp_cli_nd_usage(out, "mc");
 }
 
 static void summary(const gp_case *cs, const gp_mc_opts *o, const gp_result *r,
@@ -166,6 +168,11 @@ int gp_cmd_mc(int argc, char **argv) {
     int started = gp_cli_run_start(CMD, argc, argv, usage, NULL, NULL, &a, &cs);
     if (started >= 0)
         return started;
+    if (gp_model_is_nd(&cs.model)) { /* a d-dimensional model (nd_mc.c) */
+        int status = gp_cli_nd_mc(&a, &cs);
+        gp_case_free(&cs);
+        return status;
+    }
     const char *outpath = a.outpath, *ckpath = a.ckpath, *resume = a.resume;
     gp_mc_opts o;
     gp_case_mc_setup(&cs, &o);

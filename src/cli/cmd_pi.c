@@ -14,6 +14,7 @@
 #include "cli/checkpointer.h"
 #include "cli/cli.h"
 #include "cli/commands.h"
+#include "cli/nd_commands.h"
 #include "cli/pi_steady.h"
 #include "cli/progress.h"
 #include "cli/resources.h"
@@ -126,6 +127,7 @@ static void usage(FILE *out) {
             "an error, 2 on bad usage, 128 + the signal when stopped by SIGINT or SIGTERM.\n"
             "Example: gearpi pi examples/c3a.ini -o c3a.h5 --set grid.x=-1.8,3.2,100\n"
             "         --checkpoint c3a.ckpt      (after Ctrl-C: the same with --resume c3a.ckpt)\n");
+    gp_cli_nd_usage(out, "pi");
 }
 
 /* Fill the engine's inputs from a case. */
@@ -206,6 +208,13 @@ int gp_cmd_pi(int argc, char **argv) {
     int started = gp_cli_run_start(CMD, argc, argv, usage, "steady", &steady, &a, &cs);
     if (started >= 0)
         return started;
+    if (gp_model_is_nd(&cs.model)) { /* the d-dimensional engine (nd_pi.c) */
+        int status = steady ? (fprintf(stderr, "gearpi " CMD ": --steady is for the plane "
+                                               "models\n"), 2)
+                            : gp_cli_nd_pi(&a, &cs);
+        gp_case_free(&cs);
+        return status;
+    }
     const char *outpath = a.outpath, *ckpath = a.ckpath, *resume = a.resume;
     gp_pi_problem pb;
     gp_pi_opts o;
