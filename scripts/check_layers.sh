@@ -34,7 +34,7 @@ declare -A RANK=([core]=0 [ode]=1 [model]=2 [det]=3 [pi]=3 [mc]=3 [nd]=3 [case]=
 # --- the public headers' layers ---
 declare -A HEADER_LAYER=(
   [error]=core [progress]=core [result]=core [compare]=core [quadrature]=core
-  [export]=core [run]=core [case_key]=core
+  [export]=core [run]=core [case_key]=core [units]=core
   [ode]=ode
   [model]=model [physical]=model [fit]=model [reliability]=model
   [det]=det [lyapunov]=det

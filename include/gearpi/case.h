@@ -12,6 +12,7 @@
 #include "gearpi/error.h"
 #include "gearpi/model.h"
 #include "gearpi/result.h" /* gp_absorb */
+#include "gearpi/units.h"
 #include "gearpi/export.h"
 
 GP_BEGIN_DECLS
@@ -94,6 +95,10 @@ typedef struct gp_case {
         int points;
         double residual;           /* root-mean-square residual of the fit */
     } fit;
+    struct {
+        int given;                 /* [physical] section present: the model was converted */
+        gp_physical_scales scales; /* its scales (units.h); zero without [physical] */
+    } physical;
     char *text; /* canonical case text after overrides ("[section]\nkey = value\n..."); owned */
 } gp_case;
 

@@ -7,6 +7,7 @@
 #include <stdio.h>
 
 #include "gearpi/error.h"
+#include "gearpi/model.h"
 #include "gearpi/result.h"
 #include "gearpi/export.h"
 
@@ -44,6 +45,17 @@ int gp_csv_table_per_time(gp_csv_table t);
  * GP_ERR_INVALID for a bad request, GP_ERR_IO if the stream fails. */
 gp_status gp_result_write_csv(const gp_result *r, gp_csv_table what, int frame, int with_se,
                               FILE *out, gp_error *err);
+
+/* The same table of a result converted to physical units (gp_result_to_physical, result.h),
+ * with the unit in every column name (docs/UNITS.md): x_um, v_m_s, t_s, rate_..._per_s,
+ * mean_back_speed_m_s, p_per_um_m_s (joint: 1/(um m/s)), p_per_um, p_per_m_s, var_x_um2, ...;
+ * standard errors NAME_se_UNIT. model, the case's dimensionless model (may be NULL), adds the
+ * dynamic mesh force F_N = force_unit kappa(t) g(x) (gp_sweep_mesh_force, sweep.h) at the
+ * frame's time to joint, marginal-x and native, for the models with a mesh force (not the
+ * rattle model). GP_ERR_INVALID for a result not converted, else as gp_result_write_csv. */
+gp_status gp_result_write_csv_physical(const gp_result *r, const gp_model *model,
+                                       gp_csv_table what, int frame, int with_se, FILE *out,
+                                       gp_error *err);
 
 GP_END_DECLS
 

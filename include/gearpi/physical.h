@@ -8,6 +8,7 @@
 
 #include "gearpi/error.h"
 #include "gearpi/model.h"
+#include "gearpi/units.h"
 #include "gearpi/export.h"
 
 GP_BEGIN_DECLS
@@ -24,6 +25,7 @@ typedef struct gp_gear_pair {
     double T1, T2;   /* torques on pinion and gear, N m, combined as in MODELS.md §5 */
     double wm;       /* mesh (excitation) frequency, rad/s (> 0) */
     double F1;       /* amplitude of the harmonic excitation force on the line of action, N */
+    double z1;       /* teeth of the pinion (input gear), for its speed in rpm; 0: not given */
 } gp_gear_pair;
 
 /* A rattling gear (chapter 4). */
@@ -35,16 +37,11 @@ typedef struct gp_rattle_gear {
     double b;  /* half backlash, m (> 0) */
     double a;  /* amplitude of the driving gear's displacement along the line of action, m */
     double w;  /* frequency of the driving motion, rad/s (> 0) */
+    double z1; /* teeth of the driving gear, for its speed in rpm; 0: not given */
 } gp_rattle_gear;
 
-/* The scales of a conversion: x_physical = length * x~, t_physical = time * t~. */
-typedef struct gp_physical_scales {
-    double mass;   /* equivalent mass m = J1 J2 / (J1 r2^2 + J2 r1^2), kg (gear pair only) */
-    double force;  /* static force F on the line of action, N (gear pair only) */
-    double w0;     /* natural frequency used as time scale, rad/s (rattle: w) */
-    double length; /* b, m */
-    double time;   /* 1 / w0, s */
-} gp_physical_scales;
+/* The scales of a conversion: gp_physical_scales of units.h (x = length * x~,
+ * t = time * t~, ...). */
 
 /* Chapter 2: sets zeta, omega, f0, f1 of m (type, eps, a0, a1, a3 untouched) from g's
  * J1 J2 r1 r2 k0 c b T1 T2 wm F1. scales may be NULL. GP_ERR_INVALID names a bad field. */

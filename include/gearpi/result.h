@@ -8,6 +8,7 @@
 
 #include "gearpi/error.h"
 #include "gearpi/export.h"
+#include "gearpi/units.h"
 
 GP_BEGIN_DECLS
 
@@ -140,6 +141,13 @@ typedef struct gp_result {
     /* Periodic steady state (steady.h): steady.on when the run started from it (gearpi pi
      * --steady), with what the eigenvalue solve found. */
     gp_result_steady steady;
+    /* Physical units (units.h, docs/UNITS.md): has_physical when the case gave [physical],
+     * with its scales (stored in the file's /physical group). in_physical: the numbers of
+     * this result have been converted to physical units by gp_result_to_physical (a result
+     * in memory only; it is never written). */
+    int has_physical;
+    gp_physical_scales physical;
+    int in_physical;
 } gp_result;
 
 /* Allocate the arrays of a result: n_frames frames on display d, each with joint and
@@ -166,6 +174,16 @@ gp_status gp_result_add_warning(gp_result *r, const char *text, gp_error *err);
 
 /* Release everything r owns and zero it (r may be NULL). */
 void gp_result_free(gp_result *r);
+
+/* Convert every number of r with a unit to physical units, in place, by r->physical:
+ * displacements (the dynamic transmission error) in um, velocities and impact speeds in m/s,
+ * times in s, rates and the first-passage density per second; densities divided by the
+ * Jacobian of the change of variables (joint in 1/(um m/s), p(x) in 1/um, p(v) and the
+ * impact-speed densities in s/m, native weights in um m/s), so that they integrate to the
+ * same probabilities; moments in um, m/s, um^2, um m/s, m^2/s^2; the absorbing level in um.
+ * Probabilities, masses, eigenvalues and the noise (as given) stay. Sets in_physical.
+ * GP_ERR_INVALID if r has no scales or is converted already. */
+gp_status gp_result_to_physical(gp_result *r, gp_error *err);
 
 /* Index of the frame whose time is closest to t, or -1 if none is within tol. */
 int gp_result_find_frame(const gp_result *r, double t, double tol);

@@ -39,6 +39,9 @@ int gp_cli_write_result(const char *cmd, gp_result *r, const gp_case *cs, const 
     snprintf(r->noise_given, sizeof r->noise_given, "%s",
              cs->noise.given == GP_NOISE_GIVEN_S0 ? "S0" : "D");
     r->noise_given_value = cs->noise.given_value;
+    r->has_physical = cs->physical.given;
+    if (cs->physical.given)
+        r->physical = cs->physical.scales;
     r->case_text = cs->text ? strdup(cs->text) : NULL;
     if (cs->text && !r->case_text) {
         gp_error_set(&err, GP_ERR_NOMEM, "out of memory");
@@ -50,6 +53,15 @@ int gp_cli_write_result(const char *cmd, gp_result *r, const gp_case *cs, const 
         fprintf(stderr, "gearpi %s: warning: cannot remove the checkpoint %s: %s\n", cmd, ckpath,
                 strerror(errno));
     return 0;
+}
+
+int gp_cli_parse_units(const char *cmd, const char *text) {
+    if (!strcmp(text, "dimensionless"))
+        return 0;
+    if (!strcmp(text, "physical"))
+        return 1;
+    fprintf(stderr, "gearpi %s: --units %s: choose dimensionless or physical\n", cmd, text);
+    return -1;
 }
 
 int gp_cli_usage_exit(int opt, void (*usage)(FILE *)) {

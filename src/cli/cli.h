@@ -82,8 +82,13 @@ void gp_cli_out_abandon(gp_cli_out_file *o);
 /* The reliability table of a result (reliability_table.c): per output time and for the
  * last-period average, the region probabilities, rates and mean impact speeds (rattle: at
  * each wall), with standard errors for Monte Carlo, and the final survival of an absorbing
- * run; prints nothing for a result without them. */
-void gp_cli_print_reliability(FILE *out, const gp_result *r, gp_model_type type);
+ * run; prints nothing for a result without them. physical: in physical units by r's scales
+ * (times in s, rates per second, speeds in m/s; the result must have them). */
+void gp_cli_print_reliability(FILE *out, const gp_result *r, gp_model_type type, int physical);
+
+/* The value of --units: 0 for "dimensionless", 1 for "physical"; otherwise prints
+ * "gearpi CMD: --units TEXT: ..." and returns -1 (exit status 2). */
+int gp_cli_parse_units(const char *cmd, const char *text);
 
 /* Nonzero if stderr is a terminal (progress lines are shown only then). */
 int gp_cli_stderr_is_tty(void);

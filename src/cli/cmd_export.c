@@ -18,6 +18,7 @@
 static void usage(FILE *out) {
     fprintf(out,
             "usage: gearpi export RESULT.h5 --what TABLE [--time TIME] [--se]\n"
+            "                     [--units dimensionless|physical]\n"
             "\n"
             "Print one table of a result (written by gearpi pi or gearpi mc) as CSV on\n"
             "stdout: a header line, then one row per bin, point or output time, numbers\n"
@@ -44,11 +45,21 @@ static void usage(FILE *out) {
             "                     used. moments and regions print every output time without\n"
             "                     it; the densities need it unless there is only one.\n"
             "      --se           add the Monte Carlo standard errors (p_se, mass_se, ...)\n"
+            "  -u, --units U      dimensionless (the default: the numbers of the model) or\n"
+            "                     physical, for a case with [physical] (docs/UNITS.md): the\n"
+            "                     displacement (dynamic transmission error) in um, velocities\n"
+            "                     in m/s, times in s, rates per second, densities per unit of\n"
+            "                     their variables (joint p in 1/(um m/s): they still integrate\n"
+            "                     to the probability); joint, marginal-x and native gain the\n"
+            "                     dynamic mesh force F_N = kappa(t) g(x) times the force unit\n"
+            "                     m b w0^2, in N, at the output time. Column names carry the\n"
+            "                     unit: x_um, v_m_s, F_N, p_per_um_m_s, t_s, rate_..._per_s\n"
             "  -h, --help         this text\n"
             "\n"
             "examples:\n"
             "    gearpi export c3a.h5 --what moments\n"
-            "    gearpi export c3a.h5 --what joint --time 40T > joint.csv\n");
+            "    gearpi export c3a.h5 --what joint --time 40T > joint.csv\n"
+            "    gearpi export c3a-physical.h5 --what marginal-x --time 40T --units physical\n");
 }
 
 /* Print the output times of r as multiples of the period, for messages. */
@@ -59,15 +70,46 @@ static void list_times(const gp_result *r) {
     fprintf(stderr, "%s\n", r->n_frames ? "" : " none");
 }
 
+/* The table in physical units: the result converted in place, the mesh force from the
+ * model of the result's case. Returns the exit status. */
+static int export_physical(const char *path, gp_result *r, gp_csv_table what, int frame,
+                           int with_se) {
+    gp_error err;
+    gp_error_clear(&err);
+    if (gp_result_to_physical(r, &err) != GP_OK) {
+        gp_error_prefix(&err, "%s: --units physical", path);
+        return gp_cli_fail(CMD, &err);
+    }
+    gp_case c;
+    int have_model = r->case_text &&
+                     gp_case_parse(r->case_text, path, 0, NULL, &c, &err) == GP_OK;
+    if (!have_model && (what == GP_CSV_JOINT || what == GP_CSV_MARGINAL_X ||
+                        what == GP_CSV_NATIVE)) {
+        fprintf(stderr, "gearpi %s: %s: --units physical: the mesh force needs the result's "
+                        "case, which does not read: %s\n", CMD, path,
+                r->case_text ? err.message : "the result has none");
+        return 1;
+    }
+    gp_status st = gp_result_write_csv_physical(r, have_model ? &c.model : NULL, what, frame,
+                                                with_se, stdout, &err);
+    if (have_model)
+        gp_case_free(&c);
+    if (st != GP_OK) {
+        gp_error_prefix(&err, "%s", path);
+        return gp_cli_fail(CMD, &err);
+    }
+    return 0;
+}
+
 int gp_cmd_export(int argc, char **argv) {
     static const struct option longopts[] = {
         {"what", required_argument, NULL, 'w'}, {"time", required_argument, NULL, 't'},
-        {"se", no_argument, NULL, 'e'},         {"help", no_argument, NULL, 'h'},
-        {NULL, 0, NULL, 0}};
+        {"se", no_argument, NULL, 'e'},         {"units", required_argument, NULL, 'u'},
+        {"help", no_argument, NULL, 'h'},       {NULL, 0, NULL, 0}};
     const char *what_text = NULL, *time_text = NULL;
-    int with_se = 0, opt;
+    int with_se = 0, physical = 0, opt;
     optind = 1;
-    while ((opt = getopt_long(argc, argv, "w:t:h", longopts, NULL)) != -1) {
+    while ((opt = getopt_long(argc, argv, "w:t:u:h", longopts, NULL)) != -1) {
         switch (opt) {
         case 'w':
             what_text = optarg;
@@ -77,6 +119,10 @@ int gp_cmd_export(int argc, char **argv) {
             break;
         case 'e':
             with_se = 1;
+            break;
+        case 'u':
+            if ((physical = gp_cli_parse_units(CMD, optarg)) < 0)
+                return 2;
             break;
         default:
             return gp_cli_usage_exit(opt, usage);
@@ -119,7 +165,9 @@ int gp_cmd_export(int argc, char **argv) {
             status = 2;
         }
     }
-    if (!status && gp_result_write_csv(&r, what, frame, with_se, stdout, &err) != GP_OK) {
+    if (!status && physical)
+        status = export_physical(path, &r, what, frame, with_se);
+    else if (!status && gp_result_write_csv(&r, what, frame, with_se, stdout, &err) != GP_OK) {
         gp_error_prefix(&err, "%s", path);
         status = gp_cli_fail(CMD, &err);
     }

@@ -30,7 +30,7 @@ static void usage(FILE *out) {
     fprintf(out,
             "usage: gearpi mc CASE -o RESULT.h5 [--set SECTION.KEY=VALUE]... [--threads N]\n"
             "                 [--checkpoint FILE [--checkpoint-every K]] [--resume FILE]\n"
-            "                 [--max-memory SIZE] [--dry-run]\n"
+            "                 [--max-memory SIZE] [--dry-run] [--units U]\n"
             "\n"
             "Simulates [mc] samples independent sample paths of the case's stochastic model\n"
             "from the [initial] Gaussian (truncated to the gap for the rattle model) with the\n"
@@ -73,6 +73,7 @@ static void usage(FILE *out) {
             "      --checkpoint-every K\n"
             "                   blocks of %d samples between checkpoints (default 16)\n"
             GP_CLI_RUN_RESUME_HELP
+            GP_CLI_RUN_UNITS_HELP
             "      --dry-run    print the estimated memory and work (samples, steps,\n"
             "                   sample-steps) and exit without computing or writing\n"
             "  -q, --quiet      no summary\n"
@@ -124,7 +125,7 @@ static void from_case(const gp_case *c, gp_mc_opts *o) {
 }
 
 static void summary(const gp_case *cs, const gp_mc_opts *o, const gp_result *r,
-                    const gp_mc_stats *s, const char *outpath) {
+                    const gp_mc_stats *s, const char *outpath, int physical) {
     const double T = r->period;
     fprintf(stderr,
             "gearpi " CMD ": %s, %s model, %ld samples, %ld steps of dt = %.6g (T/%.6g), "
@@ -160,7 +161,7 @@ static void summary(const gp_case *cs, const gp_mc_opts *o, const gp_result *r,
                 f->region[GP_REGION_BACK], f->region[GP_REGION_SEPARATED],
                 f->region[GP_REGION_DRIVE]);
     }
-    gp_cli_print_reliability(stderr, r, cs->model.type);
+    gp_cli_print_reliability(stderr, r, cs->model.type, physical);
     fprintf(stderr, "  wrote %s\n", outpath);
 }
 
@@ -267,7 +268,7 @@ int gp_cmd_mc(int argc, char **argv) {
         return 1;
     }
     if (!a.quiet)
-        summary(&cs, &o, &r, &stats, outpath);
+        summary(&cs, &o, &r, &stats, outpath, a.physical);
     gp_result_free(&r);
     gp_case_free(&cs);
     return 0;

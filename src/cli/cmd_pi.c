@@ -51,7 +51,7 @@ static void usage(FILE *out) {
     fprintf(out,
             "usage: gearpi pi CASE -o RESULT.h5 [--set SECTION.KEY=VALUE]... [--threads N]\n"
             "                 [--checkpoint FILE [--checkpoint-every K]] [--resume FILE]\n"
-            "                 [--max-memory SIZE] [--dry-run] [--steady]\n"
+            "                 [--max-memory SIZE] [--dry-run] [--steady] [--units U]\n"
             "\n"
             "Evolves the joint density p(x, v, t) of the case's model from the [initial]\n"
             "Gaussian by path integration, p_n(X) = sum_j q(X | X_j) w_j p_{n-1}(X_j), over the\n"
@@ -99,6 +99,7 @@ static void usage(FILE *out) {
             "      --checkpoint-every K\n"
             "                   steps between checkpoints (default: one period, T/dt steps)\n"
             GP_CLI_RUN_RESUME_HELP
+            GP_CLI_RUN_UNITS_HELP
             "      --dry-run    print the estimated memory and work (points, steps, operator\n"
             "                   entries, multiply-adds) and exit without computing or writing\n"
             "      --steady     start from the periodic steady state instead of the [initial]\n"
@@ -323,7 +324,7 @@ int gp_cmd_pi(int argc, char **argv) {
         }
         if (steady)
             gp_cli_steady_print(&sd, &r, stderr);
-        gp_cli_print_reliability(stderr, &r, cs.model.type);
+        gp_cli_print_reliability(stderr, &r, cs.model.type, a.physical);
         fprintf(stderr, "  wrote %s\n", outpath);
     }
     gp_result_free(&r);

@@ -21,29 +21,41 @@ static void cell(FILE *out, double x, double se, int with_se, int w) {
     fprintf(out, " %*s", w, buf);
 }
 
+/* The factors of the columns: rates (per unit time) and speeds; 1 in dimensionless units. */
+typedef struct {
+    double rate, speed;
+} units;
+
 static void row(FILE *out, const char *label, const gp_reliability *a, const gp_reliability *e,
-                int with_se, int rattle) {
+                int with_se, int rattle, units u) {
     int w = with_se ? 21 : 12;
     fprintf(out, "  %-16s", label);
     if (rattle) {
-        cell(out, a->rate_wall[0], e->rate_wall[0], with_se, w);
-        cell(out, a->mean_wall_speed[0], e->mean_wall_speed[0], with_se, w);
-        cell(out, a->rate_wall[1], e->rate_wall[1], with_se, w);
-        cell(out, a->mean_wall_speed[1], e->mean_wall_speed[1], with_se, w);
+        cell(out, u.rate * a->rate_wall[0], u.rate * e->rate_wall[0], with_se, w);
+        cell(out, u.speed * a->mean_wall_speed[0], u.speed * e->mean_wall_speed[0], with_se, w);
+        cell(out, u.rate * a->rate_wall[1], u.rate * e->rate_wall[1], with_se, w);
+        cell(out, u.speed * a->mean_wall_speed[1], u.speed * e->mean_wall_speed[1], with_se, w);
     } else {
         cell(out, a->region[GP_REGION_DRIVE], e->region[GP_REGION_DRIVE], with_se, w);
         cell(out, a->region[GP_REGION_SEPARATED], e->region[GP_REGION_SEPARATED], with_se, w);
         cell(out, a->region[GP_REGION_BACK], e->region[GP_REGION_BACK], with_se, w);
-        cell(out, a->rate_separation, e->rate_separation, with_se, w);
-        cell(out, a->rate_back_impact, e->rate_back_impact, with_se, w);
-        cell(out, a->mean_back_speed, e->mean_back_speed, with_se, w);
+        cell(out, u.rate * a->rate_separation, u.rate * e->rate_separation, with_se, w);
+        cell(out, u.rate * a->rate_back_impact, u.rate * e->rate_back_impact, with_se, w);
+        cell(out, u.speed * a->mean_back_speed, u.speed * e->mean_back_speed, with_se, w);
     }
     fprintf(out, "\n");
 }
 
-void gp_cli_print_reliability(FILE *out, const gp_result *r, gp_model_type type) {
+void gp_cli_print_reliability(FILE *out, const gp_result *r, gp_model_type type, int physical) {
     if (!r->has_reliability && !r->absorb.active)
         return;
+    physical = physical && r->has_physical;
+    units u = {1, 1};
+    double ts = physical ? r->physical.time : 0; /* time labels: in s, else in periods */
+    if (physical)
+        u = (units){r->physical.w0, r->physical.velocity};
+    const char *per = physical ? "rates per second, speeds in m/s, t in s" : "rates per unit "
+                                                                               "time";
     const gp_model_info *model = gp_model_info_at((int)type);
     int with_se = !strcmp(r->method, "mc");
     int rattle = model && (model->impact & GP_MODEL_WALLS); /* impacts on walls */
@@ -51,12 +63,12 @@ void gp_cli_print_reliability(FILE *out, const gp_result *r, gp_model_type type)
     double T = r->period;
     if (r->has_reliability) {
         if (with_se)
-            fprintf(out, "  reliability (Monte Carlo: rates counted over (t - %.4g, t], "
-                         "value±standard error; rates per unit time):\n", r->rate_window);
+            fprintf(out, "  reliability (Monte Carlo: rates counted over (t - %.4g%s, t], "
+                         "value±standard error; %s):\n", physical ? r->rate_window * ts :
+                    r->rate_window, physical ? " s" : "", per);
         else
-            fprintf(out, "  reliability (Rice's formula on the density; rates per unit "
-                         "time):\n");
-        fprintf(out, "  %-16s", "t");
+            fprintf(out, "  reliability (Rice's formula on the density; %s):\n", per);
+        fprintf(out, "  %-16s", physical ? "t (s)" : "t");
         if (rattle)
             fprintf(out, " %*s %*s %*s %*s\n", w, "rate x=-1", w, "speed x=-1", w, "rate x=+1",
                     w, "speed x=+1");
@@ -68,15 +80,23 @@ void gp_cli_print_reliability(FILE *out, const gp_result *r, gp_model_type type)
         for (int i = 0; i < r->n_frames; i++) {
             const gp_frame *f = &r->frames[i];
             char label[40];
-            snprintf(label, sizeof label, "%.6gT", f->t / T);
+            if (physical)
+                snprintf(label, sizeof label, "%.6g", f->t * ts);
+            else
+                snprintf(label, sizeof label, "%.6gT", f->t / T);
             row(out, label, &f->reliability, with_se ? &f->reliability_se : &zero, with_se,
-                rattle);
+                rattle, u);
         }
         if (r->has_period_reliability) {
             char label[40];
-            snprintf(label, sizeof label, "[%.5gT,%.5gT]", r->period_t0 / T, r->period_t1 / T);
+            if (physical)
+                snprintf(label, sizeof label, "[%.5g,%.5g]", r->period_t0 * ts,
+                         r->period_t1 * ts);
+            else
+                snprintf(label, sizeof label, "[%.5gT,%.5gT]", r->period_t0 / T,
+                         r->period_t1 / T);
             row(out, label, &r->period_reliability,
-                with_se ? &r->period_reliability_se : &zero, with_se, rattle);
+                with_se ? &r->period_reliability_se : &zero, with_se, rattle, u);
         }
     }
     if (r->absorb.active && r->n_survival > 0) {
@@ -86,7 +106,12 @@ void gp_cli_print_reliability(FILE *out, const gp_result *r, gp_model_type type)
         fprintf(out, "  first passage into %s: survival %.6g", region, r->survival[k]);
         if (with_se && r->survival_se)
             fprintf(out, "±%.2g", r->survival_se[k]);
-        fprintf(out, " at t = %.6gT (%.6g at t = %.6gT)\n", r->survival_t[k] / T,
-                r->survival[0], r->survival_t[0] / T);
+        if (physical)
+            fprintf(out, " at t = %.6g s (%.6g at t = %.6g s); the level x = %.6g um\n",
+                    r->survival_t[k] * ts, r->survival[0], r->survival_t[0] * ts,
+                    r->absorb.level * r->physical.length * 1e6);
+        else
+            fprintf(out, " at t = %.6gT (%.6g at t = %.6gT)\n", r->survival_t[k] / T,
+                    r->survival[0], r->survival_t[0] / T);
     }
 }

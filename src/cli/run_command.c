@@ -26,6 +26,7 @@ int gp_cli_run_option(const char *cmd, int c, const char *optarg_text, gp_cli_ru
         }
         return 1;
     case GP_CLI_OPT_DRY: a->dry = 1; return 1;
+    case GP_CLI_OPT_UNITS: return (a->physical = gp_cli_parse_units(cmd, optarg_text)) < 0 ? -1 : 1;
     default: return 0;
     }
 }
@@ -44,12 +45,13 @@ int gp_cli_run_start(const char *cmd, int argc, char **argv, void (*usage)(FILE 
         {"resume", required_argument, NULL, GP_CLI_OPT_RESUME},
         {"max-memory", required_argument, NULL, GP_CLI_OPT_MAXMEM},
         {"dry-run", no_argument, NULL, GP_CLI_OPT_DRY},
+        {"units", required_argument, NULL, GP_CLI_OPT_UNITS},
         {"quiet", no_argument, NULL, 'q'},
         {extra, no_argument, NULL, OPT_EXTRA},
         {"help", no_argument, NULL, 'h'},
         {NULL, 0, NULL, 0}};
     if (!extra) /* --help and the end move up one */
-        memmove(&longopts[9], &longopts[10], 2 * sizeof longopts[0]);
+        memmove(&longopts[10], &longopts[11], 2 * sizeof longopts[0]);
     int c, taken;
     optind = 1;
     while ((c = getopt_long(argc, argv, "o:qh", longopts, NULL)) != -1) {
@@ -64,7 +66,15 @@ int gp_cli_run_start(const char *cmd, int argc, char **argv, void (*usage)(FILE 
     }
     if (gp_cli_run_check(cmd, argc, optind, a, usage))
         return 2;
-    return gp_cli_load_case(cmd, argv[optind], &a->sets, cs) ? 1 : -1;
+    if (gp_cli_load_case(cmd, argv[optind], &a->sets, cs))
+        return 1;
+    if (a->physical && !cs->physical.given) {
+        fprintf(stderr, "gearpi %s: --units physical: the case %s has no [physical] section, so "
+                        "no scales (docs/UNITS.md)\n", cmd, argv[optind]);
+        gp_case_free(cs);
+        return 2;
+    }
+    return -1;
 }
 
 int gp_cli_run_check(const char *cmd, int argc, int optind_now, gp_cli_run_args *a,

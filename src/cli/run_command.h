@@ -1,5 +1,5 @@
 /* The shape `gearpi pi` and `gearpi mc` share: their common options (-o, -q, --set,
- * --threads, --checkpoint, --checkpoint-every, --resume, --max-memory, --dry-run), the
+ * --threads, --checkpoint, --checkpoint-every, --resume, --max-memory, --dry-run, --units), the
  * checks of the command line, the resume from a checkpoint file and the end of an
  * interruptible run (progress line, signals, the report of a stop). */
 #ifndef GEARPI_CLI_RUN_COMMAND_H
@@ -25,6 +25,13 @@
     "                   refuse a run whose estimated memory exceeds SIZE (e.g. 2G)\n"      \
     "                   or the available memory (MemAvailable), whichever is less\n"
 
+/* The usage text of --units, the same for both commands. */
+#define GP_CLI_RUN_UNITS_HELP                                                              \
+    "      --units U    dimensionless (default) or physical: the printed reliability\n"    \
+    "                   table in physical units, for a case with [physical] (times in s,\n"\
+    "                   rates per second, impact speeds in m/s; docs/UNITS.md). The\n"     \
+    "                   result file is the same either way\n"
+
 /* The common options, as given (strings point into argv). */
 typedef struct gp_cli_run_args {
     const char *outpath, *ckpath, *resume;
@@ -32,11 +39,12 @@ typedef struct gp_cli_run_args {
     long threads, every;  /* 0: not given */
     double max_memory;    /* bytes, 0: not given */
     int quiet, dry;
+    int physical;         /* --units physical: the printed reliability table in SI units */
 } gp_cli_run_args;
 
 /* The option values the common options use beyond -o, -q and -h (getopt_long codes). */
 enum { GP_CLI_OPT_SET = 256, GP_CLI_OPT_THREADS, GP_CLI_OPT_CKPT, GP_CLI_OPT_EVERY,
-       GP_CLI_OPT_RESUME, GP_CLI_OPT_MAXMEM, GP_CLI_OPT_DRY, GP_CLI_OPT_NEXT };
+       GP_CLI_OPT_RESUME, GP_CLI_OPT_MAXMEM, GP_CLI_OPT_DRY, GP_CLI_OPT_UNITS, GP_CLI_OPT_NEXT };
 
 /* Take option c (with optarg) into a if it is a common one: returns 1 if taken, 0 if not
  * one of them, -1 on a bad value (message "gearpi CMD: ..." printed; exit status 2). */

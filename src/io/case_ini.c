@@ -148,13 +148,15 @@ static gp_status read_physical(reader *r, gp_model *m, gp_physical_scales *sc) {
     gp_error perr;
     gp_status st;
     if (r->type == GP_MODEL_RATTLE) {
-        gp_rattle_gear g;
+        gp_rattle_gear g = {0};
         struct { const char *key; double *x; } f[] = {
             {"i1", &g.I1}, {"d1", &g.d1}, {"t1", &g.T1}, {"r1", &g.r1},
             {"b", &g.b},   {"a", &g.a},   {"w", &g.w}};
         for (size_t i = 0; i < sizeof f / sizeof f[0]; i++)
             if ((st = get_number(r, "physical", f[i].key, why, 0, f[i].x)) != GP_OK)
                 return st;
+        if ((st = get_number(r, "physical", "z1", NULL, 0, &g.z1)) != GP_OK)
+            return st;
         st = gp_physical_rattle(&g, m, sc, &perr);
     } else {
         gp_gear_pair g = {0};
@@ -164,6 +166,8 @@ static gp_status read_physical(reader *r, gp_model *m, gp_physical_scales *sc) {
         for (size_t i = 0; i < sizeof f / sizeof f[0]; i++)
             if ((st = get_number(r, "physical", f[i].key, why, 0, f[i].x)) != GP_OK)
                 return st;
+        if ((st = get_number(r, "physical", "z1", NULL, 0, &g.z1)) != GP_OK)
+            return st;
         if (r->type == GP_MODEL_SMOOTH) {
             if ((st = get_number(r, "physical", "k0", why, 0, &g.k0)) != GP_OK)
                 return st;
@@ -543,6 +547,9 @@ static gp_status interpret(const char *text, const char *name, int n_set,
             st = bad(&r, &r.es.e[i], "is not used by this case");
             goto done;
         }
+    c->physical.given = r.physical;
+    if (r.physical)
+        c->physical.scales = sc;
     char *comments = provenance(&r, c, &sc);
     if (!comments) {
         st = gp_error_set(err, GP_ERR_NOMEM, "out of memory");

@@ -11,6 +11,7 @@
 #include <string.h>
 
 #include "io/h5_impl.h"
+#include "io/h5_physical.h"
 #include "io/h5_reliability.h"
 
 /* Largest number of elements accepted along one axis or in one density array. */
@@ -473,6 +474,8 @@ static void read_file(gp_h5_reader *rd, hid_t file, void *ctx) {
         read_frame(rd, frames, i, times, r, with_se);
     char rel[512];
     if (!rd->failed && gp_h5_read_reliability(file, r, rel, sizeof rel) < 0)
+        gp_h5_fail(rd, GP_ERR_IO, "%s", rel);
+    if (!rd->failed && gp_h5_read_physical(file, r, rel, sizeof rel) < 0)
         gp_h5_fail(rd, GP_ERR_IO, "%s", rel);
     free(times);
     if (frames >= 0)

@@ -15,6 +15,7 @@
 #include <unistd.h>
 
 #include "io/h5_impl.h"
+#include "io/h5_physical.h"
 #include "io/h5_reliability.h"
 
 /* Datasets with at least this many elements are stored chunked and compressed. */
@@ -180,6 +181,9 @@ static gp_status validate(const gp_result *r, const char *path, gp_error *err) {
         !isfinite(d->v_lo) || !isfinite(d->v_hi) || !(d->v_lo < d->v_hi))
         BAD("cannot write '%s': display box [%g, %g] x [%g, %g] is not a box", path, d->x_lo,
             d->x_hi, d->v_lo, d->v_hi);
+    if (r->in_physical)
+        BAD("cannot write '%s': the result is converted to physical units (only the "
+            "dimensionless result is stored)", path);
     if (!(isfinite(r->period) && r->period > 0))
         BAD("cannot write '%s': period %g is not positive", path, r->period);
     if (r->n_frames < 0 || (r->n_frames > 0 && !r->frames))
@@ -376,6 +380,8 @@ static void build_image(writer *w, const gp_result *r, const char *name, unsigne
     close_group(w, frames, "/frames");
     char rel[512];
     if (!w->failed && gp_h5_write_reliability(file, r, rel, sizeof rel) < 0)
+        fail(w, "%s%s", rel, "");
+    if (!w->failed && gp_h5_write_physical(file, r, rel, sizeof rel) < 0)
         fail(w, "%s%s", rel, "");
     if (!w->failed && H5Fflush(file, H5F_SCOPE_GLOBAL) < 0)
         fail(w, "cannot flush the file in memory%s%s", "", "");

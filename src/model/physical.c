@@ -6,7 +6,7 @@
  * so 2 zeta = alpha = c / sqrt(m k_ref), omega = wm / w0, f0 = F / (b w0^2 m). MODELS.md §5's
  * alpha = c_bar / sqrt(k_m) is the same number when both c and k_m are taken per unit
  * equivalent mass (c_bar = c / m, since 1/m = r1^2/J1 + r2^2/J2, and k_m / m).
- * Rattle: t~ = w t, alpha = d1 / (I1 w), f0 = T1 r1 / (I1 b w^2), f1 = a / b. */
+ * Rattle: t~ = w t (x = r1 theta: equivalent mass I1 / r1^2, force T1 / r1), alpha = d1 / (I1 w), f0 = T1 r1 / (I1 b w^2), f1 = a / b. */
 #include "gearpi/physical.h"
 
 #include <math.h>
@@ -37,13 +37,27 @@ static void pair_scales(const gp_gear_pair *g, double k_ref, gp_physical_scales 
     s->w0 = sqrt(k_ref / s->mass);
     s->length = g->b;
     s->time = 1 / s->w0;
+    s->velocity = g->b * s->w0;
+    s->force_unit = s->mass * g->b * s->w0 * s->w0;
+    s->stiffness = k_ref;
+    s->mesh_frequency = g->wm;
+    s->teeth = g->z1;
+}
+
+/* z1 = 0 (not given) or a count of teeth >= 1. */
+static gp_status check_teeth(double z1, gp_error *err) {
+    if (z1 != 0 && !(z1 >= 1 && z1 <= 1e6))
+        return gp_error_set(err, GP_ERR_INVALID, "z1 = %.15g: teeth of the input gear, >= 1",
+                            z1);
+    return GP_OK;
 }
 
 static gp_status check_pair(const gp_gear_pair *g, gp_error *err) {
     field f[] = {{"J1", g->J1, 1}, {"J2", g->J2, 1}, {"r1", g->r1, 1}, {"r2", g->r2, 1},
                  {"c", g->c, 1},   {"b", g->b, 1},   {"T1", g->T1, 0}, {"T2", g->T2, 0},
-                 {"wm", g->wm, 1}, {"F1", g->F1, 0}};
-    return check_fields(f, (int)(sizeof f / sizeof f[0]), err);
+                 {"wm", g->wm, 1}, {"F1", g->F1, 0}, {"z1", g->z1, 0}};
+    gp_status st = check_fields(f, (int)(sizeof f / sizeof f[0]), err);
+    return st != GP_OK ? st : check_teeth(g->z1, err);
 }
 
 gp_status gp_physical_smooth(const gp_gear_pair *g, gp_model *m, gp_physical_scales *scales,
@@ -95,20 +109,27 @@ gp_status gp_physical_piecewise(const gp_gear_pair *g, gp_model *m,
 gp_status gp_physical_rattle(const gp_rattle_gear *g, gp_model *m, gp_physical_scales *scales,
                              gp_error *err) {
     field f[] = {{"I1", g->I1, 1}, {"d1", g->d1, 1}, {"T1", g->T1, 0}, {"r1", g->r1, 1},
-                 {"b", g->b, 1},   {"a", g->a, 0},   {"w", g->w, 1}};
+                 {"b", g->b, 1},   {"a", g->a, 0},   {"w", g->w, 1}, {"z1", g->z1, 0}};
     gp_status st = check_fields(f, (int)(sizeof f / sizeof f[0]), err);
+    if (st == GP_OK)
+        st = check_teeth(g->z1, err);
     if (st != GP_OK)
         return st;
     m->alpha = g->d1 / (g->I1 * g->w);
     m->f0 = g->T1 * g->r1 / (g->I1 * g->b * g->w * g->w);
     m->f1 = g->a / g->b;
     m->omega = 1;
-    if (scales) {
-        scales->mass = 0;
-        scales->force = 0;
+    if (scales) { /* x = r1 theta: equivalent mass I1 / r1^2, force T1 / r1 */
+        scales->mass = g->I1 / (g->r1 * g->r1);
+        scales->force = g->T1 / g->r1;
         scales->w0 = g->w;
         scales->length = g->b;
         scales->time = 1 / g->w;
+        scales->velocity = g->b * g->w;
+        scales->force_unit = scales->mass * g->b * g->w * g->w;
+        scales->stiffness = scales->mass * g->w * g->w;
+        scales->mesh_frequency = g->w;
+        scales->teeth = g->z1;
     }
     return GP_OK;
 }

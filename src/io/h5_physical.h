@@ -1,0 +1,22 @@
+/* The physical scales of a result file (docs/FORMAT.md, "Physical units"): the group
+ * /physical, written by h5_write.c and read by h5_read.c through these two calls. Private
+ * to src/io. */
+#ifndef GEARPI_IO_H5_PHYSICAL_H
+#define GEARPI_IO_H5_PHYSICAL_H
+
+#include <stddef.h>
+
+#include <hdf5.h>
+
+#include "gearpi/result.h"
+
+/* Write /physical into file when r->has_physical. Returns 0, or -1 with what failed in msg
+ * (n bytes). */
+int gp_h5_write_physical(hid_t file, const gp_result *r, char *msg, size_t n);
+
+/* Read /physical into r->physical (has_physical = 1) when the file has it; a file without
+ * it (written before the group existed, or from a dimensionless case) leaves has_physical
+ * 0. Returns 0, or -1 with the reason in msg. */
+int gp_h5_read_physical(hid_t file, gp_result *r, char *msg, size_t n);
+
+#endif
