@@ -86,6 +86,12 @@ void gp_cli_out_abandon(gp_cli_out_file *o);
  * (times in s, rates per second, speeds in m/s; the result must have them). */
 void gp_cli_print_reliability(FILE *out, const gp_result *r, gp_model_type type, int physical);
 
+/* gearpi convert --units (units_table.c): the scales of c's [physical] section and the case
+ * in both unit systems (the model parameters from the gear data and back, the times, the
+ * initial density, the box and the noise in physical units). Returns 0, or -1 (nothing
+ * printed) when c has no [physical] section. */
+int gp_cli_print_units(FILE *out, const gp_case *c);
+
 /* The value of --units: 0 for "dimensionless", 1 for "physical"; otherwise prints
  * "gearpi CMD: --units TEXT: ..." and returns -1 (exit status 2). */
 int gp_cli_parse_units(const char *cmd, const char *text);

@@ -14,7 +14,7 @@
 
 static void usage(FILE *out) {
     fprintf(out,
-            "usage: gearpi convert CASE [--set SECTION.KEY=VALUE]... [-o FILE]\n"
+            "usage: gearpi convert CASE [--set SECTION.KEY=VALUE]... [-o FILE] [--units]\n"
             "\n"
             "Reads CASE, applies the overrides, checks everything, and prints the case it\n"
             "means in dimensionless form: every key with its effective value (defaults\n"
@@ -38,21 +38,29 @@ static void usage(FILE *out) {
             "      --set S.K=V    override a case key (repeatable), e.g. --set noise.D=0.01;\n"
             "                     an empty value (--set model.a0=) removes the key\n"
             "  -o, --out FILE     write the case to FILE instead of stdout\n"
+            "      --units        instead of the case, show it in both unit systems (a case\n"
+            "                     with [physical]; docs/UNITS.md): the scales (b in m, 1/w0\n"
+            "                     in s, b w0 in m/s, the force unit m b w0^2 in N, ...), each\n"
+            "                     model parameter from the gear data with its formula and the\n"
+            "                     gear value it converts back to, and the dimensionless times,\n"
+            "                     initial density, box and noise in s, um, m/s and N^2 s\n"
             "  -h, --help         this text\n"
             "\n"
             "examples:\n"
             "    gearpi convert examples/c3a-physical.ini\n"
+            "    gearpi convert examples/c3a-physical.ini --units\n"
             "    gearpi convert examples/c2.ini --set time.dt=T/8 -o c2-fine.ini\n");
 }
 
 int gp_cmd_convert(int argc, char **argv) {
     static const struct option longopts[] = {{"set", required_argument, NULL, 's'},
                                              {"out", required_argument, NULL, 'o'},
+                                             {"units", no_argument, NULL, 'u'},
                                              {"help", no_argument, NULL, 'h'},
                                              {NULL, 0, NULL, 0}};
     gp_cli_sets sets = {0};
     const char *out = NULL;
-    int opt;
+    int opt, units = 0;
     optind = 1;
     while ((opt = getopt_long(argc, argv, "ho:", longopts, NULL)) != -1) {
         switch (opt) {
@@ -62,6 +70,9 @@ int gp_cmd_convert(int argc, char **argv) {
             break;
         case 'o':
             out = optarg;
+            break;
+        case 'u':
+            units = 1;
             break;
         case 'h':
             usage(stdout);
@@ -80,7 +91,17 @@ int gp_cmd_convert(int argc, char **argv) {
     if (gp_cli_load_case(CMD, argv[optind], &sets, &c))
         return 1;
     int rc = 0;
-    if (out) { /* write FILE.tmp, then rename: FILE is never left half written */
+    if (units && !c.physical.given) {
+        fprintf(stderr, "gearpi %s: --units: %s has no [physical] section, so no scales to "
+                        "convert with (docs/UNITS.md)\n", CMD, argv[optind]);
+        gp_case_free(&c);
+        return 1;
+    }
+    if (units) {
+        gp_cli_print_units(stdout, &c);
+        if (fflush(stdout) != 0)
+            rc = 1;
+    } else if (out) { /* write FILE.tmp, then rename: FILE is never left half written */
         char tmp[4096];
         snprintf(tmp, sizeof tmp, "%s.tmp", out);
         FILE *f = fopen(tmp, "w");
