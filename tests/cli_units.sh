@@ -37,8 +37,10 @@ both() { # both FILE ARGS...
   "$GEARPI" export "$f" "$@" --units physical > "$tmp/b.csv" || return 1
   paste -d, "$tmp/a.csv" "$tmp/b.csv"
 }
-# rel: the relative difference of two numbers (0 for two zeros)
-REL='function rel(a, b) { return (a == b) ? 0 : (a - b < 0 ? b - a : a - b) / ((b < 0 ? -b : b) + 1e-300) }'
+# rel: the relative difference of two numbers (0 for two zeros; huge when either is NaN, so
+# that no NaN passes a check)
+REL='function rel(a, b) { if (a != a || b != b || a "" == "nan" || b "" == "nan") return 1e300
+                        return (a == b) ? 0 : (a - b < 0 ? b - a : a - b) / ((b < 0 ? -b : b) + 1e-300) }'
 L=$(awk "BEGIN { printf \"%.17g\", $B * 1e6 }")       # um per unit of x
 V=$(awk "BEGIN { printf \"%.17g\", $B * $W0 }")       # m/s per unit of v
 
@@ -48,7 +50,7 @@ expect "$(head -1 "$tmp/b.csv")" "t_s,mass,mean_x_um,mean_v_m_s,var_x_um2,cov_xv
 echo "$out" | awk -F, -v w0="$W0" -v L="$L" -v V="$V" "$REL"'
   NR > 1 { e = rel($8, $1 / w0) + rel($9, $2) + rel($10, $3 * L) + rel($11, $4 * V)
            e += rel($12, $5 * L * L) + rel($13, $6 * L * V) + rel($14, $7 * V * V)
-           if (e > 1e-12) bad = 1; n++ }
+           if (!(e <= 1e-12)) bad = 1; n++ }
   END { exit bad || n != 2 }' && ok || bad "moments in physical units"
 
 # marginal-x at 1.25T (phase 1/4: stiffness k1), with the mesh force k1 b g(x)
@@ -88,7 +90,7 @@ expect "$(head -1 "$tmp/b.csv" | cut -d, -f1-5)" "t_s,back_contact,separated,dri
 echo "$out" | awk -F, -v w0="$W0" -v V="$V" "$REL"'
   NR > 1 { e = rel($13, $1 / w0) + rel($14, $2) + rel($17, $5 * w0) + rel($18, $6 * w0)
            e += rel($19, $7 * w0) + rel($20, $8 * V)
-           if (e > 1e-12) bad = 1; if ($7 <= 0) zero = 1 }
+           if (!(e <= 1e-12)) bad = 1; if ($7 <= 0) zero = 1 }
   END { exit bad || zero }' && ok || bad "reliability in physical units"
 
 # Monte Carlo: standard errors carry the unit too
@@ -113,7 +115,8 @@ done
 # gearpi convert --units: the same scales (printed with 10 digits)
 conv=$("$GEARPI" convert "$case_file" --set physical.z1=25 --units) || bad "convert --units"
 echo "$conv" | awk -v b="$B" -v w0="$W0" -v fu="$FU" -v V="$V" '
-  function rel(a, c) { return (a > c ? a - c : c - a) / c }
+  function rel(a, c) { if (a != a || a "" == "nan" || a "" == "") return 1e300
+                       return (a > c ? a - c : c - a) / c }
   $1 == "length" { if (rel($3, b) > 1e-9) bad = 1; n++ }
   $1 == "time" { if (rel($3, 1 / w0) > 1e-9) bad = 2; n++ }
   $1 == "velocity" { if (rel($4, V) > 1e-9) bad = 3; n++ }
@@ -124,6 +127,25 @@ echo "$conv" | awk -v b="$B" -v w0="$W0" -v fu="$FU" -v V="$V" '
   END { exit bad ? bad : (n != 6 ? 9 : 0) }' && ok || bad "convert --units scales ($?)"
 echo "$conv" | grep -q "physical -> dimensionless" && echo "$conv" | grep -q "dimensionless -> physical" &&
   ok || bad "convert --units: both ways"
+
+# the sweep's table: each point's mesh frequency and input speed from its wm; the records
+# times the scales (which do not depend on wm)
+"$GEARPI" sweep "$case_file" "${small[@]:0:4}" --set physical.z1=25 --set sweep.param=physical.wm \
+  --set sweep.values=10000,11403.95 --set sweep.steady_tol=1e-6 -o "$tmp/s.h5" -q 2>/dev/null ||
+  bad "sweep failed"
+"$GEARPI" sweep --table "$tmp/s.h5" --no-cost > "$tmp/a.csv" &&
+  "$GEARPI" sweep --table "$tmp/s.h5" --no-cost --units physical > "$tmp/b.csv" || bad "sweep --table"
+expect "$(head -1 "$tmp/b.csv" | cut -d, -f1-4,9)" "index,physical.wm,mesh_frequency_Hz,input_speed_rpm,mean_x_um" \
+  "sweep --table --units physical header"
+na=$(head -1 "$tmp/a.csv" | awk -F, '{ print NF }')
+paste -d, "$tmp/a.csv" "$tmp/b.csv" | awk -F, -v na="$na" -v L="$L" -v V="$V" -v w0="$W0" -v fu="$FU" "$REL"'
+  function B(j) { return $(na + j) } # b: index,wm,Hz,rpm,done,...: a with two more after wm
+  NR > 1 { pi2 = 2 * atan2(0, -1)
+           e = rel(B(3), $2 / pi2) + rel(B(4), 60 * $2 / (pi2 * 25)) + rel(B(8), $6)
+           e += rel(B(9), $7 * L) + rel(B(12), $10 * V) + rel(B(14), $12 * fu)
+           e += rel(B(19), $17 * w0) + rel(B(21), $19 * w0) + rel(B(16), $14)
+           if (!(e <= 1e-12) || $7 <= 0 || $17 <= 0) bad = 1; rows++ }
+  END { exit bad || rows != 2 }' && ok || bad "sweep table in physical units"
 
 # pi's reliability table in physical units
 msg=$("$GEARPI" pi "$case_file" "${small[@]}" -o "$tmp/p2.h5" --units physical 2>&1) || bad "pi --units physical"

@@ -34,7 +34,7 @@ static void usage(FILE *out) {
             "usage: gearpi sweep CASE -o SWEEP.h5 [--set SECTION.KEY=VALUE]... [--threads N]\n"
             "                    [--restart] [--max-points K] [-q]\n"
             "       mpirun -n K gearpi sweep CASE -o SWEEP.h5 ...    (K processes)\n"
-            "       gearpi sweep --table SWEEP.h5 [--no-cost]      (the records as CSV)\n"
+            "       gearpi sweep --table SWEEP.h5 [--no-cost] [--units U]   (the records as CSV)\n"
             "       gearpi sweep --branches SWEEP.h5               (the deterministic branches)\n"
             "\n"
             "The random frequency response: the case is run at every value of one parameter\n"
@@ -94,6 +94,13 @@ static void usage(FILE *out) {
             "                     todo; the message of a failed point last); --no-cost leaves\n"
             "                     out the rank and wall-time columns (which differ from run to\n"
             "                     run)\n"
+            "      --units U      with --table: dimensionless (default) or physical, for a\n"
+            "                     case with [physical] (docs/UNITS.md): each point's mesh\n"
+            "                     frequency in Hz (and the input speed in rpm with\n"
+            "                     physical.z1) after the parameters; lengths in um,\n"
+            "                     velocities in m/s, the mesh force in N, rates per second,\n"
+            "                     by the scales of each point's case (column names with the\n"
+            "                     unit: mean_x_um, rate_back_impact_per_s, ...)\n"
             "      --branches FILE  print the deterministic branches as CSV\n"
             "  -q, --quiet        no line per point\n"
             "  -h, --help         this text\n"
@@ -184,34 +191,125 @@ static int read_sweep(const char *who, const char *path, gp_sweep_data *d) {
     return 0;
 }
 
-static int print_table(const char *path, int no_cost) {
+/* The unit of each record column in physical units (docs/UNITS.md): its quantity and the
+ * suffix of its name; lengths in um. */
+static void record_unit(int k, gp_quantity *q, const char **suffix) {
+    *q = GP_QUANTITY_NUMBER;
+    *suffix = "";
+    switch (k) {
+    case GP_SWEEP_MEAN_X: case GP_SWEEP_RMS_X: case GP_SWEEP_SD_X:
+        *q = GP_QUANTITY_LENGTH, *suffix = "_um";
+        break;
+    case GP_SWEEP_MEAN_V: case GP_SWEEP_RMS_V:
+        *q = GP_QUANTITY_VELOCITY, *suffix = "_m_s";
+        break;
+    case GP_SWEEP_MEAN_LOAD: case GP_SWEEP_RMS_LOAD:
+        *q = GP_QUANTITY_FORCE, *suffix = "_N";
+        break;
+    case GP_SWEEP_RATE_SEPARATION: case GP_SWEEP_RATE_RECONTACT: case GP_SWEEP_RATE_BACK_IMPACT:
+    case GP_SWEEP_RATE_WALL_LO: case GP_SWEEP_RATE_WALL_HI:
+        *q = GP_QUANTITY_RATE, *suffix = "_per_s";
+        break;
+    default:
+        break;
+    }
+}
+
+/* The scales and the mesh frequency (dimensionless omega) of point i of d, from its case
+ * (the case text, the --set overrides and the point's values). Returns 0, or 1 after the
+ * message. */
+static int point_scales(const gp_sweep_data *d, long i, gp_physical_scales *sc, double *omega) {
+    const char *set[GP_CLI_MAX_SET];
+    char *sets = strdup(d->sets ? d->sets : "");
+    int n = 0;
+    for (char *line = sets ? strtok(sets, "\n") : NULL; line && n < GP_CLI_MAX_SET;
+         line = strtok(NULL, "\n"))
+        set[n++] = line;
+    gp_sweep_problem pb = {d->case_text, d->case_name, n, set, &d->spec};
+    gp_case c;
+    gp_error err;
+    gp_error_clear(&err);
+    int rc = 0;
+    if (!sets) {
+        fprintf(stderr, "gearpi " CMD ": out of memory\n");
+        rc = 1;
+    } else if (gp_sweep_point_case(&pb, i, &c, &err) != GP_OK) {
+        rc = gp_cli_fail(CMD, &err);
+    } else {
+        if (!c.physical.given) {
+            fprintf(stderr, "gearpi " CMD ": --units physical: the sweep's case has no "
+                            "[physical] section, so no scales (docs/UNITS.md)\n");
+            rc = 1;
+        }
+        *sc = c.physical.scales;
+        *omega = c.model.omega;
+        gp_case_free(&c);
+    }
+    free(sets);
+    return rc;
+}
+
+static int print_table(const char *path, int no_cost, int physical) {
     gp_sweep_data d;
     if (read_sweep(CMD, path, &d))
         return 1;
     const gp_sweep_spec *s = &d.spec;
+    gp_physical_scales sc;
+    double omega = 0;
+    memset(&sc, 0, sizeof sc);
+    if (physical && d.n_points > 0 && point_scales(&d, 0, &sc, &omega)) {
+        gp_sweep_data_free(&d);
+        return 1;
+    }
+    int rpm = physical && sc.teeth > 0;
     printf("index,%s", s->param[0]);
     if (s->n_params > 1)
         printf(",%s", s->param[1]);
+    if (physical)
+        printf(",mesh_frequency_Hz%s", rpm ? ",input_speed_rpm" : "");
     printf(",done,status,evaluations");
     if (!no_cost)
         printf(",rank,cost_seconds");
-    for (int k = 0; k < GP_SWEEP_REC_COUNT; k++)
-        printf(",%s", gp_sweep_record_names[k]);
+    for (int k = 0; k < GP_SWEEP_REC_COUNT; k++) {
+        gp_quantity q;
+        const char *suffix;
+        record_unit(k, &q, &suffix);
+        printf(",%s%s", gp_sweep_record_names[k], physical ? suffix : "");
+    }
     printf(",message\n");
     for (long i = 0; i < d.n_points; i++) {
         double v[2];
         gp_sweep_point_values(s, i, v);
+        if (physical && i > 0 && point_scales(&d, i, &sc, &omega)) {
+            gp_sweep_data_free(&d);
+            return 1;
+        }
         printf("%ld", i);
         put_value(v[0]);
         if (s->n_params > 1)
             put_value(v[1]);
+        if (physical) {
+            double f[2] = {omega, omega};
+            gp_units_from_dimensionless(&sc, "Hz", &f[0], 1, NULL);
+            put_value(f[0]);
+            if (rpm && gp_units_from_dimensionless(&sc, "rpm", &f[1], 1, NULL) == GP_OK)
+                put_value(f[1]);
+        }
         int failed = d.done[i] && d.status[i] != GP_OK;
         printf(",%d,%s,%d", d.done[i], !d.done[i] ? "todo" : failed ? "failed" : "ok",
                d.evaluations[i]);
         if (!no_cost)
             printf(",%d,%.6g", d.rank[i], d.cost[i]);
-        for (int k = 0; k < GP_SWEEP_REC_COUNT; k++)
-            put_value(d.record[i * GP_SWEEP_REC_COUNT + k]);
+        for (int k = 0; k < GP_SWEEP_REC_COUNT; k++) {
+            double x = d.record[i * GP_SWEEP_REC_COUNT + k];
+            if (physical) {
+                gp_quantity q;
+                const char *suffix;
+                record_unit(k, &q, &suffix);
+                x *= gp_physical_scale(&sc, q) * (q == GP_QUANTITY_LENGTH ? 1e6 : 1);
+            }
+            put_value(x);
+        }
         printf(",");
         if (failed) /* one CSV field: quoted, inner quotes doubled, on one line */
             put_quoted(d.message[i] ? d.message[i] : "");
@@ -487,7 +585,7 @@ static gp_status run_branches(run *r, gp_error *err) {
 
 int gp_cmd_sweep(int argc, char **argv) {
     enum { OPT_SET = 256, OPT_THREADS, OPT_RESTART, OPT_MAX, OPT_TABLE, OPT_NOCOST, OPT_BRANCHES,
-           OPT_WRITE_EVERY };
+           OPT_WRITE_EVERY, OPT_UNITS };
     static const struct option longopts[] = {
         {"out", required_argument, NULL, 'o'},
         {"set", required_argument, NULL, OPT_SET},
@@ -498,12 +596,13 @@ int gp_cmd_sweep(int argc, char **argv) {
         {"no-cost", no_argument, NULL, OPT_NOCOST},
         {"branches", required_argument, NULL, OPT_BRANCHES},
         {"write-every", required_argument, NULL, OPT_WRITE_EVERY},
+        {"units", required_argument, NULL, OPT_UNITS},
         {"quiet", no_argument, NULL, 'q'},
         {"help", no_argument, NULL, 'h'},
         {NULL, 0, NULL, 0}};
     const char *out = NULL, *table = NULL, *branches = NULL;
     const char *sweep_sets[GP_CLI_MAX_SET];
-    int n_sweep_sets = 0, restart = 0, quiet = 0, no_cost = 0, c;
+    int n_sweep_sets = 0, restart = 0, quiet = 0, no_cost = 0, physical = 0, c;
     long threads = 0, max_points = 0;
     double write_every = 0;
     gp_cli_sets sets = {0};
@@ -536,6 +635,10 @@ int gp_cmd_sweep(int argc, char **argv) {
         case OPT_TABLE: table = optarg; break;
         case OPT_NOCOST: no_cost = 1; break;
         case OPT_BRANCHES: branches = optarg; break;
+        case OPT_UNITS:
+            if ((physical = gp_cli_parse_units(CMD, optarg)) < 0)
+                return 2;
+            break;
         case OPT_WRITE_EVERY: {
             char *e;
             errno = 0;
@@ -555,7 +658,11 @@ int gp_cmd_sweep(int argc, char **argv) {
             fprintf(stderr, "gearpi " CMD ": --table or --branches takes one sweep file and no CASE\n");
             return 2;
         }
-        return table ? print_table(table, no_cost) : print_branches(branches);
+        if (physical && !table) {
+            fprintf(stderr, "gearpi " CMD ": --units physical serves --table\n");
+            return 2;
+        }
+        return table ? print_table(table, no_cost, physical) : print_branches(branches);
     }
     if (optind != argc - 1 || !out) {
         fprintf(stderr, "gearpi " CMD ": %s\n\n",
