@@ -151,12 +151,24 @@ paste -d, "$tmp/a.csv" "$tmp/b.csv" | awk -F, -v na="$na" -v L="$L" -v V="$V" -v
 msg=$("$GEARPI" pi "$case_file" "${small[@]}" -o "$tmp/p2.h5" --units physical 2>&1) || bad "pi --units physical"
 case "$msg" in *"rates per second"*) ok ;; *) bad "pi --units physical table: $msg" ;; esac
 
+# figures: axis labels with the units, the data in um (--no-run: the script and data only)
+"$GEARPI" plot "$tmp/pi.h5" --kind marginal-x --units physical --no-run -o "$tmp/fp" >/dev/null &&
+  "$GEARPI" plot "$tmp/pi.h5" --kind marginal-x --no-run -o "$tmp/fd" >/dev/null || bad "plot --no-run"
+grep -q "set xlabel '{/:Italic x} (µm)'" "$tmp/fp.gp" && grep -q "(1/µm)" "$tmp/fp.gp" && ok ||
+  bad "plot --units physical labels"
+grep -q "(µm)" "$tmp/fd.gp" && bad "dimensionless plot with units" || ok
+paste -d' ' <(grep -v '^#' "$tmp/fd.dat" | head -20) <(grep -v '^#' "$tmp/fp.dat" | head -20) |
+  awk -v L="$L" '$1 != "" { if (!($3 - $1 * L < 1e-6 * L && $1 * L - $3 < 1e-6 * L)) bad = 1; n++ }
+                 END { exit bad || n < 10 }' && ok || bad "plot data in um"
+
 # errors: no [physical], a bad --units
 "$GEARPI" pi "$GP_SOURCE_DIR/examples/c3a.ini" "${small[@]:0:8}" -o "$tmp/d.h5" -q 2>/dev/null ||
   bad "pi c3a failed"
 msg=$("$GEARPI" export "$tmp/d.h5" --what moments --units physical 2>&1)
 [ $? -eq 1 ] && ok || bad "export --units physical of a dimensionless result: exit status"
 case "$msg" in *"[physical]"*) ok ;; *) bad "no-scales message: $msg" ;; esac
+"$GEARPI" plot "$tmp/d.h5" --units physical --no-run -o "$tmp/fx" >/dev/null 2>&1
+expect "$?" "1" "plot --units physical of a dimensionless result"
 "$GEARPI" pi "$GP_SOURCE_DIR/examples/c3a.ini" --units physical -o "$tmp/e.h5" 2>/dev/null
 expect "$?" "2" "pi --units physical without [physical]"
 "$GEARPI" convert "$GP_SOURCE_DIR/examples/c3a.ini" --units >/dev/null 2>&1

@@ -70,6 +70,9 @@ typedef struct gp_plot_opts {
     const char *const *labels; /* results: legend and panel title of input i instead of the
                                   built "PI (scheme)" (NULL, or a NULL entry: built); as many
                                   entries as inputs */
+    int physical;           /* results: converted to physical units (gp_result_to_physical,
+                               result.h): the axis labels carry the units (x in um, v in m/s,
+                               p per those, first-passage density per s); 0: dimensionless */
 } gp_plot_opts;
 
 /* Defaults: PNG, default size, linear scale, no name, built title and labels, plain t, all

@@ -29,6 +29,7 @@ static void usage(FILE *out) {
             "                   [--log] [--format png|svg|pdf] [--mark X,V]... [--det CASE]\n"
             "                   [--case CASE] [--name NAME] [--title TEXT] [--size W,H]\n"
             "                   [--after TIME] [--legend TEXT]... [--set S.K=V]... [--no-run]\n"
+            "                   [--units dimensionless|physical]\n"
             "\n"
             "Draws figures with gnuplot (cairo terminals). For every figure BASE.EXT it writes\n"
             "the data BASE.dat and the script BASE.gp beside it, then runs gnuplot on the\n"
@@ -84,6 +85,11 @@ static void usage(FILE *out) {
             "      --legend TEXT  legend (and panel title) of the next input, in order\n"
             "                     (repeatable; default: \"PI (scheme)\", \"MC (...)\", or the\n"
             "                     det directory)\n"
+            "      --units U      results: dimensionless (default) or physical, for results of\n"
+            "                     a case with [physical] (docs/UNITS.md): x in um, v in m/s,\n"
+            "                     the densities per those units, the first-passage density per\n"
+            "                     second, axis labels with the units (--mark X,V and --det stay\n"
+            "                     dimensionless and are converted); times stay in periods T\n"
             "      --no-run       write BASE.dat and BASE.gp only; do not run gnuplot\n"
             "  -h, --help         this text\n"
             "\n"
@@ -235,6 +241,7 @@ typedef struct plot_args {
     gp_plot_mark marks[GP_PLOT_MAX_MARKS];
     int n_marks;
     int log_scale, no_run, format_given, width, height;
+    int physical; /* --units physical */
     gp_plot_format format;
     gp_cli_sets sets;
 } plot_args;
@@ -367,6 +374,19 @@ static int plot_results(plot_args *a, int n, char **paths, const gp_plot_kind *k
         fprintf(stderr, "gearpi " CMD ": deterministic state at t = %.10g: x = %.10g, v = %.10g\n",
                 t_mark, s.x, s.v);
     }
+    if (a->physical) { /* the results and the marks in physical units (docs/UNITS.md) */
+        for (int i = 0; i < n; i++)
+            if (gp_result_to_physical(&res[i], &err) != GP_OK) {
+                gp_error_prefix(&err, "%s: --units physical", paths[i]);
+                gp_cli_fail(CMD, &err);
+                goto done;
+            }
+        for (int k = 0; k < a->n_marks; k++) {
+            a->marks[k].x *= res[0].physical.length * 1e6;
+            a->marks[k].v *= res[0].physical.velocity;
+        }
+        o->physical = 1;
+    }
     for (int k = 0; k < n_kinds; k++) {
         char kb[4200];
         kind_base(a, base, n_kinds, kinds[k], kb, sizeof kb);
@@ -448,7 +468,7 @@ static int plot_basin(plot_args *a, const char *path, const char *base, gp_plot_
 int gp_cmd_plot(int argc, char **argv) {
     enum {
         OPT_LOG = 256, OPT_MARK, OPT_DET, OPT_CASE, OPT_SET, OPT_NAME, OPT_TITLE, OPT_SIZE,
-        OPT_AFTER, OPT_LEGEND, OPT_NO_RUN, OPT_MARK_LABEL
+        OPT_AFTER, OPT_LEGEND, OPT_NO_RUN, OPT_MARK_LABEL, OPT_UNITS
     };
     static const struct option longopts[] = {
         {"out", required_argument, NULL, 'o'},     {"kind", required_argument, NULL, 'k'},
@@ -461,7 +481,8 @@ int gp_cmd_plot(int argc, char **argv) {
         {"after", required_argument, NULL, OPT_AFTER},
         {"legend", required_argument, NULL, OPT_LEGEND},
         {"mark-label", required_argument, NULL, OPT_MARK_LABEL},
-        {"no-run", no_argument, NULL, OPT_NO_RUN}, {"help", no_argument, NULL, 'h'},
+        {"no-run", no_argument, NULL, OPT_NO_RUN}, {"units", required_argument, NULL, OPT_UNITS},
+        {"help", no_argument, NULL, 'h'},
         {NULL, 0, NULL, 0}};
     plot_args a;
     memset(&a, 0, sizeof a);
@@ -541,12 +562,21 @@ int gp_cmd_plot(int argc, char **argv) {
         case OPT_NO_RUN:
             a.no_run = 1;
             break;
+        case OPT_UNITS:
+            if ((a.physical = gp_cli_parse_units(CMD, optarg)) < 0)
+                return 2;
+            break;
         default:
             return gp_cli_usage_exit(c, usage);
         }
     }
     int n = argc - optind;
     char **inputs = argv + optind;
+    if (a.physical && n == 1 && gp_sweep_is_h5(inputs[0])) {
+        fprintf(stderr, "gearpi " CMD ": --units physical: the sweep figure is dimensionless "
+                        "(gearpi sweep --table --units physical gives its numbers)\n");
+        return 2;
+    }
     if (n == 1 && gp_sweep_is_h5(inputs[0])) /* a gearpi sweep file (sweep.h) */
         return gp_cli_plot_sweep(inputs[0], a.out, a.format, a.format_given, a.width,
                                  a.height, a.title, a.name, a.no_run);
@@ -654,6 +684,11 @@ int gp_cmd_plot(int argc, char **argv) {
 
     if ((a.n_marks > 0 || a.det_case || a.time) && type != IN_RESULT) {
         fprintf(stderr, "gearpi " CMD ": --mark, --det and --time apply to results only\n");
+        return 2;
+    }
+    if (a.physical && type != IN_RESULT) {
+        fprintf(stderr, "gearpi " CMD ": --units physical applies to results only (det and "
+                        "basin directories carry no scales)\n");
         return 2;
     }
     if (a.after && type != IN_DET) {

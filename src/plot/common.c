@@ -232,3 +232,25 @@ const char *gp_plot_colour(int i) {
                                     "#8c6d1f", "#e7298a", "#4d4d4d", "#66a61e"};
     return c[(i % 8 + 8) % 8];
 }
+
+const char *gp_plot_axis_label(const gp_plot_opts *o, char which) {
+    int ph = o && o->physical;
+    switch (which) {
+    case 'x':
+        return ph ? "{/:Italic x} (µm)" : "{/:Italic x}";
+    case 'v':
+        return ph ? "{/:Italic v} (m/s)" : "{/:Italic v}";
+    case 'X':
+        return ph ? "{/:Italic p}({/:Italic x}) (1/µm)" : "{/:Italic p}({/:Italic x})";
+    case 'V':
+        return ph ? "{/:Italic p}({/:Italic v}) (s/m)" : "{/:Italic p}({/:Italic v})";
+    case 'J':
+        return ph ? "{/:Italic p}({/:Italic x}, {/:Italic v}) (1/(µm m/s))"
+                  : "{/:Italic p}({/:Italic x}, {/:Italic v})";
+    case 'f':
+        return ph ? "first-passage density {/:Italic f}({/:Italic t}) (1/s)"
+                  : "first-passage density {/:Italic f}({/:Italic t})";
+    default:
+        return "";
+    }
+}

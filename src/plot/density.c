@@ -107,13 +107,12 @@ static void write_scale(FILE *f, const gp_plot_opts *o, double pmax) {
     fputs(palette, f);
     if (o->log_scale) {
         fprintf(f, "lmax = log10(pmax); lmin = lmax - %d\n", LOG_DECADES);
-        fputs("set cbrange [lmin:lmax]\n"
-              "set cblabel 'log_{10} {/:Italic p}({/:Italic x}, {/:Italic v})'\n",
-              f);
+        fprintf(f, "set cbrange [lmin:lmax]\nset cblabel 'log_{10} %s'\n",
+                gp_plot_axis_label(o, 'J'));
     } else {
-        fputs("set cbrange [0:pmax]  # negative values (interpolation undershoot) show as 0\n"
-              "set cblabel '{/:Italic p}({/:Italic x}, {/:Italic v})'\n",
-              f);
+        fprintf(f, "set cbrange [0:pmax]  # negative values (interpolation undershoot) show as "
+                   "0\nset cblabel '%s'\n",
+                gp_plot_axis_label(o, 'J'));
     }
 }
 
@@ -191,8 +190,9 @@ static void write_map_script(FILE *f, const gp_result *const *results, const int
     write_scale(f, o, pmax);
     for (int i = 0; i < n; i++)
         write_contours(f, o, i);
-    fputs("set xlabel '{/:Italic x}'\nset ylabel '{/:Italic v}'\n"
-          "set bmargin at screen 0.16\n"
+    fprintf(f, "set xlabel '%s'\nset ylabel '%s'\n", gp_plot_axis_label(o, 'x'),
+            gp_plot_axis_label(o, 'v'));
+    fputs("set bmargin at screen 0.16\n"
           "set tics out\nset grid front lc rgb '#bbbbbb' lw 0.5 dt 3\n",
           f);
     contour_title(ctitle, sizeof ctitle, o);
@@ -258,14 +258,17 @@ static void write_surface_script(FILE *f, const gp_result *const *results, const
                         720);
     write_scale(f, o, pmax);
     fputs("set view 58, 32\nset xyplane at 0\nset pm3d at s depthorder border lw 0.3 "
-          "lc rgb '#00000030'\n"
-          "set xlabel '{/:Italic x}'\nset ylabel '{/:Italic v}'\n"
-          "set key top right samplen 2\n",
+          "lc rgb '#00000030'\n",
           f);
+    fprintf(f, "set xlabel '%s'\nset ylabel '%s'\n", gp_plot_axis_label(o, 'x'),
+            gp_plot_axis_label(o, 'v'));
+    fputs("set key top right samplen 2\n", f);
+    const char *zunit = o->physical ? " (1/(µm m/s))" : "";
     if (o->log_scale)
-        fputs("set zlabel 'log_{10} {/:Italic p}' rotate parallel\nset zrange [lmin:lmax]\n", f);
+        fprintf(f, "set zlabel 'log_{10} {/:Italic p}%s' rotate parallel\nset zrange [lmin:lmax]\n",
+                zunit);
     else
-        fputs("set zlabel '{/:Italic p}' rotate parallel\nset zrange [0:pmax]\n", f);
+        fprintf(f, "set zlabel '{/:Italic p}%s' rotate parallel\nset zrange [0:pmax]\n", zunit);
     if (n == 2) {
         fputs("set multiplot layout 1,2 title ", f);
         gp_plot_put_string(f, title);

@@ -100,8 +100,8 @@ static void write_panel(FILE *f, const gp_result *const *results, const int *fra
         hi = b > hi ? b : hi;
     }
     fprintf(f, "\nset xrange [%.10g:%.10g]\n", lo, hi);
-    fprintf(f, "set xlabel '{/:Italic %s}'\nset ylabel '{/:Italic p}({/:Italic %s})'\n",
-            axis ? "v" : "x", axis ? "v" : "x");
+    fprintf(f, "set xlabel '%s'\nset ylabel '%s'\n", gp_plot_axis_label(o, axis ? 'v' : 'x'),
+            gp_plot_axis_label(o, axis ? 'V' : 'X'));
     double top = rg.max > 0 ? rg.max : 1;
     if (o->log_scale) {
         double bottom = rg.min_positive;

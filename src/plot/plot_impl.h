@@ -50,6 +50,11 @@ void gp_plot_result_label(const gp_result *r, char *buf, size_t n);
 /* The label of input i: o->labels[i] if given, else the built one. */
 void gp_plot_input_label(const gp_plot_opts *o, int i, const gp_result *r, char *buf, size_t n);
 
+/* Axis labels of results, with the unit when o->physical (docs/UNITS.md): which = 'x'
+ * (displacement), 'v' (velocity), 'X' (the density p(x)), 'V' (p(v)), 'J' (p(x, v)), 'f'
+ * (the first-passage-time density); gnuplot enhanced text. */
+const char *gp_plot_axis_label(const gp_plot_opts *o, char which);
+
 /* The title: o->title if given, else "NAME: what" (or what alone without a name). */
 void gp_plot_title(char *buf, size_t n, const gp_plot_opts *o, const char *what);
 

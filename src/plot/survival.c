@@ -68,9 +68,9 @@ static void write_panel(FILE *f, const gp_result *const *results, int n, const g
         }
     fputs("set xlabel '{/:Italic t} / {/:Italic T}'\n", f);
     if (density) {
-        fputs("set ylabel 'first-passage density {/:Italic f}({/:Italic t})'\nset title "
-              "'first-passage-time density (absorbed probability per unit time)'\n",
-              f);
+        fprintf(f, "set ylabel '%s'\nset title 'first-passage-time density (absorbed "
+                   "probability per unit time)'\n",
+                gp_plot_axis_label(o, 'f'));
         fprintf(f, "set yrange [0:%.10g]\n", top > 0 ? 1.15 * top : 1.0);
     } else {
         fputs("set ylabel 'survival {/:Italic S}({/:Italic t})'\nset title 'survival "
