@@ -90,7 +90,7 @@ void gp_cli_print_reliability(FILE *out, const gp_result *r, gp_model_type type,
         if (r->has_period_reliability) {
             char label[40];
             if (physical)
-                snprintf(label, sizeof label, "[%.5g,%.5g]", r->period_t0 * ts,
+                snprintf(label, sizeof label, "[%.4g,%.4g]", r->period_t0 * ts,
                          r->period_t1 * ts);
             else
                 snprintf(label, sizeof label, "[%.5gT,%.5gT]", r->period_t0 / T,

@@ -533,6 +533,9 @@ static gp_status interpret(const char *text, const char *name, int n_set,
     r.physical = has_section(&r, "physical");
     if ((st = check_known(&r, 1)) != GP_OK || (st = read_model(&r, c, &sc)) != GP_OK)
         goto done;
+    c->physical.given = r.physical; /* the scales, for the keys read after the model */
+    if (r.physical)
+        c->physical.scales = sc;
     double period = gp_model_period(&c->model);
     if ((st = read_noise(&r, c)) != GP_OK || (st = read_initial(&r, c)) != GP_OK ||
         (st = gp_case_read_plain(&r, "grid", c, period)) != GP_OK ||
@@ -547,9 +550,6 @@ static gp_status interpret(const char *text, const char *name, int n_set,
             st = bad(&r, &r.es.e[i], "is not used by this case");
             goto done;
         }
-    c->physical.given = r.physical;
-    if (r.physical)
-        c->physical.scales = sc;
     char *comments = provenance(&r, c, &sc);
     if (!comments) {
         st = gp_error_set(err, GP_ERR_NOMEM, "out of memory");
