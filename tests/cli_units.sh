@@ -147,6 +147,14 @@ paste -d, "$tmp/a.csv" "$tmp/b.csv" | awk -F, -v na="$na" -v L="$L" -v V="$V" -v
            if (!(e <= 1e-12) || $7 <= 0 || $17 <= 0) bad = 1; rows++ }
   END { exit bad || rows != 2 }' && ok || bad "sweep table in physical units"
 
+# the sweep figure: displacements in um, the contact lines at +-b = +-50 um
+"$GEARPI" plot "$tmp/s.h5" --units physical --no-run -o "$tmp/sw" >/dev/null || bad "plot sweep --units physical"
+grep -q "displacement {/:Italic x} (µm)" "$tmp/sw.gp" && grep -q "using 1:(50) with lines" "$tmp/sw.gp" &&
+  ok || bad "sweep figure labels and contact lines"
+paste -d' ' <(grep -v '^#' "$tmp/sw.dat" | head -2) <(sed -n 2,3p "$tmp/a.csv" | tr , ' ') |
+  awk -v L="$L" '{ d = $2 - $18 * L; if (!(d < 1e-8 * L && -d < 1e-8 * L)) bad = 1; n++ }
+                 END { exit bad || n != 2 }' && ok || bad "sweep figure data in um"
+
 # pi's reliability table in physical units
 msg=$("$GEARPI" pi "$case_file" "${small[@]}" -o "$tmp/p2.h5" --units physical 2>&1) || bad "pi --units physical"
 case "$msg" in *"rates per second"*) ok ;; *) bad "pi --units physical table: $msg" ;; esac

@@ -73,6 +73,8 @@ typedef struct gp_plot_opts {
     int physical;           /* results: converted to physical units (gp_result_to_physical,
                                result.h): the axis labels carry the units (x in um, v in m/s,
                                p per those, first-passage density per s); 0: dimensionless */
+    double contact;         /* sweep figure: the contact displacement |x| = 1 in the figure's
+                               units (physical: b in um); 0: 1 */
 } gp_plot_opts;
 
 /* Defaults: PNG, default size, linear scale, no name, built title and labels, plain t, all

@@ -85,11 +85,12 @@ static void usage(FILE *out) {
             "      --legend TEXT  legend (and panel title) of the next input, in order\n"
             "                     (repeatable; default: \"PI (scheme)\", \"MC (...)\", or the\n"
             "                     det directory)\n"
-            "      --units U      results: dimensionless (default) or physical, for results of\n"
+            "      --units U      dimensionless (default) or physical, for results and sweeps of\n"
             "                     a case with [physical] (docs/UNITS.md): x in um, v in m/s,\n"
             "                     the densities per those units, the first-passage density per\n"
             "                     second, axis labels with the units (--mark X,V and --det stay\n"
-            "                     dimensionless and are converted); times stay in periods T\n"
+            "                     dimensionless and are converted); times stay in periods T;\n"
+            "                     a sweep figure's displacements in um\n"
             "      --no-run       write BASE.dat and BASE.gp only; do not run gnuplot\n"
             "  -h, --help         this text\n"
             "\n"
@@ -572,14 +573,9 @@ int gp_cmd_plot(int argc, char **argv) {
     }
     int n = argc - optind;
     char **inputs = argv + optind;
-    if (a.physical && n == 1 && gp_sweep_is_h5(inputs[0])) {
-        fprintf(stderr, "gearpi " CMD ": --units physical: the sweep figure is dimensionless "
-                        "(gearpi sweep --table --units physical gives its numbers)\n");
-        return 2;
-    }
     if (n == 1 && gp_sweep_is_h5(inputs[0])) /* a gearpi sweep file (sweep.h) */
         return gp_cli_plot_sweep(inputs[0], a.out, a.format, a.format_given, a.width,
-                                 a.height, a.title, a.name, a.no_run);
+                                 a.height, a.title, a.name, a.no_run, a.physical);
     if (n < 1 || n > GP_PLOT_MAX_INPUTS) {
         fprintf(stderr, "gearpi " CMD ": expected 1 to %d inputs (got %d)\n\n", GP_PLOT_MAX_INPUTS,
                 n);
@@ -687,8 +683,8 @@ int gp_cmd_plot(int argc, char **argv) {
         return 2;
     }
     if (a.physical && type != IN_RESULT) {
-        fprintf(stderr, "gearpi " CMD ": --units physical applies to results only (det and "
-                        "basin directories carry no scales)\n");
+        fprintf(stderr, "gearpi " CMD ": --units physical applies to results and sweeps only "
+                        "(det and basin directories carry no scales)\n");
         return 2;
     }
     if (a.after && type != IN_DET) {

@@ -358,8 +358,49 @@ static int print_branches(const char *path) {
 
 /* ---- gearpi plot SWEEP.h5 ------------------------------------------------------------ */
 
+/* The records and branches of d in physical units (um, N) for the figure; the scales must
+ * be the same at every point (not so when a gear datum that sets them is swept). Returns 0,
+ * or 1 after the message; *contact_um gets b in um (the contact displacement). */
+static int sweep_to_physical(gp_sweep_data *d, double *contact_um) {
+    gp_physical_scales sc, first;
+    double omega;
+    for (long i = 0; i < d->n_points; i++) {
+        if (point_scales(d, i, &sc, &omega))
+            return 1;
+        if (i == 0)
+            first = sc;
+        else if (sc.length != first.length || sc.force_unit != first.force_unit) {
+            fprintf(stderr, "gearpi plot: --units physical: the scales differ between the "
+                            "points of the sweep (gearpi sweep --table --units physical gives "
+                            "each point's numbers)\n");
+            return 1;
+        }
+    }
+    if (d->n_points < 1)
+        return 0;
+    double L = first.length * 1e6, F = first.force_unit;
+    *contact_um = L;
+    for (long i = 0; i < d->n_points; i++) {
+        double *r = d->record + i * GP_SWEEP_REC_COUNT;
+        r[GP_SWEEP_MEAN_X] *= L, r[GP_SWEEP_RMS_X] *= L, r[GP_SWEEP_SD_X] *= L;
+        r[GP_SWEEP_MEAN_LOAD] *= F, r[GP_SWEEP_RMS_LOAD] *= F;
+    }
+    size_t n = (size_t)d->n_rows * (size_t)d->spec.n_values[0] * GP_SWEEP_MAX_BRANCHES;
+    for (int dir = 0; dir < 2; dir++) {
+        double *det = dir ? d->det_down : d->det_up;
+        for (size_t k = 0; det && k < n; k++) {
+            double *b = det + k * GP_SWEEP_DET_COUNT;
+            b[GP_SWEEP_DET_X] *= L, b[GP_SWEEP_DET_X_MIN] *= L, b[GP_SWEEP_DET_X_MAX] *= L;
+            b[GP_SWEEP_DET_X_MEAN] *= L, b[GP_SWEEP_DET_X_RMS] *= L;
+            b[GP_SWEEP_DET_LOAD_RMS] *= F;
+        }
+    }
+    return 0;
+}
+
 int gp_cli_plot_sweep(const char *path, const char *out, int format, int format_given,
-                      int width, int height, const char *title, const char *name, int no_run) {
+                      int width, int height, const char *title, const char *name, int no_run,
+                      int physical) {
     char base[4096];
     gp_plot_format fmt = (gp_plot_format)format;
     snprintf(base, sizeof base, "%s", out ? out : path);
@@ -400,6 +441,15 @@ int gp_cli_plot_sweep(const char *path, const char *out, int format, int format_
     o.height = height;
     o.title = title;
     o.name = name ? name : d.case_name;
+    if (physical) {
+        double contact = 1;
+        if (sweep_to_physical(&d, &contact)) {
+            gp_sweep_data_free(&d);
+            return 1;
+        }
+        o.physical = 1;
+        o.contact = contact;
+    }
     gp_status st = gp_plot_sweep(&d, &o, base, &err);
     gp_sweep_data_free(&d);
     if (st != GP_OK)

@@ -147,6 +147,7 @@ gp_status gp_plot_sweep(const struct gp_sweep_data *d, const gp_plot_opts *o, co
         fputs("NaN NaN NaN NaN NaN NaN\n", f);
 
     FILE *g = script.f;
+    double contact = o->contact > 0 ? o->contact : 1;
     char what[512], title[1024], xl[256];
     snprintf(what, sizeof what, "random frequency response over %s", s->param[0]);
     gp_plot_title(title, sizeof title, o, what);
@@ -161,7 +162,8 @@ gp_status gp_plot_sweep(const struct gp_sweep_data *d, const gp_plot_opts *o, co
     gp_plot_put_string(g, title);
     fputs(" noenhanced font ',14'\n", g);
     /* (a) displacement */
-    fputs("set ylabel 'displacement {/:Italic x}'\nunset xlabel\nset format x ''\n"
+    fprintf(g, "set ylabel 'displacement {/:Italic x}%s'\n", o->physical ? " (µm)" : "");
+    fputs("unset xlabel\nset format x ''\n"
           "set title '(a) random mean ± RMS over the range of the periodic solutions' "
           "font ',11'\nplot",
           g);
@@ -183,12 +185,13 @@ gp_status gp_plot_sweep(const struct gp_sweep_data *d, const gp_plot_opts *o, co
                "lines lw 1.5 lc rgb 'black' notitle, \\\n    data index %d using 1:2 with "
                "lines lw 1.5 dt 2 lc rgb '#d62728' title 'periodic, swept down', \\\n    data "
                "index %d using 1:3 with lines lw 1.5 dt 2 lc rgb '#d62728' notitle, \\\n"
-               "    data index 0 using 1:(1) with lines lw 0.8 dt 3 lc rgb '#888888' "
-               "title 'contact |x| = 1', \\\n    data index 0 using 1:(-1) with lines lw 0.8 "
+               "    data index 0 using 1:(%.10g) with lines lw 0.8 dt 3 lc rgb '#888888' "
+               "title 'contact |x| = %s', \\\n    data index 0 using 1:(%.10g) with lines lw 0.8 "
                "dt 3 lc rgb '#888888' notitle\n",
-            rows, rows, rows + 1, rows + 1);
+            rows, rows, rows + 1, rows + 1, contact, o->physical ? "b" : "1", -contact);
     /* (b) RMS */
-    fputs("set ylabel 'RMS of {/:Italic x}'\nset title '(b) RMS about the mean: random "
+    fprintf(g, "set ylabel 'RMS of {/:Italic x}%s'\n", o->physical ? " (µm)" : "");
+    fputs("set title '(b) RMS about the mean: random "
           "(total and random part) and periodic' font ',11'\nplot",
           g);
     for (int r = 0; r < rows; r++) {
