@@ -148,13 +148,15 @@ static gp_status read_physical(reader *r, gp_model *m, gp_physical_scales *sc) {
     gp_error perr;
     gp_status st;
     if (r->type == GP_MODEL_RATTLE) {
-        gp_rattle_gear g;
+        gp_rattle_gear g = {0};
         struct { const char *key; double *x; } f[] = {
             {"i1", &g.I1}, {"d1", &g.d1}, {"t1", &g.T1}, {"r1", &g.r1},
             {"b", &g.b},   {"a", &g.a},   {"w", &g.w}};
         for (size_t i = 0; i < sizeof f / sizeof f[0]; i++)
             if ((st = get_number(r, "physical", f[i].key, why, 0, f[i].x)) != GP_OK)
                 return st;
+        if ((st = get_number(r, "physical", "z1", NULL, 0, &g.z1)) != GP_OK)
+            return st;
         st = gp_physical_rattle(&g, m, sc, &perr);
     } else {
         gp_gear_pair g = {0};
@@ -164,6 +166,8 @@ static gp_status read_physical(reader *r, gp_model *m, gp_physical_scales *sc) {
         for (size_t i = 0; i < sizeof f / sizeof f[0]; i++)
             if ((st = get_number(r, "physical", f[i].key, why, 0, f[i].x)) != GP_OK)
                 return st;
+        if ((st = get_number(r, "physical", "z1", NULL, 0, &g.z1)) != GP_OK)
+            return st;
         if (r->type == GP_MODEL_SMOOTH) {
             if ((st = get_number(r, "physical", "k0", why, 0, &g.k0)) != GP_OK)
                 return st;
@@ -633,6 +637,9 @@ static gp_status interpret(const char *text, const char *name, int n_set,
     r.physical = has_section(&r, "physical");
     if ((st = check_known(&r, 1)) != GP_OK || (st = read_model(&r, c, &sc)) != GP_OK)
         goto done;
+    c->physical.given = r.physical; /* the scales, for the keys read after the model */
+    if (r.physical)
+        c->physical.scales = sc;
     double period = gp_model_period(&c->model);
     if ((st = read_noise(&r, c)) != GP_OK || (st = read_initial(&r, c)) != GP_OK ||
         (st = gp_case_read_plain(&r, "grid", c, period)) != GP_OK ||

@@ -237,3 +237,34 @@ const char *gp_plot_axis(const gp_plot_opts *o, int axis) {
     const char *name = o ? (axis ? o->axis_v : o->axis_x) : NULL;
     return name ? name : (axis ? "v" : "x");
 }
+
+gp_plot_label gp_plot_axis_label(const gp_plot_opts *o, char which) {
+    int ph = o && o->physical;
+    const char *x = gp_plot_axis(o, 0), *v = gp_plot_axis(o, 1);
+    gp_plot_label l = {{0}};
+    switch (which) {
+    case 'x':
+        snprintf(l.s, sizeof l.s, "{/:Italic %s}%s", x, ph ? " (µm)" : "");
+        break;
+    case 'v':
+        snprintf(l.s, sizeof l.s, "{/:Italic %s}%s", v, ph ? " (m/s)" : "");
+        break;
+    case 'X':
+        snprintf(l.s, sizeof l.s, "{/:Italic p}({/:Italic %s})%s", x, ph ? " (1/µm)" : "");
+        break;
+    case 'V':
+        snprintf(l.s, sizeof l.s, "{/:Italic p}({/:Italic %s})%s", v, ph ? " (s/m)" : "");
+        break;
+    case 'J':
+        snprintf(l.s, sizeof l.s, "{/:Italic p}({/:Italic %s}, {/:Italic %s})%s", x, v,
+                 ph ? " (1/(µm m/s))" : "");
+        break;
+    case 'f':
+        snprintf(l.s, sizeof l.s, "first-passage density {/:Italic f}({/:Italic t})%s",
+                 ph ? " (1/s)" : "");
+        break;
+    default:
+        break;
+    }
+    return l;
+}

@@ -53,6 +53,17 @@ const char *gp_plot_axis(const gp_plot_opts *o, int axis);
 /* The label of input i: o->labels[i] if given, else the built one. */
 void gp_plot_input_label(const gp_plot_opts *o, int i, const gp_result *r, char *buf, size_t n);
 
+/* An axis label, returned by value (use .s within the same expression). */
+typedef struct gp_plot_label {
+    char s[160];
+} gp_plot_label;
+
+/* Axis labels of results, with the axes' names (gp_plot_axis) and, when o->physical, the
+ * unit (docs/UNITS.md): which = 'x' (displacement), 'v' (velocity), 'X' (the density
+ * p(x)), 'V' (p(v)), 'J' (p(x, v)), 'f' (the first-passage-time density); gnuplot
+ * enhanced text. */
+gp_plot_label gp_plot_axis_label(const gp_plot_opts *o, char which);
+
 /* The title: o->title if given, else "NAME: what" (or what alone without a name). */
 void gp_plot_title(char *buf, size_t n, const gp_plot_opts *o, const char *what);
 
