@@ -42,7 +42,7 @@ declare -A HEADER_LAYER=(
   [grid]=pi [pi]=pi [steady]=pi
   [mc]=mc
   [case]=case
-  [sweep]=sweep
+  [sweep]=sweep [bifurcation]=sweep
   [h5]=io [csv]=io [checkpoint]=io [case_io]=io [case_file]=io [sweep_case]=io
   [plot]=plot
 )

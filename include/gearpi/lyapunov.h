@@ -106,6 +106,18 @@ void gp_lyap_result_free(gp_lyap_result *r);
 gp_status gp_zero_one_test(const double *series, long n, int n_c, uint64_t seed, double *K,
                            gp_error *err);
 
+/* The period-p orbit through a state near guess (dim = 2 numbers) of the noise-free flow of m
+ * from t0, by Newton's method on the p-period map P(y) - y = 0, whose Jacobian is the
+ * monodromy matrix M = dP/dy from the variational flow (gp_var_flow) with the tolerances of
+ * flow (NULL: those of gp_lyap_opts_default). Stops when the Newton step is below tol
+ * (1e-12 if tol <= 0); at most 50 steps. On GP_OK orbit holds the fixed point and mult_re,
+ * mult_im (dim each, may be NULL) the Floquet multipliers (eigenvalues of M at the fixed
+ * point), larger modulus first. GP_ERR_NUMERIC if Newton does not converge or the orbit
+ * sticks to a wall. */
+gp_status gp_periodic_orbit(const gp_model *m, const gp_flow_opts *flow, double t0, int p,
+                            const double *guess, double tol, double *orbit, double *mult_re,
+                            double *mult_im, gp_error *err);
+
 GP_END_DECLS
 
 #endif

@@ -144,6 +144,15 @@ struct gp_sweep_data;
 gp_status gp_plot_sweep(const struct gp_sweep_data *d, const gp_plot_opts *o, const char *base,
                         gp_error *err);
 
+/* The bifurcation diagram over the largest Lyapunov exponent (bifurcation.h, src/plot/
+ * bifurcation_plot.c): above, the stroboscopic displacements x(kT) of every attractor
+ * against the swept parameter (key param), swept up and down in two colours; below, the
+ * largest exponent per period of each, with the line 0 (chaos above it) and the values
+ * where the response sticks (exponent -inf) marked at the foot. Writes BASE.dat, BASE.gp. */
+struct gp_bifurcation;
+gp_status gp_plot_bifurcation(const struct gp_bifurcation *b, const char *param,
+                              const gp_plot_opts *o, const char *base, gp_error *err);
+
 /* Survival and first-passage figure (GP_PLOT_SURVIVAL, src/plot/survival.c) of n results
  * that all have an absorbing region: writes BASE.dat and BASE.gp. */
 gp_status gp_plot_survival(const gp_result *const *results, int n, const gp_plot_opts *o,

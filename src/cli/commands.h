@@ -14,6 +14,7 @@ int gp_cmd_compare(int argc, char **argv);
 int gp_cmd_plot(int argc, char **argv);
 int gp_cmd_sweep(int argc, char **argv);
 int gp_cmd_lyapunov(int argc, char **argv);
+int gp_cmd_bifurcation(int argc, char **argv);
 
 /* gearpi plot SWEEP.h5 (cmd_sweep.c): the figure of a sweep file with the plot options
  * given (out: BASE or BASE.EXT, NULL: beside the file; format: a gp_plot_format; width,

@@ -26,6 +26,7 @@ static const struct {
     {"plot", gp_cmd_plot, "figures of results, deterministic responses and basins (gnuplot)"},
     {"sweep", gp_cmd_sweep, "random frequency response: a case over parameter values (MPI)"},
     {"lyapunov", gp_cmd_lyapunov, "Lyapunov spectrum and 0-1 test of the deterministic response"},
+    {"bifurcation", gp_cmd_bifurcation, "bifurcation diagram and largest Lyapunov exponent (MPI)"},
 };
 
 static void usage(FILE *out) {
@@ -34,7 +35,7 @@ static void usage(FILE *out) {
                  "commands:\n",
             GP_VERSION);
     for (size_t i = 0; i < sizeof commands / sizeof commands[0]; i++)
-        fprintf(out, "  %-9s %s\n", commands[i].name, commands[i].summary);
+        fprintf(out, "  %-11s %s\n", commands[i].name, commands[i].summary);
     fprintf(out, "\nA case file (INI) describes the model, noise, initial density, grid and times;\n"
                  "any key can be overridden with --set section.key=value. See examples/,\n"
                  "docs/CASEFILE.md (the keys) and docs/MODELS.md (the models and methods).\n");

@@ -12,6 +12,7 @@
 #include <string.h>
 
 #include "gearpi/sweep.h"
+#include "sweep/sweep_impl.h"
 
 #define SAMPLES_PER_PERIOD 64
 #define ESCAPE 1e3
@@ -199,6 +200,14 @@ static gp_status search(const gp_case *c, const gp_sweep_spec *sp, int threads, 
 gp_status gp_sweep_det_row(const gp_sweep_spec *sp, gp_sweep_case_fn point_case, void *ctx,
                            int index2, int direction, int threads, const gp_progress *progress,
                            double *out, gp_error *err) {
+    return gp_sweep_det_row_seeded(sp, point_case, ctx, index2, direction, threads, progress,
+                                   NULL, 0, out, err);
+}
+
+gp_status gp_sweep_det_row_seeded(const gp_sweep_spec *sp, gp_sweep_case_fn point_case,
+                                  void *ctx, int index2, int direction, int threads,
+                                  const gp_progress *progress, const gp_state *seeds,
+                                  int n_seeds, double *out, gp_error *err) {
     const int n1 = sp->n_values[0], B = GP_SWEEP_MAX_BRANCHES, C = GP_SWEEP_DET_COUNT;
     const double tol = match_tol(sp);
     int live[GP_SWEEP_MAX_BRANCHES] = {0}, used = 0;
@@ -234,6 +243,22 @@ gp_status gp_sweep_det_row(const gp_sweep_spec *sp, gp_sweep_case_fn point_case,
             if (known)
                 continue;
             memcpy(row + (size_t)used * C, f, (size_t)C * sizeof *f);
+            live[used++] = 1;
+        }
+        /* the seeds at the first value: a branch from each that does not settle on a
+           known attractor (a chaotic attractor, which the search cannot find, included) */
+        for (int k = 0; j == 0 && st == GP_OK && k < n_seeds && used < B; k++) {
+            double *r = row + (size_t)used * C;
+            r[GP_SWEEP_DET_MERGED] = -1;
+            st = follow(&c.model, sp, seeds[k], r, err);
+            int known = r[GP_SWEEP_DET_STATUS] == -2;
+            for (int b = 0; b < used && !known; b++)
+                known = live[b] && same_attractor(row + (size_t)b * C, r, tol);
+            if (known) {
+                memset(r, 0, (size_t)C * sizeof *r);
+                r[GP_SWEEP_DET_MERGED] = -1;
+                continue;
+            }
             live[used++] = 1;
         }
         /* a branch on the attractor of an earlier live branch ends there */

@@ -1,0 +1,106 @@
+/* Bifurcation diagrams of the deterministic response (docs/CHAOS.md §5): over the values of
+ * one swept case key (a gp_sweep_spec, as for gearpi sweep), the attractors are followed in
+ * both sweep directions as the sweep's deterministic branches are (gp_sweep_det_row: an
+ * attractor search at the first value, then each branch integrated on from its state at the
+ * previous value), and at each value each branch's attractor is sampled stroboscopically
+ * (t = kT) over many periods while its Lyapunov spectrum is averaged (lyapunov.h). The
+ * numerics only: the caller builds the cases (gp_sweep_case_fn) and writes the files.
+ * A task is one (direction, value, branch); its result depends only on its case and the
+ * branch's start state, so any split over threads or processes gives the same bits.
+ * All quantities are dimensionless (docs/MODELS.md §5); exponents per period T. */
+#ifndef GEARPI_BIFURCATION_H
+#define GEARPI_BIFURCATION_H
+
+#include "gearpi/error.h"
+#include "gearpi/lyapunov.h"
+#include "gearpi/progress.h"
+#include "gearpi/sweep.h"
+#include "gearpi/export.h"
+
+GP_BEGIN_DECLS
+
+typedef struct gp_bif_opts {
+    gp_lyap_opts lyap; /* transient: periods after the branch's state before averaging (the
+                          tangent vectors align); periods: averaging periods of the exponents
+                          and of the stroboscopic samples; qr, blocks, flow as lyapunov.h */
+    long points;       /* stroboscopic states kept per task: the last `points` of the
+                          averaging periods, 1 .. lyap.periods + 1 */
+    double return_tol; /* the kept states have period p if each returns within this
+                          distance after p periods */
+} gp_bif_opts;
+
+/* Defaults: transient 50, periods 400, 4 QR per period, 10 blocks, flow rtol 1e-10 and
+ * atol 1e-12, points 100, return_tol 1e-6. */
+void gp_bif_opts_default(gp_bif_opts *o);
+
+/* A task's outcome (gp_bifurcation.state). */
+enum {
+    GP_BIF_NONE = 0,  /* no attractor on this branch at this value (or not computed here) */
+    GP_BIF_DONE = 1,  /* computed */
+    GP_BIF_FAILED = 2 /* the integration failed (the message: gp_bifurcation_task) */
+};
+
+/* A bifurcation diagram in memory. Task t = (direction * n_values + i) * GP_SWEEP_MAX_BRANCHES
+ * + branch, direction 0 swept up (increasing index), 1 down. Arrays owned
+ * (gp_bifurcation_free). */
+typedef struct gp_bifurcation {
+    int n_values;
+    double *values; /* the swept values, a copy of spec->values[0] */
+    int dim;        /* state dimension (2 for the models of docs/MODELS.md §2.1-§2.3) */
+    long points;    /* stroboscopic states per task */
+    long n_tasks;   /* 2 n_values GP_SWEEP_MAX_BRANCHES */
+    double *det;    /* per direction n_values x GP_SWEEP_MAX_BRANCHES x GP_SWEEP_DET_COUNT:
+                       the branch records of gp_sweep_det_row (up, then down) */
+    int *state;     /* per task: GP_BIF_NONE, _DONE or _FAILED */
+    double *lambda; /* per task dim: the exponents per period (QR column order, largest
+                       first once converged); -inf after sticking; NaN unless done */
+    double *spread; /* per task: spread of the largest exponent per period (lyapunov.h) */
+    int *period;    /* per task: the period p of the kept states (gp_det_cycle_period with
+                       return_tol, p <= GP_DET_MAX_ORDER), 0 if they do not repeat */
+    double *strobe; /* per task points x dim: the states at t = (transient + periods -
+                       points + 1 + j) T, j < points, from the branch's state at t = 0 */
+} gp_bifurcation;
+
+/* Allocate b for the values of spec (one parameter) with o->points: det zero, states
+ * GP_BIF_NONE, the rest NaN. Free with gp_bifurcation_free. */
+gp_status gp_bifurcation_init(gp_bifurcation *b, const gp_sweep_spec *spec, const gp_bif_opts *o,
+                              gp_error *err);
+void gp_bifurcation_free(gp_bifurcation *b);
+
+/* The branches of both directions (gp_sweep_det_row with index2 = 0) into b->det, and at
+ * the first value of each direction also a branch from each of the start states
+ * seeds[0..n_seeds-1] (at t = 0; may be NULL, 0) that does not settle on an attractor the
+ * search found: so a chaotic attractor, which the search (periodic returns) cannot report,
+ * is followed too. threads: of the attractor searches (the result does not depend on it).
+ * progress: one unit per value and direction. */
+gp_status gp_bifurcation_branches(gp_bifurcation *b, const gp_sweep_spec *spec,
+                                  gp_sweep_case_fn point_case, void *ctx, const gp_state *seeds,
+                                  int n_seeds, int threads, const gp_progress *progress,
+                                  gp_error *err);
+
+/* 1 if task t has an attractor to sample: its branch record is periodic (status 1) or
+ * unsettled (status -1, a chaotic or slowly settling response) and did not merge into an
+ * earlier branch there (same attractor), else 0. */
+int gp_bifurcation_task_live(const gp_bifurcation *b, long t);
+
+/* Compute task t of b from model m (the case of its value): the Lyapunov spectrum
+ * (gp_lyapunov_spectrum with o->lyap) of the trajectory that is the branch's state (x, v)
+ * at t = 0, and its last o->points stroboscopic states, into b's arrays at t. Sets
+ * b->state[t]. A failed integration gives GP_BIF_FAILED and its status (message in err). */
+gp_status gp_bifurcation_task(gp_bifurcation *b, long t, const gp_model *m, const gp_bif_opts *o,
+                              gp_error *err);
+
+/* Every live task t with t % n_parts == part (0 <= part < n_parts: a share of an MPI run;
+ * 0, 1 for all), in parallel over threads OpenMP threads (0: the default); the cases are
+ * built first, one per value, in order. A failed task is recorded (GP_BIF_FAILED) and the
+ * others go on; *n_failed (may be NULL) counts them and err holds the first failure's
+ * message. Returns GP_OK unless a case cannot be built, memory runs out, or progress (one
+ * unit per task; called from one thread at a time) asks to stop (GP_ERR_INTERRUPTED). */
+gp_status gp_bifurcation_compute(gp_bifurcation *b, const gp_sweep_spec *spec,
+                                 gp_sweep_case_fn point_case, void *ctx, const gp_bif_opts *o,
+                                 int part, int n_parts, int threads, const gp_progress *progress,
+                                 long *n_failed, gp_error *err);
+
+GP_END_DECLS
+
+#endif

@@ -1,0 +1,17 @@
+/* Internal interfaces of the sweep layer (not exported). */
+#ifndef GEARPI_SWEEP_IMPL_H
+#define GEARPI_SWEEP_IMPL_H
+
+#include "gearpi/sweep.h"
+
+/* gp_sweep_det_row, with start states seeds[0..n_seeds-1] (phase 0) followed at the first
+ * value besides the attractor search: each seed whose trajectory does not settle on a
+ * branch already found starts a branch of its own, unsettled ones (chaotic attractors,
+ * which the search, looking for periodic returns, never reports) included. n_seeds = 0 is
+ * gp_sweep_det_row. */
+gp_status gp_sweep_det_row_seeded(const gp_sweep_spec *sp, gp_sweep_case_fn point_case,
+                                  void *ctx, int index2, int direction, int threads,
+                                  const gp_progress *progress, const gp_state *seeds,
+                                  int n_seeds, double *out, gp_error *err);
+
+#endif
