@@ -57,12 +57,27 @@ awk_true "$l1 < 0" && ok || bad "C4 at s = 0.8: largest exponent $l1"
 grep -q "0 kink crossings" "$work/c3b.err" && ok || bad "C3b's contact attractor: $(cat "$work/c3b.err")"
 grep -q "^0-1 test" "$work/c3b.err" && bad "--no-01 printed K" || ok
 
+# --noise: C3a with its noise, 8 paths; the sum of the exponents stays -alpha on every path
+# (trace of J constant), the standard errors are given, the bits do not depend on --threads
+for t in 1 2; do
+    "$GEARPI" lyapunov "$ex/c3a.ini" --noise --samples 8 --transient 20 --periods 40 --steps 12 \
+        --threads $t >"$work/noise$t.csv" 2>"$work/noise$t.err" || bad "--noise run failed: $(cat "$work/noise$t.err")"
+done
+expect "$(head -1 "$work/noise1.csv")" "i,per_time,per_period,se_per_time,se_per_period" "--noise header"
+cmp -s "$work/noise1.csv" "$work/noise2.csv" && ok || bad "--noise differs between 1 and 2 threads"
+sum=$(awk -F': ' '/^sum of exponents/ {print $2}' "$work/noise1.err")
+awk_true "($sum + 0.1)^2 < 1e-18" && ok || bad "--noise C3a sum $sum, expected -alpha = -0.1"
+awk -F, 'NR > 1 { if (!($4 > 0 && $4 < 0.01)) exit 1 }' "$work/noise1.csv" && ok ||
+    bad "--noise standard errors: $(cat "$work/noise1.csv")"
+grep -q "^paths: 8, 40 periods each after 20, 12 steps a period, seed 1" "$work/noise1.err" && ok ||
+    bad "--noise summary: $(cat "$work/noise1.err")"
+
 # help and bad input
 "$GEARPI" lyapunov --help >"$work/help" 2>&1 && ok || bad "--help status"
 grep -q "saltation" "$work/help" && grep -q "stdout" "$work/help" && grep -q "0-1 test" \
     "$work/help" && ok || bad "--help text"
 for args in "--periods 0 $ex/c3a.ini" "--start 1 $ex/c3a.ini" "--qr x $ex/c3a.ini" \
-    "--blocks 50 --periods 10 $ex/c3a.ini" "" "$ex/c3a.ini $ex/c3b.ini" "$work/missing.ini"; do
+    "--blocks 50 --periods 10 $ex/c3a.ini" "--noise --samples 1 $ex/c3a.ini" "" "$ex/c3a.ini $ex/c3b.ini" "$work/missing.ini"; do
     # shellcheck disable=SC2086
     "$GEARPI" lyapunov $args >/dev/null 2>"$work/e"
     rc=$?

@@ -101,6 +101,51 @@ gp_status gp_bifurcation_compute(gp_bifurcation *b, const gp_sweep_spec *spec,
                                  int part, int n_parts, int threads, const gp_progress *progress,
                                  long *n_failed, gp_error *err);
 
+/* ---- the random side: the largest Lyapunov exponent of the noisy system -------------- */
+
+/* The exponents of sample paths of the noisy model x'' + ... = ... + xi(t), E xi xi = D delta
+ * (docs/MODELS.md §2), each path with its own variational equation: for additive noise the
+ * tangent vectors obey the deterministic variational equation along the noisy path, with
+ * the same saltation matrices at its events (docs/CHAOS.md §6). A path advances by steps of
+ * h = T / steps_per_period: the noise-free hybrid flow with its tangents over the step
+ * (gp_var_flow), then the velocity kick v += sqrt(D h) z_j (a Lie-Trotter splitting; a state
+ * resting on a wall is released by a kick into the gap and kept by one into the wall), then
+ * QR. z_j, step j = 0, 1, ... from t0 (transient included), of sample k is the normal of the
+ * Monte Carlo engine's streams: Philox4x32-10 keyed by seed, counter (j / 4, 0, k), variate
+ * j % 4 (src/mc/normal.h), so the bits depend on neither threads nor order. */
+typedef struct gp_noisy_lyap_opts {
+    long samples;          /* sample paths, >= 2 */
+    unsigned long long seed;
+    long transient;        /* periods integrated and discarded per path */
+    long periods;          /* averaging periods per path, >= 1 */
+    int steps_per_period;  /* noise steps per period, >= 1 */
+    int threads;           /* OpenMP threads over the paths (0: the default) */
+    gp_flow_opts flow;     /* tolerances of the deterministic part */
+} gp_noisy_lyap_opts;
+
+/* Defaults: 64 samples, seed 1, transient 50, periods 200, 50 steps a period, threads 0,
+ * flow rtol 1e-10, atol 1e-12. */
+void gp_noisy_lyap_opts_default(gp_noisy_lyap_opts *o);
+
+typedef struct gp_noisy_lyap_result {
+    int dim;
+    long samples;
+    double mean[GP_LYAP_MAX_DIM]; /* per unit time: the mean over the paths (QR column order) */
+    double se[GP_LYAP_MAX_DIM];   /* its standard error, sd / sqrt(samples) (NaN if a path
+                                     stuck: its exponents are -inf) */
+    long stuck_paths;             /* paths that stuck to a wall while averaging */
+    long impacts;                 /* rattle impacts while averaging, all paths */
+    double time;                  /* averaging time per path, periods T */
+    double *per_sample;           /* samples x dim, per unit time; owned
+                                     (gp_noisy_lyap_result_free) */
+} gp_noisy_lyap_result;
+
+/* The exponents of o->samples paths of m with noise intensity D >= 0 that all start at
+ * start (dim = 2 numbers, a free state) at t0. The caller frees r. */
+gp_status gp_lyapunov_noisy(const gp_model *m, double D, const gp_noisy_lyap_opts *o, double t0,
+                            const double *start, gp_noisy_lyap_result *r, gp_error *err);
+void gp_noisy_lyap_result_free(gp_noisy_lyap_result *r);
+
 GP_END_DECLS
 
 #endif

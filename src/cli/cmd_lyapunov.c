@@ -12,6 +12,7 @@
 #include "cli/cli.h"
 #include "cli/commands.h"
 #include "gearpi/case.h"
+#include "gearpi/bifurcation.h"
 #include "gearpi/lyapunov.h"
 
 #define CMD "lyapunov"
@@ -19,10 +20,14 @@
 static void usage(FILE *out) {
     gp_lyap_opts d;
     gp_lyap_opts_default(&d);
+    gp_noisy_lyap_opts nd;
+    gp_noisy_lyap_opts_default(&nd);
     fprintf(out,
             "usage: gearpi lyapunov CASE [--transient N] [--periods N] [--start X,V]\n"
             "                       [--qr N] [--blocks N] [--running FILE] [--no-01]\n"
             "                       [--set SECTION.KEY=VALUE]...\n"
+            "       gearpi lyapunov CASE --noise [--samples N] [--seed S] [--steps N]\n"
+            "                       [--threads N] [--transient N] [--periods N] [--start X,V]\n"
             "\n"
             "The Lyapunov exponents of the noise-free response of the case's model from the\n"
             "[initial] mean (or --start) at [time] start: the average exponential rates at\n"
@@ -50,7 +55,29 @@ static void usage(FILE *out) {
             "                     (per unit time, after each averaging period)\n"
             "      --no-01        skip the 0-1 test (it costs about periods^2 / 10 per c)\n"
             "      --set S.K=V    override a case key (repeatable), e.g. --set model.omega=0.8\n"
+            "      --noise        the noisy system (below)\n"
+            "      --samples N    --noise: sample paths (>= 2)\n"
+            "      --seed S       --noise: the seed of the normals\n"
+            "      --steps N      --noise: noise steps a period\n"
+            "      --threads N    --noise: OpenMP threads over the paths\n"
             "  -h, --help         this text\n"
+            "\n"
+            "With --noise: the exponents of the noisy system, with the case's [noise] D (the\n"
+            "delta intensity), over --samples sample paths (default %ld) that all start at the\n"
+            "start state: each path with its own variational equation, which for additive\n"
+            "noise is the deterministic one along the noisy path (the same saltation\n"
+            "matrices at its events). A path takes --steps steps a period (default %d): the\n"
+            "noise-free flow with its tangents, then the kick v += sqrt(D h) z from the Monte\n"
+            "Carlo engine's Philox streams (--seed, default %llu; path k uses the normals of\n"
+            "Monte Carlo sample k), then QR. Defaults there: --transient %ld, --periods %ld.\n"
+            "A largest exponent that changes sign as D or a parameter moves is a dynamical\n"
+            "(D-) bifurcation of the random system (docs/CHAOS.md §6). The bits do not depend\n"
+            "on --threads.\n"
+            "stdout  CSV, header i,per_time,per_period,se_per_time,se_per_period: the mean of\n"
+            "        each exponent over the paths and its standard error (sd / sqrt(N));\n"
+            "stderr  D, paths, their sum of exponents, paths that stuck to a wall (their\n"
+            "        exponents -inf), impacts per period, for the rattle model the predicted\n"
+            "        sum -alpha + ln(s^2) x impact rate.\n"
             "\n"
             "stdout  CSV, header i,per_time,per_period,spread_per_time,spread_per_period:\n"
             "        one row per exponent in the order of the QR columns (largest first\n"
@@ -70,7 +97,8 @@ static void usage(FILE *out) {
             "\n"
             "All quantities are dimensionless (docs/MODELS.md §5). Numbers are written with\n"
             "17 significant digits.\n",
-            d.transient, d.periods, d.qr_per_period, d.blocks);
+            d.transient, d.periods, d.qr_per_period, d.blocks, nd.samples,
+            nd.steps_per_period, nd.seed, nd.transient, nd.periods);
 }
 
 static int write_running(const char *path, const gp_lyap_result *r, long first_period) {
@@ -96,9 +124,42 @@ static int write_running(const char *path, const gp_lyap_result *r, long first_p
     return 0;
 }
 
+/* --noise: the exponents of the noisy system (gp_lyapunov_noisy). */
+static int run_noisy(const gp_model *m, double D, const gp_noisy_lyap_opts *o, double t0,
+                     const double *x0, gp_error *err) {
+    gp_noisy_lyap_result r;
+    if (gp_lyapunov_noisy(m, D, o, t0, x0, &r, err) != GP_OK)
+        return gp_cli_fail(CMD, err);
+    const double T = gp_model_period(m);
+    printf("i,per_time,per_period,se_per_time,se_per_period\n");
+    double sum = 0.0;
+    for (int e = 0; e < r.dim; e++) {
+        printf("%d,%.17g,%.17g,%.17g,%.17g\n", e + 1, r.mean[e], r.mean[e] * T, r.se[e],
+               r.se[e] * T);
+        sum += r.mean[e];
+    }
+    fflush(stdout);
+    fprintf(stderr, "noise intensity D: %.17g\n", D);
+    fprintf(stderr, "paths: %ld, %ld periods each after %ld, %d steps a period, seed %llu\n",
+            r.samples, o->periods, o->transient, o->steps_per_period, o->seed);
+    fprintf(stderr, "period: %.17g\n", T);
+    fprintf(stderr, "sum of exponents per unit time: %.17g\n", sum);
+    const double rate = (double)r.impacts / ((double)r.samples * r.time);
+    if (m->type == GP_MODEL_RATTLE) {
+        const double s = m->restitution;
+        fprintf(stderr, "impacts per period: %.6g\n", rate * T);
+        fprintf(stderr, "predicted sum (-alpha + ln(s^2) x impact rate): %.17g\n",
+                -m->alpha + log(s * s) * rate);
+    }
+    fprintf(stderr, "paths that stuck to a wall: %ld%s\n", r.stuck_paths,
+            r.stuck_paths ? " (their exponents are -inf, and so are the means)" : "");
+    gp_noisy_lyap_result_free(&r);
+    return fflush(stdout) ? 1 : 0;
+}
+
 int gp_cmd_lyapunov(int argc, char **argv) {
     enum { OPT_TRANSIENT = 256, OPT_PERIODS, OPT_START, OPT_QR, OPT_BLOCKS, OPT_RUNNING,
-           OPT_NO01, OPT_SET };
+           OPT_NO01, OPT_SET, OPT_NOISE, OPT_SAMPLES, OPT_SEED, OPT_STEPS, OPT_THREADS };
     static const struct option longopts[] = {{"transient", required_argument, NULL, OPT_TRANSIENT},
                                              {"periods", required_argument, NULL, OPT_PERIODS},
                                              {"start", required_argument, NULL, OPT_START},
@@ -107,12 +168,19 @@ int gp_cmd_lyapunov(int argc, char **argv) {
                                              {"running", required_argument, NULL, OPT_RUNNING},
                                              {"no-01", no_argument, NULL, OPT_NO01},
                                              {"set", required_argument, NULL, OPT_SET},
+                                             {"noise", no_argument, NULL, OPT_NOISE},
+                                             {"samples", required_argument, NULL, OPT_SAMPLES},
+                                             {"seed", required_argument, NULL, OPT_SEED},
+                                             {"steps", required_argument, NULL, OPT_STEPS},
+                                             {"threads", required_argument, NULL, OPT_THREADS},
                                              {"help", no_argument, NULL, 'h'},
                                              {NULL, 0, NULL, 0}};
     gp_lyap_opts lo;
     gp_lyap_opts_default(&lo);
     const char *start = NULL, *running = NULL;
-    int zero_one = 1;
+    int zero_one = 1, noise = 0, transient_given = 0, periods_given = 0;
+    gp_noisy_lyap_opts no;
+    gp_noisy_lyap_opts_default(&no);
     gp_cli_sets sets = {0};
     int c, status;
     long val;
@@ -123,11 +191,36 @@ int gp_cmd_lyapunov(int argc, char **argv) {
             if (gp_cli_parse_whole(CMD, "transient", optarg, 0, 100000000, &val))
                 return 2;
             lo.transient = val;
+            transient_given = 1;
             break;
         case OPT_PERIODS:
             if (gp_cli_parse_whole(CMD, "periods", optarg, 2, 100000000, &val))
                 return 2;
             lo.periods = val;
+            periods_given = 1;
+            break;
+        case OPT_NOISE:
+            noise = 1;
+            break;
+        case OPT_SAMPLES:
+            if (gp_cli_parse_whole(CMD, "samples", optarg, 2, 100000000, &val))
+                return 2;
+            no.samples = val;
+            break;
+        case OPT_SEED:
+            if (gp_cli_parse_whole(CMD, "seed", optarg, 0, 0x7fffffffffffffffL, &val))
+                return 2;
+            no.seed = (unsigned long long)val;
+            break;
+        case OPT_STEPS:
+            if (gp_cli_parse_whole(CMD, "steps", optarg, 1, 1000000, &val))
+                return 2;
+            no.steps_per_period = (int)val;
+            break;
+        case OPT_THREADS:
+            if (gp_cli_parse_whole(CMD, "threads", optarg, 1, 1024, &val))
+                return 2;
+            no.threads = (int)val;
             break;
         case OPT_QR:
             if (gp_cli_parse_whole(CMD, "qr", optarg, 1, 10000, &val))
@@ -156,7 +249,7 @@ int gp_cmd_lyapunov(int argc, char **argv) {
     const int bad = gp_cli_operands(CMD, argc - optind, 1, "one case file", usage);
     if (bad)
         return bad;
-    if (lo.blocks > lo.periods) {
+    if (lo.blocks > lo.periods && !noise) {
         fprintf(stderr, "gearpi " CMD ": --blocks %d exceeds --periods %ld\n", lo.blocks,
                 lo.periods);
         return 2;
@@ -177,6 +270,15 @@ int gp_cmd_lyapunov(int argc, char **argv) {
     const double T = gp_model_period(m);
     gp_error err;
     gp_error_clear(&err);
+    if (noise) {
+        if (transient_given)
+            no.transient = lo.transient;
+        if (periods_given)
+            no.periods = lo.periods;
+        int nrc = run_noisy(m, cs.noise.D, &no, cs.time.start, x0, &err);
+        gp_case_free(&cs);
+        return nrc;
+    }
     gp_lyap_result r;
     int rc = 1;
     if (gp_lyapunov_spectrum(m, &lo, cs.time.start, x0, &r, &err) != GP_OK) {

@@ -13,4 +13,10 @@ double gp_det_snap_time(const gp_model *m, double t);
 gp_status gp_det_flow(const gp_model *m, const gp_flow_opts *o, double ta, double tb, gp_state *s,
                       gp_error *err);
 
+/* The QR step of Benettin's method (lyapunov.c): the tangent columns of s become orthonormal
+ * (modified Gram-Schmidt, twice), logr[j] = log R_jj (-INFINITY for a column that vanished,
+ * replaced by a unit vector orthogonal to the ones before). */
+struct gp_var_state;
+void gp_lyap_qr_step(struct gp_var_state *s, double *logr);
+
 #endif

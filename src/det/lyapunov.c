@@ -5,6 +5,7 @@
  * and divided by the time are the exponents. The transient periods are run the same way
  * (so the vectors align with the Oseledets directions) and discarded. */
 #include "gearpi/lyapunov.h"
+#include "det/det_impl.h"
 
 #include <math.h>
 #include <stdlib.h>
@@ -56,7 +57,7 @@ static double orthogonalise(gp_var_state *s, int j) {
 /* QR of the tangent matrix (columns of s): the columns become orthonormal, logr[j] =
  * log R_jj (-INFINITY for a column that vanished, which is replaced by a unit vector
  * orthogonal to the ones before). */
-static void qr_step(gp_var_state *s, double *logr) {
+void gp_lyap_qr_step(gp_var_state *s, double *logr) {
     const int d = s->dim;
     for (int j = 0; j < s->k; j++) {
         double *q = s->tangent + j * d;
@@ -143,7 +144,7 @@ gp_status gp_lyapunov_spectrum(const gp_model *m, const gp_lyap_opts *o, double 
                 return gp_error_prefix(err, "Lyapunov spectrum, period %ld", i);
             }
             double logr[GP_LYAP_MAX_DIM];
-            qr_step(&s, logr);
+            gp_lyap_qr_step(&s, logr);
             if (averaging) {
                 add_record(&r->events, &rec);
                 for (int e = 0; e < d; e++) {
