@@ -87,6 +87,21 @@ else
     echo "cli_bifurcation: no gnuplot: the figure is not checked"
 fi
 
+# --random: the peaks of the steady density; C3 at Omega = 0.7, 0.75 on a coarse grid
+RARGS=("$ex/c3_sweep.ini" --set sweep.values=0.7,0.75 --set grid.x=-1.8,3.2,25
+       --set grid.v=-1.8,1.8,18 --transient 20 --periods 40 --points 10 --random -q)
+"$GEARPI" bifurcation "${RARGS[@]}" -o "$work/r" --no-plot 2>"$work/r.err" ||
+    bad "--random failed: $(cat "$work/r.err")"
+expect "$(head -1 "$work/r/peaks.csv")" "param,kind,count,peak,x,v,density" "peaks.csv header"
+awk -F, 'NR > 1 { n[$1 "," $2]++; c[$1 "," $2] = $3 }
+         END { for (k in n) if (n[k] != (c[k] < 16 ? c[k] : 16)) exit 1; exit length(n) != 4 }' \
+    "$work/r/peaks.csv" && ok || bad "peaks.csv: count rows per value and kind"
+if command -v mpirun >/dev/null 2>&1 && "$GEARPI" bifurcation --help | grep -q "MPI enabled"; then
+    OMP_NUM_THREADS=1 mpirun -n 2 "$GEARPI" bifurcation "${RARGS[@]}" -o "$work/rm" --no-plot \
+        2>"$work/rm.err" || bad "--random under mpirun failed: $(cat "$work/rm.err")"
+    cmp -s "$work/r/peaks.csv" "$work/rm/peaks.csv" && ok || bad "peaks.csv differs under mpirun -n 2"
+fi
+
 # bad input
 "$GEARPI" bifurcation "${ARGS[@]}" -o "$work/c" --set sweep.param2=model.f0 \
     --set sweep.values2=0.1,0.2 2>"$work/e" && bad "two parameters accepted" ||

@@ -311,7 +311,76 @@ static void test_rattle_orbit(void) {
     CHECK_CLOSE(s.v, orbit[1], 1e-8);
 }
 
+/* The peaks of the steady density (gp_density_peaks_compute):
+ *  - linear oscillator x'' + 2 zeta x' + x = f0 + f1 cos wt + xi: the steady density at t = kT
+ *    is one Gaussian about the periodic response's state (f0 + A cos phi, A w sin phi),
+ *    A = f1 / |1 - w^2 + 2 i zeta w|, tan phi = 2 zeta w / (1 - w^2): one joint and one
+ *    marginal peak, in the display bin of that state (to one bin);
+ *  - C3 at Omega = 0.75 (docs/MODELS.md §2.2, C3b): two periodic solutions coexist, at
+ *    (0.6002, 0.8300) and (1.6944, -0.0472) at t = kT (docs/CHAOS.md §3), and the density has
+ *    a peak at each (within 1.5 bins: the noise shifts the peaks a little). */
+static void test_peaks(void) {
+    const double zeta = 0.1, w = 0.8, f0 = 0.2, f1 = 0.3;
+    char text[1024];
+    snprintf(text, sizeof text,
+             "[model]\ntype = smooth\nzeta = %.17g\neps = 0\nomega = %.17g\nf0 = %.17g\n"
+             "f1 = %.17g\na0 = 0\na1 = 1\na3 = 0\n[noise]\nD = 0.02\n"
+             "[initial]\nmean = 0.2, 0\nvar = 0.05, 0.05\n"
+             "[grid]\nx = -2, 2.4, 44\nv = -1.8, 1.8, 36\npoints = 2\n"
+             "[time]\ndt = T/16\nend = 12T\noutput = 12T\n[pi]\nscheme = spline\n",
+             zeta, w, f0, f1);
+    gp_sweep_spec s;
+    gp_sweep_spec_default(&s);
+    gp_error err;
+    gp_error_clear(&err);
+    CHECK(gp_sweep_spec_set(&s, "param", "model.f0", &err) == GP_OK);
+    CHECK(gp_sweep_spec_set(&s, "values", "0.2", &err) == GP_OK);
+    gp_sweep_problem pb = {text, "linear", 0, NULL, &s};
+    gp_case c;
+    CHECK(gp_sweep_point_case(&pb, 0, &c, &err) == GP_OK);
+    gp_density_peaks pk;
+    CHECK(gp_density_peaks_compute(&c, &s, 0, NULL, &pk, &err) == GP_OK);
+    const double A = f1 / hypot(1 - w * w, 2 * zeta * w), ph = atan2(2 * zeta * w, 1 - w * w);
+    const double mx = f0 + A * cos(ph), mv = A * w * sin(ph);
+    const double hx = 4.4 / c.display.nx, hv = 3.6 / c.display.nv;
+    CHECK(pk.n_joint == 1 && pk.n_marginal == 1);
+    CHECK(fabs(pk.joint_x[0] - mx) <= hx && fabs(pk.joint_v[0] - mv) <= hv);
+    CHECK(fabs(pk.marginal_x[0] - mx) <= hx);
+    printf("linear: peak (%.4f, %.4f), marginal %.4f, exact state (%.4f, %.4f), bins %.3f x %.3f\n",
+           pk.joint_x[0], pk.joint_v[0], pk.marginal_x[0], mx, mv, hx, hv);
+    gp_case_free(&c);
+    gp_sweep_spec_free(&s);
+
+    const char *c3b = "[model]\ntype = piecewise\nalpha = 0.1\nf0 = 0.4\nf1 = 0.1\nomega = 0.75\n"
+                      "kappa1 = 1.2\nkappa2 = 0.8\nduty = 0.5\n[noise]\nS0 = 0.0004\n"
+                      "[initial]\nmean = 1.1, 0\nvar = 0.04, 0.04\n"
+                      "[grid]\nx = -1.8, 3.2, 50\nv = -1.8, 1.8, 36\npoints = 2\n"
+                      "[time]\ndt = T/12\nend = 300T\noutput = 300T\n[pi]\nscheme = spline\n";
+    gp_sweep_spec_default(&s);
+    CHECK(gp_sweep_spec_set(&s, "param", "model.omega", &err) == GP_OK);
+    CHECK(gp_sweep_spec_set(&s, "values", "0.75", &err) == GP_OK);
+    CHECK(gp_sweep_spec_set(&s, "steady_tol", "1e-6", &err) == GP_OK);
+    gp_sweep_problem pb3 = {c3b, "c3b", 0, NULL, &s};
+    CHECK(gp_sweep_point_case(&pb3, 0, &c, &err) == GP_OK);
+    CHECK(gp_density_peaks_compute(&c, &s, 0, NULL, &pk, &err) == GP_OK);
+    const double att[2][2] = {{0.6002, 0.8300}, {1.6944, -0.0472}};
+    const double bx = 5.0 / c.display.nx, bv = 3.6 / c.display.nv;
+    CHECK(pk.n_joint >= 2);
+    for (int a = 0; a < 2; a++) {
+        int near = 0;
+        for (int k = 0; k < pk.n_joint && k < GP_PEAKS_MAX; k++)
+            near |= fabs(pk.joint_x[k] - att[a][0]) <= 1.5 * bx &&
+                    fabs(pk.joint_v[k] - att[a][1]) <= 1.5 * bv;
+        CHECK(near);
+    }
+    printf("C3b: %d joint peaks, the highest (%.3f, %.3f) %.3g; %d marginal\n", pk.n_joint,
+           pk.joint_x[0], pk.joint_v[0], pk.joint_p[0], pk.n_marginal);
+    gp_case_free(&c);
+    gp_sweep_spec_free(&s);
+}
+
 int main(void) {
+    test_peaks();
     test_rattle_orbit();
     /* 1. the reference: continue the in-well orbit around x = +1 from gamma = 0.1, where the
        linearisation about x = 1 (stiffness 2) is close: x = 1 + A cos(wt - phi) */

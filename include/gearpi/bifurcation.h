@@ -59,6 +59,9 @@ typedef struct gp_bifurcation {
                        return_tol, p <= GP_DET_MAX_ORDER), 0 if they do not repeat */
     double *strobe; /* per task points x dim: the states at t = (transient + periods -
                        points + 1 + j) T, j < points, from the branch's state at t = 0 */
+    struct gp_density_peaks *peaks; /* per value: the random response's density peaks
+                                       (gp_bifurcation_random); NULL until asked for */
+    int *peaks_state;               /* per value: GP_BIF_NONE, _DONE or _FAILED */
 } gp_bifurcation;
 
 /* Allocate b for the values of spec (one parameter) with o->points: det zero, states
@@ -145,6 +148,44 @@ typedef struct gp_noisy_lyap_result {
 gp_status gp_lyapunov_noisy(const gp_model *m, double D, const gp_noisy_lyap_opts *o, double t0,
                             const double *start, gp_noisy_lyap_result *r, gp_error *err);
 void gp_noisy_lyap_result_free(gp_noisy_lyap_result *r);
+
+/* ---- the random side: peaks of the steady density (P-bifurcation) ------------------- */
+
+#define GP_PEAKS_MAX 16
+
+/* The peaks of the periodic steady density at phase 0 (t = kT) of one parameter value: a
+ * change in their number as the parameter moves is a phenomenological (P-) bifurcation
+ * (Arnold 1998, ch. 9), e.g. a unimodal density becoming bimodal where two periodic
+ * solutions coexist. */
+typedef struct gp_density_peaks {
+    int n_joint;                 /* local maxima of p(x, v) on the case's display grid above
+                                    peak_threshold x its maximum (gp_sweep_count_peaks) */
+    double joint_x[GP_PEAKS_MAX], joint_v[GP_PEAKS_MAX], joint_p[GP_PEAKS_MAX];
+                                 /* the highest min(n_joint, GP_PEAKS_MAX), highest first: bin
+                                    centre and density */
+    int n_marginal;              /* local maxima of the displacement marginal p(x) above
+                                    peak_threshold x its maximum (a plateau counts once) */
+    double marginal_x[GP_PEAKS_MAX], marginal_p[GP_PEAKS_MAX]; /* highest first */
+    double mass;                 /* probability in the box */
+    int stepped;                 /* 1: the density came from stepping (steady state failed) */
+} gp_density_peaks;
+
+/* The peaks of the steady density of the point whose case is c, computed as gp_sweep_eval
+ * computes its density (gp_pi_steady with s->steady_tol, stepping as the fall-back), with
+ * s->peak_threshold. threads: of the path integration (the result does not depend on it). */
+gp_status gp_density_peaks_compute(const gp_case *c, const gp_sweep_spec *s, int threads,
+                                   const gp_progress *progress, gp_density_peaks *out,
+                                   gp_error *err);
+
+/* The density peaks of every value i with i % n_parts == part into b->peaks (allocated here,
+ * freed by gp_bifurcation_free), one value after the other, each with threads OpenMP threads
+ * of the path integration. A failed value is recorded (GP_BIF_FAILED; *n_failed, err holds
+ * the first message) and the others go on. progress: one unit per value; a nonzero answer
+ * stops with GP_ERR_INTERRUPTED. */
+gp_status gp_bifurcation_random(gp_bifurcation *b, const gp_sweep_spec *spec,
+                                gp_sweep_case_fn point_case, void *ctx, int part, int n_parts,
+                                int threads, const gp_progress *progress, long *n_failed,
+                                gp_error *err);
 
 GP_END_DECLS
 

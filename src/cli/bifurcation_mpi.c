@@ -91,3 +91,42 @@ void gp_bif_mpi_collect(gp_bifurcation *b, long *n_failed, int *status, int rank
     (void)b, (void)n_failed, (void)status, (void)rank, (void)size;
 #endif
 }
+
+void gp_bif_mpi_collect_peaks(gp_bifurcation *b, long *n_failed, int *status, int rank,
+                              int size) {
+#ifdef GP_HAVE_MPI
+    if (size < 2)
+        return;
+    enum { TAG_PEAKS = 13 };
+    if (rank != 0) {
+        long head[2] = {*n_failed, *status};
+        MPI_Send(head, 2, MPI_LONG, 0, TAG_HEAD, MPI_COMM_WORLD);
+        if (*status != 0 || !b->peaks)
+            return;
+        for (int i = rank; i < b->n_values; i += size) {
+            MPI_Send(&b->peaks_state[i], 1, MPI_INT, 0, TAG_PEAKS, MPI_COMM_WORLD);
+            MPI_Send(&b->peaks[i], (int)sizeof b->peaks[i], MPI_BYTE, 0, TAG_PEAKS,
+                     MPI_COMM_WORLD);
+        }
+        return;
+    }
+    for (int src = 1; src < size; src++) {
+        long head[2];
+        MPI_Recv(head, 2, MPI_LONG, src, TAG_HEAD, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+        *n_failed += head[0];
+        if (head[1] != 0) {
+            if (*status == 0)
+                *status = (int)head[1];
+            continue;
+        }
+        for (int i = src; i < b->n_values; i += size) {
+            MPI_Recv(&b->peaks_state[i], 1, MPI_INT, src, TAG_PEAKS, MPI_COMM_WORLD,
+                     MPI_STATUS_IGNORE);
+            MPI_Recv(&b->peaks[i], (int)sizeof b->peaks[i], MPI_BYTE, src, TAG_PEAKS,
+                     MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+        }
+    }
+#else
+    (void)b, (void)n_failed, (void)status, (void)rank, (void)size;
+#endif
+}

@@ -32,7 +32,7 @@ static void usage(FILE *out) {
     fprintf(out,
             "usage: gearpi bifurcation CASE -o DIR [--set SECTION.KEY=VALUE]... [--threads N]\n"
             "                          [--transient N] [--periods N] [--points N] [--qr N]\n"
-            "                          [--no-plot] [-q]\n"
+            "                          [--random] [--no-plot] [-q]\n"
             "       mpirun -n K gearpi bifurcation CASE -o DIR ...     (K processes)\n"
             "\n"
             "The bifurcation diagram of the noise-free response: how its attractors change as\n"
@@ -69,8 +69,19 @@ static void usage(FILE *out) {
             "                   the blocks), and the period p of the kept states (each returns\n"
             "                   within 1e-6 after p periods, p <= 8; 0: none, chaotic,\n"
             "                   quasi-periodic or still settling)\n"
+            "  peaks.csv        (--random) param,kind,count,peak,x,v,density: the peaks of the\n"
+            "                   steady density of the noisy response at t = kT (path\n"
+            "                   integration as gearpi sweep: the periodic steady state, or\n"
+            "                   stepping [time] if that fails), kind joint (local maxima of\n"
+            "                   p(x, v) on the [display] grid) or marginal_x (of p(x); v empty),\n"
+            "                   count their number at that value, peak 0 the highest; peaks\n"
+            "                   below sweep.peak_threshold x the highest are not counted. A\n"
+            "                   change of count is a P-bifurcation of the random response\n"
             "  bifurcation.png  the diagram x(kT) above the exponent (gnuplot; .dat and .gp\n"
-            "                   beside it, rerun with cd DIR && gnuplot bifurcation.gp)\n"
+            "                   beside it, rerun with cd DIR && gnuplot bifurcation.gp); with\n"
+            "                   --random the marginal's peaks over (a) and their numbers in a\n"
+            "                   third panel: chaos (lambda1 > 0), coexisting attractors (two\n"
+            "                   branches) and a bimodal random density read off one figure\n"
             "\n"
             "options:\n"
             "  -o, --out DIR      output directory (created)\n"
@@ -82,6 +93,9 @@ static void usage(FILE *out) {
             "      --points N     stroboscopic states kept per attractor and value (default\n"
             "                     %ld; at most periods + 1)\n"
             "      --qr N         QR re-orthonormalisations per period (default %d)\n"
+            "      --random       also the peaks of the noisy response's steady density at\n"
+            "                     each value (the case's [noise], [grid], [time], [pi]; costs a\n"
+            "                     path-integration steady state per value)\n"
             "      --no-plot      write the CSV files only\n"
             "  -q, --quiet        no summary on stderr\n"
             "  -h, --help         this text\n"
@@ -195,6 +209,27 @@ static int write_lyapunov(const char *dir, const gp_bifurcation *b) {
     return gp_cli_out_commit("gearpi " CMD, &of);
 }
 
+static int write_peaks(const char *dir, const gp_bifurcation *b) {
+    gp_cli_out_file of;
+    if (gp_cli_out_open("gearpi " CMD, &of, dir, "peaks.csv"))
+        return -1;
+    fprintf(of.f, "param,kind,count,peak,x,v,density\n");
+    for (int i = 0; b->peaks && i < b->n_values; i++) {
+        if (b->peaks_state[i] != GP_BIF_DONE)
+            continue;
+        const gp_density_peaks *p = &b->peaks[i];
+        const int nj = p->n_joint < GP_PEAKS_MAX ? p->n_joint : GP_PEAKS_MAX;
+        const int nm = p->n_marginal < GP_PEAKS_MAX ? p->n_marginal : GP_PEAKS_MAX;
+        for (int k = 0; k < nj; k++)
+            fprintf(of.f, "%.17g,joint,%d,%d,%.17g,%.17g,%.17g\n", b->values[i], p->n_joint, k,
+                    p->joint_x[k], p->joint_v[k], p->joint_p[k]);
+        for (int k = 0; k < nm; k++)
+            fprintf(of.f, "%.17g,marginal_x,%d,%d,%.17g,,%.17g\n", b->values[i], p->n_marginal,
+                    k, p->marginal_x[k], p->marginal_p[k]);
+    }
+    return gp_cli_out_commit("gearpi " CMD, &of);
+}
+
 static int draw(const char *dir, const gp_bifurcation *b, const char *param, const char *name) {
     char base[4200], figure[4300], script[4300], log[8192];
     snprintf(base, sizeof base, "%s/bifurcation", dir);
@@ -237,7 +272,7 @@ static int task_progress_fn(void *ctx, long done, long total, double t, double m
 
 int gp_cmd_bifurcation(int argc, char **argv) {
     enum { OPT_SET = 256, OPT_THREADS, OPT_TRANSIENT, OPT_PERIODS, OPT_POINTS, OPT_QR,
-           OPT_NO_PLOT };
+           OPT_NO_PLOT, OPT_RANDOM };
     static const struct option longopts[] = {{"out", required_argument, NULL, 'o'},
                                              {"set", required_argument, NULL, OPT_SET},
                                              {"threads", required_argument, NULL, OPT_THREADS},
@@ -246,6 +281,7 @@ int gp_cmd_bifurcation(int argc, char **argv) {
                                              {"points", required_argument, NULL, OPT_POINTS},
                                              {"qr", required_argument, NULL, OPT_QR},
                                              {"no-plot", no_argument, NULL, OPT_NO_PLOT},
+                                             {"random", no_argument, NULL, OPT_RANDOM},
                                              {"quiet", no_argument, NULL, 'q'},
                                              {"help", no_argument, NULL, 'h'},
                                              {NULL, 0, NULL, 0}};
@@ -253,7 +289,7 @@ int gp_cmd_bifurcation(int argc, char **argv) {
     gp_bif_opts_default(&bo);
     const char *out = NULL;
     const char *sweep_sets[GP_CLI_MAX_SET];
-    int n_sweep_sets = 0, quiet = 0, plot = 1, points_given = 0, c;
+    int n_sweep_sets = 0, quiet = 0, plot = 1, points_given = 0, random = 0, c;
     long threads = 0, val;
     gp_cli_sets sets = {0};
     optind = 1;
@@ -262,6 +298,7 @@ int gp_cmd_bifurcation(int argc, char **argv) {
         case 'o': out = optarg; break;
         case 'q': quiet = 1; break;
         case OPT_NO_PLOT: plot = 0; break;
+        case OPT_RANDOM: random = 1; break;
         case OPT_SET:
             if (!strncasecmp(optarg, "sweep.", 6)) {
                 if (n_sweep_sets >= GP_CLI_MAX_SET) {
@@ -413,6 +450,16 @@ int gp_cmd_bifurcation(int argc, char **argv) {
         status = (int)st;
         gp_bif_mpi_collect(&b, &n_failed, &status, rank, size);
     }
+    long n_failed_random = 0;
+    const double t_random0 = gp_cli_wall_time();
+    if (shared == 0 && status == 0 && random) {
+        int rstatus = (int)gp_bifurcation_random(&b, &spec, gp_sweep_problem_case, &pb, rank,
+                                                 size, (int)threads, &stop, &n_failed_random,
+                                                 &err);
+        gp_bif_mpi_collect_peaks(&b, &n_failed_random, &rstatus, rank, size);
+        status = rstatus;
+    }
+    const double t_random = gp_cli_wall_time() - t_random0;
     int rc = 0;
     if (rank == 0) {
         if (shared != 0 || status != 0) {
@@ -430,7 +477,8 @@ int gp_cmd_bifurcation(int argc, char **argv) {
                 chaotic += l > 0;
                 stuck += isinf(l) && l < 0;
             }
-            if (write_points(out, &b, &first.model) || write_lyapunov(out, &b))
+            if (write_points(out, &b, &first.model) || write_lyapunov(out, &b) ||
+                (random && write_peaks(out, &b)))
                 rc = 1;
             if (rc == 0 && plot && draw(out, &b, spec.param[0], first.name))
                 rc = 1;
@@ -441,6 +489,15 @@ int gp_cmd_bifurcation(int argc, char **argv) {
                         "%d process%s\n",
                         spec.param[0], b.n_values, live, chaotic, stuck, t_branches,
                         gp_cli_wall_time() - t0, size, size > 1 ? "es" : "");
+            if (random && !quiet)
+                fprintf(stderr, "gearpi " CMD ": random response: density peaks at %d values, "
+                                "%.2f s\n", b.n_values, t_random);
+            if (n_failed_random > 0) {
+                fprintf(stderr, "gearpi " CMD ": the density failed at %ld values (left out of "
+                                "peaks.csv); the first: %s\n",
+                        n_failed_random, err.message);
+                rc = 1;
+            }
             if (n_failed > 0) {
                 fprintf(stderr, "gearpi " CMD ": %ld attractors failed (left out of the files); "
                                 "the first: %s\n",
@@ -448,8 +505,8 @@ int gp_cmd_bifurcation(int argc, char **argv) {
                 rc = 1;
             }
             if (rc == 0 && !quiet)
-                fprintf(stderr, "gearpi " CMD ": wrote %s/bifurcation.csv, %s/lyapunov.csv%s\n",
-                        out, out, plot ? " and bifurcation.png" : "");
+                fprintf(stderr, "gearpi " CMD ": wrote %s/bifurcation.csv, %s/lyapunov.csv%s%s\n",
+                        out, out, random ? ", peaks.csv" : "", plot ? " and bifurcation.png" : "");
         }
     } else if (gp_cli_signal_caught()) {
         rc = 128 + gp_cli_signal_caught();

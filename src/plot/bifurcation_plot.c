@@ -114,8 +114,10 @@ gp_status gp_plot_bifurcation(const struct gp_bifurcation *b, const char *param,
                "# data set 2: largest Lyapunov exponent per period swept up (one block per "
                "branch), columns %s lambda1\n"
                "# data set 3: the same, swept down\n"
-               "# data set 4: values where a branch sticks (exponent -inf), columns %s foot\n",
-            param, b->points, param, param, param, param);
+               "# data set 4: values where a branch sticks (exponent -inf), columns %s foot\n"
+               "# data set 5 (random response): peaks of the steady p(x) at t = kT, columns %s x\n"
+               "# data set 6 (random response): numbers of peaks, columns %s joint marginal_x\n",
+            param, b->points, param, param, param, param, param, param);
     long n_up = write_points(f, b, 0);
     fputs("\n\n", f);
     long n_down = write_points(f, b, 1);
@@ -134,6 +136,32 @@ gp_status gp_plot_bifurcation(const struct gp_bifurcation *b, const char *param,
     }
     if (!marks)
         fputs("NaN NaN\n", f);
+    /* the random response: the marginal's peaks (data set 5) and the numbers (data set 6) */
+    long n_peaks = 0;
+    const int random = b->peaks != NULL;
+    if (random) {
+        fputs("\n\n", f);
+        for (int i = 0; i < b->n_values; i++) {
+            if (b->peaks_state[i] != GP_BIF_DONE)
+                continue;
+            const gp_density_peaks *p = &b->peaks[i];
+            const int nm = p->n_marginal < GP_PEAKS_MAX ? p->n_marginal : GP_PEAKS_MAX;
+            for (int k = 0; k < nm; k++, n_peaks++)
+                fprintf(f, "%.10g %.10g\n", b->values[i], p->marginal_x[k]);
+        }
+        if (!n_peaks)
+            fputs("NaN NaN\n", f);
+        fputs("\n\n", f);
+        long rows = 0;
+        for (int i = 0; i < b->n_values; i++)
+            if (b->peaks_state[i] == GP_BIF_DONE) {
+                fprintf(f, "%.10g %d %d\n", b->values[i], b->peaks[i].n_joint,
+                        b->peaks[i].n_marginal);
+                rows++;
+            }
+        if (!rows)
+            fputs("NaN NaN NaN\n", f);
+    }
 
     FILE *g = script.f;
     char what[512], title[1024], xl[256];
@@ -144,7 +172,8 @@ gp_status gp_plot_bifurcation(const struct gp_bifurcation *b, const char *param,
     const long total = n_up + n_down;
     const char *ps_up = total > 40000 ? "0.12" : total > 5000 ? "0.2" : "0.35";
     const char *ps_down = total > 40000 ? "0.2" : total > 5000 ? "0.3" : "0.5";
-    gp_plot_script_head(g, "bifurcation diagram (gearpi bifurcation)", o, base, 1000, 900);
+    gp_plot_script_head(g, "bifurcation diagram (gearpi bifurcation)", o, base, 1000,
+                        b->peaks ? 1150 : 900);
     fputs("set tics out\nset grid lc rgb '#cccccc' lw 0.5 dt 3\n"
           "set key outside right top samplen 2 spacing 1.1 font ',10'\n"
           "set lmargin at screen 0.10\nset rmargin at screen 0.76\nset autoscale xfix\n"
@@ -153,15 +182,27 @@ gp_status gp_plot_bifurcation(const struct gp_bifurcation *b, const char *param,
     fputs("set multiplot title ", g);
     gp_plot_put_string(g, title);
     fputs(" noenhanced font ',14'\n", g);
-    fprintf(g, "set tmargin at screen 0.92\nset bmargin at screen 0.40\nunset xlabel\n"
+    /* panel layout: (a) and (b), and (c) with the random response */
+    const double a_top = 0.92, a_bot = random ? 0.50 : 0.40, b_top = random ? 0.45 : 0.33,
+                 b_bot = random ? 0.29 : 0.08;
+    fprintf(g, "set tmargin at screen %.2f\nset bmargin at screen %.2f\nunset xlabel\n"
                "set format x ''\nset ylabel 'displacement {/:Italic x}({/:Italic kT})'\n"
-               "set title '(a) stroboscopic states of each attractor' font ',11'\n"
+               "set title '(a) stroboscopic states of each attractor%s' font ',11'\n"
                "plot data index 0 using 1:2 with points pt 7 ps %s lc rgb '#1f4e9c' "
                "title 'swept up', \\\n    data index 1 using 1:2 with points pt 6 ps %s "
-               "lc rgb '#d62728' title 'swept down'\n",
-            ps_up, ps_down);
-    fprintf(g, "set tmargin at screen 0.33\nset bmargin at screen 0.08\nset xlabel '%s'\n"
-               "set format x '%% g'\nset ylabel '{/:Italic λ}_1 {/:Italic T}'\n"
+               "lc rgb '#d62728' title 'swept down'",
+            a_top, a_bot, random ? "; peaks of the random response p(x)" : "", ps_up, ps_down);
+    if (random)
+        fputs(", \\\n    data index 5 using 1:2 with points pt 13 ps 1.1 lc rgb '#2ca02c' "
+              "title 'random: peaks of p(x)'",
+              g);
+    fputc('\n', g);
+    fprintf(g, "set tmargin at screen %.2f\nset bmargin at screen %.2f\n", b_top, b_bot);
+    if (random)
+        fputs("unset xlabel\nset format x ''\n", g);
+    else
+        fprintf(g, "set xlabel '%s'\nset format x '%% g'\n", xl);
+    fprintf(g, "set ylabel '{/:Italic λ}_1 {/:Italic T}'\n"
                "set yrange [%.10g:%.10g]\n"
                "set title '(b) largest Lyapunov exponent per period (> 0: chaos)' font ',11'\n"
                "plot 0 with lines lw 1 lc rgb '#555555' notitle, \\\n"
@@ -171,9 +212,18 @@ gp_status gp_plot_bifurcation(const struct gp_bifurcation *b, const char *param,
                "lc rgb '#d62728' title 'swept down', \\\n"
                "    data index 4 using 1:2 with points pt 2 ps 0.8 lc rgb 'black' "
                "title 'sticks (-∞)'\n",
-            xl, foot, hi + pad);
+            foot, hi + pad);
+    if (random)
+        fprintf(g, "set tmargin at screen 0.23\nset bmargin at screen 0.07\nset xlabel '%s'\n"
+                   "set format x '%% g'\nset ylabel 'peaks'\nset yrange [0:*]\nset format y '%%g'\n"
+                   "set title '(c) peaks of the random response at t = kT (P-bifurcation: "
+                   "their number changes)' font ',11'\n"
+                   "plot data index 6 using 1:2 with histeps lw 1.5 lc rgb '#2ca02c' "
+                   "title 'joint p(x, v)', \\\n    data index 6 using 1:3 with histeps lw 1.5 "
+                   "dt 2 lc rgb '#000000' title 'marginal p(x)'\n",
+                xl);
     fputs("unset multiplot\n", g);
-    fprintf(g, "# %ld attractor samples (%ld swept up, %ld down), %ld sticking\n", done, n_up,
-            n_down, stuck);
+    fprintf(g, "# %ld attractor samples (%ld swept up, %ld down), %ld sticking, %ld random peaks\n",
+            done, n_up, n_down, stuck, n_peaks);
     return gp_plot_files_commit(&data, &script, err);
 }

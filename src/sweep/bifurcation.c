@@ -36,6 +36,8 @@ void gp_bifurcation_free(gp_bifurcation *b) {
     free(b->spread);
     free(b->period);
     free(b->strobe);
+    free(b->peaks);
+    free(b->peaks_state);
     memset(b, 0, sizeof *b);
 }
 
@@ -205,4 +207,54 @@ gp_status gp_bifurcation_compute(gp_bifurcation *b, const gp_sweep_spec *spec,
     free(models);
     free(todo);
     return st;
+}
+
+gp_status gp_bifurcation_random(gp_bifurcation *b, const gp_sweep_spec *spec,
+                                gp_sweep_case_fn point_case, void *ctx, int part, int n_parts,
+                                int threads, const gp_progress *progress, long *n_failed,
+                                gp_error *err) {
+    if (n_failed)
+        *n_failed = 0;
+    if (n_parts < 1 || part < 0 || part >= n_parts || !spec || spec->n_values[0] != b->n_values)
+        return gp_error_set(err, GP_ERR_INVALID, "bifurcation: part %d of %d, or other values",
+                            part, n_parts);
+    const int n = b->n_values;
+    if (!b->peaks) {
+        b->peaks = calloc((size_t)n, sizeof *b->peaks);
+        b->peaks_state = calloc((size_t)n, sizeof *b->peaks_state);
+        if (!b->peaks || !b->peaks_state) {
+            free(b->peaks);
+            free(b->peaks_state);
+            b->peaks = NULL;
+            b->peaks_state = NULL;
+            return gp_error_set(err, GP_ERR_NOMEM, "bifurcation: out of memory");
+        }
+    }
+    long failed = 0, done = 0, mine = 0;
+    for (int i = part; i < n; i += n_parts)
+        mine++;
+    for (int i = part; i < n; i += n_parts) {
+        gp_case c;
+        gp_status st = point_case(ctx, i, &c, err);
+        if (st != GP_OK)
+            return st;
+        gp_error e;
+        gp_error_clear(&e);
+        st = gp_density_peaks_compute(&c, spec, threads, NULL, &b->peaks[i], &e);
+        gp_case_free(&c);
+        if (st == GP_ERR_INTERRUPTED)
+            return gp_error_set(err, st, "bifurcation: interrupted");
+        if (st != GP_OK) {
+            b->peaks_state[i] = GP_BIF_FAILED;
+            if (failed++ == 0 && err)
+                *err = e;
+        } else {
+            b->peaks_state[i] = GP_BIF_DONE;
+        }
+        if (gp_progress_report(progress, ++done, mine, NAN, NAN))
+            return gp_error_set(err, GP_ERR_INTERRUPTED, "bifurcation: interrupted");
+    }
+    if (n_failed)
+        *n_failed = failed;
+    return GP_OK;
 }

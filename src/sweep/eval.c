@@ -16,6 +16,7 @@
 #include "gearpi/reliability.h"
 #include "gearpi/steady.h"
 #include "gearpi/sweep.h"
+#include "sweep/sweep_impl.h"
 
 const char *const gp_sweep_record_names[GP_SWEEP_REC_COUNT] = {
     "mass", "mean_x", "rms_x", "sd_x", "mean_v", "rms_v", "mean_load", "rms_load", "p_back",
@@ -158,13 +159,13 @@ static gp_status period_averages(gp_pi *pi, const gp_case *c, const gp_sweep_spe
     return GP_OK;
 }
 
-gp_status gp_sweep_eval(const gp_case *c, const gp_sweep_spec *s, const gp_sweep_attractors *att,
-                        int threads, const gp_progress *progress, double *rec, char *note,
-                        int n_note, gp_error *err) {
-    for (int i = 0; i < GP_SWEEP_REC_COUNT; i++)
-        rec[i] = NAN;
-    if (note && n_note > 0)
-        note[0] = '\0';
+/* The steady density at phase 0 of the point whose case is c: gp_pi_steady, or stepping the
+ * case's [time] when that fails or is not asked for. *pi_out (gp_pi_free) on GP_OK; rec's
+ * RESIDUAL, LAMBDA2, PERIODS and STEPPED columns are set (rec may hold only those). */
+gp_status gp_sweep_steady_density(const gp_case *c, const gp_sweep_spec *s, int threads,
+                                  const gp_progress *progress, gp_pi **pi_out, long *M_out,
+                                  double *rec, char *note, int n_note, gp_error *err) {
+    *pi_out = NULL;
     gp_pi_problem pb;
     gp_pi_opts o;
     problem_of(c, threads, &pb, &o);
@@ -175,6 +176,7 @@ gp_status gp_sweep_eval(const gp_case *c, const gp_sweep_spec *s, const gp_sweep
         return gp_error_set(err, GP_ERR_INVALID,
                             "sweep: T/dt = %.12g is not a whole number (give [time] dt as T/M)",
                             ratio);
+    *M_out = M;
     gp_pi *pi = NULL;
     gp_status st = GP_OK;
     int stepped = 1;
@@ -222,8 +224,28 @@ gp_status gp_sweep_eval(const gp_case *c, const gp_sweep_spec *s, const gp_sweep
         stepped = 1;
     }
     rec[GP_SWEEP_STEPPED] = stepped;
-    if (st == GP_OK)
-        st = phase0(pi, c, s, att, rec, err);
+    if (st != GP_OK) {
+        gp_pi_free(pi);
+        return st;
+    }
+    *pi_out = pi;
+    return GP_OK;
+}
+
+gp_status gp_sweep_eval(const gp_case *c, const gp_sweep_spec *s, const gp_sweep_attractors *att,
+                        int threads, const gp_progress *progress, double *rec, char *note,
+                        int n_note, gp_error *err) {
+    for (int i = 0; i < GP_SWEEP_REC_COUNT; i++)
+        rec[i] = NAN;
+    if (note && n_note > 0)
+        note[0] = '\0';
+    gp_pi *pi = NULL;
+    long M = 0;
+    gp_status st =
+        gp_sweep_steady_density(c, s, threads, progress, &pi, &M, rec, note, n_note, err);
+    if (st != GP_OK)
+        return st;
+    st = phase0(pi, c, s, att, rec, err);
     if (st == GP_OK)
         st = period_averages(pi, c, s, M, rec, err);
     gp_pi_free(pi);

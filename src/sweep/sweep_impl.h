@@ -2,6 +2,7 @@
 #ifndef GEARPI_SWEEP_IMPL_H
 #define GEARPI_SWEEP_IMPL_H
 
+#include "gearpi/pi.h"
 #include "gearpi/sweep.h"
 
 /* gp_sweep_det_row, with start states seeds[0..n_seeds-1] (phase 0) followed at the first
@@ -13,5 +14,14 @@ gp_status gp_sweep_det_row_seeded(const gp_sweep_spec *sp, gp_sweep_case_fn poin
                                   void *ctx, int index2, int direction, int threads,
                                   const gp_progress *progress, const gp_state *seeds,
                                   int n_seeds, double *out, gp_error *err);
+
+/* The periodic steady density at phase 0 of the point whose case is c, as gp_sweep_eval
+ * computes it (gp_pi_steady with s->steady_tol, or stepping the case's [time] when that
+ * fails or s->steady is 0): *pi on GP_OK (the caller frees it with gp_pi_free), *M the
+ * steps of a period; the RESIDUAL, LAMBDA2, PERIODS and STEPPED entries of rec (a record of
+ * GP_SWEEP_REC_COUNT) are set; note (may be NULL) as gp_sweep_eval's. */
+gp_status gp_sweep_steady_density(const gp_case *c, const gp_sweep_spec *s, int threads,
+                                  const gp_progress *progress, gp_pi **pi, long *M,
+                                  double *rec, char *note, int n_note, gp_error *err);
 
 #endif
