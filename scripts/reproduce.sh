@@ -16,6 +16,10 @@
 #        s = 0.8; D = 0.0025 and 0.0075 at 40T
 #   C3 sweep  the random frequency response over Omega = 0.5 ... 1.5 (gearpi sweep of
 #        examples/c3_sweep.ini, docs/SWEEP.md)
+#   chaos  (docs/CHAOS.md) the bifurcation diagram over the largest Lyapunov exponent and
+#        the peaks of the random response of C3 over Omega = 0.5 ... 1.5, that of C4 over
+#        the restitution s = 0.5 ... 0.95, and the convergence of the Lyapunov exponents
+#        of C4 at s = 0.9
 # Path integration uses the source's scheme of each chapter (closure, closed-form,
 # degenerate) and, where the program has it, the default scheme (spline) beside it.
 # A scheme the program does not have is reported and its figures left out.
@@ -319,6 +323,37 @@ rm -f "$data/c3-sweep.h5"
 if run "C3 sweep" "$gearpi" sweep "$ex/c3_sweep.ini" "${sweep_opts[@]}" -q -o "$data/c3-sweep.h5"; then
   figure c3-sweep "C3: random frequency response over Omega at the C3b noise level (S0 = 0.0004): mean +- RMS over the periodic solutions swept up and down, RMS, region probabilities and density peaks" \
     "$data/c3-sweep.h5"
+fi
+
+# ==== chaos: bifurcation diagrams and Lyapunov exponents (docs/CHAOS.md) =====================
+# C3 over Omega (gearpi bifurcation --random: 101 values, a steady density each, about a
+# minute of processor time), C4 over the restitution (91 values, about 15 s) and the
+# running Lyapunov estimates of C4 at s = 0.9 over 10000 periods (2 s). The quick variant
+# takes 5 and 4 values and short averages.
+section "Chaos: bifurcation diagrams, Lyapunov exponents and the peaks of the random response"
+if [ "$quick" = 1 ]; then
+  bif_c3=(--set sweep.values=0.6:1.0:0.1 --set sweep.search=6,4 --transient 20 --periods 60 --points 30)
+  bif_c4=(--set sweep.values=0.8:0.95:0.05 --set sweep.search=6,4 --transient 20 --periods 100 --points 30)
+  lyap_c4=(--periods 500)
+else
+  bif_c3=(--set sweep.values=0.5:1.5:0.01)
+  bif_c4=(--set sweep.values=0.5:0.95:0.005)
+  lyap_c4=(--periods 10000)
+fi
+if run "C3 bifurcation" "$gearpi" bifurcation "$ex/c3_sweep.ini" "${bif_c3[@]}" --random -q \
+    -o "$data/c3-bifurcation" --figure "$out/c3-bifurcation.png"; then
+  printf '%s\t%s\n' c3-bifurcation.png "C3: bifurcation diagram over Omega (stroboscopic states of the attractors swept up and down), the largest Lyapunov exponent per period, and the peaks of the steady random density (S0 = 0.0004): coexisting solutions, chaos and a bimodal density on one figure" >> "$out/figures.txt"
+  echo "  $out/c3-bifurcation.png"
+fi
+if run "C4 bifurcation" "$gearpi" bifurcation "$ex/c4.ini" --set sweep.param=model.restitution \
+    "${bif_c4[@]}" -q -o "$data/c4-bifurcation" --figure "$out/c4-bifurcation.png"; then
+  printf '%s\t%s\n' c4-bifurcation.png "C4: bifurcation diagram over the restitution s (stroboscopic states swept up and down) and the largest Lyapunov exponent per period (> 0: chaos; x: the response sticks to a wall)" >> "$out/figures.txt"
+  echo "  $out/c4-bifurcation.png"
+fi
+if run "C4 Lyapunov convergence" "$gearpi" lyapunov "$ex/c4.ini" "${lyap_c4[@]}" --no-01 \
+    --figure "$out/c4-lyapunov.png"; then
+  printf '%s\t%s\n' c4-lyapunov.png "C4: running Lyapunov estimates at s = 0.9 from (0, 0.5) against the averaging periods, their final values and their sum (-alpha + ln(s^2) x impact rate)" >> "$out/figures.txt"
+  echo "  $out/c4-lyapunov.png"
 fi
 
 # ==== the page ============================================================================

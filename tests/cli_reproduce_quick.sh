@@ -65,7 +65,7 @@ lines+=(c3a-40T-marginals c3a-40T-marginals-log)
 for s in $S3b; do maps+=("c3b-$s-30T-map" "c3b-$s-30T-surface"); done
 lines+=(c3b-30T-marginals c3b-30T-marginals-log)
 lines+=(c4-det-history c4-det-phase c4-det-poincare c4-30T-marginals c4-30T-marginals-log)
-lines+=(c3-sweep)
+lines+=(c3-sweep c3-bifurcation c4-bifurcation c4-lyapunov)
 for s in $S4; do
   maps+=("c4-$s-30T-map" "c4-$s-D0.0025" "c4-$s-D0.0075")
   for t in 39.25T 39.5T 39.75T 40T; do maps+=("c4-$s-$t" "c4-s08-$s-$t"); done

@@ -153,6 +153,14 @@ struct gp_bifurcation;
 gp_status gp_plot_bifurcation(const struct gp_bifurcation *b, const char *param,
                               const gp_plot_opts *o, const char *base, gp_error *err);
 
+/* The convergence of a Lyapunov spectrum (lyapunov.h, src/plot/lyapunov_plot.c): the running
+ * estimate of each exponent (per unit time, after each averaging period of r, which followed
+ * first_period transient periods) against the periods on a logarithmic axis, with their
+ * final values and their sum. Writes BASE.dat and BASE.gp. */
+struct gp_lyap_result;
+gp_status gp_plot_lyapunov(const struct gp_lyap_result *r, long first_period, const gp_plot_opts *o,
+                           const char *base, gp_error *err);
+
 /* Survival and first-passage figure (GP_PLOT_SURVIVAL, src/plot/survival.c) of n results
  * that all have an absorbing region: writes BASE.dat and BASE.gp. */
 gp_status gp_plot_survival(const gp_result *const *results, int n, const gp_plot_opts *o,

@@ -15,6 +15,7 @@
 #include "cli/bifurcation_mpi.h"
 #include "cli/cli.h"
 #include "cli/commands.h"
+#include "cli/figure_out.h"
 #include "cli/progress.h"
 #include "cli/signals.h"
 #include "cli/sweep_mpi.h"
@@ -32,7 +33,7 @@ static void usage(FILE *out) {
     fprintf(out,
             "usage: gearpi bifurcation CASE -o DIR [--set SECTION.KEY=VALUE]... [--threads N]\n"
             "                          [--transient N] [--periods N] [--points N] [--qr N]\n"
-            "                          [--random] [--no-plot] [-q]\n"
+            "                          [--random] [--figure FILE] [--no-plot] [-q]\n"
             "       mpirun -n K gearpi bifurcation CASE -o DIR ...     (K processes)\n"
             "\n"
             "The bifurcation diagram of the noise-free response: how its attractors change as\n"
@@ -96,6 +97,8 @@ static void usage(FILE *out) {
             "      --random       also the peaks of the noisy response's steady density at\n"
             "                     each value (the case's [noise], [grid], [time], [pi]; costs a\n"
             "                     path-integration steady state per value)\n"
+            "      --figure FILE  the figure there instead (FILE.png, .svg or .pdf; its .dat and\n"
+            "                     .gp beside it)\n"
             "      --no-plot      write the CSV files only\n"
             "  -q, --quiet        no summary on stderr\n"
             "  -h, --help         this text\n"
@@ -230,26 +233,25 @@ static int write_peaks(const char *dir, const gp_bifurcation *b) {
     return gp_cli_out_commit("gearpi " CMD, &of);
 }
 
-static int draw(const char *dir, const gp_bifurcation *b, const char *param, const char *name) {
-    char base[4200], figure[4300], script[4300], log[8192];
-    snprintf(base, sizeof base, "%s/bifurcation", dir);
+static int draw(const char *dir, const char *figure, const gp_bifurcation *b, const char *param,
+                const char *name) {
+    char base[4200], path[4300];
+    if (!figure) {
+        snprintf(path, sizeof path, "%s/bifurcation.png", dir);
+        figure = path;
+    }
+    gp_plot_format fmt;
+    if (gp_cli_figure_target(CMD, figure, base, sizeof base, &fmt))
+        return 1;
     gp_plot_opts o;
     gp_plot_opts_default(&o);
     o.name = name;
+    o.format = fmt;
     gp_error err;
     gp_error_clear(&err);
-    if (gp_plot_bifurcation(b, param, &o, base, &err) != GP_OK ||
-        gp_plot_figure_path(base, o.format, figure, sizeof figure, &err) != GP_OK)
+    if (gp_plot_bifurcation(b, param, &o, base, &err) != GP_OK)
         return gp_cli_fail(CMD, &err);
-    snprintf(script, sizeof script, "%s.gp", base);
-    const char *program = getenv("GEARPI_GNUPLOT");
-    if (gp_plot_run(program && *program ? program : NULL, script, figure, log, sizeof log,
-                    &err) != GP_OK)
-        return gp_cli_fail(CMD, &err);
-    for (char *save = NULL, *line = strtok_r(log, "\n", &save); line;
-         line = strtok_r(NULL, "\n", &save))
-        fprintf(stderr, "gearpi " CMD ": gnuplot: %s\n", line);
-    return 0;
+    return gp_cli_figure_run(CMD, base, fmt);
 }
 
 /* Progress on a terminal: tasks done of all. */
@@ -272,7 +274,7 @@ static int task_progress_fn(void *ctx, long done, long total, double t, double m
 
 int gp_cmd_bifurcation(int argc, char **argv) {
     enum { OPT_SET = 256, OPT_THREADS, OPT_TRANSIENT, OPT_PERIODS, OPT_POINTS, OPT_QR,
-           OPT_NO_PLOT, OPT_RANDOM };
+           OPT_NO_PLOT, OPT_RANDOM, OPT_FIGURE };
     static const struct option longopts[] = {{"out", required_argument, NULL, 'o'},
                                              {"set", required_argument, NULL, OPT_SET},
                                              {"threads", required_argument, NULL, OPT_THREADS},
@@ -282,12 +284,13 @@ int gp_cmd_bifurcation(int argc, char **argv) {
                                              {"qr", required_argument, NULL, OPT_QR},
                                              {"no-plot", no_argument, NULL, OPT_NO_PLOT},
                                              {"random", no_argument, NULL, OPT_RANDOM},
+                                             {"figure", required_argument, NULL, OPT_FIGURE},
                                              {"quiet", no_argument, NULL, 'q'},
                                              {"help", no_argument, NULL, 'h'},
                                              {NULL, 0, NULL, 0}};
     gp_bif_opts bo;
     gp_bif_opts_default(&bo);
-    const char *out = NULL;
+    const char *out = NULL, *figure = NULL;
     const char *sweep_sets[GP_CLI_MAX_SET];
     int n_sweep_sets = 0, quiet = 0, plot = 1, points_given = 0, random = 0, c;
     long threads = 0, val;
@@ -299,6 +302,7 @@ int gp_cmd_bifurcation(int argc, char **argv) {
         case 'q': quiet = 1; break;
         case OPT_NO_PLOT: plot = 0; break;
         case OPT_RANDOM: random = 1; break;
+        case OPT_FIGURE: figure = optarg; break;
         case OPT_SET:
             if (!strncasecmp(optarg, "sweep.", 6)) {
                 if (n_sweep_sets >= GP_CLI_MAX_SET) {
@@ -480,7 +484,7 @@ int gp_cmd_bifurcation(int argc, char **argv) {
             if (write_points(out, &b, &first.model) || write_lyapunov(out, &b) ||
                 (random && write_peaks(out, &b)))
                 rc = 1;
-            if (rc == 0 && plot && draw(out, &b, spec.param[0], first.name))
+            if (rc == 0 && plot && draw(out, figure, &b, spec.param[0], first.name))
                 rc = 1;
             if (!quiet)
                 fprintf(stderr,
@@ -506,7 +510,7 @@ int gp_cmd_bifurcation(int argc, char **argv) {
             }
             if (rc == 0 && !quiet)
                 fprintf(stderr, "gearpi " CMD ": wrote %s/bifurcation.csv, %s/lyapunov.csv%s%s\n",
-                        out, out, random ? ", peaks.csv" : "", plot ? " and bifurcation.png" : "");
+                        out, out, random ? ", peaks.csv" : "", plot ? " and the figure" : "");
         }
     } else if (gp_cli_signal_caught()) {
         rc = 128 + gp_cli_signal_caught();

@@ -11,6 +11,8 @@
 
 #include "cli/cli.h"
 #include "cli/commands.h"
+#include "cli/figure_out.h"
+#include "gearpi/plot.h"
 #include "gearpi/case.h"
 #include "gearpi/bifurcation.h"
 #include "gearpi/lyapunov.h"
@@ -24,7 +26,8 @@ static void usage(FILE *out) {
     gp_noisy_lyap_opts_default(&nd);
     fprintf(out,
             "usage: gearpi lyapunov CASE [--transient N] [--periods N] [--start X,V]\n"
-            "                       [--qr N] [--blocks N] [--running FILE] [--no-01]\n"
+            "                       [--qr N] [--blocks N] [--running FILE] [--figure FILE]\n"
+            "                       [--no-01]\n"
             "                       [--set SECTION.KEY=VALUE]...\n"
             "       gearpi lyapunov CASE --noise [--samples N] [--seed S] [--steps N]\n"
             "                       [--threads N] [--transient N] [--periods N] [--start X,V]\n"
@@ -53,6 +56,8 @@ static void usage(FILE *out) {
             "      --blocks N     blocks of the averaging periods for the spread (default %d)\n"
             "      --running FILE write the running estimate: header period,lambda1,lambda2\n"
             "                     (per unit time, after each averaging period)\n"
+            "      --figure FILE  draw the running estimates against the periods (FILE.png, .svg\n"
+            "                     or .pdf; .dat and .gp beside it): the convergence plot\n"
             "      --no-01        skip the 0-1 test (it costs about periods^2 / 10 per c)\n"
             "      --set S.K=V    override a case key (repeatable), e.g. --set model.omega=0.8\n"
             "      --noise        the noisy system (below)\n"
@@ -159,7 +164,8 @@ static int run_noisy(const gp_model *m, double D, const gp_noisy_lyap_opts *o, d
 
 int gp_cmd_lyapunov(int argc, char **argv) {
     enum { OPT_TRANSIENT = 256, OPT_PERIODS, OPT_START, OPT_QR, OPT_BLOCKS, OPT_RUNNING,
-           OPT_NO01, OPT_SET, OPT_NOISE, OPT_SAMPLES, OPT_SEED, OPT_STEPS, OPT_THREADS };
+           OPT_NO01, OPT_SET, OPT_NOISE, OPT_SAMPLES, OPT_SEED, OPT_STEPS, OPT_THREADS,
+           OPT_FIGURE };
     static const struct option longopts[] = {{"transient", required_argument, NULL, OPT_TRANSIENT},
                                              {"periods", required_argument, NULL, OPT_PERIODS},
                                              {"start", required_argument, NULL, OPT_START},
@@ -169,6 +175,7 @@ int gp_cmd_lyapunov(int argc, char **argv) {
                                              {"no-01", no_argument, NULL, OPT_NO01},
                                              {"set", required_argument, NULL, OPT_SET},
                                              {"noise", no_argument, NULL, OPT_NOISE},
+                                             {"figure", required_argument, NULL, OPT_FIGURE},
                                              {"samples", required_argument, NULL, OPT_SAMPLES},
                                              {"seed", required_argument, NULL, OPT_SEED},
                                              {"steps", required_argument, NULL, OPT_STEPS},
@@ -177,7 +184,7 @@ int gp_cmd_lyapunov(int argc, char **argv) {
                                              {NULL, 0, NULL, 0}};
     gp_lyap_opts lo;
     gp_lyap_opts_default(&lo);
-    const char *start = NULL, *running = NULL;
+    const char *start = NULL, *running = NULL, *figure = NULL;
     int zero_one = 1, noise = 0, transient_given = 0, periods_given = 0;
     gp_noisy_lyap_opts no;
     gp_noisy_lyap_opts_default(&no);
@@ -201,6 +208,9 @@ int gp_cmd_lyapunov(int argc, char **argv) {
             break;
         case OPT_NOISE:
             noise = 1;
+            break;
+        case OPT_FIGURE:
+            figure = optarg;
             break;
         case OPT_SAMPLES:
             if (gp_cli_parse_whole(CMD, "samples", optarg, 2, 100000000, &val))
@@ -336,6 +346,22 @@ int gp_cmd_lyapunov(int argc, char **argv) {
     }
     if (running && write_running(running, &r, lo.transient))
         goto done;
+    if (figure) {
+        char base[4200];
+        gp_plot_format fmt;
+        if (gp_cli_figure_target(CMD, figure, base, sizeof base, &fmt))
+            goto done;
+        gp_plot_opts po;
+        gp_plot_opts_default(&po);
+        po.format = fmt;
+        po.name = cs.name;
+        if (gp_plot_lyapunov(&r, lo.transient, &po, base, &err) != GP_OK) {
+            rc = gp_cli_fail(CMD, &err);
+            goto done;
+        }
+        if (gp_cli_figure_run(CMD, base, fmt))
+            goto done;
+    }
     rc = 0;
 done:
     gp_lyap_result_free(&r);
