@@ -55,8 +55,11 @@ typedef struct gp_bifurcation {
     double *lambda; /* per task dim: the exponents per period (QR column order, largest
                        first once converged); -inf after sticking; NaN unless done */
     double *spread; /* per task: spread of the largest exponent per period (lyapunov.h) */
-    int *period;    /* per task: the period p of the kept states (gp_det_cycle_period with
-                       return_tol, p <= GP_DET_MAX_ORDER), 0 if they do not repeat */
+    int *period;    /* per task: the period p <= GP_DET_MAX_ORDER of the attractor: for
+                       lambda1 < 0 the least p whose p-period map has a stable fixed point
+                       (all Floquet multipliers inside the unit circle; gp_periodic_orbit)
+                       within 0.05 of the last kept state; else, or if there is none, the
+                       period with which the kept states repeat within return_tol; 0: none */
     double *strobe; /* per task points x dim: the states at t = (transient + periods -
                        points + 1 + j) T, j < points, from the branch's state at t = 0 */
     struct gp_density_peaks *peaks; /* per value: the random response's density peaks

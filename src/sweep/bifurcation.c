@@ -101,6 +101,28 @@ int gp_bifurcation_task_live(const gp_bifurcation *b, long t) {
     return (s == 1 || s == -1) && r[GP_SWEEP_DET_MERGED] < 0;
 }
 
+/* The period of a regular attractor through its last kept state y: the least p whose
+ * p-period map has a fixed point (Newton, gp_periodic_orbit) within NEWTON_NEAR of y with
+ * every Floquet multiplier inside the unit circle. A return test alone misreads an orbit
+ * that settles slowly (a multiplier near -1 makes the states alternate about the fixed point
+ * for many periods); an unstable orbit of lower period (the period-1 orbit after its period
+ * doubling) is not the attractor. fallback (the return test's period) if none is found. */
+#define NEWTON_NEAR 0.05
+static int newton_period(const gp_model *m, const gp_bif_opts *o, const double *y, int fallback) {
+    for (int p = 1; p <= GP_DET_MAX_ORDER; p++) {
+        double orbit[2], re[2], im[2];
+        gp_error e;
+        gp_error_clear(&e);
+        if (gp_periodic_orbit(m, &o->lyap.flow, 0.0, p, y, 1e-11, orbit, re, im, &e) != GP_OK)
+            continue;
+        if (hypot(orbit[0] - y[0], orbit[1] - y[1]) > NEWTON_NEAR)
+            continue;
+        if (hypot(re[0], im[0]) < 1.0 && hypot(re[1], im[1]) < 1.0)
+            return p;
+    }
+    return fallback;
+}
+
 gp_status gp_bifurcation_task(gp_bifurcation *b, long t, const gp_model *m, const gp_bif_opts *o,
                               gp_error *err) {
     if (!gp_bifurcation_task_live(b, t)) {
@@ -134,6 +156,8 @@ gp_status gp_bifurcation_task(gp_bifurcation *b, long t, const gp_model *m, cons
         last[j].stuck = GP_FREE;
     }
     b->period[t] = gp_det_cycle_period(last, n_last, GP_DET_MAX_ORDER, o->return_tol);
+    if (b->lambda[(size_t)t * d] < 0 && isfinite(b->lambda[(size_t)t * d]))
+        b->period[t] = newton_period(m, o, kept + (n_last - 1) * d, b->period[t]);
     b->state[t] = GP_BIF_DONE;
     return GP_OK;
 }
