@@ -96,10 +96,16 @@ expect "$(head -1 "$work/r/peaks.csv")" "param,kind,count,peak,x,v,density" "pea
 awk -F, 'NR > 1 { n[$1 "," $2]++; c[$1 "," $2] = $3 }
          END { for (k in n) if (n[k] != (c[k] < 16 ? c[k] : 16)) exit 1; exit length(n) != 4 }' \
     "$work/r/peaks.csv" && ok || bad "peaks.csv: count rows per value and kind"
+expect "$(head -1 "$work/r/noisy_lyapunov.csv")" "param,lambda1_per_period,se_per_period,paths" \
+    "noisy_lyapunov.csv header"
+awk -F, 'NR > 1 { n++; if (!($2 < 0 && $3 > 0 && $3 < 0.1 && $4 == 16)) bad = 1 } END { exit bad || n != 2 }' \
+    "$work/r/noisy_lyapunov.csv" && ok || bad "noisy exponents: $(cat "$work/r/noisy_lyapunov.csv")"
 if command -v mpirun >/dev/null 2>&1 && "$GEARPI" bifurcation --help | grep -q "MPI enabled"; then
     OMP_NUM_THREADS=1 mpirun -n 2 "$GEARPI" bifurcation "${RARGS[@]}" -o "$work/rm" --no-plot \
         2>"$work/rm.err" || bad "--random under mpirun failed: $(cat "$work/rm.err")"
-    cmp -s "$work/r/peaks.csv" "$work/rm/peaks.csv" && ok || bad "peaks.csv differs under mpirun -n 2"
+    for f in peaks.csv noisy_lyapunov.csv; do
+        cmp -s "$work/r/$f" "$work/rm/$f" && ok || bad "$f differs under mpirun -n 2"
+    done
 fi
 
 # bad input

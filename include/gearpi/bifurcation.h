@@ -65,6 +65,10 @@ typedef struct gp_bifurcation {
     struct gp_density_peaks *peaks; /* per value: the random response's density peaks
                                        (gp_bifurcation_random); NULL until asked for */
     int *peaks_state;               /* per value: GP_BIF_NONE, _DONE or _FAILED */
+    double *noisy;                  /* per value 2: the noisy system's largest exponent per
+                                       period (mean over paths) and its standard error
+                                       (gp_bifurcation_random with noisy options; NaN if
+                                       not asked for or failed) */
 } gp_bifurcation;
 
 /* Allocate b for the values of spec (one parameter) with o->points: det zero, states
@@ -180,13 +184,17 @@ gp_status gp_density_peaks_compute(const gp_case *c, const gp_sweep_spec *s, int
                                    const gp_progress *progress, gp_density_peaks *out,
                                    gp_error *err);
 
-/* The density peaks of every value i with i % n_parts == part into b->peaks (allocated here,
- * freed by gp_bifurcation_free), one value after the other, each with threads OpenMP threads
- * of the path integration. A failed value is recorded (GP_BIF_FAILED; *n_failed, err holds
- * the first message) and the others go on. progress: one unit per value; a nonzero answer
- * stops with GP_ERR_INTERRUPTED. */
+
+/* The random response at every value i with i % n_parts == part (0, 1: all): the density
+ * peaks into b->peaks, and with noisy (may be NULL: not) the largest exponent of the noisy
+ * system (gp_lyapunov_noisy from the case's [initial] mean, the case's D) into b->noisy;
+ * the arrays are allocated here and freed by gp_bifurcation_free. One value after the other,
+ * each with threads OpenMP threads. A failed value is recorded (GP_BIF_FAILED; *n_failed,
+ * err holds the first message) and the others go on. progress: one unit per value; a
+ * nonzero answer stops with GP_ERR_INTERRUPTED. */
 gp_status gp_bifurcation_random(gp_bifurcation *b, const gp_sweep_spec *spec,
-                                gp_sweep_case_fn point_case, void *ctx, int part, int n_parts,
+                                gp_sweep_case_fn point_case, void *ctx,
+                                const gp_noisy_lyap_opts *noisy, int part, int n_parts,
                                 int threads, const gp_progress *progress, long *n_failed,
                                 gp_error *err);
 

@@ -107,6 +107,7 @@ void gp_bif_mpi_collect_peaks(gp_bifurcation *b, long *n_failed, int *status, in
             MPI_Send(&b->peaks_state[i], 1, MPI_INT, 0, TAG_PEAKS, MPI_COMM_WORLD);
             MPI_Send(&b->peaks[i], (int)sizeof b->peaks[i], MPI_BYTE, 0, TAG_PEAKS,
                      MPI_COMM_WORLD);
+            MPI_Send(&b->noisy[2 * i], 2, MPI_DOUBLE, 0, TAG_PEAKS, MPI_COMM_WORLD);
         }
         return;
     }
@@ -124,6 +125,8 @@ void gp_bif_mpi_collect_peaks(gp_bifurcation *b, long *n_failed, int *status, in
                      MPI_STATUS_IGNORE);
             MPI_Recv(&b->peaks[i], (int)sizeof b->peaks[i], MPI_BYTE, src, TAG_PEAKS,
                      MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+            MPI_Recv(&b->noisy[2 * i], 2, MPI_DOUBLE, src, TAG_PEAKS, MPI_COMM_WORLD,
+                     MPI_STATUS_IGNORE);
         }
     }
 #else

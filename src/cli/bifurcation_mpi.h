@@ -17,7 +17,7 @@ void gp_bif_mpi_share_branches(gp_bifurcation *b, int *status, int size);
  * and first nonzero status) are combined on rank 0. */
 void gp_bif_mpi_collect(gp_bifurcation *b, long *n_failed, int *status, int rank, int size);
 
-/* The density peaks (b->peaks, b->peaks_state) of the values i % size == rank of the other
+/* The density peaks and noisy exponents (b->peaks, b->peaks_state, b->noisy) of the values i % size == rank of the other
  * ranks into rank 0's b; every rank calls it; counts and status combined as above. */
 void gp_bif_mpi_collect_peaks(gp_bifurcation *b, long *n_failed, int *status, int rank,
                               int size);

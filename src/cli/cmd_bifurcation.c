@@ -33,7 +33,8 @@ static void usage(FILE *out) {
     fprintf(out,
             "usage: gearpi bifurcation CASE -o DIR [--set SECTION.KEY=VALUE]... [--threads N]\n"
             "                          [--transient N] [--periods N] [--points N] [--qr N]\n"
-            "                          [--random] [--figure FILE] [--no-plot] [-q]\n"
+            "                          [--random [--noise-samples N]] [--figure FILE]\n"
+            "                          [--no-plot] [-q]\n"
             "       mpirun -n K gearpi bifurcation CASE -o DIR ...     (K processes)\n"
             "\n"
             "The bifurcation diagram of the noise-free response: how its attractors change as\n"
@@ -80,6 +81,9 @@ static void usage(FILE *out) {
             "                   count their number at that value, peak 0 the highest; peaks\n"
             "                   below sweep.peak_threshold x the highest are not counted. A\n"
             "                   change of count is a P-bifurcation of the random response\n"
+            "  noisy_lyapunov.csv (--random) param,lambda1_per_period,se_per_period,paths:\n"
+            "                   the noisy system's largest exponent (mean over the paths) and\n"
+            "                   its standard error; a sign change is a D-bifurcation\n"
             "  bifurcation.png  the diagram x(kT) above the exponent (gnuplot; .dat and .gp\n"
             "                   beside it, rerun with cd DIR && gnuplot bifurcation.gp); with\n"
             "                   --random the marginal's peaks over (a) and their numbers in a\n"
@@ -96,9 +100,13 @@ static void usage(FILE *out) {
             "      --points N     stroboscopic states kept per attractor and value (default\n"
             "                     %ld; at most periods + 1)\n"
             "      --qr N         QR re-orthonormalisations per period (default %d)\n"
-            "      --random       also the peaks of the noisy response's steady density at\n"
-            "                     each value (the case's [noise], [grid], [time], [pi]; costs a\n"
-            "                     path-integration steady state per value)\n"
+            "      --random       also the random response at each value: the peaks of the\n"
+            "                     steady density (the case's [noise], [grid], [time], [pi]; a\n"
+            "                     path-integration steady state per value) and the largest\n"
+            "                     exponent of the noisy system (as gearpi lyapunov --noise:\n"
+            "                     paths from the [initial] mean, 100 periods after 50, 24\n"
+            "                     steps a period, seed 1)\n"
+            "      --noise-samples N  paths of the noisy exponent (default 16; 0: none)\n"
             "      --figure FILE  the figure there instead (FILE.png, .svg or .pdf; its .dat and\n"
             "                     .gp beside it)\n"
             "      --no-plot      write the CSV files only\n"
@@ -235,6 +243,22 @@ static int write_peaks(const char *dir, const gp_bifurcation *b) {
     return gp_cli_out_commit("gearpi " CMD, &of);
 }
 
+static int write_noisy(const char *dir, const gp_bifurcation *b, long paths) {
+    gp_cli_out_file of;
+    if (gp_cli_out_open("gearpi " CMD, &of, dir, "noisy_lyapunov.csv"))
+        return -1;
+    fprintf(of.f, "param,lambda1_per_period,se_per_period,paths\n");
+    for (int i = 0; b->noisy && i < b->n_values; i++) {
+        if (b->peaks_state[i] != GP_BIF_DONE)
+            continue;
+        fprintf(of.f, "%.17g", b->values[i]);
+        put_value(of.f, b->noisy[2 * i]);
+        put_value(of.f, b->noisy[2 * i + 1]);
+        fprintf(of.f, ",%ld\n", paths);
+    }
+    return gp_cli_out_commit("gearpi " CMD, &of);
+}
+
 static int draw(const char *dir, const char *figure, const gp_bifurcation *b, const char *param,
                 const char *name) {
     char base[4200], path[4300];
@@ -276,7 +300,7 @@ static int task_progress_fn(void *ctx, long done, long total, double t, double m
 
 int gp_cmd_bifurcation(int argc, char **argv) {
     enum { OPT_SET = 256, OPT_THREADS, OPT_TRANSIENT, OPT_PERIODS, OPT_POINTS, OPT_QR,
-           OPT_NO_PLOT, OPT_RANDOM, OPT_FIGURE };
+           OPT_NO_PLOT, OPT_RANDOM, OPT_FIGURE, OPT_NOISE_SAMPLES };
     static const struct option longopts[] = {{"out", required_argument, NULL, 'o'},
                                              {"set", required_argument, NULL, OPT_SET},
                                              {"threads", required_argument, NULL, OPT_THREADS},
@@ -287,6 +311,8 @@ int gp_cmd_bifurcation(int argc, char **argv) {
                                              {"no-plot", no_argument, NULL, OPT_NO_PLOT},
                                              {"random", no_argument, NULL, OPT_RANDOM},
                                              {"figure", required_argument, NULL, OPT_FIGURE},
+                                             {"noise-samples", required_argument, NULL,
+                                              OPT_NOISE_SAMPLES},
                                              {"quiet", no_argument, NULL, 'q'},
                                              {"help", no_argument, NULL, 'h'},
                                              {NULL, 0, NULL, 0}};
@@ -295,7 +321,7 @@ int gp_cmd_bifurcation(int argc, char **argv) {
     const char *out = NULL, *figure = NULL;
     const char *sweep_sets[GP_CLI_MAX_SET];
     int n_sweep_sets = 0, quiet = 0, plot = 1, points_given = 0, random = 0, c;
-    long threads = 0, val;
+    long threads = 0, val, noise_samples = 16;
     gp_cli_sets sets = {0};
     optind = 1;
     while ((c = getopt_long(argc, argv, "o:qh", longopts, NULL)) != -1) {
@@ -305,6 +331,14 @@ int gp_cmd_bifurcation(int argc, char **argv) {
         case OPT_NO_PLOT: plot = 0; break;
         case OPT_RANDOM: random = 1; break;
         case OPT_FIGURE: figure = optarg; break;
+        case OPT_NOISE_SAMPLES:
+            if (gp_cli_parse_whole(CMD, "noise-samples", optarg, 0, 100000000, &noise_samples))
+                return 2;
+            if (noise_samples == 1) {
+                fprintf(stderr, "gearpi " CMD ": --noise-samples: 0 (none) or at least 2\n");
+                return 2;
+            }
+            break;
         case OPT_SET:
             if (!strncasecmp(optarg, "sweep.", 6)) {
                 if (n_sweep_sets >= GP_CLI_MAX_SET) {
@@ -459,9 +493,14 @@ int gp_cmd_bifurcation(int argc, char **argv) {
     long n_failed_random = 0;
     const double t_random0 = gp_cli_wall_time();
     if (shared == 0 && status == 0 && random) {
-        int rstatus = (int)gp_bifurcation_random(&b, &spec, gp_sweep_problem_case, &pb, rank,
-                                                 size, (int)threads, &stop, &n_failed_random,
-                                                 &err);
+        gp_noisy_lyap_opts no;
+        gp_noisy_lyap_opts_default(&no);
+        no.samples = noise_samples;
+        no.periods = 100;
+        no.steps_per_period = 24;
+        int rstatus = (int)gp_bifurcation_random(&b, &spec, gp_sweep_problem_case, &pb,
+                                                 noise_samples >= 2 ? &no : NULL, rank, size,
+                                                 (int)threads, &stop, &n_failed_random, &err);
         gp_bif_mpi_collect_peaks(&b, &n_failed_random, &rstatus, rank, size);
         status = rstatus;
     }
@@ -484,7 +523,8 @@ int gp_cmd_bifurcation(int argc, char **argv) {
                 stuck += isinf(l) && l < 0;
             }
             if (write_points(out, &b, &first.model) || write_lyapunov(out, &b) ||
-                (random && write_peaks(out, &b)))
+                (random && write_peaks(out, &b)) ||
+                (random && noise_samples >= 2 && write_noisy(out, &b, noise_samples)))
                 rc = 1;
             if (rc == 0 && plot && draw(out, figure, &b, spec.param[0], first.name))
                 rc = 1;

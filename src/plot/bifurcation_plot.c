@@ -93,6 +93,11 @@ gp_status gp_plot_bifurcation(const struct gp_bifurcation *b, const char *param,
     }
     if (done == 0)
         return gp_error_set(err, GP_ERR_INVALID, "plot: the diagram has no attractor to draw");
+    for (int i = 0; b->noisy && b->peaks_state && i < b->n_values; i++)
+        if (b->peaks_state[i] == GP_BIF_DONE && isfinite(b->noisy[2 * i])) {
+            lo = fmin(lo, b->noisy[2 * i] - 2 * b->noisy[2 * i + 1]);
+            hi = fmax(hi, b->noisy[2 * i] + 2 * b->noisy[2 * i + 1]);
+        }
     if (!(lo <= hi)) { /* every exponent -inf */
         lo = -1.0;
         hi = 0.0;
@@ -116,8 +121,10 @@ gp_status gp_plot_bifurcation(const struct gp_bifurcation *b, const char *param,
                "# data set 3: the same, swept down\n"
                "# data set 4: values where a branch sticks (exponent -inf), columns %s foot\n"
                "# data set 5 (random response): peaks of the steady p(x) at t = kT, columns %s x\n"
-               "# data set 6 (random response): numbers of peaks, columns %s joint marginal_x\n",
-            param, b->points, param, param, param, param, param, param);
+               "# data set 6 (random response): numbers of peaks, columns %s joint marginal_x\n"
+               "# data set 7 (random response): the noisy system's largest exponent per period, "
+               "columns %s mean se\n",
+            param, b->points, param, param, param, param, param, param, param);
     long n_up = write_points(f, b, 0);
     fputs("\n\n", f);
     long n_down = write_points(f, b, 1);
@@ -160,6 +167,17 @@ gp_status gp_plot_bifurcation(const struct gp_bifurcation *b, const char *param,
                 rows++;
             }
         if (!rows)
+            fputs("NaN NaN NaN\n", f);
+        /* data set 7: the noisy system's largest exponent */
+        fputs("\n\n", f);
+        long nn = 0;
+        for (int i = 0; b->noisy && i < b->n_values; i++)
+            if (b->peaks_state[i] == GP_BIF_DONE && isfinite(b->noisy[2 * i])) {
+                fprintf(f, "%.10g %.10g %.10g\n", b->values[i], b->noisy[2 * i],
+                        b->noisy[2 * i + 1]);
+                nn++;
+            }
+        if (!nn)
             fputs("NaN NaN NaN\n", f);
     }
 
@@ -211,17 +229,27 @@ gp_status gp_plot_bifurcation(const struct gp_bifurcation *b, const char *param,
                "    data index 3 using 1:2 with linespoints pt 6 ps 0.6 lw 1.2 dt 2 "
                "lc rgb '#d62728' title 'swept down', \\\n"
                "    data index 4 using 1:2 with points pt 2 ps 0.8 lc rgb 'black' "
-               "title 'sticks (-∞)'\n",
-            foot, hi + pad);
+               "title 'sticks (-∞)'%s\n",
+            foot, hi + pad,
+            random ? ", \\\n    data index 7 using 1:2:(2*$3) with yerrorlines pt 13 ps 0.6 "
+                     "lw 1.2 lc rgb '#2ca02c' title 'noisy: mean ± 2 se'"
+                   : "");
+    int most = 1;
+    for (int i = 0; random && i < b->n_values; i++)
+        if (b->peaks_state[i] == GP_BIF_DONE) {
+            most = b->peaks[i].n_joint > most ? b->peaks[i].n_joint : most;
+            most = b->peaks[i].n_marginal > most ? b->peaks[i].n_marginal : most;
+        }
     if (random)
         fprintf(g, "set tmargin at screen 0.23\nset bmargin at screen 0.07\nset xlabel '%s'\n"
-                   "set format x '%% g'\nset ylabel 'peaks'\nset yrange [0:*]\nset format y '%%g'\n"
+                   "set format x '%% g'\nset ylabel 'peaks'\nset yrange [0:%d]\n"
+                   "set ytics %d\nset format y '%%g'\n"
                    "set title '(c) peaks of the random response at t = kT (P-bifurcation: "
                    "their number changes)' font ',11'\n"
                    "plot data index 6 using 1:2 with histeps lw 1.5 lc rgb '#2ca02c' "
                    "title 'joint p(x, v)', \\\n    data index 6 using 1:3 with histeps lw 1.5 "
                    "dt 2 lc rgb '#000000' title 'marginal p(x)'\n",
-                xl);
+                xl, most + 1, (most + 7) / 8);
     fputs("unset multiplot\n", g);
     fprintf(g, "# %ld attractor samples (%ld swept up, %ld down), %ld sticking, %ld random peaks\n",
             done, n_up, n_down, stuck, n_peaks);

@@ -38,6 +38,7 @@ void gp_bifurcation_free(gp_bifurcation *b) {
     free(b->strobe);
     free(b->peaks);
     free(b->peaks_state);
+    free(b->noisy);
     memset(b, 0, sizeof *b);
 }
 
@@ -234,7 +235,8 @@ gp_status gp_bifurcation_compute(gp_bifurcation *b, const gp_sweep_spec *spec,
 }
 
 gp_status gp_bifurcation_random(gp_bifurcation *b, const gp_sweep_spec *spec,
-                                gp_sweep_case_fn point_case, void *ctx, int part, int n_parts,
+                                gp_sweep_case_fn point_case, void *ctx,
+                                const gp_noisy_lyap_opts *noisy, int part, int n_parts,
                                 int threads, const gp_progress *progress, long *n_failed,
                                 gp_error *err) {
     if (n_failed)
@@ -246,13 +248,18 @@ gp_status gp_bifurcation_random(gp_bifurcation *b, const gp_sweep_spec *spec,
     if (!b->peaks) {
         b->peaks = calloc((size_t)n, sizeof *b->peaks);
         b->peaks_state = calloc((size_t)n, sizeof *b->peaks_state);
-        if (!b->peaks || !b->peaks_state) {
+        b->noisy = malloc((size_t)n * 2 * sizeof *b->noisy);
+        if (!b->peaks || !b->peaks_state || !b->noisy) {
             free(b->peaks);
             free(b->peaks_state);
+            free(b->noisy);
             b->peaks = NULL;
             b->peaks_state = NULL;
+            b->noisy = NULL;
             return gp_error_set(err, GP_ERR_NOMEM, "bifurcation: out of memory");
         }
+        for (int i = 0; i < 2 * n; i++)
+            b->noisy[i] = NAN;
     }
     long failed = 0, done = 0, mine = 0;
     for (int i = part; i < n; i += n_parts)
@@ -265,6 +272,19 @@ gp_status gp_bifurcation_random(gp_bifurcation *b, const gp_sweep_spec *spec,
         gp_error e;
         gp_error_clear(&e);
         st = gp_density_peaks_compute(&c, spec, threads, NULL, &b->peaks[i], &e);
+        if (st == GP_OK && noisy) {
+            gp_noisy_lyap_opts no = *noisy;
+            no.threads = threads;
+            const double start[2] = {c.initial.mean_x, c.initial.mean_v};
+            gp_noisy_lyap_result nr;
+            st = gp_lyapunov_noisy(&c.model, c.noise.D, &no, 0.0, start, &nr, &e);
+            if (st == GP_OK) {
+                const double T = gp_model_period(&c.model);
+                b->noisy[2 * i] = nr.mean[0] * T;
+                b->noisy[2 * i + 1] = nr.se[0] * T;
+                gp_noisy_lyap_result_free(&nr);
+            }
+        }
         gp_case_free(&c);
         if (st == GP_ERR_INTERRUPTED)
             return gp_error_set(err, st, "bifurcation: interrupted");
