@@ -175,21 +175,21 @@ gp_status gp_bifurcation_compute(gp_bifurcation *b, const gp_sweep_spec *spec,
                             "bifurcation: part %d of %d, or a spec of other values", part,
                             n_parts);
     const int n = b->n_values;
-    gp_model *models = malloc((size_t)n * sizeof *models);
+    /* the cases stay alive while their models are in use (a model may refer to data its
+       case owns) */
+    gp_case *cases = calloc((size_t)n, sizeof *cases);
     long *todo = malloc((size_t)b->n_tasks * sizeof *todo);
-    if (!models || !todo) {
-        free(models);
+    if (!cases || !todo) {
+        free(cases);
         free(todo);
         return gp_error_set(err, GP_ERR_NOMEM, "bifurcation: out of memory");
     }
     gp_status st = GP_OK;
+    int n_cases = 0;
     for (int i = 0; i < n && st == GP_OK; i++) {
-        gp_case c;
-        st = point_case(ctx, i, &c, err);
-        if (st == GP_OK) {
-            models[i] = c.model;
-            gp_case_free(&c);
-        }
+        st = point_case(ctx, i, &cases[i], err);
+        if (st == GP_OK)
+            n_cases++;
     }
     long n_todo = 0;
     for (long t = 0; t < b->n_tasks; t++)
@@ -210,7 +210,7 @@ gp_status gp_bifurcation_compute(gp_bifurcation *b, const gp_sweep_spec *spec,
             const int i = (int)((t / B) % n);
             gp_error e;
             gp_error_clear(&e);
-            gp_status ts = gp_bifurcation_task(b, t, &models[i], o, &e);
+            gp_status ts = gp_bifurcation_task(b, t, &cases[i].model, o, &e);
 #pragma omp critical(gp_bifurcation_progress)
             {
                 if (ts != GP_OK) {
@@ -229,7 +229,9 @@ gp_status gp_bifurcation_compute(gp_bifurcation *b, const gp_sweep_spec *spec,
     }
     if (n_failed)
         *n_failed = failed;
-    free(models);
+    for (int i = 0; i < n_cases; i++)
+        gp_case_free(&cases[i]);
+    free(cases);
     free(todo);
     return st;
 }
