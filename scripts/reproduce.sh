@@ -327,7 +327,7 @@ fi
 
 # ==== chaos: bifurcation diagrams and Lyapunov exponents (docs/CHAOS.md) =====================
 # C3 over Omega (gearpi bifurcation --random: 101 values, a steady density each, about a
-# minute of processor time), C4 over the restitution (91 values, about 15 s) and the
+# minute of processor time), C4 over the restitution (91 values, about 5 s) and the
 # running Lyapunov estimates of C4 at s = 0.9 over 10000 periods (2 s). The quick variant
 # takes 5 and 4 values and short averages.
 section "Chaos: bifurcation diagrams, Lyapunov exponents and the peaks of the random response"
