@@ -28,8 +28,8 @@ root=${1:-$(cd "$(dirname "$0")/.." && pwd)}
 cd "$root" || exit 2
 
 # --- the layers, lowest first; peers share a rank ---
-declare -A RANK=([core]=0 [ode]=1 [model]=2 [det]=3 [pi]=3 [mc]=3 [nd]=3 [case]=4 [sweep]=5
-  [io]=6 [plot]=7 [cli]=8)
+declare -A RANK=([core]=0 [ode]=1 [model]=2 [nd]=3 [det]=4 [pi]=4 [mc]=4 [case]=5 [sweep]=6
+  [io]=7 [plot]=8 [cli]=9)
 
 # --- the public headers' layers ---
 declare -A HEADER_LAYER=(
@@ -38,7 +38,7 @@ declare -A HEADER_LAYER=(
   [ode]=ode
   [model]=model [physical]=model [fit]=model [reliability]=model
   [det]=det [lyapunov]=det
-  [nd]=nd
+  [nd]=nd [nd_split]=nd
   [grid]=pi [pi]=pi [steady]=pi
   [mc]=mc
   [case]=case

@@ -23,17 +23,8 @@
 
 #include "gearpi/nd.h"
 #include "nd/dense.h"
+#include "nd/linear_impl.h"
 
-typedef enum { PASS_MAP, PASS_GAUSS } pass_kind;
-
-struct gp_nd_pass {
-    pass_kind kind;
-    int axis;
-    double alpha, gain;              /* map: departure alpha z + beta0 + sum coef_j z_j */
-    double beta0;
-    double coef[GP_ND_MAX_DIM];      /* coef[axis] = 0 */
-    double sigma;                    /* gauss */
-};
 
 static double linear_offset(const double *z, void *ctx) {
     const struct gp_nd_pass *ps = ctx;

@@ -24,23 +24,14 @@
 #include <string.h>
 
 #include "gearpi/nd.h"
+#include "nd/pass_impl.h"
 #include "nd/quintic.h"
 
-#define LANES 32 /* fibers per block: 4 AVX-512 vectors of independent recursions */
-#define PAD 6     /* coefficients kept beyond each end: |z1|^6 = 6e-3 of the edge values */
+#define LANES GP_ND_LANES
+#define PAD GP_ND_PAD
 
-/* Blocks of a pass along one axis. Axis 0 (stride 1): LANES consecutive rows. Other
- * axes: per outer index, chunks of LANES consecutive fibers (the last chunk of an outer
- * index may be narrower), so that element j of the block is contiguous in memory. */
-typedef struct fibers {
-    long n;      /* nodes per fiber */
-    long stride; /* between a fiber's elements */
-    long inner;  /* fibers per outer index (= stride) */
-    long count;  /* fibers */
-    long chunks; /* blocks per outer index (axes > 0) */
-    long blocks;
-    int rows;    /* axis 0 */
-} fibers;
+/* Blocks of a pass along one axis: the fibers struct of pass_impl.h. */
+typedef gp_nd_fibers fibers;
 
 static fibers fibers_of(const gp_nd_grid *g, int axis) {
     fibers f;
@@ -490,3 +481,26 @@ gp_status gp_nd_pass_gauss(const gp_nd_grid *g, double *p, int axis, double sigm
     free(G);
     return pass_status(failed, err);
 }
+
+/* ---- the block helpers for the planned passes of other files (pass_impl.h) ---- */
+
+gp_nd_fibers gp_nd_fibers_of(const gp_nd_grid *g, int axis) { return fibers_of(g, axis); }
+
+int gp_nd_gather(const gp_nd_fibers *f, const double *p, long blk, int pad, double scale,
+                 double *buf, long *base) {
+    return gather(f, p, blk, pad, scale, buf, base);
+}
+
+void gp_nd_prefilter(double *c, long np) { prefilter(c, np); }
+
+void gp_nd_scatter(const gp_nd_fibers *f, double *p, const long *base, int nb, const double *out,
+                   int jb) {
+    scatter(f, p, base, nb, out, jb);
+}
+
+void gp_nd_eval_lane(const double *c, long n, double alpha, double beta, double gain,
+                     double *out) {
+    eval_lane(c, n, alpha, beta, gain, out);
+}
+
+void gp_nd_gauss_kernel(double sigma, int K, double *G) { gauss_kernel(sigma, K, G); }
