@@ -218,7 +218,7 @@ static void test_scheme_names(void) {
     CHECK(gp_pi_scheme_at(gp_pi_scheme_count()) == NULL && gp_pi_scheme_at(-1) == NULL);
     char names[256];
     CHECK(strcmp(gp_pi_scheme_names(names, sizeof names, ", "),
-                 "spline, closed-form, closure, degenerate") == 0);
+                 "spline, closed-form, closure, degenerate, split") == 0);
     CHECK(strcmp(gp_pi_scheme_names(names, 9, " "), "spline c") == 0); /* truncated */
 }
 

@@ -284,12 +284,16 @@ gp_status gp_nd_split_plan(gp_nd_split **out, const gp_nd_grid *g, const gp_nd_s
                                     "nd split: the noise of a step (sd %g) is wider than "
                                     "axis %d", sd, axis);
             }
-            p->G = malloc(sizeof(double) * (size_t)(2 * p->K + 1));
+            /* G(m) at G[m + K + 3], with 3 zeros at each end (the executor's blocks of
+             * four outputs read them), times the prefilter's gain (the gather's is 1) */
+            p->G = calloc((size_t)(2 * p->K + 7), sizeof(double));
             if (!p->G) {
                 gp_nd_split_free(s);
                 return gp_error_set(err, GP_ERR_NOMEM, "nd split: out of memory");
             }
-            gp_nd_gauss_kernel(sg, p->K, p->G);
+            gp_nd_gauss_kernel(sg, p->K, p->G + 3);
+            for (int m = 0; m <= 2 * p->K; m++)
+                p->G[m + 3] *= GP_ND_PREFILTER_GAIN;
             if (p->K > pad)
                 pad = p->K;
         }

@@ -8,6 +8,9 @@
 #include <math.h>
 #include <omp.h>
 #include <string.h>
+#if defined(__AVX512F__)
+#include <immintrin.h>
+#endif
 
 #include "gearpi/nd_split.h"
 #include "nd/pass_impl.h"
@@ -15,6 +18,97 @@
 
 #define LANES GP_ND_LANES
 #define PAD GP_ND_PAD
+
+/* dst[c ds + r] = src[r ss + c] for r < rows, c < cols: 8 x 8 tiles in registers where
+ * AVX-512 is there, element by element otherwise and at the edges. */
+static void transpose(const double *src, long ss, double *dst, long ds, long rows, long cols) {
+    long r0 = 0, c0;
+#if defined(__AVX512F__)
+    const __m512i ia = _mm512_set_epi64(13, 12, 5, 4, 9, 8, 1, 0);
+    const __m512i ib = _mm512_set_epi64(15, 14, 7, 6, 11, 10, 3, 2);
+    const __m512i ic = _mm512_set_epi64(11, 10, 9, 8, 3, 2, 1, 0);
+    const __m512i id = _mm512_set_epi64(15, 14, 13, 12, 7, 6, 5, 4);
+    for (; r0 + 8 <= rows; r0 += 8)
+        for (c0 = 0; c0 + 8 <= cols; c0 += 8) {
+            const double *s = src + r0 * ss + c0;
+            double *d = dst + c0 * ds + r0;
+            __m512d x0 = _mm512_loadu_pd(s), x1 = _mm512_loadu_pd(s + ss);
+            __m512d x2 = _mm512_loadu_pd(s + 2 * ss), x3 = _mm512_loadu_pd(s + 3 * ss);
+            __m512d x4 = _mm512_loadu_pd(s + 4 * ss), x5 = _mm512_loadu_pd(s + 5 * ss);
+            __m512d x6 = _mm512_loadu_pd(s + 6 * ss), x7 = _mm512_loadu_pd(s + 7 * ss);
+            __m512d t0 = _mm512_unpacklo_pd(x0, x1), t1 = _mm512_unpackhi_pd(x0, x1);
+            __m512d t2 = _mm512_unpacklo_pd(x2, x3), t3 = _mm512_unpackhi_pd(x2, x3);
+            __m512d t4 = _mm512_unpacklo_pd(x4, x5), t5 = _mm512_unpackhi_pd(x4, x5);
+            __m512d t6 = _mm512_unpacklo_pd(x6, x7), t7 = _mm512_unpackhi_pd(x6, x7);
+            __m512d u0 = _mm512_permutex2var_pd(t0, ia, t2), u2 = _mm512_permutex2var_pd(t0, ib, t2);
+            __m512d u1 = _mm512_permutex2var_pd(t1, ia, t3), u3 = _mm512_permutex2var_pd(t1, ib, t3);
+            __m512d u4 = _mm512_permutex2var_pd(t4, ia, t6), u6 = _mm512_permutex2var_pd(t4, ib, t6);
+            __m512d u5 = _mm512_permutex2var_pd(t5, ia, t7), u7 = _mm512_permutex2var_pd(t5, ib, t7);
+            _mm512_storeu_pd(d, _mm512_permutex2var_pd(u0, ic, u4));
+            _mm512_storeu_pd(d + ds, _mm512_permutex2var_pd(u1, ic, u5));
+            _mm512_storeu_pd(d + 2 * ds, _mm512_permutex2var_pd(u2, ic, u6));
+            _mm512_storeu_pd(d + 3 * ds, _mm512_permutex2var_pd(u3, ic, u7));
+            _mm512_storeu_pd(d + 4 * ds, _mm512_permutex2var_pd(u0, id, u4));
+            _mm512_storeu_pd(d + 5 * ds, _mm512_permutex2var_pd(u1, id, u5));
+            _mm512_storeu_pd(d + 6 * ds, _mm512_permutex2var_pd(u2, id, u6));
+            _mm512_storeu_pd(d + 7 * ds, _mm512_permutex2var_pd(u3, id, u7));
+        }
+    /* the columns beyond the last whole tile of these rows */
+    for (long r = 0; r < r0; r++)
+        for (long c = cols / 8 * 8; c < cols; c++)
+            dst[c * ds + r] = src[r * ss + c];
+#endif
+    for (long r = r0; r < rows; r++)
+        for (long c = 0; c < cols; c++)
+            dst[c * ds + r] = src[r * ss + c];
+}
+
+/* The quintic prefilter of pass.c (gp_nd_prefilter: the same recursions, the same
+ * roundings) with each recursion's running value kept in registers from one node to the
+ * next where AVX-512 is there: the chain is then one fma per node, not a store and a load
+ * as well. */
+static void prefilter(double *c, long np) {
+#if defined(__AVX512F__) && GP_ND_LANES == 32
+    const double z[2] = {GP_ND_Z1, GP_ND_Z2};
+    for (int q = 0; q < 2; q++) {
+        const __m512d vz = _mm512_set1_pd(z[q]), vn = _mm512_set1_pd(-z[q]);
+        const __m512d ve = _mm512_set1_pd(z[q] / (z[q] * z[q] - 1.0));
+        __m512d x0 = _mm512_load_pd(c), x1 = _mm512_load_pd(c + 8);
+        __m512d x2 = _mm512_load_pd(c + 16), x3 = _mm512_load_pd(c + 24);
+        for (long k = 1; k < np; k++) {
+            double *ck = c + k * LANES;
+            x0 = _mm512_fmadd_pd(vz, x0, _mm512_load_pd(ck));
+            x1 = _mm512_fmadd_pd(vz, x1, _mm512_load_pd(ck + 8));
+            x2 = _mm512_fmadd_pd(vz, x2, _mm512_load_pd(ck + 16));
+            x3 = _mm512_fmadd_pd(vz, x3, _mm512_load_pd(ck + 24));
+            _mm512_store_pd(ck, x0);
+            _mm512_store_pd(ck + 8, x1);
+            _mm512_store_pd(ck + 16, x2);
+            _mm512_store_pd(ck + 24, x3);
+        }
+        double *cl = c + (np - 1) * LANES;
+        x0 = _mm512_mul_pd(x0, ve), x1 = _mm512_mul_pd(x1, ve);
+        x2 = _mm512_mul_pd(x2, ve), x3 = _mm512_mul_pd(x3, ve);
+        _mm512_store_pd(cl, x0);
+        _mm512_store_pd(cl + 8, x1);
+        _mm512_store_pd(cl + 16, x2);
+        _mm512_store_pd(cl + 24, x3);
+        for (long k = np - 2; k >= 0; k--) {
+            double *ck = c + k * LANES;
+            x0 = _mm512_fmadd_pd(vz, x0, _mm512_mul_pd(vn, _mm512_load_pd(ck)));
+            x1 = _mm512_fmadd_pd(vz, x1, _mm512_mul_pd(vn, _mm512_load_pd(ck + 8)));
+            x2 = _mm512_fmadd_pd(vz, x2, _mm512_mul_pd(vn, _mm512_load_pd(ck + 16)));
+            x3 = _mm512_fmadd_pd(vz, x3, _mm512_mul_pd(vn, _mm512_load_pd(ck + 24)));
+            _mm512_store_pd(ck, x0);
+            _mm512_store_pd(ck + 8, x1);
+            _mm512_store_pd(ck + 16, x2);
+            _mm512_store_pd(ck + 24, x3);
+        }
+    }
+#else
+    gp_nd_prefilter(c, np);
+#endif
+}
 
 /* The offset off of pass ps for the fiber at flat index base (axis units). */
 static double fiber_offset(const gp_nd_grid *g, const split_pass *ps, const split_slot *slots,
@@ -44,7 +138,22 @@ static void map_block(const gp_nd_split *s, const split_pass *ps, const gp_nd_sp
     long n = f->n, np = n + 2 * PAD, base[LANES];
     double beta[LANES], sum_in[LANES];
     double h = g->h[ps->axis], lo = g->lo[ps->axis], alpha = ps->alpha;
-    int nb = gp_nd_gather(f, p, blk, PAD, GP_ND_PREFILTER_GAIN, buf, base);
+    int nb;
+    /* the block into buf[(j + PAD) LANES + b], unscaled (the prefilter's gain goes into the
+     * evaluation's), zeros in the pads and the unused lanes */
+    if (f->rows) {
+        long k0 = blk * LANES;
+        nb = (int)(f->count - k0 < LANES ? f->count - k0 : LANES);
+        for (int b = 0; b < nb; b++)
+            base[b] = (k0 + b) * n;
+        memset(buf, 0, sizeof(double) * (size_t)(PAD * LANES));
+        memset(buf + (PAD + n) * LANES, 0, sizeof(double) * (size_t)(PAD * LANES));
+        if (nb < LANES)
+            for (long j = 0; j < n; j++)
+                memset(buf + (j + PAD) * LANES + nb, 0, sizeof(double) * (size_t)(LANES - nb));
+        transpose(p + base[0], n, buf + PAD * LANES, LANES, nb, n);
+    } else
+        nb = gp_nd_gather(f, p, blk, PAD, 1.0, buf, base);
     for (int b = 0; b < nb; b++)
         beta[b] = (alpha * lo + fiber_offset(g, ps, s->slot, ph, base[b]) - lo) / h;
     int keep_sum = alpha != 1.0;
@@ -58,19 +167,16 @@ static void map_block(const gp_nd_split *s, const split_pass *ps, const gp_nd_sp
                 sum_in[b] += r[b];
         }
     }
-    gp_nd_prefilter(buf, np);
-    for (long k = 0; k < np; k++) {
-        const double *r = buf + k * LANES;
-        for (int b = 0; b < nb; b++)
-            tr[b * np + k] = r[b];
-    }
+    prefilter(buf, np);
+    transpose(buf, LANES, tr, np, np, nb);
+    const double gain = ps->gain * GP_ND_PREFILTER_GAIN;
     for (int b = 0; b < nb; b++) {
         double *o = out + b * n;
-        gp_nd_eval_lane(tr + b * np, n, alpha, beta[b], ps->gain, o);
+        gp_nd_eval_lane(tr + b * np, n, alpha, beta[b], gain, o);
         double u0 = beta[b], u1 = alpha * (double)(n - 1) + beta[b];
         if (keep_sum && fmin(u0, u1) <= 0.0 && fmax(u0, u1) >= (double)(n - 1)) {
             /* no mass leaves: the node sum is set back to the input's (pass.c) */
-            double sm = 0.0, si = sum_in[b] / GP_ND_PREFILTER_GAIN;
+            double sm = 0.0, si = sum_in[b];
             for (long j = 0; j < n; j++)
                 sm += o[j];
             if (sm > 0.0 && si > 0.0) {
@@ -80,7 +186,56 @@ static void map_block(const gp_nd_split *s, const split_pass *ps, const gp_nd_sp
             }
         }
     }
-    gp_nd_scatter(f, p, base, nb, out, 0);
+    if (f->rows)
+        memcpy(p + base[0], out, sizeof(double) * (size_t)(nb * n));
+    else
+        transpose(out, n, p + base[0], f->stride, nb, n);
+}
+
+/* out[j][b] = sum_m G(m) c[j - m][b], |m| <= K: four outputs per sweep over the source
+ * rows they share (each row loaded once for four outputs), G continued by zeros (Gz). */
+static void convolve(const double *c, int pad, const double *Gz, int K, long n, double *out) {
+    long j = 0;
+#if defined(__AVX512F__) && GP_ND_LANES == 32
+    for (; j + 4 <= n; j += 4) {
+        __m512d a[4][4];
+        for (int q = 0; q < 4; q++)
+            for (int v = 0; v < 4; v++)
+                a[q][v] = _mm512_setzero_pd();
+        /* source row r = j + 3 - m' for m' = -K .. K + 3 feeds output j + q with G(q - 3 + m') */
+        for (int r = -K; r <= K + 3; r++) {
+            const double *row = c + (j + 3 - r + pad) * LANES;
+            __m512d y0 = _mm512_load_pd(row), y1 = _mm512_load_pd(row + 8);
+            __m512d y2 = _mm512_load_pd(row + 16), y3 = _mm512_load_pd(row + 24);
+            for (int q = 0; q < 4; q++) {
+                __m512d g = _mm512_set1_pd(Gz[q - 3 + r + K + 3]);
+                a[q][0] = _mm512_fmadd_pd(g, y0, a[q][0]);
+                a[q][1] = _mm512_fmadd_pd(g, y1, a[q][1]);
+                a[q][2] = _mm512_fmadd_pd(g, y2, a[q][2]);
+                a[q][3] = _mm512_fmadd_pd(g, y3, a[q][3]);
+            }
+        }
+        for (int q = 0; q < 4; q++)
+            for (int v = 0; v < 4; v++)
+                _mm512_store_pd(out + (j + q) * LANES + 8 * v, a[q][v]);
+    }
+#endif
+    for (; j < n; j++) {
+        double acc[LANES];
+#pragma omp simd
+        for (int b = 0; b < LANES; b++)
+            acc[b] = 0.0;
+        for (int m = -K; m <= K; m++) {
+            const double gm = Gz[m + K + 3], *cm = c + (j - m + pad) * LANES;
+#pragma omp simd
+            for (int b = 0; b < LANES; b++)
+                acc[b] += gm * cm[b];
+        }
+        double *o = out + j * LANES;
+#pragma omp simd
+        for (int b = 0; b < LANES; b++)
+            o[b] = acc[b];
+    }
 }
 
 static void gauss_block(const split_pass *ps, const gp_nd_fibers *f, double *p, long blk,
@@ -88,26 +243,26 @@ static void gauss_block(const split_pass *ps, const gp_nd_fibers *f, double *p, 
     long n = f->n, base[LANES];
     int K = ps->K, pad = K > PAD ? K : PAD;
     long np = n + 2 * pad;
-    int nb = gp_nd_gather(f, p, blk, pad, GP_ND_PREFILTER_GAIN, buf, base);
-    gp_nd_prefilter(buf, np);
-    const double *G = ps->G;
-    for (long j = 0; j < n; j++) {
-        double acc[LANES];
-#pragma omp simd
-        for (int b = 0; b < LANES; b++)
-            acc[b] = 0.0;
-        for (int m = -K; m <= K; m++) {
-            const double gm = G[m + K], *c = buf + (j - m + pad) * LANES;
-#pragma omp simd
-            for (int b = 0; b < LANES; b++)
-                acc[b] += gm * c[b];
-        }
-        double *o = out + j * LANES;
-#pragma omp simd
-        for (int b = 0; b < LANES; b++)
-            o[b] = acc[b];
-    }
-    gp_nd_scatter(f, p, base, nb, out, 1);
+    int nb;
+    if (f->rows) {
+        long k0 = blk * LANES;
+        nb = (int)(f->count - k0 < LANES ? f->count - k0 : LANES);
+        for (int b = 0; b < nb; b++)
+            base[b] = (k0 + b) * n;
+        memset(buf, 0, sizeof(double) * (size_t)(pad * LANES));
+        memset(buf + (pad + n) * LANES, 0, sizeof(double) * (size_t)(pad * LANES));
+        if (nb < LANES)
+            for (long j = 0; j < n; j++)
+                memset(buf + (j + pad) * LANES + nb, 0, sizeof(double) * (size_t)(LANES - nb));
+        transpose(p + base[0], n, buf + pad * LANES, LANES, nb, n);
+    } else
+        nb = gp_nd_gather(f, p, blk, pad, 1.0, buf, base);
+    prefilter(buf, np);
+    convolve(buf, pad, ps->G, K, n, out);
+    if (f->rows)
+        transpose(out, LANES, p + base[0], n, n, nb);
+    else
+        gp_nd_scatter(f, p, base, nb, out, 1);
 }
 
 gp_status gp_nd_split_step(const gp_nd_split *s, const gp_nd_split_phase *ph, double *p,
