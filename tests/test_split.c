@@ -231,7 +231,7 @@ static void test_c3a(void) {
     printf("C3a 10T: split T/96 mass %.9f mean (%.5f, %.5f) cov (%.5f, %.5f, %.5f); spline T/12 "
            "mass %.9f mean (%.5f, %.5f) cov (%.5f, %.5f, %.5f)\n",
            ma, ea[0], ea[1], ca[0], ca[1], ca[2], mb, eb[0], eb[1], cb[0], cb[1], cb[2]);
-    CHECK_CLOSE(ma, 1.0, 1e-6);
+    CHECK_CLOSE(ma, 1.0, 1e-5); /* the box edge at x = 3.2 is 4.2 sd from the mean */
     CHECK_CLOSE(ea[0], eb[0], 1e-3);
     CHECK_CLOSE(ea[1], eb[1], 1e-3);
     for (int k = 0; k < 3; k++)

@@ -7,8 +7,10 @@
  * damping and the noise, the kick over [t0 + h/2, t0 + h], the shift; the kicks, the
  * damping's scaling and the noise along v compose into one affine pass and one
  * convolution: 4 one-dimensional passes per step, no stored operator. A phase is the
- * kick table of its step (2 x nx values). The steps are linear but for the node-sum
- * correction of the affine pass (positively homogeneous): apply_linear is left out.
+ * kick table of its step (2 x nx values). After a step the negative node values are
+ * clipped as the spline scheme's (pi.spline.clip); apply_linear is the step without it
+ * (linear but for the node-sum correction of the affine pass, which is positively
+ * homogeneous and O(1e-8)).
  * The rattle model's walls are no sub-flow of the split: refused, naming the schemes that
  * serve it. */
 #include <math.h>
@@ -29,6 +31,8 @@ typedef struct split_state {
     gp_nd_split *plan;
     gp_split_kick kick;
     int nx, nv;
+    int clip; /* negative node values after a step: 0 set to 0, the mass taken back from the
+                 positive ones in proportion; 1 set to 0; 2 kept (gp_pi_opts.spline_clip) */
     double *x, *v, *w;
     /* the interpolant of the last density seen (interpolate), under a lock */
     omp_lock_t lock;
@@ -113,6 +117,13 @@ static gp_status m_create(const gp_pi_problem *pb, const gp_pi_opts *o, int norm
         return gp_error_prefix(err, "split scheme");
     }
     s->nx = n[0], s->nv = n[1];
+    if (o->spline_clip < 0 || o->spline_clip > 2) {
+        m_destroy(s);
+        return gp_error_set(err, GP_ERR_INVALID,
+                            "split scheme: clip rule %d (0 conserve, 1 zero, 2 off)",
+                            o->spline_clip);
+    }
+    s->clip = o->spline_clip;
     long np = (long)s->nx * s->nv, nc = gp_split_coefficient_count(&s->grid);
     s->x = malloc(sizeof(double) * (size_t)np);
     s->v = malloc(sizeof(double) * (size_t)np);
@@ -158,11 +169,39 @@ static gp_status m_plan(void *state, double t0, double dt, void **phase, gp_pi_p
 
 static void m_free_phase(void *phase) { gp_nd_split_phase_free(phase); }
 
-static gp_status m_apply(const void *state, const void *phase, const double *p_in, double *p_out,
-                         gp_error *err) {
+/* The interpolation's overshoot, negative node values in the far tails and next to the
+ * kinks of a piecewise force (about 1e-6 of the peak, 4e-8 of the mass on C3a), set to 0
+ * as the spline scheme does; with the conserving rule the node sum is kept. */
+static void clip_negative(const split_state *s, double *p) {
+    long n = s->grid.size;
+    double neg = 0.0, pos = 0.0;
+    for (long i = 0; i < n; i++)
+        if (p[i] < 0.0) {
+            neg += p[i];
+            p[i] = 0.0;
+        } else
+            pos += p[i];
+    if (s->clip == 0 && neg < 0.0 && pos > 0.0) {
+        double r = (pos + neg) / pos;
+        for (long i = 0; i < n; i++)
+            p[i] *= r;
+    }
+}
+
+static gp_status m_apply_linear(const void *state, const void *phase, const double *p_in,
+                                double *p_out, gp_error *err) {
     const split_state *s = state;
     memcpy(p_out, p_in, sizeof(double) * (size_t)s->grid.size);
     return gp_nd_split_step(s->plan, phase, p_out, err);
+}
+
+static gp_status m_apply(const void *state, const void *phase, const double *p_in, double *p_out,
+                         gp_error *err) {
+    const split_state *s = state;
+    gp_status st = m_apply_linear(state, phase, p_in, p_out, err);
+    if (st == GP_OK && s->clip != 2)
+        clip_negative(s, p_out);
+    return st;
 }
 
 static double m_interpolate(const void *state, const double *p, double x, double v) {
@@ -202,6 +241,52 @@ static gp_status m_display(const void *state, const double *p, const gp_display 
     return GP_OK;
 }
 
+/* Moments: node sums (the exact moments of the interpolant up to the second: the discrete
+ * moments of the quintic B-spline equal its continuous ones); region masses: the exact
+ * integrals of the x-marginal's spline over x < -1, |x| <= 1, x > 1 (the node columns on
+ * x = +-1 are split as the interpolant is). */
+static gp_status m_moments(const void *state, const double *p, double *mass, double mean[2],
+                           double cov[3], double region[3], gp_error *err) {
+    const split_state *s = state;
+    const gp_nd_grid *g = &s->grid;
+    int nx = s->nx, nv = s->nv;
+    double *mx = calloc((size_t)(2 * nx + 2 * GP_SPLIT_PAD), sizeof(double));
+    if (!mx)
+        return gp_error_set(err, GP_ERR_NOMEM, "split scheme: out of memory");
+    double *c = mx + nx, m = 0.0, sx = 0.0, sv = 0.0, cell = g->h[0] * g->h[1];
+    for (int iv = 0; iv < nv; iv++)
+        for (int ix = 0; ix < nx; ix++) {
+            double wp = cell * p[(long)iv * nx + ix];
+            m += wp;
+            sx += wp * s->x[ix];
+            sv += wp * s->v[(long)iv * nx];
+            mx[ix] += wp / g->h[0];
+        }
+    *mass = m;
+    gp_split_line_coefficients(mx, 1, nx, c);
+    region[0] = gp_split_line_integral(c, nx, g->lo[0], g->h[0], -INFINITY, -1.0);
+    region[2] = gp_split_line_integral(c, nx, g->lo[0], g->h[0], 1.0, INFINITY);
+    region[1] = m - region[0] - region[2];
+    free(mx);
+    if (!(m > 0.0)) {
+        mean[0] = mean[1] = NAN;
+        cov[0] = cov[1] = cov[2] = NAN;
+        return GP_OK;
+    }
+    double ex = sx / m, ev = sv / m, cxx = 0.0, cxv = 0.0, cvv = 0.0;
+    for (int iv = 0; iv < nv; iv++)
+        for (int ix = 0; ix < nx; ix++) {
+            double wp = cell * p[(long)iv * nx + ix], dx = s->x[ix] - ex,
+                   dv = s->v[(long)iv * nx] - ev;
+            cxx += wp * dx * dx;
+            cxv += wp * dx * dv;
+            cvv += wp * dv * dv;
+        }
+    mean[0] = ex, mean[1] = ev;
+    cov[0] = cxx / m, cov[1] = cxv / m, cov[2] = cvv / m;
+    return GP_OK;
+}
+
 /* Resources: the node grid, no stored operator; a phase keeps 2 kick values per x node. */
 static gp_status m_estimate(const gp_pi_problem *pb, const gp_pi_opts *o, gp_pi_size *size,
                             gp_error *err) {
@@ -226,8 +311,10 @@ const gp_pi_method gp_pi_method_split = {
     .plan = m_plan,
     .free_phase = m_free_phase,
     .apply = m_apply,
+    .apply_linear = m_apply_linear,
     .interpolate = m_interpolate,
     .display = m_display,
+    .moments = m_moments,
     .mass_above_advice = "the grid does not resolve the density; refine the grid",
 };
 

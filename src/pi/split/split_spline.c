@@ -13,7 +13,7 @@ long gp_split_coefficient_count(const gp_nd_grid *g) {
 /* Quintic coefficients of one line of n values (stride), continued by zeros, into
  * c[0 .. n + 2 PAD) (coefficient k of the line at c[k + PAD]): the recursions of the
  * engine's passes with their exact starts for zero-continued data. */
-static void line_coefficients(const double *src, long stride, int n, double *c) {
+void gp_split_line_coefficients(const double *src, long stride, int n, double *c) {
     const double gain = (1.0 - GP_ND_Z1) * (1.0 - 1.0 / GP_ND_Z1) * (1.0 - GP_ND_Z2) *
                         (1.0 - 1.0 / GP_ND_Z2);
     const double z[2] = {GP_ND_Z1, GP_ND_Z2};
@@ -35,7 +35,7 @@ void gp_split_coefficients(const gp_nd_grid *g, const double *p, double *coef) {
     for (long a = 0; a < (long)mx * mv; a++)
         coef[a] = 0.0;
     for (int iv = 0; iv < nv; iv++)
-        line_coefficients(p + (long)iv * nx, 1, nx, coef + (long)(iv + PAD) * mx);
+        gp_split_line_coefficients(p + (long)iv * nx, 1, nx, coef + (long)(iv + PAD) * mx);
     /* along v, column by column in place: the column's nv data rows are PAD .. PAD + nv */
     for (int ix = 0; ix < mx; ix++) {
         double *col = coef + ix;
@@ -44,7 +44,7 @@ void gp_split_coefficients(const gp_nd_grid *g, const double *p, double *coef) {
             return; /* refused by the scheme (cells_v < 4096) */
         for (int iv = 0; iv < nv; iv++)
             d[iv] = col[(long)(iv + PAD) * mx];
-        line_coefficients(d, 1, nv, c);
+        gp_split_line_coefficients(d, 1, nv, c);
         for (int iv = 0; iv < mv; iv++)
             col[(long)iv * mx] = c[iv];
     }
@@ -73,4 +73,37 @@ double gp_split_value(const gp_nd_grid *g, const double *coef, double x, double 
         sum += wv[b] * row;
     }
     return sum;
+}
+
+/* The spline at u (node units) from the line's coefficients. */
+static double line_value(const double *c, int n, double u) {
+    double fu = floor(u), w[6];
+    gp_nd_weights5(u - fu, w);
+    int i0 = (int)fu - 2 + PAD;
+    double sum = 0.0;
+    for (int t = 0; t < 6; t++)
+        if (i0 + t >= 0 && i0 + t < n + 2 * PAD)
+            sum += w[t] * c[i0 + t];
+    return sum;
+}
+
+double gp_split_line_integral(const double *c, int n, double lo, double h, double a, double b) {
+    /* 3-point Gauss-Legendre on every knot interval met: exact for the quintic pieces */
+    static const double gx[3] = {-0.77459666924148338, 0.0, 0.77459666924148338};
+    static const double gw[3] = {5.0 / 9.0, 8.0 / 9.0, 5.0 / 9.0};
+    double ua = (a - lo) / h, ub = (b - lo) / h, first = -PAD - 3.0, last = n - 1 + PAD + 3.0;
+    if (ua < first)
+        ua = first;
+    if (ub > last)
+        ub = last;
+    double sum = 0.0;
+    for (double k = floor(ua); k < ub; k += 1.0) {
+        double x0 = fmax(k, ua), x1 = fmin(k + 1.0, ub);
+        if (!(x1 > x0))
+            continue;
+        double mid = 0.5 * (x0 + x1), half = 0.5 * (x1 - x0);
+        for (int q = 0; q < 3; q++)
+            sum += half * gw[q] * line_value(c, n, mid + half * gx[q]);
+    }
+    return h * sum;
 }

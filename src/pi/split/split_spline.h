@@ -18,4 +18,12 @@ void gp_split_coefficients(const gp_nd_grid *g, const double *p, double *coef);
 /* The interpolant at (x, v) from the coefficients; 0 outside the box. */
 double gp_split_value(const gp_nd_grid *g, const double *coef, double x, double v);
 
+/* Quintic coefficients of one line of n values (stride), continued by zeros, into
+ * c[0 .. n + 2 PAD) (coefficient k of the line at c[k + PAD]). */
+void gp_split_line_coefficients(const double *src, long stride, int n, double *c);
+
+/* The integral over [a, b] (axis units; infinite ends allowed) of the line's spline, c
+ * from gp_split_line_coefficients, nodes lo + i h. */
+double gp_split_line_integral(const double *c, int n, double lo, double h, double a, double b);
+
 #endif
