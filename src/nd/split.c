@@ -1,4 +1,4 @@
-/* The planner of the nonlinear split step (gearpi/nd_split.h, docs/NDIM.md §11).
+/* The planner of the nonlinear split step (gearpi/nd_split.h, docs/NDIM.md §10).
  *
  * Sub-flows, each exact:
  *   R_i(tau) over [ta, tb], row i with the other coordinates frozen:
