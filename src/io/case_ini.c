@@ -372,22 +372,22 @@ static gp_status read_time(reader *r, gp_case *c, double period) {
     return GP_OK;
 }
 
-/* "scheme S is for model type M only (T serves every model)", from the registry. */
+/* "scheme S is for model type M only; model type R: use A or B", from the registry (the
+ * schemes that serve the case's model type R). */
 static gp_status scheme_model_mismatch(reader *r, const gp_case_entry *e,
                                        const gp_pi_scheme_info *scheme) {
-    char types[128] = "", every[128] = "";
+    char types[128] = "", serving[128] = "";
     const int n_models = gp_model_count() < 32 ? gp_model_count() : 32;
-    const unsigned all = n_models == 32 ? 0xffffffffu : (1u << n_models) - 1u;
     for (int t = 0; t < n_models; t++)
         if (scheme->models & (1u << t))
             snprintf(types + strlen(types), sizeof types - strlen(types), "%s%s",
                      types[0] ? " or " : "", gp_model_type_name((gp_model_type)t));
     for (int i = 0; i < gp_pi_scheme_count(); i++)
-        if ((gp_pi_scheme_at(i)->models & all) == all)
-            snprintf(every + strlen(every), sizeof every - strlen(every), "%s%s",
-                     every[0] ? ", " : "", gp_pi_scheme_at(i)->name);
-    return bad(r, e, "scheme %s is for model type %s only (%s serves every model)", scheme->name,
-               types, every);
+        if (gp_pi_scheme_at(i)->models & (1u << r->type))
+            snprintf(serving + strlen(serving), sizeof serving - strlen(serving), "%s%s",
+                     serving[0] ? " or " : "", gp_pi_scheme_at(i)->name);
+    return bad(r, e, "scheme %s is for model type %s only; model type %s: use %s", scheme->name,
+               types, gp_model_type_name((gp_model_type)r->type), serving);
 }
 
 static gp_status read_pi(reader *r, gp_case *c) {

@@ -1,0 +1,52 @@
+#!/usr/bin/env bash
+# gearpi pi with pi.scheme = split (docs/MODELS.md §3.6) behind the result interface of every
+# scheme: C3a on 100 x 72 cells to 2T at T/48 writes its HDF5 result (scheme split, mass kept
+# within 1e-5), export (moments, regions, reliability, joint), compare against the spline's
+# run at T/12 (L1 of the joint density 0.013, below 0.02: split's splitting error at T/48
+# and its interpolations' on this grid, docs/NDIM.md §11.3), plot (a map and the marginals), the periodic steady state on 50 x 36
+# cells (--steady: Anderson acceleration on split's steps, residual within the target
+# 1e-10); the rattle model is refused by the case reader, naming the schemes that serve it.
+# About 4 s of CPU (the spline's 12 planned phases take most of it).
+set -u
+: "${GEARPI:?}" "${GP_SOURCE_DIR:?}" "${GP_BUILD_DIR:?}"
+. "$GP_SOURCE_DIR/tests/shell_common.sh"
+gp_scratch "$GP_BUILD_DIR/cli_split.XXXXXX"
+tmp=$work
+CASE="$GP_SOURCE_DIR/examples/c3a.ini"
+GRID=(--set grid.x=-1.8,3.2,100 --set grid.v=-1.8,1.8,72 --set time.end=2T
+  --set time.output=1T,2T --threads 2)
+
+"$GEARPI" pi "$CASE" -o "$tmp/split.h5" "${GRID[@]}" --set time.dt=T/48 --set pi.scheme=split -q \
+  2>"$tmp/err" && ok || bad "split run: $(cat "$tmp/err")"
+"$GEARPI" pi "$CASE" -o "$tmp/spline.h5" "${GRID[@]}" --set time.dt=T/12 --set pi.scheme=spline -q \
+  2>"$tmp/err" && ok || bad "spline run: $(cat "$tmp/err")"
+strings "$tmp/split.h5" | grep -qx "split" && ok || bad "the result does not name its scheme"
+mom=$("$GEARPI" export "$tmp/split.h5" --what moments) && ok || bad "export moments"
+echo "$mom" | awk -F, 'NR > 1 { if (($2 - 1)^2 > 1e-10) bad = 1 } END { exit bad }' &&
+  ok || bad "mass not kept within 1e-5: $mom"
+for what in regions reliability joint; do
+  "$GEARPI" export "$tmp/split.h5" --what $what --time 2T >/dev/null 2>"$tmp/err" &&
+    ok || bad "export $what: $(cat "$tmp/err")"
+done
+cmp=$("$GEARPI" compare "$tmp/spline.h5" "$tmp/split.h5" --time 2T --csv) && ok || bad "compare"
+l1=$(echo "$cmp" | awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) if ($i == "l1_joint") c = i }
+                            NR == 2 { print $c }')
+awk_true "$l1 != \"\" && $l1 < 0.02" && ok || bad "L1(spline, split) = $l1 at 2T"
+if command -v gnuplot >/dev/null; then
+  figs=$("$GEARPI" plot "$tmp/split.h5" --kind map,marginals -o "$tmp/fig" --time 2T 2>"$tmp/err") &&
+    ok || bad "plot: $(cat "$tmp/err")"
+  [ "$(echo "$figs" | wc -l)" -ge 2 ] && ok || bad "plot printed no figures: $figs"
+  for f in $figs; do [ -s "$f" ] && ok || bad "figure $f missing or empty"; done
+fi
+"$GEARPI" pi "$CASE" -o "$tmp/steady.h5" --set grid.x=-1.8,3.2,50 --set grid.v=-1.8,1.8,36 \
+  --set time.dt=T/24 --set pi.scheme=split --steady 2>"$tmp/steady.err" &&
+  ok || bad "split --steady: $(cat "$tmp/steady.err")"
+res=$(awk '$1 == "residual" { print $2 }' "$tmp/steady.err")
+awk_true "\"$res\" != \"\" && $res + 0 <= 1e-10" && ok || bad "steady residual $res above 1e-10"
+grep -q "Anderson" "$tmp/steady.err" && ok || bad "steady state not by Anderson acceleration"
+"$GEARPI" pi "$GP_SOURCE_DIR/examples/c4.ini" -o "$tmp/r.h5" --set pi.scheme=split -q \
+  2>"$tmp/err" && bad "rattle with split accepted" || ok
+grep -q "spline" "$tmp/err" && grep -q "degenerate" "$tmp/err" &&
+  ok || bad "the refusal does not name the schemes that serve rattle: $(cat "$tmp/err")"
+echo "cli_split: $checks checks, $fails failed"
+[ "$fails" -eq 0 ]
