@@ -22,14 +22,14 @@
 /* dst[c ds + r] = src[r ss + c] for r < rows, c < cols: 8 x 8 tiles in registers where
  * AVX-512 is there, element by element otherwise and at the edges. */
 static void transpose(const double *src, long ss, double *dst, long ds, long rows, long cols) {
-    long r0 = 0, c0;
+    long r0 = 0;
 #if defined(__AVX512F__)
     const __m512i ia = _mm512_set_epi64(13, 12, 5, 4, 9, 8, 1, 0);
     const __m512i ib = _mm512_set_epi64(15, 14, 7, 6, 11, 10, 3, 2);
     const __m512i ic = _mm512_set_epi64(11, 10, 9, 8, 3, 2, 1, 0);
     const __m512i id = _mm512_set_epi64(15, 14, 13, 12, 7, 6, 5, 4);
     for (; r0 + 8 <= rows; r0 += 8)
-        for (c0 = 0; c0 + 8 <= cols; c0 += 8) {
+        for (long c0 = 0; c0 + 8 <= cols; c0 += 8) {
             const double *s = src + r0 * ss + c0;
             double *d = dst + c0 * ds + r0;
             __m512d x0 = _mm512_loadu_pd(s), x1 = _mm512_loadu_pd(s + ss);
