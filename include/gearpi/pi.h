@@ -61,7 +61,8 @@ typedef struct gp_pi_opts {
      * not press: 0 the mean of its two wall neighbours (default), 1 its own point value
      * (unstable at low restitution: docs/SPLINE.md, "Low restitution") */
     int spline_wall_rest_point;
-    /* spline scheme: negative node values after a step (interpolation overshoot): 0 set to 0
+    /* spline and split schemes: negative node values after a step (interpolation overshoot):
+     * 0 set to 0
      * and the mass this adds taken back from the positive values in proportion (default),
      * 1 set to 0, 2 kept (no clipping: the step is then linear) */
     int spline_clip;

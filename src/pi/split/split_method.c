@@ -8,9 +8,9 @@
  * damping's scaling and the noise along v compose into one affine pass and one
  * convolution: 4 one-dimensional passes per step, no stored operator. A phase is the
  * kick table of its step (2 x nx values). After a step the negative node values are
- * clipped as the spline scheme's (gp_pi_opts.spline_clip); apply_linear is the step without it
- * (linear but for the node-sum correction of the affine pass, which is positively
- * homogeneous and O(1e-8)).
+ * clipped as the spline scheme's (gp_pi_opts.spline_clip); apply_linear is the step
+ * without it (linear but for the node-sum correction of the affine pass, which is
+ * positively homogeneous and O(1e-8)).
  * The rattle model's walls are no sub-flow of the split: refused, naming the schemes that
  * serve it. */
 #include <math.h>
