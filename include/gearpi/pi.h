@@ -62,9 +62,8 @@ typedef struct gp_pi_opts {
      * (unstable at low restitution: docs/SPLINE.md, "Low restitution") */
     int spline_wall_rest_point;
     /* spline and split schemes: negative node values after a step (interpolation overshoot):
-     * 0 set to 0
-     * and the mass this adds taken back from the positive values in proportion (default),
-     * 1 set to 0, 2 kept (no clipping: the step is then linear) */
+     * 0 set to 0 and the mass this adds taken back from the positive values in proportion
+     * (default), 1 set to 0, 2 kept (no clipping: the step is then linear) */
     int spline_clip;
     gp_absorb absorb;    /* gp_pi_run: first passage into this region (inactive by default):
                             the density there is set to 0 at the start and after every step
