@@ -175,14 +175,16 @@ static void m_free_phase(void *phase) { gp_nd_split_phase_free(phase); }
 static void clip_negative(const split_state *s, double *p) {
     long n = s->grid.size;
     double neg = 0.0, pos = 0.0;
-    for (long i = 0; i < n; i++)
-        if (p[i] < 0.0) {
-            neg += p[i];
-            p[i] = 0.0;
-        } else
-            pos += p[i];
+#pragma omp simd reduction(+ : neg, pos)
+    for (long i = 0; i < n; i++) {
+        double q = p[i], c = q < 0.0 ? q : 0.0;
+        neg += c;
+        pos += q - c;
+        p[i] = q - c;
+    }
     if (s->clip == 0 && neg < 0.0 && pos > 0.0) {
         double r = (pos + neg) / pos;
+#pragma omp simd
         for (long i = 0; i < n; i++)
             p[i] *= r;
     }
