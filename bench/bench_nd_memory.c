@@ -1,4 +1,4 @@
-/* The memory of a whole d-dimensional run (docs/NDIM.md §10): C7 (docs/MODELS.md §8.3) from
+/* The memory of a whole d-dimensional run (docs/NDIM.md §12): C7 (docs/MODELS.md §8.3) from
  * its case text on n^4 nodes, two steps of h = 0.08 with outputs at the start and after
  * them (full densities kept), through gp_nd_run as gearpi pi runs it; the peak resident
  * memory of the child process against the estimate of --dry-run (gp_nd_run_estimate),
