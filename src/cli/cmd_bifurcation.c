@@ -18,6 +18,7 @@
 #include "cli/figure_out.h"
 #include "cli/progress.h"
 #include "cli/signals.h"
+#include "cli/sweep_read.h"
 #include "cli/sweep_mpi.h"
 #include "gearpi/bifurcation.h"
 #include "gearpi/plot.h"
@@ -126,41 +127,6 @@ static void usage(FILE *out) {
             s.search_nx, s.search_nv, s.transient, s.max_periods, d.lyap.transient,
             d.lyap.periods, d.points, d.lyap.qr_per_period);
     fprintf(out, "\nthis build: MPI %s\n", gp_sweep_mpi_available() ? "enabled" : "disabled");
-}
-
-/* The whole text of a file (malloc'ed), or NULL with a message. */
-static char *read_text(const char *path) {
-    FILE *f = fopen(path, "rb");
-    if (!f) {
-        fprintf(stderr, "gearpi " CMD ": %s: cannot open: %s\n", path, strerror(errno));
-        return NULL;
-    }
-    size_t cap = 8192, n = 0;
-    char *t = malloc(cap);
-    while (t) {
-        n += fread(t + n, 1, cap - n - 1, f);
-        if (n < cap - 1)
-            break;
-        char *m = cap < ((size_t)16 << 20) ? realloc(t, 2 * cap) : NULL;
-        if (!m) {
-            fprintf(stderr, "gearpi " CMD ": %s: too large for a case file\n", path);
-            free(t);
-            t = NULL;
-            break;
-        }
-        t = m;
-        cap *= 2;
-    }
-    int bad = ferror(f);
-    fclose(f);
-    if (t && bad) {
-        fprintf(stderr, "gearpi " CMD ": %s: cannot read\n", path);
-        free(t);
-        return NULL;
-    }
-    if (t)
-        t[n] = '\0';
-    return t;
 }
 
 static void put_value(FILE *f, double v) {
@@ -403,30 +369,9 @@ int gp_cmd_bifurcation(int argc, char **argv) {
     /* the sweep: [sweep] of the file, then the sweep.* overrides (as gearpi sweep) */
     gp_error err;
     gp_error_clear(&err);
-    char *text = read_text(case_path);
-    if (!text)
-        return 1;
     gp_sweep_spec spec;
-    gp_sweep_spec_default(&spec);
     char *rest = NULL;
-    gp_status st = gp_sweep_split_text(text, case_path, &spec, &rest, &err);
-    free(text);
-    for (int i = 0; st == GP_OK && i < n_sweep_sets; i++) {
-        char key[GP_SWEEP_KEY_MAX];
-        const char *eq = strchr(sweep_sets[i], '=');
-        if (!eq || eq == sweep_sets[i] || (size_t)(eq - sweep_sets[i]) >= sizeof key) {
-            st = gp_error_set(&err, GP_ERR_CASE, "--set 'sweep.%s': expected sweep.key=value",
-                              sweep_sets[i]);
-            break;
-        }
-        memcpy(key, sweep_sets[i], (size_t)(eq - sweep_sets[i]));
-        key[eq - sweep_sets[i]] = '\0';
-        st = gp_sweep_spec_set(&spec, key, eq + 1, &err);
-        if (st != GP_OK)
-            gp_error_prefix(&err, "--set");
-    }
-    if (st == GP_OK)
-        st = gp_sweep_spec_check(&spec, &err);
+    gp_status st = gp_cli_sweep_read(case_path, sweep_sets, n_sweep_sets, &spec, &rest, &err);
     if (st == GP_OK && spec.n_params != 1)
         st = gp_error_set(&err, GP_ERR_CASE,
                           "a bifurcation diagram sweeps one parameter (sweep.param2 is given)");

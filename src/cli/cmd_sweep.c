@@ -20,6 +20,7 @@
 #include "cli/commands.h"
 #include "cli/progress.h"
 #include "cli/signals.h"
+#include "cli/sweep_read.h"
 #include "cli/sweep_mpi.h"
 #include "gearpi/plot.h"
 #include "gearpi/sweep.h"
@@ -120,46 +121,6 @@ static void usage(FILE *out) {
     fprintf(out, "\nthis build: MPI %s\n",
             gp_sweep_mpi_available() ? "enabled (run under mpirun to share the points)"
                                      : "disabled (every point runs in this process)");
-}
-
-/* The whole text of a file (malloc'ed), or NULL with a message. */
-static char *read_text(const char *path) {
-    FILE *f = fopen(path, "rb");
-    if (!f) {
-        fprintf(stderr, "gearpi " CMD ": %s: cannot open: %s\n", path, strerror(errno));
-        return NULL;
-    }
-    size_t cap = 8192, n = 0;
-    char *t = malloc(cap);
-    while (t) {
-        n += fread(t + n, 1, cap - n - 1, f);
-        if (n < cap - 1)
-            break;
-        if (cap >= ((size_t)16 << 20)) {
-            fprintf(stderr, "gearpi " CMD ": %s: larger than 16 MiB, not a case file\n", path);
-            free(t);
-            t = NULL;
-            break;
-        }
-        char *m = realloc(t, 2 * cap);
-        if (!m) {
-            free(t);
-            t = NULL;
-            break;
-        }
-        t = m;
-        cap *= 2;
-    }
-    int bad = ferror(f);
-    fclose(f);
-    if (t && bad) {
-        fprintf(stderr, "gearpi " CMD ": %s: cannot read\n", path);
-        free(t);
-        return NULL;
-    }
-    if (t)
-        t[n] = '\0';
-    return t;
 }
 
 /* ---- --table and --branches ---------------------------------------------------------- */
@@ -726,30 +687,9 @@ int gp_cmd_sweep(int argc, char **argv) {
     /* the sweep: [sweep] of the file, then the sweep.* overrides */
     gp_error err;
     gp_error_clear(&err);
-    char *text = read_text(case_path);
-    if (!text)
-        return 1;
     gp_sweep_spec spec;
-    gp_sweep_spec_default(&spec);
     char *rest = NULL;
-    gp_status st = gp_sweep_split_text(text, case_path, &spec, &rest, &err);
-    free(text);
-    for (int i = 0; st == GP_OK && i < n_sweep_sets; i++) {
-        char key[GP_SWEEP_KEY_MAX];
-        const char *eq = strchr(sweep_sets[i], '=');
-        if (!eq || eq == sweep_sets[i] || (size_t)(eq - sweep_sets[i]) >= sizeof key) {
-            st = gp_error_set(&err, GP_ERR_CASE, "--set 'sweep.%s': expected sweep.key=value",
-                              sweep_sets[i]);
-            break;
-        }
-        memcpy(key, sweep_sets[i], (size_t)(eq - sweep_sets[i]));
-        key[eq - sweep_sets[i]] = '\0';
-        st = gp_sweep_spec_set(&spec, key, eq + 1, &err);
-        if (st != GP_OK)
-            gp_error_prefix(&err, "--set");
-    }
-    if (st == GP_OK)
-        st = gp_sweep_spec_check(&spec, &err);
+    gp_status st = gp_cli_sweep_read(case_path, sweep_sets, n_sweep_sets, &spec, &rest, &err);
     if (st != GP_OK) {
         free(rest);
         gp_sweep_spec_free(&spec);
