@@ -1,10 +1,16 @@
 /* CSV tables of a result (see gearpi/csv.h): densities on the display grid or the
  * native points, marginals, per-time moments and region masses, and the reliability
- * quantities (per time, last-period average, impact-speed densities, survival). */
+ * quantities (per time, last-period average, impact-speed densities, survival). In
+ * physical units (gp_result_write_csv_physical, docs/UNITS.md) the same tables carry the
+ * unit in every column name and, where a table has the displacement, the dynamic mesh
+ * force in N; the result is converted already (gp_result_to_physical): this file only
+ * names and prints. */
 #include "gearpi/csv.h"
 
 #include <math.h>
 #include <string.h>
+
+#include "gearpi/sweep.h" /* gp_sweep_mesh_force */
 
 static const char *const table_names[] = {"joint",       "marginal-x",         "marginal-v",
                                           "moments",     "regions",            "native",
@@ -30,9 +36,54 @@ int gp_csv_table_per_time(gp_csv_table t) {
            t == GP_CSV_RELIABILITY_PERIOD || t == GP_CSV_SURVIVAL;
 }
 
-#define RELIABILITY_HEADER                                                                  \
-    "back_contact,separated,drive_contact,rate_separation,rate_recontact,rate_back_impact," \
-    "mean_back_speed,rate_wall_lo,rate_wall_hi,mean_wall_speed_lo,mean_wall_speed_hi"
+#define UM_PER_M 1e6
+
+/* A column: its name and unit ("" for a number); the standard error's column is
+ * NAME_se_UNIT in physical units, NAME_se in dimensionless ones. */
+typedef struct {
+    const char *name, *unit;
+} column;
+
+/* Where a table goes and in which units (1: physical, the unit in every name). */
+typedef struct {
+    FILE *out;
+    int physical;
+} sink;
+
+static void put_name(const sink *o, const column *c, int se, int first) {
+    const char *unit = o->physical ? c->unit : "";
+    fprintf(o->out, "%s%s%s%s%s", first ? "" : ",", c->name, se ? "_se" : "", unit[0] ? "_" : "",
+            unit);
+}
+
+/* The columns of cols (n), then with with_se their standard errors from se_from on. */
+static void header(const sink *o, const column *cols, int n, int with_se, int se_from) {
+    for (int i = 0; i < n; i++)
+        put_name(o, &cols[i], 0, i == 0);
+    for (int i = se_from; with_se && i < n; i++)
+        put_name(o, &cols[i], 1, 0);
+    fputc('\n', o->out);
+}
+
+static const column reliability_cols[] = {
+    {"back_contact", ""},          {"separated", ""},
+    {"drive_contact", ""},         {"rate_separation", "per_s"},
+    {"rate_recontact", "per_s"},   {"rate_back_impact", "per_s"},
+    {"mean_back_speed", "m_s"},    {"rate_wall_lo", "per_s"},
+    {"rate_wall_hi", "per_s"},     {"mean_wall_speed_lo", "m_s"},
+    {"mean_wall_speed_hi", "m_s"}};
+#define N_REL (int)(sizeof reliability_cols / sizeof reliability_cols[0])
+
+static void reliability_header(const sink *o, const column *lead, int n_lead, int with_se) {
+    column cols[2 + N_REL];
+    memcpy(cols, lead, (size_t)n_lead * sizeof *lead);
+    memcpy(cols + n_lead, reliability_cols, sizeof reliability_cols);
+    for (int i = 0; i < n_lead + N_REL; i++)
+        put_name(o, &cols[i], 0, i == 0);
+    for (int i = n_lead; with_se && i < n_lead + N_REL; i++)
+        put_name(o, &cols[i], 1, 0);
+    fputc('\n', o->out);
+}
 
 static void reliability_values(FILE *out, const gp_reliability *a) {
     fprintf(out, ",%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g",
@@ -41,19 +92,15 @@ static void reliability_values(FILE *out, const gp_reliability *a) {
             a->mean_wall_speed[0], a->mean_wall_speed[1]);
 }
 
-/* The header's names with "_se" appended, comma first. */
-static void reliability_se_header(FILE *out) {
-    const char *h = RELIABILITY_HEADER;
-    while (*h) {
-        size_t n = strcspn(h, ",");
-        fprintf(out, ",%.*s_se", (int)n, h);
-        h += n + (h[n] == ',');
-    }
+/* The dynamic mesh force in N at physical time t (s) and displacement x (um). */
+static double force(const gp_result *r, const gp_model *m, double t, double x) {
+    const gp_physical_scales *s = &r->physical;
+    return s->force_unit * gp_sweep_mesh_force(m, t / s->time, x / (s->length * UM_PER_M));
 }
 
-/* The reliability tables (what >= GP_CSV_RELIABILITY). */
 static gp_status reliability_csv(const gp_result *r, gp_csv_table what, int frame, int with_se,
-                                 FILE *out, gp_error *err) {
+                                 const sink *o, gp_error *err) {
+    FILE *out = o->out;
     if (what == GP_CSV_SURVIVAL) {
         if (!r->absorb.active || r->n_survival < 1)
             return gp_error_set(err, GP_ERR_INVALID,
@@ -62,8 +109,8 @@ static gp_status reliability_csv(const gp_result *r, gp_csv_table what, int fram
         if (with_se && !(r->survival_se && r->first_passage_se))
             return gp_error_set(err, GP_ERR_INVALID,
                                 "csv: the survival has no standard errors (Monte Carlo only)");
-        fputs(with_se ? "t,survival,first_passage,survival_se,first_passage_se\n"
-                      : "t,survival,first_passage\n", out);
+        static const column cols[] = {{"t", "s"}, {"survival", ""}, {"first_passage", "per_s"}};
+        header(o, cols, 3, with_se, 1);
         for (int k = 0; k < r->n_survival; k++) {
             fprintf(out, "%.17g,%.17g,%.17g", r->survival_t[k], r->survival[k],
                     r->first_passage[k]);
@@ -81,7 +128,8 @@ static gp_status reliability_csv(const gp_result *r, gp_csv_table what, int fram
             return gp_error_set(err, GP_ERR_INVALID,
                                 "csv: the result has no impact-speed densities");
         double u_max = fmax(fabs(r->display.v_lo), fabs(r->display.v_hi));
-        fputs("speed,p_back,p_high\n", out);
+        static const column cols[] = {{"speed", "m_s"}, {"p_back", "per_m_s"}, {"p_high", "per_m_s"}};
+        header(o, cols, 3, 0, 3);
         for (int k = 0; k < GP_IMPACT_BINS; k++)
             fprintf(out, "%.17g,%.17g,%.17g\n", (k + 0.5) * u_max / GP_IMPACT_BINS,
                     f->impact_speed[k], f->impact_speed_hi[k]);
@@ -92,20 +140,17 @@ static gp_status reliability_csv(const gp_result *r, gp_csv_table what, int fram
             return gp_error_set(err, GP_ERR_INVALID,
                                 "csv: the result has no average over a period (the run was "
                                 "shorter than one, or T/dt is not whole)");
-        fputs("t0,t1," RELIABILITY_HEADER, out);
-        if (with_se)
-            reliability_se_header(out);
-        fprintf(out, "\n%.17g,%.17g", r->period_t0, r->period_t1);
+        static const column lead[] = {{"t0", "s"}, {"t1", "s"}};
+        reliability_header(o, lead, 2, with_se);
+        fprintf(out, "%.17g,%.17g", r->period_t0, r->period_t1);
         reliability_values(out, &r->period_reliability);
         if (with_se)
             reliability_values(out, &r->period_reliability_se);
         fputc('\n', out);
         return GP_OK;
     }
-    fputs("t," RELIABILITY_HEADER, out);
-    if (with_se)
-        reliability_se_header(out);
-    fputc('\n', out);
+    static const column lead[] = {{"t", "s"}};
+    reliability_header(o, lead, 1, with_se);
     for (int i = frame >= 0 ? frame : 0; i < (frame >= 0 ? frame + 1 : r->n_frames); i++) {
         fprintf(out, "%.17g", r->frames[i].t);
         reliability_values(out, &r->frames[i].reliability);
@@ -116,26 +161,107 @@ static gp_status reliability_csv(const gp_result *r, gp_csv_table what, int fram
     return GP_OK;
 }
 
-static void moments_row(FILE *out, const gp_frame *f, int with_se) {
-    fprintf(out, "%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g", f->t, f->mass, f->mean[0],
-            f->mean[1], f->cov[0], f->cov[1], f->cov[2]);
-    if (with_se)
-        fprintf(out, ",%.17g,%.17g,%.17g,%.17g,%.17g,%.17g", f->mass_se, f->mean_se[0],
-                f->mean_se[1], f->cov_se[0], f->cov_se[1], f->cov_se[2]);
-    fputc('\n', out);
+static void densities(const gp_result *r, const gp_model *m, gp_csv_table what,
+                      const gp_frame *f, int with_se, const sink *o) {
+    FILE *out = o->out;
+    const gp_display *d = &r->display;
+    int F = m != NULL;
+    if (what == GP_CSV_JOINT) {
+        column c[] = {{"x", "um"}, {"v", "m_s"}, {"F", "N"}, {"p", "per_um_m_s"}};
+        column cols[4];
+        int n = 0;
+        for (int i = 0; i < 4; i++)
+            if (F || i != 2)
+                cols[n++] = c[i];
+        header(o, cols, n, with_se, n - 1);
+        for (int iv = 0; iv < d->nv; iv++)
+            for (int ix = 0; ix < d->nx; ix++) {
+                size_t k = (size_t)iv * d->nx + ix;
+                double x = gp_display_x(d, ix);
+                fprintf(out, "%.17g,%.17g", x, gp_display_v(d, iv));
+                if (F)
+                    fprintf(out, ",%.17g", force(r, m, f->t, x));
+                fprintf(out, ",%.17g", f->joint[k]);
+                if (with_se)
+                    fprintf(out, ",%.17g", f->joint_se[k]);
+                fputc('\n', out);
+            }
+    } else if (what == GP_CSV_MARGINAL_X) {
+        column cols[] = {{"x", "um"}, {"F", "N"}, {"p", "per_um"}};
+        if (!F)
+            cols[1] = cols[2];
+        header(o, cols, F ? 3 : 2, with_se, F ? 2 : 1);
+        for (int i = 0; i < d->nx; i++) {
+            double x = gp_display_x(d, i);
+            fprintf(out, "%.17g", x);
+            if (F)
+                fprintf(out, ",%.17g", force(r, m, f->t, x));
+            fprintf(out, ",%.17g", f->marginal_x[i]);
+            if (with_se)
+                fprintf(out, ",%.17g", f->marginal_x_se[i]);
+            fputc('\n', out);
+        }
+    } else if (what == GP_CSV_MARGINAL_V) {
+        static const column cols[] = {{"v", "m_s"}, {"p", "per_m_s"}};
+        header(o, cols, 2, with_se, 1);
+        for (int i = 0; i < d->nv; i++) {
+            fprintf(out, "%.17g,%.17g", gp_display_v(d, i), f->marginal_v[i]);
+            if (with_se)
+                fprintf(out, ",%.17g", f->marginal_v_se[i]);
+            fputc('\n', out);
+        }
+    } else { /* native */
+        column cols[] = {{"x", "um"}, {"v", "m_s"}, {"w", "um_m_s"}, {"F", "N"}, {"p", "per_um_m_s"}};
+        if (!F)
+            cols[3] = cols[4];
+        header(o, cols, F ? 5 : 4, 0, 0);
+        for (int i = 0; i < r->n_native; i++) {
+            fprintf(out, "%.17g,%.17g,%.17g", r->native_x[i], r->native_v[i], r->native_w[i]);
+            if (F)
+                fprintf(out, ",%.17g", force(r, m, f->t, r->native_x[i]));
+            fprintf(out, ",%.17g\n", f->native[i]);
+        }
+    }
 }
 
-static void regions_row(FILE *out, const gp_frame *f, int with_se) {
-    fprintf(out, "%.17g", f->t);
-    for (int k = 0; k < GP_N_REGIONS; k++)
-        fprintf(out, ",%.17g", f->region[k]);
-    for (int k = 0; with_se && k < GP_N_REGIONS; k++)
-        fprintf(out, ",%.17g", f->region_se[k]);
-    fputc('\n', out);
+static void per_time(const gp_result *r, gp_csv_table what, int frame, int with_se,
+                     const sink *o) {
+    FILE *out = o->out;
+    if (what == GP_CSV_MOMENTS) {
+        static const column cols[] = {{"t", "s"},        {"mass", ""},
+                                      {"mean_x", "um"},  {"mean_v", "m_s"},
+                                      {"var_x", "um2"},  {"cov_xv", "um_m_s"},
+                                      {"var_v", "m2_s2"}};
+        header(o, cols, 7, with_se, 1);
+    } else {
+        static const column cols[] = {{"t", "s"},
+                                      {"back_contact", ""},
+                                      {"separated", ""},
+                                      {"drive_contact", ""}};
+        header(o, cols, 4, with_se, 1);
+    }
+    for (int i = frame >= 0 ? frame : 0; i < (frame >= 0 ? frame + 1 : r->n_frames); i++) {
+        const gp_frame *f = &r->frames[i];
+        if (what == GP_CSV_MOMENTS) {
+            fprintf(out, "%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g", f->t, f->mass, f->mean[0],
+                    f->mean[1], f->cov[0], f->cov[1], f->cov[2]);
+            if (with_se)
+                fprintf(out, ",%.17g,%.17g,%.17g,%.17g,%.17g,%.17g", f->mass_se, f->mean_se[0],
+                        f->mean_se[1], f->cov_se[0], f->cov_se[1], f->cov_se[2]);
+        } else {
+            fprintf(out, "%.17g", f->t);
+            for (int k = 0; k < GP_N_REGIONS; k++)
+                fprintf(out, ",%.17g", f->region[k]);
+            for (int k = 0; with_se && k < GP_N_REGIONS; k++)
+                fprintf(out, ",%.17g", f->region_se[k]);
+        }
+        fputc('\n', out);
+    }
 }
 
-gp_status gp_result_write_csv(const gp_result *r, gp_csv_table what, int frame, int with_se,
-                              FILE *out, gp_error *err) {
+/* Either table writer: model non-NULL only in physical units (the mesh force column). */
+static gp_status write_table(const gp_result *r, const gp_model *model, gp_csv_table what,
+                             int frame, int with_se, const sink *o, gp_error *err) {
     if (!gp_csv_table_name(what))
         return gp_error_set(err, GP_ERR_INVALID, "csv: unknown table %d", (int)what);
     if (frame == -1 ? !gp_csv_table_per_time(what) : (frame < 0 || frame >= r->n_frames))
@@ -148,73 +274,43 @@ gp_status gp_result_write_csv(const gp_result *r, gp_csv_table what, int frame, 
     if (what == GP_CSV_NATIVE && r->n_native == 0)
         return gp_error_set(err, GP_ERR_INVALID, "csv: the result has no native points "
                                                  "(only path integration has them)");
-    const gp_display *d = &r->display;
-    const gp_frame *f = frame >= 0 ? &r->frames[frame] : NULL;
-    if (what >= GP_CSV_RELIABILITY) {
-        gp_status st = reliability_csv(r, what, frame, with_se, out, err);
-        if (st != GP_OK)
-            return st;
-    }
+    if (model && !(gp_model_impact(model) & GP_MODEL_CONTACT))
+        model = NULL; /* no mesh force (rattle) */
+    gp_status st = GP_OK;
     switch (what) {
     case GP_CSV_JOINT:
-        fputs(with_se ? "x,v,p,p_se\n" : "x,v,p\n", out);
-        for (int iv = 0; iv < d->nv; iv++)
-            for (int ix = 0; ix < d->nx; ix++) {
-                size_t k = (size_t)iv * d->nx + ix;
-                fprintf(out, "%.17g,%.17g,%.17g", gp_display_x(d, ix), gp_display_v(d, iv),
-                        f->joint[k]);
-                if (with_se)
-                    fprintf(out, ",%.17g", f->joint_se[k]);
-                fputc('\n', out);
-            }
-        break;
     case GP_CSV_MARGINAL_X:
-    case GP_CSV_MARGINAL_V: {
-        int is_x = what == GP_CSV_MARGINAL_X;
-        int n = is_x ? d->nx : d->nv;
-        const double *p = is_x ? f->marginal_x : f->marginal_v;
-        const double *s = is_x ? f->marginal_x_se : f->marginal_v_se;
-        fprintf(out, "%s,p%s\n", is_x ? "x" : "v", with_se ? ",p_se" : "");
-        for (int i = 0; i < n; i++) {
-            fprintf(out, "%.17g,%.17g", is_x ? gp_display_x(d, i) : gp_display_v(d, i), p[i]);
-            if (with_se)
-                fprintf(out, ",%.17g", s[i]);
-            fputc('\n', out);
-        }
-        break;
-    }
-    case GP_CSV_MOMENTS:
-        fputs("t,mass,mean_x,mean_v,var_x,cov_xv,var_v", out);
-        if (with_se)
-            fputs(",mass_se,mean_x_se,mean_v_se,var_x_se,cov_xv_se,var_v_se", out);
-        fputc('\n', out);
-        for (int i = frame >= 0 ? frame : 0; i < (frame >= 0 ? frame + 1 : r->n_frames); i++)
-            moments_row(out, &r->frames[i], with_se);
-        break;
-    case GP_CSV_REGIONS:
-        fputs("t", out);
-        for (int k = 0; k < GP_N_REGIONS; k++)
-            fprintf(out, ",%s", gp_region_name(k));
-        for (int k = 0; with_se && k < GP_N_REGIONS; k++)
-            fprintf(out, ",%s_se", gp_region_name(k));
-        fputc('\n', out);
-        for (int i = frame >= 0 ? frame : 0; i < (frame >= 0 ? frame + 1 : r->n_frames); i++)
-            regions_row(out, &r->frames[i], with_se);
-        break;
+    case GP_CSV_MARGINAL_V:
     case GP_CSV_NATIVE:
-        fputs("x,v,w,p\n", out);
-        for (int i = 0; i < r->n_native; i++)
-            fprintf(out, "%.17g,%.17g,%.17g,%.17g\n", r->native_x[i], r->native_v[i],
-                    r->native_w[i], f->native[i]);
+        densities(r, model, what, &r->frames[frame], with_se, o);
         break;
-    case GP_CSV_RELIABILITY:
-    case GP_CSV_RELIABILITY_PERIOD:
-    case GP_CSV_IMPACT_SPEED:
-    case GP_CSV_SURVIVAL:
-        break; /* above */
+    case GP_CSV_MOMENTS:
+    case GP_CSV_REGIONS:
+        per_time(r, what, frame, with_se, o);
+        break;
+    default:
+        st = reliability_csv(r, what, frame, with_se, o, err);
     }
-    if (fflush(out) != 0 || ferror(out))
+    if (st != GP_OK)
+        return st;
+    if (fflush(o->out) != 0 || ferror(o->out))
         return gp_error_set(err, GP_ERR_IO, "csv: writing the %s table failed",
                             gp_csv_table_name(what));
     return GP_OK;
+}
+
+gp_status gp_result_write_csv(const gp_result *r, gp_csv_table what, int frame, int with_se,
+                              FILE *out, gp_error *err) {
+    sink o = {out, 0};
+    return write_table(r, NULL, what, frame, with_se, &o, err);
+}
+
+gp_status gp_result_write_csv_physical(const gp_result *r, const gp_model *model,
+                                       gp_csv_table what, int frame, int with_se, FILE *out,
+                                       gp_error *err) {
+    if (!r->in_physical)
+        return gp_error_set(err, GP_ERR_INVALID,
+                            "csv: the result is not in physical units (gp_result_to_physical)");
+    sink o = {out, 1};
+    return write_table(r, model, what, frame, with_se, &o, err);
 }
