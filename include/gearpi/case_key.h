@@ -19,7 +19,8 @@ typedef enum gp_case_key_type {
     GP_CASE_KEY_AXIS,       /* lo, hi, cells */
     GP_CASE_KEY_CHOICE,     /* one name of a list (choices) or of a registry (registry) */
     GP_CASE_KEY_REGION,     /* an absorbing half-plane: x<-1, x>1, v>0.5, none */
-    GP_CASE_KEY_SEED        /* a whole number 0 .. 2^64-1 */
+    GP_CASE_KEY_SEED,       /* a whole number 0 .. 2^64-1 */
+    GP_CASE_KEY_FILE        /* a file name (relative: to the case file's folder) */
 } gp_case_key_type;
 
 /* Flags of a key row. */

@@ -6,6 +6,8 @@
 #ifndef GEARPI_MODEL_H
 #define GEARPI_MODEL_H
 
+#include <stddef.h>
+
 #include "gearpi/case_key.h"
 #include "gearpi/error.h"
 #include "gearpi/export.h"
@@ -22,6 +24,36 @@ typedef enum {
 
 #define GP_MODEL_DUTY_DEFAULT 0.5 /* piecewise: Th / T when not given */
 
+#define GP_HARMONICS_MAX 64    /* harmonics of a Fourier series of the excitation */
+#define GP_TABLE_POINTS_MAX 512 /* points of a table over the mesh period */
+
+/* Stiffness of the smooth and piecewise models (gp_model.stiffness_kind, MODELS.md §8.4). */
+enum {
+    GP_STIFFNESS_OWN = 0, /* the model's own: 1 + eps cos wt (smooth), the square wave */
+    GP_STIFFNESS_FOURIER, /* mean + sum of harmonics of the mesh frequency */
+    GP_STIFFNESS_TABLE    /* a table over one mesh period */
+};
+
+/* Harmonics k = 1 .. n of a base frequency W: sum_k cos_k cos(k W t) + sin_k sin(k W t).
+ * Plain data inside gp_model (copied by value with it). */
+typedef struct gp_harmonics {
+    int n; /* 0 .. GP_HARMONICS_MAX */
+    double cos[GP_HARMONICS_MAX], sin[GP_HARMONICS_MAX];
+} gp_harmonics;
+
+/* How a table is read between its points (gp_mesh_table.interp). */
+enum { GP_INTERP_LINEAR = 0, GP_INTERP_STEP = 1 };
+
+/* A periodic table over one mesh period: values at the phases 0 <= phase[0] < ... <
+ * phase[n-1] < 1 (fractions of the period), continued periodically; linear: straight lines
+ * between neighbours (the last to the first point of the next period); step: value[i] on
+ * [phase[i], phase[i+1]) (and value[n-1] up to phase[0] of the next period). Plain data. */
+typedef struct gp_mesh_table {
+    int n;      /* 0 (none), 1 .. GP_TABLE_POINTS_MAX */
+    int interp; /* GP_INTERP_LINEAR or GP_INTERP_STEP */
+    double phase[GP_TABLE_POINTS_MAX], value[GP_TABLE_POINTS_MAX];
+} gp_mesh_table;
+
 /* Dimensionless parameters. Fields not used by a model type are ignored. */
 typedef struct gp_model {
     gp_model_type type;
@@ -35,7 +67,53 @@ typedef struct gp_model {
     double kappa1, kappa2; /* square-wave stiffness, kappa1 on [0, duty*T) */
     double duty;           /* Th / T */
     double restitution;    /* rattle: v+ = -s v- at |x| = 1, 0 < s <= 1 */
+    /* ---- MODELS.md §8.4, smooth and piecewise models (docs/EXCITATION.md). All zero (as a
+     * model written before these fields has them) is the model's own excitation above. */
+    int stiffness_kind;          /* GP_STIFFNESS_OWN (0), _FOURIER or _TABLE */
+    double stiffness_mean;       /* fourier: kappa(t) = mean + sum_k c_k cos(k w t) + s_k sin */
+    gp_harmonics stiffness_harm; /* fourier: its harmonics k = 1 .. n of the mesh frequency */
+    gp_mesh_table stiffness_table; /* table: kappa over one mesh period 2 pi / omega */
+    gp_harmonics te_harm;        /* static transmission error e(t) (units of the half gap):
+                                    harmonics of the mesh frequency (no constant term) */
+    gp_mesh_table te_table;      /* ... or a table over the mesh period (linear; n = 0: none) */
+    int load_base;               /* 0 or 1: the load harmonics are of omega; k > 1: of omega/k,
+                                    and the period of the case is k 2 pi / omega */
+    gp_harmonics load_harm;      /* load harmonics j = 1 .. n of omega / load_base, added to
+                                    f0 + f1 cos(omega t) */
+    double gap_coast;            /* piecewise: back-side clearance over the drive side's
+                                    (g = u + c below u = -c); 0 means 1 (symmetric) */
 } gp_model;
+
+/* The model's excitation features (gp_model_excitation; a PI scheme's capability mask,
+ * gp_pi_scheme_info.excitation). 0: the model's own excitation of MODELS.md §2. */
+enum {
+    GP_EXCITATION_FOURIER = 1u << 0,     /* stiffness as a Fourier series */
+    GP_EXCITATION_TABLE_STEP = 1u << 1,  /* stiffness table, piecewise constant */
+    GP_EXCITATION_TABLE_LINEAR = 1u << 2,/* stiffness table, linear between its points */
+    GP_EXCITATION_TE = 1u << 3,          /* static transmission error e(t) */
+    GP_EXCITATION_LOAD = 1u << 4,        /* load harmonics (of omega or of omega / k) */
+    GP_EXCITATION_COAST = 1u << 5,       /* asymmetric backlash, gap.coast != 1 */
+    GP_EXCITATION_ALL = (1u << 6) - 1u
+};
+
+/* The features of m's excitation beyond its own (GP_EXCITATION_*; 0 for an existing case). */
+unsigned gp_model_excitation(const gp_model *m);
+
+/* The names of the features in mask, ", " between them, into buf (size bytes); returns buf. */
+const char *gp_excitation_names(unsigned mask, char *buf, size_t size);
+
+/* The coast-side clearance c (back-side contact below u = -c): gap_coast, or 1 when 0. */
+double gp_model_coast(const gp_model *m);
+
+/* The mesh period 2 pi / omega (the stiffness and transmission error repeat over it; the
+ * case's period gp_model_period is load_base times longer). Rattle: 2 pi. */
+double gp_model_mesh_period(const gp_model *m);
+
+/* Static transmission error e(t) and its rate e'(t) (units of the half gap; 0 without). */
+double gp_model_te(const gp_model *m, double t, double *rate);
+
+/* External load at time t: f0 + f1 cos(omega t) + the load harmonics (smooth: before a0). */
+double gp_model_load(const gp_model *m, double t);
 
 /* Period T of the deterministic excitation (dimensionless time). */
 double gp_model_period(const gp_model *m);

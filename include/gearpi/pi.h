@@ -84,6 +84,8 @@ typedef struct gp_pi_scheme_info {
     int first_impact;      /* 1: absorbs a path at its first impact on a wall of the rattle
                               model inside its steps (gp_absorb_wall); 0: refuses that region
                               (every scheme serves the levels that gp_pi_absorb empties) */
+    unsigned excitation;   /* the excitation features of MODELS.md §8.4 it takes
+                              (GP_EXCITATION_*, model.h; 0: the models' own excitation only) */
 } gp_pi_scheme_info;
 
 /* The number of registered schemes; entry 0 is the default scheme. */
@@ -92,6 +94,12 @@ int gp_pi_scheme_count(void);
 const gp_pi_scheme_info *gp_pi_scheme_at(int i);
 /* Scheme by name (case-insensitive), NULL if unknown. */
 const gp_pi_scheme_info *gp_pi_scheme_find(const char *name);
+/* Whether scheme s takes the excitation of m (gp_model_excitation): GP_OK, or
+ * GP_ERR_UNSUPPORTED with a message that names what it does not take and the schemes that
+ * serve m's model and take all of it. The one place this is decided (engine and case
+ * reader). */
+gp_status gp_pi_scheme_check(const gp_pi_scheme_info *s, const gp_model *m, gp_error *err);
+
 /* The registered names joined by sep, in registry order, into buf (size bytes, truncated
  * if short); returns buf. */
 const char *gp_pi_scheme_names(char *buf, size_t size, const char *sep);

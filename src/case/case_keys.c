@@ -309,6 +309,7 @@ int gp_case_section_known(const char *section) {
 
 const char *gp_case_key_type_name(gp_case_key_type type) {
     static const char *const names[] = {"number", "count", "flag",   "time",   "times",
-                                        "numbers", "axis", "choice", "region", "seed"};
+                                        "numbers", "axis", "choice", "region", "seed",
+                                        "file"};
     return (int)type >= 0 && (size_t)type < sizeof names / sizeof names[0] ? names[type] : NULL;
 }

@@ -18,6 +18,7 @@
 #include "gearpi/mc.h"
 #include "gearpi/physical.h"
 #include "gearpi/pi.h"
+#include "io/case_excitation.h"
 #include "io/case_reader.h"
 #include "model/validate.h"
 
@@ -235,11 +236,14 @@ static gp_status read_model(reader *r, gp_case *c, gp_physical_scales *sc) {
     const gp_case_key *k = info->keys; /* the model's own parameters, by their rows */
     for (int i = 0; i < info->n_keys; i++) {
         if ((k[i].flags & GP_CASE_KEY_CUSTOM) ||
-            (r->physical && (k[i].flags & GP_CASE_KEY_FROM_PHYSICAL)))
+            (r->physical && (k[i].flags & GP_CASE_KEY_FROM_PHYSICAL)) ||
+            gp_case_excitation_skips(r, &k[i]))
             continue;
         if ((st = gp_case_read_key(r, &k[i], c, 0, k[i].def_value, why)) != GP_OK)
             return st;
     }
+    if ((st = gp_case_read_excitation(r, c, sc)) != GP_OK) /* docs/MODELS.md §8.4 */
+        return st;
     if (r->type == GP_MODEL_RATTLE)
         m->omega = 1;
     if (r->type == GP_MODEL_SMOOTH) {
@@ -269,7 +273,7 @@ static gp_status read_model(reader *r, gp_case *c, gp_physical_scales *sc) {
         return gp_error_set(r->err, GP_ERR_CASE, "%s: [%s]: %s", r->es.file,
                             r->physical ? "physical" : "model", merr.message);
     }
-    if (r->type == GP_MODEL_PIECEWISE) {
+    if (r->type == GP_MODEL_PIECEWISE && m->stiffness_kind == GP_STIFFNESS_OWN) {
         double mean = m->duty * m->kappa1 + (1 - m->duty) * m->kappa2;
         if (fabs(mean - 1) > KAPPA_MEAN_TOL) {
             gp_case_entry *e = find(r, "model", "kappa2");

@@ -8,6 +8,7 @@
 #include <string.h>
 
 #include "gearpi/reliability.h"
+#include "io/case_excitation.h"
 #include "io/case_impl.h"
 
 typedef struct {
@@ -174,6 +175,7 @@ static void write_key(text_buf *b, const gp_case_key *k, const gp_case *c) {
         put(b, "%llu", *(const unsigned long long *)f);
         break;
     case GP_CASE_KEY_TIMES:
+    case GP_CASE_KEY_FILE:
         break;
     }
     put(b, "\n");
@@ -184,12 +186,20 @@ static void write_model(text_buf *b, const gp_case_key *type, const gp_case *c) 
     const gp_model_info *m = gp_model_info_at((int)c->model.type);
     int i = 0;
     for (; m && i < m->n_keys && strcmp(m->keys[i].key, "type") < 0; i++)
-        if (m->keys[i].field >= 0 && !(m->keys[i].flags & GP_CASE_KEY_NOT_WRITTEN))
+        if (m->keys[i].field >= 0 && !(m->keys[i].flags & GP_CASE_KEY_NOT_WRITTEN) &&
+            !gp_case_excitation_unwritten(&c->model, &m->keys[i]))
             write_key(b, &m->keys[i], c);
     write_key(b, type, c);
     for (; m && i < m->n_keys; i++)
-        if (m->keys[i].field >= 0 && !(m->keys[i].flags & GP_CASE_KEY_NOT_WRITTEN))
+        if (m->keys[i].field >= 0 && !(m->keys[i].flags & GP_CASE_KEY_NOT_WRITTEN) &&
+            !gp_case_excitation_unwritten(&c->model, &m->keys[i]))
             write_key(b, &m->keys[i], c);
+    char *exc = gp_case_excitation_text(&c->model); /* lists and tables (docs/MODELS.md §8.4) */
+    if (!exc)
+        b->failed = 1;
+    else
+        put(b, "%s", exc);
+    free(exc);
 }
 
 gp_status gp_case_format(const gp_case *c, const char *comments, char **out, gp_error *err) {

@@ -251,6 +251,8 @@ static void store_default(const gp_case_key *k, void *field, double def) {
     case GP_CASE_KEY_SEED:
         *(unsigned long long *)field = (unsigned long long)def;
         break;
+    case GP_CASE_KEY_FILE:
+        break; /* read by hand */
     case GP_CASE_KEY_NUMBERS:
     case GP_CASE_KEY_AXIS:
     case GP_CASE_KEY_TIMES:
@@ -323,7 +325,8 @@ gp_status gp_case_read_key(gp_case_reader *r, const gp_case_key *k, gp_case *c,
         st = value_seed(r, e, (unsigned long long *)field);
         break;
     case GP_CASE_KEY_TIMES:
-        break; /* time.output: read by hand (case_ini.c) */
+    case GP_CASE_KEY_FILE:
+        break; /* time.output, the excitation's tables: read by hand */
     }
     return st;
 }

@@ -16,6 +16,7 @@
 gp_status gp_mc_acc_create(gp_mc_acc *a, const gp_display *box, int n_out, int n_chunks,
                            gp_error *err) {
     memset(a, 0, sizeof *a);
+    a->back = -1.0;
     a->box = *box;
     a->n_out = n_out;
     a->n_chunks = n_chunks;
@@ -70,7 +71,7 @@ void gp_mc_acc_block(gp_mc_acc *a, int out, int chunk, const double *x, const do
         if ((skip && skip[j]) || !in_box(b, X, V))
             continue;
         m++;
-        reg[(X < -1.0) ? GP_REGION_BACK : (X > 1.0) ? GP_REGION_DRIVE : GP_REGION_SEPARATED]++;
+        reg[(X < a->back) ? GP_REGION_BACK : (X > 1.0) ? GP_REGION_DRIVE : GP_REGION_SEPARATED]++;
         int ix = (int)((X - b->x_lo) / dxb), iv = (int)((V - b->v_lo) / dvb);
         if (ix >= b->nx)
             ix = b->nx - 1;

@@ -20,6 +20,7 @@ typedef struct gp_mc_chunk_acc {
 
 typedef struct gp_mc_acc {
     gp_display box;
+    double back; /* back-side contact below x = back (-1 by gp_mc_acc_create; -coast) */
     int n_out, n_chunks;
     size_t n_bins;
     uint64_t *hist;          /* n_out x n_bins counts, updated atomically */

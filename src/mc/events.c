@@ -17,6 +17,7 @@
  * absorbed by the wall. At most GP_MC_EVENT_CAP events per step: beyond, the sample sticks if it is
  * on a wall, and otherwise keeps the state. The crossings of x = +-1 and the impacts are logged
  * with their speed |v| at the located instant, for the reliability counts (tally.c). */
+#include "mc/hermite.h"
 #include "mc/mc_impl.h"
 
 #include <math.h>
@@ -30,15 +31,17 @@ typedef struct {
     gp_mc_log *log; /* the events met, for the reliability counts (or NULL) */
 } event_ctx;
 
+double gp_mc_bridge_normal(const gp_mc_ctx *c, long k, int j, uint64_t sample) {
+    uint32_t w[4];
+    gp_mc_philox(&c->rng, (uint32_t)k, GP_MC_STREAM_BRIDGE + (uint32_t)j, sample, w);
+    double z0, z1;
+    gp_mc_box_muller(&c->rng, w[0], w[1], &z0, &z1);
+    return z0;
+}
+
 /* A fresh standard normal for the next split of this step. */
 static double draw(event_ctx *e) {
-    uint32_t w[4];
-    gp_mc_philox(&e->c->rng, (uint32_t)e->st->k, GP_MC_STREAM_BRIDGE + (uint32_t)e->draws,
-                 e->sample, w);
-    e->draws++;
-    double z0, z1;
-    gp_mc_box_muller(&e->c->rng, w[0], w[1], &z0, &z1);
-    return z0;
+    return gp_mc_bridge_normal(e->c, e->st->k, e->draws++, e->sample);
 }
 
 /* cos and sin of a (for the small phase advances inside a step: Taylor to degree 11,
@@ -96,7 +99,7 @@ static inline double accel(const gp_mc_ctx *c, int region, double kappa, double 
     case GP_MODEL_SMOOTH:
         return f - c->damping * v - kfac * x * (m->a1 + m->a3 * x * x);
     case GP_MODEL_PIECEWISE: {
-        const double g = (region > 0) ? x - 1.0 : (region < 0) ? x + 1.0 : 0.0;
+        const double g = (region > 0) ? x - 1.0 : (region < 0) ? x + c->coast : 0.0;
         return f - c->damping * v - kappa * g;
     }
     case GP_MODEL_RATTLE:
@@ -125,99 +128,12 @@ static void piece(const gp_mc_ctx *c, const gp_mc_step *st, int region, double k
          c->sigma * w * (1.0 - 0.5 * c->damping * tau);
 }
 
-/* phi(s) = n (H(s) - b) for the cubic Hermite interpolant H on s in [0, 1]. */
-typedef struct {
-    double c0, c1, c2, c3;
-} cubic;
-
-static inline double cubic_at(const cubic *p, double s) {
-    return p->c0 + s * (p->c1 + s * (p->c2 + s * p->c3));
-}
-
-/* The root of phi in [lo, hi] where phi is increasing, phi(lo) <= 0 < phi(hi) = fhi:
- * Newton's method kept inside the bracket (a bisection step whenever it would leave). */
-static double monotone_root(const cubic *p, double lo, double hi, double fhi) {
-    double flo = cubic_at(p, lo);
-    double s = (flo < fhi) ? lo - flo * (hi - lo) / (fhi - flo) : 0.5 * (lo + hi);
-    for (int it = 0; it < 60; it++) {
-        const double f = cubic_at(p, s);
-        if (f > 0.0)
-            hi = s;
-        else
-            lo = s;
-        if (f == 0.0 || hi - lo <= 1e-15)
-            break;
-        const double df = p->c1 + s * (2.0 * p->c2 + 3.0 * s * p->c3);
-        double next = (df > 0.0) ? s - f / df : 0.5 * (lo + hi);
-        if (!(next > lo && next < hi))
-            next = 0.5 * (lo + hi);
-        if (fabs(next - s) <= 1e-16)
-            break;
-        s = next;
-    }
-    return s;
-}
-
-/* The cubic Hermite interpolant H of x over a piece (s in [0, 1]) through (x0, v0 tau) and
- * (x1, v1 tau), with the ends of its monotone pieces (0, its critical points, 1). */
-typedef struct {
-    cubic h;
-    double cut[4];
-    int nc;
-} hermite;
-
-static void hermite_init(hermite *H, double x0, double v0, double x1, double v1, double tau) {
-    const double d0 = tau * v0, d1 = tau * v1;
-    H->h = (cubic){x0, d0, 3.0 * (x1 - x0) - 2.0 * d0 - d1, 2.0 * (x0 - x1) + d0 + d1};
-    /* critical points: roots of 3 c3 s^2 + 2 c2 s + c1 in (0, 1) */
-    const double qa = 3.0 * H->h.c3, qb = 2.0 * H->h.c2, qc = H->h.c1;
-    double r[2];
-    int nr = 0;
-    if (qa != 0.0) {
-        const double disc = qb * qb - 4.0 * qa * qc;
-        if (disc > 0.0) {
-            const double q = -0.5 * (qb + copysign(sqrt(disc), qb));
-            r[nr++] = q / qa;
-            if (q != 0.0)
-                r[nr++] = qc / q;
-        }
-    } else if (qb != 0.0) {
-        r[nr++] = -qc / qb;
-    }
-    if (nr == 2 && r[0] > r[1]) {
-        const double tmp = r[0];
-        r[0] = r[1];
-        r[1] = tmp;
-    }
-    H->cut[0] = 0.0;
-    H->nc = 1;
-    for (int i = 0; i < nr; i++)
-        if (r[i] > 0.0 && r[i] < 1.0)
-            H->cut[H->nc++] = r[i];
-    H->cut[H->nc++] = 1.0;
-}
-
-/* First s in (0, 1] where phi = n (H - b) rises from <= 0 to > 0, counting only after phi
- * has been <= 0 (a piece may start just outside its region after a located crossing);
- * -1 if none. */
-static double hermite_crossing(const hermite *H, double b, double n) {
-    const cubic p = {n * (H->h.c0 - b), n * H->h.c1, n * H->h.c2, n * H->h.c3};
-    int armed = (p.c0 <= 0.0);
-    for (int i = 0; i + 1 < H->nc; i++) {
-        const double fb = cubic_at(&p, H->cut[i + 1]);
-        if (armed && fb > 0.0)
-            return monotone_root(&p, H->cut[i], H->cut[i + 1], fb);
-        if (!armed && fb <= 0.0)
-            armed = 1;
-    }
-    return -1.0;
-}
-
-/* Region of a state (piecewise); on a boundary, the side the velocity points to. */
-static int region_of(double x, double v) {
+/* Region of a state (piecewise; back side below -lo); on a boundary, the side the velocity
+ * points to. */
+static int region_of(double x, double v, double lo) {
     if (x > 1.0 || (x == 1.0 && v >= 0.0))
         return 1;
-    if (x < -1.0 || (x == -1.0 && v <= 0.0))
+    if (x < -lo || (x == -lo && v <= 0.0))
         return -1;
     return 0;
 }
@@ -232,7 +148,7 @@ static void piecewise_advance(event_ctx *e, double kappa, double a, double b, do
         const double tau = b - a;
         if (!(tau > 0.0))
             return;
-        const int r = (forced != 2) ? forced : region_of(s->x, s->v);
+        const int r = (forced != 2) ? forced : region_of(s->x, s->v, c->coast);
         double x1 = s->x, v1 = s->v;
         piece(c, e->st, r, kappa, a, tau, w, &x1, &v1);
         if (it >= GP_MC_EVENT_CAP) {
@@ -247,7 +163,7 @@ static void piecewise_advance(event_ctx *e, double kappa, double a, double b, do
         hermite_init(&H, s->x, s->v, x1, v1, tau);
         if (r == 0) {
             const double su = hermite_crossing(&H, 1.0, 1.0);
-            const double sd = hermite_crossing(&H, -1.0, -1.0);
+            const double sd = hermite_crossing(&H, -c->coast, -1.0);
             if (su >= 0.0 && (sd < 0.0 || su <= sd)) {
                 best = su;
                 to = 1;
@@ -257,7 +173,7 @@ static void piecewise_advance(event_ctx *e, double kappa, double a, double b, do
             }
         } else {
             /* leaving drive contact downwards through 1, back contact upwards through -1 */
-            best = hermite_crossing(&H, (double)r, -(double)r);
+            best = hermite_crossing(&H, r > 0 ? 1.0 : -c->coast, -(double)r);
             to = 0;
         }
         if (best < 0.0 || best >= 1.0) {
@@ -416,6 +332,10 @@ static void rattle_advance(event_ctx *e, double a, double b, double w, gp_state 
 void gp_mc_event_step(const gp_mc_ctx *c, const gp_mc_step *st, uint64_t sample, double z,
                       gp_state *s, gp_mc_counts *cnt, gp_mc_log *log) {
     event_ctx e = {.c = c, .st = st, .sample = sample, .draws = 0, .cnt = cnt, .log = log};
+    if (c->general) { /* MODELS.md §8.4: excited.c */
+        gp_mc_excited_step(c, st, sample, z, s, cnt, log);
+        return;
+    }
     const double h = c->h;
     const double w = sqrt(h) * z;
     cnt->event_steps++;

@@ -28,9 +28,16 @@ void gp_mc_step_prepare(const gp_mc_ctx *c, long k, gp_mc_step *st) {
     st->split = 0;
     st->t_switch = 0.0;
     st->phase = 0;
+    st->breaks = 0;
+    for (int i = 0; i < 3; i++)
+        st->E[i] = st->Er[i] = 0.0;
     const double om = (m->type == GP_MODEL_RATTLE) ? 1.0 : m->omega;
     st->co = cos(om * st->t);
     st->si = sin(om * st->t);
+    if (c->general) { /* MODELS.md §8.4: excited.c */
+        gp_mc_excited_prepare(c, st);
+        return;
+    }
     switch (m->type) {
     case GP_MODEL_SMOOTH:
         for (int i = 0; i < 3; i++) {
@@ -57,7 +64,7 @@ void gp_mc_step_prepare(const gp_mc_ctx *c, long k, gp_mc_step *st) {
         st->phase = (st->kappa == c->kappa[0]) ? 0 : 1;
         const double co = st->co, si = st->si;
         const gp_mc_lin *lc = &c->lin_contact[st->phase];
-        gp_mc_lin_offset(lc, m->f0 - st->kappa, m->f1, 0.0, co, si, st->b[0]);
+        gp_mc_lin_offset(lc, m->f0 - st->kappa * c->coast, m->f1, 0.0, co, si, st->b[0]);
         gp_mc_lin_offset(&c->lin_free, m->f0, m->f1, 0.0, co, si, st->b[1]);
         gp_mc_lin_offset(lc, m->f0 + st->kappa, m->f1, 0.0, co, si, st->b[2]);
         break;
@@ -76,9 +83,9 @@ typedef struct {
     __m512d p00, p01, p10, p11, bx, bv;
 } lin8;
 
-static inline __mmask8 lin_step8(lin8 L, __m512d nx, __m512d nv, __m512d margin, __m512d X,
-                                 __m512d V, __m512d Z, __m512d *xn, __m512d *vn) {
-    const __m512d one = _mm512_set1_pd(1.0), mone = _mm512_set1_pd(-1.0);
+static inline __mmask8 lin_step8(lin8 L, __m512d nx, __m512d nv, __m512d margin, __m512d mone,
+                                 __m512d X, __m512d V, __m512d Z, __m512d *xn, __m512d *vn) {
+    const __m512d one = _mm512_set1_pd(1.0); /* mone: the back-side level -coast */
     __m512d x1 = _mm512_fmadd_pd(L.p00, X, _mm512_fmadd_pd(L.p01, V, _mm512_fmadd_pd(nx, Z, L.bx)));
     __m512d v1 = _mm512_fmadd_pd(L.p10, X, _mm512_fmadd_pd(L.p11, V, _mm512_fmadd_pd(nv, Z, L.bv)));
     __m512d sa = _mm512_add_pd(_mm512_abs_pd(V), _mm512_abs_pd(v1));
@@ -122,7 +129,7 @@ int gp_mc_fast_piecewise(const gp_mc_ctx *c, const gp_mc_step *st, int n, double
                drive = lin8_of(lc->P, st->b[2]);
     const __m512d nx = _mm512_set1_pd(c->noise_x), nv = _mm512_set1_pd(c->noise_v);
     const __m512d margin = _mm512_set1_pd(4.0 / 27.0 * c->h);
-    const __m512d one = _mm512_set1_pd(1.0), mone = _mm512_set1_pd(-1.0);
+    const __m512d one = _mm512_set1_pd(1.0), mone = _mm512_set1_pd(-c->coast);
     const __m512i lane = _mm512_set_epi32(0, 0, 0, 0, 0, 0, 0, 0, 7, 6, 5, 4, 3, 2, 1, 0);
     int count = 0;
     for (int j = 0; j < n; j += 8) {
@@ -130,10 +137,10 @@ int gp_mc_fast_piecewise(const gp_mc_ctx *c, const gp_mc_step *st, int n, double
         __m512d X = _mm512_maskz_loadu_pd(t, x + j), V = _mm512_maskz_loadu_pd(t, v + j);
         __m512d Z = _mm512_maskz_loadu_pd(t, z + j);
         __mmask8 ge = _mm512_cmp_pd_mask(X, one, _CMP_GE_OQ);
-        __mmask8 le = _mm512_cmp_pd_mask(X, mone, _CMP_LE_OQ);
+        __mmask8 le = _mm512_cmp_pd_mask(X, mone, _CMP_LE_OQ); /* x <= -coast */
         lin8 L = lin8_select(ge, lin8_select(le, sep, back), drive);
         __m512d xn, vn;
-        __mmask8 flag = lin_step8(L, nx, nv, margin, X, V, Z, &xn, &vn) & t;
+        __mmask8 flag = lin_step8(L, nx, nv, margin, mone, X, V, Z, &xn, &vn) & t;
         _mm512_mask_storeu_pd(x + j, t & (__mmask8)~flag, xn);
         _mm512_mask_storeu_pd(v + j, t & (__mmask8)~flag, vn);
         if (flag) {
@@ -149,7 +156,7 @@ int gp_mc_fast_rattle(const gp_mc_ctx *c, const gp_mc_step *st, int n, double *x
                       const double *z, const int8_t *stuck, int *list) {
     const lin8 L = lin8_of(c->lin_free.P, st->b[1]);
     const __m512d nx = _mm512_set1_pd(c->noise_x), nv = _mm512_set1_pd(c->noise_v);
-    const __m512d margin = _mm512_set1_pd(4.0 / 27.0 * c->h);
+    const __m512d margin = _mm512_set1_pd(4.0 / 27.0 * c->h), mone = _mm512_set1_pd(-1.0);
     const __m512i lane = _mm512_set_epi32(0, 0, 0, 0, 0, 0, 0, 0, 7, 6, 5, 4, 3, 2, 1, 0);
     int count = 0;
     for (int j = 0; j < n; j += 8) {
@@ -161,7 +168,7 @@ int gp_mc_fast_rattle(const gp_mc_ctx *c, const gp_mc_step *st, int n, double *x
         __mmask8 is_stuck = _mm512_test_epi64_mask(_mm512_cvtepi8_epi64(_mm_cvtsi64_si128(s8)),
                                                    _mm512_set1_epi64(-1));
         __m512d xn, vn;
-        __mmask8 flag = (lin_step8(L, nx, nv, margin, X, V, Z, &xn, &vn) | is_stuck) & t;
+        __mmask8 flag = (lin_step8(L, nx, nv, margin, mone, X, V, Z, &xn, &vn) | is_stuck) & t;
         _mm512_mask_storeu_pd(x + j, t & (__mmask8)~flag, xn);
         _mm512_mask_storeu_pd(v + j, t & (__mmask8)~flag, vn);
         if (flag) {
@@ -178,14 +185,15 @@ int gp_mc_fast_rattle(const gp_mc_ctx *c, const gp_mc_step *st, int n, double *x
 /* One linear step of one sample; writes the candidate and returns nonzero if the step
  * may touch a boundary (piecewise: x = +-1 between regions; rattle: a wall). */
 static inline int lin_step(const double P[2][2], const double b[2], double nx, double nv,
-                           double margin, double x, double v, double z, double *xn, double *vn) {
+                           double margin, double lo_level, double x, double v, double z,
+                           double *xn, double *vn) {
     const double x1 = fma(P[0][0], x, fma(P[0][1], v, fma(nx, z, b[0])));
     const double v1 = fma(P[1][0], x, fma(P[1][1], v, fma(nv, z, b[1])));
     const double mg = fma(fabs(v) + fabs(v1), margin, 1e-12);
     const double lo = fmin(x, x1) - mg, hi = fmax(x, x1) + mg;
     *xn = x1;
     *vn = v1;
-    return (lo < 1.0 && hi >= 1.0) || (lo <= -1.0 && hi > -1.0);
+    return (lo < 1.0 && hi >= 1.0) || (lo <= lo_level && hi > lo_level);
 }
 
 int gp_mc_fast_piecewise(const gp_mc_ctx *c, const gp_mc_step *st, int n, double *x, double *v,
@@ -198,10 +206,11 @@ int gp_mc_fast_piecewise(const gp_mc_ctx *c, const gp_mc_step *st, int n, double
             list[count++] = j;
             continue;
         }
-        const int r = (x[j] >= 1.0) ? 2 : (x[j] <= -1.0) ? 0 : 1;
+        const int r = (x[j] >= 1.0) ? 2 : (x[j] <= -c->coast) ? 0 : 1;
         const double(*P)[2] = (r == 1) ? c->lin_free.P : lc->P;
         double xn, vn;
-        if (lin_step(P, st->b[r], c->noise_x, c->noise_v, margin, x[j], v[j], z[j], &xn, &vn)) {
+        if (lin_step(P, st->b[r], c->noise_x, c->noise_v, margin, -c->coast, x[j], v[j], z[j],
+                     &xn, &vn)) {
             list[count++] = j;
             continue;
         }
@@ -217,8 +226,8 @@ int gp_mc_fast_rattle(const gp_mc_ctx *c, const gp_mc_step *st, int n, double *x
     const double margin = 4.0 / 27.0 * c->h;
     for (int j = 0; j < n; j++) {
         double xn, vn;
-        if (stuck[j] || lin_step(c->lin_free.P, st->b[1], c->noise_x, c->noise_v, margin, x[j],
-                                 v[j], z[j], &xn, &vn)) {
+        if (stuck[j] || lin_step(c->lin_free.P, st->b[1], c->noise_x, c->noise_v, margin, -1.0,
+                                 x[j], v[j], z[j], &xn, &vn)) {
             list[count++] = j;
             continue;
         }
@@ -237,21 +246,24 @@ void gp_mc_fast_smooth(const gp_mc_ctx *c, const gp_mc_step *st, int n, double *
     const double cd = c->damping, a1 = m->a1, a3 = m->a3, esc = c->escape;
     const double A0 = st->A[0], A1 = st->A[1], A2 = st->A[2];
     const double K0 = st->K[0], K1 = st->K[1], K2 = st->K[2];
+    const double E0 = st->E[0], E1 = st->E[1], E2 = st->E[2]; /* transmission error (or 0:
+                                                                   X - 0 is X, bit for bit) */
     const double nx = c->noise_x, nv = c->noise_v;
 #pragma omp simd simdlen(8)
     for (int j = 0; j < n; j++) {
         const double X = x[j], V = v[j];
         const double k1x = V;
-        const double k1v = A0 - cd * V - K0 * (a1 * X + a3 * X * X * X);
+        const double y1 = X - E0;
+        const double k1v = A0 - cd * V - K0 * (a1 * y1 + a3 * y1 * y1 * y1);
         const double x2 = X + h2 * k1x, v2 = V + h2 * k1v;
-        const double k2x = v2;
-        const double k2v = A1 - cd * v2 - K1 * (a1 * x2 + a3 * x2 * x2 * x2);
+        const double k2x = v2, y2 = x2 - E1;
+        const double k2v = A1 - cd * v2 - K1 * (a1 * y2 + a3 * y2 * y2 * y2);
         const double x3 = X + h2 * k2x, v3 = V + h2 * k2v;
-        const double k3x = v3;
-        const double k3v = A1 - cd * v3 - K1 * (a1 * x3 + a3 * x3 * x3 * x3);
+        const double k3x = v3, y3 = x3 - E1;
+        const double k3v = A1 - cd * v3 - K1 * (a1 * y3 + a3 * y3 * y3 * y3);
         const double x4 = X + h * k3x, v4 = V + h * k3v;
-        const double k4x = v4;
-        const double k4v = A2 - cd * v4 - K2 * (a1 * x4 + a3 * x4 * x4 * x4);
+        const double k4x = v4, y4 = x4 - E2;
+        const double k4v = A2 - cd * v4 - K2 * (a1 * y4 + a3 * y4 * y4 * y4);
         const double xn = X + h6 * (k1x + 2.0 * k2x + 2.0 * k3x + k4x) + nx * z[j];
         const double vn = V + h6 * (k1v + 2.0 * k2v + 2.0 * k3v + k4v) + nv * z[j];
         const int alive = fabs(X) <= esc && fabs(V) <= esc;

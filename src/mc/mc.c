@@ -185,6 +185,12 @@ static gp_status setup(const gp_mc_opts *o, gp_mc_ctx *c, gp_error *err) {
     gp_mc_rng_init(&c->rng, o->seed);
     c->box = *d;
     c->coarsen = o->coarsen;
+    c->coast = gp_model_coast(m);
+    { /* MODELS.md §8.4: the general RK4 path of excited.c where the propagators fail */
+        const unsigned exc = gp_model_excitation(m);
+        c->general = (m->type == GP_MODEL_SMOOTH && exc) ||
+                     (m->type == GP_MODEL_PIECEWISE && (exc & ~(unsigned)GP_EXCITATION_COAST));
+    }
     if ((double)c->n_steps * ldexp(1.0, c->coarsen) > 4294967295.0 * 4.0) {
         free(c->out_step);
         c->out_step = NULL;
@@ -269,6 +275,10 @@ typedef struct reliability_run {
     int discrete; /* absorption checked at the records only */
     int chunk;    /* the chunk of the block being simulated */
     int wall;     /* rattle: absorbed at the first impact on this wall (-1, +1; 0: none) */
+    int step_ends; /* count the crossings of x = 1 and x = back by the step ends (smooth;
+                      piecewise with a transmission error: MODELS.md §8.4, the levels are
+                      those of x, as the PI's regions and Rice rates) */
+    double back;  /* the back-side level, -coast */
 } reliability_run;
 
 static inline int absorbing(const gp_absorb *a, double x) {
@@ -317,8 +327,8 @@ static void smooth_crossings_of(reliability_run *R, work *w, int j0, int j1) {
             gp_mc_tally_event(&w->tb, R->t, j, x1 < 1.0 ? GP_MC_EV_SEPARATION : GP_MC_EV_RECONTACT,
                               sp);
         }
-        if (x0 > -1.0 && x1 <= -1.0) {
-            const double f = (-1.0 - x0) / (x1 - x0);
+        if (x0 > R->back && x1 <= R->back) {
+            const double f = (R->back - x0) / (x1 - x0);
             gp_mc_tally_event(&w->tb, R->t, j, GP_MC_EV_BACK,
                               fabs(w->vp[j] + f * (w->v[j] - w->vp[j])));
         }
@@ -329,10 +339,11 @@ static void smooth_crossings(reliability_run *R, work *w, int n) {
     for (int j0 = 0; j0 < n; j0 += 64) { /* a branch-free test of 64 samples, then those */
         const int j1 = (j0 + 64 < n) ? j0 + 64 : n;
         const double *restrict x0 = w->xp, *restrict x1 = w->x;
+        const double back = R->back;
         int any = 0;
 #pragma omp simd reduction(| : any)
         for (int j = j0; j < j1; j++)
-            any |= ((x0[j] >= 1.0) ^ (x1[j] >= 1.0)) | ((x0[j] > -1.0) & (x1[j] <= -1.0));
+            any |= ((x0[j] >= 1.0) ^ (x1[j] >= 1.0)) | ((x0[j] > back) & (x1[j] <= back));
         if (any)
             smooth_crossings_of(R, w, j0, j1);
     }
@@ -500,7 +511,7 @@ static int simulate_block(const gp_mc_ctx *c, uint64_t first, int n, work *w, si
         if (R) {
             if (R->counting)
                 gp_mc_tally_step_begin(&w->tb, k);
-            if ((R->counting && c->m.type == GP_MODEL_SMOOTH) ||
+            if ((R->counting && R->step_ends) ||
                 (R->absorb.active && !R->discrete)) { /* the states before the step */
                 memcpy(w->xp, w->x, (size_t)n * sizeof *w->x);
                 memcpy(w->vp, w->v, (size_t)n * sizeof *w->v);
@@ -513,10 +524,14 @@ static int simulate_block(const gp_mc_ctx *c, uint64_t first, int n, work *w, si
         int nl = 0;
         switch (c->m.type) {
         case GP_MODEL_SMOOTH:
-            gp_mc_fast_smooth(c, &st, n, w->x, w->v, z);
+            if (st.breaks) /* a table breakpoint inside the step: cut there (excited.c) */
+                nl = gp_mc_fast_excited(c, &st, n, w->x, w->v, z, w->list);
+            else
+                gp_mc_fast_smooth(c, &st, n, w->x, w->v, z);
             break;
         case GP_MODEL_PIECEWISE:
-            nl = gp_mc_fast_piecewise(c, &st, n, w->x, w->v, z, w->list);
+            nl = c->general ? gp_mc_fast_excited(c, &st, n, w->x, w->v, z, w->list)
+                            : gp_mc_fast_piecewise(c, &st, n, w->x, w->v, z, w->list);
             break;
         case GP_MODEL_RATTLE:
             nl = gp_mc_fast_rattle(c, &st, n, w->x, w->v, z, w->stuck, w->list);
@@ -534,7 +549,7 @@ static int simulate_block(const gp_mc_ctx *c, uint64_t first, int n, work *w, si
                 dispatch_log(R, w, j);
         }
         if (R) {
-            if (R->counting && c->m.type == GP_MODEL_SMOOTH)
+            if (R->counting && R->step_ends)
                 smooth_crossings(R, w, n);
             if (R->absorb.active) {
                 absorb_step(R, c, w, n, k, rec);
@@ -776,13 +791,20 @@ gp_status gp_mc_run(const gp_mc_opts *o, const gp_run_control *rc, gp_result *r,
     const int nchunks = (nblocks < GP_MC_CHUNKS) ? (int)nblocks : GP_MC_CHUNKS;
     const int threads = threads_for(o, nchunks);
 
+    /* crossings counted by the step ends: the smooth model (no event path) and a
+     * transmission error (the event path locates x - e(t) = 1, -coast, but the counts are
+     * of the levels of x, as the PI's: docs/EXCITATION.md) */
+    const int step_ends = o->model.type == GP_MODEL_SMOOTH ||
+                          (gp_model_excitation(&o->model) & GP_EXCITATION_TE);
     gp_mc_acc acc;
     st = gp_mc_acc_create(&acc, &o->display, o->n_output, nchunks, err);
+    acc.back = -c.coast; /* MODELS.md §8.4: back-side contact below -coast */
     gp_mc_tally tally;
     memset(&tally, 0, sizeof tally);
     const int with_rel = o->reliability || o->absorb.active;
     if (st == GP_OK && with_rel)
         st = tally_for(o, &c, nchunks, &tally, err);
+    tally.back = -c.coast;
     work *works = calloc((size_t)threads, sizeof *works);
     gp_mc_counts *counts = calloc((size_t)threads, sizeof *counts);
     long *next = calloc((size_t)nchunks, sizeof *next);
@@ -844,7 +866,8 @@ gp_status gp_mc_run(const gp_mc_opts *o, const gp_run_control *rc, gp_result *r,
                     const int n = (left < GP_MC_BLOCK) ? (int)left : GP_MC_BLOCK;
                     acc_sink_ctx sc = {&acc, ch, o->absorb.active};
                     reliability_run rr = {&tally, o->reliability, o->absorb, o->absorb_discrete,
-                                          ch, gp_absorb_wall(&o->absorb, &o->model)};
+                                          ch, gp_absorb_wall(&o->absorb, &o->model),
+                                          step_ends, -c.coast};
                     fault f;
                     if (simulate_block(&c, first, n, w, acc_sink, &sc, &counts[tid], 0, &f,
                                        with_rel ? &rr : NULL)) {

@@ -54,6 +54,11 @@ typedef struct gp_mc_ctx {
     double kappa[2];
     gp_display box;
     int coarsen; /* the Wiener path is that of the step h / 2^coarsen */
+    /* the excitation of MODELS.md §8.4 (excited.c) */
+    double coast; /* piecewise: back-side contact below x - e = -coast (1: symmetric) */
+    int general;  /* piecewise: the RK4 path of excited.c (the linear propagators do not
+                     hold: a stiffness that varies, a table, transmission error, load
+                     harmonics); smooth: the excitation is evaluated by the model */
 } gp_mc_ctx;
 
 /* Constants of step k (shared by all samples). */
@@ -66,7 +71,11 @@ typedef struct gp_mc_step {
     double kappa, kappa_after; /* stiffness of the step (before / after the switch) */
     int phase;                 /* piecewise: index into lin_contact of kappa (no split) */
     double b[3][2];    /* piecewise offsets: back contact, separated, drive contact; rattle b[1] */
-    double A[3], K[3]; /* smooth: load and stiffness factor at t, t + h/2, t + h */
+    double A[3], K[3]; /* smooth: load and stiffness factor at t, t + h/2, t + h;
+                          general piecewise: load and stiffness there */
+    double E[3], Er[3]; /* transmission error and its rate there (0 without) */
+    int breaks;         /* general: table breakpoints inside the step (every sample then
+                           takes the event path, which cuts the step at them) */
 } gp_mc_step;
 
 /* Event counters (per thread; summed at the end). */
@@ -84,6 +93,20 @@ int gp_mc_fast_piecewise(const gp_mc_ctx *c, const gp_mc_step *st, int n, double
                          const double *z, int *list);
 int gp_mc_fast_rattle(const gp_mc_ctx *c, const gp_mc_step *st, int n, double *x, double *v,
                       const double *z, const int8_t *stuck, int *list);
+/* general piecewise (excited.c): RK4 in the region of x - e(t) at the start, for the
+ * samples whose step stays in it (the margin test of kernels.c on x - e); the others are
+ * listed as by gp_mc_fast_piecewise. */
+int gp_mc_fast_excited(const gp_mc_ctx *c, const gp_mc_step *st, int n, double *x, double *v,
+                       const double *z, int *list);
+/* The event step of the general path (excited.c): the step cut at the table breakpoints,
+ * crossings of x - e(t) = 1 and = -coast located (piecewise); as gp_mc_event_step. */
+void gp_mc_excited_step(const gp_mc_ctx *c, const gp_mc_step *st, uint64_t sample, double z,
+                        gp_state *s, gp_mc_counts *cnt, gp_mc_log *log);
+/* Fill the general path's constants of st (K, A, E, Er, breaks) for step st->k at st->t. */
+void gp_mc_excited_prepare(const gp_mc_ctx *c, gp_mc_step *st);
+/* A fresh standard normal for split j of step k of a sample (the Brownian bridge). */
+double gp_mc_bridge_normal(const gp_mc_ctx *c, long k, int j, uint64_t sample);
+
 /* smooth: RK4 deterministic part, no events; escaped samples stay frozen. */
 void gp_mc_fast_smooth(const gp_mc_ctx *c, const gp_mc_step *st, int n, double *x, double *v,
                        const double *z);

@@ -47,6 +47,7 @@ gp_status gp_mc_tally_create(gp_mc_tally *t, int n_out, const long *out_step, lo
     t->n_chunks = n_chunks;
     t->v_max = v_max;
     t->absorb = absorb;
+    t->back = -1.0;
     t->win = calloc((size_t)t->n_win, sizeof *t->win);
     t->chunks = calloc((size_t)t->n_win * (size_t)n_chunks, sizeof *t->chunks);
     t->speed_hist =
@@ -248,7 +249,7 @@ void gp_mc_tally_step_end(gp_mc_tally_block *b, gp_mc_tally *t, long k, int chun
             const double X = x[j], V = v[j];
             const double in = (double)((X >= xl) & (X <= xh) & (V >= vl) & (V <= vh) &
                                        (skip ? skip[j] == 0 : 1));
-            const double lo = (double)(X < -1.0), hi = (double)(X > 1.0);
+            const double lo = (double)(X < t->back), hi = (double)(X > 1.0);
             qb[j] += in * lo;
             qd[j] += in * hi;
             qs[j] += in * (1.0 - lo - hi);

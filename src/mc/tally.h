@@ -71,6 +71,7 @@ typedef struct gp_mc_tally {
     long *rec_step;
     uint64_t *alive;    /* n_rec: not absorbed and in the box at the record */
     uint64_t *absorbed; /* n_rec: absorbed in (rec_{r-1}, rec_r] (r = 0: at the start) */
+    double back;        /* back-side contact below x = back (-1; -coast, MODELS.md §8.4) */
 } gp_mc_tally;
 
 /* Windows of length len_steps ending at out_step[0 .. n_out - 1] (clamped at step 0), and

@@ -30,6 +30,28 @@ double gp_square_wave_stiffness(const gp_model *m, double t);
 int gp_square_wave_switch_times(const gp_model *m, double t0, double t1, double *out,
                                 int max);
 
+/* Dead-zone law with the coast-side clearance c (MODELS.md §8.4): u - 1 (u >= 1), 0
+ * (-c < u < 1), u + c (u <= -c). c = 1 is gp_backlash. */
+double gp_backlash_coast(double u, double c);
+
+/* ---- the excitation of MODELS.md §8.4 (excitation.c) ---- */
+
+/* The period of the case: load_base (at least 1) mesh periods 2 pi / omega. */
+double gp_model_case_period(const gp_model *m);
+
+/* The Fourier or table stiffness at t (stiffness_kind != GP_STIFFNESS_OWN). */
+double gp_excited_stiffness(const gp_model *m, double t);
+
+/* 1 if the stiffness or the transmission error is a table (its points are switch times). */
+int gp_excited_has_breaks(const gp_model *m);
+
+/* The first table breakpoint strictly after (dir > 0) or before (dir < 0) t. */
+double gp_excited_next_break(const gp_model *m, double t, int dir);
+
+/* The checks of the excitation fields shared by the smooth and piecewise models (as
+ * gp_model_info.check). */
+gp_status gp_excitation_check(const gp_model *m, const char **param, gp_error *err);
+
 /* A flow without events: the system sys (dimension 2, y = (x, v)) integrated by the
  * Dormand–Prince pair from t0 to t1 with o's tolerances and budget, into s (free); on
  * failure s is unchanged and the message is prefixed "<model> model flow from t = ...". */

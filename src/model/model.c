@@ -20,7 +20,8 @@ double gp_model_period(const gp_model *m) {
 }
 
 int gp_square_wave_switches(const gp_model *m) {
-    return m->type == GP_MODEL_PIECEWISE && m->duty > 0.0 && m->duty < 1.0;
+    return m->type == GP_MODEL_PIECEWISE && m->stiffness_kind == GP_STIFFNESS_OWN &&
+           m->duty > 0.0 && m->duty < 1.0;
 }
 
 double gp_switch_time(const gp_model *m, double period, long k, int second) {
@@ -53,7 +54,7 @@ double gp_square_wave_stiffness(const gp_model *m, double t) {
         return m->kappa1;
     if (m->duty <= 0.0)
         return m->kappa2;
-    const double T = gp_model_period(m);
+    const double T = gp_model_mesh_period(m);
     const long k = gp_period_index(t, T);
     return (t < gp_switch_time(m, T, k, 1)) ? m->kappa1 : m->kappa2;
 }
@@ -63,6 +64,14 @@ double gp_backlash(double u) {
         return u - 1.0;
     if (u <= -1.0)
         return u + 1.0;
+    return 0.0;
+}
+
+double gp_backlash_coast(double u, double c) {
+    if (u >= 1.0)
+        return u - 1.0;
+    if (u <= -c)
+        return u + c;
     return 0.0;
 }
 
@@ -76,9 +85,12 @@ double gp_rattle_force(const gp_model *m, double t) {
 }
 
 double gp_next_switch(const gp_model *m, double t, int dir) {
+    if ((m->type == GP_MODEL_SMOOTH || m->type == GP_MODEL_PIECEWISE) &&
+        gp_excited_has_breaks(m))
+        return gp_excited_next_break(m, t, dir);
     if (!gp_square_wave_switches(m))
         return dir > 0 ? INFINITY : -INFINITY;
-    const double T = gp_model_period(m);
+    const double T = gp_model_mesh_period(m);
     const long k = gp_period_index(t, T);
     if (dir > 0) {
         for (long j = k; j <= k + 2; j++)

@@ -20,14 +20,28 @@
 
 typedef struct {
     const gp_model *m;
-    double kappa; /* stiffness of the current segment */
+    double kappa; /* stiffness of the current segment (piecewise constant stiffness) */
     int region;   /* -1, 0, +1 */
+    int excited;  /* MODELS.md §8.4: load(t), e(t), the coast clearance; kappa(t) if vary */
+    int vary;     /* the stiffness varies inside a segment (Fourier, linear table) */
+    double coast; /* back-side contact below u - e = -coast */
 } pw_params;
 
 static int pw_rhs(double t, const double *y, double *dydt, void *params) {
     const pw_params *p = params;
     const gp_model *m = p->m;
     double g = 0.0;
+    if (p->excited) {
+        const double u = y[0] - gp_model_te(m, t, NULL);
+        const double kappa = p->vary ? gp_model_stiffness(m, t) : p->kappa;
+        if (p->region > 0)
+            g = u - 1.0;
+        else if (p->region < 0)
+            g = u + p->coast;
+        dydt[0] = y[1];
+        dydt[1] = gp_model_load(m, t) - m->alpha * y[1] - kappa * g;
+        return isfinite(dydt[1]) ? 0 : -1;
+    }
     if (p->region > 0)
         g = y[0] - 1.0;
     else if (p->region < 0)
@@ -38,10 +52,20 @@ static int pw_rhs(double t, const double *y, double *dydt, void *params) {
 }
 
 /* Separated: guard 0 is u - 1 (rising: into drive-side contact), guard 1 is u + 1
- * (falling: into back-side contact). In contact: guard 0 is u -+ 1 towards separation. */
+ * (falling: into back-side contact). In contact: guard 0 is u -+ 1 towards separation.
+ * Excited: u - e(t) in place of u, and -coast in place of -1. */
 static void pw_guards(double t, const double *y, double *g, void *params) {
-    (void)t;
     const pw_params *p = params;
+    if (p->excited) {
+        const double u = y[0] - gp_model_te(p->m, t, NULL);
+        if (p->region == 0) {
+            g[0] = u - 1.0;
+            g[1] = u + p->coast;
+        } else {
+            g[0] = (p->region > 0) ? u - 1.0 : u + p->coast;
+        }
+        return;
+    }
     if (p->region == 0) {
         g[0] = y[0] - 1.0;
         g[1] = y[0] + 1.0;
@@ -51,8 +75,24 @@ static void pw_guards(double t, const double *y, double *g, void *params) {
 }
 
 /* Region of a start state; on a boundary the side the motion goes to (in the direction
- * of integration dir), by the velocity, then by the acceleration. */
+ * of integration dir), by the velocity, then by the acceleration. Excited: of u - e(t),
+ * with the boundaries 1 and -coast. */
 static int start_region(const gp_model *m, double t, double x, double v, int dir) {
+    if (gp_model_excitation(m)) {
+        double rate;
+        const double u = x - gp_model_te(m, t, &rate), c = gp_model_coast(m);
+        if (u > 1.0)
+            return 1;
+        if (u < -c)
+            return -1;
+        if (u > -c && u < 1.0)
+            return 0;
+        const double w = (u > 0.0) ? 1.0 : -1.0;
+        double side = dir * (v - rate) * w;
+        if (side == 0.0)
+            side = gp_model_accel(m, t, x, v) * w;
+        return side > 0.0 ? (int)w : 0;
+    }
     if (x > 1.0)
         return 1;
     if (x < -1.0)
@@ -73,7 +113,13 @@ static gp_status flow_dopri(const gp_model *m, const gp_flow_opts *o, double t0,
     double t = t0;
     double h_hint = 0.0;
     long used = 0;
-    pw_params p = {.m = m, .kappa = 0.0, .region = start_region(m, t0, s->x, s->v, dir)};
+    const unsigned exc = gp_model_excitation(m);
+    pw_params p = {.m = m,
+                   .kappa = 0.0,
+                   .region = start_region(m, t0, s->x, s->v, dir),
+                   .excited = exc != 0u,
+                   .vary = (exc & (GP_EXCITATION_FOURIER | GP_EXCITATION_TABLE_LINEAR)) != 0u,
+                   .coast = gp_model_coast(m)};
     gp_ode_system sys = {.dim = 2, .rhs = pw_rhs, .guards = pw_guards, .params = &p};
 
     while (t != t1) {
@@ -128,13 +174,29 @@ static gp_status flow_dopri(const gp_model *m, const gp_flow_opts *o, double t0,
     return GP_OK;
 }
 
-/* The closed-form flow: pieces[0], [1] the contact laws with kappa1, kappa2, [2] separation,
- * each set up when first needed (ready[i]). */
+#define CLOSED_LEVELS 16 /* stiffness levels of the closed-form flow (a step table's) */
+
+/* The contact law with stiffness kappa among the pieces set up so far (the square wave's
+ * kappa1 and kappa2, a step table's levels), set up when first needed; pieces[0] is the
+ * separated law. */
+static const gp_lin_piece *contact_piece(gp_lin_piece *pieces, int *n, double kappa,
+                                         const gp_model *m) {
+    for (int i = 1; i < *n; i++)
+        if (pieces[i].k == kappa)
+            return &pieces[i];
+    gp_lin_piece *L = &pieces[*n < CLOSED_LEVELS + 1 ? (*n)++ : CLOSED_LEVELS];
+    gp_lin_piece_init(L, kappa, m->alpha, m->omega); /* applies: checked by gp_flow_piecewise */
+    return L;
+}
+
+/* The closed-form flow: the separated law and the contact law of each stiffness level,
+ * each set up when first needed. Back-side contact below u = -coast (MODELS.md §8.4). */
 static gp_status flow_closed(const gp_model *m, const gp_flow_opts *o, double t0, double t1,
                              gp_state *s, gp_flow_record *rec, gp_error *err) {
-    gp_lin_piece pieces[3];
-    int ready[3] = {0, 0, 0};
-    const double stiffness[3] = {m->kappa1, m->kappa2, 0.0};
+    gp_lin_piece pieces[CLOSED_LEVELS + 1];
+    int n_pieces = 1;
+    gp_lin_piece_init(&pieces[0], 0.0, m->alpha, m->omega);
+    const double coast = gp_model_coast(m);
     const int dir = (t1 >= t0) ? 1 : -1;
     double x = s->x, v = s->v;
     double t = t0;
@@ -145,7 +207,7 @@ static gp_status flow_closed(const gp_model *m, const gp_flow_opts *o, double t0
         const int at_switch = (dir > 0) ? (ts <= t1) : (ts >= t1);
         const double te = at_switch ? ts : t1;
         const double kappa = gp_model_stiffness(m, 0.5 * (t + te));
-        const int ic = (kappa == m->kappa1) ? 0 : 1;
+        const gp_lin_piece *contact = contact_piece(pieces, &n_pieces, kappa, m);
         while (t != te) {
             if (used >= o->max_steps)
                 return gp_flow_budget_error("piecewise model flow", o->max_steps, t, x, v, err);
@@ -154,19 +216,15 @@ static gp_status flow_closed(const gp_model *m, const gp_flow_opts *o, double t0
             gp_lin_motion mo;
             gp_lin_wall walls[2];
             int n_walls;
-            const int ip = (region == 0) ? 2 : ic;
-            if (!ready[ip]) {
-                gp_lin_piece_init(&pieces[ip], stiffness[ip], m->alpha, m->omega);
-                ready[ip] = 1; /* applies: checked by gp_flow_piecewise */
-            }
             if (region == 0) {
-                gp_lin_motion_init(&mo, &pieces[2], m->f0, cc, cs, x, v);
+                gp_lin_motion_init(&mo, &pieces[0], m->f0, cc, cs, x, v);
                 walls[0] = (gp_lin_wall){.level = 1.0, .side = -1};
-                walls[1] = (gp_lin_wall){.level = -1.0, .side = +1};
+                walls[1] = (gp_lin_wall){.level = -coast, .side = +1};
                 n_walls = 2;
             } else {
-                gp_lin_motion_init(&mo, &pieces[ic], m->f0 + region * kappa, cc, cs, x, v);
-                walls[0] = (gp_lin_wall){.level = region, .side = region};
+                const double level = (region > 0) ? 1.0 : -coast;
+                gp_lin_motion_init(&mo, contact, m->f0 + level * kappa, cc, cs, x, v);
+                walls[0] = (gp_lin_wall){.level = level, .side = region};
                 n_walls = 1;
             }
             /* pieces of at most 16 sampling steps, so that the terms of the closed form (the
@@ -211,12 +269,34 @@ static gp_status flow_closed(const gp_model *m, const gp_flow_opts *o, double t0
     return GP_OK;
 }
 
+/* Whether the closed form holds: constant stiffness between switches (the square wave, a
+ * step table of at most CLOSED_LEVELS levels), the load f0 + f1 cos(omega t) alone, no
+ * transmission error; the coast clearance is only a wall's level. */
+static int closed_form_holds(const gp_model *m) {
+    const unsigned exc = gp_model_excitation(m);
+    if (exc & ~(unsigned)(GP_EXCITATION_COAST | GP_EXCITATION_TABLE_STEP))
+        return 0;
+    if (!isfinite(m->f0) || !isfinite(m->f1) || !gp_lin_piece_applies(0.0, m->alpha, m->omega))
+        return 0;
+    if (m->stiffness_kind == GP_STIFFNESS_OWN)
+        return gp_lin_piece_applies(m->kappa1, m->alpha, m->omega) &&
+               gp_lin_piece_applies(m->kappa2, m->alpha, m->omega);
+    const gp_mesh_table *tb = &m->stiffness_table;
+    int levels = 0;
+    for (int i = 0; i < tb->n; i++) {
+        if (!gp_lin_piece_applies(tb->value[i], m->alpha, m->omega))
+            return 0;
+        int seen = 0;
+        for (int j = 0; j < i && !seen; j++)
+            seen = tb->value[j] == tb->value[i];
+        levels += !seen;
+    }
+    return levels <= CLOSED_LEVELS;
+}
+
 gp_status gp_flow_piecewise(const gp_model *m, const gp_flow_opts *o, double t0, double t1,
                             gp_state *s, gp_flow_record *rec, gp_error *err) {
-    if (o->method != GP_FLOW_DOPRI5 && isfinite(m->f0) && isfinite(m->f1) &&
-        gp_lin_piece_applies(m->kappa1, m->alpha, m->omega) &&
-        gp_lin_piece_applies(m->kappa2, m->alpha, m->omega) &&
-        gp_lin_piece_applies(0.0, m->alpha, m->omega))
+    if (o->method != GP_FLOW_DOPRI5 && closed_form_holds(m))
         return flow_closed(m, o, t0, t1, s, rec, err);
     return flow_dopri(m, o, t0, t1, s, rec, err);
 }
@@ -225,9 +305,21 @@ gp_status gp_flow_piecewise(const gp_model *m, const gp_flow_opts *o, double t0,
 
 static const double two_pi = 6.283185307179586476925286766559;
 
-static double pw_period(const gp_model *m) { return two_pi / m->omega; }
+static double pw_period(const gp_model *m) {
+    return m->load_base > 1 ? gp_model_case_period(m) : two_pi / m->omega;
+}
+
+static double pw_stiffness(const gp_model *m, double t) {
+    if (m->stiffness_kind != GP_STIFFNESS_OWN)
+        return gp_excited_stiffness(m, t);
+    return gp_square_wave_stiffness(m, t);
+}
 
 static double pw_accel(const gp_model *m, double t, double x, double v) {
+    if (gp_model_excitation(m))
+        return gp_model_load(m, t) - m->alpha * v -
+               gp_model_stiffness(m, t) *
+                   gp_backlash_coast(x - gp_model_te(m, t, NULL), gp_model_coast(m));
     return m->f0 + m->f1 * cos(m->omega * t) - m->alpha * v -
            gp_model_stiffness(m, t) * gp_backlash(x);
 }
@@ -245,13 +337,14 @@ static gp_status pw_check(const gp_model *m, const char **param, gp_error *err) 
         return gp_model_fail(param, "alpha", err, "damping must be positive", m->alpha);
     if (!(m->omega > 0))
         return gp_model_fail(param, "omega", err, "frequency must be positive", m->omega);
-    if (!(m->kappa1 > 0))
+    const int own = m->stiffness_kind == GP_STIFFNESS_OWN;
+    if (own && !(m->kappa1 > 0))
         return gp_model_fail(param, "kappa1", err, "stiffness must be positive", m->kappa1);
-    if (!(m->kappa2 > 0))
+    if (own && !(m->kappa2 > 0))
         return gp_model_fail(param, "kappa2", err, "stiffness must be positive", m->kappa2);
-    if (!(m->duty > 0 && m->duty < 1))
+    if (own && !(m->duty > 0 && m->duty < 1))
         return gp_model_fail(param, "duty", err, "duty ratio Th/T must lie in (0, 1)", m->duty);
-    return GP_OK;
+    return gp_excitation_check(m, param, err);
 }
 
 static const gp_case_key pw_keys[] = {
@@ -263,11 +356,15 @@ static const gp_case_key pw_keys[] = {
      .help = "Th/T: the share of the period with kappa1"},
     GP_MODEL_KEY("f0", GP_CASE_KEY_FROM_PHYSICAL, f0, "static load (smooth: before subtracting a0)"),
     GP_MODEL_KEY("f1", GP_CASE_KEY_FROM_PHYSICAL, f1, "harmonic load (rattle: excitation amplitude)"),
+    GP_EXCITATION_GAP_KEY,
     GP_MODEL_KEY("kappa1", GP_CASE_KEY_FROM_PHYSICAL, kappa1,
                  "stiffness on [0, duty T), > 0; duty kappa1 + (1 - duty) kappa2 = 1"),
     GP_MODEL_KEY("kappa2", GP_CASE_KEY_FROM_PHYSICAL, kappa2, "stiffness on [duty T, T), > 0"),
+    GP_EXCITATION_LOAD_KEYS,
     GP_MODEL_KEY("omega", GP_CASE_KEY_FROM_PHYSICAL, omega,
                  "excitation frequency over natural frequency, > 0"),
+    GP_EXCITATION_STIFFNESS_KEYS,
+    GP_EXCITATION_TE_KEYS,
 };
 
 const gp_model_info gp_model_piecewise = {
@@ -275,7 +372,7 @@ const gp_model_info gp_model_piecewise = {
     .summary = "u'' + alpha u' + kappa(t) g(u) = f0 + f1 cos(Omega t) + xi",
     .coords = {"u", "v"},
     .period = pw_period,
-    .stiffness = gp_square_wave_stiffness,
+    .stiffness = pw_stiffness,
     .accel = pw_accel,
     .switch_times = gp_square_wave_switch_times,
     .impact = GP_MODEL_CONTACT,

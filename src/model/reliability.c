@@ -119,10 +119,12 @@ gp_status gp_reliability_rice(gp_density_fn p, const void *ctx, const gp_model *
         double unused;
         crossing(&q, 1.0, -1, v_lo, v_hi, pn, pp, &r->rate_separation, &unused);
         crossing(&q, 1.0, +1, v_lo, v_hi, pn, pp, &r->rate_recontact, &unused);
-        crossing(&q, -1.0, -1, v_lo, v_hi, pn, pp, &r->rate_back_impact, &r->mean_back_speed);
+        crossing(&q, -gp_model_coast(m), -1, v_lo, v_hi, pn, pp, &r->rate_back_impact,
+                 &r->mean_back_speed); /* back-side contact below -coast (MODELS.md §8.4) */
     }
     if (impact_speed)
-        speed_density(&q, -1.0, -1, v_lo, v_hi, impact_speed);
+        speed_density(&q, (gp_model_impact(m) & GP_MODEL_WALLS) ? -1.0 : -gp_model_coast(m), -1,
+                      v_lo, v_hi, impact_speed);
     if (impact_speed_hi)
         speed_density(&q, 1.0, +1, v_lo, v_hi, impact_speed_hi);
     return GP_OK;

@@ -53,8 +53,50 @@ static int smooth_rhs(double t, const double *y, double *dydt, void *params) {
     return 0;
 }
 
+/* With the excitation of MODELS.md §8.4: kappa(t) g_c(x - e(t)) = F(t) - 2 zeta v - x''. */
+static double excited_accel(const gp_model *m, double t, double x, double v) {
+    const double y = x - gp_model_te(m, t, NULL);
+    const double g = m->a0 + y * (m->a1 + m->a3 * y * y);
+    return gp_model_load(m, t) - 2.0 * m->zeta * v - gp_model_stiffness(m, t) * g;
+}
+
+static int excited_rhs(double t, const double *y, double *dydt, void *params) {
+    const gp_model *m = params;
+    dydt[0] = y[1];
+    dydt[1] = excited_accel(m, t, y[0], y[1]);
+    return isfinite(dydt[1]) ? 0 : -1;
+}
+
+/* The excited flow: the integrator between the tables' breakpoints (where the vector field
+ * has a kink or a jump), never across one. */
+static gp_status flow_excited(const gp_model *m, const gp_flow_opts *o, double t0, double t1,
+                              gp_state *s, gp_flow_record *rec, gp_error *err) {
+    gp_ode_system sys = {.dim = 2, .rhs = excited_rhs, .params = (void *)m};
+    const int dir = (t1 >= t0) ? 1 : -1;
+    double t = t0;
+    long steps = 0;
+    while (t != t1) {
+        const double ts = gp_next_switch(m, t, dir);
+        const int at_switch = (dir > 0) ? (ts < t1) : (ts > t1);
+        const double te = at_switch ? ts : t1;
+        gp_state next = *s;
+        gp_status st = gp_flow_integrate(m, &sys, o, t, te, &next, rec, err);
+        steps += rec->steps;
+        if (st != GP_OK)
+            return st;
+        *s = next;
+        t = te;
+        if (at_switch)
+            rec->switches++;
+    }
+    rec->steps = steps;
+    return GP_OK;
+}
+
 gp_status gp_flow_smooth(const gp_model *m, const gp_flow_opts *o, double t0, double t1,
                          gp_state *s, gp_flow_record *rec, gp_error *err) {
+    if (gp_model_excitation(m))
+        return flow_excited(m, o, t0, t1, s, rec, err);
     smooth_params p = {.m = m, .forced = (m->f1 != 0.0 || m->eps != 0.0), .have_base = 0};
     gp_ode_system sys = {.dim = 2, .rhs = smooth_rhs, .params = &p};
     return gp_flow_integrate(m, &sys, o, t0, t1, s, rec, err);
@@ -64,13 +106,19 @@ gp_status gp_flow_smooth(const gp_model *m, const gp_flow_opts *o, double t0, do
 
 static const double two_pi = 6.283185307179586476925286766559;
 
-static double smooth_period(const gp_model *m) { return two_pi / m->omega; }
+static double smooth_period(const gp_model *m) {
+    return m->load_base > 1 ? gp_model_case_period(m) : two_pi / m->omega;
+}
 
 static double smooth_stiffness(const gp_model *m, double t) {
+    if (m->stiffness_kind != GP_STIFFNESS_OWN)
+        return gp_excited_stiffness(m, t);
     return 1.0 + m->eps * cos(m->omega * t);
 }
 
 static double smooth_accel(const gp_model *m, double t, double x, double v) {
+    if (gp_model_excitation(m))
+        return excited_accel(m, t, x, v);
     const double c = cos(m->omega * t);
     const double g = m->a0 + x * (m->a1 + m->a3 * x * x);
     return m->f0 + m->f1 * c - 2.0 * m->zeta * v - (1.0 + m->eps * c) * g;
@@ -88,11 +136,11 @@ static gp_status smooth_check(const gp_model *m, const char **param, gp_error *e
         return gp_model_fail(param, "zeta", err, "damping must be positive", m->zeta);
     if (!(m->omega > 0))
         return gp_model_fail(param, "omega", err, "frequency must be positive", m->omega);
-    if (!(fabs(m->eps) < 1))
+    if (m->stiffness_kind == GP_STIFFNESS_OWN && !(fabs(m->eps) < 1))
         return gp_model_fail(param, "eps", err,
                              "|eps| must be below 1 (stiffness 1 + eps cos wt must stay positive)",
                              m->eps);
-    return GP_OK;
+    return gp_excitation_check(m, param, err);
 }
 
 /* a0 a1 a3 are read by hand: given, or computed by [fit] */
@@ -105,8 +153,11 @@ static const gp_case_key smooth_keys[] = {
     GP_MODEL_KEY("eps", 0, eps, "relative amplitude of the harmonic mesh stiffness, |eps| < 1"),
     GP_MODEL_KEY("f0", GP_CASE_KEY_FROM_PHYSICAL, f0, "static load (smooth: before subtracting a0)"),
     GP_MODEL_KEY("f1", GP_CASE_KEY_FROM_PHYSICAL, f1, "harmonic load (rattle: excitation amplitude)"),
+    GP_EXCITATION_LOAD_KEYS,
     GP_MODEL_KEY("omega", GP_CASE_KEY_FROM_PHYSICAL, omega,
                  "excitation frequency over natural frequency, > 0"),
+    GP_EXCITATION_STIFFNESS_KEYS,
+    GP_EXCITATION_TE_KEYS,
     GP_MODEL_KEY("zeta", GP_CASE_KEY_FROM_PHYSICAL, zeta, "damping ratio, > 0"),
 };
 
@@ -117,6 +168,7 @@ const gp_model_info gp_model_smooth = {
     .period = smooth_period,
     .stiffness = smooth_stiffness,
     .accel = smooth_accel,
+    .switch_times = gp_square_wave_switch_times, /* the tables' breakpoints, if any */
     .impact = GP_MODEL_CONTACT,
     .check = smooth_check,
     .flow = gp_flow_smooth,

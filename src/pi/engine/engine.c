@@ -63,9 +63,10 @@ void gp_pi_opts_default(gp_pi_opts *o) {
 static int autonomous(const gp_model *m) {
     switch (m->type) {
     case GP_MODEL_SMOOTH:
-        return m->eps == 0.0 && m->f1 == 0.0;
+        return m->eps == 0.0 && m->f1 == 0.0 && !gp_model_excitation(m);
     case GP_MODEL_PIECEWISE:
-        return m->kappa1 == m->kappa2 && m->f1 == 0.0;
+        return m->kappa1 == m->kappa2 && m->f1 == 0.0 &&
+               !(gp_model_excitation(m) & ~(unsigned)GP_EXCITATION_COAST);
     case GP_MODEL_RATTLE:
         return m->f1 == 0.0;
     }
@@ -170,6 +171,8 @@ gp_status gp_pi_create(gp_pi **out, const gp_pi_problem *pb, const gp_pi_opts *o
     if (!m)
         return gp_error_set(err, GP_ERR_INVALID, "path integration: unknown scheme '%s' (known: %s)",
                             o->scheme, gp_pi_scheme_names(known, sizeof known, " "));
+    if ((st = gp_pi_scheme_check(gp_pi_scheme_find(o->scheme), &pb->model, err)) != GP_OK)
+        return st; /* the excitation of MODELS.md §8.4 */
 
     int phases = 1;
     st = count_phases(&pb->model, o, &phases, err);
@@ -476,6 +479,7 @@ void gp_pi_moments(const gp_pi *pi, double *mass, double mean[2], double cov[3],
         pi->method->moments(pi->state, pi->p, mass, mean, cov, region, NULL) == GP_OK)
         return;
     const gp_pi_points *q = &pi->pts;
+    const double back = -gp_model_coast(&pi->model); /* back-side contact (MODELS.md §8.4) */
     double m = 0.0, sx = 0.0, sv = 0.0;
     region[0] = region[1] = region[2] = 0.0;
     for (int i = 0; i < q->n; i++) {
@@ -483,7 +487,7 @@ void gp_pi_moments(const gp_pi *pi, double *mass, double mean[2], double cov[3],
         m += wp;
         sx += wp * q->x[i];
         sv += wp * q->v[i];
-        region[q->x[i] < -1.0 ? 0 : (q->x[i] > 1.0 ? 2 : 1)] += wp;
+        region[q->x[i] < back ? 0 : (q->x[i] > 1.0 ? 2 : 1)] += wp;
     }
     *mass = m;
     if (!(m > 0.0)) {

@@ -9,6 +9,8 @@
 #include <stdio.h>
 #include <strings.h>
 
+#include "gearpi/model.h"
+
 #include "pi/engine/method.h"
 #include "pi/source/source_scheme.h"
 
@@ -65,6 +67,31 @@ const gp_source_scheme *gp_source_scheme_find(const char *name) {
 const gp_pi_method *gp_pi_method_find(const char *name) {
     const scheme_entry *e = entry_find(name);
     return e ? e->method : NULL;
+}
+
+gp_status gp_pi_scheme_check(const gp_pi_scheme_info *s, const gp_model *m, gp_error *err) {
+    if (!s || !m)
+        return gp_error_set(err, GP_ERR_INVALID, "path integration: no scheme or no model");
+    const unsigned need = gp_model_excitation(m), missing = need & ~s->excitation;
+    if (!missing)
+        return GP_OK;
+    char what[256], ok[256] = "";
+    size_t used = 0;
+    gp_excitation_names(missing, what, sizeof what);
+    for (int i = 0; i < N_SCHEMES && used < sizeof ok; i++) {
+        const gp_pi_scheme_info *o = registry[i].info;
+        if ((o->models & (1u << m->type)) && !(need & ~o->excitation)) {
+            int n = snprintf(ok + used, sizeof ok - used, "%s%s", used ? ", " : "", o->name);
+            if (n < 0)
+                break;
+            used += (size_t)n;
+        }
+    }
+    return gp_error_set(err, GP_ERR_UNSUPPORTED,
+                        "path integration: scheme %s does not take the %s of this case (its "
+                        "transition holds for the model's own excitation only; docs/EXCITATION.md); "
+                        "use %s",
+                        s->name, what, used ? ok : "Monte Carlo (no scheme takes it)");
 }
 
 const char *gp_pi_scheme_names(char *buf, size_t size, const char *sep) {

@@ -46,6 +46,61 @@ static int closure_rhs(double t, const double *m, double *dm, void *vp) {
     return 0;
 }
 
+/* MODELS.md §8.4: kap(t) and F(t) = load(t) - kap(t) a0 of the model, and the restoring
+ * law of y = x - e(t). With the moments of y (E[y] = m10 - e, E[y^2] = m20 - 2 e m10 + e^2,
+ * E[y v] = m11 - e m01) the closure's Gaussian values E[y^3], E[y^4], E[y^3 v], and
+ * E[x y] = E[y^2] + e E[y], E[x y^3] = E[y^4] + e E[y^3] (x = y + e). */
+typedef struct excited_params {
+    const gp_model *m;
+    double D;
+} excited_params;
+
+static int excited_rhs(double t, const double *m, double *dm, void *vp) {
+    const excited_params *p = vp;
+    const gp_model *md = p->m;
+    const double kap = gp_model_stiffness(md, t);
+    const double F = gp_model_load(md, t) - kap * md->a0;
+    const double e = gp_model_te(md, t, NULL);
+    const double a1 = md->a1, a3 = md->a3, tz = 2.0 * md->zeta;
+    const double m10 = m[0], m01 = m[1], m20 = m[2], m11 = m[3], m02 = m[4];
+    const double y1 = m10 - e, y2 = m20 - 2.0 * e * m10 + e * e, yv = m11 - e * m01;
+    const double y1_2 = y1 * y1, y1_3 = y1_2 * y1;
+    const double Ey3 = 3.0 * y1 * y2 - 2.0 * y1_3;
+    const double Ey4 = 3.0 * y2 * y2 - 2.0 * y1_2 * y1_2;
+    const double Ey3v = 3.0 * y2 * yv - 2.0 * y1_3 * m01;
+    dm[0] = m01;
+    dm[1] = -tz * m01 - kap * (a1 * y1 + a3 * Ey3) + F;
+    dm[2] = 2.0 * m11;
+    dm[3] = m02 - tz * m11 - kap * (a1 * (y2 + e * y1) + a3 * (Ey4 + e * Ey3)) + m10 * F;
+    dm[4] = -2.0 * tz * m02 - 2.0 * kap * (a1 * yv + a3 * Ey3v) + 2.0 * m01 * F + p->D;
+    for (int i = 0; i < 5; i++)
+        if (!isfinite(dm[i]))
+            return 1;
+    return 0;
+}
+
+/* The moments over [t0, t1] cut at the tables' breakpoints (never integrated across a
+ * jump or a kink of the excitation). */
+static gp_status excited_moments(const gp_model *m, double D, double t0, double t1,
+                                 const gp_ode_opts *o, double *mom, gp_error *err) {
+    excited_params p = {m, D};
+    gp_ode_system sys = {.dim = 5, .rhs = excited_rhs, .n_guards = 0, .guards = NULL,
+                         .params = &p};
+    double sw[64];
+    const int n = gp_model_switch_times(m, t0, t1, sw, 64);
+    double a = t0;
+    for (int i = 0; i <= n; i++) {
+        const double b = (i < n && sw[i] < t1) ? sw[i] : t1;
+        if (b > a) {
+            gp_status st = gp_ode_integrate(&sys, o, a, b, mom, NULL, NULL, err);
+            if (st != GP_OK)
+                return st;
+        }
+        a = b;
+    }
+    return GP_OK;
+}
+
 gp_status gp_closure_transition(const gp_model *m, double D, double t0, double dt, double x,
                                 double v, gp_gauss2 *q, gp_error *err) {
     if (!m || !q)
@@ -77,7 +132,9 @@ gp_status gp_closure_transition(const gp_model *m, double D, double t0, double d
     o.rtol = CLOSURE_RTOL;
     o.atol = CLOSURE_ATOL;
     double mom[5] = {x, v, x * x, x * v, v * v};
-    gp_status st = gp_ode_integrate(&sys, &o, t0, t0 + dt, mom, NULL, NULL, err);
+    gp_status st = gp_model_excitation(m)
+                       ? excited_moments(m, D, t0, t0 + dt, &o, mom, err)
+                       : gp_ode_integrate(&sys, &o, t0, t0 + dt, mom, NULL, NULL, err);
     if (st != GP_OK) {
         if (err)
             gp_error_prefix(err, "closure moments from (x, v) = (%.17g, %.17g) at t = %.17g", x,

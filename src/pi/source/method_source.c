@@ -225,7 +225,8 @@ const gp_pi_method gp_pi_method_source = {
              .summary = "the source schemes on the Gauss-Legendre grid",
              .models = (1u << GP_MODEL_SMOOTH) | (1u << GP_MODEL_PIECEWISE) |
                        (1u << GP_MODEL_RATTLE),
-             .normalize_default = 1},
+             .normalize_default = 1,
+             .excitation = GP_EXCITATION_ALL}, /* the schemes' own masks decide */
     .create = src_create,
     .destroy = src_destroy,
     .estimate = src_estimate,

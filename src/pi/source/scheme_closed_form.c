@@ -59,7 +59,8 @@ static gp_status cf_item(const gp_source_step *s, const void *state, long item, 
     double alpha = s->model->alpha;
     double tc = rec.time_in_contact;
     if (rec.contact_crossings == 0) {
-        if (fabs(g->x[j % g->nx]) >= 1.0)
+        const double u = g->x[j % g->nx] - gp_model_te(s->model, s->t0, NULL);
+        if (u >= 1.0 || u <= -gp_model_coast(s->model)) /* MODELS.md §8.4: u = x - e(t) */
             gp_cf_covariance_contact(c->kappa, alpha, s->D, s->dt, q.cov);
         else
             gp_cf_covariance_free(alpha, s->D, s->dt, q.cov);
@@ -77,7 +78,13 @@ const gp_source_scheme gp_source_scheme_closed_form = {
              .summary = "piecewise model: Gaussian q, mean from the event-located flow, "
                         "closed-form covariance by contact regime (MODELS.md 3.2)",
              .models = 1u << GP_MODEL_PIECEWISE,
-             .normalize_default = 1},
+             .normalize_default = 1,
+             /* regime covariances of a stiffness constant over the step (MODELS.md §3.2):
+              * a step table, the transmission error (a shift of the linear pieces), load
+              * harmonics (the mean is the flow's) and the coast clearance hold; a stiffness
+              * that varies within a step (Fourier, linear table) does not */
+             .excitation = GP_EXCITATION_TABLE_STEP | GP_EXCITATION_TE | GP_EXCITATION_LOAD |
+                           GP_EXCITATION_COAST},
     .prepare = cf_prepare,
     .n_items = cf_items,
     .item = cf_item,

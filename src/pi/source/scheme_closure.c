@@ -29,7 +29,9 @@ const gp_source_scheme gp_source_scheme_closure = {
     .info = {.name = "closure",
              .summary = "smooth model: Gaussian q from Gaussian-closure moments (MODELS.md 3.1)",
              .models = 1u << GP_MODEL_SMOOTH,
-             .normalize_default = 1},
+             .normalize_default = 1,
+             /* the moment equations take any kappa(t), F(t) and e(t) (closure.c) */
+             .excitation = GP_EXCITATION_ALL},
     .prepare = NULL,
     .n_items = closure_items,
     .item = closure_item,

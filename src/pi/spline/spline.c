@@ -122,9 +122,25 @@ static gp_status contact_weights(gp_spline *s, gp_error *err) {
     if (s->model.type != GP_MODEL_PIECEWISE)
         return GP_OK;
     double gx[GP_SPLINE_CONTACT_GL], gw[GP_SPLINE_CONTACT_GL], h = s->bx.h;
+    /* a transmission error moves the contact lines x = e(t) + 1, e(t) - coast (MODELS.md
+     * §8.4): the rows stay at the nodes nearest the mean lines while e(t) keeps within two
+     * cells of its mean (inside the rows' flat part); beyond, no rows */
+    double e_mean = 0.0, e_spread = 0.0;
+    if (gp_model_excitation(&s->model) & GP_EXCITATION_TE) {
+        const double Tm = gp_model_mesh_period(&s->model);
+        double lo = INFINITY, hi = -INFINITY, sum = 0.0;
+        for (int i = 0; i < 1024; i++) {
+            const double e = gp_model_te(&s->model, Tm * i / 1024.0, NULL);
+            lo = fmin(lo, e), hi = fmax(hi, e), sum += e;
+        }
+        e_mean = sum / 1024.0;
+        e_spread = fmax(hi - e_mean, e_mean - lo);
+        if (!(e_spread <= 2.0 * h))
+            return GP_OK;
+    }
     gp_status st = gp_gauss_legendre(GP_SPLINE_CONTACT_GL, gx, gw, err);
     for (int l = 0; l < 2 && st == GP_OK; l++) {
-        double line = l == 0 ? -1.0 : 1.0;
+        double line = e_mean + (l == 0 ? -gp_model_coast(&s->model) : 1.0);
         long ic = lround((line - s->box.x_lo) / h);
         if (!(line > s->box.x_lo && line < s->box.x_hi) || ic < 1 || ic > s->nx - 2)
             continue;

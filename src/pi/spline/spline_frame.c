@@ -97,8 +97,9 @@ gp_status gp_spline_fill_frame(const gp_spline *s, const double *p, double t,
     gp_bspline_integrals(&s->bx, B->x_lo, B->x_hi, 0, ix0);
     gp_bspline_integrals(&s->bx, B->x_lo, B->x_hi, 1, ix1);
     gp_bspline_integrals(&s->bx, B->x_lo, B->x_hi, 2, ix2);
-    gp_bspline_integrals(&s->bx, -INFINITY, -1.0, 0, reg[GP_REGION_BACK]);
-    gp_bspline_integrals(&s->bx, -1.0, 1.0, 0, reg[GP_REGION_SEPARATED]);
+    const double back = -gp_model_coast(&s->model); /* back-side contact (MODELS.md §8.4) */
+    gp_bspline_integrals(&s->bx, -INFINITY, back, 0, reg[GP_REGION_BACK]);
+    gp_bspline_integrals(&s->bx, back, 1.0, 0, reg[GP_REGION_SEPARATED]);
     gp_bspline_integrals(&s->bx, 1.0, INFINITY, 0, reg[GP_REGION_DRIVE]);
     gp_bspline_integrals(&s->bv, B->v_lo, B->v_hi, 0, iv0);
     gp_bspline_integrals(&s->bv, B->v_lo, B->v_hi, 1, iv1);

@@ -421,6 +421,7 @@ const gp_pi_method gp_pi_method_spline = {
              .models = (1u << GP_MODEL_SMOOTH) | (1u << GP_MODEL_PIECEWISE) |
                        (1u << GP_MODEL_RATTLE),
              .normalize_default = 0,
+             .excitation = GP_EXCITATION_ALL, /* its transport is the model's flow */
              .first_impact = 1},
     .create = m_create,
     .destroy = m_destroy,

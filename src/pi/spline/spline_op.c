@@ -710,7 +710,8 @@ gp_status gp_spline_op_build(const gp_spline *s, double t0, double dt, gp_spline
         double a = 0.0;
         for (int k = 0; k < 3; k++)
             for (int l = -1; l <= 1; l += 2) {
-                double ak = fabs(gp_model_accel(&s->model, t0 + 0.5 * k * dt, l, 0.0));
+                double ak = fabs(gp_model_accel(&s->model, t0 + 0.5 * k * dt,
+                                                 l > 0 ? 1.0 : -gp_model_coast(&s->model), 0.0));
                 a = ak > a ? ak : a;
             }
         c->contact_v = a * dt + 4.0 * c->sigma + 2.0 * s->bv.h;
