@@ -115,7 +115,8 @@ double gp_model_te(const gp_model *m, double t, double *rate);
 /* External load at time t: f0 + f1 cos(omega t) + the load harmonics (smooth: before a0). */
 double gp_model_load(const gp_model *m, double t);
 
-/* Period T of the deterministic excitation (dimensionless time). */
+/* Period T of the deterministic excitation (dimensionless time): 2 pi / omega, times
+ * load_base when that is above 1 (MODELS.md §8.4). */
 double gp_model_period(const gp_model *m);
 
 /* "smooth" | "piecewise" | "rattle"; NULL for an unknown type. */
@@ -127,15 +128,18 @@ int gp_model_type_parse(const char *name, gp_model_type *type);
 gp_status gp_model_validate(const gp_model *m, gp_error *err);
 
 /* Time-varying mesh stiffness kappa(t) (smooth: 1 + eps cos wt; piecewise: square wave;
- * rattle: 0). At a switch instant of the square wave the phase that starts there is used. */
+ * rattle: 0; the Fourier series or table of stiffness_kind, MODELS.md §8.4). At a switch
+ * instant of the square wave (or a step table's point) the phase that starts there is used. */
 double gp_model_stiffness(const gp_model *m, double t);
 
-/* Acceleration a(x, v, t) of the noise-free equation in free motion (no impact law). */
+/* Acceleration a(x, v, t) of the noise-free equation in free motion (no impact law), with
+ * the excitation of MODELS.md §8.4: F(t) - c v - kappa(t) g(x - e(t)). */
 double gp_model_accel(const gp_model *m, double t, double x, double v);
 
-/* Times where the vector field switches (square-wave stiffness: k T and k T + duty T) in
- * (t0, t1], ascending, written to out; returns how many were written (at most max; 0 if
- * t1 <= t0). Zero for smooth and rattle. */
+/* Times where the vector field switches (square-wave stiffness: k T and k T + duty T; the
+ * points of a stiffness or transmission-error table, MODELS.md §8.4) in (t0, t1], ascending,
+ * written to out; returns how many were written (at most max; 0 if t1 <= t0). Zero for the
+ * rattle model and for the smooth model without tables. */
 int gp_model_switch_times(const gp_model *m, double t0, double t1, double *out, int max);
 
 /* Contact regions of MODELS.md §3.5: -1 back-side contact (x < -1), 0 separated (|x| < 1),
