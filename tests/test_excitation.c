@@ -11,7 +11,8 @@
  *     MC).
  * (c) The flow with a transmission error and load harmonics against an independent
  *     classical RK4 with 2^16 steps per period (smooth model: a smooth vector field, so the
- *     RK4's error is ~1e-13), and the piecewise flow in contact throughout against the same.
+ *     RK4's error is ~1e-13), and the piecewise flow in contact throughout against the same;
+ *     the closure's moments with a constant transmission error against the shifted model.
  * (d) The case reader: inline tables, a CSV table file with a header and units, the
  *     canonical text read back to the same model; the schemes' refusal (closed-form takes no
  *     Fourier stiffness and names the schemes that do).
@@ -28,6 +29,7 @@
 #include "gearpi/case_file.h"
 #include "gearpi/mc.h"
 #include "gearpi/pi.h"
+#include "pi/source/transition.h"
 #include "testutil.h"
 
 static const double two_pi = 6.28318530717958647692;
@@ -302,6 +304,39 @@ static void test_flow(void) {
     CHECK(fabs(back.x - 3.0) < 1e-7 && fabs(back.v) < 1e-7);
 }
 
+/* The closure's moment equations with a transmission error: a constant e0 (a one-point
+ * table) is the model without it shifted by e0, so from the start (x0 + e0, v0) the closure
+ * gives the mean shifted by e0 and the same covariance (every term of the y-moments,
+ * the cubic's included, takes part). */
+static void test_closure_te(void) {
+    gp_model a = {.type = GP_MODEL_SMOOTH, .omega = 1.1, .zeta = 0.05, .f0 = 0.15, .f1 = 0.1,
+                  .a0 = 0.9076, .a1 = 1.096, .a3 = -0.2035};
+    a.stiffness_kind = GP_STIFFNESS_FOURIER;
+    a.stiffness_mean = 1.0;
+    a.stiffness_harm = (gp_harmonics){.n = 2, .cos = {0.065, 0.02}, .sin = {0.0, 0.01}};
+    gp_model b = a;
+    b.te_table = (gp_mesh_table){.n = 1, .phase = {0.0}, .value = {0.3}};
+    const double T = gp_model_period(&a);
+    double worst = 0.0;
+    for (int i = 0; i < 5; i++) {
+        gp_gauss2 qa, qb;
+        gp_error err;
+        const double x = -1.2 + 0.3 * i, v = 0.2 - 0.1 * i;
+        if (gp_closure_transition(&a, 0.0036, 0.3 * i, T / 4, x, v, &qa, &err) != GP_OK ||
+            gp_closure_transition(&b, 0.0036, 0.3 * i, T / 4, x + 0.3, v, &qb, &err) != GP_OK) {
+            CHECK(0);
+            return;
+        }
+        worst = fmax(worst, fabs(qb.mean[0] - 0.3 - qa.mean[0]));
+        worst = fmax(worst, fabs(qb.mean[1] - qa.mean[1]));
+        for (int k = 0; k < 3; k++)
+            worst = fmax(worst, fabs(qb.cov[k] - qa.cov[k]) / fabs(qa.cov[0]));
+    }
+    printf("  closure with a constant transmission error against the shifted model: %.2g\n",
+           worst);
+    CHECK(worst < 1e-8);
+}
+
 /* ---- (d) the case reader and the schemes ---------------------------------------------------- */
 
 static const char *const base_case =
@@ -406,9 +441,11 @@ static double now(void) {
 }
 
 int main(void) {
-    void (*parts[])(void) = {test_evaluation, test_reader, test_flow, test_reproduce};
-    static const char *const names[] = {"evaluation", "reader", "flow", "reproduce"};
-    for (int i = 0; i < 4; i++) {
+    void (*parts[])(void) = {test_evaluation, test_reader, test_flow, test_closure_te,
+                             test_reproduce};
+    static const char *const names[] = {"evaluation", "reader", "flow", "closure",
+                                        "reproduce"};
+    for (int i = 0; i < 5; i++) {
         const double t0 = now();
         parts[i]();
         printf("(%s: %.2f s)\n", names[i], now() - t0);
