@@ -42,7 +42,10 @@
  * step end, as a crossing into the region located by the event path, or as the Hermite
  * interpolant of x over the step reaching the region (discrete mode: at the records only).
  * Rattle model with the region beyond a wall (x < -1 or x > 1, gp_absorb_wall): a sample is
- * absorbed at its first impact on that wall, located by the event path (in both modes). */
+ * absorbed at its first impact on that wall, located by the event path (in both modes).
+ * The excitation of MODELS.md §8.4: where the linear propagators no longer hold, the RK4
+ * path of excited.c (docs/EXCITATION.md); gap.coast moves the back level of the fast
+ * kernels, the event path and the regions. */
 #include "gearpi/mc.h"
 
 #include <math.h>

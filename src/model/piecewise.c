@@ -8,7 +8,11 @@
  * so no piece ever straddles a kink of g. On each piece the law is linear with constant
  * coefficients: by default (GP_FLOW_AUTO) the motion is its closed form (linear_piece.c)
  * and the crossings are located on it; with GP_FLOW_DOPRI5 the event-located Dormand–Prince
- * integrator of ode.h. Works in either direction of time. */
+ * integrator of ode.h. Works in either direction of time.
+ * With the excitation of MODELS.md §8.4 the regions are those of u - e(t), the back side
+ * begins at -gap.coast, the segments are cut at the table points, and the closed form is
+ * kept only where it holds (closed_form_holds): a stiffness constant on each segment, the
+ * load f0 + f1 cos(Omega t) alone, no transmission error. */
 #include "gearpi/model.h"
 #include "model/flow_impl.h"
 #include "model/linear_piece.h"
