@@ -245,8 +245,9 @@ static gp_status m_display(const void *state, const double *p, const gp_display 
 
 /* Moments: node sums (the exact moments of the interpolant up to the second: the discrete
  * moments of the quintic B-spline equal its continuous ones); region masses: the exact
- * integrals of the x-marginal's spline over x < -1, |x| <= 1, x > 1 (the node columns on
- * x = +-1 are split as the interpolant is). */
+ * integrals of the x-marginal's spline over x < -c, -c <= x <= 1, x > 1 (c = gap.coast,
+ * 1 unless set, MODELS.md §8.4; the node columns on the levels are split as the interpolant
+ * is). */
 static gp_status m_moments(const void *state, const double *p, double *mass, double mean[2],
                            double cov[3], double region[3], gp_error *err) {
     const split_state *s = state;
@@ -266,7 +267,8 @@ static gp_status m_moments(const void *state, const double *p, double *mass, dou
         }
     *mass = m;
     gp_split_line_coefficients(mx, 1, nx, c);
-    region[0] = gp_split_line_integral(c, nx, g->lo[0], g->h[0], -INFINITY, -1.0);
+    region[0] = gp_split_line_integral(c, nx, g->lo[0], g->h[0], -INFINITY,
+                                       -gp_model_coast(&s->kick.model));
     region[2] = gp_split_line_integral(c, nx, g->lo[0], g->h[0], 1.0, INFINITY);
     region[1] = m - region[0] - region[2];
     free(mx);
@@ -306,7 +308,10 @@ const gp_pi_method gp_pi_method_split = {
                         "(MODELS.md 3.6)",
              .models = (1u << GP_MODEL_SMOOTH) | (1u << GP_MODEL_PIECEWISE),
              .normalize_default = 0,
-             .first_impact = 0},
+             .first_impact = 0,
+             /* the kick integrates the model's own acceleration in time (split_kick.c),
+              * so every excitation of MODELS.md §8.4 is taken */
+             .excitation = GP_EXCITATION_ALL},
     .create = m_create,
     .destroy = m_destroy,
     .estimate = m_estimate,
