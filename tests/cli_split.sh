@@ -44,6 +44,20 @@ fi
 res=$(awk '$1 == "residual" { print $2 }' "$tmp/steady.err")
 awk_true "\"$res\" != \"\" && $res + 0 <= 1e-10" && ok || bad "steady residual $res above 1e-10"
 grep -q "Anderson" "$tmp/steady.err" && ok || bad "steady state not by Anderson acceleration"
+# The excitation of docs/MODELS.md §8.4 (gap.coast 1.5, a transmission error, a load
+# harmonic) on 60 x 44 cells to 2T: split's back-contact mass P(x < -1.5) against the
+# spline's. The two differ by their grid and step errors in this tail (13% measured); the
+# level x < -1 holds 29 times as much (measured), so a 30% bound tells the level apart.
+EXC=(--set model.gap.coast=1.5 --set model.te.cos=0.1,0.05 --set model.load.cos=0.05
+  --set grid.x=-2.2,3.2,60 --set grid.v=-1.8,1.8,44 --set time.end=2T --set time.output=2T -q)
+"$GEARPI" pi "$CASE" -o "$tmp/exc-split.h5" "${EXC[@]}" --set pi.scheme=split \
+  --set time.dt=T/48 2>"$tmp/err" && ok || bad "split with excitation: $(cat "$tmp/err")"
+"$GEARPI" pi "$CASE" -o "$tmp/exc-spline.h5" "${EXC[@]}" --set pi.scheme=spline \
+  --set time.dt=T/12 2>"$tmp/err" && ok || bad "spline with excitation: $(cat "$tmp/err")"
+b_split=$("$GEARPI" export "$tmp/exc-split.h5" --what regions | awk -F, 'END { print $2 }')
+b_spline=$("$GEARPI" export "$tmp/exc-spline.h5" --what regions | awk -F, 'END { print $2 }')
+awk_true "\"$b_split\" != \"\" && $b_spline > 0 && ($b_split / $b_spline - 1)^2 < 0.09" &&
+  ok || bad "back contact with gap.coast 1.5: split $b_split, spline $b_spline"
 "$GEARPI" pi "$GP_SOURCE_DIR/examples/c4.ini" -o "$tmp/r.h5" --set pi.scheme=split -q \
   2>"$tmp/err" && bad "rattle with split accepted" || ok
 grep -q "spline" "$tmp/err" && grep -q "degenerate" "$tmp/err" &&
