@@ -20,6 +20,8 @@
 #        the peaks of the random response of C3 over Omega = 0.5 ... 1.5, that of C4 over
 #        the restitution s = 0.5 ... 0.95, and the convergence of the Lyapunov exponents
 #        of C4 at s = 0.9
+#   spur   (docs/EXCITATION.md) the ISO 6336 spur pair of examples/spur-iso.ini at three
+#        speeds around the mesh resonance, PI beside MC, in physical units
 # Path integration uses the source's scheme of each chapter (closure, closed-form,
 # degenerate) and, where the program has it, the default scheme (spline) beside it.
 # A scheme the program does not have is reported and its figures left out.
@@ -355,6 +357,34 @@ if run "C4 Lyapunov convergence" "$gearpi" lyapunov "$ex/c4.ini" "${lyap_c4[@]}"
   printf '%s\t%s\n' c4-lyapunov.png "C4: running Lyapunov estimates at s = 0.9 from (0, 0.5) against the averaging periods, their final values and their sum (-alpha + ln(s^2) x impact rate)" >> "$out/figures.txt"
   echo "  $out/c4-lyapunov.png"
 fi
+
+# ==== a spur pair from gear data (docs/EXCITATION.md) =========================================
+# examples/spur-iso.ini: ISO 6336 single/double contact stiffness, a three-harmonic
+# transmission error and a shaft-order run-out, at 8,500, 9,400 and 10,500 rpm around the
+# mesh resonance, in physical units. PI with the split scheme at T/1200 (48 steps per mesh
+# period; under a second per speed: the spline's 300 planned phases take minutes), MC with
+# 2e4 samples (or REPRODUCE_MC_SAMPLES). The quick variant: a 30 x 24 grid and 2000 samples.
+section "A spur pair from gear data: ISO 6336 stiffness, transmission error, run-out, in physical units"
+if [ "$quick" = 1 ]; then
+  spur_pi=(--set grid.x=-2,3,30 --set grid.v=-2,2,24 --set time.dt=T/600)
+  spur_mc=(--set mc.samples="${REPRODUCE_MC_SAMPLES:-2000}")
+else
+  spur_pi=(--set time.dt=T/1200)
+  spur_mc=(--set mc.samples="${REPRODUCE_MC_SAMPLES:-20000}")
+fi
+for sp in 8500:22253 9400:24609 10500:27489; do
+  rpm=${sp%%:*}; wm=${sp##*:}
+  r="$data/spur-$rpm.h5"; m="$data/spur-$rpm-mc.h5"
+  if run "spur $rpm rpm PI" "$gearpi" pi "$ex/spur-iso.ini" --set physical.wm="$wm" \
+      --set pi.scheme=split "${spur_pi[@]}" -q -o "$r" &&
+     run "spur $rpm rpm MC" "$gearpi" mc "$ex/spur-iso.ini" --set physical.wm="$wm" \
+      "${spur_mc[@]}" -q -o "$m"; then
+    figure "spur-$rpm-map" "Spur pair at $rpm rpm: joint density of the dynamic transmission error (um) and its rate (m/s) at 2T (two pinion revolutions), PI (split) beside MC" \
+      "$r" "$m" -k map --time 2T --units physical --name "spur, $rpm rpm"
+    figure "spur-$rpm-marginals" "Spur pair at $rpm rpm: marginal densities of the dynamic transmission error (um) and its rate (m/s) at 2T, $(versus 2 "$m")" \
+      "$r" "$m" -k marginals --time 2T --units physical --name "spur, $rpm rpm"
+  fi
+done
 
 # ==== the page ============================================================================
 elapsed=$(( $(date +%s) - start_time ))
