@@ -29,6 +29,11 @@ GP_BEGIN_DECLS
 
 #define GP_MC_ND_MAX_DOF 8
 
+/* A velocity's kick over [t0, t1] (time units) at the frozen state z (all d coordinates;
+ * it reads the positions only): int_{t0}^{t1} F_i(z, t) dt, in units of velocity. Called
+ * concurrently from several threads: must be pure. */
+typedef double (*gp_mc_nd_kick_fn)(const double *z, double t0, double t1, void *ctx);
+
 typedef struct gp_mc_nd_problem {
     int dof; /* N: d = 2 N */
     double C[GP_MC_ND_MAX_DOF * GP_MC_ND_MAX_DOF], K[GP_MC_ND_MAX_DOF * GP_MC_ND_MAX_DOF];
@@ -44,6 +49,16 @@ typedef struct gp_mc_nd_problem {
     long samples;
     unsigned long long seed;
     int threads; /* 0: all */
+    /* Nonlinear forces (docs/MODELS.md §8.1, §8.2): kick[i] non-NULL replaces velocity i's
+     * linear force f_i - (K x)_i (the kick v_i += (h/2) F_i becomes v_i += kick[i](z, t,
+     * t + h/2)); K, f may then be zero. Not owned. */
+    gp_mc_nd_kick_fn kick[GP_MC_ND_MAX_DOF];
+    void *kick_ctx[GP_MC_ND_MAX_DOF];
+    /* An Ornstein-Uhlenbeck load (docs/MODELS.md §8.2), ou_lambda > 0: the state gains the
+     * coordinate eta after the velocities (d = 2 N + 1), v_1' gains + eta, and
+     * d eta = -ou_lambda eta dt + ou_lambda sqrt(ou_D) dW; eta joins the exact OU step.
+     * mean0, var0, n, lo, hi, coord then have d entries. */
+    double ou_lambda, ou_D;
 } gp_mc_nd_problem;
 
 /* The state handed to the checkpoint callback (run.h) and taken back by resume: every

@@ -15,6 +15,7 @@
 
 #include "gearpi/error.h"
 #include "gearpi/nd.h"
+#include "gearpi/nd_split.h"
 #include "gearpi/nd_result.h"
 #include "gearpi/run.h"
 #include "gearpi/export.h"
@@ -34,6 +35,9 @@ typedef struct gp_nd_problem {
     const double *times;           /* within 1e-6 h of a whole number of steps (not owned) */
     int keep_density;              /* the frames keep the full density */
     int threads;                   /* 0: all; the bits do not depend on it */
+    /* A nonlinear model (nd_split.h; not owned, with its kick contexts): when set it
+     * replaces `model`, and each step runs with the kicks tabulated from its start time. */
+    const gp_nd_split_model *split;
 } gp_nd_problem;
 
 /* The state of a run handed to the checkpoint callback (run.h) and taken back by resume:

@@ -20,9 +20,10 @@
 
 typedef struct {
     int N;
+    int M;                  /* the OU block: the N velocities, and eta with an OU load */
     double h2;              /* h / 2 */
-    double E[GP_MC_ND_MAX_DOF * GP_MC_ND_MAX_DOF];  /* e^{-C h} */
-    double L[GP_MC_ND_MAX_DOF * GP_MC_ND_MAX_DOF];  /* Sigma_h = L L^T */
+    double E[MAXD * MAXD];  /* e^{-C h} on the block, M x M */
+    double L[MAXD * MAXD];  /* Sigma_h = L L^T */
     const gp_mc_nd_problem *pb;
     gp_mc_rng rng;
 } ou_step;
@@ -71,17 +72,31 @@ static void expm(int n, const double *a, double *e) {
 /* E = e^{-C h} and a factor L of Sigma_h (Van Loan 1978: exp of [[C, D], [0, -C^T]] h
  * gives [[., G12], [0, G22]], E = G22^T, Sigma = E G12). */
 static gp_status plan(ou_step *o, const gp_mc_nd_problem *pb, gp_error *err) {
-    int N = pb->dof, M = 2 * N;
+    int N0 = pb->dof, ne = pb->ou_lambda > 0.0 ? 1 : 0;
+    int N = N0 + ne, M = 2 * N; /* N: the size of the OU block from here on */
     double h = pb->dt, blk[4 * MAXD * MAXD], G[4 * MAXD * MAXD];
+    double Cb[MAXD * MAXD], Db[MAXD * MAXD];
+    memset(Cb, 0, sizeof Cb);
+    memset(Db, 0, sizeof Db);
+    for (int i = 0; i < N0; i++)
+        for (int j = 0; j < N0; j++) {
+            Cb[i * N + j] = pb->C[i * N0 + j];
+            Db[i * N + j] = pb->D[i * N0 + j];
+        }
+    if (ne) { /* v_1' = ... + eta, eta' = -lambda eta + noise lambda^2 D */
+        Cb[0 * N + N0] = -1.0;
+        Cb[N0 * N + N0] = pb->ou_lambda;
+        Db[N0 * N + N0] = pb->ou_lambda * pb->ou_lambda * pb->ou_D;
+    }
     memset(blk, 0, sizeof blk);
     for (int i = 0; i < N; i++)
         for (int j = 0; j < N; j++) {
-            blk[i * M + j] = pb->C[i * N + j] * h;            /* -A with A = -C */
-            blk[i * M + N + j] = pb->D[i * N + j] * h;        /* Q */
-            blk[(N + i) * M + N + j] = -pb->C[j * N + i] * h; /* A^T */
+            blk[i * M + j] = Cb[i * N + j] * h;            /* -A with A = -C */
+            blk[i * M + N + j] = Db[i * N + j] * h;        /* Q */
+            blk[(N + i) * M + N + j] = -Cb[j * N + i] * h; /* A^T */
         }
     expm(M, blk, G);
-    double S[GP_MC_ND_MAX_DOF * GP_MC_ND_MAX_DOF], G12[GP_MC_ND_MAX_DOF * GP_MC_ND_MAX_DOF];
+    double S[MAXD * MAXD], G12[MAXD * MAXD];
     for (int i = 0; i < N; i++)
         for (int j = 0; j < N; j++) {
             o->E[i * N + j] = G[(N + j) * M + N + i];
@@ -114,17 +129,23 @@ static gp_status plan(ou_step *o, const gp_mc_nd_problem *pb, gp_error *err) {
             o->L[i * N + j] = t / l;
         }
     }
-    o->N = N;
+    o->N = N0;
+    o->M = N;
     o->h2 = 0.5 * h;
     o->pb = pb;
     gp_mc_rng_init(&o->rng, pb->seed);
     return GP_OK;
 }
 
-static void kick(const ou_step *o, const double *x, double *v) {
+/* v += (h/2) F(x), or the nonlinear kicks over [ta, ta + h/2]. */
+static void kick(const ou_step *o, const double *x, double *v, double ta) {
     const gp_mc_nd_problem *pb = o->pb;
     int N = o->N;
     for (int i = 0; i < N; i++) {
+        if (pb->kick[i]) {
+            v[i] += pb->kick[i](x, ta, ta + o->h2, pb->kick_ctx[i]);
+            continue;
+        }
         double F = pb->f[i];
         for (int j = 0; j < N; j++)
             F -= pb->K[i * N + j] * x[j];
@@ -134,26 +155,27 @@ static void kick(const ou_step *o, const double *x, double *v) {
 
 /* One BAOAB step of sample s (state z) at step index k. */
 static void baoab(const ou_step *o, double *z, long k, uint64_t s) {
-    int N = o->N;
-    double *x = z, *v = z + N, xi[GP_MC_ND_MAX_DOF + 3], w[GP_MC_ND_MAX_DOF];
-    for (int j = 0; 4 * j < N; j++)
+    int N = o->N, M = o->M;
+    double *x = z, *v = z + N, xi[MAXD + 3], w[MAXD];
+    double t = o->pb->t0 + (double)k * o->pb->dt;
+    for (int j = 0; 4 * j < M; j++)
         gp_mc_normal4(&o->rng, (uint32_t)k, GP_MC_ND_STREAM + (uint32_t)j, s, xi + 4 * j);
-    kick(o, x, v);
+    kick(o, x, v, t);
     for (int i = 0; i < N; i++)
         x[i] += o->h2 * v[i];
-    for (int i = 0; i < N; i++) {
+    for (int i = 0; i < M; i++) { /* the block (v, eta) is contiguous: z[N .. N + M) */
         double a = 0.0;
-        for (int j = 0; j < N; j++)
-            a += o->E[i * N + j] * v[j];
+        for (int j = 0; j < M; j++)
+            a += o->E[i * M + j] * v[j];
         for (int j = 0; j <= i; j++)
-            a += o->L[i * N + j] * xi[j];
+            a += o->L[i * M + j] * xi[j];
         w[i] = a;
     }
-    for (int i = 0; i < N; i++) {
+    for (int i = 0; i < M; i++)
         v[i] = w[i];
+    for (int i = 0; i < N; i++)
         x[i] += o->h2 * v[i];
-    }
-    kick(o, x, v);
+    kick(o, x, v, t + o->h2);
 }
 
 static double spacing(const gp_nd_result *r, int a) {
@@ -333,7 +355,9 @@ gp_status gp_mc_nd_run(const gp_mc_nd_problem *pb, const gp_run_control *rc, gp_
         pb->n_times < 1 || !pb->times)
         return gp_error_set(err, GP_ERR_INVALID, "mc nd: bad problem (dof, samples, dt or "
                             "output times)");
-    const int d = 2 * pb->dof, th = threads_of(pb->threads);
+    const int d = 2 * pb->dof + (pb->ou_lambda > 0.0 ? 1 : 0), th = threads_of(pb->threads);
+    if (d > MAXD)
+        return gp_error_set(err, GP_ERR_INVALID, "mc nd: d = %d is more than %d", d, MAXD);
     long total = 0;
     gp_status st = GP_OK;
     for (int k = 0; k < pb->n_times && st == GP_OK; k++)

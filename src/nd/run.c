@@ -85,6 +85,52 @@ static gp_status take_snapshot(const gp_nd_snapshot *s, gp_nd_result *r, double 
     return GP_OK;
 }
 
+/* The planned step of pb: the linear engine's or the nonlinear split's. */
+typedef struct stepper {
+    gp_nd_step lin;
+    gp_nd_split *split;
+    int per_step;
+} stepper;
+
+static gp_status stepper_plan(stepper *s, const gp_nd_grid *g, const gp_nd_problem *pb,
+                              gp_error *err) {
+    memset(s, 0, sizeof *s);
+    if (!pb->split) {
+        gp_status st = gp_nd_step_plan(&s->lin, g, &pb->model, pb->h, err);
+        s->per_step = s->lin.per_step;
+        return st;
+    }
+    gp_status st = gp_nd_split_plan(&s->split, g, pb->split, pb->h, pb->threads, err);
+    if (st == GP_OK)
+        s->per_step = gp_nd_split_passes(s->split, NULL);
+    return st;
+}
+
+static void stepper_free(stepper *s) {
+    if (s->split)
+        gp_nd_split_free(s->split);
+    else
+        gp_nd_step_free(&s->lin);
+    memset(s, 0, sizeof *s);
+}
+
+/* Steps first .. first + steps - 1 from pb->t0 on p. */
+static gp_status stepper_run(const stepper *s, const gp_nd_problem *pb, double *p, long first,
+                             long steps, gp_error *err) {
+    if (!s->split)
+        return gp_nd_step_run(&s->lin, p, steps, pb->threads, err);
+    for (long k = first; k < first + steps; k++) {
+        gp_nd_split_phase *ph = NULL;
+        gp_status st = gp_nd_split_phase_make(s->split, pb->t0 + (double)k * pb->h, &ph, err);
+        if (st == GP_OK)
+            st = gp_nd_split_step(s->split, ph, p, err);
+        gp_nd_split_phase_free(ph);
+        if (st != GP_OK)
+            return st;
+    }
+    return GP_OK;
+}
+
 gp_status gp_nd_run(const gp_nd_problem *pb, const gp_run_control *rc, gp_nd_result *r,
                     gp_error *err) {
     memset(r, 0, sizeof *r);
@@ -100,9 +146,9 @@ gp_status gp_nd_run(const gp_nd_problem *pb, const gp_run_control *rc, gp_nd_res
     if ((st = init_result(pb, r, err)) != GP_OK)
         return st;
     double t_start = omp_get_wtime();
-    gp_nd_step s;
+    stepper s;
     double *p = NULL;
-    if ((st = gp_nd_step_plan(&s, g, &pb->model, pb->h, err)) != GP_OK)
+    if ((st = stepper_plan(&s, g, pb, err)) != GP_OK)
         goto fail;
     if (!(p = gp_nd_alloc(g, err))) {
         st = GP_ERR_NOMEM;
@@ -127,7 +173,7 @@ gp_status gp_nd_run(const gp_nd_problem *pb, const gp_run_control *rc, gp_nd_res
             long next = (step / GP_ND_RUN_STRETCH + 1) * GP_ND_RUN_STRETCH;
             if (next > target)
                 next = target;
-            if ((st = gp_nd_step_run(&s, p, next - step, pb->threads, err)) != GP_OK)
+            if ((st = stepper_run(&s, pb, p, step, next - step, err)) != GP_OK)
                 goto fail;
             step = next;
             double mass;
@@ -170,11 +216,11 @@ gp_status gp_nd_run(const gp_nd_problem *pb, const gp_run_control *rc, gp_nd_res
     }
     r->wall_seconds = omp_get_wtime() - t_start;
     gp_nd_free(p);
-    gp_nd_step_free(&s);
+    stepper_free(&s);
     return GP_OK;
 fail:
     gp_nd_free(p);
-    gp_nd_step_free(&s);
+    stepper_free(&s);
     gp_nd_result_free(r);
     return st;
 }
@@ -184,12 +230,12 @@ gp_status gp_nd_run_estimate(const gp_nd_problem *pb, gp_nd_estimate *e, gp_erro
     if (!pb || pb->n_times < 1 || !pb->times)
         return gp_error_set(err, GP_ERR_INVALID, "nd estimate: no output times");
     const gp_nd_grid *g = &pb->grid;
-    gp_nd_step s;
-    gp_status st = gp_nd_step_plan(&s, g, &pb->model, pb->h, err);
+    stepper s;
+    gp_status st = stepper_plan(&s, g, pb, err);
     if (st != GP_OK)
         return st;
     e->passes_per_step = s.per_step;
-    gp_nd_step_free(&s);
+    stepper_free(&s);
     for (int k = 0; k < pb->n_times && st == GP_OK; k++)
         st = output_steps(pb, k, &e->steps, err);
     if (st != GP_OK)
@@ -225,23 +271,23 @@ gp_status gp_nd_measure_pass_cost(const gp_nd_problem *pb, double *seconds, gp_e
     gp_status st = gp_nd_grid_init(&g, d, g0->lo, g0->hi, n, err);
     if (st != GP_OK)
         return st;
-    gp_nd_step s;
-    if ((st = gp_nd_step_plan(&s, &g, &pb->model, pb->h, err)) != GP_OK)
+    stepper s;
+    if ((st = stepper_plan(&s, &g, pb, err)) != GP_OK)
         return st;
     double *p = gp_nd_alloc(&g, err);
     if (!p) {
-        gp_nd_step_free(&s);
+        stepper_free(&s);
         return GP_ERR_NOMEM;
     }
     st = gp_nd_gaussian(&g, pb->mean0, pb->cov0, p, pb->threads, err);
     const long steps = 4;
     double w0 = omp_get_wtime();
     if (st == GP_OK)
-        st = gp_nd_step_run(&s, p, steps, pb->threads, err);
+        st = stepper_run(&s, pb, p, 0, steps, err);
     double w = omp_get_wtime() - w0;
     if (st == GP_OK)
         *seconds = w / ((double)g.size * (double)(s.per_step * steps));
     gp_nd_free(p);
-    gp_nd_step_free(&s);
+    stepper_free(&s);
     return st;
 }
