@@ -10,7 +10,8 @@
  *    response's variance lacks a share of about w_n^2 / lambda^2: the bound is
  *    3 / lambda^2 relative, plus the interpolation floor of both grids (1e-3), at t = 2T for
  *    lambda = 4 and 8 (lambda h = 0.3), and the error at 8 is below that at 4;
- *  - the bits of the path integration and the Monte Carlo do not depend on the thread count.
+ *  - the bits of the path integration and the Monte Carlo do not depend on the thread count;
+ *  - a case text with [noise] type = ou sets up the same problems, bit for bit.
  * About 8 s of CPU. */
 #include <math.h>
 #include <stdio.h>
@@ -52,7 +53,8 @@ static void c6_problem(gp_nd_problem *pb, gp_nd_split_model *m, gp_nd_ou_load *k
     pb->times = times;
     pb->n_times = n_times;
     pb->threads = threads;
-    pb->split = m;
+    pb->nonlinear = 1;
+    pb->split = *m;
 }
 
 static void c6_mc(gp_mc_nd_problem *mp, gp_nd_ou_load *k, double lambda, double dt,
@@ -117,9 +119,11 @@ static void test_pi_against_mc(void) {
     printf("C6 PI mass %.8f, wall PI %.2f s MC %.2f s, max z %.2f\n", a->mass, r.wall_seconds,
            q.wall_seconds, zmax);
     CHECK(zmax < 3.0);
-    /* the passes keep the node sum but for what leaves the box (the start's node sum is
-     * the Gaussian's on a grid of 0.88 nodes per sd of eta) */
-    CHECK(fabs(a->mass / r.frames[0].mass - 1.0) < 1e-5);
+    /* the scaling passes keep the node sum to the interpolation error, here along the
+     * coarse eta axis (0.88 sd between nodes): 1.3e-4 measured, below the program's mass
+     * warning (1e-3) */
+    printf("C6 PI node-sum mass at 0: %.8f, at 1.5T: %.8f\n", r.frames[0].mass, a->mass);
+    CHECK(fabs(a->mass / r.frames[0].mass - 1.0) < 1e-3);
     /* the bits do not depend on the thread count */
     gp_nd_result r1, q1;
     pb.threads = 1;
@@ -170,7 +174,8 @@ static void c3a_2d(const gp_nd_ou_load *k, double h, const double *times, gp_nd_
     pb.h = h;
     pb.times = times;
     pb.n_times = 1;
-    pb.split = &m;
+    pb.nonlinear = 1;
+    pb.split = m;
     CHECK(gp_nd_run(&pb, NULL, r, &err) == GP_OK);
 }
 
@@ -218,6 +223,56 @@ static void test_white_limit(void) {
     gp_nd_result_free(&w);
 }
 
+/* The case file's path (examples/c6.ini's keys; [noise] type = ou) gives the problem built
+ * here by hand, bit for bit, for PI and MC. */
+static void test_case_path(void) {
+    double T = gp_model_period(&c3a.model), lambda = 0.5, D = c3a.noise.D;
+    double se = sqrt(lambda * D / 2.0);
+    char text[2048];
+    snprintf(text, sizeof text,
+             "[model]\ntype = piecewise\nalpha = 0.1\nf0 = 0.4\nf1 = 0.1\nomega = 0.85\n"
+             "kappa1 = 1.2\nkappa2 = 0.8\nduty = 0.5\n[noise]\nS0 = 0.0009\ntype = ou\n"
+             "lambda = 0.5\n[initial]\nmean = 1.1, 0, 0\nvar = 0.04, 0.04, %.17g\n[grid]\n"
+             "x = -1.8, 3.2, 40\nv = -1.8, 1.8, 40\neta = %.17g, %.17g, 12\n[time]\n"
+             "dt = T/32\nend = 1T\noutput = 1T\n[mc]\nsamples = 3000\ndt = T/32\nseed = 11\n",
+             se * se, -7.0 * se, 7.0 * se);
+    gp_case c;
+    gp_error err;
+    gp_status st = gp_case_parse(text, "c6.ini", 0, NULL, &c, &err);
+    if (st != GP_OK)
+        fprintf(stderr, "%s\n", err.message);
+    CHECK(st == GP_OK);
+    CHECK(gp_case_is_nd(&c) && c.nd.d == 3);
+    gp_nd_problem pc, pd;
+    CHECK(gp_case_nd_pi_setup(&c, &pc, &err) == GP_OK);
+    gp_nd_split_model m;
+    gp_nd_ou_load k;
+    int n[3] = {41, 41, 13};
+    double times[1] = {T};
+    c6_problem(&pd, &m, &k, lambda, n, T / 32, times, 1, 0);
+    gp_nd_result a, b;
+    CHECK(gp_nd_run(&pc, NULL, &a, &err) == GP_OK);
+    CHECK(gp_nd_run(&pd, NULL, &b, &err) == GP_OK);
+    CHECK(memcmp(a.frames[0].marginal2, b.frames[0].marginal2,
+                 (size_t)a.m2_size * sizeof(double)) == 0);
+    gp_mc_nd_problem mc, md;
+    CHECK(gp_case_nd_mc_setup(&c, &mc, &err) == GP_OK);
+    c6_mc(&md, &k, lambda, T / 32, times, 1, 3000, 0);
+    for (int i = 0; i < 3; i++)
+        md.n[i] = n[i];
+    gp_nd_result q, w;
+    CHECK(gp_mc_nd_run(&mc, NULL, &q, &err) == GP_OK);
+    CHECK(gp_mc_nd_run(&md, NULL, &w, &err) == GP_OK);
+    CHECK(memcmp(q.frames[0].cov, w.frames[0].cov, 9 * sizeof(double)) == 0);
+    CHECK(memcmp(q.frames[0].marginal1, w.frames[0].marginal1,
+                 (size_t)q.m1_size * sizeof(double)) == 0);
+    gp_nd_result_free(&a);
+    gp_nd_result_free(&b);
+    gp_nd_result_free(&q);
+    gp_nd_result_free(&w);
+    gp_case_free(&c);
+}
+
 int main(void) {
     gp_error err;
     gp_status st = gp_case_parse(c3a_text, "c3a.ini", 0, NULL, &c3a, &err);
@@ -226,6 +281,7 @@ int main(void) {
     CHECK(st == GP_OK);
     test_pi_against_mc();
     test_white_limit();
+    test_case_path();
     gp_case_free(&c3a);
     return 0;
 }

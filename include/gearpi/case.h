@@ -11,6 +11,7 @@
 #include "gearpi/case_key.h"
 #include "gearpi/error.h"
 #include "gearpi/model.h"
+#include "gearpi/nd_ou.h"
 #include "gearpi/result.h" /* gp_absorb */
 #include "gearpi/units.h"
 #include "gearpi/export.h"
@@ -48,6 +49,12 @@ typedef struct gp_case_nd {
     /* [initial] mean, var: d numbers each (independent Gaussians), in the state's order */
     double mean[GP_CASE_ND_MAX_DIM], var[GP_CASE_ND_MAX_DIM];
     int marginals_only; /* [pi] density = marginals: the result keeps no full density */
+    /* [noise] type = ou (docs/MODELS.md §8.2): a plane model (smooth, piecewise) under an
+     * Ornstein-Uhlenbeck load, d = 3, state (x, v, eta) on [grid] x, v and eta */
+    int ou;
+    double lambda; /* [noise] lambda, 1/time */
+    gp_axis eta;   /* [grid] eta */
+    gp_nd_ou_load ou_load; /* the kick's context of the runs (made by the reader) */
 } gp_case_nd;
 
 typedef struct gp_case {
@@ -167,6 +174,9 @@ void gp_case_steady_opts(const gp_case *c, struct gp_steady_opts *o);
 /* The grid axis of state coordinate a of a d-dimensional case (x_{a+1} for a < dof, else
  * v_{a-dof+1}), and its name ("x1", "v2", ...) into buf (n bytes); NULL for a outside. */
 const gp_axis *gp_case_nd_axis(const gp_case *c, int a);
+/* Does c run on the d-dimensional engine: a d-dimensional model (gp_model_is_nd) or a plane
+ * model under an OU load ([noise] type = ou)? */
+int gp_case_is_nd(const gp_case *c);
 const char *gp_case_nd_coord(const gp_case *c, int a, char *buf, size_t n);
 
 /* How many numbers a list key k holds in case c: its items, or for the d-dimensional

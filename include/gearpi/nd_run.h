@@ -35,9 +35,11 @@ typedef struct gp_nd_problem {
     const double *times;           /* within 1e-6 h of a whole number of steps (not owned) */
     int keep_density;              /* the frames keep the full density */
     int threads;                   /* 0: all; the bits do not depend on it */
-    /* A nonlinear model (nd_split.h; not owned, with its kick contexts): when set it
-     * replaces `model`, and each step runs with the kicks tabulated from its start time. */
-    const gp_nd_split_model *split;
+    /* A nonlinear model (nd_split.h), when `nonlinear` is set: it replaces `model`, and each
+     * step runs with the kicks tabulated from its start time (the kick contexts are not
+     * owned and must outlive the run). */
+    int nonlinear;
+    gp_nd_split_model split;
 } gp_nd_problem;
 
 /* The state of a run handed to the checkpoint callback (run.h) and taken back by resume:

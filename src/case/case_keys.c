@@ -101,6 +101,9 @@ static const gp_case_key keys[] = {
      .help = "evenly spaced points of the fit (the source's: 261)"},
 
     /* [grid] */
+    {.section = "grid", .key = "eta", .type = GP_CASE_KEY_AXIS, .range = "lo, hi, cells",
+     .models = SM | PW, .flags = CUSTOM | SET, .field = FIELD(nd.eta),
+     .help = "noise.type = ou: the load eta's range and cells (cells + 1 grid nodes)"},
     {.section = "grid", .key = "points", .type = GP_CASE_KEY_COUNT,
      .def_value = GP_PI_POINTS_DEFAULT, .lo = 1, .hi = 8, .range = "1 .. 8", .models = PLANE,
      .field = FIELD(grid.points),
@@ -184,6 +187,17 @@ static const gp_case_key keys[] = {
     {.section = "noise", .key = "S0", .type = GP_CASE_KEY_NUMBER, .def = "(or D)",
      .range = "> 0", .models = PLANE, .flags = CUSTOM, .field = NONE,
      .help = "two-sided power spectral density; D = 2 pi S0"},
+    {.section = "noise", .key = "type", .type = GP_CASE_KEY_CHOICE, .def_value = 0,
+     .range = "white | ou", .models = SM | PW, .flags = CUSTOM, .choices = "white|ou",
+     .field = FIELD(nd.ou),
+     .help = "white noise on the velocity, or an Ornstein-Uhlenbeck load eta of the same "
+             "zero-frequency intensity D: the state gains eta, d = 3 (docs/MODELS.md §8.2)"},
+    {.section = "noise", .key = "lambda", .type = GP_CASE_KEY_NUMBER, .def = "(with type = ou)",
+     .lo = 0, .hi = INFINITY,
+     .range = "> 0", .models = SM | PW, .flags = CUSTOM | LO_OPEN, .field = FIELD(nd.lambda),
+     .out_of_range = "must be positive",
+     .help = "type = ou: the load's rate, 1/time (d eta = -lambda eta dt + lambda sqrt(D) dW; "
+             "stationary variance lambda D / 2)"},
 
     /* [physical]: gear data in SI units (docs/MODELS.md §5, physical.h) */
     PHYSICAL("J1", SM | PW, "kg m^2: mass moment of inertia of the pinion"),

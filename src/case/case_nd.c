@@ -5,12 +5,19 @@
 
 #include "gearpi/case.h"
 #include "gearpi/nd.h"
+#include "gearpi/nd_ou.h"
 #include "gearpi/nd_run.h"
 #include "gearpi/mc_nd.h"
+
+int gp_case_is_nd(const gp_case *c) {
+    return c && (gp_model_is_nd(&c->model) || c->nd.ou);
+}
 
 const gp_axis *gp_case_nd_axis(const gp_case *c, int a) {
     if (!c || a < 0 || a >= c->nd.d)
         return NULL;
+    if (c->nd.ou) /* (x, v, eta) */
+        return a == 0 ? &c->grid.x : a == 1 ? &c->grid.v : &c->nd.eta;
     int N = c->nd.dof;
     return a < N ? &c->nd.x[a] : &c->nd.v[a - N];
 }
@@ -18,6 +25,10 @@ const gp_axis *gp_case_nd_axis(const gp_case *c, int a) {
 const char *gp_case_nd_coord(const gp_case *c, int a, char *buf, size_t n) {
     if (!c || a < 0 || a >= c->nd.d || !buf || n == 0)
         return NULL;
+    if (c->nd.ou) {
+        snprintf(buf, n, "%s", a == 0 ? "x" : a == 1 ? "v" : "eta");
+        return buf;
+    }
     int N = c->nd.dof;
     snprintf(buf, n, "%c%d", a < N ? 'x' : 'v', ((a < N ? a : a - N) + 1) % 100);
     return buf;
@@ -26,11 +37,13 @@ const char *gp_case_nd_coord(const gp_case *c, int a, char *buf, size_t n) {
 int gp_case_list_items(const gp_case *c, const gp_case_key *k) {
     if (!c || !k)
         return 0;
-    if (!gp_model_is_nd(&c->model))
+    if (!gp_case_is_nd(c))
         return k->items;
     int N = c->nd.dof;
     if (!strcmp(k->section, "initial"))
         return c->nd.d;
+    if (!gp_model_is_nd(&c->model))
+        return k->items;
     if (!strcmp(k->key, "f"))
         return N;
     if (!strcmp(k->key, "C") || !strcmp(k->key, "K") || !strcmp(k->key, "D"))
@@ -40,14 +53,23 @@ int gp_case_list_items(const gp_case *c, const gp_case_key *k) {
 
 gp_status gp_case_nd_pi_setup(const gp_case *c, gp_nd_problem *pb, gp_error *err) {
     memset(pb, 0, sizeof *pb);
-    if (!c || !gp_model_is_nd(&c->model) || (int)c->model.type != (int)GP_MODEL_LINEAR)
+    if (!c || !gp_case_is_nd(c) ||
+        (!c->nd.ou && (int)c->model.type != (int)GP_MODEL_LINEAR))
         return gp_error_set(err, GP_ERR_INVALID, "the case's model is not d-dimensional");
     int d = c->nd.d;
     if (d > GP_ND_MAX_DIM)
         return gp_error_set(err, GP_ERR_INVALID, "d = %d is more than the engine's %d", d,
                             GP_ND_MAX_DIM);
-    gp_status st = gp_nd_linear_dof(&pb->model, c->nd.dof, c->nd.C, c->nd.K, c->nd.f, c->nd.D,
-                                    err);
+    gp_status st;
+    if (c->nd.ou) { /* the kick's context is the case's (it must outlive the run) */
+        gp_nd_ou_load k;
+        st = gp_nd_ou_load_model(&pb->split, &k, &c->model, c->grid.x.lo, c->grid.x.hi,
+                                 c->nd.lambda, c->noise.D, err);
+        pb->split.kick_ctx[1] = (void *)&c->nd.ou_load;
+        pb->nonlinear = 1;
+    } else {
+        st = gp_nd_linear_dof(&pb->model, c->nd.dof, c->nd.C, c->nd.K, c->nd.f, c->nd.D, err);
+    }
     if (st != GP_OK)
         return st;
     double lo[GP_ND_MAX_DIM], hi[GP_ND_MAX_DIM];
@@ -73,16 +95,25 @@ gp_status gp_case_nd_pi_setup(const gp_case *c, gp_nd_problem *pb, gp_error *err
 
 gp_status gp_case_nd_mc_setup(const gp_case *c, gp_mc_nd_problem *pb, gp_error *err) {
     memset(pb, 0, sizeof *pb);
-    if (!c || !gp_model_is_nd(&c->model) || (int)c->model.type != (int)GP_MODEL_LINEAR)
+    if (!c || !gp_case_is_nd(c) ||
+        (!c->nd.ou && (int)c->model.type != (int)GP_MODEL_LINEAR))
         return gp_error_set(err, GP_ERR_INVALID, "the case's model is not d-dimensional");
     int N = c->nd.dof, d = c->nd.d;
     if (N > GP_MC_ND_MAX_DOF)
         return gp_error_set(err, GP_ERR_INVALID, "dof = %d is more than %d", N, GP_MC_ND_MAX_DOF);
     pb->dof = N;
-    memcpy(pb->C, c->nd.C, sizeof(double) * (size_t)(N * N));
-    memcpy(pb->K, c->nd.K, sizeof(double) * (size_t)(N * N));
-    memcpy(pb->D, c->nd.D, sizeof(double) * (size_t)(N * N));
-    memcpy(pb->f, c->nd.f, sizeof(double) * (size_t)N);
+    if (c->nd.ou) { /* x'' + c x' + F(t, x) = eta: the kick at fixed x, eta in the OU step */
+        pb->C[0] = c->nd.ou_load.c;
+        pb->kick[0] = gp_nd_ou_load_kick;
+        pb->kick_ctx[0] = (void *)&c->nd.ou_load;
+        pb->ou_lambda = c->nd.lambda;
+        pb->ou_D = c->noise.D;
+    } else {
+        memcpy(pb->C, c->nd.C, sizeof(double) * (size_t)(N * N));
+        memcpy(pb->K, c->nd.K, sizeof(double) * (size_t)(N * N));
+        memcpy(pb->D, c->nd.D, sizeof(double) * (size_t)(N * N));
+        memcpy(pb->f, c->nd.f, sizeof(double) * (size_t)N);
+    }
     for (int a = 0; a < d; a++) {
         const gp_axis *ax = gp_case_nd_axis(c, a);
         pb->mean0[a] = c->nd.mean[a];

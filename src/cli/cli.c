@@ -26,7 +26,7 @@ int gp_cli_load_case(const char *cmd, const char *path, const gp_cli_sets *sets,
         return gp_cli_fail(cmd, &err);
     /* a d-dimensional model (docs/MODELS.md §8) has no (x, v) plane: only the runs and the
      * case's own commands take it */
-    if (gp_model_is_nd(&c->model) && strcmp(cmd, "pi") && strcmp(cmd, "mc") &&
+    if (gp_case_is_nd(c) && strcmp(cmd, "pi") && strcmp(cmd, "mc") &&
         strcmp(cmd, "case") && strcmp(cmd, "convert")) {
         fprintf(stderr, "gearpi %s: %s: model type %s has a state of dimension %d, not (x, v): "
                 "gearpi pi and gearpi mc run it (docs/NDIM.md)\n", cmd, path,

@@ -169,7 +169,7 @@ int gp_cmd_mc(int argc, char **argv) {
     int started = gp_cli_run_start(CMD, argc, argv, usage, NULL, NULL, &a, &cs);
     if (started >= 0)
         return started;
-    if (gp_model_is_nd(&cs.model)) { /* a d-dimensional model (nd_mc.c) */
+    if (gp_case_is_nd(&cs)) { /* a d-dimensional model (nd_mc.c) */
         int status = gp_cli_nd_mc(&a, &cs);
         gp_case_free(&cs);
         return status;

@@ -209,7 +209,7 @@ int gp_cmd_pi(int argc, char **argv) {
     int started = gp_cli_run_start(CMD, argc, argv, usage, "steady", &steady, &a, &cs);
     if (started >= 0)
         return started;
-    if (gp_model_is_nd(&cs.model)) { /* the d-dimensional engine (nd_pi.c) */
+    if (gp_case_is_nd(&cs)) { /* the d-dimensional engine (nd_pi.c) */
         int status = steady ? (fprintf(stderr, "gearpi " CMD ": --steady is for the plane "
                                                "models\n"), 2)
                             : gp_cli_nd_pi(&a, &cs);

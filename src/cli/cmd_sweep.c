@@ -773,7 +773,7 @@ int gp_cmd_sweep(int argc, char **argv) {
         st = gp_sweep_point_case(&r.pb, k ? r.total - 1 : 0, &probe, &err);
         if (st != GP_OK)
             break;
-        if (gp_model_is_nd(&probe.model))
+        if (gp_case_is_nd(&probe))
             st = gp_error_set(&err, GP_ERR_UNSUPPORTED, "model type %s has a state of dimension "
                               "%d, not (x, v): gearpi pi and gearpi mc run it (docs/NDIM.md)",
                               gp_model_type_name(probe.model.type), probe.nd.d);

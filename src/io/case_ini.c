@@ -351,6 +351,27 @@ static gp_status read_nd_noise(reader *r, gp_case *c) {
     return GP_OK;
 }
 
+/* [noise] type = ou and lambda (docs/MODELS.md §8.2): the state (x, v, eta), d = 3. */
+static gp_status read_ou(reader *r, gp_case *c) {
+    if (!(row("noise", "type")->models & (1u << r->type)))
+        return GP_OK; /* the key table refuses the keys for the other models */
+    gp_status st = get_key(r, "noise", "type", c, 0, 0, NULL);
+    if (st != GP_OK)
+        return st;
+    if (!c->nd.ou)
+        return GP_OK; /* lambda and grid.eta are then "not used by this case" */
+    if ((st = get_key(r, "noise", "lambda", c, 0, 0, "the OU load's rate, 1/time")) != GP_OK)
+        return st;
+    c->nd.dof = 1;
+    c->nd.d = 3;
+    gp_nd_split_model m;
+    gp_error e;
+    if (gp_nd_ou_load_model(&m, &c->nd.ou_load, &c->model, -1.0, 1.0, c->nd.lambda,
+                            c->noise.D, &e) != GP_OK)
+        return bad(r, find(r, "noise", "type"), "%s", e.message);
+    return GP_OK;
+}
+
 static gp_status read_noise(reader *r, gp_case *c) {
     if (gp_model_is_nd(&c->model))
         return read_nd_noise(r, c);
@@ -369,12 +390,12 @@ static gp_status read_noise(reader *r, gp_case *c) {
     c->noise.given = d ? GP_NOISE_GIVEN_D : GP_NOISE_GIVEN_S0;
     c->noise.given_value = x;
     c->noise.D = d ? x : TWO_PI * x;
-    return GP_OK;
+    return read_ou(r, c);
 }
 
 static gp_status read_initial(reader *r, gp_case *c) {
     gp_status st;
-    if (gp_model_is_nd(&c->model)) {
+    if (gp_case_is_nd(c)) {
         int d = c->nd.d;
         if ((st = read_list(r, "initial", "mean", "one mean per coordinate", d, c->nd.mean)) !=
                 GP_OK ||
@@ -385,6 +406,10 @@ static gp_status read_initial(reader *r, gp_case *c) {
             if (!(c->nd.var[a] > 0))
                 return bad(r, find(r, "initial", "var"),
                            "variances must be positive (item %d is %.15g)", a + 1, c->nd.var[a]);
+        if (c->nd.ou) { /* the plane's (x, v) part, for what reads it */
+            c->initial.mean_x = c->nd.mean[0], c->initial.mean_v = c->nd.mean[1];
+            c->initial.var_x = c->nd.var[0], c->initial.var_v = c->nd.var[1];
+        }
         return GP_OK;
     }
     if ((st = get_key(r, "initial", "mean", c, 0, 0, NULL)) != GP_OK ||
@@ -492,7 +517,7 @@ static gp_status scheme_model_mismatch(reader *r, const gp_case_entry *e,
 static gp_status read_pi(reader *r, gp_case *c) {
     gp_status st;
     gp_case_entry *e = find(r, "pi", "scheme");
-    if (gp_model_is_nd(&c->model)) {
+    if (gp_case_is_nd(c)) {
         if (e && strcasecmp(e->value, ND_SCHEME))
             return bad(r, e, "model type %s runs on the d-dimensional engine: its scheme is "
                              ND_SCHEME " (docs/NDIM.md)", gp_model_type_name(r->type));
@@ -643,7 +668,7 @@ static gp_status interpret(const char *text, const char *name, int n_set,
     double period = gp_model_period(&c->model);
     if ((st = read_noise(&r, c)) != GP_OK || (st = read_initial(&r, c)) != GP_OK ||
         (st = gp_case_read_plain(&r, "grid", c, period)) != GP_OK ||
-        (gp_model_is_nd(&c->model) && (st = read_nd_grid(&r, c)) != GP_OK) ||
+        (gp_case_is_nd(c) && (st = read_nd_grid(&r, c)) != GP_OK) ||
         (st = read_time(&r, c, period)) != GP_OK || (st = read_pi(&r, c)) != GP_OK ||
         (st = read_mc(&r, c, period)) != GP_OK ||
         (st = gp_case_read_plain(&r, "basin", c, period)) != GP_OK ||

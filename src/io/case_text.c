@@ -80,6 +80,9 @@ static void write_noise(text_buf *b, const gp_case *c) {
         key_num(b, "S0", c->noise.given_value);
     } else {
         key_num(b, "D", c->noise.D);
+    }    if (c->nd.ou) {
+        put(b, "type = ou\n");
+        key_num(b, "lambda", c->nd.lambda);
     }
 }
 
@@ -162,7 +165,7 @@ static void write_key(text_buf *b, const gp_case_key *k, const gp_case *c) {
             put_choice(b, k, *(const int *)f);
         break;
     case GP_CASE_KEY_NUMBERS:
-        if (gp_model_is_nd(&c->model) && !strcmp(k->section, "initial"))
+        if (gp_case_is_nd(c) && !strcmp(k->section, "initial"))
             f = !strcmp(k->key, "mean") ? (const void *)c->nd.mean : (const void *)c->nd.var;
         for (int i = 0; i < gp_case_list_items(c, k); i++) {
             put(b, "%s", i ? ", " : "");

@@ -95,12 +95,12 @@ typedef struct stepper {
 static gp_status stepper_plan(stepper *s, const gp_nd_grid *g, const gp_nd_problem *pb,
                               gp_error *err) {
     memset(s, 0, sizeof *s);
-    if (!pb->split) {
+    if (!pb->nonlinear) {
         gp_status st = gp_nd_step_plan(&s->lin, g, &pb->model, pb->h, err);
         s->per_step = s->lin.per_step;
         return st;
     }
-    gp_status st = gp_nd_split_plan(&s->split, g, pb->split, pb->h, pb->threads, err);
+    gp_status st = gp_nd_split_plan(&s->split, g, &pb->split, pb->h, pb->threads, err);
     if (st == GP_OK)
         s->per_step = gp_nd_split_passes(s->split, NULL);
     return st;
