@@ -1,0 +1,204 @@
+/* The two-stage gear train of docs/MODELS.md §8.1 (C5; gearpi/nd_train.h) on the
+ * d-dimensional engine's nonlinear split and in the d-dimensional Monte Carlo:
+ *  - the square waves' integrals in closed form against a fine midpoint sum, and the
+ *    least common period of the meshes;
+ *  - C5's parameters from a wider start (variances 0.04) to t = T/2 on 24..32 nodes per
+ *    axis, h = T/64: PI against 2e4 MC samples at the same step, means and covariances
+ *    within 3 standard errors (PI's interpolation floor at 2.4 nodes per sd, a few 1e-4 of
+ *    sd_i sd_j, is below the MC noise);
+ *  - with mu1 = mu2 = 0 and D12 = 0 the stages decouple: the (x1, v1) marginal of the 4-D
+ *    run, normalised to its mass, equals the 2-D run of stage 1 alone on the same (x1, v1)
+ *    grid: the passes along x2 and v2 keep each (x1, v1) node's sum over them to rounding
+ *    and the interpolation of the other axes (measured 3e-9 in L1; bound 1e-6).
+ * About 4 s of CPU. */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "gearpi/mc_nd.h"
+#include "gearpi/nd_run.h"
+#include "gearpi/nd_train.h"
+#include "testutil.h"
+
+#define PI_ 3.141592653589793238462643383279
+
+static gp_nd_train c5(void) {
+    gp_nd_train p = {.zeta1 = 0.05, .zeta2 = 0.05, .nu = 0.8, .mu1 = 0.3, .mu2 = 0.4,
+                     .f1 = 0.2, .f2 = 0.2, .omega1 = 1.6, .omega2 = 0.8,
+                     .kappa1_hi = 1.2, .kappa1_lo = 0.8, .duty1 = 0.5, .kappa2_hi = 1.2,
+                     .kappa2_lo = 0.8, .duty2 = 0.5, .D11 = 0.004, .D22 = 0.002, .D12 = 0};
+    return p;
+}
+
+static double kappa_at(const gp_nd_train *p, int mesh, double t) {
+    double w = mesh == 1 ? p->omega1 : p->omega2, P = 2 * PI_ / w;
+    double ph = t / P - floor(t / P), duty = mesh == 1 ? p->duty1 : p->duty2;
+    return ph < duty ? (mesh == 1 ? p->kappa1_hi : p->kappa2_hi)
+                     : (mesh == 1 ? p->kappa1_lo : p->kappa2_lo);
+}
+
+static void test_integrals(void) {
+    gp_nd_train p = c5();
+    CHECK_CLOSE(gp_nd_train_period(&p), 2 * PI_ / 0.8, 1e-12);
+    const double spans[3][2] = {{0.1, 0.35}, {1.7, 9.9}, {3.0, 3.05}};
+    for (int mesh = 1; mesh <= 2; mesh++)
+        for (int s = 0; s < 3; s++) {
+            double a = spans[s][0], b = spans[s][1], sum = 0;
+            long n = 2000000;
+            for (long i = 0; i < n; i++)
+                sum += kappa_at(&p, mesh, a + (i + 0.5) * (b - a) / n);
+            sum *= (b - a) / n;
+            /* the midpoint sum of a step function errs by at most one cell per switch */
+            CHECK(fabs(gp_nd_train_kappa_integral(&p, mesh, a, b) - sum) <=
+                  0.4 * 4 * (b - a) / n * 4);
+        }
+}
+
+static void grid_of(gp_nd_grid *g, const int *n, const double *lo, const double *hi) {
+    gp_error err;
+    CHECK(gp_nd_grid_init(g, 4, lo, hi, n, &err) == GP_OK);
+}
+
+static const char *names[4] = {"x1", "x2", "v1", "v2"};
+
+static void test_pi_against_mc(void) {
+    gp_nd_train p = c5();
+    double T = gp_nd_train_period(&p), h = T / 64, times[1] = {0.5 * T};
+    const double mean0[4] = {1.3, 1.5, 0, 0}, var0[4] = {0.04, 0.04, 0.04, 0.04};
+    const double lo[4] = {0.3, 0.2, -0.8, -1.0}, hi[4] = {2.5, 2.6, 0.9, 0.9};
+    const int n[4] = {32, 32, 24, 24};
+    gp_nd_problem pb;
+    memset(&pb, 0, sizeof pb);
+    grid_of(&pb.grid, n, lo, hi);
+    double C[4];
+    gp_error err;
+    CHECK(gp_nd_train_model(&pb.split, C, &p, &err) == GP_OK);
+    pb.nonlinear = 1;
+    for (int a = 0; a < 4; a++) {
+        strcpy(pb.coord[a], names[a]);
+        pb.mean0[a] = mean0[a];
+        pb.cov0[a * 4 + a] = var0[a];
+    }
+    pb.h = h;
+    pb.times = times;
+    pb.n_times = 1;
+    gp_nd_result r, q;
+    CHECK(gp_nd_run(&pb, NULL, &r, &err) == GP_OK);
+    gp_mc_nd_problem mp;
+    memset(&mp, 0, sizeof mp);
+    mp.dof = 2;
+    memcpy(mp.C, C, sizeof C);
+    mp.D[0] = p.D11, mp.D[1] = mp.D[2] = p.D12, mp.D[3] = p.D22;
+    mp.kick[0] = gp_nd_train_kick_v1;
+    mp.kick[1] = gp_nd_train_kick_v2;
+    mp.kick_ctx[0] = mp.kick_ctx[1] = &p;
+    for (int a = 0; a < 4; a++) {
+        mp.mean0[a] = mean0[a];
+        mp.var0[a] = var0[a];
+        mp.n[a] = n[a];
+        mp.lo[a] = lo[a];
+        mp.hi[a] = hi[a];
+        strcpy(mp.coord[a], names[a]);
+    }
+    mp.dt = h;
+    mp.times = times;
+    mp.n_times = 1;
+    mp.samples = 20000;
+    mp.seed = 3;
+    CHECK(gp_mc_nd_run(&mp, NULL, &q, &err) == GP_OK);
+    const gp_nd_frame *a = &r.frames[0], *b = &q.frames[0];
+    double zmax = 0;
+    for (int i = 0; i < 4; i++) {
+        double z = fabs(a->mean[i] - b->mean[i]) / b->mean_se[i];
+        printf("C5 T/2 mean %s: PI %.6f MC %.6f +- %.6f (z %.2f)\n", names[i], a->mean[i],
+               b->mean[i], b->mean_se[i], z);
+        zmax = fmax(zmax, z);
+        for (int j = i; j < 4; j++) {
+            double zc = fabs(a->cov[i * 4 + j] - b->cov[i * 4 + j]) / b->cov_se[i * 4 + j];
+            printf("C5 T/2 cov %s %s: PI %.6g MC %.6g +- %.2g (z %.2f)\n", names[i], names[j],
+                   a->cov[i * 4 + j], b->cov[i * 4 + j], b->cov_se[i * 4 + j], zc);
+            zmax = fmax(zmax, zc);
+        }
+    }
+    printf("C5 PI mass %.6f (MC in the box %.6f), wall PI %.2f s MC %.2f s, max z %.2f\n",
+           a->mass, b->mass, r.wall_seconds, q.wall_seconds, zmax);
+    CHECK(zmax < 3.0);
+    gp_nd_result_free(&r);
+    gp_nd_result_free(&q);
+}
+
+static void test_decoupled(void) {
+    gp_nd_train p = c5();
+    p.mu1 = p.mu2 = 0.0;
+    double T = gp_nd_train_period(&p), h = T / 64, times[1] = {0.5 * T};
+    const double mean0[4] = {1.3, 1.5, 0, 0}, var0[4] = {0.04, 0.04, 0.04, 0.04};
+    const double lo[4] = {0.3, 0.2, -0.8, -1.0}, hi[4] = {2.5, 2.6, 0.9, 0.9};
+    const int n[4] = {32, 20, 24, 16};
+    gp_nd_problem pb;
+    memset(&pb, 0, sizeof pb);
+    grid_of(&pb.grid, n, lo, hi);
+    gp_error err;
+    CHECK(gp_nd_train_model(&pb.split, NULL, &p, &err) == GP_OK);
+    pb.nonlinear = 1;
+    for (int a = 0; a < 4; a++) {
+        strcpy(pb.coord[a], names[a]);
+        pb.mean0[a] = mean0[a];
+        pb.cov0[a * 4 + a] = var0[a];
+    }
+    pb.h = h;
+    pb.times = times;
+    pb.n_times = 1;
+    gp_nd_result r, s2;
+    CHECK(gp_nd_run(&pb, NULL, &r, &err) == GP_OK);
+    /* stage 1 alone: x1'' + 2 zeta1 x1' + kappa1 g(x1) = f1 + xi1 on (x1, v1) */
+    gp_nd_problem p2;
+    memset(&p2, 0, sizeof p2);
+    double lo2[2] = {lo[0], lo[2]}, hi2[2] = {hi[0], hi[2]};
+    int n2[2] = {n[0], n[2]};
+    CHECK(gp_nd_grid_init(&p2.grid, 2, lo2, hi2, n2, &err) == GP_OK);
+    gp_nd_split_model *m = &p2.split;
+    m->lin.d = 2;
+    m->lin.A[1] = 1.0;
+    m->lin.A[3] = -2 * p.zeta1;
+    m->lin.B[3] = p.D11;
+    m->lin.ou[1] = 1;
+    m->lin.order[0] = 0;
+    m->lin.order[1] = 1;
+    m->lin.n_order = 2;
+    m->kick[1] = gp_nd_train_kick_v1; /* reads z[0] = x1; z[1] (here v1) is frozen at 0 */
+    m->kick_ctx[1] = &p;
+    m->kick_reads[1] = 1u;
+    p2.nonlinear = 1;
+    strcpy(p2.coord[0], "x1");
+    strcpy(p2.coord[1], "v1");
+    p2.mean0[0] = mean0[0];
+    p2.cov0[0] = var0[0];
+    p2.cov0[3] = var0[2];
+    p2.h = h;
+    p2.times = times;
+    p2.n_times = 1;
+    p2.keep_density = 1;
+    CHECK(gp_nd_run(&p2, NULL, &s2, &err) == GP_OK);
+    const double *m4 = r.frames[0].marginal2 + r.m2_offset[gp_nd_pair_index(4, 0, 2)];
+    const double *d2 = s2.frames[0].density;
+    /* each normalised to its mass: stage 2's mass that leaves its box is no part of it */
+    double l1 = 0.0, cell = pb.grid.h[0] * pb.grid.h[2];
+    double w4 = 1.0 / r.frames[0].mass, w2 = 1.0 / s2.frames[0].mass;
+    for (long i = 0; i < (long)n[0] * n[2]; i++)
+        l1 += fabs(m4[i] * w4 - d2[i] * w2) * cell;
+    printf("decoupled: L1 of the (x1, v1) marginal against stage 1 alone %.3g (masses %.6f, "
+           "%.6f); mean x1 %.8f and %.8f\n", l1, r.frames[0].mass, s2.frames[0].mass,
+           r.frames[0].mean[0], s2.frames[0].mean[0]);
+    CHECK(l1 < 1e-6);
+    CHECK(fabs(r.frames[0].mean[0] - s2.frames[0].mean[0]) < 1e-4);
+    gp_nd_result_free(&r);
+    gp_nd_result_free(&s2);
+}
+
+int main(void) {
+    test_integrals();
+    test_pi_against_mc();
+    test_decoupled();
+    return 0;
+}
