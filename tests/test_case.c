@@ -386,7 +386,7 @@ static void test_bad_input(void) {
     char where[32];
     snprintf(where, sizeof where, "t.ini:%d:", l + 2);
     expect_error("unknown section", buf, 0, NULL, where, "[modle]");
-    expect_bad_at("unknown key", smooth_case, "model", "f1", "f2 = 0.1", 0, "model.f2: unknown key");
+    expect_bad_at("unknown key", smooth_case, "model", "f1", "f3 = 0.1", 0, "model.f3: unknown key");
     /* missing required keys: the message names the file and the key */
     edit(buf, sizeof buf, smooth_case, "model", "zeta", NULL);
     expect_error("missing zeta", buf, 0, NULL, "t.ini", "model.zeta: missing");

@@ -9,13 +9,16 @@
  *  - with mu1 = mu2 = 0 and D12 = 0 the stages decouple: the (x1, v1) marginal of the 4-D
  *    run, normalised to its mass, equals the 2-D run of stage 1 alone on the same (x1, v1)
  *    grid: the passes along x2 and v2 keep each (x1, v1) node's sum over them to rounding
- *    and the interpolation of the other axes (measured 3e-9 in L1; bound 1e-6).
+ *    and the interpolation of the other axes (measured 3e-9 in L1; bound 1e-6);
+ *  - a case text of type two-stage sets up the same problem, bit for bit.
  * About 4 s of CPU. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
+#include "gearpi/case.h"
+#include "gearpi/case_file.h"
 #include "gearpi/mc_nd.h"
 #include "gearpi/nd_run.h"
 #include "gearpi/nd_train.h"
@@ -196,9 +199,65 @@ static void test_decoupled(void) {
     gp_nd_result_free(&s2);
 }
 
+/* A case text of type two-stage (examples/c5.ini's keys) sets up the problem built here by
+ * hand, bit for bit. */
+static void test_case_path(void) {
+    const char *text =
+        "[model]\ntype = two-stage\nzeta1 = 0.05\nzeta2 = 0.05\nnu = 0.8\nmu1 = 0.3\n"
+        "mu2 = 0.4\nf1 = 0.2\nf2 = 0.2\nomega1 = 1.6\nomega2 = 0.8\nkappa1_hi = 1.2\n"
+        "kappa1_lo = 0.8\nduty1 = 0.5\nkappa2_hi = 1.2\nkappa2_lo = 0.8\nduty2 = 0.5\n"
+        "[noise]\nD = 0.004, 0, 0, 0.002\n[initial]\nmean = 1.3, 1.5, 0, 0\n"
+        "var = 0.04, 0.04, 0.04, 0.04\n[grid]\nx1 = 0.3, 2.5, 15\nx2 = 0.2, 2.6, 15\n"
+        "v1 = -0.8, 0.9, 11\nv2 = -1.0, 0.9, 11\n[time]\ndt = T/16\nend = 0.25T\n"
+        "output = 0.25T\n[mc]\nsamples = 2000\ndt = T/16\nseed = 3\n";
+    gp_case c;
+    gp_error err;
+    gp_status st = gp_case_parse(text, "c5.ini", 0, NULL, &c, &err);
+    if (st != GP_OK)
+        fprintf(stderr, "%s\n", err.message);
+    CHECK(st == GP_OK);
+    CHECK(gp_case_is_nd(&c) && c.nd.d == 4);
+    gp_nd_train p = c5();
+    double T = gp_nd_train_period(&p);
+    CHECK_CLOSE(gp_model_period(&c.model), T, 1e-12);
+    gp_nd_problem pc, pd;
+    CHECK(gp_case_nd_pi_setup(&c, &pc, &err) == GP_OK);
+    memset(&pd, 0, sizeof pd);
+    const double lo[4] = {0.3, 0.2, -0.8, -1.0}, hi[4] = {2.5, 2.6, 0.9, 0.9};
+    const int n[4] = {16, 16, 12, 12};
+    grid_of(&pd.grid, n, lo, hi);
+    CHECK(gp_nd_train_model(&pd.split, NULL, &p, &err) == GP_OK);
+    pd.nonlinear = 1;
+    double times[1] = {0.25 * T};
+    for (int a = 0; a < 4; a++) {
+        strcpy(pd.coord[a], names[a]);
+        pd.mean0[a] = a == 0 ? 1.3 : a == 1 ? 1.5 : 0.0;
+        pd.cov0[a * 4 + a] = 0.04;
+        CHECK(!strcmp(pc.coord[a], names[a]));
+    }
+    pd.h = T / 16;
+    pd.times = times;
+    pd.n_times = 1;
+    gp_nd_result a, b;
+    CHECK(gp_nd_run(&pc, NULL, &a, &err) == GP_OK);
+    CHECK(gp_nd_run(&pd, NULL, &b, &err) == GP_OK);
+    CHECK(memcmp(a.frames[0].marginal2, b.frames[0].marginal2,
+                 (size_t)a.m2_size * sizeof(double)) == 0);
+    gp_mc_nd_problem mc;
+    CHECK(gp_case_nd_mc_setup(&c, &mc, &err) == GP_OK);
+    gp_nd_result q;
+    CHECK(gp_mc_nd_run(&mc, NULL, &q, &err) == GP_OK);
+    CHECK(fabs(q.frames[0].mean[0] - a.frames[0].mean[0]) < 4 * q.frames[0].mean_se[0] + 1e-3);
+    gp_nd_result_free(&a);
+    gp_nd_result_free(&b);
+    gp_nd_result_free(&q);
+    gp_case_free(&c);
+}
+
 int main(void) {
     test_integrals();
     test_pi_against_mc();
     test_decoupled();
+    test_case_path();
     return 0;
 }

@@ -12,6 +12,7 @@
 #include "gearpi/error.h"
 #include "gearpi/model.h"
 #include "gearpi/nd_ou.h"
+#include "gearpi/nd_train.h"
 #include "gearpi/result.h" /* gp_absorb */
 #include "gearpi/units.h"
 #include "gearpi/export.h"
@@ -55,6 +56,7 @@ typedef struct gp_case_nd {
     double lambda; /* [noise] lambda, 1/time */
     gp_axis eta;   /* [grid] eta */
     gp_nd_ou_load ou_load; /* the kick's context of the runs (made by the reader) */
+    gp_nd_train train;     /* two-stage (§8.1): the kicks' context (made by the reader) */
 } gp_case_nd;
 
 typedef struct gp_case {

@@ -24,7 +24,8 @@ typedef enum {
  * their types are not gp_model_type's values, so that the plane models' switches need not
  * name them. */
 enum {
-    GP_MODEL_LINEAR = 3 /* MODELS.md §8.3: x'' + C x' + K x = f + xi, any dof (d = 2 dof) */
+    GP_MODEL_LINEAR = 3,   /* MODELS.md §8.3: x'' + C x' + K x = f + xi, any dof (d = 2 dof) */
+    GP_MODEL_TWO_STAGE = 4 /* MODELS.md §8.1: the two-stage gear train, d = 4 */
 };
 
 #define GP_MODEL_DUTY_DEFAULT 0.5 /* piecewise: Th / T when not given */
@@ -42,6 +43,11 @@ typedef struct gp_model {
     double kappa1, kappa2; /* square-wave stiffness, kappa1 on [0, duty*T) */
     double duty;           /* Th / T */
     double restitution;    /* rattle: v+ = -s v- at |x| = 1, 0 < s <= 1 */
+    /* two-stage (MODELS.md §8.1): the dimensionless train; d-dimensional, run by nd_train.h */
+    struct {
+        double zeta1, zeta2, nu, mu1, mu2, f1, f2, omega1, omega2;
+        double kappa1_hi, kappa1_lo, duty1, kappa2_hi, kappa2_lo, duty2;
+    } train;
 } gp_model;
 
 /* Period T of the deterministic excitation (dimensionless time). */

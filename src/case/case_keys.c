@@ -27,8 +27,9 @@
 #define PW (1u << GP_MODEL_PIECEWISE)
 #define RA (1u << GP_MODEL_RATTLE)
 #define LIN (1u << GP_MODEL_LINEAR)
+#define TS (1u << GP_MODEL_TWO_STAGE)
 #define ALL GP_CASE_MODELS_ALL
-#define PLANE (ALL & ~LIN) /* the models of the plane (x, v) (gp_model_info.dim 0) */
+#define PLANE (ALL & ~LIN & ~TS) /* the models of the plane (x, v) (gp_model_info.dim 0) */
 
 enum { REQ = GP_CASE_KEY_REQUIRED, PHYS = GP_CASE_KEY_FROM_PHYSICAL,
        CUSTOM = GP_CASE_KEY_CUSTOM, SET = GP_CASE_KEY_WRITE_SET,
@@ -51,7 +52,7 @@ static const char *scheme_at(int i) {
  * first dof of each are required). */
 #define ND_AXIS(k, member, i, what)                                                          \
     {.section = "grid", .key = k, .type = GP_CASE_KEY_AXIS, .range = "lo, hi, cells",     \
-     .models = LIN, .flags = CUSTOM | SET, .field = FIELD(nd.member[i]),                  \
+     .models = LIN | TS, .flags = CUSTOM | SET, .field = FIELD(nd.member[i]),             \
      .help = what " range and cells (cells + 1 grid nodes, both ends included)"}
 
 /* A [physical] number: read with the conversion (src/io/case_ini.c), folded into [model]. */

@@ -6,6 +6,7 @@
 #include "gearpi/case.h"
 #include "gearpi/nd.h"
 #include "gearpi/nd_ou.h"
+#include "gearpi/nd_train.h"
 #include "gearpi/nd_run.h"
 #include "gearpi/mc_nd.h"
 
@@ -53,8 +54,7 @@ int gp_case_list_items(const gp_case *c, const gp_case_key *k) {
 
 gp_status gp_case_nd_pi_setup(const gp_case *c, gp_nd_problem *pb, gp_error *err) {
     memset(pb, 0, sizeof *pb);
-    if (!c || !gp_case_is_nd(c) ||
-        (!c->nd.ou && (int)c->model.type != (int)GP_MODEL_LINEAR))
+    if (!c || !gp_case_is_nd(c))
         return gp_error_set(err, GP_ERR_INVALID, "the case's model is not d-dimensional");
     int d = c->nd.d;
     if (d > GP_ND_MAX_DIM)
@@ -66,6 +66,9 @@ gp_status gp_case_nd_pi_setup(const gp_case *c, gp_nd_problem *pb, gp_error *err
         st = gp_nd_ou_load_model(&pb->split, &k, &c->model, c->grid.x.lo, c->grid.x.hi,
                                  c->nd.lambda, c->noise.D, err);
         pb->split.kick_ctx[1] = (void *)&c->nd.ou_load;
+        pb->nonlinear = 1;
+    } else if ((int)c->model.type == (int)GP_MODEL_TWO_STAGE) {
+        st = gp_nd_train_model(&pb->split, NULL, &c->nd.train, err);
         pb->nonlinear = 1;
     } else {
         st = gp_nd_linear_dof(&pb->model, c->nd.dof, c->nd.C, c->nd.K, c->nd.f, c->nd.D, err);
@@ -95,8 +98,7 @@ gp_status gp_case_nd_pi_setup(const gp_case *c, gp_nd_problem *pb, gp_error *err
 
 gp_status gp_case_nd_mc_setup(const gp_case *c, gp_mc_nd_problem *pb, gp_error *err) {
     memset(pb, 0, sizeof *pb);
-    if (!c || !gp_case_is_nd(c) ||
-        (!c->nd.ou && (int)c->model.type != (int)GP_MODEL_LINEAR))
+    if (!c || !gp_case_is_nd(c))
         return gp_error_set(err, GP_ERR_INVALID, "the case's model is not d-dimensional");
     int N = c->nd.dof, d = c->nd.d;
     if (N > GP_MC_ND_MAX_DOF)
@@ -108,6 +110,15 @@ gp_status gp_case_nd_mc_setup(const gp_case *c, gp_mc_nd_problem *pb, gp_error *
         pb->kick_ctx[0] = (void *)&c->nd.ou_load;
         pb->ou_lambda = c->nd.lambda;
         pb->ou_D = c->noise.D;
+    } else if ((int)c->model.type == (int)GP_MODEL_TWO_STAGE) {
+        gp_nd_split_model m;
+        gp_status st = gp_nd_train_model(&m, pb->C, &c->nd.train, err);
+        if (st != GP_OK)
+            return st;
+        memcpy(pb->D, c->nd.D, sizeof(double) * 4);
+        pb->kick[0] = gp_nd_train_kick_v1;
+        pb->kick[1] = gp_nd_train_kick_v2;
+        pb->kick_ctx[0] = pb->kick_ctx[1] = (void *)&c->nd.train;
     } else {
         memcpy(pb->C, c->nd.C, sizeof(double) * (size_t)(N * N));
         memcpy(pb->K, c->nd.K, sizeof(double) * (size_t)(N * N));

@@ -251,6 +251,11 @@ static gp_status read_list(reader *r, const char *section, const char *key, cons
 /* [model] of the linear model (docs/MODELS.md §8.3): dof, then C, K (N x N) and f (N). */
 static gp_status read_nd_model(reader *r, gp_case *c) {
     gp_status st;
+    if ((int)r->type == (int)GP_MODEL_TWO_STAGE) { /* §8.1: (x1, x2, v1, v2); its keys are gp_model's */
+        c->nd.dof = 2;
+        c->nd.d = 4;
+        return GP_OK;
+    }
     static const char *const why = "required for model type linear";
     if ((st = get_key(r, "model", "dof", c, 0, 0, why)) != GP_OK)
         return st;
@@ -348,6 +353,21 @@ static gp_status read_nd_noise(reader *r, gp_case *c) {
     c->noise.given = GP_NOISE_GIVEN_D;
     c->noise.given_value = c->nd.D[0];
     c->noise.D = c->nd.D[0];
+    if ((int)r->type == (int)GP_MODEL_TWO_STAGE) { /* the kicks' context of the runs */
+        const gp_model *m = &c->model;
+        gp_nd_train *t = &c->nd.train;
+        t->zeta1 = m->train.zeta1, t->zeta2 = m->train.zeta2, t->nu = m->train.nu;
+        t->mu1 = m->train.mu1, t->mu2 = m->train.mu2, t->f1 = m->train.f1;
+        t->f2 = m->train.f2, t->omega1 = m->train.omega1, t->omega2 = m->train.omega2;
+        t->kappa1_hi = m->train.kappa1_hi, t->kappa1_lo = m->train.kappa1_lo;
+        t->duty1 = m->train.duty1, t->kappa2_hi = m->train.kappa2_hi;
+        t->kappa2_lo = m->train.kappa2_lo, t->duty2 = m->train.duty2;
+        t->D11 = c->nd.D[0], t->D12 = c->nd.D[1], t->D22 = c->nd.D[3];
+        gp_nd_split_model sm;
+        gp_error e2;
+        if (gp_nd_train_model(&sm, NULL, t, &e2) != GP_OK)
+            return bad(r, e, "%s", e2.message);
+    }
     return GP_OK;
 }
 

@@ -33,13 +33,13 @@ static const char *toy_case = "[model]\n"
 static int toy_type = -1;
 
 static void registry(void) {
-    CHECK(gp_model_count() == 5);
+    CHECK(gp_model_count() == 6);
     CHECK(!strcmp(gp_model_info_at(GP_MODEL_SMOOTH)->name, "smooth"));
     CHECK(!strcmp(gp_model_info_at(GP_MODEL_PIECEWISE)->name, "piecewise"));
     CHECK(!strcmp(gp_model_info_at(GP_MODEL_RATTLE)->name, "rattle"));
     const gp_model_info *toy = gp_model_info_find("toy", &toy_type);
-    CHECK(toy != NULL && toy_type == 4);
-    CHECK(gp_model_info_at(5) == NULL && gp_model_info_find("quadratic", NULL) == NULL);
+    CHECK(toy != NULL && toy_type == 5);
+    CHECK(gp_model_info_at(6) == NULL && gp_model_info_find("quadratic", NULL) == NULL);
     gp_model_type t;
     CHECK(gp_model_type_parse("toy", &t) == 0 && (int)t == toy_type);
     CHECK(!strcmp(gp_model_type_name(t), "toy"));
@@ -90,7 +90,7 @@ static void case_of_the_toy(void) {
           NULL);
     const char *unknown[] = {"model.type=quadratic"};
     CHECK(parse(1, unknown, &c, &err) == GP_ERR_CASE);
-    CHECK(strstr(err.message, "known: smooth, piecewise, rattle, linear, toy") != NULL);
+    CHECK(strstr(err.message, "known: smooth, piecewise, rattle, linear, two-stage, toy") != NULL);
 }
 
 /* The flow through the entry against the closed form. */
