@@ -26,7 +26,8 @@ typedef enum {
  * their types are not gp_model_type's values, so that the plane models' switches need not
  * name them. */
 enum {
-    GP_MODEL_LINEAR = 3 /* MODELS.md §8.3: x'' + C x' + K x = f + xi, any dof (d = 2 dof) */
+    GP_MODEL_LINEAR = 3,   /* MODELS.md §8.3: x'' + C x' + K x = f + xi, any dof (d = 2 dof) */
+    GP_MODEL_TWO_STAGE = 4 /* MODELS.md §8.1: the two-stage gear train, d = 4 */
 };
 
 #define GP_MODEL_DUTY_DEFAULT 0.5 /* piecewise: Th / T when not given */
@@ -89,6 +90,11 @@ typedef struct gp_model {
                                     f0 + f1 cos(omega t) */
     double gap_coast;            /* piecewise: back-side clearance over the drive side's
                                     (g = u + c below u = -c); 0 means 1 (symmetric) */
+    /* two-stage (MODELS.md §8.1): the dimensionless train; d-dimensional, run by nd_train.h */
+    struct {
+        double zeta1, zeta2, nu, mu1, mu2, f1, f2, omega1, omega2;
+        double kappa1_hi, kappa1_lo, duty1, kappa2_hi, kappa2_lo, duty2;
+    } train;
 } gp_model;
 
 /* The model's excitation features (gp_model_excitation; a PI scheme's capability mask,

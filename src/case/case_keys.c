@@ -27,8 +27,9 @@
 #define PW (1u << GP_MODEL_PIECEWISE)
 #define RA (1u << GP_MODEL_RATTLE)
 #define LIN (1u << GP_MODEL_LINEAR)
+#define TS (1u << GP_MODEL_TWO_STAGE)
 #define ALL GP_CASE_MODELS_ALL
-#define PLANE (ALL & ~LIN) /* the models of the plane (x, v) (gp_model_info.dim 0) */
+#define PLANE (ALL & ~LIN & ~TS) /* the models of the plane (x, v) (gp_model_info.dim 0) */
 
 enum { REQ = GP_CASE_KEY_REQUIRED, PHYS = GP_CASE_KEY_FROM_PHYSICAL,
        CUSTOM = GP_CASE_KEY_CUSTOM, SET = GP_CASE_KEY_WRITE_SET,
@@ -51,7 +52,7 @@ static const char *scheme_at(int i) {
  * first dof of each are required). */
 #define ND_AXIS(k, member, i, what)                                                          \
     {.section = "grid", .key = k, .type = GP_CASE_KEY_AXIS, .range = "lo, hi, cells",     \
-     .models = LIN, .flags = CUSTOM | SET, .field = FIELD(nd.member[i]),                  \
+     .models = LIN | TS, .flags = CUSTOM | SET, .field = FIELD(nd.member[i]),             \
      .help = what " range and cells (cells + 1 grid nodes, both ends included)"}
 
 /* A [physical] number: read with the conversion (src/io/case_ini.c), folded into [model]. */
@@ -101,6 +102,9 @@ static const gp_case_key keys[] = {
      .help = "evenly spaced points of the fit (the source's: 261)"},
 
     /* [grid] */
+    {.section = "grid", .key = "eta", .type = GP_CASE_KEY_AXIS, .range = "lo, hi, cells",
+     .models = SM | PW, .flags = CUSTOM | SET, .field = FIELD(nd.eta),
+     .help = "noise.type = ou: the load eta's range and cells (cells + 1 grid nodes)"},
     {.section = "grid", .key = "points", .type = GP_CASE_KEY_COUNT,
      .def_value = GP_PI_POINTS_DEFAULT, .lo = 1, .hi = 8, .range = "1 .. 8", .models = PLANE,
      .field = FIELD(grid.points),
@@ -184,6 +188,17 @@ static const gp_case_key keys[] = {
     {.section = "noise", .key = "S0", .type = GP_CASE_KEY_NUMBER, .def = "(or D)",
      .range = "> 0", .models = PLANE, .flags = CUSTOM, .field = NONE,
      .help = "two-sided power spectral density; D = 2 pi S0"},
+    {.section = "noise", .key = "type", .type = GP_CASE_KEY_CHOICE, .def_value = 0,
+     .range = "white | ou", .models = SM | PW, .flags = CUSTOM, .choices = "white|ou",
+     .field = FIELD(nd.ou),
+     .help = "white noise on the velocity, or an Ornstein-Uhlenbeck load eta of the same "
+             "zero-frequency intensity D: the state gains eta, d = 3 (docs/MODELS.md §8.2)"},
+    {.section = "noise", .key = "lambda", .type = GP_CASE_KEY_NUMBER, .def = "(with type = ou)",
+     .lo = 0, .hi = INFINITY,
+     .range = "> 0", .models = SM | PW, .flags = CUSTOM | LO_OPEN, .field = FIELD(nd.lambda),
+     .out_of_range = "must be positive",
+     .help = "type = ou: the load's rate, 1/time (d eta = -lambda eta dt + lambda sqrt(D) dW; "
+             "stationary variance lambda D / 2)"},
 
     /* [physical]: gear data in SI units (docs/MODELS.md §5, physical.h) */
     PHYSICAL("J1", SM | PW, "kg m^2: mass moment of inertia of the pinion"),

@@ -252,6 +252,11 @@ static gp_status read_list(reader *r, const char *section, const char *key, cons
 /* [model] of the linear model (docs/MODELS.md §8.3): dof, then C, K (N x N) and f (N). */
 static gp_status read_nd_model(reader *r, gp_case *c) {
     gp_status st;
+    if ((int)r->type == (int)GP_MODEL_TWO_STAGE) { /* §8.1: (x1, x2, v1, v2); its keys are gp_model's */
+        c->nd.dof = 2;
+        c->nd.d = 4;
+        return GP_OK;
+    }
     static const char *const why = "required for model type linear";
     if ((st = get_key(r, "model", "dof", c, 0, 0, why)) != GP_OK)
         return st;
@@ -352,6 +357,42 @@ static gp_status read_nd_noise(reader *r, gp_case *c) {
     c->noise.given = GP_NOISE_GIVEN_D;
     c->noise.given_value = c->nd.D[0];
     c->noise.D = c->nd.D[0];
+    if ((int)r->type == (int)GP_MODEL_TWO_STAGE) { /* the kicks' context of the runs */
+        const gp_model *m = &c->model;
+        gp_nd_train *t = &c->nd.train;
+        t->zeta1 = m->train.zeta1, t->zeta2 = m->train.zeta2, t->nu = m->train.nu;
+        t->mu1 = m->train.mu1, t->mu2 = m->train.mu2, t->f1 = m->train.f1;
+        t->f2 = m->train.f2, t->omega1 = m->train.omega1, t->omega2 = m->train.omega2;
+        t->kappa1_hi = m->train.kappa1_hi, t->kappa1_lo = m->train.kappa1_lo;
+        t->duty1 = m->train.duty1, t->kappa2_hi = m->train.kappa2_hi;
+        t->kappa2_lo = m->train.kappa2_lo, t->duty2 = m->train.duty2;
+        t->D11 = c->nd.D[0], t->D12 = c->nd.D[1], t->D22 = c->nd.D[3];
+        gp_nd_split_model sm;
+        gp_error e2;
+        if (gp_nd_train_model(&sm, NULL, t, &e2) != GP_OK)
+            return bad(r, e, "%s", e2.message);
+    }
+    return GP_OK;
+}
+
+/* [noise] type = ou and lambda (docs/MODELS.md §8.2): the state (x, v, eta), d = 3. */
+static gp_status read_ou(reader *r, gp_case *c) {
+    if (!(row("noise", "type")->models & (1u << r->type)))
+        return GP_OK; /* the key table refuses the keys for the other models */
+    gp_status st = get_key(r, "noise", "type", c, 0, 0, NULL);
+    if (st != GP_OK)
+        return st;
+    if (!c->nd.ou)
+        return GP_OK; /* lambda and grid.eta are then "not used by this case" */
+    if ((st = get_key(r, "noise", "lambda", c, 0, 0, "the OU load's rate, 1/time")) != GP_OK)
+        return st;
+    c->nd.dof = 1;
+    c->nd.d = 3;
+    gp_nd_split_model m;
+    gp_error e;
+    if (gp_nd_ou_load_model(&m, &c->nd.ou_load, &c->model, -1.0, 1.0, c->nd.lambda,
+                            c->noise.D, &e) != GP_OK)
+        return bad(r, find(r, "noise", "type"), "%s", e.message);
     return GP_OK;
 }
 
@@ -373,12 +414,12 @@ static gp_status read_noise(reader *r, gp_case *c) {
     c->noise.given = d ? GP_NOISE_GIVEN_D : GP_NOISE_GIVEN_S0;
     c->noise.given_value = x;
     c->noise.D = d ? x : TWO_PI * x;
-    return GP_OK;
+    return read_ou(r, c);
 }
 
 static gp_status read_initial(reader *r, gp_case *c) {
     gp_status st;
-    if (gp_model_is_nd(&c->model)) {
+    if (gp_case_is_nd(c)) {
         int d = c->nd.d;
         if ((st = read_list(r, "initial", "mean", "one mean per coordinate", d, c->nd.mean)) !=
                 GP_OK ||
@@ -389,6 +430,10 @@ static gp_status read_initial(reader *r, gp_case *c) {
             if (!(c->nd.var[a] > 0))
                 return bad(r, find(r, "initial", "var"),
                            "variances must be positive (item %d is %.15g)", a + 1, c->nd.var[a]);
+        if (c->nd.ou) { /* the plane's (x, v) part, for what reads it */
+            c->initial.mean_x = c->nd.mean[0], c->initial.mean_v = c->nd.mean[1];
+            c->initial.var_x = c->nd.var[0], c->initial.var_v = c->nd.var[1];
+        }
         return GP_OK;
     }
     if ((st = get_key(r, "initial", "mean", c, 0, 0, NULL)) != GP_OK ||
@@ -496,7 +541,7 @@ static gp_status scheme_model_mismatch(reader *r, const gp_case_entry *e,
 static gp_status read_pi(reader *r, gp_case *c) {
     gp_status st;
     gp_case_entry *e = find(r, "pi", "scheme");
-    if (gp_model_is_nd(&c->model)) {
+    if (gp_case_is_nd(c)) {
         if (e && strcasecmp(e->value, ND_SCHEME))
             return bad(r, e, "model type %s runs on the d-dimensional engine: its scheme is "
                              ND_SCHEME " (docs/NDIM.md)", gp_model_type_name(r->type));
@@ -647,7 +692,7 @@ static gp_status interpret(const char *text, const char *name, int n_set,
     double period = gp_model_period(&c->model);
     if ((st = read_noise(&r, c)) != GP_OK || (st = read_initial(&r, c)) != GP_OK ||
         (st = gp_case_read_plain(&r, "grid", c, period)) != GP_OK ||
-        (gp_model_is_nd(&c->model) && (st = read_nd_grid(&r, c)) != GP_OK) ||
+        (gp_case_is_nd(c) && (st = read_nd_grid(&r, c)) != GP_OK) ||
         (st = read_time(&r, c, period)) != GP_OK || (st = read_pi(&r, c)) != GP_OK ||
         (st = read_mc(&r, c, period)) != GP_OK ||
         (st = gp_case_read_plain(&r, "basin", c, period)) != GP_OK ||
