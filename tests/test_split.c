@@ -22,10 +22,10 @@
 #include <string.h>
 
 #include "gearpi/grid.h"
+#include "gearpi/nd_ou.h"
 #include "gearpi/pi.h"
 #include "gearpi/steady.h"
 #include "pi/split/split_engine.h"
-#include "pi/split/split_kick.h"
 #include "pi/split/split_spline.h"
 #include "testutil.h"
 
@@ -36,9 +36,9 @@ static void test_kick(void) {
     m.type = GP_MODEL_PIECEWISE;
     m.alpha = 0.1, m.f0 = 0.4, m.f1 = 0.1, m.omega = 0.85;
     m.kappa1 = 1.2, m.kappa2 = 0.8, m.duty = 0.5;
-    gp_split_kick k;
+    gp_nd_pair_kick k;
     gp_error err;
-    CHECK(gp_split_kick_init(&k, &m, -1.8, 3.2, &err) == GP_OK);
+    CHECK(gp_nd_pair_kick_init(&k, &m, -1.8, 3.2, &err) == GP_OK);
     CHECK_CLOSE(k.c, 0.1, 1e-15);
     double T = two_pi / m.omega, sw = 0.5 * T; /* the switch kappa1 -> kappa2 */
     double xs[3] = {1.7, 0.3, -1.4};          /* drive contact, gap, back contact */
@@ -47,17 +47,17 @@ static void test_kick(void) {
         double t0 = sw - 0.03, t1 = sw + 0.05, z[1] = {x};
         double exact = m.f0 * (t1 - t0) + m.f1 * (sin(m.omega * t1) - sin(m.omega * t0)) / m.omega -
                        g * (m.kappa1 * (sw - t0) + m.kappa2 * (t1 - sw));
-        CHECK_CLOSE(gp_split_kick_v(z, t0, t1, &k), exact, 1e-15);
+        CHECK_CLOSE(gp_nd_pair_kick_v(z, t0, t1, &k), exact, 1e-15);
     }
     gp_model s = {0};
     s.type = GP_MODEL_SMOOTH;
     s.omega = 1.3, s.zeta = 0.05, s.eps = 0.2, s.a0 = 0.1, s.a1 = 1.0, s.a3 = 0.3;
     s.f0 = 0.2, s.f1 = 0.15;
-    CHECK(gp_split_kick_init(&k, &s, -2.0, 2.0, &err) == GP_OK);
+    CHECK(gp_nd_pair_kick_init(&k, &s, -2.0, 2.0, &err) == GP_OK);
     CHECK_CLOSE(k.c, 0.1, 1e-15);
     double x = 0.7, z[1] = {x}, g = s.a0 + s.a1 * x + s.a3 * x * x * x, t0 = 0.4, t1 = 0.65;
     double sn = (sin(s.omega * t1) - sin(s.omega * t0)) / s.omega;
-    CHECK_CLOSE(gp_split_kick_v(z, t0, t1, &k), s.f0 * (t1 - t0) + s.f1 * sn - g * (t1 - t0 + s.eps * sn),
+    CHECK_CLOSE(gp_nd_pair_kick_v(z, t0, t1, &k), s.f0 * (t1 - t0) + s.f1 * sn - g * (t1 - t0 + s.eps * sn),
                 1e-15);
 }
 

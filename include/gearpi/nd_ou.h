@@ -17,11 +17,30 @@
 
 GP_BEGIN_DECLS
 
-/* The kick's context: the plane model, its period and its damping c. Plain value. */
-typedef struct gp_nd_ou_load {
+/* The velocity kick of a plane model (smooth or piecewise, MODELS.md §2) at a fixed
+ * displacement: the model, its period and its damping c. Plain value; the split scheme of
+ * the 2-D models (MODELS.md §3.6) and the OU load below share it. */
+typedef struct gp_nd_pair_kick {
     gp_model model;
     double period; /* T: quadrature pieces of at most T / 16 */
     double c;      /* the damping: accel(t, x, v) = accel(t, x, 0) - c v */
+} gp_nd_pair_kick;
+
+/* Fill k for the plane model pm on displacements [x_lo, x_hi]: the damping c from the
+ * acceleration; GP_ERR_UNSUPPORTED if the drift is not of the form F(t, x) - c v with a
+ * constant c > 0 (checked at sample points to 1e-9). */
+gp_status gp_nd_pair_kick_init(gp_nd_pair_kick *k, const gp_model *pm, double x_lo,
+                               double x_hi, gp_error *err);
+
+/* int_{t0}^{t1} accel(t, x, 0) dt: the velocity change over [t0, t1] at fixed x = z[0]
+ * without the damping (a gp_nd_kick_fn; ctx is a gp_nd_pair_kick). 8-point Gauss-Legendre
+ * on the pieces between the model's switch times, each cut to at most T / 16: exact to
+ * rounding for a square-wave stiffness and a harmonic load. */
+double gp_nd_pair_kick_v(const double *z, double t0, double t1, void *ctx);
+
+/* The OU load's kick context: the plane model's kick, lambda and D. Plain value. */
+typedef struct gp_nd_ou_load {
+    gp_nd_pair_kick kick;
     double lambda; /* 1/time */
     double D;      /* zero-frequency intensity of the load (white-noise D) */
 } gp_nd_ou_load;
@@ -33,11 +52,6 @@ typedef struct gp_nd_ou_load {
 gp_status gp_nd_ou_load_model(gp_nd_split_model *m, gp_nd_ou_load *ctx, const gp_model *pm,
                               double x_lo, double x_hi, double lambda, double D, gp_error *err);
 
-/* int_{t0}^{t1} accel(t, x, 0) dt: the velocity change over [t0, t1] at fixed x without the
- * damping and the load (z[0] = x; ctx a gp_nd_ou_load). 8-point Gauss-Legendre on the pieces
- * between the model's switch times: exact to rounding for a square-wave stiffness and a
- * harmonic load. */
-double gp_nd_ou_load_kick(const double *z, double t0, double t1, void *ctx);
 
 GP_END_DECLS
 

@@ -105,9 +105,9 @@ gp_status gp_case_nd_mc_setup(const gp_case *c, gp_mc_nd_problem *pb, gp_error *
         return gp_error_set(err, GP_ERR_INVALID, "dof = %d is more than %d", N, GP_MC_ND_MAX_DOF);
     pb->dof = N;
     if (c->nd.ou) { /* x'' + c x' + F(t, x) = eta: the kick at fixed x, eta in the OU step */
-        pb->C[0] = c->nd.ou_load.c;
-        pb->kick[0] = gp_nd_ou_load_kick;
-        pb->kick_ctx[0] = (void *)&c->nd.ou_load;
+        pb->C[0] = c->nd.ou_load.kick.c;
+        pb->kick[0] = gp_nd_pair_kick_v;
+        pb->kick_ctx[0] = (void *)&c->nd.ou_load.kick;
         pb->ou_lambda = c->nd.lambda;
         pb->ou_D = c->noise.D;
     } else if ((int)c->model.type == (int)GP_MODEL_TWO_STAGE) {

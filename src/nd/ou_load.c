@@ -1,4 +1,5 @@
-/* A gear pair under an Ornstein-Uhlenbeck load as a split model (gearpi/nd_ou.h). */
+/* The velocity kick of a plane model, and a gear pair under an Ornstein-Uhlenbeck load as
+ * a split model (gearpi/nd_ou.h). */
 #include <math.h>
 #include <string.h>
 
@@ -25,8 +26,8 @@ static double piece(const gp_model *m, double x, double a, double b, double max_
     return sum;
 }
 
-double gp_nd_ou_load_kick(const double *z, double t0, double t1, void *ctx) {
-    const gp_nd_ou_load *k = ctx;
+double gp_nd_pair_kick_v(const double *z, double t0, double t1, void *ctx) {
+    const gp_nd_pair_kick *k = ctx;
     enum { MAX_SWITCHES = 64 };
     double sw[MAX_SWITCHES], max_len = k->period / 16.0, total = 0.0, a = t0;
     int ns = gp_model_switch_times(&k->model, t0, t1, sw, MAX_SWITCHES);
@@ -39,13 +40,9 @@ double gp_nd_ou_load_kick(const double *z, double t0, double t1, void *ctx) {
     return total;
 }
 
-gp_status gp_nd_ou_load_model(gp_nd_split_model *m, gp_nd_ou_load *k, const gp_model *pm,
-                              double x_lo, double x_hi, double lambda, double D, gp_error *err) {
-    memset(m, 0, sizeof *m);
+gp_status gp_nd_pair_kick_init(gp_nd_pair_kick *k, const gp_model *pm, double x_lo,
+                               double x_hi, gp_error *err) {
     memset(k, 0, sizeof *k);
-    if (!(lambda > 0.0) || !(D >= 0.0) || !isfinite(lambda) || !isfinite(D))
-        return gp_error_set(err, GP_ERR_INVALID, "OU load: lambda = %g (need > 0), D = %g "
-                            "(need >= 0)", lambda, D);
     k->model = *pm;
     k->period = gp_model_period(pm);
     if (!(k->period > 0.0) || !isfinite(k->period))
@@ -61,15 +58,28 @@ gp_status gp_nd_ou_load_model(gp_nd_split_model *m, gp_nd_ou_load *k, const gp_m
                 double e = gp_model_accel(pm, ts[a], x, vs[q]) - (f - c * vs[q]);
                 if (!(fabs(e) <= 1e-9 * (1.0 + fabs(f) + fabs(c * vs[q]))))
                     return gp_error_set(err, GP_ERR_UNSUPPORTED,
-                                        "OU load: the drift of the %s model is not linear in v "
-                                        "with a constant damping (at t = %g, x = %g)",
+                                        "the drift of the %s model is not linear in v with a "
+                                        "constant damping (at t = %g, x = %g)",
                                         gp_model_type_name(pm->type), ts[a], x);
             }
         }
     if (!(c > 0.0))
-        return gp_error_set(err, GP_ERR_UNSUPPORTED, "OU load: the damping of the %s model is "
-                            "%g (need > 0)", gp_model_type_name(pm->type), c);
+        return gp_error_set(err, GP_ERR_UNSUPPORTED, "the damping of the %s model is %g "
+                            "(need > 0)", gp_model_type_name(pm->type), c);
     k->c = c;
+    return GP_OK;
+}
+
+gp_status gp_nd_ou_load_model(gp_nd_split_model *m, gp_nd_ou_load *k, const gp_model *pm,
+                              double x_lo, double x_hi, double lambda, double D, gp_error *err) {
+    memset(m, 0, sizeof *m);
+    memset(k, 0, sizeof *k);
+    if (!(lambda > 0.0) || !(D >= 0.0) || !isfinite(lambda) || !isfinite(D))
+        return gp_error_set(err, GP_ERR_INVALID, "OU load: lambda = %g (need > 0), D = %g "
+                            "(need >= 0)", lambda, D);
+    if (gp_nd_pair_kick_init(&k->kick, pm, x_lo, x_hi, err) != GP_OK)
+        return gp_error_prefix(err, "OU load");
+    double c = k->kick.c;
     k->lambda = lambda;
     k->D = D;
     /* x' = v; v' = -c v + eta - F(t, x); eta' = -lambda eta + xi: OU block {v, eta} */
@@ -84,8 +94,8 @@ gp_status gp_nd_ou_load_model(gp_nd_split_model *m, gp_nd_ou_load *k, const gp_m
     l->order[0] = 0;
     l->order[1] = 1;
     l->n_order = 2;
-    m->kick[1] = gp_nd_ou_load_kick;
-    m->kick_ctx[1] = k;
+    m->kick[1] = gp_nd_pair_kick_v;
+    m->kick_ctx[1] = &k->kick;
     m->kick_reads[1] = 1u << 0;
     return GP_OK;
 }

@@ -19,17 +19,17 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "gearpi/nd_ou.h"
 #include "gearpi/nd_split.h"
 #include "gearpi/reliability.h"
 #include "pi/engine/method.h"
-#include "pi/split/split_kick.h"
 #include "pi/split/split_engine.h"
 #include "pi/split/split_spline.h"
 
 typedef struct split_state {
     gp_nd_grid grid;
     gp_nd_split *plan;
-    gp_split_kick kick;
+    gp_nd_pair_kick kick;
     int nx, nv;
     int clip; /* negative node values after a step: 0 set to 0, the mass taken back from the
                  positive ones in proportion; 1 set to 0; 2 kept (gp_pi_opts.spline_clip) */
@@ -88,7 +88,7 @@ static gp_status m_create(const gp_pi_problem *pb, const gp_pi_opts *o, int norm
     split_state *s = calloc(1, sizeof *s);
     if (!s)
         return gp_error_set(err, GP_ERR_NOMEM, "split scheme: out of memory");
-    gp_status st = gp_split_kick_init(&s->kick, &pb->model, pb->x_lo, pb->x_hi, err);
+    gp_status st = gp_nd_pair_kick_init(&s->kick, &pb->model, pb->x_lo, pb->x_hi, err);
     double lo[2] = {pb->x_lo, pb->v_lo}, hi[2] = {pb->x_hi, pb->v_hi};
     int n[2] = {pb->cells_x + 1, pb->cells_v + 1};
     if (st == GP_OK)
@@ -108,7 +108,7 @@ static gp_status m_create(const gp_pi_problem *pb, const gp_pi_opts *o, int norm
     md.lin.order[0] = 0;
     md.lin.order[1] = 1;
     md.lin.n_order = 2;
-    md.kick[1] = gp_split_kick_v;
+    md.kick[1] = gp_nd_pair_kick_v;
     md.kick_ctx[1] = &s->kick;
     md.kick_reads[1] = 1u << 0;
     st = gp_nd_split_plan(&s->plan, &s->grid, &md, o->dt, o->threads, err);
@@ -309,7 +309,7 @@ const gp_pi_method gp_pi_method_split = {
              .models = (1u << GP_MODEL_SMOOTH) | (1u << GP_MODEL_PIECEWISE),
              .normalize_default = 0,
              .first_impact = 0,
-             /* the kick integrates the model's own acceleration in time (split_kick.c),
+             /* the kick integrates the model's own acceleration in time (gp_nd_pair_kick_v, nd_ou.h),
               * so every excitation of MODELS.md §8.4 is taken */
              .excitation = GP_EXCITATION_ALL},
     .create = m_create,
