@@ -12,6 +12,8 @@
  *   by central differences of gp_model_flow;
  * - the largest exponent against the divergence of two nearby trajectories of gp_model_flow
  *   with renormalisation every period (C3a, C4 at s = 0.8 and 0.9);
+ * - the excitation of docs/MODELS.md §8.4 (stiffness tables and series, transmission error,
+ *   load harmonics, gap.coast): state, sum of the exponents and largest exponent as above;
  * - sticking (C4 at s = 0.5): the tangent vectors collapse, the exponents are -inf. */
 #include <math.h>
 #include <stdio.h>
@@ -326,6 +328,66 @@ static void test_divergence(void) {
     }
 }
 
+/* The excitation of docs/MODELS.md §8.4. A piecewise model (C3a) with a linear stiffness
+ * table, a two-harmonic transmission error, a load harmonic and gap.coast 1.5, and a smooth
+ * model with a Fourier stiffness and a transmission error: the variational flow's state
+ * against gp_model_flow (the excitation's own event-located RK path), the sum of the
+ * exponents against the trace of the Jacobian (-alpha, -2 zeta: the kinks now lie on
+ * surfaces u = x - e(t) = 1, -coast that move with t and the tables' breakpoints are
+ * switches, all with saltation I), and the largest exponent against two trajectories of
+ * gp_model_flow. */
+static void test_excited(void) {
+    gp_model pw = gp_test_c3_model(0.85);
+    pw.stiffness_kind = GP_STIFFNESS_TABLE;
+    pw.stiffness_table.n = 4;
+    pw.stiffness_table.interp = GP_INTERP_LINEAR;
+    const double phase[4] = {0.0, 0.25, 0.5, 0.75}, kappa[4] = {1.2, 1.2, 0.8, 0.8};
+    memcpy(pw.stiffness_table.phase, phase, sizeof phase);
+    memcpy(pw.stiffness_table.value, kappa, sizeof kappa);
+    pw.te_harm.n = 2;
+    pw.te_harm.cos[0] = 0.1, pw.te_harm.cos[1] = 0.05, pw.te_harm.sin[1] = 0.02;
+    pw.load_harm.n = 1;
+    pw.load_harm.cos[0] = 0.05;
+    pw.gap_coast = 1.5;
+    gp_model sm;
+    memset(&sm, 0, sizeof sm);
+    sm.type = GP_MODEL_SMOOTH;
+    sm.zeta = 0.05, sm.omega = 1.1, sm.f0 = 0.15, sm.f1 = 0.3;
+    sm.a0 = 0.1, sm.a1 = 1.0, sm.a3 = 0.3;
+    sm.stiffness_kind = GP_STIFFNESS_FOURIER;
+    sm.stiffness_mean = 1.0;
+    sm.stiffness_harm.n = 2;
+    sm.stiffness_harm.cos[0] = 0.2, sm.stiffness_harm.cos[1] = 0.05;
+    sm.te_harm.n = 1;
+    sm.te_harm.cos[0] = 0.05;
+    struct {
+        const char *name;
+        const gp_model *m;
+        double x0, v0, trace;
+    } cases[] = {{"C3a excited", &pw, 1.1, 0.0, -pw.alpha},
+                 {"smooth excited", &sm, -0.9, 0.4, -2.0 * sm.zeta}};
+    for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
+        const gp_model *m = cases[i].m;
+        CHECK(gp_model_excitation(m) != 0);
+        check_state(cases[i].name, m, cases[i].x0, cases[i].v0, 10.0, 1e-8);
+        const long transient = 50, periods = 500;
+        gp_lyap_result r = spectrum(m, cases[i].x0, cases[i].v0, transient, periods);
+        const double sum = r.per_time[0] + r.per_time[1];
+        const double fd = divergence_exponent(m, cases[i].x0, cases[i].v0, transient, periods);
+        const double tol = 3.0 * fmax(r.spread[0], r.block_se[0]) + 1e-4;
+        printf("%s: exponents %.6f %.6f, sum - trace = %.2e, %.3g kinks and %.3g switches per "
+               "period; two trajectories %.6f, |diff| %.2e <= %.2e\n",
+               cases[i].name, r.per_time[0], r.per_time[1], sum - cases[i].trace,
+               (double)r.events.crossings / r.periods, (double)r.events.switches / r.periods,
+               fd, fabs(fd - r.per_time[0]), tol);
+        CHECK_CLOSE(sum, cases[i].trace, 1e-6);
+        CHECK_CLOSE(fd, r.per_time[0], tol);
+        if (m == &pw)
+            CHECK(r.events.crossings > 0 && r.events.switches > 0);
+        gp_lyap_result_free(&r);
+    }
+}
+
 /* C4 at s = 0.5 sticks: the tangent vectors collapse, the exponents are -inf. */
 static void test_sticking(void) {
     gp_model m = gp_test_rattle_model(0.05, 0.1, 0.3, 0.5);
@@ -376,6 +438,7 @@ int main(void) {
     test_rattle_sum();
     test_floquet();
     test_divergence();
+    test_excited();
     test_sticking();
     test_invalid();
     return gp_test_finish("test_lyapunov");

@@ -108,15 +108,6 @@ gp_status gp_lyapunov_spectrum(const gp_model *m, const gp_lyap_opts *o, double 
     const gp_status vs = gp_model_validate(m, err);
     if (vs != GP_OK)
         return vs;
-    if (gp_model_excitation(m)) { /* its variational equations are the source models' */
-        char what[256];
-        return gp_error_set(err, GP_ERR_UNSUPPORTED,
-                            "Lyapunov spectrum: not available with the excitation of "
-                            "docs/MODELS.md §8.4 (here: %s; the variational equations are "
-                            "those of the models' own excitation); the deterministic "
-                            "response, basins and Poincare sections take it",
-                            gp_excitation_names(gp_model_excitation(m), what, sizeof what));
-    }
     const int d = 2;
     const double T = gp_model_period(m);
     gp_var_state s;

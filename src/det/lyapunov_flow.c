@@ -7,7 +7,9 @@
  *   derivative does not);
  * - the kinks of g at |u| = 1: the field is continuous across the surface, f+ = f-, so
  *   S = I + (f+ - f-) n^T / (n^T f-) = I (only the Jacobian jumps, which the next piece's
- *   variational equation takes up);
+ *   variational equation takes up); with the excitation of MODELS.md §8.4 the kinks are at
+ *   u = x - e(t) = 1 and u = -coast, surfaces that move with t, and S = I + (f+ - f-) n^T /
+ *   (n^T f- + n_t) = I all the same; the stiffness tables' breakpoints are switches;
  * - rattle impacts at x = w = +-1 with v+ = -s v-: S = [[-s, 0], [(1+s) F / v-, -s]]
  *   (gp_rattle_impact_saltation), det S = s^2;
  * - sticking (chatter ended): every nearby state sticks too and is released at the same
@@ -24,6 +26,10 @@ typedef struct {
     int dim, k;
     double kappa; /* piecewise: stiffness of the current segment */
     int region;   /* piecewise: -1, 0, +1 */
+    int excited;  /* piecewise: the excitation of MODELS.md §8.4 (gp_model_excitation) */
+    int kappa_varies; /* excited: the stiffness varies within a segment (Fourier, linear
+                         table): kappa(t) at each stage, not the segment's constant */
+    double coast; /* excited: back-side contact below u = -coast */
 } var_ctx;
 
 /* Vector field f and its Jacobian J (row-major dim x dim) in the current mode: the model's
@@ -37,15 +43,25 @@ static void field(const var_ctx *c, double t, const double *y, double *f, double
     J[0] = 0.0;
     J[1] = 1.0;
     switch (m->type) {
-    case GP_MODEL_SMOOTH:
+    case GP_MODEL_SMOOTH: { /* g of u = x - e(t) (e = 0 without a transmission error) */
+        const double u = x - gp_model_te(m, t, NULL);
         f[1] = gp_model_accel(m, t, x, v);
-        J[2] = -gp_model_stiffness(m, t) * (m->a1 + 3.0 * m->a3 * x * x);
+        J[2] = -gp_model_stiffness(m, t) * (m->a1 + 3.0 * m->a3 * u * u);
         J[3] = -2.0 * m->zeta;
         break;
+    }
     case GP_MODEL_PIECEWISE: {
-        const double g = (c->region > 0) ? x - 1.0 : (c->region < 0) ? x + 1.0 : 0.0;
-        f[1] = m->f0 + m->f1 * cos(m->omega * t) - m->alpha * v - c->kappa * g;
-        J[2] = (c->region != 0) ? -c->kappa : 0.0;
+        if (!c->excited) {
+            const double g = (c->region > 0) ? x - 1.0 : (c->region < 0) ? x + 1.0 : 0.0;
+            f[1] = m->f0 + m->f1 * cos(m->omega * t) - m->alpha * v - c->kappa * g;
+            J[2] = (c->region != 0) ? -c->kappa : 0.0;
+        } else { /* MODELS.md §8.4: kappa(t) g(u), u = x - e(t), back contact below -coast */
+            const double u = x - gp_model_te(m, t, NULL);
+            const double g = (c->region > 0) ? u - 1.0 : (c->region < 0) ? u + c->coast : 0.0;
+            const double kappa = c->kappa_varies ? gp_model_stiffness(m, t) : c->kappa;
+            f[1] = gp_model_load(m, t) - m->alpha * v - kappa * g;
+            J[2] = (c->region != 0) ? -kappa : 0.0;
+        }
         J[3] = -m->alpha;
         break;
     }
@@ -82,8 +98,17 @@ static int var_rhs(double t, const double *y, double *dydt, void *params) {
  * guard 0 is u -+ 1 towards separation. Rattle: guard 0 x - 1 (rising), guard 1 x + 1
  * (falling). */
 static void var_guards(double t, const double *y, double *g, void *params) {
-    (void)t;
     const var_ctx *c = params;
+    if (c->excited) { /* the kinks at u = 1 and u = -coast, u = x - e(t) */
+        const double u = y[0] - gp_model_te(c->m, t, NULL);
+        if (c->region != 0) {
+            g[0] = (c->region > 0) ? u - 1.0 : u + c->coast;
+            return;
+        }
+        g[0] = u - 1.0;
+        g[1] = u + c->coast;
+        return;
+    }
     if (c->m->type == GP_MODEL_PIECEWISE && c->region != 0) {
         g[0] = (c->region > 0) ? y[0] - 1.0 : y[0] + 1.0;
         return;
@@ -196,6 +221,17 @@ static gp_status piece(flow_ctx *fc, var_ctx *c, int n_guards, const int *direct
  * acceleration (as the piecewise flow). */
 static int start_region(const gp_model *m, double t, const double *y) {
     const double x = y[0], v = y[1];
+    if (gp_model_excitation(m)) { /* of u = x - e(t), by u' = v - e'(t) on a kink */
+        double rate;
+        const double u = x - gp_model_te(m, t, &rate), c = gp_model_coast(m);
+        if (u != 1.0 && u != -c)
+            return u > 1.0 ? 1 : (u < -c ? -1 : 0);
+        const double w = (u > 0.0) ? 1.0 : -1.0;
+        double side = (v - rate) * w;
+        if (side == 0.0)
+            side = gp_model_accel(m, t, x, v) * w;
+        return side > 0.0 ? (int)w : 0;
+    }
     if (fabs(x) != 1.0)
         return gp_model_region(x);
     const double w = (x > 0.0) ? 1.0 : -1.0;
@@ -210,12 +246,21 @@ static gp_status flow_smooth_piecewise(flow_ctx *fc, double t0, double t1, gp_va
     const gp_model *m = fc->m;
     var_ctx c = {.m = m, .dim = s->dim, .k = s->k, .kappa = 0.0, .region = 0};
     const int pw = (m->type == GP_MODEL_PIECEWISE);
+    /* pieces between the switches: the square wave's, and the tables' breakpoints of an
+     * excited smooth model (where its field jumps or kinks in t) */
+    const int segmented = pw || (m->type == GP_MODEL_SMOOTH && gp_model_excitation(m));
+    if (pw && gp_model_excitation(m)) {
+        c.excited = 1;
+        c.kappa_varies = (gp_model_excitation(m) &
+                          (GP_EXCITATION_FOURIER | GP_EXCITATION_TABLE_LINEAR)) != 0;
+        c.coast = gp_model_coast(m);
+    }
     if (pw)
         c.region = start_region(m, t0, s->y);
     double t = t0;
     while (t < t1) {
         double ts;
-        const int at_switch = pw && gp_model_switch_times(m, t, t1, &ts, 1) == 1;
+        const int at_switch = segmented && gp_model_switch_times(m, t, t1, &ts, 1) == 1;
         const double te = at_switch ? ts : t1;
         if (pw)
             c.kappa = gp_model_stiffness(m, 0.5 * (t + te));
