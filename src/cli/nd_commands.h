@@ -40,6 +40,13 @@ gp_status gp_cli_nd_checkpoint(gp_cli_nd_ckpt *c, const gp_nd_result *r, int fra
                                const char *kind, long step, long n_values,
                                const double *values);
 
+/* Set up c for the checkpoints of case cs at a->ckpath and, when that is given, rc's
+ * checkpoint callback fn (ctx c) every a->every steps or, without --every, every period
+ * (its steps of length dt, at least 1). Returns the case's period. */
+double gp_cli_nd_checkpoints(gp_cli_nd_ckpt *c, gp_run_control *rc, const char *cmd,
+                             const gp_cli_run_args *a, const gp_case *cs, double dt,
+                             gp_run_checkpoint_fn fn);
+
 /* Read the checkpoint path (kind "pi" or "mc") of case cs into r and s and check it
  * belongs to this case and program version. Returns 0, or 1 after the message. */
 int gp_cli_nd_resume(const char *cmd, const char *path, const char *kind, const gp_case *cs,

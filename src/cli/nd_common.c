@@ -1,6 +1,7 @@
 /* The parts the d-dimensional runs share (nd_commands.h): checkpoints, resume, writing
  * the result, and the test of an operand for a d-dimensional result file. */
 #include <errno.h>
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -13,6 +14,21 @@ int gp_cli_nd_operand(int argc, char **argv) {
         if (argv[i][0] != '-' && gp_nd_result_probe_h5(argv[i]))
             return i;
     return 0;
+}
+
+double gp_cli_nd_checkpoints(gp_cli_nd_ckpt *c, gp_run_control *rc, const char *cmd,
+                             const gp_cli_run_args *a, const gp_case *cs, double dt,
+                             gp_run_checkpoint_fn fn) {
+    gp_cli_checkpointer_init(&c->cp, cmd, a->ckpath, cs->text);
+    c->cs = cs;
+    const double period = gp_model_period(&cs->model);
+    if (a->ckpath) {
+        rc->checkpoint = fn;
+        rc->checkpoint_ctx = c;
+        long per_period = (long)llround(period / dt);
+        rc->checkpoint_every = a->every ? a->every : (per_period >= 1 ? per_period : 1);
+    }
+    return period;
 }
 
 gp_status gp_cli_nd_checkpoint(gp_cli_nd_ckpt *c, const gp_nd_result *r, int frames_done,

@@ -66,15 +66,7 @@ int gp_cli_nd_mc(const gp_cli_run_args *a, gp_case *cs) {
         rc.resume = &snap;
     }
     gp_cli_nd_ckpt cctx;
-    gp_cli_checkpointer_init(&cctx.cp, CMD, a->ckpath, cs->text);
-    cctx.cs = cs;
-    double period = gp_model_period(&cs->model);
-    if (a->ckpath) {
-        rc.checkpoint = write_checkpoint;
-        rc.checkpoint_ctx = &cctx;
-        long per_period = (long)llround(period / pb.dt);
-        rc.checkpoint_every = a->every ? a->every : (per_period >= 1 ? per_period : 1);
-    }
+    double period = gp_cli_nd_checkpoints(&cctx, &rc, CMD, a, cs, pb.dt, write_checkpoint);
     gp_cli_progress prog;
     gp_cli_run_begin(&prog, CMD, period, &rc);
     gp_nd_result r;
