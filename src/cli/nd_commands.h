@@ -47,6 +47,14 @@ double gp_cli_nd_checkpoints(gp_cli_nd_ckpt *c, gp_run_control *rc, const char *
                              const gp_cli_run_args *a, const gp_case *cs, double dt,
                              gp_run_checkpoint_fn fn);
 
+/* The end of a d-dimensional run with status st: the resumed copies ckr and cks freed, the
+ * run's end reported (gp_cli_run_end: interrupt, failure, checkpoint note), then r (its
+ * wall time set into *wall and r) written to a->outpath. Returns 0 when r was written and
+ * should be summarised, else the exit status. */
+int gp_cli_nd_finish(const char *cmd, gp_cli_progress *prog, gp_cli_nd_ckpt *c, gp_status st,
+                     gp_error *err, gp_nd_result *r, const gp_cli_run_args *a,
+                     const gp_case *cs, gp_nd_result *ckr, gp_nd_state *cks, double *wall);
+
 /* Read the checkpoint path (kind "pi" or "mc") of case cs into r and s and check it
  * belongs to this case and program version. Returns 0, or 1 after the message. */
 int gp_cli_nd_resume(const char *cmd, const char *path, const char *kind, const gp_case *cs,

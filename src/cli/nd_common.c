@@ -16,6 +16,18 @@ int gp_cli_nd_operand(int argc, char **argv) {
     return 0;
 }
 
+int gp_cli_nd_finish(const char *cmd, gp_cli_progress *prog, gp_cli_nd_ckpt *c, gp_status st,
+                     gp_error *err, gp_nd_result *r, const gp_cli_run_args *a,
+                     const gp_case *cs, gp_nd_result *ckr, gp_nd_state *cks, double *wall) {
+    gp_nd_result_free(ckr);
+    free(cks->values);
+    int ended = gp_cli_run_end(prog, &c->cp, "checkpoint of step %ld", st, err, wall);
+    if (ended)
+        return ended;
+    r->wall_seconds = *wall;
+    return gp_cli_nd_write(cmd, r, cs, a->outpath, a->ckpath);
+}
+
 double gp_cli_nd_checkpoints(gp_cli_nd_ckpt *c, gp_run_control *rc, const char *cmd,
                              const gp_cli_run_args *a, const gp_case *cs, double dt,
                              gp_run_checkpoint_fn fn) {

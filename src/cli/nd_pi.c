@@ -93,14 +93,8 @@ int gp_cli_nd_pi(const gp_cli_run_args *a, gp_case *cs) {
     gp_cli_run_begin(&prog, CMD, period, &rc);
     gp_nd_result r;
     gp_status st = gp_nd_run(&pb, &rc, &r, &err);
-    gp_nd_result_free(&ckr);
-    free(cks.values);
     double wall;
-    int ended = gp_cli_run_end(&prog, &cctx.cp, "checkpoint of step %ld", st, &err, &wall);
-    if (ended)
-        return ended;
-    r.wall_seconds = wall;
-    int written = gp_cli_nd_write(CMD, &r, cs, a->outpath, a->ckpath);
+    int written = gp_cli_nd_finish(CMD, &prog, &cctx, st, &err, &r, a, cs, &ckr, &cks, &wall);
     if (!written && !a->quiet) {
         const gp_nd_frame *f = &r.frames[r.n_frames - 1];
         int d = r.d;
