@@ -108,6 +108,25 @@ gp_status gp_plot_marginals(gp_plot_kind kind, const gp_result *const *results,
                             const int *frames, int n, const gp_plot_opts *o, const char *base,
                             gp_error *err);
 
+/* One panel of a figure of several 1-D marginals (gp_plot_marginal_panels): the coordinate
+ * axis (its name labels the axis, "p(NAME)" the density) and, for input i < n, the marginal
+ * of frame frames[i] of results[i] (which[i] = 0: its marginal_x, 1: its marginal_v, on the
+ * display bins), or results[i] NULL: input i has no such coordinate. Only read. */
+typedef struct gp_plot_panel {
+    const char *axis;
+    const gp_result *results[GP_PLOT_MAX_INPUTS];
+    int frames[GP_PLOT_MAX_INPUTS];
+    int which[GP_PLOT_MAX_INPUTS];
+} gp_plot_panel;
+
+/* 1-D marginals of n inputs (1 <= n <= GP_PLOT_MAX_INPUTS) in n_panels panels (1 to 16, one
+ * per coordinate of a d-dimensional result), each panel as gp_plot_marginals draws one (path
+ * integration as lines, Monte Carlo as histogram steps; o->log_scale: logarithmic p axis);
+ * input i has colour i and legend o->labels[i] (or its built label) in every panel. Writes
+ * BASE.dat and BASE.gp (src/plot/marginal_panels.c). */
+gp_status gp_plot_marginal_panels(const gp_plot_panel *panels, int n_panels, int n,
+                                  const gp_plot_opts *o, const char *base, gp_error *err);
+
 /* A deterministic response as written by `gearpi det -o DIR`: a time history and its
  * Poincare (stroboscopic) states. Arrays owned by the series (gp_plot_series_free). */
 typedef struct gp_plot_series {

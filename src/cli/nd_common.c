@@ -161,6 +161,10 @@ void gp_cli_nd_usage(FILE *out, const char *cmd) {
     else if (!strcmp(cmd, "plot"))
         fprintf(out,
                 "\nd-dimensional results (docs/MODELS.md §8.5): --axes A,B picks the pair (default\n"
-                "x1,v1); kinds map, surface (its 2-D marginal) and marginals (p(A), p(B); PI as\n"
-                "lines, MC as steps). Example: gearpi plot c7.h5 c7-mc.h5 --axes x1,v2 -o c7\n");
+                "x1,v1); kinds map, surface (its 2-D marginal), marginals (p(A), p(B); PI as\n"
+                "lines, MC as steps) and marginals-all (p(c) of every coordinate c, one panel\n"
+                "each; --log for the tails). A 2-D result may stand beside them: its x and v are\n"
+                "the coordinates of those names (C3a under white noise beside C6, §8.2).\n"
+                "Examples: gearpi plot c7.h5 c7-mc.h5 --axes x1,v2 -o c7\n"
+                "          gearpi plot c6.h5 c3a.h5 --axes x,v --time 40T -k map -o c6-c3a\n");
 }

@@ -1,8 +1,10 @@
 /* gearpi plot of d-dimensional results: the 2-D marginal of a pair of coordinates as a map
- * or a surface (one or two results side by side) and the 1-D marginals of the pair's two
- * coordinates with PI as lines and MC as histogram steps, overlaid. Each result's pair is
- * seen as a 2-D result on bins centred on its grid points and drawn by plot.h with the
- * coordinates' names on the axes. */
+ * or a surface (one or two results side by side), the 1-D marginals of the pair's two
+ * coordinates, and the 1-D marginals of every coordinate (one panel each), PI as lines and
+ * MC as histogram steps, overlaid. Each result's pair is seen as a 2-D result on bins
+ * centred on its grid points and drawn by plot.h with the coordinates' names on the axes.
+ * 2-D results (x, v) may be given beside them (a model under white noise beside the same
+ * model under coloured noise): their x and v stand for the coordinates of those names. */
 #include <getopt.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -10,6 +12,8 @@
 
 #include "cli/cli.h"
 #include "cli/nd_commands.h"
+#include "gearpi/h5.h"
+#include "gearpi/nd_h5.h"
 #include "gearpi/plot.h"
 
 #define CMD "plot"
@@ -17,7 +21,7 @@
 
 static void usage(FILE *out) {
     fprintf(out,
-            "usage: gearpi plot RESULT.h5 [OTHER.h5]... [-o BASE] [--kind KIND[,KIND]...]\n"
+            "usage: gearpi plot RESULT.h5 [OTHER.h5]... [-o BASE[.EXT]] [--kind KIND[,KIND]...]\n"
             "                   [--axes A,B] [--time TIME] [--log] [--format png|svg|pdf]\n"
             "                   [--legend TEXT]... [--name NAME] [--title TEXT] [--no-run]\n"
             "   (d-dimensional results of docs/MODELS.md §8)\n"
@@ -29,8 +33,16 @@ static void usage(FILE *out) {
             "  surface    p(A, B) as a surface\n"
             "  marginals  p(A) and p(B), all results overlaid: PI as lines, MC as histogram\n"
             "             steps (bins centred on the grid points)\n"
+            "  marginals-all  p(c) for every coordinate c of the first result, one panel each,\n"
+            "             all results overlaid (--log: logarithmic p axis, the tails)\n"
             "default: map and marginals; with several kinds the figures are BASE-KIND.EXT.\n"
-            "Example: gearpi plot c7-pi.h5 c7-mc.h5 --axes x1,v2 --time 50 -o c7\n");
+            "A 2-D result (x, v) may stand beside d-dimensional ones: its x and v are the\n"
+            "coordinates of those names (--axes x,v for map and marginals; marginals-all\n"
+            "draws it in the panels x and v), e.g. a case under white noise beside the same\n"
+            "case under an Ornstein-Uhlenbeck load (docs/MODELS.md §8.2).\n"
+            "Examples: gearpi plot c7-pi.h5 c7-mc.h5 --axes x1,v2 --time 50 -o c7\n"
+            "          gearpi plot c5-pi.h5 c5-mc.h5 -k marginals-all --log --time 20T -o c5\n"
+            "          gearpi plot c6-pi.h5 c3a-pi.h5 --axes x,v --time 40T -k map -o c6-c3a\n");
 }
 
 /* Result r's pair (a, b) at frame k as a one-frame 2-D result in g (display: bins centred on
@@ -100,6 +112,26 @@ static int draw(const char *base, gp_plot_format fmt, int no_run) {
     return 0;
 }
 
+#define N_VIEWS (GP_ND_RESULT_MAX_DIM + 1)
+#define VIEW(i, c) ((size_t)(i) * N_VIEWS + (size_t)(c))
+
+/* One input: a d-dimensional result or a 2-D one (x, v). */
+typedef struct input {
+    int nd;
+    gp_nd_result r;
+    gp_result g;
+} input;
+
+/* Coordinate of the name of a 2-D result: 0 (x), 1 (v) or -1. */
+static int flat_axis(const char *name) { return !strcmp(name, "x") ? 0 : !strcmp(name, "v") ? 1 : -1; }
+
+static void input_free(input *in) {
+    if (in->nd)
+        gp_nd_result_free(&in->r);
+    else
+        gp_result_free(&in->g);
+}
+
 int gp_cmd_plot_nd(int argc, char **argv) {
     static const struct option longopts[] = {
         {"out", required_argument, NULL, 'o'},    {"kind", required_argument, NULL, 'k'},
@@ -110,7 +142,7 @@ int gp_cmd_plot_nd(int argc, char **argv) {
         {"help", no_argument, NULL, 'h'},         {NULL, 0, NULL, 0}};
     const char *out = NULL, *kinds = "map,marginals", *axes = NULL, *time_text = NULL;
     const char *legend[GP_PLOT_MAX_INPUTS] = {NULL};
-    int n_legend = 0, no_run = 0, opt;
+    int n_legend = 0, no_run = 0, format_given = 0, opt;
     gp_plot_opts o;
     gp_plot_opts_default(&o);
     optind = 1;
@@ -133,6 +165,7 @@ int gp_cmd_plot_nd(int argc, char **argv) {
                 fprintf(stderr, "gearpi " CMD ": unknown format '%s' (png, svg or pdf)\n", optarg);
                 return 2;
             }
+            format_given = 1;
             break;
         default:
             return gp_cli_usage_exit(opt, usage);
@@ -143,20 +176,38 @@ int gp_cmd_plot_nd(int argc, char **argv) {
         fprintf(stderr, "gearpi " CMD ": one to %d results\n", GP_PLOT_MAX_INPUTS);
         return 2;
     }
-    gp_nd_result res[GP_PLOT_MAX_INPUTS];
-    gp_result views[GP_PLOT_MAX_INPUTS];
+    input *in = calloc((size_t)n, sizeof *in);
+    /* the views of input i as 2-D results: VIEW(i, 0) the pair --axes, VIEW(i, c + 1) its
+       coordinate c as x */
+    gp_result *views = calloc((size_t)n * N_VIEWS, sizeof *views);
+    char *viewed = calloc((size_t)n * N_VIEWS, 1);
+    gp_plot_panel *panels = calloc(GP_ND_RESULT_MAX_DIM, sizeof *panels);
     const gp_result *vp[GP_PLOT_MAX_INPUTS];
-    int frames[GP_PLOT_MAX_INPUTS] = {0}, loaded = 0, viewed = 0, rc = 1;
-    memset(res, 0, sizeof res);
-    memset(views, 0, sizeof views);
+    int frames[GP_PLOT_MAX_INPUTS] = {0}, loaded = 0, rc = 1;
     gp_error err;
     gp_error_clear(&err);
-    for (; loaded < n; loaded++)
-        if (gp_nd_result_read_h5(argv[optind + loaded], &res[loaded], &err) != GP_OK) {
+    if (!in || !views || !viewed || !panels) {
+        fprintf(stderr, "gearpi " CMD ": out of memory\n");
+        goto done;
+    }
+    for (; loaded < n; loaded++) {
+        const char *path = argv[optind + loaded];
+        in[loaded].nd = gp_nd_result_probe_h5(path);
+        gp_status st = in[loaded].nd ? gp_nd_result_read_h5(path, &in[loaded].r, &err)
+                                     : gp_result_read_h5(path, &in[loaded].g, &err);
+        if (st != GP_OK) {
             gp_cli_fail(CMD, &err);
             goto done;
         }
-    const gp_nd_result *r0 = &res[0];
+    }
+    int i0 = 0; /* the first d-dimensional input names the coordinates */
+    while (i0 < n && !in[i0].nd)
+        i0++;
+    if (i0 == n) {
+        fprintf(stderr, "gearpi " CMD ": no d-dimensional result among the inputs\n");
+        goto done;
+    }
+    const gp_nd_result *r0 = &in[i0].r;
     int a = 0, b = r0->d > 1 ? r0->d / 2 : 0; /* x1, v1 */
     if (axes) {
         char buf[64], *comma;
@@ -168,7 +219,7 @@ int gp_cmd_plot_nd(int argc, char **argv) {
         b = comma ? gp_nd_result_axis(r0, comma + 1) : -1;
         if (a < 0 || b < 0 || a == b) {
             fprintf(stderr, "gearpi " CMD ": --axes %s: two different coordinates of %s\n", axes,
-                    argv[optind]);
+                    argv[optind + i0]);
             goto done;
         }
     }
@@ -177,33 +228,84 @@ int gp_cmd_plot_nd(int argc, char **argv) {
         gp_cli_fail(CMD, &err);
         goto done;
     }
+    double tol = TIME_TOL_PERIODS * r0->period;
+    int pair_ok = 1; /* every input has the pair (a, b) */
     for (int i = 0; i < n; i++) {
-        if (res[i].d != r0->d || gp_nd_result_axis(&res[i], r0->coord[a]) != a ||
-            gp_nd_result_axis(&res[i], r0->coord[b]) != b) {
-            fprintf(stderr, "gearpi " CMD ": %s has other coordinates than %s\n",
-                    argv[optind + i], argv[optind]);
+        const char *path = argv[optind + i];
+        if (!in[i].nd) {
+            frames[i] = gp_result_find_frame(&in[i].g, t, tol);
+            if (frames[i] < 0) {
+                fprintf(stderr, "gearpi " CMD ": %s: no output time at t = %.10g\n", path, t);
+                goto done;
+            }
+            vp[i] = &in[i].g;
+            if (flat_axis(r0->coord[a]) != 0 || flat_axis(r0->coord[b]) != 1)
+                pair_ok = 0;
+            continue;
+        }
+        const gp_nd_result *r = &in[i].r;
+        int k = gp_nd_result_find_frame(r, t, tol);
+        if (k < 0) {
+            fprintf(stderr, "gearpi " CMD ": %s: no output time at t = %.10g\n", path, t);
             goto done;
         }
-        frames[i] = gp_nd_result_find_frame(&res[i], t, TIME_TOL_PERIODS * r0->period);
-        if (frames[i] < 0) {
-            fprintf(stderr, "gearpi " CMD ": %s: no output time at t = %.10g\n",
-                    argv[optind + i], t);
-            goto done;
+        int ia = gp_nd_result_axis(r, r0->coord[a]), ib = gp_nd_result_axis(r, r0->coord[b]);
+        if (ia >= 0 && ib >= 0) {
+            if (pair_view(r, k, ia, ib, &views[VIEW(i, 0)], &err) != GP_OK) {
+                gp_cli_fail(CMD, &err);
+                goto done;
+            }
+            viewed[VIEW(i, 0)] = 1;
+        } else {
+            pair_ok = 0;
         }
-        if (pair_view(&res[i], frames[i], a, b, &views[i], &err) != GP_OK) {
-            gp_cli_fail(CMD, &err);
-            goto done;
+        for (int c = 0; c < r0->d; c++) { /* view c + 1: coordinate c as x */
+            int ca = gp_nd_result_axis(r, r0->coord[c]);
+            if (ca < 0 || r->d < 2)
+                continue;
+            if (pair_view(r, k, ca, ca == 0 ? 1 : 0, &views[VIEW(i, c + 1)], &err) != GP_OK) {
+                gp_cli_fail(CMD, &err);
+                goto done;
+            }
+            viewed[VIEW(i, c + 1)] = 1;
         }
-        viewed++;
-        vp[i] = &views[i];
+        vp[i] = &views[VIEW(i, 0)];
         frames[i] = 0;
+    }
+    /* the panels of marginals-all: coordinate c of the first d-dimensional input */
+    for (int c = 0; c < r0->d; c++) {
+        gp_plot_panel *p = &panels[c];
+        p->axis = r0->coord[c];
+        for (int i = 0; i < n; i++) {
+            if (!in[i].nd) {
+                int w = flat_axis(r0->coord[c]);
+                if (w >= 0) {
+                    p->results[i] = &in[i].g;
+                    p->frames[i] = frames[i];
+                    p->which[i] = w;
+                }
+            } else if (viewed[VIEW(i, c + 1)]) {
+                p->results[i] = &views[VIEW(i, c + 1)];
+            }
+        }
     }
     o.axis_x = r0->coord[a];
     o.axis_v = r0->coord[b];
     o.labels = n_legend ? legend : NULL;
     char base[4096];
-    if (out) {
+    if (out) { /* an extension .png, .svg or .pdf is taken off and sets the format */
         snprintf(base, sizeof base, "%s", out);
+        char *dot = strrchr(base, '.');
+        gp_plot_format f;
+        if (dot && !strchr(dot, '/') && !gp_plot_format_parse(dot + 1, &f)) {
+            if (format_given && f != o.format) {
+                fprintf(stderr, "gearpi " CMD ": -o %s does not match --format %s\n", out,
+                        gp_plot_format_name(o.format));
+                goto done;
+            }
+            *dot = '\0';
+            o.format = f;
+        }
     } else {
         snprintf(base, sizeof base, "%s", argv[optind]);
         char *dot = strrchr(base, '.');
@@ -216,11 +318,17 @@ int gp_cmd_plot_nd(int argc, char **argv) {
     for (const char *c = list; *c; c++)
         n_kinds += *c == ',';
     for (char *save = NULL, *k = strtok_r(list, ",", &save); k; k = strtok_r(NULL, ",", &save)) {
-        gp_plot_kind kind;
-        if (gp_plot_kind_parse(k, &kind) ||
-            (kind != GP_PLOT_MAP && kind != GP_PLOT_SURFACE && kind != GP_PLOT_MARGINALS)) {
-            fprintf(stderr, "gearpi " CMD ": kind '%s': a d-dimensional result has map, surface "
-                    "and marginals\n", k);
+        gp_plot_kind kind = GP_PLOT_MARGINALS;
+        int all = !strcmp(k, "marginals-all");
+        if (!all && (gp_plot_kind_parse(k, &kind) ||
+                     (kind != GP_PLOT_MAP && kind != GP_PLOT_SURFACE && kind != GP_PLOT_MARGINALS))) {
+            fprintf(stderr, "gearpi " CMD ": kind '%s': a d-dimensional result has map, surface, "
+                    "marginals and marginals-all\n", k);
+            goto done;
+        }
+        if (!all && !pair_ok) {
+            fprintf(stderr, "gearpi " CMD ": kind '%s': not every input has the coordinates %s "
+                    "and %s (a 2-D result has x and v)\n", k, r0->coord[a], r0->coord[b]);
             goto done;
         }
         char kb[4200];
@@ -229,7 +337,9 @@ int gp_cmd_plot_nd(int argc, char **argv) {
         else
             snprintf(kb, sizeof kb, "%s-%s", base, k);
         gp_status st;
-        if (kind == GP_PLOT_MARGINALS) {
+        if (all) {
+            st = gp_plot_marginal_panels(panels, r0->d, n, &o, kb, &err);
+        } else if (kind == GP_PLOT_MARGINALS) {
             st = gp_plot_marginals(kind, vp, frames, n, &o, kb, &err);
         } else {
             if (n > 2) {
@@ -247,9 +357,15 @@ int gp_cmd_plot_nd(int argc, char **argv) {
     }
     rc = 0;
 done:
-    for (int i = 0; i < viewed; i++)
-        gp_result_free(&views[i]);
+    if (views && viewed)
+        for (int i = 0; i < n * N_VIEWS; i++)
+            if (viewed[i])
+                gp_result_free(&views[i]);
     for (int i = 0; i < loaded; i++)
-        gp_nd_result_free(&res[i]);
+        input_free(&in[i]);
+    free(in);
+    free(views);
+    free(viewed);
+    free(panels);
     return rc;
 }
