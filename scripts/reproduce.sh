@@ -22,6 +22,9 @@
 #        of C4 at s = 0.9
 #   spur   (docs/EXCITATION.md) the ISO 6336 spur pair of examples/spur-iso.ini at three
 #        speeds around the mesh resonance, PI beside MC, in physical units
+#   C5, C6 (docs/MODELS.md §8.1, §8.2, docs/TRAINS.md) the two-stage train and the pair under
+#        an OU load on the d-dimensional engine: 2-D marginals PI beside MC, every 1-D
+#        marginal, C6 beside C3a (the colour of the noise), C5 coupled against its stages
 # Path integration uses the source's scheme of each chapter (closure, closed-form,
 # degenerate) and, where the program has it, the default scheme (spline) beside it.
 # A scheme the program does not have is reported and its figures left out.
@@ -385,6 +388,105 @@ for sp in 8500:22253 9400:24609 10500:27489; do
       "$r" "$m" -k marginals --time 2T --units physical --name "spur, $rpm rpm"
   fi
 done
+
+# ==== C5, C6: the two-stage train and the pair under an OU load (docs/MODELS.md §8.1, §8.2) ===
+# On the d-dimensional engine (docs/NDIM.md §12, docs/TRAINS.md). The full variant runs
+# examples/c5.ini and c6.ini as they are (their grids, steps and MC samples), to the last
+# output time; the quick one coarse grids, short runs and a few thousand samples. Figures:
+# 2-D marginals PI beside MC (one colour scale), the 1-D marginal of every coordinate (linear
+# and log), C6 beside C3a (the same pair under white noise of the same zero-frequency
+# intensity, §8.2; C3a on the 2-D split scheme at C6's step) at C6's output times, and C5
+# coupled against its two stages run as independent pairs (mu1 = mu2 = 0: docs/TRAINS.md,
+# "The coupling").
+#   To come, from other parts of the program (not drawn yet):
+#   - the time histories of both meshes from `gearpi det` of a d-dimensional case (C5 from
+#     its initial mean, x1(t), x2(t), v1(t), v2(t)) and of C6's noise-free response;
+#   - C5's response swept over the input speed (`gearpi sweep` of a d-dimensional case).
+section "C5, C6: two-stage gear train and the gear pair under an OU load (docs/MODELS.md §8.1, §8.2)"
+c5="$ex/c5.ini"; c6="$ex/c6.ini"
+if [ "$quick" = 1 ]; then
+  c5_opts=(--set grid.x1=-1,2.8,15 --set grid.x2=-1.2,3.5,17 --set grid.v1=-0.9,1.2,12
+           --set grid.v2=-1.5,1.5,14 --set time.dt=T/16 --set time.end=10T --set time.output=10T)
+  c5_mc=(--set mc.samples="${REPRODUCE_MC_SAMPLES:-3000}" --set mc.dt=T/16)
+  c6_opts=(--set grid.x=-1.8,3.2,30 --set grid.v=-1.8,1.8,30 --set grid.eta=-0.27,0.27,12
+           --set time.dt=T/24 --set time.end=10T --set time.output=10T)
+  c6_mc=(--set mc.samples="${REPRODUCE_MC_SAMPLES:-3000}" --set mc.dt=T/24)
+  c3a_split=("${c3_grid[@]}" --set time.dt=T/24 --set time.end=10T --set time.output=10T)
+  t5=10T; c6_times=(10T)
+else
+  c5_opts=(); c6_opts=(); c5_mc=(); c6_mc=()
+  [ -n "${REPRODUCE_MC_SAMPLES:-}" ] && c5_mc=(--set mc.samples="$REPRODUCE_MC_SAMPLES") &&
+    c6_mc=(--set mc.samples="$REPRODUCE_MC_SAMPLES")
+  # C3a at C6's step; its outputs include C6's
+  c3a_split=(--set time.dt="$(awk -F= '$1 ~ /^dt *$/ { gsub(/ /, "", $2); print $2; exit }' "$c6")")
+  t5=$(awk -F= '$1 ~ /^end *$/ { gsub(/ /, "", $2); print $2; exit }' "$c5")
+  read -r -a c6_times <<< "$(awk -F= '$1 ~ /^output *$/ { gsub(/,/, " ", $2); print $2; exit }' "$c6")"
+fi
+r5="$data/c5-pi.h5"; m5="$data/c5-mc.h5"; u5="$data/c5-uncoupled-pi.h5"
+run "C5 PI" "$gearpi" pi "$c5" "${c5_opts[@]}" -q -o "$r5" || r5=""
+run "C5 MC" "$gearpi" mc "$c5" "${c5_opts[@]}" "${c5_mc[@]}" -q -o "$m5" || m5=""
+if [ -n "$r5" ] && [ -n "$m5" ]; then
+  for ax in x1,v1 x2,v2 x1,x2; do
+    figure "c5-$t5-${ax/,/-}-map" "C5: 2-D marginal p(${ax/,/, }) at $t5, PI (split) beside MC" \
+      "$r5" "$m5" -k map --axes "$ax" --time "$t5" --name C5
+  done
+  run "C5 compare" "$gearpi" compare "$r5" "$m5" --time "$t5"
+fi
+c5_results=(); [ -n "$r5" ] && c5_results+=("$r5"); [ -n "$m5" ] && c5_results+=("$m5")
+if [ ${#c5_results[@]} -gt 0 ]; then
+  what=$(versus ${#c5_results[@]} "$m5")
+  figure "c5-$t5-marginals" "C5: 1-D marginals of x1, x2, v1, v2 at $t5, $what" \
+    "${c5_results[@]}" -k marginals-all --time "$t5" --name C5
+  figure "c5-$t5-marginals-log" "C5: 1-D marginals of x1, x2, v1, v2 at $t5, $what, log scale (tails)" \
+    "${c5_results[@]}" -k marginals-all --log --time "$t5" --name C5
+fi
+# the two stages as independent pairs: C5 with mu1 = mu2 = 0 (docs/TRAINS.md, "The coupling")
+um5="$data/c5-uncoupled-mc.h5"
+run "C5 uncoupled PI" "$gearpi" pi "$c5" "${c5_opts[@]}" --set model.mu1=0 --set model.mu2=0 \
+  -q -o "$u5" || u5=""
+run "C5 uncoupled MC" "$gearpi" mc "$c5" "${c5_opts[@]}" "${c5_mc[@]}" --set model.mu1=0 \
+  --set model.mu2=0 -q -o "$um5" || um5=""
+if [ -n "$r5" ] && [ -n "$u5" ]; then
+  cpl=("$r5"); lc=(--legend "coupled (mu1 = 0.3, mu2 = 0.4), PI")
+  [ -n "$m5" ] && cpl+=("$m5") && lc+=(--legend "coupled, MC")
+  cpl+=("$u5"); lc+=(--legend "independent stages (mu1 = mu2 = 0), PI")
+  [ -n "$um5" ] && cpl+=("$um5") && lc+=(--legend "independent stages, MC")
+  figure "c5-$t5-coupling" "C5: 1-D marginals at $t5, coupled (mu1 = 0.3, mu2 = 0.4) against the two stages as independent pairs (mu1 = mu2 = 0)" \
+    "${cpl[@]}" -k marginals-all --time "$t5" --name C5 "${lc[@]}"
+fi
+r6="$data/c6-pi.h5"; m6="$data/c6-mc.h5"; w6="$data/c3a-split.h5"
+run "C6 PI" "$gearpi" pi "$c6" "${c6_opts[@]}" -q -o "$r6" || r6=""
+run "C6 MC" "$gearpi" mc "$c6" "${c6_opts[@]}" "${c6_mc[@]}" -q -o "$m6" || m6=""
+run "C3a PI split, at C6's step" "$gearpi" pi "$ex/c3a.ini" --set pi.scheme=split "${c3a_split[@]}" \
+  -q -o "$w6" || w6=""
+t6=${c6_times[${#c6_times[@]}-1]}
+if [ -n "$r6" ] && [ -n "$m6" ]; then
+  for ax in x,v v,eta; do
+    figure "c6-$t6-${ax/,/-}-map" "C6: 2-D marginal p(${ax/,/, }) at $t6, PI (split) beside MC" \
+      "$r6" "$m6" -k map --axes "$ax" --time "$t6" --name C6
+  done
+  run "C6 compare" "$gearpi" compare "$r6" "$m6" --time "$t6"
+fi
+c6_results=(); [ -n "$r6" ] && c6_results+=("$r6"); [ -n "$m6" ] && c6_results+=("$m6")
+if [ ${#c6_results[@]} -gt 0 ]; then
+  what=$(versus ${#c6_results[@]} "$m6")
+  figure "c6-$t6-marginals" "C6: 1-D marginals of x, v, eta at $t6, $what" \
+    "${c6_results[@]}" -k marginals-all --time "$t6" --name C6
+  figure "c6-$t6-marginals-log" "C6: 1-D marginals of x, v, eta at $t6, $what, log scale (tails)" \
+    "${c6_results[@]}" -k marginals-all --log --time "$t6" --name C6
+fi
+if [ -n "$r6" ] && [ -n "$w6" ]; then
+  for t in "${c6_times[@]}"; do
+    figure "c6-c3a-$t-map" "C6 beside C3a: p(x, v) at $t under the OU load (lambda = 0.5) and under white noise of the same zero-frequency intensity, PI (split)" \
+      "$r6" "$w6" -k map --axes x,v --time "$t" --name "C6 vs C3a" \
+      --legend "C6: OU load, lambda = 0.5" --legend "C3a: white noise"
+    c6w=("$r6"); lw=(--legend "C6: OU load, PI (split)")
+    [ -n "$m6" ] && c6w+=("$m6") && lw+=(--legend "C6: OU load, MC")
+    figure "c6-c3a-$t-marginals" "C6 beside C3a: p(x) and p(v) at $t, OU load against white noise of the same zero-frequency intensity (the effect of the colour)" \
+      "${c6w[@]}" "$w6" -k marginals --axes x,v --time "$t" --name "C6 vs C3a" \
+      "${lw[@]}" --legend "C3a: white noise, PI (split)"
+  done
+fi
 
 # ==== the page ============================================================================
 elapsed=$(( $(date +%s) - start_time ))

@@ -67,6 +67,12 @@ lines+=(c3b-30T-marginals c3b-30T-marginals-log)
 lines+=(c4-det-history c4-det-phase c4-det-poincare c4-30T-marginals c4-30T-marginals-log)
 lines+=(c3-sweep c3-bifurcation c4-bifurcation c4-lyapunov)
 for rpm in 8500 9400 10500; do maps+=("spur-$rpm-map"); lines+=("spur-$rpm-marginals"); done
+# C5, C6 (docs/MODELS.md §8.1, §8.2) at 10T in the quick variant
+for ax in x1-v1 x2-v2 x1-x2; do maps+=("c5-10T-$ax-map"); done
+lines+=(c5-10T-marginals c5-10T-marginals-log c5-10T-coupling)
+for ax in x-v v-eta; do maps+=("c6-10T-$ax-map"); done
+maps+=(c6-c3a-10T-map)
+lines+=(c6-10T-marginals c6-10T-marginals-log c6-c3a-10T-marginals)
 for s in $S4; do
   maps+=("c4-$s-30T-map" "c4-$s-D0.0025" "c4-$s-D0.0075")
   for t in 39.25T 39.5T 39.75T 40T; do maps+=("c4-$s-$t" "c4-s08-$s-$t"); done
@@ -87,7 +93,7 @@ n_expected=$(( ${#maps[@]} + ${#lines[@]} ))
 n_listed=$(grep -vc '^S	' "$out/figures.txt")
 [ "$n_listed" -eq "$n_expected" ] && ok || bad "$n_listed figures listed, $n_expected expected"
 # every listed figure has a caption naming its experiment
-awk -F'\t' '$1 != "S" && $2 !~ /^(C[234][abcd]?[:,]|Spur pair at [0-9]+ rpm:)/ { bad = 1; print } END { exit bad }' "$out/figures.txt" \
+awk -F'\t' '$1 != "S" && $2 !~ /^(C[2-6][abcd]?[:,]|C6 beside C3a:|Spur pair at [0-9]+ rpm:)/ { bad = 1; print } END { exit bad }' "$out/figures.txt" \
   && ok || bad "figures without an experiment in the caption"
 
 # the PI-MC table: one row per PI scheme for C3a, C3b and C4
