@@ -9,7 +9,9 @@
  *  - with mu1 = mu2 = 0 and D12 = 0 the stages decouple: the (x1, v1) marginal of the 4-D
  *    run, normalised to its mass, equals the 2-D run of stage 1 alone on the same (x1, v1)
  *    grid: the passes along x2 and v2 keep each (x1, v1) node's sum over them to rounding
- *    and the interpolation of the other axes (measured 3e-9 in L1; bound 1e-6);
+ *    and the interpolation of the other axes (measured 3e-9 in L1; bound 1e-6); and the
+ *    (x2, v2) marginal equals stage 2 alone rescaled to the 2-D model's form in its own
+ *    time s = nu t (docs/TRAINS.md, "The coupling"), the same way;
  *  - a case text of type two-stage sets up the same problem, bit for bit.
  * About 4 s of CPU. */
 #include <math.h>
@@ -195,8 +197,73 @@ static void test_decoupled(void) {
            r.frames[0].mean[0], s2.frames[0].mean[0]);
     CHECK(l1 < 1e-6);
     CHECK(fabs(r.frames[0].mean[0] - s2.frames[0].mean[0]) < 1e-4);
+
+    /* stage 2 alone, x2'' + 2 zeta2 nu x2' + nu^2 kappa2(t) g(x2) = f2 + xi2, in the time
+     * s = nu t of its own natural frequency: x'' + 2 zeta2 x' + kappa2(s / nu) g(x) =
+     * f2 / nu^2 + xi, E[xi xi] = (D22 / nu^3) delta(s), the velocity dx/ds = v2 / nu. As the
+     * stage-1 model (mesh 1 of a train without coupling) with zeta2, kappa2, omega2 / nu,
+     * f2 / nu^2 and D22 / nu^3, on the (x2, v2 / nu) grid, step nu h, output at nu t. */
+    gp_nd_train q = p;
+    q.zeta1 = p.zeta2;
+    q.f1 = p.f2 / (p.nu * p.nu);
+    q.omega1 = q.omega2 = p.omega2 / p.nu;
+    q.kappa1_hi = p.kappa2_hi;
+    q.kappa1_lo = p.kappa2_lo;
+    q.duty1 = p.duty2;
+    q.D11 = p.D22 / (p.nu * p.nu * p.nu);
+    q.D22 = 0.0;
+    gp_nd_problem p3;
+    memset(&p3, 0, sizeof p3);
+    double lo3[2] = {lo[1], lo[3] / p.nu}, hi3[2] = {hi[1], hi[3] / p.nu}, s_times[1];
+    int n3[2] = {n[1], n[3]};
+    CHECK(gp_nd_grid_init(&p3.grid, 2, lo3, hi3, n3, &err) == GP_OK);
+    m = &p3.split;
+    m->lin.d = 2;
+    m->lin.A[1] = 1.0;
+    m->lin.A[3] = -2 * q.zeta1;
+    m->lin.B[3] = q.D11;
+    m->lin.ou[1] = 1;
+    m->lin.order[0] = 0;
+    m->lin.order[1] = 1;
+    m->lin.n_order = 2;
+    m->kick[1] = gp_nd_train_kick_v1;
+    m->kick_ctx[1] = &q;
+    m->kick_reads[1] = 1u;
+    p3.nonlinear = 1;
+    strcpy(p3.coord[0], "x2");
+    strcpy(p3.coord[1], "v2s");
+    p3.mean0[0] = mean0[1];
+    p3.cov0[0] = var0[1];
+    p3.cov0[3] = var0[3] / (p.nu * p.nu);
+    s_times[0] = p.nu * times[0];
+    p3.h = p.nu * h;
+    p3.times = s_times;
+    p3.n_times = 1;
+    p3.keep_density = 1;
+    gp_nd_result s3;
+    CHECK(gp_nd_run(&p3, NULL, &s3, &err) == GP_OK);
+    const double *m4b = r.frames[0].marginal2 + r.m2_offset[gp_nd_pair_index(4, 1, 3)];
+    const double *d3 = s3.frames[0].density;
+    /* each as the probabilities of its nodes (p dx2 dv2 and p dx2 dv2/nu agree node by node) */
+    double sum4 = 0.0, sum2 = 0.0;
+    for (long i = 0; i < (long)n[1] * n[3]; i++) {
+        sum4 += m4b[i];
+        sum2 += d3[i];
+    }
+    double l1b = 0.0;
+    for (long i = 0; i < (long)n[1] * n[3]; i++)
+        l1b += fabs(m4b[i] / sum4 - d3[i] / sum2);
+    printf("decoupled: L1 of the (x2, v2) marginal against stage 2 alone in its own time %.3g "
+           "(masses %.6f, %.6f); mean x2 %.8f and %.8f; var v2 %.8g and nu^2 var %.8g\n", l1b,
+           r.frames[0].mass, s3.frames[0].mass, r.frames[0].mean[1], s3.frames[0].mean[0],
+           r.frames[0].cov[3 * 4 + 3], p.nu * p.nu * s3.frames[0].cov[3]);
+    CHECK(l1b < 1e-6);
+    CHECK(fabs(r.frames[0].mean[1] - s3.frames[0].mean[0]) < 1e-4);
+    CHECK(fabs(r.frames[0].cov[3 * 4 + 3] - p.nu * p.nu * s3.frames[0].cov[3]) <
+          1e-4 * r.frames[0].cov[3 * 4 + 3]);
     gp_nd_result_free(&r);
     gp_nd_result_free(&s2);
+    gp_nd_result_free(&s3);
 }
 
 /* A case text of type two-stage (examples/c5.ini's keys) sets up the problem built here by
