@@ -417,10 +417,13 @@ else
   c5_opts=(); c6_opts=(); c5_mc=(); c6_mc=()
   [ -n "${REPRODUCE_MC_SAMPLES:-}" ] && c5_mc=(--set mc.samples="$REPRODUCE_MC_SAMPLES") &&
     c6_mc=(--set mc.samples="$REPRODUCE_MC_SAMPLES")
-  # C3a at C6's step; its outputs include C6's
-  c3a_split=(--set time.dt="$(awk -F= '$1 ~ /^dt *$/ { gsub(/ /, "", $2); print $2; exit }' "$c6")")
-  t5=$(awk -F= '$1 ~ /^end *$/ { gsub(/ /, "", $2); print $2; exit }' "$c5")
-  read -r -a c6_times <<< "$(awk -F= '$1 ~ /^output *$/ { gsub(/,/, " ", $2); print $2; exit }' "$c6")"
+  # the cases' own [time] (the first dt, end and output of each file): C5 and C6 at their
+  # last output, C3a at C6's step, end and outputs
+  key() { awk -F= -v k="$2" '$1 ~ "^" k " *$" { sub(/;.*/, "", $2); gsub(/ /, "", $2); print $2; exit }' "$1"; }
+  c3a_split=(--set time.dt="$(key "$c6" dt)" --set time.end="$(key "$c6" end)"
+             --set time.output="$(key "$c6" output)")
+  t5=$(key "$c5" output); t5=${t5##*,}
+  IFS=, read -r -a c6_times <<< "$(key "$c6" output)"
 fi
 r5="$data/c5-pi.h5"; m5="$data/c5-mc.h5"; u5="$data/c5-uncoupled-pi.h5"
 run "C5 PI" "$gearpi" pi "$c5" "${c5_opts[@]}" -q -o "$r5" || r5=""
