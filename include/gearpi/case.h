@@ -130,7 +130,12 @@ typedef struct gp_case {
     gp_case_nd nd; /* a d-dimensional model (gp_model_is_nd); zero otherwise */
     struct {
         int given;                 /* [physical] section present: the model was converted */
-        gp_physical_scales scales; /* its scales (units.h); zero without [physical] */
+        gp_physical_scales scales; /* its scales (units.h); zero without [physical]
+                                      (two-stage: stage 1's, gp_physical_two_stage) */
+        gp_physical_scales scales2; /* two-stage: stage 2's (mass m2, mean k2, force unit
+                                       mean(k2) b, mesh 2's frequency); zero otherwise */
+        int noise_given; /* two-stage: the noise came from S_in, S_out, S_io */
+        double D[3];     /* two-stage: D11, D22, D12 from them */
     } physical;
     char *text; /* canonical case text after overrides ("[section]\nkey = value\n..."); owned */
 } gp_case;

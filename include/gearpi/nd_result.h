@@ -13,6 +13,7 @@
 
 #include "gearpi/compare.h"
 #include "gearpi/error.h"
+#include "gearpi/units.h"
 #include "gearpi/export.h"
 
 GP_BEGIN_DECLS
@@ -61,6 +62,9 @@ typedef struct gp_nd_result {
     char *case_text; /* the whole case, canonical text; owned */
     char version[32];
     char *warnings;  /* one per line, or NULL; owned */
+    int has_physical;            /* the case had [physical]: its scales follow */
+    gp_physical_scales physical; /* length (b, m), time (s), velocity (m/s), ... (units.h);
+                                    two-stage: stage 1's (docs/TRAINS.md) */
 } gp_nd_result;
 
 /* Index of the pair (a, b), a != b, among the d (d - 1) / 2 pairs in the order (0,1),

@@ -60,6 +60,11 @@ static const char *scheme_at(int i) {
     {.section = "physical", .key = k, .type = GP_CASE_KEY_NUMBER, .models = types,        \
      .flags = REQ | CUSTOM | FOLDED, .field = NONE, .help = unit_help}
 
+/* A [physical] number that is optional or one of alternatives (the reader says which). */
+#define PHYSICAL_OPT(k, types, d, unit_help)                                                 \
+    {.section = "physical", .key = k, .type = GP_CASE_KEY_NUMBER, .def = d, .models = types, \
+     .flags = CUSTOM | FOLDED, .field = NONE, .help = unit_help}
+
 static const gp_case_key keys[] = {
     /* [basin] */
     {.section = "basin", .key = "max_periods", .type = GP_CASE_KEY_COUNT,
@@ -185,6 +190,15 @@ static const gp_case_key keys[] = {
      .range = "> 0", .models = ALL, .flags = CUSTOM, .field = FIELD(noise.D),
      .help = "delta intensity: E[xi(t) xi(t+tau)] = D delta(tau) (linear: the N x N matrix, "
              "row by row, symmetric positive semidefinite)"},
+    {.section = "noise", .key = "D11", .type = GP_CASE_KEY_NUMBER, .def = "(or D)",
+     .range = ">= 0", .models = TS, .flags = CUSTOM, .field = NONE,
+     .help = "two-stage: E[xi1 xi1] intensity (D11, D22, D12 together in place of D)"},
+    {.section = "noise", .key = "D22", .type = GP_CASE_KEY_NUMBER, .def = "(or D)",
+     .range = ">= 0", .models = TS, .flags = CUSTOM, .field = NONE,
+     .help = "two-stage: E[xi2 xi2] intensity"},
+    {.section = "noise", .key = "D12", .type = GP_CASE_KEY_NUMBER, .def = "0",
+     .range = "D12^2 <= D11 D22", .models = TS, .flags = CUSTOM, .field = NONE,
+     .help = "two-stage: E[xi1 xi2] intensity"},
     {.section = "noise", .key = "S0", .type = GP_CASE_KEY_NUMBER, .def = "(or D)",
      .range = "> 0", .models = PLANE, .flags = CUSTOM, .field = NONE,
      .help = "two-sided power spectral density; D = 2 pi S0"},
@@ -201,18 +215,20 @@ static const gp_case_key keys[] = {
              "stationary variance lambda D / 2)"},
 
     /* [physical]: gear data in SI units (docs/MODELS.md §5, physical.h) */
-    PHYSICAL("J1", SM | PW, "kg m^2: mass moment of inertia of the pinion"),
+    PHYSICAL("J1", SM | PW | TS, "kg m^2: mass moment of inertia of the pinion (two-stage: gear 1)"),
     PHYSICAL("J2", SM | PW, "kg m^2: mass moment of inertia of the gear"),
-    PHYSICAL("r1", SM | PW | RA, "m: base radius of the pinion (rattle: of the rattling gear)"),
-    PHYSICAL("r2", SM | PW, "m: base radius of the gear"),
+    PHYSICAL("r1", SM | PW | RA | TS, "m: base radius of the pinion (rattle: of the rattling gear)"),
+    PHYSICAL("r2", SM | PW | TS, "m: base radius of the gear (two-stage: gear 2)"),
     PHYSICAL("k0", SM, "N/m: mean mesh stiffness"),
-    PHYSICAL("k1", PW, "N/m: mesh stiffness on the first share of the mesh period"),
-    PHYSICAL("k2", PW, "N/m: mesh stiffness on the rest of it"),
+    PHYSICAL("k1", PW | TS, "N/m: mesh stiffness on the first share of the mesh period "
+             "(two-stage: mesh 1's constant stiffness, or give k1_hi, k1_lo)"),
+    PHYSICAL("k2", PW | TS, "N/m: mesh stiffness on the rest of it (two-stage: mesh 2's "
+             "constant stiffness, or give k2_hi, k2_lo)"),
     {.section = "physical", .key = "duty", .type = GP_CASE_KEY_NUMBER,
      .def_value = GP_MODEL_DUTY_DEFAULT, .range = "(0, 1)", .models = PW,
      .flags = CUSTOM | FOLDED, .field = NONE, .help = "Th/Tm: the share with k1"},
     PHYSICAL("c", SM | PW, "N s/m: mesh damping, > 0"),
-    PHYSICAL("b", SM | PW | RA, "m: half backlash, > 0"),
+    PHYSICAL("b", SM | PW | RA | TS, "m: half backlash, > 0 (two-stage: of both meshes)"),
     PHYSICAL("T1", SM | PW | RA, "N m: torque on the pinion (rattle: drag torque)"),
     PHYSICAL("T2", SM | PW, "N m: torque on the gear"),
     PHYSICAL("wm", SM | PW, "rad/s: mesh (excitation) frequency"),
@@ -220,6 +236,33 @@ static const gp_case_key keys[] = {
     {.section = "physical", .key = "z1", .type = GP_CASE_KEY_NUMBER, .def = "none",
      .range = ">= 1", .models = ALL, .flags = CUSTOM | FOLDED, .field = NONE,
      .help = "teeth of the pinion (rattle: of the driving gear): input speed 60 wm / (2 pi z1) rpm"},
+    /* the two-stage train (docs/MODELS.md §8.1, physical.h's gp_gear_train) */
+    PHYSICAL("J23", TS, "kg m^2: inertia of gears 2 and 3 on the intermediate shaft"),
+    PHYSICAL("J4", TS, "kg m^2: inertia of gear 4 (the output)"),
+    PHYSICAL("r3", TS, "m: base radius of gear 3"),
+    PHYSICAL("r4", TS, "m: base radius of gear 4"),
+    PHYSICAL_OPT("k1_hi", TS, "k1", "N/m: mesh 1 stiffness for the first duty1 of its period"),
+    PHYSICAL_OPT("k1_lo", TS, "k1", "N/m: mesh 1 stiffness for the rest"),
+    {.section = "physical", .key = "duty1", .type = GP_CASE_KEY_NUMBER,
+     .def_value = GP_MODEL_DUTY_DEFAULT, .range = "(0, 1)", .models = TS,
+     .flags = CUSTOM | FOLDED, .field = NONE, .help = "the share of mesh 1's period with k1_hi"},
+    PHYSICAL_OPT("k2_hi", TS, "k2", "N/m: mesh 2 stiffness for the first duty2 of its period"),
+    PHYSICAL_OPT("k2_lo", TS, "k2", "N/m: mesh 2 stiffness for the rest"),
+    {.section = "physical", .key = "duty2", .type = GP_CASE_KEY_NUMBER,
+     .def_value = GP_MODEL_DUTY_DEFAULT, .range = "(0, 1)", .models = TS,
+     .flags = CUSTOM | FOLDED, .field = NONE, .help = "the share of mesh 2's period with k2_hi"},
+    PHYSICAL("c1", TS, "N s/m: mesh 1 damping, > 0"),
+    PHYSICAL("c2", TS, "N s/m: mesh 2 damping, > 0"),
+    PHYSICAL("T_in", TS, "N m: input torque on gear 1"),
+    PHYSICAL("T_out", TS, "N m: load torque on gear 4"),
+    PHYSICAL("z2", TS, "teeth of gear 2 (z1: of gear 1, required here)"),
+    PHYSICAL("z3", TS, "teeth of gear 3: mesh 2's frequency is mesh 1's times z3 / z2"),
+    PHYSICAL("z4", TS, "teeth of gear 4"),
+    PHYSICAL("speed", TS, "rev/min: input speed; mesh 1 frequency z1 2 pi speed / 60 rad/s"),
+    PHYSICAL_OPT("S_in", TS, "0 (the [noise] D)",
+                 "N^2 m^2 s: input torque fluctuation, E[dT(t) dT(t+s)] = S_in delta(s)"),
+    PHYSICAL_OPT("S_out", TS, "0", "N^2 m^2 s: load torque fluctuation intensity"),
+    PHYSICAL_OPT("S_io", TS, "0", "N^2 m^2 s: their cross intensity"),
     PHYSICAL("I1", RA, "kg m^2: inertia of the rattling gear"),
     PHYSICAL("d1", RA, "N m s: its viscous damping, > 0"),
     PHYSICAL("a", RA, "m: amplitude of the driving gear's motion on the line of action"),

@@ -121,6 +121,9 @@ int gp_cli_nd_write(const char *cmd, gp_nd_result *r, const gp_case *cs, const c
     snprintf(r->version, sizeof r->version, "%s", GP_VERSION);
     snprintf(r->model, sizeof r->model, "%s", gp_model_type_name(cs->model.type));
     r->period = gp_model_period(&cs->model);
+    r->has_physical = cs->physical.given; /* the scales travel with the result */
+    if (cs->physical.given)
+        r->physical = cs->physical.scales;
     free(r->case_text);
     r->case_text = cs->text ? strdup(cs->text) : NULL;
     if (cs->text && !r->case_text) {

@@ -1,6 +1,8 @@
 /* gearpi export of a d-dimensional result (docs/MODELS.md §8.5): the moments table
  * (t, mass, mean_<c>..., var_<c>..., cov_<a>_<b>... for a before b) and the 1-D or 2-D
- * marginal of the coordinates named by --axes, as CSV on stdout. */
+ * marginal of the coordinates named by --axes, as CSV on stdout; with --units physical
+ * (a result of a [physical] case, docs/UNITS.md) in s, um, m/s (and N for the load eta),
+ * each column name ending in its unit and the densities per those units. */
 #include <getopt.h>
 #include <stdio.h>
 #include <string.h>
@@ -10,6 +12,50 @@
 
 #define CMD "export"
 #define TIME_TOL_PERIODS 1e-6
+#define UM 1e-6 /* displacements in micrometres, as the 2-D tables */
+
+/* The unit of each column: a coordinate's SI factor and name (x: um, v: m/s, eta: N),
+ * the time's; all 1 and "" in dimensionless units. */
+typedef struct {
+    int physical;
+    double t, f[GP_ND_RESULT_MAX_DIM];
+    char name[GP_ND_RESULT_MAX_DIM][8];
+} units;
+
+static void units_of(const gp_nd_result *r, int physical, units *u) {
+    memset(u, 0, sizeof *u);
+    u->physical = physical;
+    u->t = physical ? r->physical.time : 1;
+    for (int a = 0; a < r->d; a++) {
+        const char *c = r->coord[a];
+        u->f[a] = 1;
+        if (!physical)
+            continue;
+        if (c[0] == 'x')
+            u->f[a] = r->physical.length / UM, snprintf(u->name[a], 8, "um");
+        else if (c[0] == 'v')
+            u->f[a] = r->physical.velocity, snprintf(u->name[a], 8, "m_s");
+        else
+            u->f[a] = r->physical.force_unit, snprintf(u->name[a], 8, "N");
+    }
+}
+
+/* "_um", "_um2" (a squared), "_um_m_s" (a product), or "" in dimensionless units. */
+static const char *unit1(const units *u, int a, char *buf) {
+    snprintf(buf, 24, "%s%s", u->physical ? "_" : "", u->name[a]);
+    return buf;
+}
+
+static const char *unit2(const units *u, int a, int b, char *buf) {
+    if (!u->physical)
+        buf[0] = '\0';
+    else if (!strcmp(u->name[a], u->name[b])) /* um2, m2_s2 (m_s squared), N2 */
+        snprintf(buf, 24, "_%s", !strcmp(u->name[a], "m_s") ? "m2_s2"
+                                 : !strcmp(u->name[a], "um") ? "um2" : "N2");
+    else
+        snprintf(buf, 24, "_%s_%s", u->name[a], u->name[b]);
+    return buf;
+}
 
 void gp_cli_nd_export_usage(FILE *out) {
     fprintf(out,
@@ -21,91 +67,105 @@ void gp_cli_nd_export_usage(FILE *out) {
             "  marginal     --axes C: C,p   the 1-D marginal of coordinate C (PI: at the grid\n"
             "               nodes; MC: bins centred on them)\n"
             "               --axes A,B: A,B,p   the 2-D marginal of a pair (A fastest)\n"
+            "  --units physical (a case with [physical]): t_s, x in um, v in m/s, the load\n"
+            "               eta in N, the names ending in the unit (mean_x1_um, var_v1_m2_s2,\n"
+            "               cov_x1_v1_um_m_s, x1_um,p_per_um); docs/UNITS.md\n"
             "  e.g. gearpi export c7.h5 --what marginal --axes x1,v2 --time 50\n");
 }
 
 static void usage(FILE *out) {
     fprintf(out, "usage: gearpi export RESULT.h5 --what moments|marginal [--axes A[,B]] "
-                 "[--time TIME] [--se]\n");
+                 "[--time TIME] [--se] [--units dimensionless|physical]\n");
     gp_cli_nd_export_usage(out);
 }
 
-static void moments(const gp_nd_result *r, int se, FILE *out) {
+static void moments(const gp_nd_result *r, int se, const units *u, FILE *out) {
     int d = r->d;
-    fprintf(out, "t,mass");
+    char b1[24], b2[24];
+    fprintf(out, "t%s,mass", u->physical ? "_s" : "");
     for (int a = 0; a < d; a++)
-        fprintf(out, ",mean_%s", r->coord[a]);
+        fprintf(out, ",mean_%s%s", r->coord[a], unit1(u, a, b1));
     for (int a = 0; a < d; a++)
-        fprintf(out, ",var_%s", r->coord[a]);
+        fprintf(out, ",var_%s%s", r->coord[a], unit2(u, a, a, b2));
     for (int a = 0; a < d; a++)
         for (int b = a + 1; b < d; b++)
-            fprintf(out, ",cov_%s_%s", r->coord[a], r->coord[b]);
+            fprintf(out, ",cov_%s_%s%s", r->coord[a], r->coord[b], unit2(u, a, b, b2));
     if (se) {
         fprintf(out, ",mass_se");
         for (int a = 0; a < d; a++)
-            fprintf(out, ",mean_%s_se", r->coord[a]);
+            fprintf(out, ",mean_%s_se%s", r->coord[a], unit1(u, a, b1));
         for (int a = 0; a < d; a++)
-            fprintf(out, ",var_%s_se", r->coord[a]);
+            fprintf(out, ",var_%s_se%s", r->coord[a], unit2(u, a, a, b2));
         for (int a = 0; a < d; a++)
             for (int b = a + 1; b < d; b++)
-                fprintf(out, ",cov_%s_%s_se", r->coord[a], r->coord[b]);
+                fprintf(out, ",cov_%s_%s_se%s", r->coord[a], r->coord[b], unit2(u, a, b, b2));
     }
     fprintf(out, "\n");
+    const double *f1 = u->f;
     for (int k = 0; k < r->n_frames; k++) {
         const gp_nd_frame *f = &r->frames[k];
-        fprintf(out, "%.17g,%.17g", f->t, f->mass);
+        fprintf(out, "%.17g,%.17g", f->t * u->t, f->mass);
         for (int a = 0; a < d; a++)
-            fprintf(out, ",%.17g", f->mean[a]);
+            fprintf(out, ",%.17g", f->mean[a] * f1[a]);
         for (int a = 0; a < d; a++)
-            fprintf(out, ",%.17g", f->cov[a * d + a]);
+            fprintf(out, ",%.17g", f->cov[a * d + a] * f1[a] * f1[a]);
         for (int a = 0; a < d; a++)
             for (int b = a + 1; b < d; b++)
-                fprintf(out, ",%.17g", f->cov[a * d + b]);
+                fprintf(out, ",%.17g", f->cov[a * d + b] * f1[a] * f1[b]);
         if (se) {
             fprintf(out, ",%.17g", f->mass_se);
             for (int a = 0; a < d; a++)
-                fprintf(out, ",%.17g", f->mean_se ? f->mean_se[a] : 0.0);
+                fprintf(out, ",%.17g", f->mean_se ? f->mean_se[a] * f1[a] : 0.0);
             for (int a = 0; a < d; a++)
-                fprintf(out, ",%.17g", f->cov_se ? f->cov_se[a * d + a] : 0.0);
+                fprintf(out, ",%.17g", f->cov_se ? f->cov_se[a * d + a] * f1[a] * f1[a] : 0.0);
             for (int a = 0; a < d; a++)
                 for (int b = a + 1; b < d; b++)
-                    fprintf(out, ",%.17g", f->cov_se ? f->cov_se[a * d + b] : 0.0);
+                    fprintf(out, ",%.17g",
+                            f->cov_se ? f->cov_se[a * d + b] * f1[a] * f1[b] : 0.0);
         }
         fprintf(out, "\n");
     }
 }
 
 /* The marginal of axes ax[0] (and ax[1] if n == 2) of frame k. */
-static void marginal(const gp_nd_result *r, int k, const int *ax, int n, int se, FILE *out) {
+static void marginal(const gp_nd_result *r, int k, const int *ax, int n, int se,
+                     const units *u, FILE *out) {
     const gp_nd_frame *f = &r->frames[k];
+    char b1[24], b2[24], pu[32];
     se = se && f->marginal1_se;
     if (n == 1) {
         int a = ax[0];
         const double *p = f->marginal1 + r->m1_offset[a];
         const double *s = se ? f->marginal1_se + r->m1_offset[a] : NULL;
-        fprintf(out, "%s,p%s\n", r->coord[a], se ? ",p_se" : "");
+        double pf = 1 / u->f[a]; /* a density per the coordinate's unit */
+        snprintf(pu, sizeof pu, "%s%s", u->physical ? "_per" : "", unit1(u, a, b1));
+        fprintf(out, "%s%s,p%s", r->coord[a], unit1(u, a, b1), pu); /* p_se_per_UNIT too */
+        fprintf(out, "%s%s\n", se ? ",p_se" : "", se ? pu : "");
         for (int i = 0; i < r->n[a]; i++) {
-            fprintf(out, "%.17g,%.17g", gp_nd_result_point(r, a, i), p[i]);
+            fprintf(out, "%.17g,%.17g", gp_nd_result_point(r, a, i) * u->f[a], p[i] * pf);
             if (s)
-                fprintf(out, ",%.17g", s[i]);
+                fprintf(out, ",%.17g", s[i] * pf);
             fprintf(out, "\n");
         }
         return;
     }
     int a = ax[0], b = ax[1], swap = a > b;
-    int lo = swap ? b : a, hi = swap ? a : b, pi = gp_nd_pair_index(r->d, a, b);
+    int lo = swap ? b : a, pi = gp_nd_pair_index(r->d, a, b);
     const double *p = f->marginal2 + r->m2_offset[pi];
     const double *s = se ? f->marginal2_se + r->m2_offset[pi] : NULL;
-    fprintf(out, "%s,%s,p%s\n", r->coord[a], r->coord[b], se ? ",p_se" : "");
+    double pf = 1 / (u->f[a] * u->f[b]);
+    snprintf(pu, sizeof pu, "%s%s", u->physical ? "_per" : "", unit2(u, a, b, b2));
+    fprintf(out, "%s%s,", r->coord[a], unit1(u, a, b1));
+    fprintf(out, "%s%s,p%s", r->coord[b], unit1(u, b, b1), pu);
+    fprintf(out, "%s%s\n", se ? ",p_se" : "", se ? pu : "");
     for (int j = 0; j < r->n[b]; j++) /* a fastest, as asked */
         for (int i = 0; i < r->n[a]; i++) {
             long il = swap ? j : i, ih = swap ? i : j; /* indices along lo and hi */
             long at = il + (long)r->n[lo] * ih;
-            (void)hi;
-            fprintf(out, "%.17g,%.17g,%.17g", gp_nd_result_point(r, a, i),
-                    gp_nd_result_point(r, b, j), p[at]);
+            fprintf(out, "%.17g,%.17g,%.17g", gp_nd_result_point(r, a, i) * u->f[a],
+                    gp_nd_result_point(r, b, j) * u->f[b], p[at] * pf);
             if (s)
-                fprintf(out, ",%.17g", s[at]);
+                fprintf(out, ",%.17g", s[at] * pf);
             fprintf(out, "\n");
         }
 }
@@ -143,12 +203,17 @@ int gp_cmd_export_nd(int argc, char **argv) {
     static const struct option longopts[] = {
         {"what", required_argument, NULL, 'w'}, {"time", required_argument, NULL, 't'},
         {"axes", required_argument, NULL, 'a'}, {"se", no_argument, NULL, 'e'},
-        {"help", no_argument, NULL, 'h'},       {NULL, 0, NULL, 0}};
+        {"units", required_argument, NULL, 'u'}, {"help", no_argument, NULL, 'h'},
+        {NULL, 0, NULL, 0}};
     const char *what = NULL, *time_text = NULL, *axes = NULL;
-    int se = 0, opt;
+    int se = 0, physical = 0, opt;
     optind = 1;
-    while ((opt = getopt_long(argc, argv, "w:t:a:h", longopts, NULL)) != -1) {
+    while ((opt = getopt_long(argc, argv, "w:t:a:u:h", longopts, NULL)) != -1) {
         switch (opt) {
+        case 'u':
+            if ((physical = gp_cli_parse_units(CMD, optarg)) < 0)
+                return 2;
+            break;
         case 'w':
             what = optarg;
             break;
@@ -185,8 +250,17 @@ int gp_cmd_export_nd(int argc, char **argv) {
     if (gp_nd_result_read_h5(path, &r, &err) != GP_OK)
         return gp_cli_fail(CMD, &err);
     int status = 0;
+    if (physical && !r.has_physical) {
+        fprintf(stderr, "gearpi " CMD ": %s: --units physical: the result has no physical "
+                "scales (its case had no [physical] section: give the gear data there, "
+                "docs/UNITS.md)\n", path);
+        gp_nd_result_free(&r);
+        return 1;
+    }
+    units u;
+    units_of(&r, physical, &u);
     if (is_moments) {
-        moments(&r, se, stdout);
+        moments(&r, se, &u, stdout);
     } else {
         int ax[2], n = parse_axes(&r, path, axes, ax), k = -1;
         if (n < 0)
@@ -213,7 +287,7 @@ int gp_cmd_export_nd(int argc, char **argv) {
             }
         }
         if (!status)
-            marginal(&r, k, ax, n, se, stdout);
+            marginal(&r, k, ax, n, se, &u, stdout);
     }
     gp_nd_result_free(&r);
     if (!status && (fflush(stdout) != 0 || ferror(stdout))) {

@@ -196,6 +196,73 @@ static gp_status read_physical(reader *r, gp_model *m, gp_physical_scales *sc) {
     return GP_OK;
 }
 
+/* The mesh stiffness of stage i of a two-stage train: k_i (constant), or k_i_hi and
+ * k_i_lo with duty_i. */
+static gp_status read_train_stiffness(reader *r, int i, double *hi, double *lo, double *duty) {
+    char k[8], khi[8], klo[8], kd[8];
+    snprintf(k, sizeof k, "k%d", i), snprintf(khi, sizeof khi, "k%d_hi", i);
+    snprintf(klo, sizeof klo, "k%d_lo", i), snprintf(kd, sizeof kd, "duty%d", i);
+    gp_case_entry *e = find(r, "physical", k), *ehi = find(r, "physical", khi);
+    gp_case_entry *elo = find(r, "physical", klo);
+    gp_status st = get_number(r, "physical", kd, NULL, row("physical", kd)->def_value, duty);
+    if (st != GP_OK)
+        return st;
+    if (e && (ehi || elo))
+        return bad(r, ehi ? ehi : elo, "give either %s (a constant stiffness) or %s and %s, "
+                   "not both", k, khi, klo);
+    if (e) {
+        if ((st = value_number(r, e, e->value, hi)) == GP_OK)
+            *lo = *hi;
+        return st;
+    }
+    if (!ehi && !elo)
+        return missing(r, "physical", k, "mesh stiffness in N/m (or k_hi and k_lo with duty)");
+    const char *why = "the square-wave stiffness needs both phases";
+    if ((st = get_number(r, "physical", khi, why, 0, hi)) != GP_OK)
+        return st;
+    return get_number(r, "physical", klo, why, 0, lo);
+}
+
+/* [physical] of the two-stage train (docs/MODELS.md §8.1, gp_physical_two_stage): the
+ * model, both stages' scales and, with S_in, S_out, S_io, the noise intensities. */
+static gp_status read_physical_train(reader *r, gp_case *c, gp_physical_scales *sc) {
+    static const char *const why = "needed by [physical] for the two-stage train";
+    gp_gear_train g = {0};
+    struct { const char *key; double *x; } f[] = {
+        {"j1", &g.J1},     {"j23", &g.J23},     {"j4", &g.J4}, {"r1", &g.r1}, {"r2", &g.r2},
+        {"r3", &g.r3},     {"r4", &g.r4},       {"c1", &g.c1}, {"c2", &g.c2}, {"b", &g.b},
+        {"t_in", &g.T_in}, {"t_out", &g.T_out}, {"z1", &g.z1}, {"z2", &g.z2}, {"z3", &g.z3},
+        {"z4", &g.z4},     {"speed", &g.speed}};
+    gp_status st;
+    for (size_t i = 0; i < sizeof f / sizeof f[0]; i++)
+        if ((st = get_number(r, "physical", f[i].key, why, 0, f[i].x)) != GP_OK)
+            return st;
+    if ((st = read_train_stiffness(r, 1, &g.k1_hi, &g.k1_lo, &g.duty1)) != GP_OK ||
+        (st = read_train_stiffness(r, 2, &g.k2_hi, &g.k2_lo, &g.duty2)) != GP_OK)
+        return st;
+    static const char *const noise[3] = {"s_in", "s_out", "s_io"};
+    double *S[3] = {&g.S_in, &g.S_out, &g.S_io};
+    for (int i = 0; i < 3; i++) {
+        c->physical.noise_given |= find(r, "physical", noise[i]) != NULL;
+        if ((st = get_number(r, "physical", noise[i], NULL, 0, S[i])) != GP_OK)
+            return st;
+    }
+    gp_error perr;
+    if ((st = gp_physical_two_stage(&g, &c->model, c->physical.D, sc, &c->physical.scales2,
+                                    &perr)) == GP_OK)
+        return GP_OK;
+    char name[16] = ""; /* the message starts with the field name: its entry for the line */
+    sscanf(perr.message, "%15[A-Za-z0-9_]", name);
+    for (char *p = name; *p; p++)
+        *p = (char)tolower((unsigned char)*p);
+    gp_case_entry *e = find(r, "physical", name);
+    if (!e && !strncmp(name, "k", 1)) /* k1_hi of a constant k1 */
+        e = find(r, "physical", (name[2] = '\0', name));
+    if (e)
+        return bad(r, e, "%s", perr.message);
+    return gp_error_set(r->err, GP_ERR_CASE, "%s: [physical]: %s", r->es.file, perr.message);
+}
+
 /* [fit]: computes a0, a1, a3 of the smooth model. */
 static gp_status read_fit(reader *r, gp_case *c) {
     static const char *const why = "needed by [fit]";
@@ -275,7 +342,10 @@ static gp_status read_model(reader *r, gp_case *c, gp_physical_scales *sc) {
     m->type = r->type;
     char why[64];
     snprintf(why, sizeof why, "required for model type %s", gp_model_type_name(r->type));
-    if (r->physical && (st = read_physical(r, m, sc)) != GP_OK)
+    if (r->physical && (int)r->type == (int)GP_MODEL_TWO_STAGE) {
+        if ((st = read_physical_train(r, c, sc)) != GP_OK)
+            return st;
+    } else if (r->physical && (st = read_physical(r, m, sc)) != GP_OK)
         return st;
     if (gp_model_is_nd(m) && (st = read_nd_model(r, c)) != GP_OK)
         return st;
@@ -338,13 +408,47 @@ static gp_status read_model(reader *r, gp_case *c, gp_physical_scales *sc) {
 
 /* [noise] D of a d-dimensional model: the N x N intensity, symmetric, with a
  * non-negative diagonal (its semidefiniteness is the engine's check). */
+/* [noise] D11, D22 (required together) and D12 (default 0) of the two-stage train, in
+ * place of the matrix D. */
+static gp_status read_train_noise_keys(reader *r, gp_case *c) {
+    static const char *const why = "D11 and D22 go together (D12 defaults to 0)";
+    double D11, D22, D12;
+    gp_status st;
+    if ((st = get_number(r, "noise", "d11", why, 0, &D11)) != GP_OK ||
+        (st = get_number(r, "noise", "d22", why, 0, &D22)) != GP_OK ||
+        (st = get_number(r, "noise", "d12", NULL, 0, &D12)) != GP_OK)
+        return st;
+    c->nd.D[0] = D11, c->nd.D[1] = c->nd.D[2] = D12, c->nd.D[3] = D22;
+    return GP_OK;
+}
+
 static gp_status read_nd_noise(reader *r, gp_case *c) {
     int N = c->nd.dof;
-    gp_status st = read_list(r, "noise", "D", "the N x N noise intensity, row by row", N * N,
-                             c->nd.D);
+    gp_status st = GP_OK;
+    gp_case_entry *e = find(r, "noise", "d");
+    gp_case_entry *e11 = find(r, "noise", "d11"), *e22 = find(r, "noise", "d22");
+    gp_case_entry *e12 = find(r, "noise", "d12");
+    gp_case_entry *esep = e11 ? e11 : e22 ? e22 : e12;
+    if (c->physical.noise_given) { /* from S_in, S_out, S_io (docs/MODELS.md §8.1) */
+        gp_case_entry *s = find(r, "physical", "s_in");
+        if (e || esep)
+            return bad(r, e ? e : esep, "the noise is computed from [physical] S_in, S_out, "
+                       "S_io%s; give one or the other", s ? "" : " (given there)");
+        c->nd.D[0] = c->physical.D[0], c->nd.D[3] = c->physical.D[1];
+        c->nd.D[1] = c->nd.D[2] = c->physical.D[2];
+        e = s ? s : (gp_case_entry *)first_in_section(r, "physical");
+    } else if (esep) {
+        if (e)
+            return bad(r, esep, "give either the matrix D or D11, D22, D12, not both (line of "
+                       "D: %d)", e->line);
+        st = read_train_noise_keys(r, c);
+        e = esep;
+    } else {
+        st = read_list(r, "noise", "D", "the N x N noise intensity, row by row", N * N,
+                       c->nd.D);
+    }
     if (st != GP_OK)
         return st;
-    gp_case_entry *e = find(r, "noise", "d");
     for (int i = 0; i < N; i++) {
         if (!(c->nd.D[i * N + i] >= 0))
             return bad(r, e, "the diagonal of D must be >= 0 (D%d%d = %.15g)", i + 1, i + 1,
@@ -652,7 +756,23 @@ static char *provenance(const reader *r, const gp_case *c, const gp_physical_sca
             if (!strcmp(r->es.e[i].section, "physical"))
                 n += (size_t)snprintf(s + n, cap - n, ";   %s = %s\n", r->es.e[i].spelled,
                                       r->es.e[i].value);
-        if (c->model.type == GP_MODEL_RATTLE)
+        if ((int)c->model.type == (int)GP_MODEL_TWO_STAGE) {
+            const gp_physical_scales *s2 = &c->physical.scales2;
+            n += (size_t)snprintf(s + n, cap - n,
+                                  "; scales: m1 = %.6g kg, m2 = %.6g kg, mean k1 = %.6g N/m, "
+                                  "mean k2 = %.6g N/m,\n;   w1 = %.6g rad/s, w2 = %.6g rad/s, "
+                                  "length b = %.6g m, time 1/w1 = %.6g s,\n;   mesh "
+                                  "frequencies %.6g and %.6g rad/s (%.6g and %.6g Hz)\n",
+                                  sc->mass, s2->mass, sc->stiffness, s2->stiffness, sc->w0,
+                                  sc->w0 * c->model.train.nu, sc->length, sc->time,
+                                  sc->mesh_frequency, s2->mesh_frequency,
+                                  sc->mesh_frequency / TWO_PI, s2->mesh_frequency / TWO_PI);
+            if (c->physical.noise_given)
+                n += (size_t)snprintf(s + n, cap - n,
+                                      "; noise D11 = %.6g, D22 = %.6g, D12 = %.6g from S_in, "
+                                      "S_out, S_io\n", c->physical.D[0], c->physical.D[1],
+                                      c->physical.D[2]);
+        } else if (c->model.type == GP_MODEL_RATTLE)
             n += (size_t)snprintf(s + n, cap - n,
                                   "; scales: length b = %.6g m, time 1/w = %.6g s\n", sc->length,
                                   sc->time);

@@ -51,12 +51,18 @@ int gp_h5_write_physical(hid_t file, const gp_result *r, char *msg, size_t n) {
         msg[0] = '\0';
     if (!r->has_physical)
         return 0;
+    return gp_h5_write_scales(file, &r->physical, msg, n);
+}
+
+int gp_h5_write_scales(hid_t file, const gp_physical_scales *scales, char *msg, size_t n) {
+    if (n > 0)
+        msg[0] = '\0';
     hid_t g = H5Gcreate2(file, "physical", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
     if (g < 0) {
         snprintf(msg, n, "group /physical");
         return -1;
     }
-    gp_physical_scales s = r->physical;
+    gp_physical_scales s = *scales;
     int bad = 0;
     for (size_t i = 0; !bad && i < N_ATTRS; i++)
         bad = put(g, attrs[i].name, *field(&s, &attrs[i]), msg, n);
@@ -72,6 +78,16 @@ int gp_h5_write_physical(hid_t file, const gp_result *r, char *msg, size_t n) {
 }
 
 int gp_h5_read_physical(hid_t file, gp_result *r, char *msg, size_t n) {
+    int has = 0;
+    if (gp_h5_read_scales(file, &r->physical, &has, msg, n) < 0)
+        return -1;
+    if (has)
+        r->has_physical = 1;
+    return 0;
+}
+
+int gp_h5_read_scales(hid_t file, gp_physical_scales *scales, int *has, char *msg, size_t n) {
+    *has = 0;
     if (n > 0)
         msg[0] = '\0';
     if (H5Lexists(file, "physical", H5P_DEFAULT) <= 0)
@@ -110,7 +126,7 @@ int gp_h5_read_physical(hid_t file, gp_result *r, char *msg, size_t n) {
     H5Gclose(g);
     if (bad)
         return -1;
-    r->physical = s;
-    r->has_physical = 1;
+    *scales = s;
+    *has = 1;
     return 0;
 }

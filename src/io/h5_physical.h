@@ -9,6 +9,13 @@
 #include <hdf5.h>
 
 #include "gearpi/result.h"
+#include "gearpi/units.h"
+
+/* The same group for any result (the d-dimensional results of nd_h5.c too): write the
+ * scales s into file's /physical; read them into *s when the file has the group (*has = 1;
+ * else *has = 0 and *s untouched). Return 0, or -1 with what failed in msg. */
+int gp_h5_write_scales(hid_t file, const gp_physical_scales *s, char *msg, size_t n);
+int gp_h5_read_scales(hid_t file, gp_physical_scales *s, int *has, char *msg, size_t n);
 
 /* Write /physical into file when r->has_physical. Returns 0, or -1 with what failed in msg
  * (n bytes). */

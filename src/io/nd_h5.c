@@ -15,6 +15,7 @@
 #include <unistd.h>
 
 #include "io/h5_impl.h"
+#include "io/h5_physical.h"
 
 #define ND_FORMAT_NAME "gearpi-nd-result"
 #define MAX_ELEMENTS ((hsize_t)1 << 33)
@@ -141,6 +142,9 @@ static void write_all(writer *w, hid_t file, const gp_nd_result *r, const gp_nd_
     put_scalar(w, file, "wall_seconds", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, &r->wall_seconds);
     put_scalar(w, file, "samples", H5T_STD_I64LE, H5T_NATIVE_LONG, &r->samples);
     put_scalar(w, file, "seed", H5T_STD_U64LE, H5T_NATIVE_ULLONG, &r->seed);
+    char pmsg[160];
+    if (r->has_physical && gp_h5_write_scales(file, &r->physical, pmsg, sizeof pmsg) < 0)
+        wfail(w, pmsg); /* the scales of a [physical] case (docs/UNITS.md) */
     /* grid */
     hid_t g = H5Gcreate2(file, "grid", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
     if (g < 0) {
@@ -511,6 +515,10 @@ static void read_all(gp_h5_reader *rd, hid_t file, read_ctx *c) {
     get_scalar(rd, file, "wall_seconds", H5T_NATIVE_DOUBLE, &r->wall_seconds);
     get_scalar(rd, file, "samples", H5T_NATIVE_LONG, &r->samples);
     get_scalar(rd, file, "seed", H5T_NATIVE_ULLONG, &r->seed);
+    char pmsg[200];
+    if (!rd->failed &&
+        gp_h5_read_scales(file, &r->physical, &r->has_physical, pmsg, sizeof pmsg) < 0)
+        gp_h5_fail(rd, GP_ERR_IO, "%s", pmsg);
     double *col = malloc((size_t)(nf ? nf : 1) * sizeof *col);
     if (!col)
         gp_h5_fail(rd, GP_ERR_NOMEM, "out of memory");

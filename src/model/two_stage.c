@@ -71,21 +71,21 @@ static gp_status ts_flow(const gp_model *m, const gp_flow_opts *o, double t0, do
 }
 
 static const gp_case_key ts_keys[] = {
-    GP_MODEL_KEY("duty1", 0, train.duty1, "mesh 1 duty fraction, in (0, 1)"),
-    GP_MODEL_KEY("duty2", 0, train.duty2, "mesh 2 duty fraction, in (0, 1)"),
-    GP_MODEL_KEY("f1", 0, train.f1, "stage 1 load r1 T_in / (J1 w1^2 b)"),
-    GP_MODEL_KEY("f2", 0, train.f2, "stage 2 load r4 T_out / (J4 w1^2 b)"),
-    GP_MODEL_KEY("kappa1_hi", 0, train.kappa1_hi, "mesh 1 stiffness in the first duty1"),
-    GP_MODEL_KEY("kappa1_lo", 0, train.kappa1_lo, "mesh 1 stiffness for the rest"),
-    GP_MODEL_KEY("kappa2_hi", 0, train.kappa2_hi, "mesh 2 stiffness in the first duty2"),
-    GP_MODEL_KEY("kappa2_lo", 0, train.kappa2_lo, "mesh 2 stiffness for the rest"),
-    GP_MODEL_KEY("mu1", 0, train.mu1, "m2 / m12: stage 2's force on stage 1"),
-    GP_MODEL_KEY("mu2", 0, train.mu2, "m1 / m12: stage 1's force on stage 2"),
-    GP_MODEL_KEY("nu", 0, train.nu, "w2 / w1: stage 2's natural frequency over stage 1's"),
-    GP_MODEL_KEY("omega1", 0, train.omega1, "mesh 1 frequency (time scaled by w1)"),
-    GP_MODEL_KEY("omega2", 0, train.omega2, "mesh 2 frequency, omega1 z3 / z2 (rational ratio)"),
-    GP_MODEL_KEY("zeta1", 0, train.zeta1, "stage 1 damping ratio, > 0"),
-    GP_MODEL_KEY("zeta2", 0, train.zeta2, "stage 2 damping ratio, > 0"),
+    GP_MODEL_KEY("duty1", GP_CASE_KEY_FROM_PHYSICAL, train.duty1, "mesh 1 duty fraction, in (0, 1)"),
+    GP_MODEL_KEY("duty2", GP_CASE_KEY_FROM_PHYSICAL, train.duty2, "mesh 2 duty fraction, in (0, 1)"),
+    GP_MODEL_KEY("f1", GP_CASE_KEY_FROM_PHYSICAL, train.f1, "stage 1 load r1 T_in / (J1 w1^2 b)"),
+    GP_MODEL_KEY("f2", GP_CASE_KEY_FROM_PHYSICAL, train.f2, "stage 2 load r4 T_out / (J4 w1^2 b)"),
+    GP_MODEL_KEY("kappa1_hi", GP_CASE_KEY_FROM_PHYSICAL, train.kappa1_hi, "mesh 1 stiffness in the first duty1"),
+    GP_MODEL_KEY("kappa1_lo", GP_CASE_KEY_FROM_PHYSICAL, train.kappa1_lo, "mesh 1 stiffness for the rest"),
+    GP_MODEL_KEY("kappa2_hi", GP_CASE_KEY_FROM_PHYSICAL, train.kappa2_hi, "mesh 2 stiffness in the first duty2"),
+    GP_MODEL_KEY("kappa2_lo", GP_CASE_KEY_FROM_PHYSICAL, train.kappa2_lo, "mesh 2 stiffness for the rest"),
+    GP_MODEL_KEY("mu1", GP_CASE_KEY_FROM_PHYSICAL, train.mu1, "m2 / m12: stage 2's force on stage 1"),
+    GP_MODEL_KEY("mu2", GP_CASE_KEY_FROM_PHYSICAL, train.mu2, "m1 / m12: stage 1's force on stage 2"),
+    GP_MODEL_KEY("nu", GP_CASE_KEY_FROM_PHYSICAL, train.nu, "w2 / w1: stage 2's natural frequency over stage 1's"),
+    GP_MODEL_KEY("omega1", GP_CASE_KEY_FROM_PHYSICAL, train.omega1, "mesh 1 frequency (time scaled by w1)"),
+    GP_MODEL_KEY("omega2", GP_CASE_KEY_FROM_PHYSICAL, train.omega2, "mesh 2 frequency, omega1 z3 / z2 (rational ratio)"),
+    GP_MODEL_KEY("zeta1", GP_CASE_KEY_FROM_PHYSICAL, train.zeta1, "stage 1 damping ratio, > 0"),
+    GP_MODEL_KEY("zeta2", GP_CASE_KEY_FROM_PHYSICAL, train.zeta2, "stage 2 damping ratio, > 0"),
 };
 
 const gp_model_info gp_model_two_stage = {
