@@ -218,6 +218,63 @@ gp_status gp_sweep_eval(const gp_case *c, const gp_sweep_spec *s, const gp_sweep
                         int threads, const gp_progress *progress, double *record, char *note,
                         int n_note, gp_error *err);
 
+/* ---- the random response of a d-dimensional case (docs/SWEEP.md, "d-dimensional cases")
+ * The record of a point whose case runs on the d-dimensional engine (gp_case_is_nd): the
+ * case's [initial] density stepped by the engine (nd_run.h) to the first phase-0 time kT at
+ * or after its [time] end, then one more period with the statistics at each of its M = T/dt
+ * steps (one at each phase), averaged over them (E over the probability in the box):
+ *   mass                 mean probability in the box
+ * per mesh i = 1, 2 (the first two degrees of freedom; NaN beyond the case's dof):
+ *   mean_x_i, rms_x_i, sd_x_i    <E x_i>; sqrt(<Var x_i + (E x_i - mean_x_i)^2>) (periodic and
+ *                                random part); sqrt(<Var x_i>); likewise v_i
+ *   mean_load_i, rms_load_i      the dynamic mesh force of mesh i with its damping, in
+ *                                units of mean(k_i) b: two-stage (docs/MODELS.md §8.1)
+ *                                kappa_i(t) g(x_i) + 2 zeta_i v_i / s_i (s_1 = 1, s_2 = nu);
+ *                                a plane model under an OU load: gp_sweep_mesh_force (the
+ *                                2-D sweep's load, no damping); NaN for the linear model.
+ *                                At a stiffness switch the mean of both sides
+ *   p_back_i, p_separated_i, p_drive_i   x_i < -1, |x_i| <= 1, x_i > 1 (1-D marginals)
+ *   residual, lambda2    the periodic steady state's (NaN: the d-dimensional steady state
+ *                        is not used yet, the density is stepped)
+ *   stepped              1 (the method; a steady state of d > 2 would set 0)
+ *   periods              periods stepped, the averaged one included
+ *   phases               M, the outputs averaged */
+enum {
+    GP_SWEEP_ND_MASS = 0,
+    GP_SWEEP_ND_MESH, /* the columns of mesh i (0, 1) from GP_SWEEP_ND_MESH + i * PER_MESH */
+    GP_SWEEP_ND_MEAN_X = 0, /* offsets within a mesh's columns */
+    GP_SWEEP_ND_RMS_X,
+    GP_SWEEP_ND_SD_X,
+    GP_SWEEP_ND_MEAN_V,
+    GP_SWEEP_ND_RMS_V,
+    GP_SWEEP_ND_SD_V,
+    GP_SWEEP_ND_MEAN_LOAD,
+    GP_SWEEP_ND_RMS_LOAD,
+    GP_SWEEP_ND_P_BACK,
+    GP_SWEEP_ND_P_SEPARATED,
+    GP_SWEEP_ND_P_DRIVE,
+    GP_SWEEP_ND_PER_MESH,
+    GP_SWEEP_ND_MESHES = 2,
+    GP_SWEEP_ND_RESIDUAL = GP_SWEEP_ND_MESH + GP_SWEEP_ND_MESHES * GP_SWEEP_ND_PER_MESH,
+    GP_SWEEP_ND_LAMBDA2,
+    GP_SWEEP_ND_STEPPED,
+    GP_SWEEP_ND_PERIODS,
+    GP_SWEEP_ND_PHASES,
+    GP_SWEEP_ND_REC_COUNT /* <= GP_SWEEP_REC_COUNT: stored in a record's first columns */
+};
+/* Column names (GP_SWEEP_ND_REC_COUNT entries: mass, mean_x1, ..., p_drive2, residual,
+ * lambda2, stepped, periods, phases). */
+extern const char *const gp_sweep_nd_record_names[GP_SWEEP_ND_REC_COUNT];
+
+/* The record of a d-dimensional point (above) into rec (GP_SWEEP_REC_COUNT doubles, the
+ * columns past GP_SWEEP_ND_REC_COUNT NaN). threads: of the engine (the record does not
+ * depend on it); progress after every period stepped (nonzero: GP_ERR_INTERRUPTED); note
+ * as gp_sweep_eval's (method steady asked: "stepped"). GP_ERR_INVALID if T/dt is not whole
+ * or the case is not d-dimensional. */
+gp_status gp_sweep_nd_eval(const gp_case *c, const gp_sweep_spec *s, int threads,
+                           const gp_progress *progress, double *rec, char *note, int n_note,
+                           gp_error *err);
+
 /* Local maxima of a density p[iv * nx + ix] on a grid of nx x nv bins that exceed
  * threshold x max(p): a bin counts if no neighbour (8-neighbourhood) is higher and no
  * earlier neighbour in storage order is equal (a plateau counts once). */
@@ -248,8 +305,12 @@ typedef struct gp_sweep_data {
     int *rank;               /* MPI rank that computed it (0 without MPI) */
     double *cost;            /* wall seconds of the point (not part of the result proper) */
     int n_rows;              /* n_values[1] (1 for one parameter) */
-    int *det_done;           /* per row: the branches are computed */
+    int *det_done;           /* per row: the branches are computed (d-dimensional: 0, none
+                                yet: the branch fields stay empty) */
     double *det_up, *det_down; /* n_rows x n1 x GP_SWEEP_MAX_BRANCHES x GP_SWEEP_DET_COUNT */
+    int nd;                  /* 1: a d-dimensional case; each record holds the columns of
+                                gp_sweep_nd_record_names first (the rest NaN). Set by the
+                                caller after gp_sweep_data_init; 0 by default */
 } gp_sweep_data;
 
 /* Allocate the arrays of d for spec (copied, values too), records NaN, flags 0; the texts

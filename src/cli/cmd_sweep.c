@@ -106,6 +106,19 @@ static void usage(FILE *out) {
             "  -q, --quiet        no line per point\n"
             "  -h, --help         this text\n"
             "\n"
+            "A d-dimensional case (docs/MODELS.md §8: type = two-stage, linear, or noise.type =\n"
+            "ou) is swept too: at each value the engine steps the case's [initial] density to\n"
+            "the first t = kT at or after its [time] end and one period more, and the record\n"
+            "holds, per mesh i = 1, 2 (the first two degrees of freedom), the period averages\n"
+            "of the mean, RMS and random part of x_i and v_i, of the dynamic mesh force with\n"
+            "its damping (units of mean(k_i) b: N with --units physical) and the probabilities\n"
+            "of x_i < -1, |x_i| <= 1, x_i > 1 (columns mean_x1 .. p_drive2, stepped, periods,\n"
+            "phases). No deterministic branches yet (--branches prints none). For the\n"
+            "two-stage train, model.omega1 swept moves model.omega2 at the case's ratio (and\n"
+            "the other way round); a case in gear data sweeps physical.speed (rpm).\n"
+            "  e.g. gearpi sweep examples/c5-physical.ini -o c5-speed.h5 \\\n"
+            "         --set sweep.param=physical.speed --set sweep.values=8000:12000:500\n"
+            "\n"
             "A point that fails (e.g. no probability left in the box) is recorded as failed\n"
             "with its message (status and message columns of --table; its record NaN) and the\n"
             "sweep goes on with the other points; a resumed run does not redo it (--restart\n"
@@ -176,10 +189,33 @@ static void record_unit(int k, gp_quantity *q, const char **suffix) {
     }
 }
 
+/* The unit of column k of a d-dimensional record (gp_sweep_nd_record_names): *mesh is the
+ * mesh (0, 1) of a force, whose unit is that stage's, else -1. */
+static void nd_record_unit(int k, gp_quantity *q, const char **suffix, int *mesh) {
+    *q = GP_QUANTITY_NUMBER, *suffix = "", *mesh = -1;
+    int off = k - GP_SWEEP_ND_MESH;
+    if (off < 0 || off >= GP_SWEEP_ND_MESHES * GP_SWEEP_ND_PER_MESH)
+        return;
+    switch (off % GP_SWEEP_ND_PER_MESH) {
+    case GP_SWEEP_ND_MEAN_X: case GP_SWEEP_ND_RMS_X: case GP_SWEEP_ND_SD_X:
+        *q = GP_QUANTITY_LENGTH, *suffix = "_um";
+        break;
+    case GP_SWEEP_ND_MEAN_V: case GP_SWEEP_ND_RMS_V: case GP_SWEEP_ND_SD_V:
+        *q = GP_QUANTITY_VELOCITY, *suffix = "_m_s";
+        break;
+    case GP_SWEEP_ND_MEAN_LOAD: case GP_SWEEP_ND_RMS_LOAD:
+        *q = GP_QUANTITY_FORCE, *suffix = "_N", *mesh = off / GP_SWEEP_ND_PER_MESH;
+        break;
+    default:
+        break;
+    }
+}
+
 /* The scales and the mesh frequency (dimensionless omega) of point i of d, from its case
  * (the case text, the --set overrides and the point's values). Returns 0, or 1 after the
  * message. */
-static int point_scales(const gp_sweep_data *d, long i, gp_physical_scales *sc, double *omega) {
+static int point_scales(const gp_sweep_data *d, long i, gp_physical_scales *sc, double *omega,
+                        gp_physical_scales *sc2) {
     const char *set[GP_CLI_MAX_SET];
     char *sets = strdup(d->sets ? d->sets : "");
     int n = 0;
@@ -203,7 +239,11 @@ static int point_scales(const gp_sweep_data *d, long i, gp_physical_scales *sc, 
             rc = 1;
         }
         *sc = c.physical.scales;
-        *omega = c.model.omega;
+        *omega = gp_case_is_nd(&c) && (int)c.model.type == (int)GP_MODEL_TWO_STAGE
+                     ? c.model.train.omega1 /* mesh 1's */
+                     : c.model.omega;
+        if (sc2) /* a two-stage train's stage 2 (its force unit mean(k2) b) */
+            *sc2 = c.physical.scales2.length > 0 ? c.physical.scales2 : c.physical.scales;
         gp_case_free(&c);
     }
     free(sets);
@@ -215,10 +255,12 @@ static int print_table(const char *path, int no_cost, int physical) {
     if (read_sweep(CMD, path, &d))
         return 1;
     const gp_sweep_spec *s = &d.spec;
-    gp_physical_scales sc;
+    gp_physical_scales sc, sc2;
     double omega = 0;
     memset(&sc, 0, sizeof sc);
-    if (physical && d.n_points > 0 && point_scales(&d, 0, &sc, &omega)) {
+    memset(&sc2, 0, sizeof sc2);
+    const int n_rec = d.nd ? GP_SWEEP_ND_REC_COUNT : GP_SWEEP_REC_COUNT;
+    if (physical && d.n_points > 0 && point_scales(&d, 0, &sc, &omega, &sc2)) {
         gp_sweep_data_free(&d);
         return 1;
     }
@@ -231,17 +273,22 @@ static int print_table(const char *path, int no_cost, int physical) {
     printf(",done,status,evaluations");
     if (!no_cost)
         printf(",rank,cost_seconds");
-    for (int k = 0; k < GP_SWEEP_REC_COUNT; k++) {
+    for (int k = 0; k < n_rec; k++) {
         gp_quantity q;
         const char *suffix;
-        record_unit(k, &q, &suffix);
-        printf(",%s%s", gp_sweep_record_names[k], physical ? suffix : "");
+        int mesh;
+        if (d.nd)
+            nd_record_unit(k, &q, &suffix, &mesh);
+        else
+            record_unit(k, &q, &suffix);
+        printf(",%s%s", d.nd ? gp_sweep_nd_record_names[k] : gp_sweep_record_names[k],
+               physical ? suffix : "");
     }
     printf(",message\n");
     for (long i = 0; i < d.n_points; i++) {
         double v[2];
         gp_sweep_point_values(s, i, v);
-        if (physical && i > 0 && point_scales(&d, i, &sc, &omega)) {
+        if (physical && i > 0 && point_scales(&d, i, &sc, &omega, &sc2)) {
             gp_sweep_data_free(&d);
             return 1;
         }
@@ -261,13 +308,18 @@ static int print_table(const char *path, int no_cost, int physical) {
                d.evaluations[i]);
         if (!no_cost)
             printf(",%d,%.6g", d.rank[i], d.cost[i]);
-        for (int k = 0; k < GP_SWEEP_REC_COUNT; k++) {
+        for (int k = 0; k < n_rec; k++) {
             double x = d.record[i * GP_SWEEP_REC_COUNT + k];
             if (physical) {
                 gp_quantity q;
                 const char *suffix;
-                record_unit(k, &q, &suffix);
-                x *= gp_physical_scale(&sc, q) * (q == GP_QUANTITY_LENGTH ? 1e6 : 1);
+                int mesh = -1;
+                if (d.nd)
+                    nd_record_unit(k, &q, &suffix, &mesh);
+                else
+                    record_unit(k, &q, &suffix);
+                x *= gp_physical_scale(mesh == 1 ? &sc2 : &sc, q) *
+                     (q == GP_QUANTITY_LENGTH ? 1e6 : 1);
             }
             put_value(x);
         }
@@ -323,14 +375,15 @@ static int print_branches(const char *path) {
  * be the same at every point (not so when a gear datum that sets them is swept). Returns 0,
  * or 1 after the message; *contact_um gets b in um (the contact displacement). */
 static int sweep_to_physical(gp_sweep_data *d, double *contact_um) {
-    gp_physical_scales sc, first;
+    gp_physical_scales sc, first, sc2, first2;
     double omega;
     for (long i = 0; i < d->n_points; i++) {
-        if (point_scales(d, i, &sc, &omega))
+        if (point_scales(d, i, &sc, &omega, &sc2))
             return 1;
         if (i == 0)
-            first = sc;
-        else if (sc.length != first.length || sc.force_unit != first.force_unit) {
+            first = sc, first2 = sc2;
+        else if (sc.length != first.length || sc.force_unit != first.force_unit ||
+                 sc2.force_unit != first2.force_unit) {
             fprintf(stderr, "gearpi plot: --units physical: the scales differ between the "
                             "points of the sweep (gearpi sweep --table --units physical gives "
                             "each point's numbers)\n");
@@ -341,6 +394,17 @@ static int sweep_to_physical(gp_sweep_data *d, double *contact_um) {
         return 0;
     double L = first.length * 1e6, F = first.force_unit;
     *contact_um = L;
+    if (d->nd) { /* per mesh: x in um, the force by its stage's unit; v stays (not drawn) */
+        for (long i = 0; i < d->n_points; i++)
+            for (int m = 0; m < GP_SWEEP_ND_MESHES; m++) {
+                double *c = d->record + i * GP_SWEEP_REC_COUNT + GP_SWEEP_ND_MESH +
+                            m * GP_SWEEP_ND_PER_MESH;
+                double Fm = m ? first2.force_unit : F;
+                c[GP_SWEEP_ND_MEAN_X] *= L, c[GP_SWEEP_ND_RMS_X] *= L, c[GP_SWEEP_ND_SD_X] *= L;
+                c[GP_SWEEP_ND_MEAN_LOAD] *= Fm, c[GP_SWEEP_ND_RMS_LOAD] *= Fm;
+            }
+        return 0;
+    }
     for (long i = 0; i < d->n_points; i++) {
         double *r = d->record + i * GP_SWEEP_REC_COUNT;
         r[GP_SWEEP_MEAN_X] *= L, r[GP_SWEEP_RMS_X] *= L, r[GP_SWEEP_SD_X] *= L;
@@ -441,6 +505,7 @@ typedef struct run {
     gp_sweep_data *d; /* rank 0 */
     const char *out;
     int threads, quiet, rank;
+    int nd; /* the case is d-dimensional: gp_sweep_nd_eval, no branches */
     long total, done_before, stored;
     double start;
     double write_every; /* seconds between rewrites of the file (0: after every point) */
@@ -498,8 +563,10 @@ static gp_status run_compute(void *ctx, long index, const gp_sweep_attractors *a
     if (st != GP_OK)
         return st;
     char note[512];
-    st = gp_sweep_eval(&c, r->pb.spec, att, r->threads, &progress, record, note, sizeof note,
-                       err);
+    st = r->nd ? gp_sweep_nd_eval(&c, r->pb.spec, r->threads, &progress, record, note,
+                                  sizeof note, err)
+               : gp_sweep_eval(&c, r->pb.spec, att, r->threads, &progress, record, note,
+                               sizeof note, err);
     gp_case_free(&c);
     if (pp.tty)
         fprintf(stderr, "\r\033[K");
@@ -512,6 +579,10 @@ static gp_status run_compute(void *ctx, long index, const gp_sweep_attractors *a
 static void run_attractors(void *ctx, long index, gp_sweep_attractors *att) {
     run *r = ctx;
     const gp_sweep_spec *s = r->pb.spec;
+    if (r->nd) { /* no deterministic branches of d > 2 yet */
+        memset(att, 0, sizeof *att);
+        return;
+    }
     long n1 = s->n_values[0], row = index / n1, i1 = index % n1;
     size_t off = ((size_t)row * (size_t)n1 + (size_t)i1) * GP_SWEEP_MAX_BRANCHES * GP_SWEEP_DET_COUNT;
     double tol = fmax(1e-3, 100.0 * s->det_tol);
@@ -554,7 +625,16 @@ static gp_status run_store(void *ctx, long index, gp_status status, const char *
         if (status != GP_OK)
             fprintf(stderr, ": FAILED (%s): %s (rank %d, %.2f s); the sweep goes on\n",
                     gp_status_string(status), message, rank, cost);
-        else
+        else if (r->nd) {
+            const double *m1 = record + GP_SWEEP_ND_MESH;
+            const double *m2 = m1 + GP_SWEEP_ND_PER_MESH;
+            fprintf(stderr,
+                    ": rms x1 %.4g, x2 %.4g, p(sep) %.3g, %.3g (rank %d, %.2f s; %.0f s so "
+                    "far, about %.0f s left)\n",
+                    m1[GP_SWEEP_ND_RMS_X], m2[GP_SWEEP_ND_RMS_X], m1[GP_SWEEP_ND_P_SEPARATED],
+                    m2[GP_SWEEP_ND_P_SEPARATED], rank, cost, el,
+                    r->stored > 0 ? el / (double)r->stored * (double)left : NAN);
+        } else
             fprintf(stderr,
                     ": mean x %.4g, rms x %.4g, p(sep) %.3g, p(back) %.3g, peaks %.0f (rank "
                     "%d, %.2f s; %.0f s so far, about %.0f s left)\n",
@@ -569,6 +649,8 @@ static gp_status run_store(void *ctx, long index, gp_status status, const char *
 /* Deterministic branches of the rows not yet done (rank 0), the file written after each. */
 static gp_status run_branches(run *r, gp_error *err) {
     gp_sweep_data *d = r->d;
+    if (r->nd) /* the d-dimensional deterministic flow is to come: /det/done stays 0 */
+        return GP_OK;
     const int n1 = d->spec.n_values[0];
     size_t row_size = (size_t)n1 * GP_SWEEP_MAX_BRANCHES * GP_SWEEP_DET_COUNT;
     gp_progress none = {NULL, NULL};
@@ -713,10 +795,11 @@ int gp_cmd_sweep(int argc, char **argv) {
         st = gp_sweep_point_case(&r.pb, k ? r.total - 1 : 0, &probe, &err);
         if (st != GP_OK)
             break;
-        if (gp_case_is_nd(&probe))
-            st = gp_error_set(&err, GP_ERR_UNSUPPORTED, "model type %s has a state of dimension "
-                              "%d, not (x, v): gearpi pi and gearpi mc run it (docs/NDIM.md)",
-                              gp_model_type_name(probe.model.type), probe.nd.d);
+        if (k == 0)
+            r.nd = gp_case_is_nd(&probe);
+        else if (r.nd != gp_case_is_nd(&probe))
+            st = gp_error_set(&err, GP_ERR_INVALID, "the first and the last point differ in "
+                              "the dimension of their state");
         gp_case_free(&probe);
     }
     if (st != GP_OK) {
@@ -758,6 +841,7 @@ int gp_cmd_sweep(int argc, char **argv) {
                                          rest, joined, &err)
                     : gp_error_set(&err, GP_ERR_NOMEM, "out of memory");
         free(joined);
+        d.nd = r.nd;
         if (st == GP_OK && !restart && access(out, F_OK) == 0) {
             gp_sweep_data old;
             char why[256];

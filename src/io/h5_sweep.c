@@ -179,7 +179,13 @@ static void build(sw *w, hid_t f, const gp_sweep_data *d) {
     if (!w->failed && g < 0)
         fail(w, "cannot create group", "/points");
     hsize_t rd[2] = {N, GP_SWEEP_REC_COUNT};
-    put_doubles(w, g, "record", 2, rd, d->record, gp_sweep_record_names, GP_SWEEP_REC_COUNT);
+    const char *nd_names[GP_SWEEP_REC_COUNT]; /* a d-dimensional record: its columns first */
+    for (int k = 0; k < GP_SWEEP_REC_COUNT; k++)
+        nd_names[k] = k < GP_SWEEP_ND_REC_COUNT ? gp_sweep_nd_record_names[k] : "unused";
+    if (d->nd)
+        put_attr_str(w, f, "record_kind", "nd");
+    put_doubles(w, g, "record", 2, rd, d->record, d->nd ? nd_names : gp_sweep_record_names,
+                GP_SWEEP_REC_COUNT);
     put_ints(w, g, "done", N, d->done);
     put_ints(w, g, "status", N, d->status);
     put_messages(w, g, d);
@@ -454,6 +460,13 @@ gp_status gp_sweep_read_h5(const char *path, gp_sweep_data *d, gp_error *err) {
         w.failed = 1;
     if (!w.failed && gp_sweep_data_init(d, &spec, version, name, case_text, sets, err) != GP_OK)
         w.failed = 1;
+    if (!w.failed && H5Aexists(f, "record_kind") > 0) { /* "nd": a d-dimensional sweep */
+        char *kind = get_attr_str(&w, f, "record_kind");
+        if (!w.failed && strcmp(kind, "nd"))
+            fail(&w, "unknown record_kind", kind);
+        d->nd = 1;
+        free(kind);
+    }
     if (!w.failed) {
         hsize_t N = (hsize_t)d->n_points, n1 = (hsize_t)spec.n_values[0];
         hsize_t det = (hsize_t)d->n_rows * n1 * GP_SWEEP_MAX_BRANCHES * GP_SWEEP_DET_COUNT;

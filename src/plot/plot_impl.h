@@ -76,4 +76,13 @@ const char *gp_plot_colour(int i);
 void gp_plot_script_names(const char *base, const gp_plot_opts *o, char *data, size_t nd,
                           char *figure, size_t nf);
 
+/* The sweep figure's label of the swept key (sweep_plot.c). */
+void gp_plot_sweep_axis_label(char *buf, size_t n, const char *key);
+
+struct gp_sweep_data;
+/* The sweep figure of a d-dimensional case (sweep_nd_plot.c): both meshes' RMS, mesh force
+ * RMS and region probabilities over the swept parameter; d has a finished point. */
+gp_status gp_plot_sweep_nd(const struct gp_sweep_data *d, const gp_plot_opts *o,
+                           const char *base, gp_error *err);
+
 #endif

@@ -10,6 +10,7 @@
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
+#include <strings.h>
 
 #include "gearpi/sweep.h"
 #include "plot/plot_impl.h"
@@ -86,8 +87,13 @@ static long write_branches(FILE *f, const gp_sweep_data *d, const double *det) {
 }
 
 /* A gnuplot label for a case key: "model.omega" -> "{/:Italic Ω}" for the usual ones. */
-static void axis_label(char *buf, size_t n, const char *key) {
-    if (!strcmp(key, "model.omega"))
+void gp_plot_sweep_axis_label(char *buf, size_t n, const char *key) {
+    if (!strcasecmp(key, "model.omega1"))
+        snprintf(buf, n, "mesh 1 frequency {/:Italic ω}_1 (model.omega1; {/:Italic ω}_2 "
+                 "follows)");
+    else if (!strcasecmp(key, "physical.speed"))
+        snprintf(buf, n, "input speed, rpm (physical.speed)");
+    else if (!strcmp(key, "model.omega"))
         snprintf(buf, n, "mesh frequency {/:Italic Ω} (model.omega)");
     else if (!strcmp(key, "noise.s0"))
         snprintf(buf, n, "noise spectral density {/:Italic S}_0 (noise.s0)");
@@ -110,6 +116,8 @@ gp_status gp_plot_sweep(const struct gp_sweep_data *d, const gp_plot_opts *o, co
         return gp_error_set(err, GP_ERR_INVALID,
                             "plot: the sweep has no finished point yet (gearpi sweep goes on "
                             "with it when run again)");
+    if (d->nd) /* a d-dimensional case: both meshes' records (sweep_nd_plot.c) */
+        return gp_plot_sweep_nd(d, o, base, err);
     const gp_sweep_spec *s = &d->spec;
     int rows = d->n_rows < MAX_ROWS ? d->n_rows : MAX_ROWS;
     gp_plot_file data, script;
@@ -151,7 +159,7 @@ gp_status gp_plot_sweep(const struct gp_sweep_data *d, const gp_plot_opts *o, co
     char what[512], title[1024], xl[256];
     snprintf(what, sizeof what, "random frequency response over %s", s->param[0]);
     gp_plot_title(title, sizeof title, o, what);
-    axis_label(xl, sizeof xl, s->param[0]);
+    gp_plot_sweep_axis_label(xl, sizeof xl, s->param[0]);
     gp_plot_script_head(g, "random frequency response (gearpi sweep)", o, base, 900, 1100);
     fputs("set tics out\nset grid lc rgb '#cccccc' lw 0.5 dt 3\n"
           "set key outside right top samplen 2.5 spacing 1.1 font ',10'\n"
