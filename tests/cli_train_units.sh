@@ -6,7 +6,7 @@
 # units, every column checked against the dimensionless export times the scales computed
 # here in awk from the case file's numbers (docs/MODELS.md §8.1: m1, mean k1, w1); the
 # dimensionless export is unchanged by --units dimensionless; a dimensionless C5 result
-# refuses --units physical. About 2 s.
+# refuses --units physical; `gearpi convert --units` gives the gear data back. About 2 s.
 set -u
 : "${GEARPI:?}" "${GP_SOURCE_DIR:?}" "${GP_BUILD_DIR:?}"
 . "$(dirname "$0")/shell_common.sh"
@@ -35,6 +35,13 @@ awk -F' = ' '
   "$tmp/case.txt" && ok || bad "converted model not near C5"
 grep -q '^D = 0.00399969' "$tmp/case.txt" && grep -q '; scales: m1 = 5.76204 kg' "$tmp/case.txt" &&
   ok || bad "noise or scales in gearpi case"
+
+# gearpi convert --units: each converted parameter comes back to its gear datum
+"$GEARPI" convert "$case_file" --units > "$tmp/conv.txt" 2>&1 || bad "convert --units"
+for want in 'c1 = 7590.8 N s/m' 'c2 = 4554.7 N s/m' 'k2_lo = 384000000 N/m' \
+            'input speed 10064 rpm' 'grid x2 hi = 3.5 +-> 52.5 um'; do
+  grep -Eq "$want" "$tmp/conv.txt" && ok || bad "convert --units lacks '$want'"
+done
 
 "$GEARPI" pi "$case_file" "${small[@]}" -o "$tmp/pi.h5" -q 2>/dev/null || bad "pi failed"
 "$GEARPI" mc "$case_file" "${small[@]}" --set mc.samples=2000 -o "$tmp/mc.h5" -q 2>/dev/null ||

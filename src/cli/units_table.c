@@ -9,6 +9,7 @@
 #include <string.h>
 
 #include "cli/cli.h"
+#include "gearpi/case.h"
 #include "gearpi/units.h"
 
 #define TWO_PI 6.283185307179586476925286766559
@@ -49,11 +50,79 @@ static void scales(FILE *out, const gp_physical_scales *s, int rattle) {
                 to(s, 1, "rpm"), s->teeth);
 }
 
+/* The two-stage train (docs/MODELS.md §8.1): w0 = w1, stage 1's and stage 2's scales. */
+static void train_params(FILE *out, const gp_case *c) {
+    const gp_physical_scales *s = &c->physical.scales, *s2 = &c->physical.scales2;
+    const gp_model *m = &c->model;
+    double w1 = s->w0, w2 = m->train.nu * w1, b = s->length;
+    param(out, "omega1", m->train.omega1, "z1 (2 pi speed / 60) / w1", "wm1",
+          to(s, m->train.omega1, "rad/s"), "rad/s");
+    fprintf(out, "  %-22s %-24s     = %.10g Hz", "", "", to(s, m->train.omega1, "Hz"));
+    if (s->teeth > 0)
+        fprintf(out, ", input speed %.10g rpm", to(s, m->train.omega1, "rpm"));
+    fprintf(out, "\n");
+    param(out, "omega2", m->train.omega2, "omega1 z3 / z2", "wm2",
+          to(s, m->train.omega2, "rad/s"), "rad/s");
+    param(out, "nu", m->train.nu, "w2 / w1", "w2", w2, "rad/s");
+    param(out, "zeta1", m->train.zeta1, "c1 / (2 m1 w1)", "c1", 2 * m->train.zeta1 * s->mass * w1,
+          "N s/m");
+    param(out, "zeta2", m->train.zeta2, "c2 / (2 m2 w2)", "c2", 2 * m->train.zeta2 * s2->mass * w2,
+          "N s/m");
+    param(out, "mu1", m->train.mu1, "m2 / m12", "m12", s2->mass / m->train.mu1, "kg");
+    param(out, "mu2", m->train.mu2, "m1 / m12", "m12", s->mass / m->train.mu2, "kg");
+    param(out, "f1", m->train.f1, "r1 T_in / (J1 w1^2 b)", "m1 r1 T_in / J1",
+          m->train.f1 * s->mass * b * w1 * w1, "N");
+    param(out, "f2", m->train.f2, "r4 T_out / (J4 w1^2 b)", "m2 r4 T_out / J4",
+          m->train.f2 * s2->mass * b * w1 * w1, "N");
+    param(out, "kappa1_hi", m->train.kappa1_hi, "k1_hi / mean(k1)", "k1_hi",
+          m->train.kappa1_hi * s->stiffness, "N/m");
+    param(out, "kappa1_lo", m->train.kappa1_lo, "k1_lo / mean(k1)", "k1_lo",
+          m->train.kappa1_lo * s->stiffness, "N/m");
+    param(out, "kappa2_hi", m->train.kappa2_hi, "k2_hi / mean(k2)", "k2_hi",
+          m->train.kappa2_hi * s2->stiffness, "N/m");
+    param(out, "kappa2_lo", m->train.kappa2_lo, "k2_lo / mean(k2)", "k2_lo",
+          m->train.kappa2_lo * s2->stiffness, "N/m");
+}
+
+/* The d-dimensional inputs of a two-stage case in physical units: the initial density and
+ * the box per coordinate, and the noise as forces on each stage's line of action
+ * (xi_i = (m_i b w1^2) xi~_i(w1 t): D_ij m_i m_j b^2 w1^3, in N^2 s). */
+static void train_values(FILE *out, const gp_case *c) {
+    const gp_physical_scales *s = &c->physical.scales;
+    for (int a = 0; a < c->nd.d; a++) {
+        char coord[8], name[48];
+        gp_case_nd_coord(c, a, coord, sizeof coord);
+        const char *unit = coord[0] == 'x' ? "um" : "m/s";
+        const gp_axis *ax = gp_case_nd_axis(c, a);
+        snprintf(name, sizeof name, "initial mean %s", coord);
+        quantity(out, name, c->nd.mean[a], to(s, c->nd.mean[a], unit), unit);
+        snprintf(name, sizeof name, "initial sd %s", coord);
+        quantity(out, name, sqrt(c->nd.var[a]), to(s, sqrt(c->nd.var[a]), unit), unit);
+        snprintf(name, sizeof name, "grid %s lo", coord);
+        quantity(out, name, ax->lo, to(s, ax->lo, unit), unit);
+        snprintf(name, sizeof name, "grid %s hi", coord);
+        quantity(out, name, ax->hi, to(s, ax->hi, unit), unit);
+    }
+    double m[2] = {s->mass, c->physical.scales2.mass};
+    double u = s->length * s->length * s->w0 * s->w0 * s->w0;
+    static const char *const names[3] = {"noise D11", "noise D22", "noise D12"};
+    const int ij[3][2] = {{0, 0}, {1, 1}, {0, 1}};
+    for (int k = 0; k < 3; k++) {
+        double D = c->nd.D[ij[k][0] * 2 + ij[k][1]];
+        quantity(out, names[k], D, D * m[ij[k][0]] * m[ij[k][1]] * u, "N^2 s");
+    }
+}
+
 /* The model parameters that [physical] determined, and the gear values they come back to. */
 static void model_params(FILE *out, const gp_case *c) {
     const gp_physical_scales *s = &c->physical.scales;
     const gp_model *m = &c->model;
-    fprintf(out, "physical -> dimensionless (the model, docs/MODELS.md §5):\n");
+    fprintf(out, "physical -> dimensionless (the model, docs/MODELS.md §%s):\n",
+            (int)m->type == (int)GP_MODEL_TWO_STAGE ? "8.1, §5" : "5");
+    if ((int)m->type == (int)GP_MODEL_TWO_STAGE) {
+        train_params(out, c);
+        return;
+    }
     if (m->type == GP_MODEL_RATTLE) {
         param(out, "alpha", m->alpha, "d1 / (I1 w)", "d1 / r1^2", m->alpha * s->mass * s->w0,
               "N s/m");
@@ -95,6 +164,10 @@ static void case_values(FILE *out, const gp_case *c) {
         quantity(out, name, c->time.output[i], to(s, c->time.output[i], "s"), "s");
     }
     quantity(out, "mc.dt", c->mc.dt, to(s, c->mc.dt, "s"), "s");
+    if ((int)c->model.type == (int)GP_MODEL_TWO_STAGE) {
+        train_values(out, c);
+        return;
+    }
     quantity(out, "initial mean x", c->initial.mean_x, to(s, c->initial.mean_x, "um"), "um");
     quantity(out, "initial mean v", c->initial.mean_v, to(s, c->initial.mean_v, "m/s"), "m/s");
     quantity(out, "initial sd x", sqrt(c->initial.var_x), to(s, sqrt(c->initial.var_x), "um"),
@@ -118,6 +191,10 @@ int gp_cli_print_units(FILE *out, const gp_case *c) {
         return -1;
     fprintf(out, "gearpi convert: case '%s' in both unit systems (docs/UNITS.md)\n", c->name);
     scales(out, &c->physical.scales, c->model.type == GP_MODEL_RATTLE);
+    if ((int)c->model.type == (int)GP_MODEL_TWO_STAGE) /* the scales above are stage 1's */
+        fprintf(out, "  (two-stage: stage 1's scales, w0 = w1; stage 2: mass m2 = %.10g kg, "
+                "mean k2 = %.10g N/m, force unit %.10g N)\n", c->physical.scales2.mass,
+                c->physical.scales2.stiffness, c->physical.scales2.force_unit);
     model_params(out, c);
     case_values(out, c);
     return 0;
