@@ -27,6 +27,13 @@
 #include "nd/pass_impl.h"
 #include "nd/quintic.h"
 
+#if defined(__AVX512F__) && GP_ND_LANES == 32
+#define PASS_AVX512 1
+#include <immintrin.h>
+#else
+#define PASS_AVX512 0
+#endif
+
 #define LANES GP_ND_LANES
 #define PAD GP_ND_PAD
 
@@ -52,9 +59,67 @@ static fibers fibers_of(const gp_nd_grid *g, int axis) {
 
 static int threads_of(int threads) { return threads > 0 ? threads : omp_get_max_threads(); }
 
+/* dst[c ds + r] = src[r ss + c] for r < rows, c < cols (an exact copy): 8 x 8 tiles in
+ * registers where AVX-512 is there, 8 x 8 blocks of plain loops otherwise. */
+static void transpose(const double *src, long ss, double *dst, long ds, long rows, long cols) {
+    long r0 = 0;
+#if PASS_AVX512
+    const __m512i ia = _mm512_set_epi64(13, 12, 5, 4, 9, 8, 1, 0);
+    const __m512i ib = _mm512_set_epi64(15, 14, 7, 6, 11, 10, 3, 2);
+    const __m512i ic = _mm512_set_epi64(11, 10, 9, 8, 3, 2, 1, 0);
+    const __m512i id = _mm512_set_epi64(15, 14, 13, 12, 7, 6, 5, 4);
+    const long c8 = cols / 8 * 8;
+    for (; r0 + 8 <= rows; r0 += 8) {
+        for (long c0 = 0; c0 < c8; c0 += 8) {
+            const double *s = src + r0 * ss + c0;
+            double *d = dst + c0 * ds + r0;
+            __m512d x0 = _mm512_loadu_pd(s), x1 = _mm512_loadu_pd(s + ss);
+            __m512d x2 = _mm512_loadu_pd(s + 2 * ss), x3 = _mm512_loadu_pd(s + 3 * ss);
+            __m512d x4 = _mm512_loadu_pd(s + 4 * ss), x5 = _mm512_loadu_pd(s + 5 * ss);
+            __m512d x6 = _mm512_loadu_pd(s + 6 * ss), x7 = _mm512_loadu_pd(s + 7 * ss);
+            __m512d t0 = _mm512_unpacklo_pd(x0, x1), t1 = _mm512_unpackhi_pd(x0, x1);
+            __m512d t2 = _mm512_unpacklo_pd(x2, x3), t3 = _mm512_unpackhi_pd(x2, x3);
+            __m512d t4 = _mm512_unpacklo_pd(x4, x5), t5 = _mm512_unpackhi_pd(x4, x5);
+            __m512d t6 = _mm512_unpacklo_pd(x6, x7), t7 = _mm512_unpackhi_pd(x6, x7);
+            __m512d u0 = _mm512_permutex2var_pd(t0, ia, t2);
+            __m512d u2 = _mm512_permutex2var_pd(t0, ib, t2);
+            __m512d u1 = _mm512_permutex2var_pd(t1, ia, t3);
+            __m512d u3 = _mm512_permutex2var_pd(t1, ib, t3);
+            __m512d u4 = _mm512_permutex2var_pd(t4, ia, t6);
+            __m512d u6 = _mm512_permutex2var_pd(t4, ib, t6);
+            __m512d u5 = _mm512_permutex2var_pd(t5, ia, t7);
+            __m512d u7 = _mm512_permutex2var_pd(t5, ib, t7);
+            _mm512_storeu_pd(d, _mm512_permutex2var_pd(u0, ic, u4));
+            _mm512_storeu_pd(d + ds, _mm512_permutex2var_pd(u1, ic, u5));
+            _mm512_storeu_pd(d + 2 * ds, _mm512_permutex2var_pd(u2, ic, u6));
+            _mm512_storeu_pd(d + 3 * ds, _mm512_permutex2var_pd(u3, ic, u7));
+            _mm512_storeu_pd(d + 4 * ds, _mm512_permutex2var_pd(u0, id, u4));
+            _mm512_storeu_pd(d + 5 * ds, _mm512_permutex2var_pd(u1, id, u5));
+            _mm512_storeu_pd(d + 6 * ds, _mm512_permutex2var_pd(u2, id, u6));
+            _mm512_storeu_pd(d + 7 * ds, _mm512_permutex2var_pd(u3, id, u7));
+        }
+        for (long r = r0; r < r0 + 8; r++)
+            for (long c = c8; c < cols; c++)
+                dst[c * ds + r] = src[r * ss + c];
+    }
+#else
+    for (; r0 + 8 <= rows; r0 += 8)
+        for (long c0 = 0; c0 < cols; c0 += 8) {
+            long c1 = c0 + 8 < cols ? c0 + 8 : cols;
+            for (long c = c0; c < c1; c++)
+                for (long r = r0; r < r0 + 8; r++)
+                    dst[c * ds + r] = src[r * ss + c];
+        }
+#endif
+    for (long r = r0; r < rows; r++)
+        for (long c = 0; c < cols; c++)
+            dst[c * ds + r] = src[r * ss + c];
+}
+
 /* Gather block `blk` into buf[(j + pad) * LANES + b], times `scale`, zeros in the pads
  * and the unused lanes; base[] receives the lanes' bases, the return value the lanes in
- * use. */
+ * use. Rows (axis 0) are transposed in tiles; the other axes copy LANES contiguous
+ * doubles per j. */
 static int gather(const fibers *f, const double *p, long blk, int pad, double scale,
                   double *buf, long *base) {
     long n = f->n, s = f->stride;
@@ -66,14 +131,17 @@ static int gather(const fibers *f, const double *p, long blk, int pad, double sc
         nb = (int)(f->count - k0 < LANES ? f->count - k0 : LANES);
         for (int b = 0; b < nb; b++)
             base[b] = (k0 + b) * n;
+        double *dst = buf + pad * LANES;
         if (nb < LANES)
             for (long j = 0; j < n; j++)
                 for (int b = nb; b < LANES; b++)
-                    buf[(j + pad) * LANES + b] = 0.0;
-        for (int b = 0; b < nb; b++) {
-            const double *src = p + base[b];
-            for (long j = 0; j < n; j++)
-                buf[(j + pad) * LANES + b] = scale * src[j];
+                    dst[j * LANES + b] = 0.0;
+        transpose(p + k0 * n, n, dst, LANES, nb, n);
+        if (scale != 1.0) {
+            const long m = n * LANES;
+#pragma omp simd
+            for (long i = 0; i < m; i++)
+                dst[i] = scale * dst[i];
         }
         return nb;
     }
@@ -109,9 +177,50 @@ static int gather(const fibers *f, const double *p, long blk, int pad, double sc
 
 /* Quintic interpolation coefficients of np points per lane, in place on c[k][lane]; the
  * data were multiplied by PREFILTER_GAIN when gathered. The recursions are written with
- * fma so that each step's dependency chain is one operation. */
+ * fma so that each step's dependency chain is one operation:
+ *   causal c[k] = fma(z, c[k-1], c[k]), c[np-1] *= z/(z^2 - 1),
+ *   anticausal c[k] = fma(z, c[k+1], -z c[k]).
+ * With AVX-512 the running values stay in registers from one node to the next (the same
+ * operations, the same roundings). */
 static void prefilter(double *c, long np) {
     const double z[2] = {GP_ND_Z1, GP_ND_Z2};
+#if PASS_AVX512
+    for (int q = 0; q < 2; q++) {
+        const __m512d vz = _mm512_set1_pd(z[q]), vn = _mm512_set1_pd(-z[q]);
+        const __m512d ve = _mm512_set1_pd(z[q] / (z[q] * z[q] - 1.0));
+        __m512d x0 = _mm512_load_pd(c), x1 = _mm512_load_pd(c + 8);
+        __m512d x2 = _mm512_load_pd(c + 16), x3 = _mm512_load_pd(c + 24);
+        for (long k = 1; k < np; k++) {
+            double *ck = c + k * LANES;
+            x0 = _mm512_fmadd_pd(vz, x0, _mm512_load_pd(ck));
+            x1 = _mm512_fmadd_pd(vz, x1, _mm512_load_pd(ck + 8));
+            x2 = _mm512_fmadd_pd(vz, x2, _mm512_load_pd(ck + 16));
+            x3 = _mm512_fmadd_pd(vz, x3, _mm512_load_pd(ck + 24));
+            _mm512_store_pd(ck, x0);
+            _mm512_store_pd(ck + 8, x1);
+            _mm512_store_pd(ck + 16, x2);
+            _mm512_store_pd(ck + 24, x3);
+        }
+        double *cl = c + (np - 1) * LANES;
+        x0 = _mm512_mul_pd(x0, ve), x1 = _mm512_mul_pd(x1, ve);
+        x2 = _mm512_mul_pd(x2, ve), x3 = _mm512_mul_pd(x3, ve);
+        _mm512_store_pd(cl, x0);
+        _mm512_store_pd(cl + 8, x1);
+        _mm512_store_pd(cl + 16, x2);
+        _mm512_store_pd(cl + 24, x3);
+        for (long k = np - 2; k >= 0; k--) {
+            double *ck = c + k * LANES;
+            x0 = _mm512_fmadd_pd(vz, x0, _mm512_mul_pd(vn, _mm512_load_pd(ck)));
+            x1 = _mm512_fmadd_pd(vz, x1, _mm512_mul_pd(vn, _mm512_load_pd(ck + 8)));
+            x2 = _mm512_fmadd_pd(vz, x2, _mm512_mul_pd(vn, _mm512_load_pd(ck + 16)));
+            x3 = _mm512_fmadd_pd(vz, x3, _mm512_mul_pd(vn, _mm512_load_pd(ck + 24)));
+            _mm512_store_pd(ck, x0);
+            _mm512_store_pd(ck + 8, x1);
+            _mm512_store_pd(ck + 16, x2);
+            _mm512_store_pd(ck + 24, x3);
+        }
+    }
+#else
     for (int q = 0; q < 2; q++) {
         const double zq = z[q], end = zq / (zq * zq - 1.0);
         for (long k = 1; k < np; k++) {
@@ -133,6 +242,7 @@ static void prefilter(double *c, long np) {
                 ck[b] = fma(zq, cn[b], -zq * ck[b]);
         }
     }
+#endif
 }
 
 /* Write out[j][lane] (jb = 1) or out[lane][j] (jb = 0) back to the block's fibers. */
@@ -140,41 +250,54 @@ static void scatter(const fibers *f, double *p, const long *base, int nb, const 
                     int jb) {
     long n = f->n, s = f->stride;
     if (f->rows) {
-        for (int b = 0; b < nb; b++) {
-            double *dst = p + base[b];
-            if (jb)
-                for (long j = 0; j < n; j++)
-                    dst[j] = out[j * LANES + b];
-            else
-                memcpy(dst, out + b * n, sizeof(double) * (size_t)n);
-        }
+        if (jb)
+            transpose(out, LANES, p + base[0], n, n, nb);
+        else
+            memcpy(p + base[0], out, sizeof(double) * (size_t)(nb * n));
+        return;
+    }
+    if (!jb) {
+        transpose(out, n, p + base[0], s, nb, n);
         return;
     }
     for (long j = 0; j < n; j++) {
         double *dst = p + base[0] + j * s;
-        if (jb) {
-            const double *src = out + j * LANES;
-            if (nb == LANES) {
+        const double *src = out + j * LANES;
+        if (nb == LANES) {
 #pragma omp simd
-                for (int b = 0; b < LANES; b++)
-                    dst[b] = src[b];
-            } else {
-                for (int b = 0; b < nb; b++)
-                    dst[b] = src[b];
-            }
+            for (int b = 0; b < LANES; b++)
+                dst[b] = src[b];
         } else {
             for (int b = 0; b < nb; b++)
-                dst[b] = out[b * n + j];
+                dst[b] = src[b];
         }
     }
 }
 
-/* Coordinates of the fiber at flat base index `base` (z[axis] = 0, and 0 beyond d). */
-static void fiber_coords(const gp_nd_grid *g, int axis, long base, double *z) {
+/* The grid indices of the fiber at flat base index `base` (idx[axis] = 0). */
+static void fiber_index(const gp_nd_grid *g, int axis, long base, long *idx) {
+    for (int a = 0; a < g->d; a++)
+        idx[a] = a == axis ? 0 : (base / g->stride[a]) % g->n[a];
+}
+
+/* The next fiber's indices in the order of the flat base index (the fibers of a block
+ * are consecutive in that order): an odometer over the axes other than `axis`. */
+static void fiber_next(const gp_nd_grid *g, int axis, long *idx) {
+    for (int a = 0; a < g->d; a++) {
+        if (a == axis)
+            continue;
+        if (++idx[a] < g->n[a])
+            return;
+        idx[a] = 0;
+    }
+}
+
+/* Coordinates of the fiber of indices idx (z[axis] = 0, and 0 beyond d). */
+static void fiber_coords(const gp_nd_grid *g, int axis, const long *idx, double *z) {
     for (int a = g->d; a < GP_ND_MAX_DIM; a++)
         z[a] = 0.0;
     for (int a = 0; a < g->d; a++)
-        z[a] = a == axis ? 0.0 : gp_nd_coord(g, a, (base / g->stride[a]) % g->n[a]);
+        z[a] = a == axis ? 0.0 : gp_nd_coord(g, a, idx[a]);
 }
 
 /* One evaluation with taps partly outside the kept coefficients [0, np). */
@@ -271,6 +394,120 @@ static void eval_lane(const double *c, long n, double alpha, double beta, double
     }
 }
 
+/* eval_checked on lane data of stride `ld` (c[k ld] is coefficient k): the same sum. */
+static double eval_checked_strided(const double *c, long ld, long np, long q, const double *w) {
+    double sum = 0.0;
+    for (int t = 0; t < 6; t++)
+        if (q + t >= 0 && q + t < np)
+            sum += w[t] * c[(q + t) * ld];
+    return sum;
+}
+
+/* The shift (alpha = 1) of every lane b < nb evaluated on the block's own layout:
+ * out[j][b] = gain P(j + beta[b]) from the coefficients c[k][lane] (np = n + 2 PAD rows),
+ * with no transpose. The lanes of a group of 8 whose departures share their integer part
+ * are evaluated together, each node with the products and sums of eval_lane in the same
+ * order (so the same bits); the nodes whose taps leave the kept coefficients go through
+ * the same checked sum. */
+static void eval_shift_block(const double *c, long n, const double *beta, int nb, double gain,
+                             double *out) {
+    const long np = n + 2 * PAD;
+    double W[6][LANES], wl[LANES][6];
+    long i0[LANES];
+    int far[LANES];
+    for (int b = 0; b < nb; b++) {
+        double fl = floor(beta[b]), w[6];
+        far[b] = !(fabs(fl) < (double)(4 * n)); /* departures all far outside */
+        i0[b] = 0;
+        for (int t = 0; t < 6; t++)
+            W[t][b] = 0.0;
+        if (far[b])
+            continue;
+        i0[b] = (long)fl;
+        gp_nd_weights5(beta[b] - fl, w);
+        for (int t = 0; t < 6; t++) {
+            wl[b][t] = w[t] * gain;
+            W[t][b] = wl[b][t];
+        }
+    }
+    for (int b = nb; b < LANES; b++)
+        for (int t = 0; t < 6; t++)
+            W[t][b] = 0.0;
+    for (int g0 = 0; g0 < nb; g0 += 8) {
+        const int ge = nb - g0 < 8 ? nb - g0 : 8;
+        unsigned done = 0;
+        for (int k = 0; k < ge; k++) {
+            const int b = g0 + k;
+            if (done >> k & 1u)
+                continue;
+            if (far[b]) {
+                for (long j = 0; j < n; j++)
+                    out[j * LANES + b] = 0.0;
+                done |= 1u << k;
+                continue;
+            }
+            const long m = i0[b];
+            unsigned mask = 0;
+            for (int k2 = k; k2 < ge; k2++)
+                if (!(done >> k2 & 1u) && !far[g0 + k2] && i0[g0 + k2] == m)
+                    mask |= 1u << k2;
+            done |= mask;
+            /* node j reads c[q .. q + 5], q = j + m - 2 + PAD (eval_lane's ranges) */
+            long jlo = 2 - PAD - m, jhi = np - 6 - m + 2 - PAD;
+            if (jlo < 0)
+                jlo = 0;
+            if (jhi > n - 1)
+                jhi = n - 1;
+            if (jlo > jhi) {
+                jlo = n;
+                jhi = n - 1;
+            }
+            for (int k2 = 0; k2 < ge; k2++) {
+                if (!(mask >> k2 & 1u))
+                    continue;
+                const int b2 = g0 + k2;
+                for (long j = 0; j < jlo && j < n; j++)
+                    out[j * LANES + b2] =
+                        eval_checked_strided(c + b2, LANES, np, j + m - 2 + PAD, wl[b2]);
+                for (long j = jhi + 1 > jlo ? jhi + 1 : jlo; j < n; j++)
+                    out[j * LANES + b2] =
+                        eval_checked_strided(c + b2, LANES, np, j + m - 2 + PAD, wl[b2]);
+            }
+            const long q0 = m - 2 + PAD;
+            const double *w0 = W[0] + g0, *w1 = W[1] + g0, *w2 = W[2] + g0, *w3 = W[3] + g0;
+            const double *w4 = W[4] + g0, *w5 = W[5] + g0;
+            if (mask == 0xffu) {
+                for (long j = jlo; j <= jhi; j++) {
+                    const double *r = c + (q0 + j) * LANES + g0;
+                    double *o = out + j * LANES + g0;
+#pragma omp simd
+                    for (int v = 0; v < 8; v++)
+                        o[v] = w0[v] * r[v] + w1[v] * r[v + LANES] + w2[v] * r[v + 2 * LANES] +
+                               w3[v] * r[v + 3 * LANES] + w4[v] * r[v + 4 * LANES] +
+                               w5[v] * r[v + 5 * LANES];
+                }
+            } else {
+                /* every lane of the group computed (its rows are inside the buffer), the
+                 * lanes of this integer part kept */
+                long sel[8];
+                for (int v = 0; v < 8; v++)
+                    sel[v] = v < ge && (mask >> v & 1u);
+                for (long j = jlo; j <= jhi; j++) {
+                    const double *r = c + (q0 + j) * LANES + g0;
+                    double *o = out + j * LANES + g0;
+#pragma omp simd
+                    for (int v = 0; v < 8; v++) {
+                        double s = w0[v] * r[v] + w1[v] * r[v + LANES] + w2[v] * r[v + 2 * LANES] +
+                                   w3[v] * r[v + 3 * LANES] + w4[v] * r[v + 4 * LANES] +
+                                   w5[v] * r[v + 5 * LANES];
+                        o[v] = sel[v] ? s : o[v];
+                    }
+                }
+            }
+        }
+    }
+}
+
 /* One thread's buffers of a pass: the gathered block [j][lane] with its padding (buf),
  * its transpose [lane][j] (tr, map pass only; NULL otherwise) and the result (out). */
 typedef struct lane_buffers {
@@ -311,6 +548,71 @@ static gp_status check_axis(const gp_nd_grid *g, const double *p, int axis, gp_e
     return GP_OK;
 }
 
+/* One block of a map pass: gather, prefilter across the lanes, transpose to [lane][j],
+ * evaluate each lane along j (rows: straight into the density), write back. */
+static void map_block(const gp_nd_grid *g, const fibers *f, double *p, long blk, int axis,
+                      double alpha, double gain, gp_nd_offset_fn offset, void *ctx,
+                      int keep_sum, double *buf, double *tr, double *out) {
+    const long n = f->n, np = n + 2 * PAD;
+    const double h = g->h[axis], lo = g->lo[axis];
+    long base[LANES];
+    double beta[LANES], sum_in[LANES];
+    int nb = gather(f, p, blk, PAD, PREFILTER_GAIN, buf, base);
+    if (offset) {
+        long idx[GP_ND_MAX_DIM];
+        double z[GP_ND_MAX_DIM];
+        fiber_index(g, axis, base[0], idx);
+        for (int b = 0; b < nb; b++) {
+            if (b > 0)
+                fiber_next(g, axis, idx);
+            fiber_coords(g, axis, idx, z);
+            /* departure alpha z + off in node units: z = lo + j h */
+            beta[b] = (alpha * lo + offset(z, ctx) - lo) / h;
+        }
+    } else
+        for (int b = 0; b < nb; b++)
+            beta[b] = (alpha * lo + 0.0 - lo) / h;
+    if (keep_sum) {
+        /* each lane's node sum in the order j = 0, 1, ..., then unscaled */
+#pragma omp simd
+        for (int b = 0; b < LANES; b++)
+            sum_in[b] = 0.0;
+        for (long j = 0; j < n; j++) {
+            const double *r = buf + (j + PAD) * LANES;
+#pragma omp simd
+            for (int b = 0; b < LANES; b++)
+                sum_in[b] += r[b];
+        }
+#pragma omp simd
+        for (int b = 0; b < LANES; b++)
+            sum_in[b] = sum_in[b] / PREFILTER_GAIN;
+    }
+    prefilter(buf, np);
+    if (alpha == 1.0 && !f->rows) {
+        eval_shift_block(buf, n, beta, nb, gain, out);
+        scatter(f, p, base, nb, out, 1);
+        return;
+    }
+    transpose(buf, LANES, tr, np, np, nb);
+    for (int b = 0; b < nb; b++) {
+        double *o = f->rows ? p + base[b] : out + b * n;
+        eval_lane(tr + b * np, n, alpha, beta[b], gain, o);
+        double u0 = beta[b], u1 = alpha * (double)(n - 1) + beta[b];
+        if (keep_sum && fmin(u0, u1) <= 0.0 && fmax(u0, u1) >= (double)(n - 1)) {
+            double sm = 0.0;
+            for (long j = 0; j < n; j++)
+                sm += o[j];
+            if (sm > 0.0 && sum_in[b] > 0.0) {
+                double r = sum_in[b] / sm;
+                for (long j = 0; j < n; j++)
+                    o[j] *= r;
+            }
+        }
+    }
+    if (!f->rows)
+        scatter(f, p, base, nb, out, 0);
+}
+
 gp_status gp_nd_pass_map(const gp_nd_grid *g, double *p, int axis, double alpha, double gain,
                          gp_nd_offset_fn offset, void *ctx, int threads, gp_error *err) {
     gp_status st = check_axis(g, p, axis, err);
@@ -321,7 +623,6 @@ gp_status gp_nd_pass_map(const gp_nd_grid *g, double *p, int axis, double alpha,
                             gain);
     fibers f = fibers_of(g, axis);
     long n = f.n, np = n + 2 * PAD;
-    double h = g->h[axis], lo = g->lo[axis];
     /* a map with alpha != 1 whose departures from the box's ends cover the whole box keeps
      * the fiber's mass inside: its node sum (a quadrature of the interpolant, off by
      * O(1e-8) per pass at 2-3 cells per sd) is set back to the input's. A shift keeps the
@@ -334,52 +635,10 @@ gp_status gp_nd_pass_map(const gp_nd_grid *g, double *p, int axis, double alpha,
         lane_buffers_alloc(&w, np, n, 1, &failed);
 #pragma omp barrier
         if (!failed) {
-            double *buf = w.buf, *tr = w.tr, *out = w.out;
 #pragma omp for schedule(static)
-            for (long blk = 0; blk < f.blocks; blk++) {
-                long base[LANES];
-                double beta[LANES], z[GP_ND_MAX_DIM];
-                int nb = gather(&f, p, blk, PAD, PREFILTER_GAIN, buf, base);
-                for (int b = 0; b < nb; b++) {
-                    double off = 0.0;
-                    if (offset) {
-                        fiber_coords(g, axis, base[b], z);
-                        off = offset(z, ctx);
-                    }
-                    /* departure alpha z + off in node units: z = lo + j h */
-                    beta[b] = (alpha * lo + off - lo) / h;
-                }
-                double sum_in[LANES];
-                if (keep_sum)
-                    for (int b = 0; b < nb; b++) {
-                        double sm = 0.0;
-                        for (long j = 0; j < n; j++)
-                            sm += buf[(j + PAD) * LANES + b];
-                        sum_in[b] = sm / PREFILTER_GAIN;
-                    }
-                prefilter(buf, np);
-                for (int b = 0; b < nb; b++)
-                    for (long k = 0; k < np; k++)
-                        tr[b * np + k] = buf[k * LANES + b];
-                for (int b = 0; b < nb; b++) {
-                    double *o = out + b * n;
-                    eval_lane(tr + b * np, n, alpha, beta[b], gain, o);
-                    double u0 = beta[b], u1 = alpha * (double)(n - 1) + beta[b];
-                    if (keep_sum && fmin(u0, u1) <= 0.0 && fmax(u0, u1) >= (double)(n - 1)) {
-                        double sm = 0.0;
-                        for (long j = 0; j < n; j++)
-                            sm += o[j];
-                        if (sm > 0.0 && sum_in[b] > 0.0) {
-                            double r = sum_in[b] / sm;
-                            for (long j = 0; j < n; j++)
-                                o[j] *= r;
-                        }
-                    }
-                }
-                for (int b = nb; b < LANES; b++)
-                    memset(out + b * n, 0, sizeof(double) * (size_t)n);
-                scatter(&f, p, base, nb, out, 0);
-            }
+            for (long blk = 0; blk < f.blocks; blk++)
+                map_block(g, &f, p, blk, axis, alpha, gain, offset, ctx, keep_sum, w.buf, w.tr,
+                          w.out);
         }
         lane_buffers_free(&w);
     }
@@ -421,6 +680,57 @@ static void gauss_kernel(double sigma, int K, double *G) {
         G[m] /= total;
 }
 
+/* out[j][b] = sum_m G(m) c[j - m][b] for |m| <= K, summed in the order m = -K .. K from
+ * 0 (a multiply and an add per term). With AVX-512 four outputs share one sweep over their
+ * source rows (each row loaded once for four outputs), each output's terms still added
+ * in the order m = -K .. K. */
+static void convolve(const double *c, int pad, const double *G, int K, long n, double *out) {
+    long j = 0;
+#if PASS_AVX512
+    for (; j + 4 <= n; j += 4) {
+        __m512d a[4][4];
+        for (int q = 0; q < 4; q++)
+            for (int v = 0; v < 4; v++)
+                a[q][v] = _mm512_setzero_pd();
+        /* source row j + 3 - r (r = -K .. K + 3) is term m = q - 3 + r of output j + q */
+        for (int r = -K; r <= K + 3; r++) {
+            const double *row = c + (j + 3 - r + pad) * LANES;
+            __m512d y0 = _mm512_load_pd(row), y1 = _mm512_load_pd(row + 8);
+            __m512d y2 = _mm512_load_pd(row + 16), y3 = _mm512_load_pd(row + 24);
+            for (int q = 0; q < 4; q++) {
+                int m = q - 3 + r;
+                if (m < -K || m > K)
+                    continue;
+                __m512d gm = _mm512_set1_pd(G[m + K]);
+                a[q][0] = _mm512_add_pd(a[q][0], _mm512_mul_pd(gm, y0));
+                a[q][1] = _mm512_add_pd(a[q][1], _mm512_mul_pd(gm, y1));
+                a[q][2] = _mm512_add_pd(a[q][2], _mm512_mul_pd(gm, y2));
+                a[q][3] = _mm512_add_pd(a[q][3], _mm512_mul_pd(gm, y3));
+            }
+        }
+        for (int q = 0; q < 4; q++)
+            for (int v = 0; v < 4; v++)
+                _mm512_store_pd(out + (j + q) * LANES + 8 * v, a[q][v]);
+    }
+#endif
+    for (; j < n; j++) {
+        double acc[LANES];
+#pragma omp simd
+        for (int b = 0; b < LANES; b++)
+            acc[b] = 0.0;
+        for (int m = -K; m <= K; m++) {
+            const double gm = G[m + K], *cm = c + (j - m + pad) * LANES;
+#pragma omp simd
+            for (int b = 0; b < LANES; b++)
+                acc[b] += gm * cm[b];
+        }
+        double *o = out + j * LANES;
+#pragma omp simd
+        for (int b = 0; b < LANES; b++)
+            o[b] = acc[b];
+    }
+}
+
 gp_status gp_nd_pass_gauss(const gp_nd_grid *g, double *p, int axis, double sigma, int threads,
                            gp_error *err) {
     gp_status st = check_axis(g, p, axis, err);
@@ -456,23 +766,7 @@ gp_status gp_nd_pass_gauss(const gp_nd_grid *g, double *p, int axis, double sigm
                 long base[LANES];
                 int nb = gather(&f, p, blk, pad, PREFILTER_GAIN, buf, base);
                 prefilter(buf, np);
-                /* p_new(j) = sum_m G(m) c(j - m) */
-                for (long j = 0; j < n; j++) {
-                    double acc[LANES];
-#pragma omp simd
-                    for (int b = 0; b < LANES; b++)
-                        acc[b] = 0.0;
-                    for (int m = -K; m <= K; m++) {
-                        const double gm = G[m + K], *c = buf + (j - m + pad) * LANES;
-#pragma omp simd
-                        for (int b = 0; b < LANES; b++)
-                            acc[b] += gm * c[b];
-                    }
-                    double *o = out + j * LANES;
-#pragma omp simd
-                    for (int b = 0; b < LANES; b++)
-                        o[b] = acc[b];
-                }
+                convolve(buf, pad, G, K, n, out);
                 scatter(&f, p, base, nb, out, 1);
             }
         }
