@@ -124,8 +124,16 @@ static int gather(const fibers *f, const double *p, long blk, int pad, double sc
                   double *buf, long *base) {
     long n = f->n, s = f->stride;
     int nb;
-    memset(buf, 0, sizeof(double) * (size_t)(pad * LANES));
-    memset(buf + (pad + n) * LANES, 0, sizeof(double) * (size_t)(pad * LANES));
+    {
+        double *tail = buf + (pad + n) * LANES;
+        const long m = (long)pad * LANES;
+#pragma omp simd
+        for (long i = 0; i < m; i++)
+            buf[i] = 0.0;
+#pragma omp simd
+        for (long i = 0; i < m; i++)
+            tail[i] = 0.0;
+    }
     if (f->rows) {
         long k0 = blk * LANES;
         nb = (int)(f->count - k0 < LANES ? f->count - k0 : LANES);
@@ -150,6 +158,18 @@ static int gather(const fibers *f, const double *p, long blk, int pad, double sc
     nb = (int)(f->inner - c * LANES < LANES ? f->inner - c * LANES : LANES);
     for (int b = 0; b < nb; b++)
         base[b] = base0 + b;
+#if defined(__GNUC__)
+    /* the next block's rows, one line in eight doubles, while this one is worked on: the
+     * rows of a strided axis lie in different pages, where the hardware does not look
+     * ahead */
+    if (blk + 1 < f->blocks) {
+        long o1 = (blk + 1) / f->chunks, c1 = (blk + 1) % f->chunks;
+        const double *nx = p + o1 * n * f->inner + c1 * LANES;
+        for (long j = 0; j < n; j++)
+            for (int q = 0; q < LANES; q += 8)
+                __builtin_prefetch(nx + j * s + q, 0, 2);
+    }
+#endif
     if (nb == LANES) {
         for (long j = 0; j < n; j++) {
             const double *src = p + base0 + j * s;
@@ -508,6 +528,57 @@ static void eval_shift_block(const double *c, long n, const double *beta, int nb
     }
 }
 
+/* An affine map (alpha != 1) whose departure offset beta is the same for every lane (an
+ * offset that does not read the lanes' coordinates), evaluated on the block's own layout:
+ * out[j][b] = gain P(alpha j + beta) from c[k][lane]. eval_lane's runs and weights, made
+ * once for the block, each node's sum in eval_lane's order (the same bits). */
+static void eval_affine_block(const double *c, long n, double alpha, double beta, double gain,
+                              double *out) {
+    const long np = n + 2 * PAD;
+    const double lim = (double)(4 * n);
+    long j = 0;
+    while (j < n) {
+        double e0 = (alpha - 1.0) * (double)j + beta;
+        e0 = e0 < -lim ? -lim : (e0 > lim ? lim : e0);
+        long m = (long)floor(e0), j1;
+        double da = alpha - 1.0;
+        double jc = da > 0.0 ? ceil(((double)(m + 1) - beta) / da)
+                             : floor(((double)m - beta) / da) + 1.0;
+        j1 = jc > (double)n ? n : (long)jc;
+        if (j1 <= j)
+            j1 = j + 1;
+        long q0 = m - 2 + PAD;
+        if (q0 + j >= 0 && q0 + j1 - 1 <= np - 6) {
+            const double k120 = gain / 120.0;
+            for (long i = j; i < j1; i++) {
+                double t = alpha * (double)i + beta - (double)(i + m), r = 1.0 - t;
+                double t2 = t * t, r2 = r * r;
+                double w0 = r2 * r2 * r;
+                double w1 = 26.0 + t * (-50.0 + t * (20.0 + t * (20.0 + t * (-20.0 + t * 5.0))));
+                double w2 = 66.0 + t2 * (-60.0 + t2 * (30.0 - t * 10.0));
+                double w3 = 66.0 + r2 * (-60.0 + r2 * (30.0 - r * 10.0));
+                double w4 = 26.0 + r * (-50.0 + r * (20.0 + r * (20.0 + r * (-20.0 + r * 5.0))));
+                double w5 = t2 * t2 * t;
+                const double *x = c + (q0 + i) * LANES;
+                double *o = out + i * LANES;
+#pragma omp simd
+                for (int b = 0; b < LANES; b++)
+                    o[b] = k120 * (w0 * x[b] + w1 * x[b + LANES] + w2 * x[b + 2 * LANES] +
+                                   w3 * x[b + 3 * LANES] + w4 * x[b + 4 * LANES] +
+                                   w5 * x[b + 5 * LANES]);
+            }
+        } else {
+            for (long i = j; i < j1; i++) {
+                double t = alpha * (double)i + beta - (double)(i + m), w[6];
+                gp_nd_weights5(t, w);
+                for (int b = 0; b < LANES; b++)
+                    out[i * LANES + b] = gain * eval_checked_strided(c + b, LANES, np, q0 + i, w);
+            }
+        }
+        j = j1;
+    }
+}
+
 /* One thread's buffers of a pass: the gathered block [j][lane] with its padding (buf),
  * its transpose [lane][j] (tr, map pass only; NULL otherwise) and the result (out). */
 typedef struct lane_buffers {
@@ -557,6 +628,7 @@ static void map_block(const gp_nd_grid *g, const fibers *f, double *p, long blk,
     const double h = g->h[axis], lo = g->lo[axis];
     long base[LANES];
     double beta[LANES], sum_in[LANES];
+    base[0] = 0;
     int nb = gather(f, p, blk, PAD, PREFILTER_GAIN, buf, base);
     if (offset) {
         long idx[GP_ND_MAX_DIM];
@@ -592,6 +664,40 @@ static void map_block(const gp_nd_grid *g, const fibers *f, double *p, long blk,
         eval_shift_block(buf, n, beta, nb, gain, out);
         scatter(f, p, base, nb, out, 1);
         return;
+    }
+    if (!f->rows) {
+        int shared = 1; /* one departure offset for every lane */
+        for (int b = 1; b < nb; b++)
+            shared &= memcmp(&beta[b], &beta[0], sizeof(double)) == 0;
+        if (shared) {
+            eval_affine_block(buf, n, alpha, beta[0], gain, out);
+            double u0 = beta[0], u1 = alpha * (double)(n - 1) + beta[0];
+            if (keep_sum && fmin(u0, u1) <= 0.0 && fmax(u0, u1) >= (double)(n - 1)) {
+                double sm[LANES], r[LANES];
+                long ok[LANES];
+#pragma omp simd
+                for (int b = 0; b < LANES; b++)
+                    sm[b] = 0.0;
+                for (long j = 0; j < n; j++) {
+                    const double *o = out + j * LANES;
+#pragma omp simd
+                    for (int b = 0; b < LANES; b++)
+                        sm[b] += o[b];
+                }
+                for (int b = 0; b < LANES; b++) {
+                    ok[b] = b < nb && sm[b] > 0.0 && sum_in[b] > 0.0;
+                    r[b] = ok[b] ? sum_in[b] / sm[b] : 1.0;
+                }
+                for (long j = 0; j < n; j++) {
+                    double *o = out + j * LANES;
+#pragma omp simd
+                    for (int b = 0; b < LANES; b++)
+                        o[b] = ok[b] ? o[b] * r[b] : o[b];
+                }
+            }
+            scatter(f, p, base, nb, out, 1);
+            return;
+        }
     }
     transpose(buf, LANES, tr, np, np, nb);
     for (int b = 0; b < nb; b++) {
