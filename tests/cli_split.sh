@@ -62,5 +62,12 @@ awk_true "\"$b_split\" != \"\" && $b_spline > 0 && ($b_split / $b_spline - 1)^2 
   2>"$tmp/err" && bad "rattle with split accepted" || ok
 grep -q "spline" "$tmp/err" && grep -q "degenerate" "$tmp/err" &&
   ok || bad "the refusal does not name the schemes that serve rattle: $(cat "$tmp/err")"
+# --dry-run: the work is the passes over the nodes, with a step timed on the spot
+# (C3a, 51 x 37 nodes, T/12 to its end: 480 steps x 4 passes x 1887 nodes)
+"$GEARPI" pi "$CASE" --set pi.scheme=split --dry-run 2>"$tmp/err" && ok || bad "split dry run"
+grep -q "work: 480 steps x 4 passes x 1887 nodes = 3.62e+06 node-passes" "$tmp/err" &&
+  ok || bad "split dry run work: $(cat "$tmp/err")"
+awk '/node-passes/ { for (i = 1; i <= NF; i++) if ($i == "us") t = $(i - 1) }
+  END { exit !(t > 0 && t < 1e6) }' "$tmp/err" && ok || bad "split dry run time: $(cat "$tmp/err")"
 echo "cli_split: $checks checks, $fails failed"
 [ "$fails" -eq 0 ]

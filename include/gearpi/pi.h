@@ -280,6 +280,8 @@ typedef struct gp_pi_resources {
     double result_bytes;   /* frames and mass history */
     double bytes;          /* estimated peak memory of the run, in bytes */
     double multiply_adds;  /* work of the steps: steps x nnz_phase */
+    double passes_per_step; /* matrix-free schemes (split): 1-D passes per step; 0 otherwise */
+    double node_passes;    /* ... their work: steps x passes_per_step x points */
 } gp_pi_resources;
 
 /* Estimate the resources of gp_pi_run(pb, o, out): checks what can be checked without

@@ -159,6 +159,28 @@ static gp_status write_checkpoint(void *ctx, const void *state, gp_error *err) {
     return gp_cli_checkpointer_write(c->cp, &ck, s->steps);
 }
 
+/* Wall seconds per step of the scheme itself, measured now on this machine: the best
+ * of up to 32 steps (at most about 0.2 s) after one that plans its phase; NAN if the engine
+ * cannot be made. For the schemes with no stored operator, whose work is in the steps. */
+static double step_cost(const gp_pi_problem *pb, const gp_pi_opts *o) {
+    gp_pi *pi = NULL;
+    gp_error err;
+    if (gp_pi_create(&pi, pb, o, 0.0, &err) != GP_OK || gp_pi_step(pi, &err) != GP_OK) {
+        gp_pi_free(pi);
+        return NAN;
+    }
+    double best = INFINITY, start = gp_cli_wall_time();
+    for (int k = 0; k < 32 && gp_cli_wall_time() - start < 0.2; k++) {
+        double w0 = gp_cli_wall_time();
+        if (gp_pi_step(pi, &err) != GP_OK)
+            break;
+        double w = gp_cli_wall_time() - w0;
+        best = w < best ? w : best;
+    }
+    gp_pi_free(pi);
+    return isfinite(best) ? best : NAN;
+}
+
 static void print_estimate(const gp_case *cs, const gp_pi_problem *pb, const gp_pi_opts *o,
                            const gp_pi_resources *e, double limit, const char *what) {
     char a[32], b[32], c[32];
@@ -175,6 +197,14 @@ static void print_estimate(const gp_case *cs, const gp_pi_problem *pb, const gp_
             gp_cli_bytes(e->result_bytes, b, sizeof b));
     fprintf(stderr, "  memory: about %s; limit %s: %s\n", gp_cli_bytes(e->bytes, c, sizeof c),
             what, limit > 0 && e->bytes > limit ? "would be refused" : "fits");
+    if (e->node_passes > 0) { /* no stored operator: passes over the nodes */
+        double step = step_cost(pb, o);
+        fprintf(stderr, "  work: %ld steps x %.3g passes x %ld nodes = %.3g node-passes; "
+                "measured %.3g us per step (%.3g ns per node and pass) here: about %.3g s\n",
+                e->steps, e->passes_per_step, e->points, e->node_passes, step * 1e6,
+                step / (e->passes_per_step * (double)e->points) * 1e9, step * (double)e->steps);
+        return;
+    }
     fprintf(stderr, "  work: %ld steps x %.3g entries = %.3g multiply-adds, after planning %d "
             "operators\n", e->steps, e->nnz_phase, e->multiply_adds, e->phases);
 }

@@ -571,6 +571,7 @@ gp_status gp_pi_estimate(const gp_pi_problem *pb, const gp_pi_opts *o, const gp_
         !isfinite(pb->v_hi - pb->v_lo) || pb->cells_x < 1 || pb->cells_v < 1)
         return gp_pi_box_error(pb, err);
     gp_pi_size size;
+    memset(&size, 0, sizeof size);
     st = m->estimate(pb, o, &size, err);
     if (st != GP_OK)
         return st;
@@ -624,5 +625,7 @@ gp_status gp_pi_estimate(const gp_pi_problem *pb, const gp_pi_opts *o, const gp_
     double engine = 8.0 * 9.0 * n;
     res->bytes = res->operator_bytes + res->result_bytes + engine;
     res->multiply_adds = (double)n_steps * res->nnz_phase;
+    res->passes_per_step = size.passes_per_step;
+    res->node_passes = (double)n_steps * size.passes_per_step * n;
     return GP_OK;
 }

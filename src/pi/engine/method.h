@@ -41,6 +41,8 @@ typedef struct gp_pi_size {
     double points;
     double row_entries;
     double phase_bytes_per_point;
+    double passes_per_step; /* matrix-free methods: 1-D passes over every point per step (the
+                               engine sets 0 before calling estimate) */
 } gp_pi_size;
 
 typedef struct gp_pi_method {

@@ -291,13 +291,15 @@ static gp_status m_moments(const void *state, const double *p, double *mass, dou
     return GP_OK;
 }
 
-/* Resources: the node grid, no stored operator; a phase keeps 2 kick values per x node. */
+/* Resources: the node grid, no stored operator; a phase keeps 2 kick values per x node;
+ * the work is 4 passes over the nodes per step. */
 static gp_status m_estimate(const gp_pi_problem *pb, const gp_pi_opts *o, gp_pi_size *size,
                             gp_error *err) {
     (void)o, (void)err;
     size->points = (pb->cells_x + 1.0) * (pb->cells_v + 1.0);
     size->row_entries = 0.0;
     size->phase_bytes_per_point = 16.0 / (pb->cells_v + 1.0);
+    size->passes_per_step = 4.0; /* ABOBA with its composed passes (m_create) */
     return GP_OK;
 }
 
