@@ -2,7 +2,8 @@
  * Gaussians: a shear x += tau v (a shift constant along each fiber), a kick along a
  * non-contiguous and along a contiguous axis in 3-D, a scaling with its Jacobian, a
  * Gaussian convolution; the quintic order under refinement; mass; the reductions (mass,
- * mean, covariance, marginals) of a Gaussian; bits equal on 1 and 2 threads. */
+ * mean, covariance, marginals) of a Gaussian; bits equal on 1 and 2 threads and in the
+ * two block layouts. */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -267,7 +268,75 @@ static void test_five_dims(void) {
     gp_nd_free(p[1]);
 }
 
+/* The same fibers through two block layouts: a pass along axis 2 of a 3-D grid (blocks of
+ * 32 neighbouring fibers in [j][lane], evaluated there for the shifts and the affine maps
+ * whose offset is the same across the lanes) against the pass along axis 0 of the grid
+ * with axes 0 and 2 swapped (rows, transposed to [lane][j] and evaluated fiber by fiber).
+ * Every node's value is the same operations in the same order, so the bits must agree:
+ * shifts whose integer parts vary across the lanes, far offsets, both kinds of affine map
+ * (with the node sum set back), a convolution; 40 fibers per outer index leave a narrow
+ * block of 8. */
+static void test_layouts(void) {
+    const int n[3] = {40, 10, 23}, m[3] = {23, 10, 40};
+    const double lo[3] = {-1.0, -0.8, -1.2}, hi[3] = {1.1, 0.9, 1.0};
+    const double mlo[3] = {lo[2], lo[1], lo[0]}, mhi[3] = {hi[2], hi[1], hi[0]};
+    gp_nd_grid g, t;
+    gp_error err;
+    CHECK(gp_nd_grid_init(&g, 3, lo, hi, n, &err) == GP_OK);
+    CHECK(gp_nd_grid_init(&t, 3, mlo, mhi, m, &err) == GP_OK);
+    double *p = gp_nd_alloc(&g, &err), *q = gp_nd_alloc(&t, &err);
+    double mean[3] = {0.1, -0.05, 0.2}, cov[9] = {0.09, 0.02, 0.01, 0.02, 0.06, 0, 0.01, 0, 0.1};
+    int bad = 0;
+    for (int kind = 0; kind < 7; kind++) {
+        CHECK(gp_nd_gaussian(&g, mean, cov, p, 2, &err) == GP_OK);
+        for (long k = 0; k < n[2]; k++) /* q(i2, i1, i0) = p(i0, i1, i2) */
+            for (long j = 0; j < n[1]; j++)
+                for (long i = 0; i < n[0]; i++)
+                    q[(i * n[1] + j) * n[2] + k] = p[(k * n[1] + j) * n[0] + i];
+        /* offsets in the original coordinates z: the swapped grid's z'[0] = z[2], z'[2] = z[0] */
+        lin_ctx c = {{0}, 0.0}, ct;
+        double alpha = 1.0;
+        /* one coefficient each, so that both offsets are the same sum (lin_offset adds
+         * its terms in the order of the axes) */
+        if (kind == 0) /* a kick varying across the lanes (they run along axis 0) */
+            c.coef[0] = 0.23, c.c0 = 0.01;
+        else if (kind == 1) /* a shift constant across the lanes */
+            c.coef[1] = 0.4, c.c0 = -0.03;
+        else if (kind == 2) /* departures far outside for part of the block */
+            c.coef[0] = 1.9, c.c0 = 1.5;
+        else if (kind == 3) /* the OU block's affine map: the offset reads axis 1 only */
+            alpha = 1.06, c.coef[1] = 0.2;
+        else if (kind == 4) /* an affine map with no offset: every lane's node sum set back */
+            alpha = 1.1;
+        else if (kind == 5) /* an affine map whose offset varies across the lanes */
+            alpha = 0.95, c.coef[0] = -0.15, c.c0 = 0.02;
+        ct = c;
+        ct.coef[0] = c.coef[2], ct.coef[2] = c.coef[0];
+        if (kind == 6) {
+            CHECK(gp_nd_pass_gauss(&g, p, 2, 0.07, 2, &err) == GP_OK);
+            CHECK(gp_nd_pass_gauss(&t, q, 0, 0.07, 2, &err) == GP_OK);
+        } else {
+            CHECK(gp_nd_pass_map(&g, p, 2, alpha, alpha, lin_offset, &c, 2, &err) == GP_OK);
+            CHECK(gp_nd_pass_map(&t, q, 0, alpha, alpha, lin_offset, &ct, 2, &err) == GP_OK);
+        }
+        long diff = 0;
+        for (long k = 0; k < n[2]; k++)
+            for (long j = 0; j < n[1]; j++)
+                for (long i = 0; i < n[0]; i++)
+                    diff += memcmp(&q[(i * n[1] + j) * n[2] + k], &p[(k * n[1] + j) * n[0] + i],
+                                   sizeof(double)) != 0;
+        if (diff)
+            printf("layouts: kind %d, %ld nodes differ\n", kind, diff);
+        bad += diff != 0;
+    }
+    printf("the two block layouts: %d of 7 kinds of pass differ\n", bad);
+    CHECK(bad == 0);
+    gp_nd_free(p);
+    gp_nd_free(q);
+}
+
 int main(void) {
+    test_layouts();
     test_five_dims();
     test_shear_2d();
     test_passes_3d();
