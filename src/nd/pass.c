@@ -312,10 +312,9 @@ static void fiber_next(const gp_nd_grid *g, int axis, long *idx) {
     }
 }
 
-/* Coordinates of the fiber of indices idx (z[axis] = 0, and 0 beyond d). */
+/* Coordinates of the fiber of indices idx (z[axis] = 0; z beyond d was zeroed by the
+ * caller). */
 static void fiber_coords(const gp_nd_grid *g, int axis, const long *idx, double *z) {
-    for (int a = g->d; a < GP_ND_MAX_DIM; a++)
-        z[a] = 0.0;
     for (int a = 0; a < g->d; a++)
         z[a] = a == axis ? 0.0 : gp_nd_coord(g, a, idx[a]);
 }
@@ -633,6 +632,8 @@ static void map_block(const gp_nd_grid *g, const fibers *f, double *p, long blk,
     if (offset) {
         long idx[GP_ND_MAX_DIM];
         double z[GP_ND_MAX_DIM];
+        for (int a = g->d; a < GP_ND_MAX_DIM; a++)
+            z[a] = 0.0;
         fiber_index(g, axis, base[0], idx);
         for (int b = 0; b < nb; b++) {
             if (b > 0)
