@@ -50,14 +50,16 @@ class Threads(TempDirCase):
                 time.sleep(0.001)
         t = threading.Thread(target=counter)
         t.start()
-        t0 = time.monotonic()
+        before = count[0]
         gearpi.pi(case, progress=False, progress_interval=10)
-        wall = time.monotonic() - t0
+        during = count[0] - before
         stop.set()
         t.join()
-        # with the GIL held the counter would not move during the run
-        self.assertGreater(count[0], 0.2 * wall / 0.0011)
-
+        # With the GIL held through the run the counter could not run at all (at most the
+        # iteration under way when the run took the GIL: 1). Released, it runs every
+        # millisecond or so of a run of a few tenths of a second, whatever the load:
+        # a count, not a timing.
+        self.assertGreaterEqual(during, 3)
 
 if __name__ == "__main__":
     unittest.main()
