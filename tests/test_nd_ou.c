@@ -67,6 +67,12 @@ static void c6_mc(gp_mc_nd_problem *mp, gp_nd_ou_load *k, double lambda, double 
     mp->kick_ctx[0] = &k->kick;
     mp->ou_lambda = lambda;
     mp->ou_D = D;
+    /* the mesh force load(t) - kappa(t) g(x): kicks tabulated per step, steps cut at |x| = 1 */
+    mp->n_mesh = 1;
+    mp->mesh_coast[0] = 1.0;
+    mp->mesh_coef[0] = 1.0;
+    mp->integral = gp_nd_pair_integral;
+    mp->integral_ctx = &k->kick;
     double mean[3] = {1.1, 0, 0}, var[3] = {0.04, 0.04, se * se};
     double lo[3] = {-1.8, -1.8, -7.0 * se}, hi[3] = {3.2, 1.8, 7.0 * se};
     const char *nm[3] = {"x", "v", "eta"};

@@ -96,6 +96,16 @@ static void test_pi_against_mc(void) {
     mp.kick[0] = gp_nd_train_kick_v1;
     mp.kick[1] = gp_nd_train_kick_v2;
     mp.kick_ctx[0] = mp.kick_ctx[1] = &p;
+    /* the mesh forces of gp_nd_train_integral: kicks tabulated per step, cuts at |x_i| = 1 */
+    mp.n_mesh = 2;
+    mp.mesh_coord[1] = 1;
+    mp.mesh_coast[0] = mp.mesh_coast[1] = 1.0;
+    mp.mesh_coef[0] = 1.0;
+    mp.mesh_coef[1] = -p.mu1 * p.nu * p.nu;
+    mp.mesh_coef[2] = -p.mu2;
+    mp.mesh_coef[3] = p.nu * p.nu;
+    mp.integral = gp_nd_train_integral;
+    mp.integral_ctx = &p;
     for (int a = 0; a < 4; a++) {
         mp.mean0[a] = mean0[a];
         mp.var0[a] = var0[a];

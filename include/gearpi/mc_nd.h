@@ -34,6 +34,10 @@ GP_BEGIN_DECLS
  * concurrently from several threads: must be pure. */
 typedef double (*gp_mc_nd_kick_fn)(const double *z, double t0, double t1, void *ctx);
 
+/* int_{t0}^{t1} of the j-th time function of the mesh forces (below): a stiffness
+ * kappa_j(t) for j < n_mesh, the load of velocity j - n_mesh otherwise. Pure. */
+typedef double (*gp_mc_nd_integral_fn)(int j, double t0, double t1, void *ctx);
+
 typedef struct gp_mc_nd_problem {
     int dof; /* N: d = 2 N */
     double C[GP_MC_ND_MAX_DOF * GP_MC_ND_MAX_DOF], K[GP_MC_ND_MAX_DOF * GP_MC_ND_MAX_DOF];
@@ -59,6 +63,23 @@ typedef struct gp_mc_nd_problem {
      * d eta = -ou_lambda eta dt + ou_lambda sqrt(ou_D) dW; eta joins the exact OU step.
      * mean0, var0, n, lo, hi, coord then have d entries. */
     double ou_lambda, ou_D;
+    /* Mesh forces with backlash (docs/MODELS.md §8.1, §8.2), n_mesh > 0: the force of
+     * velocity i is load_i(t) - sum_m mesh_coef[i n_mesh + m] kappa_m(t) g_m(x_{mesh_coord[m]})
+     * with g_m(x) = x - 1 (x > 1), 0 (-mesh_coast[m] <= x <= 1), x + mesh_coast[m] below;
+     * `integral` (ctx integral_ctx, not owned) gives the integrals of kappa_m and load_i.
+     * kick[] is then not used: the integrals are tabulated once per step for all samples,
+     * and a step whose drift crosses a kink is cut at the crossing (located on the cubic
+     * Hermite interpolant of the deflection, as the 2-D kernels do), the noise of the exact
+     * OU step being split by its Gaussian bridge, so that every piece stays in one contact
+     * region of every mesh (the sub-flows smooth there: weak order 2). unguarded = 1 skips
+     * the location (the plain BAOAB step of the same kicks; for convergence studies). */
+    int n_mesh;
+    int mesh_coord[GP_MC_ND_MAX_DOF];
+    double mesh_coast[GP_MC_ND_MAX_DOF];
+    double mesh_coef[GP_MC_ND_MAX_DOF * GP_MC_ND_MAX_DOF];
+    gp_mc_nd_integral_fn integral;
+    void *integral_ctx;
+    int unguarded;
 } gp_mc_nd_problem;
 
 /* The state handed to the checkpoint callback (run.h) and taken back by resume: every

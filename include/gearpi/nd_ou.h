@@ -38,6 +38,16 @@ gp_status gp_nd_pair_kick_init(gp_nd_pair_kick *k, const gp_model *pm, double x_
  * rounding for a square-wave stiffness and a harmonic load. */
 double gp_nd_pair_kick_v(const double *z, double t0, double t1, void *ctx);
 
+/* The piecewise model's force without a transmission error factors as
+ * load(t) - kappa(t) g(x) (g the backlash of MODELS.md §2.2 with its coast-side gap):
+ * nonzero when k's model is of that kind. */
+int gp_nd_pair_has_meshes(const gp_nd_pair_kick *k);
+
+/* int_{t0}^{t1} kappa(t) dt (j = 0) or int_{t0}^{t1} load(t) dt (j = 1) of k's model (ctx
+ * a gp_nd_pair_kick), by the rule of gp_nd_pair_kick_v: with the above, the kick is
+ * int load - (int kappa) g(x), the same for every sample of a step. */
+double gp_nd_pair_integral(int j, double t0, double t1, void *ctx);
+
 /* The OU load's kick context: the plane model's kick, lambda and D. Plain value. */
 typedef struct gp_nd_ou_load {
     gp_nd_pair_kick kick;

@@ -37,6 +37,11 @@ double gp_nd_train_kappa_integral(const gp_nd_train *p, int mesh, double t0, dou
 double gp_nd_train_kick_v1(const double *z, double t0, double t1, void *ctx);
 double gp_nd_train_kick_v2(const double *z, double t0, double t1, void *ctx);
 
+/* The kicks' time functions integrated over [t0, t1] (ctx a gp_nd_train): int kappa1 and
+ * int kappa2 (j = 0, 1), f1 (t1 - t0) and f2 (t1 - t0) (j = 2, 3). The kick of v1 is
+ * I2 - I0 g(x1) + mu1 nu^2 I1 g(x2), of v2 I3 - nu^2 I1 g(x2) + mu2 I0 g(x1). */
+double gp_nd_train_integral(int j, double t0, double t1, void *ctx);
+
 /* The least common period of the two meshes, 2 pi q / omega2 with omega1 / omega2 = p / q
  * in lowest terms (q <= 1000); 0 if the ratio is not rational to 1e-9. */
 double gp_nd_train_period(const gp_nd_train *p);

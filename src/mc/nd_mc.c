@@ -9,6 +9,7 @@
 #include <string.h>
 
 #include "gearpi/mc_nd.h"
+#include "mc/hermite.h"
 #include "mc/normal.h"
 
 /* Counter word1 of the step normals (group j of four: GP_MC_ND_STREAM + j); the 2-D
@@ -24,6 +25,9 @@ typedef struct {
     double h2;              /* h / 2 */
     double E[MAXD * MAXD];  /* e^{-C h} on the block, M x M */
     double L[MAXD * MAXD];  /* Sigma_h = L L^T */
+    double S[MAXD * MAXD];  /* Sigma_h */
+    double Cb[MAXD * MAXD], Db[MAXD * MAXD]; /* the block's damping and noise, M x M */
+    int nI;                 /* mesh forces: n_mesh + N integrals per half step, else 0 */
     const gp_mc_nd_problem *pb;
     gp_mc_rng rng;
 } ou_step;
@@ -40,8 +44,9 @@ static void matmul(int n, const double *a, const double *b, double *c) {
         }
 }
 
-/* e = exp(a), n x n, by scaling and squaring of a degree-18 Taylor polynomial. */
-static void expm(int n, const double *a, double *e) {
+/* e = exp(a), n x n, by scaling and squaring of a degree-18 Taylor polynomial (short: the
+ * series stopped at the first term below 1e-18, for the bridge's short pieces). */
+static void expm_terms(int n, const double *a, double *e, int shortcut) {
     double norm = 0.0;
     for (int i = 0; i < n; i++) {
         double row = 0.0;
@@ -58,10 +63,14 @@ static void expm(int n, const double *a, double *e) {
         e[i] = term[i] = (i % (n + 1) == 0) ? 1.0 : 0.0;
     for (int k = 1; k <= 18; k++) {
         matmul(n, term, as, tmp);
+        double big = 0.0;
         for (int i = 0; i < n * n; i++) {
             term[i] = tmp[i] / k;
             e[i] += term[i];
+            big = fmax(big, fabs(term[i]));
         }
+        if (shortcut && big < 1e-18)
+            break;
     }
     for (int k = 0; k < s; k++) {
         matmul(n, e, e, tmp);
@@ -69,70 +78,93 @@ static void expm(int n, const double *a, double *e) {
     }
 }
 
-/* E = e^{-C h} and a factor L of Sigma_h (Van Loan 1978: exp of [[C, D], [0, -C^T]] h
- * gives [[., G12], [0, G22]], E = G22^T, Sigma = E G12). */
-static gp_status plan(ou_step *o, const gp_mc_nd_problem *pb, gp_error *err) {
-    int N0 = pb->dof, ne = pb->ou_lambda > 0.0 ? 1 : 0;
-    int N = N0 + ne, M = 2 * N; /* N: the size of the OU block from here on */
-    double h = pb->dt, blk[4 * MAXD * MAXD], G[4 * MAXD * MAXD];
-    double Cb[MAXD * MAXD], Db[MAXD * MAXD];
-    memset(Cb, 0, sizeof Cb);
-    memset(Db, 0, sizeof Db);
-    for (int i = 0; i < N0; i++)
-        for (int j = 0; j < N0; j++) {
-            Cb[i * N + j] = pb->C[i * N0 + j];
-            Db[i * N + j] = pb->D[i * N0 + j];
-        }
-    if (ne) { /* v_1' = ... + eta, eta' = -lambda eta + noise lambda^2 D */
-        Cb[0 * N + N0] = -1.0;
-        Cb[N0 * N + N0] = pb->ou_lambda;
-        Db[N0 * N + N0] = pb->ou_lambda * pb->ou_lambda * pb->ou_D;
-    }
+/* The exact OU step of the block over tau: E = e^{-C tau} and its noise covariance S
+ * (Van Loan 1978: exp of [[C, D], [0, -C^T]] tau gives [[., G12], [0, G22]], E = G22^T,
+ * Sigma = E G12), symmetrised. */
+static void ou_exact(const ou_step *o, double tau, double *E, double *S, int shortcut) {
+    const int N = o->M, M = 2 * N;
+    double blk[4 * MAXD * MAXD], G[4 * MAXD * MAXD], G12[MAXD * MAXD];
     memset(blk, 0, sizeof blk);
     for (int i = 0; i < N; i++)
         for (int j = 0; j < N; j++) {
-            blk[i * M + j] = Cb[i * N + j] * h;            /* -A with A = -C */
-            blk[i * M + N + j] = Db[i * N + j] * h;        /* Q */
-            blk[(N + i) * M + N + j] = -Cb[j * N + i] * h; /* A^T */
+            blk[i * M + j] = o->Cb[i * N + j] * tau;            /* -A with A = -C */
+            blk[i * M + N + j] = o->Db[i * N + j] * tau;        /* Q */
+            blk[(N + i) * M + N + j] = -o->Cb[j * N + i] * tau; /* A^T */
         }
-    expm(M, blk, G);
-    double S[MAXD * MAXD], G12[MAXD * MAXD];
+    expm_terms(M, blk, G, shortcut);
     for (int i = 0; i < N; i++)
         for (int j = 0; j < N; j++) {
-            o->E[i * N + j] = G[(N + j) * M + N + i];
+            E[i * N + j] = G[(N + j) * M + N + i];
             G12[i * N + j] = G[i * M + N + j];
         }
-    matmul(N, o->E, G12, S);
+    matmul(N, E, G12, S);
     for (int i = 0; i < N; i++) /* symmetrise */
         for (int j = 0; j < i; j++)
             S[i * N + j] = S[j * N + i] = 0.5 * (S[i * N + j] + S[j * N + i]);
-    /* Cholesky with semidefinite pivots set to zero (noise-free directions) */
+}
+
+/* L L^T = S (n x n) with the semidefinite pivots (below 1e-14 of the largest diagonal)
+ * set to zero; returns -1 - j if pivot j is negative beyond 1e-12 of it (S not
+ * semidefinite), else 0. With clamp, such a pivot is set to zero as well. */
+static int cholesky_psd(int n, const double *S, double *L, int clamp) {
     double dmax = 0.0;
-    for (int i = 0; i < N; i++)
-        dmax = fmax(dmax, S[i * N + i]);
-    memset(o->L, 0, sizeof o->L);
-    for (int j = 0; j < N; j++) {
-        double s = S[j * N + j];
+    for (int i = 0; i < n; i++)
+        dmax = fmax(dmax, S[i * n + i]);
+    memset(L, 0, (size_t)(n * n) * sizeof *L);
+    for (int j = 0; j < n; j++) {
+        double s = S[j * n + j];
         for (int k = 0; k < j; k++)
-            s -= o->L[j * N + k] * o->L[j * N + k];
-        if (s < -1e-12 * dmax)
-            return gp_error_set(err, GP_ERR_INVALID, "mc nd: the noise intensity D is not "
-                                "positive semidefinite (pivot %d: %.3g)", j + 1, s);
+            s -= L[j * n + k] * L[j * n + k];
+        if (s < -1e-12 * dmax && !clamp)
+            return -1 - j;
         if (s <= 1e-14 * dmax)
             continue;
         double l = sqrt(s);
-        o->L[j * N + j] = l;
-        for (int i = j + 1; i < N; i++) {
-            double t = S[i * N + j];
+        L[j * n + j] = l;
+        for (int i = j + 1; i < n; i++) {
+            double t = S[i * n + j];
             for (int k = 0; k < j; k++)
-                t -= o->L[i * N + k] * o->L[j * N + k];
-            o->L[i * N + j] = t / l;
+                t -= L[i * n + k] * L[j * n + k];
+            L[i * n + j] = t / l;
         }
     }
-    o->N = N0;
+    return 0;
+}
+
+/* The block's damping and noise, E = e^{-C h} and a factor L of Sigma_h. */
+static gp_status plan(ou_step *o, const gp_mc_nd_problem *pb, gp_error *err) {
+    int N0 = pb->dof, ne = pb->ou_lambda > 0.0 ? 1 : 0;
+    int N = N0 + ne; /* N: the size of the OU block from here on */
+    memset(o, 0, sizeof *o);
+    for (int i = 0; i < N0; i++)
+        for (int j = 0; j < N0; j++) {
+            o->Cb[i * N + j] = pb->C[i * N0 + j];
+            o->Db[i * N + j] = pb->D[i * N0 + j];
+        }
+    if (ne) { /* v_1' = ... + eta, eta' = -lambda eta + noise lambda^2 D */
+        o->Cb[0 * N + N0] = -1.0;
+        o->Cb[N0 * N + N0] = pb->ou_lambda;
+        o->Db[N0 * N + N0] = pb->ou_lambda * pb->ou_lambda * pb->ou_D;
+    }
     o->M = N;
-    o->h2 = 0.5 * h;
+    ou_exact(o, pb->dt, o->E, o->S, 0);
+    int bad = cholesky_psd(N, o->S, o->L, 0);
+    if (bad < 0)
+        return gp_error_set(err, GP_ERR_INVALID, "mc nd: the noise intensity D is not "
+                            "positive semidefinite (pivot %d)", -bad);
+    o->N = N0;
+    o->h2 = 0.5 * pb->dt;
     o->pb = pb;
+    if (pb->n_mesh > 0) {
+        if (pb->n_mesh > N0 || !pb->integral)
+            return gp_error_set(err, GP_ERR_INVALID, "mc nd: %d meshes for %d velocities "
+                                "(or no integral function)", pb->n_mesh, N0);
+        for (int m = 0; m < pb->n_mesh; m++)
+            if (pb->mesh_coord[m] < 0 || pb->mesh_coord[m] >= N0 || !(pb->mesh_coast[m] >= 0))
+                return gp_error_set(err, GP_ERR_INVALID, "mc nd: mesh %d: coordinate %d, "
+                                    "coast %g", m + 1, pb->mesh_coord[m], pb->mesh_coast[m]);
+        o->nI = pb->n_mesh + N0;
+    }
     gp_mc_rng_init(&o->rng, pb->seed);
     return GP_OK;
 }
@@ -151,6 +183,19 @@ static void kick(const ou_step *o, const double *x, double *v, double ta) {
             F -= pb->K[i * N + j] * x[j];
         v[i] += o->h2 * F;
     }
+}
+
+/* The OU step of the block: w = E v + the noise n, over z[N .. N + M). */
+static void ou_apply(int M, const double *E, const double *n, double *v) {
+    double w[MAXD];
+    for (int i = 0; i < M; i++) {
+        double a = 0.0;
+        for (int j = 0; j < M; j++)
+            a += E[i * M + j] * v[j];
+        w[i] = a + n[i];
+    }
+    for (int i = 0; i < M; i++)
+        v[i] = w[i];
 }
 
 /* One BAOAB step of sample s (state z) at step index k. */
@@ -176,6 +221,259 @@ static void baoab(const ou_step *o, double *z, long k, uint64_t s) {
     for (int i = 0; i < N; i++)
         x[i] += o->h2 * v[i];
     kick(o, x, v, t + o->h2);
+}
+
+/* ---- Mesh forces with backlash: tabulated kicks and the steps cut at the kinks ---- */
+
+/* The backlash of mesh m in contact region r (-1 back, 0 separated, +1 drive), extended
+ * linearly beyond the region. */
+static inline double g_region(double x, int r, double coast) {
+    return r > 0 ? x - 1.0 : (r < 0 ? x + coast : 0.0);
+}
+
+/* The region of x; on a kink, the side the velocity points to. */
+static inline int region_of(double x, double v, double coast) {
+    if (x > 1.0 || (x == 1.0 && v >= 0.0))
+        return 1;
+    if (x < -coast || (x == -coast && v <= 0.0))
+        return -1;
+    return 0;
+}
+
+/* The integrals of the mesh forces' time functions over [ta, tb] (nI values). */
+static void integrals(const ou_step *o, double ta, double tb, double *I) {
+    const gp_mc_nd_problem *pb = o->pb;
+    for (int j = 0; j < o->nI; j++)
+        I[j] = pb->integral(j, ta, tb, pb->integral_ctx);
+}
+
+/* The kicks at fixed positions x with the regions reg held (NULL: the regions of x): I the
+ * integrals of the half. */
+static void mesh_kick(const ou_step *o, const double *x, double *v, const int *reg,
+                      const double *I) {
+    const gp_mc_nd_problem *pb = o->pb;
+    const int N = o->N, nm = pb->n_mesh;
+    double g[GP_MC_ND_MAX_DOF];
+    for (int m = 0; m < nm; m++) {
+        const double xm = x[pb->mesh_coord[m]], c = pb->mesh_coast[m];
+        const int r = reg ? reg[m] : (xm > 1.0 ? 1 : (xm < -c ? -1 : 0));
+        g[m] = I[m] * g_region(xm, r, c);
+    }
+    for (int i = 0; i < N; i++) {
+        double F = I[nm + i];
+        for (int m = 0; m < nm; m++)
+            F -= pb->mesh_coef[i * nm + m] * g[m];
+        v[i] += F;
+    }
+}
+
+/* BAOAB over a piece of length tau with the regions held: kicks I1, I2 (the two halves),
+ * the OU step E and its noise n. */
+static void mesh_piece(const ou_step *o, double *z, const int *reg, const double *I1,
+                       const double *I2, double tau, const double *E, const double *n) {
+    const int N = o->N;
+    double *x = z, *v = z + N;
+    mesh_kick(o, x, v, reg, I1);
+    for (int i = 0; i < N; i++)
+        x[i] += 0.5 * tau * v[i];
+    ou_apply(o->M, E, n, v);
+    for (int i = 0; i < N; i++)
+        x[i] += 0.5 * tau * v[i];
+    mesh_kick(o, x, v, reg, I2);
+}
+
+/* y = S^+ b for S = L L^T with the zero pivots of cholesky_psd left out. */
+static void psd_solve(int n, const double *L, const double *b, double *y) {
+    double u[MAXD];
+    for (int i = 0; i < n; i++) {
+        double s = b[i];
+        for (int k = 0; k < i; k++)
+            s -= L[i * n + k] * u[k];
+        u[i] = L[i * n + i] > 0.0 ? s / L[i * n + i] : 0.0;
+    }
+    for (int i = n - 1; i >= 0; i--) {
+        double s = u[i];
+        for (int k = i + 1; k < n; k++)
+            s -= L[k * n + i] * y[k];
+        y[i] = L[i * n + i] > 0.0 ? s / L[i * n + i] : 0.0;
+    }
+}
+
+/* The Gaussian bridge of the OU noise: the noise n of a piece of length tau (covariance
+ * S, factor Lt) cut at theta into na over [0, theta] and nb over [theta, tau], with
+ * n = e^{-C (tau - theta)} na + nb: na | n ~ N(P S^+ n, S_theta - P S^+ P^T),
+ * P = S_theta e^{-C (tau - theta)}^T, from the fresh normals u. Writes E_theta, and E, S
+ * of the rest (tau - theta). */
+static void ou_bridge(const ou_step *o, const double *S, const double *Lt, double tau,
+                      double theta, const double *n, const double *u, double *Ea, double *na,
+                      double *Eb, double *Sb, double *nb) {
+    const int M = o->M;
+    double Sa[MAXD * MAXD], P[MAXD * MAXD], X[MAXD * MAXD], Lc[MAXD * MAXD], col[MAXD],
+        y[MAXD];
+    (void)S;
+    ou_exact(o, theta, Ea, Sa, 1);
+    ou_exact(o, tau - theta, Eb, Sb, 1);
+    for (int i = 0; i < M; i++)
+        for (int j = 0; j < M; j++) {
+            double a = 0.0;
+            for (int k = 0; k < M; k++)
+                a += Sa[i * M + k] * Eb[j * M + k];
+            P[i * M + j] = a;
+        }
+    for (int i = 0; i < M; i++) { /* X = S^+ P^T, column i from row i of P */
+        for (int k = 0; k < M; k++)
+            col[k] = P[i * M + k];
+        psd_solve(M, Lt, col, y);
+        for (int k = 0; k < M; k++)
+            X[k * M + i] = y[k];
+    }
+    double Sc[MAXD * MAXD], mean[MAXD];
+    psd_solve(M, Lt, n, y);
+    for (int i = 0; i < M; i++) {
+        double a = 0.0;
+        for (int k = 0; k < M; k++)
+            a += P[i * M + k] * y[k];
+        mean[i] = a;
+        for (int j = 0; j < M; j++) {
+            double c = Sa[i * M + j];
+            for (int k = 0; k < M; k++)
+                c -= P[i * M + k] * X[k * M + j];
+            Sc[i * M + j] = c;
+        }
+    }
+    for (int i = 0; i < M; i++)
+        for (int j = 0; j < i; j++)
+            Sc[i * M + j] = Sc[j * M + i] = 0.5 * (Sc[i * M + j] + Sc[j * M + i]);
+    cholesky_psd(M, Sc, Lc, 1);
+    for (int i = 0; i < M; i++) {
+        double a = mean[i];
+        for (int j = 0; j <= i; j++)
+            a += Lc[i * M + j] * u[j];
+        na[i] = a;
+    }
+    for (int i = 0; i < M; i++) {
+        double a = n[i];
+        for (int j = 0; j < M; j++)
+            a -= Eb[i * M + j] * na[j];
+        nb[i] = a;
+    }
+}
+
+/* The first kink crossed by the piece from z0 to z1 (length tau) with the regions reg:
+ * its offset as a share of the piece in [0, 1) and the mesh and region entered; -1 if none. */
+static double first_crossing(const ou_step *o, const double *z0, const double *z1,
+                             const int *reg, double tau, int *mesh, int *to) {
+    const gp_mc_nd_problem *pb = o->pb;
+    const int N = o->N;
+    double best = -1.0;
+    for (int m = 0; m < pb->n_mesh; m++) {
+        const int c = pb->mesh_coord[m];
+        const double lo = -pb->mesh_coast[m];
+        hermite H;
+        hermite_init(&H, z0[c], z0[N + c], z1[c], z1[N + c], tau);
+        double s = -1.0;
+        int r = 0;
+        if (reg[m] == 0) {
+            const double su = hermite_crossing(&H, 1.0, 1.0);
+            const double sd = hermite_crossing(&H, lo, -1.0);
+            if (su >= 0.0 && (sd < 0.0 || su <= sd)) {
+                s = su;
+                r = 1;
+            } else if (sd >= 0.0) {
+                s = sd;
+                r = -1;
+            }
+        } else { /* leaving drive contact downwards through 1, back contact upwards */
+            s = hermite_crossing(&H, reg[m] > 0 ? 1.0 : lo, -(double)reg[m]);
+        }
+        if (s >= 0.0 && s < 1.0 && (best < 0.0 || s < best)) {
+            best = s;
+            *mesh = m;
+            *to = r;
+        }
+    }
+    return best;
+}
+
+/* At most this many crossings are located in one step; beyond, the step's rest is a plain
+ * step. */
+#define MESH_CROSSINGS_CAP 16
+/* Counter word1 of the bridge normals of the j-th cut of a step (group g of four). */
+#define GP_MC_ND_BRIDGE_STREAM 256u
+
+/* One BAOAB step of sample s with mesh forces: I the step's two half-step integrals. */
+static void mesh_step(const ou_step *o, double *z, long k, uint64_t s, const double *I) {
+    const gp_mc_nd_problem *pb = o->pb;
+    const int N = o->N, M = o->M, d = N + M, nI = o->nI;
+    double xi[MAXD + 3], n[MAXD];
+    for (int j = 0; 4 * j < M; j++)
+        gp_mc_normal4(&o->rng, (uint32_t)k, GP_MC_ND_STREAM + (uint32_t)j, s, xi + 4 * j);
+    for (int i = 0; i < M; i++) {
+        double a = 0.0;
+        for (int j = 0; j <= i; j++)
+            a += o->L[i * M + j] * xi[j];
+        n[i] = a;
+    }
+    int reg[GP_MC_ND_MAX_DOF];
+    for (int m = 0; m < pb->n_mesh; m++) {
+        const int c = pb->mesh_coord[m];
+        reg[m] = region_of(z[c], z[N + c], pb->mesh_coast[m]);
+    }
+    const double t = pb->t0 + (double)k * pb->dt;
+    double a = 0.0, tau = pb->dt;
+    double E[MAXD * MAXD], S[MAXD * MAXD], Lt[MAXD * MAXD];
+    double I1[2 * GP_MC_ND_MAX_DOF], I2[2 * GP_MC_ND_MAX_DOF];
+    const double *E_now = o->E, *S_now = o->S, *L_now = o->L, *I1_now = I, *I2_now = I + nI;
+    for (int cut = 0;; cut++) {
+        if (pb->unguarded || cut >= MESH_CROSSINGS_CAP) { /* the plain step */
+            mesh_piece(o, z, NULL, I1_now, I2_now, tau, E_now, n);
+            return;
+        }
+        double y[MAXD];
+        memcpy(y, z, (size_t)d * sizeof *y);
+        mesh_piece(o, y, reg, I1_now, I2_now, tau, E_now, n);
+        int mesh = 0, to = 0;
+        double sh = first_crossing(o, z, y, reg, tau, &mesh, &to);
+        if (sh < 0.0) {
+            memcpy(z, y, (size_t)d * sizeof *z);
+            return;
+        }
+        const double theta = sh * tau;
+        double u[MAXD + 3], Ea[MAXD * MAXD], na[MAXD], nb[MAXD], Ia1[2 * GP_MC_ND_MAX_DOF],
+            Ia2[2 * GP_MC_ND_MAX_DOF];
+        for (int j = 0; 4 * j < M; j++)
+            gp_mc_normal4(&o->rng, (uint32_t)k, GP_MC_ND_BRIDGE_STREAM + 4u * (uint32_t)cut +
+                          (uint32_t)j, s, u + 4 * j);
+        double Eb[MAXD * MAXD], Sb[MAXD * MAXD];
+        ou_bridge(o, S_now, L_now, tau, theta, n, u, Ea, na, Eb, Sb, nb);
+        integrals(o, t + a, t + a + 0.5 * theta, Ia1);
+        integrals(o, t + a + 0.5 * theta, t + a + theta, Ia2);
+        mesh_piece(o, z, reg, Ia1, Ia2, theta, Ea, na);
+        reg[mesh] = to;
+        a += theta;
+        tau -= theta;
+        memcpy(E, Eb, sizeof E);
+        memcpy(S, Sb, sizeof S);
+        cholesky_psd(M, S, Lt, 1);
+        memcpy(n, nb, sizeof n);
+        integrals(o, t + a, t + a + 0.5 * tau, I1);
+        integrals(o, t + a + 0.5 * tau, t + pb->dt, I2);
+        E_now = E;
+        S_now = S;
+        L_now = Lt;
+        I1_now = I1;
+        I2_now = I2;
+    }
+}
+
+/* The half-step integrals of steps k0 .. k0 + count - 1 (2 nI values per step). */
+static void mesh_table(const ou_step *o, long k0, long count, double *tab) {
+    const gp_mc_nd_problem *pb = o->pb;
+    for (long q = 0; q < count; q++) {
+        const double t = pb->t0 + (double)(k0 + q) * pb->dt;
+        integrals(o, t, t + o->h2, tab + (size_t)q * 2 * o->nI);
+        integrals(o, t + o->h2, t + pb->dt, tab + (size_t)q * 2 * o->nI + o->nI);
+    }
 }
 
 static double spacing(const gp_nd_result *r, int a) {
@@ -379,6 +677,7 @@ gp_status gp_mc_nd_run(const gp_mc_nd_problem *pb, const gp_run_control *rc, gp_
     double w0 = omp_get_wtime();
     const long S = pb->samples, nz = S * d;
     double *z = malloc((size_t)nz * sizeof *z);
+    double tab[STRETCH * 2 * 2 * GP_MC_ND_MAX_DOF]; /* the mesh forces' integrals */
     if (!z) {
         gp_nd_result_free(r);
         return gp_error_set(err, GP_ERR_NOMEM, "mc nd: out of memory for %ld samples", S);
@@ -407,10 +706,19 @@ gp_status gp_mc_nd_run(const gp_mc_nd_problem *pb, const gp_run_control *rc, gp_
         output_steps(pb, k, &target, err);
         while (step < target) {
             long next = step + STRETCH < target ? step + STRETCH : target;
+            if (o.nI > 0) {
+                mesh_table(&o, step, next - step, tab);
 #pragma omp parallel for schedule(static) num_threads(th)
-            for (long s = 0; s < S; s++)
-                for (long q = step; q < next; q++)
-                    baoab(&o, z + (size_t)s * d, q, (uint64_t)s);
+                for (long s = 0; s < S; s++)
+                    for (long q = step; q < next; q++)
+                        mesh_step(&o, z + (size_t)s * d, q, (uint64_t)s,
+                                  tab + (size_t)(q - step) * 2 * o.nI);
+            } else {
+#pragma omp parallel for schedule(static) num_threads(th)
+                for (long s = 0; s < S; s++)
+                    for (long q = step; q < next; q++)
+                        baoab(&o, z + (size_t)s * d, q, (uint64_t)s);
+            }
             step = next;
             if (step == target) {
                 r->frames[k].t = pb->times[k];

@@ -40,6 +40,43 @@ double gp_nd_pair_kick_v(const double *z, double t0, double t1, void *ctx) {
     return total;
 }
 
+/* int of kappa (which = 0) or of the load (1) over [a, b] by the rule of piece(). */
+static double time_piece(const gp_model *m, int which, double a, double b, double max_len) {
+    int cuts = (int)ceil((b - a) / max_len);
+    if (cuts < 1)
+        cuts = 1;
+    double len = (b - a) / cuts, sum = 0.0;
+    for (int c = 0; c < cuts; c++) {
+        double mid = a + (c + 0.5) * len, half = 0.5 * len, s = 0.0;
+        for (int q = 0; q < 4; q++) {
+            double ta = mid - half * gl_x[q], tb = mid + half * gl_x[q];
+            s += gl_w[q] * (which ? gp_model_load(m, ta) + gp_model_load(m, tb)
+                                  : gp_model_stiffness(m, ta) + gp_model_stiffness(m, tb));
+        }
+        sum += half * s;
+    }
+    return sum;
+}
+
+double gp_nd_pair_integral(int j, double t0, double t1, void *ctx) {
+    const gp_nd_pair_kick *k = ctx;
+    enum { MAX_SWITCHES = 64 };
+    double sw[MAX_SWITCHES], max_len = k->period / 16.0, total = 0.0, a = t0;
+    int ns = gp_model_switch_times(&k->model, t0, t1, sw, MAX_SWITCHES);
+    for (int s = 0; s <= ns; s++) {
+        double b = s < ns ? sw[s] : t1;
+        if (b > a)
+            total += time_piece(&k->model, j > 0, a, b, max_len);
+        a = b;
+    }
+    return total;
+}
+
+int gp_nd_pair_has_meshes(const gp_nd_pair_kick *k) {
+    return k->model.type == GP_MODEL_PIECEWISE &&
+           !(gp_model_excitation(&k->model) & GP_EXCITATION_TE);
+}
+
 gp_status gp_nd_pair_kick_init(gp_nd_pair_kick *k, const gp_model *pm, double x_lo,
                                double x_hi, gp_error *err) {
     memset(k, 0, sizeof *k);

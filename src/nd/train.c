@@ -39,6 +39,13 @@ double gp_nd_train_kick_v2(const double *z, double t0, double t1, void *ctx) {
            p->mu2 * k1 * gp_nd_train_g(z[0]);
 }
 
+double gp_nd_train_integral(int j, double t0, double t1, void *ctx) {
+    const gp_nd_train *p = ctx;
+    if (j < 2)
+        return gp_nd_train_kappa_integral(p, j + 1, t0, t1);
+    return (j == 2 ? p->f1 : p->f2) * (t1 - t0);
+}
+
 double gp_nd_train_period(const gp_nd_train *p) {
     double ratio = p->omega1 / p->omega2;
     for (int q = 1; q <= 1000; q++) {
