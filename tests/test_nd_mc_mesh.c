@@ -7,10 +7,12 @@
  *  - the steps cut at the kinks: the bits do not depend on the thread count, and the cuts
  *    change the moments at the coarse step (the unguarded step is a different scheme);
  *  - the weak order of the cut steps: at h = T/8, T/16 against T/64 for C6 at 2T with
- *    common random numbers (the same starts), the error of var x falls by more than
- *    2^1.3 when h halves (order 2 gives 4; the noise of the differences, about 0.3% of
- *    the variance at 4e4 samples with the same starts, is below the errors: 6% and 1.5%).
- * About 5 s of CPU. */
+ *    common random numbers (the same starts; the paths' normals differ with h), the error
+ *    of var x falls by more than 2^1.3 when h halves (order 2 gives 4; measured 17.7% and
+ *    4.9%: order 1.85). The differences carry the noise of the paths after the common
+ *    start, about 1.5% of the variance at 4e4 samples (docs/TRAINS.md §2), so the bound
+ *    leaves room for it and still fails for an order-1 scheme.
+ * About 2.6 s of CPU. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>

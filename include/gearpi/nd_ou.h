@@ -44,8 +44,10 @@ double gp_nd_pair_kick_v(const double *z, double t0, double t1, void *ctx);
 int gp_nd_pair_has_meshes(const gp_nd_pair_kick *k);
 
 /* int_{t0}^{t1} kappa(t) dt (j = 0) or int_{t0}^{t1} load(t) dt (j = 1) of k's model (ctx
- * a gp_nd_pair_kick), by the rule of gp_nd_pair_kick_v: with the above, the kick is
- * int load - (int kappa) g(x), the same for every sample of a step. */
+ * a gp_nd_pair_kick): in closed form for the model's own excitation of MODELS.md §2 (a
+ * square wave between its switches, f0 t + f1 sin(omega t) / omega), else by the rule of
+ * gp_nd_pair_kick_v. With the above, the kick is int load - (int kappa) g(x), the same for
+ * every sample of a step. */
 double gp_nd_pair_integral(int j, double t0, double t1, void *ctx);
 
 /* The OU load's kick context: the plane model's kick, lambda and D. Plain value. */

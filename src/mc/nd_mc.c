@@ -67,7 +67,8 @@ static void expm_terms(int n, const double *a, double *e, int shortcut) {
         for (int i = 0; i < n * n; i++) {
             term[i] = tmp[i] / k;
             e[i] += term[i];
-            big = fmax(big, fabs(term[i]));
+            const double a = fabs(term[i]);
+            big = a > big ? a : big;
         }
         if (shortcut && big < 1e-18)
             break;
@@ -84,7 +85,7 @@ static void expm_terms(int n, const double *a, double *e, int shortcut) {
 static void ou_exact(const ou_step *o, double tau, double *E, double *S, int shortcut) {
     const int N = o->M, M = 2 * N;
     double blk[4 * MAXD * MAXD], G[4 * MAXD * MAXD], G12[MAXD * MAXD];
-    memset(blk, 0, sizeof blk);
+    memset(blk, 0, (size_t)(M * M) * sizeof *blk);
     for (int i = 0; i < N; i++)
         for (int j = 0; j < N; j++) {
             blk[i * M + j] = o->Cb[i * N + j] * tau;            /* -A with A = -C */
@@ -452,10 +453,10 @@ static void mesh_step(const ou_step *o, double *z, long k, uint64_t s, const dou
         reg[mesh] = to;
         a += theta;
         tau -= theta;
-        memcpy(E, Eb, sizeof E);
-        memcpy(S, Sb, sizeof S);
+        memcpy(E, Eb, (size_t)(M * M) * sizeof *E);
+        memcpy(S, Sb, (size_t)(M * M) * sizeof *S);
         cholesky_psd(M, S, Lt, 1);
-        memcpy(n, nb, sizeof n);
+        memcpy(n, nb, (size_t)M * sizeof *n);
         integrals(o, t + a, t + a + 0.5 * tau, I1);
         integrals(o, t + a + 0.5 * tau, t + pb->dt, I2);
         E_now = E;

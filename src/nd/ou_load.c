@@ -60,6 +60,24 @@ static double time_piece(const gp_model *m, int which, double a, double b, doubl
 
 double gp_nd_pair_integral(int j, double t0, double t1, void *ctx) {
     const gp_nd_pair_kick *k = ctx;
+    const gp_model *m = &k->model;
+    if ((gp_model_excitation(m) & ~(unsigned)GP_EXCITATION_COAST) == 0) {
+        if (j > 0) /* f0 + f1 cos(omega t): closed form */
+            return m->f0 * (t1 - t0) + m->f1 * 2.0 * cos(0.5 * m->omega * (t0 + t1)) *
+                                           sin(0.5 * m->omega * (t1 - t0)) / m->omega;
+        if (m->type == GP_MODEL_PIECEWISE) { /* the square wave: constant between switches */
+            enum { MAX_PIECES = 64 };
+            double sw[MAX_PIECES], total = 0.0, a = t0;
+            int ns = gp_model_switch_times(m, t0, t1, sw, MAX_PIECES);
+            for (int s = 0; s <= ns; s++) {
+                double b = s < ns ? sw[s] : t1;
+                if (b > a)
+                    total += gp_model_stiffness(m, 0.5 * (a + b)) * (b - a);
+                a = b;
+            }
+            return total;
+        }
+    }
     enum { MAX_SWITCHES = 64 };
     double sw[MAX_SWITCHES], max_len = k->period / 16.0, total = 0.0, a = t0;
     int ns = gp_model_switch_times(&k->model, t0, t1, sw, MAX_SWITCHES);
