@@ -37,7 +37,7 @@ declare -A HEADER_LAYER=(
   [export]=core [run]=core [case_key]=core [nd_result]=core [units]=core
   [ode]=ode
   [model]=model [physical]=model [fit]=model [reliability]=model
-  [det]=det [lyapunov]=det
+  [det]=det [lyapunov]=det [det_nd]=det
   [nd]=nd [nd_run]=nd [nd_split]=nd [nd_ou]=nd [nd_train]=nd
   [grid]=pi [pi]=pi [steady]=pi
   [mc]=mc [mc_nd]=mc

@@ -4,7 +4,8 @@
  * crossed with its saltation (jump) matrix, and re-orthonormalised by QR (Benettin); and the
  * 0-1 test for chaos (Gottwald & Melbourne) on a stroboscopic series.
  * States and tangent vectors are arrays of length dim (2 for the three models of
- * docs/MODELS.md §2.1-§2.3), so that a d-dimensional model fits the same interface.
+ * docs/MODELS.md §2.1-§2.3; the d-dimensional models of §8 use the same state and result
+ * through det_nd.h).
  * All quantities are dimensionless (docs/MODELS.md §5); T is gp_model_period. */
 #ifndef GEARPI_LYAPUNOV_H
 #define GEARPI_LYAPUNOV_H
@@ -19,12 +20,12 @@ GP_BEGIN_DECLS
 
 /* Largest state dimension the arrays hold. The integrator carries the state and its k
  * tangent vectors together, so dim (1 + k) <= GP_ODE_MAX_DIM (ode.h) also applies. */
-#define GP_LYAP_MAX_DIM 4
+#define GP_LYAP_MAX_DIM 6
 
 /* A hybrid state with k tangent vectors: column j of the tangent matrix is
  * tangent[j * dim .. j * dim + dim - 1]. */
 typedef struct gp_var_state {
-    int dim;                                     /* 2 for the three models */
+    int dim;                                     /* 2 for the three models; d (det_nd.h) */
     int k;                                       /* tangent vectors carried, 0 .. dim */
     double y[GP_LYAP_MAX_DIM];                   /* state (x, v, ...) */
     int stuck;                                   /* rattle: GP_FREE, GP_STUCK_HIGH, _LOW */

@@ -11,7 +11,8 @@
 
 GP_BEGIN_DECLS
 
-#define GP_ODE_MAX_DIM 8
+/* d (1 + d) numbers: a state of dimension d <= 6 with d tangent vectors (lyapunov.h) */
+#define GP_ODE_MAX_DIM 42
 #define GP_ODE_MAX_GUARDS 4
 
 /* dy/dt = f(t, y). Returns 0 on success, nonzero if f cannot be evaluated. */

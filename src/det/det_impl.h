@@ -19,4 +19,32 @@ gp_status gp_det_flow(const gp_model *m, const gp_flow_opts *o, double ta, doubl
 struct gp_var_state;
 void gp_lyap_qr_step(struct gp_var_state *s, double *logr);
 
+/* gp_var_flow of the plane model m, or (lambda > 0) of m under the OU load of
+ * docs/MODELS.md §8.2 with the state (x, v, eta) (s->dim 3): v' += eta, eta' = -lambda eta. */
+struct gp_var_record;
+gp_status gp_var_flow_plane(const gp_model *m, double lambda, const gp_flow_opts *o, double t0,
+                            double t1, struct gp_var_state *s, struct gp_var_record *rec,
+                            gp_error *err);
+
+/* A variational flow: advance s (state and tangents) from t0 to t1 (gp_var_flow's contract). */
+typedef gp_status (*gp_var_flow_fn)(const void *ctx, const gp_flow_opts *o, double t0,
+                                    double t1, struct gp_var_state *s,
+                                    struct gp_var_record *rec, gp_error *err);
+
+/* Benettin's loop of gp_lyapunov_spectrum for any flow: d-dimensional start (a state made
+ * by init for d, with d tangents), period T. */
+struct gp_lyap_opts;
+struct gp_lyap_result;
+gp_status gp_lyap_run(gp_var_flow_fn flow, const void *ctx, const struct gp_var_state *s0,
+                      double T, const struct gp_lyap_opts *o, double t0,
+                      struct gp_lyap_result *r, gp_error *err);
+
+/* Newton's loop of gp_periodic_orbit for any flow: s0 holds the state layout (dim) and
+ * guess; orbit, mult_re, mult_im get dim numbers. */
+gp_status gp_periodic_orbit_run(gp_var_flow_fn flow, const void *ctx,
+                                const struct gp_var_state *s0, double T,
+                                const gp_flow_opts *o, double t0, int p, double tol,
+                                double *orbit, double *mult_re, double *mult_im,
+                                gp_error *err);
+
 #endif

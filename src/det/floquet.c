@@ -9,19 +9,27 @@
 #include <math.h>
 #include <string.h>
 
+#include "gearpi/det_nd.h"
 #include "gearpi/lyapunov.h"
+#include "det/det_impl.h"
 
 #define MAX_NEWTON 50
 
-/* P(y) and M at y: the state and tangents after p periods from t0. */
-static gp_status period_map(const gp_model *m, const gp_flow_opts *o, double t0, int p,
-                            const double *y, double *Py, double *M, gp_error *err) {
-    const double T = gp_model_period(m);
-    gp_var_state s;
-    gp_var_state_init(&s, y, 2);
+/* P(y) and M at y (row-major d x d): the state and tangents after p periods from t0. */
+static gp_status period_map(gp_var_flow_fn flow, const void *ctx, const gp_var_state *s0,
+                            double T, const gp_flow_opts *o, double t0, int p, const double *y,
+                            double *Py, double *M, gp_error *err) {
+    const int d = s0->dim;
+    gp_var_state s = *s0;
+    s.k = d;
+    memset(s.tangent, 0, sizeof s.tangent);
+    for (int i = 0; i < d; i++) {
+        s.y[i] = y[i];
+        s.tangent[i * d + i] = 1.0;
+    }
     for (int k = 0; k < p; k++) {
         gp_var_record rec;
-        gp_status st = gp_var_flow(m, o, t0 + k * T, t0 + (k + 1) * T, &s, &rec, err);
+        gp_status st = flow(ctx, o, t0 + k * T, t0 + (k + 1) * T, &s, &rec, err);
         if (st != GP_OK)
             return st;
         if (rec.sticks > 0)
@@ -29,13 +37,12 @@ static gp_status period_map(const gp_model *m, const gp_flow_opts *o, double t0,
                                 "periodic orbit: the trajectory sticks to a wall (the period "
                                 "map is constant there)");
     }
-    Py[0] = s.y[0];
-    Py[1] = s.y[1];
     /* column j of the tangent matrix is dP/dy_j: M row-major */
-    M[0] = s.tangent[0];
-    M[1] = s.tangent[2];
-    M[2] = s.tangent[1];
-    M[3] = s.tangent[3];
+    for (int i = 0; i < d; i++) {
+        Py[i] = s.y[i];
+        for (int j = 0; j < d; j++)
+            M[i * d + j] = s.tangent[j * d + i];
+    }
     return GP_OK;
 }
 
@@ -56,6 +63,50 @@ static void eigenvalues(const double *M, double *re, double *im) {
     }
 }
 
+/* Solve (M - I) dy = r for d > 2 by Gaussian elimination with partial pivoting; nonzero if
+ * a pivot is below 1e-14 of the largest entry (a multiplier 1). */
+static int solve_shifted(int d, const double *M, const double *r, double *dy) {
+    double a[GP_LYAP_MAX_DIM][GP_LYAP_MAX_DIM + 1], big = 0.0;
+    for (int i = 0; i < d; i++) {
+        for (int j = 0; j < d; j++) {
+            a[i][j] = M[i * d + j] - (i == j ? 1.0 : 0.0);
+            big = fmax(big, fabs(a[i][j]));
+        }
+        a[i][d] = r[i];
+    }
+    for (int c = 0; c < d; c++) {
+        int piv = c;
+        for (int i = c + 1; i < d; i++)
+            if (fabs(a[i][c]) > fabs(a[piv][c]))
+                piv = i;
+        if (!(fabs(a[piv][c]) > 1e-14 * big))
+            return 1;
+        if (piv != c)
+            for (int j = 0; j <= d; j++) {
+                const double tmp = a[c][j];
+                a[c][j] = a[piv][j];
+                a[piv][j] = tmp;
+            }
+        for (int i = c + 1; i < d; i++) {
+            const double f = a[i][c] / a[c][c];
+            for (int j = c; j <= d; j++)
+                a[i][j] -= f * a[c][j];
+        }
+    }
+    for (int i = d - 1; i >= 0; i--) {
+        double acc = a[i][d];
+        for (int j = i + 1; j < d; j++)
+            acc -= a[i][j] * dy[j];
+        dy[i] = acc / a[i][i];
+    }
+    return 0;
+}
+
+static gp_status plane_flow(const void *ctx, const gp_flow_opts *o, double t0, double t1,
+                            gp_var_state *s, gp_var_record *rec, gp_error *err) {
+    return gp_var_flow(ctx, o, t0, t1, s, rec, err);
+}
+
 gp_status gp_periodic_orbit(const gp_model *m, const gp_flow_opts *flow, double t0, int p,
                             const double *guess, double tol, double *orbit, double *mult_re,
                             double *mult_im, gp_error *err) {
@@ -65,6 +116,23 @@ gp_status gp_periodic_orbit(const gp_model *m, const gp_flow_opts *flow, double 
     gp_status st = gp_model_validate(m, err);
     if (st != GP_OK)
         return st;
+    gp_var_state s0;
+    gp_var_state_init(&s0, guess, 2);
+    return gp_periodic_orbit_run(plane_flow, m, &s0, gp_model_period(m), flow, t0, p, tol,
+                                 orbit, mult_re, mult_im, err);
+}
+
+gp_status gp_periodic_orbit_run(gp_var_flow_fn flowfn, const void *ctx, const gp_var_state *s0,
+                                double T, const gp_flow_opts *flow, double t0, int p,
+                                double tol, double *orbit, double *mult_re, double *mult_im,
+                                gp_error *err) {
+    const int n = s0->dim;
+    if (!orbit || p < 1 || n < 2 || n > GP_LYAP_MAX_DIM)
+        return gp_error_set(err, GP_ERR_INVALID, "periodic orbit: need an orbit, p >= 1");
+    for (int i = 0; i < n; i++)
+        if (!isfinite(s0->y[i]))
+            return gp_error_set(err, GP_ERR_INVALID, "periodic orbit: a non-finite guess");
+    gp_status st;
     gp_flow_opts o;
     if (flow) {
         o = *flow;
@@ -75,32 +143,61 @@ gp_status gp_periodic_orbit(const gp_model *m, const gp_flow_opts *flow, double 
     }
     if (!(tol > 0))
         tol = 1e-12;
-    double y[2] = {guess[0], guess[1]}, Py[2], M[4];
+    double y[GP_LYAP_MAX_DIM], Py[GP_LYAP_MAX_DIM], M[GP_LYAP_MAX_DIM * GP_LYAP_MAX_DIM];
+    for (int i = 0; i < n; i++)
+        y[i] = s0->y[i];
     for (int it = 0; it < MAX_NEWTON; it++) {
-        st = period_map(m, &o, t0, p, y, Py, M, err);
+        st = period_map(flowfn, ctx, s0, T, &o, t0, p, y, Py, M, err);
         if (st != GP_OK)
             return gp_error_prefix(err, "periodic orbit, Newton step %d", it);
-        /* (M - I) dy = -(P(y) - y) */
-        const double a = M[0] - 1.0, b = M[1], c = M[2], d = M[3] - 1.0;
-        const double det = a * d - b * c;
-        if (!(fabs(det) > 1e-14))
-            return gp_error_set(err, GP_ERR_NUMERIC,
-                                "periodic orbit: a Floquet multiplier is 1 (M - I singular)");
-        const double r0 = -(Py[0] - y[0]), r1 = -(Py[1] - y[1]);
-        const double dy0 = (d * r0 - b * r1) / det, dy1 = (a * r1 - c * r0) / det;
-        y[0] += dy0;
-        y[1] += dy1;
-        if (!isfinite(y[0]) || !isfinite(y[1]))
+        double step, size;
+        if (n == 2) { /* (M - I) dy = -(P(y) - y) by Cramer's rule */
+            const double a = M[0] - 1.0, b = M[1], c = M[2], d = M[3] - 1.0;
+            const double det = a * d - b * c;
+            if (!(fabs(det) > 1e-14))
+                return gp_error_set(err, GP_ERR_NUMERIC,
+                                    "periodic orbit: a Floquet multiplier is 1 (M - I singular)");
+            const double r0 = -(Py[0] - y[0]), r1 = -(Py[1] - y[1]);
+            const double dy0 = (d * r0 - b * r1) / det, dy1 = (a * r1 - c * r0) / det;
+            y[0] += dy0;
+            y[1] += dy1;
+            step = hypot(dy0, dy1);
+            size = hypot(y[0], y[1]);
+        } else {
+            double r[GP_LYAP_MAX_DIM], dy[GP_LYAP_MAX_DIM];
+            for (int i = 0; i < n; i++)
+                r[i] = -(Py[i] - y[i]);
+            if (solve_shifted(n, M, r, dy))
+                return gp_error_set(err, GP_ERR_NUMERIC,
+                                    "periodic orbit: a Floquet multiplier is 1 (M - I singular)");
+            double s2 = 0.0, y2 = 0.0;
+            for (int i = 0; i < n; i++) {
+                y[i] += dy[i];
+                s2 += dy[i] * dy[i];
+                y2 += y[i] * y[i];
+            }
+            step = sqrt(s2);
+            size = sqrt(y2);
+        }
+        int finite = 1;
+        for (int i = 0; i < n; i++)
+            finite = finite && isfinite(y[i]);
+        if (!finite)
             break;
-        if (hypot(dy0, dy1) < tol * (1.0 + hypot(y[0], y[1]))) {
-            st = period_map(m, &o, t0, p, y, Py, M, err);
+        if (step < tol * (1.0 + size)) {
+            st = period_map(flowfn, ctx, s0, T, &o, t0, p, y, Py, M, err);
             if (st != GP_OK)
                 return gp_error_prefix(err, "periodic orbit");
-            orbit[0] = y[0];
-            orbit[1] = y[1];
-            double re[2], im[2];
-            eigenvalues(M, re, im);
-            for (int i = 0; i < 2; i++) {
+            double re[GP_LYAP_MAX_DIM], im[GP_LYAP_MAX_DIM];
+            if (n == 2) {
+                eigenvalues(M, re, im);
+            } else {
+                st = gp_det_eigenvalues(n, M, re, im, err);
+                if (st != GP_OK)
+                    return gp_error_prefix(err, "periodic orbit, Floquet multipliers");
+            }
+            for (int i = 0; i < n; i++) {
+                orbit[i] = y[i];
                 if (mult_re)
                     mult_re[i] = re[i];
                 if (mult_im)
@@ -110,6 +207,6 @@ gp_status gp_periodic_orbit(const gp_model *m, const gp_flow_opts *flow, double 
         }
     }
     return gp_error_set(err, GP_ERR_NUMERIC,
-                        "periodic orbit: Newton did not converge from (%g, %g) in %d steps",
-                        guess[0], guess[1], MAX_NEWTON);
+                        "periodic orbit: Newton did not converge from (%g, %g, ...) in %d steps",
+                        s0->y[0], s0->y[1], MAX_NEWTON);
 }

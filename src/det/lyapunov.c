@@ -92,6 +92,20 @@ static void add_record(gp_var_record *to, const gp_var_record *r) {
     to->steps += r->steps;
 }
 
+static gp_status plane_flow(const void *ctx, const gp_flow_opts *o, double t0, double t1,
+                            gp_var_state *s, gp_var_record *rec, gp_error *err) {
+    return gp_var_flow(ctx, o, t0, t1, s, rec, err);
+}
+
+static gp_status check_opts(const gp_lyap_opts *o, const void *start, gp_error *err) {
+    if (!start || o->periods < 1 || o->transient < 0 || o->qr_per_period < 1 ||
+        o->blocks < 2 || o->blocks > o->periods)
+        return gp_error_set(err, GP_ERR_INVALID,
+                            "Lyapunov spectrum: need a model, a start, periods >= 1, "
+                            "transient >= 0, qr_per_period >= 1, 2 <= blocks <= periods");
+    return GP_OK;
+}
+
 gp_status gp_lyapunov_spectrum(const gp_model *m, const gp_lyap_opts *o, double t0,
                                const double *start, gp_lyap_result *r, gp_error *err) {
     memset(r, 0, sizeof *r);
@@ -100,18 +114,28 @@ gp_status gp_lyapunov_spectrum(const gp_model *m, const gp_lyap_opts *o, double 
         opts = *o;
     else
         gp_lyap_opts_default(&opts);
-    if (!m || !start || opts.periods < 1 || opts.transient < 0 || opts.qr_per_period < 1 ||
-        opts.blocks < 2 || opts.blocks > opts.periods)
-        return gp_error_set(err, GP_ERR_INVALID,
-                            "Lyapunov spectrum: need a model, a start, periods >= 1, "
-                            "transient >= 0, qr_per_period >= 1, 2 <= blocks <= periods");
-    const gp_status vs = gp_model_validate(m, err);
+    if (!m)
+        return check_opts(&opts, NULL, err);
+    gp_status vs = check_opts(&opts, start, err);
     if (vs != GP_OK)
         return vs;
-    const int d = 2;
-    const double T = gp_model_period(m);
+    vs = gp_model_validate(m, err);
+    if (vs != GP_OK)
+        return vs;
     gp_var_state s;
-    gp_var_state_init(&s, start, d);
+    gp_var_state_init(&s, start, 2);
+    return gp_lyap_run(plane_flow, m, &s, gp_model_period(m), &opts, t0, r, err);
+}
+
+gp_status gp_lyap_run(gp_var_flow_fn flow, const void *ctx, const gp_var_state *s0, double T,
+                      const gp_lyap_opts *o, double t0, gp_lyap_result *r, gp_error *err) {
+    memset(r, 0, sizeof *r);
+    const gp_lyap_opts opts = *o;
+    gp_status cs = check_opts(&opts, s0, err);
+    if (cs != GP_OK)
+        return cs;
+    const int d = s0->dim;
+    gp_var_state s = *s0;
     r->dim = d;
     r->periods = opts.periods;
     r->running = malloc((size_t)opts.periods * d * sizeof *r->running);
@@ -137,7 +161,7 @@ gp_status gp_lyapunov_spectrum(const gp_model *m, const gp_lyap_opts *o, double 
             const double tb = (j + 1 == q) ? t0 + (double)(i + 1) * T
                                            : t0 + (double)i * T + (double)(j + 1) * T / q;
             gp_var_record rec;
-            gp_status st = gp_var_flow(m, &opts.flow, ta, tb, &s, &rec, err);
+            gp_status st = flow(ctx, &opts.flow, ta, tb, &s, &rec, err);
             if (st != GP_OK) {
                 free(block);
                 gp_lyap_result_free(r);

@@ -14,9 +14,12 @@
  *   (gp_rattle_impact_saltation), det S = s^2;
  * - sticking (chatter ended): every nearby state sticks too and is released at the same
  *   instant in the same state (w, 0), so the tangent vectors become 0.
+ * Under the OU load of docs/MODELS.md §8.2 (gp_var_flow_plane with lambda > 0) the state is
+ * (x, v, eta): v' gains + eta, eta' = -lambda eta, the same events (eta enters no guard).
  * Forward in time only. */
 #include "gearpi/lyapunov.h"
 #include "gearpi/ode.h"
+#include "det/det_impl.h"
 
 #include <math.h>
 #include <string.h>
@@ -30,6 +33,7 @@ typedef struct {
     int kappa_varies; /* excited: the stiffness varies within a segment (Fourier, linear
                          table): kappa(t) at each stage, not the segment's constant */
     double coast; /* excited: back-side contact below u = -coast */
+    double lambda; /* OU load (dim 3): eta' = -lambda eta, v' += eta; 0: the plane (dim 2) */
 } var_ctx;
 
 /* Vector field f and its Jacobian J (row-major dim x dim) in the current mode: the model's
@@ -77,7 +81,16 @@ static int var_rhs(double t, const double *y, double *dydt, void *params) {
     const var_ctx *c = params;
     const int d = c->dim;
     double J[GP_LYAP_MAX_DIM * GP_LYAP_MAX_DIM];
-    field(c, t, y, dydt, J);
+    if (d == 2) {
+        field(c, t, y, dydt, J);
+    } else { /* (x, v, eta): the plane's block, the load's column and row */
+        double J2[4];
+        field(c, t, y, dydt, J2);
+        dydt[1] += y[2];
+        dydt[2] = -c->lambda * y[2];
+        const double J3[9] = {J2[0], J2[1], 0.0, J2[2], J2[3], 1.0, 0.0, 0.0, -c->lambda};
+        memcpy(J, J3, sizeof J3);
+    }
     for (int j = 0; j < c->k; j++) {
         const double *Y = y + d + j * d;
         double *dY = dydt + d + j * d;
@@ -219,8 +232,9 @@ static gp_status piece(flow_ctx *fc, var_ctx *c, int n_guards, const int *direct
 
 /* Region of a start state (forward in time); on a boundary, by the velocity, then by the
  * acceleration (as the piecewise flow). */
-static int start_region(const gp_model *m, double t, const double *y) {
+static int start_region(const gp_model *m, double t, const double *y, int dim) {
     const double x = y[0], v = y[1];
+    const double load = (dim > 2) ? y[2] : 0.0; /* the OU load adds to the acceleration */
     if (gp_model_excitation(m)) { /* of u = x - e(t), by u' = v - e'(t) on a kink */
         double rate;
         const double u = x - gp_model_te(m, t, &rate), c = gp_model_coast(m);
@@ -229,7 +243,7 @@ static int start_region(const gp_model *m, double t, const double *y) {
         const double w = (u > 0.0) ? 1.0 : -1.0;
         double side = (v - rate) * w;
         if (side == 0.0)
-            side = gp_model_accel(m, t, x, v) * w;
+            side = (gp_model_accel(m, t, x, v) + load) * w;
         return side > 0.0 ? (int)w : 0;
     }
     if (fabs(x) != 1.0)
@@ -237,14 +251,15 @@ static int start_region(const gp_model *m, double t, const double *y) {
     const double w = (x > 0.0) ? 1.0 : -1.0;
     double side = v * w;
     if (side == 0.0)
-        side = gp_model_accel(m, t, x, v) * w;
+        side = (gp_model_accel(m, t, x, v) + load) * w;
     return side > 0.0 ? (int)w : 0;
 }
 
 static gp_status flow_smooth_piecewise(flow_ctx *fc, double t0, double t1, gp_var_state *s,
-                                       gp_error *err) {
+                                       double lambda, gp_error *err) {
     const gp_model *m = fc->m;
-    var_ctx c = {.m = m, .dim = s->dim, .k = s->k, .kappa = 0.0, .region = 0};
+    var_ctx c = {.m = m, .dim = s->dim, .k = s->k, .kappa = 0.0, .region = 0,
+                 .lambda = lambda};
     const int pw = (m->type == GP_MODEL_PIECEWISE);
     /* pieces between the switches: the square wave's, and the tables' breakpoints of an
      * excited smooth model (where its field jumps or kinks in t) */
@@ -256,7 +271,7 @@ static gp_status flow_smooth_piecewise(flow_ctx *fc, double t0, double t1, gp_va
         c.coast = gp_model_coast(m);
     }
     if (pw)
-        c.region = start_region(m, t0, s->y);
+        c.region = start_region(m, t0, s->y, s->dim);
     double t = t0;
     while (t < t1) {
         double ts;
@@ -440,17 +455,26 @@ static gp_status flow_rattle(flow_ctx *fc, double t0, double t1, gp_var_state *s
 
 gp_status gp_var_flow(const gp_model *m, const gp_flow_opts *o, double t0, double t1,
                       gp_var_state *s, gp_var_record *rec, gp_error *err) {
+    return gp_var_flow_plane(m, 0.0, o, t0, t1, s, rec, err);
+}
+
+gp_status gp_var_flow_plane(const gp_model *m, double lambda, const gp_flow_opts *o, double t0,
+                            double t1, gp_var_state *s, gp_var_record *rec, gp_error *err) {
     gp_var_record local;
     if (!rec)
         rec = &local;
     memset(rec, 0, sizeof *rec);
     if (!m || !s)
         return gp_error_set(err, GP_ERR_INVALID, "variational flow: no model or no state");
-    if (s->dim != 2 || s->k < 0 || s->k > s->dim || s->dim * (1 + s->k) > GP_ODE_MAX_DIM)
+    const int want = (lambda > 0.0) ? 3 : 2;
+    if (s->dim != want || s->k < 0 || s->k > s->dim || s->dim * (1 + s->k) > GP_ODE_MAX_DIM)
         return gp_error_set(err, GP_ERR_UNSUPPORTED,
                             "variational flow: dimension %d with %d tangent vectors (the "
-                            "models have dimension 2; state and tangents at most %d numbers)",
-                            s->dim, s->k, GP_ODE_MAX_DIM);
+                            "model has dimension %d; state and tangents at most %d numbers)",
+                            s->dim, s->k, want, GP_ODE_MAX_DIM);
+    if (want == 3 && m->type == GP_MODEL_RATTLE)
+        return gp_error_set(err, GP_ERR_UNSUPPORTED,
+                            "variational flow: the rattle model under an OU load");
     gp_flow_opts opts;
     gp_flow_opts_resolve(o, &opts);
     if (!(t1 >= t0) || !isfinite(t0) || !isfinite(t1))
@@ -462,7 +486,8 @@ gp_status gp_var_flow(const gp_model *m, const gp_flow_opts *o, double t0, doubl
     gp_var_state work = *s;
     flow_ctx fc = {.m = m, .o = &opts, .rec = rec, .used = 0, .h_hint = 0.0};
     gp_status st = (m->type == GP_MODEL_RATTLE) ? flow_rattle(&fc, t0, t1, &work, err)
-                                                : flow_smooth_piecewise(&fc, t0, t1, &work, err);
+                                                : flow_smooth_piecewise(&fc, t0, t1, &work,
+                                                                        lambda, err);
     if (st == GP_OK)
         *s = work;
     return st;
