@@ -200,6 +200,13 @@ struct gp_mc_nd_problem;
  * times (pointing into c); threads 0. */
 gp_status gp_case_nd_mc_setup(const gp_case *c, struct gp_mc_nd_problem *pb, gp_error *err);
 
+struct gp_det_nd;
+/* The noise-free d-dimensional model of a d-dimensional case (det_nd.h; docs/CHAOS.md,
+ * "d-dimensional models"): the linear model's C, K, f, the two-stage train's parameters,
+ * or the plane model and lambda of an OU load. GP_ERR_INVALID for a plane case,
+ * GP_ERR_UNSUPPORTED for a d above GP_LYAP_MAX_DIM. */
+gp_status gp_case_det_nd(const gp_case *c, struct gp_det_nd *m, gp_error *err);
+
 /* ---- the case keys (the row type: case_key.h) ----------------------------------- */
 
 /* The table of the case keys, in the order of the canonical text (sections sorted by

@@ -4,6 +4,7 @@
 #include <string.h>
 
 #include "gearpi/case.h"
+#include "gearpi/det_nd.h"
 #include "gearpi/nd.h"
 #include "gearpi/nd_ou.h"
 #include "gearpi/nd_train.h"
@@ -141,4 +142,18 @@ gp_status gp_case_nd_mc_setup(const gp_case *c, gp_mc_nd_problem *pb, gp_error *
     pb->samples = c->mc.samples;
     pb->seed = c->mc.seed;
     return GP_OK;
+}
+
+gp_status gp_case_det_nd(const gp_case *c, gp_det_nd *m, gp_error *err) {
+    memset(m, 0, sizeof *m);
+    if (!c || !gp_case_is_nd(c))
+        return gp_error_set(err, GP_ERR_INVALID, "the case's model is not d-dimensional");
+    if (c->nd.d > GP_LYAP_MAX_DIM)
+        return gp_error_set(err, GP_ERR_UNSUPPORTED, "the deterministic response takes d <= %d "
+                            "(this case has d = %d)", GP_LYAP_MAX_DIM, c->nd.d);
+    if (c->nd.ou)
+        return gp_det_nd_ou(m, &c->model, c->nd.lambda, err);
+    if ((int)c->model.type == (int)GP_MODEL_TWO_STAGE)
+        return gp_det_nd_train(m, &c->nd.train, err);
+    return gp_det_nd_linear(m, c->nd.dof, c->nd.C, c->nd.K, c->nd.f, err);
 }

@@ -27,7 +27,7 @@ int gp_cli_load_case(const char *cmd, const char *path, const gp_cli_sets *sets,
     /* a d-dimensional model (docs/MODELS.md §8) has no (x, v) plane: only the runs and the
      * case's own commands take it */
     if (gp_case_is_nd(c) && strcmp(cmd, "pi") && strcmp(cmd, "mc") &&
-        strcmp(cmd, "case") && strcmp(cmd, "convert")) {
+        strcmp(cmd, "case") && strcmp(cmd, "convert") && strcmp(cmd, "lyapunov")) {
         fprintf(stderr, "gearpi %s: %s: model type %s has a state of dimension %d, not (x, v): "
                 "gearpi pi and gearpi mc run it (docs/NDIM.md)\n", cmd, path,
                 gp_model_type_name(c->model.type), c->nd.d);
@@ -101,6 +101,26 @@ int gp_cli_parse_whole(const char *cmd, const char *name, const char *text, long
     }
     *out = v;
     return 0;
+}
+
+int gp_cli_parse_numbers(const char *text, int n, double *out) {
+    const char *p = text;
+    for (int i = 0; i < n; i++) {
+        char *end;
+        errno = 0;
+        out[i] = strtod(p, &end);
+        if (end == p || errno || !isfinite(out[i]))
+            return -1;
+        p = end;
+        while (*p == ' ')
+            p++;
+        if (i + 1 < n) {
+            if (*p != ',')
+                return -1;
+            p++;
+        }
+    }
+    return *p ? -1 : 0;
 }
 
 int gp_cli_parse_state(const char *text, double *x, double *v) {

@@ -47,6 +47,10 @@ int gp_cli_parse_whole(const char *cmd, const char *name, const char *text, long
  * into *x and *v; returns 0, or -1 without a message (the caller names the option). */
 int gp_cli_parse_state(const char *text, double *x, double *v);
 
+/* n finite numbers "a,b,c,..." (a d-dimensional --start) into out; returns 0, or -1 without
+ * a message. */
+int gp_cli_parse_numbers(const char *text, int n, double *out);
+
 /* Check the count of operands: got == want, else prints "gearpi CMD: expected WHAT (got
  * GOT arguments)" and the usage to stderr and returns 2 (0 when they match). */
 int gp_cli_operands(const char *cmd, int got, int want, const char *what,

@@ -15,6 +15,7 @@
 #include "gearpi/plot.h"
 #include "gearpi/case.h"
 #include "gearpi/bifurcation.h"
+#include "gearpi/det_nd.h"
 #include "gearpi/lyapunov.h"
 
 #define CMD "lyapunov"
@@ -48,10 +49,22 @@ static void usage(FILE *out) {
             "0-1 test for chaos (Gottwald-Melbourne, correlation method, median over 100\n"
             "random c) on the displacement sampled once a period. docs/CHAOS.md explains it.\n"
             "\n"
+            "d-dimensional cases (d > 2: type = linear, type = two-stage, [noise] type = ou):\n"
+            "the same method on the noise-free flow of the d coordinates, with d exponents\n"
+            "(C5 has 4). The guards are the kinks |x_i| = 1 of each mesh, the pieces lie\n"
+            "between each mesh's stiffness switches; every event has the saltation matrix I,\n"
+            "so the sum of the exponents is the trace of the constant damping: -trace C\n"
+            "(linear), -(2 zeta1 + 2 zeta2 nu) (two-stage), -c - lambda (OU load, whose\n"
+            "eta gives the exponent -lambda); stderr prints it as the predicted sum. The\n"
+            "start is the [initial] mean of the d coordinates or --start; the 0-1 test runs\n"
+            "on the first coordinate (x1, or x). --noise takes the plane models only.\n"
+            "\n"
             "options:\n"
             "      --transient N  periods integrated and discarded first (default %ld)\n"
             "      --periods N    periods averaged over (default %ld; the 0-1 test needs 100)\n"
-            "      --start X,V    start state (displacement, velocity) instead of the mean\n"
+            "      --start X,V    start state (displacement, velocity) instead of the mean;\n"
+            "                     a d-dimensional case takes d numbers in its coordinates'\n"
+            "                     order (C5: x1,x2,v1,v2; [noise] type = ou: x,v,eta)\n"
             "      --qr N         re-orthonormalisations per period (default %d)\n"
             "      --blocks N     blocks of the averaging periods for the spread (default %d)\n"
             "      --running FILE write the running estimate: header period,lambda1,lambda2\n"
@@ -264,22 +277,50 @@ int gp_cmd_lyapunov(int argc, char **argv) {
                 lo.periods);
         return 2;
     }
-    double x0[2];
-    if (start && gp_cli_parse_state(start, &x0[0], &x0[1])) {
-        fprintf(stderr, "gearpi " CMD ": --start needs X,V (two numbers), got '%s'\n", start);
-        return 2;
-    }
     gp_case cs;
     if (gp_cli_load_case(CMD, argv[optind], &sets, &cs))
         return 1;
-    if (!start) {
-        x0[0] = cs.initial.mean_x;
-        x0[1] = cs.initial.mean_v;
-    }
-    const gp_model *m = &cs.model;
-    const double T = gp_model_period(m);
+    /* a d-dimensional case (docs/CHAOS.md, "d-dimensional models"): its noise-free flow */
+    const int nd = gp_case_is_nd(&cs);
+    static gp_det_nd dm;
     gp_error err;
     gp_error_clear(&err);
+    if (nd && gp_case_det_nd(&cs, &dm, &err) != GP_OK) {
+        gp_case_free(&cs);
+        return gp_cli_fail(CMD, &err);
+    }
+    const int dim = nd ? dm.d : 2;
+    if (nd && noise) {
+        fprintf(stderr, "gearpi " CMD ": --noise takes the plane models only (this case has "
+                        "d = %d)\n", dim);
+        gp_case_free(&cs);
+        return 2;
+    }
+    double x0[GP_LYAP_MAX_DIM];
+    if (start && (nd ? gp_cli_parse_numbers(start, dim, x0)
+                     : gp_cli_parse_state(start, &x0[0], &x0[1]))) {
+        if (nd)
+            fprintf(stderr, "gearpi " CMD ": --start needs %d numbers (", dim);
+        else
+            fprintf(stderr, "gearpi " CMD ": --start needs X,V (two numbers), got '%s'\n", start);
+        if (nd) {
+            for (int a = 0; a < dim; a++)
+                fprintf(stderr, "%s%s", a ? "," : "", dm.coord[a]);
+            fprintf(stderr, "), got '%s'\n", start);
+        }
+        gp_case_free(&cs);
+        return 2;
+    }
+    if (!start) {
+        if (nd) {
+            memcpy(x0, cs.nd.mean, sizeof(double) * (size_t)dim);
+        } else {
+            x0[0] = cs.initial.mean_x;
+            x0[1] = cs.initial.mean_v;
+        }
+    }
+    const gp_model *m = &cs.model;
+    const double T = nd ? dm.period : gp_model_period(m);
     if (noise) {
         if (transient_given)
             no.transient = lo.transient;
@@ -291,7 +332,8 @@ int gp_cmd_lyapunov(int argc, char **argv) {
     }
     gp_lyap_result r;
     int rc = 1;
-    if (gp_lyapunov_spectrum(m, &lo, cs.time.start, x0, &r, &err) != GP_OK) {
+    if ((nd ? gp_det_nd_lyapunov(&dm, &lo, cs.time.start, x0, &r, &err)
+            : gp_lyapunov_spectrum(m, &lo, cs.time.start, x0, &r, &err)) != GP_OK) {
         rc = gp_cli_fail(CMD, &err);
         gp_case_free(&cs);
         return rc;
@@ -315,7 +357,29 @@ int gp_cmd_lyapunov(int argc, char **argv) {
                     "%.6g sticking\n",
             (double)r.events.switches / P, (double)r.events.crossings / P,
             (double)r.events.impacts / P, (double)r.events.sticks / P);
-    if (m->type == GP_MODEL_RATTLE) {
+    if (nd) {
+        fprintf(stderr, "coordinates:");
+        for (int a = 0; a < dim; a++)
+            fprintf(stderr, " %s", dm.coord[a]);
+        fprintf(stderr, " (start");
+        for (int a = 0; a < dim; a++)
+            fprintf(stderr, " %.17g", x0[a]);
+        fprintf(stderr, ")\n");
+        double trace = 0.0; /* the trace of J is constant and every saltation matrix is I */
+        if (dm.kind == GP_DET_ND_TRAIN) {
+            trace = -(2.0 * dm.train.zeta1 + 2.0 * dm.train.zeta2 * dm.train.nu);
+            fprintf(stderr, "predicted sum (-(2 zeta1 + 2 zeta2 nu)): %.17g\n", trace);
+        } else if (dm.kind == GP_DET_ND_LINEAR) {
+            for (int a = 0; a < dim; a++)
+                trace += dm.A[a * dim + a];
+            fprintf(stderr, "predicted sum (-trace C): %.17g\n", trace);
+        } else {
+            const double c = gp_model_accel(m, 0.0, 0.0, 0.0) - gp_model_accel(m, 0.0, 0.0, 1.0);
+            fprintf(stderr, "predicted sum (-c - lambda, the plane's damping and the load's "
+                            "rate): %.17g\n", -c - dm.lambda);
+        }
+    }
+    if (!nd && m->type == GP_MODEL_RATTLE) {
         const double s = m->restitution;
         fprintf(stderr, "predicted sum (-alpha + ln(s^2) x impact rate): %.17g\n",
                 -m->alpha + log(s * s) * (double)r.events.impacts / r.time);
