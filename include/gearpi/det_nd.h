@@ -76,6 +76,13 @@ void gp_det_nd_state_init(const gp_det_nd *m, gp_var_state *s, const double *y0,
 gp_status gp_det_nd_flow(const gp_det_nd *m, const gp_flow_opts *o, double t0, double t1,
                          gp_var_state *s, gp_var_record *rec, gp_error *err);
 
+/* The states at the instants times[0..n-1] (non-decreasing, >= t0; a time below t0 by
+ * rounding only counts as t0) of the trajectory that is y0 (d numbers) at t0: out gets
+ * n x d numbers (the caller's). The stroboscopic section is the instants k T. */
+gp_status gp_det_nd_states_at(const gp_det_nd *m, const gp_flow_opts *o, double t0,
+                              const double *y0, long n, const double *times, double *out,
+                              gp_error *err);
+
 /* The Lyapunov spectrum (d exponents) of the trajectory that is start (d numbers) at t0,
  * exactly as gp_lyapunov_spectrum (the same Benettin loop, blocks and spreads); r->strobe
  * holds (periods + 1) x d states. Free r with gp_lyap_result_free. */

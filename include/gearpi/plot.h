@@ -126,6 +126,13 @@ gp_status gp_plot_read_det(const char *dir, gp_plot_series *s, gp_error *err);
 /* Release what s owns (s may be NULL); s is left empty. */
 void gp_plot_series_free(gp_plot_series *s);
 
+/* A response of `gearpi det -o DIR` of any dimension: for the plane models (header t,x,v)
+ * one series as gp_plot_read_det; for a d-dimensional case (headers t,x1,x2,v1,v2, ...) one
+ * series per coordinate pair (x_i, v_i) named alike, labelled "x1, v1" (at most max
+ * series into s[]; *n gets their number). On error nothing is left in s. */
+gp_status gp_plot_read_det_pairs(const char *dir, gp_plot_series *s, int max, int *n,
+                                 gp_error *err);
+
 /* History (x(t) above v(t)), phase plot or Poincare section (GP_PLOT_HISTORY, _PHASE,
  * _POINCARE) of series[0..n-1] (1 <= n <= GP_PLOT_MAX_INPUTS) overlaid. Times are shown
  * in periods when o->period > 0. Writes BASE.dat and BASE.gp. */

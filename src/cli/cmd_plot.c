@@ -423,16 +423,29 @@ static int plot_det(plot_args *a, int n, char **paths, const gp_plot_kind *kinds
     int rc = 1, loaded = 0;
     gp_error err;
     gp_error_clear(&err);
-    for (int i = 0; i < n; i++, loaded++) {
-        if (gp_plot_read_det(paths[i], &s[i], &err)) {
+    for (int i = 0; i < n; i++) {
+        int got = 0;
+        if (gp_plot_read_det_pairs(paths[i], &s[loaded], GP_PLOT_MAX_INPUTS - loaded, &got,
+                                   &err)) {
             gp_cli_fail(CMD, &err);
             goto done;
         }
-        if (i < a->n_legend)
-            snprintf(s[i].label, sizeof s[i].label, "%s", a->legend[i]);
-        else
-            name_of(paths[i], s[i].label, sizeof s[i].label);
+        /* a d-dimensional response gives a series per mesh (x_i, v_i), named after it */
+        char pair[256];
+        for (int j = loaded; j < loaded + got; j++) {
+            snprintf(pair, sizeof pair, "%s", s[j].label);
+            if (i < a->n_legend)
+                snprintf(s[j].label, sizeof s[j].label, "%s", a->legend[i]);
+            else
+                name_of(paths[i], s[j].label, sizeof s[j].label);
+            if (strcmp(pair, paths[i])) {
+                const size_t len = strlen(s[j].label);
+                snprintf(s[j].label + len, sizeof s[j].label - len, " (%.200s)", pair);
+            }
+        }
+        loaded += got;
     }
+    n = loaded;
     if (a->after) {
         double T = o->period > 0 ? o->period : s[0].period;
         if (gp_parse_time(a->after, T > 0 ? T : NAN, &o->after, &err)) {

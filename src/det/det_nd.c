@@ -371,6 +371,33 @@ gp_status gp_det_nd_flow(const gp_det_nd *m, const gp_flow_opts *o, double t0, d
     return st;
 }
 
+gp_status gp_det_nd_states_at(const gp_det_nd *m, const gp_flow_opts *o, double t0,
+                              const double *y0, long n, const double *times, double *out,
+                              gp_error *err) {
+    if (!m || !y0 || (n > 0 && (!times || !out)) || n < 0)
+        return gp_error_set(err, GP_ERR_INVALID, "deterministic states: bad arguments");
+    gp_var_state s;
+    gp_det_nd_state_init(m, &s, y0, 0);
+    double t = t0;
+    for (long i = 0; i < n; i++) {
+        double ti = times[i];
+        if (ti < t) {
+            if (ti < t - 1e-12 * (1.0 + fabs(t)))
+                return gp_error_set(err, GP_ERR_INVALID, "deterministic states: the times "
+                                    "must be ascending from t0 (%.17g after %.17g)", ti, t);
+            ti = t;
+        }
+        if (ti > t) {
+            gp_status st = gp_det_nd_flow(m, o, t, ti, &s, NULL, err);
+            if (st != GP_OK)
+                return st;
+            t = ti;
+        }
+        memcpy(out + i * m->d, s.y, sizeof(double) * (size_t)m->d);
+    }
+    return GP_OK;
+}
+
 /* ---- spectra and orbits: the shared loops of lyapunov.c and floquet.c ------------------ */
 
 static gp_status flow_cb(const void *ctx, const gp_flow_opts *o, double t0, double t1,

@@ -178,6 +178,120 @@ gp_status gp_plot_read_det(const char *dir, gp_plot_series *s, gp_error *err) {
     return GP_OK;
 }
 
+/* The header line of path into buf (n bytes); 0, or -1 if the file cannot be read. */
+static int first_line(const char *path, char *buf, size_t n) {
+    FILE *f = fopen(path, "r");
+    if (!f)
+        return -1;
+    const int ok = fgets(buf, (int)n, f) != NULL;
+    fclose(f);
+    if (!ok)
+        return -1;
+    chomp(buf);
+    return 0;
+}
+
+/* Copy column c of t (n values) into a new array; NULL on no memory. */
+static double *column_copy(const table *t, int c) {
+    double *p = malloc((size_t)(t->n > 0 ? t->n : 1) * sizeof *p);
+    if (p && t->n > 0)
+        memcpy(p, t->col[c], (size_t)t->n * sizeof *p);
+    return p;
+}
+
+gp_status gp_plot_read_det_pairs(const char *dir, gp_plot_series *s, int max, int *n,
+                                 gp_error *err) {
+    *n = 0;
+    char path[GP_PLOT_PATH_MAX], hpath[GP_PLOT_PATH_MAX], line[1024];
+    if (join(hpath, sizeof hpath, dir, "history.csv") ||
+        join(path, sizeof path, dir, "poincare.csv"))
+        return gp_error_set(err, GP_ERR_INVALID, "plot: path too long: %s", dir);
+    const char *names;
+    if (!first_line(hpath, line, sizeof line) && !strncmp(line, "t,", 2)) {
+        names = line + 2;
+    } else if (!first_line(path, line, sizeof line) && !strncmp(line, "k,t,", 4)) {
+        names = line + 4;
+    } else {
+        memset(s, 0, sizeof *s);
+        return gp_plot_read_det(dir, s, err); /* its own messages */
+    }
+    if (!strcmp(names, "x,v")) { /* the plane models */
+        memset(s, 0, sizeof *s);
+        gp_status st = gp_plot_read_det(dir, s, err);
+        if (st == GP_OK)
+            *n = 1;
+        return st;
+    }
+    /* a d-dimensional response: the coordinates by name, a series per (x_i, v_i) */
+    char coord[6][16];
+    int d = 0;
+    char copy[1024];
+    snprintf(copy, sizeof copy, "%s", names);
+    char *save = NULL;
+    for (char *tok = strtok_r(copy, ",", &save); tok; tok = strtok_r(NULL, ",", &save)) {
+        if (d >= 6 || strlen(tok) >= sizeof coord[0])
+            return gp_error_set(err, GP_ERR_IO, "plot: %s: more than 6 coordinates or a long "
+                                "name in '%s'", dir, line);
+        snprintf(coord[d++], sizeof coord[0], "%s", tok);
+    }
+    char hh[1100], ph[1100];
+    snprintf(hh, sizeof hh, "t,%s", names);
+    snprintf(ph, sizeof ph, "k,t,%s", names);
+    table h, p;
+    int no_history, no_section;
+    gp_status st = read_table(hpath, hh, d + 1, &h, &no_history, err);
+    if (st != GP_OK)
+        return st;
+    st = read_table(path, ph, d + 2, &p, &no_section, err);
+    if (st != GP_OK) {
+        table_free(&h);
+        return st;
+    }
+    double period = 0;
+    if (p.n >= 2 && p.col[0][p.n - 1] != p.col[0][0])
+        period = (p.col[1][p.n - 1] - p.col[1][0]) / (p.col[0][p.n - 1] - p.col[0][0]);
+    for (int a = 0; a < d && st == GP_OK; a++) {
+        if (coord[a][0] != 'x')
+            continue;
+        int b = -1;
+        for (int q = 0; q < d; q++)
+            if (coord[q][0] == 'v' && !strcmp(coord[q] + 1, coord[a] + 1))
+                b = q;
+        if (b < 0)
+            continue;
+        if (*n >= max) {
+            st = gp_error_set(err, GP_ERR_INVALID, "plot: %s: more than %d (x, v) pairs", dir,
+                              max);
+            break;
+        }
+        gp_plot_series *o = &s[(*n)++];
+        memset(o, 0, sizeof *o);
+        snprintf(o->label, sizeof o->label, "%s, %s", coord[a], coord[b]);
+        o->n = h.n;
+        o->t = column_copy(&h, 0);
+        o->x = column_copy(&h, 1 + a);
+        o->v = column_copy(&h, 1 + b);
+        o->n_section = p.n;
+        o->section_t = column_copy(&p, 1);
+        o->section_x = column_copy(&p, 2 + a);
+        o->section_v = column_copy(&p, 2 + b);
+        o->period = (period > 0 && isfinite(period)) ? period : 0;
+        if (!o->t || !o->x || !o->v || !o->section_t || !o->section_x || !o->section_v)
+            st = gp_error_set(err, GP_ERR_NOMEM, "plot: no memory for %s", dir);
+    }
+    if (st == GP_OK && *n == 0)
+        st = gp_error_set(err, GP_ERR_IO, "plot: %s: no (x, v) pair of coordinates in '%s'",
+                          dir, line);
+    if (st != GP_OK) {
+        for (int i = 0; i < *n; i++)
+            gp_plot_series_free(&s[i]);
+        *n = 0;
+    }
+    table_free(&h);
+    table_free(&p);
+    return st;
+}
+
 /* map.csv into b->map (b->nx, b->nv set); *top is the largest attractor number. */
 static gp_status read_map(const char *path, gp_basin *b, int *top, gp_error *err) {
     long cells = (long)b->nx * b->nv;
