@@ -111,6 +111,25 @@ gp_status gp_bifurcation_compute(gp_bifurcation *b, const gp_sweep_spec *spec,
                                  int part, int n_parts, int threads, const gp_progress *progress,
                                  long *n_failed, gp_error *err);
 
+/* The diagram of a d-dimensional case (det_nd.h; docs/CHAOS.md, "d-dimensional models"):
+ * one branch (branch 0) per direction by natural-parameter continuation from the start
+ * state seed (d numbers, at t = 0 of the first value of each direction): at each value one
+ * Lyapunov run (gp_det_nd_lyapunov with o->lyap) from the branch's stroboscopic state at the
+ * previous value, whose last o->points stroboscopic states are the points (d numbers each)
+ * and whose largest exponent, spread and period (the least p <= 8 whose p-period map has a
+ * stable fixed point within 0.05 of the last state, gp_det_nd_periodic_orbit, when
+ * lambda1 < 0; else the return test) fill task (direction, value, 0). No attractor search
+ * (the 2-D basin maps have no d-dimensional twin here). b comes from gp_bifurcation_init;
+ * its per-task arrays are resized for d (b->dim). The cases are built first, in order; the
+ * two directions then run on up to two OpenMP threads, each in value order, so the bits
+ * do not depend on threads. A failed value is recorded (GP_BIF_FAILED, *n_failed, the
+ * first message in err) and the branch goes on from its last state. progress: one unit
+ * per value and direction. */
+gp_status gp_bifurcation_nd(gp_bifurcation *b, const gp_sweep_spec *spec,
+                            gp_sweep_case_fn point_case, void *ctx, const double *seed,
+                            const gp_bif_opts *o, int threads, const gp_progress *progress,
+                            long *n_failed, gp_error *err);
+
 /* ---- the random side: the largest Lyapunov exponent of the noisy system -------------- */
 
 /* The exponents of sample paths of the noisy model x'' + ... = ... + xi(t), E xi xi = D delta

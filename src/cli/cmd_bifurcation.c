@@ -21,6 +21,7 @@
 #include "cli/sweep_read.h"
 #include "cli/sweep_mpi.h"
 #include "gearpi/bifurcation.h"
+#include "gearpi/det_nd.h"
 #include "gearpi/plot.h"
 #include "gearpi/sweep_case.h"
 
@@ -62,6 +63,17 @@ static void usage(FILE *out) {
             "     sticking with their saltation matrices, QR --qr times a period, as gearpi\n"
             "     lyapunov) while the last --points states at t = kT are kept: the diagram's\n"
             "     points. A period-p attractor gives p distinct points, a chaotic one a band.\n"
+            "\n"
+            "d-dimensional cases (d > 2: type = linear, type = two-stage, [noise] type = ou):\n"
+            "no attractor search (step 1 has no d-dimensional basin map): one branch per\n"
+            "direction, branch 0, from the [initial] mean of the d coordinates at the first\n"
+            "value, continued at each next value from the last stroboscopic state of the\n"
+            "value before; step 2 as above on the noise-free flow of the d coordinates\n"
+            "(docs/CHAOS.md). bifurcation.csv has x, v: the first mesh's displacement and\n"
+            "velocity (x1, v1 for C5), then every coordinate by name (x1,x2,v1,v2; for an OU\n"
+            "load eta); panel (a) of the figure draws x. The two directions run on up to two\n"
+            "threads (the same bits on 1 and 2); under mpirun rank 0 computes the diagram.\n"
+            "--random takes the plane models only.\n"
             "\n"
             "Outputs in DIR (CSV, 17 significant digits, dimensionless: docs/MODELS.md §5):\n"
             "  bifurcation.csv  param,direction,branch,x,v: every kept stroboscopic state\n"
@@ -146,13 +158,30 @@ static const char *coordinate_name(const gp_model *m, int i) {
     return info->coords[i < 2 ? i : 1];
 }
 
-static int write_points(const char *dir, const gp_bifurcation *b, const gp_model *m) {
+/* The columns of a d-dimensional case: x, v are its first mesh's displacement and velocity
+ * (the first coordinate x..., and v... of the same suffix), then every coordinate by name
+ * other than x and v themselves. */
+static int write_points(const char *dir, const gp_bifurcation *b, const gp_model *m,
+                        const gp_det_nd *nd) {
     gp_cli_out_file of;
     if (gp_cli_out_open("gearpi " CMD, &of, dir, "bifurcation.csv"))
         return -1;
     fprintf(of.f, "param,direction,branch,x,v");
-    for (int i = 2; i < b->dim; i++)
-        fprintf(of.f, ",%s", coordinate_name(m, i));
+    int ix = 0, iv = 1;
+    if (nd) {
+        for (int a = nd->d - 1; a >= 0; a--)
+            if (nd->coord[a][0] == 'x')
+                ix = a;
+        for (int a = 0; a < nd->d; a++)
+            if (nd->coord[a][0] == 'v' && !strcmp(nd->coord[a] + 1, nd->coord[ix] + 1))
+                iv = a;
+        for (int a = 0; a < nd->d; a++)
+            if (strcmp(nd->coord[a], "x") && strcmp(nd->coord[a], "v"))
+                fprintf(of.f, ",%s", nd->coord[a]);
+    } else {
+        for (int i = 2; i < b->dim; i++)
+            fprintf(of.f, ",%s", coordinate_name(m, i));
+    }
     fputc('\n', of.f);
     for (int dir_ = 0; dir_ < 2; dir_++)
         for (int i = 0; i < b->n_values; i++)
@@ -163,8 +192,16 @@ static int write_points(const char *dir, const gp_bifurcation *b, const gp_model
                 const double *s = b->strobe + (size_t)t * b->points * b->dim;
                 for (long j = 0; j < b->points; j++) {
                     fprintf(of.f, "%.17g,%s,%d", b->values[i], dir_ ? "down" : "up", br);
-                    for (int e = 0; e < b->dim; e++)
-                        put_value(of.f, s[j * b->dim + e]);
+                    if (nd) {
+                        put_value(of.f, s[j * b->dim + ix]);
+                        put_value(of.f, s[j * b->dim + iv]);
+                        for (int a = 0; a < nd->d; a++)
+                            if (strcmp(nd->coord[a], "x") && strcmp(nd->coord[a], "v"))
+                                put_value(of.f, s[j * b->dim + a]);
+                    } else {
+                        for (int e = 0; e < b->dim; e++)
+                            put_value(of.f, s[j * b->dim + e]);
+                    }
                     fputc('\n', of.f);
                 }
             }
@@ -418,15 +455,31 @@ int gp_cmd_bifurcation(int argc, char **argv) {
     /* besides the attractor search, a branch from the case's initial mean (as gearpi
        lyapunov starts), which finds a chaotic attractor too */
     const gp_state seed = {first.initial.mean_x, first.initial.mean_v, GP_FREE};
-    if (rank == 0 && st == GP_OK)
+    /* a d-dimensional case: one continued branch per direction from the [initial] mean,
+       computed by rank 0 (the values of a direction follow one another) */
+    const int nd = gp_case_is_nd(&first);
+    static gp_det_nd first_nd;
+    if (nd && st == GP_OK)
+        st = gp_case_det_nd(&first, &first_nd, &err);
+    if (nd && random && st == GP_OK)
+        st = gp_error_set(&err, GP_ERR_UNSUPPORTED, "--random takes the plane models only "
+                          "(this case has d = %d)", first.nd.d);
+    long n_failed_nd = 0;
+    if (rank == 0 && st == GP_OK && nd)
+        st = gp_bifurcation_nd(&b, &spec, gp_sweep_problem_case, &pb, first.nd.mean, &bo,
+                               (int)threads, &stop, &n_failed_nd, &err);
+    else if (rank == 0 && st == GP_OK)
         st = gp_bifurcation_branches(&b, &spec, gp_sweep_problem_case, &pb, &seed, 1,
                                      (int)threads, &stop, &err);
     const double t_branches = gp_cli_wall_time() - t0;
     int shared = (int)st;
-    gp_bif_mpi_share_branches(&b, &shared, size);
-    long n_failed = 0;
+    if (!nd)
+        gp_bif_mpi_share_branches(&b, &shared, size);
+    else if (size > 1 && rank != 0)
+        shared = 0; /* the other ranks have nothing to do */
+    long n_failed = n_failed_nd;
     int status = 0;
-    if (shared == 0) {
+    if (shared == 0 && !nd) {
         task_progress tp = {rank == 0 && !quiet && gp_cli_stderr_is_tty(), 0};
         gp_progress inner = {task_progress_fn, &tp};
         gp_progress poll = gp_cli_progress_stoppable(&inner);
@@ -469,7 +522,8 @@ int gp_cmd_bifurcation(int argc, char **argv) {
                 chaotic += l > 0;
                 stuck += isinf(l) && l < 0;
             }
-            if (write_points(out, &b, &first.model) || write_lyapunov(out, &b) ||
+            if (write_points(out, &b, &first.model, nd ? &first_nd : NULL) ||
+                write_lyapunov(out, &b) ||
                 (random && write_peaks(out, &b)) ||
                 (random && noise_samples >= 2 && write_noisy(out, &b, noise_samples)))
                 rc = 1;
