@@ -102,6 +102,10 @@ typedef struct gp_basin {
     long failed;                        /* the integration failed (map 0); see failure */
     char failure[GP_ERROR_MESSAGE_MAX]; /* message of the first failure in grid order */
     double mean_periods;                /* periods integrated per start state, on average */
+    /* a slice of a d-dimensional state (gp_det_nd_basin, det_nd.h): x and v are the two
+     * axes of the slice, the attractors' point and cycle their projections on it */
+    int dim;           /* d; 0 for the plane models */
+    double *point_nd;  /* n_attractors x dim: each attractor's representative state */
 } gp_basin;
 
 /* Compute the basin map of m over the box of o, in parallel over the start states; the

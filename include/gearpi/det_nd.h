@@ -13,6 +13,7 @@
 #ifndef GEARPI_DET_ND_H
 #define GEARPI_DET_ND_H
 
+#include "gearpi/det.h"
 #include "gearpi/error.h"
 #include "gearpi/export.h"
 #include "gearpi/lyapunov.h"
@@ -96,6 +97,19 @@ gp_status gp_det_nd_lyapunov(const gp_det_nd *m, const gp_lyap_opts *o, double t
 gp_status gp_det_nd_periodic_orbit(const gp_det_nd *m, const gp_flow_opts *flow, double t0,
                                    int p, const double *guess, double tol, double *orbit,
                                    double *mult_re, double *mult_im, gp_error *err);
+
+/* The basin map of m on a 2-D slice of its state: start states base (d numbers) with
+ * coordinate ax set to the cell centres of [o->x_lo, o->x_hi] (o->nx of them) and
+ * coordinate av to those of [o->v_lo, o->v_hi] (o->nv), all at t = o->t0, each followed one
+ * period at a time until its stroboscopic states repeat (period p <= o->max_order within
+ * o->tol, d-dimensional distance) as gp_basin_compute does in the plane; orbits match
+ * within o->match_tol (0: max(1e-3, 100 tol)), numbered in grid order (the same for any
+ * thread count). b->x, b->v hold the axes' centres, the attractors' point and cycle their
+ * projections on (ax, av), b->point_nd the whole representative state (least coordinate
+ * ax of the cycle), b->dim = d. Free b with gp_basin_free. */
+gp_status gp_det_nd_basin(const gp_det_nd *m, const gp_basin_opts *o, int ax, int av,
+                          const double *base, const gp_progress *p, gp_basin *b,
+                          gp_error *err);
 
 /* The eigenvalues of the real n x n matrix A (row-major, n <= GP_LYAP_MAX_DIM), larger
  * modulus first, by Hessenberg reduction and the shifted QR algorithm. GP_ERR_NUMERIC if

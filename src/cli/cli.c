@@ -28,7 +28,8 @@ int gp_cli_load_case(const char *cmd, const char *path, const gp_cli_sets *sets,
      * case's own commands take it */
     if (gp_case_is_nd(c) && strcmp(cmd, "pi") && strcmp(cmd, "mc") &&
         strcmp(cmd, "case") && strcmp(cmd, "convert") && strcmp(cmd, "lyapunov") &&
-        strcmp(cmd, "det") && strcmp(cmd, "bifurcation")) {
+        strcmp(cmd, "det") && strcmp(cmd, "bifurcation") &&
+        strcmp(cmd, "basin")) {
         fprintf(stderr, "gearpi %s: %s: model type %s has a state of dimension %d, not (x, v): "
                 "gearpi pi and gearpi mc run it (docs/NDIM.md)\n", cmd, path,
                 gp_model_type_name(c->model.type), c->nd.d);

@@ -52,6 +52,7 @@ void gp_basin_free(gp_basin *b) {
     free(b->v);
     free(b->map);
     free(b->attractors);
+    free(b->point_nd);
     memset(b, 0, sizeof *b);
 }
 
