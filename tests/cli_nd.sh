@@ -131,8 +131,11 @@ echo "$e" | grep -q "model.K: expected 4 numbers" && ok || bad "message: $e"
 e=$("$GEARPI" pi "$CASE" --set grid.x3=0,1,10 -o "$tmp/e.h5" 2>&1) && bad "x3 accepted" || ok
 echo "$e" | grep -q "grid.x3: is not used by this case" && ok || bad "message: $e"
 e=$("$GEARPI" pi "$CASE" --set pi.scheme=spline -o "$tmp/e.h5" 2>&1) && bad "spline accepted" || ok
-e=$("$GEARPI" det "$CASE" -o "$tmp/det" 2>&1) && bad "det accepted" || ok
-echo "$e" | grep -q "state of dimension 4" && ok || bad "message: $e"
+# the deterministic response runs in d dimensions (docs/CHAOS.md §8); the noisy exponents do not
+e=$("$GEARPI" det "$CASE" -o "$tmp/det" --end 2T 2>&1) &&
+  [ "$(head -1 "$tmp/det/history.csv")" = "t,x1,x2,v1,v2" ] && ok || bad "det on d = 4: $e"
+e=$("$GEARPI" lyapunov "$CASE" --noise 2>&1) && bad "lyapunov --noise accepted" || ok
+echo "$e" | grep -q "plane models only" && ok || bad "message: $e"
 # the canonical text reads back as the same case
 "$GEARPI" case "$CASE" > "$tmp/c.ini" && "$GEARPI" case "$tmp/c.ini" | tail -n +2 > "$tmp/c2" &&
   tail -n +2 "$tmp/c.ini" | cmp -s - "$tmp/c2" && ok || bad "canonical text round trip"

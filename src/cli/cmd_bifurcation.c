@@ -473,10 +473,8 @@ int gp_cmd_bifurcation(int argc, char **argv) {
                                      (int)threads, &stop, &err);
     const double t_branches = gp_cli_wall_time() - t0;
     int shared = (int)st;
-    if (!nd)
+    if (!nd) /* a d-dimensional diagram is rank 0's alone: no collective call */
         gp_bif_mpi_share_branches(&b, &shared, size);
-    else if (size > 1 && rank != 0)
-        shared = 0; /* the other ranks have nothing to do */
     long n_failed = n_failed_nd;
     int status = 0;
     if (shared == 0 && !nd) {

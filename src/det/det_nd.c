@@ -32,8 +32,8 @@ gp_status gp_det_nd_linear(gp_det_nd *m, int dof, const double *C, const double 
     m->d = d;
     m->period = TWO_PI;
     for (int i = 0; i < dof; i++) {
-        snprintf(m->coord[i], sizeof m->coord[i], "x%d", i + 1);
-        snprintf(m->coord[dof + i], sizeof m->coord[i], "v%d", i + 1);
+        snprintf(m->coord[i], sizeof m->coord[i], "x%d", (i + 1) % 100);
+        snprintf(m->coord[dof + i], sizeof m->coord[i], "v%d", (i + 1) % 100);
         m->A[i * d + dof + i] = 1.0;
         m->b[dof + i] = f[i];
         for (int j = 0; j < dof; j++) {
