@@ -33,7 +33,7 @@ static gp_status linear_flow(const gp_model *m, const gp_flow_opts *o, double t0
     (void)m, (void)o, (void)t0, (void)t1, (void)s, (void)rec;
     return gp_error_set(err, GP_ERR_UNSUPPORTED,
                         "the linear model (docs/MODELS.md §8.3) has a state of dimension "
-                        "2 dof, not (x, v): it runs with gearpi pi and gearpi mc only");
+                        "2 dof, not (x, v): its noise-free flow is gearpi/det_nd.h's");
 }
 
 const gp_model_info gp_model_linear = {

@@ -67,7 +67,7 @@ static gp_status ts_flow(const gp_model *m, const gp_flow_opts *o, double t0, do
     (void)m, (void)o, (void)t0, (void)t1, (void)s, (void)rec;
     return gp_error_set(err, GP_ERR_UNSUPPORTED,
                         "the two-stage train (docs/MODELS.md §8.1) has the state (x1, x2, v1, "
-                        "v2), not (x, v): it runs with gearpi pi and gearpi mc only");
+                        "v2), not (x, v): its noise-free flow is gearpi/det_nd.h's");
 }
 
 static const gp_case_key ts_keys[] = {
