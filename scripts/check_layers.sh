@@ -38,8 +38,8 @@ declare -A HEADER_LAYER=(
   [ode]=ode
   [model]=model [physical]=model [fit]=model [reliability]=model
   [det]=det [lyapunov]=det
-  [nd]=nd [nd_run]=nd [nd_split]=nd [nd_ou]=nd [nd_train]=nd
-  [grid]=pi [pi]=pi [steady]=pi
+  [nd]=nd [nd_run]=nd [nd_reliability]=nd [nd_split]=nd [nd_ou]=nd [nd_train]=nd
+  [grid]=pi [pi]=pi [steady]=pi [nd_steady]=pi
   [mc]=mc [mc_nd]=mc
   [case]=case
   [sweep]=sweep [bifurcation]=sweep

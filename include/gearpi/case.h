@@ -12,6 +12,7 @@
 #include "gearpi/error.h"
 #include "gearpi/model.h"
 #include "gearpi/nd_ou.h"
+#include "gearpi/nd_result.h"
 #include "gearpi/nd_train.h"
 #include "gearpi/result.h" /* gp_absorb */
 #include "gearpi/units.h"
@@ -180,6 +181,11 @@ const gp_axis *gp_case_nd_axis(const gp_case *c, int a);
  * model under an OU load ([noise] type = ou)? */
 int gp_case_is_nd(const gp_case *c);
 const char *gp_case_nd_coord(const gp_case *c, int a, char *buf, size_t n);
+/* The meshes of a d-dimensional case for the reliability per mesh (nd_result.h): C5's two
+ * (mesh1 on x1, v1; mesh2 on x2, v2), a plane model under an OU load's one (x, v, its
+ * coast side); 0 for the linear model. m: GP_ND_MAX_MESHES entries; the force contexts
+ * point into c. Returns how many. */
+int gp_case_nd_meshes(const gp_case *c, gp_nd_mesh *m);
 
 /* How many numbers a list key k holds in case c: its items, or for the d-dimensional
  * lists (model.C, model.K, noise.D: dof^2, model.f: dof, initial.mean and var of a

@@ -59,6 +59,13 @@ typedef struct gp_mc_nd_problem {
      * d eta = -ou_lambda eta dt + ou_lambda sqrt(ou_D) dW; eta joins the exact OU step.
      * mean0, var0, n, lo, hi, coord then have d entries. */
     double ou_lambda, ou_D;
+    /* Reliability per mesh (nd_result.h, docs/TRAINS.md): n_meshes > 0 counts the crossings
+     * of x_i = 1 and x_i = -coast on every drift of the steps in (t - rate_window, t] before
+     * each output t (rounded to whole steps, at least one; cut at the previous output and at
+     * a resume), and fills every frame's mesh_rel. */
+    int n_meshes;
+    gp_nd_mesh mesh[GP_ND_MAX_MESHES];
+    double rate_window;
 } gp_mc_nd_problem;
 
 /* The state handed to the checkpoint callback (run.h) and taken back by resume: every

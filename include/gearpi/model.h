@@ -145,6 +145,12 @@ gp_status gp_model_validate(const gp_model *m, gp_error *err);
  * instant of the square wave (or a step table's point) the phase that starts there is used. */
 double gp_model_stiffness(const gp_model *m, double t);
 
+/* Dimensionless mesh force at time t and displacement x: smooth kappa(t) (a0 + a1 x + a3 x^3),
+ * piecewise kappa(t) g(x - e(t)) with the dead zone g of MODELS.md §2.2 (§8.4's coast);
+ * rattle: NaN (no mesh stiffness). At a stiffness switch the mean of the two sides (so that
+ * period averages of samples on the step grid are trapezoid rules). No damping term. */
+double gp_model_mesh_force(const gp_model *m, double t, double x);
+
 /* Acceleration a(x, v, t) of the noise-free equation in free motion (no impact law), with
  * the excitation of MODELS.md §8.4: F(t) - c v - kappa(t) g(x - e(t)). */
 double gp_model_accel(const gp_model *m, double t, double x, double v);

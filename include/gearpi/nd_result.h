@@ -14,12 +14,61 @@
 #include "gearpi/compare.h"
 #include "gearpi/error.h"
 #include "gearpi/export.h"
+#include "gearpi/result.h"
 
 GP_BEGIN_DECLS
 
 /* The largest d of a result (the engine's GP_ND_MAX_DIM, nd.h). */
 #define GP_ND_RESULT_MAX_DIM 16
 #define GP_ND_RESULT_MAX_PAIRS (GP_ND_RESULT_MAX_DIM * (GP_ND_RESULT_MAX_DIM - 1) / 2)
+
+/* ---- reliability per mesh (docs/TRAINS.md, "Reliability per mesh") ----------------------
+ * A mesh of a d-dimensional model: the deflection x_i of one tooth contact (axis x_axis,
+ * half gap 1) and its rate v_i = x_i' (axis v_axis): drive contact x_i > 1, separation
+ * |x_i| <= 1 (or -coast <= x_i <= 1), back contact x_i < -coast. */
+#define GP_ND_MAX_MESHES 4
+
+/* The dynamic mesh force of mesh `which` at time t and deflection x (the model's own units:
+ * kappa_i(t) g(x)); must be pure. */
+typedef double (*gp_nd_mesh_force_fn)(const void *ctx, int which, double t, double x);
+
+typedef struct gp_nd_mesh {
+    char name[16];           /* "mesh1", "mesh2", or "mesh" for one */
+    int x_axis, v_axis;      /* the deflection's and its rate's axes */
+    double coast;            /* back contact below x = -coast (1: a symmetric gap) */
+    gp_nd_mesh_force_fn force; /* NULL: no force columns (a result read from a file) */
+    const void *force_ctx;   /* not owned */
+    int which;               /* passed to force */
+} gp_nd_mesh;
+
+/* What a gear engineer reads per mesh at one output time (reliability.h's quantities): rel
+ * holds region[] (P(back), P(separated), P(drive): probabilities in the box, summing to the
+ * mass), rate_separation (down-crossings of x = 1 per unit time), rate_recontact (up-crossings
+ * of x = 1), rate_back_impact (down-crossings of x = -coast) and mean_back_speed; rate_wall
+ * and mean_wall_speed are 0. se: Monte Carlo standard errors (zero for PI). The force
+ * moments are of the mesh force F = kappa_i(t) g(x_i) over the normalised density. The speed
+ * densities integrate to 1 over [0, u_max) on GP_IMPACT_BINS bins, u_max the largest |v| of
+ * the v axis's box. */
+typedef struct gp_nd_mesh_rel {
+    gp_reliability rel, se;
+    double force_mean, force_rms, force_mean_se, force_rms_se;
+    double back_speed[GP_IMPACT_BINS];      /* |v| of the back-side impacts */
+    double recontact_speed[GP_IMPACT_BINS]; /* v of the drive-side re-contacts */
+} gp_nd_mesh_rel;
+
+/* The columns of a mesh's table (HDF5 /reliability, export --what reliability), in order:
+ * p_drive, p_separated, p_back, rate_separation, rate_recontact, rate_back_impact,
+ * mean_back_speed, force_mean, force_rms. */
+#define GP_ND_REL_COLUMNS 9
+
+/* Name of column i (NULL outside). */
+const char *gp_nd_rel_column_name(int i);
+
+/* The values (se = 0) or the standard errors (se = 1) of m as the columns above. */
+void gp_nd_rel_columns(const gp_nd_mesh_rel *m, int se, double out[GP_ND_REL_COLUMNS]);
+
+/* The inverse: set m's values or errors from the columns. */
+void gp_nd_rel_set_columns(gp_nd_mesh_rel *m, int se, const double in[GP_ND_REL_COLUMNS]);
 
 /* One output time; arrays owned by the result. Standard errors (_se) Monte Carlo only
  * (else NULL, mass_se 0). */
@@ -33,6 +82,7 @@ typedef struct gp_nd_frame {
                              at m2_offset[pair], a fastest */
     double *marginal1_se, *marginal2_se;
     double *density;      /* the full density (size values, axis 0 fastest), or NULL */
+    gp_nd_mesh_rel *mesh_rel; /* n_meshes entries (gp_nd_result_alloc_meshes), or NULL */
 } gp_nd_frame;
 
 typedef struct gp_nd_result {
@@ -61,6 +111,9 @@ typedef struct gp_nd_result {
     char *case_text; /* the whole case, canonical text; owned */
     char version[32];
     char *warnings;  /* one per line, or NULL; owned */
+    int n_meshes;    /* reliability per mesh in every frame (mesh_rel) when > 0 */
+    gp_nd_mesh mesh[GP_ND_MAX_MESHES];
+    double rate_window; /* MC: crossings counted over (t - rate_window, t] (time); PI: 0 */
 } gp_nd_result;
 
 /* Index of the pair (a, b), a != b, among the d (d - 1) / 2 pairs in the order (0,1),
@@ -73,6 +126,10 @@ int gp_nd_pair_index(int d, int a, int b);
 gp_status gp_nd_result_init(gp_nd_result *r, int d, const int *n, const double *lo,
                             const double *hi, const char *const *coords, int n_frames,
                             int with_se, int with_density, gp_error *err);
+
+/* Give every frame of r n (1..GP_ND_MAX_MESHES) zeroed mesh_rel entries, for the meshes m
+ * (copied into r->mesh). */
+gp_status gp_nd_result_alloc_meshes(gp_nd_result *r, int n, const gp_nd_mesh *m, gp_error *err);
 
 /* Release what r owns and zero it (r may be NULL). */
 void gp_nd_result_free(gp_nd_result *r);

@@ -40,6 +40,12 @@ typedef struct gp_nd_problem {
      * owned and must outlive the run). */
     int nonlinear;
     gp_nd_split_model split;
+    /* Reliability per mesh (nd_reliability.h): n_meshes > 0 fills every frame's mesh_rel
+     * (the force contexts are not owned and must outlive the run). */
+    int n_meshes;
+    gp_nd_mesh mesh[GP_ND_MAX_MESHES];
+    /* The start density (grid.size values, not owned), or NULL: the Gaussian above. */
+    const double *start_density;
 } gp_nd_problem;
 
 /* The state of a run handed to the checkpoint callback (run.h) and taken back by resume:
@@ -59,6 +65,22 @@ typedef struct gp_nd_snapshot {
  * otherwise; on error *r is empty. */
 gp_status gp_nd_run(const gp_nd_problem *pb, const gp_run_control *rc, gp_nd_result *r,
                     gp_error *err);
+
+/* The planned steps of pb, for callers that step densities themselves (the periodic steady
+ * state, nd_steady.h). Opaque; keeps what it needs of pb (the kick contexts and pb itself
+ * must outlive it). */
+typedef struct gp_nd_stepper gp_nd_stepper;
+
+/* Plan pb's step. With cache_steps > 0 the kick tables of steps k and k + cache_steps are
+ * the same (made once, at t0 + (k mod cache_steps) h: a periodic excitation whose period is
+ * cache_steps steps); 0: made for every step at t0 + k h, as gp_nd_run does. */
+gp_status gp_nd_stepper_make(const gp_nd_problem *pb, long cache_steps, gp_nd_stepper **out,
+                             gp_error *err);
+void gp_nd_stepper_free(gp_nd_stepper *s);
+
+/* Steps first .. first + steps - 1 (step k from t0 + k h) on the density p in place. */
+gp_status gp_nd_stepper_run(gp_nd_stepper *s, double *p, long first, long steps,
+                            gp_error *err);
 
 /* Memory and work of a run, before it starts (gearpi pi --dry-run). */
 typedef struct gp_nd_estimate {

@@ -32,6 +32,15 @@ double gp_nd_train_g(double x);
 /* int_{t0}^{t1} kappa_i(t) dt of mesh i (1 or 2) in closed form. */
 double gp_nd_train_kappa_integral(const gp_nd_train *p, int mesh, double t0, double t1);
 
+/* kappa_i(t) of mesh i (1 or 2): hi or lo, the mean of the two within 1e-9 of a period of a
+ * switch (as the plane models' mesh force, gp_model_mesh_force). */
+double gp_nd_train_kappa(const gp_nd_train *p, int mesh, double t);
+
+/* The dynamic mesh force kappa_i(t) g(x) of mesh i (1 or 2) at deflection x (ctx: a
+ * gp_nd_train; a gp_nd_mesh_force_fn, nd_result.h), in units of mesh i's own mean stiffness
+ * times the half gap; without the mesh damping (as gp_model_mesh_force). */
+double gp_nd_train_mesh_force(const void *ctx, int mesh, double t, double x);
+
 /* The kicks of v1 and v2 over [t0, t1] at the frozen positions z[0] = x1, z[1] = x2
  * (ctx a gp_nd_train): exact. */
 double gp_nd_train_kick_v1(const double *z, double t0, double t1, void *ctx);

@@ -8,7 +8,9 @@
 #include "gearpi/nd_ou.h"
 #include "gearpi/nd_train.h"
 #include "gearpi/nd_run.h"
+#include "gearpi/mc.h"
 #include "gearpi/mc_nd.h"
+#include "gearpi/model.h"
 
 int gp_case_is_nd(const gp_case *c) {
     return c && (gp_model_is_nd(&c->model) || c->nd.ou);
@@ -52,6 +54,41 @@ int gp_case_list_items(const gp_case *c, const gp_case_key *k) {
     return k->items;
 }
 
+/* The plane model's mesh force as a gp_nd_mesh_force_fn (ctx: the gp_model). */
+static double plane_force(const void *ctx, int which, double t, double x) {
+    (void)which;
+    return gp_model_mesh_force(ctx, t, x);
+}
+
+int gp_case_nd_meshes(const gp_case *c, gp_nd_mesh *m) {
+    if (!c || !gp_case_is_nd(c))
+        return 0;
+    if (c->nd.ou && c->model.type != GP_MODEL_RATTLE) {
+        memset(m, 0, sizeof *m);
+        snprintf(m->name, sizeof m->name, "mesh");
+        m->x_axis = 0;
+        m->v_axis = 1;
+        m->coast = gp_model_coast(&c->model);
+        m->force = plane_force;
+        m->force_ctx = &c->model;
+        return 1;
+    }
+    if ((int)c->model.type == (int)GP_MODEL_TWO_STAGE) {
+        for (int i = 0; i < 2; i++) {
+            memset(&m[i], 0, sizeof m[i]);
+            snprintf(m[i].name, sizeof m[i].name, "mesh%d", i + 1);
+            m[i].x_axis = i; /* (x1, x2, v1, v2) */
+            m[i].v_axis = 2 + i;
+            m[i].coast = 1.0;
+            m[i].force = gp_nd_train_mesh_force;
+            m[i].force_ctx = &c->nd.train;
+            m[i].which = i + 1;
+        }
+        return 2;
+    }
+    return 0;
+}
+
 gp_status gp_case_nd_pi_setup(const gp_case *c, gp_nd_problem *pb, gp_error *err) {
     memset(pb, 0, sizeof *pb);
     if (!c || !gp_case_is_nd(c))
@@ -93,6 +130,7 @@ gp_status gp_case_nd_pi_setup(const gp_case *c, gp_nd_problem *pb, gp_error *err
     pb->n_times = c->time.n_output;
     pb->times = c->time.output;
     pb->keep_density = !c->nd.marginals_only;
+    pb->n_meshes = gp_case_nd_meshes(c, pb->mesh);
     return GP_OK;
 }
 
@@ -140,5 +178,9 @@ gp_status gp_case_nd_mc_setup(const gp_case *c, gp_mc_nd_problem *pb, gp_error *
     pb->times = c->time.output;
     pb->samples = c->mc.samples;
     pb->seed = c->mc.seed;
+    pb->n_meshes = gp_case_nd_meshes(c, pb->mesh);
+    pb->rate_window = c->mc.rate_window > 0
+                          ? c->mc.rate_window
+                          : gp_model_period(&c->model) / GP_MC_RATE_WINDOW_PARTS_DEFAULT;
     return GP_OK;
 }

@@ -86,6 +86,11 @@ void gp_cli_out_abandon(gp_cli_out_file *o);
  * (times in s, rates per second, speeds in m/s; the result must have them). */
 void gp_cli_print_reliability(FILE *out, const gp_result *r, gp_model_type type, int physical);
 
+/* The same table per mesh of a d-dimensional result (r->n_meshes > 0; nd_result.h), with the
+ * mean and RMS of the mesh force; nothing without meshes. */
+struct gp_nd_result;
+void gp_cli_print_nd_reliability(FILE *out, const struct gp_nd_result *r);
+
 /* gearpi convert --units (units_table.c): the scales of c's [physical] section and the case
  * in both unit systems (the model parameters from the gear data and back, the times, the
  * initial density, the box and the noise in physical units). Returns 0, or -1 (nothing

@@ -210,9 +210,7 @@ int gp_cmd_pi(int argc, char **argv) {
     if (started >= 0)
         return started;
     if (gp_case_is_nd(&cs)) { /* the d-dimensional engine (nd_pi.c) */
-        int status = steady ? (fprintf(stderr, "gearpi " CMD ": --steady is for the plane "
-                                               "models\n"), 2)
-                            : gp_cli_nd_pi(&a, &cs);
+        int status = gp_cli_nd_pi(&a, &cs, steady);
         gp_case_free(&cs);
         return status;
     }

@@ -11,7 +11,7 @@
 
 /* The run of case cs (loaded, options in a) by path integration on the d-dimensional
  * engine / by Monte Carlo; returns the exit status. cs stays the caller's. */
-int gp_cli_nd_pi(const gp_cli_run_args *a, gp_case *cs);
+int gp_cli_nd_pi(const gp_cli_run_args *a, gp_case *cs, int steady);
 int gp_cli_nd_mc(const gp_cli_run_args *a, gp_case *cs);
 
 /* The index of the first operand of argv that is a d-dimensional result file, or 0. */

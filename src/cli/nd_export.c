@@ -1,7 +1,9 @@
 /* gearpi export of a d-dimensional result (docs/MODELS.md §8.5): the moments table
  * (t, mass, mean_<c>..., var_<c>..., cov_<a>_<b>... for a before b) and the 1-D or 2-D
- * marginal of the coordinates named by --axes, as CSV on stdout. */
+ * marginal of the coordinates named by --axes, the reliability table per mesh and the
+ * impact-speed densities, as CSV on stdout. */
 #include <getopt.h>
+#include <math.h>
 #include <stdio.h>
 #include <string.h>
 
@@ -21,11 +23,20 @@ void gp_cli_nd_export_usage(FILE *out) {
             "  marginal     --axes C: C,p   the 1-D marginal of coordinate C (PI: at the grid\n"
             "               nodes; MC: bins centred on them)\n"
             "               --axes A,B: A,B,p   the 2-D marginal of a pair (A fastest)\n"
-            "  e.g. gearpi export c7.h5 --what marginal --axes x1,v2 --time 50\n");
+            "  reliability  mesh,t,p_drive,p_separated,p_back,rate_separation,rate_recontact,\n"
+            "               rate_back_impact,mean_back_speed,force_mean,force_rms   per mesh of\n"
+            "               the model (C5: mesh1, mesh2; a pair under an OU load: mesh), every\n"
+            "               output time; rates per unit time (PI: Rice's formula; MC: counted\n"
+            "               over the window before t; --se: the _se columns after them)\n"
+            "  impact-speed mesh,t,u,back,recontact   the densities of the back-side impact\n"
+            "               speed and of the re-contact speed at the bin centres u\n"
+            "  e.g. gearpi export c7.h5 --what marginal --axes x1,v2 --time 50\n"
+            "       gearpi export c5.h5 --what reliability\n");
 }
 
 static void usage(FILE *out) {
-    fprintf(out, "usage: gearpi export RESULT.h5 --what moments|marginal [--axes A[,B]] "
+    fprintf(out, "usage: gearpi export RESULT.h5 --what moments|marginal|reliability|impact-speed "
+                 "[--axes A[,B]] "
                  "[--time TIME] [--se]\n");
     gp_cli_nd_export_usage(out);
 }
@@ -139,6 +150,41 @@ static int parse_axes(const gp_nd_result *r, const char *path, const char *text,
     return n ? n : -1;
 }
 
+/* The reliability table per mesh (reliability) or the impact-speed densities (speeds). */
+static void reliability(const gp_nd_result *r, int se, int speeds, FILE *out) {
+    if (speeds)
+        fprintf(out, "mesh,t,u,back,recontact\n");
+    else {
+        fprintf(out, "mesh,t");
+        for (int c = 0; c < GP_ND_REL_COLUMNS; c++)
+            fprintf(out, ",%s", gp_nd_rel_column_name(c));
+        for (int c = 0; se && c < GP_ND_REL_COLUMNS; c++)
+            fprintf(out, ",%s_se", gp_nd_rel_column_name(c));
+        fprintf(out, "\n");
+    }
+    for (int i = 0; i < r->n_meshes; i++) {
+        int av = r->mesh[i].v_axis;
+        double du = fmax(fabs(r->lo[av]), fabs(r->hi[av])) / GP_IMPACT_BINS;
+        for (int k = 0; k < r->n_frames; k++) {
+            const gp_nd_mesh_rel *q = &r->frames[k].mesh_rel[i];
+            if (speeds) {
+                for (int b = 0; b < GP_IMPACT_BINS; b++)
+                    fprintf(out, "%s,%.17g,%.17g,%.17g,%.17g\n", r->mesh[i].name, r->frames[k].t,
+                            (b + 0.5) * du, q->back_speed[b], q->recontact_speed[b]);
+                continue;
+            }
+            double v[GP_ND_REL_COLUMNS];
+            fprintf(out, "%s,%.17g", r->mesh[i].name, r->frames[k].t);
+            for (int e = 0; e <= se; e++) {
+                gp_nd_rel_columns(q, e, v);
+                for (int c = 0; c < GP_ND_REL_COLUMNS; c++)
+                    fprintf(out, ",%.17g", v[c]);
+            }
+            fprintf(out, "\n");
+        }
+    }
+}
+
 int gp_cmd_export_nd(int argc, char **argv) {
     static const struct option longopts[] = {
         {"what", required_argument, NULL, 'w'}, {"time", required_argument, NULL, 't'},
@@ -168,10 +214,11 @@ int gp_cmd_export_nd(int argc, char **argv) {
     if (gp_cli_operands(CMD, argc - optind, 1, "one result file", usage))
         return 2;
     int is_moments = what && !strcmp(what, "moments"), is_marginal = what && !strcmp(what, "marginal");
-    if (!is_moments && !is_marginal) {
-        fprintf(stderr, "gearpi " CMD ": a d-dimensional result has the tables moments and "
-                "marginal (--axes A or A,B); %s%s\n", what ? "not " : "no --what given",
-                what ? what : "");
+    int is_rel = what && !strcmp(what, "reliability"), is_speed = what && !strcmp(what, "impact-speed");
+    if (!is_moments && !is_marginal && !is_rel && !is_speed) {
+        fprintf(stderr, "gearpi " CMD ": a d-dimensional result has the tables moments, "
+                "marginal (--axes A or A,B), reliability and impact-speed; %s%s\n",
+                what ? "not " : "no --what given", what ? what : "");
         return 2;
     }
     if (is_marginal && !axes) {
@@ -187,6 +234,14 @@ int gp_cmd_export_nd(int argc, char **argv) {
     int status = 0;
     if (is_moments) {
         moments(&r, se, stdout);
+    } else if (is_rel || is_speed) {
+        if (r.n_meshes <= 0) {
+            fprintf(stderr, "gearpi " CMD ": %s has no reliability per mesh (model %s: the "
+                    "two-stage train and the pairs under an OU load have meshes)\n", path,
+                    r.model);
+            status = 1;
+        } else
+            reliability(&r, se && r.has_se, is_speed, stdout);
     } else {
         int ax[2], n = parse_axes(&r, path, axes, ax), k = -1;
         if (n < 0)

@@ -5,6 +5,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "cli/cli.h"
 #include "cli/nd_commands.h"
 #include "cli/resources.h"
 #include "gearpi/mc_nd.h"
@@ -81,7 +82,9 @@ int gp_cli_nd_mc(const gp_cli_run_args *a, gp_case *cs) {
                 f->t, f->mass);
         for (int i = 0; i < d; i++)
             fprintf(stderr, " %s %.6g +- %.2g", r.coord[i], f->mean[i], f->mean_se[i]);
-        fprintf(stderr, "\n  wrote %s\n", a->outpath);
+        fprintf(stderr, "\n");
+        gp_cli_print_nd_reliability(stderr, &r);
+        fprintf(stderr, "  wrote %s\n", a->outpath);
     }
     gp_nd_result_free(&r);
     return written;

@@ -6,9 +6,13 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "cli/cli.h"
 #include "cli/nd_commands.h"
+#include "cli/pi_steady.h"
 #include "cli/resources.h"
+#include "cli/signals.h"
 #include "gearpi/nd_run.h"
+#include "gearpi/nd_steady.h"
 
 #define CMD "pi"
 
@@ -41,23 +45,90 @@ static void print_estimate(const gp_case *cs, const gp_nd_problem *pb, const gp_
             "%.3g s\n", e->node_passes, cost * 1e9, e->node_passes * cost);
 }
 
-int gp_cli_nd_pi(const gp_cli_run_args *a, gp_case *cs) {
+/* --steady: the solve's memory budget when --max-memory is not given */
+#define STEADY_BUDGET_DEFAULT (1024.0 * 1024.0 * 1024.0)
+
+static int stop_on_signal(void *ctx, long done, long total, double t, double mass) {
+    (void)ctx, (void)done, (void)total, (void)t, (void)mass;
+    return gp_cli_signal_caught() != 0;
+}
+
+/* --steady: one period from the start with outputs at 0, T/4, T/2, 3T/4 and T after it
+ * (on the step grid) unless --set gave the times. */
+static void steady_times(const gp_cli_run_args *a, gp_nd_problem *pb, double period,
+                         double *times) {
+    if (gp_cli_steady_times_given(&a->sets))
+        return;
+    long m = llround(period / pb->h);
+    for (int i = 0; i < GP_STEADY_START_PHASES; i++)
+        times[i] = pb->t0 + (double)llround((double)i * m / (GP_STEADY_START_PHASES - 1)) * pb->h;
+    pb->times = times;
+    pb->n_times = GP_STEADY_START_PHASES;
+}
+
+static void print_steady(const gp_nd_steady_info *si, double tol, double period, double t0,
+                         FILE *out) {
+    char b[32];
+    double phase = fmod(t0, period);
+    fprintf(out, "  periodic steady state at the phase t0 mod T = %.6g (%.4gT) by %s:\n", phase,
+            phase / period, si->accelerated ? "Anderson acceleration of the period map"
+                                            : si->depth > 0 ? "stepping (fall-back)" : "stepping");
+    fprintf(out, "    lambda_1       %.12f  (the mass one period keeps)\n", si->mass_ratio);
+    fprintf(out, "    residual       %.3g  (target %.3g%s); start %.3g\n", si->residual, tol,
+            si->converged ? "" : ", NOT reached", si->start_residual);
+    fprintf(out, "    applications   %ld periods (%ld of them stepped); depth %d, memory %s; "
+                 "%.1f s\n", si->applications, si->stepped_periods, si->depth,
+            gp_cli_bytes(si->bytes, b, sizeof b), si->seconds);
+    if (si->message[0])
+        fprintf(out, "    note           %s\n", si->message);
+}
+
+int gp_cli_nd_pi(const gp_cli_run_args *a, gp_case *cs, int steady) {
     gp_error err;
     gp_error_clear(&err);
     gp_nd_problem pb;
     if (gp_case_nd_pi_setup(cs, &pb, &err) != GP_OK)
         return gp_cli_fail(CMD, &err);
     pb.threads = (int)a->threads;
+    double period = gp_model_period(&cs->model), steady_times_buf[GP_STEADY_START_PHASES];
+    gp_steady_opts so;
+    gp_case_steady_opts(cs, &so);
+    if (steady) {
+        if (a->resume) {
+            fprintf(stderr, "gearpi " CMD ": --steady with --resume: not for d-dimensional "
+                    "models (resume the run without --steady)\n");
+            return 2;
+        }
+        steady_times(a, &pb, period, steady_times_buf);
+    }
     gp_nd_estimate est;
     if (gp_nd_run_estimate(&pb, &est, &err) != GP_OK)
         return gp_cli_fail(CMD, &err);
     char what[128];
     double limit = gp_cli_memory_limit(a->max_memory, what, sizeof what);
+    double steady_bytes = 0;
+    int depth = 0;
+    if (steady) {
+        double budget = limit > 0 ? limit - est.bytes : STEADY_BUDGET_DEFAULT;
+        depth = gp_nd_steady_depth(pb.grid.size, so.anderson_depth, budget, &steady_bytes);
+    }
     if (a->dry) {
         double cost = NAN;
         if (gp_nd_measure_pass_cost(&pb, &cost, &err) != GP_OK)
             return gp_cli_fail(CMD, &err);
         print_estimate(cs, &pb, &est, cost, limit, what);
+        if (steady) {
+            char b[32];
+            long m = llround(period / pb.h);
+            fprintf(stderr, "  --steady: Anderson acceleration of the period map (%ld steps), "
+                    "depth %d (the case asks %d; cut to the budget %s), memory %s = (2 x %d + "
+                    "9) densities; at most %ld periods, then stepping (at most %ld): each "
+                    "period about %.3g s\n", m, depth, so.anderson_depth,
+                    gp_cli_bytes(limit > 0 ? limit - est.bytes : STEADY_BUDGET_DEFAULT, b,
+                                 sizeof b),
+                    gp_cli_bytes(steady_bytes, what, sizeof what), depth, so.anderson_max,
+                    so.fallback_periods, (double)pb.grid.size * est.passes_per_step * m * cost);
+        }
         return 0;
     }
     if (limit > 0 && est.bytes > limit) {
@@ -87,8 +158,29 @@ int gp_cli_nd_pi(const gp_cli_run_args *a, gp_case *cs) {
         snap = (gp_nd_snapshot){cks.step, cks.frames_done, cks.values, &ckr};
         rc.resume = &snap;
     }
+    gp_nd_steady_info si;
+    double *steady_p = NULL;
+    if (steady) {
+        so.progress.fn = stop_on_signal;
+        so.progress.ctx = NULL;
+        steady_p = gp_nd_alloc(&pb.grid, &err);
+        gp_status sst = steady_p ? gp_nd_gaussian(&pb.grid, pb.mean0, pb.cov0, steady_p,
+                                                  pb.threads, &err)
+                                 : GP_ERR_NOMEM;
+        gp_cli_signals_install();
+        if (sst == GP_OK)
+            sst = gp_nd_steady(&pb, period, &so, depth, steady_p, &si, &err);
+        gp_cli_signals_restore();
+        if (sst != GP_OK) {
+            gp_nd_free(steady_p);
+            return gp_cli_fail(CMD, &err);
+        }
+        pb.start_density = steady_p;
+        if (!a->quiet)
+            print_steady(&si, so.tol, period, pb.t0, stderr);
+    }
     gp_cli_nd_ckpt cctx;
-    double period = gp_cli_nd_checkpoints(&cctx, &rc, CMD, a, cs, pb.h, write_checkpoint);
+    period = gp_cli_nd_checkpoints(&cctx, &rc, CMD, a, cs, pb.h, write_checkpoint);
     gp_cli_progress prog;
     gp_cli_run_begin(&prog, CMD, period, &rc);
     gp_nd_result r;
@@ -107,8 +199,11 @@ int gp_cli_nd_pi(const gp_cli_run_args *a, gp_case *cs) {
         fprintf(stderr, "\n  var ");
         for (int i = 0; i < d; i++)
             fprintf(stderr, " %s %.6g", r.coord[i], f->cov[i * d + i]);
-        fprintf(stderr, "\n  wrote %s\n", a->outpath);
+        fprintf(stderr, "\n");
+        gp_cli_print_nd_reliability(stderr, &r);
+        fprintf(stderr, "  wrote %s\n", a->outpath);
     }
     gp_nd_result_free(&r);
+    gp_nd_free(steady_p);
     return written;
 }

@@ -22,6 +22,10 @@ static int set_given(const gp_cli_sets *sets, const char *key) {
     return 0;
 }
 
+int gp_cli_steady_times_given(const gp_cli_sets *sets) {
+    return set_given(sets, "time.end") || set_given(sets, "time.output");
+}
+
 static int stop_on_signal(void *ctx, long done, long total, double t, double mass) {
     (void)ctx, (void)done, (void)total, (void)t, (void)mass;
     return gp_cli_signal_caught() != 0;
@@ -33,7 +37,7 @@ int gp_cli_steady_setup(gp_cli_steady *s, const gp_case *c, const gp_cli_sets *s
     gp_case_steady_opts(c, &o);
     gp_error err;
     gp_error_clear(&err);
-    int given = set_given(sets, "time.end") || set_given(sets, "time.output");
+    int given = gp_cli_steady_times_given(sets);
     if (gp_steady_start_setup(s, &o, gp_model_period(&c->model), c->time.dt, given, out, &err) !=
         GP_OK) {
         fprintf(stderr, "gearpi pi: --steady: %s\n", err.message);

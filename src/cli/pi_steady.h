@@ -23,6 +23,9 @@ typedef gp_steady_start gp_cli_steady;
 int gp_cli_steady_setup(gp_cli_steady *s, const gp_case *c, const gp_cli_sets *sets,
                         gp_pi_outputs *out);
 
+/* Does --set (sets) give time.end or time.output? (then --steady keeps the case's times) */
+int gp_cli_steady_times_given(const gp_cli_sets *sets);
+
 /* The short table of the solve (to out): lambda_1, |lambda_2|, gap, residual, applications,
  * seconds, what stepping would need, and what a near-period-2T response means; for a
  * resumed run the figures r->steady carried from the checkpoint (r may be NULL). */

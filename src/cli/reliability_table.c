@@ -9,6 +9,7 @@
 #include <string.h>
 
 #include "cli/cli.h"
+#include "gearpi/nd_result.h"
 #include "gearpi/reliability.h"
 
 /* "value" or "value±se" in a field of width w. */
@@ -26,8 +27,8 @@ typedef struct {
     double rate, speed;
 } units;
 
-static void row(FILE *out, const char *label, const gp_reliability *a, const gp_reliability *e,
-                int with_se, int rattle, units u) {
+static void row_cells(FILE *out, const char *label, const gp_reliability *a,
+                      const gp_reliability *e, int with_se, int rattle, units u) {
     int w = with_se ? 21 : 12;
     fprintf(out, "  %-16s", label);
     if (rattle) {
@@ -43,6 +44,11 @@ static void row(FILE *out, const char *label, const gp_reliability *a, const gp_
         cell(out, u.rate * a->rate_back_impact, u.rate * e->rate_back_impact, with_se, w);
         cell(out, u.speed * a->mean_back_speed, u.speed * e->mean_back_speed, with_se, w);
     }
+}
+
+static void row(FILE *out, const char *label, const gp_reliability *a, const gp_reliability *e,
+                int with_se, int rattle, units u) {
+    row_cells(out, label, a, e, with_se, rattle, u);
     fprintf(out, "\n");
 }
 
@@ -113,5 +119,36 @@ void gp_cli_print_reliability(FILE *out, const gp_result *r, gp_model_type type,
         else
             fprintf(out, " at t = %.6gT (%.6g at t = %.6gT)\n", r->survival_t[k] / T,
                     r->survival[0], r->survival_t[0] / T);
+    }
+}
+
+void gp_cli_print_nd_reliability(FILE *out, const gp_nd_result *r) {
+    int with_se = r->has_se, w = with_se ? 21 : 12;
+    units u = {1, 1};
+    for (int i = 0; i < r->n_meshes; i++) {
+        const gp_nd_mesh *m = &r->mesh[i];
+        if (with_se)
+            fprintf(out, "  reliability of %s (%s, %s; Monte Carlo: rates counted over "
+                    "(t - %.4g, t], value±standard error; rates per unit time):\n", m->name,
+                    r->coord[m->x_axis], r->coord[m->v_axis], r->rate_window);
+        else
+            fprintf(out, "  reliability of %s (%s, %s; Rice's formula on the density; rates per "
+                    "unit time):\n", m->name, r->coord[m->x_axis], r->coord[m->v_axis]);
+        fprintf(out, "  %-16s %*s %*s %*s %*s %*s %*s %*s %*s\n", "t", w, "P(drive)", w,
+                "P(separated)", w, "P(back)", w, "separation", w, "back impact", w,
+                "back speed", w, "force mean", w, "force rms");
+        for (int k = 0; k < r->n_frames; k++) {
+            const gp_nd_frame *f = &r->frames[k];
+            const gp_nd_mesh_rel *q = &f->mesh_rel[i];
+            char label[40];
+            if (r->period > 0)
+                snprintf(label, sizeof label, "%.6gT", f->t / r->period);
+            else
+                snprintf(label, sizeof label, "%.6g", f->t);
+            row_cells(out, label, &q->rel, &q->se, with_se, 0, u);
+            cell(out, q->force_mean, q->force_mean_se, with_se, w);
+            cell(out, q->force_rms, q->force_rms_se, with_se, w);
+            fprintf(out, "\n");
+        }
     }
 }

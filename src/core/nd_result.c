@@ -77,6 +77,66 @@ gp_status gp_nd_result_init(gp_nd_result *r, int d, const int *n, const double *
     return GP_OK;
 }
 
+static const char *const rel_names[GP_ND_REL_COLUMNS] = {
+    "p_drive", "p_separated", "p_back", "rate_separation", "rate_recontact",
+    "rate_back_impact", "mean_back_speed", "force_mean", "force_rms"};
+
+const char *gp_nd_rel_column_name(int i) {
+    return i >= 0 && i < GP_ND_REL_COLUMNS ? rel_names[i] : NULL;
+}
+
+void gp_nd_rel_columns(const gp_nd_mesh_rel *m, int se, double out[GP_ND_REL_COLUMNS]) {
+    const gp_reliability *r = se ? &m->se : &m->rel;
+    out[0] = r->region[GP_REGION_DRIVE];
+    out[1] = r->region[GP_REGION_SEPARATED];
+    out[2] = r->region[GP_REGION_BACK];
+    out[3] = r->rate_separation;
+    out[4] = r->rate_recontact;
+    out[5] = r->rate_back_impact;
+    out[6] = r->mean_back_speed;
+    out[7] = se ? m->force_mean_se : m->force_mean;
+    out[8] = se ? m->force_rms_se : m->force_rms;
+}
+
+void gp_nd_rel_set_columns(gp_nd_mesh_rel *m, int se, const double in[GP_ND_REL_COLUMNS]) {
+    gp_reliability *r = se ? &m->se : &m->rel;
+    r->region[GP_REGION_DRIVE] = in[0];
+    r->region[GP_REGION_SEPARATED] = in[1];
+    r->region[GP_REGION_BACK] = in[2];
+    r->rate_separation = in[3];
+    r->rate_recontact = in[4];
+    r->rate_back_impact = in[5];
+    r->mean_back_speed = in[6];
+    *(se ? &m->force_mean_se : &m->force_mean) = in[7];
+    *(se ? &m->force_rms_se : &m->force_rms) = in[8];
+}
+
+gp_status gp_nd_result_alloc_meshes(gp_nd_result *r, int n, const gp_nd_mesh *m, gp_error *err) {
+    if (!r || n < 1 || n > GP_ND_MAX_MESHES || !m)
+        return gp_error_set(err, GP_ERR_INVALID, "nd result: %d meshes (1 to %d)", n,
+                            GP_ND_MAX_MESHES);
+    for (int i = 0; i < n; i++)
+        if (m[i].x_axis < 0 || m[i].x_axis >= r->d || m[i].v_axis < 0 || m[i].v_axis >= r->d ||
+            m[i].x_axis == m[i].v_axis || !(m[i].coast > 0))
+            return gp_error_set(err, GP_ERR_INVALID, "nd result: mesh %d: axes %d, %d, coast %g",
+                                i + 1, m[i].x_axis, m[i].v_axis, m[i].coast);
+    for (int k = 0; k < r->n_frames; k++) {
+        free(r->frames[k].mesh_rel);
+        r->frames[k].mesh_rel = calloc((size_t)n, sizeof(gp_nd_mesh_rel));
+        if (!r->frames[k].mesh_rel) {
+            for (int j = 0; j <= k; j++) {
+                free(r->frames[j].mesh_rel);
+                r->frames[j].mesh_rel = NULL;
+            }
+            r->n_meshes = 0;
+            return gp_error_set(err, GP_ERR_NOMEM, "nd result: out of memory");
+        }
+    }
+    r->n_meshes = n;
+    memcpy(r->mesh, m, (size_t)n * sizeof *m);
+    return GP_OK;
+}
+
 void gp_nd_result_free(gp_nd_result *r) {
     if (!r)
         return;
@@ -91,6 +151,7 @@ void gp_nd_result_free(gp_nd_result *r) {
         free(f->marginal1_se);
         free(f->marginal2_se);
         free(f->density);
+        free(f->mesh_rel);
     }
     free(r->frames);
     free(r->history_t);

@@ -122,6 +122,60 @@ static void write_density(writer *w, hid_t file, const gp_nd_result *r) {
     gp_h5_close_ids(ids, 3);
 }
 
+/* /reliability (docs/FORMAT.md): attributes n_meshes, rate_window; per mesh a group with
+ * attributes x_axis, v_axis (coordinate indices), coast, has_force and the datasets table
+ * [frames][GP_ND_REL_COLUMNS] (columns attribute), table_se (with has_se), back_speed and
+ * recontact_speed [frames][GP_IMPACT_BINS]. */
+static void write_reliability(writer *w, hid_t file, const gp_nd_result *r) {
+    hid_t g = H5Gcreate2(file, "reliability", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+    if (g < 0) {
+        wfail(w, "reliability");
+        return;
+    }
+    put_scalar(w, g, "n_meshes", H5T_STD_I32LE, H5T_NATIVE_INT, &r->n_meshes);
+    put_scalar(w, g, "rate_window", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, &r->rate_window);
+    size_t nf = (size_t)r->n_frames;
+    double *buf = malloc((nf ? nf : 1) * GP_IMPACT_BINS * sizeof *buf);
+    char cols[256] = "";
+    for (int c = 0; c < GP_ND_REL_COLUMNS; c++)
+        snprintf(cols + strlen(cols), sizeof cols - strlen(cols), "%s%s", c ? "," : "",
+                 gp_nd_rel_column_name(c));
+    for (int i = 0; buf && i < r->n_meshes; i++) {
+        const gp_nd_mesh *m = &r->mesh[i];
+        hid_t mg = H5Gcreate2(g, m->name, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+        if (mg < 0) {
+            wfail(w, "reliability mesh");
+            break;
+        }
+        int has_force = m->force != NULL || (nf > 0 && r->frames[0].mesh_rel[i].force_rms > 0);
+        put_scalar(w, mg, "x_axis", H5T_STD_I32LE, H5T_NATIVE_INT, &m->x_axis);
+        put_scalar(w, mg, "v_axis", H5T_STD_I32LE, H5T_NATIVE_INT, &m->v_axis);
+        put_scalar(w, mg, "coast", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, &m->coast);
+        put_scalar(w, mg, "has_force", H5T_STD_I32LE, H5T_NATIVE_INT, &has_force);
+        put_string(w, mg, "columns", cols);
+        hsize_t dims[2] = {nf, GP_ND_REL_COLUMNS};
+        for (int se = 0; se <= r->has_se; se++) {
+            for (size_t k = 0; k < nf; k++)
+                gp_nd_rel_columns(&r->frames[k].mesh_rel[i], se, buf + k * GP_ND_REL_COLUMNS);
+            put_doubles(w, mg, se ? "table_se" : "table", 2, dims, buf);
+        }
+        dims[1] = GP_IMPACT_BINS;
+        for (int which = 0; which < 2; which++) {
+            for (size_t k = 0; k < nf; k++)
+                memcpy(buf + k * GP_IMPACT_BINS,
+                       which ? r->frames[k].mesh_rel[i].recontact_speed
+                             : r->frames[k].mesh_rel[i].back_speed,
+                       GP_IMPACT_BINS * sizeof *buf);
+            put_doubles(w, mg, which ? "recontact_speed" : "back_speed", 2, dims, buf);
+        }
+        H5Gclose(mg);
+    }
+    if (!buf)
+        wfail(w, "out of memory");
+    free(buf);
+    H5Gclose(g);
+}
+
 static void write_all(writer *w, hid_t file, const gp_nd_result *r, const gp_nd_state *s) {
     int d = r->d, one = GP_ND_H5_FORMAT_VERSION;
     put_string(w, file, "format", ND_FORMAT_NAME);
@@ -243,6 +297,8 @@ static void write_all(writer *w, hid_t file, const gp_nd_result *r, const gp_nd_
         H5Gclose(m2);
     if (r->has_density)
         write_density(w, file, r);
+    if (r->n_meshes > 0)
+        write_reliability(w, file, r);
     if (s) {
         hid_t sg = H5Gcreate2(file, "state", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
         if (sg < 0) {
@@ -432,6 +488,72 @@ static void read_density(gp_h5_reader *rd, hid_t file, gp_nd_result *r) {
     gp_h5_close_ids(ids, 2);
 }
 
+static void get_int_attr(gp_h5_reader *rd, hid_t loc, const char *name, int *out);
+
+/* /reliability, when the file has it (write_reliability). */
+static void read_reliability(gp_h5_reader *rd, hid_t file, gp_nd_result *r) {
+    if (rd->failed || H5Lexists(file, "reliability", H5P_DEFAULT) <= 0)
+        return;
+    hid_t g = gp_h5_open_group(rd, file, "reliability", "/reliability");
+    if (g < 0)
+        return;
+    int n = 0;
+    get_int_attr(rd, g, "n_meshes", &n);
+    get_scalar(rd, g, "rate_window", H5T_NATIVE_DOUBLE, &r->rate_window);
+    if (!rd->failed && (n < 1 || n > GP_ND_MAX_MESHES))
+        gp_h5_fail(rd, GP_ERR_IO, "/reliability: n_meshes %d", n);
+    /* the meshes by their names' order (mesh1, mesh2, ...) */
+    gp_nd_mesh m[GP_ND_MAX_MESHES];
+    memset(m, 0, sizeof m);
+    for (int i = 0; !rd->failed && i < n; i++) {
+        char name[64];
+        ssize_t len = H5Lget_name_by_idx(g, ".", H5_INDEX_NAME, H5_ITER_INC, (hsize_t)i, name,
+                                         sizeof name, H5P_DEFAULT);
+        if (len <= 0 || len >= (ssize_t)sizeof m[i].name) {
+            gp_h5_fail(rd, GP_ERR_IO, "/reliability: mesh %d has no name", i);
+            break;
+        }
+        memcpy(m[i].name, name, (size_t)len + 1);
+        hid_t mg = gp_h5_open_group(rd, g, name, "/reliability mesh");
+        if (mg < 0)
+            break;
+        get_int_attr(rd, mg, "x_axis", &m[i].x_axis);
+        get_int_attr(rd, mg, "v_axis", &m[i].v_axis);
+        get_scalar(rd, mg, "coast", H5T_NATIVE_DOUBLE, &m[i].coast);
+        H5Gclose(mg);
+    }
+    gp_error ierr;
+    if (!rd->failed && gp_nd_result_alloc_meshes(r, n, m, &ierr) != GP_OK)
+        gp_h5_fail(rd, GP_ERR_IO, "/reliability: %s", ierr.message);
+    size_t nf = (size_t)r->n_frames;
+    double *buf = rd->failed ? NULL : malloc((nf ? nf : 1) * GP_IMPACT_BINS * sizeof *buf);
+    for (int i = 0; buf && !rd->failed && i < n; i++) {
+        hid_t mg = gp_h5_open_group(rd, g, m[i].name, "/reliability mesh");
+        for (int se = 0; mg >= 0 && se <= r->has_se; se++) {
+            get_doubles(rd, mg, se ? "table_se" : "table", nf * GP_ND_REL_COLUMNS, buf);
+            for (size_t k = 0; !rd->failed && k < nf; k++)
+                gp_nd_rel_set_columns(&r->frames[k].mesh_rel[i], se,
+                                      buf + k * GP_ND_REL_COLUMNS);
+        }
+        for (int which = 0; mg >= 0 && which < 2; which++) {
+            get_doubles(rd, mg, which ? "recontact_speed" : "back_speed", nf * GP_IMPACT_BINS,
+                        buf);
+            for (size_t k = 0; !rd->failed && k < nf; k++)
+                memcpy(which ? r->frames[k].mesh_rel[i].recontact_speed
+                             : r->frames[k].mesh_rel[i].back_speed,
+                       buf + k * GP_IMPACT_BINS, GP_IMPACT_BINS * sizeof *buf);
+        }
+        if (mg >= 0)
+            H5Gclose(mg);
+    }
+    free(buf);
+    H5Gclose(g);
+}
+
+static void get_int_attr(gp_h5_reader *rd, hid_t loc, const char *name, int *out) {
+    get_scalar(rd, loc, name, H5T_NATIVE_INT, out);
+}
+
 static void read_all(gp_h5_reader *rd, hid_t file, read_ctx *c) {
     char *format = get_string(rd, file, "format");
     if (!rd->failed && strcmp(format, ND_FORMAT_NAME))
@@ -561,6 +683,7 @@ static void read_all(gp_h5_reader *rd, hid_t file, read_ctx *c) {
         H5Gclose(m2);
     if (!rd->failed && has_density)
         read_density(rd, file, r);
+    read_reliability(rd, file, r);
     hid_t h = gp_h5_open_group(rd, file, "history", "/history");
     if (h >= 0) {
         hid_t ds = H5Dopen2(h, "t", H5P_DEFAULT);

@@ -9,6 +9,7 @@
 #include <string.h>
 
 #include "gearpi/mc_nd.h"
+#include "mc/nd_tally.h"
 #include "mc/normal.h"
 
 /* Counter word1 of the step normals (group j of four: GP_MC_ND_STREAM + j); the 2-D
@@ -153,8 +154,9 @@ static void kick(const ou_step *o, const double *x, double *v, double ta) {
     }
 }
 
-/* One BAOAB step of sample s (state z) at step index k. */
-static void baoab(const ou_step *o, double *z, long k, uint64_t s) {
+/* One BAOAB step of sample s (state z) at step index k; mid (d values, or NULL) receives the
+ * state between the two drifts (for the crossing counts). */
+static void baoab(const ou_step *o, double *z, long k, uint64_t s, double *mid) {
     int N = o->N, M = o->M;
     double *x = z, *v = z + N, xi[MAXD + 3], w[MAXD];
     double t = o->pb->t0 + (double)k * o->pb->dt;
@@ -163,6 +165,8 @@ static void baoab(const ou_step *o, double *z, long k, uint64_t s) {
     kick(o, x, v, t);
     for (int i = 0; i < N; i++)
         x[i] += o->h2 * v[i];
+    if (mid)
+        memcpy(mid, x, (size_t)N * sizeof *x);
     for (int i = 0; i < M; i++) { /* the block (v, eta) is contiguous: z[N .. N + M) */
         double a = 0.0;
         for (int j = 0; j < M; j++)
@@ -176,6 +180,43 @@ static void baoab(const ou_step *o, double *z, long k, uint64_t s) {
     for (int i = 0; i < N; i++)
         x[i] += o->h2 * v[i];
     kick(o, x, v, t + o->h2);
+}
+
+static gp_status output_steps(const gp_mc_nd_problem *pb, int k, long *steps, gp_error *err);
+
+/* Steps first .. last - 1 of the sample s at z, its crossings counted from step ws on. */
+static void advance(const ou_step *o, nd_tally *tl, double *z, long s, long first, long last,
+                    long ws, int d) {
+    for (long q = first; q < last; q++) {
+        if (tl->n_meshes <= 0 || q < ws) {
+            baoab(o, z, q, (uint64_t)s, NULL);
+            continue;
+        }
+        double a[MAXD + 1], mid[MAXD + 1];
+        memcpy(a, z, (size_t)d * sizeof *z);
+        memcpy(mid, z, (size_t)d * sizeof *z);
+        baoab(o, z, q, (uint64_t)s, mid);
+        int th = omp_get_thread_num();
+        nd_tally_drift(tl, s, th, a, mid, o->h2);
+        nd_tally_drift(tl, s, th, mid, z, o->h2);
+    }
+}
+
+/* The counting window in steps: rate_window rounded, at least one step. */
+static long window_steps(const gp_mc_nd_problem *pb) {
+    long w = pb->rate_window > 0 ? (long)llround(pb->rate_window / pb->dt) : 1;
+    return w < 1 ? 1 : w;
+}
+
+/* The first step of output k's counting window (docs/TRAINS.md): rate_window before its
+ * step `target`, cut at the previous output and at the run's first step. */
+static long window_start(const gp_mc_nd_problem *pb, int k, long target, long first) {
+    long w = window_steps(pb), prev = 0;
+    if (k > 0)
+        output_steps(pb, k - 1, &prev, NULL);
+    long ws = target - w;
+    ws = ws > prev ? ws : prev;
+    return ws > first ? ws : first;
 }
 
 static double spacing(const gp_nd_result *r, int a) {
@@ -339,6 +380,8 @@ static gp_status resume_from(const gp_mc_nd_snapshot *s, gp_nd_result *r, double
         memcpy(f->marginal1_se, e->marginal1_se, (size_t)r->m1_size * sizeof(double));
         memcpy(f->marginal2, e->marginal2, (size_t)r->m2_size * sizeof(double));
         memcpy(f->marginal2_se, e->marginal2_se, (size_t)r->m2_size * sizeof(double));
+        if (f->mesh_rel && e->mesh_rel && q->n_meshes == r->n_meshes)
+            memcpy(f->mesh_rel, e->mesh_rel, (size_t)r->n_meshes * sizeof *f->mesh_rel);
     }
     for (int i = 0; i < q->n_history; i++) {
         gp_status st = gp_nd_result_push_history(r, q->history_t[i], q->history_mass[i], err);
@@ -371,6 +414,18 @@ gp_status gp_mc_nd_run(const gp_mc_nd_problem *pb, const gp_run_control *rc, gp_
     if ((st = gp_nd_result_init(r, d, pb->n, pb->lo, pb->hi, names, pb->n_times, 1, 0, err)) !=
         GP_OK)
         return st;
+    nd_tally tl;
+    if (pb->n_meshes > 0 &&
+        ((st = gp_nd_result_alloc_meshes(r, pb->n_meshes, pb->mesh, err)) != GP_OK ||
+         (st = nd_tally_init(&tl, pb->n_meshes, pb->mesh, pb->samples, th, pb->lo, pb->hi,
+                             err)) != GP_OK)) {
+        gp_nd_result_free(r);
+        return st;
+    }
+    if (pb->n_meshes <= 0)
+        memset(&tl, 0, sizeof tl);
+    else
+        r->rate_window = (double)window_steps(pb) * pb->dt;
     memcpy(r->method, "mc", 3);
     memcpy(r->scheme, "baoab", 6);
     r->dt = pb->dt;
@@ -380,6 +435,7 @@ gp_status gp_mc_nd_run(const gp_mc_nd_problem *pb, const gp_run_control *rc, gp_
     const long S = pb->samples, nz = S * d;
     double *z = malloc((size_t)nz * sizeof *z);
     if (!z) {
+        nd_tally_free(&tl);
         gp_nd_result_free(r);
         return gp_error_set(err, GP_ERR_NOMEM, "mc nd: out of memory for %ld samples", S);
     }
@@ -401,19 +457,24 @@ gp_status gp_mc_nd_run(const gp_mc_nd_problem *pb, const gp_run_control *rc, gp_
                 z[(size_t)s * d + a] = pb->mean0[a] + sqrt(pb->var0[a]) * g[a];
         }
     }
-    long last_ck = step;
+    long last_ck = step, first_step = step;
     for (int k = done; k < pb->n_times; k++) {
         long target = 0;
         output_steps(pb, k, &target, err);
+        long ws = window_start(pb, k, target, first_step);
         while (step < target) {
             long next = step + STRETCH < target ? step + STRETCH : target;
+            if (step <= ws && ws < next)
+                nd_tally_reset(&tl);
 #pragma omp parallel for schedule(static) num_threads(th)
             for (long s = 0; s < S; s++)
-                for (long q = step; q < next; q++)
-                    baoab(&o, z + (size_t)s * d, q, (uint64_t)s);
+                advance(&o, &tl, z + (size_t)s * d, s, step, next, ws, d);
             step = next;
             if (step == target) {
                 r->frames[k].t = pb->times[k];
+                if (tl.n_meshes > 0)
+                    nd_tally_frame(&tl, z, d, pb->times[k], (double)(target - ws) * pb->dt,
+                                   &r->frames[k]);
                 if ((st = fill_frame(pb, z, r, &r->frames[k], err)) != GP_OK ||
                     (st = gp_nd_result_push_history(r, pb->times[k], r->frames[k].mass, err)) !=
                         GP_OK)
@@ -437,6 +498,10 @@ gp_status gp_mc_nd_run(const gp_mc_nd_problem *pb, const gp_run_control *rc, gp_
         }
         if (done == k) {
             r->frames[k].t = pb->times[k];
+            if (tl.n_meshes > 0) {
+                nd_tally_reset(&tl);
+                nd_tally_frame(&tl, z, d, pb->times[k], 0.0, &r->frames[k]);
+            }
             if ((st = fill_frame(pb, z, r, &r->frames[k], err)) != GP_OK ||
                 (st = gp_nd_result_push_history(r, pb->times[k], r->frames[k].mass, err)) != GP_OK)
                 goto fail;
@@ -445,9 +510,11 @@ gp_status gp_mc_nd_run(const gp_mc_nd_problem *pb, const gp_run_control *rc, gp_
     }
     r->wall_seconds = omp_get_wtime() - w0;
     free(z);
+    nd_tally_free(&tl);
     return GP_OK;
 fail:
     free(z);
+    nd_tally_free(&tl);
     gp_nd_result_free(r);
     return st;
 }

@@ -157,3 +157,27 @@ void gp_flow_opts_resolve(const gp_flow_opts *o, gp_flow_opts *out) {
     if (out->max_steps <= 0)
         out->max_steps = budget;
 }
+
+/* The restoring law without the stiffness factor, of y = x - e(t) (MODELS.md §8.4; e = 0
+ * and the back level -1 without that excitation). */
+static double restoring(const gp_model *m, double t, double x) {
+    const double y = x - gp_model_te(m, t, NULL);
+    if (m->type == GP_MODEL_SMOOTH)
+        return m->a0 + y * (m->a1 + m->a3 * y * y);
+    const double c = gp_model_coast(m);
+    return y > 1.0 ? y - 1.0 : (y < -c ? y + c : 0.0); /* dead zone, half gap 1 */
+}
+
+double gp_model_mesh_force(const gp_model *m, double t, double x) {
+    if (m->type == GP_MODEL_RATTLE)
+        return NAN;
+    double kappa = gp_model_stiffness(m, t);
+    if (m->type == GP_MODEL_PIECEWISE) {
+        /* t on a switch (within rounding of the step grid): the mean of both sides */
+        double T = gp_model_mesh_period(m), eps = 1e-9 * T;
+        double before = gp_model_stiffness(m, t - eps), after = gp_model_stiffness(m, t + eps);
+        if (before != after)
+            kappa = 0.5 * (before + after);
+    }
+    return kappa * restoring(m, t, x);
+}

@@ -6,6 +6,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "gearpi/nd_reliability.h"
 #include "gearpi/nd_run.h"
 
 static int threads_of(int threads) { return threads > 0 ? threads : omp_get_max_threads(); }
@@ -35,6 +36,8 @@ static gp_status fill_frame(const gp_nd_problem *pb, const double *p, gp_nd_resu
         for (int b = a + 1; st == GP_OK && b < d; b++)
             st = gp_nd_marginal2(g, p, a, b, f->marginal2 + r->m2_offset[gp_nd_pair_index(d, a, b)],
                                  th, err);
+    for (int i = 0; st == GP_OK && i < r->n_meshes; i++)
+        st = gp_nd_mesh_reliability(r, f, &r->mesh[i], &f->mesh_rel[i], err);
     if (st == GP_OK && f->density)
         memcpy(f->density, p, (size_t)g->size * sizeof *p);
     return st;
@@ -52,7 +55,10 @@ static gp_status init_result(const gp_nd_problem *pb, gp_nd_result *r, gp_error 
     memcpy(r->method, "pi", 3);
     memcpy(r->scheme, "split", 6);
     r->dt = pb->h;
-    return GP_OK;
+    if (pb->n_meshes > 0 && (st = gp_nd_result_alloc_meshes(r, pb->n_meshes, pb->mesh, err)) !=
+                                GP_OK)
+        gp_nd_result_free(r);
+    return st;
 }
 
 /* Take the frames and history of a snapshot into r (resume). */
@@ -76,6 +82,8 @@ static gp_status take_snapshot(const gp_nd_snapshot *s, gp_nd_result *r, double 
         memcpy(f->marginal2, e->marginal2, (size_t)r->m2_size * sizeof(double));
         if (f->density)
             memcpy(f->density, e->density, (size_t)g->size * sizeof(double));
+        if (f->mesh_rel && e->mesh_rel && q->n_meshes == r->n_meshes)
+            memcpy(f->mesh_rel, e->mesh_rel, (size_t)r->n_meshes * sizeof *f->mesh_rel);
     }
     for (int i = 0; i < q->n_history; i++) {
         gp_status st = gp_nd_result_push_history(r, q->history_t[i], q->history_mass[i], err);
@@ -131,6 +139,71 @@ static gp_status stepper_run(const stepper *s, const gp_nd_problem *pb, double *
     return GP_OK;
 }
 
+struct gp_nd_stepper {
+    stepper s;
+    gp_nd_problem pb;
+    long cache_steps;
+    gp_nd_split_phase **phase; /* cache_steps entries, made when first used */
+};
+
+gp_status gp_nd_stepper_make(const gp_nd_problem *pb, long cache_steps, gp_nd_stepper **out,
+                             gp_error *err) {
+    *out = NULL;
+    gp_nd_stepper *t = calloc(1, sizeof *t);
+    if (!t)
+        return gp_error_set(err, GP_ERR_NOMEM, "nd stepper: out of memory");
+    t->pb = *pb;
+    t->pb.times = NULL;
+    t->pb.n_times = 0;
+    t->pb.start_density = NULL;
+    gp_status st = stepper_plan(&t->s, &pb->grid, pb, err);
+    if (st != GP_OK) {
+        free(t);
+        return st;
+    }
+    if (cache_steps > 0 && t->s.split) {
+        t->phase = calloc((size_t)cache_steps, sizeof *t->phase);
+        if (!t->phase) {
+            stepper_free(&t->s);
+            free(t);
+            return gp_error_set(err, GP_ERR_NOMEM, "nd stepper: out of memory");
+        }
+    }
+    t->cache_steps = cache_steps > 0 ? cache_steps : 0;
+    *out = t;
+    return GP_OK;
+}
+
+void gp_nd_stepper_free(gp_nd_stepper *t) {
+    if (!t)
+        return;
+    for (long k = 0; t->phase && k < t->cache_steps; k++)
+        gp_nd_split_phase_free(t->phase[k]);
+    free(t->phase);
+    stepper_free(&t->s);
+    free(t);
+}
+
+gp_status gp_nd_stepper_run(gp_nd_stepper *t, double *p, long first, long steps,
+                            gp_error *err) {
+    if (!t->phase)
+        return stepper_run(&t->s, &t->pb, p, first, steps, err);
+    for (long k = first; k < first + steps; k++) {
+        long c = k % t->cache_steps;
+        if (c < 0)
+            c += t->cache_steps;
+        gp_status st = GP_OK;
+        if (!t->phase[c])
+            st = gp_nd_split_phase_make(t->s.split, t->pb.t0 + (double)c * t->pb.h,
+                                        &t->phase[c], err);
+        if (st == GP_OK)
+            st = gp_nd_split_step(t->s.split, t->phase[c], p, err);
+        if (st != GP_OK)
+            return st;
+    }
+    return GP_OK;
+}
+
 gp_status gp_nd_run(const gp_nd_problem *pb, const gp_run_control *rc, gp_nd_result *r,
                     gp_error *err) {
     memset(r, 0, sizeof *r);
@@ -162,6 +235,8 @@ gp_status gp_nd_run(const gp_nd_problem *pb, const gp_run_control *rc, gp_nd_res
             goto fail;
         step = resume->step;
         done = resume->frames_done;
+    } else if (pb->start_density) {
+        memcpy(p, pb->start_density, (size_t)g->size * sizeof *p);
     } else if ((st = gp_nd_gaussian(g, pb->mean0, pb->cov0, p, pb->threads, err)) != GP_OK) {
         goto fail;
     }

@@ -23,6 +23,23 @@ double gp_nd_train_kappa_integral(const gp_nd_train *p, int mesh, double t0, dou
            square_integral(p->kappa2_hi, p->kappa2_lo, p->duty2, p->omega2, t0);
 }
 
+/* The square wave's value at t, the mean of the two sides within 1e-9 of a period of a switch. */
+static double square_value(double hi, double lo, double duty, double omega, double t) {
+    double P = TWO_PI / omega, r = t - floor(t / P) * P, on = duty * P, eps = 1e-9 * P;
+    if (duty > 0.0 && duty < 1.0 && (r < eps || P - r < eps || fabs(r - on) < eps))
+        return 0.5 * (hi + lo);
+    return r < on ? hi : lo;
+}
+
+double gp_nd_train_kappa(const gp_nd_train *p, int mesh, double t) {
+    return mesh == 1 ? square_value(p->kappa1_hi, p->kappa1_lo, p->duty1, p->omega1, t)
+                     : square_value(p->kappa2_hi, p->kappa2_lo, p->duty2, p->omega2, t);
+}
+
+double gp_nd_train_mesh_force(const void *ctx, int mesh, double t, double x) {
+    return gp_nd_train_kappa(ctx, mesh, t) * gp_nd_train_g(x);
+}
+
 double gp_nd_train_kick_v1(const double *z, double t0, double t1, void *ctx) {
     const gp_nd_train *p = ctx;
     double k1 = gp_nd_train_kappa_integral(p, 1, t0, t1);

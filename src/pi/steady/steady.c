@@ -200,14 +200,15 @@ enum { LINEAR = GP_STEADY_LINEAR, MASKED = GP_STEADY_MASKED, WALK = GP_STEADY_WA
  * (period_steps). */
 static gp_status counted_period(solve *s, const double *x, double *y, int linear,
                                 double *integral, gp_error *err) {
-    gp_status st = period_steps(s, x, y, linear, integral, err);
+    gp_status st = s->map ? s->map(s->map_ctx, x, y, err)
+                          : period_steps(s, x, y, linear, integral, err);
     if (st != GP_OK)
         return st;
     s->info->applications++;
     if (s->info->applications >= s->expected)
         s->expected = s->info->applications + 1;
     if (gp_progress_report(&s->o->progress, s->info->applications, s->expected,
-                           gp_pi_time(s->pi), NAN))
+                           s->map ? s->map_time : gp_pi_time(s->pi), NAN))
         return gp_error_set(err, GP_ERR_INTERRUPTED,
                             "steady state: stopped after %ld applications of the period operator",
                             s->info->applications);

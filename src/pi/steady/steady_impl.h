@@ -21,6 +21,12 @@ typedef struct gp_steady_solve {
                                     every step; NULL: no absorbing region */
     int no_linear;  /* 1: the scheme's steps have no linear form (the spline's continued
                        tail): the scheme's own steps only, no Arnoldi */
+    /* Another period map than pi's (the d-dimensional engine's, nd_steady.c): y = P x over
+     * one period, n values each; pi is then NULL and only the scheme's own steps
+     * (linear = 0) are asked for. NULL: pi's steps. */
+    gp_status (*map)(void *ctx, const double *x, double *y, gp_error *err);
+    void *map_ctx;
+    double map_time; /* the time reported to the progress function with map */
 } gp_steady_solve;
 
 /* what gp_steady_period applies with linear = 1 (solve.mode) */
