@@ -13,7 +13,7 @@
  *    acceleration nor 2000 periods of stepping settle below 3e-4: a grid too coarse for
  *    the engine, not a steady state to find);
  *  - stepping only (depth 0) reaches the same density; a period off the step is refused.
- * About 8 s of CPU (label slow). */
+ * About 10 s of CPU, one thread (label slow; 93 s wall on a loaded 2-core machine). */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
