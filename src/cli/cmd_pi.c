@@ -118,7 +118,10 @@ static void usage(FILE *out) {
             "                   stepping would need; falls back to stepping when the gap is below\n"
             "                   1e-3 (a nearly coexisting solution); lambda_2 near -1 means a\n"
             "                   response that nearly repeats only every 2T. The result records\n"
-            "                   it (attributes steady_*)\n"
+            "                   it (attributes steady_*). d > 2 (C5, C6): Anderson acceleration\n"
+            "                   of the d-dimensional engine's period map, then stepping; prints\n"
+            "                   the periods, the residual, the depth, the memory and the time\n"
+            "                   (docs/TRAINS.md, \"Periodic steady state\")\n"
             "  -q, --quiet      no summary (warnings are still printed)\n"
             "  -h, --help       this text\n"
             "\n"
@@ -240,9 +243,7 @@ int gp_cmd_pi(int argc, char **argv) {
     if (started >= 0)
         return started;
     if (gp_case_is_nd(&cs)) { /* the d-dimensional engine (nd_pi.c) */
-        int status = steady ? (fprintf(stderr, "gearpi " CMD ": --steady is for the plane "
-                                               "models\n"), 2)
-                            : gp_cli_nd_pi(&a, &cs);
+        int status = gp_cli_nd_pi(&a, &cs, steady);
         gp_case_free(&cs);
         return status;
     }

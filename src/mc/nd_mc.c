@@ -10,6 +10,7 @@
 
 #include "gearpi/mc_nd.h"
 #include "mc/hermite.h"
+#include "mc/nd_tally.h"
 #include "mc/normal.h"
 
 /* Counter word1 of the step normals (group j of four: GP_MC_ND_STREAM + j); the 2-D
@@ -199,8 +200,9 @@ static void ou_apply(int M, const double *E, const double *n, double *v) {
         v[i] = w[i];
 }
 
-/* One BAOAB step of sample s (state z) at step index k. */
-static void baoab(const ou_step *o, double *z, long k, uint64_t s) {
+/* One BAOAB step of sample s (state z) at step index k; mid (d values, or NULL) receives the
+ * state between the two drifts (for the crossing counts). */
+static void baoab(const ou_step *o, double *z, long k, uint64_t s, double *mid) {
     int N = o->N, M = o->M;
     double *x = z, *v = z + N, xi[MAXD + 3], w[MAXD];
     double t = o->pb->t0 + (double)k * o->pb->dt;
@@ -209,6 +211,8 @@ static void baoab(const ou_step *o, double *z, long k, uint64_t s) {
     kick(o, x, v, t);
     for (int i = 0; i < N; i++)
         x[i] += o->h2 * v[i];
+    if (mid)
+        memcpy(mid, x, (size_t)N * sizeof *x);
     for (int i = 0; i < M; i++) { /* the block (v, eta) is contiguous: z[N .. N + M) */
         double a = 0.0;
         for (int j = 0; j < M; j++)
@@ -269,14 +273,18 @@ static void mesh_kick(const ou_step *o, const double *x, double *v, const int *r
 }
 
 /* BAOAB over a piece of length tau with the regions held: kicks I1, I2 (the two halves),
- * the OU step E and its noise n. */
+ * the OU step E and its noise n; mid (NULL: not kept) receives the positions between the
+ * two drifts. */
 static void mesh_piece(const ou_step *o, double *z, const int *reg, const double *I1,
-                       const double *I2, double tau, const double *E, const double *n) {
+                       const double *I2, double tau, const double *E, const double *n,
+                       double *mid) {
     const int N = o->N;
     double *x = z, *v = z + N;
     mesh_kick(o, x, v, reg, I1);
     for (int i = 0; i < N; i++)
         x[i] += 0.5 * tau * v[i];
+    if (mid)
+        memcpy(mid, x, (size_t)N * sizeof *x);
     ou_apply(o->M, E, n, v);
     for (int i = 0; i < N; i++)
         x[i] += 0.5 * tau * v[i];
@@ -402,8 +410,20 @@ static double first_crossing(const ou_step *o, const double *z0, const double *z
 /* Counter word1 of the bridge normals of the j-th cut of a step (group g of four). */
 #define GP_MC_ND_BRIDGE_STREAM 256u
 
-/* One BAOAB step of sample s with mesh forces: I the step's two half-step integrals. */
-static void mesh_step(const ou_step *o, double *z, long k, uint64_t s, const double *I) {
+/* The crossings counted on the two drifts of a piece of length tau kept: from the
+ * positions a over mid to z (tl NULL: none counted). */
+static void tally_piece(nd_tally *tl, long s, int th, const double *a, const double *mid,
+                        const double *z, double tau) {
+    if (!tl)
+        return;
+    nd_tally_drift(tl, s, th, a, mid, 0.5 * tau);
+    nd_tally_drift(tl, s, th, mid, z, 0.5 * tau);
+}
+
+/* One BAOAB step of sample s with mesh forces: I the step's two half-step integrals; the
+ * crossings on every drift kept are counted in tl (NULL: not counted) by thread th. */
+static void mesh_step(const ou_step *o, double *z, long k, uint64_t s, const double *I,
+                      nd_tally *tl, int th) {
     const gp_mc_nd_problem *pb = o->pb;
     const int N = o->N, M = o->M, d = N + M, nI = o->nI;
     double xi[MAXD + 3], n[MAXD];
@@ -426,17 +446,21 @@ static void mesh_step(const ou_step *o, double *z, long k, uint64_t s, const dou
     double I1[2 * GP_MC_ND_MAX_DOF], I2[2 * GP_MC_ND_MAX_DOF];
     const double *E_now = o->E, *S_now = o->S, *L_now = o->L, *I1_now = I, *I2_now = I + nI;
     for (int cut = 0;; cut++) {
+        double z0[MAXD], mid[MAXD];
+        memcpy(z0, z, (size_t)d * sizeof *z0);
         if (pb->unguarded || cut >= MESH_CROSSINGS_CAP) { /* the plain step */
-            mesh_piece(o, z, NULL, I1_now, I2_now, tau, E_now, n);
+            mesh_piece(o, z, NULL, I1_now, I2_now, tau, E_now, n, mid);
+            tally_piece(tl, (long)s, th, z0, mid, z, tau);
             return;
         }
         double y[MAXD];
         memcpy(y, z, (size_t)d * sizeof *y);
-        mesh_piece(o, y, reg, I1_now, I2_now, tau, E_now, n);
+        mesh_piece(o, y, reg, I1_now, I2_now, tau, E_now, n, mid);
         int mesh = 0, to = 0;
         double sh = first_crossing(o, z, y, reg, tau, &mesh, &to);
         if (sh < 0.0) {
             memcpy(z, y, (size_t)d * sizeof *z);
+            tally_piece(tl, (long)s, th, z0, mid, z, tau);
             return;
         }
         const double theta = sh * tau;
@@ -449,7 +473,8 @@ static void mesh_step(const ou_step *o, double *z, long k, uint64_t s, const dou
         ou_bridge(o, S_now, L_now, tau, theta, n, u, Ea, na, Eb, Sb, nb);
         integrals(o, t + a, t + a + 0.5 * theta, Ia1);
         integrals(o, t + a + 0.5 * theta, t + a + theta, Ia2);
-        mesh_piece(o, z, reg, Ia1, Ia2, theta, Ea, na);
+        mesh_piece(o, z, reg, Ia1, Ia2, theta, Ea, na, mid);
+        tally_piece(tl, (long)s, th, z0, mid, z, theta);
         reg[mesh] = to;
         a += theta;
         tau -= theta;
@@ -475,6 +500,50 @@ static void mesh_table(const ou_step *o, long k0, long count, double *tab) {
         integrals(o, t, t + o->h2, tab + (size_t)q * 2 * o->nI);
         integrals(o, t + o->h2, t + pb->dt, tab + (size_t)q * 2 * o->nI + o->nI);
     }
+}
+
+static gp_status output_steps(const gp_mc_nd_problem *pb, int k, long *steps, gp_error *err);
+
+/* Steps first .. last - 1 of the sample s at z, its crossings counted from step ws on;
+ * tab (mesh forces, NULL: none) the half-step integrals from step first on. */
+static void advance(const ou_step *o, nd_tally *tl, double *z, long s, long first, long last,
+                    long ws, int d, const double *tab) {
+    for (long q = first; q < last; q++) {
+        if (tab) {
+            int count = tl->n_meshes > 0 && q >= ws;
+            mesh_step(o, z, q, (uint64_t)s, tab + (size_t)(q - first) * 2 * o->nI,
+                      count ? tl : NULL, count ? omp_get_thread_num() : 0);
+            continue;
+        }
+        if (tl->n_meshes <= 0 || q < ws) {
+            baoab(o, z, q, (uint64_t)s, NULL);
+            continue;
+        }
+        double a[MAXD + 1], mid[MAXD + 1];
+        memcpy(a, z, (size_t)d * sizeof *z);
+        memcpy(mid, z, (size_t)d * sizeof *z);
+        baoab(o, z, q, (uint64_t)s, mid);
+        int th = omp_get_thread_num();
+        nd_tally_drift(tl, s, th, a, mid, o->h2);
+        nd_tally_drift(tl, s, th, mid, z, o->h2);
+    }
+}
+
+/* The counting window in steps: rate_window rounded, at least one step. */
+static long window_steps(const gp_mc_nd_problem *pb) {
+    long w = pb->rate_window > 0 ? (long)llround(pb->rate_window / pb->dt) : 1;
+    return w < 1 ? 1 : w;
+}
+
+/* The first step of output k's counting window (docs/TRAINS.md): rate_window before its
+ * step `target`, cut at the previous output and at the run's first step. */
+static long window_start(const gp_mc_nd_problem *pb, int k, long target, long first) {
+    long w = window_steps(pb), prev = 0;
+    if (k > 0)
+        output_steps(pb, k - 1, &prev, NULL);
+    long ws = target - w;
+    ws = ws > prev ? ws : prev;
+    return ws > first ? ws : first;
 }
 
 static double spacing(const gp_nd_result *r, int a) {
@@ -638,6 +707,8 @@ static gp_status resume_from(const gp_mc_nd_snapshot *s, gp_nd_result *r, double
         memcpy(f->marginal1_se, e->marginal1_se, (size_t)r->m1_size * sizeof(double));
         memcpy(f->marginal2, e->marginal2, (size_t)r->m2_size * sizeof(double));
         memcpy(f->marginal2_se, e->marginal2_se, (size_t)r->m2_size * sizeof(double));
+        if (f->mesh_rel && e->mesh_rel && q->n_meshes == r->n_meshes)
+            memcpy(f->mesh_rel, e->mesh_rel, (size_t)r->n_meshes * sizeof *f->mesh_rel);
     }
     for (int i = 0; i < q->n_history; i++) {
         gp_status st = gp_nd_result_push_history(r, q->history_t[i], q->history_mass[i], err);
@@ -670,6 +741,18 @@ gp_status gp_mc_nd_run(const gp_mc_nd_problem *pb, const gp_run_control *rc, gp_
     if ((st = gp_nd_result_init(r, d, pb->n, pb->lo, pb->hi, names, pb->n_times, 1, 0, err)) !=
         GP_OK)
         return st;
+    nd_tally tl;
+    if (pb->n_meshes > 0 &&
+        ((st = gp_nd_result_alloc_meshes(r, pb->n_meshes, pb->mesh, err)) != GP_OK ||
+         (st = nd_tally_init(&tl, pb->n_meshes, pb->mesh, pb->samples, th, pb->lo, pb->hi,
+                             err)) != GP_OK)) {
+        gp_nd_result_free(r);
+        return st;
+    }
+    if (pb->n_meshes <= 0)
+        memset(&tl, 0, sizeof tl);
+    else
+        r->rate_window = (double)window_steps(pb) * pb->dt;
     memcpy(r->method, "mc", 3);
     memcpy(r->scheme, "baoab", 6);
     r->dt = pb->dt;
@@ -680,6 +763,7 @@ gp_status gp_mc_nd_run(const gp_mc_nd_problem *pb, const gp_run_control *rc, gp_
     double *z = malloc((size_t)nz * sizeof *z);
     double tab[STRETCH * 2 * 2 * GP_MC_ND_MAX_DOF]; /* the mesh forces' integrals */
     if (!z) {
+        nd_tally_free(&tl);
         gp_nd_result_free(r);
         return gp_error_set(err, GP_ERR_NOMEM, "mc nd: out of memory for %ld samples", S);
     }
@@ -701,28 +785,27 @@ gp_status gp_mc_nd_run(const gp_mc_nd_problem *pb, const gp_run_control *rc, gp_
                 z[(size_t)s * d + a] = pb->mean0[a] + sqrt(pb->var0[a]) * g[a];
         }
     }
-    long last_ck = step;
+    long last_ck = step, first_step = step;
     for (int k = done; k < pb->n_times; k++) {
         long target = 0;
         output_steps(pb, k, &target, err);
+        long ws = window_start(pb, k, target, first_step);
         while (step < target) {
             long next = step + STRETCH < target ? step + STRETCH : target;
-            if (o.nI > 0) {
+            if (step <= ws && ws < next)
+                nd_tally_reset(&tl);
+            if (o.nI > 0)
                 mesh_table(&o, step, next - step, tab);
 #pragma omp parallel for schedule(static) num_threads(th)
-                for (long s = 0; s < S; s++)
-                    for (long q = step; q < next; q++)
-                        mesh_step(&o, z + (size_t)s * d, q, (uint64_t)s,
-                                  tab + (size_t)(q - step) * 2 * o.nI);
-            } else {
-#pragma omp parallel for schedule(static) num_threads(th)
-                for (long s = 0; s < S; s++)
-                    for (long q = step; q < next; q++)
-                        baoab(&o, z + (size_t)s * d, q, (uint64_t)s);
-            }
+            for (long s = 0; s < S; s++)
+                advance(&o, &tl, z + (size_t)s * d, s, step, next, ws, d,
+                        o.nI > 0 ? tab : NULL);
             step = next;
             if (step == target) {
                 r->frames[k].t = pb->times[k];
+                if (tl.n_meshes > 0)
+                    nd_tally_frame(&tl, z, d, pb->times[k], (double)(target - ws) * pb->dt,
+                                   &r->frames[k]);
                 if ((st = fill_frame(pb, z, r, &r->frames[k], err)) != GP_OK ||
                     (st = gp_nd_result_push_history(r, pb->times[k], r->frames[k].mass, err)) !=
                         GP_OK)
@@ -746,6 +829,10 @@ gp_status gp_mc_nd_run(const gp_mc_nd_problem *pb, const gp_run_control *rc, gp_
         }
         if (done == k) {
             r->frames[k].t = pb->times[k];
+            if (tl.n_meshes > 0) {
+                nd_tally_reset(&tl);
+                nd_tally_frame(&tl, z, d, pb->times[k], 0.0, &r->frames[k]);
+            }
             if ((st = fill_frame(pb, z, r, &r->frames[k], err)) != GP_OK ||
                 (st = gp_nd_result_push_history(r, pb->times[k], r->frames[k].mass, err)) != GP_OK)
                 goto fail;
@@ -754,9 +841,11 @@ gp_status gp_mc_nd_run(const gp_mc_nd_problem *pb, const gp_run_control *rc, gp_
     }
     r->wall_seconds = omp_get_wtime() - w0;
     free(z);
+    nd_tally_free(&tl);
     return GP_OK;
 fail:
     free(z);
+    nd_tally_free(&tl);
     gp_nd_result_free(r);
     return st;
 }
