@@ -63,52 +63,9 @@ static void transpose(const double *src, long ss, double *dst, long ds, long row
             dst[c * ds + r] = src[r * ss + c];
 }
 
-/* The quintic prefilter of pass.c (gp_nd_prefilter: the same recursions, the same
- * roundings) with each recursion's running value kept in registers from one node to the
- * next where AVX-512 is there: the chain is then one fma per node, not a store and a load
- * as well. */
-static void prefilter(double *c, long np) {
-#if defined(__AVX512F__) && GP_ND_LANES == 32
-    const double z[2] = {GP_ND_Z1, GP_ND_Z2};
-    for (int q = 0; q < 2; q++) {
-        const __m512d vz = _mm512_set1_pd(z[q]), vn = _mm512_set1_pd(-z[q]);
-        const __m512d ve = _mm512_set1_pd(z[q] / (z[q] * z[q] - 1.0));
-        __m512d x0 = _mm512_load_pd(c), x1 = _mm512_load_pd(c + 8);
-        __m512d x2 = _mm512_load_pd(c + 16), x3 = _mm512_load_pd(c + 24);
-        for (long k = 1; k < np; k++) {
-            double *ck = c + k * LANES;
-            x0 = _mm512_fmadd_pd(vz, x0, _mm512_load_pd(ck));
-            x1 = _mm512_fmadd_pd(vz, x1, _mm512_load_pd(ck + 8));
-            x2 = _mm512_fmadd_pd(vz, x2, _mm512_load_pd(ck + 16));
-            x3 = _mm512_fmadd_pd(vz, x3, _mm512_load_pd(ck + 24));
-            _mm512_store_pd(ck, x0);
-            _mm512_store_pd(ck + 8, x1);
-            _mm512_store_pd(ck + 16, x2);
-            _mm512_store_pd(ck + 24, x3);
-        }
-        double *cl = c + (np - 1) * LANES;
-        x0 = _mm512_mul_pd(x0, ve), x1 = _mm512_mul_pd(x1, ve);
-        x2 = _mm512_mul_pd(x2, ve), x3 = _mm512_mul_pd(x3, ve);
-        _mm512_store_pd(cl, x0);
-        _mm512_store_pd(cl + 8, x1);
-        _mm512_store_pd(cl + 16, x2);
-        _mm512_store_pd(cl + 24, x3);
-        for (long k = np - 2; k >= 0; k--) {
-            double *ck = c + k * LANES;
-            x0 = _mm512_fmadd_pd(vz, x0, _mm512_mul_pd(vn, _mm512_load_pd(ck)));
-            x1 = _mm512_fmadd_pd(vz, x1, _mm512_mul_pd(vn, _mm512_load_pd(ck + 8)));
-            x2 = _mm512_fmadd_pd(vz, x2, _mm512_mul_pd(vn, _mm512_load_pd(ck + 16)));
-            x3 = _mm512_fmadd_pd(vz, x3, _mm512_mul_pd(vn, _mm512_load_pd(ck + 24)));
-            _mm512_store_pd(ck, x0);
-            _mm512_store_pd(ck + 8, x1);
-            _mm512_store_pd(ck + 16, x2);
-            _mm512_store_pd(ck + 24, x3);
-        }
-    }
-#else
-    gp_nd_prefilter(c, np);
-#endif
-}
+/* The quintic prefilter: pass.c's (its running values in registers where AVX-512 is
+ * there, the same recursions and roundings as the plain loops). */
+static void prefilter(double *c, long np) { gp_nd_prefilter(c, np); }
 
 /* The offset off of pass ps for the fiber at flat index base (axis units). */
 static double fiber_offset(const gp_nd_grid *g, const split_pass *ps, const split_slot *slots,
