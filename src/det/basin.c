@@ -151,6 +151,27 @@ static double centre(double lo, double hi, int n, int i) {
     return lo + ((double)i + 0.5) * (hi - lo) / (double)n;
 }
 
+gp_status gp_basin_alloc_cells(gp_basin *b, const gp_basin_opts *o, double period,
+                               gp_error *err) {
+    const long n = (long)o->nx * o->nv;
+    b->nx = o->nx;
+    b->nv = o->nv;
+    b->t0 = o->t0;
+    b->period = period;
+    b->x = malloc((size_t)o->nx * sizeof *b->x);
+    b->v = malloc((size_t)o->nv * sizeof *b->v);
+    b->map = calloc((size_t)n, sizeof *b->map);
+    if (!b->x || !b->v || !b->map) {
+        gp_basin_free(b);
+        return gp_error_set(err, GP_ERR_NOMEM, "basin: no memory for %ld start states", n);
+    }
+    for (int i = 0; i < o->nx; i++)
+        b->x[i] = centre(o->x_lo, o->x_hi, o->nx, i);
+    for (int i = 0; i < o->nv; i++)
+        b->v[i] = centre(o->v_lo, o->v_hi, o->nv, i);
+    return GP_OK;
+}
+
 gp_status gp_basin_compute(const gp_model *m, const gp_basin_opts *o, const gp_progress *p,
                            gp_basin *b, gp_error *err) {
     if (!m || !o || !b)
@@ -167,23 +188,14 @@ gp_status gp_basin_compute(const gp_model *m, const gp_basin_opts *o, const gp_p
 
     const long n = (long)o->nx * o->nv;
     const long nbuf = (long)o->max_periods - o->transient + 1;
-    b->nx = o->nx;
-    b->nv = o->nv;
-    b->t0 = o->t0;
-    b->period = T;
-    b->x = malloc((size_t)o->nx * sizeof *b->x);
-    b->v = malloc((size_t)o->nv * sizeof *b->v);
-    b->map = calloc((size_t)n, sizeof *b->map);
+    gp_status ast = gp_basin_alloc_cells(b, o, T, err);
+    if (ast != GP_OK)
+        return ast;
     start_result *res = calloc((size_t)n, sizeof *res);
-    if (!b->x || !b->v || !b->map || !res) {
-        free(res);
+    if (!res) {
         gp_basin_free(b);
         return gp_error_set(err, GP_ERR_NOMEM, "basin: no memory for %ld start states", n);
     }
-    for (int i = 0; i < o->nx; i++)
-        b->x[i] = centre(o->x_lo, o->x_hi, o->nx, i);
-    for (int i = 0; i < o->nv; i++)
-        b->v[i] = centre(o->v_lo, o->v_hi, o->nv, i);
 
     int stop = 0, nomem = 0;
     long done = 0;

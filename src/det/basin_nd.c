@@ -8,6 +8,7 @@
 #include <string.h>
 
 #include "gearpi/det_nd.h"
+#include "det/det_impl.h"
 
 #define MAXD GP_LYAP_MAX_DIM
 
@@ -77,10 +78,6 @@ static int same_orbit(const double (*a)[MAXD], const double (*b)[MAXD], int p, i
     return 0;
 }
 
-static double centre(double lo, double hi, int n, int i) {
-    return lo + ((double)i + 0.5) * (hi - lo) / (double)n;
-}
-
 gp_status gp_det_nd_basin(const gp_det_nd *m, const gp_basin_opts *o, int ax, int av,
                           const double *base, const gp_progress *p, gp_basin *b,
                           gp_error *err) {
@@ -97,24 +94,15 @@ gp_status gp_det_nd_basin(const gp_det_nd *m, const gp_basin_opts *o, int ax, in
         return gp_error_set(err, GP_ERR_INVALID, "basin: bad options (cells, box, periods or "
                             "tolerance)");
     const long n = (long)o->nx * o->nv, nbuf = (long)o->max_periods - o->transient + 1;
-    b->nx = o->nx;
-    b->nv = o->nv;
-    b->t0 = o->t0;
-    b->period = m->period;
+    gp_status ast = gp_basin_alloc_cells(b, o, m->period, err);
+    if (ast != GP_OK)
+        return ast;
     b->dim = d;
-    b->x = malloc((size_t)o->nx * sizeof *b->x);
-    b->v = malloc((size_t)o->nv * sizeof *b->v);
-    b->map = calloc((size_t)n, sizeof *b->map);
     nd_result *res = calloc((size_t)n, sizeof *res);
-    if (!b->x || !b->v || !b->map || !res) {
-        free(res);
+    if (!res) {
         gp_basin_free(b);
         return gp_error_set(err, GP_ERR_NOMEM, "basin: no memory for %ld start states", n);
     }
-    for (int i = 0; i < o->nx; i++)
-        b->x[i] = centre(o->x_lo, o->x_hi, o->nx, i);
-    for (int i = 0; i < o->nv; i++)
-        b->v[i] = centre(o->v_lo, o->v_hi, o->nv, i);
     int stop = 0, nomem = 0;
     long done = 0;
     const int nt = o->threads > 0 ? o->threads : omp_get_max_threads();

@@ -2,6 +2,7 @@
 #ifndef GEARPI_DET_IMPL_H
 #define GEARPI_DET_IMPL_H
 
+#include "gearpi/det.h"
 #include "gearpi/model.h"
 
 /* t, or the stiffness switch of m within rounding (1e-12 (1 + |t|)) of t: sample instants
@@ -46,5 +47,10 @@ gp_status gp_periodic_orbit_run(gp_var_flow_fn flow, const void *ctx,
                                 const gp_flow_opts *o, double t0, int p, double tol,
                                 double *orbit, double *mult_re, double *mult_im,
                                 gp_error *err);
+
+/* The cells of a basin map (basin.c): b's nx, nv, t0, period (the given one), the cell
+ * centres x, v (the box of o) and a zeroed map, all owned by b; GP_ERR_NOMEM (b freed). */
+gp_status gp_basin_alloc_cells(gp_basin *b, const gp_basin_opts *o, double period,
+                               gp_error *err);
 
 #endif
