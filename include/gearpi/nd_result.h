@@ -150,12 +150,24 @@ int gp_nd_result_find_frame(const gp_nd_result *r, double t, double tol);
 /* Append (t, mass) to the mass history (grows as needed). */
 gp_status gp_nd_result_push_history(gp_nd_result *r, double t, double mass, gp_error *err);
 
+/* 1 if r's marginals are bin averages (method "mc": histograms on bins of width h centred
+ * on the points), 0 if they are the density's values at the points (method "pi"). */
+int gp_nd_result_bin_averages(const gp_nd_result *r);
+
+/* Which side gp_nd_compare_frames turns from node values into cell averages: 1 for a, 2 for
+ * b (that side holds node values, the other bin averages), 0 for neither (PI against PI,
+ * MC against MC). */
+int gp_nd_compare_cell_averaged(const gp_nd_result *a, const gp_nd_result *b);
+
 /* Distances between the marginals of frame ia of a and frame ib of b (compare.h's L1,
  * Hellinger, KS and the Monte Carlo noise floor, on the points of a): every 1-D marginal
  * into dist1[a] (d entries) and every 2-D marginal into dist2[pair] (d (d - 1) / 2; KS
- * NaN). A marginal of b on another grid is resampled onto a's points (compare.h's
- * gp_resample_line, gp_resample_joint on bins centred on the points; zero outside b's
- * box) and *resampled is set. GP_ERR_INVALID for bad frames or other coordinates. */
+ * NaN). Against bin averages, node values enter as the cell averages over the same bins of
+ * the engine's interpolant (the quintic B-spline of the node values, zero data beyond the
+ * box; gp_nd_compare_cell_averaged says which side). A marginal of b on another grid is
+ * then resampled onto a's points (compare.h's gp_resample_line, gp_resample_joint on bins
+ * centred on the points; zero outside b's box) and *resampled is set. GP_ERR_INVALID for
+ * bad frames or other coordinates, GP_ERR_NOMEM without scratch memory. */
 gp_status gp_nd_compare_frames(const gp_nd_result *a, int ia, const gp_nd_result *b, int ib,
                                gp_distances *dist1, gp_distances *dist2, int *resampled,
                                gp_error *err);

@@ -1,7 +1,8 @@
 /* gearpi compare of two d-dimensional results (PI vs MC, MC vs MC, PI vs PI): at every
  * shared output time the distances of every 1-D and 2-D marginal (compare.h's L1,
- * Hellinger, KS and the Monte Carlo noise floor, through gp_nd_compare_frames), and the
- * means, variances and covariances side by side with the standard error of B - A. */
+ * Hellinger, KS and the Monte Carlo noise floor, through gp_nd_compare_frames: PI node
+ * values as cell averages against MC bins), and the means, variances and covariances side
+ * by side with the standard error of B - A. */
 #include <getopt.h>
 #include <math.h>
 #include <stdio.h>
@@ -22,8 +23,11 @@ static void usage(FILE *out) {
             "share, or at TIME: for every 1-D marginal and every 2-D marginal of a pair, L1,\n"
             "Hellinger and (1-D) KS, as for the 2-D results, on A's points (B resampled onto\n"
             "them if its grid differs); for Monte Carlo the L1 noise floor of the standard\n"
-            "errors. Then the mass, means, variances and covariances side by side with B - A,\n"
-            "its standard error and z.\n"
+            "errors. A PI marginal holds the density at the points, an MC histogram its\n"
+            "averages over bins of width h centred on them: against MC, the PI's marginals\n"
+            "enter as the cell averages of its interpolant (the engine's quintic spline) over\n"
+            "those bins, and the output says so. Then the mass, means, variances and\n"
+            "covariances side by side with B - A, its standard error and z.\n"
             "  --csv   one row per time and marginal: t,marginal,l1,l1_noise,hellinger,ks\n");
 }
 
@@ -125,6 +129,10 @@ int gp_cmd_compare_nd(int argc, char **argv) {
     if (!status && !csv)
         printf("A: %s: %s (%s), d = %d, %ld points\nB: %s: %s (%s), d = %d, %ld points\n", pa,
                a.method, a.scheme, a.d, a.size, pb, b.method, b.scheme, b.d, b.size);
+    int conv = gp_nd_compare_cell_averaged(&a, &b);
+    if (!status && !csv && conv)
+        printf("%s's node values compared as cell averages of its quintic spline over %s's "
+               "bins\n", conv == 1 ? "A" : "B", conv == 1 ? "B" : "A");
     if (!status && csv)
         printf("t,marginal,l1,l1_noise,hellinger,ks\n");
     for (int i = 0; !status && i < a.n_frames; i++) {

@@ -1,11 +1,28 @@
 /* Distances between the marginals of two d-dimensional results (nd_result.h), with the
- * distances of compare.h: each marginal is a density on bins centred on the grid points. */
+ * distances of compare.h: each marginal is a density on bins centred on the grid points.
+ *
+ * Like with like: a PI marginal holds node values, an MC marginal bin averages (a
+ * histogram on bins of width h centred on the nodes). When one side holds node values and
+ * the other bin averages, the node values are replaced by the cell averages of the
+ * interpolant the engine uses (core/cell_average.h). The marginal of the engine's tensor
+ * quintic spline is the 1-D (2-D) quintic spline of the marginal's node values: integrating
+ * sum c_ijk B(y - j) B(z - k) over y and z leaves sum_jk c_ijk, and the prefilter along y
+ * and z keeps sums (its gain at zero frequency is 1), so sum_jk c_ijk are the coefficients
+ * of the node sums along x. */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
+#include "core/cell_average.h"
 #include "gearpi/compare.h"
 #include "gearpi/nd_result.h"
+
+int gp_nd_result_bin_averages(const gp_nd_result *r) { return !strcmp(r->method, "mc"); }
+
+int gp_nd_compare_cell_averaged(const gp_nd_result *a, const gp_nd_result *b) {
+    int ma = gp_nd_result_bin_averages(a), mb = gp_nd_result_bin_averages(b);
+    return ma == mb ? 0 : ma ? 2 : 1;
+}
 
 static double spacing(const gp_nd_result *r, int a) {
     return (r->hi[a] - r->lo[a]) / (r->n[a] - 1);
@@ -46,21 +63,33 @@ gp_status gp_nd_compare_frames(const gp_nd_result *a, int ia, const gp_nd_result
                                 i, a->coord[i], b->coord[i]);
     const gp_nd_frame *fa = &a->frames[ia], *fb = &b->frames[ib];
     int d = a->d, nmax = 0;
-    for (int i = 0; i < d; i++)
+    for (int i = 0; i < d; i++) { /* b's too: its cell averages before a resampling */
         nmax = a->n[i] > nmax ? a->n[i] : nmax;
+        nmax = b->n[i] > nmax ? b->n[i] : nmax;
+    }
     size_t cap = (size_t)nmax * (size_t)nmax;
+    int conv = gp_nd_compare_cell_averaged(a, b); /* 1: a's node values, 2: b's */
     double *rb = malloc(cap * sizeof *rb), *rs = malloc(cap * sizeof *rs);
-    if (!rb || !rs) {
+    double *ca = conv ? malloc(cap * sizeof *ca) : NULL;
+    if (!rb || !rs || (conv && !ca)) {
         free(rb);
         free(rs);
+        free(ca);
         return gp_error_set(err, GP_ERR_NOMEM, "nd compare: out of memory");
     }
+    gp_status st = GP_OK;
     *resampled = 0;
     for (int i = 0; i < d; i++) {
         const double *pa = fa->marginal1 + a->m1_offset[i], *pb = fb->marginal1 + b->m1_offset[i];
         const double *sa = fa->marginal1_se ? fa->marginal1_se + a->m1_offset[i] : NULL;
         const double *sb = fb->marginal1_se ? fb->marginal1_se + b->m1_offset[i] : NULL;
         double h = spacing(a, i);
+        if (conv == 1 && (st = gp_cell_averages_line(pa, a->n[i], ca, err)) == GP_OK)
+            pa = ca;
+        if (conv == 2 && (st = gp_cell_averages_line(pb, b->n[i], ca, err)) == GP_OK)
+            pb = ca;
+        if (st != GP_OK)
+            break;
         if (!same_axis(a, i, b)) {
             double hb = spacing(b, i);
             gp_resample_line(b->lo[i] - hb / 2, b->hi[i] + hb / 2, b->n[i], pb, a->lo[i] - h / 2,
@@ -74,13 +103,19 @@ gp_status gp_nd_compare_frames(const gp_nd_result *a, int ia, const gp_nd_result
         }
         dist1[i] = distances(pa, pb, sa, sb, (size_t)a->n[i], h, h);
     }
-    for (int i = 0; i < d; i++)
-        for (int j = i + 1; j < d; j++) {
+    for (int i = 0; st == GP_OK && i < d; i++)
+        for (int j = i + 1; st == GP_OK && j < d; j++) {
             int p = gp_nd_pair_index(d, i, j);
             const double *pa = fa->marginal2 + a->m2_offset[p];
             const double *pb = fb->marginal2 + b->m2_offset[p];
             const double *sa = fa->marginal2_se ? fa->marginal2_se + a->m2_offset[p] : NULL;
             const double *sb = fb->marginal2_se ? fb->marginal2_se + b->m2_offset[p] : NULL;
+            if (conv == 1 && (st = gp_cell_averages_pair(pa, a->n[i], a->n[j], ca, err)) == GP_OK)
+                pa = ca;
+            if (conv == 2 && (st = gp_cell_averages_pair(pb, b->n[i], b->n[j], ca, err)) == GP_OK)
+                pb = ca;
+            if (st != GP_OK)
+                break;
             if (!same_axis(a, i, b) || !same_axis(a, j, b)) {
                 gp_display da = pair_display(a, i, j), db = pair_display(b, i, j);
                 gp_resample_joint(&db, pb, &da, rb);
@@ -95,5 +130,6 @@ gp_status gp_nd_compare_frames(const gp_nd_result *a, int ia, const gp_nd_result
         }
     free(rb);
     free(rs);
-    return GP_OK;
+    free(ca);
+    return st;
 }

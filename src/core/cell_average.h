@@ -1,0 +1,32 @@
+/* Cell averages of the quintic B-spline interpolant of node values (the d-dimensional
+ * engine's interpolant, docs/NDIM.md §3: the data continued by zeros beyond the box, the
+ * coefficients those of the whole line), over the cells [x_i - h/2, x_i + h/2] centred on
+ * the nodes: the bins of a Monte Carlo histogram on the same points. Internal.
+ *
+ * With s(x) = sum_k c_k B5(x/h - k) (B5 the centred quintic B-spline, c the prefiltered
+ * coefficients) the average over cell i is
+ *
+ *     (1/h) int_{x_i - h/2}^{x_i + h/2} s = sum_k c_k A(i - k),   A(m) = int_{m-1/2}^{m+1/2} B5,
+ *
+ * and A(m) = B6(m), the centred degree-6 B-spline at the integers (B_{n+1} is B_n convolved
+ * with the unit box): A(0) = 23548/46080, A(+-1) = 10543/46080, A(+-2) = 722/46080,
+ * A(+-3) = 1/46080 (sum 1: the mass is kept). A 7-tap stencil on the coefficients; a 2-D
+ * marginal takes its tensor product. Since the interpolant reproduces polynomials of degree
+ * up to 5, so do these averages (tests/test_nd_compare.c checks both by quadrature). */
+#ifndef GEARPI_CORE_CELL_AVERAGE_H
+#define GEARPI_CORE_CELL_AVERAGE_H
+
+#include "gearpi/error.h"
+
+/* The stencil A(m), m = -3 .. 3, at gp_cell_stencil[m + 3]. */
+extern const double gp_cell_stencil[7];
+
+/* Cell averages of n >= 1 node values p (any spacing: the averages are in p's units) into
+ * out (n values; out may be p). GP_ERR_NOMEM without scratch memory. */
+gp_status gp_cell_averages_line(const double *p, long n, double *out, gp_error *err);
+
+/* The same for na x nb node values (a fastest, p[i + na j]) with the tensor-product
+ * stencil: the averages over the cells of both axes. out may be p. */
+gp_status gp_cell_averages_pair(const double *p, long na, long nb, double *out, gp_error *err);
+
+#endif
