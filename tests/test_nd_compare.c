@@ -11,7 +11,7 @@
  *     1/2 and 1/4: the node-value L1 (PI against PI) is 0.0403 (h/sd)^2 (the midpoint
  *     rule's h^2/24 integral |p''|), the cell-average L1 falls like h^6 (the quintic
  *     interpolant's order), far below it.
- * About 0.1 s of CPU. */
+ * About 0.03 s of CPU. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
