@@ -1,7 +1,7 @@
-/* The d-dimensional Monte Carlo with mesh forces (gearpi/mc_nd.h, n_mesh > 0): C5 and C6
+/* The d-dimensional Monte Carlo with mesh forces (gearpi/mc_nd.h, integral set): C5 and C6
  * (docs/MODELS.md §8.1, §8.2) from case texts.
  *  - the kicks from the per-step table of the stiffness and load integrals (unguarded)
- *    against the kick callbacks of every sample (n_mesh = 0): the same BAOAB step, so the
+ *    against the kick callbacks of every sample (no integral): the same BAOAB step, so the
  *    moments agree to the rounding of the integrals (C5's closed forms; C6's Gauss-Legendre
  *    rule, the same on both sides): 1e-11 of sd_i sd_j;
  *  - the steps cut at the kinks: the bits do not depend on the thread count, and the cuts
@@ -45,7 +45,7 @@ static void setup(const char *text, gp_case *c, gp_mc_nd_problem *pb) {
         fprintf(stderr, "%s\n", err.message);
     CHECK(st == GP_OK);
     CHECK(gp_case_nd_mc_setup(c, pb, &err) == GP_OK);
-    CHECK(pb->n_mesh > 0 && pb->integral);
+    CHECK(pb->n_meshes > 0 && pb->integral);
 }
 
 static void run(const gp_mc_nd_problem *pb, gp_nd_result *r) {
@@ -74,7 +74,7 @@ static void test_table_against_callbacks(const char *name, const char *text) {
     gp_mc_nd_problem pb;
     setup(text, &c, &pb);
     gp_mc_nd_problem old = pb;
-    old.n_mesh = 0; /* the kick callbacks of every sample */
+    old.integral = NULL; /* the kick callbacks of every sample */
     pb.unguarded = 1;
     gp_nd_result a, b;
     run(&pb, &a);

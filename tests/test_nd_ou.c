@@ -68,8 +68,9 @@ static void c6_mc(gp_mc_nd_problem *mp, gp_nd_ou_load *k, double lambda, double 
     mp->ou_lambda = lambda;
     mp->ou_D = D;
     /* the mesh force load(t) - kappa(t) g(x): kicks tabulated per step, steps cut at |x| = 1 */
-    mp->n_mesh = 1;
-    mp->mesh_coast[0] = 1.0;
+    mp->n_meshes = 1; /* the mesh x, v */
+    mp->mesh[0].v_axis = 1;
+    mp->mesh[0].coast = 1.0;
     mp->mesh_coef[0] = 1.0;
     mp->integral = gp_nd_pair_integral;
     mp->integral_ctx = &k->kick;

@@ -98,10 +98,14 @@ static void test_pi_against_mc(void) {
     mp.kick[0] = gp_nd_train_kick_v1;
     mp.kick[1] = gp_nd_train_kick_v2;
     mp.kick_ctx[0] = mp.kick_ctx[1] = &p;
-    /* the mesh forces of gp_nd_train_integral: kicks tabulated per step, cuts at |x_i| = 1 */
-    mp.n_mesh = 2;
-    mp.mesh_coord[1] = 1;
-    mp.mesh_coast[0] = mp.mesh_coast[1] = 1.0;
+    /* the mesh forces of gp_nd_train_integral on the meshes x1, x2 (back contact at -1):
+     * kicks tabulated per step, cuts at |x_i| = 1 */
+    mp.n_meshes = 2;
+    for (int i = 0; i < 2; i++) {
+        mp.mesh[i].x_axis = i;
+        mp.mesh[i].v_axis = 2 + i;
+        mp.mesh[i].coast = 1.0;
+    }
     mp.mesh_coef[0] = 1.0;
     mp.mesh_coef[1] = -p.mu1 * p.nu * p.nu;
     mp.mesh_coef[2] = -p.mu2;

@@ -35,7 +35,7 @@ GP_BEGIN_DECLS
 typedef double (*gp_mc_nd_kick_fn)(const double *z, double t0, double t1, void *ctx);
 
 /* int_{t0}^{t1} of the j-th time function of the mesh forces (below): a stiffness
- * kappa_j(t) for j < n_mesh, the load of velocity j - n_mesh otherwise. Pure. */
+ * kappa_j(t) for j < n_meshes, the load of velocity j - n_meshes otherwise. Pure. */
 typedef double (*gp_mc_nd_integral_fn)(int j, double t0, double t1, void *ctx);
 
 typedef struct gp_mc_nd_problem {
@@ -63,9 +63,19 @@ typedef struct gp_mc_nd_problem {
      * d eta = -ou_lambda eta dt + ou_lambda sqrt(ou_D) dW; eta joins the exact OU step.
      * mean0, var0, n, lo, hi, coord then have d entries. */
     double ou_lambda, ou_D;
-    /* Mesh forces with backlash (docs/MODELS.md §8.1, §8.2), n_mesh > 0: the force of
-     * velocity i is load_i(t) - sum_m mesh_coef[i n_mesh + m] kappa_m(t) g_m(x_{mesh_coord[m]})
-     * with g_m(x) = x - 1 (x > 1), 0 (-mesh_coast[m] <= x <= 1), x + mesh_coast[m] below;
+    /* The meshes (nd_result.h, docs/TRAINS.md), n_meshes > 0: mesh m's deflection is the
+     * coordinate mesh[m].x_axis, its rate mesh[m].v_axis, with back contact below
+     * -mesh[m].coast. Reliability per mesh: the crossings of x = 1 and x = -coast are counted
+     * on every drift of the steps in (t - rate_window, t] before each output t (rounded to
+     * whole steps, at least one; cut at the previous output and at a resume), and every
+     * frame's mesh_rel is filled. */
+    int n_meshes;
+    gp_nd_mesh mesh[GP_ND_MAX_MESHES];
+    double rate_window;
+    /* Mesh forces with backlash (docs/MODELS.md §8.1, §8.2), integral non-NULL (then
+     * 1 <= n_meshes <= dof): the force of velocity i is
+     * load_i(t) - sum_m mesh_coef[i n_meshes + m] kappa_m(t) g_m(x_{mesh[m].x_axis}) with
+     * g_m(x) = x - 1 (x > 1), 0 (-mesh[m].coast <= x <= 1), x + mesh[m].coast below;
      * `integral` (ctx integral_ctx, not owned) gives the integrals of kappa_m and load_i.
      * kick[] is then not used: the integrals are tabulated once per step for all samples,
      * and a step whose drift crosses a kink is cut at the crossing (located on the cubic
@@ -73,20 +83,10 @@ typedef struct gp_mc_nd_problem {
      * OU step being split by its Gaussian bridge, so that every piece stays in one contact
      * region of every mesh (the sub-flows smooth there: weak order 2). unguarded = 1 skips
      * the location (the plain BAOAB step of the same kicks; for convergence studies). */
-    int n_mesh;
-    int mesh_coord[GP_MC_ND_MAX_DOF];
-    double mesh_coast[GP_MC_ND_MAX_DOF];
-    double mesh_coef[GP_MC_ND_MAX_DOF * GP_MC_ND_MAX_DOF];
+    double mesh_coef[GP_MC_ND_MAX_DOF * GP_ND_MAX_MESHES];
     gp_mc_nd_integral_fn integral;
     void *integral_ctx;
     int unguarded;
-    /* Reliability per mesh (nd_result.h, docs/TRAINS.md): n_meshes > 0 counts the crossings
-     * of x_i = 1 and x_i = -coast on every drift of the steps in (t - rate_window, t] before
-     * each output t (rounded to whole steps, at least one; cut at the previous output and at
-     * a resume), and fills every frame's mesh_rel. */
-    int n_meshes;
-    gp_nd_mesh mesh[GP_ND_MAX_MESHES];
-    double rate_window;
 } gp_mc_nd_problem;
 
 /* The state handed to the checkpoint callback (run.h) and taken back by resume: every

@@ -149,10 +149,7 @@ gp_status gp_case_nd_mc_setup(const gp_case *c, gp_mc_nd_problem *pb, gp_error *
         pb->kick_ctx[0] = (void *)&c->nd.ou_load.kick;
         pb->ou_lambda = c->nd.lambda;
         pb->ou_D = c->noise.D;
-        if (gp_nd_pair_has_meshes(&c->nd.ou_load.kick)) { /* load - kappa g(x) */
-            pb->n_mesh = 1;
-            pb->mesh_coord[0] = 0;
-            pb->mesh_coast[0] = gp_model_coast(&c->nd.ou_load.kick.model);
+        if (gp_nd_pair_has_meshes(&c->nd.ou_load.kick)) { /* load - kappa g(x), mesh[0] */
             pb->mesh_coef[0] = 1.0;
             pb->integral = gp_nd_pair_integral;
             pb->integral_ctx = (void *)&c->nd.ou_load.kick;
@@ -166,11 +163,8 @@ gp_status gp_case_nd_mc_setup(const gp_case *c, gp_mc_nd_problem *pb, gp_error *
         pb->kick[0] = gp_nd_train_kick_v1;
         pb->kick[1] = gp_nd_train_kick_v2;
         pb->kick_ctx[0] = pb->kick_ctx[1] = (void *)&c->nd.train;
-        const gp_nd_train *p = &c->nd.train; /* the kicks of gp_nd_train_integral */
-        pb->n_mesh = 2;
-        pb->mesh_coord[0] = 0;
-        pb->mesh_coord[1] = 1;
-        pb->mesh_coast[0] = pb->mesh_coast[1] = 1.0;
+        /* the kicks of gp_nd_train_integral on the meshes mesh[0], mesh[1] */
+        const gp_nd_train *p = &c->nd.train;
         pb->mesh_coef[0 * 2 + 0] = 1.0;
         pb->mesh_coef[0 * 2 + 1] = -p->mu1 * p->nu * p->nu;
         pb->mesh_coef[1 * 2 + 0] = -p->mu2;

@@ -28,7 +28,7 @@ typedef struct {
     double L[MAXD * MAXD];  /* Sigma_h = L L^T */
     double S[MAXD * MAXD];  /* Sigma_h */
     double Cb[MAXD * MAXD], Db[MAXD * MAXD]; /* the block's damping and noise, M x M */
-    int nI;                 /* mesh forces: n_mesh + N integrals per half step, else 0 */
+    int nI;                 /* mesh forces: n_meshes + N integrals per half step, else 0 */
     const gp_mc_nd_problem *pb;
     gp_mc_rng rng;
 } ou_step;
@@ -157,15 +157,15 @@ static gp_status plan(ou_step *o, const gp_mc_nd_problem *pb, gp_error *err) {
     o->N = N0;
     o->h2 = 0.5 * pb->dt;
     o->pb = pb;
-    if (pb->n_mesh > 0) {
-        if (pb->n_mesh > N0 || !pb->integral)
-            return gp_error_set(err, GP_ERR_INVALID, "mc nd: %d meshes for %d velocities "
-                                "(or no integral function)", pb->n_mesh, N0);
-        for (int m = 0; m < pb->n_mesh; m++)
-            if (pb->mesh_coord[m] < 0 || pb->mesh_coord[m] >= N0 || !(pb->mesh_coast[m] >= 0))
+    if (pb->integral) {
+        if (pb->n_meshes < 1 || pb->n_meshes > N0 || pb->n_meshes > GP_ND_MAX_MESHES)
+            return gp_error_set(err, GP_ERR_INVALID, "mc nd: mesh forces with %d meshes for %d "
+                                "velocities", pb->n_meshes, N0);
+        for (int m = 0; m < pb->n_meshes; m++)
+            if (pb->mesh[m].x_axis < 0 || pb->mesh[m].x_axis >= N0 || !(pb->mesh[m].coast >= 0))
                 return gp_error_set(err, GP_ERR_INVALID, "mc nd: mesh %d: coordinate %d, "
-                                    "coast %g", m + 1, pb->mesh_coord[m], pb->mesh_coast[m]);
-        o->nI = pb->n_mesh + N0;
+                                    "coast %g", m + 1, pb->mesh[m].x_axis, pb->mesh[m].coast);
+        o->nI = pb->n_meshes + N0;
     }
     gp_mc_rng_init(&o->rng, pb->seed);
     return GP_OK;
@@ -257,10 +257,10 @@ static void integrals(const ou_step *o, double ta, double tb, double *I) {
 static void mesh_kick(const ou_step *o, const double *x, double *v, const int *reg,
                       const double *I) {
     const gp_mc_nd_problem *pb = o->pb;
-    const int N = o->N, nm = pb->n_mesh;
-    double g[GP_MC_ND_MAX_DOF];
+    const int N = o->N, nm = pb->n_meshes;
+    double g[GP_ND_MAX_MESHES];
     for (int m = 0; m < nm; m++) {
-        const double xm = x[pb->mesh_coord[m]], c = pb->mesh_coast[m];
+        const double xm = x[pb->mesh[m].x_axis], c = pb->mesh[m].coast;
         const int r = reg ? reg[m] : (xm > 1.0 ? 1 : (xm < -c ? -1 : 0));
         g[m] = I[m] * g_region(xm, r, c);
     }
@@ -375,9 +375,9 @@ static double first_crossing(const ou_step *o, const double *z0, const double *z
     const gp_mc_nd_problem *pb = o->pb;
     const int N = o->N;
     double best = -1.0;
-    for (int m = 0; m < pb->n_mesh; m++) {
-        const int c = pb->mesh_coord[m];
-        const double lo = -pb->mesh_coast[m];
+    for (int m = 0; m < pb->n_meshes; m++) {
+        const int c = pb->mesh[m].x_axis;
+        const double lo = -pb->mesh[m].coast;
         hermite H;
         hermite_init(&H, z0[c], z0[N + c], z1[c], z1[N + c], tau);
         double s = -1.0;
@@ -435,10 +435,10 @@ static void mesh_step(const ou_step *o, double *z, long k, uint64_t s, const dou
             a += o->L[i * M + j] * xi[j];
         n[i] = a;
     }
-    int reg[GP_MC_ND_MAX_DOF];
-    for (int m = 0; m < pb->n_mesh; m++) {
-        const int c = pb->mesh_coord[m];
-        reg[m] = region_of(z[c], z[N + c], pb->mesh_coast[m]);
+    int reg[GP_ND_MAX_MESHES];
+    for (int m = 0; m < pb->n_meshes; m++) {
+        const int c = pb->mesh[m].x_axis;
+        reg[m] = region_of(z[c], z[N + c], pb->mesh[m].coast);
     }
     const double t = pb->t0 + (double)k * pb->dt;
     double a = 0.0, tau = pb->dt;
