@@ -11,12 +11,9 @@
 # were, and ACCURACY_REPORT_ONLY=1 rewrites the same report without running anything.
 set -u
 : "${GEARPI:?}" "${GP_BUILD_DIR:?}" "${GP_SOURCE_DIR:?}"
-tmp=$(mktemp -d "$GP_BUILD_DIR/cli_accuracy.XXXXXX")
-trap 'rm -rf "$tmp"' EXIT
-fails=0
-checks=0
-ok() { checks=$((checks + 1)); }
-bad() { checks=$((checks + 1)); fails=$((fails + 1)); echo "FAIL: $*" >&2; }
+. "$(dirname "$0")/shell_common.sh"
+gp_scratch "$GP_BUILD_DIR/cli_accuracy.XXXXXX"
+tmp=$work
 out="$tmp/out"
 doc="$tmp/ACCURACY.md"
 script="$GP_SOURCE_DIR/scripts/accuracy.sh"

@@ -4,10 +4,9 @@
 # prints a case that reads back as the same case.
 set -u
 : "${GEARPI:?}" "${GP_SOURCE_DIR:?}"
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-fails=0
-checks=0
+. "$(dirname "$0")/shell_common.sh"
+gp_scratch
+tmp=$work
 
 fail() { echo "FAIL: $*"; fails=$((fails + 1)); }
 

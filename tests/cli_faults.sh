@@ -13,12 +13,9 @@
 #    cells), is refused before it starts, with the estimate and a suggestion.
 set -u
 : "${GEARPI:?}" "${GP_SOURCE_DIR:?}" "${GP_BUILD_DIR:?}"
-tmp=$(mktemp -d "$GP_BUILD_DIR/cli_faults.XXXXXX")
-trap 'rm -rf "$tmp"' EXIT
-fails=0
-checks=0
-ok() { checks=$((checks + 1)); }
-bad() { checks=$((checks + 1)); fails=$((fails + 1)); echo "FAIL: $*" >&2; }
+. "$(dirname "$0")/shell_common.sh"
+gp_scratch "$GP_BUILD_DIR/cli_faults.XXXXXX"
+tmp=$work
 E="$GP_SOURCE_DIR/examples"
 ONE=(--set time.end=T --set time.output=T)
 

@@ -6,13 +6,9 @@
 # unwritable output leaves nothing).
 set -u
 : "${GEARPI:?}" "${GP_SOURCE_DIR:?}" "${GP_BUILD_DIR:?}"
-tmp=$(mktemp -d "$GP_BUILD_DIR/cli_pi.XXXXXX")
-trap 'rm -rf "$tmp"' EXIT
-fails=0
-checks=0
-ok() { checks=$((checks + 1)); }
-bad() { checks=$((checks + 1)); fails=$((fails + 1)); echo "FAIL: $*" >&2; }
-awk_true() { awk "BEGIN { exit !($1) }"; }
+. "$(dirname "$0")/shell_common.sh"
+gp_scratch "$GP_BUILD_DIR/cli_pi.XXXXXX"
+tmp=$work
 CASE="$GP_SOURCE_DIR/examples/c3a.ini"
 SMALL=(--set grid.x=-1.8,3.2,25 --set grid.v=-1.8,1.8,18 --set time.end=2T --set "time.output=T,2T")
 

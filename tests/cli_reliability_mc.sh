@@ -9,12 +9,9 @@
 # itself: cli_checkpoint_reliability.sh).
 set -u
 : "${GEARPI:?}" "${GP_SOURCE_DIR:?}" "${GP_BUILD_DIR:?}"
-tmp=$(mktemp -d "$GP_BUILD_DIR/cli_reliability_mc.XXXXXX")
-trap 'rm -rf "$tmp"' EXIT
-fails=0
-checks=0
-ok() { checks=$((checks + 1)); }
-bad() { checks=$((checks + 1)); fails=$((fails + 1)); echo "FAIL: $*" >&2; }
+. "$(dirname "$0")/shell_common.sh"
+gp_scratch "$GP_BUILD_DIR/cli_reliability_mc.XXXXXX"
+tmp=$work
 CASE="$GP_SOURCE_DIR/examples/c3a.ini"
 SMALL=(--set grid.x=-1.8,3.2,25 --set grid.v=-1.8,1.8,18 --set time.end=3T --set "time.output=2T,3T"
        --set mc.samples=20000 --set mc.dt=T/240 --set "initial.mean=0,-0.6")

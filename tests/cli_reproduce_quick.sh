@@ -11,12 +11,9 @@
 # (its `gearpi pi` says "unknown scheme") leaves its figures out and is reported.
 set -u
 : "${GEARPI:?}" "${GP_BUILD_DIR:?}" "${GP_SOURCE_DIR:?}"
-tmp=$(mktemp -d "$GP_BUILD_DIR/cli_reproduce_quick.XXXXXX")
-trap 'rm -rf "$tmp"' EXIT
-fails=0
-checks=0
-ok() { checks=$((checks + 1)); }
-bad() { checks=$((checks + 1)); fails=$((fails + 1)); echo "FAIL: $*" >&2; }
+. "$(dirname "$0")/shell_common.sh"
+gp_scratch "$GP_BUILD_DIR/cli_reproduce_quick.XXXXXX"
+tmp=$work
 
 "${CC:-cc}" -std=c11 -O2 -Wall -Wextra -Werror -o "$tmp/png_check" "$GP_SOURCE_DIR/tests/png_check.c" -lz \
   || { echo "cannot build png_check" >&2; exit 1; }

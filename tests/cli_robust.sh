@@ -7,10 +7,9 @@
 # stdout and write no output file (an existing output file stays as it was).
 set -u
 : "${GEARPI:?}" "${GP_SOURCE_DIR:?}" "${GP_BUILD_DIR:?}"
-tmp=$(mktemp -d "$GP_BUILD_DIR/cli_robust.XXXXXX")
-trap 'rm -rf "$tmp"' EXIT
-fails=0
-checks=0
+. "$(dirname "$0")/shell_common.sh"
+gp_scratch "$GP_BUILD_DIR/cli_robust.XXXXXX"
+tmp=$work
 fail() { echo "FAIL: $*"; fails=$((fails + 1)); }
 # Under AddressSanitizer (make check-asan) an allocation that cannot be served aborts; a
 # damaged result can make libhdf5 ask for exabytes, which without ASan simply fails and is

@@ -13,12 +13,9 @@
 # over), bad values refused; Arnoldi alone refused for the spline's continued tail.
 set -u
 : "${GEARPI:?}" "${GP_SOURCE_DIR:?}" "${GP_BUILD_DIR:?}"
-tmp=$(mktemp -d "$GP_BUILD_DIR/cli_steady.XXXXXX")
-trap 'rm -rf "$tmp"' EXIT
-fails=0
-checks=0
-ok() { checks=$((checks + 1)); }
-bad() { checks=$((checks + 1)); fails=$((fails + 1)); echo "FAIL: $*" >&2; }
+. "$(dirname "$0")/shell_common.sh"
+gp_scratch "$GP_BUILD_DIR/cli_steady.XXXXXX"
+tmp=$work
 CASE="$GP_SOURCE_DIR/examples/c3a.ini"
 SMALL=(--set grid.x=-1.8,3.2,25 --set grid.v=-1.8,1.8,18 --threads 2)
 

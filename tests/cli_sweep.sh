@@ -21,12 +21,10 @@
 #    sweep key, a key the case does not have, a [sweep] line of the case file.
 set -u
 : "${GEARPI:?}" "${GP_SOURCE_DIR:?}" "${GP_BUILD_DIR:?}"
-tmp=$(mktemp -d "$GP_BUILD_DIR/cli_sweep.XXXXXX")
-trap 'rm -rf "$tmp"' EXIT
-fails=0
-checks=0
-ok() { checks=$((checks + 1)); }
-bad() { checks=$((checks + 1)); fails=$((fails + 1)); echo "FAIL: $*" >&2; }
+. "$(dirname "$0")/shell_common.sh"
+gp_scratch "$GP_BUILD_DIR/cli_sweep.XXXXXX"
+tmp=$work
+# check DESCRIPTION COMMAND...: counted in $checks and $fails like ok and bad
 check() { local what=$1; shift; if "$@"; then ok; else bad "$what"; fi; }
 CASE="$GP_SOURCE_DIR/examples/c3b.ini"
 SMALL=(--set grid.x=-1.8,3.2,25 --set grid.v=-1.8,1.8,18 --set time.end=10T

@@ -20,12 +20,10 @@ if ! "$GEARPI" sweep --help | grep -q "this build: MPI enabled"; then
   echo "cli_sweep_mpi: skipped: gearpi was built without MPI (cmake -DGP_MPI=ON needs libopenmpi-dev)"
   exit 77
 fi
-tmp=$(mktemp -d "$GP_BUILD_DIR/cli_sweep_mpi.XXXXXX")
-trap 'rm -rf "$tmp"' EXIT
-fails=0
-checks=0
-ok() { checks=$((checks + 1)); }
-bad() { checks=$((checks + 1)); fails=$((fails + 1)); echo "FAIL: $*" >&2; }
+. "$(dirname "$0")/shell_common.sh"
+gp_scratch "$GP_BUILD_DIR/cli_sweep_mpi.XXXXXX"
+tmp=$work
+# check DESCRIPTION COMMAND...: counted in $checks and $fails like ok and bad
 check() { local what=$1; shift; if "$@"; then ok; else bad "$what"; fi; }
 if [ "$(id -u)" -eq 0 ]; then
   export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
