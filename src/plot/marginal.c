@@ -1,7 +1,8 @@
 /* Figures of the marginal densities p(x) and p(v) at one output time, several
  * results overlaid: path integration as lines through its display-bin values, Monte
  * Carlo as the histogram it is (gnuplot "histeps"); linear or logarithmic p axis
- * (for the tails). */
+ * (for the tails). The panel itself, gp_plot_marginal_panel, serves marginal_panels.c
+ * too. */
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
@@ -30,23 +31,6 @@ static gp_status check_inputs(gp_plot_kind kind, const gp_result *const *results
                                 i + 1);
     }
     return GP_OK;
-}
-
-typedef struct range {
-    double max, min, min_positive;
-} range;
-
-static void widen(range *r, const double *p, int n) {
-    for (int i = 0; i < n; i++) {
-        if (!isfinite(p[i]))
-            continue;
-        if (p[i] > r->max)
-            r->max = p[i];
-        if (p[i] < r->min)
-            r->min = p[i];
-        if (p[i] > 0 && p[i] < r->min_positive)
-            r->min_positive = p[i];
-    }
 }
 
 static int is_mc(const gp_result *r) { return !strcmp(r->method, "mc"); }
@@ -86,25 +70,41 @@ static void write_data(FILE *f, const gp_result *const *results, const int *fram
     }
 }
 
-static void write_panel(FILE *f, const gp_result *const *results, const int *frames, int n,
-                        int axis, const gp_plot_opts *o, const char *panel_title,
-                        const char *time0) {
-    range rg = {0, 0, INFINITY};
-    double lo = INFINITY, hi = -INFINITY;
-    for (int i = 0; i < n; i++) {
-        const gp_display *d = &results[i]->display;
-        const gp_frame *fr = &results[i]->frames[frames[i]];
-        widen(&rg, axis ? fr->marginal_v : fr->marginal_x, axis ? d->nv : d->nx);
-        double a = axis ? d->v_lo : d->x_lo, b = axis ? d->v_hi : d->x_hi;
+/* The density of curve c, its bin count and its box along the axis. */
+static const double *curve_values(const gp_plot_marginal_curve *c, int *m, double *lo,
+                                  double *hi) {
+    const gp_display *d = &c->r->display;
+    const gp_frame *fr = &c->r->frames[c->frame];
+    *m = c->which ? d->nv : d->nx;
+    *lo = c->which ? d->v_lo : d->x_lo;
+    *hi = c->which ? d->v_hi : d->x_hi;
+    return c->which ? fr->marginal_v : fr->marginal_x;
+}
+
+void gp_plot_marginal_panel(FILE *f, const gp_plot_marginal_curve *c, int n, char axis,
+                            const gp_plot_opts *o, const char *title, const char *time0) {
+    double max = 0, min = 0, min_positive = INFINITY, lo = INFINITY, hi = -INFINITY;
+    for (int k = 0; k < n; k++) {
+        int m;
+        double a, b;
+        const double *p = curve_values(&c[k], &m, &a, &b);
+        for (int j = 0; j < m; j++) {
+            if (!isfinite(p[j]))
+                continue;
+            max = p[j] > max ? p[j] : max;
+            min = p[j] < min ? p[j] : min;
+            if (p[j] > 0 && p[j] < min_positive)
+                min_positive = p[j];
+        }
         lo = a < lo ? a : lo;
         hi = b > hi ? b : hi;
     }
     fprintf(f, "\nset xrange [%.10g:%.10g]\n", lo, hi);
-    fprintf(f, "set xlabel '%s'\nset ylabel '%s'\n", gp_plot_axis_label(o, axis ? 'v' : 'x').s,
-            gp_plot_axis_label(o, axis ? 'V' : 'X').s);
-    double top = rg.max > 0 ? rg.max : 1;
+    fprintf(f, "set xlabel '%s'\nset ylabel '%s'\n", gp_plot_axis_label(o, axis).s,
+            gp_plot_axis_label(o, axis == 'v' ? 'V' : 'X').s);
+    double top = max > 0 ? max : 1;
     if (o->log_scale) {
-        double bottom = rg.min_positive;
+        double bottom = min_positive;
         if (!(bottom >= LOG_RANGE * top))
             bottom = LOG_RANGE * top;
         bottom = pow(10, floor(log10(bottom)));
@@ -115,30 +115,40 @@ static void write_panel(FILE *f, const gp_result *const *results, const int *fra
         /* room above the data for the legend (up to 4 lines) */
         double room = 1.12 + 0.07 * (n < 4 ? n : 4);
         fprintf(f, "unset logscale y\nset format y '%%g'\nset yrange [%.10g:%.10g]\n",
-                rg.min < 0 ? 1.05 * rg.min : 0.0, room * top);
+                min < 0 ? 1.05 * min : 0.0, room * top);
     }
     fputs("set title ", f);
-    gp_plot_put_string(f, panel_title);
+    gp_plot_put_string(f, title);
     fputs(" noenhanced\nplot", f);
     const char *yexpr = o->log_scale ? "($2 > 0 ? $2 : NaN)" : "2";
-    for (int i = 0; i < n; i++) {
-        const gp_result *r = results[i];
+    for (int k = 0; k < n; k++) {
+        const gp_result *r = c[k].r;
         char label[256], tt[64];
-        gp_plot_input_label(o, i, r, label, sizeof label);
-        gp_plot_time_text(tt, sizeof tt, r->frames[frames[i]].t, r->period);
+        gp_plot_input_label(o, c[k].input, r, label, sizeof label);
+        gp_plot_time_text(tt, sizeof tt, r->frames[c[k].frame].t, r->period);
         if (strcmp(tt, time0)) {
             size_t m = strlen(label);
             snprintf(label + m, sizeof label - m, ", t = %s", tt);
         }
-        fprintf(f, "%s data index %d using 1:%s ", i ? ", \\\n    " : "", 2 * i + axis, yexpr);
+        fprintf(f, "%s data index %d using 1:%s ", k ? ", \\\n    " : "", c[k].set, yexpr);
         if (is_mc(r))
-            fprintf(f, "with histeps lw 1.5 lc rgb '%s' title ", gp_plot_colour(i));
+            fprintf(f, "with histeps lw 1.5 lc rgb '%s' title ", gp_plot_colour(c[k].input));
         else
-            fprintf(f, "with lines lw 2.5 lc rgb '%s' title ", gp_plot_colour(i));
+            fprintf(f, "with lines lw 2.5 lc rgb '%s' title ", gp_plot_colour(c[k].input));
         gp_plot_put_string(f, label);
         fputs(" noenhanced", f);
     }
     fputc('\n', f);
+}
+
+/* The panel of axis 0 (x) or 1 (v) of all n results. */
+static void write_panel(FILE *f, const gp_result *const *results, const int *frames, int n,
+                        int axis, const gp_plot_opts *o, const char *panel_title,
+                        const char *time0) {
+    gp_plot_marginal_curve c[GP_PLOT_MAX_INPUTS] = {{0}};
+    for (int i = 0; i < n; i++)
+        c[i] = (gp_plot_marginal_curve){results[i], frames[i], axis, i, 2 * i + axis};
+    gp_plot_marginal_panel(f, c, n, axis ? 'v' : 'x', o, panel_title, time0);
 }
 
 gp_status gp_plot_marginals(gp_plot_kind kind, const gp_result *const *results,

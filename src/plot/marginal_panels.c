@@ -3,13 +3,11 @@
  * as lines through its bin values, Monte Carlo as the histogram it is (gnuplot "histeps");
  * linear or logarithmic p axis. An input that lacks a panel's coordinate is left out of that
  * panel and keeps its colour in the others. */
-#include <math.h>
 #include <stdio.h>
 #include <string.h>
 
 #include "plot/plot_impl.h"
 
-#define LOG_RANGE 1e-10 /* on a log axis, down to this fraction of the largest value at most */
 #define MAX_PANELS 16
 
 static const double *values(const gp_plot_panel *p, int i, int *m, const gp_display **d) {
@@ -95,72 +93,20 @@ static void write_data(FILE *f, const gp_plot_panel *panels, int n_panels, int n
         }
 }
 
+/* Panel pn: the inputs present in it, from the data set first_set on (marginal.c). */
 static void write_panel(FILE *f, const gp_plot_panel *pn, int n, int first_set,
                         const gp_plot_opts *o0, const char *time0) {
     gp_plot_opts o = *o0;
     o.axis_x = pn->axis;
-    double max = 0, min = 0, min_positive = INFINITY, lo = INFINITY, hi = -INFINITY;
+    gp_plot_marginal_curve c[GP_PLOT_MAX_INPUTS] = {{0}};
     int present = 0;
-    for (int i = 0; i < n; i++) {
-        if (!pn->results[i])
-            continue;
-        present++;
-        int m;
-        const gp_display *d;
-        const double *p = values(pn, i, &m, &d);
-        for (int j = 0; j < m; j++) {
-            if (!isfinite(p[j]))
-                continue;
-            max = p[j] > max ? p[j] : max;
-            min = p[j] < min ? p[j] : min;
-            if (p[j] > 0 && p[j] < min_positive)
-                min_positive = p[j];
+    for (int i = 0; i < n; i++)
+        if (pn->results[i]) {
+            c[present] = (gp_plot_marginal_curve){pn->results[i], pn->frames[i], pn->which[i],
+                                                  i, first_set + present};
+            present++;
         }
-        double a = pn->which[i] ? d->v_lo : d->x_lo, b = pn->which[i] ? d->v_hi : d->x_hi;
-        lo = a < lo ? a : lo;
-        hi = b > hi ? b : hi;
-    }
-    fprintf(f, "\nset xrange [%.10g:%.10g]\n", lo, hi);
-    fprintf(f, "set xlabel '%s'\nset ylabel '%s'\n", gp_plot_axis_label(&o, 'x').s,
-            gp_plot_axis_label(&o, 'X').s);
-    double top = max > 0 ? max : 1;
-    if (o.log_scale) {
-        double bottom = min_positive;
-        if (!(bottom >= LOG_RANGE * top))
-            bottom = LOG_RANGE * top;
-        bottom = pow(10, floor(log10(bottom)));
-        fprintf(f, "set logscale y\nset format y '10^{%%L}'\nset yrange [%.6g:%.6g]\n", bottom,
-                100 * pow(10, ceil(log10(top * 1.05))));
-    } else {
-        double room = 1.12 + 0.07 * (present < 4 ? present : 4);
-        fprintf(f, "unset logscale y\nset format y '%%g'\nset yrange [%.10g:%.10g]\n",
-                min < 0 ? 1.05 * min : 0.0, room * top);
-    }
-    fputs("set title ", f);
-    gp_plot_put_string(f, pn->axis ? pn->axis : "");
-    fputs(" noenhanced\nplot", f);
-    const char *yexpr = o.log_scale ? "($2 > 0 ? $2 : NaN)" : "2";
-    int set = first_set, drawn = 0;
-    for (int i = 0; i < n; i++) {
-        const gp_result *r = pn->results[i];
-        if (!r)
-            continue;
-        char label[256], tt[64];
-        gp_plot_input_label(&o, i, r, label, sizeof label);
-        gp_plot_time_text(tt, sizeof tt, r->frames[pn->frames[i]].t, r->period);
-        if (strcmp(tt, time0)) {
-            size_t m = strlen(label);
-            snprintf(label + m, sizeof label - m, ", t = %s", tt);
-        }
-        fprintf(f, "%s data index %d using 1:%s ", drawn++ ? ", \\\n    " : "", set++, yexpr);
-        if (!strcmp(r->method, "mc"))
-            fprintf(f, "with histeps lw 1.5 lc rgb '%s' title ", gp_plot_colour(i));
-        else
-            fprintf(f, "with lines lw 2.5 lc rgb '%s' title ", gp_plot_colour(i));
-        gp_plot_put_string(f, label);
-        fputs(" noenhanced", f);
-    }
-    fputc('\n', f);
+    gp_plot_marginal_panel(f, c, present, 'x', &o, pn->axis ? pn->axis : "", time0);
 }
 
 gp_status gp_plot_marginal_panels(const gp_plot_panel *panels, int n_panels, int n,

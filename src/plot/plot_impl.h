@@ -76,6 +76,21 @@ const char *gp_plot_colour(int i);
 void gp_plot_script_names(const char *base, const gp_plot_opts *o, char *data, size_t nd,
                           char *figure, size_t nf);
 
+/* One curve of a panel of 1-D marginal densities: output frame of result r, its marginal
+ * of x (which 0) or v (which 1) on the display bins, drawn in the colour and with the
+ * label of input `input`, from the gnuplot data set `set`. */
+typedef struct gp_plot_marginal_curve {
+    const gp_result *r;
+    int frame, which, input, set;
+} gp_plot_marginal_curve;
+
+/* One panel of 1-D marginal densities (marginal.c, marginal_panels.c): the x range of the
+ * curves' boxes, the axis labels gp_plot_axis_label(o, axis) and its capital (axis 'x' or
+ * 'v'), the p range (linear, or logarithmic with o->log_scale), the title, then one line
+ * per curve (Monte Carlo as histeps), the time in its label where it is not time0. */
+void gp_plot_marginal_panel(FILE *f, const gp_plot_marginal_curve *c, int n, char axis,
+                            const gp_plot_opts *o, const char *title, const char *time0);
+
 /* The sweep figure's label of the swept key (sweep_plot.c). */
 void gp_plot_sweep_axis_label(char *buf, size_t n, const char *key);
 
