@@ -27,6 +27,30 @@ gp_status gp_var_flow_plane(const gp_model *m, double lambda, const gp_flow_opts
                             double t1, struct gp_var_state *s, struct gp_var_record *rec,
                             gp_error *err);
 
+/* ---- the pieces of a variational flow between its events (lyapunov_flow.c, det_nd.c) ---- */
+
+/* One flow call's integrator budget and step hint, shared by its pieces. */
+typedef struct gp_var_pieces {
+    const gp_flow_opts *o;     /* rtol, atol, h_max and the budget max_steps */
+    struct gp_var_record *rec; /* the accepted steps are added to rec->steps */
+    long used;                 /* integrator steps of this call, accepted + rejected */
+    double h_hint;             /* first step of the next piece (0: automatic) */
+} gp_var_pieces;
+
+/* Integrate s (state and tangents) from *t towards te under sys (rhs, guards, params,
+ * n_guards and direction set; its dim is set here), stopping at the first guard crossing:
+ * *fired the guard or -1, *t advanced, s updated. On an error s and *t are as they were;
+ * the message names `what` ("variational flow") and, with plane, the start (x, v). */
+struct gp_ode_system;
+gp_status gp_var_piece(gp_var_pieces *p, struct gp_ode_system *sys, double *t, double te,
+                       struct gp_var_state *s, int *fired, const char *what, int plane,
+                       gp_error *err);
+
+/* The tangents' part of a variational right-hand side: dY_j = J Y_j (J row-major d x d) for
+ * the k tangent vectors stored after the d state values of y and dydt; 1 if any of the
+ * d (1 + k) values of dydt is not finite (the integrator's failure flag), else 0. */
+int gp_var_tangent_rhs(int d, int k, const double *J, const double *y, double *dydt);
+
 /* A variational flow: advance s (state and tangents) from t0 to t1 (gp_var_flow's contract). */
 typedef gp_status (*gp_var_flow_fn)(const void *ctx, const gp_flow_opts *o, double t0,
                                     double t1, struct gp_var_state *s,

@@ -214,20 +214,7 @@ static int nd_rhs(double t, const double *y, double *dydt, void *params) {
     const int d = c->d;
     double J[GP_LYAP_MAX_DIM * GP_LYAP_MAX_DIM];
     field_mode(c, t, y, dydt, J);
-    for (int j = 0; j < c->k; j++) {
-        const double *Y = y + d + j * d;
-        double *dY = dydt + d + j * d;
-        for (int r = 0; r < d; r++) {
-            double acc = 0.0;
-            for (int q = 0; q < d; q++)
-                acc += J[r * d + q] * Y[q];
-            dY[r] = acc;
-        }
-    }
-    for (int i = 0; i < d * (1 + c->k); i++)
-        if (!isfinite(dydt[i]))
-            return 1;
-    return 0;
+    return gp_var_tangent_rhs(d, c->k, J, y, dydt);
 }
 
 static void nd_guards(double t, const double *y, double *g, void *params) {
@@ -282,8 +269,8 @@ static gp_status nd_flow(const gp_det_nd *m, const gp_flow_opts *o, double t0, d
     if (train)
         for (int i = 0; i < 2; i++)
             c.region[i] = start_region(m, t0, s->y, i);
-    long used = 0;
-    double h_hint = 0.0, t = t0;
+    gp_var_pieces pc = {.o = o, .rec = rec};
+    double t = t0;
     while (t < t1) {
         double te = t1;
         int at_switch = 0;
@@ -299,41 +286,18 @@ static gp_status nd_flow(const gp_det_nd *m, const gp_flow_opts *o, double t0, d
                 c.kappa[i] = train_kappa(&m->train, i, 0.5 * (t + te));
         }
         while (t < te) {
-            gp_ode_system sys = {.dim = d * (1 + s->k), .rhs = nd_rhs, .guards = nd_guards,
-                                 .params = &c};
+            gp_ode_system sys = {.rhs = nd_rhs, .guards = nd_guards, .params = &c};
             set_guards(&c, &sys);
-            double y[GP_ODE_MAX_DIM];
-            memcpy(y, s->y, (size_t)d * sizeof *y);
-            memcpy(y + d, s->tangent, (size_t)(d * s->k) * sizeof *y);
-            gp_ode_opts oo;
-            gp_ode_opts_default(&oo);
-            oo.rtol = o->rtol;
-            oo.atol = o->atol;
-            oo.h_max = o->h_max;
-            oo.h_init = h_hint;
-            oo.max_steps = o->max_steps - used;
-            if (oo.max_steps <= 0)
-                return gp_error_set(err, GP_ERR_STEP, "deterministic flow: step budget of %ld "
-                                    "used up at t = %.17g", o->max_steps, t);
-            gp_ode_event ev;
-            gp_ode_stats stats;
-            gp_status st = gp_ode_integrate(&sys, &oo, t, te, y, &ev, &stats, err);
-            used += stats.steps + stats.rejected;
-            rec->steps += stats.steps;
+            int fired = -1;
+            gp_status st = gp_var_piece(&pc, &sys, &t, te, s, &fired, "deterministic flow", 0,
+                                        err);
             if (st != GP_OK)
-                return gp_error_prefix(err, "deterministic flow from t = %.17g", t);
-            if (stats.h_last > 0.0)
-                h_hint = stats.h_last;
-            memcpy(s->y, y, (size_t)d * sizeof *y);
-            memcpy(s->tangent, y + d, (size_t)(d * s->k) * sizeof *y);
-            if (ev.guard < 0) {
-                t = te;
+                return st;
+            if (fired < 0)
                 break;
-            }
-            t = ev.t;
             /* a kink of mesh i: saltation matrix I, the region changes */
-            const int i = c.guard_mesh[ev.guard];
-            c.region[i] = (c.region[i] == 0) ? c.guard_side[ev.guard] : 0;
+            const int i = c.guard_mesh[fired];
+            c.region[i] = (c.region[i] == 0) ? c.guard_side[fired] : 0;
             rec->crossings++;
         }
         if (at_switch)

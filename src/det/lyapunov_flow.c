@@ -84,27 +84,14 @@ static int var_rhs(double t, const double *y, double *dydt, void *params) {
     if (d == 2) {
         field(c, t, y, dydt, J);
     } else { /* (x, v, eta): the plane's block, the load's column and row */
-        double J2[4];
+        double J2[4] = {0.0, 0.0, 0.0, 0.0}; /* field sets them all for the three models */
         field(c, t, y, dydt, J2);
         dydt[1] += y[2];
         dydt[2] = -c->lambda * y[2];
         const double J3[9] = {J2[0], J2[1], 0.0, J2[2], J2[3], 1.0, 0.0, 0.0, -c->lambda};
         memcpy(J, J3, sizeof J3);
     }
-    for (int j = 0; j < c->k; j++) {
-        const double *Y = y + d + j * d;
-        double *dY = dydt + d + j * d;
-        for (int r = 0; r < d; r++) {
-            double acc = 0.0;
-            for (int q = 0; q < d; q++)
-                acc += J[r * d + q] * Y[q];
-            dY[r] = acc;
-        }
-    }
-    for (int i = 0; i < d * (1 + c->k); i++)
-        if (!isfinite(dydt[i]))
-            return 1;
-    return 0;
+    return gp_var_tangent_rhs(d, c->k, J, y, dydt);
 }
 
 /* Piecewise: separated, guard 0 is u - 1 (rising), guard 1 is u + 1 (falling); in contact,
@@ -182,50 +169,18 @@ static void collapse(gp_var_state *s) {
 
 typedef struct {
     const gp_model *m;
-    const gp_flow_opts *o;
-    gp_var_record *rec;
-    long used;     /* integrator steps of this call, accepted + rejected */
-    double h_hint; /* first step of the next piece (0: automatic) */
+    gp_var_pieces p; /* the options, the budget, the step hint and the record */
 } flow_ctx;
 
 /* Integrate state and tangents from *t towards te within the mode c, stopping at the first
  * guard crossing; returns the guard that fired or -1, with *t advanced. */
 static gp_status piece(flow_ctx *fc, var_ctx *c, int n_guards, const int *direction,
                        double *t, double te, gp_var_state *s, int *fired, gp_error *err) {
-    const int d = s->dim;
-    gp_ode_system sys = {.dim = d * (1 + s->k), .rhs = var_rhs, .n_guards = n_guards,
-                         .guards = var_guards, .params = c};
+    gp_ode_system sys = {.rhs = var_rhs, .n_guards = n_guards, .guards = var_guards,
+                         .params = c};
     for (int i = 0; i < n_guards; i++)
         sys.direction[i] = direction[i];
-    double y[GP_ODE_MAX_DIM];
-    memcpy(y, s->y, (size_t)d * sizeof *y);
-    memcpy(y + d, s->tangent, (size_t)(d * s->k) * sizeof *y);
-    gp_ode_opts oo;
-    gp_ode_opts_default(&oo);
-    oo.rtol = fc->o->rtol;
-    oo.atol = fc->o->atol;
-    oo.h_max = fc->o->h_max;
-    oo.h_init = fc->h_hint;
-    oo.max_steps = fc->o->max_steps - fc->used;
-    if (oo.max_steps <= 0)
-        return gp_error_set(err, GP_ERR_STEP,
-                            "variational flow: step budget of %ld used up at t = %.17g",
-                            fc->o->max_steps, *t);
-    gp_ode_event ev;
-    gp_ode_stats stats;
-    gp_status st = gp_ode_integrate(&sys, &oo, *t, te, y, &ev, &stats, err);
-    fc->used += stats.steps + stats.rejected;
-    fc->rec->steps += stats.steps;
-    if (st != GP_OK)
-        return gp_error_prefix(err, "variational flow from t = %.17g, (x, v) = (%.17g, %.17g)",
-                               *t, s->y[0], s->y[1]);
-    if (stats.h_last > 0.0)
-        fc->h_hint = stats.h_last;
-    memcpy(s->y, y, (size_t)d * sizeof *y);
-    memcpy(s->tangent, y + d, (size_t)(d * s->k) * sizeof *y);
-    *fired = ev.guard;
-    *t = (ev.guard >= 0) ? ev.t : te;
-    return GP_OK;
+    return gp_var_piece(&fc->p, &sys, t, te, s, fired, "variational flow", 1, err);
 }
 
 /* ---- piecewise and smooth models ------------------------------------------------------ */
@@ -294,12 +249,12 @@ static gp_status flow_smooth_piecewise(flow_ctx *fc, double t0, double t1, gp_va
             if (st != GP_OK)
                 return st;
             if (fired >= 0) { /* a kink of g: saltation matrix I */
-                fc->rec->crossings++;
+                fc->p.rec->crossings++;
                 c.region = (c.region == 0) ? ((fired == 0) ? 1 : -1) : 0;
             }
         }
         if (at_switch) /* a stiffness switch at a fixed instant: saltation matrix I */
-            fc->rec->switches++;
+            fc->p.rec->switches++;
     }
     return GP_OK;
 }
@@ -326,16 +281,16 @@ static void wall_forward(flow_ctx *fc, double t, gp_var_state *s, int w) {
         gp_rattle_impact_saltation(m, t, xm, S, NULL);
         apply_saltation(s, S);
         s->y[1] = -m->restitution * s->y[1];
-        fc->rec->impacts++;
+        fc->p.rec->impacts++;
     }
     const double speed = fabs(s->y[1]);
     const int press = pressing(m, t, w);
-    if (speed <= fc->o->atol) {
+    if (speed <= fc->p.o->atol) {
         if (press >= 0) {
             s->y[1] = 0.0;
             s->stuck = w;
             collapse(s);
-            fc->rec->sticks++;
+            fc->p.rec->sticks++;
         }
         return;
     }
@@ -345,15 +300,15 @@ static void wall_forward(flow_ctx *fc, double t, gp_var_state *s, int w) {
         const double sr = m->restitution;
         const double total = (sr < 1.0) ? tau / (1.0 - sr) : tau;
         const double depth = 0.5 * speed * speed / a;
-        if (total <= fc->o->chatter_time || depth <= fc->o->atol) {
+        if (total <= fc->p.o->chatter_time || depth <= fc->p.o->atol) {
             s->y[1] = 0.0;
             s->stuck = w;
             collapse(s);
-            fc->rec->sticks++;
+            fc->p.rec->sticks++;
             return;
         }
-        if (fc->h_hint <= 0.0 || fc->h_hint > 0.25 * tau)
-            fc->h_hint = 0.25 * tau;
+        if (fc->p.h_hint <= 0.0 || fc->p.h_hint > 0.25 * tau)
+            fc->p.h_hint = 0.25 * tau;
     }
 }
 
@@ -409,13 +364,13 @@ static gp_status flow_rattle(flow_ctx *fc, double t0, double t1, gp_var_state *s
             gp_ode_opts oo;
             gp_ode_opts_default(&oo);
             oo.h_init = T / 64.0;
-            oo.h_max = (fc->o->h_max > 0.0) ? fmin(fc->o->h_max, T / 16.0) : T / 16.0;
-            oo.max_steps = fc->o->max_steps - fc->used;
+            oo.h_max = (fc->p.o->h_max > 0.0) ? fmin(fc->p.o->h_max, T / 16.0) : T / 16.0;
+            oo.max_steps = fc->p.o->max_steps - fc->p.used;
             double y = 0.0;
             gp_ode_event ev;
             gp_ode_stats stats;
             gp_status st = gp_ode_integrate(&sys, &oo, t, t1, &y, &ev, &stats, err);
-            fc->used += stats.steps + stats.rejected;
+            fc->p.used += stats.steps + stats.rejected;
             if (st != GP_OK)
                 return gp_error_prefix(err, "variational flow stuck at x = %d from t = %.17g", w,
                                        t);
@@ -423,7 +378,7 @@ static gp_status flow_rattle(flow_ctx *fc, double t0, double t1, gp_var_state *s
                 break;
             t = ev.t;
             s->stuck = GP_FREE; /* released at (w, 0); the tangents stay 0 */
-            fc->h_hint = 0.0;
+            fc->p.h_hint = 0.0;
             continue;
         }
         if (fabs(s->y[0]) == 1.0) {
@@ -484,7 +439,7 @@ gp_status gp_var_flow_plane(const gp_model *m, double lambda, const gp_flow_opts
         if (!isfinite(s->y[i]))
             return gp_error_set(err, GP_ERR_INVALID, "variational flow: non-finite state");
     gp_var_state work = *s;
-    flow_ctx fc = {.m = m, .o = &opts, .rec = rec, .used = 0, .h_hint = 0.0};
+    flow_ctx fc = {.m = m, .p = {.o = &opts, .rec = rec, .used = 0, .h_hint = 0.0}};
     gp_status st = (m->type == GP_MODEL_RATTLE) ? flow_rattle(&fc, t0, t1, &work, err)
                                                 : flow_smooth_piecewise(&fc, t0, t1, &work,
                                                                         lambda, err);
