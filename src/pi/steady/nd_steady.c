@@ -123,24 +123,10 @@ gp_status gp_nd_steady(const gp_nd_problem *pb, double period, const gp_steady_o
     info->start_residual = pc.first_residual;
     if (!info->accelerated) {
         info->fell_back = depth > 0;
-        s.expected = gi.applications + o->fallback_periods;
-        for (long k = 0; k < o->fallback_periods; k++) {
-            gp_steady_measure m;
-            if ((st = gp_steady_measured_period(&s, p, NAN, y, 0, &m, err)) != GP_OK)
-                goto done;
-            if (!m.ok) {
-                st = gp_error_set(err, GP_ERR_NUMERIC, "nd steady state: stepping: the mass after "
-                                  "period %ld is %g", k + 1, m.mass_out);
-                goto done;
-            }
-            info->stepped_periods++;
-            ratio = m.ratio;
-            res = m.residual;
-            for (int i = 0; i < n; i++)
-                p[i] = y[i] / m.mass_out;
-            if (res <= o->tol)
-                break;
-        }
+        if ((st = gp_steady_step_to_steady(&s, p, y, o->fallback_periods,
+                                           &info->stepped_periods, &ratio, err)) != GP_OK)
+            goto done;
+        res = gi.residual;
         if (res > o->tol)
             say(info, "stepping did not reach the residual %.3g in %ld periods either (%.3g)",
                 o->tol, info->stepped_periods, res);

@@ -236,12 +236,8 @@ gp_status gp_steady_measured_period(gp_steady_solve *s, const double *x, double 
 
 /* ---- the fall-back: stepping -------------------------------------------------------- */
 
-/* Step p (n values, mass > 0) period by period with the scheme's steps until its residual
- * ||P p - lambda p||_1 / ||p||_1 (lambda the period's mass ratio) is below tol or
- * fallback_periods have passed; p is rescaled to mass 1 every period (the steps are
- * positively homogeneous: this changes nothing but the scale). */
-static gp_status step_to_steady(solve *s, double *p, double *y, long max_periods, long *periods,
-                                double *ratio, gp_error *err) {
+gp_status gp_steady_step_to_steady(solve *s, double *p, double *y, long max_periods,
+                                   long *periods, double *ratio, gp_error *err) {
     gp_steady_info *info = s->info;
     double res = INFINITY;
     *ratio = NAN;
@@ -689,7 +685,7 @@ gp_status gp_pi_steady(gp_pi *pi, const gp_steady_opts *o, gp_steady_info *info,
     if (fall_back) {
         info->fell_back = 1;
         long k = 0;
-        st = step_to_steady(&s, p, y, o->fallback_periods, &k, &ratio, err);
+        st = gp_steady_step_to_steady(&s, p, y, o->fallback_periods, &k, &ratio, err);
         if (st != GP_OK)
             goto done;
         say(info, "fell back to stepping: %ld periods to residual %.3g%s", k, info->residual,
@@ -739,7 +735,7 @@ gp_status gp_pi_steady(gp_pi *pi, const gp_steady_opts *o, gp_steady_info *info,
             long k = 0;
             info->polished = 1;
             double last = NAN;
-            st = step_to_steady(&s, vec, y, o->polish_periods, &k, &last, err);
+            st = gp_steady_step_to_steady(&s, vec, y, o->polish_periods, &k, &last, err);
             if (st != GP_OK)
                 goto done;
             if (k > 0)

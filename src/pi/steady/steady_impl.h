@@ -54,6 +54,14 @@ typedef struct gp_steady_measure {
  * caller has scaled it (1.0), NAN to compute it. */
 gp_status gp_steady_measured_period(gp_steady_solve *s, const double *x, double mass_in,
                                     double *y, int linear, gp_steady_measure *m, gp_error *err);
+/* The stop rule of stepping (steady.c, nd_steady.c): step p (n values, mass > 0) period by
+ * period with the scheme's own steps until its residual ||P p - lambda p||_1 / ||p||_1
+ * (lambda the period's mass ratio) is at most s->o->tol or max_periods have passed; p is
+ * rescaled to mass 1 every period (the steps are positively homogeneous: this changes
+ * nothing but the scale). *periods the periods stepped, *ratio the last mass ratio (NAN
+ * for none), s->info->residual the last residual; y: n values of work. */
+gp_status gp_steady_step_to_steady(gp_steady_solve *s, double *p, double *y, long max_periods,
+                                   long *periods, double *ratio, gp_error *err);
 /* Anderson acceleration of the scheme's own period, renormalised to mass 1, from x (n, mass
  * 1; the last iterate on return, y its image): stops at s->o->tol or after max_apps
  * applications; *ratio the mass ratio of the last period, *res its residual, *apps the
