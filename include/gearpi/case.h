@@ -102,6 +102,8 @@ typedef struct gp_case {
                                       (0: the default, 30) */
         long steady_anderson_max;  /* its applications at most before Arnoldi (or, without
                                       linear steps, stepping) takes over (0: default 200) */
+        int extrapolate; /* d-dimensional engine: GP_ND_EXTRAPOLATE_* (nd_run.h; [pi]
+                            extrapolate = none | richardson) */
     } pi;
     struct {
         long samples;

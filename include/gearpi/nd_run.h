@@ -46,12 +46,22 @@ typedef struct gp_nd_problem {
     gp_nd_mesh mesh[GP_ND_MAX_MESHES];
     /* The start density (grid.size values, not owned), or NULL: the Gaussian above. */
     const double *start_density;
+    /* Richardson extrapolation in time (GP_ND_EXTRAPOLATE_*): with RICHARDSON the run steps
+     * a second density with 2h beside the one with h (same start, same outputs, each a
+     * multiple of 2h) and makes every frame from (4 p_h - p_2h) / 3 (docs/NDIM.md §13).
+     * start_density_2h: the 2h run's own start (not owned), or NULL: the same start. */
+    int extrapolate;
+    const double *start_density_2h;
 } gp_nd_problem;
+
+#define GP_ND_EXTRAPOLATE_NONE 0
+#define GP_ND_EXTRAPOLATE_RICHARDSON 1
 
 /* The state of a run handed to the checkpoint callback (run.h) and taken back by resume:
  * the density after `step` steps from t0 and the result so far (the first frames_done
- * frames and the history). Owned by the run during the callback; when resuming, the
- * caller's (read only). */
+ * frames and the history). With Richardson extrapolation the density is 2 x grid.size
+ * values: the h run's, then the 2h run's after step / 2 steps (gp_nd_state_values). Owned
+ * by the run during the callback; when resuming, the caller's (read only). */
 typedef struct gp_nd_snapshot {
     long step;
     int frames_done;
@@ -59,8 +69,13 @@ typedef struct gp_nd_snapshot {
     const gp_nd_result *result;
 } gp_nd_snapshot;
 
+/* The values of a run's state (gp_nd_snapshot.density): grid.size, twice that with
+ * Richardson extrapolation. */
+long gp_nd_state_values(const gp_nd_problem *pb);
+
 /* Run pb into *r (allocated here: free with gp_nd_result_free; method "pi", scheme
- * "split"). rc may be NULL. GP_ERR_INVALID for an output time off the step or before t0,
+ * "split"). rc may be NULL. GP_ERR_INVALID for an output time off the step or before t0
+ * (off 2h with Richardson),
  * GP_ERR_INTERRUPTED after a stop (the checkpoint, if any, written), the engine's errors
  * otherwise; on error *r is empty. */
 gp_status gp_nd_run(const gp_nd_problem *pb, const gp_run_control *rc, gp_nd_result *r,
@@ -87,11 +102,12 @@ typedef struct gp_nd_estimate {
     long nodes;            /* grid nodes */
     long steps;            /* steps to the last output */
     int passes_per_step;   /* 1-D passes per step in a run (merged half flows) */
-    double density_bytes;  /* the density: 8 bytes a node */
+    double density_bytes;  /* the densities: 8 bytes a node each (Richardson: the h and 2h
+                              runs' and, without kept densities, the combination's) */
     double buffer_bytes;   /* the passes' fiber-block buffers, all threads */
     double frames_bytes;   /* the frames: marginals, moments and the kept densities */
     double bytes;          /* all of them: the run's peak, beyond the program itself */
-    double node_passes;    /* nodes x passes over the run */
+    double node_passes;    /* nodes x passes over the run (Richardson: both runs', 1.5 x) */
 } gp_nd_estimate;
 
 /* The estimate of pb's run for `threads` threads (0: all). */

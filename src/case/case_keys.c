@@ -278,6 +278,14 @@ static const gp_case_key keys[] = {
      .field = FIELD(nd.marginals_only),
      .help = "d-dimensional result: keep the full density (chunked, compressed) or only its "
              "1-D and 2-D marginals and moments"},
+    {.section = "pi", .key = "extrapolate", .type = GP_CASE_KEY_CHOICE, .def_value = 0,
+     .range = "none | richardson", .models = LIN | TS | SM | PW, .flags = SET,
+     .choices = "none|richardson", .field = FIELD(pi.extrapolate),
+     .out_of_range = "none (the default) or richardson (the d-dimensional engine with h and 2h "
+                     "side by side, each output from (4 p_h - p_2h) / 3)",
+     .help = "d-dimensional engine: Richardson extrapolation in time, the runs with h and 2h "
+             "combined into (4 p_h - p_2h) / 3 at every output (fourth order; outputs on "
+             "multiples of 2h; 1.5 times the work; docs/NDIM.md §13)"},
     {.section = "pi", .key = "renormalize", .type = GP_CASE_KEY_FLAG, .def_value = 0,
      .models = ALL, .field = FIELD(pi.renormalize),
      .help = "rescale the density to mass 1 after each step (recorded when on)"},

@@ -131,6 +131,7 @@ gp_status gp_case_nd_pi_setup(const gp_case *c, gp_nd_problem *pb, gp_error *err
     pb->n_times = c->time.n_output;
     pb->times = c->time.output;
     pb->keep_density = !c->nd.marginals_only;
+    pb->extrapolate = c->pi.extrapolate;
     pb->n_meshes = gp_case_nd_meshes(c, pb->mesh);
     return GP_OK;
 }

@@ -19,8 +19,10 @@
 static gp_status write_checkpoint(void *ctx, const void *state, gp_error *err) {
     (void)err;
     const gp_nd_snapshot *s = state;
-    return gp_cli_nd_checkpoint(ctx, s->result, s->frames_done, "pi", s->step,
-                                s->result->size, s->density);
+    const gp_cli_nd_ckpt *c = ctx; /* Richardson: the h and the 2h runs' densities */
+    long values = s->result->size * (c->cs->pi.extrapolate ? 2 : 1);
+    return gp_cli_nd_checkpoint(ctx, s->result, s->frames_done, "pi", s->step, values,
+                                s->density);
 }
 
 static void print_estimate(const gp_case *cs, const gp_nd_problem *pb, const gp_nd_estimate *e,
@@ -34,13 +36,20 @@ static void print_estimate(const gp_case *cs, const gp_nd_problem *pb, const gp_
         fprintf(stderr, "%s %s %d", a2 ? " x" : "", pb->coord[a2], g->n[a2]);
     fprintf(stderr, " = %ld nodes; %ld steps of h = %.6g; %d passes per step\n", e->nodes,
             e->steps, pb->h, e->passes_per_step);
-    fprintf(stderr, "  memory: density %s, pass buffers %s, frames %s (%d outputs%s): about %s; "
+    fprintf(stderr, "  memory: %s %s, pass buffers %s, frames %s (%d outputs%s): about %s; "
             "limit %s: %s\n",
+            pb->extrapolate ? "densities" : "density",
             gp_cli_bytes(e->density_bytes, a, sizeof a), gp_cli_bytes(e->buffer_bytes, b, sizeof b),
             gp_cli_bytes(e->frames_bytes, c, sizeof c), pb->n_times,
             pb->keep_density ? ", full densities kept" : ", marginals only",
             gp_cli_bytes(e->bytes, t, sizeof t), what,
             limit > 0 && e->bytes > limit ? "would be refused" : "fits");
+    if (pb->extrapolate)
+        fprintf(stderr, "  Richardson extrapolation in time: a run with 2h = %.6g beside the one "
+                "with h (%ld steps more), each output from (4 p_h - p_2h) / 3; %s; work 1.5 "
+                "times the h run's\n", 2.0 * pb->h, e->steps / 2,
+                pb->keep_density ? "2 densities (h, 2h; the frames keep the combination)"
+                                 : "3 densities (h, 2h, the combination)");
     fprintf(stderr, "  work: %.3g node-passes; measured %.3g ns per node and pass here: about "
             "%.3g s\n", e->node_passes, cost * 1e9, e->node_passes * cost);
 }
@@ -59,9 +68,10 @@ static void steady_times(const gp_cli_run_args *a, gp_nd_problem *pb, double per
                          double *times) {
     if (gp_cli_steady_times_given(&a->sets))
         return;
-    long m = llround(period / pb->h);
+    double h = pb->extrapolate ? 2.0 * pb->h : pb->h; /* Richardson: on the 2h run's steps */
+    long m = llround(period / h);
     for (int i = 0; i < GP_STEADY_START_PHASES; i++)
-        times[i] = pb->t0 + (double)llround((double)i * m / (GP_STEADY_START_PHASES - 1)) * pb->h;
+        times[i] = pb->t0 + (double)llround((double)i * m / (GP_STEADY_START_PHASES - 1)) * h;
     pb->times = times;
     pb->n_times = GP_STEADY_START_PHASES;
 }
@@ -128,6 +138,10 @@ int gp_cli_nd_pi(const gp_cli_run_args *a, gp_case *cs, int steady) {
                                  sizeof b),
                     gp_cli_bytes(steady_bytes, what, sizeof what), depth, so.anderson_max,
                     so.fallback_periods, (double)pb.grid.size * est.passes_per_step * m * cost);
+            if (pb.extrapolate)
+                fprintf(stderr, "  --steady with Richardson extrapolation: the steady state is "
+                        "solved at h, then at 2h from it (a period of %ld steps), and the run "
+                        "steps both\n", m / 2);
         }
         return 0;
     }
@@ -148,9 +162,11 @@ int gp_cli_nd_pi(const gp_cli_run_args *a, gp_case *cs, int steady) {
     if (a->resume) {
         if (gp_cli_nd_resume(CMD, a->resume, "pi", cs, &ckr, &cks))
             return 1;
-        if (cks.n_values != pb.grid.size) {
-            fprintf(stderr, "gearpi " CMD ": cannot resume from %s: its density has %ld values, "
-                    "the grid %ld\n", a->resume, cks.n_values, pb.grid.size);
+        if (cks.n_values != gp_nd_state_values(&pb)) {
+            fprintf(stderr, "gearpi " CMD ": cannot resume from %s: its state has %ld values, "
+                    "the run %ld (%s)\n", a->resume, cks.n_values, gp_nd_state_values(&pb),
+                    pb.extrapolate ? "the grid's densities with h and 2h: Richardson"
+                                   : "the grid's density");
             gp_nd_result_free(&ckr);
             free(cks.values);
             return 1;
@@ -158,8 +174,8 @@ int gp_cli_nd_pi(const gp_cli_run_args *a, gp_case *cs, int steady) {
         snap = (gp_nd_snapshot){cks.step, cks.frames_done, cks.values, &ckr};
         rc.resume = &snap;
     }
-    gp_nd_steady_info si;
-    double *steady_p = NULL;
+    gp_nd_steady_info si, si2;
+    double *steady_p = NULL, *steady_p2 = NULL;
     if (steady) {
         so.progress.fn = stop_on_signal;
         so.progress.ctx = NULL;
@@ -170,14 +186,35 @@ int gp_cli_nd_pi(const gp_cli_run_args *a, gp_case *cs, int steady) {
         gp_cli_signals_install();
         if (sst == GP_OK)
             sst = gp_nd_steady(&pb, period, &so, depth, steady_p, &si, &err);
+        if (sst == GP_OK && pb.extrapolate) { /* Richardson: the 2h steady state, from h's */
+            gp_nd_problem pb2 = pb;
+            pb2.h = 2.0 * pb.h;
+            pb2.extrapolate = GP_ND_EXTRAPOLATE_NONE;
+            if (!(steady_p2 = gp_nd_alloc(&pb.grid, &err)))
+                sst = GP_ERR_NOMEM;
+            else
+                memcpy(steady_p2, steady_p, (size_t)pb.grid.size * sizeof *steady_p2);
+            if (sst == GP_OK)
+                sst = gp_nd_steady(&pb2, period, &so, depth, steady_p2, &si2, &err);
+        }
         gp_cli_signals_restore();
         if (sst != GP_OK) {
             gp_nd_free(steady_p);
+            gp_nd_free(steady_p2);
             return gp_cli_fail(CMD, &err);
         }
         pb.start_density = steady_p;
-        if (!a->quiet)
+        pb.start_density_2h = steady_p2;
+        if (!a->quiet) {
+            if (pb.extrapolate)
+                fprintf(stderr, "  with the step h = %.6g:\n", pb.h);
             print_steady(&si, so.tol, period, pb.t0, stderr);
+            if (pb.extrapolate) {
+                fprintf(stderr, "  with the step 2h = %.6g (Richardson extrapolation):\n",
+                        2.0 * pb.h);
+                print_steady(&si2, so.tol, period, pb.t0, stderr);
+            }
+        }
     }
     gp_cli_nd_ckpt cctx;
     period = gp_cli_nd_checkpoints(&cctx, &rc, CMD, a, cs, pb.h, write_checkpoint);
@@ -205,5 +242,6 @@ int gp_cli_nd_pi(const gp_cli_run_args *a, gp_case *cs, int steady) {
     }
     gp_nd_result_free(&r);
     gp_nd_free(steady_p);
+    gp_nd_free(steady_p2);
     return written;
 }

@@ -676,6 +676,10 @@ static gp_status read_pi(reader *r, gp_case *c) {
             GP_OK ||
         (st = gp_case_read_plain(r, "pi", c, 0)) != GP_OK)
         return st;
+    gp_case_entry *ex = find(r, "pi", "extrapolate");
+    if (ex && c->pi.extrapolate && !gp_case_is_nd(c))
+        return bad(r, ex, "Richardson extrapolation is for the d-dimensional engine "
+                          "(docs/NDIM.md §13); the plane schemes do not extrapolate");
     /* the periodic steady state of gearpi pi --steady (0: its defaults, steady.h) */
     gp_case_entry *sm = find(r, "pi", "steady_method");
     /* the acceleration's depth and budget; depth 0 is Arnoldi at once, the same as

@@ -11,7 +11,8 @@
 
 static int threads_of(int threads) { return threads > 0 ? threads : omp_get_max_threads(); }
 
-/* The steps from t0 to output k (GP_ERR_INVALID off the step or before t0). */
+/* The steps from t0 to output k (GP_ERR_INVALID off the step or before t0; with Richardson
+ * extrapolation off the 2h run's step). */
 static gp_status output_steps(const gp_nd_problem *pb, int k, long *steps, gp_error *err) {
     double s = (pb->times[k] - pb->t0) / pb->h;
     long n = (long)llround(s);
@@ -20,8 +21,18 @@ static gp_status output_steps(const gp_nd_problem *pb, int k, long *steps, gp_er
                             "nd run: output time %.15g is not a whole number of steps h = %.15g "
                             "after the start %.15g (or the times are not ascending)",
                             pb->times[k], pb->h, pb->t0);
+    if (pb->extrapolate && n % 2 != 0)
+        return gp_error_set(err, GP_ERR_INVALID,
+                            "nd run: Richardson extrapolation steps with h and 2h = %.15g: the "
+                            "output time %.15g is %ld steps h after the start %.15g, not a "
+                            "whole number of steps 2h (give outputs on multiples of 2h)",
+                            2.0 * pb->h, pb->times[k], n, pb->t0);
     *steps = n;
     return GP_OK;
+}
+
+long gp_nd_state_values(const gp_nd_problem *pb) {
+    return pb->extrapolate ? 2 * pb->grid.size : pb->grid.size;
 }
 
 /* The outputs of frame f from the density p. */
@@ -38,7 +49,7 @@ static gp_status fill_frame(const gp_nd_problem *pb, const double *p, gp_nd_resu
                                  th, err);
     for (int i = 0; st == GP_OK && i < r->n_meshes; i++)
         st = gp_nd_mesh_reliability(r, f, &r->mesh[i], &f->mesh_rel[i], err);
-    if (st == GP_OK && f->density)
+    if (st == GP_OK && f->density && f->density != p)
         memcpy(f->density, p, (size_t)g->size * sizeof *p);
     return st;
 }
@@ -63,14 +74,14 @@ static gp_status init_result(const gp_nd_problem *pb, gp_nd_result *r, gp_error 
 
 /* Take the frames and history of a snapshot into r (resume). */
 static gp_status take_snapshot(const gp_nd_snapshot *s, gp_nd_result *r, double *p,
-                               const gp_nd_grid *g, gp_error *err) {
+                               long values, const gp_nd_grid *g, gp_error *err) {
     const gp_nd_result *q = s->result;
     if (!q || !s->density || q->d != g->d || q->size != g->size || s->frames_done < 0 ||
         s->frames_done > r->n_frames || q->n_frames < s->frames_done ||
         (r->has_density && s->frames_done > 0 && !q->frames[0].density))
         return gp_error_set(err, GP_ERR_INVALID, "nd run: the state to resume from does not fit "
                             "this problem");
-    memcpy(p, s->density, (size_t)g->size * sizeof *p);
+    memcpy(p, s->density, (size_t)values * sizeof *p);
     for (int k = 0; k < s->frames_done; k++) {
         gp_nd_frame *f = &r->frames[k];
         const gp_nd_frame *e = &q->frames[k];
@@ -204,6 +215,68 @@ gp_status gp_nd_stepper_run(gp_nd_stepper *t, double *p, long first, long steps,
     return GP_OK;
 }
 
+/* A run's state: n values (one density, or the h and 2h runs' densities one after the
+ * other), zeroed. Free with free(). */
+static double *alloc_values(long n, gp_error *err) {
+    size_t bytes = ((size_t)n * sizeof(double) + 63) / 64 * 64;
+    double *p = aligned_alloc(64, bytes);
+    if (!p) {
+        gp_error_set(err, GP_ERR_NOMEM, "nd run: out of memory for %ld values", n);
+        return NULL;
+    }
+    memset(p, 0, bytes);
+    return p;
+}
+
+/* Richardson extrapolation in time (docs/NDIM.md §13): the 2h run beside the h run, and the
+ * combination (4 p_h - p_2h) / 3 of which each frame is made. Both runs are second order in
+ * h with an error expansion in h^2, so everything linear in the density (mass, marginals,
+ * the first and second raw moments) is fourth order; the normalised moments and the
+ * reliability follow from them. */
+typedef struct coarse {
+    gp_nd_problem pb; /* pb with the step 2h */
+    stepper s;
+    double *q;        /* the combination (frames without a kept density; else the frame's) */
+} coarse;
+
+static gp_status coarse_make(coarse *c, const gp_nd_problem *pb, int buffer, gp_error *err) {
+    memset(c, 0, sizeof *c);
+    if (!pb->extrapolate)
+        return GP_OK;
+    if (pb->extrapolate != GP_ND_EXTRAPOLATE_RICHARDSON)
+        return gp_error_set(err, GP_ERR_INVALID, "nd run: unknown extrapolation %d",
+                            pb->extrapolate);
+    c->pb = *pb;
+    c->pb.h = 2.0 * pb->h;
+    c->pb.extrapolate = GP_ND_EXTRAPOLATE_NONE;
+    gp_status st = stepper_plan(&c->s, &pb->grid, &c->pb, err);
+    if (st == GP_OK && buffer && !pb->keep_density && !(c->q = gp_nd_alloc(&pb->grid, err)))
+        st = GP_ERR_NOMEM;
+    return st;
+}
+
+static void coarse_free(coarse *c) {
+    if (c->pb.h > 0)
+        stepper_free(&c->s);
+    gp_nd_free(c->q);
+    memset(c, 0, sizeof *c);
+}
+
+/* Frame f from the density p, or with Richardson extrapolation (p2 the 2h run's) from the
+ * combination, by the same code as any frame. Elementwise: the same bits for any thread
+ * count. */
+static gp_status output_frame(const gp_nd_problem *pb, coarse *c, const double *p,
+                              const double *p2, gp_nd_result *r, gp_nd_frame *f, gp_error *err) {
+    if (!p2)
+        return fill_frame(pb, p, r, f, err);
+    double *q = f->density ? f->density : c->q;
+    const long n = pb->grid.size;
+#pragma omp parallel for schedule(static) num_threads(threads_of(pb->threads))
+    for (long i = 0; i < n; i++)
+        q[i] = (4.0 * p[i] - p2[i]) / 3.0;
+    return fill_frame(pb, q, r, f, err);
+}
+
 gp_status gp_nd_run(const gp_nd_problem *pb, const gp_run_control *rc, gp_nd_result *r,
                     gp_error *err) {
     memset(r, 0, sizeof *r);
@@ -220,18 +293,23 @@ gp_status gp_nd_run(const gp_nd_problem *pb, const gp_run_control *rc, gp_nd_res
         return st;
     double t_start = omp_get_wtime();
     stepper s;
+    coarse c;
+    memset(&c, 0, sizeof c);
     double *p = NULL;
     if ((st = stepper_plan(&s, g, pb, err)) != GP_OK)
         goto fail;
-    if (!(p = gp_nd_alloc(g, err))) {
+    if ((st = coarse_make(&c, pb, 1, err)) != GP_OK)
+        goto fail;
+    if (!(p = alloc_values(gp_nd_state_values(pb), err))) {
         st = GP_ERR_NOMEM;
         goto fail;
     }
+    double *p2 = pb->extrapolate ? p + g->size : NULL; /* the 2h run's density */
     long step = 0;
     int done = 0;
     const gp_nd_snapshot *resume = rc ? rc->resume : NULL;
     if (resume) {
-        if ((st = take_snapshot(resume, r, p, g, err)) != GP_OK)
+        if ((st = take_snapshot(resume, r, p, gp_nd_state_values(pb), g, err)) != GP_OK)
             goto fail;
         step = resume->step;
         done = resume->frames_done;
@@ -240,6 +318,8 @@ gp_status gp_nd_run(const gp_nd_problem *pb, const gp_run_control *rc, gp_nd_res
     } else if ((st = gp_nd_gaussian(g, pb->mean0, pb->cov0, p, pb->threads, err)) != GP_OK) {
         goto fail;
     }
+    if (p2 && !resume)
+        memcpy(p2, pb->start_density_2h ? pb->start_density_2h : p, (size_t)g->size * sizeof *p);
     long last_ck = step;
     for (int k = done; k < pb->n_times; k++) {
         long target = 0;
@@ -250,10 +330,16 @@ gp_status gp_nd_run(const gp_nd_problem *pb, const gp_run_control *rc, gp_nd_res
                 next = target;
             if ((st = stepper_run(&s, pb, p, step, next - step, err)) != GP_OK)
                 goto fail;
-            step = next;
-            double mass;
-            if ((st = gp_nd_moments(g, p, &mass, NULL, NULL, pb->threads, err)) != GP_OK)
+            if (p2 && (st = stepper_run(&c.s, &c.pb, p2, step / 2, (next - step) / 2, err)) !=
+                          GP_OK) /* step and next are even: multiples of 16 or outputs */
                 goto fail;
+            step = next;
+            double mass, mass2 = 0;
+            if ((st = gp_nd_moments(g, p, &mass, NULL, NULL, pb->threads, err)) != GP_OK ||
+                (p2 && (st = gp_nd_moments(g, p2, &mass2, NULL, NULL, pb->threads, err)) != GP_OK))
+                goto fail;
+            if (p2)
+                mass = (4.0 * mass - mass2) / 3.0;
             if (!isfinite(mass)) {
                 st = gp_error_set(err, GP_ERR_NUMERIC, "nd run: the density is not finite at "
                                   "step %ld (t = %.9g)", step, pb->t0 + step * pb->h);
@@ -263,7 +349,7 @@ gp_status gp_nd_run(const gp_nd_problem *pb, const gp_run_control *rc, gp_nd_res
                 goto fail;
             if (step == target) { /* the frame first, so that a checkpoint here holds it */
                 r->frames[k].t = pb->times[k];
-                if ((st = fill_frame(pb, p, r, &r->frames[k], err)) != GP_OK)
+                if ((st = output_frame(pb, &c, p, p2, r, &r->frames[k], err)) != GP_OK)
                     goto fail;
                 done = k + 1;
             }
@@ -284,18 +370,20 @@ gp_status gp_nd_run(const gp_nd_problem *pb, const gp_run_control *rc, gp_nd_res
         }
         if (done == k) { /* an output at the start (or at a resumed step) */
             r->frames[k].t = pb->times[k];
-            if ((st = fill_frame(pb, p, r, &r->frames[k], err)) != GP_OK)
+            if ((st = output_frame(pb, &c, p, p2, r, &r->frames[k], err)) != GP_OK)
                 goto fail;
             done = k + 1;
         }
     }
     r->wall_seconds = omp_get_wtime() - t_start;
-    gp_nd_free(p);
+    free(p);
     stepper_free(&s);
+    coarse_free(&c);
     return GP_OK;
 fail:
-    gp_nd_free(p);
+    free(p);
     stepper_free(&s);
+    coarse_free(&c);
     gp_nd_result_free(r);
     return st;
 }
@@ -311,6 +399,11 @@ gp_status gp_nd_run_estimate(const gp_nd_problem *pb, gp_nd_estimate *e, gp_erro
         return st;
     e->passes_per_step = s.per_step;
     stepper_free(&s);
+    coarse c;
+    if ((st = coarse_make(&c, pb, 0, err)) != GP_OK) /* plans the 2h step only */
+        return st;
+    int per_step_2h = c.s.per_step;
+    coarse_free(&c);
     for (int k = 0; k < pb->n_times && st == GP_OK; k++)
         st = output_steps(pb, k, &e->steps, err);
     if (st != GP_OK)
@@ -324,13 +417,15 @@ gp_status gp_nd_run_estimate(const gp_nd_problem *pb, gp_nd_estimate *e, gp_erro
             m2 += (double)g->n[a] * g->n[b];
     }
     e->nodes = g->size;
-    e->density_bytes = 8.0 * (double)g->size;
+    e->density_bytes = 8.0 * (double)g->size *
+                       (pb->extrapolate ? (pb->keep_density ? 2.0 : 3.0) : 1.0);
     e->buffer_bytes = threads_of(pb->threads) * 3.0 * 32 * (nmax + 12) * 8.0;
     double per_frame = 8.0 * (1 + d + d * d + m1 + m2) +
-                       (pb->keep_density ? e->density_bytes : 0.0);
+                       (pb->keep_density ? 8.0 * (double)g->size : 0.0);
     e->frames_bytes = per_frame * pb->n_times;
     e->bytes = e->density_bytes + e->buffer_bytes + e->frames_bytes;
-    e->node_passes = (double)g->size * e->passes_per_step * (double)e->steps;
+    e->node_passes = (double)g->size * ((double)e->passes_per_step * (double)e->steps +
+                                        (double)per_step_2h * (double)(e->steps / 2));
     return GP_OK;
 }
 

@@ -182,6 +182,9 @@ gp_status gp_sweep_nd_eval(const gp_case *c, const gp_sweep_spec *s, int threads
     gp_nd_problem pb;
     if ((st = gp_case_nd_pi_setup(c, &pb, err)) != GP_OK)
         return st;
+    if (pb.extrapolate)
+        return gp_error_set(err, GP_ERR_INVALID, "sweep: [pi] extrapolate = richardson is not "
+                            "supported by the sweep (run gearpi pi at each point, or drop it)");
     double *times = malloc((size_t)M * sizeof *times);
     if (!times)
         return gp_error_set(err, GP_ERR_NOMEM, "sweep: out of memory");
