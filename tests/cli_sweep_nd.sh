@@ -16,7 +16,7 @@ gp_scratch "$GP_BUILD_DIR/cli_sweep_nd.XXXXXX"
 tmp=$work
 export OMP_WAIT_POLICY=passive
 c5="$GP_SOURCE_DIR/examples/c5.ini"
-small=(--set grid.x1=-1,2.8,22 --set grid.x2=-1.2,3.5,26 --set grid.v1=-0.9,1.2,13
+small=(--set pi.extrapolate=none --set grid.x1=-1,2.8,22 --set grid.x2=-1.2,3.5,26 --set grid.v1=-0.9,1.2,13
        --set grid.v2=-1.5,1.5,17 --set time.dt=T/16 --set time.end=2T --set time.output=2T)
 sweep=(--set sweep.param=model.omega1 --set sweep.values=1.4,1.6 --set sweep.method=stepping)
 
