@@ -155,23 +155,27 @@ typedef struct {
     double l1_node[D + 3], l1_cell[D + 3]; /* the 1-D marginals, then the pairs */
 } gauss_l1;
 
-/* PI and "MC" results of the Gaussian on nodes spaced r sd over MU +- 6 sd; their L1. */
-static void gaussian_case(double r, gauss_l1 *out) {
-    int n[D];
-    double lo[D], hi[D], h[D];
+/* PI and "MC" results of the Gaussian on nodes spaced r sd over MU +- 6 sd (the MC's
+ * bins rmc sd wide over the same span, rounded to whole bins); their L1. */
+static void gaussian_case(double r, double rmc, gauss_l1 *out) {
+    int n[D], nm[D];
+    double lo[D], hi[D], h[D], hm[D], him[D];
     const char *coords[D] = {"x", "v", "eta"};
     for (int a = 0; a < D; a++) {
-        int cells = (int)lround(12.0 / r);
+        int cells = (int)lround(12.0 / r), cm = (int)lround(12.0 / rmc);
         h[a] = r * SD[a];
+        hm[a] = rmc * SD[a];
         lo[a] = MU[a] - 6.0 * SD[a];
         hi[a] = lo[a] + cells * h[a];
+        him[a] = lo[a] + cm * hm[a];
         n[a] = cells + 1;
+        nm[a] = cm + 1;
     }
     gp_nd_result pi, mc, node;
     gp_error err;
     CHECK(gp_nd_result_init(&pi, D, n, lo, hi, coords, 1, 0, 0, &err) == GP_OK);
-    CHECK(gp_nd_result_init(&mc, D, n, lo, hi, coords, 1, 0, 0, &err) == GP_OK);
-    CHECK(gp_nd_result_init(&node, D, n, lo, hi, coords, 1, 0, 0, &err) == GP_OK);
+    CHECK(gp_nd_result_init(&mc, D, nm, lo, him, coords, 1, 0, 0, &err) == GP_OK);
+    CHECK(gp_nd_result_init(&node, D, nm, lo, him, coords, 1, 0, 0, &err) == GP_OK);
     memcpy(pi.method, "pi", 3);
     memcpy(mc.method, "mc", 3);
     memcpy(node.method, "pi", 3); /* the bin averages labelled as node values */
@@ -196,22 +200,22 @@ static void gaussian_case(double r, gauss_l1 *out) {
     CHECK(gp_gauss_legendre(8, gx, gw, &err) == GP_OK);
     gp_nd_frame *g = &mc.frames[0];
     for (int a = 0; a < D; a++)
-        for (int i = 0; i < n[a]; i++) {
-            double x = lo[a] + i * h[a];
+        for (int i = 0; i < nm[a]; i++) {
+            double x = lo[a] + i * hm[a];
             g->marginal1[mc.m1_offset[a] + i] =
-                (Phi((x + h[a] / 2 - MU[a]) / SD[a]) - Phi((x - h[a] / 2 - MU[a]) / SD[a])) / h[a];
+                (Phi((x + hm[a] / 2 - MU[a]) / SD[a]) - Phi((x - hm[a] / 2 - MU[a]) / SD[a])) / hm[a];
         }
     for (int a = 0; a < D; a++)
         for (int b = a + 1; b < D; b++) {
             double *m2 = g->marginal2 + mc.m2_offset[gp_nd_pair_index(D, a, b)];
-            for (int j = 0; j < n[b]; j++)
-                for (int i = 0; i < n[a]; i++) {
-                    double x = lo[a] + i * h[a], y = lo[b] + j * h[b], s = 0.0;
+            for (int j = 0; j < nm[b]; j++)
+                for (int i = 0; i < nm[a]; i++) {
+                    double x = lo[a] + i * hm[a], y = lo[b] + j * hm[b], s = 0.0;
                     for (int p = 0; p < 8; p++)
                         for (int q = 0; q < 8; q++)
                             s += gw[p] * gw[q] *
-                                 density2(a, b, x + 0.5 * h[a] * gx[p], y + 0.5 * h[b] * gx[q]);
-                    m2[i + (long)n[a] * j] = s / 4.0;
+                                 density2(a, b, x + 0.5 * hm[a] * gx[p], y + 0.5 * hm[b] * gx[q]);
+                    m2[i + (long)nm[a] * j] = s / 4.0;
                 }
         }
     memcpy(node.frames[0].marginal1, g->marginal1, sizeof(double) * (size_t)mc.m1_size);
@@ -224,19 +228,22 @@ static void gaussian_case(double r, gauss_l1 *out) {
     gp_distances c1[D], c2[D], n1[D], n2[D], s1[D], s2[D];
     int res = 1;
     CHECK(gp_nd_compare_frames(&pi, 0, &mc, 0, c1, c2, &res, &err) == GP_OK && !res);
-    CHECK(gp_nd_compare_frames(&pi, 0, &node, 0, n1, n2, &res, &err) == GP_OK && !res);
     CHECK(gp_nd_compare_frames(&mc, 0, &pi, 0, s1, s2, &res, &err) == GP_OK && !res);
+    int same = r == rmc;
+    if (same)
+        CHECK(gp_nd_compare_frames(&pi, 0, &node, 0, n1, n2, &res, &err) == GP_OK && !res);
     for (int a = 0; a < D; a++) {
         /* PI against PI as before: the plain L1 of the node values against the averages */
         double l1 = 0.0;
-        for (int i = 0; i < n[a]; i++)
+        for (int i = 0; same && i < n[a]; i++)
             l1 += fabs(f->marginal1[pi.m1_offset[a] + i] - g->marginal1[mc.m1_offset[a] + i]);
-        CHECK_CLOSE(n1[a].l1, l1 * h[a], 1e-15);
+        if (same)
+            CHECK_CLOSE(n1[a].l1, l1 * h[a], 1e-15);
         CHECK_CLOSE(s1[a].l1, c1[a].l1, 1e-16); /* either order converts the PI side */
         CHECK_CLOSE(s2[a].l1, c2[a].l1, 1e-16);
-        out->l1_node[a] = n1[a].l1;
+        out->l1_node[a] = same ? n1[a].l1 : NAN;
         out->l1_cell[a] = c1[a].l1;
-        out->l1_node[D + a] = n2[a].l1;
+        out->l1_node[D + a] = same ? n2[a].l1 : NAN;
         out->l1_cell[D + a] = c2[a].l1;
     }
     gp_nd_result_free(&pi);
@@ -247,8 +254,8 @@ static void gaussian_case(double r, gauss_l1 *out) {
 static void test_gaussian(void) {
     static const char *names[D + 3] = {"x", "v", "eta", "x,v", "x,eta", "v,eta"};
     gauss_l1 coarse, fine;
-    gaussian_case(0.5, &coarse);
-    gaussian_case(0.25, &fine);
+    gaussian_case(0.5, 0.5, &coarse);
+    gaussian_case(0.25, 0.25, &fine);
     for (int m = 0; m < D + 3; m++) {
         double order = log2(coarse.l1_cell[m] / fine.l1_cell[m]);
         printf("%-6s node L1 %.4g, %.4g (0.0403 (h/sd)^2: %.4g, %.4g); cell-average L1 %.3g, "
@@ -264,11 +271,69 @@ static void test_gaussian(void) {
         CHECK(coarse.l1_cell[m] < 0.02 * coarse.l1_node[m]);
         CHECK(fine.l1_cell[m] < 0.002 * fine.l1_node[m]);
     }
+    /* MC bins on another grid (0.3 sd against the PI's 0.25 and 0.5 sd): the PI's spline
+     * integrated over the MC's bins, no resampling; the error is the interpolant's, below
+     * the same-grid error of the coarser spacing and near that of the finer */
+    gauss_l1 other_f, other_c;
+    gaussian_case(0.25, 0.3, &other_f);
+    gaussian_case(0.5, 0.3, &other_c);
+    for (int m = 0; m < D + 3; m++) {
+        printf("%-6s PI at 0.25 / 0.5 sd against MC bins of 0.3 sd: cell-average L1 %.3g, %.3g\n",
+               names[m], other_f.l1_cell[m], other_c.l1_cell[m]);
+        CHECK(other_f.l1_cell[m] < 3.0 * fine.l1_cell[m]);
+        CHECK(other_c.l1_cell[m] < 3.0 * coarse.l1_cell[m]);
+        CHECK(other_f.l1_cell[m] < 0.05 * other_c.l1_cell[m]); /* h^6: 64 times smaller */
+    }
+}
+
+/* The averages over another axis equal the same-grid stencil when the axes agree, and a
+ * pair's tensor averages equal the product of the lines' for a product of node values. */
+static void test_onto(void) {
+    enum { NA = 23, NB = 17 };
+    double p[NA], q[NB], pq[NA * NB], s1[NA], s2[NA], t[NB], u[NA * NB], w[NA * NB];
+    gp_error err;
+    for (int i = 0; i < NA; i++)
+        p[i] = exp(-0.02 * (i - 11) * (i - 11)) + 0.1 * sin(i);
+    for (int j = 0; j < NB; j++)
+        q[j] = exp(-0.05 * (j - 8) * (j - 8));
+    for (int j = 0; j < NB; j++)
+        for (int i = 0; i < NA; i++)
+            pq[i + NA * j] = p[i] * q[j];
+    gp_cell_axis a = {NA, -1.0, 0.1}, b = {NB, 2.0, 0.25};
+    CHECK(gp_cell_averages_line(p, NA, s1, &err) == GP_OK);
+    CHECK(gp_cell_averages_onto_line(p, a, a, s2, &err) == GP_OK);
+    double worst = 0.0;
+    for (int i = 0; i < NA; i++)
+        worst = fmax(worst, fabs(s1[i] - s2[i]));
+    printf("onto the same axis against the stencil: %.2g (line)", worst);
+    /* not to rounding: the second pole's recursion starts on the first pole's output, which
+     * does not vanish beyond the box, so the 3-node padding of the stencil and the wider one
+     * here differ at the end nodes (3.5e-8 of p there, falling like 0.043^i inwards) */
+    CHECK(worst < 1e-7);
+    CHECK(gp_cell_averages_pair(pq, NA, NB, u, &err) == GP_OK);
+    CHECK(gp_cell_averages_onto_pair(pq, a, b, a, b, w, &err) == GP_OK);
+    worst = 0.0;
+    for (int k = 0; k < NA * NB; k++)
+        worst = fmax(worst, fabs(u[k] - w[k]));
+    printf(", %.2g (pair)\n", worst);
+    CHECK(worst < 1e-7);
+    gp_cell_axis a2 = {31, -1.3, 0.083}, b2 = {11, 2.1, 0.4}; /* wider and narrower bins */
+    double la[31], lb[11], pair[31 * 11];
+    CHECK(gp_cell_averages_onto_line(p, a, a2, la, &err) == GP_OK);
+    CHECK(gp_cell_averages_onto_line(q, b, b2, lb, &err) == GP_OK);
+    CHECK(gp_cell_averages_onto_pair(pq, a, b, a2, b2, pair, &err) == GP_OK);
+    worst = 0.0;
+    for (int j = 0; j < 11; j++)
+        for (int i = 0; i < 31; i++)
+            worst = fmax(worst, fabs(pair[i + 31 * j] - la[i] * lb[j]));
+    CHECK(worst < 1e-14);
+    (void)t;
 }
 
 int main(void) {
     test_stencil();
     test_polynomials();
     test_gaussian();
+    test_onto();
     return gp_test_finish("test_nd_compare");
 }

@@ -1,8 +1,11 @@
 /* Cell averages of the quintic B-spline interpolant of node values (core/cell_average.h):
- * the engine's prefilter on one line with 3 zero nodes beyond each end (the recursions'
- * initial values for zero-continued data are exact, so the coefficients of the nodes
- * -3 .. n + 2, all the stencil reads, are those of the whole line), then the 7-tap stencil
- * of the degree-6 B-spline's integer values. */
+ * the engine's prefilter on one line with zero nodes beyond each end (3 for the stencil,
+ * enough for the other axis's bins otherwise), then the 7-tap stencil of the degree-6
+ * B-spline's integer values, or the closed-form integrals of B5 over another axis's bins.
+ * The first pole's recursions are exact for zero-continued data; the second starts on the
+ * first's output, which does not vanish beyond the box, so the coefficients at the end
+ * nodes carry a relative error of a few 1e-8 with 3 padding nodes, falling like 0.043^i
+ * inwards (where a density has its tails: immaterial). */
 #include "core/cell_average.h"
 
 #include <math.h>
@@ -20,11 +23,12 @@ const double gp_cell_stencil[7] = {1.0 / 46080.0,     722.0 / 46080.0,   10543.0
                                    23548.0 / 46080.0, 10543.0 / 46080.0, 722.0 / 46080.0,
                                    1.0 / 46080.0};
 
-/* Coefficients of n values (stride s) into c[k cs], k = 0 .. n + 2 PAD - 1, node k - PAD. */
-static void line_coeffs(const double *data, long n, long s, double *c, long cs) {
-    const long np = n + 2 * PAD;
+/* Coefficients of n values (stride s) into c[k cs], k = 0 .. n + 2 pad - 1, node k - pad. */
+static void line_coeffs_padded(const double *data, long n, long s, long pad, double *c,
+                               long cs) {
+    const long np = n + 2 * pad;
     for (long k = 0; k < np; k++)
-        c[k * cs] = (k >= PAD && k < PAD + n) ? GAIN * data[(k - PAD) * s] : 0.0;
+        c[k * cs] = (k >= pad && k < pad + n) ? GAIN * data[(k - pad) * s] : 0.0;
     const double z[2] = {Z1, Z2};
     for (int q = 0; q < 2; q++) {
         const double zq = z[q];
@@ -34,6 +38,10 @@ static void line_coeffs(const double *data, long n, long s, double *c, long cs) 
         for (long k = np - 2; k >= 0; k--)
             c[k * cs] = fma(zq, c[(k + 1) * cs], -zq * c[k * cs]);
     }
+}
+
+static void line_coeffs(const double *data, long n, long s, double *c, long cs) {
+    line_coeffs_padded(data, n, s, PAD, c, cs);
 }
 
 /* out[i os] = sum_m A(m) c[(i + PAD - m) cs] for i < n. */
@@ -74,6 +82,110 @@ gp_status gp_cell_averages_pair(const double *p, long na, long nb, double *out, 
         stencil(c + pa * l, na, 1, t + na * l, 1);
     for (long i = 0; i < na; i++)
         stencil(t + i, nb, na, out + i, na);
+    free(c);
+    return GP_OK;
+}
+
+/* The centred quintic B-spline's integral from -3 to t: (1/720) sum_k (-1)^k C(6, k)
+ * (t + 3 - k)_+^6, evaluated for t <= 0 (terms below 1) and by symmetry, 1 - I(-t), above. */
+static double b5_integral(double t) {
+    if (t > 0.0)
+        return 1.0 - b5_integral(-t);
+    static const double binom[7] = {1, 6, 15, 20, 15, 6, 1};
+    double s = 0.0;
+    for (int k = 0; k < 7; k++) {
+        double u = t + 3.0 - k;
+        if (u <= 0.0)
+            break;
+        double u2 = u * u, u6 = u2 * u2 * u2;
+        s += (k & 1 ? -binom[k] : binom[k]) * u6;
+    }
+    return s / 720.0;
+}
+
+/* Coefficient padding that covers dst's bins: 3 nodes beyond the farthest bin edge. */
+static long onto_pad(gp_cell_axis src, gp_cell_axis dst) {
+    double hi = src.lo + (src.n - 1) * src.h;
+    double below = src.lo - (dst.lo - dst.h / 2), above = dst.lo + (dst.n - 1) * dst.h + dst.h / 2 - hi;
+    double beyond = fmax(0.0, fmax(below, above)) / src.h;
+    return PAD + (long)ceil(beyond) + 1;
+}
+
+/* w[k np + j] = (h / h') int over dst bin k of B5((x - x_j) / h) dx, node j - pad. */
+static void onto_weights(gp_cell_axis src, gp_cell_axis dst, long pad, double *w) {
+    const long np = src.n + 2 * pad;
+    for (long k = 0; k < dst.n; k++) {
+        double e0 = dst.lo + (k - 0.5) * dst.h, e1 = e0 + dst.h;
+        for (long j = 0; j < np; j++) {
+            double xj = src.lo + (j - pad) * src.h;
+            double u0 = (e0 - xj) / src.h, u1 = (e1 - xj) / src.h;
+            w[k * np + j] = (u1 <= -3.0 || u0 >= 3.0)
+                                ? 0.0
+                                : src.h / dst.h * (b5_integral(fmin(u1, 3.0)) -
+                                                   b5_integral(fmax(u0, -3.0)));
+        }
+    }
+}
+
+gp_status gp_cell_averages_onto_line(const double *p, gp_cell_axis src, gp_cell_axis dst,
+                                     double *out, gp_error *err) {
+    long pad = onto_pad(src, dst), np = src.n + 2 * pad;
+    double *c = malloc(sizeof *c * (size_t)(np + np * dst.n));
+    if (!c)
+        return gp_error_set(err, GP_ERR_NOMEM, "cell averages: out of memory (%ld values)",
+                            src.n);
+    double *w = c + np;
+    line_coeffs_padded(p, src.n, 1, pad, c, 1);
+    onto_weights(src, dst, pad, w);
+    for (long k = 0; k < dst.n; k++) {
+        double s = 0.0;
+        for (long j = 0; j < np; j++)
+            s += w[k * np + j] * c[j];
+        out[k] = s;
+    }
+    free(c);
+    return GP_OK;
+}
+
+gp_status gp_cell_averages_onto_pair(const double *p, gp_cell_axis src_a, gp_cell_axis src_b,
+                                     gp_cell_axis dst_a, gp_cell_axis dst_b, double *out,
+                                     gp_error *err) {
+    long pad_a = onto_pad(src_a, dst_a), pad_b = onto_pad(src_b, dst_b);
+    long pa = src_a.n + 2 * pad_a, pb = src_b.n + 2 * pad_b;
+    size_t need = (size_t)(pa * pb + (pa > pb ? pa : pb) + dst_a.n * pa + dst_b.n * pb +
+                           dst_a.n * pb);
+    double *c = malloc(sizeof *c * need);
+    if (!c)
+        return gp_error_set(err, GP_ERR_NOMEM, "cell averages: out of memory (%ld x %ld values)",
+                            src_a.n, src_b.n);
+    double *col = c + pa * pb, *wa = col + (pa > pb ? pa : pb), *wb = wa + dst_a.n * pa;
+    double *t = wb + dst_b.n * pb; /* dst_a.n x pb */
+    for (long l = 0; l < pb; l++) /* zero rows of b's padding, then along a on each b node */
+        for (long k = 0; k < pa; k++)
+            c[k + pa * l] = 0.0;
+    for (long j = 0; j < src_b.n; j++)
+        line_coeffs_padded(p + src_a.n * j, src_a.n, 1, pad_a, c + pa * (j + pad_b), 1);
+    for (long k = 0; k < pa; k++) { /* along b, column k */
+        for (long l = 0; l < src_b.n; l++)
+            col[l] = c[k + pa * (l + pad_b)];
+        line_coeffs_padded(col, src_b.n, 1, pad_b, c + k, pa);
+    }
+    onto_weights(src_a, dst_a, pad_a, wa);
+    onto_weights(src_b, dst_b, pad_b, wb);
+    for (long l = 0; l < pb; l++) /* t[i + dst_a.n l] = sum_k wa[i, k] c[k, l] */
+        for (long i = 0; i < dst_a.n; i++) {
+            double s = 0.0;
+            for (long k = 0; k < pa; k++)
+                s += wa[i * pa + k] * c[k + pa * l];
+            t[i + dst_a.n * l] = s;
+        }
+    for (long m = 0; m < dst_b.n; m++)
+        for (long i = 0; i < dst_a.n; i++) {
+            double s = 0.0;
+            for (long l = 0; l < pb; l++)
+                s += wb[m * pb + l] * t[i + dst_a.n * l];
+            out[i + dst_a.n * m] = s;
+        }
     free(c);
     return GP_OK;
 }

@@ -29,4 +29,23 @@ gp_status gp_cell_averages_line(const double *p, long n, double *out, gp_error *
  * stencil: the averages over the cells of both axes. out may be p. */
 gp_status gp_cell_averages_pair(const double *p, long na, long nb, double *out, gp_error *err);
 
+/* One axis: n nodes at lo + i h (the source), or n bins of width h centred there (the
+ * destination). */
+typedef struct {
+    long n;
+    double lo, h;
+} gp_cell_axis;
+
+/* Averages of src's interpolant (node values p) over the bins of another axis dst (any n,
+ * lo, h: the integral of each B5 piece in closed form, zero data beyond src's box) into out
+ * (dst.n values). With dst = src it equals gp_cell_averages_line. */
+gp_status gp_cell_averages_onto_line(const double *p, gp_cell_axis src, gp_cell_axis dst,
+                                     double *out, gp_error *err);
+
+/* The same for a pair (src_a.n x src_b.n node values, a fastest) onto dst_a x dst_b bins
+ * (out: dst_a.n x dst_b.n, a fastest). */
+gp_status gp_cell_averages_onto_pair(const double *p, gp_cell_axis src_a, gp_cell_axis src_b,
+                                     gp_cell_axis dst_a, gp_cell_axis dst_b, double *out,
+                                     gp_error *err);
+
 #endif

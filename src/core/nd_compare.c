@@ -40,6 +40,21 @@ static int same_axis(const gp_nd_result *a, int i, const gp_nd_result *b) {
     return a->n[i] == b->n[i] && a->lo[i] == b->lo[i] && a->hi[i] == b->hi[i];
 }
 
+static gp_cell_axis axis_of(const gp_nd_result *r, int a) {
+    gp_cell_axis x = {r->n[a], r->lo[a], spacing(r, a)};
+    return x;
+}
+
+/* Node values against bins on another axis i: the node side's interpolant is averaged
+ * over the other side's bins (exact integrals), so the histograms are never resampled.
+ * Only when the node side has no standard errors (a PI result has none). */
+static int onto_other_bins(const gp_nd_result *a, const gp_nd_result *b, int conv, int i) {
+    if (!conv || same_axis(a, i, b))
+        return 0;
+    const gp_nd_result *nodes = conv == 1 ? a : b;
+    return nodes->n_frames > 0 && !nodes->frames[0].marginal1_se;
+}
+
 static gp_distances distances(const double *pa, const double *pb, const double *sa,
                               const double *sb, size_t n, double cell, double h1) {
     gp_distances d;
@@ -84,6 +99,21 @@ gp_status gp_nd_compare_frames(const gp_nd_result *a, int ia, const gp_nd_result
         const double *sa = fa->marginal1_se ? fa->marginal1_se + a->m1_offset[i] : NULL;
         const double *sb = fb->marginal1_se ? fb->marginal1_se + b->m1_offset[i] : NULL;
         double h = spacing(a, i);
+        if (onto_other_bins(a, b, conv, i)) { /* the node values' averages over the bins */
+            int to_b = conv == 1;
+            const gp_nd_result *bins = to_b ? b : a;
+            st = gp_cell_averages_onto_line(to_b ? pa : pb, axis_of(to_b ? a : b, i),
+                                            axis_of(bins, i), ca, err);
+            if (st != GP_OK)
+                break;
+            if (to_b)
+                pa = ca;
+            else
+                pb = ca;
+            dist1[i] = distances(pa, pb, sa, sb, (size_t)bins->n[i], spacing(bins, i),
+                                 spacing(bins, i));
+            continue;
+        }
         if (conv == 1 && (st = gp_cell_averages_line(pa, a->n[i], ca, err)) == GP_OK)
             pa = ca;
         if (conv == 2 && (st = gp_cell_averages_line(pb, b->n[i], ca, err)) == GP_OK)
@@ -110,6 +140,22 @@ gp_status gp_nd_compare_frames(const gp_nd_result *a, int ia, const gp_nd_result
             const double *pb = fb->marginal2 + b->m2_offset[p];
             const double *sa = fa->marginal2_se ? fa->marginal2_se + a->m2_offset[p] : NULL;
             const double *sb = fb->marginal2_se ? fb->marginal2_se + b->m2_offset[p] : NULL;
+            if (onto_other_bins(a, b, conv, i) || onto_other_bins(a, b, conv, j)) {
+                int to_b = conv == 1;
+                const gp_nd_result *nodes = to_b ? a : b, *bins = to_b ? b : a;
+                st = gp_cell_averages_onto_pair(to_b ? pa : pb, axis_of(nodes, i),
+                                                axis_of(nodes, j), axis_of(bins, i),
+                                                axis_of(bins, j), ca, err);
+                if (st != GP_OK)
+                    break;
+                if (to_b)
+                    pa = ca;
+                else
+                    pb = ca;
+                dist2[p] = distances(pa, pb, sa, sb, (size_t)bins->n[i] * bins->n[j],
+                                     spacing(bins, i) * spacing(bins, j), 0.0);
+                continue;
+            }
             if (conv == 1 && (st = gp_cell_averages_pair(pa, a->n[i], a->n[j], ca, err)) == GP_OK)
                 pa = ca;
             if (conv == 2 && (st = gp_cell_averages_pair(pb, b->n[i], b->n[j], ca, err)) == GP_OK)
