@@ -132,7 +132,7 @@ set(GP_TESTS_ASAN test_bspline test_case test_case_examples test_closed_form tes
   test_steady_tail test_sweep cli_case_errors cli_compare cli_export cli_reliability
   cli_robust cli_steady cli_steady_resume cli_sweep test_case_keys test_model_plugin
   test_toy_scheme test_zero_one test_mc_se cli_casefile_keys test_units test_noisy_lyapunov
-  cli_excitation cli_nd_plot test_train_physical test_det_nd)
+  cli_excitation cli_nd_plot test_train_physical test_det_nd test_nd_steady_resume)
 function(gp_test_labels name)
   set(labels quick)
   if(name IN_LIST GP_TESTS_SLOW)

@@ -10,6 +10,7 @@
 
 #include "gearpi/error.h"
 #include "gearpi/nd_result.h"
+#include "gearpi/nd_steady.h"
 #include "gearpi/export.h"
 
 GP_BEGIN_DECLS
@@ -32,8 +33,15 @@ typedef struct gp_nd_state {
     long step;         /* steps done from the start */
     int frames_done;   /* frames of the result complete */
     long n_values;
-    double *values;    /* PI: the density; MC: the samples' states (owned when read) */
+    double *values;    /* PI: the density; MC: the samples' states; kind "steady": the
+                          solve's iterate (owned when read) */
+    /* kind "steady" (gearpi pi --steady stopped during its solve): the solve's state, its
+     * x = values when read; step = its applications, frames_done 0 */
+    gp_nd_steady_state steady;
 } gp_nd_state;
+
+/* Release what a state read by gp_nd_checkpoint_read owns (values, the steady arrays). */
+void gp_nd_state_free(gp_nd_state *s);
 
 /* Write the checkpoint: the result so far (r, whose case_text and version identify the
  * run) and the state s, atomically. */

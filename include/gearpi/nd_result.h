@@ -118,6 +118,11 @@ typedef struct gp_nd_result {
     int n_meshes;    /* reliability per mesh in every frame (mesh_rel) when > 0 */
     gp_nd_mesh mesh[GP_ND_MAX_MESHES];
     double rate_window; /* MC: crossings counted over (t - rate_window, t] (time); PI: 0 */
+    /* gearpi pi --steady: steady.on, with what the solve found (nd_steady.h): lambda1 the
+     * mass ratio of a period, residual, applications (periods), fell_back, depth;
+     * stepped_periods the fall-back's periods; lambda2 and gap NaN (no Ritz values) */
+    gp_result_steady steady;
+    long steady_stepped_periods;
 } gp_nd_result;
 
 /* Index of the pair (a, b), a != b, among the d (d - 1) / 2 pairs in the order (0,1),

@@ -34,7 +34,56 @@ typedef struct gp_nd_steady_info {
     double seconds;        /* wall time */
     double bytes;          /* the solve's memory, (2 depth + 9) 8 bytes a node */
     char message[256];     /* what happened, one line ("" if nothing to say) */
+    int resumed;           /* 1: the solve went on from a checkpointed state */
+    long resumed_at;       /* the periods that state had applied */
 } gp_nd_steady_info;
+
+/* The state of a solve at a period boundary, for a checkpoint of a long solve (gearpi pi
+ * --steady --checkpoint) and its resume: the iterate the next period starts from, the
+ * period counts and, when it is kept, the acceleration's history (m differences: the QR
+ * factor Q of their weighted residual differences and their images dG, n x m each, R, and
+ * the last residual fp and image gp), with which a resumed solve repeats the bits of a solve
+ * never stopped; without it the acceleration starts afresh from the iterate (more periods,
+ * the same stop rule). Arrays: views into the solver's buffers during a checkpoint call;
+ * owned by whoever read them for a resume (gp_nd_steady_state_free). */
+typedef struct gp_nd_steady_state {
+    int stage;             /* 1: the acceleration, 2: the fall-back's stepping */
+    long applications;     /* periods applied so far (both stages) */
+    long accel_periods;    /* the acceleration's periods so far (stage 2: all it made) */
+    long stepped_periods;  /* the fall-back's periods so far */
+    double start_residual; /* the start density's residual */
+    double accel_residual; /* stage 2: the acceleration's last residual */
+    int depth;             /* the acceleration's depth */
+    int m;                 /* differences in the history (0 with have_prev 0: none kept) */
+    int have_prev;         /* 1: the history (fp, gp and m differences) is kept */
+    long n;                /* values of a density */
+    double *x;             /* n: the iterate (mass 1) */
+    double *fp, *gp;       /* n each, or NULL (no history) */
+    double *Q, *dG;        /* n x m each, or NULL */
+    double *R;             /* depth x depth row-major, or NULL */
+} gp_nd_steady_state;
+
+/* Release the arrays of a state that owns them (s may be NULL) and zero it. */
+void gp_nd_steady_state_free(gp_nd_steady_state *s);
+
+/* Checkpoints and resume of a solve (gp_nd_steady_resumable). */
+typedef struct gp_nd_steady_control {
+    /* called at the end of every `every`-th period (every < 1: each period) with the
+     * state; a status other than GP_OK stops the solve with it. NULL: no checkpoints. */
+    gp_status (*checkpoint)(void *ctx, const gp_nd_steady_state *s, gp_error *err);
+    void *ctx;
+    long every;
+    /* the history goes with the state when its (2 m + 2) densities take at most this many
+     * bytes (0: never, < 0: always) */
+    double history_bytes;
+    const gp_nd_steady_state *resume; /* NULL, or the state to go on from (its n must be the
+                                         grid's; its history used when its depth is the
+                                         solve's) */
+} gp_nd_steady_control;
+
+/* The history's limit of gearpi pi --steady --checkpoint: 256 MiB (C6's grid keeps it at
+ * depth 30; C5's 1.28e6 nodes do not: 630 MiB). */
+#define GP_ND_STEADY_HISTORY_BYTES (256.0 * 1024.0 * 1024.0)
 
 /* The acceleration's depth for a grid of `nodes` nodes: want (the case's anderson_depth),
  * cut so that the solve's memory stays within budget_bytes (<= 0: no cut) but at least 2
@@ -50,6 +99,14 @@ int gp_nd_steady_depth(long nodes, int want, double budget_bytes, double *bytes)
  * (info->converged = 0, said in info->message). GP_ERR_INVALID for a period off the step. */
 gp_status gp_nd_steady(const gp_nd_problem *pb, double period, const gp_steady_opts *o,
                        int depth, double *p, gp_nd_steady_info *info, gp_error *err);
+
+/* gp_nd_steady with checkpoints at period boundaries and a resume (ctl may be NULL: then
+ * exactly gp_nd_steady). p is the start density as for gp_nd_steady (the fall-back may go
+ * back to it), also when resuming; the state's iterate replaces it. info->applications and
+ * info->stepped_periods count the periods before the resume too. */
+gp_status gp_nd_steady_resumable(const gp_nd_problem *pb, double period, const gp_steady_opts *o,
+                                 int depth, const gp_nd_steady_control *ctl, double *p,
+                                 gp_nd_steady_info *info, gp_error *err);
 
 /* The steady density of pb from its own start (its Gaussian, or pb->start_density), into a
  * new density *out (gp_nd_free): for a caller that then runs gp_nd_run with

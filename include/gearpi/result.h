@@ -53,6 +53,8 @@ typedef struct gp_result_steady {
     long applications;      /* applications of P (one period each) */
     int period2;            /* 1: near-period-2T response (lambda_2 near -lambda_1) */
     int fell_back;          /* 1: found by stepping (gap below gap_min, or ARPACK failed) */
+    int depth;              /* the Anderson acceleration's depth (differences kept; 0: none
+                               used, or not recorded by an older file) */
     /* Quasi-stationary first passage (steady.h, gp_steady_info): absorbing = 1 when the
      * operator emptied the absorbing region r->absorb after every step; then the starting
      * density is the survivors' settled density (mass 1) and: */

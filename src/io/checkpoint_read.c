@@ -279,6 +279,8 @@ static void read_pi(gp_h5_reader *rd, hid_t file, gp_pi_snapshot *s) {
         q->period2 = (int)attr_i64(rd, g, "steady_period2", 0, 1);
         q->fell_back = (int)attr_i64(rd, g, "steady_fell_back", 0, 1);
         q->absorbing = (int)attr_i64(rd, g, "steady_absorbing", 0, 1);
+        if (!rd->failed && H5Aexists(g, "steady_depth") > 0) /* optional: absent in older files */
+            q->depth = (int)attr_i64(rd, g, "steady_depth", 0, 1000000);
         q->survival_ratio = attr_f64(rd, g, "qs_survival_ratio");
         q->escape_rate = attr_f64(rd, g, "qs_escape_rate");
         q->mean_first_passage = attr_f64(rd, g, "qs_mean_first_passage");

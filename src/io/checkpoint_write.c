@@ -202,6 +202,7 @@ static void write_pi(writer *w, hid_t file, const gp_pi_snapshot *s) {
         attr_i64(w, g, "steady_period2", q->period2);
         attr_i64(w, g, "steady_fell_back", q->fell_back);
         attr_i64(w, g, "steady_absorbing", q->absorbing);
+        attr_i64(w, g, "steady_depth", q->depth);
         attr_f64(w, g, "qs_survival_ratio", q->survival_ratio);
         attr_f64(w, g, "qs_escape_rate", q->escape_rate);
         attr_f64(w, g, "qs_mean_first_passage", q->mean_first_passage);

@@ -324,6 +324,8 @@ static void read_root(gp_h5_reader *rd, hid_t file, gp_result *r) {
         s->applications = (long)attr_integer(rd, file, "/", "steady_applications", 0, LONG_MAX);
         s->period2 = (int)attr_integer(rd, file, "/", "steady_period2", 0, 1);
         s->fell_back = (int)attr_integer(rd, file, "/", "steady_fell_back", 0, 1);
+        if (!rd->failed && H5Aexists(file, "steady_depth") > 0) /* optional: older files */
+            s->depth = (int)attr_integer(rd, file, "/", "steady_depth", 0, 1000000);
     }
     if (!rd->failed && !(isfinite(r->period) && r->period > 0))
         gp_h5_fail(rd, GP_ERR_IO, "attribute 'period' of / is %g, not a positive number",

@@ -238,6 +238,7 @@ static void write_root(writer *w, hid_t file, const gp_result *r) {
         attr_long(w, file, "/", "steady_applications", s->applications);
         attr_int(w, file, "/", "steady_period2", s->period2);
         attr_int(w, file, "/", "steady_fell_back", s->fell_back);
+        attr_int(w, file, "/", "steady_depth", s->depth);
     }
     if (r->case_text && strlen(r->case_text) < GP_H5_CASE_ATTR_MAX)
         attr_string(w, file, "/", "case", r->case_text);

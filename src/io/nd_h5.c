@@ -9,6 +9,7 @@
 #include "gearpi/nd_h5.h"
 
 #include <errno.h>
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -177,6 +178,50 @@ static void write_reliability(writer *w, hid_t file, const gp_nd_result *r) {
     H5Gclose(g);
 }
 
+/* the root attributes of the steady-state figures (the 2-D result's names) */
+static void write_steady_figures(writer *w, hid_t file, const gp_nd_result *r) {
+    const gp_result_steady *q = &r->steady;
+    int one = 1;
+    put_scalar(w, file, "steady", H5T_STD_I32LE, H5T_NATIVE_INT, &one);
+    put_scalar(w, file, "steady_lambda1", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, &q->lambda1);
+    put_scalar(w, file, "steady_residual", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, &q->residual);
+    put_scalar(w, file, "steady_applications", H5T_STD_I64LE, H5T_NATIVE_LONG, &q->applications);
+    put_scalar(w, file, "steady_stepped_periods", H5T_STD_I64LE, H5T_NATIVE_LONG,
+               &r->steady_stepped_periods);
+    put_scalar(w, file, "steady_fell_back", H5T_STD_I32LE, H5T_NATIVE_INT, &q->fell_back);
+    put_scalar(w, file, "steady_depth", H5T_STD_I32LE, H5T_NATIVE_INT, &q->depth);
+}
+
+/* /state/steady: the steady-state solve's state (kind "steady"; its iterate is /state/values) */
+static void write_steady_state(writer *w, hid_t sg, const gp_nd_steady_state *q) {
+    hid_t g = H5Gcreate2(sg, "steady", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+    if (g < 0) {
+        wfail(w, "state/steady");
+        return;
+    }
+    put_scalar(w, g, "stage", H5T_STD_I32LE, H5T_NATIVE_INT, &q->stage);
+    put_scalar(w, g, "applications", H5T_STD_I64LE, H5T_NATIVE_LONG, &q->applications);
+    put_scalar(w, g, "accel_periods", H5T_STD_I64LE, H5T_NATIVE_LONG, &q->accel_periods);
+    put_scalar(w, g, "stepped_periods", H5T_STD_I64LE, H5T_NATIVE_LONG, &q->stepped_periods);
+    put_scalar(w, g, "start_residual", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, &q->start_residual);
+    put_scalar(w, g, "accel_residual", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, &q->accel_residual);
+    put_scalar(w, g, "depth", H5T_STD_I32LE, H5T_NATIVE_INT, &q->depth);
+    put_scalar(w, g, "m", H5T_STD_I32LE, H5T_NATIVE_INT, &q->m);
+    put_scalar(w, g, "have_prev", H5T_STD_I32LE, H5T_NATIVE_INT, &q->have_prev);
+    if (q->have_prev) {
+        hsize_t n = (hsize_t)q->n, nm[2] = {(hsize_t)q->m, (hsize_t)q->n};
+        hsize_t rr[2] = {(hsize_t)q->depth, (hsize_t)q->depth};
+        put_doubles(w, g, "fp", 1, &n, q->fp);
+        put_doubles(w, g, "gp", 1, &n, q->gp);
+        if (q->m > 0) {
+            put_doubles(w, g, "Q", 2, nm, q->Q);
+            put_doubles(w, g, "dG", 2, nm, q->dG);
+            put_doubles(w, g, "R", 2, rr, q->R);
+        }
+    }
+    H5Gclose(g);
+}
+
 static void write_all(writer *w, hid_t file, const gp_nd_result *r, const gp_nd_state *s) {
     int d = r->d, one = GP_ND_H5_FORMAT_VERSION;
     put_string(w, file, "format", ND_FORMAT_NAME);
@@ -196,6 +241,8 @@ static void write_all(writer *w, hid_t file, const gp_nd_result *r, const gp_nd_
     put_scalar(w, file, "wall_seconds", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, &r->wall_seconds);
     put_scalar(w, file, "samples", H5T_STD_I64LE, H5T_NATIVE_LONG, &r->samples);
     put_scalar(w, file, "seed", H5T_STD_U64LE, H5T_NATIVE_ULLONG, &r->seed);
+    if (r->steady.on) /* gearpi pi --steady: what the solve found (absent: no solve) */
+        write_steady_figures(w, file, r);
     char pmsg[160];
     if (r->has_physical && gp_h5_write_scales(file, &r->physical, pmsg, sizeof pmsg) < 0)
         wfail(w, pmsg); /* the scales of a [physical] case (docs/UNITS.md) */
@@ -314,6 +361,8 @@ static void write_all(writer *w, hid_t file, const gp_nd_result *r, const gp_nd_
         put_scalar(w, sg, "frames_done", H5T_STD_I32LE, H5T_NATIVE_INT, &s->frames_done);
         hsize_t nv = (hsize_t)s->n_values;
         put_doubles(w, sg, "values", 1, &nv, s->values);
+        if (!strcmp(s->kind, "steady"))
+            write_steady_state(w, sg, &s->steady);
         H5Gclose(sg);
     }
 }
@@ -558,6 +607,69 @@ static void get_int_attr(gp_h5_reader *rd, hid_t loc, const char *name, int *out
     get_scalar(rd, loc, name, H5T_NATIVE_INT, out);
 }
 
+/* an array of exactly n doubles, allocated */
+static double *get_array(gp_h5_reader *rd, hid_t loc, const char *name, size_t n) {
+    if (rd->failed)
+        return NULL;
+    double *a = malloc((n ? n : 1) * sizeof *a);
+    if (!a) {
+        gp_h5_fail(rd, GP_ERR_NOMEM, "out of memory for /state/steady/%s", name);
+        return NULL;
+    }
+    get_doubles(rd, loc, name, (hsize_t)n, a);
+    return a;
+}
+
+static void read_steady_state(gp_h5_reader *rd, hid_t sg, gp_nd_state *s) {
+    hid_t g = gp_h5_open_group(rd, sg, "steady", "/state/steady");
+    if (g < 0)
+        return;
+    gp_nd_steady_state *q = &s->steady;
+    get_scalar(rd, g, "stage", H5T_NATIVE_INT, &q->stage);
+    get_scalar(rd, g, "applications", H5T_NATIVE_LONG, &q->applications);
+    get_scalar(rd, g, "accel_periods", H5T_NATIVE_LONG, &q->accel_periods);
+    get_scalar(rd, g, "stepped_periods", H5T_NATIVE_LONG, &q->stepped_periods);
+    get_scalar(rd, g, "start_residual", H5T_NATIVE_DOUBLE, &q->start_residual);
+    get_scalar(rd, g, "accel_residual", H5T_NATIVE_DOUBLE, &q->accel_residual);
+    get_scalar(rd, g, "depth", H5T_NATIVE_INT, &q->depth);
+    get_scalar(rd, g, "m", H5T_NATIVE_INT, &q->m);
+    get_scalar(rd, g, "have_prev", H5T_NATIVE_INT, &q->have_prev);
+    q->n = s->n_values;
+    q->x = s->values;
+    if (!rd->failed && ((q->stage != 1 && q->stage != 2) || q->applications < 0 ||
+                        q->depth < 0 || q->depth > 100000 || q->m < 0 || q->m > q->depth ||
+                        (q->have_prev != 0 && q->have_prev != 1)))
+        gp_h5_fail(rd, GP_ERR_IO, "/state/steady: stage %d, depth %d, m %d do not fit",
+                   q->stage, q->depth, q->m);
+    if (!rd->failed && q->have_prev) {
+        size_t n = (size_t)q->n, nm = n * (size_t)q->m;
+        q->fp = get_array(rd, g, "fp", n);
+        q->gp = get_array(rd, g, "gp", n);
+        if (q->m > 0) {
+            q->Q = get_array(rd, g, "Q", nm);
+            q->dG = get_array(rd, g, "dG", nm);
+            q->R = get_array(rd, g, "R", (size_t)q->depth * (size_t)q->depth);
+        }
+    }
+    H5Gclose(g);
+}
+
+/* the optional root attributes of the steady-state figures */
+static void read_steady_figures(gp_h5_reader *rd, hid_t file, gp_nd_result *r) {
+    if (rd->failed || H5Aexists(file, "steady") <= 0)
+        return;
+    gp_result_steady *q = &r->steady;
+    get_scalar(rd, file, "steady", H5T_NATIVE_INT, &q->on);
+    get_scalar(rd, file, "steady_lambda1", H5T_NATIVE_DOUBLE, &q->lambda1);
+    get_scalar(rd, file, "steady_residual", H5T_NATIVE_DOUBLE, &q->residual);
+    get_scalar(rd, file, "steady_applications", H5T_NATIVE_LONG, &q->applications);
+    get_scalar(rd, file, "steady_stepped_periods", H5T_NATIVE_LONG, &r->steady_stepped_periods);
+    get_scalar(rd, file, "steady_fell_back", H5T_NATIVE_INT, &q->fell_back);
+    get_scalar(rd, file, "steady_depth", H5T_NATIVE_INT, &q->depth);
+    q->lambda2_re = q->lambda2_im = q->gap = NAN;
+    q->survival_ratio = q->escape_rate = q->mean_first_passage = q->mean_periods = NAN;
+}
+
 static void read_all(gp_h5_reader *rd, hid_t file, read_ctx *c) {
     char *format = get_string(rd, file, "format");
     if (!rd->failed && strcmp(format, ND_FORMAT_NAME))
@@ -692,6 +804,7 @@ static void read_all(gp_h5_reader *rd, hid_t file, read_ctx *c) {
     if (!rd->failed && has_density)
         read_density(rd, file, r);
     read_reliability(rd, file, r);
+    read_steady_figures(rd, file, r);
     hid_t h = gp_h5_open_group(rd, file, "history", "/history");
     if (h >= 0) {
         hid_t ds = H5Dopen2(h, "t", H5P_DEFAULT);
@@ -735,6 +848,8 @@ static void read_all(gp_h5_reader *rd, hid_t file, read_ctx *c) {
     if (!rd->failed && (c->s.frames_done < 0 || c->s.frames_done > r->n_frames || c->s.step < 0))
         gp_h5_fail(rd, GP_ERR_IO, "/state: step %ld, frames_done %d do not fit", c->s.step,
                    c->s.frames_done);
+    if (!rd->failed && !strcmp(c->s.kind, "steady"))
+        read_steady_state(rd, sg, &c->s);
     H5Gclose(sg);
 }
 
@@ -750,11 +865,19 @@ static void read_checkpoint(gp_h5_reader *rd, hid_t file, void *vctx) {
     read_all(rd, file, c);
 }
 
+void gp_nd_state_free(gp_nd_state *s) {
+    if (!s)
+        return;
+    free(s->values);
+    s->steady.x = NULL; /* the same buffer as values */
+    gp_nd_steady_state_free(&s->steady);
+    memset(s, 0, sizeof *s);
+}
+
 static void release(void *vctx) {
     read_ctx *c = vctx;
     gp_nd_result_free(&c->r);
-    free(c->s.values);
-    memset(&c->s, 0, sizeof c->s);
+    gp_nd_state_free(&c->s);
 }
 
 gp_status gp_nd_result_read_h5(const char *path, gp_nd_result *r, gp_error *err) {

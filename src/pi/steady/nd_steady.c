@@ -62,8 +62,79 @@ static void say(gp_nd_steady_info *info, const char *fmt, ...) {
     va_end(ap);
 }
 
+void gp_nd_steady_state_free(gp_nd_steady_state *s) {
+    if (!s)
+        return;
+    free(s->x);
+    free(s->fp);
+    free(s->gp);
+    free(s->Q);
+    free(s->dG);
+    free(s->R);
+    memset(s, 0, sizeof *s);
+}
+
+/* The checkpoints of one solve: when the next is due, and the state handed over. */
+typedef struct {
+    const gp_nd_steady_control *ctl;
+    gp_steady_info *gi;     /* its applications: the periods applied */
+    long last;              /* applications at the last checkpoint */
+    long n;
+    int depth;
+    const double *start_residual; /* the start's residual, once the first period is made */
+} ckpt_ctx;
+
+static int ckpt_due(ckpt_ctx *c) {
+    if (!c->ctl || !c->ctl->checkpoint)
+        return 0;
+    long every = c->ctl->every < 1 ? 1 : c->ctl->every;
+    return c->gi->applications - c->last >= every;
+}
+
+static int keep_history(const ckpt_ctx *c, int m) {
+    double h = c->ctl->history_bytes;
+    return h < 0 || (h > 0 && 8.0 * (double)c->n * (2.0 * m + 2.0) <= h);
+}
+
+static gp_status ckpt_write(ckpt_ctx *c, gp_nd_steady_state *st, gp_error *err) {
+    c->last = c->gi->applications;
+    st->applications = c->gi->applications;
+    st->start_residual = *c->start_residual;
+    st->depth = c->depth;
+    st->n = c->n;
+    return c->ctl->checkpoint(c->ctl->ctx, st, err);
+}
+
+/* the acceleration's hook: a checkpoint when due */
+static gp_status anderson_ckpt(void *vctx, const gp_steady_anderson_state *a, gp_error *err) {
+    ckpt_ctx *c = vctx;
+    if (!ckpt_due(c))
+        return GP_OK;
+    gp_nd_steady_state st;
+    memset(&st, 0, sizeof st);
+    st.stage = 1;
+    st.accel_periods = a->k;
+    st.x = (double *)a->x;
+    if (a->have_prev && keep_history(c, a->m)) {
+        st.have_prev = 1;
+        st.m = a->m;
+        st.fp = (double *)a->fp;
+        st.gp = (double *)a->gp;
+        st.Q = (double *)a->Q;
+        st.dG = (double *)a->dG;
+        st.R = (double *)a->R;
+    }
+    return ckpt_write(c, &st, err);
+}
+
 gp_status gp_nd_steady(const gp_nd_problem *pb, double period, const gp_steady_opts *o,
                        int depth, double *p, gp_nd_steady_info *info, gp_error *err) {
+    return gp_nd_steady_resumable(pb, period, o, depth, NULL, p, info, err);
+}
+
+gp_status gp_nd_steady_resumable(const gp_nd_problem *pb, double period, const gp_steady_opts *o,
+                                 int depth, const gp_nd_steady_control *ctl, double *p,
+                                 gp_nd_steady_info *info, gp_error *err) {
     gp_nd_steady_info dummy;
     if (!info)
         info = &dummy;
@@ -78,6 +149,11 @@ gp_status gp_nd_steady(const gp_nd_problem *pb, double period, const gp_steady_o
         return gp_error_set(err, GP_ERR_INVALID, "nd steady state: %ld nodes (at most 2^31 - 1)",
                             pb->grid.size);
     const int n = (int)pb->grid.size;
+    const gp_nd_steady_state *rs = ctl ? ctl->resume : NULL;
+    if (rs && (rs->n != n || !rs->x || (rs->stage != 1 && rs->stage != 2) ||
+               rs->applications < 0 || rs->stepped_periods < 0 || rs->accel_periods < 0))
+        return gp_error_set(err, GP_ERR_INVALID, "nd steady state: the state to resume from "
+                            "has %ld values (stage %d), the grid %d nodes", rs->n, rs->stage, n);
     gp_nd_stepper *stp = NULL;
     gp_status st = gp_nd_stepper_make(pb, M, &stp, err);
     if (st != GP_OK)
@@ -103,28 +179,57 @@ gp_status gp_nd_steady(const gp_nd_problem *pb, double period, const gp_steady_o
     period_ctx pc = {stp, M, n, w, 0, INFINITY};
     gp_steady_solve s = {.pi = NULL, .o = o, .info = &gi, .n = n, .M = (int)M, .w = w,
                          .map = period_map, .map_ctx = &pc, .map_time = pb->t0};
+    ckpt_ctx cc = {ctl, &gi, 0, n, depth, &pc.first_residual};
+    gp_steady_anderson_state ra;
+    if (rs) { /* go on from the state: its iterate, its counts, its start residual */
+        memcpy(p, rs->x, (size_t)n * sizeof *p);
+        gi.applications = rs->applications;
+        pc.calls = 1;
+        pc.first_residual = rs->start_residual;
+        cc.last = rs->applications;
+        info->resumed = 1;
+        info->resumed_at = rs->applications;
+    }
+    if (ctl && ctl->checkpoint) {
+        s.anderson_hook = anderson_ckpt;
+        s.anderson_hook_ctx = &cc;
+    }
     info->depth = depth;
     gp_nd_steady_depth(pb->grid.size, depth, 0, &info->bytes);
-    double ratio = NAN, res = INFINITY;
-    if (depth > 0) {
-        long apps = 0;
-        st = gp_steady_anderson(&s, p, y, depth, o->anderson_max, &ratio, &res, &apps, 0, NULL,
-                                NULL, NULL, err);
+    double ratio = NAN, res = INFINITY, accel_res = INFINITY;
+    long accel_apps = 0;
+    if (depth > 0 && (!rs || rs->stage == 1)) {
+        if (rs) {
+            ra = (gp_steady_anderson_state){rs->accel_periods, 0, depth, n, p, NULL, NULL,
+                                            NULL, NULL, NULL, 0};
+            if (rs->have_prev && rs->depth == depth && rs->fp && rs->gp &&
+                (rs->m == 0 || (rs->Q && rs->dG && rs->R)) && rs->m <= depth)
+                ra = (gp_steady_anderson_state){rs->accel_periods, rs->m, depth, n, p, rs->fp,
+                                                rs->gp, rs->Q, rs->dG, rs->R, 1};
+            s.anderson_resume = &ra;
+        }
+        st = gp_steady_anderson(&s, p, y, depth, o->anderson_max, &ratio, &res, &accel_apps, 0,
+                                NULL, NULL, NULL, err);
         if (st != GP_OK)
             goto done;
+        accel_res = res;
         info->accelerated = res <= o->tol;
-        if (!info->accelerated) {
-            say(info, "the Anderson acceleration (depth %d) did not reach the residual %.3g in "
-                "%ld periods (%.3g): stepping", depth, o->tol, apps, res);
-            if (!(res < pc.first_residual)) /* step from the better of the two */
-                memcpy(p, x0, (size_t)n * sizeof *p);
-        }
+        if (!info->accelerated && !(res < pc.first_residual)) /* step from the better of the two */
+            memcpy(p, x0, (size_t)n * sizeof *p);
+    } else if (rs && rs->stage == 2) {
+        accel_res = rs->accel_residual;
+        accel_apps = rs->accel_periods;
+        info->stepped_periods = rs->stepped_periods;
+        res = INFINITY;
     }
+    if (depth > 0 && !info->accelerated)
+        say(info, "the Anderson acceleration (depth %d) did not reach the residual %.3g in "
+            "%ld periods (%.3g): stepping", depth, o->tol, accel_apps, accel_res);
     info->start_residual = pc.first_residual;
     if (!info->accelerated) {
         info->fell_back = depth > 0;
-        s.expected = gi.applications + o->fallback_periods;
-        for (long k = 0; k < o->fallback_periods; k++) {
+        s.expected = gi.applications + o->fallback_periods - info->stepped_periods;
+        for (long k = info->stepped_periods; k < o->fallback_periods; k++) {
             gp_steady_measure m;
             if ((st = gp_steady_measured_period(&s, p, NAN, y, 0, &m, err)) != GP_OK)
                 goto done;
@@ -140,6 +245,17 @@ gp_status gp_nd_steady(const gp_nd_problem *pb, double period, const gp_steady_o
                 p[i] = y[i] / m.mass_out;
             if (res <= o->tol)
                 break;
+            if (ckpt_due(&cc)) {
+                gp_nd_steady_state cs;
+                memset(&cs, 0, sizeof cs);
+                cs.stage = 2;
+                cs.accel_periods = accel_apps;
+                cs.accel_residual = accel_res;
+                cs.stepped_periods = info->stepped_periods;
+                cs.x = p;
+                if ((st = ckpt_write(&cc, &cs, err)) != GP_OK)
+                    goto done;
+            }
         }
         if (res > o->tol)
             say(info, "stepping did not reach the residual %.3g in %ld periods either (%.3g)",

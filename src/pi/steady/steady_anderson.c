@@ -273,8 +273,29 @@ gp_status gp_steady_anderson(gp_steady_solve *s, double *x, double *y, int depth
             goto done;
         }
     }
-    s->expected = s->info->applications + max_apps;
-    for (long k = 0; k < max_apps; k++) {
+    int have_prev = 0; /* fp, gp hold the last residual and image */
+    long k0 = 0;
+    const gp_steady_anderson_state *rs = s->anderson_resume;
+    if (rs) { /* a resumed solve: the iterate, and the history when it was kept */
+        k0 = rs->k;
+        if (rs->x != x)
+            memcpy(x, rs->x, (size_t)n * sizeof *x);
+        if (rs->have_prev && rs->depth == depth && rs->m <= depth && rs->n == n) {
+            size_t nm = (size_t)n * (size_t)rs->m;
+            memcpy(fp, rs->fp, (size_t)n * sizeof *fp);
+            memcpy(gp, rs->gp, (size_t)n * sizeof *gp);
+            if (rs->m > 0) {
+                memcpy(Q, rs->Q, nm * sizeof *Q);
+                memcpy(dG, rs->dG, nm * sizeof *dG);
+                memcpy(R, rs->R, (size_t)depth * (size_t)depth * sizeof *R);
+            }
+            m = rs->m;
+            have_prev = 1;
+        }
+        *apps = k0;
+    }
+    s->expected = s->info->applications + (max_apps - k0);
+    for (long k = k0; k < max_apps; k++) {
         gp_steady_measure mp;
         st = gp_steady_measured_period(s, x, NAN, y, 0, &mp, err);
         if (st != GP_OK)
@@ -294,7 +315,7 @@ gp_status gp_steady_anderson(gp_steady_solve *s, double *x, double *y, int depth
             y[i] /= mp.mass_out;
             f[i] = y[i] - x[i];
         }
-        if (k > 0) {
+        if (have_prev) {
             /* the record for the Ritz values: the first GP_STEADY_RITZ_MAX differences of the iterates
              * down to 1e-6 of the first (below that, rounding and the last changes of the
              * clipping pattern would enter) */
@@ -339,6 +360,7 @@ gp_status gp_steady_anderson(gp_steady_solve *s, double *x, double *y, int depth
         }
         memcpy(fp, f, (size_t)n * sizeof *fp);
         memcpy(gp, y, (size_t)n * sizeof *gp);
+        have_prev = 1;
         qr_least_squares(Q, R, depth, n, m, sw, f, gam); /* gamma = R^-1 Q^T sqrt(w) f */
         /* x = g - sum gamma_l dG_l, at mass 1 */
         memcpy(x, y, (size_t)n * sizeof *x);
@@ -355,6 +377,11 @@ gp_status gp_steady_anderson(gp_steady_solve *s, double *x, double *y, int depth
         }
         for (int i = 0; i < n; i++)
             x[i] /= mx;
+        if (s->anderson_hook) { /* a period boundary: the state for a checkpoint */
+            gp_steady_anderson_state a = {k + 1, m, depth, n, x, fp, gp, Q, dG, R, 1};
+            if ((st = s->anderson_hook(s->anderson_hook_ctx, &a, err)) != GP_OK)
+                goto done;
+        }
     }
     if (n_ritz && nrec >= 3) {
         int cols[GP_STEADY_RITZ_MAX];

@@ -6,6 +6,8 @@
 #include "gearpi/pi.h"
 #include "gearpi/steady.h"
 
+struct gp_steady_anderson_state;
+
 /* The state of one solve. */
 typedef struct gp_steady_solve {
     gp_pi *pi;
@@ -27,7 +29,30 @@ typedef struct gp_steady_solve {
     gp_status (*map)(void *ctx, const double *x, double *y, gp_error *err);
     void *map_ctx;
     double map_time; /* the time reported to the progress function with map */
+    /* The acceleration's state at a period boundary, for the checkpoints of a long solve
+     * (nd_steady.c; NULL for the 2-D solves): hook is called after every new iterate (a
+     * status other than GP_OK stops the acceleration with it); resume, when set, is the state
+     * the acceleration starts from instead of x alone (its history copied in when resume->m
+     * > 0, else started afresh from resume->x's iterate). */
+    gp_status (*anderson_hook)(void *ctx, const struct gp_steady_anderson_state *a,
+                               gp_error *err);
+    void *anderson_hook_ctx;
+    const struct gp_steady_anderson_state *anderson_resume;
 } gp_steady_solve;
+
+/* The acceleration's state between two applications of the period map (views into its
+ * buffers while hooked; owned by the caller when resumed from). */
+typedef struct gp_steady_anderson_state {
+    long k;          /* applications of the acceleration so far */
+    int m;           /* differences kept (0: no history: the next iterate starts afresh) */
+    int depth;       /* their most (leading dimension of R) */
+    int n;           /* values of a density */
+    const double *x;         /* n: the next iterate (mass 1) */
+    const double *fp, *gp;   /* n each: the last residual and image (with m > 0 or k > 0) */
+    const double *Q, *dG;    /* n x m each: the factor of sqrt(w) dF and the images' dG */
+    const double *R;         /* depth x depth row-major: the triangular factor */
+    int have_prev;           /* fp, gp hold the last residual and image */
+} gp_steady_anderson_state;
 
 /* what gp_steady_period applies with linear = 1 (solve.mode) */
 enum { GP_STEADY_LINEAR = 0, GP_STEADY_MASKED, GP_STEADY_WALK };

@@ -66,6 +66,7 @@ void gp_steady_start_fill(const gp_steady_start *s, gp_result_steady *o) {
     o->applications = in->applications;
     o->period2 = in->period2;
     o->fell_back = in->fell_back;
+    o->depth = in->accelerated ? s->opts.anderson_depth : 0;
     o->absorbing = in->absorbing;
     o->survival_ratio = in->survival_ratio;
     o->escape_rate = in->escape_rate;
