@@ -24,24 +24,26 @@ typedef enum {
                                   (docs/FORMAT.md), one row per output time */
     GP_CSV_RELIABILITY_PERIOD, /* t0,t1 and the same columns averaged over the last period */
     GP_CSV_IMPACT_SPEED,       /* speed,p_back,p_high: impact-speed densities of one frame */
-    GP_CSV_SURVIVAL            /* t,survival,first_passage: first passage (absorbing run) */
+    GP_CSV_SURVIVAL,           /* t,survival,first_passage: first passage (absorbing run) */
+    GP_CSV_STEADY              /* periods,residual,lambda1,depth,fell_back,lambda2_re,
+                                  lambda2_im,gap,period2: what the --steady solve found, one row */
 } gp_csv_table;
 
 /* "joint" | "marginal-x" | "marginal-v" | "moments" | "regions" | "native" | "reliability" |
- * "reliability-period" | "impact-speed" | "survival";
+ * "reliability-period" | "impact-speed" | "survival" | "steady";
  * parse returns 0, or -1 for an unknown name. */
 const char *gp_csv_table_name(gp_csv_table t);
 int gp_csv_table_parse(const char *name, gp_csv_table *t);
 
 /* Nonzero if the table needs no output time (moments, regions, reliability: a row per output
- * time; reliability-period, survival: not tied to one). */
+ * time; reliability-period, survival, steady: not tied to one). */
 int gp_csv_table_per_time(gp_csv_table t);
 
 /* Print table `what` of frame `frame` of r to out. frame = -1 means every output time
  * (tables with one row per time only). with_se appends standard-error columns
  * (p_se; mass_se, mean_x_se, ...): the result must carry them (Monte Carlo). The
  * reliability tables need a result with reliability quantities, survival one with an
- * absorbing region (GP_ERR_INVALID otherwise).
+ * absorbing region, steady a run started from the steady state (GP_ERR_INVALID otherwise).
  * GP_ERR_INVALID for a bad request, GP_ERR_IO if the stream fails. */
 gp_status gp_result_write_csv(const gp_result *r, gp_csv_table what, int frame, int with_se,
                               FILE *out, gp_error *err);

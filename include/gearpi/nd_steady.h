@@ -47,7 +47,9 @@ typedef struct gp_nd_steady_info {
  * the same stop rule). Arrays: views into the solver's buffers during a checkpoint call;
  * owned by whoever read them for a resume (gp_nd_steady_state_free). */
 typedef struct gp_nd_steady_state {
-    int stage;             /* 1: the acceleration, 2: the fall-back's stepping */
+    int stage;             /* 1: the acceleration, 2: the fall-back's stepping; 3: done, x
+                              the steady density (a caller's checkpoint between the solve
+                              and what follows: gp_nd_steady_resumable refuses it) */
     long applications;     /* periods applied so far (both stages) */
     long accel_periods;    /* the acceleration's periods so far (stage 2: all it made) */
     long stepped_periods;  /* the fall-back's periods so far */

@@ -38,6 +38,12 @@ static void usage(FILE *out) {
             "  reliability-period  t0,t1 and the same, averaged over the last period of the run\n"
             "  impact-speed speed,p_back,p_high   impact-speed densities at x = -1 and x = +1\n"
             "  survival     t,survival,first_passage   (a run with reliability.absorb)\n"
+            "  steady       periods,residual,lambda1,depth,fell_back,lambda2_re,lambda2_im,\n"
+            "               gap,period2   what the steady-state solve found (gearpi pi\n"
+            "               --steady): periods of the one-period operator applied, the\n"
+            "               residual ||P p - lambda_1 p||_1 / ||p||_1, the differences the\n"
+            "               Anderson acceleration kept (0: none), 1 if it fell back to\n"
+            "               stepping; one row\n"
             "\n"
             "options:\n"
             "  -w, --what TABLE   the table to print (required)\n"
@@ -138,7 +144,8 @@ int gp_cmd_export(int argc, char **argv) {
     if (!what_text || gp_csv_table_parse(what_text, &what)) {
         fprintf(stderr,
                 "gearpi %s: %s%s%s: choose --what joint, marginal-x, marginal-v, moments, "
-                "regions, native, reliability, reliability-period, impact-speed or survival\n",
+                "regions, native, reliability, reliability-period, impact-speed, survival or "
+                "steady\n",
                 CMD, what_text ? "unknown table '" : "no table given", what_text ? what_text : "",
                 what_text ? "'" : "");
         return 2;

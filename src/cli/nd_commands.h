@@ -32,6 +32,9 @@ int gp_cmd_plot_nd(int argc, char **argv);
 typedef struct gp_cli_nd_ckpt {
     gp_cli_checkpointer cp; /* path, messages, what was written */
     const gp_case *cs;
+    const gp_result_steady *steady; /* pi --steady: the solve's figures, written with every
+                                       checkpoint (NULL: none) */
+    long steady_stepped;            /* with them: the fall-back's periods */
 } gp_cli_nd_ckpt;
 
 /* Write the checkpoint of r (its first frames_done frames) and state s; a failure is a
@@ -39,6 +42,11 @@ typedef struct gp_cli_nd_ckpt {
 gp_status gp_cli_nd_checkpoint(gp_cli_nd_ckpt *c, const gp_nd_result *r, int frames_done,
                                const char *kind, long step, long n_values,
                                const double *values);
+
+/* The same for a whole state (kind, step, frames_done, values; kind "steady": the
+ * steady-state solve's state too). */
+gp_status gp_cli_nd_checkpoint_state(gp_cli_nd_ckpt *c, const gp_nd_result *r,
+                                     const gp_nd_state *s);
 
 /* Set up c for the checkpoints of case cs at a->ckpath and, when that is given, rc's
  * checkpoint callback fn (ctx c) every a->every steps or, without --every, every period
@@ -55,7 +63,7 @@ int gp_cli_nd_finish(const char *cmd, gp_cli_progress *prog, gp_cli_nd_ckpt *c, 
                      gp_error *err, gp_nd_result *r, const gp_cli_run_args *a,
                      const gp_case *cs, gp_nd_result *ckr, gp_nd_state *cks, double *wall);
 
-/* Read the checkpoint path (kind "pi" or "mc") of case cs into r and s and check it
+/* Read the checkpoint path (kind "pi" or "mc", or a list "pi|steady") of case cs into r and s and check it
  * belongs to this case and program version. Returns 0, or 1 after the message. */
 int gp_cli_nd_resume(const char *cmd, const char *path, const char *kind, const gp_case *cs,
                      gp_nd_result *r, gp_nd_state *s);

@@ -20,7 +20,7 @@ int gp_cli_nd_finish(const char *cmd, gp_cli_progress *prog, gp_cli_nd_ckpt *c, 
                      gp_error *err, gp_nd_result *r, const gp_cli_run_args *a,
                      const gp_case *cs, gp_nd_result *ckr, gp_nd_state *cks, double *wall) {
     gp_nd_result_free(ckr);
-    free(cks->values);
+    gp_nd_state_free(cks);
     int ended = gp_cli_run_end(prog, &c->cp, "checkpoint of step %ld", st, err, wall);
     if (ended)
         return ended;
@@ -33,6 +33,8 @@ double gp_cli_nd_checkpoints(gp_cli_nd_ckpt *c, gp_run_control *rc, const char *
                              gp_run_checkpoint_fn fn) {
     gp_cli_checkpointer_init(&c->cp, cmd, a->ckpath, cs->text);
     c->cs = cs;
+    c->steady = NULL;
+    c->steady_stepped = 0;
     const double period = gp_model_period(&cs->model);
     if (a->ckpath) {
         rc->checkpoint = fn;
@@ -46,11 +48,6 @@ double gp_cli_nd_checkpoints(gp_cli_nd_ckpt *c, gp_run_control *rc, const char *
 gp_status gp_cli_nd_checkpoint(gp_cli_nd_ckpt *c, const gp_nd_result *r, int frames_done,
                                const char *kind, long step, long n_values,
                                const double *values) {
-    gp_nd_result part = *r; /* shallow: the frames done, with the case and the version */
-    part.n_frames = frames_done;
-    part.case_text = c->cs->text;
-    snprintf(part.version, sizeof part.version, "%s", GP_VERSION);
-    part.warnings = NULL;
     gp_nd_state s;
     memset(&s, 0, sizeof s);
     snprintf(s.kind, sizeof s.kind, "%s", kind);
@@ -58,6 +55,22 @@ gp_status gp_cli_nd_checkpoint(gp_cli_nd_ckpt *c, const gp_nd_result *r, int fra
     s.frames_done = frames_done;
     s.n_values = n_values;
     s.values = (double *)values; /* read only */
+    return gp_cli_nd_checkpoint_state(c, r, &s);
+}
+
+gp_status gp_cli_nd_checkpoint_state(gp_cli_nd_ckpt *c, const gp_nd_result *r,
+                                     const gp_nd_state *state) {
+    gp_nd_state s = *state;
+    long step = s.step;
+    gp_nd_result part = *r; /* shallow: the frames done, with the case and the version */
+    part.n_frames = s.frames_done;
+    part.case_text = c->cs->text;
+    snprintf(part.version, sizeof part.version, "%s", GP_VERSION);
+    part.warnings = NULL;
+    if (c->steady) { /* the --steady solve's figures go along (a resumed run writes them) */
+        part.steady = *c->steady;
+        part.steady_stepped_periods = c->steady_stepped;
+    }
     gp_error e;
     gp_error_clear(&e);
     if (gp_nd_checkpoint_write(c->cp.path, &part, &s, &e) != GP_OK) {
@@ -86,6 +99,18 @@ static void first_difference(const char *a, const char *b, char *out, size_t n) 
     snprintf(out, n, "one text is longer");
 }
 
+/* is kind one of the names of list ("pi" or "pi|steady")? */
+static int kind_listed(const char *list, const char *kind) {
+    size_t n = strlen(kind);
+    for (const char *p = list; p && *p;) {
+        size_t len = strcspn(p, "|");
+        if (len == n && !strncmp(p, kind, n))
+            return 1;
+        p += len + (p[len] == '|');
+    }
+    return 0;
+}
+
 int gp_cli_nd_resume(const char *cmd, const char *path, const char *kind, const gp_case *cs,
                      gp_nd_result *r, gp_nd_state *s) {
     gp_error err;
@@ -94,7 +119,7 @@ int gp_cli_nd_resume(const char *cmd, const char *path, const char *kind, const 
         return gp_cli_fail(cmd, &err);
     const char *why = NULL;
     char diff[600] = "";
-    if (strcmp(s->kind, kind))
+    if (!kind_listed(kind, s->kind))
         why = "it is a checkpoint of another command";
     else if (strcmp(r->version, GP_VERSION))
         why = "it was written by another program version";
@@ -107,8 +132,7 @@ int gp_cli_nd_resume(const char *cmd, const char *path, const char *kind, const 
         fprintf(stderr, "gearpi %s: cannot resume from %s: %s%s%s\n", cmd, path, why,
                 diff[0] ? ": " : "", diff);
         gp_nd_result_free(r);
-        free(s->values);
-        memset(s, 0, sizeof *s);
+        gp_nd_state_free(s);
         return 1;
     }
     return 0;

@@ -76,6 +76,11 @@ void gp_cli_nd_export_usage(FILE *out) {
             "               over the window before t; --se: the _se columns after them)\n"
             "  impact-speed mesh,t,u,back,recontact   the densities of the back-side impact\n"
             "               speed and of the re-contact speed at the bin centres u\n"
+            "  steady       periods,residual,lambda1,depth,fell_back,stepped_periods   what\n"
+            "               the steady-state solve found (gearpi pi --steady): periods of\n"
+            "               the period map applied (the fall-back's stepped_periods among\n"
+            "               them), the residual, the mass ratio lambda1 of a period, the\n"
+            "               acceleration's depth, 1 if it fell back to stepping; one row\n"
             "  --units physical (a case with [physical]): t_s, x in um, v in m/s, the load\n"
             "               eta in N, the names ending in the unit (mean_x1_um, var_v1_m2_s2,\n"
             "               cov_x1_v1_um_m_s, x1_um,p_per_um); docs/UNITS.md\n"
@@ -84,7 +89,7 @@ void gp_cli_nd_export_usage(FILE *out) {
 }
 
 static void usage(FILE *out) {
-    fprintf(out, "usage: gearpi export RESULT.h5 --what moments|marginal|reliability|impact-speed "
+    fprintf(out, "usage: gearpi export RESULT.h5 --what moments|marginal|reliability|impact-speed|steady "
                  "[--axes A[,B]] "
                  "[--time TIME] [--se] [--units dimensionless|physical]\n");
     gp_cli_nd_export_usage(out);
@@ -280,9 +285,10 @@ int gp_cmd_export_nd(int argc, char **argv) {
         return 2;
     int is_moments = what && !strcmp(what, "moments"), is_marginal = what && !strcmp(what, "marginal");
     int is_rel = what && !strcmp(what, "reliability"), is_speed = what && !strcmp(what, "impact-speed");
-    if (!is_moments && !is_marginal && !is_rel && !is_speed) {
+    int is_steady = what && !strcmp(what, "steady");
+    if (!is_moments && !is_marginal && !is_rel && !is_speed && !is_steady) {
         fprintf(stderr, "gearpi " CMD ": a d-dimensional result has the tables moments, "
-                "marginal (--axes A or A,B), reliability and impact-speed; %s%s\n",
+                "marginal (--axes A or A,B), reliability, impact-speed and steady; %s%s\n",
                 what ? "not " : "no --what given", what ? what : "");
         return 2;
     }
@@ -308,6 +314,15 @@ int gp_cmd_export_nd(int argc, char **argv) {
     units_of(&r, physical, &u);
     if (is_moments) {
         moments(&r, se, &u, stdout);
+    } else if (is_steady) {
+        if (!r.steady.on) {
+            fprintf(stderr, "gearpi " CMD ": %s: the run did not start from the periodic "
+                    "steady state (gearpi pi --steady)\n", path);
+            status = 1;
+        } else
+            printf("periods,residual,lambda1,depth,fell_back,stepped_periods\n%ld,%.17g,%.17g,"
+                   "%d,%d,%ld\n", r.steady.applications, r.steady.residual, r.steady.lambda1,
+                   r.steady.depth, r.steady.fell_back, r.steady_stepped_periods);
     } else if (is_rel || is_speed) {
         if (r.n_meshes <= 0) {
             fprintf(stderr, "gearpi " CMD ": %s has no reliability per mesh (model %s: the "

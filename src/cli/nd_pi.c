@@ -77,10 +77,158 @@ static void print_steady(const gp_nd_steady_info *si, double tol, double period,
     fprintf(out, "    residual       %.3g  (target %.3g%s); start %.3g\n", si->residual, tol,
             si->converged ? "" : ", NOT reached", si->start_residual);
     fprintf(out, "    applications   %ld periods (%ld of them stepped); depth %d, memory %s; "
-                 "%.1f s\n", si->applications, si->stepped_periods, si->depth,
-            gp_cli_bytes(si->bytes, b, sizeof b), si->seconds);
+                 "%.1f s%s\n", si->applications, si->stepped_periods, si->depth,
+            gp_cli_bytes(si->bytes, b, sizeof b), si->seconds,
+            si->resumed ? " since the resume" : "");
+    if (si->resumed)
+        fprintf(out, "    resumed        from the checkpoint after period %ld\n", si->resumed_at);
     if (si->message[0])
         fprintf(out, "    note           %s\n", si->message);
+}
+
+/* the figures of a solve made before the resume, from the checkpoint */
+static void print_carried(const gp_result_steady *q, long stepped, double tol, double period,
+                          double t0, FILE *out) {
+    double phase = fmod(t0, period);
+    fprintf(out, "  periodic steady state at the phase t0 mod T = %.6g (%.4gT), found before the "
+                 "resume%s (from the checkpoint):\n", phase, phase / period,
+            q->fell_back ? " by stepping (fall-back)" : "");
+    fprintf(out, "    lambda_1       %.12f  (the mass one period keeps)\n", q->lambda1);
+    fprintf(out, "    residual       %.3g  (target %.3g%s)\n", q->residual, tol,
+            q->residual <= tol ? "" : ", NOT reached");
+    fprintf(out, "    applications   %ld periods (%ld of them stepped); depth %d\n",
+            q->applications, stepped, q->depth);
+}
+
+/* The checkpoints of the solve (kind "steady"): the case's grid with no frames, the state. */
+typedef struct {
+    gp_cli_nd_ckpt ck;
+    gp_nd_result skel;
+} solve_ckpt;
+
+static gp_status solve_checkpoint(void *ctx, const gp_nd_steady_state *q, gp_error *err) {
+    (void)err;
+    solve_ckpt *c = ctx;
+    gp_nd_state s;
+    memset(&s, 0, sizeof s);
+    snprintf(s.kind, sizeof s.kind, "steady");
+    s.step = q->applications;
+    s.n_values = q->n;
+    s.values = q->x;
+    s.steady = *q;
+    return gp_cli_nd_checkpoint_state(&c->ck, &c->skel, &s);
+}
+
+static gp_status solve_skeleton(solve_ckpt *c, const gp_nd_problem *pb, const gp_case *cs,
+                                const char *path, gp_error *err) {
+    memset(c, 0, sizeof *c);
+    gp_cli_checkpointer_init(&c->ck.cp, CMD, path, cs->text);
+    c->ck.cs = cs;
+    const char *names[GP_ND_MAX_DIM];
+    for (int a = 0; a < pb->grid.d; a++)
+        names[a] = pb->coord[a];
+    gp_status st = gp_nd_result_init(&c->skel, pb->grid.d, pb->grid.n, pb->grid.lo, pb->grid.hi,
+                                     names, 0, 0, 0, err);
+    if (st == GP_OK) {
+        snprintf(c->skel.method, sizeof c->skel.method, "pi");
+        snprintf(c->skel.scheme, sizeof c->skel.scheme, "split");
+        snprintf(c->skel.model, sizeof c->skel.model, "%s", gp_model_type_name(cs->model.type));
+        c->skel.period = gp_model_period(&cs->model);
+        c->skel.dt = pb->h;
+    }
+    return st;
+}
+
+static void figures_of(const gp_nd_steady_info *si, gp_result_steady *q) {
+    memset(q, 0, sizeof *q);
+    q->on = 1;
+    q->lambda1 = si->mass_ratio;
+    q->lambda2_re = q->lambda2_im = q->gap = NAN;
+    q->residual = si->residual;
+    q->applications = si->applications;
+    q->fell_back = si->fell_back;
+    q->depth = si->depth;
+    q->survival_ratio = q->escape_rate = q->mean_first_passage = q->mean_periods = NAN;
+}
+
+/* --steady: the steady density into *out (from the start, or from the checkpointed solve
+ * resumed), its figures into *fig; checkpoints of the solve at period boundaries with
+ * --checkpoint, and one when it is done (stage 3: the density the run starts from).
+ * Returns -1 on success, else the exit status. */
+static int steady_solve(const gp_cli_run_args *a, const gp_case *cs, gp_nd_problem *pb,
+                        double period, gp_steady_opts *so, int depth,
+                        const gp_nd_steady_state *resume, const gp_nd_result *carried,
+                        double **out, gp_result_steady *fig, long *stepped) {
+    gp_error err;
+    gp_error_clear(&err);
+    *out = gp_nd_alloc(&pb->grid, &err);
+    if (!*out)
+        return gp_cli_fail(CMD, &err);
+    if (resume && resume->stage == 3) { /* solved before the stop: the density as it was */
+        memcpy(*out, resume->x, (size_t)pb->grid.size * sizeof **out);
+        *fig = carried->steady;
+        *stepped = carried->steady_stepped_periods;
+        if (!a->quiet)
+            print_carried(fig, *stepped, so->tol, period, pb->t0, stderr);
+        return -1;
+    }
+    solve_ckpt sc;
+    if (solve_skeleton(&sc, pb, cs, a->ckpath, &err) != GP_OK)
+        return gp_cli_fail(CMD, &err);
+    so->progress.fn = stop_on_signal;
+    so->progress.ctx = NULL;
+    gp_nd_steady_control ctl;
+    memset(&ctl, 0, sizeof ctl);
+    long M = llround(period / pb->h);
+    if (a->ckpath) {
+        ctl.checkpoint = solve_checkpoint;
+        ctl.ctx = &sc;
+        ctl.every = a->every > 0 && M > 0 ? (a->every + M - 1) / M : 1;
+        ctl.history_bytes = GP_ND_STEADY_HISTORY_BYTES;
+    }
+    ctl.resume = resume;
+    if (resume && resume->stage == 1 && resume->depth > 0)
+        depth = resume->depth; /* the depth of the solve stopped, for its history */
+    gp_nd_steady_info si;
+    gp_status sst = gp_nd_gaussian(&pb->grid, pb->mean0, pb->cov0, *out, pb->threads, &err);
+    gp_cli_signals_install();
+    if (sst == GP_OK)
+        sst = gp_nd_steady_resumable(pb, period, so, depth, &ctl, *out, &si, &err);
+    int sig = gp_cli_signal_caught();
+    gp_cli_signals_restore();
+    int status = -1;
+    if (sst == GP_ERR_INTERRUPTED && sig) {
+        gp_cli_checkpointer_report_stop(&sc.ck.cp, sig, err.message,
+                                        "the steady-state solve's checkpoint after period %ld");
+        status = 128 + sig;
+    } else if (sst != GP_OK) {
+        status = gp_cli_fail(CMD, &err);
+    } else {
+        figures_of(&si, fig);
+        *stepped = si.stepped_periods;
+        if (!a->quiet)
+            print_steady(&si, so->tol, period, pb->t0, stderr);
+        if (a->ckpath) { /* done: a stop before the run's first checkpoint keeps the solve */
+            gp_nd_steady_state done;
+            memset(&done, 0, sizeof done);
+            done.stage = 3;
+            done.applications = si.applications;
+            done.stepped_periods = si.stepped_periods;
+            done.start_residual = si.start_residual;
+            done.depth = si.depth;
+            done.n = pb->grid.size;
+            done.x = *out;
+            sc.ck.steady = fig;
+            sc.ck.steady_stepped = *stepped;
+            solve_checkpoint(&sc, &done, &err);
+        }
+    }
+    gp_nd_result_free(&sc.skel);
+    if (status >= 0) {
+        gp_nd_free(*out);
+        *out = NULL;
+    }
+    return status;
 }
 
 int gp_cli_nd_pi(const gp_cli_run_args *a, gp_case *cs, int steady) {
@@ -93,14 +241,8 @@ int gp_cli_nd_pi(const gp_cli_run_args *a, gp_case *cs, int steady) {
     double period = gp_model_period(&cs->model), steady_times_buf[GP_STEADY_START_PHASES];
     gp_steady_opts so;
     gp_case_steady_opts(cs, &so);
-    if (steady) {
-        if (a->resume) {
-            fprintf(stderr, "gearpi " CMD ": --steady with --resume: not for d-dimensional "
-                    "models (resume the run without --steady)\n");
-            return 2;
-        }
+    if (steady)
         steady_times(a, &pb, period, steady_times_buf);
-    }
     gp_nd_estimate est;
     if (gp_nd_run_estimate(&pb, &est, &err) != GP_OK)
         return gp_cli_fail(CMD, &err);
@@ -145,46 +287,66 @@ int gp_cli_nd_pi(const gp_cli_run_args *a, gp_case *cs, int steady) {
     gp_nd_snapshot snap;
     gp_run_control rc;
     memset(&rc, 0, sizeof rc);
+    int solve_resumed = 0; /* the checkpoint is of the --steady solve (kind "steady") */
     if (a->resume) {
-        if (gp_cli_nd_resume(CMD, a->resume, "pi", cs, &ckr, &cks))
+        if (gp_cli_nd_resume(CMD, a->resume, "pi|steady", cs, &ckr, &cks))
             return 1;
-        if (cks.n_values != pb.grid.size) {
-            fprintf(stderr, "gearpi " CMD ": cannot resume from %s: its density has %ld values, "
-                    "the grid %ld\n", a->resume, cks.n_values, pb.grid.size);
+        solve_resumed = !strcmp(cks.kind, "steady");
+        const char *why = NULL;
+        if (cks.n_values != pb.grid.size)
+            why = "its density has another number of values than the grid";
+        else if (solve_resumed && !steady)
+            why = "it is a checkpoint of the --steady solve: resume it with --steady";
+        else if (!solve_resumed && steady && !ckr.steady.on)
+            why = "it is a checkpoint of a run without --steady: resume it without --steady";
+        else if (!solve_resumed && !steady && ckr.steady.on)
+            why = "it is a checkpoint of a run started with --steady: resume it with --steady";
+        if (why) {
+            fprintf(stderr, "gearpi " CMD ": cannot resume from %s: %s (%ld values, the grid "
+                    "%ld)\n", a->resume, why, cks.n_values, pb.grid.size);
             gp_nd_result_free(&ckr);
-            free(cks.values);
+            gp_nd_state_free(&cks);
             return 1;
         }
-        snap = (gp_nd_snapshot){cks.step, cks.frames_done, cks.values, &ckr};
-        rc.resume = &snap;
+        if (!solve_resumed) {
+            snap = (gp_nd_snapshot){cks.step, cks.frames_done, cks.values, &ckr};
+            rc.resume = &snap;
+        }
     }
-    gp_nd_steady_info si;
     double *steady_p = NULL;
-    if (steady) {
-        so.progress.fn = stop_on_signal;
-        so.progress.ctx = NULL;
-        steady_p = gp_nd_alloc(&pb.grid, &err);
-        gp_status sst = steady_p ? gp_nd_gaussian(&pb.grid, pb.mean0, pb.cov0, steady_p,
-                                                  pb.threads, &err)
-                                 : GP_ERR_NOMEM;
-        gp_cli_signals_install();
-        if (sst == GP_OK)
-            sst = gp_nd_steady(&pb, period, &so, depth, steady_p, &si, &err);
-        gp_cli_signals_restore();
-        if (sst != GP_OK) {
-            gp_nd_free(steady_p);
-            return gp_cli_fail(CMD, &err);
+    gp_result_steady fig;
+    memset(&fig, 0, sizeof fig);
+    long fig_stepped = 0;
+    if (steady && !rc.resume) {
+        int status = steady_solve(a, cs, &pb, period, &so, depth,
+                                  solve_resumed ? &cks.steady : NULL, &ckr, &steady_p, &fig,
+                                  &fig_stepped);
+        if (status >= 0) {
+            gp_nd_result_free(&ckr);
+            gp_nd_state_free(&cks);
+            return status;
         }
         pb.start_density = steady_p;
+    } else if (steady) { /* the run resumed: the solve's figures came with the checkpoint */
+        fig = ckr.steady;
+        fig_stepped = ckr.steady_stepped_periods;
         if (!a->quiet)
-            print_steady(&si, so.tol, period, pb.t0, stderr);
+            print_carried(&fig, fig_stepped, so.tol, period, pb.t0, stderr);
     }
     gp_cli_nd_ckpt cctx;
     period = gp_cli_nd_checkpoints(&cctx, &rc, CMD, a, cs, pb.h, write_checkpoint);
+    if (steady) {
+        cctx.steady = &fig;
+        cctx.steady_stepped = fig_stepped;
+    }
     gp_cli_progress prog;
     gp_cli_run_begin(&prog, CMD, period, &rc);
     gp_nd_result r;
     gp_status st = gp_nd_run(&pb, &rc, &r, &err);
+    if (st == GP_OK && steady) {
+        r.steady = fig;
+        r.steady_stepped_periods = fig_stepped;
+    }
     double wall;
     int written = gp_cli_nd_finish(CMD, &prog, &cctx, st, &err, &r, a, cs, &ckr, &cks, &wall);
     if (!written && !a->quiet) {

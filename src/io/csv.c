@@ -15,7 +15,7 @@
 static const char *const table_names[] = {"joint",       "marginal-x",         "marginal-v",
                                           "moments",     "regions",            "native",
                                           "reliability", "reliability-period", "impact-speed",
-                                          "survival"};
+                                          "survival",    "steady"};
 #define N_TABLES (sizeof table_names / sizeof table_names[0])
 
 const char *gp_csv_table_name(gp_csv_table t) {
@@ -33,7 +33,7 @@ int gp_csv_table_parse(const char *name, gp_csv_table *t) {
 
 int gp_csv_table_per_time(gp_csv_table t) {
     return t == GP_CSV_MOMENTS || t == GP_CSV_REGIONS || t == GP_CSV_RELIABILITY ||
-           t == GP_CSV_RELIABILITY_PERIOD || t == GP_CSV_SURVIVAL;
+           t == GP_CSV_RELIABILITY_PERIOD || t == GP_CSV_SURVIVAL || t == GP_CSV_STEADY;
 }
 
 #define UM_PER_M 1e6
@@ -268,6 +268,19 @@ static gp_status write_table(const gp_result *r, const gp_model *model, gp_csv_t
         return gp_error_set(err, GP_ERR_INVALID, "csv: %s needs one output time (%d of %d)",
                             gp_csv_table_name(what), frame, r->n_frames);
     int has_se = r->n_frames > 0 && r->frames[0].joint_se;
+    if (what == GP_CSV_STEADY) { /* the solve's figures: dimensionless in either units */
+        const gp_result_steady *q = &r->steady;
+        if (!q->on)
+            return gp_error_set(err, GP_ERR_INVALID, "csv: the run did not start from the "
+                                                     "periodic steady state (gearpi pi --steady)");
+        fprintf(o->out, "periods,residual,lambda1,depth,fell_back,lambda2_re,lambda2_im,gap,"
+                        "period2\n%ld,%.17g,%.17g,%d,%d,%.17g,%.17g,%.17g,%d\n",
+                q->applications, q->residual, q->lambda1, q->depth, q->fell_back, q->lambda2_re,
+                q->lambda2_im, q->gap, q->period2);
+        if (fflush(o->out) != 0 || ferror(o->out))
+            return gp_error_set(err, GP_ERR_IO, "csv: writing the steady table failed");
+        return GP_OK;
+    }
     if (with_se && !has_se && what != GP_CSV_SURVIVAL)
         return gp_error_set(err, GP_ERR_INVALID,
                             "csv: the result has no standard errors (only Monte Carlo has them)");

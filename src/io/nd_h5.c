@@ -636,7 +636,7 @@ static void read_steady_state(gp_h5_reader *rd, hid_t sg, gp_nd_state *s) {
     get_scalar(rd, g, "have_prev", H5T_NATIVE_INT, &q->have_prev);
     q->n = s->n_values;
     q->x = s->values;
-    if (!rd->failed && ((q->stage != 1 && q->stage != 2) || q->applications < 0 ||
+    if (!rd->failed && (q->stage < 1 || q->stage > 3 || q->applications < 0 ||
                         q->depth < 0 || q->depth > 100000 || q->m < 0 || q->m > q->depth ||
                         (q->have_prev != 0 && q->have_prev != 1)))
         gp_h5_fail(rd, GP_ERR_IO, "/state/steady: stage %d, depth %d, m %d do not fit",
