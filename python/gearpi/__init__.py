@@ -26,10 +26,11 @@ from ._gearpi import (Error, CaseError, InvalidError, FileError, NumericError, O
                       UnsupportedError, Interrupted, version as __version__)
 from ._case import Case
 from ._result import Result, Comparison, load
+from ._ndresult import NdResult
 from ._runs import pi, mc, compare, det, basin, sweep, load_sweep, Det, Basin, Sweep
 from . import _gearpi
 
-__all__ = ["Case", "Result", "Comparison", "Det", "Basin", "Sweep", "pi", "mc", "compare",
+__all__ = ["Case", "Result", "NdResult", "Comparison", "Det", "Basin", "Sweep", "pi", "mc", "compare",
            "det", "basin", "sweep", "load", "load_sweep", "schemes", "Error", "CaseError",
            "InvalidError", "FileError", "NumericError", "OutOfMemory", "UnsupportedError",
            "Interrupted"]

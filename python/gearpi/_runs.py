@@ -8,6 +8,7 @@ from . import _gearpi
 from ._case import Case, _sets, _text
 from ._progress import Progress
 from ._result import Result, Comparison, TIME_TOL_PERIODS
+from ._ndresult import NdResult
 
 
 def _case(case):
@@ -31,6 +32,9 @@ def pi(case, steady=False, progress=None, threads=0, checkpoint=None, checkpoint
     progress: None (a bar on a terminal or in Jupyter), True, False, or a function
     f(stage, done, total, t, mass), called at most every progress_interval seconds (and at
     the end) from the thread that called pi; True from it stops the run (Interrupted).
+    A d-dimensional case (docs/MODELS.md §8: C5, C6, type = linear) gives an NdResult
+    (steady=True too: the Anderson solve of the period map); checkpoint and resume are the
+    program's there.
     """
     case = _case(case)
     sets = _sets(set)
@@ -42,7 +46,7 @@ def pi(case, steady=False, progress=None, threads=0, checkpoint=None, checkpoint
                           checkpoint=_path(checkpoint), checkpoint_every=checkpoint_every,
                           resume=_path(resume), steady=steady, times_given=times_given,
                           interval=progress_interval)
-    return Result(core)
+    return NdResult(core) if isinstance(core, dict) else Result(core)
 
 
 def mc(case, samples=None, seed=None, progress=None, threads=0, checkpoint=None,

@@ -79,6 +79,10 @@ int gp_py_control_raise(gp_py_control *c);
 void gp_py_control_clear(gp_py_control *c);
 
 PyObject *gp_py_pi(PyObject *self, PyObject *args, PyObject *kw);
+/* pi for a d-dimensional case (nd.c; GIL held on entry and return, released inside): a dict
+ * of numpy arrays, or NULL with the exception set. ctl ready (gp_py_control_init). */
+PyObject *gp_py_pi_nd(gp_case *cs, int threads, int steady, int times_given,
+                      gp_py_control *ctl);
 PyObject *gp_py_mc(PyObject *self, PyObject *args, PyObject *kw);
 PyObject *gp_py_det(PyObject *self, PyObject *args, PyObject *kw);
 PyObject *gp_py_basin(PyObject *self, PyObject *args, PyObject *kw);

@@ -250,6 +250,21 @@ PyObject *gp_py_pi(PyObject *self, PyObject *args, PyObject *kw) {
         return NULL;
     }
     PyObject *out_obj = NULL;
+    if (gp_case_is_nd(&cs)) { /* the d-dimensional engine (nd.c) */
+        if (a.checkpoint || a.resume) {
+            PyErr_SetString(PyExc_NotImplementedError, "checkpoint and resume of a "
+                            "d-dimensional run: use the program (gearpi pi --checkpoint)");
+        } else {
+            gp_py_control ctl;
+            gp_py_control_init(&ctl, a.progress, STAGE);
+            ctl.interval = a.interval;
+            out_obj = gp_py_pi_nd(&cs, a.threads, a.steady, a.times_given, &ctl);
+            gp_py_control_clear(&ctl);
+        }
+        gp_case_free(&cs);
+        free_run(&a);
+        return out_obj;
+    }
     gp_pi_problem pb;
     gp_pi_opts o;
     gp_pi_outputs out;
