@@ -83,8 +83,8 @@ typedef struct gp_nd_steady_control {
                                          solve's) */
 } gp_nd_steady_control;
 
-/* The history's limit of gearpi pi --steady --checkpoint: 256 MiB (C6's grid keeps it at
- * depth 30; C5's 1.28e6 nodes do not: 630 MiB). */
+/* The history's limit of gearpi pi --steady --checkpoint: 256 MiB (examples/c6.ini's
+ * 4.93e5 nodes keep it at depth 30, 233 MiB; C5's 1.28e6 nodes do not, 604 MiB). */
 #define GP_ND_STEADY_HISTORY_BYTES (256.0 * 1024.0 * 1024.0)
 
 /* The acceleration's depth for a grid of `nodes` nodes: want (the case's anderson_depth),
