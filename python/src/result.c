@@ -36,14 +36,15 @@ static PyObject *reliability_dict(const gp_reliability *q) {
 static PyObject *steady_dict(const gp_result_steady *s) {
     if (!s->on)
         Py_RETURN_NONE;
-    return Py_BuildValue("{s:d,s:d,s:d,s:d,s:d,s:l,s:O,s:O,s:O,s:d,s:d,s:d,s:d}", "lambda1",
+    return Py_BuildValue("{s:d,s:d,s:d,s:d,s:d,s:l,s:O,s:O,s:O,s:d,s:d,s:d,s:d,s:i}", "lambda1",
                          s->lambda1, "lambda2_re", s->lambda2_re, "lambda2_im", s->lambda2_im,
                          "gap", s->gap, "residual", s->residual, "applications",
                          s->applications, "period2", s->period2 ? Py_True : Py_False,
                          "fell_back", s->fell_back ? Py_True : Py_False, "absorbing",
                          s->absorbing ? Py_True : Py_False, "survival_ratio", s->survival_ratio,
                          "escape_rate", s->escape_rate, "mean_first_passage",
-                         s->mean_first_passage, "mean_periods", s->mean_periods);
+                         s->mean_first_passage, "mean_periods", s->mean_periods, "depth",
+                         s->depth);
 }
 
 static PyObject *result_info(gp_py_result *o, PyObject *noargs) {
