@@ -197,6 +197,11 @@ int gp_case_nd_meshes(const gp_case *c, gp_nd_mesh *m);
  * d-dimensional case: d) their count. */
 int gp_case_list_items(const gp_case *c, const gp_case_key *k);
 
+/* The window W of the rates per mesh of a d-dimensional case, (t - W, t] before each output
+ * (time): [mc] rate_window, or T/100 when it is 0; the same for the PI's mean rates and the
+ * MC's counts, each rounding it to its own whole steps (docs/TRAINS.md). */
+double gp_case_nd_rate_window(const gp_case *c);
+
 struct gp_nd_problem;
 /* The d-dimensional path-integration problem of a case whose model is d-dimensional
  * (nd_run.h): the model (the linear model's x'' + C x' + K x = f + xi as gp_nd_linear_dof),

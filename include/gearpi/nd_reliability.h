@@ -14,6 +14,7 @@
 
 #include "gearpi/error.h"
 #include "gearpi/export.h"
+#include "gearpi/nd.h"
 #include "gearpi/nd_result.h"
 
 GP_BEGIN_DECLS
@@ -28,6 +29,47 @@ gp_status gp_nd_mesh_reliability(const gp_nd_result *r, const gp_nd_frame *f,
 
 /* Every mesh of r (r->n_meshes, r->mesh) in every frame (r->frames[k].mesh_rel). */
 gp_status gp_nd_result_reliability(gp_nd_result *r, gp_error *err);
+
+/* ---- the mean rates over a window (t - W, t] (docs/TRAINS.md, "Reliability per mesh") ----
+ * Rice's rates are linear in the density, so the weighted sum over the steps t_k of the
+ * window of the rates of the densities p_k, sum_k w_k rate(p_k), is the rate of the weighted
+ * sum of their (x_i, v_i) marginals: the accumulator keeps that sum per mesh. The trapezoid
+ * rule over the n steps of a window has w_k = gp_nd_trapezoid_weight(k, n), k = 0 .. n
+ * (t_k = t - W + k h; error (h^2 / 12) [r'(t) - r'(t - W)] / W + O(h^4) for the mean of a
+ * smooth rate r, (h^2 / 12) r'' for one step: Euler-Maclaurin). Any linear combination of densities
+ * accumulates the same way, e.g. Richardson's (4 p_h - p_2h) / 3 over two runs: add each
+ * run's densities at its own steps with its weights times 4/3 and -1/3. */
+typedef struct gp_nd_rate_window {
+    int n_meshes;
+    gp_nd_mesh mesh[GP_ND_MAX_MESHES];
+    long offset[GP_ND_MAX_MESHES + 1]; /* mesh i's n[x] n[v] values at sum + offset[i] */
+    double *sum;   /* the weighted (x_i, v_i) marginals, x fastest; owned */
+    double *work;  /* one marginal; owned */
+    double weight; /* the sum of the weights added (1 for a whole trapezoid) */
+    long added;    /* densities added since the last reset */
+} gp_nd_rate_window;
+
+/* Set up w, empty, for the meshes and the grid of r (r->n_meshes > 0). Free with
+ * gp_nd_rate_window_free. */
+gp_status gp_nd_rate_window_init(gp_nd_rate_window *w, const gp_nd_result *r, gp_error *err);
+void gp_nd_rate_window_free(gp_nd_rate_window *w);
+/* Empty w (the start of a window). */
+void gp_nd_rate_window_reset(gp_nd_rate_window *w);
+
+/* Add weight times the (x_i, v_i) marginals of the density p on g (r's grid) for every mesh
+ * (a reduction over p: about the cost of one 1-D pass per mesh; threads as gp_nd_marginal2). */
+gp_status gp_nd_rate_window_add(gp_nd_rate_window *w, const gp_nd_grid *g, const double *p,
+                                double weight, int threads, gp_error *err);
+
+/* The rates and mean back-impact speed of the accumulated sum (not divided by w->weight)
+ * into f->mesh_rel[i].win of every mesh (win_se zero). GP_ERR_INVALID when nothing was
+ * added or the meshes are not r's. */
+gp_status gp_nd_rate_window_rates(const gp_nd_rate_window *w, const gp_nd_result *r,
+                                  gp_nd_frame *f, gp_error *err);
+
+/* The trapezoid weight of step k of a window of n steps, k = 0 .. n: 1 / (2 n) at the ends,
+ * 1 / n inside (they sum to 1); n = 0: 1 (the instant). */
+double gp_nd_trapezoid_weight(long k, long n);
 
 GP_END_DECLS
 

@@ -55,6 +55,12 @@ typedef struct gp_nd_mesh_rel {
     double force_mean, force_rms, force_mean_se, force_rms_se;
     double back_speed[GP_IMPACT_BINS];      /* |v| of the back-side impacts */
     double recontact_speed[GP_IMPACT_BINS]; /* v of the drive-side re-contacts */
+    /* The rates and the mean back-impact speed over the window (t - w, t] of the result's
+     * rate_window w (cut at the previous output and at the start), in win (region unused)
+     * with MC standard errors in win_se: PI the trapezoid mean of its instantaneous rates at
+     * its steps in the window (nd_reliability.h), MC the crossings counted there (rel's
+     * rates). An output with no window (at the start) has PI's instantaneous rates, MC 0. */
+    gp_reliability win, win_se;
 } gp_nd_mesh_rel;
 
 /* The columns of a mesh's table (HDF5 /reliability, export --what reliability), in order:
@@ -70,6 +76,16 @@ void gp_nd_rel_columns(const gp_nd_mesh_rel *m, int se, double out[GP_ND_REL_COL
 
 /* The inverse: set m's values or errors from the columns. */
 void gp_nd_rel_set_columns(gp_nd_mesh_rel *m, int se, const double in[GP_ND_REL_COLUMNS]);
+
+/* The window columns (HDF5 /reliability's window, export's columns after those above):
+ * rate_separation_window, rate_recontact_window, rate_back_impact_window,
+ * mean_back_speed_window: m->win (se = 0) or m->win_se (se = 1). */
+#define GP_ND_REL_WINDOW_COLUMNS 4
+const char *gp_nd_rel_window_column_name(int i);
+void gp_nd_rel_window_columns(const gp_nd_mesh_rel *m, int se,
+                              double out[GP_ND_REL_WINDOW_COLUMNS]);
+void gp_nd_rel_set_window_columns(gp_nd_mesh_rel *m, int se,
+                                  const double in[GP_ND_REL_WINDOW_COLUMNS]);
 
 /* One output time; arrays owned by the result. Standard errors (_se) Monte Carlo only
  * (else NULL, mass_se 0). */
@@ -117,7 +133,9 @@ typedef struct gp_nd_result {
                                     two-stage: stage 1's (docs/TRAINS.md) */
     int n_meshes;    /* reliability per mesh in every frame (mesh_rel) when > 0 */
     gp_nd_mesh mesh[GP_ND_MAX_MESHES];
-    double rate_window; /* MC: crossings counted over (t - rate_window, t] (time); PI: 0 */
+    double rate_window; /* the window of the mesh rates win (time, whole steps): MC counts
+                           crossings over (t - rate_window, t], PI averages its rates there;
+                           0: a PI result without one (instantaneous rates only) */
 } gp_nd_result;
 
 /* Index of the pair (a, b), a != b, among the d (d - 1) / 2 pairs in the order (0,1),

@@ -46,6 +46,12 @@ typedef struct gp_nd_problem {
     gp_nd_mesh mesh[GP_ND_MAX_MESHES];
     /* The start density (grid.size values, not owned), or NULL: the Gaussian above. */
     const double *start_density;
+    /* With meshes: the window W of the mean rates per mesh (time; 0: none, the frames'
+     * win are their instantaneous rates). Output t gets the trapezoid mean of the rates of
+     * the densities at the steps in (t - W, t] (W rounded to whole steps, at least one, cut
+     * at the previous output and at the start or resume: the MC's window, mc_nd.h) in its
+     * mesh_rel[i].win (nd_reliability.h); the result's rate_window is W in whole steps. */
+    double rate_window;
 } gp_nd_problem;
 
 /* The state of a run handed to the checkpoint callback (run.h) and taken back by resume:

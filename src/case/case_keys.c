@@ -154,9 +154,10 @@ static const gp_case_key keys[] = {
      .flags = CUSTOM, .field = FIELD(mc.dt), .help = "Monte Carlo time step"},
     {.section = "mc", .key = "rate_window", .type = GP_CASE_KEY_TIME,
      .def = "T/" STR(GP_MC_RATE_WINDOW_PARTS_DEFAULT), .range = ">= 0 (0: the default)",
-     .models = PLANE, .flags = CUSTOM | SET, .field = FIELD(mc.rate_window),
+     .models = PLANE | TS, .flags = CUSTOM | SET, .field = FIELD(mc.rate_window),
      .help = "window (t - W, t] of the crossing and impact rates at output t, rounded to "
-             "whole steps (docs/RELIABILITY.md)"},
+             "whole steps (docs/RELIABILITY.md); d-dimensional cases: of the PI's and the "
+             "MC's rates per mesh alike (docs/TRAINS.md)"},
     {.section = "mc", .key = "samples", .type = GP_CASE_KEY_COUNT,
      .def_value = GP_MC_SAMPLES_DEFAULT, .lo = 1, .hi = 1e12, .range = "1 .. 1e12",
      .models = ALL, .flags = LONG, .field = FIELD(mc.samples), .help = "sample paths"},

@@ -90,6 +90,11 @@ int gp_case_nd_meshes(const gp_case *c, gp_nd_mesh *m) {
     return 0;
 }
 
+double gp_case_nd_rate_window(const gp_case *c) {
+    return c->mc.rate_window > 0 ? c->mc.rate_window
+                                 : gp_model_period(&c->model) / GP_MC_RATE_WINDOW_PARTS_DEFAULT;
+}
+
 gp_status gp_case_nd_pi_setup(const gp_case *c, gp_nd_problem *pb, gp_error *err) {
     memset(pb, 0, sizeof *pb);
     if (!c || !gp_case_is_nd(c))
@@ -132,6 +137,8 @@ gp_status gp_case_nd_pi_setup(const gp_case *c, gp_nd_problem *pb, gp_error *err
     pb->times = c->time.output;
     pb->keep_density = !c->nd.marginals_only;
     pb->n_meshes = gp_case_nd_meshes(c, pb->mesh);
+    /* the window of the mean rates per mesh, the Monte Carlo's (gp_case_nd_mc_setup) */
+    pb->rate_window = pb->n_meshes > 0 ? gp_case_nd_rate_window(c) : 0.0;
     return GP_OK;
 }
 
@@ -199,9 +206,7 @@ gp_status gp_case_nd_mc_setup(const gp_case *c, gp_mc_nd_problem *pb, gp_error *
     pb->samples = c->mc.samples;
     pb->seed = c->mc.seed;
     pb->n_meshes = gp_case_nd_meshes(c, pb->mesh);
-    pb->rate_window = c->mc.rate_window > 0
-                          ? c->mc.rate_window
-                          : gp_model_period(&c->model) / GP_MC_RATE_WINDOW_PARTS_DEFAULT;
+    pb->rate_window = gp_case_nd_rate_window(c);
     return GP_OK;
 }
 

@@ -47,6 +47,11 @@ double gp_cli_nd_checkpoints(gp_cli_nd_ckpt *c, gp_run_control *rc, const char *
                              const gp_cli_run_args *a, const gp_case *cs, double dt,
                              gp_run_checkpoint_fn fn);
 
+/* A note on stderr (cmd's) when the window of the rates per mesh, [mc] rate_window or T/100,
+ * rounds to different lengths in the PI's steps ([time] dt) and the MC's ([mc] dt): the
+ * windowed rates of the two then average over different windows (docs/TRAINS.md). */
+void gp_cli_nd_window_note(const char *cmd, const gp_case *cs);
+
 /* The end of a d-dimensional run with status st: the resumed copies ckr and cks freed, the
  * run's end reported (gp_cli_run_end: interrupt, failure, checkpoint note), then r (its
  * wall time set into *wall and r) written to a->outpath. Returns 0 when r was written and

@@ -8,6 +8,7 @@
 #include <unistd.h>
 
 #include "cli/nd_commands.h"
+#include "gearpi/model.h"
 
 int gp_cli_nd_operand(int argc, char **argv) {
     for (int i = 1; i < argc; i++)
@@ -170,4 +171,24 @@ void gp_cli_nd_usage(FILE *out, const char *cmd) {
                 "the coordinates of those names (C3a under white noise beside C6, §8.2).\n"
                 "Examples: gearpi plot c7.h5 c7-mc.h5 --axes x1,v2 -o c7\n"
                 "          gearpi plot c6.h5 c3a.h5 --axes x,v --time 40T -k map -o c6-c3a\n");
+}
+
+/* The window W in whole steps of dt, at least one (nd_run.c's and nd_mc.c's rule). */
+static double whole_steps(double w, double dt) {
+    double n = (double)llround(w / dt);
+    return (n < 1 ? 1 : n) * dt;
+}
+
+void gp_cli_nd_window_note(const char *cmd, const gp_case *cs) {
+    gp_nd_mesh m[GP_ND_MAX_MESHES];
+    if (gp_case_nd_meshes(cs, m) <= 0 || !(cs->time.dt > 0) || !(cs->mc.dt > 0))
+        return;
+    double w = gp_case_nd_rate_window(cs), T = gp_model_period(&cs->model);
+    double wp = whole_steps(w, cs->time.dt), wm = whole_steps(w, cs->mc.dt);
+    if (fabs(wp - wm) > 1e-9 * w)
+        fprintf(stderr, "gearpi %s: note: the rate window W = %.6gT is %.6gT in the PI's steps "
+                "(dt = %.6gT) and %.6gT in the MC's (mc.dt = %.6gT): their windowed rates "
+                "average over different windows; set mc.rate_window to a whole number of "
+                "both steps to compare them\n", cmd, w / T, wp / T, cs->time.dt / T, wm / T,
+                cs->mc.dt / T);
 }

@@ -72,8 +72,12 @@ void gp_cli_nd_export_usage(FILE *out) {
             "  reliability  mesh,t,p_drive,p_separated,p_back,rate_separation,rate_recontact,\n"
             "               rate_back_impact,mean_back_speed,force_mean,force_rms   per mesh of\n"
             "               the model (C5: mesh1, mesh2; a pair under an OU load: mesh), every\n"
-            "               output time; rates per unit time (PI: Rice's formula; MC: counted\n"
-            "               over the window before t; --se: the _se columns after them)\n"
+            "               output time; rates per unit time (PI: Rice's formula at t; MC:\n"
+            "               counted over the window before t; --se: the _se columns after\n"
+            "               them), then rate_separation_window, rate_recontact_window,\n"
+            "               rate_back_impact_window, mean_back_speed_window (and their _se):\n"
+            "               the means over (t - W, t], W = [mc] rate_window or T/100 in whole\n"
+            "               steps (PI: the trapezoid rule over its steps; MC: its counts)\n"
             "  impact-speed mesh,t,u,back,recontact   the densities of the back-side impact\n"
             "               speed and of the re-contact speed at the bin centres u\n"
             "  --units physical (a case with [physical]): t_s, x in um, v in m/s, the load\n"
@@ -220,6 +224,9 @@ static void reliability(const gp_nd_result *r, int se, int speeds, FILE *out) {
             fprintf(out, ",%s", gp_nd_rel_column_name(c));
         for (int c = 0; se && c < GP_ND_REL_COLUMNS; c++)
             fprintf(out, ",%s_se", gp_nd_rel_column_name(c));
+        for (int e = 0; e <= se; e++) /* the window's rates after all of those */
+            for (int c = 0; c < GP_ND_REL_WINDOW_COLUMNS; c++)
+                fprintf(out, ",%s%s", gp_nd_rel_window_column_name(c), e ? "_se" : "");
         fprintf(out, "\n");
     }
     for (int i = 0; i < r->n_meshes; i++) {
@@ -239,6 +246,12 @@ static void reliability(const gp_nd_result *r, int se, int speeds, FILE *out) {
                 gp_nd_rel_columns(q, e, v);
                 for (int c = 0; c < GP_ND_REL_COLUMNS; c++)
                     fprintf(out, ",%.17g", v[c]);
+            }
+            for (int e = 0; e <= se; e++) {
+                double wv[GP_ND_REL_WINDOW_COLUMNS];
+                gp_nd_rel_window_columns(q, e, wv);
+                for (int c = 0; c < GP_ND_REL_WINDOW_COLUMNS; c++)
+                    fprintf(out, ",%.17g", wv[c]);
             }
             fprintf(out, "\n");
         }

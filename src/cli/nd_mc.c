@@ -26,6 +26,7 @@ int gp_cli_nd_mc(const gp_cli_run_args *a, gp_case *cs) {
     if (gp_case_nd_mc_setup(cs, &pb, &err) != GP_OK)
         return gp_cli_fail(CMD, &err);
     pb.threads = (int)a->threads;
+    gp_cli_nd_window_note(CMD, cs);
     int d = 2 * pb.dof;
     double m1 = 0, m2 = 0;
     for (int i = 0; i < d; i++) {

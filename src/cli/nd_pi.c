@@ -90,6 +90,7 @@ int gp_cli_nd_pi(const gp_cli_run_args *a, gp_case *cs, int steady) {
     if (gp_case_nd_pi_setup(cs, &pb, &err) != GP_OK)
         return gp_cli_fail(CMD, &err);
     pb.threads = (int)a->threads;
+    gp_cli_nd_window_note(CMD, cs);
     double period = gp_model_period(&cs->model), steady_times_buf[GP_STEADY_START_PHASES];
     gp_steady_opts so;
     gp_case_steady_opts(cs, &so);

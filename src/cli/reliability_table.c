@@ -131,12 +131,18 @@ void gp_cli_print_nd_reliability(FILE *out, const gp_nd_result *r) {
             fprintf(out, "  reliability of %s (%s, %s; Monte Carlo: rates counted over "
                     "(t - %.4g, t], value±standard error; rates per unit time):\n", m->name,
                     r->coord[m->x_axis], r->coord[m->v_axis], r->rate_window);
+        else if (r->rate_window > 0)
+            fprintf(out, "  reliability of %s (%s, %s; Rice's formula on the density at t, and "
+                    "its mean over (t - %.4g, t] (W) by the trapezoid rule; rates per unit "
+                    "time):\n", m->name, r->coord[m->x_axis], r->coord[m->v_axis],
+                    r->rate_window);
         else
             fprintf(out, "  reliability of %s (%s, %s; Rice's formula on the density; rates per "
                     "unit time):\n", m->name, r->coord[m->x_axis], r->coord[m->v_axis]);
-        fprintf(out, "  %-16s %*s %*s %*s %*s %*s %*s %*s %*s\n", "t", w, "P(drive)", w,
-                "P(separated)", w, "P(back)", w, "separation", w, "back impact", w,
-                "back speed", w, "force mean", w, "force rms");
+        fprintf(out, "  %-16s %*s %*s %*s %*s %*s %*s %*s %*s %*s %*s %*s\n", "t", w,
+                "P(drive)", w, "P(separated)", w, "P(back)", w, "separation", w, "back impact", w,
+                "back speed", w, "force mean", w, "force rms", w, "separation W", w,
+                "re-contact W", w, "back impact W");
         for (int k = 0; k < r->n_frames; k++) {
             const gp_nd_frame *f = &r->frames[k];
             const gp_nd_mesh_rel *q = &f->mesh_rel[i];
@@ -148,6 +154,9 @@ void gp_cli_print_nd_reliability(FILE *out, const gp_nd_result *r) {
             row_cells(out, label, &q->rel, &q->se, with_se, 0, u);
             cell(out, q->force_mean, q->force_mean_se, with_se, w);
             cell(out, q->force_rms, q->force_rms_se, with_se, w);
+            cell(out, q->win.rate_separation, q->win_se.rate_separation, with_se, w);
+            cell(out, q->win.rate_recontact, q->win_se.rate_recontact, with_se, w);
+            cell(out, q->win.rate_back_impact, q->win_se.rate_back_impact, with_se, w);
             fprintf(out, "\n");
         }
     }

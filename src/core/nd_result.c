@@ -111,6 +111,32 @@ void gp_nd_rel_set_columns(gp_nd_mesh_rel *m, int se, const double in[GP_ND_REL_
     *(se ? &m->force_rms_se : &m->force_rms) = in[8];
 }
 
+static const char *const win_names[GP_ND_REL_WINDOW_COLUMNS] = {
+    "rate_separation_window", "rate_recontact_window", "rate_back_impact_window",
+    "mean_back_speed_window"};
+
+const char *gp_nd_rel_window_column_name(int i) {
+    return i >= 0 && i < GP_ND_REL_WINDOW_COLUMNS ? win_names[i] : NULL;
+}
+
+void gp_nd_rel_window_columns(const gp_nd_mesh_rel *m, int se,
+                              double out[GP_ND_REL_WINDOW_COLUMNS]) {
+    const gp_reliability *r = se ? &m->win_se : &m->win;
+    out[0] = r->rate_separation;
+    out[1] = r->rate_recontact;
+    out[2] = r->rate_back_impact;
+    out[3] = r->mean_back_speed;
+}
+
+void gp_nd_rel_set_window_columns(gp_nd_mesh_rel *m, int se,
+                                  const double in[GP_ND_REL_WINDOW_COLUMNS]) {
+    gp_reliability *r = se ? &m->win_se : &m->win;
+    r->rate_separation = in[0];
+    r->rate_recontact = in[1];
+    r->rate_back_impact = in[2];
+    r->mean_back_speed = in[3];
+}
+
 gp_status gp_nd_result_alloc_meshes(gp_nd_result *r, int n, const gp_nd_mesh *m, gp_error *err) {
     if (!r || n < 1 || n > GP_ND_MAX_MESHES || !m)
         return gp_error_set(err, GP_ERR_INVALID, "nd result: %d meshes (1 to %d)", n,

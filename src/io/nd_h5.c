@@ -125,8 +125,9 @@ static void write_density(writer *w, hid_t file, const gp_nd_result *r) {
 
 /* /reliability (docs/FORMAT.md): attributes n_meshes, rate_window; per mesh a group with
  * attributes x_axis, v_axis (coordinate indices), coast, has_force and the datasets table
- * [frames][GP_ND_REL_COLUMNS] (columns attribute), table_se (with has_se), back_speed and
- * recontact_speed [frames][GP_IMPACT_BINS]. */
+ * [frames][GP_ND_REL_COLUMNS] (columns attribute), table_se (with has_se), window
+ * [frames][GP_ND_REL_WINDOW_COLUMNS] (window_columns attribute), window_se (with has_se),
+ * back_speed and recontact_speed [frames][GP_IMPACT_BINS]. */
 static void write_reliability(writer *w, hid_t file, const gp_nd_result *r) {
     hid_t g = H5Gcreate2(file, "reliability", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
     if (g < 0) {
@@ -141,6 +142,10 @@ static void write_reliability(writer *w, hid_t file, const gp_nd_result *r) {
     for (int c = 0; c < GP_ND_REL_COLUMNS; c++)
         snprintf(cols + strlen(cols), sizeof cols - strlen(cols), "%s%s", c ? "," : "",
                  gp_nd_rel_column_name(c));
+    char wcols[256] = "";
+    for (int c = 0; c < GP_ND_REL_WINDOW_COLUMNS; c++)
+        snprintf(wcols + strlen(wcols), sizeof wcols - strlen(wcols), "%s%s", c ? "," : "",
+                 gp_nd_rel_window_column_name(c));
     for (int i = 0; buf && i < r->n_meshes; i++) {
         const gp_nd_mesh *m = &r->mesh[i];
         hid_t mg = H5Gcreate2(g, m->name, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
@@ -159,6 +164,14 @@ static void write_reliability(writer *w, hid_t file, const gp_nd_result *r) {
             for (size_t k = 0; k < nf; k++)
                 gp_nd_rel_columns(&r->frames[k].mesh_rel[i], se, buf + k * GP_ND_REL_COLUMNS);
             put_doubles(w, mg, se ? "table_se" : "table", 2, dims, buf);
+        }
+        put_string(w, mg, "window_columns", wcols);
+        dims[1] = GP_ND_REL_WINDOW_COLUMNS;
+        for (int se = 0; se <= r->has_se; se++) {
+            for (size_t k = 0; k < nf; k++)
+                gp_nd_rel_window_columns(&r->frames[k].mesh_rel[i], se,
+                                         buf + k * GP_ND_REL_WINDOW_COLUMNS);
+            put_doubles(w, mg, se ? "window_se" : "window", 2, dims, buf);
         }
         dims[1] = GP_IMPACT_BINS;
         for (int which = 0; which < 2; which++) {
@@ -538,6 +551,23 @@ static void read_reliability(gp_h5_reader *rd, hid_t file, gp_nd_result *r) {
             for (size_t k = 0; !rd->failed && k < nf; k++)
                 gp_nd_rel_set_columns(&r->frames[k].mesh_rel[i], se,
                                       buf + k * GP_ND_REL_COLUMNS);
+        }
+        /* the window's rates; a file from before them: the counts' (MC) or the instant's */
+        int has_window = mg >= 0 && H5Lexists(mg, "window", H5P_DEFAULT) > 0;
+        for (int se = 0; mg >= 0 && se <= r->has_se; se++) {
+            if (has_window)
+                get_doubles(rd, mg, se ? "window_se" : "window", nf * GP_ND_REL_WINDOW_COLUMNS,
+                            buf);
+            for (size_t k = 0; !rd->failed && k < nf; k++) {
+                gp_nd_mesh_rel *q = &r->frames[k].mesh_rel[i];
+                double v[GP_ND_REL_COLUMNS], wv[GP_ND_REL_WINDOW_COLUMNS];
+                gp_nd_rel_columns(q, se, v);
+                for (int c = 0; c < GP_ND_REL_WINDOW_COLUMNS; c++)
+                    wv[c] = v[3 + c]; /* rate_separation .. mean_back_speed */
+                gp_nd_rel_set_window_columns(q, se, has_window
+                                                        ? buf + k * GP_ND_REL_WINDOW_COLUMNS
+                                                        : wv);
+            }
         }
         for (int which = 0; mg >= 0 && which < 2; which++) {
             get_doubles(rd, mg, which ? "recontact_speed" : "back_speed", nf * GP_IMPACT_BINS,

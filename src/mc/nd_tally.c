@@ -139,6 +139,10 @@ void nd_tally_frame(const nd_tally *t, const double *z, int d, double time, doub
                 o->rel.mean_back_speed = r;
                 o->se.mean_back_speed = S > 1 ? sqrt(fmax(v, 0.0) / (n - 1)) / mcb : 0.0;
             }
+            o->win = o->rel; /* the window's rates are the counts' (nd_result.h) */
+            o->win_se = o->se;
+            memset(o->win.region, 0, sizeof o->win.region);
+            memset(o->win_se.region, 0, sizeof o->win_se.region);
         }
         for (int which = 0; which < 2; which++) {
             double *out = which ? o->recontact_speed : o->back_speed, total = 0.0;

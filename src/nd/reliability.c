@@ -112,20 +112,17 @@ static void integrals(const double *c, long n, double lo, double h, double a, do
     }
 }
 
-gp_status gp_nd_mesh_reliability(const gp_nd_result *r, const gp_nd_frame *f,
-                                 const gp_nd_mesh *m, gp_nd_mesh_rel *out, gp_error *err) {
-    memset(out, 0, sizeof *out);
-    int d = r->d, ax = m->x_axis, av = m->v_axis;
-    if (ax < 0 || ax >= d || av < 0 || av >= d || ax == av || !(m->coast > 0) ||
-        !f->marginal1 || !f->marginal2)
-        return gp_error_set(err, GP_ERR_INVALID, "nd reliability: mesh %s: axes %d, %d of %d, "
-                            "coast %g", m->name, ax, av, d, m->coast);
+/* Rice's formula (gp_reliability_rice) for mesh m on the quintic interpolant of the pair's
+ * marginal m2 (n[x] n[v] values, strides sx along x and sv along v) into *rel and the speed
+ * densities (rel's regions untouched). */
+static gp_status rice_pair(const gp_nd_result *r, const double *m2, long sx, long sv,
+                           const gp_nd_mesh *m, gp_reliability *rel, double *back_speed,
+                           double *recontact_speed, gp_error *err) {
+    int ax = m->x_axis, av = m->v_axis;
     long nx = r->n[ax], nv = r->n[av], npx = nx + 2 * PAD, npv = nv + 2 * PAD;
     double hx = (r->hi[ax] - r->lo[ax]) / (double)(nx - 1);
     double hv = (r->hi[av] - r->lo[av]) / (double)(nv - 1);
-    const double *m2 = f->marginal2 + r->m2_offset[gp_nd_pair_index(d, ax, av)];
-    long sx = ax < av ? 1 : nv, sv = ax < av ? nx : 1; /* the pair's layout: a fastest */
-    double *c2 = malloc(sizeof(double) * (size_t)(npx * npv + npx));
+    double *c2 = malloc(sizeof(double) * (size_t)(npx * npv));
     double *tmp = malloc(sizeof(double) * (size_t)(npx * nv));
     if (!c2 || !tmp) {
         free(c2);
@@ -136,18 +133,58 @@ gp_status gp_nd_mesh_reliability(const gp_nd_result *r, const gp_nd_frame *f,
         line_coeffs(m2 + j * sv, nx, sx, tmp + npx * j, 1);
     for (long i = 0; i < npx; i++) /* then along v */
         line_coeffs(tmp + i, nv, npx, c2 + i, npx);
-    double *c1 = c2 + npx * npv;
-    line_coeffs(f->marginal1 + r->m1_offset[ax], nx, 1, c1, 1);
     free(tmp);
-
     interp2 q = {c2, nx, nv, r->lo[ax], hx, r->lo[av], hv};
     gp_model pm; /* the 2-D code's model: a backlash with this mesh's coast side */
     memset(&pm, 0, sizeof pm);
     pm.type = GP_MODEL_PIECEWISE;
     pm.gap_coast = m->coast;
     int nq = 8 * (int)(nv - 1);
+    gp_reliability out;
     gp_status st = gp_reliability_rice(eval2, &q, &pm, r->lo[av], r->hi[av], nq < 64 ? 64 : nq,
-                                       &out->rel, out->back_speed, out->recontact_speed, err);
+                                       &out, back_speed, recontact_speed, err);
+    if (st == GP_OK) {
+        rel->rate_separation = out.rate_separation;
+        rel->rate_recontact = out.rate_recontact;
+        rel->rate_back_impact = out.rate_back_impact;
+        rel->mean_back_speed = out.mean_back_speed;
+        rel->rate_wall[0] = out.rate_wall[0];
+        rel->rate_wall[1] = out.rate_wall[1];
+        rel->mean_wall_speed[0] = out.mean_wall_speed[0];
+        rel->mean_wall_speed[1] = out.mean_wall_speed[1];
+    }
+    free(c2);
+    return st;
+}
+
+static gp_status check_mesh(const gp_nd_result *r, const gp_nd_mesh *m, gp_error *err) {
+    int d = r->d, ax = m->x_axis, av = m->v_axis;
+    if (ax < 0 || ax >= d || av < 0 || av >= d || ax == av || !(m->coast > 0))
+        return gp_error_set(err, GP_ERR_INVALID, "nd reliability: mesh %s: axes %d, %d of %d, "
+                            "coast %g", m->name, ax, av, d, m->coast);
+    return GP_OK;
+}
+
+gp_status gp_nd_mesh_reliability(const gp_nd_result *r, const gp_nd_frame *f,
+                                 const gp_nd_mesh *m, gp_nd_mesh_rel *out, gp_error *err) {
+    memset(out, 0, sizeof *out);
+    int d = r->d, ax = m->x_axis, av = m->v_axis;
+    gp_status st = check_mesh(r, m, err);
+    if (st != GP_OK)
+        return st;
+    if (!f->marginal1 || !f->marginal2)
+        return gp_error_set(err, GP_ERR_INVALID, "nd reliability: mesh %s: the frame has no "
+                            "marginals", m->name);
+    long nx = r->n[ax], nv = r->n[av], npx = nx + 2 * PAD;
+    double hx = (r->hi[ax] - r->lo[ax]) / (double)(nx - 1);
+    const double *m2 = f->marginal2 + r->m2_offset[gp_nd_pair_index(d, ax, av)];
+    long sx = ax < av ? 1 : nv, sv = ax < av ? nx : 1; /* the pair's layout: a fastest */
+    st = rice_pair(r, m2, sx, sv, m, &out->rel, out->back_speed, out->recontact_speed, err);
+    double *c1 = malloc(sizeof(double) * (size_t)npx);
+    if (st == GP_OK && !c1)
+        st = gp_error_set(err, GP_ERR_NOMEM, "nd reliability: out of memory");
+    if (st == GP_OK)
+        line_coeffs(f->marginal1 + r->m1_offset[ax], nx, 1, c1, 1);
     double gx[4], gw[4];
     if (st == GP_OK)
         st = gp_gauss_legendre(4, gx, gw, err);
@@ -167,7 +204,11 @@ gp_status gp_nd_mesh_reliability(const gp_nd_result *r, const gp_nd_frame *f,
             out->force_rms = sqrt(fmax(sum[2], 0.0) / sum[0]);
         }
     }
-    free(c2);
+    free(c1);
+    /* the window's rates: the instant's until a window gives its own (nd_run.c) */
+    out->win = out->rel;
+    for (int k = 0; k < GP_N_REGIONS; k++)
+        out->win.region[k] = 0.0;
     return st;
 }
 
@@ -183,4 +224,94 @@ gp_status gp_nd_result_reliability(gp_nd_result *r, gp_error *err) {
                 return st;
         }
     return GP_OK;
+}
+
+/* ---- the mean rates over a window (nd_reliability.h) ---- */
+
+gp_status gp_nd_rate_window_init(gp_nd_rate_window *w, const gp_nd_result *r, gp_error *err) {
+    memset(w, 0, sizeof *w);
+    if (r->n_meshes < 1 || r->n_meshes > GP_ND_MAX_MESHES)
+        return gp_error_set(err, GP_ERR_INVALID, "nd rate window: %d meshes", r->n_meshes);
+    long most = 0;
+    for (int i = 0; i < r->n_meshes; i++) {
+        gp_status st = check_mesh(r, &r->mesh[i], err);
+        if (st != GP_OK)
+            return st;
+        long n = (long)r->n[r->mesh[i].x_axis] * r->n[r->mesh[i].v_axis];
+        w->offset[i + 1] = w->offset[i] + n;
+        most = n > most ? n : most;
+    }
+    w->n_meshes = r->n_meshes;
+    memcpy(w->mesh, r->mesh, sizeof w->mesh);
+    w->sum = calloc((size_t)w->offset[w->n_meshes], sizeof *w->sum);
+    w->work = malloc((size_t)most * sizeof *w->work);
+    if (!w->sum || !w->work) {
+        gp_nd_rate_window_free(w);
+        return gp_error_set(err, GP_ERR_NOMEM, "nd rate window: out of memory");
+    }
+    return GP_OK;
+}
+
+void gp_nd_rate_window_free(gp_nd_rate_window *w) {
+    if (!w)
+        return;
+    free(w->sum);
+    free(w->work);
+    memset(w, 0, sizeof *w);
+}
+
+void gp_nd_rate_window_reset(gp_nd_rate_window *w) {
+    if (w->sum)
+        memset(w->sum, 0, (size_t)w->offset[w->n_meshes] * sizeof *w->sum);
+    w->weight = 0.0;
+    w->added = 0;
+}
+
+gp_status gp_nd_rate_window_add(gp_nd_rate_window *w, const gp_nd_grid *g, const double *p,
+                                double weight, int threads, gp_error *err) {
+    for (int i = 0; i < w->n_meshes; i++) {
+        int ax = w->mesh[i].x_axis, av = w->mesh[i].v_axis;
+        if (ax >= g->d || av >= g->d ||
+            (long)g->n[ax] * g->n[av] != w->offset[i + 1] - w->offset[i])
+            return gp_error_set(err, GP_ERR_INVALID, "nd rate window: the grid is not the "
+                                "result's");
+        gp_status st = gp_nd_marginal2(g, p, ax, av, w->work, threads, err);
+        if (st != GP_OK)
+            return st;
+        double *s = w->sum + w->offset[i];
+        for (long j = 0, n = w->offset[i + 1] - w->offset[i]; j < n; j++)
+            s[j] = fma(weight, w->work[j], s[j]);
+    }
+    w->weight += weight;
+    w->added++;
+    return GP_OK;
+}
+
+gp_status gp_nd_rate_window_rates(const gp_nd_rate_window *w, const gp_nd_result *r,
+                                  gp_nd_frame *f, gp_error *err) {
+    if (w->added < 1 || w->n_meshes != r->n_meshes || !f->mesh_rel)
+        return gp_error_set(err, GP_ERR_INVALID, "nd rate window: %ld densities added, %d "
+                            "meshes against the result's %d", w->added, w->n_meshes,
+                            r->n_meshes);
+    double speed[2][GP_IMPACT_BINS];
+    for (int i = 0; i < w->n_meshes; i++) {
+        const gp_nd_mesh *m = &w->mesh[i];
+        if (m->x_axis != r->mesh[i].x_axis || m->v_axis != r->mesh[i].v_axis)
+            return gp_error_set(err, GP_ERR_INVALID, "nd rate window: mesh %d is not the "
+                                "result's", i + 1);
+        gp_reliability *o = &f->mesh_rel[i].win;
+        memset(o, 0, sizeof *o);
+        memset(&f->mesh_rel[i].win_se, 0, sizeof f->mesh_rel[i].win_se);
+        gp_status st = rice_pair(r, w->sum + w->offset[i], 1, r->n[m->x_axis], m, o, speed[0],
+                                 speed[1], err);
+        if (st != GP_OK)
+            return st;
+    }
+    return GP_OK;
+}
+
+double gp_nd_trapezoid_weight(long k, long n) {
+    if (n <= 0)
+        return 1.0;
+    return (k == 0 || k == n) ? 0.5 / (double)n : 1.0 / (double)n;
 }

@@ -139,6 +139,48 @@ static gp_status stepper_run(const stepper *s, const gp_nd_problem *pb, double *
     return GP_OK;
 }
 
+/* ---- the window of the mean rates per mesh (nd_run.h, rate_window) ---- */
+
+/* The window in steps: rate_window rounded, at least one. */
+static long window_steps(const gp_nd_problem *pb) {
+    long w = (long)llround(pb->rate_window / pb->h);
+    return w < 1 ? 1 : w;
+}
+
+/* The first step of output k's window: window_steps before its step `target`, cut at the
+ * previous output's step and at `first` (the start or the resume), as the MC's (nd_mc.c). */
+static long window_start(const gp_nd_problem *pb, int k, long target, long first) {
+    long prev = 0;
+    if (k > 0)
+        output_steps(pb, k - 1, &prev, NULL);
+    long ws = target - window_steps(pb);
+    ws = ws > prev ? ws : prev;
+    return ws > first ? ws : first;
+}
+
+/* Steps from .. to - 1, adding the density at every step end j in [ws, target] to win with
+ * its trapezoid weight (win NULL or ws >= target: the steps alone). The nonlinear split runs
+ * step by step anyway, so the densities are the same bits as without the window; the linear
+ * engine merges the half flows of consecutive steps only outside the window. */
+static gp_status run_window(const stepper *s, const gp_nd_problem *pb, double *p, long from,
+                            long to, long ws, long target, gp_nd_rate_window *win,
+                            gp_error *err) {
+    if (!win || ws >= target)
+        return stepper_run(s, pb, p, from, to - from, err);
+    for (long j = from; j < to;) {
+        long stop = ws < to ? (j < ws ? ws : j + 1) : to;
+        gp_status st = stepper_run(s, pb, p, j, stop - j, err);
+        if (st != GP_OK)
+            return st;
+        j = stop;
+        if (j >= ws && j <= target &&
+            (st = gp_nd_rate_window_add(win, &pb->grid, p, gp_nd_trapezoid_weight(j - ws,
+                                        target - ws), pb->threads, err)) != GP_OK)
+            return st;
+    }
+    return GP_OK;
+}
+
 struct gp_nd_stepper {
     stepper s;
     gp_nd_problem pb;
@@ -221,6 +263,8 @@ gp_status gp_nd_run(const gp_nd_problem *pb, const gp_run_control *rc, gp_nd_res
     double t_start = omp_get_wtime();
     stepper s;
     double *p = NULL;
+    gp_nd_rate_window win;
+    memset(&win, 0, sizeof win);
     if ((st = stepper_plan(&s, g, pb, err)) != GP_OK)
         goto fail;
     if (!(p = gp_nd_alloc(g, err))) {
@@ -240,15 +284,30 @@ gp_status gp_nd_run(const gp_nd_problem *pb, const gp_run_control *rc, gp_nd_res
     } else if ((st = gp_nd_gaussian(g, pb->mean0, pb->cov0, p, pb->threads, err)) != GP_OK) {
         goto fail;
     }
-    long last_ck = step;
+    long last_ck = step, first_step = step;
+    gp_nd_rate_window *wp = NULL;
+    if (pb->n_meshes > 0 && pb->rate_window > 0) {
+        if ((st = gp_nd_rate_window_init(&win, r, err)) != GP_OK)
+            goto fail;
+        wp = &win;
+        r->rate_window = (double)window_steps(pb) * pb->h;
+    }
     for (int k = done; k < pb->n_times; k++) {
         long target = 0;
         output_steps(pb, k, &target, err);
+        long ws = wp ? window_start(pb, k, target, first_step) : target;
+        if (wp) {
+            gp_nd_rate_window_reset(wp);
+            if (step == ws && ws < target &&
+                (st = gp_nd_rate_window_add(wp, g, p, gp_nd_trapezoid_weight(0, target - ws),
+                                            pb->threads, err)) != GP_OK)
+                goto fail;
+        }
         while (step < target) {
             long next = (step / GP_ND_RUN_STRETCH + 1) * GP_ND_RUN_STRETCH;
             if (next > target)
                 next = target;
-            if ((st = stepper_run(&s, pb, p, step, next - step, err)) != GP_OK)
+            if ((st = run_window(&s, pb, p, step, next, ws, target, wp, err)) != GP_OK)
                 goto fail;
             step = next;
             double mass;
@@ -265,12 +324,18 @@ gp_status gp_nd_run(const gp_nd_problem *pb, const gp_run_control *rc, gp_nd_res
                 r->frames[k].t = pb->times[k];
                 if ((st = fill_frame(pb, p, r, &r->frames[k], err)) != GP_OK)
                     goto fail;
+                if (ws < target && (st = gp_nd_rate_window_rates(wp, r, &r->frames[k], err)) !=
+                                       GP_OK)
+                    goto fail;
                 done = k + 1;
             }
             int stop = gp_run_report(rc, step, total, pb->t0 + step * pb->h, mass);
             int last = step == total;
+            /* a periodic checkpoint waits for the end of a window (a resume cuts it) */
+            int in_window = ws < step && step < target;
             if (rc && rc->checkpoint && !last &&
-                (stop || (rc->checkpoint_every > 0 && step - last_ck >= rc->checkpoint_every))) {
+                (stop || (!in_window && rc->checkpoint_every > 0 &&
+                          step - last_ck >= rc->checkpoint_every))) {
                 gp_nd_snapshot snap = {step, done, p, r};
                 if ((st = rc->checkpoint(rc->checkpoint_ctx, &snap, err)) != GP_OK)
                     goto fail;
@@ -290,10 +355,12 @@ gp_status gp_nd_run(const gp_nd_problem *pb, const gp_run_control *rc, gp_nd_res
         }
     }
     r->wall_seconds = omp_get_wtime() - t_start;
+    gp_nd_rate_window_free(&win);
     gp_nd_free(p);
     stepper_free(&s);
     return GP_OK;
 fail:
+    gp_nd_rate_window_free(&win);
     gp_nd_free(p);
     stepper_free(&s);
     gp_nd_result_free(r);
