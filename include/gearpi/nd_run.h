@@ -52,6 +52,12 @@ typedef struct gp_nd_problem {
      * start_density_2h: the 2h run's own start (not owned), or NULL: the same start. */
     int extrapolate;
     const double *start_density_2h;
+    /* With meshes: the window W of the mean rates per mesh (time; 0: none, the frames'
+     * win are their instantaneous rates). Output t gets the trapezoid mean of the rates of
+     * the densities at the steps in (t - W, t] (W rounded to whole steps, at least one, cut
+     * at the previous output and at the start or resume: the MC's window, mc_nd.h) in its
+     * mesh_rel[i].win (nd_reliability.h); the result's rate_window is W in whole steps. */
+    double rate_window;
 } gp_nd_problem;
 
 #define GP_ND_EXTRAPOLATE_NONE 0
