@@ -6,9 +6,13 @@
 # (model.omega1 and model.omega2 = omega1 / 2 set by hand, outputs at the 16 steps of the
 # period after 2T): the period averages of the mass, the means, RMS and random parts of
 # x1, x2, v1, v2 recomputed in awk from that run's moments are the record's bit for bit;
-# the region probabilities add to 1; the branch rows are not computed; the figure and the
-# table in physical units (examples/c5-physical.ini over physical.speed: x in um as
-# 15 um times x, mesh 2's force unit mean(k2) b = 7200 N). About 5 s.
+# the region probabilities add to 1; the deterministic branches (one per direction): at
+# each value the branch's state is `gearpi det`'s periodic solution there (Newton,
+# periodic.csv) to 1e-8, up equals down (one solution) to 1e-8, the same bytes on 1 and 2
+# threads; the figure and the table in physical units (examples/c5-physical.ini over
+# physical.speed: x in um as 15 um times x, mesh 2's force unit mean(k2) b = 7200 N);
+# method = steady on the coarse grid is refused by the mass guard (the period gains mass),
+# with its note, and stepped. About 8 s.
 set -u
 : "${GEARPI:?}" "${GP_SOURCE_DIR:?}" "${GP_BUILD_DIR:?}"
 . "$(dirname "$0")/shell_common.sh"
@@ -28,7 +32,7 @@ sweep=(--set sweep.param=model.omega1 --set sweep.values=1.4,1.6 --set sweep.met
 "$GEARPI" sweep --table "$tmp/s2.h5" --no-cost > "$tmp/t2.csv" || bad "table 2"
 cmp -s "$tmp/t1.csv" "$tmp/t2.csv" && ok || bad "1 and 2 threads differ"
 expect "$(head -1 "$tmp/t1.csv" | cut -d, -f1-9,31-)" \
-  "index,model.omega1,done,status,evaluations,mass,mean_x1,rms_x1,sd_x1,stepped,periods,phases,message" \
+  "index,model.omega1,done,status,evaluations,mass,mean_x1,rms_x1,sd_x1,stepped,periods,phases,mass_ratio,message" \
   "table header"
 [ "$(wc -l < "$tmp/t1.csv")" -eq 3 ] && ok || bad "two rows"
 
@@ -63,12 +67,44 @@ for i in 0 1; do
       exit !(s1 > 1 - 1e-12 && s1 < 1 + 1e-12 && s2 > 1 - 1e-12 && s2 < 1 + 1e-12) }' \
     "$tmp/t1.csv" && ok || bad "point $i: region probabilities do not add to 1"
 done
-"$GEARPI" sweep --branches "$tmp/s1.h5" | wc -l | grep -qx 1 && ok || bad "branches computed"
+# the deterministic branches: 2 values x 2 directions, named columns, 1 and 2 threads alike
+"$GEARPI" sweep --branches "$tmp/s1.h5" > "$tmp/b1.csv" || bad "branches 1"
+"$GEARPI" sweep --branches "$tmp/s2.h5" > "$tmp/b2.csv" || bad "branches 2"
+cmp -s "$tmp/b1.csv" "$tmp/b2.csv" && ok || bad "branches: 1 and 2 threads differ"
+expect "$(head -1 "$tmp/b1.csv" | cut -d, -f1-10,21-)" \
+  "direction,row,model.omega1,branch,status,period,x1,x2,v1,v2,merged,lambda1,multiplier" \
+  "branches header"
+[ "$(wc -l < "$tmp/b1.csv")" -eq 5 ] && ok || bad "branches: 4 rows"
+for v in 1.4 1.6; do
+  w2=$(awk -v v="$v" 'BEGIN { printf "%.17g", v * 0.5 }')
+  "$GEARPI" det "$c5" --set model.omega1="$v" --set model.omega2="$w2" -o "$tmp/det$v" \
+    2> /dev/null || bad "det at $v"
+  want=$(sed -n 2p "$tmp/det$v/periodic.csv" | cut -d, -f1-5)
+  for dir in up down; do
+    got=$(awk -F, -v dir=$dir -v v=$v '$1 == dir && ($3 - v) ^ 2 < 1e-20 { print $6 "," $7 "," $8 "," $9 "," $10 }' "$tmp/b1.csv")
+    awk -v a="$got" -v b="$want" 'BEGIN { n = split(a, x, ","); split(b, y, ",")
+        if (n != 5 || x[1] != y[1]) exit 1
+        for (i = 2; i <= 5; i++) { d = x[i] - y[i]; if (d * d > 1e-16) exit 1 } }' &&
+      ok || bad "branch $dir at $v: $got, gearpi det: $want"
+  done
+  # status 1 (periodic), stable (the largest multiplier inside the unit circle)
+  awk -F, -v v=$v '($3 - v) ^ 2 < 1e-20 && !($5 == 1 && $NF > 0 && $NF < 1) { bad = 1 } END { exit bad }' \
+    "$tmp/b1.csv" && ok || bad "branch status at $v"
+done
 
 # the figure (gnuplot data of both meshes)
 "$GEARPI" plot "$tmp/s1.h5" -o "$tmp/fig.png" --no-run > /dev/null 2>&1 &&
-  grep -q 'mesh 2' "$tmp/fig.gp" && [ "$(grep -vc '^#' "$tmp/fig.dat")" -eq 2 ] && ok ||
-  bad "sweep figure"
+  grep -q 'mesh 2' "$tmp/fig.gp" && grep -q 'periodic, down' "$tmp/fig.gp" &&
+  [ "$(grep -c '^ *[0-9]' "$tmp/fig.dat")" -eq 6 ] && ok ||
+  bad "sweep figure (2 random points and 2 + 2 branch points)"
+
+# method = steady on this coarse grid: the stepped period gains mass, so no steady state
+"$GEARPI" sweep "$c5" "${small[@]}" --set sweep.param=model.omega1 --set sweep.values=1.6 \
+  -o "$tmp/st.h5" --threads 1 2> "$tmp/st.err" || bad "steady sweep"
+grep -q "steady state not used: the last stepped period kept 1\.[0-9]* of the mass" "$tmp/st.err" &&
+  ok || bad "mass guard message: $(cat "$tmp/st.err")"
+"$GEARPI" sweep --table "$tmp/st.h5" --no-cost | awk -F, -v s="$(col stepped)" 'NR == 2 { exit !($s == 1) }' &&
+  ok || bad "steady refused: stepped = 1"
 
 # gear data over the input speed: omega1 and omega2 follow from the teeth
 cp="$GP_SOURCE_DIR/examples/c5-physical.ini"

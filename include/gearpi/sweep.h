@@ -148,6 +148,59 @@ gp_status gp_sweep_det_row(const gp_sweep_spec *spec, gp_sweep_case_fn point_cas
                            int index2, int direction, int threads, const gp_progress *progress,
                            double *out, gp_error *err);
 
+/* Columns of a branch record of a d-dimensional case (gp_sweep_det_nd_row; the same
+ * GP_SWEEP_DET_COUNT doubles per branch and value as the plane's, in /det/up and /det/down):
+ * status and period as above (1 periodic: the p-period map has a fixed point near the
+ * branch's last state, Newton's, with every Floquet multiplier inside the unit circle, or
+ * its states return within det_tol; -1 unsettled, -2 failed); the stroboscopic state at
+ * t = kT in the engine's order (x1 .. xN, v1 .. vN; x, v, eta), Newton's fixed point when
+ * periodic (the cycle's state of least first coordinate), 0 beyond d; per mesh i = 1, 2
+ * (as the random record's: x_i the i-th coordinate) x_min, x_max, x_mean, x_rms (about
+ * x_mean) and load_rms (gp_sweep_nd_mesh_force) over one cycle, 64 samples per period (NaN
+ * beyond the case's meshes); merged (-1: one branch per direction); lambda1, the largest
+ * Lyapunov exponent per period (gp_bifurcation_nd); multiplier, the largest modulus of the
+ * Floquet multipliers of Newton's orbit (NaN if none). The rest 0. */
+#define GP_SWEEP_DET_ND_MAX_DIM 6 /* = GP_LYAP_MAX_DIM */
+enum {
+    GP_SWEEP_DET_ND_STATUS = GP_SWEEP_DET_STATUS,
+    GP_SWEEP_DET_ND_PERIOD = GP_SWEEP_DET_PERIOD,
+    GP_SWEEP_DET_ND_STATE, /* GP_SWEEP_DET_ND_MAX_DIM values */
+    GP_SWEEP_DET_ND_MESH = GP_SWEEP_DET_ND_STATE + GP_SWEEP_DET_ND_MAX_DIM, /* mesh i at
+                              GP_SWEEP_DET_ND_MESH + i * GP_SWEEP_DET_ND_PER_MESH */
+    GP_SWEEP_DET_ND_X_MIN = 0, /* offsets within a mesh's columns */
+    GP_SWEEP_DET_ND_X_MAX,
+    GP_SWEEP_DET_ND_X_MEAN,
+    GP_SWEEP_DET_ND_X_RMS,
+    GP_SWEEP_DET_ND_LOAD_RMS,
+    GP_SWEEP_DET_ND_PER_MESH,
+    GP_SWEEP_DET_ND_MERGED = GP_SWEEP_DET_ND_MESH + 2 * GP_SWEEP_DET_ND_PER_MESH,
+    GP_SWEEP_DET_ND_LAMBDA1,
+    GP_SWEEP_DET_ND_MULTIPLIER,
+    GP_SWEEP_DET_ND_USED /* <= GP_SWEEP_DET_COUNT */
+};
+#define GP_SWEEP_DET_NAME_MAX 24
+
+/* The column names of a d-dimensional branch record for the coordinates coord[0..d-1]
+ * (det_nd.h's names: x1, x2, v1, v2; x, v, eta): status, period, the coordinates by name,
+ * then x1_min .. load1_rms per mesh (named by its displacement), merged, lambda1,
+ * multiplier, "unused" for the rest. names: GP_SWEEP_DET_COUNT strings of the caller. */
+void gp_sweep_det_nd_names(int d, const char (*coord)[8],
+                           char (*names)[GP_SWEEP_DET_NAME_MAX]);
+
+/* The deterministic branches of one row (index2) of a sweep of a d-dimensional case, both
+ * directions: one branch (branch 0) per direction continued from the start state seed (d
+ * numbers at t = 0 of the first value of each direction), by gp_bifurcation_nd with
+ * sweep.transient periods before and sweep.max_periods periods of its Lyapunov run at each
+ * value, then Newton on the period map (gp_det_nd_periodic_orbit) from its last state and
+ * one cycle sampled: the records above into up and down (n1 x GP_SWEEP_MAX_BRANCHES x
+ * GP_SWEEP_DET_COUNT each, indexed by i1). *coord (may be NULL) gets the coordinate names,
+ * *dim the dimension d. threads: at most 2 are used (one per direction; the bits do not
+ * depend on it). progress: one unit per value and direction. */
+gp_status gp_sweep_det_nd_row(const gp_sweep_spec *spec, gp_sweep_case_fn point_case, void *ctx,
+                              int index2, const double *seed, int threads,
+                              const gp_progress *progress, double *up, double *down,
+                              char (*coord)[8], int *dim, gp_error *err);
+
 /* The distinct periodic attractors of the branch records of one value in both directions
  * (up, down: GP_SWEEP_MAX_BRANCHES x GP_SWEEP_DET_COUNT each; either may be NULL): states
  * closer than match_tol (same period) are the same attractor. At most
@@ -234,11 +287,16 @@ gp_status gp_sweep_eval(const gp_case *c, const gp_sweep_spec *s, const gp_sweep
  *                                2-D sweep's load, no damping); NaN for the linear model.
  *                                At a stiffness switch the mean of both sides
  *   p_back_i, p_separated_i, p_drive_i   x_i < -1, |x_i| <= 1, x_i > 1 (1-D marginals)
- *   residual, lambda2    the periodic steady state's (NaN: the d-dimensional steady state
- *                        is not used yet, the density is stepped)
- *   stepped              1 (the method; a steady state of d > 2 would set 0)
- *   periods              periods stepped, the averaged one included
- *   phases               M, the outputs averaged */
+ *   residual             the steady state's ||P p - lambda p||_1 / ||p||_1 (NaN when stepped)
+ *   lambda2              NaN (the d-dimensional steady state has no Ritz values)
+ *   stepped              0: the density at phase 0 is the periodic steady state of the
+ *                        engine's period map (nd_steady.h; method steady); 1: the case's
+ *                        [initial] stepped over its [time] (method stepping, or the steady
+ *                        state not reached, or rejected because the period map gains more
+ *                        than 1e-3 of the mass a period: a grid too coarse; note says so)
+ *   periods              periods applied (steady) or stepped, the averaged one included
+ *   phases               M, the outputs averaged
+ *   mass_ratio           the mass the period map keeps (steady; NaN when stepped) */
 enum {
     GP_SWEEP_ND_MASS = 0,
     GP_SWEEP_ND_MESH, /* the columns of mesh i (0, 1) from GP_SWEEP_ND_MESH + i * PER_MESH */
@@ -260,17 +318,25 @@ enum {
     GP_SWEEP_ND_STEPPED,
     GP_SWEEP_ND_PERIODS,
     GP_SWEEP_ND_PHASES,
+    GP_SWEEP_ND_MASS_RATIO,
     GP_SWEEP_ND_REC_COUNT /* <= GP_SWEEP_REC_COUNT: stored in a record's first columns */
 };
 /* Column names (GP_SWEEP_ND_REC_COUNT entries: mass, mean_x1, ..., p_drive2, residual,
- * lambda2, stepped, periods, phases). */
+ * lambda2, stepped, periods, phases, mass_ratio). */
 extern const char *const gp_sweep_nd_record_names[GP_SWEEP_ND_REC_COUNT];
 
+/* The dynamic mesh force of mesh i (0, 1) of the d-dimensional case c at time t, mesh
+ * state (x, v) (x_i, v_i), in units of mean(k_i) b as in the record above (NaN for the
+ * linear model). */
+double gp_sweep_nd_mesh_force(const gp_case *c, int i, double t, double x, double v);
+
 /* The record of a d-dimensional point (above) into rec (GP_SWEEP_REC_COUNT doubles, the
- * columns past GP_SWEEP_ND_REC_COUNT NaN). threads: of the engine (the record does not
- * depend on it); progress after every period stepped (nonzero: GP_ERR_INTERRUPTED); note
- * as gp_sweep_eval's (method steady asked: "stepped"). GP_ERR_INVALID if T/dt is not whole
- * or the case is not d-dimensional. */
+ * columns past GP_SWEEP_ND_REC_COUNT NaN). s->steady: the steady state to s->steady_tol by
+ * the case's [pi] steady_anderson_* (gp_nd_steady_start, depth cut to 1 GiB), no stepping
+ * fall-back of its own; threads: of the engine (the record does not depend on it);
+ * progress after every period (nonzero: GP_ERR_INTERRUPTED); note as gp_sweep_eval's (why
+ * the steady state was not used). GP_ERR_INVALID if T/dt is not whole or the case is not
+ * d-dimensional. */
 gp_status gp_sweep_nd_eval(const gp_case *c, const gp_sweep_spec *s, int threads,
                            const gp_progress *progress, double *rec, char *note, int n_note,
                            gp_error *err);
@@ -305,12 +371,15 @@ typedef struct gp_sweep_data {
     int *rank;               /* MPI rank that computed it (0 without MPI) */
     double *cost;            /* wall seconds of the point (not part of the result proper) */
     int n_rows;              /* n_values[1] (1 for one parameter) */
-    int *det_done;           /* per row: the branches are computed (d-dimensional: 0, none
-                                yet: the branch fields stay empty) */
-    double *det_up, *det_down; /* n_rows x n1 x GP_SWEEP_MAX_BRANCHES x GP_SWEEP_DET_COUNT */
+    int *det_done;           /* per row: the branches are computed */
+    double *det_up, *det_down; /* n_rows x n1 x GP_SWEEP_MAX_BRANCHES x GP_SWEEP_DET_COUNT
+                                (d-dimensional: the columns of gp_sweep_det_nd_names) */
     int nd;                  /* 1: a d-dimensional case; each record holds the columns of
                                 gp_sweep_nd_record_names first (the rest NaN). Set by the
                                 caller after gp_sweep_data_init; 0 by default */
+    int det_dim;             /* d-dimensional: the state dimension of the branch records
+                                (gp_sweep_det_nd_row), 0 until they are computed */
+    char det_coord[GP_SWEEP_DET_ND_MAX_DIM][8]; /* their coordinate names */
 } gp_sweep_data;
 
 /* Allocate the arrays of d for spec (copied, values too), records NaN, flags 0; the texts

@@ -113,7 +113,14 @@ static void usage(FILE *out) {
             "of the mean, RMS and random part of x_i and v_i, of the dynamic mesh force with\n"
             "its damping (units of mean(k_i) b: N with --units physical) and the probabilities\n"
             "of x_i < -1, |x_i| <= 1, x_i > 1 (columns mean_x1 .. p_drive2, stepped, periods,\n"
-            "phases). No deterministic branches yet (--branches prints none). For the\n"
+            "phases, mass_ratio); with method = steady (the default) the density is the\n"
+            "periodic steady state of the engine's period map (stepped = 0, its residual),\n"
+            "unless it is not reached or the grid lets the period map gain mass (then the\n"
+            "[time] is stepped from [initial], stepped = 1, with a note). The deterministic\n"
+            "branches: one per direction from the [initial] mean, the periodic solution of\n"
+            "the noise-free flow continued from value to value (as gearpi bifurcation) and\n"
+            "made exact by Newton on the period map (--branches: its state, each mesh's\n"
+            "range, mean, RMS and force RMS, lambda1, the largest multiplier). For the\n"
             "two-stage train, model.omega1 swept moves model.omega2 at the case's ratio (and\n"
             "the other way round); a case in gear data sweeps physical.speed (rpm).\n"
             "  e.g. gearpi sweep examples/c5-physical.ini -o c5-speed.h5 \\\n"
@@ -338,12 +345,19 @@ static int print_branches(const char *path) {
         return 1;
     const gp_sweep_spec *s = &d.spec;
     const int n1 = s->n_values[0], B = GP_SWEEP_MAX_BRANCHES, C = GP_SWEEP_DET_COUNT;
+    char nd_names[GP_SWEEP_DET_COUNT][GP_SWEEP_DET_NAME_MAX];
+    int n_col = C; /* a d-dimensional sweep: its named columns, without the unused tail */
+    if (d.nd) {
+        gp_sweep_det_nd_names(d.det_dim, (const char(*)[8])d.det_coord, nd_names);
+        n_col = GP_SWEEP_DET_ND_USED;
+    }
     printf("direction,row,%s", s->param[0]);
     if (s->n_params > 1)
         printf(",%s", s->param[1]);
     printf(",branch");
-    for (int k = 0; k < C; k++)
-        printf(",%s", gp_sweep_det_names[k]);
+    for (int k = 0; k < n_col; k++)
+        if (!d.nd || strcmp(nd_names[k], "unused"))
+            printf(",%s", d.nd ? nd_names[k] : gp_sweep_det_names[k]);
     printf("\n");
     for (int dir = 0; dir < 2; dir++)
         for (int row = 0; row < d.n_rows; row++) {
@@ -360,8 +374,9 @@ static int print_branches(const char *path) {
                     if (s->n_params > 1)
                         put_value(s->values[1][row]);
                     printf(",%d", b);
-                    for (int k = 0; k < C; k++)
-                        put_value(r[k]);
+                    for (int k = 0; k < n_col; k++)
+                        if (!d.nd || strcmp(nd_names[k], "unused"))
+                            put_value(r[k]);
                     printf("\n");
                 }
         }
@@ -403,6 +418,18 @@ static int sweep_to_physical(gp_sweep_data *d, double *contact_um) {
                 c[GP_SWEEP_ND_MEAN_X] *= L, c[GP_SWEEP_ND_RMS_X] *= L, c[GP_SWEEP_ND_SD_X] *= L;
                 c[GP_SWEEP_ND_MEAN_LOAD] *= Fm, c[GP_SWEEP_ND_RMS_LOAD] *= Fm;
             }
+        size_t nb = (size_t)d->n_rows * (size_t)d->spec.n_values[0] * GP_SWEEP_MAX_BRANCHES;
+        for (int dir = 0; dir < 2; dir++) { /* the branches' ranges, RMS and forces */
+            double *det = dir ? d->det_down : d->det_up;
+            for (size_t k = 0; det && k < nb; k++)
+                for (int m = 0; m < GP_SWEEP_ND_MESHES; m++) {
+                    double *b = det + k * GP_SWEEP_DET_COUNT + GP_SWEEP_DET_ND_MESH +
+                                m * GP_SWEEP_DET_ND_PER_MESH;
+                    b[GP_SWEEP_DET_ND_X_MIN] *= L, b[GP_SWEEP_DET_ND_X_MAX] *= L;
+                    b[GP_SWEEP_DET_ND_X_MEAN] *= L, b[GP_SWEEP_DET_ND_X_RMS] *= L;
+                    b[GP_SWEEP_DET_ND_LOAD_RMS] *= m ? first2.force_unit : F;
+                }
+        }
         return 0;
     }
     for (long i = 0; i < d->n_points; i++) {
@@ -505,7 +532,7 @@ typedef struct run {
     gp_sweep_data *d; /* rank 0 */
     const char *out;
     int threads, quiet, rank;
-    int nd; /* the case is d-dimensional: gp_sweep_nd_eval, no branches */
+    int nd; /* the case is d-dimensional: gp_sweep_nd_eval, gp_sweep_det_nd_row */
     long total, done_before, stored;
     double start;
     double write_every; /* seconds between rewrites of the file (0: after every point) */
@@ -649,8 +676,6 @@ static gp_status run_store(void *ctx, long index, gp_status status, const char *
 /* Deterministic branches of the rows not yet done (rank 0), the file written after each. */
 static gp_status run_branches(run *r, gp_error *err) {
     gp_sweep_data *d = r->d;
-    if (r->nd) /* the d-dimensional deterministic flow is to come: /det/done stays 0 */
-        return GP_OK;
     const int n1 = d->spec.n_values[0];
     size_t row_size = (size_t)n1 * GP_SWEEP_MAX_BRANCHES * GP_SWEEP_DET_COUNT;
     gp_progress none = {NULL, NULL};
@@ -659,11 +684,28 @@ static gp_status run_branches(run *r, gp_error *err) {
         if (d->det_done[row])
             continue;
         double t0 = gp_cli_wall_time();
-        gp_status st = gp_sweep_det_row(r->pb.spec, gp_sweep_problem_case, &r->pb, row, +1,
-                                        r->threads, &stop, d->det_up + row * row_size, err);
-        if (st == GP_OK)
-            st = gp_sweep_det_row(r->pb.spec, gp_sweep_problem_case, &r->pb, row, -1,
-                                  r->threads, &stop, d->det_down + row * row_size, err);
+        gp_status st;
+        if (r->nd) { /* one branch per direction from the [initial] mean of the row's first
+                        point (as gearpi bifurcation) */
+            gp_case first;
+            st = gp_sweep_point_case(&r->pb, (long)row * n1, &first, err);
+            if (st == GP_OK) {
+                double seed[GP_SWEEP_DET_ND_MAX_DIM] = {0};
+                for (int a = 0; a < first.nd.d && a < GP_SWEEP_DET_ND_MAX_DIM; a++)
+                    seed[a] = first.nd.mean[a];
+                gp_case_free(&first);
+                st = gp_sweep_det_nd_row(r->pb.spec, gp_sweep_problem_case, &r->pb, row, seed,
+                                         r->threads, &stop, d->det_up + row * row_size,
+                                         d->det_down + row * row_size, d->det_coord,
+                                         &d->det_dim, err);
+            }
+        } else {
+            st = gp_sweep_det_row(r->pb.spec, gp_sweep_problem_case, &r->pb, row, +1,
+                                  r->threads, &stop, d->det_up + row * row_size, err);
+            if (st == GP_OK)
+                st = gp_sweep_det_row(r->pb.spec, gp_sweep_problem_case, &r->pb, row, -1,
+                                      r->threads, &stop, d->det_down + row * row_size, err);
+        }
         if (st != GP_OK)
             return st;
         d->det_done[row] = 1;

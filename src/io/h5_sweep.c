@@ -198,9 +198,24 @@ static void build(sw *w, hid_t f, const gp_sweep_data *d) {
     if (!w->failed && g < 0)
         fail(w, "cannot create group", "/det");
     hsize_t dd[4] = {n2, n1, GP_SWEEP_MAX_BRANCHES, GP_SWEEP_DET_COUNT};
+    /* a d-dimensional sweep's branches: their columns named by the coordinates, which the
+       attribute coordinates of /det keeps (comma-separated) */
+    char nd_det[GP_SWEEP_DET_COUNT][GP_SWEEP_DET_NAME_MAX], coords[GP_SWEEP_DET_ND_MAX_DIM * 8];
+    const char *det_names[GP_SWEEP_DET_COUNT];
+    coords[0] = '\0';
+    if (d->nd) {
+        gp_sweep_det_nd_names(d->det_dim, (const char(*)[8])d->det_coord, nd_det);
+        for (int a = 0; a < d->det_dim && a < GP_SWEEP_DET_ND_MAX_DIM; a++)
+            snprintf(coords + strlen(coords), sizeof coords - strlen(coords), "%s%.7s",
+                     a ? "," : "", d->det_coord[a]);
+    }
+    for (int k = 0; k < GP_SWEEP_DET_COUNT; k++)
+        det_names[k] = d->nd ? nd_det[k] : gp_sweep_det_names[k];
+    if (d->nd && g >= 0)
+        put_attr_str(w, g, "coordinates", coords);
     put_ints(w, g, "done", n2, d->det_done);
-    put_doubles(w, g, "up", 4, dd, d->det_up, gp_sweep_det_names, GP_SWEEP_DET_COUNT);
-    put_doubles(w, g, "down", 4, dd, d->det_down, gp_sweep_det_names, GP_SWEEP_DET_COUNT);
+    put_doubles(w, g, "up", 4, dd, d->det_up, det_names, GP_SWEEP_DET_COUNT);
+    put_doubles(w, g, "down", 4, dd, d->det_down, det_names, GP_SWEEP_DET_COUNT);
     if (g >= 0)
         H5Gclose(g);
 }
@@ -482,6 +497,17 @@ gp_status gp_sweep_read_h5(const char *path, gp_sweep_data *d, gp_error *err) {
         get_data(&w, f, "det/done", H5T_NATIVE_INT, (hsize_t)d->n_rows, d->det_done);
         get_data(&w, f, "det/up", H5T_NATIVE_DOUBLE, det, d->det_up);
         get_data(&w, f, "det/down", H5T_NATIVE_DOUBLE, det, d->det_down);
+        if (!w.failed && d->nd && H5Aexists_by_name(f, "det", "coordinates", H5P_DEFAULT) > 0) {
+            hid_t g = H5Gopen2(f, "det", H5P_DEFAULT);
+            char *coords = g >= 0 ? get_attr_str(&w, g, "coordinates") : NULL;
+            if (g >= 0)
+                H5Gclose(g);
+            d->det_dim = 0;
+            for (char *save = NULL, *c = coords ? strtok_r(coords, ",", &save) : NULL;
+                 c && d->det_dim < GP_SWEEP_DET_ND_MAX_DIM; c = strtok_r(NULL, ",", &save))
+                snprintf(d->det_coord[d->det_dim++], 8, "%.7s", c);
+            free(coords);
+        }
         if (!w.failed && strcmp(d->spec_text, spec_text))
             fail(&w, "the stored options do not read back:", spec_text);
     }

@@ -9,6 +9,7 @@
 
 #include "gearpi/bifurcation.h"
 #include "gearpi/det_nd.h"
+#include "sweep/sweep_impl.h"
 
 #define B GP_SWEEP_MAX_BRANCHES
 #define NEWTON_NEAR 0.05 /* as the plane diagrams (bifurcation.c) */
@@ -35,19 +36,23 @@ static int return_period(const double *pts, long n, int d, double tol) {
     return 0;
 }
 
-static int newton_period(const gp_det_nd *m, const gp_bif_opts *o, const double *y,
-                         int fallback) {
+int gp_bif_nd_newton_period(const gp_det_nd *m, const gp_flow_opts *flow, const double *y,
+                            int fallback, double *orbit, double *modulus) {
     for (int p = 1; p <= GP_DET_MAX_ORDER; p++) {
-        double orbit[GP_LYAP_MAX_DIM], re[GP_LYAP_MAX_DIM], im[GP_LYAP_MAX_DIM];
+        double o[GP_LYAP_MAX_DIM], re[GP_LYAP_MAX_DIM], im[GP_LYAP_MAX_DIM];
         gp_error e;
         gp_error_clear(&e);
-        if (gp_det_nd_periodic_orbit(m, &o->lyap.flow, 0.0, p, y, 1e-11, orbit, re, im, &e) !=
-            GP_OK)
+        if (gp_det_nd_periodic_orbit(m, flow, 0.0, p, y, 1e-11, o, re, im, &e) != GP_OK)
             continue;
-        if (distance(orbit, y, m->d) > NEWTON_NEAR)
+        if (distance(o, y, m->d) > NEWTON_NEAR)
             continue;
-        if (hypot(re[0], im[0]) < 1.0) /* the largest modulus first */
+        if (hypot(re[0], im[0]) < 1.0) { /* the largest modulus first */
+            if (orbit)
+                memcpy(orbit, o, sizeof(double) * (size_t)m->d);
+            if (modulus)
+                *modulus = hypot(re[0], im[0]);
             return p;
+        }
     }
     return fallback;
 }
@@ -93,7 +98,8 @@ static void run_direction(gp_bifurcation *b, const gp_det_nd *models, const doub
             int p = return_period(tail, n_last, d, o->return_tol);
             const double l1 = b->lambda[(size_t)t * d];
             if (l1 < 0 && isfinite(l1))
-                p = newton_period(m, o, tail + (n_last - 1) * d, p);
+                p = gp_bif_nd_newton_period(m, &o->lyap.flow, tail + (n_last - 1) * d, p, NULL,
+                                            NULL);
             b->period[t] = p;
             b->state[t] = GP_BIF_DONE;
         }

@@ -1,12 +1,13 @@
 /* The random response at one point of a sweep of a d-dimensional case (sweep.h,
- * gp_sweep_nd_eval; docs/SWEEP.md, "d-dimensional cases"): the engine (nd_run.h) steps the
- * case's [initial] density to the first phase-0 time at or after its [time] end and one
- * period more, with an output at each of that period's M = T/dt steps; the statistics of
- * each output (moments, the 1-D marginal of x_i for the regions, the 2-D marginal of
- * (x_i, v_i) for the mesh force) are averaged over the M outputs, one at each phase: the
- * trapezoidal rule of a periodic function. The hook for a periodic steady state of d > 2:
- * the stepping to phase 0 (step_count) is what a steady density would replace; the record
- * says stepped = 1 and residual, lambda2 NaN. */
+ * gp_sweep_nd_eval; docs/SWEEP.md, "d-dimensional cases"): the density at phase 0 is the
+ * periodic steady state of the engine's period map (nd_steady.h, method steady) or, when
+ * that is not asked for, does not converge or the grid lets the period map gain mass, the
+ * case's [initial] density stepped (nd_run.h) to the first phase-0 time at or after its
+ * [time] end; then one period more, with an output at each of that period's M = T/dt
+ * steps; the statistics of each output (moments, the 1-D marginal of x_i for the regions,
+ * the 2-D marginal of (x_i, v_i) for the mesh force) are averaged over the M outputs, one
+ * at each phase: the trapezoidal rule of a periodic function. The record says which
+ * (stepped, residual, mass_ratio). */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -14,10 +15,20 @@
 
 #include "gearpi/case.h"
 #include "gearpi/nd_run.h"
+#include "gearpi/nd_steady.h"
+#include "gearpi/steady.h"
 #include "gearpi/sweep.h"
+#include "sweep/sweep_impl.h"
 
 #define TWO_PI 6.283185307179586476925286766559
 #define SWITCH_TOL 1e-9 /* an output this close (in phase) to a stiffness switch is on it */
+/* The memory the steady state's acceleration may take (its depth is cut to it; as the
+ * command line's default when no limit is known). */
+#define STEADY_BUDGET (1024.0 * 1024.0 * 1024.0)
+/* A period map that keeps more than 1 + MASS_GAIN of the mass is not a probability map:
+ * the grid is too coarse (the interpolation overshoots where the density is narrow), and
+ * its eigenvector is no steady state. */
+#define MASS_GAIN 1e-3
 
 const char *const gp_sweep_nd_record_names[GP_SWEEP_ND_REC_COUNT] = {
     "mass",
@@ -25,7 +36,7 @@ const char *const gp_sweep_nd_record_names[GP_SWEEP_ND_REC_COUNT] = {
     "p_back1", "p_separated1", "p_drive1",
     "mean_x2", "rms_x2", "sd_x2", "mean_v2", "rms_v2", "sd_v2", "mean_load2", "rms_load2",
     "p_back2", "p_separated2", "p_drive2",
-    "residual", "lambda2", "stepped", "periods", "phases"};
+    "residual", "lambda2", "stepped", "periods", "phases", "mass_ratio"};
 
 /* Square-wave stiffness of mesh i (0, 1) of the two-stage train at t; on a switch the mean
  * of both sides. */
@@ -42,8 +53,7 @@ static double train_kappa(const gp_model *m, int i, double t) {
 
 static double backlash(double x) { return x > 1 ? x - 1 : x < -1 ? x + 1 : 0.0; }
 
-/* The mesh force of mesh i at time t, state (x, v), in units of mean(k_i) b (NaN: none). */
-static double mesh_force(const gp_case *c, int i, double t, double x, double v) {
+double gp_sweep_nd_mesh_force(const gp_case *c, int i, double t, double x, double v) {
     const gp_model *m = &c->model;
     if ((int)m->type == (int)GP_MODEL_TWO_STAGE) {
         double a = i ? 2 * m->train.zeta2 / m->train.nu : 2 * m->train.zeta1;
@@ -118,7 +128,7 @@ static void mesh_frame(const gp_case *c, const gp_nd_result *r, const gp_nd_fram
         double v = gp_nd_result_point(r, av, jv);
         for (int jx = 0; jx < r->n[ax]; jx++) {
             double w = p2[jx + (long)r->n[ax] * jv] * hx * hv;
-            double F = mesh_force(c, i, t, gp_nd_result_point(r, ax, jx), v);
+            double F = gp_sweep_nd_mesh_force(c, i, t, gp_nd_result_point(r, ax, jx), v);
             m2 += w, s1 += w * F, s2 += w * F * F;
         }
     }
@@ -160,6 +170,102 @@ static void mesh_record(const gp_case *c, const gp_nd_result *r, int i, int ax, 
     free(st);
 }
 
+static double density_mass(const gp_nd_grid *g, const double *p) {
+    double m = 0;
+    for (long i = 0; i < g->size; i++)
+        m += p[i];
+    return m * gp_nd_cell_volume(g);
+}
+
+/* Method steady: the case's start stepped n steps (its [time], to phase 0) into *p (the
+ * caller frees it with gp_nd_free), with the mass ratio of the last of those periods; then,
+ * unless that period gained more than MASS_GAIN of the mass (a grid too coarse for the
+ * density), the periodic steady state from there (gp_nd_steady_start at t0 + n h), which
+ * replaces *p when it converges. *steady says which; note why not. */
+static gp_status steady_density(const gp_case *c, const gp_sweep_spec *s, const gp_nd_problem *pb,
+                                double T, long M, long n, const gp_progress *progress,
+                                double **p, int *steady, gp_nd_steady_info *info, char *note,
+                                int n_note, gp_error *err) {
+    *p = NULL;
+    *steady = 0;
+    double *x = gp_nd_alloc(&pb->grid, err);
+    if (!x)
+        return GP_ERR_NOMEM;
+    gp_status st = pb->start_density
+                       ? (memcpy(x, pb->start_density, (size_t)pb->grid.size * sizeof *x), GP_OK)
+                       : gp_nd_gaussian(&pb->grid, pb->mean0, pb->cov0, x, pb->threads, err);
+    gp_nd_stepper *stp = NULL;
+    if (st == GP_OK)
+        st = gp_nd_stepper_make(pb, M, &stp, err);
+    double m_before = NAN, m_after = density_mass(&pb->grid, x);
+    for (long k = 0; st == GP_OK && k < n; k += M) { /* n is a whole number of periods here */
+        long steps = n - k < M ? n - k : M;
+        m_before = m_after;
+        st = gp_nd_stepper_run(stp, x, k, steps, err);
+        m_after = density_mass(&pb->grid, x);
+        if (st == GP_OK && gp_progress_report(progress, (k + steps) / M, n / M + 1, NAN, m_after))
+            st = gp_error_set(err, GP_ERR_INTERRUPTED, "sweep: interrupted");
+    }
+    gp_nd_stepper_free(stp);
+    if (st != GP_OK) {
+        gp_nd_free(x);
+        return st;
+    }
+    *p = x;
+    const double gain = m_after / m_before;
+    char why[320] = "";
+    if (n < M) {
+        snprintf(why, sizeof why, "the case's [time] is shorter than a period (the mass "
+                 "ratio of a period is needed first)");
+    } else if (!(gain <= 1.0 + MASS_GAIN)) {
+        snprintf(why, sizeof why, "the last stepped period kept %.6g of the mass (more than "
+                 "1 + %g): the grid is too coarse for this density (the interpolation "
+                 "overshoots where it is narrow; refine its narrowest coordinate), and the "
+                 "period map's eigenvector would be no steady state", gain, MASS_GAIN);
+    } else {
+        gp_steady_opts so;
+        gp_case_steady_opts(c, &so);
+        so.tol = s->steady_tol;
+        so.fallback_periods = 0; /* not reached: the stepped density stays */
+        if (progress)
+            so.progress = *progress;
+        gp_nd_problem from = *pb;
+        from.start_density = x;
+        from.t0 = pb->t0 + (double)n * pb->h;
+        double *y = NULL;
+        gp_error e;
+        gp_error_clear(&e);
+        st = gp_nd_steady_start(&from, T, &so, STEADY_BUDGET, &y, info, &e);
+        if (st == GP_ERR_INTERRUPTED || st == GP_ERR_NOMEM) {
+            if (err)
+                *err = e;
+            return st; /* *p is the caller's to free */
+        }
+        if (st != GP_OK)
+            snprintf(why, sizeof why, "%.300s", e.message);
+        else if (!info->converged)
+            snprintf(why, sizeof why, "the Anderson acceleration (depth %d) reached the "
+                     "residual %.3g in %ld periods, not steady_tol = %.3g", info->depth,
+                     info->residual, info->applications, s->steady_tol);
+        else if (!(info->mass_ratio <= 1.0 + MASS_GAIN))
+            snprintf(why, sizeof why, "the period map keeps %.6g of the mass (more than 1 + "
+                     "%g): the grid is too coarse for this density", info->mass_ratio,
+                     MASS_GAIN);
+        if (why[0]) {
+            gp_nd_free(y);
+        } else {
+            gp_nd_free(x);
+            *p = y;
+            *steady = 1;
+        }
+        st = GP_OK;
+    }
+    if (why[0] && note && n_note > 0)
+        snprintf(note, (size_t)n_note, "steady state not used: %s; the case's [time] stepped "
+                 "from [initial] instead (stepped = 1)", why);
+    return st;
+}
+
 gp_status gp_sweep_nd_eval(const gp_case *c, const gp_sweep_spec *s, int threads,
                            const gp_progress *progress, double *rec, char *note, int n_note,
                            gp_error *err) {
@@ -182,11 +288,31 @@ gp_status gp_sweep_nd_eval(const gp_case *c, const gp_sweep_spec *s, int threads
     gp_nd_problem pb;
     if ((st = gp_case_nd_pi_setup(c, &pb, err)) != GP_OK)
         return st;
+    /* method steady: the start stepped n steps (to phase 0), then the steady state from
+       there; the averaged period follows either, from t0 + n h */
+    double *start = NULL;
+    int steady = 0;
+    gp_nd_steady_info si;
+    memset(&si, 0, sizeof si);
+    if (s && s->steady) {
+        st = steady_density(c, s, &pb, T, M, n, progress, &start, &steady, &si, note, n_note,
+                            err);
+        if (st != GP_OK) {
+            gp_nd_free(start);
+            return st;
+        }
+        pb.start_density = start;
+        pb.t0 += (double)n * pb.h;
+    }
+    const long before = start ? 0 : n; /* steps from pb.t0 to the averaged period */
     double *times = malloc((size_t)M * sizeof *times);
-    if (!times)
+    if (!times) {
+        gp_nd_free(start);
         return gp_error_set(err, GP_ERR_NOMEM, "sweep: out of memory");
+    }
     for (long k = 1; k <= M; k++) /* one more period after phase 0: every phase once */
-        times[k - 1] = c->time.start + (double)(n + k) * c->time.dt;
+        times[k - 1] = start ? pb.t0 + (double)k * pb.h
+                             : c->time.start + (double)(before + k) * c->time.dt;
     pb.times = times;
     pb.n_times = (int)M;
     pb.keep_density = 0;
@@ -199,6 +325,7 @@ gp_status gp_sweep_nd_eval(const gp_case *c, const gp_sweep_spec *s, int threads
     gp_nd_result r;
     st = gp_nd_run(&pb, progress ? &rc : NULL, &r, err);
     free(times);
+    gp_nd_free(start);
     if (st != GP_OK)
         return st;
     double mass = 0;
@@ -210,12 +337,13 @@ gp_status gp_sweep_nd_eval(const gp_case *c, const gp_sweep_spec *s, int threads
         int ax = i, av = c->nd.ou ? 1 : N + i; /* (x, v, eta) under an OU load */
         mesh_record(c, &r, i, ax, av, rec + GP_SWEEP_ND_MESH + i * GP_SWEEP_ND_PER_MESH);
     }
-    rec[GP_SWEEP_ND_STEPPED] = 1;
-    rec[GP_SWEEP_ND_PERIODS] = (double)(n + M) / (double)M;
     rec[GP_SWEEP_ND_PHASES] = (double)M;
-    if (s && s->steady && note && n_note > 0)
-        snprintf(note, (size_t)n_note, "the periodic steady state of a d-dimensional case is "
-                 "not available yet: stepped the case's [time] (method = stepping)");
+    rec[GP_SWEEP_ND_STEPPED] = steady ? 0 : 1;
+    rec[GP_SWEEP_ND_PERIODS] = (double)(n + M) / (double)M + (steady ? (double)si.applications : 0);
+    if (steady) { /* the steady state's residual and mass ratio */
+        rec[GP_SWEEP_ND_RESIDUAL] = si.residual;
+        rec[GP_SWEEP_ND_MASS_RATIO] = si.mass_ratio;
+    }
     gp_nd_result_free(&r);
     return GP_OK;
 }

@@ -2,6 +2,7 @@
 #ifndef GEARPI_SWEEP_IMPL_H
 #define GEARPI_SWEEP_IMPL_H
 
+#include "gearpi/det_nd.h"
 #include "gearpi/pi.h"
 #include "gearpi/sweep.h"
 
@@ -23,5 +24,13 @@ gp_status gp_sweep_det_row_seeded(const gp_sweep_spec *sp, gp_sweep_case_fn poin
 gp_status gp_sweep_steady_density(const gp_case *c, const gp_sweep_spec *s, int threads,
                                   const gp_progress *progress, gp_pi **pi, long *M,
                                   double *rec, char *note, int n_note, gp_error *err);
+
+/* The least p <= GP_DET_MAX_ORDER whose p-period map of m (from t = 0) has a fixed point
+ * (gp_det_nd_periodic_orbit, Newton to 1e-11) within 0.05 of y with every Floquet
+ * multiplier inside the unit circle; fallback if none. orbit (d numbers) and modulus (the
+ * largest multiplier modulus) are set when one is found (either may be NULL). The period
+ * test of gp_bifurcation_nd, shared with the sweep's branches. */
+int gp_bif_nd_newton_period(const gp_det_nd *m, const gp_flow_opts *flow, const double *y,
+                            int fallback, double *orbit, double *modulus);
 
 #endif
