@@ -398,10 +398,13 @@ done
 # intensity, §8.2; C3a on the 2-D split scheme at C6's step) at C6's output times, and C5
 # coupled against its two stages run as independent pairs (mu1 = mu2 = 0: docs/TRAINS.md,
 # "The coupling").
-#   To come, from other parts of the program (not drawn yet):
-#   - the time histories of both meshes from `gearpi det` of a d-dimensional case (C5 from
-#     its initial mean, x1(t), x2(t), v1(t), v2(t)) and of C6's noise-free response;
-#   - C5's response swept over the input speed (`gearpi sweep` of a d-dimensional case).
+# Then the time histories of both meshes of C5 over 0 ... 4T (`gearpi det` from the initial
+# mean: x1(t), v1(t) and x2(t), v2(t), with the PI mean and mean +- sd over time of a run
+# with outputs every T/16 on a coarser grid, docs/TRAINS.md "Deterministic response") and C5's response over the input
+# speed (`gearpi sweep` of examples/c5-physical.ini: both meshes' random RMS with the
+# periodic solutions swept up and down, docs/TRAINS.md "Sweep over the input speed"; the
+# full variant on the grid and step of its convergence study, the quick one on a coarse
+# grid at four speeds).
 section "C5, C6: two-stage gear train and the gear pair under an OU load (docs/MODELS.md §8.1, §8.2)"
 c5="$ex/c5.ini"; c6="$ex/c6.ini"
 if [ "$quick" = 1 ]; then
@@ -413,6 +416,12 @@ if [ "$quick" = 1 ]; then
   c6_mc=(--set mc.samples="${REPRODUCE_MC_SAMPLES:-3000}" --set mc.dt=T/24)
   c3a_split=("${c3_grid[@]}" --set time.dt=T/24 --set time.end=10T --set time.output=10T)
   t5=10T; c6_times=(10T)
+  c5_hist=(--set grid.x1=-0.7,2.9,20 --set grid.x2=-1.1,3.8,22 --set grid.v1=-1.4,1.3,16
+           --set grid.v2=-1.7,1.7,18 --set time.dt=T/16)
+  c5_speed=(--set grid.x1=-1.2,3.2,18 --set grid.x2=-2.5,4.7,20 --set grid.v1=-1.9,1.7,16
+            --set grid.v2=-2.1,2.2,17 --set time.dt=T/16 --set time.end=3T --set time.output=3T
+            --set sweep.values=8000,9500,11000,12000 --set sweep.method=stepping
+            --set sweep.transient=40 --set sweep.max_periods=40)
 else
   c5_opts=(); c6_opts=(); c5_mc=(); c6_mc=()
   [ -n "${REPRODUCE_MC_SAMPLES:-}" ] && c5_mc=(--set mc.samples="$REPRODUCE_MC_SAMPLES") &&
@@ -424,6 +433,12 @@ else
              --set time.output="$(key "$c6" output)")
   t5=$(key "$c5" output); t5=${t5##*,}
   IFS=, read -r -a c6_times <<< "$(key "$c6" output)"
+  # the time history on c5.ini's box with half its cells (every output keeps the density)
+  c5_hist=(--set grid.x1=-0.7,2.9,24 --set grid.x2=-1.1,3.8,25 --set grid.v1=-1.4,1.3,23
+           --set grid.v2=-1.7,1.7,23)
+  # the converged speed sweep (docs/TRAINS.md, "Sweep over the input speed")
+  c5_speed=(--set grid.x1=-1.2,3.2,35 --set grid.x2=-2.5,4.7,36 --set grid.v1=-1.9,1.7,35
+            --set grid.v2=-2.1,2.2,36 --set time.dt=T/32 --set time.end=20T --set time.output=20T)
 fi
 r5="$data/c5-pi.h5"; m5="$data/c5-mc.h5"; u5="$data/c5-uncoupled-pi.h5"
 run "C5 PI" "$gearpi" pi "$c5" "${c5_opts[@]}" -q -o "$r5" || r5=""
@@ -457,6 +472,41 @@ if [ -n "$r5" ] && [ -n "$u5" ]; then
   figure "c5-$t5-coupling" "C5: 1-D marginals at $t5, coupled (mu1 = 0.3, mu2 = 0.4) against the two stages as independent pairs (mu1 = mu2 = 0)" \
     "${cpl[@]}" -k marginals-all --time "$t5" --name C5 "${lc[@]}"
 fi
+# C5's time histories over 0 ... 4T: the noise-free response from the initial mean, and the
+# PI mean and mean +- sd of each coordinate over time (a run with outputs every T/16 on a
+# coarser grid), drawn as three more responses of the same figure
+d5="$data/c5-det"; h5="$data/c5-pi-history.h5"
+if run "C5 det" "$gearpi" det "$c5" --end 4T -o "$d5"; then
+  hist=("$d5"); hl=(--legend "deterministic")
+  outs=$(awk 'BEGIN { for (k = 1; k <= 64; k++) printf "%s%gT", (k > 1 ? "," : ""), k / 16 }')
+  if run "C5 PI over time" "$gearpi" pi "$c5" "${c5_hist[@]}" --set time.end=4T \
+       --set time.output="$outs" -q -o "$h5"; then
+    for w in mean plus minus; do mkdir -p "$data/c5-pi-$w"; done
+    if "$gearpi" export "$h5" --what moments 2>> "$log" | awk -F, -v dir="$data/c5-pi" '
+         NR == 1 { for (i = 1; i <= NF; i++) c[$i] = i; h = "t,x1,x2,v1,v2"
+                   print h > (dir "-mean/history.csv"); print h > (dir "-plus/history.csv")
+                   print h > (dir "-minus/history.csv"); next }
+         { n = split("x1 x2 v1 v2", k, " "); m = $1; p = $1; q = $1
+           for (j = 1; j <= n; j++) { a = $c["mean_" k[j]]; s = sqrt($c["var_" k[j]])
+             m = m "," a; p = p "," (a + s); q = q "," (a - s) }
+           print m > (dir "-mean/history.csv"); print p > (dir "-plus/history.csv")
+           print q > (dir "-minus/history.csv") }'; then
+      hist+=("$data/c5-pi-mean" "$data/c5-pi-plus" "$data/c5-pi-minus")
+      hl+=(--legend "PI mean" --legend "PI mean + sd" --legend "PI mean - sd")
+    fi
+  fi
+  figure c5-det-history "C5: time histories of both meshes, x1(t), v1(t) and x2(t), v2(t), 0 ... 4T: the noise-free response from the initial mean (1.3, 1.5, 0, 0) and the PI mean +- sd (outputs every T/16)" \
+    "${hist[@]}" -k history --name C5 "${hl[@]}"
+fi
+# C5 over the input speed (examples/c5-physical.ini's [sweep], 8000 ... 12000 rpm)
+s5="$data/c5-speed.h5"
+if run "C5 speed sweep" "$gearpi" sweep "$ex/c5-physical.ini" "${c5_speed[@]}" -q --restart \
+     -o "$s5"; then
+  run "C5 speed sweep table" "$gearpi" sweep --table "$s5" --units physical
+  figure c5-speed-sweep "C5: response of both meshes over the input speed, random (PI, mean +- RMS, RMS, mesh-force RMS, separation) with the periodic solution swept up and down, in um and N" \
+    "$s5" --units physical --name "C5 over the input speed"
+fi
+
 r6="$data/c6-pi.h5"; m6="$data/c6-mc.h5"; w6="$data/c3a-split.h5"
 run "C6 PI" "$gearpi" pi "$c6" "${c6_opts[@]}" -q -o "$r6" || r6=""
 run "C6 MC" "$gearpi" mc "$c6" "${c6_opts[@]}" "${c6_mc[@]}" -q -o "$m6" || m6=""

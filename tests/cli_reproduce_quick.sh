@@ -69,7 +69,7 @@ lines+=(c3-sweep c3-bifurcation c4-bifurcation c4-lyapunov)
 for rpm in 8500 9400 10500; do maps+=("spur-$rpm-map"); lines+=("spur-$rpm-marginals"); done
 # C5, C6 (docs/MODELS.md §8.1, §8.2) at 10T in the quick variant
 for ax in x1-v1 x2-v2 x1-x2; do maps+=("c5-10T-$ax-map"); done
-lines+=(c5-10T-marginals c5-10T-marginals-log c5-10T-coupling)
+lines+=(c5-10T-marginals c5-10T-marginals-log c5-10T-coupling c5-det-history c5-speed-sweep)
 for ax in x-v v-eta; do maps+=("c6-10T-$ax-map"); done
 maps+=(c6-c3a-10T-map)
 lines+=(c6-10T-marginals c6-10T-marginals-log c6-c3a-10T-marginals)

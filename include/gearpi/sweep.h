@@ -274,8 +274,10 @@ gp_status gp_sweep_eval(const gp_case *c, const gp_sweep_spec *s, const gp_sweep
 /* ---- the random response of a d-dimensional case (docs/SWEEP.md, "d-dimensional cases")
  * The record of a point whose case runs on the d-dimensional engine (gp_case_is_nd): the
  * case's [initial] density stepped by the engine (nd_run.h) to the first phase-0 time kT at
- * or after its [time] end, then one more period with the statistics at each of its M = T/dt
- * steps (one at each phase), averaged over them (E over the probability in the box):
+ * or after its [time] end (method steady: then the periodic steady state from there, when
+ * it is reached and the period map does not gain mass), then one more period with the
+ * statistics at each of its M = T/dt steps (one at each phase), averaged over them (E over
+ * the probability in the box):
  *   mass                 mean probability in the box
  * per mesh i = 1, 2 (the first two degrees of freedom; NaN beyond the case's dof):
  *   mean_x_i, rms_x_i, sd_x_i    <E x_i>; sqrt(<Var x_i + (E x_i - mean_x_i)^2>) (periodic and
