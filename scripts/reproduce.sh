@@ -419,7 +419,7 @@ if [ "$quick" = 1 ]; then
   c5_hist=(--set grid.x1=-0.7,2.9,20 --set grid.x2=-1.1,3.8,22 --set grid.v1=-1.4,1.3,16
            --set grid.v2=-1.7,1.7,18 --set time.dt=T/16)
   c5_speed=(--set grid.x1=-1.2,3.2,18 --set grid.x2=-2.5,4.7,20 --set grid.v1=-1.9,1.7,16
-            --set grid.v2=-2.1,2.2,17 --set time.dt=T/16 --set time.end=3T --set time.output=3T
+            --set grid.v2=-2.1,2.2,17 --set initial.var=0.04,0.04,0.04,0.04 --set time.dt=T/16 --set time.end=3T --set time.output=3T
             --set sweep.values=8000,9500,11000,12000 --set sweep.method=stepping
             --set sweep.transient=40 --set sweep.max_periods=40)
 else
@@ -438,7 +438,8 @@ else
            --set grid.v2=-1.7,1.7,23)
   # the converged speed sweep (docs/TRAINS.md, "Sweep over the input speed")
   c5_speed=(--set grid.x1=-1.2,3.2,35 --set grid.x2=-2.5,4.7,36 --set grid.v1=-1.9,1.7,35
-            --set grid.v2=-2.1,2.2,36 --set time.dt=T/32 --set time.end=20T --set time.output=20T)
+            --set grid.v2=-2.1,2.2,36 --set initial.var=0.04,0.04,0.04,0.04
+            --set time.dt=T/32 --set time.end=20T --set time.output=20T)
 fi
 r5="$data/c5-pi.h5"; m5="$data/c5-mc.h5"; u5="$data/c5-uncoupled-pi.h5"
 run "C5 PI" "$gearpi" pi "$c5" "${c5_opts[@]}" -q -o "$r5" || r5=""
