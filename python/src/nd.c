@@ -65,19 +65,28 @@ static PyObject *reliability(const gp_nd_result *r) {
         }
         Py_DECREF(mesh); /* all holds it */
         npy_intp nf = r->n_frames;
-        for (int c = 0; c < GP_ND_REL_COLUMNS; c++) {
+        /* the table's columns, then the means over the rate window (export's order) */
+        for (int c = 0; c < GP_ND_REL_COLUMNS + GP_ND_REL_WINDOW_COLUMNS; c++) {
             PyObject *a = PyArray_SimpleNew(1, &nf, NPY_DOUBLE);
             if (!a) {
                 Py_DECREF(all);
                 return NULL;
             }
             double *v = PyArray_DATA((PyArrayObject *)a);
+            int w = c >= GP_ND_REL_COLUMNS;
             for (int k = 0; k < r->n_frames; k++) {
-                double row[GP_ND_REL_COLUMNS];
-                gp_nd_rel_columns(&r->frames[k].mesh_rel[m], 0, row);
-                v[k] = row[c];
+                double row[GP_ND_REL_COLUMNS], wrow[GP_ND_REL_WINDOW_COLUMNS];
+                if (w) {
+                    gp_nd_rel_window_columns(&r->frames[k].mesh_rel[m], 0, wrow);
+                    v[k] = wrow[c - GP_ND_REL_COLUMNS];
+                } else {
+                    gp_nd_rel_columns(&r->frames[k].mesh_rel[m], 0, row);
+                    v[k] = row[c];
+                }
             }
-            if (put(mesh, gp_nd_rel_column_name(c), a) < 0) {
+            const char *name = w ? gp_nd_rel_window_column_name(c - GP_ND_REL_COLUMNS)
+                                 : gp_nd_rel_column_name(c);
+            if (put(mesh, name, a) < 0) {
                 Py_DECREF(all);
                 return NULL;
             }
