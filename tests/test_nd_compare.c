@@ -306,17 +306,15 @@ static void test_onto(void) {
     for (int i = 0; i < NA; i++)
         worst = fmax(worst, fabs(s1[i] - s2[i]));
     printf("onto the same axis against the stencil: %.2g (line)", worst);
-    /* not to rounding: the second pole's recursion starts on the first pole's output, which
-     * does not vanish beyond the box, so the 3-node padding of the stencil and the wider one
-     * here differ at the end nodes (3.5e-8 of p there, falling like 0.043^i inwards) */
-    CHECK(worst < 1e-7);
+    /* both pad the engine's 6 nodes or more: equal to the B5 integrals' rounding */
+    CHECK(worst < 1e-12);
     CHECK(gp_cell_averages_pair(pq, NA, NB, u, &err) == GP_OK);
     CHECK(gp_cell_averages_onto_pair(pq, a, b, a, b, w, &err) == GP_OK);
     worst = 0.0;
     for (int k = 0; k < NA * NB; k++)
         worst = fmax(worst, fabs(u[k] - w[k]));
     printf(", %.2g (pair)\n", worst);
-    CHECK(worst < 1e-7);
+    CHECK(worst < 1e-12);
     gp_cell_axis a2 = {31, -1.3, 0.083}, b2 = {11, 2.1, 0.4}; /* wider and narrower bins */
     double la[31], lb[11], pair[31 * 11];
     CHECK(gp_cell_averages_onto_line(p, a, a2, la, &err) == GP_OK);

@@ -1,11 +1,11 @@
 /* Cell averages of the quintic B-spline interpolant of node values (core/cell_average.h):
- * the engine's prefilter on one line with zero nodes beyond each end (3 for the stencil,
- * enough for the other axis's bins otherwise), then the 7-tap stencil of the degree-6
+ * the engine's prefilter on one line with zero nodes beyond each end (6, the engine's own
+ * padding, and more where another axis's bins reach further), then the 7-tap stencil of the degree-6
  * B-spline's integer values, or the closed-form integrals of B5 over another axis's bins.
  * The first pole's recursions are exact for zero-continued data; the second starts on the
  * first's output, which does not vanish beyond the box, so the coefficients at the end
- * nodes carry a relative error of a few 1e-8 with 3 padding nodes, falling like 0.043^i
- * inwards (where a density has its tails: immaterial). */
+ * nodes depend on the padding (3.5e-8 of the end values between 3 and 5 nodes, falling
+ * like 0.043^i inwards; where a density has its tails: immaterial). */
 #include "core/cell_average.h"
 
 #include <math.h>
@@ -17,15 +17,14 @@
 #define Z1 (-0.43057534709997379)
 #define Z2 (-0.043096288203264653)
 #define GAIN ((1.0 - Z1) * (1.0 - 1.0 / Z1) * (1.0 - Z2) * (1.0 - 1.0 / Z2))
-#define PAD 3 /* the stencil's half width */
+#define HALF 3 /* the stencil's half width */
+#define PAD 6  /* coefficients kept beyond each end, as the engine's (|z1|^6 = 6e-3) */
 
 const double gp_cell_stencil[7] = {1.0 / 46080.0,     722.0 / 46080.0,   10543.0 / 46080.0,
                                    23548.0 / 46080.0, 10543.0 / 46080.0, 722.0 / 46080.0,
                                    1.0 / 46080.0};
 
-/* Coefficients of n values (stride s) into c[k cs], k = 0 .. n + 2 pad - 1, node k - pad. */
-static void line_coeffs_padded(const double *data, long n, long s, long pad, double *c,
-                               long cs) {
+void gp_quintic_coeffs(const double *data, long n, long s, long pad, double *c, long cs) {
     const long np = n + 2 * pad;
     for (long k = 0; k < np; k++)
         c[k * cs] = (k >= pad && k < pad + n) ? GAIN * data[(k - pad) * s] : 0.0;
@@ -41,15 +40,15 @@ static void line_coeffs_padded(const double *data, long n, long s, long pad, dou
 }
 
 static void line_coeffs(const double *data, long n, long s, double *c, long cs) {
-    line_coeffs_padded(data, n, s, PAD, c, cs);
+    gp_quintic_coeffs(data, n, s, PAD, c, cs);
 }
 
 /* out[i os] = sum_m A(m) c[(i + PAD - m) cs] for i < n. */
 static void stencil(const double *c, long n, long cs, double *out, long os) {
     for (long i = 0; i < n; i++) {
         double s = 0.0;
-        for (int m = -PAD; m <= PAD; m++)
-            s += gp_cell_stencil[m + PAD] * c[(i + PAD - m) * cs];
+        for (int m = -HALF; m <= HALF; m++)
+            s += gp_cell_stencil[m + HALF] * c[(i + PAD - m) * cs];
         out[i * os] = s;
     }
 }
@@ -108,7 +107,7 @@ static long onto_pad(gp_cell_axis src, gp_cell_axis dst) {
     double hi = src.lo + (src.n - 1) * src.h;
     double below = src.lo - (dst.lo - dst.h / 2), above = dst.lo + (dst.n - 1) * dst.h + dst.h / 2 - hi;
     double beyond = fmax(0.0, fmax(below, above)) / src.h;
-    return PAD + (long)ceil(beyond) + 1;
+    return PAD + (long)ceil(beyond);
 }
 
 /* w[k np + j] = (h / h') int over dst bin k of B5((x - x_j) / h) dx, node j - pad. */
@@ -135,7 +134,7 @@ gp_status gp_cell_averages_onto_line(const double *p, gp_cell_axis src, gp_cell_
         return gp_error_set(err, GP_ERR_NOMEM, "cell averages: out of memory (%ld values)",
                             src.n);
     double *w = c + np;
-    line_coeffs_padded(p, src.n, 1, pad, c, 1);
+    gp_quintic_coeffs(p, src.n, 1, pad, c, 1);
     onto_weights(src, dst, pad, w);
     for (long k = 0; k < dst.n; k++) {
         double s = 0.0;
@@ -164,11 +163,11 @@ gp_status gp_cell_averages_onto_pair(const double *p, gp_cell_axis src_a, gp_cel
         for (long k = 0; k < pa; k++)
             c[k + pa * l] = 0.0;
     for (long j = 0; j < src_b.n; j++)
-        line_coeffs_padded(p + src_a.n * j, src_a.n, 1, pad_a, c + pa * (j + pad_b), 1);
+        gp_quintic_coeffs(p + src_a.n * j, src_a.n, 1, pad_a, c + pa * (j + pad_b), 1);
     for (long k = 0; k < pa; k++) { /* along b, column k */
         for (long l = 0; l < src_b.n; l++)
             col[l] = c[k + pa * (l + pad_b)];
-        line_coeffs_padded(col, src_b.n, 1, pad_b, c + k, pa);
+        gp_quintic_coeffs(col, src_b.n, 1, pad_b, c + k, pa);
     }
     onto_weights(src_a, dst_a, pad_a, wa);
     onto_weights(src_b, dst_b, pad_b, wb);

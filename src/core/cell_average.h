@@ -18,6 +18,11 @@
 
 #include "gearpi/error.h"
 
+/* The engine's quintic prefilter on one line: the interpolation coefficients of n values
+ * (stride s in data) continued by zeros, for the nodes -pad .. n + pad - 1 into
+ * c[k cs], k = 0 .. n + 2 pad - 1 (node k - pad). */
+void gp_quintic_coeffs(const double *data, long n, long s, long pad, double *c, long cs);
+
 /* The stencil A(m), m = -3 .. 3, at gp_cell_stencil[m + 3]. */
 extern const double gp_cell_stencil[7];
 

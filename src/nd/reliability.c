@@ -7,6 +7,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "core/cell_average.h"
 #include "gearpi/model.h"
 #include "gearpi/nd_reliability.h"
 #include "gearpi/quadrature.h"
@@ -16,20 +17,9 @@
 #define PAD GP_ND_PAD
 
 /* Quintic interpolation coefficients of n values (stride s in data) into c[PAD + j]
- * (np = n + 2 PAD values, stride cs), the engine's recursion (pass.c) on one line. */
+ * (np = n + 2 PAD values, stride cs): the engine's recursion on one line. */
 static void line_coeffs(const double *data, long n, long s, double *c, long cs) {
-    const long np = n + 2 * PAD;
-    for (long k = 0; k < np; k++)
-        c[k * cs] = (k >= PAD && k < PAD + n) ? GP_ND_PREFILTER_GAIN * data[(k - PAD) * s] : 0.0;
-    const double z[2] = {GP_ND_Z1, GP_ND_Z2};
-    for (int q = 0; q < 2; q++) {
-        const double zq = z[q];
-        for (long k = 1; k < np; k++)
-            c[k * cs] = fma(zq, c[(k - 1) * cs], c[k * cs]);
-        c[(np - 1) * cs] *= zq / (zq * zq - 1.0);
-        for (long k = np - 2; k >= 0; k--)
-            c[k * cs] = fma(zq, c[(k + 1) * cs], -zq * c[k * cs]);
-    }
+    gp_quintic_coeffs(data, n, s, PAD, c, cs);
 }
 
 /* The weights of the coefficients k0 .. k0 + 5 (indices into c, PAD included) at u nodes
