@@ -417,7 +417,7 @@ if [ "$quick" = 1 ]; then
   c3a_split=("${c3_grid[@]}" --set time.dt=T/24 --set time.end=10T --set time.output=10T)
   t5=10T; c6_times=(10T)
   c5_hist=(--set grid.x1=-0.7,2.9,20 --set grid.x2=-1.1,3.8,22 --set grid.v1=-1.4,1.3,16
-           --set grid.v2=-1.7,1.7,18 --set time.dt=T/16)
+           --set grid.v2=-1.7,1.7,18 --set time.dt=T/16 --set pi.extrapolate=none)
   c5_speed=(--set grid.x1=-1.2,3.2,18 --set grid.x2=-2.5,4.7,20 --set grid.v1=-1.9,1.7,16
             --set grid.v2=-2.1,2.2,17 --set initial.var=0.04,0.04,0.04,0.04 --set time.dt=T/16 --set time.end=3T --set time.output=3T
             --set sweep.values=8000,9500,11000,12000 --set sweep.method=stepping
