@@ -124,7 +124,7 @@ set(GP_TESTS_SLOW cli_accuracy cli_checkpoint cli_checkpoint_reliability cli_plo
   test_degenerate_normalized test_quasi_stationary test_rattle_first_impact
   test_reliability_mc test_spline_contact test_spline_duffing test_spline_restitution
   test_spline_wall_layer test_steady_tail test_wall_absorbed test_nd_c7 test_excitation_mc
-  test_nd_ou test_nd_steady)
+  test_nd_ou test_nd_steady test_nd_additive)
 set(GP_TESTS_ASAN test_bspline test_case test_case_examples test_closed_form test_compare
   test_det test_fit test_flow test_flow_closed test_grid test_h5 test_h5_sample test_mc_flow
   test_mc_normal test_ode test_physical test_pi_linear test_pi_operator test_pi_regions

@@ -674,20 +674,20 @@ static void map_block(const gp_nd_grid *g, const fibers *f, double *p, long blk,
             eval_affine_block(buf, n, alpha, beta[0], gain, out);
             double u0 = beta[0], u1 = alpha * (double)(n - 1) + beta[0];
             if (keep_sum && fmin(u0, u1) <= 0.0 && fmax(u0, u1) >= (double)(n - 1)) {
-                double sm[LANES], r[LANES];
+                double sm[LANES], sa[LANES], r[LANES];
                 long ok[LANES];
 #pragma omp simd
                 for (int b = 0; b < LANES; b++)
-                    sm[b] = 0.0;
+                    sm[b] = 0.0, sa[b] = 0.0;
                 for (long j = 0; j < n; j++) {
                     const double *o = out + j * LANES;
 #pragma omp simd
                     for (int b = 0; b < LANES; b++)
-                        sm[b] += o[b];
+                        sm[b] += o[b], sa[b] += fabs(o[b]);
                 }
                 for (int b = 0; b < LANES; b++) {
-                    ok[b] = b < nb && sm[b] > 0.0 && sum_in[b] > 0.0;
-                    r[b] = ok[b] ? sum_in[b] / sm[b] : 1.0;
+                    r[b] = b < nb ? gp_nd_sum_factor(sum_in[b], sm[b], sa[b]) : 1.0;
+                    ok[b] = r[b] != 1.0;
                 }
                 for (long j = 0; j < n; j++) {
                     double *o = out + j * LANES;
@@ -706,14 +706,13 @@ static void map_block(const gp_nd_grid *g, const fibers *f, double *p, long blk,
         eval_lane(tr + b * np, n, alpha, beta[b], gain, o);
         double u0 = beta[b], u1 = alpha * (double)(n - 1) + beta[b];
         if (keep_sum && fmin(u0, u1) <= 0.0 && fmax(u0, u1) >= (double)(n - 1)) {
-            double sm = 0.0;
+            double sm = 0.0, sa = 0.0;
             for (long j = 0; j < n; j++)
-                sm += o[j];
-            if (sm > 0.0 && sum_in[b] > 0.0) {
-                double r = sum_in[b] / sm;
+                sm += o[j], sa += fabs(o[j]);
+            double r = gp_nd_sum_factor(sum_in[b], sm, sa);
+            if (r != 1.0)
                 for (long j = 0; j < n; j++)
                     o[j] *= r;
-            }
         }
     }
     if (!f->rows)

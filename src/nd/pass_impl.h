@@ -44,6 +44,18 @@ void gp_nd_prefilter(double *c, long np);
 void gp_nd_scatter(const gp_nd_fibers *f, double *p, const long *base, int nb, const double *out,
                    int jb);
 
+/* The factor that sets a fiber's node sum back to its input's si after a map that keeps
+ * its mass in the box (sm, sa: the output's node sum and the sum of its absolute values),
+ * 1 when the fiber's sum is not a measure of its mass: a fiber whose negative values make
+ * up more than a quarter of its absolute sum (sa > 2 sm), e.g. the far field's tiny
+ * values of both signs, whose near-zero sum would make si / sm anything. Without that
+ * guard the map was not additive: those fibers' factors jumped with the data, and the
+ * periodic steady state's Anderson acceleration stalled on the jumps (docs/TRAINS.md,
+ * "Periodic steady state"). With it |factor - 1| <= 2 |si - sm| / sa. */
+static inline double gp_nd_sum_factor(double si, double sm, double sa) {
+    return sm > 0.0 && si > 0.0 && sa <= 2.0 * sm ? si / sm : 1.0;
+}
+
 /* out[j] = gain P(alpha j + beta) for j < n (node units), c the lane's n + 2 GP_ND_PAD
  * coefficients (coefficient k of the fiber at c[k + GP_ND_PAD]). */
 void gp_nd_eval_lane(const double *c, long n, double alpha, double beta, double gain,

@@ -133,14 +133,13 @@ static void map_block(const gp_nd_split *s, const split_pass *ps, const gp_nd_sp
         double u0 = beta[b], u1 = alpha * (double)(n - 1) + beta[b];
         if (keep_sum && fmin(u0, u1) <= 0.0 && fmax(u0, u1) >= (double)(n - 1)) {
             /* no mass leaves: the node sum is set back to the input's (pass.c) */
-            double sm = 0.0, si = sum_in[b];
+            double sm = 0.0, sa = 0.0;
             for (long j = 0; j < n; j++)
-                sm += o[j];
-            if (sm > 0.0 && si > 0.0) {
-                double r = si / sm;
+                sm += o[j], sa += fabs(o[j]);
+            double r = gp_nd_sum_factor(sum_in[b], sm, sa);
+            if (r != 1.0)
                 for (long j = 0; j < n; j++)
                     o[j] *= r;
-            }
         }
     }
     if (f->rows)

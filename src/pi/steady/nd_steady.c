@@ -225,7 +225,6 @@ gp_status gp_nd_steady_resumable(const gp_nd_problem *pb, double period, const g
     if (depth > 0 && !info->accelerated)
         say(info, "the Anderson acceleration (depth %d) did not reach the residual %.3g in "
             "%ld periods (%.3g): stepping", depth, o->tol, accel_apps, accel_res);
-    info->start_residual = pc.first_residual;
     if (!info->accelerated) {
         info->fell_back = depth > 0;
         s.expected = gi.applications + o->fallback_periods - info->stepped_periods;
@@ -261,6 +260,7 @@ gp_status gp_nd_steady_resumable(const gp_nd_problem *pb, double period, const g
             say(info, "stepping did not reach the residual %.3g in %ld periods either (%.3g)",
                 o->tol, info->stepped_periods, res);
     }
+    info->start_residual = pc.first_residual; /* after the stepping: depth 0 steps first */
     /* the iterate at mass 1 (the acceleration's x is scaled to mass 1; the stepped one too) */
     double mp = gp_steady_mass_of(w, p, n);
     if (mp > 0)
