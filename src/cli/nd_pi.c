@@ -9,6 +9,7 @@
 #include "cli/cli.h"
 #include "cli/nd_commands.h"
 #include "cli/pi_steady.h"
+#include "cli/progress.h"
 #include "cli/resources.h"
 #include "cli/signals.h"
 #include "gearpi/nd_run.h"
@@ -60,6 +61,34 @@ static void print_estimate(const gp_case *cs, const gp_nd_problem *pb, const gp_
 static int stop_on_signal(void *ctx, long done, long total, double t, double mass) {
     (void)ctx, (void)done, (void)total, (void)t, (void)mass;
     return gp_cli_signal_caught() != 0;
+}
+
+/* --steady's progress on a terminal: the periods applied and the wall time, redrawn at
+ * most once a second (a C5 period takes seconds); a caught signal stops the solve. */
+typedef struct {
+    int tty;
+    double start, last;
+    const char *what;
+} steady_progress;
+
+static int steady_progress_draw(void *ctx, long done, long total, double t, double mass) {
+    (void)t, (void)mass;
+    steady_progress *sp = ctx;
+    if (sp->tty) {
+        double now = gp_cli_wall_time();
+        if (now - sp->last >= 1.0) {
+            sp->last = now;
+            fprintf(stderr, "\r\033[Kgearpi " CMD " --steady%s: period %ld (at most %ld), %.0f s",
+                    sp->what, done, total, now - sp->start);
+            fflush(stderr);
+        }
+    }
+    return gp_cli_signal_caught() != 0;
+}
+
+static void steady_progress_end(steady_progress *sp) {
+    if (sp->tty && sp->last > sp->start)
+        fprintf(stderr, "\r\033[K");
 }
 
 /* --steady: one period from the start with outputs at 0, T/4, T/2, 3T/4 and T after it
@@ -185,8 +214,10 @@ static int steady_solve(const gp_cli_run_args *a, const gp_case *cs, gp_nd_probl
     solve_ckpt sc;
     if (solve_skeleton(&sc, pb, cs, a->ckpath, &err) != GP_OK)
         return gp_cli_fail(CMD, &err);
-    so->progress.fn = stop_on_signal;
-    so->progress.ctx = NULL;
+    steady_progress sp = {!a->quiet && gp_cli_stderr_is_tty(), gp_cli_wall_time(), 0, ""};
+    sp.last = sp.start;
+    so->progress.fn = steady_progress_draw;
+    so->progress.ctx = &sp;
     gp_nd_steady_control ctl;
     memset(&ctl, 0, sizeof ctl);
     long M = llround(period / pb->h);
@@ -206,6 +237,9 @@ static int steady_solve(const gp_cli_run_args *a, const gp_case *cs, gp_nd_probl
         sst = gp_nd_steady_resumable(pb, period, so, depth, &ctl, *out, &si, &err);
     int sig = gp_cli_signal_caught();
     gp_cli_signals_restore();
+    steady_progress_end(&sp);
+    so->progress.fn = stop_on_signal; /* sp is gone after this call */
+    so->progress.ctx = NULL;
     int status = -1;
     if (sst == GP_ERR_INTERRUPTED && sig) {
         gp_cli_checkpointer_report_stop(&sc.ck.cp, sig, err.message,
@@ -353,9 +387,17 @@ int gp_cli_nd_pi(const gp_cli_run_args *a, gp_case *cs, int steady) {
             gp_status sst = (steady_p2 = gp_nd_alloc(&pb.grid, &err)) ? GP_OK : GP_ERR_NOMEM;
             if (sst == GP_OK) {
                 memcpy(steady_p2, steady_p, (size_t)pb.grid.size * sizeof *steady_p2);
+                steady_progress sp = {!a->quiet && gp_cli_stderr_is_tty(), gp_cli_wall_time(), 0,
+                                      " at 2h"};
+                sp.last = sp.start;
+                so.progress.fn = steady_progress_draw;
+                so.progress.ctx = &sp;
                 gp_cli_signals_install();
                 sst = gp_nd_steady(&pb2, period, &so, depth, steady_p2, &si2, &err);
                 gp_cli_signals_restore();
+                steady_progress_end(&sp);
+                so.progress.fn = stop_on_signal;
+                so.progress.ctx = NULL;
             }
             if (sst != GP_OK) {
                 gp_nd_free(steady_p);
