@@ -3,7 +3,6 @@
  * the fall-back by stepping, the memory rule for the depth. */
 #include <math.h>
 #include <omp.h>
-#include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -47,20 +46,7 @@ static gp_status period_map(void *vctx, const double *x, double *y, gp_error *er
     return st;
 }
 
-static void say(gp_nd_steady_info *info, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
-static void say(gp_nd_steady_info *info, const char *fmt, ...) {
-    size_t len = strlen(info->message);
-    if (len > 0 && len + 2 < sizeof info->message) {
-        strcpy(info->message + len, "; ");
-        len += 2;
-    }
-    if (len + 1 >= sizeof info->message)
-        return;
-    va_list ap;
-    va_start(ap, fmt);
-    vsnprintf(info->message + len, sizeof info->message - len, fmt, ap);
-    va_end(ap);
-}
+#define say(info, ...) gp_steady_say((info)->message, sizeof (info)->message, __VA_ARGS__)
 
 void gp_nd_steady_state_free(gp_nd_steady_state *s) {
     if (!s)

@@ -175,22 +175,21 @@ double gp_steady_residual_of(const double *w, const double *y, const double *p, 
     return d > 0.0 ? s / d : INFINITY;
 }
 
-static void say(gp_steady_info *info, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
-
-/* Append one clause to info->message ("; " between clauses). */
-static void say(gp_steady_info *info, const char *fmt, ...) {
-    size_t len = strlen(info->message);
-    if (len > 0 && len + 2 < sizeof info->message) {
-        strcpy(info->message + len, "; ");
+void gp_steady_say(char *message, size_t size, const char *fmt, ...) {
+    size_t len = strlen(message);
+    if (len > 0 && len + 2 < size) {
+        strcpy(message + len, "; ");
         len += 2;
     }
-    if (len + 1 >= sizeof info->message)
+    if (len + 1 >= size)
         return;
     va_list ap;
     va_start(ap, fmt);
-    vsnprintf(info->message + len, sizeof info->message - len, fmt, ap);
+    vsnprintf(message + len, size - len, fmt, ap);
     va_end(ap);
 }
+
+#define say(info, ...) gp_steady_say((info)->message, sizeof (info)->message, __VA_ARGS__)
 
 typedef gp_steady_solve solve;
 

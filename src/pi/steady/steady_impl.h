@@ -3,6 +3,8 @@
 #ifndef GEARPI_PI_STEADY_IMPL_H
 #define GEARPI_PI_STEADY_IMPL_H
 
+#include <stddef.h>
+
 #include "gearpi/pi.h"
 #include "gearpi/steady.h"
 
@@ -58,6 +60,10 @@ typedef struct gp_steady_anderson_state {
 enum { GP_STEADY_LINEAR = 0, GP_STEADY_MASKED, GP_STEADY_WALK };
 enum { GP_STEADY_RITZ_MAX = 30 }; /* differences kept for the Ritz values of the period map */
 
+/* Append one clause to a solve's message of `size` bytes ("; " between clauses; what does
+ * not fit is dropped). steady.c; nd_steady.c uses it too. */
+void gp_steady_say(char *message, size_t size, const char *fmt, ...)
+    __attribute__((format(printf, 3, 4)));
 /* int w p over the n points of weights w (probability). */
 double gp_steady_mass_of(const double *w, const double *p, int n);
 /* ||y - lambda p||_1 / ||p||_1 with the point weights w (INFINITY if p is 0). */
