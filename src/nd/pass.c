@@ -893,6 +893,10 @@ int gp_nd_gather(const gp_nd_fibers *f, const double *p, long blk, int pad, doub
 
 void gp_nd_prefilter(double *c, long np) { prefilter(c, np); }
 
+void gp_nd_transpose(const double *src, long ss, double *dst, long ds, long rows, long cols) {
+    transpose(src, ss, dst, ds, rows, cols);
+}
+
 void gp_nd_scatter(const gp_nd_fibers *f, double *p, const long *base, int nb, const double *out,
                    int jb) {
     scatter(f, p, base, nb, out, jb);

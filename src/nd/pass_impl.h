@@ -40,6 +40,9 @@ int gp_nd_gather(const gp_nd_fibers *f, const double *p, long blk, int pad, doub
  * data gathered with scale GP_ND_PREFILTER_GAIN). */
 void gp_nd_prefilter(double *c, long np);
 
+/* dst[c ds + r] = src[r ss + c] for r < rows, c < cols (an exact copy, 8 x 8 tiles). */
+void gp_nd_transpose(const double *src, long ss, double *dst, long ds, long rows, long cols);
+
 /* Write out[j][lane] (jb = 1) or out[lane][j] (jb = 0) back to the block's nb fibers. */
 void gp_nd_scatter(const gp_nd_fibers *f, double *p, const long *base, int nb, const double *out,
                    int jb);

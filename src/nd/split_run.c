@@ -19,50 +19,6 @@
 #define LANES GP_ND_LANES
 #define PAD GP_ND_PAD
 
-/* dst[c ds + r] = src[r ss + c] for r < rows, c < cols: 8 x 8 tiles in registers where
- * AVX-512 is there, element by element otherwise and at the edges. */
-static void transpose(const double *src, long ss, double *dst, long ds, long rows, long cols) {
-    long r0 = 0;
-#if defined(__AVX512F__)
-    const __m512i ia = _mm512_set_epi64(13, 12, 5, 4, 9, 8, 1, 0);
-    const __m512i ib = _mm512_set_epi64(15, 14, 7, 6, 11, 10, 3, 2);
-    const __m512i ic = _mm512_set_epi64(11, 10, 9, 8, 3, 2, 1, 0);
-    const __m512i id = _mm512_set_epi64(15, 14, 13, 12, 7, 6, 5, 4);
-    for (; r0 + 8 <= rows; r0 += 8)
-        for (long c0 = 0; c0 + 8 <= cols; c0 += 8) {
-            const double *s = src + r0 * ss + c0;
-            double *d = dst + c0 * ds + r0;
-            __m512d x0 = _mm512_loadu_pd(s), x1 = _mm512_loadu_pd(s + ss);
-            __m512d x2 = _mm512_loadu_pd(s + 2 * ss), x3 = _mm512_loadu_pd(s + 3 * ss);
-            __m512d x4 = _mm512_loadu_pd(s + 4 * ss), x5 = _mm512_loadu_pd(s + 5 * ss);
-            __m512d x6 = _mm512_loadu_pd(s + 6 * ss), x7 = _mm512_loadu_pd(s + 7 * ss);
-            __m512d t0 = _mm512_unpacklo_pd(x0, x1), t1 = _mm512_unpackhi_pd(x0, x1);
-            __m512d t2 = _mm512_unpacklo_pd(x2, x3), t3 = _mm512_unpackhi_pd(x2, x3);
-            __m512d t4 = _mm512_unpacklo_pd(x4, x5), t5 = _mm512_unpackhi_pd(x4, x5);
-            __m512d t6 = _mm512_unpacklo_pd(x6, x7), t7 = _mm512_unpackhi_pd(x6, x7);
-            __m512d u0 = _mm512_permutex2var_pd(t0, ia, t2), u2 = _mm512_permutex2var_pd(t0, ib, t2);
-            __m512d u1 = _mm512_permutex2var_pd(t1, ia, t3), u3 = _mm512_permutex2var_pd(t1, ib, t3);
-            __m512d u4 = _mm512_permutex2var_pd(t4, ia, t6), u6 = _mm512_permutex2var_pd(t4, ib, t6);
-            __m512d u5 = _mm512_permutex2var_pd(t5, ia, t7), u7 = _mm512_permutex2var_pd(t5, ib, t7);
-            _mm512_storeu_pd(d, _mm512_permutex2var_pd(u0, ic, u4));
-            _mm512_storeu_pd(d + ds, _mm512_permutex2var_pd(u1, ic, u5));
-            _mm512_storeu_pd(d + 2 * ds, _mm512_permutex2var_pd(u2, ic, u6));
-            _mm512_storeu_pd(d + 3 * ds, _mm512_permutex2var_pd(u3, ic, u7));
-            _mm512_storeu_pd(d + 4 * ds, _mm512_permutex2var_pd(u0, id, u4));
-            _mm512_storeu_pd(d + 5 * ds, _mm512_permutex2var_pd(u1, id, u5));
-            _mm512_storeu_pd(d + 6 * ds, _mm512_permutex2var_pd(u2, id, u6));
-            _mm512_storeu_pd(d + 7 * ds, _mm512_permutex2var_pd(u3, id, u7));
-        }
-    /* the columns beyond the last whole tile of these rows */
-    for (long r = 0; r < r0; r++)
-        for (long c = cols / 8 * 8; c < cols; c++)
-            dst[c * ds + r] = src[r * ss + c];
-#endif
-    for (long r = r0; r < rows; r++)
-        for (long c = 0; c < cols; c++)
-            dst[c * ds + r] = src[r * ss + c];
-}
-
 /* The quintic prefilter: pass.c's (its running values in registers where AVX-512 is
  * there, the same recursions and roundings as the plain loops). */
 static void prefilter(double *c, long np) { gp_nd_prefilter(c, np); }
@@ -108,7 +64,7 @@ static void map_block(const gp_nd_split *s, const split_pass *ps, const gp_nd_sp
         if (nb < LANES)
             for (long j = 0; j < n; j++)
                 memset(buf + (j + PAD) * LANES + nb, 0, sizeof(double) * (size_t)(LANES - nb));
-        transpose(p + base[0], n, buf + PAD * LANES, LANES, nb, n);
+        gp_nd_transpose(p + base[0], n, buf + PAD * LANES, LANES, nb, n);
     } else
         nb = gp_nd_gather(f, p, blk, PAD, 1.0, buf, base);
     for (int b = 0; b < nb; b++)
@@ -125,7 +81,7 @@ static void map_block(const gp_nd_split *s, const split_pass *ps, const gp_nd_sp
         }
     }
     prefilter(buf, np);
-    transpose(buf, LANES, tr, np, np, nb);
+    gp_nd_transpose(buf, LANES, tr, np, np, nb);
     const double gain = ps->gain * GP_ND_PREFILTER_GAIN;
     for (int b = 0; b < nb; b++) {
         double *o = out + b * n;
@@ -145,7 +101,7 @@ static void map_block(const gp_nd_split *s, const split_pass *ps, const gp_nd_sp
     if (f->rows)
         memcpy(p + base[0], out, sizeof(double) * (size_t)(nb * n));
     else
-        transpose(out, n, p + base[0], f->stride, nb, n);
+        gp_nd_transpose(out, n, p + base[0], f->stride, nb, n);
 }
 
 /* out[j][b] = sum_m G(m) c[j - m][b], |m| <= K: four outputs per sweep over the source
@@ -210,13 +166,13 @@ static void gauss_block(const split_pass *ps, const gp_nd_fibers *f, double *p, 
         if (nb < LANES)
             for (long j = 0; j < n; j++)
                 memset(buf + (j + pad) * LANES + nb, 0, sizeof(double) * (size_t)(LANES - nb));
-        transpose(p + base[0], n, buf + pad * LANES, LANES, nb, n);
+        gp_nd_transpose(p + base[0], n, buf + pad * LANES, LANES, nb, n);
     } else
         nb = gp_nd_gather(f, p, blk, pad, 1.0, buf, base);
     prefilter(buf, np);
     convolve(buf, pad, ps->G, K, n, out);
     if (f->rows)
-        transpose(out, LANES, p + base[0], n, n, nb);
+        gp_nd_transpose(out, LANES, p + base[0], n, n, nb);
     else
         gp_nd_scatter(f, p, base, nb, out, 1);
 }
