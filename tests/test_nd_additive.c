@@ -61,8 +61,10 @@ static int setup(c5_case *c) {
     c->M = llround(c->T / c->pb.h);
     c->n = c->pb.grid.size;
     c->p = gp_nd_alloc(&c->pb.grid, &err);
-    if (!c->p || gp_nd_gaussian(&c->pb.grid, c->pb.mean0, c->pb.cov0, c->p, 0, &err) != GP_OK)
+    if (!c->p || gp_nd_gaussian(&c->pb.grid, c->pb.mean0, c->pb.cov0, c->p, 0, &err) != GP_OK) {
+        fprintf(stderr, "%s\n", err.message);
         return 0;
+    }
     double m = 0;
     for (long i = 0; i < c->n; i++)
         m += c->p[i];
@@ -79,6 +81,12 @@ static void test_additive(c5_case *c) {
     long n = c->n;
     double *q = malloc(n * sizeof *q), *Pp = malloc(n * sizeof *Pp);
     double *Pq = malloc(n * sizeof *Pq), *Pa = malloc(n * sizeof *Pa);
+    CHECK(st && q && Pp && Pq && Pa);
+    if (!st || !q || !Pp || !Pq || !Pa) {
+        free(q), free(Pp), free(Pq), free(Pa);
+        gp_nd_stepper_free(st);
+        return;
+    }
     for (long i = 0; i < n; i++)
         q[i] = (i + 1 < n ? c->p[i + 1] : 0.0) - c->p[i];
     memcpy(Pp, c->p, n * sizeof *Pp);
@@ -111,6 +119,11 @@ static void test_steady(c5_case *c) {
     o.fallback_periods = 40;
     gp_nd_steady_info forty, acc;
     double *s40 = malloc(c->n * sizeof *s40), *sa = malloc(c->n * sizeof *sa);
+    CHECK(s40 && sa);
+    if (!s40 || !sa) {
+        free(s40), free(sa);
+        return;
+    }
     memcpy(s40, c->p, c->n * sizeof *s40);
     CHECK(gp_nd_steady(&c->pb, c->T, &o, 0, s40, &forty, &err) == GP_OK);
     double bound = 10.0 * forty.start_residual * pow(0.8, 39);
@@ -144,8 +157,9 @@ static void test_steady(c5_case *c) {
 int main(void) {
     c5_case c;
     memset(&c, 0, sizeof c);
-    CHECK(setup(&c));
-    if (c.p) {
+    int ready = setup(&c);
+    CHECK(ready);
+    if (ready) {
         test_additive(&c);
         test_steady(&c);
     }

@@ -78,7 +78,7 @@ static int steady_progress_draw(void *ctx, long done, long total, double t, doub
         double now = gp_cli_wall_time();
         if (now - sp->last >= 1.0) {
             sp->last = now;
-            fprintf(stderr, "\r\033[Kgearpi " CMD " --steady%s: period %ld (at most %ld), %.0f s",
+            fprintf(stderr, "\r\033[Kgearpi " CMD " --steady%s: period %ld (this stage plans %ld), %.0f s",
                     sp->what, done, total, now - sp->start);
             fflush(stderr);
         }

@@ -54,7 +54,9 @@ void gp_nd_scatter(const gp_nd_fibers *f, double *p, const long *base, int nb, c
  * values of both signs, whose near-zero sum would make si / sm anything. Without that
  * guard the map was not additive: those fibers' factors jumped with the data, and the
  * periodic steady state's Anderson acceleration stalled on the jumps (docs/TRAINS.md,
- * "Periodic steady state"). With it |factor - 1| <= 2 |si - sm| / sa. */
+ * "Periodic steady state"). With it |factor - 1| <= 2 |si - sm| / sa: the factor changes
+ * the fiber's absolute sum by at most 2 |si - sm|, the pass's quadrature error, also where
+ * si is near zero, and a fiber that crosses the guard jumps by no more than that. */
 static inline double gp_nd_sum_factor(double si, double sm, double sa) {
     return sm > 0.0 && si > 0.0 && sa <= 2.0 * sm ? si / sm : 1.0;
 }
