@@ -10,6 +10,14 @@
 #include "pi/steady/arpack.h"
 #include "pi/steady/steady_impl.h"
 
+/* The sweeps over a density's values go over blocks of BLOCK values (a block of each of the
+ * m columns stays in cache while it is used); elementwise ones on the threads when a
+ * density has more than PARALLEL_MIN values. Every value's arithmetic and every sum's order
+ * are those of one plain loop per column: the bits depend neither on the blocks nor on the
+ * threads. */
+#define BLOCK 2048
+#define PARALLEL_MIN 65536
+
 
 /* ---- eigenvalues of a small dense matrix ------------------------------------------- */
 
@@ -89,12 +97,19 @@ done:
  * m values. */
 static void qr_least_squares(const double *Q, const double *R, int ld, int n, int m,
                              const double *sw, const double *v, double *out) {
-    for (int l = 0; l < m; l++) {
-        const double *ql = Q + (size_t)l * n;
-        double d = 0.0;
-        for (int i = 0; i < n; i++)
-            d += ql[i] * sw[i] * v[i];
-        out[l] = d;
+    /* the m dot products in one sweep over blocks of the columns (each summed in the order
+     * i = 0, 1, ... as by a loop of its own: the same bits, a third of the memory traffic) */
+    for (int l = 0; l < m; l++)
+        out[l] = 0.0;
+    for (int i0 = 0; i0 < n; i0 += BLOCK) {
+        int i1 = i0 + BLOCK < n ? i0 + BLOCK : n;
+        for (int l = 0; l < m; l++) {
+            const double *ql = Q + (size_t)l * n;
+            double d = out[l];
+            for (int i = i0; i < i1; i++)
+                d += ql[i] * sw[i] * v[i];
+            out[l] = d;
+        }
     }
     for (int l = m - 1; l >= 0; l--) {
         double r = out[l];
@@ -159,6 +174,7 @@ static int ritz_from_differences(const double *sw, int n, const double *dX, cons
 
 /* ---- Anderson acceleration of the scheme's own period ------------------------------- */
 
+
 /* sqrt(w) dF = Q R with the columns oldest first (m of them; Q n x m, R m x m row-major
  * with leading dimension ld) and their images dG (n x m). Delete the oldest: R without its
  * first column is upper Hessenberg; Givens rotations of rows j, j+1 make it triangular
@@ -177,6 +193,7 @@ static void qr_drop_oldest(double *Q, double *R, double *dG, int n, int m, int l
             R[(size_t)(j + 1) * ld + l] = -sn * u + c * v;
         }
         double *qa = Q + (size_t)j * n, *qb = Q + (size_t)(j + 1) * n;
+#pragma omp parallel for schedule(static) if (n > PARALLEL_MIN)
         for (int i = 0; i < n; i++) {
             double u = qa[i], v = qb[i];
             qa[i] = c * u + sn * v;
@@ -205,6 +222,7 @@ static int qr_append(double *Q, double *R, int n, int m, int ld, const double *s
             for (int i = 0; i < n; i++)
                 d += qj[i] * q[i];
             R[(size_t)j * ld + m] += d;
+#pragma omp parallel for schedule(static) if (n > PARALLEL_MIN)
             for (int i = 0; i < n; i++)
                 q[i] -= d * qj[i];
         }
@@ -363,11 +381,17 @@ gp_status gp_steady_anderson(gp_steady_solve *s, double *x, double *y, int depth
         have_prev = 1;
         qr_least_squares(Q, R, depth, n, m, sw, f, gam); /* gamma = R^-1 Q^T sqrt(w) f */
         /* x = g - sum gamma_l dG_l, at mass 1 */
-        memcpy(x, y, (size_t)n * sizeof *x);
-        for (int l = 0; l < m; l++) {
-            const double *dg = dG + (size_t)l * n;
-            for (int i = 0; i < n; i++)
-                x[i] -= gam[l] * dg[i];
+        /* element by element in the order l = 0, 1, ... (the same bits as a sweep per
+         * difference), on blocks of elements in parallel */
+#pragma omp parallel for schedule(static) if (n > PARALLEL_MIN)
+        for (int i0 = 0; i0 < n; i0 += BLOCK) {
+            int i1 = i0 + BLOCK < n ? i0 + BLOCK : n;
+            memcpy(x + i0, y + i0, (size_t)(i1 - i0) * sizeof *x);
+            for (int l = 0; l < m; l++) {
+                const double *dg = dG + (size_t)l * n;
+                for (int i = i0; i < i1; i++)
+                    x[i] -= gam[l] * dg[i];
+            }
         }
         double mx = gp_steady_mass_of(w, x, n);
         if (!(mx > 0.0)) {
