@@ -4,9 +4,7 @@ in memory: per output time the mass, the mean vector and covariance matrix, ever
 with the names of `gearpi export` for a d-dimensional result."""
 import numpy as np
 
-from . import _gearpi
-
-TIME_TOL_PERIODS = 1e-6
+from ._result import TIME_TOL_PERIODS, frame_or_time
 
 
 class NdResult:
@@ -47,14 +45,9 @@ class NdResult:
 
     def index(self, t=None):
         """The index of output time t (a number or "3T/4"; within 1e-6 T; None: the last)."""
-        n = len(self)
-        if t is None:
-            return n - 1
-        if isinstance(t, (int, np.integer)) and not isinstance(t, bool):
-            if not -n <= t < n:
-                raise IndexError(f"frame {t} of {n}")
-            return int(t) % n
-        t = _gearpi.parse_time(t, self.period) if isinstance(t, str) else float(t)
+        k, t = frame_or_time(t, len(self), self.period)
+        if k is not None:
+            return k
         k = int(np.argmin(np.abs(self.times - t)))
         if abs(self.times[k] - t) > TIME_TOL_PERIODS * self.period:
             raise KeyError(f"no output time at {t:.10g}; the result has "

@@ -12,6 +12,18 @@ _QUANTITIES = ("mass", "mean_x", "mean_v", "var_x", "cov_xv", "var_v", "back_con
 TIME_TOL_PERIODS = 1e-6  # two output times are the same within this many periods (compare)
 
 
+def frame_or_time(t, n, period):
+    """For a result of n frames: (index, None) for t None (the last) or an int frame index,
+    else (None, the time t as a number; a string such as "3T/4" parsed with the period)."""
+    if t is None:
+        return n - 1, None
+    if isinstance(t, (int, np.integer)) and not isinstance(t, bool):
+        if not -n <= t < n:
+            raise IndexError(f"frame {t} of {n}")
+        return int(t) % n, None
+    return None, _gearpi.parse_time(t, period) if isinstance(t, str) else float(t)
+
+
 def _quantities(f, se=False):
     s = "_se" if se else ""
     mean, cov, region = f["mean" + s], f["cov" + s], f["region" + s]
@@ -71,13 +83,9 @@ class Result:
         n = len(self._frames)
         if n == 0:
             raise IndexError("the result has no output times")
-        if t is None:
-            return n - 1
-        if isinstance(t, (int, np.integer)) and not isinstance(t, bool):
-            if not -n <= t < n:
-                raise IndexError(f"frame {t} of {n}")
-            return int(t) % n
-        t = _gearpi.parse_time(t, self.period) if isinstance(t, str) else float(t)
+        k, t = frame_or_time(t, n, self.period)
+        if k is not None:
+            return k
         i = self._core.find_frame(t, TIME_TOL_PERIODS * self.period)
         if i < 0:
             have = ", ".join(f"{x / self.period:.10g}T" for x in self.times)
